@@ -1,0 +1,141 @@
+//! Parsing of the shared command-line arguments: comma-separated number lists and the robot.
+
+use clap::Args;
+
+use crate::core::model_file::{load_robot, DEFAULT_ROBOT};
+use crate::core::{Robot, TensionLimits};
+
+use super::CliError;
+
+/// Parses `"a,b,c"` into numbers; `what` names the flag in errors. Every entry must be a finite
+/// number unless `allow_inf` (then `inf` is accepted, for tension limits).
+pub fn parse_list(what: &str, text: &str, expected: Option<usize>) -> Result<Vec<f64>, CliError> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let mut values = Vec::with_capacity(parts.len());
+    for (i, p) in parts.iter().enumerate() {
+        let v: f64 = p.parse().map_err(|_| {
+            CliError::input(format!(
+                "{what}: '{p}' (entry {}) is not a number; write comma-separated numbers such as 0,0,1",
+                i + 1
+            ))
+        })?;
+        if !v.is_finite() {
+            return Err(CliError::input(format!(
+                "{what}: entry {} is {p}; only finite numbers are allowed",
+                i + 1
+            )));
+        }
+        values.push(v);
+    }
+    if let Some(n) = expected {
+        if values.len() != n {
+            return Err(CliError::input(format!(
+                "{what} needs {n} comma-separated numbers, got {} ('{text}')",
+                values.len()
+            )));
+        }
+    }
+    Ok(values)
+}
+
+/// A fixed-size list.
+pub fn parse_array<const N: usize>(what: &str, text: &str) -> Result<[f64; N], CliError> {
+    let v = parse_list(what, text, Some(N))?;
+    let mut out = [0.0; N];
+    out.copy_from_slice(&v);
+    Ok(out)
+}
+
+/// `--robot` and the limit overrides shared by the solver commands.
+#[derive(Debug, Clone, Args)]
+pub struct RobotArg {
+    /// A built-in robot (seed8, seed6, ipanema2) or a robot TOML file.
+    #[arg(long, default_value = DEFAULT_ROBOT, value_name = "NAME|FILE")]
+    pub robot: String,
+}
+
+impl RobotArg {
+    /// Loads the robot.
+    pub fn load(&self) -> Result<Robot, CliError> {
+        Ok(load_robot(&self.robot)?)
+    }
+}
+
+/// Parses a tension limit given on the command line (`inf` allowed for the maximum).
+pub fn parse_limit(what: &str, text: &str, allow_inf: bool) -> Result<f64, CliError> {
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| CliError::input(format!("{what}: '{text}' is not a number of N")))?;
+    if v.is_nan() || (!allow_inf && v.is_infinite()) || v == f64::NEG_INFINITY {
+        return Err(CliError::input(format!("{what}: '{text}' is not allowed here")));
+    }
+    Ok(v)
+}
+
+/// Applies `--tension-min/--tension-max` to every cable.
+pub fn apply_limits(robot: &mut Robot, min: Option<&str>, max: Option<&str>) -> Result<(), CliError> {
+    let min = min.map(|t| parse_limit("--tension-min", t, false)).transpose()?;
+    let max = max.map(|t| parse_limit("--tension-max", t, true)).transpose()?;
+    if let (Some(lo), Some(hi)) = (min, max) {
+        TensionLimits::new(lo, hi).map_err(|e| CliError::input(format!("tension limits: {e}")))?;
+    }
+    robot
+        .set_all_limits(min, max)
+        .map_err(|e| CliError::input(format!("tension limits: {e}")))
+}
+
+/// `--position`, `--rpy`, `--quat`: the platform pose.
+#[derive(Debug, Clone, Args)]
+pub struct PoseArg {
+    /// Platform position X,Y,Z in m (default: the robot's home position).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub position: Option<String>,
+    /// Orientation as roll,pitch,yaw in degrees, R = Rz(yaw)·Ry(pitch)·Rx(roll).
+    #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true, conflicts_with = "quat")]
+    pub rpy: Option<String>,
+    /// Orientation as a quaternion W,X,Y,Z (normalised).
+    #[arg(long, value_name = "W,X,Y,Z", allow_hyphen_values = true)]
+    pub quat: Option<String>,
+}
+
+impl PoseArg {
+    /// The pose, with the robot's home position when none is given.
+    pub fn pose(&self, robot: &Robot) -> Result<crate::core::Pose, CliError> {
+        let position = match &self.position {
+            Some(p) => parse_array::<3>("--position", p)?,
+            None => [robot.home_position.x, robot.home_position.y, robot.home_position.z],
+        };
+        let pose = match (&self.rpy, &self.quat) {
+            (_, Some(q)) => crate::core::Pose::from_quaternion(position, parse_array::<4>("--quat", q)?)?,
+            (Some(r), None) => crate::core::Pose::from_rpy_deg(position, parse_array::<3>("--rpy", r)?)?,
+            (None, None) => crate::core::Pose::from_rpy_deg(position, [0.0; 3])?,
+        };
+        Ok(pose)
+    }
+}
+
+/// `--wrench` and `--gravity`.
+#[derive(Debug, Clone, Args)]
+pub struct WrenchArg {
+    /// External wrench on the platform FX,FY,FZ,MX,MY,MZ (N, N·m; world frame, about the platform origin).
+    #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
+    pub wrench: Option<String>,
+    /// Add the weight of platform and payload from the model (with the moment of an off-centre mass).
+    #[arg(long)]
+    pub gravity: bool,
+}
+
+impl WrenchArg {
+    /// The total wrench at `pose`.
+    pub fn wrench(&self, robot: &Robot, pose: &crate::core::Pose) -> Result<crate::core::Wrench, CliError> {
+        let mut w = match &self.wrench {
+            Some(t) => crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?,
+            None => crate::core::Wrench::zero(),
+        };
+        if self.gravity {
+            w = w + crate::core::gravity_wrench(robot, pose);
+        }
+        Ok(w)
+    }
+}

@@ -1,0 +1,110 @@
+//! The `cdpr` command line: one file per subcommand, each a thin layer over [`crate::core`].
+//!
+//! Every command parses its flags into core types, calls the core, and prints a table (default) or
+//! JSON (`--json`, keys documented in README). Bad input — a malformed number, a wrong count, NaN,
+//! an unknown robot or file, an infeasible problem — ends with one line on stderr and exit status 2;
+//! an internal failure with status 1.
+
+mod args;
+mod fk;
+mod grasp;
+mod output;
+mod robot;
+mod solve;
+
+use std::fmt;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+pub use args::{parse_list, RobotArg};
+
+/// Cable-driven parallel robots: kinematics, tensions, grasping, workspace, 3D view.
+#[derive(Debug, Parser)]
+#[command(name = "cdpr", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do (no subcommand: open the viewer on the seed robot).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Inverse kinematics and tension distribution at one pose.
+    Solve(solve::SolveArgs),
+    /// Forward kinematics: the pose for given cable lengths.
+    Fk(fk::FkArgs),
+    /// Contact forces of the parallel gripper holding an object.
+    Grasp(grasp::GraspArgs),
+    /// List, show or check robot models.
+    #[command(subcommand)]
+    Robot(robot::RobotCommand),
+}
+
+/// A failure of a command: what to print and which exit status to give.
+#[derive(Debug)]
+pub struct CliError {
+    /// 2 for bad input or an infeasible problem, 1 for an internal failure.
+    pub code: u8,
+    /// One line for stderr.
+    pub message: String,
+}
+
+impl CliError {
+    /// Bad input (exit status 2).
+    pub fn input(message: impl Into<String>) -> Self {
+        Self {
+            code: 2,
+            message: message.into(),
+        }
+    }
+
+    /// Internal failure (exit status 1).
+    pub fn internal(message: impl Into<String>) -> Self {
+        Self {
+            code: 1,
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl From<crate::core::Error> for CliError {
+    fn from(e: crate::core::Error) -> Self {
+        Self::input(e.to_string())
+    }
+}
+
+/// Result of a command.
+pub type CliResult = Result<(), CliError>;
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> CliResult {
+    match cli.command {
+        Some(Command::Solve(a)) => solve::run(&a),
+        Some(Command::Fk(a)) => fk::run(&a),
+        Some(Command::Grasp(a)) => grasp::run(&a),
+        Some(Command::Robot(c)) => robot::run(&c),
+        None => Err(CliError::input(
+            "no command given; try `cdpr solve --position 0,0,1 --wrench 0,0,-1470,0,0,0` or `cdpr --help`",
+        )),
+    }
+}
+
+/// Parses `std::env::args`, runs, prints an error line, and returns the exit status.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.code)
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! `cdpr solve`: inverse kinematics, `J_inv`, cable speeds and the tension distribution at a pose.
+
+use clap::Args;
+use nalgebra::Vector6;
+use serde_json::json;
+
+use crate::core::kinematics::{check_inside_frame, ik};
+use crate::core::tension::{TensionMethod, TensionSolver, TensionStatus};
+
+use super::args::{apply_limits, parse_array, PoseArg, RobotArg, WrenchArg};
+use super::output::{fmt_num, num, nums, print_json, print_table};
+use super::{CliError, CliResult};
+
+/// Arguments of `cdpr solve`.
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    #[command(flatten)]
+    robot: RobotArg,
+    #[command(flatten)]
+    pose: PoseArg,
+    #[command(flatten)]
+    wrench: WrenchArg,
+    /// Tension distribution method.
+    #[arg(long, default_value = "qp", value_name = "METHOD")]
+    method: String,
+    /// Least tension for every cable, N (overrides the model).
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    tension_min: Option<String>,
+    /// Greatest tension for every cable, N, or inf (overrides the model).
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    tension_max: Option<String>,
+    /// Platform twist VX,VY,VZ,WX,WY,WZ (m/s, rad/s, world frame) for cable speeds.
+    #[arg(long, value_name = "VX,VY,VZ,WX,WY,WZ", allow_hyphen_values = true)]
+    twist: Option<String>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `cdpr solve`.
+pub fn run(a: &SolveArgs) -> CliResult {
+    let mut robot = a.robot.load()?;
+    apply_limits(&mut robot, a.tension_min.as_deref(), a.tension_max.as_deref())?;
+    let method: TensionMethod = a.method.parse()?;
+    let pose = a.pose.pose(&robot)?;
+    check_inside_frame(&robot, &pose)?;
+    let wrench = a.wrench.wrench(&robot, &pose)?;
+    let twist = a
+        .twist
+        .as_deref()
+        .map(|t| parse_array::<6>("--twist", t).map(|v| Vector6::from_column_slice(&v)))
+        .transpose()?;
+    let cables = ik(&robot, &pose)?;
+    let cond = cables.conditioning();
+    let solution = TensionSolver::new().solve(&robot, &cables, &wrench, method)?;
+    let speeds = twist.map(|t| cables.cable_speeds(&t));
+    let n = robot.n_cables();
+
+    if a.json {
+        let mut v = json!({
+            "robot": robot.name,
+            "position": nums(pose.position.as_slice()),
+            "rpy_deg": nums(&pose.rpy_deg()),
+            "quaternion": nums(&pose.quaternion_wxyz()),
+            "wrench": nums(&wrench.to_array()),
+            "method": method.name(),
+            "lengths": nums(&cables.lengths),
+            "unit_vectors": cables.unit_vectors.iter().map(|u| nums(u.as_slice())).collect::<Vec<_>>(),
+            "jacobian": (0..n).map(|i| nums(&cables.jacobian.row(i).iter().copied().collect::<Vec<_>>())).collect::<Vec<_>>(),
+            "condition_number": num(cond.condition_number),
+            "rank": cond.rank,
+            "tensions": nums(&solution.tensions),
+            "tension_min": nums(&robot.tension_min()),
+            "tension_max": nums(&robot.tension_max()),
+            "status": solution.status.kind(),
+            "status_detail": solution.status.to_string(),
+            "cables_outside_limits": solution.cables_outside_limits(&robot, 1e-7),
+            "residual": num(solution.residual),
+            "objective": num(solution.objective),
+        });
+        if let (Some(s), Some(obj)) = (&speeds, v.as_object_mut()) {
+            obj.insert("cable_speeds".into(), nums(s));
+        }
+        print_json(&v);
+    } else {
+        let [r, p, y] = pose.rpy_deg();
+        println!(
+            "robot {}  position ({:.4}, {:.4}, {:.4}) m  rpy ({:.3}, {:.3}, {:.3}) deg",
+            robot.name, pose.position.x, pose.position.y, pose.position.z, r, p, y
+        );
+        let w = wrench.to_array();
+        println!(
+            "wrench f ({:.3}, {:.3}, {:.3}) N  m ({:.3}, {:.3}, {:.3}) N·m",
+            w[0], w[1], w[2], w[3], w[4], w[5]
+        );
+        let mut header = vec!["cable", "length m", "tension N", "min N", "max N", "margin N"];
+        if speeds.is_some() {
+            header.push("speed m/s");
+        }
+        let rows: Vec<Vec<String>> = (0..n)
+            .map(|i| {
+                let lim = robot.cables[i].limits;
+                let t = solution.tensions[i];
+                let mut row = vec![
+                    (i + 1).to_string(),
+                    format!("{:.5}", cables.lengths[i]),
+                    format!("{t:.3}"),
+                    fmt_num(lim.min, 1),
+                    fmt_num(lim.max, 1),
+                    fmt_num(lim.margin(t), 3),
+                ];
+                if let Some(s) = &speeds {
+                    row.push(format!("{:.5}", s[i]));
+                }
+                row
+            })
+            .collect();
+        print_table(&header, &rows);
+        println!(
+            "method {}  status {}  residual {:.3e}  condition number {}",
+            method,
+            solution.status,
+            solution.residual,
+            fmt_num(cond.condition_number, 3)
+        );
+    }
+    match &solution.status {
+        TensionStatus::Feasible => Ok(()),
+        // The table or JSON above already shows what happened; the exit status tells scripts.
+        status => Err(CliError::input(format!("tension distribution: {status}"))),
+    }
+}

@@ -1,0 +1,300 @@
+//! Robot model files: TOML ⇄ [`Robot`], and the built-in robots.
+//!
+//! The file mirrors [`Robot`] with SI units (m, kg, N, m/s²) and optional keys for everything that
+//! has a sensible default. Unknown keys are errors (a typo must not silently change a robot). Parse
+//! errors carry the file name and the line and column the TOML parser points at; model errors name
+//! the cable. The schema is documented in README ("Robot files").
+
+use std::path::Path;
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::error::{Error, Result};
+use super::robot::{Cable, Gripper, Platform, Robot, TensionLimits};
+
+/// The built-in robots: `(name, TOML text)`. The first is the default everywhere.
+pub const BUILTIN_ROBOTS: &[(&str, &str)] = &[
+    ("seed8", include_str!("../../assets/robots/seed8.toml")),
+    ("seed6", include_str!("../../assets/robots/seed6.toml")),
+    ("ipanema2", include_str!("../../assets/robots/ipanema2.toml")),
+];
+
+/// Name of the default robot.
+pub const DEFAULT_ROBOT: &str = "seed8";
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotFile {
+    name: String,
+    #[serde(default)]
+    description: String,
+    #[serde(default)]
+    source: String,
+    #[serde(default = "default_gravity")]
+    gravity: [f64; 3],
+    #[serde(default)]
+    home_position: [f64; 3],
+    #[serde(default)]
+    payload_mass: f64,
+    #[serde(default)]
+    tension_limits: LimitsFile,
+    #[serde(default)]
+    platform: PlatformFile,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    gripper: Option<GripperFile>,
+    #[serde(rename = "cable", default)]
+    cables: Vec<CableFile>,
+}
+
+fn default_gravity() -> [f64; 3] {
+    [0.0, 0.0, -9.81]
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LimitsFile {
+    #[serde(default)]
+    min: f64,
+    #[serde(default = "infinity")]
+    max: f64,
+}
+
+impl Default for LimitsFile {
+    fn default() -> Self {
+        Self {
+            min: 0.0,
+            max: f64::INFINITY,
+        }
+    }
+}
+
+fn infinity() -> f64 {
+    f64::INFINITY
+}
+
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlatformFile {
+    #[serde(default)]
+    mass: f64,
+    #[serde(default)]
+    center_of_mass: [f64; 3],
+    /// Ixx, Iyy, Izz about the centre of mass, kg·m².
+    #[serde(default)]
+    inertia_diagonal: [f64; 3],
+    /// Ixy, Ixz, Iyz, kg·m².
+    #[serde(default)]
+    inertia_products: [f64; 3],
+    /// Box edge lengths for drawing; default: the bounding box of the attachment points.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    size: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    box_center: Option<[f64; 3]>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GripperFile {
+    finger_size: [f64; 3],
+    grip_width: f64,
+    contact_size: [f64; 2],
+    tool_offset: [f64; 3],
+    #[serde(default = "one")]
+    mu: f64,
+    #[serde(default = "one")]
+    gamma: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CableFile {
+    frame_point: [f64; 3],
+    platform_point: [f64; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    tension_min: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    tension_max: Option<f64>,
+}
+
+fn v3(a: [f64; 3]) -> Vector3<f64> {
+    Vector3::new(a[0], a[1], a[2])
+}
+
+fn a3(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// 1-based line and column of a byte offset in `text`.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// Parses a robot from TOML text; `origin` names the text in errors (a file name, `builtin:seed8`).
+pub fn robot_from_toml(text: &str, origin: &str) -> Result<Robot> {
+    let file: RobotFile = toml::from_str(text).map_err(|e| {
+        let location = match e.span() {
+            Some(span) => {
+                let (line, col) = line_col(text, span.start);
+                format!("{origin}, line {line}, column {col}")
+            }
+            None => origin.to_string(),
+        };
+        Error::Model {
+            location: Some(location),
+            message: e.message().trim().to_string(),
+        }
+    })?;
+    robot_from_file(file).map_err(|e| match e {
+        Error::Model { message, .. } => Error::Model {
+            location: Some(origin.to_string()),
+            message,
+        },
+        other => Error::Model {
+            location: Some(origin.to_string()),
+            message: other.to_string(),
+        },
+    })
+}
+
+fn robot_from_file(f: RobotFile) -> Result<Robot> {
+    let default_limits = TensionLimits {
+        min: f.tension_limits.min,
+        max: f.tension_limits.max,
+    };
+    let cables: Vec<Cable> = f
+        .cables
+        .iter()
+        .map(|c| Cable {
+            frame_point: v3(c.frame_point),
+            platform_point: v3(c.platform_point),
+            limits: TensionLimits {
+                min: c.tension_min.unwrap_or(default_limits.min),
+                max: c.tension_max.unwrap_or(default_limits.max),
+            },
+        })
+        .collect();
+    let [ixx, iyy, izz] = f.platform.inertia_diagonal;
+    let [ixy, ixz, iyz] = f.platform.inertia_products;
+    let (size, box_center) = match (f.platform.size, f.platform.box_center) {
+        (Some(s), c) => (v3(s), v3(c.unwrap_or_default())),
+        (None, c) => {
+            let (size, center) = attachment_box(&cables);
+            (size, c.map_or(center, v3))
+        }
+    };
+    let robot = Robot {
+        name: f.name,
+        description: f.description,
+        source: f.source,
+        cables,
+        platform: Platform {
+            mass: f.platform.mass,
+            center_of_mass: v3(f.platform.center_of_mass),
+            inertia: Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz),
+            size,
+            box_center,
+        },
+        payload_mass: f.payload_mass,
+        gravity: v3(f.gravity),
+        gripper: f.gripper.map(|g| Gripper {
+            finger_size: v3(g.finger_size),
+            grip_width: g.grip_width,
+            contact_size: g.contact_size,
+            tool_offset: v3(g.tool_offset),
+            mu: g.mu,
+            gamma: g.gamma,
+        }),
+        home_position: v3(f.home_position),
+    };
+    robot.validated()
+}
+
+/// The bounding box of the platform attachment points `(size, centre)`, at least 5 cm thick.
+fn attachment_box(cables: &[Cable]) -> (Vector3<f64>, Vector3<f64>) {
+    let mut lo = Vector3::repeat(f64::INFINITY);
+    let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+    for c in cables {
+        lo = lo.inf(&c.platform_point);
+        hi = hi.sup(&c.platform_point);
+    }
+    if cables.is_empty() || !lo.iter().all(|x| x.is_finite()) {
+        return (Vector3::repeat(0.1), Vector3::zeros());
+    }
+    ((hi - lo).map(|x| x.max(0.05)), (hi + lo) / 2.0)
+}
+
+/// Writes a robot as TOML text that [`robot_from_toml`] reads back to the same robot.
+pub fn robot_to_toml(robot: &Robot) -> String {
+    let p = &robot.platform;
+    let file = RobotFile {
+        name: robot.name.clone(),
+        description: robot.description.clone(),
+        source: robot.source.clone(),
+        gravity: a3(&robot.gravity),
+        home_position: a3(&robot.home_position),
+        payload_mass: robot.payload_mass,
+        tension_limits: LimitsFile::default(),
+        platform: PlatformFile {
+            mass: p.mass,
+            center_of_mass: a3(&p.center_of_mass),
+            inertia_diagonal: [p.inertia[(0, 0)], p.inertia[(1, 1)], p.inertia[(2, 2)]],
+            inertia_products: [p.inertia[(0, 1)], p.inertia[(0, 2)], p.inertia[(1, 2)]],
+            size: Some(a3(&p.size)),
+            box_center: Some(a3(&p.box_center)),
+        },
+        gripper: robot.gripper.map(|g| GripperFile {
+            finger_size: a3(&g.finger_size),
+            grip_width: g.grip_width,
+            contact_size: g.contact_size,
+            tool_offset: a3(&g.tool_offset),
+            mu: g.mu,
+            gamma: g.gamma,
+        }),
+        cables: robot
+            .cables
+            .iter()
+            .map(|c| CableFile {
+                frame_point: a3(&c.frame_point),
+                platform_point: a3(&c.platform_point),
+                tension_min: Some(c.limits.min),
+                tension_max: Some(c.limits.max),
+            })
+            .collect(),
+    };
+    // Serialising plain numbers and arrays cannot fail; fall back to an explanatory comment anyway.
+    toml::to_string(&file).unwrap_or_else(|e| format!("# could not write robot: {e}\n"))
+}
+
+/// One of the built-in robots by name.
+pub fn builtin_robot(name: &str) -> Option<Robot> {
+    BUILTIN_ROBOTS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .and_then(|(n, text)| robot_from_toml(text, &format!("builtin:{n}")).ok())
+}
+
+/// Loads a robot by built-in name or by path to a TOML file.
+pub fn load_robot(name_or_path: &str) -> Result<Robot> {
+    if let Some(robot) = builtin_robot(name_or_path) {
+        return Ok(robot);
+    }
+    let path = Path::new(name_or_path);
+    if !path.exists() {
+        let names: Vec<&str> = BUILTIN_ROBOTS.iter().map(|(n, _)| *n).collect();
+        return Err(Error::Invalid(format!(
+            "no built-in robot and no file named '{name_or_path}' (built-in robots: {})",
+            names.join(", ")
+        )));
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::Invalid(format!("cannot read robot file '{}': {e}", path.display())))?;
+    robot_from_toml(&text, &path.display().to_string())
+}

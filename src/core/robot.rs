@@ -1,0 +1,279 @@
+//! The robot model: frame exit points, platform attachment points, tension limits, masses, gripper.
+//!
+//! Cable `i` (numbered 1..N at the interface, index `i - 1` here) leaves the frame at the exit point
+//! `u_i` (world frame, m) and is attached to the platform at `s_i` (platform frame, m). A [`Robot`]
+//! is only built through [`Robot::validated`], so every robot the solvers see has at least six
+//! cables, finite numbers, distinct points, consistent limits and non-negative masses.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::error::{Error, Result};
+
+/// The least number of cables that can hold a 6-DOF platform.
+pub const MIN_CABLES: usize = 6;
+
+/// Bounds on one cable's tension, N. `max` may be `+inf`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TensionLimits {
+    /// Least tension, N (≥ 0 for a cable that must stay taut).
+    pub min: f64,
+    /// Greatest tension, N (`f64::INFINITY` when unbounded).
+    pub max: f64,
+}
+
+impl Default for TensionLimits {
+    fn default() -> Self {
+        Self {
+            min: 0.0,
+            max: f64::INFINITY,
+        }
+    }
+}
+
+impl TensionLimits {
+    /// Limits `[min, max]`, checked: finite `min`, `max ≥ min`, `max` not NaN.
+    pub fn new(min: f64, max: f64) -> Result<Self> {
+        if !min.is_finite() {
+            return Err(Error::Invalid(format!(
+                "the minimum tension must be finite, got {min}"
+            )));
+        }
+        if max.is_nan() || max < min {
+            return Err(Error::Invalid(format!(
+                "the maximum tension ({max} N) must not be below the minimum ({min} N)"
+            )));
+        }
+        Ok(Self { min, max })
+    }
+
+    /// True when `t` lies within the limits up to `tol` (N).
+    pub fn contains(&self, t: f64, tol: f64) -> bool {
+        t >= self.min - tol && t <= self.max + tol
+    }
+
+    /// Distance of `t` to the nearer limit (N), negative when outside.
+    pub fn margin(&self, t: f64) -> f64 {
+        (t - self.min).min(self.max - t)
+    }
+}
+
+/// One cable: where it leaves the frame and where it holds the platform.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Cable {
+    /// Exit point `u_i` on the frame (pulley), world frame, m.
+    pub frame_point: Vector3<f64>,
+    /// Attachment point `s_i` on the platform, platform frame, m.
+    pub platform_point: Vector3<f64>,
+    /// Tension limits of this cable, N.
+    pub limits: TensionLimits,
+}
+
+/// The moving platform (end-effector) as a rigid body.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Platform {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Centre of mass, platform frame, m.
+    pub center_of_mass: Vector3<f64>,
+    /// Inertia about the centre of mass, platform axes, kg·m².
+    pub inertia: Matrix3<f64>,
+    /// Edge lengths of the box drawn for the platform, m (for pictures; the cables attach at `s_i`).
+    pub size: Vector3<f64>,
+    /// Centre of that box, platform frame, m.
+    pub box_center: Vector3<f64>,
+}
+
+/// The parallel gripper under the platform (seed §3, §4.5).
+///
+/// Tool frame: axes parallel to the platform's, origin at `tool_offset` (platform frame), which is
+/// the centre of the grasped handle. The two fingers close along the tool y axis; finger 1 touches
+/// the handle at `y = +grip_width/2`, finger 2 at `y = −grip_width/2`. Each finger touches over a
+/// rectangle of `contact_size[0]` (along x) by `contact_size[1]` (along z); the soft-finger contacts
+/// sit at its four corners.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Gripper {
+    /// Finger box edge lengths (x, y, z), m. The seed's fingers are 0.6 × 0.1 × 0.2 (x × thickness × height).
+    pub finger_size: Vector3<f64>,
+    /// Distance between the two contact planes (the handle's thickness), m.
+    pub grip_width: f64,
+    /// Contact rectangle (along x, along z), m.
+    pub contact_size: [f64; 2],
+    /// Origin of the tool frame in the platform frame, m.
+    pub tool_offset: Vector3<f64>,
+    /// Coulomb friction coefficient μ at the contacts.
+    pub mu: f64,
+    /// Torsional friction coefficient γ (soft finger: |f4| ≤ γ f3), m.
+    pub gamma: f64,
+}
+
+impl Gripper {
+    /// The seed's gripper under its 0.6 m cube: two 0.6 × 0.2 × 0.1 m fingers, μ = γ = 1.
+    pub fn seed() -> Self {
+        Self {
+            finger_size: Vector3::new(0.6, 0.1, 0.2),
+            grip_width: 0.1,
+            contact_size: [0.6, 0.2],
+            tool_offset: Vector3::new(0.0, 0.0, -0.4),
+            mu: 1.0,
+            gamma: 1.0,
+        }
+    }
+}
+
+/// A cable-driven parallel robot. Build it with [`Robot::validated`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Robot {
+    /// Short name (e.g. `seed8`).
+    pub name: String,
+    /// One line on what it is.
+    pub description: String,
+    /// Where the numbers come from.
+    pub source: String,
+    /// The cables, in the order 1..N.
+    pub cables: Vec<Cable>,
+    /// The platform.
+    pub platform: Platform,
+    /// Mass of a payload carried by the platform, kg (its centre at the tool origin, or at the
+    /// platform origin without a gripper).
+    pub payload_mass: f64,
+    /// Gravity, world frame, m/s².
+    pub gravity: Vector3<f64>,
+    /// The gripper, when the robot has one.
+    pub gripper: Option<Gripper>,
+    /// The pose the robot starts in, m and degrees (roll, pitch, yaw).
+    pub home_position: Vector3<f64>,
+}
+
+impl Robot {
+    /// Checks a robot and returns it, or the first thing wrong with it.
+    pub fn validated(self) -> Result<Self> {
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// Checks every rule a model must follow; `Error::Model` names the cable and the problem.
+    pub fn validate(&self) -> Result<()> {
+        let err = |message: String| Error::Model {
+            location: None,
+            message,
+        };
+        let n = self.cables.len();
+        if n < MIN_CABLES {
+            return Err(err(format!(
+                "the robot has {n} cables; a platform with 6 degrees of freedom needs at least {MIN_CABLES}"
+            )));
+        }
+        let finite3 = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+        for (k, c) in self.cables.iter().enumerate() {
+            let i = k + 1;
+            if !finite3(&c.frame_point) {
+                return Err(err(format!("cable {i}: frame_point has a non-finite coordinate")));
+            }
+            if !finite3(&c.platform_point) {
+                return Err(err(format!("cable {i}: platform_point has a non-finite coordinate")));
+            }
+            if !c.limits.min.is_finite() || c.limits.max.is_nan() {
+                return Err(err(format!("cable {i}: tension limits must be numbers (tension_max may be inf)")));
+            }
+            if c.limits.min > c.limits.max {
+                return Err(err(format!(
+                    "cable {i}: tension_min ({} N) is greater than tension_max ({} N)",
+                    c.limits.min, c.limits.max
+                )));
+            }
+            for (kk, other) in self.cables.iter().enumerate().take(k) {
+                if (other.frame_point - c.frame_point).norm() < 1e-9
+                    && (other.platform_point - c.platform_point).norm() < 1e-9
+                {
+                    return Err(err(format!(
+                        "cables {} and {i} coincide (same frame point and platform point)",
+                        kk + 1
+                    )));
+                }
+            }
+        }
+        let p = &self.platform;
+        if !p.mass.is_finite() || p.mass < 0.0 {
+            return Err(err(format!("platform mass must be a non-negative number of kg, got {}", p.mass)));
+        }
+        if !self.payload_mass.is_finite() || self.payload_mass < 0.0 {
+            return Err(err(format!("payload mass must be a non-negative number of kg, got {}", self.payload_mass)));
+        }
+        if !finite3(&p.center_of_mass) || !p.inertia.iter().all(|x| x.is_finite()) {
+            return Err(err("platform centre of mass and inertia must be finite".into()));
+        }
+        if !finite3(&p.size) || p.size.iter().any(|&x| x <= 0.0) || !finite3(&p.box_center) {
+            return Err(err("platform size must be three positive lengths in m".into()));
+        }
+        if !finite3(&self.gravity) {
+            return Err(err("gravity must be finite".into()));
+        }
+        if !finite3(&self.home_position) {
+            return Err(err("home position must be finite".into()));
+        }
+        if let Some(g) = &self.gripper {
+            if !(g.mu.is_finite() && g.mu >= 0.0) || !(g.gamma.is_finite() && g.gamma >= 0.0) {
+                return Err(err("gripper mu and gamma must be non-negative numbers".into()));
+            }
+            if !(g.grip_width.is_finite() && g.grip_width > 0.0)
+                || g.contact_size.iter().any(|&x| !(x.is_finite() && x > 0.0))
+                || !finite3(&g.finger_size)
+                || g.finger_size.iter().any(|&x| x <= 0.0)
+                || !finite3(&g.tool_offset)
+            {
+                return Err(err("gripper sizes must be positive lengths in m".into()));
+            }
+        }
+        Ok(())
+    }
+
+    /// Number of cables N.
+    pub fn n_cables(&self) -> usize {
+        self.cables.len()
+    }
+
+    /// Degree of redundancy r = N − 6.
+    pub fn redundancy(&self) -> usize {
+        self.cables.len().saturating_sub(6)
+    }
+
+    /// Lower tension limits, N, cables 1..N.
+    pub fn tension_min(&self) -> Vec<f64> {
+        self.cables.iter().map(|c| c.limits.min).collect()
+    }
+
+    /// Upper tension limits, N, cables 1..N.
+    pub fn tension_max(&self) -> Vec<f64> {
+        self.cables.iter().map(|c| c.limits.max).collect()
+    }
+
+    /// Sets the same limits on every cable (the CLI's `--tension-min/--tension-max`).
+    pub fn set_all_limits(&mut self, min: Option<f64>, max: Option<f64>) -> Result<()> {
+        for c in &mut self.cables {
+            let lo = min.unwrap_or(c.limits.min);
+            let hi = max.unwrap_or(c.limits.max);
+            c.limits = TensionLimits::new(lo, hi)?;
+        }
+        Ok(())
+    }
+
+    /// Axis-aligned box around the frame exit points: `(min corner, max corner)`, world, m.
+    pub fn frame_bounds(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let mut lo = Vector3::repeat(f64::INFINITY);
+        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+        for c in &self.cables {
+            lo = lo.inf(&c.frame_point);
+            hi = hi.sup(&c.frame_point);
+        }
+        // A frame whose exit points are all at one height still has a floor: the ground plane z = 0,
+        // or below the lowest point.
+        lo.z = lo.z.min(0.0);
+        (lo, hi)
+    }
+
+    /// Total mass hanging on the cables: platform plus payload, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.platform.mass + self.payload_mass
+    }
+}

@@ -1,0 +1,268 @@
+//! Tension distribution (seed §4.4): cable tensions `τ` with `J_invᵀ τ = w` within the limits.
+//!
+//! Every method returns a [`TensionSolution`]: the tensions, a [`TensionStatus`] (feasible,
+//! infeasible with the reason, singular, solver failure), the equality residual `‖J_invᵀ τ − w‖`
+//! and the objective value. Infeasibility is a status, never an error. A [`TensionSolver`] keeps the
+//! set-up of the iterative solvers between calls (persistent clarabel solvers whose data are
+//! updated in place), so the viewer and the workspace tools can call it thousands of times.
+//!
+//! Methods:
+//! - `pinv`: the Moore–Penrose solution `τ = A⁺ w` (minimum norm, limits ignored; cables outside
+//!   their limits are flagged).
+//! - `qp`: `min ‖τ‖²` subject to `A τ = w`, `t_min ≤ τ ≤ t_max` (clarabel).
+//! - `lp`: `min Σ τ_i`, same constraints (clarabel). Its optimum is often not unique: at the seed's
+//!   home pose a whole edge of the feasible polygon is optimal, so compare objectives, not tensions.
+
+mod clarabel_qp;
+mod pinv;
+
+use std::fmt;
+use std::str::FromStr;
+
+use nalgebra::{DMatrix, Vector6};
+use serde::{Deserialize, Serialize};
+
+use super::error::{Error, Result};
+use super::kinematics::{conditioning, CableState};
+use super::robot::Robot;
+use super::wrench::Wrench;
+
+pub use clarabel_qp::ClarabelTensionSolver;
+pub use pinv::pinv_tensions;
+
+/// Tolerance on the limits when judging a solution feasible, N.
+pub const LIMIT_TOLERANCE: f64 = 1e-7;
+
+/// How to pick the tensions among all that balance the wrench.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TensionMethod {
+    /// Moore–Penrose pseudo-inverse (limits only checked).
+    Pinv,
+    /// Minimum-norm tensions within the limits (clarabel interior point).
+    Qp,
+    /// Minimum-sum tensions within the limits (clarabel interior point).
+    Lp,
+}
+
+impl TensionMethod {
+    /// All methods, in the order the UI lists them.
+    pub const ALL: &'static [TensionMethod] =
+        &[TensionMethod::Pinv, TensionMethod::Qp, TensionMethod::Lp];
+
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            TensionMethod::Pinv => "pinv",
+            TensionMethod::Qp => "qp",
+            TensionMethod::Lp => "lp",
+        }
+    }
+
+    /// One line on what the method does.
+    pub fn description(self) -> &'static str {
+        match self {
+            TensionMethod::Pinv => "Moore-Penrose pseudo-inverse, limits only checked",
+            TensionMethod::Qp => "min |tau|^2 within the limits (clarabel)",
+            TensionMethod::Lp => "min sum(tau) within the limits (clarabel)",
+        }
+    }
+}
+
+impl fmt::Display for TensionMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for TensionMethod {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        TensionMethod::ALL
+            .iter()
+            .copied()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = TensionMethod::ALL.iter().map(|m| m.name()).collect();
+                Error::Invalid(format!(
+                    "unknown tension method '{s}'; choose one of {}",
+                    names.join(", ")
+                ))
+            })
+    }
+}
+
+/// What became of a tension distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum TensionStatus {
+    /// The tensions balance the wrench and respect every limit.
+    Feasible,
+    /// The pseudo-inverse balances the wrench but these cables (1-based) are outside their limits.
+    OutsideLimits {
+        /// Cables whose tension is below its minimum or above its maximum.
+        cables: Vec<usize>,
+    },
+    /// No tensions within the limits balance the wrench.
+    Infeasible {
+        /// Why, in words.
+        reason: String,
+    },
+    /// `J_inv` has rank < 6 at this pose: the cables cannot balance a general wrench.
+    Singular {
+        /// The rank of `J_inv`.
+        rank: usize,
+    },
+    /// The solver stopped without an answer (iteration limit, numerical trouble).
+    SolverFailed {
+        /// What the solver said.
+        reason: String,
+    },
+}
+
+impl TensionStatus {
+    /// True for [`TensionStatus::Feasible`].
+    pub fn is_feasible(&self) -> bool {
+        matches!(self, TensionStatus::Feasible)
+    }
+
+    /// A short word: `feasible`, `outside-limits`, `infeasible`, `singular`, `solver-failed`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            TensionStatus::Feasible => "feasible",
+            TensionStatus::OutsideLimits { .. } => "outside-limits",
+            TensionStatus::Infeasible { .. } => "infeasible",
+            TensionStatus::Singular { .. } => "singular",
+            TensionStatus::SolverFailed { .. } => "solver-failed",
+        }
+    }
+}
+
+impl fmt::Display for TensionStatus {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TensionStatus::Feasible => write!(f, "feasible"),
+            TensionStatus::OutsideLimits { cables } => write!(
+                f,
+                "outside limits: cable{} {}",
+                if cables.len() > 1 { "s" } else { "" },
+                cables
+                    .iter()
+                    .map(ToString::to_string)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            TensionStatus::Infeasible { reason } => write!(f, "infeasible: {reason}"),
+            TensionStatus::Singular { rank } => {
+                write!(f, "singular: J_inv has rank {rank} < 6 at this pose")
+            }
+            TensionStatus::SolverFailed { reason } => write!(f, "solver failed: {reason}"),
+        }
+    }
+}
+
+/// The answer of a tension distribution method.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TensionSolution {
+    /// Cable tensions, N, cables 1..N (finite even when infeasible: then the best the method had).
+    pub tensions: Vec<f64>,
+    /// Feasible or why not.
+    pub status: TensionStatus,
+    /// `‖J_invᵀ τ − w‖`, in N and N·m together.
+    pub residual: f64,
+    /// The method that produced it.
+    pub method: TensionMethod,
+    /// The method's objective: `‖τ‖²` for pinv and qp, `Σ τ` for lp (N², N).
+    pub objective: f64,
+}
+
+impl TensionSolution {
+    /// Cables (1-based) whose tension lies outside `robot`'s limits by more than `tol`.
+    pub fn cables_outside_limits(&self, robot: &Robot, tol: f64) -> Vec<usize> {
+        outside_limits(&self.tensions, robot, tol)
+    }
+}
+
+/// Cables (1-based) whose tension in `tensions` is outside `robot`'s limits by more than `tol`.
+pub fn outside_limits(tensions: &[f64], robot: &Robot, tol: f64) -> Vec<usize> {
+    tensions
+        .iter()
+        .zip(&robot.cables)
+        .enumerate()
+        .filter(|(_, (t, c))| !c.limits.contains(**t, tol))
+        .map(|(i, _)| i + 1)
+        .collect()
+}
+
+/// `‖A τ − w‖`.
+pub fn equality_residual(structure: &DMatrix<f64>, tensions: &[f64], wrench: &Vector6<f64>) -> f64 {
+    let mut r = -*wrench;
+    for (j, t) in tensions.iter().enumerate() {
+        for k in 0..6 {
+            r[k] += structure[(k, j)] * t;
+        }
+    }
+    r.norm()
+}
+
+/// A tension solver that keeps its set-up between calls.
+#[derive(Default)]
+pub struct TensionSolver {
+    clarabel: ClarabelTensionSolver,
+}
+
+impl TensionSolver {
+    /// A solver with nothing set up yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Solves for the tensions that balance `wrench` at the pose `cables` describes, with the
+    /// limits of `robot`'s cables.
+    pub fn solve(
+        &mut self,
+        robot: &Robot,
+        cables: &CableState,
+        wrench: &Wrench,
+        method: TensionMethod,
+    ) -> Result<TensionSolution> {
+        let n = robot.n_cables();
+        if cables.n_cables() != n {
+            return Err(Error::WrongCount {
+                what: "cable state".into(),
+                expected: n,
+                got: cables.n_cables(),
+            });
+        }
+        let w = wrench.to_vector();
+        if !w.iter().all(|x| x.is_finite()) {
+            return Err(Error::Invalid("the wrench has a non-finite component".into()));
+        }
+        let structure = cables.structure_matrix();
+        let t_min = robot.tension_min();
+        let t_max = robot.tension_max();
+        let cond = conditioning(&cables.jacobian);
+        let mut solution = match method {
+            TensionMethod::Pinv => pinv_tensions(&structure, &w, &t_min, &t_max),
+            TensionMethod::Qp | TensionMethod::Lp => {
+                self.clarabel
+                    .solve(&structure, &w, &t_min, &t_max, method == TensionMethod::Lp)
+            }
+        };
+        solution.method = method;
+        if cond.is_singular() && !solution.status.is_feasible() {
+            solution.status = TensionStatus::Singular { rank: cond.rank };
+        }
+        Ok(solution)
+    }
+}
+
+/// One-off solve with a fresh [`TensionSolver`].
+pub fn solve_tensions(
+    robot: &Robot,
+    cables: &CableState,
+    wrench: &Wrench,
+    method: TensionMethod,
+) -> Result<TensionSolution> {
+    TensionSolver::new().solve(robot, cables, wrench, method)
+}

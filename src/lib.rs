@@ -1,0 +1,15 @@
+//! # cdpr — cable-driven parallel robots
+//!
+//! Kinematics, tension distribution, grasping and workspace analysis for platforms held by six or
+//! more cables, with a 3D viewer, offscreen PNG snapshots and a command line.
+//!
+//! - [`core`]: the solver core (pure Rust + nalgebra + clarabel; no GPU or UI).
+//! - [`cli`]: the `cdpr` command line, a thin layer over the core.
+//!
+//! Conventions: SI units; cable `i` goes from the frame exit point `u_i` (world) to the platform
+//! point `s_i` (platform frame), `l_i = R s_i + o − u_i`; `J_inv` rows `[l̂_iᵀ, (R s_i × l̂_i)ᵀ]`;
+//! statics `J_invᵀ τ = w` with `w` the external wrench on the platform; orientations roll, pitch,
+//! yaw (degrees at the interface), `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.
+
+pub mod cli;
+pub mod core;
