@@ -13,3 +13,5 @@
 
 pub mod cli;
 pub mod core;
+#[cfg(feature = "gui")]
+pub mod render;

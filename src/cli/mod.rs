@@ -10,6 +10,8 @@ mod fk;
 mod grasp;
 mod output;
 mod robot;
+#[cfg(feature = "gui")]
+mod snapshot;
 mod solve;
 
 use std::fmt;
@@ -40,6 +42,9 @@ pub enum Command {
     /// List, show or check robot models.
     #[command(subcommand)]
     Robot(robot::RobotCommand),
+    /// Write the 3D picture of the robot at a pose to a PNG (no window needed).
+    #[cfg(feature = "gui")]
+    Snapshot(snapshot::SnapshotArgs),
 }
 
 /// A failure of a command: what to print and which exit status to give.
@@ -91,6 +96,8 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Fk(a)) => fk::run(&a),
         Some(Command::Grasp(a)) => grasp::run(&a),
         Some(Command::Robot(c)) => robot::run(&c),
+        #[cfg(feature = "gui")]
+        Some(Command::Snapshot(a)) => snapshot::run(&a),
         None => Err(CliError::input(
             "no command given; try `cdpr solve --position 0,0,1 --wrench 0,0,-1470,0,0,0` or `cdpr --help`",
         )),

@@ -1,0 +1,314 @@
+//! Offscreen pictures: draw a scene (and its egui overlay) into a texture and read it back.
+//!
+//! [`Offscreen`] owns a headless [`Gpu`], a [`Renderer`] and an egui-wgpu renderer
+//! (`RendererOptions::PREDICTABLE`: no MSAA, no dithering), all for an `Rgba8UnormSrgb` target. A
+//! frame is the renderer's pass (4× MSAA resolved into the target) then, optionally, the overlay pass
+//! drawn by a fresh egui context each time (so a picture never depends on earlier ones). The target
+//! is copied into a buffer with rows padded to 256 bytes, mapped, and unpadded into an
+//! `image::RgbaImage`. [`write_png_atomic`] writes a PNG to a temporary file beside the destination
+//! and renames it, so a failed write never leaves half a picture.
+
+use std::path::Path;
+
+use image::RgbaImage;
+
+use super::camera::{Camera, ViewPreset};
+use super::gpu::Gpu;
+use super::overlay::overlay_ui;
+use super::renderer::Renderer;
+use super::scene::{Scene, SceneStyle};
+use super::RenderError;
+use crate::core::kinematics::CableState;
+use crate::core::tension::TensionSolution;
+use crate::core::{Pose, Robot};
+
+/// The offscreen colour format (sRGB bytes, as PNG wants them).
+pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// Where the camera looks from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SnapshotView {
+    /// A preset direction, distance fitted to the scene.
+    Preset(ViewPreset),
+    /// Azimuth and elevation (degrees) and distance (m) around the scene's centre.
+    Orbit {
+        /// Degrees about z from +x.
+        azimuth_deg: f32,
+        /// Degrees above the floor plane.
+        elevation_deg: f32,
+        /// Metres from the centre.
+        distance: f32,
+    },
+}
+
+impl SnapshotView {
+    /// The camera for `scene` in a viewport of `aspect`.
+    pub fn camera(&self, scene: &Scene, aspect: f32) -> Camera {
+        let (lo, hi) = scene.bounds;
+        match *self {
+            SnapshotView::Preset(p) => Camera::framing(p, lo, hi, aspect),
+            SnapshotView::Orbit {
+                azimuth_deg,
+                elevation_deg,
+                distance,
+            } => Camera {
+                target: 0.5 * (lo + hi),
+                azimuth_deg,
+                elevation_deg: elevation_deg
+                    .clamp(-Camera::MAX_ELEVATION_DEG, Camera::MAX_ELEVATION_DEG),
+                distance,
+                ..Camera::default()
+            },
+        }
+    }
+}
+
+/// Everything one snapshot needs: the core's state and how to picture it.
+#[derive(Debug, Clone, Copy)]
+pub struct SnapshotRequest<'a> {
+    /// The robot.
+    pub robot: &'a Robot,
+    /// The platform pose.
+    pub pose: &'a Pose,
+    /// Inverse kinematics at that pose.
+    pub cables: &'a CableState,
+    /// The tension distribution.
+    pub solution: &'a TensionSolution,
+    /// Colour range and what to hide.
+    pub style: SceneStyle,
+    /// The camera.
+    pub view: SnapshotView,
+    /// Width and height, pixels.
+    pub size: [u32; 2],
+    /// Draw the egui legend on top.
+    pub overlay: bool,
+}
+
+/// A headless device with the 3D and the egui renderers, for pictures without a window.
+pub struct Offscreen {
+    gpu: Gpu,
+    renderer: Renderer,
+    egui: egui_wgpu::Renderer,
+}
+
+impl Offscreen {
+    /// Finds an adapter and sets up the renderers.
+    pub fn new() -> Result<Self, RenderError> {
+        Ok(Self::with_gpu(Gpu::headless()?))
+    }
+
+    /// Sets up the renderers on `gpu`.
+    pub fn with_gpu(gpu: Gpu) -> Self {
+        let renderer = Renderer::new(&gpu.device, FORMAT, 4);
+        let egui =
+            egui_wgpu::Renderer::new(&gpu.device, FORMAT, egui_wgpu::RendererOptions::PREDICTABLE);
+        Self {
+            gpu,
+            renderer,
+            egui,
+        }
+    }
+
+    /// The GPU context.
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    /// An error unless `size` is drawable on this device.
+    pub fn check_size(&self, size: [u32; 2]) -> Result<(), RenderError> {
+        let [w, h] = size;
+        if w == 0 || h == 0 {
+            return Err(RenderError::ZeroSize(w, h));
+        }
+        let max = self.gpu.max_texture_size();
+        if w > max || h > max {
+            return Err(RenderError::TooLarge { w, h, max });
+        }
+        Ok(())
+    }
+
+    /// Builds the scene of `request`, renders it and reads it back.
+    pub fn snapshot(&mut self, request: &SnapshotRequest<'_>) -> Result<RgbaImage, RenderError> {
+        self.check_size(request.size)?;
+        let scene = Scene::build(
+            request.robot,
+            request.pose,
+            request.cables,
+            request.solution,
+            &request.style,
+        )?;
+        let camera = request
+            .view
+            .camera(&scene, request.size[0] as f32 / request.size[1] as f32);
+        self.render(&scene, &camera, request.size, request.overlay)
+    }
+
+    /// Renders `scene` from `camera` at `size` pixels, with the egui legend when `overlay`.
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        size: [u32; 2],
+        overlay: bool,
+    ) -> Result<RgbaImage, RenderError> {
+        self.check_size(size)?;
+        let [w, h] = size;
+        let device = &self.gpu.device;
+        let queue = &self.gpu.queue;
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("cdpr offscreen"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("cdpr offscreen"),
+        });
+        self.renderer
+            .draw(device, queue, &mut encoder, &view, size, scene, camera);
+        let mut extra = Vec::new();
+        if overlay {
+            let ctx = egui::Context::default();
+            let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w as f32, h as f32));
+            let raw = egui::RawInput {
+                screen_rect: Some(rect),
+                ..Default::default()
+            };
+            let output = ctx.run_pass(raw, |ctx| overlay_ui(ctx, scene, camera, rect));
+            let mut delta = output.textures_delta;
+            let jobs = ctx.tessellate(output.shapes, output.pixels_per_point);
+            for (id, deltas) in delta.set.drain() {
+                for d in &deltas {
+                    self.egui.update_texture(device, queue, id, d);
+                }
+            }
+            let screen = egui_wgpu::ScreenDescriptor {
+                size_in_pixels: [w, h],
+                pixels_per_point: output.pixels_per_point,
+            };
+            extra = self
+                .egui
+                .update_buffers(device, queue, &mut encoder, &jobs, &screen);
+            {
+                let mut pass = encoder
+                    .begin_render_pass(&wgpu::RenderPassDescriptor {
+                        label: Some("cdpr overlay"),
+                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                            view: &view,
+                            depth_slice: None,
+                            resolve_target: None,
+                            ops: wgpu::Operations {
+                                load: wgpu::LoadOp::Load,
+                                store: wgpu::StoreOp::Store,
+                            },
+                        })],
+                        depth_stencil_attachment: None,
+                        timestamp_writes: None,
+                        occlusion_query_set: None,
+                        multiview_mask: None,
+                    })
+                    .forget_lifetime();
+                self.egui.render(&mut pass, &jobs, &screen);
+            }
+            for id in delta.free.drain() {
+                self.egui.free_texture(&id);
+            }
+        }
+        let padded = (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("cdpr readback"),
+            size: u64::from(padded) * u64::from(h),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(h),
+                },
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+        );
+        extra.push(encoder.finish());
+        queue.submit(extra);
+        let slice = buffer.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let mut pixels = Vec::with_capacity((w * h * 4) as usize);
+        {
+            let data = slice
+                .get_mapped_range()
+                .map_err(|e| RenderError::Readback(e.to_string()))?;
+            for row in data.chunks(padded as usize).take(h as usize) {
+                pixels.extend_from_slice(&row[..(w * 4) as usize]);
+            }
+        }
+        buffer.unmap();
+        RgbaImage::from_raw(w, h, pixels)
+            .ok_or_else(|| RenderError::Readback("wrong pixel count".into()))
+    }
+}
+
+/// The image as PNG bytes.
+pub fn encode_png(image: &RgbaImage) -> Result<Vec<u8>, RenderError> {
+    let mut out = Vec::new();
+    image
+        .write_to(&mut std::io::Cursor::new(&mut out), image::ImageFormat::Png)
+        .map_err(|e| RenderError::Io(format!("PNG encoding failed: {e}")))?;
+    Ok(out)
+}
+
+/// Writes `image` as a PNG to `path`: first to a temporary file in the same directory, then renamed
+/// over `path`, so readers never see a partial file.
+pub fn write_png_atomic(path: &Path, image: &RgbaImage) -> Result<(), RenderError> {
+    let bytes = encode_png(image)?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let name = path.file_name().ok_or_else(|| {
+        RenderError::Io(format!("cannot write {}: not a file name", path.display()))
+    })?;
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let fail = |e: std::io::Error| RenderError::Io(format!("cannot write {}: {e}", path.display()));
+    std::fs::write(&tmp, &bytes).map_err(fail)?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        fail(e)
+    })
+}

@@ -1,0 +1,245 @@
+//! The legend drawn with egui over the 3D picture: colour bar, cable numbers and status line.
+//!
+//! [`overlay_ui`] paints on a foreground layer of an egui context, inside `viewport` (the part of
+//! the screen the 3D view covers, in points): a vertical colour bar at the right drawn from
+//! [`ColorMap::color_at`] itself, with its tension values in N and a marker per cable; each cable's
+//! number at the screen projection of its midpoint (flagged cables on a magenta tag); and a status
+//! line at the bottom left (robot, method, feasible or not, residual, pose), in a warning colour
+//! when the distribution is not feasible or cables are outside their limits. Only painter calls
+//! are used — no windows, no animation — so the pixels depend on nothing but the scene and camera.
+//! The offscreen snapshot and the viewer both call it.
+
+use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, Vec2};
+
+use super::camera::Camera;
+use super::colormap::{ColorMap, Rgba8};
+use super::scene::{palette, Scene};
+
+fn c32(c: Rgba8) -> Color32 {
+    Color32::from_rgba_unmultiplied(c[0], c[1], c[2], c[3])
+}
+
+/// Text colour of the panels.
+const INK: Color32 = Color32::from_rgb(236, 239, 243);
+/// Panel background.
+const PANEL: Color32 = Color32::from_rgba_premultiplied(22, 26, 33, 214);
+
+/// A tension as text: no decimals for ranges of 10 N and more.
+fn fmt_tension(t: f32, span: f32) -> String {
+    if span >= 10.0 {
+        format!("{t:.0}")
+    } else if span >= 1.0 {
+        format!("{t:.1}")
+    } else {
+        format!("{t:.3}")
+    }
+}
+
+/// Paints the legend of `scene` seen by `camera` in `viewport` (points) of `ctx`.
+pub fn overlay_ui(ctx: &egui::Context, scene: &Scene, camera: &Camera, viewport: Rect) {
+    let painter = ctx.layer_painter(egui::LayerId::new(
+        egui::Order::Foreground,
+        egui::Id::unique("cdpr_overlay"),
+    ));
+    let painter = painter.with_clip_rect(viewport);
+    cable_labels(&painter, scene, camera, viewport);
+    color_bar(&painter, scene, viewport);
+    status_line(&painter, scene, viewport);
+}
+
+fn cable_labels(painter: &egui::Painter, scene: &Scene, camera: &Camera, viewport: Rect) {
+    let size = glam::Vec2::new(viewport.width(), viewport.height());
+    let font = FontId::proportional(12.0);
+    let mut placed: Vec<Rect> = Vec::new();
+    for c in &scene.cables {
+        let (fill, ink) = if c.outside_limits {
+            (c32(palette::OUTSIDE_LIMITS), Color32::WHITE)
+        } else {
+            (
+                Color32::from_rgba_premultiplied(245, 246, 248, 230),
+                Color32::from_rgb(30, 34, 40),
+            )
+        };
+        let galley = painter.layout_no_wrap(c.number.to_string(), font.clone(), ink);
+        let half = Vec2::new(
+            (galley.size().x * 0.5 + 4.0).max(8.0),
+            galley.size().y * 0.5 + 1.0,
+        );
+        // At the midpoint, or further along the cable where that tag would cover another one
+        // (cables leaving the same pulley have nearby midpoints).
+        let mut best: Option<Rect> = None;
+        for t in [0.5f32, 0.62, 0.38, 0.72, 0.28] {
+            let p = c.start.lerp(c.end, t);
+            let Some((s, _)) = camera.world_to_screen(p, size) else {
+                continue;
+            };
+            let center =
+                viewport.min + Vec2::new(s.x, s.y) + Vec2::new(half.x + 2.0, -half.y - 2.0);
+            let rect = Rect::from_center_size(center, 2.0 * half);
+            let free = placed.iter().all(|r| !r.expand(1.0).intersects(rect));
+            if best.is_none() || free {
+                best = Some(rect);
+            }
+            if free {
+                break;
+            }
+        }
+        let Some(rect) = best else { continue };
+        placed.push(rect);
+        painter.rect_filled(rect, 6.0, fill);
+        painter.rect_stroke(
+            rect,
+            6.0,
+            Stroke::new(1.0, Color32::from_rgb(40, 44, 52)),
+            egui::StrokeKind::Inside,
+        );
+        painter.galley(rect.center() - 0.5 * galley.size(), galley, ink);
+    }
+}
+
+fn color_bar(painter: &egui::Painter, scene: &Scene, viewport: Rect) {
+    let map = scene.color_map;
+    let bar_h = (viewport.height() * 0.42).clamp(80.0, 320.0);
+    let bar_w = 14.0;
+    let font = FontId::proportional(12.0);
+    let span = map.max - map.min;
+    let ticks = map.ticks(5);
+    let label_w = ticks
+        .iter()
+        .map(|t| {
+            painter
+                .layout_no_wrap(fmt_tension(*t, span), font.clone(), INK)
+                .size()
+                .x
+        })
+        .fold(0.0f32, f32::max);
+    let title = painter.layout_no_wrap("tension (N)".to_owned(), font.clone(), INK);
+    let panel_w = (bar_w + 8.0 + 6.0 + label_w + 10.0 + 10.0).max(title.size().x + 20.0);
+    let panel = Rect::from_min_size(
+        Pos2::new(viewport.right() - panel_w - 12.0, viewport.top() + 12.0),
+        Vec2::new(panel_w, bar_h + title.size().y + 30.0),
+    );
+    painter.rect_filled(panel, 6.0, PANEL);
+    painter.galley(panel.min + Vec2::new(10.0, 8.0), title.clone(), INK);
+    let bar = Rect::from_min_size(
+        panel.min + Vec2::new(18.0, title.size().y + 18.0),
+        Vec2::new(bar_w, bar_h),
+    );
+    // The gradient: strips with the map's own colours, max at the top.
+    let steps = 64;
+    let mut mesh = egui::Mesh::default();
+    for k in 0..=steps {
+        let t = k as f32 / steps as f32;
+        let y = bar.bottom() - t * bar.height();
+        let col = c32(ColorMap::color_at(t));
+        mesh.colored_vertex(Pos2::new(bar.left(), y), col);
+        mesh.colored_vertex(Pos2::new(bar.right(), y), col);
+        if k > 0 {
+            let i = 2 * k as u32;
+            mesh.add_triangle(i - 2, i - 1, i + 1);
+            mesh.add_triangle(i - 2, i + 1, i);
+        }
+    }
+    painter.add(Shape::mesh(mesh));
+    painter.rect_stroke(
+        bar,
+        0.0,
+        Stroke::new(1.0, Color32::from_gray(20)),
+        egui::StrokeKind::Outside,
+    );
+    for t in &ticks {
+        let y = bar.bottom() - map.normalized(*t) * bar.height();
+        painter.line_segment(
+            [Pos2::new(bar.right(), y), Pos2::new(bar.right() + 5.0, y)],
+            Stroke::new(1.0, INK),
+        );
+        painter.text(
+            Pos2::new(bar.right() + 8.0, y),
+            Align2::LEFT_CENTER,
+            fmt_tension(*t, span),
+            font.clone(),
+            INK,
+        );
+    }
+    // A marker per cable at its tension, left of the bar (flagged cables in magenta; beyond the
+    // range they sit at the end).
+    for c in &scene.cables {
+        let y = bar.bottom() - map.normalized(c.tension) * bar.height();
+        let x = bar.left() - 2.0;
+        let fill = if c.outside_limits {
+            c32(palette::OUTSIDE_LIMITS)
+        } else {
+            INK
+        };
+        painter.add(Shape::convex_polygon(
+            vec![
+                Pos2::new(x, y),
+                Pos2::new(x - 7.0, y - 4.0),
+                Pos2::new(x - 7.0, y + 4.0),
+            ],
+            fill,
+            Stroke::NONE,
+        ));
+    }
+}
+
+fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) {
+    let s = &scene.status;
+    let font = FontId::proportional(13.0);
+    let warn = c32(palette::WARNING);
+    let mut lines: Vec<(String, Color32)> = vec![(
+        format!(
+            "{}  ·  method {}  ·  {}  ·  residual {:.1e}",
+            s.robot,
+            s.method,
+            if s.feasible {
+                "feasible"
+            } else {
+                "NOT feasible"
+            },
+            s.residual
+        ),
+        if s.is_warning() { warn } else { INK },
+    )];
+    // The outside-limits status is spelled out by the next line already.
+    if !s.feasible && s.kind != "outside-limits" {
+        lines.push((s.text.clone(), warn));
+    }
+    if !s.outside_limits.is_empty() {
+        let list: Vec<String> = s.outside_limits.iter().map(ToString::to_string).collect();
+        lines.push((
+            format!(
+                "cable{} {} outside {} limits (dashed, magenta rim)",
+                if list.len() > 1 { "s" } else { "" },
+                list.join(", "),
+                if list.len() > 1 { "their" } else { "its" }
+            ),
+            warn,
+        ));
+    }
+    lines.push((
+        format!(
+            "position ({:.3}, {:.3}, {:.3}) m   rpy ({:.1}, {:.1}, {:.1}) deg",
+            s.position.x, s.position.y, s.position.z, s.rpy_deg.x, s.rpy_deg.y, s.rpy_deg.z
+        ),
+        INK,
+    ));
+    let galleys: Vec<_> = lines
+        .into_iter()
+        .map(|(text, color)| painter.layout_no_wrap(text, font.clone(), color))
+        .collect();
+    let w = galleys.iter().map(|g| g.size().x).fold(0.0f32, f32::max);
+    let line_h = galleys.first().map_or(16.0, |g| g.size().y) + 3.0;
+    let h = line_h * galleys.len() as f32;
+    let panel = Rect::from_min_size(
+        Pos2::new(viewport.left() + 12.0, viewport.bottom() - h - 12.0 - 12.0),
+        Vec2::new(w + 20.0, h + 12.0),
+    );
+    painter.rect_filled(panel, 6.0, PANEL);
+    if s.is_warning() {
+        painter.rect_stroke(panel, 6.0, Stroke::new(2.0, warn), egui::StrokeKind::Inside);
+    }
+    for (k, g) in galleys.into_iter().enumerate() {
+        painter.galley(panel.min + Vec2::new(10.0, 6.0 + k as f32 * line_h), g, INK);
+    }
+}

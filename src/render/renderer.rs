@@ -1,0 +1,595 @@
+//! The 3D renderer: wgpu pipelines and buffers that draw a [`Scene`] seen by a [`Camera`] into any
+//! texture view — a window's surface or an offscreen texture — with one code path.
+//!
+//! A frame is one render pass: a gradient background (full-screen triangle), the opaque instanced
+//! meshes (unit cube, cylinder, cone and sphere scaled and placed per instance: frame members,
+//! platform, fingers, cables, pulleys, axes), the outline hulls of the cables
+//! (a fatter cylinder with front faces culled, so only a rim around the cable shows: thin and dark
+//! for every cable, fat and magenta around the dashed cables outside their limits),
+//! and last the alpha-blended floor grid. The pass renders into a multisampled colour and depth
+//! buffer that the renderer keeps per target size, resolving into the target view. Shaders compute
+//! in linear colour; on a non-sRGB target they encode sRGB themselves. The renderer knows nothing
+//! of egui: an overlay is drawn afterwards, in a second pass on the same target.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, Mat4, Quat, Vec3};
+use wgpu::util::DeviceExt;
+
+use super::camera::Camera;
+use super::colormap::{linear_rgba, Rgba8};
+use super::mesh::{Mesh, Vertex};
+use super::scene::{palette, Scene};
+
+/// Depth buffer format.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Per-frame uniforms, matches `Globals` in the shaders (16-byte aligned vec4 rows).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Globals {
+    /// `clip_from_world`, column-major.
+    pub clip_from_world: [[f32; 4]; 4],
+    /// Eye position (w unused).
+    pub eye: [f32; 4],
+    /// Direction towards the key light, w: its strength.
+    pub light_dir: [f32; 4],
+    /// Direction towards the fill light, w: its strength.
+    pub fill_dir: [f32; 4],
+    /// Ambient light from above, linear rgb.
+    pub sky: [f32; 4],
+    /// Ambient light from below, linear rgb.
+    pub ground: [f32; 4],
+    /// Background colour at the top, linear rgb.
+    pub bg_top: [f32; 4],
+    /// Background colour at the bottom, linear rgb.
+    pub bg_bottom: [f32; 4],
+    /// Floor corner x, y, its height z, grid spacing w.
+    pub floor_min: [f32; 4],
+    /// Floor corner x, y; z = 1 when the floor is drawn.
+    pub floor_max: [f32; 4],
+    /// x = 1 when the shader must encode sRGB (non-sRGB target).
+    pub params: [f32; 4],
+}
+
+/// One mesh instance, matches `InstanceIn` in mesh.wgsl: 13 vec4 = 208 bytes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Instance {
+    /// `world_from_model`, column-major.
+    pub model: [[f32; 4]; 4],
+    /// Normal matrix columns (inverse transpose of the model's 3×3), w unused.
+    pub normal: [[f32; 4]; 3],
+    /// Linear rgba.
+    pub color: [f32; 4],
+    /// x: lighting amount 0..1, y: dashes along local z (0 = solid), zw unused.
+    pub params: [f32; 4],
+}
+
+impl Instance {
+    /// An instance `world_from_model = T(translation) R(rotation) S(scale)`.
+    pub fn new(
+        translation: Vec3,
+        rotation: Quat,
+        scale: Vec3,
+        color: Rgba8,
+        lighting: f32,
+        dashes: f32,
+    ) -> Self {
+        let model = Mat4::from_scale_rotation_translation(scale, rotation, translation);
+        let safe = scale.abs().max(Vec3::splat(1e-9));
+        let normal = Mat3::from_quat(rotation) * Mat3::from_diagonal(safe.recip());
+        let col = |v: Vec3| [v.x, v.y, v.z, 0.0];
+        Self {
+            model: model.to_cols_array_2d(),
+            normal: [col(normal.x_axis), col(normal.y_axis), col(normal.z_axis)],
+            color: linear_rgba(color),
+            params: [lighting, dashes, 0.0, 0.0],
+        }
+    }
+
+    /// A unit-cylinder (or cone) instance from `a` to `b` of radius `r`.
+    pub fn segment(a: Vec3, b: Vec3, r: f32, color: Rgba8, lighting: f32, dashes: f32) -> Self {
+        let d = b - a;
+        let len = d.length().max(1e-9);
+        let rot = Quat::from_rotation_arc(Vec3::Z, d / len);
+        Self::new(a, rot, Vec3::new(r, r, len), color, lighting, dashes)
+    }
+}
+
+const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 9] = wgpu::vertex_attr_array![
+    2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+    6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4, 10 => Float32x4
+];
+const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+impl GpuMesh {
+    fn new(device: &wgpu::Device, mesh: &Mesh, label: &str) -> Self {
+        Self {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&mesh.vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&mesh.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            count: mesh.indices.len() as u32,
+        }
+    }
+}
+
+struct Targets {
+    size: [u32; 2],
+    msaa: Option<wgpu::TextureView>,
+    depth: wgpu::TextureView,
+}
+
+/// Which mesh a range of instances uses.
+#[derive(Clone, Copy)]
+enum MeshKind {
+    Cube = 0,
+    Cylinder = 1,
+    Cone = 2,
+    Sphere = 3,
+}
+
+/// The instances of one frame, grouped by mesh.
+#[derive(Default)]
+struct Batches {
+    lit: [Vec<Instance>; 4],
+    outline: Vec<Instance>,
+}
+
+/// Lighting and background of the picture.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Look {
+    /// Background at the top of the picture, sRGB.
+    pub background_top: Rgba8,
+    /// Background at the bottom, sRGB.
+    pub background_bottom: Rgba8,
+}
+
+impl Default for Look {
+    fn default() -> Self {
+        Self {
+            background_top: [150, 166, 186, 255],
+            background_bottom: [228, 232, 238, 255],
+        }
+    }
+}
+
+/// Pipelines, meshes and buffers to draw scenes into textures of one format.
+pub struct Renderer {
+    format: wgpu::TextureFormat,
+    sample_count: u32,
+    globals: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    background: wgpu::RenderPipeline,
+    lit: wgpu::RenderPipeline,
+    outline: wgpu::RenderPipeline,
+    grid: wgpu::RenderPipeline,
+    meshes: [GpuMesh; 4],
+    instances: wgpu::Buffer,
+    instance_capacity: usize,
+    targets: Option<Targets>,
+    /// Background and light.
+    pub look: Look,
+}
+
+impl Renderer {
+    /// A renderer for targets of `format` with `sample_count` MSAA samples (1 or 4).
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Self {
+        let sample_count = if sample_count >= 4 { 4 } else { 1 };
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("cdpr globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("cdpr globals"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("cdpr globals"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("cdpr"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let mesh_shader =
+            device.create_shader_module(wgpu::include_wgsl!("../../shaders/mesh.wgsl"));
+        let bg_shader =
+            device.create_shader_module(wgpu::include_wgsl!("../../shaders/background.wgsl"));
+        let grid_shader =
+            device.create_shader_module(wgpu::include_wgsl!("../../shaders/grid.wgsl"));
+
+        let multisample = wgpu::MultisampleState {
+            count: sample_count,
+            ..Default::default()
+        };
+        let depth = |write: bool, compare: wgpu::CompareFunction| {
+            Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(write),
+                depth_compare: Some(compare),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            })
+        };
+        let target = |blend: Option<wgpu::BlendState>| {
+            [Some(wgpu::ColorTargetState {
+                format,
+                blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })]
+        };
+        let opaque_target = target(None);
+        let blend_target = target(Some(wgpu::BlendState::ALPHA_BLENDING));
+        let buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Vertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &VERTEX_ATTRIBUTES,
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Instance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &INSTANCE_ATTRIBUTES,
+            }),
+        ];
+        let mesh_pipeline = |label: &str, fs: &str, cull: wgpu::Face| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &mesh_shader,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &buffers,
+                },
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: Some(cull),
+                    ..Default::default()
+                },
+                depth_stencil: depth(true, wgpu::CompareFunction::Less),
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module: &mesh_shader,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &opaque_target,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let lit = mesh_pipeline("cdpr lit meshes", "fs_lit", wgpu::Face::Back);
+        let outline = mesh_pipeline("cdpr outlines", "fs_flat", wgpu::Face::Front);
+        let fullscreen = |label: &str,
+                          module: &wgpu::ShaderModule,
+                          targets: &[Option<wgpu::ColorTargetState>],
+                          write: bool,
+                          compare| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: depth(write, compare),
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let background = fullscreen(
+            "cdpr background",
+            &bg_shader,
+            &opaque_target,
+            false,
+            wgpu::CompareFunction::Always,
+        );
+        let grid = fullscreen(
+            "cdpr floor",
+            &grid_shader,
+            &blend_target,
+            false,
+            wgpu::CompareFunction::LessEqual,
+        );
+        let meshes = [
+            GpuMesh::new(device, &Mesh::cube(), "cube"),
+            GpuMesh::new(device, &Mesh::cylinder(20), "cylinder"),
+            GpuMesh::new(device, &Mesh::cone(20), "cone"),
+            GpuMesh::new(device, &Mesh::sphere(12, 20), "sphere"),
+        ];
+        let instance_capacity = 256;
+        let instances = Self::instance_buffer(device, instance_capacity);
+        Self {
+            format,
+            sample_count,
+            globals,
+            bind_group,
+            background,
+            lit,
+            outline,
+            grid,
+            meshes,
+            instances,
+            instance_capacity,
+            targets: None,
+            look: Look::default(),
+        }
+    }
+
+    fn instance_buffer(device: &wgpu::Device, capacity: usize) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("cdpr instances"),
+            size: (capacity * std::mem::size_of::<Instance>()) as u64,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// The colour format this renderer draws into.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// MSAA samples (1 or 4).
+    pub fn sample_count(&self) -> u32 {
+        self.sample_count
+    }
+
+    fn ensure_targets(&mut self, device: &wgpu::Device, size: [u32; 2]) {
+        if self.targets.as_ref().is_some_and(|t| t.size == size) {
+            return;
+        }
+        let extent = wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        };
+        let texture = |label: &str, format: wgpu::TextureFormat| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: extent,
+                    mip_level_count: 1,
+                    sample_count: self.sample_count,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&wgpu::TextureViewDescriptor::default())
+        };
+        let msaa = (self.sample_count > 1).then(|| texture("cdpr msaa colour", self.format));
+        let depth = texture("cdpr depth", DEPTH_FORMAT);
+        self.targets = Some(Targets { size, msaa, depth });
+    }
+
+    fn globals(&self, scene: &Scene, camera: &Camera, size: [u32; 2]) -> Globals {
+        let aspect = size[0] as f32 / size[1].max(1) as f32;
+        let v4 = |v: Vec3, w: f32| [v.x, v.y, v.z, w];
+        let lin = |c: Rgba8| linear_rgba(c);
+        let (floor_min, floor_max) = match &scene.floor {
+            Some(f) => (
+                [f.min.x, f.min.y, f.z, f.spacing],
+                [f.max.x, f.max.y, 1.0, 0.0],
+            ),
+            None => ([0.0; 4], [0.0; 4]),
+        };
+        Globals {
+            clip_from_world: camera.view_projection(aspect).to_cols_array_2d(),
+            eye: v4(camera.eye(), 1.0),
+            light_dir: v4(Vec3::new(0.35, -0.6, 0.85).normalize(), 0.78),
+            fill_dir: v4(Vec3::new(-0.6, 0.5, 0.25).normalize(), 0.22),
+            sky: [0.30, 0.32, 0.36, 0.0],
+            ground: [0.10, 0.10, 0.11, 0.0],
+            bg_top: lin(self.look.background_top),
+            bg_bottom: lin(self.look.background_bottom),
+            floor_min,
+            floor_max,
+            params: [if self.format.is_srgb() { 0.0 } else { 1.0 }, 0.0, 0.0, 0.0],
+        }
+    }
+
+    fn batches(scene: &Scene) -> Batches {
+        let mut b = Batches::default();
+        for bx in &scene.boxes {
+            b.lit[MeshKind::Cube as usize].push(Instance::new(
+                bx.center,
+                bx.rotation,
+                bx.size,
+                bx.color,
+                1.0,
+                0.0,
+            ));
+        }
+        for s in &scene.spheres {
+            b.lit[MeshKind::Sphere as usize].push(Instance::new(
+                s.center,
+                Quat::IDENTITY,
+                Vec3::splat(s.radius),
+                s.color,
+                1.0,
+                0.0,
+            ));
+        }
+        let r = scene.cable_radius;
+        for c in &scene.cables {
+            let len = c.start.distance(c.end);
+            let dashes = if c.outside_limits {
+                (len / (10.0 * r)).max(1.0).round() + 0.45
+            } else {
+                0.0
+            };
+            b.lit[MeshKind::Cylinder as usize]
+                .push(Instance::segment(c.start, c.end, r, c.color, 0.55, dashes));
+            // Every cable has a dark rim so light colours read on the light background; a cable
+            // outside its limits gets a fat magenta one instead.
+            let (rim, rim_color) = if c.outside_limits {
+                (2.3 * r, palette::OUTSIDE_LIMITS)
+            } else {
+                (1.45 * r, palette::CABLE_RIM)
+            };
+            b.outline
+                .push(Instance::segment(c.start, c.end, rim, rim_color, 0.0, 0.0));
+        }
+        if scene.axes_length > 0.0 {
+            let l = scene.axes_length;
+            let ra = 1.5 * r;
+            let colors: [Rgba8; 3] = [[220, 50, 47, 255], [40, 170, 70, 255], [38, 110, 230, 255]];
+            for (axis, color) in [Vec3::X, Vec3::Y, Vec3::Z].into_iter().zip(colors) {
+                b.lit[MeshKind::Cylinder as usize].push(Instance::segment(
+                    Vec3::ZERO,
+                    0.78 * l * axis,
+                    ra,
+                    color,
+                    0.6,
+                    0.0,
+                ));
+                b.lit[MeshKind::Cone as usize].push(Instance::segment(
+                    0.76 * l * axis,
+                    l * axis,
+                    2.6 * ra,
+                    color,
+                    0.6,
+                    0.0,
+                ));
+            }
+            b.lit[MeshKind::Sphere as usize].push(Instance::new(
+                Vec3::ZERO,
+                Quat::IDENTITY,
+                Vec3::splat(1.6 * ra),
+                [235, 235, 235, 255],
+                0.8,
+                0.0,
+            ));
+        }
+        b
+    }
+
+    /// Draws `scene` from `camera` into `target` (a view of a `size` texture of this renderer's
+    /// format), recording into `encoder`. Clears the target; submit the encoder afterwards.
+    #[allow(clippy::too_many_arguments)]
+    pub fn draw(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        size: [u32; 2],
+        scene: &Scene,
+        camera: &Camera,
+    ) {
+        let size = [size[0].max(1), size[1].max(1)];
+        self.ensure_targets(device, size);
+        queue.write_buffer(
+            &self.globals,
+            0,
+            bytemuck::bytes_of(&self.globals(scene, camera, size)),
+        );
+
+        let batches = Self::batches(scene);
+        let mut all: Vec<Instance> = Vec::new();
+        let mut ranges = Vec::new();
+        for (kind, list) in batches.lit.iter().enumerate() {
+            let start = all.len() as u32;
+            all.extend_from_slice(list);
+            ranges.push((kind, start..all.len() as u32, false));
+        }
+        let start = all.len() as u32;
+        all.extend_from_slice(&batches.outline);
+        ranges.push((MeshKind::Cylinder as usize, start..all.len() as u32, true));
+        if all.len() > self.instance_capacity {
+            self.instance_capacity = all.len().next_power_of_two();
+            self.instances = Self::instance_buffer(device, self.instance_capacity);
+        }
+        if !all.is_empty() {
+            queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&all));
+        }
+
+        let Some(targets) = &self.targets else { return };
+        let (view, resolve) = match &targets.msaa {
+            Some(msaa) => (msaa, Some(target)),
+            None => (target, None),
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("cdpr scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: resolve,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_pipeline(&self.background);
+        pass.draw(0..3, 0..1);
+        pass.set_vertex_buffer(1, self.instances.slice(..));
+        for (kind, range, outline) in ranges {
+            if range.is_empty() {
+                continue;
+            }
+            let mesh = &self.meshes[kind];
+            pass.set_pipeline(if outline { &self.outline } else { &self.lit });
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.count, 0, range);
+        }
+        if scene.floor.is_some() {
+            pass.set_pipeline(&self.grid);
+            pass.draw(0..6, 0..1);
+        }
+    }
+}

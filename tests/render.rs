@@ -1,0 +1,262 @@
+//! Rendering tests: shader validation (no GPU) and snapshot tests of whole pictures.
+//!
+//! Each snapshot test solves one state with the core, renders it offscreen at 640×400 with the egui
+//! legend, and compares it with `tests/snapshots/NAME.png` (`egui_kittest::image_snapshot_options`;
+//! a small per-pixel threshold and a few differing pixels are allowed, for other GPUs and Mesa
+//! versions). `UPDATE_SNAPSHOTS=1 cargo test --test render` rewrites the references; on a mismatch
+//! `NAME.new.png` and `NAME.diff.png` appear beside them. Without any graphics adapter the snapshot
+//! tests fail and say what to install: they never pass by skipping.
+
+use std::path::Path;
+use std::process::Command;
+
+use cdpr::core::kinematics::ik;
+use cdpr::core::model_file::load_robot;
+use cdpr::core::tension::{TensionMethod, TensionSolver};
+use cdpr::core::{gravity_wrench, Pose, Wrench};
+use cdpr::render::offscreen::SnapshotView;
+use cdpr::render::{ColorMap, Offscreen, SceneStyle, SnapshotRequest, ViewPreset};
+use egui_kittest::SnapshotOptions;
+
+/// Every shader parses and validates with naga.
+#[test]
+fn shaders_validate() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&dir).expect("shaders/ exists") {
+        let path = entry.expect("dir entry").path();
+        if path.extension().and_then(|e| e.to_str()) != Some("wgsl") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).expect("readable shader");
+        let module = naga::front::wgsl::parse_str(&text)
+            .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&text)));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::all(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+        count += 1;
+    }
+    assert!(count >= 3, "expected the shaders in {}", dir.display());
+}
+
+/// One state to picture.
+struct Case {
+    robot: &'static str,
+    position: Option<[f64; 3]>,
+    rpy: [f64; 3],
+    wrench: [f64; 6],
+    gravity: bool,
+    method: TensionMethod,
+    color_range: Option<(f32, f32)>,
+    view: ViewPreset,
+}
+
+impl Default for Case {
+    fn default() -> Self {
+        Self {
+            robot: "seed8",
+            position: None,
+            rpy: [0.0; 3],
+            wrench: [0.0; 6],
+            gravity: true,
+            method: TensionMethod::Qp,
+            color_range: None,
+            view: ViewPreset::Iso,
+        }
+    }
+}
+
+fn offscreen() -> Offscreen {
+    match Offscreen::new() {
+        Ok(o) => o,
+        // A missing adapter must fail the test, with the packages to install.
+        Err(e) => panic!("snapshot tests need a graphics adapter: {e}"),
+    }
+}
+
+fn render(case: &Case) -> image::RgbaImage {
+    let robot = load_robot(case.robot).expect("built-in robot");
+    let h = robot.home_position;
+    let pose =
+        Pose::from_rpy_deg(case.position.unwrap_or([h.x, h.y, h.z]), case.rpy).expect("pose");
+    let mut wrench = Wrench::from_array(case.wrench).expect("wrench");
+    if case.gravity {
+        wrench = wrench + gravity_wrench(&robot, &pose);
+    }
+    let cables = ik(&robot, &pose).expect("ik");
+    let solution = TensionSolver::new()
+        .solve(&robot, &cables, &wrench, case.method)
+        .expect("solve");
+    let mut off = offscreen();
+    eprintln!("adapter: {}", off.gpu().adapter_name());
+    off.snapshot(&SnapshotRequest {
+        robot: &robot,
+        pose: &pose,
+        cables: &cables,
+        solution: &solution,
+        style: SceneStyle {
+            color_range: case.color_range.and_then(|(lo, hi)| ColorMap::new(lo, hi)),
+            ..SceneStyle::default()
+        },
+        view: SnapshotView::Preset(case.view),
+        size: [640, 400],
+        overlay: true,
+    })
+    .expect("render")
+}
+
+fn check(case: &Case, name: &str) {
+    let image = render(case);
+    let options = SnapshotOptions::new().threshold(0.6).max_failed_pixels(40);
+    egui_kittest::image_snapshot_options(&image, name, &options);
+}
+
+#[test]
+fn snapshot_seed8_home() {
+    check(&Case::default(), "seed8_home");
+}
+
+#[test]
+fn snapshot_seed8_tilted() {
+    let case = Case {
+        position: Some([1.0, -0.8, 1.5]),
+        rpy: [10.0, -5.0, 20.0],
+        ..Case::default()
+    };
+    check(&case, "seed8_tilted");
+}
+
+#[test]
+fn snapshot_seed8_outside_limits() {
+    // A large sideways force: the pseudo-inverse pushes some cables below 0 N.
+    let case = Case {
+        wrench: [1500.0, 600.0, 0.0, 0.0, 0.0, 0.0],
+        method: TensionMethod::Pinv,
+        ..Case::default()
+    };
+    check(&case, "seed8_pinv_outside_limits");
+}
+
+#[test]
+fn snapshot_seed8_qp_infeasible() {
+    let case = Case {
+        wrench: [6000.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ..Case::default()
+    };
+    check(&case, "seed8_qp_infeasible");
+}
+
+#[test]
+fn snapshot_seed6() {
+    check(
+        &Case {
+            robot: "seed6",
+            ..Case::default()
+        },
+        "seed6_home",
+    );
+}
+
+#[test]
+fn snapshot_ipanema2_front() {
+    check(
+        &Case {
+            robot: "ipanema2",
+            view: ViewPreset::Front,
+            ..Case::default()
+        },
+        "ipanema2_front",
+    );
+}
+
+#[test]
+fn snapshot_color_range_by_hand() {
+    let case = Case {
+        position: Some([1.0, -0.8, 1.5]),
+        rpy: [10.0, -5.0, 20.0],
+        color_range: Some((150.0, 450.0)),
+        ..Case::default()
+    };
+    check(&case, "seed8_color_range");
+}
+
+#[test]
+fn pictures_are_deterministic() {
+    let a = render(&Case::default());
+    let b = render(&Case::default());
+    assert!(a == b, "two renders of the same scene differ");
+}
+
+fn cdpr(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_cdpr"))
+        .args(args)
+        .output()
+        .expect("cdpr runs")
+}
+
+#[test]
+fn snapshot_command_writes_a_png() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("home.png");
+    let o = cdpr(&[
+        "snapshot",
+        "--gravity",
+        "--size",
+        "320x200",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&out).expect("a PNG").to_rgba8();
+    assert_eq!(img.dimensions(), (320, 200));
+    // Only the PNG is left: the temporary file was renamed.
+    assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 1);
+}
+
+#[test]
+fn snapshot_command_errors_are_one_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("x.png");
+    let out = out.to_str().expect("utf-8 path");
+    let bad_dir = dir.path().join("missing/dir/x.png");
+    let cases: [(&[&str], &str); 5] = [
+        (&["snapshot", "--size", "0x100", "--out", out], "zero side"),
+        (&["snapshot", "--size", "12x", "--out", out], "WIDTHxHEIGHT"),
+        (
+            &["snapshot", "--size", "100000x100", "--out", out],
+            "largest texture",
+        ),
+        (
+            &["snapshot", "--color-range", "5,1", "--out", out],
+            "LO < HI",
+        ),
+        (
+            &[
+                "snapshot",
+                "--size",
+                "64x64",
+                "--out",
+                bad_dir.to_str().expect("utf-8"),
+            ],
+            "cannot write",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = cdpr(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert_eq!(
+            err.trim()
+                .lines()
+                .filter(|l| l.starts_with("error"))
+                .count(),
+            1,
+            "{err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
