@@ -20,8 +20,8 @@ pub struct SolveArgs {
     pose: PoseArg,
     #[command(flatten)]
     wrench: WrenchArg,
-    /// Tension distribution method.
-    #[arg(long, default_value = "qp", value_name = "METHOD")]
+    /// exact-qp (default), exact-lp, barycentric, closed-form, improved-closed-form, pinv, qp, lp.
+    #[arg(long, default_value = "exact-qp", value_name = "METHOD")]
     method: String,
     /// Least tension for every cable, N (overrides the model).
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
