@@ -1,1 +1,158 @@
-fn main() {}
+//! Solver benchmarks on one seeded set of 1000 poses of seed8 (t_min = 10 N, t_max = 3000 N, the
+//! 1470 N load): IK + J_inv, pinv, every fast exact method, clarabel's QP (persistent solver with
+//! updated data, and a fresh solver per problem), the public `TensionSolver` path, forward
+//! kinematics and the SOCP grasp. Before the criterion groups it prints per-call p50/p99 of the
+//! fast methods (one `Instant` per call, so ~20 ns of timer overhead are included).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use cdpr::core::kinematics::{ik, ik_into, CableState, FkOptions};
+use cdpr::core::model_file::builtin_robot;
+use cdpr::core::tension::fast::{FastMethod, FastTensionSolver};
+use cdpr::core::tension::{pinv_tensions, ClarabelTensionSolver, TensionMethod, TensionSolver};
+use cdpr::core::{fk, Pose, Robot, Wrench};
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::{DMatrix, Vector6};
+
+const T_MIN: f64 = 10.0;
+const T_MAX: f64 = 3000.0;
+
+/// A small deterministic generator (xorshift), so every run uses the same poses.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+fn robot() -> Robot {
+    let mut r = builtin_robot("seed8").expect("seed8");
+    r.set_all_limits(Some(T_MIN), Some(T_MAX)).expect("limits");
+    r
+}
+
+fn poses() -> Vec<Pose> {
+    let mut rng = Rng(0x5EED_0008);
+    (0..1000)
+        .map(|_| {
+            Pose::from_rpy_deg(
+                [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(0.6, 2.5)],
+                [rng.range(-15.0, 15.0), rng.range(-15.0, 15.0), rng.range(-30.0, 30.0)],
+            )
+            .expect("finite")
+        })
+        .collect()
+}
+
+fn weight() -> Vector6<f64> {
+    Vector6::new(0.0, 0.0, -1470.0, 0.0, 0.0, 0.0)
+}
+
+const FAST: [(&str, FastMethod); 5] = [
+    ("exact-qp", FastMethod::ExactQp),
+    ("exact-lp", FastMethod::ExactLp),
+    ("barycentric", FastMethod::Barycentric),
+    ("closed-form", FastMethod::ClosedForm),
+    ("improved-closed-form", FastMethod::ImprovedClosedForm),
+];
+
+fn percentiles(structures: &[DMatrix<f64>]) {
+    let w = weight();
+    let (lo, hi) = ([T_MIN; 8], [T_MAX; 8]);
+    let mut solver = FastTensionSolver::new(8);
+    let mut out = [0.0; 8];
+    for (name, method) in FAST {
+        let mut t = Vec::with_capacity(20 * structures.len());
+        for _ in 0..20 {
+            for a in structures {
+                let t0 = Instant::now();
+                black_box(solver.solve_into(a, &w, &lo, &hi, method, &mut out));
+                t.push(t0.elapsed().as_nanos());
+            }
+        }
+        t.sort_unstable();
+        let q = |p: f64| t[((t.len() - 1) as f64 * p) as usize];
+        eprintln!("{name:>22}: p50 {} ns, p99 {} ns (per call)", q(0.5), q(0.99));
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let robot = robot();
+    let poses = poses();
+    let states: Vec<CableState> = poses.iter().map(|p| ik(&robot, p).expect("ik")).collect();
+    let structures: Vec<DMatrix<f64>> = states.iter().map(CableState::structure_matrix).collect();
+    percentiles(&structures);
+    let w = weight();
+    let wrench = Wrench::from_array([0.0, 0.0, -1470.0, 0.0, 0.0, 0.0]).expect("finite");
+    let (lo, hi) = (robot.tension_min(), robot.tension_max());
+
+    let mut g = c.benchmark_group("seed8");
+    let mut k = 0;
+    let mut state = CableState::with_capacity(8);
+    g.bench_function("ik+jinv", |b| {
+        b.iter(|| {
+            k = (k + 1) % poses.len();
+            ik_into(&robot, black_box(&poses[k]), &mut state).expect("ik");
+            black_box(state.jacobian[(0, 0)])
+        })
+    });
+    g.bench_function("pinv", |b| {
+        b.iter(|| {
+            k = (k + 1) % poses.len();
+            black_box(pinv_tensions(black_box(&structures[k]), &w, &lo, &hi))
+        })
+    });
+    for (name, method) in FAST {
+        let mut solver = FastTensionSolver::new(8);
+        let mut out = [0.0; 8];
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                k = (k + 1) % poses.len();
+                black_box(solver.solve_into(black_box(&structures[k]), &w, &lo, &hi, method, &mut out))
+            })
+        });
+    }
+    let mut persistent = ClarabelTensionSolver::new();
+    g.bench_function("clarabel-qp-persistent", |b| {
+        b.iter(|| {
+            k = (k + 1) % poses.len();
+            black_box(persistent.solve(black_box(&structures[k]), &w, &lo, &hi, false))
+        })
+    });
+    g.bench_function("clarabel-qp-fresh", |b| {
+        b.iter(|| {
+            k = (k + 1) % poses.len();
+            black_box(ClarabelTensionSolver::new().solve(black_box(&structures[k]), &w, &lo, &hi, false))
+        })
+    });
+    let mut api = TensionSolver::new();
+    g.bench_function("TensionSolver::solve exact-qp", |b| {
+        b.iter(|| {
+            k = (k + 1) % poses.len();
+            black_box(api.solve(&robot, black_box(&states[k]), &wrench, TensionMethod::ExactQp))
+        })
+    });
+    g.sample_size(20);
+    g.bench_function("fk from home", |b| {
+        b.iter(|| {
+            k = (k + 1) % poses.len();
+            let home = Pose::from_position(robot.home_position);
+            black_box(fk(&robot, &states[k].lengths, &home, &FkOptions::default()))
+        })
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = bench
+}
+criterion_main!(benches);

@@ -18,19 +18,19 @@ pub struct GraspArgs {
     #[command(flatten)]
     pose: PoseArg,
     /// Mass of the grasped object, kg.
-    #[arg(long, value_name = "KG")]
+    #[arg(long, value_name = "KG", allow_hyphen_values = true)]
     object_mass: String,
     /// Object centre of mass X,Y,Z in the tool frame, m (default: the tool origin).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     object_com: Option<String>,
     /// Friction coefficient μ (default: the gripper's).
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     mu: Option<String>,
     /// Torsional friction coefficient γ (default: the gripper's).
-    #[arg(long, value_name = "G")]
+    #[arg(long, value_name = "G", allow_hyphen_values = true)]
     gamma: Option<String>,
     /// Squeeze force per finger, N: does the grasp hold at it?
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     squeeze: Option<String>,
     /// Contact force method.
     #[arg(long, default_value = "socp", value_name = "pinv|qp|socp")]

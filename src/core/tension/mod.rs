@@ -298,7 +298,6 @@ impl TensionSolver {
         let structure = cables.structure_matrix();
         let t_min = robot.tension_min();
         let t_max = robot.tension_max();
-        let cond = conditioning(&cables.jacobian);
         let mut solution = match method {
             TensionMethod::Pinv => pinv_tensions(&structure, &w, &t_min, &t_max),
             TensionMethod::Qp | TensionMethod::Lp => {
@@ -314,8 +313,12 @@ impl TensionSolver {
             }
         };
         solution.method = method;
-        if cond.is_singular() && !solution.status.is_feasible() {
-            solution.status = TensionStatus::Singular { rank: cond.rank };
+        // Only a failed solve needs the (SVD-priced) rank test: report a singular J_inv as such.
+        if !solution.status.is_feasible() {
+            let cond = conditioning(&cables.jacobian);
+            if cond.is_singular() {
+                solution.status = TensionStatus::Singular { rank: cond.rank };
+            }
         }
         Ok(solution)
     }
