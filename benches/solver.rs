@@ -43,8 +43,16 @@ fn poses() -> Vec<Pose> {
     (0..1000)
         .map(|_| {
             Pose::from_rpy_deg(
-                [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(0.6, 2.5)],
-                [rng.range(-15.0, 15.0), rng.range(-15.0, 15.0), rng.range(-30.0, 30.0)],
+                [
+                    rng.range(-2.0, 2.0),
+                    rng.range(-2.0, 2.0),
+                    rng.range(0.6, 2.5),
+                ],
+                [
+                    rng.range(-15.0, 15.0),
+                    rng.range(-15.0, 15.0),
+                    rng.range(-30.0, 30.0),
+                ],
             )
             .expect("finite")
         })
@@ -79,7 +87,11 @@ fn percentiles(structures: &[DMatrix<f64>]) {
         }
         t.sort_unstable();
         let q = |p: f64| t[((t.len() - 1) as f64 * p) as usize];
-        eprintln!("{name:>22}: p50 {} ns, p99 {} ns (per call)", q(0.5), q(0.99));
+        eprintln!(
+            "{name:>22}: p50 {} ns, p99 {} ns (per call)",
+            q(0.5),
+            q(0.99)
+        );
     }
 }
 
@@ -115,7 +127,14 @@ fn bench(c: &mut Criterion) {
         g.bench_function(name, |b| {
             b.iter(|| {
                 k = (k + 1) % poses.len();
-                black_box(solver.solve_into(black_box(&structures[k]), &w, &lo, &hi, method, &mut out))
+                black_box(solver.solve_into(
+                    black_box(&structures[k]),
+                    &w,
+                    &lo,
+                    &hi,
+                    method,
+                    &mut out,
+                ))
             })
         });
     }
@@ -129,14 +148,25 @@ fn bench(c: &mut Criterion) {
     g.bench_function("clarabel-qp-fresh", |b| {
         b.iter(|| {
             k = (k + 1) % poses.len();
-            black_box(ClarabelTensionSolver::new().solve(black_box(&structures[k]), &w, &lo, &hi, false))
+            black_box(ClarabelTensionSolver::new().solve(
+                black_box(&structures[k]),
+                &w,
+                &lo,
+                &hi,
+                false,
+            ))
         })
     });
     let mut api = TensionSolver::new();
     g.bench_function("TensionSolver::solve exact-qp", |b| {
         b.iter(|| {
             k = (k + 1) % poses.len();
-            black_box(api.solve(&robot, black_box(&states[k]), &wrench, TensionMethod::ExactQp))
+            black_box(api.solve(
+                &robot,
+                black_box(&states[k]),
+                &wrench,
+                TensionMethod::ExactQp,
+            ))
         })
     });
     g.sample_size(20);

@@ -68,15 +68,25 @@ pub fn parse_limit(what: &str, text: &str, allow_inf: bool) -> Result<f64, CliEr
         .parse()
         .map_err(|_| CliError::input(format!("{what}: '{text}' is not a number of N")))?;
     if v.is_nan() || (!allow_inf && v.is_infinite()) || v == f64::NEG_INFINITY {
-        return Err(CliError::input(format!("{what}: '{text}' is not allowed here")));
+        return Err(CliError::input(format!(
+            "{what}: '{text}' is not allowed here"
+        )));
     }
     Ok(v)
 }
 
 /// Applies `--tension-min/--tension-max` to every cable.
-pub fn apply_limits(robot: &mut Robot, min: Option<&str>, max: Option<&str>) -> Result<(), CliError> {
-    let min = min.map(|t| parse_limit("--tension-min", t, false)).transpose()?;
-    let max = max.map(|t| parse_limit("--tension-max", t, true)).transpose()?;
+pub fn apply_limits(
+    robot: &mut Robot,
+    min: Option<&str>,
+    max: Option<&str>,
+) -> Result<(), CliError> {
+    let min = min
+        .map(|t| parse_limit("--tension-min", t, false))
+        .transpose()?;
+    let max = max
+        .map(|t| parse_limit("--tension-max", t, true))
+        .transpose()?;
     if let (Some(lo), Some(hi)) = (min, max) {
         TensionLimits::new(lo, hi).map_err(|e| CliError::input(format!("tension limits: {e}")))?;
     }
@@ -92,7 +102,12 @@ pub struct PoseArg {
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub position: Option<String>,
     /// Orientation as roll,pitch,yaw in degrees, R = Rz(yaw)·Ry(pitch)·Rx(roll).
-    #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true, conflicts_with = "quat")]
+    #[arg(
+        long,
+        value_name = "R,P,Y",
+        allow_hyphen_values = true,
+        conflicts_with = "quat"
+    )]
     pub rpy: Option<String>,
     /// Orientation as a quaternion W,X,Y,Z (normalised).
     #[arg(long, value_name = "W,X,Y,Z", allow_hyphen_values = true)]
@@ -104,11 +119,19 @@ impl PoseArg {
     pub fn pose(&self, robot: &Robot) -> Result<crate::core::Pose, CliError> {
         let position = match &self.position {
             Some(p) => parse_array::<3>("--position", p)?,
-            None => [robot.home_position.x, robot.home_position.y, robot.home_position.z],
+            None => [
+                robot.home_position.x,
+                robot.home_position.y,
+                robot.home_position.z,
+            ],
         };
         let pose = match (&self.rpy, &self.quat) {
-            (_, Some(q)) => crate::core::Pose::from_quaternion(position, parse_array::<4>("--quat", q)?)?,
-            (Some(r), None) => crate::core::Pose::from_rpy_deg(position, parse_array::<3>("--rpy", r)?)?,
+            (_, Some(q)) => {
+                crate::core::Pose::from_quaternion(position, parse_array::<4>("--quat", q)?)?
+            }
+            (Some(r), None) => {
+                crate::core::Pose::from_rpy_deg(position, parse_array::<3>("--rpy", r)?)?
+            }
             (None, None) => crate::core::Pose::from_rpy_deg(position, [0.0; 3])?,
         };
         Ok(pose)
@@ -128,7 +151,11 @@ pub struct WrenchArg {
 
 impl WrenchArg {
     /// The total wrench at `pose`.
-    pub fn wrench(&self, robot: &Robot, pose: &crate::core::Pose) -> Result<crate::core::Wrench, CliError> {
+    pub fn wrench(
+        &self,
+        robot: &Robot,
+        pose: &crate::core::Pose,
+    ) -> Result<crate::core::Wrench, CliError> {
         let mut w = match &self.wrench {
             Some(t) => crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?,
             None => crate::core::Wrench::zero(),

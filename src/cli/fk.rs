@@ -55,7 +55,10 @@ pub fn run(a: &FkArgs) -> CliResult {
         println!("position   {:.9}, {:.9}, {:.9} m", p.x, p.y, p.z);
         println!("rpy        {r:.9}, {pi:.9}, {y:.9} deg");
         println!("quaternion {qw:.9}, {qx:.9}, {qy:.9}, {qz:.9} (w, x, y, z)");
-        println!("residual   {:.3e} m after {} iterations", sol.residual, sol.iterations);
+        println!(
+            "residual   {:.3e} m after {} iterations",
+            sol.residual, sol.iterations
+        );
     }
     if sol.converged {
         Ok(())

@@ -46,7 +46,9 @@ fn number(what: &str, text: &str) -> Result<f64, CliError> {
         .parse()
         .map_err(|_| CliError::input(format!("{what}: '{text}' is not a number")))?;
     if !v.is_finite() {
-        return Err(CliError::input(format!("{what} must be finite, got {text}")));
+        return Err(CliError::input(format!(
+            "{what} must be finite, got {text}"
+        )));
     }
     Ok(v)
 }
@@ -72,14 +74,23 @@ pub fn run(a: &GraspArgs) -> CliResult {
     let request = GraspRequest {
         object_mass: number("--object-mass", &a.object_mass)?,
         com_offset: com,
-        mu: a.mu.as_deref().map(|t| number("--mu", t)).transpose()?.unwrap_or(gripper.mu),
+        mu: a
+            .mu
+            .as_deref()
+            .map(|t| number("--mu", t))
+            .transpose()?
+            .unwrap_or(gripper.mu),
         gamma: a
             .gamma
             .as_deref()
             .map(|t| number("--gamma", t))
             .transpose()?
             .unwrap_or(gripper.gamma),
-        squeeze: a.squeeze.as_deref().map(|t| number("--squeeze", t)).transpose()?,
+        squeeze: a
+            .squeeze
+            .as_deref()
+            .map(|t| number("--squeeze", t))
+            .transpose()?,
         method,
     };
     let sol = solve_grasp(&robot, &pose, &request)?;
@@ -121,7 +132,17 @@ pub fn run(a: &GraspArgs) -> CliResult {
                 ]
             })
             .collect();
-        print_table(&["contact", "finger", "f1 N", "f2 N", "f3 (normal) N", "f4 N·m"], &rows);
+        print_table(
+            &[
+                "contact",
+                "finger",
+                "f1 N",
+                "f2 N",
+                "f3 (normal) N",
+                "f4 N·m",
+            ],
+            &rows,
+        );
         println!(
             "method {method}  status {}  residual {:.3e}",
             sol.status, sol.residual
@@ -130,10 +151,16 @@ pub fn run(a: &GraspArgs) -> CliResult {
             "finger normal forces {:.4} N, {:.4} N; least squeeze force per finger {}",
             sol.finger_normal_forces[0],
             sol.finger_normal_forces[1],
-            sol.min_squeeze.map_or("none (friction cannot hold it)".into(), |m| format!("{m:.4} N"))
+            sol.min_squeeze
+                .map_or("none (friction cannot hold it)".into(), |m| format!(
+                    "{m:.4} N"
+                ))
         );
         match request.squeeze {
-            Some(s) => println!("at a squeeze of {s} N per finger the object {}", if sol.holds { "is held" } else { "slips" }),
+            Some(s) => println!(
+                "at a squeeze of {s} N per finger the object {}",
+                if sol.holds { "is held" } else { "slips" }
+            ),
             None => println!("holds: {}", sol.holds),
         }
     }

@@ -13,6 +13,11 @@ mod robot;
 #[cfg(feature = "gui")]
 mod snapshot;
 mod solve;
+#[cfg(feature = "gui")]
+mod view;
+mod workspace;
+#[cfg(feature = "gui")]
+mod workspace_png;
 
 use std::fmt;
 use std::process::ExitCode;
@@ -39,12 +44,17 @@ pub enum Command {
     Fk(fk::FkArgs),
     /// Contact forces of the parallel gripper holding an object.
     Grasp(grasp::GraspArgs),
+    /// The wrench-feasible workspace over a grid (CSV, PLY or JSON; optional PNG).
+    Workspace(workspace::WorkspaceArgs),
     /// List, show or check robot models.
     #[command(subcommand)]
     Robot(robot::RobotCommand),
     /// Write the 3D picture of the robot at a pose to a PNG (no window needed).
     #[cfg(feature = "gui")]
     Snapshot(snapshot::SnapshotArgs),
+    /// Open the interactive viewer window (the default when no subcommand is given).
+    #[cfg(feature = "gui")]
+    View(view::ViewArgs),
 }
 
 /// A failure of a command: what to print and which exit status to give.
@@ -96,8 +106,14 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Fk(a)) => fk::run(&a),
         Some(Command::Grasp(a)) => grasp::run(&a),
         Some(Command::Robot(c)) => robot::run(&c),
+        Some(Command::Workspace(a)) => workspace::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => snapshot::run(&a),
+        #[cfg(feature = "gui")]
+        Some(Command::View(a)) => view::run(&a),
+        #[cfg(feature = "gui")]
+        None => view::run(&view::ViewArgs::default()),
+        #[cfg(not(feature = "gui"))]
         None => Err(CliError::input(
             "no command given; try `cdpr solve --position 0,0,1 --wrench 0,0,-1470,0,0,0` or `cdpr --help`",
         )),

@@ -23,7 +23,11 @@ pub fn print_json(v: &Value) {
 /// Formats a number for a table, with `inf` spelled out.
 pub fn fmt_num(x: f64, decimals: usize) -> String {
     if x.is_infinite() {
-        if x > 0.0 { "inf".into() } else { "-inf".into() }
+        if x > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        }
     } else {
         format!("{x:.decimals$}")
     }

@@ -42,7 +42,13 @@ pub fn run(c: &RobotCommand) -> CliResult {
             let rows: Vec<Vec<String>> = BUILTIN_ROBOTS
                 .iter()
                 .filter_map(|(name, _)| load_robot(name).ok())
-                .map(|r| vec![r.name.clone(), r.n_cables().to_string(), r.description.clone()])
+                .map(|r| {
+                    vec![
+                        r.name.clone(),
+                        r.n_cables().to_string(),
+                        r.description.clone(),
+                    ]
+                })
                 .collect();
             print_table(&["name", "cables", "description"], &rows);
             Ok(())
@@ -112,7 +118,14 @@ pub fn run(c: &RobotCommand) -> CliResult {
                     })
                     .collect();
                 print_table(
-                    &["cable", "frame point u (m)", "platform point s (m)", "min N", "max N", "home length m"],
+                    &[
+                        "cable",
+                        "frame point u (m)",
+                        "platform point s (m)",
+                        "min N",
+                        "max N",
+                        "home length m",
+                    ],
                     &rows,
                 );
                 if let Some(g) = r.gripper {

@@ -78,7 +78,7 @@ pub fn parse_size(text: &str) -> Result<[u32; 2], CliError> {
     Ok([w, h])
 }
 
-fn render_error(e: RenderError) -> CliError {
+pub(super) fn render_error(e: RenderError) -> CliError {
     match e {
         RenderError::NoAdapter(_) | RenderError::Device(_) | RenderError::Readback(_) => {
             CliError::internal(e.to_string())

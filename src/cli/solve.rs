@@ -40,7 +40,11 @@ pub struct SolveArgs {
 /// Runs `cdpr solve`.
 pub fn run(a: &SolveArgs) -> CliResult {
     let mut robot = a.robot.load()?;
-    apply_limits(&mut robot, a.tension_min.as_deref(), a.tension_max.as_deref())?;
+    apply_limits(
+        &mut robot,
+        a.tension_min.as_deref(),
+        a.tension_max.as_deref(),
+    )?;
     let method: TensionMethod = a.method.parse()?;
     let pose = a.pose.pose(&robot)?;
     check_inside_frame(&robot, &pose)?;
@@ -93,7 +97,14 @@ pub fn run(a: &SolveArgs) -> CliResult {
             "wrench f ({:.3}, {:.3}, {:.3}) N  m ({:.3}, {:.3}, {:.3}) N·m",
             w[0], w[1], w[2], w[3], w[4], w[5]
         );
-        let mut header = vec!["cable", "length m", "tension N", "min N", "max N", "margin N"];
+        let mut header = vec![
+            "cable",
+            "length m",
+            "tension N",
+            "min N",
+            "max N",
+            "margin N",
+        ];
         if speeds.is_some() {
             header.push("speed m/s");
         }

@@ -92,7 +92,12 @@ pub fn contact_map(contacts: &[Contact]) -> DMatrix<f64> {
 
 /// The object's wrench on the gripper `F_o`, tool frame: weight `m g` seen at the platform
 /// orientation, and its moment when the centre of mass `com_offset` (tool frame) is off the origin.
-pub fn object_wrench(robot: &Robot, pose: &Pose, mass: f64, com_offset: &Vector3<f64>) -> Vector6<f64> {
+pub fn object_wrench(
+    robot: &Robot,
+    pose: &Pose,
+    mass: f64,
+    com_offset: &Vector3<f64>,
+) -> Vector6<f64> {
     let f = pose.rotation.inverse() * (robot.gravity * mass);
     let m = com_offset.cross(&f);
     Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
@@ -112,7 +117,8 @@ pub enum GraspMethod {
 
 impl GraspMethod {
     /// All methods.
-    pub const ALL: &'static [GraspMethod] = &[GraspMethod::Pinv, GraspMethod::Qp, GraspMethod::Socp];
+    pub const ALL: &'static [GraspMethod] =
+        &[GraspMethod::Pinv, GraspMethod::Qp, GraspMethod::Socp];
 
     /// Command-line name.
     pub fn name(self) -> &'static str {
@@ -137,7 +143,11 @@ impl FromStr for GraspMethod {
             .iter()
             .copied()
             .find(|m| m.name() == s)
-            .ok_or_else(|| Error::Invalid(format!("unknown grasp method '{s}'; choose one of pinv, qp, socp")))
+            .ok_or_else(|| {
+                Error::Invalid(format!(
+                    "unknown grasp method '{s}'; choose one of pinv, qp, socp"
+                ))
+            })
     }
 }
 
@@ -171,7 +181,11 @@ impl fmt::Display for GraspStatus {
             GraspStatus::OutsideCones { contacts } => write!(
                 f,
                 "outside the friction cones at contacts {}",
-                contacts.iter().map(ToString::to_string).collect::<Vec<_>>().join(", ")
+                contacts
+                    .iter()
+                    .map(ToString::to_string)
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
             GraspStatus::Infeasible { reason } => write!(f, "infeasible: {reason}"),
             GraspStatus::SolverFailed { reason } => write!(f, "solver failed: {reason}"),
@@ -230,7 +244,10 @@ pub fn contacts_outside_cones(forces: &[[f64; 4]], mu: f64, gamma: f64, tol: f64
 }
 
 fn split(x: &[f64]) -> Vec<[f64; 4]> {
-    x.chunks(4).take(N_CONTACTS).map(|c| [c[0], c[1], c[2], c[3]]).collect()
+    x.chunks(4)
+        .take(N_CONTACTS)
+        .map(|c| [c[0], c[1], c[2], c[3]])
+        .collect()
 }
 
 fn finger_sums(forces: &[[f64; 4]], contacts: &[Contact]) -> [f64; 2] {
@@ -262,7 +279,13 @@ fn add_cones(problem: &mut ConicProblem, n: usize, mu: f64, gamma: f64) {
 }
 
 /// `min max(N_1, N_2)` over contact forces in the cones with `G f = F_g`; `None` if none exist.
-pub fn least_squeeze(g: &DMatrix<f64>, fg: &Vector6<f64>, contacts: &[Contact], mu: f64, gamma: f64) -> Option<f64> {
+pub fn least_squeeze(
+    g: &DMatrix<f64>,
+    fg: &Vector6<f64>,
+    contacts: &[Contact],
+    mu: f64,
+    gamma: f64,
+) -> Option<f64> {
     let n = 4 * N_CONTACTS + 1;
     let mut q = vec![0.0; n];
     q[n - 1] = 1.0;
@@ -294,20 +317,29 @@ fn squeeze_rows(contacts: &[Contact], n: usize, s_index: Option<usize>) -> DMatr
 /// Solves the grasp of an object by `robot`'s gripper at `pose`.
 pub fn solve_grasp(robot: &Robot, pose: &Pose, request: &GraspRequest) -> Result<GraspSolution> {
     let gripper = robot.gripper.ok_or_else(|| {
-        Error::Invalid(format!("robot '{}' has no gripper; add a [gripper] table to its model", robot.name))
+        Error::Invalid(format!(
+            "robot '{}' has no gripper; add a [gripper] table to its model",
+            robot.name
+        ))
     })?;
     let mass = finite("object mass", request.object_mass)?;
     if mass < 0.0 {
-        return Err(Error::Invalid(format!("the object mass must not be negative, got {mass} kg")));
+        return Err(Error::Invalid(format!(
+            "the object mass must not be negative, got {mass} kg"
+        )));
     }
     for (name, v) in [("mu", request.mu), ("gamma", request.gamma)] {
         if !(finite(name, v)? >= 0.0) {
-            return Err(Error::Invalid(format!("{name} must not be negative, got {v}")));
+            return Err(Error::Invalid(format!(
+                "{name} must not be negative, got {v}"
+            )));
         }
     }
     if let Some(s) = request.squeeze {
         if !(finite("squeeze force", s)? >= 0.0) {
-            return Err(Error::Invalid(format!("the squeeze force must not be negative, got {s} N")));
+            return Err(Error::Invalid(format!(
+                "the squeeze force must not be negative, got {s} N"
+            )));
         }
     }
     if !pose.is_finite() {
@@ -327,7 +359,9 @@ pub fn solve_grasp(robot: &Robot, pose: &Pose, request: &GraspRequest) -> Result
             let fgv = DVector::from_column_slice(fg.as_slice());
             svd.solve(&fgv, 1e-12)
                 .map(|x| x.iter().copied().collect())
-                .map_err(|e| GraspStatus::SolverFailed { reason: e.to_string() })
+                .map_err(|e| GraspStatus::SolverFailed {
+                    reason: e.to_string(),
+                })
         }
         GraspMethod::Qp | GraspMethod::Socp => {
             let mut problem = ConicProblem::new(vec![2.0; nv], vec![0.0; nv]);

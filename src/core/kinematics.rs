@@ -236,7 +236,12 @@ pub struct FkSolution {
 /// Levenberg–Marquardt with the multiplicative rotation update described in the module docs.
 /// Errors on a wrong count or non-finite or negative lengths; a run that does not reach the
 /// tolerance returns `converged = false` with the best pose found.
-pub fn fk(robot: &Robot, lengths: &[f64], initial: &Pose, options: &FkOptions) -> Result<FkSolution> {
+pub fn fk(
+    robot: &Robot,
+    lengths: &[f64],
+    initial: &Pose,
+    options: &FkOptions,
+) -> Result<FkSolution> {
     let n = robot.n_cables();
     if lengths.len() != n {
         return Err(Error::WrongCount {

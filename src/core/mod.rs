@@ -12,6 +12,7 @@ pub mod model_file;
 pub mod pose;
 pub mod robot;
 pub mod tension;
+pub mod workspace;
 pub mod wrench;
 
 pub use error::{Error, Result};

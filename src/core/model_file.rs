@@ -17,7 +17,10 @@ use super::robot::{Cable, Gripper, Platform, Robot, TensionLimits};
 pub const BUILTIN_ROBOTS: &[(&str, &str)] = &[
     ("seed8", include_str!("../../assets/robots/seed8.toml")),
     ("seed6", include_str!("../../assets/robots/seed6.toml")),
-    ("ipanema2", include_str!("../../assets/robots/ipanema2.toml")),
+    (
+        "ipanema2",
+        include_str!("../../assets/robots/ipanema2.toml"),
+    ),
 ];
 
 /// Name of the default robot.

@@ -67,9 +67,14 @@ impl Pose {
     /// A pose from a position (m) and a quaternion `w, x, y, z` (normalised here; zero is an error).
     pub fn from_quaternion(position: [f64; 3], wxyz: [f64; 4]) -> Result<Self> {
         let position = checked_vector("position", position)?;
-        for (name, v) in ["quaternion w", "quaternion x", "quaternion y", "quaternion z"]
-            .iter()
-            .zip(wxyz)
+        for (name, v) in [
+            "quaternion w",
+            "quaternion x",
+            "quaternion y",
+            "quaternion z",
+        ]
+        .iter()
+        .zip(wxyz)
         {
             finite(name, v)?;
         }

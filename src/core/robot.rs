@@ -168,13 +168,19 @@ impl Robot {
         for (k, c) in self.cables.iter().enumerate() {
             let i = k + 1;
             if !finite3(&c.frame_point) {
-                return Err(err(format!("cable {i}: frame_point has a non-finite coordinate")));
+                return Err(err(format!(
+                    "cable {i}: frame_point has a non-finite coordinate"
+                )));
             }
             if !finite3(&c.platform_point) {
-                return Err(err(format!("cable {i}: platform_point has a non-finite coordinate")));
+                return Err(err(format!(
+                    "cable {i}: platform_point has a non-finite coordinate"
+                )));
             }
             if !c.limits.min.is_finite() || c.limits.max.is_nan() {
-                return Err(err(format!("cable {i}: tension limits must be numbers (tension_max may be inf)")));
+                return Err(err(format!(
+                    "cable {i}: tension limits must be numbers (tension_max may be inf)"
+                )));
             }
             if c.limits.min > c.limits.max {
                 return Err(err(format!(
@@ -195,16 +201,26 @@ impl Robot {
         }
         let p = &self.platform;
         if !p.mass.is_finite() || p.mass < 0.0 {
-            return Err(err(format!("platform mass must be a non-negative number of kg, got {}", p.mass)));
+            return Err(err(format!(
+                "platform mass must be a non-negative number of kg, got {}",
+                p.mass
+            )));
         }
         if !self.payload_mass.is_finite() || self.payload_mass < 0.0 {
-            return Err(err(format!("payload mass must be a non-negative number of kg, got {}", self.payload_mass)));
+            return Err(err(format!(
+                "payload mass must be a non-negative number of kg, got {}",
+                self.payload_mass
+            )));
         }
         if !finite3(&p.center_of_mass) || !p.inertia.iter().all(|x| x.is_finite()) {
-            return Err(err("platform centre of mass and inertia must be finite".into()));
+            return Err(err(
+                "platform centre of mass and inertia must be finite".into()
+            ));
         }
         if !finite3(&p.size) || p.size.iter().any(|&x| x <= 0.0) || !finite3(&p.box_center) {
-            return Err(err("platform size must be three positive lengths in m".into()));
+            return Err(err(
+                "platform size must be three positive lengths in m".into()
+            ));
         }
         if !finite3(&self.gravity) {
             return Err(err("gravity must be finite".into()));
@@ -214,7 +230,9 @@ impl Robot {
         }
         if let Some(g) = &self.gripper {
             if !(g.mu.is_finite() && g.mu >= 0.0) || !(g.gamma.is_finite() && g.gamma >= 0.0) {
-                return Err(err("gripper mu and gamma must be non-negative numbers".into()));
+                return Err(err(
+                    "gripper mu and gamma must be non-negative numbers".into()
+                ));
             }
             if !(g.grip_width.is_finite() && g.grip_width > 0.0)
                 || g.contact_size.iter().any(|&x| !(x.is_finite() && x > 0.0))

@@ -1,10 +1,8 @@
 //! Deterministic cases: the seed-robot fixture and the hard cases (non-unique LP optimum,
 //! boundary wrench, t_min = t_max, rank deficiency, N = 6, N > 8, invalid input).
 
-
-
-use cdpr::core::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
 use crate::common::*;
+use cdpr::core::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
 use nalgebra::{DMatrix, Matrix3, Vector3, Vector6};
 
 const ALL: [FastMethod; 5] = [

@@ -4,11 +4,9 @@
 //! deterministically in `cases.rs`. Needs `[profile.test] opt-level = 2` to stay well under a
 //! minute.
 
-
-
+use crate::common::*;
 use cdpr::core::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
 use clarabel::solver::SolverStatus;
-use crate::common::*;
 use nalgebra::Vector6;
 
 #[derive(Default, Debug)]

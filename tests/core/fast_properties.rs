@@ -2,10 +2,8 @@
 //! answer the smallest Σ τ among all feasible answers of every method; every answer meets the
 //! constraints; the verdicts of all exact methods and `is_feasible` agree.
 
-
-
-use cdpr::core::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
 use crate::common::*;
+use cdpr::core::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
 use nalgebra::Vector6;
 use proptest::prelude::*;
 

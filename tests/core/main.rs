@@ -62,14 +62,22 @@ mod seed {
         let robot = seed8();
         let state = ik(&robot, &home()).expect("ik");
         let mut solver = TensionSolver::new();
-        let qp = solver.solve(&robot, &state, &seed_load(), TensionMethod::Qp).expect("qp");
+        let qp = solver
+            .solve(&robot, &state, &seed_load(), TensionMethod::Qp)
+            .expect("qp");
         assert_eq!(qp.status, TensionStatus::Feasible);
         for (t, expected) in qp.tensions.iter().zip(SEED_TENSIONS) {
             assert!((t - expected).abs() < 1e-3, "{t} vs {expected}");
         }
-        let lp = solver.solve(&robot, &state, &seed_load(), TensionMethod::Lp).expect("lp");
+        let lp = solver
+            .solve(&robot, &state, &seed_load(), TensionMethod::Lp)
+            .expect("lp");
         assert_eq!(lp.status, TensionStatus::Feasible);
-        assert!((lp.objective - 3273.94).abs() < 1e-2, "lp objective {}", lp.objective);
+        assert!(
+            (lp.objective - 3273.94).abs() < 1e-2,
+            "lp objective {}",
+            lp.objective
+        );
         assert!(lp.tensions.iter().all(|&t| t >= 0.0));
     }
 
@@ -137,7 +145,8 @@ mod degenerate {
     fn zero_length_cable_is_an_error_not_nan() {
         let robot = seed8();
         // Put platform point 1 exactly on exit point 1.
-        let pose = Pose::from_position(robot.cables[0].frame_point - robot.cables[0].platform_point);
+        let pose =
+            Pose::from_position(robot.cables[0].frame_point - robot.cables[0].platform_point);
         match ik(&robot, &pose) {
             Err(Error::Pose(m)) => assert!(m.contains("cable 1"), "{m}"),
             other => panic!("expected a pose error, got {other:?}"),
@@ -166,7 +175,9 @@ mod degenerate {
         assert!(cond.condition_number.is_infinite());
         let w = Wrench::from_array([0.0, 0.0, -100.0, 5.0, 0.0, 0.0]).expect("finite");
         for &m in TensionMethod::ALL {
-            let sol = TensionSolver::new().solve(&robot, &state, &w, m).expect("solve");
+            let sol = TensionSolver::new()
+                .solve(&robot, &state, &w, m)
+                .expect("solve");
             assert!(
                 matches!(sol.status, TensionStatus::Singular { rank: 5 }),
                 "{m}: {:?}",
@@ -183,12 +194,22 @@ mod degenerate {
         // Upward force: suspended cables cannot push.
         let w = Wrench::from_array([0.0, 0.0, 500.0, 0.0, 0.0, 0.0]).expect("finite");
         for m in [TensionMethod::Qp, TensionMethod::Lp] {
-            let sol = TensionSolver::new().solve(&robot, &state, &w, m).expect("solve");
-            assert!(matches!(sol.status, TensionStatus::Infeasible { .. }), "{:?}", sol.status);
+            let sol = TensionSolver::new()
+                .solve(&robot, &state, &w, m)
+                .expect("solve");
+            assert!(
+                matches!(sol.status, TensionStatus::Infeasible { .. }),
+                "{:?}",
+                sol.status
+            );
             assert!(sol.tensions.iter().all(|t| t.is_finite()));
         }
-        let pinv = TensionSolver::new().solve(&robot, &state, &w, TensionMethod::Pinv).expect("pinv");
-        assert!(matches!(pinv.status, TensionStatus::OutsideLimits { ref cables } if cables.len() == 8));
+        let pinv = TensionSolver::new()
+            .solve(&robot, &state, &w, TensionMethod::Pinv)
+            .expect("pinv");
+        assert!(
+            matches!(pinv.status, TensionStatus::OutsideLimits { ref cables } if cables.len() == 8)
+        );
     }
 }
 
@@ -236,13 +257,26 @@ mod model {
         assert!(m.contains("robot.toml, line 3, column"), "{m}");
         let m = message(&(base_text() + "colour = \"red\"\n"));
         assert!(m.contains("unknown field") && m.contains("colour"), "{m}");
-        let m = message(&base_text().replacen("[[cable]]\nframe_point = [3.000, 0.000, 3.0]\nplatform_point = [0.176, 0.096, 0.0]\n", "", 1));
+        let m = message(&base_text().replacen(
+            "[[cable]]\nframe_point = [3.000, 0.000, 3.0]\nplatform_point = [0.176, 0.096, 0.0]\n",
+            "",
+            1,
+        ));
         assert!(m.contains("5 cables") && m.contains("at least 6"), "{m}");
         let m = message(&(base_text() + "tension_min = 10.0\ntension_max = 5.0\n"));
         assert!(m.contains("cable 6") && m.contains("greater than"), "{m}");
-        let m = message(&base_text().replacen("frame_point = [3.000, 0.000, 3.0]", "frame_point = [nan, 0.000, 3.0]", 1));
+        let m = message(&base_text().replacen(
+            "frame_point = [3.000, 0.000, 3.0]",
+            "frame_point = [nan, 0.000, 3.0]",
+            1,
+        ));
         assert!(m.contains("cable 1") && m.contains("non-finite"), "{m}");
-        let m = message(&("[platform]\nmass = -1.0\n".to_string() + &base_text()).replace("[platform]\nmass = -1.0\nname = \"t\"", "name = \"t\"\n[platform]\nmass = -1.0"));
+        let m = message(
+            &("[platform]\nmass = -1.0\n".to_string() + &base_text()).replace(
+                "[platform]\nmass = -1.0\nname = \"t\"",
+                "name = \"t\"\n[platform]\nmass = -1.0",
+            ),
+        );
         assert!(m.contains("mass"), "{m}");
         // A seventh cable identical to the first.
         let dup = base_text() + "[[cable]]\nframe_point = [3.000, 0.000, 3.0]\nplatform_point = [0.176, 0.096, 0.0]\n";
@@ -270,7 +304,8 @@ mod grasp {
         let robot = seed8();
         let g = robot.gravity.norm();
         for mu in [1.0, 0.5, 0.25] {
-            let sol = solve_grasp(&robot, &home(), &request(1.0, mu, GraspMethod::Socp, None)).expect("grasp");
+            let sol = solve_grasp(&robot, &home(), &request(1.0, mu, GraspMethod::Socp, None))
+                .expect("grasp");
             let min = sol.min_squeeze.expect("friction can hold it");
             assert_relative_eq!(min, g / (2.0 * mu), max_relative = 1e-6);
         }
@@ -279,7 +314,14 @@ mod grasp {
     #[test]
     fn seed_experiment_six_newtons_hold_and_too_little_slips() {
         let robot = seed8();
-        let at = |s| solve_grasp(&robot, &home(), &request(1.0, 1.0, GraspMethod::Socp, Some(s))).expect("grasp");
+        let at = |s| {
+            solve_grasp(
+                &robot,
+                &home(),
+                &request(1.0, 1.0, GraspMethod::Socp, Some(s)),
+            )
+            .expect("grasp")
+        };
         let six = at(6.0);
         assert!(six.holds);
         assert_relative_eq!(six.finger_normal_forces[0], 6.0, max_relative = 1e-6);
@@ -310,7 +352,8 @@ mod grasp {
             }
         }
         // pinv squeezes nothing: its normal forces cannot carry a hanging object by friction.
-        let pinv = solve_grasp(&robot, &home(), &request(1.0, 1.0, GraspMethod::Pinv, None)).expect("grasp");
+        let pinv = solve_grasp(&robot, &home(), &request(1.0, 1.0, GraspMethod::Pinv, None))
+            .expect("grasp");
         assert!(matches!(pinv.status, GraspStatus::OutsideCones { .. }));
     }
 
@@ -320,7 +363,11 @@ mod grasp {
         let pose = Pose::from_rpy_deg([0.0, 0.0, 1.0], [90.0, 0.0, 0.0]).expect("pose");
         // Rolled 90° about x: world −z is tool +y... R^T (0,0,−g) = (0, −g·sin, −g·cos) → (0, −9.8, 0).
         let fo = object_wrench(&robot, &pose, 1.0, &Vector3::zeros());
-        assert_relative_eq!(fo, Vector6::new(0.0, -9.8, 0.0, 0.0, 0.0, 0.0), epsilon = 1e-12);
+        assert_relative_eq!(
+            fo,
+            Vector6::new(0.0, -9.8, 0.0, 0.0, 0.0, 0.0),
+            epsilon = 1e-12
+        );
         let fo = object_wrench(&robot, &home(), 1.0, &Vector3::new(0.1, 0.0, 0.0));
         assert_relative_eq!(fo[4], 0.98, epsilon = 1e-12); // (0.1,0,0) × (0,0,−9.8) = (0, 0.98, 0)
     }
@@ -352,7 +399,9 @@ fn random_pose() -> impl Strategy<Value = Pose> {
         -25.0..25.0f64,
         -40.0..40.0f64,
     )
-        .prop_map(|(x, y, z, r, p, yaw)| Pose::from_rpy_deg([x, y, z], [r, p, yaw]).expect("finite"))
+        .prop_map(|(x, y, z, r, p, yaw)| {
+            Pose::from_rpy_deg([x, y, z], [r, p, yaw]).expect("finite")
+        })
 }
 
 fn random_wrench() -> impl Strategy<Value = Wrench> {
@@ -436,3 +485,4 @@ proptest! {
 
 mod common;
 mod fast;
+mod workspace;

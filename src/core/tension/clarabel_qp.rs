@@ -102,7 +102,11 @@ impl ClarabelTensionSolver {
         lp: bool,
     ) -> TensionSolution {
         let n = structure.ncols();
-        let method = if lp { TensionMethod::Lp } else { TensionMethod::Qp };
+        let method = if lp {
+            TensionMethod::Lp
+        } else {
+            TensionMethod::Qp
+        };
         let finite_max: Vec<bool> = t_max.iter().map(|t| t.is_finite()).collect();
         let key = Key {
             lp,
@@ -166,7 +170,12 @@ impl ClarabelTensionSolver {
                     method,
                 }
             }
-            other => failed(structure, wrench, method, format!("clarabel stopped: {other:?}")),
+            other => failed(
+                structure,
+                wrench,
+                method,
+                format!("clarabel stopped: {other:?}"),
+            ),
         }
     }
 }

@@ -293,7 +293,9 @@ impl TensionSolver {
         }
         let w = wrench.to_vector();
         if !w.iter().all(|x| x.is_finite()) {
-            return Err(Error::Invalid("the wrench has a non-finite component".into()));
+            return Err(Error::Invalid(
+                "the wrench has a non-finite component".into(),
+            ));
         }
         let structure = cables.structure_matrix();
         let t_min = robot.tension_min();

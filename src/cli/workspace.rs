@@ -1,0 +1,398 @@
+//! `cdpr workspace`: the wrench-feasible workspace over a grid, streamed to CSV, PLY or JSON.
+//!
+//! The grid is evaluated by [`crate::core::workspace::explore`] in chunks (rayon inside a chunk),
+//! and each chunk is written before the next is computed, so memory stays flat for any grid size.
+//! PLY needs its point count in the header: the points go to a temporary file first, then the
+//! header and the points are copied into the output. Every output is written to a temporary file
+//! in the output's folder and renamed into place at the end (no half-written files).
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use nalgebra::Vector3;
+use serde_json::json;
+
+use crate::core::workspace::{
+    explore, tilt_orientations, FeasibilityMethod, PointResult, WorkspaceGrid, WorkspaceOptions,
+    WorkspaceSummary, WorkspaceWrench,
+};
+use crate::core::Wrench;
+
+use super::args::{parse_array, RobotArg};
+use super::output::num;
+use super::{CliError, CliResult};
+
+/// Arguments of `cdpr workspace`.
+#[derive(Debug, Args)]
+pub struct WorkspaceArgs {
+    #[command(flatten)]
+    robot: RobotArg,
+    /// Platform orientation roll,pitch,yaw in degrees (default 0,0,0).
+    #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true)]
+    rpy: Option<String>,
+    /// Total-orientation workspace: every roll and pitch offset in ±DEG must be feasible.
+    #[arg(long, value_name = "DEG")]
+    tilt: Option<String>,
+    /// Tilt samples per axis (with --tilt; 3 means −DEG, 0, +DEG).
+    #[arg(long, default_value_t = 3, value_name = "K")]
+    tilt_samples: usize,
+    /// Wrench FX,FY,FZ,MX,MY,MZ to resist (default: the weight of platform and payload).
+    #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
+    wrench: Option<String>,
+    /// With --wrench: add the weight of platform and payload.
+    #[arg(long)]
+    gravity: bool,
+    /// Points per axis over the frame's box.
+    #[arg(long, value_name = "N", conflicts_with = "step", default_value_t = 32)]
+    resolution: usize,
+    /// Grid spacing in m (instead of --resolution).
+    #[arg(long, value_name = "M")]
+    step: Option<String>,
+    /// Feasibility method: exact (fast exact solver) or clarabel (interior point, for comparison).
+    #[arg(long, default_value = "exact", value_name = "exact|clarabel")]
+    method: String,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "K")]
+    threads: Option<usize>,
+    /// Cable diameter for the interference test, m.
+    #[arg(long, default_value = "0.01", value_name = "M")]
+    cable_diameter: String,
+    /// Feasibility only: skip the capacity margin, wrench closure and interference.
+    #[arg(long)]
+    feasibility_only: bool,
+    /// Output file: .csv (every point), .ply (feasible points, coloured by margin) or .json.
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// Also write a PNG picture of the feasible points drawn by the project's renderer.
+    #[cfg(feature = "gui")]
+    #[arg(long, value_name = "FILE")]
+    png: Option<PathBuf>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Format {
+    Csv,
+    Ply,
+    Json,
+}
+
+fn number(what: &str, text: &str) -> Result<f64, CliError> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| CliError::input(format!("{what}: '{text}' is not a finite number")))
+}
+
+/// A temporary file next to `path`, renamed onto it by [`AtomicFile::commit`].
+struct AtomicFile {
+    tmp: PathBuf,
+    path: PathBuf,
+}
+
+impl AtomicFile {
+    fn create(path: &Path) -> Result<(Self, BufWriter<File>), CliError> {
+        let name = path
+            .file_name()
+            .ok_or_else(|| CliError::input(format!("'{}' is not a file name", path.display())))?;
+        let tmp = path.with_file_name(format!(
+            ".{}.tmp{}",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        let file = File::create(&tmp)
+            .map_err(|e| CliError::input(format!("cannot write '{}': {e}", path.display())))?;
+        Ok((
+            Self {
+                tmp,
+                path: path.to_path_buf(),
+            },
+            BufWriter::new(file),
+        ))
+    }
+
+    fn commit(self, writer: BufWriter<File>) -> Result<(), CliError> {
+        let file = writer
+            .into_inner()
+            .map_err(|e| CliError::input(format!("cannot write '{}': {e}", self.path.display())))?;
+        file.sync_all()
+            .map_err(|e| CliError::input(format!("cannot write '{}': {e}", self.path.display())))?;
+        std::fs::rename(&self.tmp, &self.path)
+            .map_err(|e| CliError::input(format!("cannot write '{}': {e}", self.path.display())))
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.tmp);
+    }
+}
+
+fn margin_color(margin: f64, max: f64) -> [u8; 3] {
+    let t = if max > 0.0 {
+        (margin / max).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let c = colorous::VIRIDIS.eval_continuous(t);
+    [c.r, c.g, c.b]
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map_or(String::new(), |v| format!("{v:.6}"))
+}
+
+/// Runs `cdpr workspace`.
+pub fn run(a: &WorkspaceArgs) -> CliResult {
+    let robot = a.robot.load()?;
+    let format = match a
+        .out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("csv") => Format::Csv,
+        Some("ply") => Format::Ply,
+        Some("json") => Format::Json,
+        _ => {
+            return Err(CliError::input(format!(
+                "--out '{}': the file must end in .csv, .ply or .json",
+                a.out.display()
+            )))
+        }
+    };
+    let rpy = match &a.rpy {
+        Some(t) => parse_array::<3>("--rpy", t)?.map(f64::to_radians),
+        None => [0.0; 3],
+    };
+    let tilt = a
+        .tilt
+        .as_deref()
+        .map(|t| number("--tilt", t))
+        .transpose()?
+        .unwrap_or(0.0);
+    if !(0.0..=90.0).contains(&tilt) {
+        return Err(CliError::input(format!(
+            "--tilt must be between 0 and 90 degrees, got {tilt}"
+        )));
+    }
+    let wrench = match &a.wrench {
+        Some(t) => {
+            let w = Wrench::from_array(parse_array::<6>("--wrench", t)?)?;
+            if a.gravity {
+                WorkspaceWrench::FixedPlusWeight(w)
+            } else {
+                WorkspaceWrench::Fixed(w)
+            }
+        }
+        None => WorkspaceWrench::Weight,
+    };
+    let method = match a.method.as_str() {
+        "exact" => FeasibilityMethod::Exact,
+        "clarabel" => FeasibilityMethod::Clarabel,
+        other => {
+            return Err(CliError::input(format!(
+                "unknown workspace method '{other}'; choose exact or clarabel"
+            )))
+        }
+    };
+    let cable_diameter = number("--cable-diameter", &a.cable_diameter)?;
+    if cable_diameter < 0.0 {
+        return Err(CliError::input("--cable-diameter must not be negative"));
+    }
+    let grid = match &a.step {
+        Some(s) => WorkspaceGrid::with_step(&robot, number("--step", s)?)?,
+        None => WorkspaceGrid::with_resolution(&robot, a.resolution)?,
+    };
+    let options = WorkspaceOptions {
+        orientations: tilt_orientations(rpy, tilt.to_radians(), a.tilt_samples),
+        wrench,
+        method,
+        margin: !a.feasibility_only,
+        closure: !a.feasibility_only,
+        interference: !a.feasibility_only,
+        cable_diameter,
+    };
+    let threads = match a.threads {
+        Some(0) => return Err(CliError::input("--threads must be at least 1")),
+        Some(k) => k,
+        None => std::thread::available_parallelism().map_or(1, usize::from),
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| CliError::internal(format!("cannot start {threads} threads: {e}")))?;
+
+    let bar = ProgressBar::new(grid.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} workspace [{bar:40}] {pos}/{len} points ({eta} left)",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    let (out_file, mut out) = AtomicFile::create(&a.out)?;
+    // PLY body first goes to a side file (its header needs the count).
+    let ply_body = if format == Format::Ply {
+        Some(AtomicFile::create(&a.out.with_extension("ply.body"))?)
+    } else {
+        None
+    };
+    let (mut body_file, mut body) = match ply_body {
+        Some((f, w)) => (Some(f), Some(w)),
+        None => (None, None),
+    };
+    let io_err =
+        |e: std::io::Error| CliError::input(format!("cannot write '{}': {e}", a.out.display()));
+    let margin_scale = robot
+        .cables
+        .iter()
+        .map(|c| {
+            if c.limits.max.is_finite() {
+                (c.limits.max - c.limits.min) / 2.0
+            } else {
+                robot.total_mass() * robot.gravity.norm() / 2.0
+            }
+        })
+        .fold(0.0, f64::max);
+    #[cfg(feature = "gui")]
+    let mut picture: Vec<(Vector3<f64>, f64)> = Vec::new();
+    #[cfg(feature = "gui")]
+    let picture_stride = (grid.len() / 40_000).max(1);
+    #[cfg(not(feature = "gui"))]
+    let _ = Vector3::<f64>::zeros;
+
+    match format {
+        Format::Csv => writeln!(
+            out,
+            "x,y,z,inside_frame,feasible,margin_n,wrench_closure,min_cable_distance_m,interference"
+        )
+        .map_err(io_err)?,
+        Format::Json => {
+            let head = json!({
+                "robot": robot.name,
+                "grid": { "lo": [grid.lo.x, grid.lo.y, grid.lo.z], "hi": [grid.hi.x, grid.hi.y, grid.hi.z], "counts": grid.counts },
+                "orientations": options.orientations.len(),
+            });
+            let head = head.to_string();
+            write!(out, "{}, \"points\": [", &head[..head.len() - 1]).map_err(io_err)?;
+        }
+        Format::Ply => {}
+    }
+    let mut first = true;
+    let mut feasible_written = 0usize;
+    let mut index = 0usize;
+    let sink = |chunk: &[PointResult]| -> Result<(), CliError> {
+        for r in chunk {
+            let p = r.position;
+            match format {
+                Format::Csv => writeln!(
+                    out,
+                    "{:.6},{:.6},{:.6},{},{},{},{},{},{}",
+                    p.x,
+                    p.y,
+                    p.z,
+                    u8::from(r.inside_frame),
+                    u8::from(r.feasible),
+                    opt(r.margin),
+                    u8::from(r.wrench_closure),
+                    opt(r.min_cable_distance),
+                    u8::from(r.interference)
+                )
+                .map_err(io_err)?,
+                Format::Json => {
+                    let v = json!({
+                        "position": [p.x, p.y, p.z], "inside_frame": r.inside_frame, "feasible": r.feasible,
+                        "margin": r.margin.map(num), "wrench_closure": r.wrench_closure,
+                        "min_cable_distance": r.min_cable_distance.map(num), "interference": r.interference,
+                    });
+                    write!(out, "{}{}", if first { "" } else { "," }, v).map_err(io_err)?;
+                    first = false;
+                }
+                Format::Ply => {
+                    if let (true, Some(b)) = (r.feasible, body.as_mut()) {
+                        let m = r.margin.unwrap_or(0.0);
+                        let [cr, cg, cb] = margin_color(m, margin_scale);
+                        writeln!(
+                            b,
+                            "{:.6} {:.6} {:.6} {:.4} {cr} {cg} {cb}",
+                            p.x, p.y, p.z, m
+                        )
+                        .map_err(io_err)?;
+                        feasible_written += 1;
+                    }
+                }
+            }
+            #[cfg(feature = "gui")]
+            if r.feasible && index % picture_stride == 0 {
+                picture.push((p, r.margin.unwrap_or(0.0)));
+            }
+            index += 1;
+        }
+        Ok(())
+    };
+    let progress = |done: usize| bar.set_position(done as u64);
+    let summary: WorkspaceSummary =
+        pool.install(|| explore(&robot, &grid, &options, 16_384, &progress, sink))?;
+    bar.finish_and_clear();
+
+    match format {
+        Format::Csv => {}
+        Format::Json => {
+            let s = summary_json(&robot.name, &grid, &summary);
+            write!(out, "], \"summary\": {s}}}").map_err(io_err)?;
+        }
+        Format::Ply => {
+            writeln!(out, "ply\nformat ascii 1.0\ncomment cdpr wrench-feasible workspace of {}, margin in N\nelement vertex {feasible_written}\nproperty float x\nproperty float y\nproperty float z\nproperty float margin\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header", robot.name).map_err(io_err)?;
+            if let (Some(f), Some(b)) = (body_file.take(), body.take()) {
+                let tmp = f.tmp.clone();
+                drop(b.into_inner().map_err(|e| io_err(e.into_error()))?);
+                let mut reader = File::open(&tmp).map_err(io_err)?;
+                std::io::copy(&mut reader, &mut out).map_err(io_err)?;
+                drop(f);
+            }
+        }
+    }
+    out_file.commit(out)?;
+
+    #[cfg(feature = "gui")]
+    if let Some(png) = &a.png {
+        super::workspace_png::write(&robot, &options, &picture, margin_scale, png)?;
+    }
+
+    if a.json {
+        println!("{}", summary_json(&robot.name, &grid, &summary));
+    } else {
+        println!(
+            "{} points checked ({} x {} x {}, {} orientation{}), {} feasible ({:.1} %), volume {:.3} m³, {} with wrench closure, {} feasible without interference; {:.3} s on {threads} thread{} ({})",
+            summary.points, grid.counts[0], grid.counts[1], grid.counts[2], options.orientations.len(),
+            if options.orientations.len() == 1 { "" } else { "s" },
+            summary.feasible, 100.0 * summary.feasible_fraction(), summary.volume, summary.closure,
+            summary.feasible_clear, summary.seconds, if threads == 1 { "" } else { "s" },
+            if method == FeasibilityMethod::Exact { "exact" } else { "clarabel" }
+        );
+        println!("wrote {}", a.out.display());
+    }
+    Ok(())
+}
+
+fn summary_json(robot: &str, grid: &WorkspaceGrid, s: &WorkspaceSummary) -> serde_json::Value {
+    json!({
+        "robot": robot,
+        "points": s.points,
+        "counts": grid.counts,
+        "feasible": s.feasible,
+        "feasible_fraction": num(s.feasible_fraction()),
+        "volume_m3": num(s.volume),
+        "wrench_closure": s.closure,
+        "feasible_without_interference": s.feasible_clear,
+        "seconds": num(s.seconds),
+    })
+}

@@ -1,0 +1,180 @@
+//! Workspace analysis: grid geometry, agreement of the exact and clarabel verdicts, the capacity
+//! margin's definition, wrench closure and the interference geometry.
+
+use cdpr::core::model_file::builtin_robot;
+use cdpr::core::workspace::{
+    explore, segment_distance, segment_hits_box, tilt_orientations, FeasibilityMethod,
+    PointEvaluator, WorkspaceGrid, WorkspaceOptions,
+};
+use nalgebra::Vector3;
+
+#[test]
+fn grid_points_are_cell_centres() {
+    let g =
+        WorkspaceGrid::new(Vector3::zeros(), Vector3::new(2.0, 4.0, 1.0), [2, 4, 1]).expect("grid");
+    assert_eq!(g.len(), 8);
+    assert_eq!(g.point(0), Vector3::new(0.5, 0.5, 0.5));
+    assert_eq!(g.point(7), Vector3::new(1.5, 3.5, 0.5));
+    assert!((g.cell_volume() - 1.0).abs() < 1e-15);
+    assert!(WorkspaceGrid::new(Vector3::zeros(), Vector3::repeat(1.0), [0, 1, 1]).is_err());
+    assert!(WorkspaceGrid::new(
+        Vector3::zeros(),
+        Vector3::repeat(1.0),
+        [1 << 20, 1 << 20, 1]
+    )
+    .is_err());
+}
+
+#[test]
+fn exact_and_clarabel_verdicts_agree_on_a_grid() {
+    let robot = builtin_robot("seed8").expect("seed8");
+    let grid = WorkspaceGrid::with_resolution(&robot, 10).expect("grid");
+    let mut options = WorkspaceOptions {
+        margin: false,
+        closure: false,
+        interference: false,
+        ..Default::default()
+    };
+    let mut exact = Vec::new();
+    let s1 = explore(&robot, &grid, &options, 100, &|_| {}, |c| {
+        exact.extend(c.iter().map(|r| r.feasible));
+        Ok::<(), ()>(())
+    })
+    .expect("explore");
+    options.method = FeasibilityMethod::Clarabel;
+    let mut clarabel = Vec::new();
+    let s2 = explore(&robot, &grid, &options, 100, &|_| {}, |c| {
+        clarabel.extend(c.iter().map(|r| r.feasible));
+        Ok::<(), ()>(())
+    })
+    .expect("explore");
+    assert_eq!(exact.len(), 1000);
+    assert_eq!(exact, clarabel);
+    assert_eq!(s1.feasible, s2.feasible);
+    assert!(s1.feasible > 300 && s1.feasible < 1000, "{}", s1.feasible);
+    assert!((s1.volume - s1.feasible as f64 * grid.cell_volume()).abs() < 1e-9);
+}
+
+#[test]
+fn capacity_margin_is_the_largest_shrink_of_the_limits() {
+    let mut robot = builtin_robot("seed8").expect("seed8");
+    robot
+        .set_all_limits(Some(10.0), Some(2000.0))
+        .expect("limits");
+    let options = WorkspaceOptions::default();
+    let mut ev = PointEvaluator::new(&robot);
+    let p = Vector3::new(0.7, -0.4, 1.3);
+    let m = ev
+        .evaluate(&robot, p, &options)
+        .margin
+        .expect("feasible with a margin");
+    assert!(m > 0.0 && m < 995.0, "{m}");
+    // Shrinking every limit by m (less the tolerance) stays feasible, by m + 2 tol does not.
+    let tol = 0.2;
+    let mut inner = robot.clone();
+    inner
+        .set_all_limits(Some(10.0 + m - tol), Some(2000.0 - m + tol))
+        .expect("limits");
+    assert!(ev_feasible(&inner, p));
+    let mut outer = robot.clone();
+    outer
+        .set_all_limits(Some(10.0 + m + tol), Some(2000.0 - m - tol))
+        .expect("limits");
+    assert!(!ev_feasible(&outer, p));
+}
+
+fn ev_feasible(robot: &cdpr::core::Robot, p: Vector3<f64>) -> bool {
+    let options = WorkspaceOptions {
+        margin: false,
+        closure: false,
+        interference: false,
+        ..Default::default()
+    };
+    PointEvaluator::new(robot)
+        .evaluate(robot, p, &options)
+        .feasible
+}
+
+#[test]
+fn wrench_closure_needs_cables_from_below() {
+    let options = WorkspaceOptions::default();
+    let seed8 = builtin_robot("seed8").expect("seed8");
+    let r = PointEvaluator::new(&seed8).evaluate(&seed8, Vector3::new(0.0, 0.0, 1.0), &options);
+    assert!(
+        r.feasible && !r.wrench_closure,
+        "a suspended robot cannot push up"
+    );
+    let ipa = builtin_robot("ipanema2").expect("ipanema2");
+    let r = PointEvaluator::new(&ipa).evaluate(&ipa, Vector3::new(0.0, 0.0, 2.5), &options);
+    assert!(
+        r.wrench_closure,
+        "IPAnema 2 is fully constrained at its centre"
+    );
+}
+
+#[test]
+fn total_orientation_workspace_is_smaller() {
+    let robot = builtin_robot("seed8").expect("seed8");
+    let grid = WorkspaceGrid::with_resolution(&robot, 8).expect("grid");
+    let count = |orientations| {
+        let options = WorkspaceOptions {
+            orientations,
+            margin: false,
+            closure: false,
+            interference: false,
+            ..Default::default()
+        };
+        explore(&robot, &grid, &options, 64, &|_| {}, |_| Ok::<(), ()>(()))
+            .expect("explore")
+            .feasible
+    };
+    let one = count(tilt_orientations([0.0; 3], 0.0, 3));
+    let tilted = count(tilt_orientations([0.0; 3], 20f64.to_radians(), 3));
+    assert_eq!(tilt_orientations([0.0; 3], 0.1, 3).len(), 9);
+    assert!(tilted < one && tilted > 0, "{tilted} vs {one}");
+}
+
+#[test]
+fn segment_distance_and_box_crossing() {
+    let z = Vector3::zeros;
+    // Skew lines one unit apart.
+    let d = segment_distance(
+        &Vector3::new(-1.0, 0.0, 0.0),
+        &Vector3::new(1.0, 0.0, 0.0),
+        &Vector3::new(0.0, -1.0, 1.0),
+        &Vector3::new(0.0, 1.0, 1.0),
+    );
+    assert!((d - 1.0).abs() < 1e-12);
+    // Parallel, offset, overlapping.
+    let d = segment_distance(
+        &z(),
+        &Vector3::new(2.0, 0.0, 0.0),
+        &Vector3::new(1.0, 0.5, 0.0),
+        &Vector3::new(3.0, 0.5, 0.0),
+    );
+    assert!((d - 0.5).abs() < 1e-12);
+    // Closest at end points.
+    let d = segment_distance(
+        &z(),
+        &Vector3::new(1.0, 0.0, 0.0),
+        &Vector3::new(2.0, 1.0, 0.0),
+        &Vector3::new(3.0, 1.0, 0.0),
+    );
+    assert!((d - 2f64.sqrt()).abs() < 1e-12);
+    let half = Vector3::repeat(0.5);
+    assert!(segment_hits_box(
+        &Vector3::new(-2.0, 0.0, 0.0),
+        &Vector3::new(2.0, 0.1, 0.0),
+        &half
+    ));
+    assert!(!segment_hits_box(
+        &Vector3::new(-2.0, 0.6, 0.0),
+        &Vector3::new(2.0, 0.6, 0.0),
+        &half
+    ));
+    assert!(!segment_hits_box(
+        &Vector3::new(1.0, 1.0, 1.0),
+        &Vector3::new(0.5, 0.5, 0.5),
+        &half
+    ));
+}
