@@ -5,6 +5,8 @@
 //!
 //! - [`core`]: the solver core (pure Rust + nalgebra + clarabel; no GPU or UI).
 //! - [`cli`]: the `cdpr` command line, a thin layer over the core.
+//! - [`ui`] and [`app`] (feature `gui`): the interactive viewer — egui panels, gizmo, undo, scene
+//!   files, and the winit window that hosts them.
 //!
 //! Conventions: SI units; cable `i` goes from the frame exit point `u_i` (world) to the platform
 //! point `s_i` (platform frame), `l_i = R s_i + o − u_i`; `J_inv` rows `[l̂_iᵀ, (R s_i × l̂_i)ᵀ]`;
@@ -15,3 +17,7 @@ pub mod cli;
 pub mod core;
 #[cfg(feature = "gui")]
 pub mod render;
+#[cfg(feature = "gui")]
+pub mod ui;
+#[cfg(feature = "gui")]
+pub mod app;

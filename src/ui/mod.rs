@@ -1,0 +1,97 @@
+//! The interactive viewer's user interface (egui): state, panels, gizmo, undo, scene files.
+//!
+//! [`viewer_ui`] draws one frame into any `egui::Ui`: keyboard shortcuts, the side panel
+//! ([`panels`]), the 3D view ([`view3d`]) and the help window, then records the pose in the undo
+//! [`history`]. It edits only [`ViewerState`]; the state calls the solver core once per change
+//! ([`ViewerState::solve`]) and holds the render [`crate::render::Scene`]. The window
+//! ([`crate::app`]) and the kittest tests are two hosts of this same function: each renders the
+//! scene into the texture the 3D view shows. The drag math is pure and tested ([`gizmo`]).
+
+pub mod gizmo;
+pub mod history;
+pub mod panels;
+pub mod scene_file;
+pub mod state;
+pub mod view3d;
+
+pub use scene_file::{load_scene, save_scene, SceneFile};
+pub use state::{Inputs, PoseInput, Verdict, ViewerState};
+
+use egui::{Key, Modifiers, Ui};
+
+use crate::render::ViewPreset;
+
+/// Width of the side panel, points.
+pub const PANEL_WIDTH: f32 = 370.0;
+
+/// One frame of the viewer in `ui`.
+pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
+    shortcuts(ui.ctx(), s);
+    s.solve();
+    egui::Panel::left("cdpr_panel")
+        .resizable(true)
+        .default_size(PANEL_WIDTH)
+        .show(ui, |ui| panels::side_panel_ui(ui, s));
+    egui::CentralPanel::no_frame().show(ui, |ui| view3d::view3d_ui(ui, s));
+    panels::help_window(ui.ctx(), &mut s.view.show_help);
+    let settled = !ui.input(|i| i.pointer.any_down());
+    s.history.observe(&s.inputs.pose, settled);
+}
+
+fn aspect(s: &ViewerState) -> f32 {
+    s.view
+        .viewport
+        .map_or(16.0 / 9.0, |r| r.width().max(1.0) / r.height().max(1.0))
+}
+
+/// The keyboard shortcuts (ignored while a text field has the keyboard).
+pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
+    if ctx.egui_wants_keyboard_input() {
+        return;
+    }
+    let pressed = |m: Modifiers, k: Key| ctx.input_mut(|i| i.consume_key(m, k));
+    if pressed(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z) || pressed(Modifiers::COMMAND, Key::Y)
+    {
+        s.redo();
+    }
+    if pressed(Modifiers::COMMAND, Key::Z) {
+        s.undo();
+    }
+    if pressed(Modifiers::COMMAND, Key::S) {
+        panels::save_action(s);
+    }
+    if pressed(Modifiers::COMMAND, Key::O) {
+        panels::load_action(s);
+    }
+    if pressed(Modifiers::NONE, Key::H) {
+        s.reset_home();
+    }
+    if pressed(Modifiers::NONE, Key::F) {
+        let a = aspect(s);
+        s.fit_camera(a);
+    }
+    for (key, preset) in [
+        (Key::Num1, ViewPreset::Iso),
+        (Key::Num2, ViewPreset::Front),
+        (Key::Num3, ViewPreset::Top),
+        (Key::Num4, ViewPreset::Side),
+    ] {
+        if pressed(Modifiers::NONE, key) {
+            let a = aspect(s);
+            s.set_preset(preset, a);
+        }
+    }
+    if pressed(Modifiers::NONE, Key::F1)
+        || pressed(Modifiers::SHIFT, Key::Questionmark)
+        || pressed(Modifiers::NONE, Key::Questionmark)
+    {
+        s.view.show_help = !s.view.show_help;
+    }
+    if pressed(Modifiers::NONE, Key::F3) {
+        s.view.show_debug = !s.view.show_debug;
+    }
+    if pressed(Modifiers::NONE, Key::Escape) {
+        s.view.drag = None;
+        s.view.show_help = false;
+    }
+}

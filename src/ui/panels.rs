@@ -1,0 +1,523 @@
+//! The side panel: one `*_ui` function per section, each editing [`ViewerState::inputs`] (or the
+//! robot and scene files) and showing what [`ViewerState::solved`] holds.
+//!
+//! Sections: status (the verdict, in green or red), robot (built-ins, a TOML path), scene file
+//! (save / load), pose (sliders for x, y, z, roll, pitch, yaw; home, undo, redo), load (payload,
+//! gravity, force, moment), tensions (method, limits), results (table of length, speed, tension
+//! and margin per cable, condition number, a bar chart against the limits), grasp (mass, μ, γ,
+//! squeeze; contact forces, least squeeze, holds or slips). Widgets carry their labels as
+//! accessibility names, which is how the kittest tests find them.
+
+use egui::{Color32, RichText, Ui};
+use egui_plot::{Bar, BarChart, HLine, Plot};
+
+use crate::core::grasp::GraspMethod;
+use crate::core::model_file::BUILTIN_ROBOTS;
+use crate::core::tension::TensionMethod;
+use crate::render::ColorMap;
+
+use super::scene_file::{load_scene, save_scene};
+use super::state::{Verdict, ViewerState};
+
+/// Green of a good status.
+pub const OK: Color32 = Color32::from_rgb(96, 200, 120);
+/// Red of a bad status.
+pub const BAD: Color32 = Color32::from_rgb(255, 110, 90);
+/// Amber of a warning.
+pub const WARN: Color32 = Color32::from_rgb(240, 180, 60);
+
+/// The colour of a verdict.
+pub fn verdict_color(v: &Verdict) -> Color32 {
+    match v {
+        Verdict::Feasible => OK,
+        Verdict::OutsideLimits(_) | Verdict::OutsideFrame(_) => WARN,
+        _ => BAD,
+    }
+}
+
+/// The whole side panel, in a scroll area.
+pub fn side_panel_ui(ui: &mut Ui, s: &mut ViewerState) {
+    status_ui(ui, s);
+    ui.separator();
+    egui::ScrollArea::vertical()
+        .auto_shrink([false, false])
+        .show(ui, |ui| {
+            egui::CollapsingHeader::new("Robot")
+                .default_open(true)
+                .show(ui, |ui| robot_ui(ui, s));
+            egui::CollapsingHeader::new("Pose")
+                .default_open(true)
+                .show(ui, |ui| pose_ui(ui, s));
+            egui::CollapsingHeader::new("Load")
+                .default_open(true)
+                .show(ui, |ui| wrench_ui(ui, s));
+            egui::CollapsingHeader::new("Tensions")
+                .default_open(true)
+                .show(ui, |ui| {
+                    method_ui(ui, s);
+                    tension_plot_ui(ui, s);
+                    results_ui(ui, s);
+                });
+            egui::CollapsingHeader::new("Grasp")
+                .default_open(false)
+                .show(ui, |ui| grasp_ui(ui, s));
+            egui::CollapsingHeader::new("Scene file")
+                .default_open(false)
+                .show(ui, |ui| scene_file_ui(ui, s));
+        });
+}
+
+/// The status: verdict, condition number, message.
+pub fn status_ui(ui: &mut Ui, s: &ViewerState) {
+    let v = &s.solved.verdict;
+    ui.horizontal_wrapped(|ui| {
+        ui.label(
+            RichText::new(if v.is_ok() {
+                "FEASIBLE"
+            } else {
+                "NOT FEASIBLE"
+            })
+            .strong()
+            .color(verdict_color(v)),
+        );
+        if let Some(c) = s.solved.condition_number {
+            let text = if c.is_finite() {
+                format!("cond(J_inv) {c:.1}")
+            } else {
+                "cond(J_inv) ∞".into()
+            };
+            ui.label(RichText::new(text).monospace());
+        }
+    });
+    ui.label(RichText::new(v.text()).color(verdict_color(v)));
+    if s.solved.scene_stale {
+        ui.label(RichText::new("the 3D view shows the last pose that could be drawn").color(BAD));
+    }
+    if let Some(m) = &s.view.message {
+        ui.label(RichText::new(&m.text).color(if m.is_error {
+            BAD
+        } else {
+            ui.visuals().weak_text_color()
+        }));
+    }
+}
+
+/// Robot choice: built-ins and a TOML path.
+pub fn robot_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let mut chosen: Option<String> = None;
+    ui.horizontal(|ui| {
+        ui.label("built-in");
+        egui::ComboBox::from_id_salt("robot")
+            .selected_text(s.robot_file.name.clone())
+            .show_ui(ui, |ui| {
+                for (name, _) in BUILTIN_ROBOTS {
+                    if ui
+                        .selectable_label(s.robot_file.name == *name, *name)
+                        .clicked()
+                    {
+                        chosen = Some((*name).to_owned());
+                    }
+                }
+            });
+    });
+    ui.horizontal(|ui| {
+        let field = ui.add(
+            egui::TextEdit::singleline(&mut s.view.robot_path)
+                .hint_text("robot.toml")
+                .desired_width(170.0),
+        );
+        let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if ui.button("Open").clicked() || enter {
+            chosen = Some(s.view.robot_path.clone());
+        }
+    });
+    if let Some(src) = chosen {
+        let _ = s.open_robot(&src);
+    }
+    let r = &s.robot_file;
+    ui.label(
+        RichText::new(format!(
+            "{} cables, platform {:.1} kg{}",
+            r.n_cables(),
+            r.platform.mass,
+            if r.gripper.is_some() { ", gripper" } else { "" }
+        ))
+        .weak(),
+    );
+}
+
+/// Scene file: path, save, load.
+pub fn scene_file_ui(ui: &mut Ui, s: &mut ViewerState) {
+    ui.add(egui::TextEdit::singleline(&mut s.view.scene_path).desired_width(230.0));
+    ui.horizontal(|ui| {
+        if ui.button("Save scene").on_hover_text("Ctrl+S").clicked() {
+            save_action(s);
+        }
+        if ui.button("Load scene").on_hover_text("Ctrl+O").clicked() {
+            load_action(s);
+        }
+    });
+}
+
+/// Saves the scene to the path in the field and says how it went.
+pub fn save_action(s: &mut ViewerState) {
+    let path = std::path::PathBuf::from(s.view.scene_path.trim());
+    match save_scene(s, &path) {
+        Ok(()) => s.say(format!("saved {}", path.display()), false),
+        Err(e) => s.say(e, true),
+    }
+}
+
+/// Loads the scene from the path in the field; on failure the scene stays and the error shows.
+pub fn load_action(s: &mut ViewerState) {
+    let path = std::path::PathBuf::from(s.view.scene_path.trim());
+    match load_scene(s, &path) {
+        Ok(()) => s.say(format!("loaded {}", path.display()), false),
+        Err(e) => s.say(e, true),
+    }
+}
+
+/// Pose sliders and the home / undo / redo buttons.
+pub fn pose_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let (lo, hi) = s.robot_file.frame_bounds();
+    let p = &mut s.inputs.pose;
+    for (k, name) in ["x (m)", "y (m)", "z (m)"].iter().enumerate() {
+        ui.add(
+            egui::Slider::new(&mut p.position[k], lo[k]..=hi[k])
+                .text(*name)
+                .max_decimals(3)
+                .clamping(egui::SliderClamping::Never),
+        );
+    }
+    for (k, name) in ["roll (°)", "pitch (°)", "yaw (°)"].iter().enumerate() {
+        ui.add(
+            egui::Slider::new(&mut p.rpy_deg[k], -90.0..=90.0)
+                .text(*name)
+                .max_decimals(2)
+                .clamping(egui::SliderClamping::Never),
+        );
+    }
+    ui.horizontal(|ui| {
+        if ui.button("Home").on_hover_text("H").clicked() {
+            s.reset_home();
+        }
+        let undo = s.history.undo_len() > 0;
+        if ui
+            .add_enabled(undo, egui::Button::new("Undo"))
+            .on_hover_text("Ctrl+Z")
+            .clicked()
+        {
+            s.undo();
+        }
+        if ui
+            .add_enabled(s.history.redo_len() > 0, egui::Button::new("Redo"))
+            .on_hover_text("Ctrl+Y / Ctrl+Shift+Z")
+            .clicked()
+        {
+            s.redo();
+        }
+    });
+}
+
+fn drag3(ui: &mut Ui, label: &str, v: &mut [f64; 3], speed: f64, unit: &str) {
+    ui.horizontal(|ui| {
+        ui.label(label);
+        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+            let r = ui.add(
+                egui::DragValue::new(&mut v[k])
+                    .speed(speed)
+                    .max_decimals(3)
+                    .prefix(format!("{axis} ")),
+            );
+            r.widget_info(|| egui::WidgetInfo {
+                label: Some(format!("{label} {axis} ({unit})")),
+                ..egui::WidgetInfo::drag_value(true, v[k])
+            });
+        }
+    });
+}
+
+/// Payload, gravity, extra force and moment.
+pub fn wrench_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let w = &mut s.inputs.wrench;
+    ui.add(
+        egui::Slider::new(&mut w.payload_mass, 0.0..=500.0)
+            .text("payload (kg)")
+            .clamping(egui::SliderClamping::Never)
+            .max_decimals(2),
+    );
+    if w.payload_mass < 0.0 {
+        w.payload_mass = 0.0;
+    }
+    ui.checkbox(&mut w.gravity, "gravity");
+    drag3(ui, "force", &mut w.force, 5.0, "N");
+    drag3(ui, "moment", &mut w.moment, 0.5, "N·m");
+    let f = s.solved.wrench;
+    ui.label(
+        RichText::new(format!(
+            "total F = ({:.0}, {:.0}, {:.0}) N",
+            f.force.x, f.force.y, f.force.z
+        ))
+        .weak(),
+    );
+}
+
+/// Tension method and limits.
+pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
+    ui.horizontal(|ui| {
+        ui.label("method");
+        egui::ComboBox::from_id_salt("method")
+            .selected_text(s.inputs.method.name())
+            .show_ui(ui, |ui| {
+                for m in TensionMethod::ALL {
+                    ui.selectable_value(&mut s.inputs.method, *m, m.name())
+                        .on_hover_text(m.description());
+                }
+            });
+    });
+    let l = &mut s.inputs.limits;
+    ui.checkbox(&mut l.override_model, "same limits for every cable");
+    ui.add_enabled_ui(l.override_model, |ui| {
+        ui.horizontal(|ui| {
+            ui.label("min");
+            let r = ui.add(
+                egui::DragValue::new(&mut l.min)
+                    .speed(1.0)
+                    .range(0.0..=1e6)
+                    .suffix(" N"),
+            );
+            r.widget_info(|| egui::WidgetInfo {
+                label: Some("t_min (N)".into()),
+                ..egui::WidgetInfo::drag_value(true, l.min)
+            });
+            ui.label("max");
+            let r = ui.add(
+                egui::DragValue::new(&mut l.max)
+                    .speed(5.0)
+                    .range(0.0..=1e7)
+                    .suffix(" N"),
+            );
+            r.widget_info(|| egui::WidgetInfo {
+                label: Some("t_max (N)".into()),
+                ..egui::WidgetInfo::drag_value(true, l.max)
+            });
+        });
+    });
+}
+
+/// The bar chart of tensions against their limits.
+pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
+    let (Some(sol), Some(scene)) = (&s.solved.solution, &s.solved.scene) else {
+        return;
+    };
+    if s.solved.scene_stale {
+        return;
+    }
+    let map: ColorMap = scene.color_map;
+    let robot = &s.robot;
+    let bars: Vec<Bar> = sol
+        .tensions
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let t = if t.is_finite() { *t } else { 0.0 };
+            let outside = !robot.cables[i].limits.contains(t, 1e-7);
+            let c = map.color(t as f32);
+            let fill = if outside {
+                Color32::from_rgb(255, 0, 200)
+            } else {
+                Color32::from_rgb(c[0], c[1], c[2])
+            };
+            Bar::new((i + 1) as f64, t)
+                .width(0.7)
+                .fill(fill)
+                .name(format!("cable {}", i + 1))
+        })
+        .collect();
+    let tmin = robot
+        .cables
+        .iter()
+        .map(|c| c.limits.min)
+        .fold(f64::INFINITY, f64::min);
+    let tmax = robot
+        .cables
+        .iter()
+        .map(|c| c.limits.max)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let top = sol
+        .tensions
+        .iter()
+        .copied()
+        .filter(|t| t.is_finite())
+        .fold(0.0, f64::max);
+    let mut plot = Plot::new("tension_plot")
+        .height(130.0)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+        .show_x(false)
+        .include_y(0.0)
+        .include_y(top * 1.1);
+    if tmax.is_finite() {
+        plot = plot.include_y(tmax);
+    }
+    plot.show(ui, |p| {
+        p.bar_chart(BarChart::new("tension (N)", bars));
+        p.hline(HLine::new("t_min", tmin).color(Color32::from_rgb(120, 170, 255)));
+        if tmax.is_finite() {
+            p.hline(HLine::new("t_max", tmax).color(BAD));
+        }
+    });
+}
+
+/// The results table: length, speed, tension and margin per cable; and the twist for the speeds.
+pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let (Some(cables), Some(sol)) = (&s.solved.cables, &s.solved.solution) else {
+        ui.label(RichText::new("no results at this pose").color(BAD));
+        return;
+    };
+    egui::Grid::new("results")
+        .striped(true)
+        .num_columns(5)
+        .spacing([10.0, 2.0])
+        .show(ui, |ui| {
+            for h in ["cable", "length m", "speed m/s", "tension N", "margin N"] {
+                ui.label(RichText::new(h).strong());
+            }
+            ui.end_row();
+            for i in 0..cables.lengths.len() {
+                let t = sol.tensions.get(i).copied().unwrap_or(f64::NAN);
+                let limits = s.robot.cables[i].limits;
+                let margin = limits.margin(t);
+                let col = if margin < -1e-7 || !t.is_finite() {
+                    BAD
+                } else {
+                    ui.visuals().text_color()
+                };
+                ui.label(format!("{}", i + 1));
+                ui.label(RichText::new(format!("{:.4}", cables.lengths[i])).monospace());
+                ui.label(
+                    RichText::new(format!(
+                        "{:+.4}",
+                        s.solved.speeds.get(i).copied().unwrap_or(0.0)
+                    ))
+                    .monospace(),
+                );
+                ui.label(RichText::new(format!("{t:.1}")).monospace().color(col));
+                ui.label(RichText::new(format!("{margin:.1}")).monospace().color(col));
+                ui.end_row();
+            }
+        });
+    ui.label(
+        RichText::new(format!(
+            "residual |J_invᵀτ − w| = {:.2e}   solve {:.2} ms",
+            sol.residual, s.solved.solve_ms
+        ))
+        .weak(),
+    );
+    egui::CollapsingHeader::new("twist for the speeds")
+        .default_open(false)
+        .show(ui, |ui| {
+            drag3(ui, "v", &mut s.inputs.twist.linear, 0.01, "m/s");
+            drag3(ui, "ω", &mut s.inputs.twist.angular, 0.01, "rad/s");
+        });
+}
+
+/// Grasp inputs and results.
+pub fn grasp_ui(ui: &mut Ui, s: &mut ViewerState) {
+    if s.robot_file.gripper.is_none() {
+        ui.label(RichText::new("this robot has no gripper").weak());
+        return;
+    }
+    let g = &mut s.inputs.grasp;
+    ui.checkbox(&mut g.enabled, "solve the grasp");
+    ui.add(egui::Slider::new(&mut g.object_mass, 0.0..=20.0).text("object (kg)"));
+    ui.add(egui::Slider::new(&mut g.mu, 0.0..=1.5).text("μ"));
+    ui.add(egui::Slider::new(&mut g.gamma, 0.0..=0.1).text("γ (m)"));
+    ui.add(egui::Slider::new(&mut g.squeeze, 0.0..=500.0).text("squeeze (N)"));
+    ui.horizontal(|ui| {
+        ui.label("method");
+        egui::ComboBox::from_id_salt("grasp_method")
+            .selected_text(g.method.name())
+            .show_ui(ui, |ui| {
+                for m in GraspMethod::ALL {
+                    ui.selectable_value(&mut g.method, *m, m.name());
+                }
+            });
+    });
+    match &s.solved.grasp {
+        None => {}
+        Some(Err(e)) => {
+            ui.label(RichText::new(e).color(BAD));
+        }
+        Some(Ok(sol)) => {
+            let (word, col) = if sol.holds {
+                ("HOLDS", OK)
+            } else {
+                ("SLIPS", BAD)
+            };
+            ui.label(RichText::new(word).strong().color(col));
+            ui.label(match sol.min_squeeze {
+                Some(m) => format!("least squeeze {m:.1} N per finger"),
+                None => "no squeeze holds the object (friction too low)".into(),
+            });
+            ui.label(RichText::new(sol.status.to_string()).weak());
+            egui::Grid::new("contacts").striped(true).show(ui, |ui| {
+                for h in ["contact", "f1", "f2", "f3 (normal)", "f4 N·m"] {
+                    ui.label(RichText::new(h).strong());
+                }
+                ui.end_row();
+                for (i, f) in sol.contact_forces.iter().enumerate() {
+                    ui.label(format!("{}", i + 1));
+                    for v in f {
+                        ui.label(RichText::new(format!("{v:.2}")).monospace());
+                    }
+                    ui.end_row();
+                }
+            });
+        }
+    }
+}
+
+/// The help window's text: shortcuts and mouse.
+pub const HELP: &[(&str, &str)] = &[
+    (
+        "left-drag platform / arrows",
+        "move the platform (view plane / one axis)",
+    ),
+    (
+        "left-drag rings",
+        "rotate about the platform's x, y, z axes",
+    ),
+    ("left-drag empty space", "orbit"),
+    ("right- or middle-drag", "pan"),
+    ("wheel", "zoom towards the cursor"),
+    ("F", "fit the robot in view"),
+    ("1 2 3 4", "iso, front, top, side view"),
+    ("H", "platform to home"),
+    ("Ctrl+Z", "undo a pose edit"),
+    ("Ctrl+Y, Ctrl+Shift+Z", "redo"),
+    ("Ctrl+S / Ctrl+O", "save / load the scene file"),
+    ("F1 or ?", "this help"),
+    ("F3", "frame-time overlay"),
+];
+
+/// The help window.
+pub fn help_window(ctx: &egui::Context, open: &mut bool) {
+    egui::Window::new("Help")
+        .open(open)
+        .order(egui::Order::Tooltip)
+        .resizable(false)
+        .collapsible(false)
+        .default_pos([340.0, 60.0])
+        .show(ctx, |ui| {
+            egui::Grid::new("help").striped(true).show(ui, |ui| {
+                for (k, v) in HELP {
+                    ui.label(RichText::new(*k).monospace().strong());
+                    ui.label(*v);
+                    ui.end_row();
+                }
+            });
+        });
+}

@@ -1,0 +1,285 @@
+//! Scene files: the robot, pose, load, method, limits, twist, grasp and camera as TOML.
+//!
+//! [`SceneFile`] is the serde form (`version = 1`; unknown keys are errors, so typos do not pass
+//! silently). [`SceneFile::from_state`] captures a [`ViewerState`]; [`save_scene`] writes it to a
+//! temporary file beside the destination and renames it over, so a reader never sees half a file.
+//! [`load_scene`] parses, checks every number is finite and in range, and loads the robot (a
+//! built-in name, or a path, tried as written and then relative to the scene file) *before*
+//! touching the state: any error is returned with the file name and the current scene stays.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use crate::core::model_file::load_robot;
+use crate::core::tension::TensionMethod;
+use crate::render::Camera;
+
+use super::state::{
+    GraspInput, Inputs, LimitsInput, PoseInput, TwistInput, ViewerState, WrenchInput,
+};
+
+/// The version written and understood.
+pub const SCENE_VERSION: u32 = 1;
+
+/// The camera as stored.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraFile {
+    /// Point looked at, m.
+    pub target: [f32; 3],
+    /// Degrees.
+    pub azimuth_deg: f32,
+    /// Degrees.
+    pub elevation_deg: f32,
+    /// m.
+    pub distance: f32,
+    /// Degrees.
+    pub fov_y_deg: f32,
+}
+
+/// A scene file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// Format version, 1.
+    pub version: u32,
+    /// Built-in robot name or a path to a robot TOML file.
+    pub robot: String,
+    /// Tension method name.
+    pub method: TensionMethod,
+    /// The pose.
+    pub pose: PoseInput,
+    /// The load.
+    pub wrench: WrenchInput,
+    /// The limits.
+    pub limits: LimitsInput,
+    /// The twist for cable speeds.
+    pub twist: TwistInput,
+    /// The grasp.
+    pub grasp: GraspInput,
+    /// The camera.
+    pub camera: CameraFile,
+}
+
+impl SceneFile {
+    /// The scene of `state`.
+    pub fn from_state(state: &ViewerState) -> Self {
+        let c = &state.camera;
+        let i = &state.inputs;
+        Self {
+            version: SCENE_VERSION,
+            robot: state.robot_source.clone(),
+            method: i.method,
+            pose: i.pose,
+            wrench: i.wrench,
+            limits: i.limits,
+            twist: i.twist,
+            grasp: i.grasp,
+            camera: CameraFile {
+                target: c.target.to_array(),
+                azimuth_deg: c.azimuth_deg,
+                elevation_deg: c.elevation_deg,
+                distance: c.distance,
+                fov_y_deg: c.fov_y_deg,
+            },
+        }
+    }
+
+    /// The TOML text.
+    pub fn to_toml(&self) -> Result<String, String> {
+        toml::to_string_pretty(self).map_err(|e| format!("cannot write the scene as TOML: {e}"))
+    }
+
+    /// Parses TOML text and checks its numbers.
+    pub fn from_toml(text: &str) -> Result<Self, String> {
+        let file: SceneFile = toml::from_str(text).map_err(|e| e.to_string())?;
+        file.check()?;
+        Ok(file)
+    }
+
+    /// An error naming the first bad value.
+    pub fn check(&self) -> Result<(), String> {
+        if self.version != SCENE_VERSION {
+            return Err(format!(
+                "version {} is not supported (this viewer reads version {SCENE_VERSION})",
+                self.version
+            ));
+        }
+        let finite = |what: &str, v: &[f64]| {
+            if v.iter().all(|x| x.is_finite()) {
+                Ok(())
+            } else {
+                Err(format!("{what} must be finite numbers, got {v:?}"))
+            }
+        };
+        finite("pose.position", &self.pose.position)?;
+        finite("pose.rpy_deg", &self.pose.rpy_deg)?;
+        finite("wrench.force", &self.wrench.force)?;
+        finite("wrench.moment", &self.wrench.moment)?;
+        finite("twist.linear", &self.twist.linear)?;
+        finite("twist.angular", &self.twist.angular)?;
+        let g = &self.grasp;
+        finite("grasp", &[g.object_mass, g.mu, g.gamma, g.squeeze])?;
+        if self.wrench.payload_mass.is_nan() || self.wrench.payload_mass < 0.0 {
+            return Err(format!(
+                "wrench.payload_mass must be ≥ 0 kg, got {}",
+                self.wrench.payload_mass
+            ));
+        }
+        let l = &self.limits;
+        if !(l.min.is_finite() && l.min >= 0.0 && !l.max.is_nan() && l.max > l.min) {
+            return Err(format!(
+                "limits must satisfy 0 ≤ min < max, got min {} max {}",
+                l.min, l.max
+            ));
+        }
+        let c = &self.camera;
+        let cam = [c.azimuth_deg, c.elevation_deg, c.distance, c.fov_y_deg];
+        if !(c.target.iter().chain(&cam).all(|x| x.is_finite()) && c.distance > 0.0) {
+            return Err("camera values must be finite and the distance > 0".into());
+        }
+        Ok(())
+    }
+
+    /// The camera.
+    pub fn camera(&self) -> Camera {
+        let c = &self.camera;
+        Camera {
+            target: Vec3::from_array(c.target),
+            azimuth_deg: c.azimuth_deg,
+            elevation_deg: c
+                .elevation_deg
+                .clamp(-Camera::MAX_ELEVATION_DEG, Camera::MAX_ELEVATION_DEG),
+            distance: c.distance,
+            fov_y_deg: c.fov_y_deg.clamp(5.0, 120.0),
+        }
+    }
+}
+
+/// Writes `text` to `path` atomically: a temporary file in the same directory, then a rename.
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| format!("cannot write {}: not a file name", path.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let fail = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+    std::fs::write(&tmp, text).map_err(fail)?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        fail(e)
+    })
+}
+
+/// Saves the scene of `state` to `path` (atomically).
+pub fn save_scene(state: &ViewerState, path: &Path) -> Result<(), String> {
+    write_atomic(path, &SceneFile::from_state(state).to_toml()?)
+}
+
+/// Loads the scene at `path` into `state`. On any error `state` is unchanged and the error says
+/// which file and what is wrong.
+pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read scene {}: {e}", path.display()))?;
+    let file = SceneFile::from_toml(&text).map_err(|e| format!("scene {}: {e}", path.display()))?;
+    let robot = match load_robot(&file.robot) {
+        Ok(r) => r,
+        Err(first) => {
+            let beside = path.parent().map(|d| d.join(&file.robot));
+            match beside.as_deref().map(|p| load_robot(&p.to_string_lossy())) {
+                Some(Ok(r)) => r,
+                _ => {
+                    return Err(format!(
+                        "scene {}: robot '{}': {first}",
+                        path.display(),
+                        file.robot
+                    ))
+                }
+            }
+        }
+    };
+    state.set_robot(robot, &file.robot);
+    state.inputs = Inputs {
+        pose: file.pose,
+        wrench: file.wrench,
+        method: file.method,
+        limits: file.limits,
+        twist: file.twist,
+        grasp: file.grasp,
+    };
+    state.history.reset(file.pose);
+    state.camera = file.camera();
+    state.view.fit_pending = false;
+    state.solve();
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_keeps_everything() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("a.toml");
+        let mut s = ViewerState::seed();
+        s.inputs.pose.position = [0.3, -0.2, 1.1];
+        s.inputs.pose.rpy_deg = [5.0, -3.0, 12.0];
+        s.inputs.wrench.force = [10.0, 0.0, -5.0];
+        s.inputs.method = TensionMethod::Barycentric;
+        s.inputs.limits.override_model = true;
+        s.inputs.limits.max = 2500.0;
+        s.camera.azimuth_deg = 33.0;
+        save_scene(&s, &path).expect("save");
+        let mut t = ViewerState::load("seed6").expect("seed6");
+        load_scene(&mut t, &path).expect("load");
+        assert_eq!(t.robot_file.name, s.robot_file.name);
+        assert_eq!(t.inputs, s.inputs);
+        assert_eq!(t.camera, s.camera);
+        assert_eq!(SceneFile::from_state(&t), SceneFile::from_state(&s));
+        // No temporary file is left behind.
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name())
+            .collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+    }
+
+    #[test]
+    fn bad_files_keep_the_scene_and_say_why() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let mut s = ViewerState::seed();
+        s.inputs.pose.position = [0.1, 0.1, 1.0];
+        let before = s.inputs.clone();
+        let good = SceneFile::from_state(&s).to_toml().expect("toml");
+        let cases = [
+            ("garbage.toml", "this is [not toml".to_owned()),
+            ("nan.toml", good.replace("distance = ", "distance = nan #")),
+            (
+                "robot.toml",
+                good.replace("robot = \"seed8\"", "robot = \"no-such-robot\""),
+            ),
+            ("version.toml", good.replace("version = 1", "version = 7")),
+            ("extra.toml", format!("{good}\nbogus = 1\n")),
+        ];
+        for (name, text) in cases {
+            let path = dir.path().join(name);
+            std::fs::write(&path, text).expect("write");
+            let err = load_scene(&mut s, &path).expect_err(name);
+            assert!(err.contains(name), "{err}");
+            assert_eq!(s.inputs, before, "{name}");
+            assert_eq!(s.robot_file.name, "seed8");
+        }
+        let err = load_scene(&mut s, &dir.path().join("missing.toml")).expect_err("missing");
+        assert!(err.contains("cannot read"), "{err}");
+    }
+}

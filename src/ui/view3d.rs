@@ -1,0 +1,362 @@
+//! The 3D view: pointer input (camera navigation and the pose gizmo), then the picture with its
+//! legend, the gizmo, the grasp's contact-force arrows, the status banner and the debug overlay.
+//!
+//! The view does not render 3D itself: it records its rectangle in [`ViewState::viewport`] and
+//! paints [`ViewState::texture`], which the host (the window, or a test) fills with
+//! [`crate::render::Renderer`] output at that size from the same camera and scene, after this pass
+//! and before egui paints. Input is handled first and the state solved right after, so the legend,
+//! the gizmo and the texture all show this frame's pose.
+//!
+//! [`ViewState::viewport`]: super::state::ViewState::viewport
+//! [`ViewState::texture`]: super::state::ViewState::texture
+
+use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Ui};
+use glam::{Vec2, Vec3};
+use nalgebra::Vector3;
+
+use crate::core::grasp::contacts;
+use crate::render::overlay::overlay_ui;
+use crate::render::scene::BoxKind;
+use crate::render::Camera;
+
+use super::gizmo::{self, Drag, Gizmo, Handle, Ray, WORLD_AXES};
+use super::panels::{verdict_color, BAD};
+use super::state::{PoseInput, ViewerState};
+
+/// Background where there is no picture yet.
+const EMPTY: Color32 = Color32::from_rgb(38, 42, 50);
+/// Axis colours x, y, z.
+pub const AXIS_COLORS: [Color32; 3] = [
+    Color32::from_rgb(235, 70, 70),
+    Color32::from_rgb(80, 200, 90),
+    Color32::from_rgb(80, 130, 255),
+];
+/// Colour of the handle under the cursor or being dragged.
+const ACTIVE: Color32 = Color32::from_rgb(255, 220, 60);
+
+fn gv(p: Pos2, rect: Rect) -> Vec2 {
+    Vec2::new(p.x - rect.min.x, p.y - rect.min.y)
+}
+
+/// The 3D view filling `ui`.
+pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let rect = ui.max_rect();
+    s.view.viewport = Some(rect);
+    let size = Vec2::new(rect.width().max(1.0), rect.height().max(1.0));
+    if s.view.fit_pending {
+        s.fit_camera(size.x / size.y);
+        s.view.fit_pending = false;
+    }
+    let response = ui.allocate_rect(rect, Sense::click_and_drag());
+    handle_input(ui, s, &response, rect, size);
+    if s.solve() {
+        ui.ctx().request_repaint();
+    }
+
+    let painter = ui.painter_at(rect);
+    match s.view.texture {
+        Some(tex) => {
+            painter.image(
+                tex,
+                rect,
+                Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
+                Color32::WHITE,
+            );
+        }
+        None => {
+            painter.rect_filled(rect, 0.0, EMPTY);
+        }
+    }
+    if let Some(scene) = &s.solved.scene {
+        overlay_ui(ui.ctx(), scene, &s.camera, rect);
+    }
+    grasp_arrows(&painter, s, rect, size);
+    paint_gizmo(&painter, s, rect, size);
+    banner(&painter, s, rect);
+    if s.view.show_debug {
+        debug_overlay(&painter, s, rect);
+    }
+    let hint = match (s.view.drag, s.view.hovered) {
+        (Some(d), _) => Some(d.handle.describe()),
+        (None, Some(h)) => Some(h.describe()),
+        _ => None,
+    };
+    if let Some(h) = hint {
+        response.on_hover_text_at_pointer(h);
+    }
+}
+
+fn platform_box(s: &ViewerState) -> Option<(Vec3, glam::Quat, Vec3)> {
+    let scene = s.solved.scene.as_ref()?;
+    if s.solved.scene_stale {
+        return None;
+    }
+    scene
+        .boxes
+        .iter()
+        .find(|b| b.kind == BoxKind::Platform)
+        .map(|b| (b.center, b.rotation, 0.5 * b.size))
+}
+
+fn current_gizmo(s: &ViewerState, size: Vec2) -> Option<(Gizmo, gizmo::GizmoPose)> {
+    let gp = s.inputs.pose.to_gizmo()?;
+    Some((Gizmo::new(gp.position, gp.rotation, &s.camera, size), gp))
+}
+
+fn handle_input(ui: &Ui, s: &mut ViewerState, r: &egui::Response, rect: Rect, size: Vec2) {
+    let pointer = ui.input(|i| i.pointer.latest_pos());
+    let gizmo = current_gizmo(s, size);
+    // Hover.
+    s.view.hovered = match (s.view.drag, r.hover_pos(), gizmo) {
+        (None, Some(p), Some((g, _))) => g.pick(&s.camera, size, gv(p, rect)),
+        _ => None,
+    };
+    if r.drag_started_by(egui::PointerButton::Primary) {
+        let origin = ui.input(|i| i.pointer.press_origin()).or(pointer);
+        s.view.drag = None;
+        if let (Some(p), Some((g, gp))) = (origin, gizmo) {
+            let cursor = gv(p, rect);
+            let ray = Ray::from_camera(&s.camera, cursor, size);
+            let picked = g
+                .pick(&s.camera, size, cursor)
+                .map(|h| (h, gp.position))
+                .or_else(|| {
+                    let (c, q, half) = platform_box(s)?;
+                    gizmo::ray_box(&ray, c, q, half).map(|t| (Handle::Plane, ray.at(t)))
+                });
+            if let Some((handle, anchor)) = picked {
+                s.view.drag = Some(Drag::begin(
+                    handle,
+                    &g,
+                    gp,
+                    ray,
+                    anchor,
+                    s.camera.back(),
+                    s.position_bounds(),
+                ));
+            }
+        }
+    }
+    if r.dragged_by(egui::PointerButton::Primary) {
+        match (s.view.drag, pointer) {
+            (Some(d), Some(p)) => {
+                let ray = Ray::from_camera(&s.camera, gv(p, rect), size);
+                if let Some(new) = d.pose_for(&ray).and_then(|g| PoseInput::from_gizmo(&g)) {
+                    s.inputs.pose = new;
+                }
+            }
+            _ => {
+                let d = r.drag_delta();
+                gizmo::orbit(&mut s.camera, Vec2::new(d.x, d.y));
+            }
+        }
+    }
+    if r.dragged_by(egui::PointerButton::Secondary) || r.dragged_by(egui::PointerButton::Middle) {
+        let d = r.drag_delta();
+        gizmo::pan(&mut s.camera, Vec2::new(d.x, d.y), size);
+    }
+    if r.drag_stopped() || !ui.input(|i| i.pointer.primary_down()) {
+        s.view.drag = None;
+    }
+    if r.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            if let Some(p) = r.hover_pos() {
+                let extent = scene_extent(s);
+                gizmo::zoom(
+                    &mut s.camera,
+                    scroll / 50.0,
+                    gv(p, rect),
+                    size,
+                    0.02 * extent,
+                    20.0 * extent,
+                );
+            }
+        }
+    }
+}
+
+fn scene_extent(s: &ViewerState) -> f32 {
+    let (lo, hi) = s.robot_file.frame_bounds();
+    ((hi - lo).norm() as f32).max(0.1)
+}
+
+fn project(camera: &Camera, p: Vec3, rect: Rect, size: Vec2) -> Option<Pos2> {
+    camera
+        .world_to_screen(p, size)
+        .map(|(q, _)| Pos2::new(rect.min.x + q.x, rect.min.y + q.y))
+}
+
+fn paint_gizmo(painter: &egui::Painter, s: &ViewerState, rect: Rect, size: Vec2) {
+    let Some((g, _)) = current_gizmo(s, size) else {
+        return;
+    };
+    let active = s.view.drag.map(|d| d.handle).or(s.view.hovered);
+    let cam = &s.camera;
+    let Some(c) = project(cam, g.center, rect, size) else {
+        return;
+    };
+    // Rings first (behind the arrows).
+    for (k, axis) in g.platform_axes.iter().enumerate() {
+        let col = if active == Some(Handle::Ring(k)) {
+            ACTIVE
+        } else {
+            AXIS_COLORS[k].gamma_multiply(0.85)
+        };
+        let pts: Vec<Pos2> = gizmo::ring_points(g.center, *axis, g.ring_radius, 64)
+            .into_iter()
+            .filter_map(|p| project(cam, p, rect, size))
+            .collect();
+        let w = if active == Some(Handle::Ring(k)) {
+            3.5
+        } else {
+            2.0
+        };
+        painter.add(egui::Shape::line(pts, Stroke::new(w, col)));
+    }
+    for (k, axis) in WORLD_AXES.iter().enumerate() {
+        let Some(tip) = project(cam, g.center + g.arrow_length * *axis, rect, size) else {
+            continue;
+        };
+        let col = if active == Some(Handle::Axis(k)) {
+            ACTIVE
+        } else {
+            AXIS_COLORS[k]
+        };
+        let w = if active == Some(Handle::Axis(k)) {
+            4.0
+        } else {
+            2.5
+        };
+        painter.line_segment(
+            [c, tip],
+            Stroke::new(w + 1.5, Color32::from_black_alpha(120)),
+        );
+        painter.arrow(c, tip - c, Stroke::new(w, col));
+        painter.text(
+            tip + (tip - c).normalized() * 9.0,
+            Align2::CENTER_CENTER,
+            ["x", "y", "z"][k],
+            FontId::proportional(12.0),
+            col,
+        );
+    }
+    let disc = if active == Some(Handle::Plane) {
+        ACTIVE
+    } else {
+        Color32::from_rgb(240, 240, 240)
+    };
+    painter.circle(
+        c,
+        gizmo::DISC_PX,
+        disc.gamma_multiply(0.8),
+        Stroke::new(1.5, Color32::from_black_alpha(160)),
+    );
+}
+
+fn grasp_arrows(painter: &egui::Painter, s: &ViewerState, rect: Rect, size: Vec2) {
+    let (Some(Ok(sol)), Some(gripper)) = (&s.solved.grasp, s.robot.gripper) else {
+        return;
+    };
+    let Ok(pose) = s.inputs.pose.to_pose() else {
+        return;
+    };
+    let cs = contacts(&gripper);
+    let fmax = sol
+        .contact_forces
+        .iter()
+        .map(|f| Vector3::new(f[0], f[1], f[2]).norm())
+        .fold(0.0, f64::max);
+    if !(fmax.is_finite() && fmax > 1e-9) {
+        return;
+    }
+    let col = if sol.holds {
+        Color32::from_rgb(60, 230, 120)
+    } else {
+        BAD
+    };
+    for (c, f) in cs.iter().zip(&sol.contact_forces) {
+        let p = pose.world_from_platform(&(gripper.tool_offset + c.position));
+        let dir = pose.rotation * (c.rotation * Vector3::new(f[0], f[1], f[2]));
+        let v3 = |v: &Vector3<f64>| Vec3::new(v.x as f32, v.y as f32, v.z as f32);
+        let (Some(a), Some(b)) = (
+            project(&s.camera, v3(&p), rect, size),
+            project(&s.camera, v3(&(p + dir / fmax * 1e-3)), rect, size),
+        ) else {
+            continue;
+        };
+        // Arrow length in pixels proportional to the force, 45 px for the largest.
+        let d = b - a;
+        if d.length() < 1e-6 {
+            continue;
+        }
+        let len = 45.0 * (Vector3::new(f[0], f[1], f[2]).norm() / fmax) as f32;
+        let v = d.normalized() * len;
+        painter.arrow(a - v, v, Stroke::new(2.0, col));
+    }
+}
+
+fn banner(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
+    let v = &s.solved.verdict;
+    if v.is_ok() {
+        return;
+    }
+    let col = verdict_color(v);
+    painter.rect_stroke(
+        rect.shrink(1.5),
+        0.0,
+        Stroke::new(3.0, col),
+        egui::StrokeKind::Inside,
+    );
+    let mut text = v.text();
+    if s.solved.scene_stale {
+        text.push_str("  (showing the last pose that could be drawn)");
+    }
+    let galley = painter.layout(
+        text,
+        FontId::proportional(14.0),
+        Color32::WHITE,
+        rect.width() - 80.0,
+    );
+    let box_rect = Rect::from_center_size(
+        Pos2::new(rect.center().x, rect.top() + 22.0 + galley.size().y / 2.0),
+        galley.size() + egui::vec2(20.0, 10.0),
+    );
+    painter.rect_filled(box_rect, 6.0, col.gamma_multiply(0.85));
+    painter.galley(box_rect.min + egui::vec2(10.0, 5.0), galley, Color32::WHITE);
+}
+
+fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
+    let st = &s.view.stats;
+    let fps = if st.interval_ms > 0.0 {
+        1e3 / st.interval_ms
+    } else {
+        0.0
+    };
+    let text = format!(
+        "frame {:.1} ms (avg {:.1})   solve {:.2} ms   {:.0} fps   frames {}\n{}   {}×{} pt",
+        st.frame_ms,
+        st.frame_ms_avg,
+        s.solved.solve_ms,
+        fps,
+        st.frames,
+        if st.adapter.is_empty() {
+            "adapter: ?"
+        } else {
+            &st.adapter
+        },
+        rect.width() as u32,
+        rect.height() as u32,
+    );
+    let galley = painter.layout_no_wrap(
+        text,
+        FontId::monospace(12.0),
+        Color32::from_rgb(255, 240, 160),
+    );
+    let r = Rect::from_min_size(
+        rect.min + egui::vec2(10.0, 10.0),
+        galley.size() + egui::vec2(12.0, 8.0),
+    );
+    painter.rect_filled(r, 4.0, Color32::from_black_alpha(190));
+    painter.galley(r.min + egui::vec2(6.0, 4.0), galley, Color32::WHITE);
+}
