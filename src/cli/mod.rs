@@ -15,6 +15,9 @@ mod snapshot;
 mod solve;
 #[cfg(feature = "gui")]
 mod view;
+mod workspace;
+#[cfg(feature = "gui")]
+mod workspace_png;
 
 use std::fmt;
 use std::process::ExitCode;
@@ -41,6 +44,8 @@ pub enum Command {
     Fk(fk::FkArgs),
     /// Contact forces of the parallel gripper holding an object.
     Grasp(grasp::GraspArgs),
+    /// The wrench-feasible workspace over a grid (CSV, PLY or JSON; optional PNG).
+    Workspace(workspace::WorkspaceArgs),
     /// List, show or check robot models.
     #[command(subcommand)]
     Robot(robot::RobotCommand),
@@ -101,6 +106,7 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Fk(a)) => fk::run(&a),
         Some(Command::Grasp(a)) => grasp::run(&a),
         Some(Command::Robot(c)) => robot::run(&c),
+        Some(Command::Workspace(a)) => workspace::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => snapshot::run(&a),
         #[cfg(feature = "gui")]
