@@ -7,7 +7,7 @@ use crate::core::kinematics::{fk, FkOptions};
 use crate::core::Pose;
 
 use super::args::{parse_array, parse_list, RobotArg};
-use super::output::{num, nums, print_json};
+use super::output::{fixed_list, num, nums, print_json};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr fk`.
@@ -49,15 +49,19 @@ pub fn run(a: &FkArgs) -> CliResult {
             "converged": sol.converged,
         }));
     } else {
-        let p = sol.pose.position;
-        let [r, pi, y] = sol.pose.rpy_deg();
-        let [qw, qx, qy, qz] = sol.pose.quaternion_wxyz();
-        println!("position   {:.9}, {:.9}, {:.9} m", p.x, p.y, p.z);
-        println!("rpy        {r:.9}, {pi:.9}, {y:.9} deg");
-        println!("quaternion {qw:.9}, {qx:.9}, {qy:.9}, {qz:.9} (w, x, y, z)");
-        println!(
+        crate::outln!(
+            "position   {} m",
+            fixed_list(sol.pose.position.as_slice(), 9)
+        );
+        crate::outln!("rpy        {} deg", fixed_list(&sol.pose.rpy_deg(), 9));
+        crate::outln!(
+            "quaternion {} (w, x, y, z)",
+            fixed_list(&sol.pose.quaternion_wxyz(), 9)
+        );
+        crate::outln!(
             "residual   {:.3e} m after {} iterations",
-            sol.residual, sol.iterations
+            sol.residual,
+            sol.iterations
         );
     }
     if sol.converged {

@@ -7,7 +7,7 @@ use serde_json::json;
 use crate::core::grasp::{contacts, solve_grasp, GraspMethod, GraspRequest};
 
 use super::args::{parse_array, PoseArg, RobotArg};
-use super::output::{num, nums, print_json, print_table};
+use super::output::{fixed, fixed_list, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr grasp`.
@@ -113,9 +113,13 @@ pub fn run(a: &GraspArgs) -> CliResult {
         }));
     } else {
         let fg = sol.required_wrench;
-        println!(
-            "object {} kg, mu {}, gamma {}; fingers must apply F_g = ({:.3}, {:.3}, {:.3}) N, ({:.3}, {:.3}, {:.3}) N·m (tool frame)",
-            request.object_mass, request.mu, request.gamma, fg[0], fg[1], fg[2], fg[3], fg[4], fg[5]
+        crate::outln!(
+            "object {} kg, mu {}, gamma {}; fingers must apply F_g = ({}) N, ({}) N·m (tool frame)",
+            request.object_mass,
+            request.mu,
+            request.gamma,
+            fixed_list(&fg.as_slice()[..3], 3),
+            fixed_list(&fg.as_slice()[3..], 3)
         );
         let rows: Vec<Vec<String>> = sol
             .contact_forces
@@ -125,10 +129,10 @@ pub fn run(a: &GraspArgs) -> CliResult {
                 vec![
                     (i + 1).to_string(),
                     if i < 4 { "1" } else { "2" }.to_string(),
-                    format!("{:.4}", f[0]),
-                    format!("{:.4}", f[1]),
-                    format!("{:.4}", f[2]),
-                    format!("{:.4}", f[3]),
+                    fixed(f[0], 4),
+                    fixed(f[1], 4),
+                    fixed(f[2], 4),
+                    fixed(f[3], 4),
                 ]
             })
             .collect();
@@ -143,11 +147,12 @@ pub fn run(a: &GraspArgs) -> CliResult {
             ],
             &rows,
         );
-        println!(
+        crate::outln!(
             "method {method}  status {}  residual {:.3e}",
-            sol.status, sol.residual
+            sol.status,
+            sol.residual
         );
-        println!(
+        crate::outln!(
             "finger normal forces {:.4} N, {:.4} N; least squeeze force per finger {}",
             sol.finger_normal_forces[0],
             sol.finger_normal_forces[1],
@@ -157,11 +162,11 @@ pub fn run(a: &GraspArgs) -> CliResult {
                 ))
         );
         match request.squeeze {
-            Some(s) => println!(
+            Some(s) => crate::outln!(
                 "at a squeeze of {s} N per finger the object {}",
                 if sol.holds { "is held" } else { "slips" }
             ),
-            None => println!("holds: {}", sol.holds),
+            None => crate::outln!("holds: {}", sol.holds),
         }
     }
     Ok(())

@@ -2,6 +2,17 @@
 
 use serde_json::Value;
 
+/// `println!` that ignores write errors: a closed pipe (`cdpr solve | head`) ends the output
+/// quietly instead of panicking.
+#[macro_export]
+#[doc(hidden)]
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+
 /// A number for JSON: finite values as numbers, infinities and NaN as `null`.
 pub fn num(x: f64) -> Value {
     serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
@@ -14,7 +25,7 @@ pub fn nums(xs: &[f64]) -> Value {
 
 /// Prints a JSON value, pretty.
 pub fn print_json(v: &Value) {
-    println!(
+    crate::outln!(
         "{}",
         serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
     );
@@ -33,8 +44,28 @@ pub fn fmt_num(x: f64, decimals: usize) -> String {
     }
 }
 
+/// `x` with `decimals` decimals, without a minus sign on a value that rounds to zero.
+pub fn fixed(x: f64, decimals: usize) -> String {
+    let half_ulp = 0.5 * 10f64.powi(-(decimals as i32));
+    let x = if x.abs() < half_ulp { 0.0 } else { x };
+    format!("{x:.decimals$}")
+}
+
+/// `fixed` for each entry, joined by ", ".
+pub fn fixed_list(xs: &[f64], decimals: usize) -> String {
+    xs.iter()
+        .map(|&x| fixed(x, decimals))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Prints rows as a table with right-aligned columns under `header`.
 pub fn print_table(header: &[&str], rows: &[Vec<String>]) {
+    print_table_aligned(header, rows, &[]);
+}
+
+/// Like [`print_table`], with the columns whose index is in `left` aligned to the left.
+pub fn print_table_aligned(header: &[&str], rows: &[Vec<String>], left: &[usize]) {
     let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
     for row in rows {
         for (w, cell) in widths.iter_mut().zip(row) {
@@ -45,12 +76,21 @@ pub fn print_table(header: &[&str], rows: &[Vec<String>]) {
         cells
             .iter()
             .zip(&widths)
-            .map(|(c, w)| format!("{c:>w$}"))
+            .enumerate()
+            .map(|(k, (c, w))| {
+                if left.contains(&k) {
+                    format!("{c:<w$}")
+                } else {
+                    format!("{c:>w$}")
+                }
+            })
             .collect::<Vec<_>>()
             .join("  ")
+            .trim_end()
+            .to_string()
     };
-    println!("{}", line(header.iter().map(|h| h.to_string()).collect()));
+    crate::outln!("{}", line(header.iter().map(|h| h.to_string()).collect()));
     for row in rows {
-        println!("{}", line(row.clone()));
+        crate::outln!("{}", line(row.clone()));
     }
 }

@@ -7,7 +7,7 @@ use crate::core::kinematics::ik;
 use crate::core::model_file::{load_robot, robot_to_toml, BUILTIN_ROBOTS};
 use crate::core::Pose;
 
-use super::output::{fmt_num, num, nums, print_json, print_table};
+use super::output::{fmt_num, num, nums, print_json, print_table, print_table_aligned};
 use super::CliResult;
 
 /// The `robot` subcommands.
@@ -50,13 +50,13 @@ pub fn run(c: &RobotCommand) -> CliResult {
                     ]
                 })
                 .collect();
-            print_table(&["name", "cables", "description"], &rows);
+            print_table_aligned(&["name", "cables", "description"], &rows, &[0, 2]);
             Ok(())
         }
         RobotCommand::Show { robot, json, toml } => {
             let r = load_robot(robot)?;
             if *toml {
-                print!("{}", robot_to_toml(&r));
+                crate::outln!("{}", robot_to_toml(&r).trim_end());
             } else if *json {
                 print_json(&json!({
                     "name": r.name,
@@ -86,9 +86,9 @@ pub fn run(c: &RobotCommand) -> CliResult {
                     })),
                 }));
             } else {
-                println!("{}: {}", r.name, r.description);
-                println!("source: {}", r.source);
-                println!(
+                crate::outln!("{}: {}", r.name, r.description);
+                crate::outln!("source: {}", r.source);
+                crate::outln!(
                     "{} cables (redundancy {}), platform {} kg, payload {} kg, gravity ({}, {}, {}) m/s²",
                     r.n_cables(),
                     r.redundancy(),
@@ -129,7 +129,7 @@ pub fn run(c: &RobotCommand) -> CliResult {
                     &rows,
                 );
                 if let Some(g) = r.gripper {
-                    println!(
+                    crate::outln!(
                         "gripper: fingers {} x {} x {} m, grip width {} m, contacts {} x {} m, mu {}, gamma {}",
                         g.finger_size.x, g.finger_size.y, g.finger_size.z, g.grip_width,
                         g.contact_size[0], g.contact_size[1], g.mu, g.gamma
@@ -140,7 +140,7 @@ pub fn run(c: &RobotCommand) -> CliResult {
         }
         RobotCommand::Check { file } => {
             let r = load_robot(file)?;
-            println!("{file}: ok ({}, {} cables)", r.name, r.n_cables());
+            crate::outln!("{file}: ok ({}, {} cables)", r.name, r.n_cables());
             Ok(())
         }
     }

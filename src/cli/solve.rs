@@ -8,7 +8,7 @@ use crate::core::kinematics::{check_inside_frame, ik};
 use crate::core::tension::{TensionMethod, TensionSolver, TensionStatus};
 
 use super::args::{apply_limits, parse_array, PoseArg, RobotArg, WrenchArg};
-use super::output::{fmt_num, num, nums, print_json, print_table};
+use super::output::{fixed_list, fmt_num, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr solve`.
@@ -87,15 +87,17 @@ pub fn run(a: &SolveArgs) -> CliResult {
         }
         print_json(&v);
     } else {
-        let [r, p, y] = pose.rpy_deg();
-        println!(
-            "robot {}  position ({:.4}, {:.4}, {:.4}) m  rpy ({:.3}, {:.3}, {:.3}) deg",
-            robot.name, pose.position.x, pose.position.y, pose.position.z, r, p, y
+        crate::outln!(
+            "robot {}  position ({}) m  rpy ({}) deg",
+            robot.name,
+            fixed_list(pose.position.as_slice(), 4),
+            fixed_list(&pose.rpy_deg(), 3)
         );
         let w = wrench.to_array();
-        println!(
-            "wrench f ({:.3}, {:.3}, {:.3}) N  m ({:.3}, {:.3}, {:.3}) N·m",
-            w[0], w[1], w[2], w[3], w[4], w[5]
+        crate::outln!(
+            "wrench f ({}) N  m ({}) N·m",
+            fixed_list(&w[..3], 3),
+            fixed_list(&w[3..], 3)
         );
         let mut header = vec![
             "cable",
@@ -127,7 +129,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
             })
             .collect();
         print_table(&header, &rows);
-        println!(
+        crate::outln!(
             "method {}  status {}  residual {:.3e}  condition number {}",
             method,
             solution.status,

@@ -368,9 +368,9 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
     }
 
     if a.json {
-        println!("{}", summary_json(&robot.name, &grid, &summary));
+        crate::outln!("{}", summary_json(&robot.name, &grid, &summary));
     } else {
-        println!(
+        crate::outln!(
             "{} points checked ({} x {} x {}, {} orientation{}), {} feasible ({:.1} %), volume {:.3} m³, {} with wrench closure, {} feasible without interference; {:.3} s on {threads} thread{} ({})",
             summary.points, grid.counts[0], grid.counts[1], grid.counts[2], options.orientations.len(),
             if options.orientations.len() == 1 { "" } else { "s" },
@@ -378,7 +378,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
             summary.feasible_clear, summary.seconds, if threads == 1 { "" } else { "s" },
             if method == FeasibilityMethod::Exact { "exact" } else { "clarabel" }
         );
-        println!("wrote {}", a.out.display());
+        crate::outln!("wrote {}", a.out.display());
     }
     Ok(())
 }
