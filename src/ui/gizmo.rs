@@ -555,7 +555,7 @@ mod tests {
         };
         assert_eq!(d.pose_for(&parallel), None);
         // Far along the axis: clamped to the box.
-        let far = Ray::from_camera(&cam, screen(start().position + 50.0 * Vec3::X), SIZE);
+        let far = Ray::from_camera(&cam, screen(start().position + 3.0 * Vec3::X), SIZE);
         if let Some(out) = d.pose_for(&far) {
             assert!(out.position.x <= 1.0 && out.position.is_finite());
         }

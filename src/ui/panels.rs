@@ -84,7 +84,7 @@ pub fn status_ui(ui: &mut Ui, s: &ViewerState) {
             let text = if c.is_finite() {
                 format!("cond(J_inv) {c:.1}")
             } else {
-                "cond(J_inv) ∞".into()
+                "cond(J_inv) inf".into()
             };
             ui.label(RichText::new(text).monospace());
         }
@@ -106,8 +106,7 @@ pub fn status_ui(ui: &mut Ui, s: &ViewerState) {
 pub fn robot_ui(ui: &mut Ui, s: &mut ViewerState) {
     let mut chosen: Option<String> = None;
     ui.horizontal(|ui| {
-        ui.label("built-in");
-        egui::ComboBox::from_id_salt("robot")
+        egui::ComboBox::from_label("robot")
             .selected_text(s.robot_file.name.clone())
             .show_ui(ui, |ui| {
                 for (name, _) in BUILTIN_ROBOTS {
@@ -265,8 +264,7 @@ pub fn wrench_ui(ui: &mut Ui, s: &mut ViewerState) {
 /// Tension method and limits.
 pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
     ui.horizontal(|ui| {
-        ui.label("method");
-        egui::ComboBox::from_id_salt("method")
+        egui::ComboBox::from_label("method")
             .selected_text(s.inputs.method.name())
             .show_ui(ui, |ui| {
                 for m in TensionMethod::ALL {
@@ -321,7 +319,10 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
         .enumerate()
         .map(|(i, t)| {
             let t = if t.is_finite() { *t } else { 0.0 };
-            let outside = !robot.cables[i].limits.contains(t, 1e-7);
+            let outside = robot
+                .cables
+                .get(i)
+                .is_none_or(|c| !c.limits.contains(t, 1e-7));
             let c = map.color(t as f32);
             let fill = if outside {
                 Color32::from_rgb(255, 0, 200)
@@ -388,7 +389,9 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
             ui.end_row();
             for i in 0..cables.lengths.len() {
                 let t = sol.tensions.get(i).copied().unwrap_or(f64::NAN);
-                let limits = s.robot.cables[i].limits;
+                let Some(limits) = s.robot.cables.get(i).map(|c| c.limits) else {
+                    continue;
+                };
                 let margin = limits.margin(t);
                 let col = if margin < -1e-7 || !t.is_finite() {
                     BAD
@@ -411,7 +414,7 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
         });
     ui.label(
         RichText::new(format!(
-            "residual |J_invᵀτ − w| = {:.2e}   solve {:.2} ms",
+            "residual |J_inv^T t - w| = {:.2e}   solve {:.2} ms",
             sol.residual, s.solved.solve_ms
         ))
         .weak(),
@@ -437,8 +440,7 @@ pub fn grasp_ui(ui: &mut Ui, s: &mut ViewerState) {
     ui.add(egui::Slider::new(&mut g.gamma, 0.0..=0.1).text("γ (m)"));
     ui.add(egui::Slider::new(&mut g.squeeze, 0.0..=500.0).text("squeeze (N)"));
     ui.horizontal(|ui| {
-        ui.label("method");
-        egui::ComboBox::from_id_salt("grasp_method")
+        egui::ComboBox::from_label("grasp method")
             .selected_text(g.method.name())
             .show_ui(ui, |ui| {
                 for m in GraspMethod::ALL {

@@ -124,14 +124,14 @@ impl SceneFile {
         finite("grasp", &[g.object_mass, g.mu, g.gamma, g.squeeze])?;
         if self.wrench.payload_mass.is_nan() || self.wrench.payload_mass < 0.0 {
             return Err(format!(
-                "wrench.payload_mass must be ≥ 0 kg, got {}",
+                "wrench.payload_mass must be >= 0 kg, got {}",
                 self.wrench.payload_mass
             ));
         }
         let l = &self.limits;
         if !(l.min.is_finite() && l.min >= 0.0 && !l.max.is_nan() && l.max > l.min) {
             return Err(format!(
-                "limits must satisfy 0 ≤ min < max, got min {} max {}",
+                "limits must satisfy 0 <= min < max, got min {} max {}",
                 l.min, l.max
             ));
         }

@@ -475,7 +475,7 @@ impl ViewerState {
         self.view.fit_pending = true;
         self.solver = TensionSolver::new();
         self.solved_for = None;
-        self.solved.scene = None;
+        self.solved = Solved::default();
     }
 
     /// Shows a message.
@@ -571,7 +571,7 @@ impl ViewerState {
         let w = &self.inputs.wrench;
         if !(w.payload_mass.is_finite() && w.payload_mass >= 0.0) {
             return Err(format!(
-                "the payload mass must be a number ≥ 0 kg, got {}",
+                "the payload mass must be a number >= 0 kg, got {}",
                 w.payload_mass
             ));
         }

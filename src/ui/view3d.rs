@@ -285,12 +285,12 @@ fn grasp_arrows(painter: &egui::Painter, s: &ViewerState, rect: Rect, size: Vec2
         ) else {
             continue;
         };
-        // Arrow length in pixels proportional to the force, 45 px for the largest.
+        // Arrow length in pixels proportional to the force, 32 px for the largest.
         let d = b - a;
         if d.length() < 1e-6 {
             continue;
         }
-        let len = 45.0 * (Vector3::new(f[0], f[1], f[2]).norm() / fmax) as f32;
+        let len = 32.0 * (Vector3::new(f[0], f[1], f[2]).norm() / fmax) as f32;
         let v = d.normalized() * len;
         painter.arrow(a - v, v, Stroke::new(2.0, col));
     }
@@ -334,7 +334,7 @@ fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
         0.0
     };
     let text = format!(
-        "frame {:.1} ms (avg {:.1})   solve {:.2} ms   {:.0} fps   frames {}\n{}   {}×{} pt",
+        "frame {:.1} ms (avg {:.1})   solve {:.2} ms   {:.0} fps   frames {}\n{}   {}x{} pt",
         st.frame_ms,
         st.frame_ms_avg,
         s.solved.solve_ms,
