@@ -78,6 +78,10 @@ fn offscreen() -> Offscreen {
 }
 
 fn render(case: &Case) -> image::RgbaImage {
+    render_on(&mut offscreen(), case)
+}
+
+fn render_on(off: &mut Offscreen, case: &Case) -> image::RgbaImage {
     let robot = load_robot(case.robot).expect("built-in robot");
     let h = robot.home_position;
     let pose =
@@ -90,7 +94,6 @@ fn render(case: &Case) -> image::RgbaImage {
     let solution = TensionSolver::new()
         .solve(&robot, &cables, &wrench, case.method)
         .expect("solve");
-    let mut off = offscreen();
     eprintln!("adapter: {}", off.gpu().adapter_name());
     off.snapshot(&SnapshotRequest {
         robot: &robot,
@@ -185,8 +188,16 @@ fn snapshot_color_range_by_hand() {
 
 #[test]
 fn pictures_are_deterministic() {
-    let a = render(&Case::default());
-    let b = render(&Case::default());
+    // The same scene twice, on a fresh device and on one that drew another picture in between.
+    let home = Case::default();
+    let other = Case {
+        wrench: [6000.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ..Case::default()
+    };
+    let a = render(&home);
+    let mut off = offscreen();
+    let _ = render_on(&mut off, &other);
+    let b = render_on(&mut off, &home);
     assert!(a == b, "two renders of the same scene differ");
 }
 

@@ -3,7 +3,8 @@
 //! [`Offscreen`] owns a headless [`Gpu`], a [`Renderer`] and an egui-wgpu renderer
 //! (`RendererOptions::PREDICTABLE`: no MSAA, no dithering), all for an `Rgba8UnormSrgb` target. A
 //! frame is the renderer's pass (4× MSAA resolved into the target) then, optionally, the overlay pass
-//! drawn by a fresh egui context each time (so a picture never depends on earlier ones). The target
+//! drawn by a fresh egui context each time (so a picture never depends on earlier ones; a test
+//! renders another picture in between and checks the pixels are the same). The target
 //! is copied into a buffer with rows padded to 256 bytes, mapped, and unpadded into an
 //! `image::RgbaImage`. [`write_png_atomic`] writes a PNG to a temporary file beside the destination
 //! and renames it, so a failed write never leaves half a picture.
@@ -177,6 +178,8 @@ impl Offscreen {
             .draw(device, queue, &mut encoder, &view, size, scene, camera);
         let mut extra = Vec::new();
         if overlay {
+            // A fresh context per picture: a reused one grows its font atlas between pictures, which
+            // shifts glyph sampling by a hair (the determinism test caught it).
             let ctx = egui::Context::default();
             let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w as f32, h as f32));
             let raw = egui::RawInput {
