@@ -329,14 +329,14 @@ pub fn solve_grasp(robot: &Robot, pose: &Pose, request: &GraspRequest) -> Result
         )));
     }
     for (name, v) in [("mu", request.mu), ("gamma", request.gamma)] {
-        if !(finite(name, v)? >= 0.0) {
+        if finite(name, v)? < 0.0 {
             return Err(Error::Invalid(format!(
                 "{name} must not be negative, got {v}"
             )));
         }
     }
     if let Some(s) = request.squeeze {
-        if !(finite("squeeze force", s)? >= 0.0) {
+        if finite("squeeze force", s)? < 0.0 {
             return Err(Error::Invalid(format!(
                 "the squeeze force must not be negative, got {s} N"
             )));

@@ -229,7 +229,7 @@ impl Robot {
             return Err(err("home position must be finite".into()));
         }
         if let Some(g) = &self.gripper {
-            if !(g.mu.is_finite() && g.mu >= 0.0) || !(g.gamma.is_finite() && g.gamma >= 0.0) {
+            if !(g.mu.is_finite() && g.mu >= 0.0 && g.gamma.is_finite() && g.gamma >= 0.0) {
                 return Err(err(
                     "gripper mu and gamma must be non-negative numbers".into()
                 ));

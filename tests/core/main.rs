@@ -1,6 +1,9 @@
 //! Tests of the solver core: the seed's numbers, analytic results, finite differences, agreement
 //! between methods, and property tests over random poses and wrenches.
 
+// Test code may unwrap: a failure is a test failure.
+#![allow(clippy::unwrap_used)]
+
 use approx::assert_relative_eq;
 use cdpr::core::grasp::{
     contact_map, contacts, contacts_outside_cones, object_wrench, solve_grasp, GraspMethod,
@@ -431,9 +434,9 @@ proptest! {
         let plus = ik(&robot, &pose.perturbed(&dx, &dth)).expect("ik");
         let minus = ik(&robot, &pose.perturbed(&-dx, &-dth)).expect("ik");
         let speeds = state.cable_speeds(&Vector6::from_column_slice(&xi));
-        for i in 0..robot.n_cables() {
+        for (i, speed) in speeds.iter().enumerate() {
             let fd = (plus.lengths[i] - minus.lengths[i]) / (2.0 * h);
-            prop_assert!((fd - speeds[i]).abs() < 1e-6, "cable {}: fd {} vs J {}", i + 1, fd, speeds[i]);
+            prop_assert!((fd - speed).abs() < 1e-6, "cable {}: fd {} vs J {}", i + 1, fd, speed);
         }
     }
 
