@@ -13,6 +13,7 @@ mod robot;
 #[cfg(feature = "gui")]
 mod snapshot;
 mod solve;
+mod sweep;
 #[cfg(feature = "gui")]
 mod view;
 mod workspace;
@@ -44,6 +45,8 @@ pub enum Command {
     Fk(fk::FkArgs),
     /// Contact forces of the parallel gripper holding an object.
     Grasp(grasp::GraspArgs),
+    /// Every cable's tension along a line through a pose (x, y or z sweep).
+    Sweep(sweep::SweepArgs),
     /// The wrench-feasible workspace over a grid (CSV, PLY or JSON; optional PNG).
     Workspace(workspace::WorkspaceArgs),
     /// List, show or check robot models.
@@ -107,6 +110,7 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Grasp(a)) => grasp::run(&a),
         Some(Command::Robot(c)) => robot::run(&c),
         Some(Command::Workspace(a)) => workspace::run(&a),
+        Some(Command::Sweep(a)) => sweep::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => snapshot::run(&a),
         #[cfg(feature = "gui")]

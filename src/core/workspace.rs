@@ -146,6 +146,26 @@ pub enum WorkspaceWrench {
     FixedPlusWeight(Wrench),
 }
 
+impl WorkspaceWrench {
+    /// The wrench (world frame, about the platform origin) at `pose`.
+    pub fn at(&self, robot: &Robot, pose: &Pose) -> Vector6<f64> {
+        match *self {
+            WorkspaceWrench::Weight => gravity_wrench(robot, pose),
+            WorkspaceWrench::Fixed(w) => w,
+            WorkspaceWrench::FixedPlusWeight(w) => w + gravity_wrench(robot, pose),
+        }
+        .to_vector()
+    }
+}
+
+/// Every platform point of `robot` at `pose` lies in the box `[lo, hi]`.
+fn inside_box(robot: &Robot, pose: &Pose, lo: &Vector3<f64>, hi: &Vector3<f64>) -> bool {
+    robot.cables.iter().all(|c| {
+        let p = pose.world_from_platform(&c.platform_point);
+        (0..3).all(|k| p[k] >= lo[k] - FRAME_TOLERANCE && p[k] <= hi[k] + FRAME_TOLERANCE)
+    })
+}
+
 /// How feasibility is decided.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FeasibilityMethod {
@@ -269,6 +289,15 @@ impl PointEvaluator {
         }
     }
 
+    /// Copies `J_inv`ᵀ of the current cable state into the structure matrix buffer.
+    fn fill_structure(&mut self) {
+        for i in 0..self.state.n_cables() {
+            for k in 0..6 {
+                self.structure[(k, i)] = self.state.jacobian[(i, k)];
+            }
+        }
+    }
+
     /// The capacity margin at the current structure matrix and wrench (see the module docs).
     fn capacity_margin(&mut self, w: &Vector6<f64>) -> f64 {
         let finite_half = self
@@ -341,18 +370,8 @@ impl PointEvaluator {
                 result.min_cable_distance = None;
                 break;
             }
-            let n = robot.n_cables();
-            for i in 0..n {
-                for k in 0..6 {
-                    self.structure[(k, i)] = self.state.jacobian[(i, k)];
-                }
-            }
-            let w: Vector6<f64> = match options.wrench {
-                WorkspaceWrench::Weight => gravity_wrench(robot, &pose),
-                WorkspaceWrench::Fixed(w) => w,
-                WorkspaceWrench::FixedPlusWeight(w) => w + gravity_wrench(robot, &pose),
-            }
-            .to_vector();
+            self.fill_structure();
+            let w = options.wrench.at(robot, &pose);
             let feasible = match options.method {
                 FeasibilityMethod::Exact => {
                     let (status, _) = self.fast.solve_into(
@@ -559,4 +578,71 @@ pub fn explore<E>(
     summary.volume = summary.feasible as f64 * grid.cell_volume();
     summary.seconds = start.elapsed().as_secs_f64();
     Ok(summary)
+}
+
+/// One sample of a sweep along a line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSample {
+    /// The coordinate along the swept axis, m.
+    pub coordinate: f64,
+    /// Tensions (`exact-qp`), N; the minimum-norm solution where infeasible, empty where the pose
+    /// cannot be served at all (outside the frame, zero-length cable).
+    pub tensions: Vec<f64>,
+    /// Wrench feasible there.
+    pub feasible: bool,
+}
+
+/// Tensions along a line through `pose`: the position's `axis` coordinate (0 = x, 1 = y, 2 = z)
+/// runs over `[from, to]` in `samples` steps, orientation fixed, wrench from `wrench`.
+pub fn sweep(
+    robot: &Robot,
+    pose: &Pose,
+    axis: usize,
+    from: f64,
+    to: f64,
+    samples: usize,
+    wrench: WorkspaceWrench,
+) -> Result<Vec<SweepSample>> {
+    if axis > 2 {
+        return Err(Error::Invalid(format!(
+            "sweep axis must be 0, 1 or 2 (x, y, z), got {axis}"
+        )));
+    }
+    if !(from.is_finite() && to.is_finite()) || samples < 2 {
+        return Err(Error::Invalid(
+            "a sweep needs a finite range and at least 2 samples".into(),
+        ));
+    }
+    let (lo, hi) = robot.frame_bounds();
+    let mut ev = PointEvaluator::new(robot);
+    let mut out = Vec::with_capacity(samples);
+    for k in 0..samples {
+        let c = from + (to - from) * k as f64 / (samples - 1) as f64;
+        let mut p = *pose;
+        p.position[axis] = c;
+        if !inside_box(robot, &p, &lo, &hi) || ik_into(robot, &p, &mut ev.state).is_err() {
+            out.push(SweepSample {
+                coordinate: c,
+                tensions: Vec::new(),
+                feasible: false,
+            });
+            continue;
+        }
+        ev.fill_structure();
+        let w = wrench.at(robot, &p);
+        let (status, _) = ev.fast.solve_into(
+            &ev.structure,
+            &w,
+            &ev.t_min,
+            &ev.t_max,
+            FastMethod::ExactQp,
+            &mut ev.tensions,
+        );
+        out.push(SweepSample {
+            coordinate: c,
+            tensions: ev.tensions.clone(),
+            feasible: status == FastStatus::Feasible,
+        });
+    }
+    Ok(out)
 }

@@ -178,3 +178,40 @@ fn segment_distance_and_box_crossing() {
         &half
     ));
 }
+
+#[test]
+fn sweep_matches_single_solves_and_marks_the_frame_edges() {
+    use cdpr::core::kinematics::ik;
+    use cdpr::core::tension::{TensionMethod, TensionSolver};
+    use cdpr::core::workspace::{sweep, WorkspaceWrench};
+    use cdpr::core::{gravity_wrench, Pose};
+    let robot = builtin_robot("seed8").expect("seed8");
+    let pose = Pose::from_rpy_deg([0.3, -0.2, 1.0], [5.0, 0.0, 10.0]).expect("pose");
+    let samples = sweep(&robot, &pose, 2, 0.0, 3.5, 15, WorkspaceWrench::Weight).expect("sweep");
+    assert_eq!(samples.len(), 15);
+    assert!(
+        !samples[0].feasible && samples[0].tensions.is_empty(),
+        "the cube's bottom is below the floor at z = 0"
+    );
+    assert!(
+        !samples[14].feasible,
+        "the cube's top is above the frame at z = 3.5"
+    );
+    let mut solver = TensionSolver::new();
+    for s in samples.iter().filter(|s| !s.tensions.is_empty()) {
+        let mut p = pose;
+        p.position.z = s.coordinate;
+        let state = ik(&robot, &p).expect("ik");
+        let sol = solver
+            .solve(
+                &robot,
+                &state,
+                &gravity_wrench(&robot, &p),
+                TensionMethod::Qp,
+            )
+            .expect("qp");
+        assert_eq!(sol.status.is_feasible(), s.feasible);
+        let total_sq: f64 = s.tensions.iter().map(|t| t * t).sum();
+        assert!((total_sq - sol.objective).abs() < 1e-6 * sol.objective.max(1.0));
+    }
+}
