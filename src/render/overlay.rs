@@ -42,15 +42,25 @@ pub fn overlay_ui(ctx: &egui::Context, scene: &Scene, camera: &Camera, viewport:
         egui::Id::unique("cdpr_overlay"),
     ));
     let painter = painter.with_clip_rect(viewport);
-    cable_labels(&painter, scene, camera, viewport);
-    color_bar(&painter, scene, viewport);
-    status_line(&painter, scene, viewport);
+    let panels = [
+        color_bar(&painter, scene, viewport),
+        status_line(&painter, scene, viewport),
+    ];
+    cable_labels(&painter, scene, camera, viewport, &panels);
 }
 
-fn cable_labels(painter: &egui::Painter, scene: &Scene, camera: &Camera, viewport: Rect) {
+/// Cable numbers; a tag that would fall on a legend panel is left out (the panel wins).
+fn cable_labels(
+    painter: &egui::Painter,
+    scene: &Scene,
+    camera: &Camera,
+    viewport: Rect,
+    panels: &[Rect],
+) {
     let size = glam::Vec2::new(viewport.width(), viewport.height());
     let font = FontId::proportional(12.0);
-    let mut placed: Vec<Rect> = Vec::new();
+    // Tags avoid the legend panels and each other.
+    let mut placed: Vec<Rect> = panels.to_vec();
     for c in &scene.cables {
         let (fill, ink) = if c.outside_limits {
             (c32(palette::OUTSIDE_LIMITS), Color32::WHITE)
@@ -77,7 +87,8 @@ fn cable_labels(painter: &egui::Painter, scene: &Scene, camera: &Camera, viewpor
                 viewport.min + Vec2::new(s.x, s.y) + Vec2::new(half.x + 2.0, -half.y - 2.0);
             let rect = Rect::from_center_size(center, 2.0 * half);
             let free = placed.iter().all(|r| !r.expand(1.0).intersects(rect));
-            if best.is_none() || free {
+            let on_panel = panels.iter().any(|p| p.intersects(rect));
+            if (best.is_none() && !on_panel) || free {
                 best = Some(rect);
             }
             if free {
@@ -97,7 +108,7 @@ fn cable_labels(painter: &egui::Painter, scene: &Scene, camera: &Camera, viewpor
     }
 }
 
-fn color_bar(painter: &egui::Painter, scene: &Scene, viewport: Rect) {
+fn color_bar(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
     let map = scene.color_map;
     let bar_h = (viewport.height() * 0.42).clamp(80.0, 320.0);
     let bar_w = 14.0;
@@ -181,9 +192,10 @@ fn color_bar(painter: &egui::Painter, scene: &Scene, viewport: Rect) {
             Stroke::NONE,
         ));
     }
+    panel
 }
 
-fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) {
+fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
     let s = &scene.status;
     let font = FontId::proportional(13.0);
     let warn = c32(palette::WARNING);
@@ -242,4 +254,5 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) {
     for (k, g) in galleys.into_iter().enumerate() {
         painter.galley(panel.min + Vec2::new(10.0, 6.0 + k as f32 * line_h), g, INK);
     }
+    panel
 }
