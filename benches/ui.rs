@@ -139,6 +139,43 @@ fn bench_ui(c: &mut Criterion) {
         frame(&mut s, &mut k);
     }
     group.bench_function("full_frame", |b| b.iter(|| frame(&mut s, &mut k)));
+
+    // The parts: the egui pass alone (UI + solve + tessellation), and the 3D draw alone.
+    let ctx2 = egui::Context::default();
+    let mut t2 = 0.0;
+    group.bench_function("egui_pass_only", |b| {
+        b.iter(|| {
+            wiggle(&mut s, &mut k);
+            t2 += 1.0 / 60.0;
+            let raw = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(W as f32, H as f32),
+                )),
+                time: Some(t2),
+                ..Default::default()
+            };
+            let out = ctx2.run_ui(raw, |ui| viewer_ui(ui, &mut s));
+            black_box(ctx2.tessellate(out.shapes, out.pixels_per_point));
+            out.textures_delta
+        });
+    });
+    group.bench_function("draw_3d_only", |b| {
+        b.iter(|| {
+            wiggle(&mut s, &mut k);
+            s.solve();
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("bench 3d"),
+            });
+            if let Some(scene) = &s.solved.scene {
+                renderer.draw(device, queue, &mut encoder, &view, [W, H], scene, &s.camera);
+            }
+            queue.submit([encoder.finish()]);
+            device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .expect("device poll");
+        });
+    });
     group.finish();
 }
 

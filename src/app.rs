@@ -246,6 +246,7 @@ impl App {
             output.platform_output,
         );
         let ppp = output.pixels_per_point;
+        let t_ui = Instant::now();
 
         let device = gfx.gpu.device.clone();
         let queue = gfx.gpu.queue.clone();
@@ -346,6 +347,8 @@ impl App {
         let now = Instant::now();
         let st = &mut state.view.stats;
         st.frame_ms = (now - t0).as_secs_f64() * 1e3;
+        st.ui_ms = (t_ui - t0).as_secs_f64() * 1e3;
+        st.render_ms = (now - t_ui).as_secs_f64() * 1e3;
         st.frame_ms_avg = if st.frames == 0 {
             st.frame_ms
         } else {

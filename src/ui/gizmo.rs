@@ -522,8 +522,8 @@ mod tests {
         let p = start().position;
         let g = Gizmo::new(p, Quat::IDENTITY, &cam, SIZE);
         assert_eq!(g.pick(&cam, SIZE, screen(p)), Some(Handle::Plane));
-        for k in 0..3 {
-            let tip = screen(p + 0.9 * g.arrow_length * WORLD_AXES[k]);
+        for (k, axis) in WORLD_AXES.iter().enumerate() {
+            let tip = screen(p + 0.9 * g.arrow_length * *axis);
             assert_eq!(g.pick(&cam, SIZE, tip), Some(Handle::Axis(k)), "axis {k}");
         }
         // A point of the z ring away from the arrows.

@@ -336,6 +336,10 @@ pub struct FrameStats {
     pub frame_ms: f64,
     /// Smoothed frame time, ms.
     pub frame_ms_avg: f64,
+    /// Of the frame: the egui pass (UI and solve), ms.
+    pub ui_ms: f64,
+    /// Of the frame: 3D draw, egui tessellation and painting, submit and present, ms.
+    pub render_ms: f64,
     /// Time between the last two frames, ms.
     pub interval_ms: f64,
     /// The adapter in words.

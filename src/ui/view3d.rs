@@ -334,9 +334,11 @@ fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
         0.0
     };
     let text = format!(
-        "frame {:.1} ms (avg {:.1})   solve {:.2} ms   {:.0} fps   frames {}\n{}   {}x{} pt",
+        "frame {:.1} ms (avg {:.1}; ui {:.1}, render+present {:.1})   solve {:.2} ms   {:.0} fps   frames {}\n{}   {}x{} pt   F3 hides",
         st.frame_ms,
         st.frame_ms_avg,
+        st.ui_ms,
+        st.render_ms,
         s.solved.solve_ms,
         fps,
         st.frames,
