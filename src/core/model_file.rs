@@ -284,12 +284,18 @@ pub fn builtin_robot(name: &str) -> Option<Robot> {
         .and_then(|(n, text)| robot_from_toml(text, &format!("builtin:{n}")).ok())
 }
 
-/// Loads a robot by built-in name or by path to a TOML file.
+/// Loads a robot by built-in name, or by path to a TOML file, a CASPR cables `.xml` or a WireX
+/// `.wcrfx` file (see [`super::model_import`]).
 pub fn load_robot(name_or_path: &str) -> Result<Robot> {
     if let Some(robot) = builtin_robot(name_or_path) {
         return Ok(robot);
     }
     let path = Path::new(name_or_path);
+    if path.exists() {
+        if let Some(imported) = super::model_import::import_robot(path) {
+            return imported;
+        }
+    }
     if !path.exists() {
         let names: Vec<&str> = BUILTIN_ROBOTS.iter().map(|(n, _)| *n).collect();
         return Err(Error::Invalid(format!(

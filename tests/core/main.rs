@@ -489,3 +489,4 @@ proptest! {
 mod common;
 mod fast;
 mod workspace;
+mod import;

@@ -1,0 +1,345 @@
+//! Import of robot models from the two research tools CDPR people use most.
+//!
+//! - **CASPR** (`<robot>_cables.xml`, optionally with `<robot>_bodies.xml` beside it): the cable
+//!   set named by `default_cable_set` (or the first); per cable the attachment on link 0 is the
+//!   frame exit point `u_i`, the one on link 1 the platform point `s_i`, and `force_min` /
+//!   `force_max` the tension limits. The bodies file gives the platform's mass, centre of mass,
+//!   inertia and `q_initial` (its first three numbers become the home position).
+//! - **WireX / WireLib** (`.wcrfx`): each `<chain>` has a `base` (frame point) and a `platform`
+//!   point in m; the platform's `mass` and `centerofgravity`; the application's
+//!   `min_cable_load` / `max_cable_load` become the tension limits.
+//!
+//! Both give a [`Robot`] that is validated like a TOML model; errors name the file and what is
+//! missing or malformed.
+
+use std::path::Path;
+
+use nalgebra::{Matrix3, Vector3};
+use roxmltree::{Document, Node};
+
+use super::error::{Error, Result};
+use super::robot::{Cable, Platform, Robot, TensionLimits};
+
+fn err(origin: &str, message: impl Into<String>) -> Error {
+    Error::Model {
+        location: Some(origin.to_string()),
+        message: message.into(),
+    }
+}
+
+fn parse_doc<'a>(text: &'a str, origin: &str) -> Result<Document<'a>> {
+    // CASPR's files declare a DTD (`<!DOCTYPE cables SYSTEM ...>`); it is not fetched or used.
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..roxmltree::ParsingOptions::default()
+    };
+    Document::parse_with_options(text, options)
+        .map_err(|e| err(origin, format!("not valid XML: {e}")))
+}
+
+fn numbers(text: &str, origin: &str, what: &str) -> Result<Vec<f64>> {
+    text.split_whitespace()
+        .map(|t| {
+            t.parse::<f64>()
+                .map_err(|_| err(origin, format!("{what}: '{t}' is not a number")))
+        })
+        .collect()
+}
+
+fn vec3(text: &str, origin: &str, what: &str) -> Result<Vector3<f64>> {
+    let v = numbers(text, origin, what)?;
+    if v.len() != 3 {
+        return Err(err(
+            origin,
+            format!("{what} needs 3 numbers, got {}", v.len()),
+        ));
+    }
+    Ok(Vector3::new(v[0], v[1], v[2]))
+}
+
+fn child<'a, 'i>(node: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
+    node.children().find(|c| c.has_tag_name(name))
+}
+
+fn child_text<'a>(node: Node<'a, '_>, name: &str) -> Option<&'a str> {
+    child(node, name).and_then(|c| c.text())
+}
+
+fn stem(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "imported".into())
+}
+
+fn platform_from_cables(cables: &[Cable]) -> Platform {
+    let mut lo = Vector3::repeat(f64::INFINITY);
+    let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+    for c in cables {
+        lo = lo.inf(&c.platform_point);
+        hi = hi.sup(&c.platform_point);
+    }
+    let (size, box_center) = if cables.is_empty() {
+        (Vector3::repeat(0.1), Vector3::zeros())
+    } else {
+        ((hi - lo).map(|x| x.max(0.05)), (hi + lo) / 2.0)
+    };
+    Platform {
+        mass: 0.0,
+        center_of_mass: Vector3::zeros(),
+        inertia: Matrix3::zeros(),
+        size,
+        box_center,
+    }
+}
+
+/// A robot from CASPR's cables XML text and, optionally, its bodies XML text.
+pub fn robot_from_caspr(
+    name: &str,
+    cables_xml: &str,
+    bodies_xml: Option<&str>,
+    origin: &str,
+) -> Result<Robot> {
+    let doc = parse_doc(cables_xml, origin)?;
+    let root = doc.root_element();
+    if !root.has_tag_name("cables") {
+        return Err(err(
+            origin,
+            "a CASPR cables file has a <cables> root element",
+        ));
+    }
+    let wanted = root.attribute("default_cable_set");
+    let sets: Vec<Node> = root
+        .children()
+        .filter(|c| c.has_tag_name("cable_set"))
+        .collect();
+    let set = sets
+        .iter()
+        .find(|s| wanted.is_some() && s.attribute("id") == wanted)
+        .or(sets.first())
+        .ok_or_else(|| err(origin, "no <cable_set> in the file"))?;
+    let mut cables = Vec::new();
+    for (k, cable) in set
+        .children()
+        .filter(|c| c.is_element() && c.tag_name().name().starts_with("cable_"))
+        .enumerate()
+    {
+        let i = k + 1;
+        let props = child(cable, "properties");
+        let limit = |tag: &str, default: f64| -> Result<f64> {
+            match props.and_then(|p| child_text(p, tag)) {
+                Some(t) => t
+                    .trim()
+                    .parse()
+                    .map_err(|_| err(origin, format!("cable {i}: {tag} '{t}' is not a number"))),
+                None => Ok(default),
+            }
+        };
+        let limits = TensionLimits {
+            min: limit("force_min", 0.0)?,
+            max: limit("force_max", f64::INFINITY)?,
+        };
+        let mut frame_point = None;
+        let mut platform_point = None;
+        let attachments = child(cable, "attachments")
+            .ok_or_else(|| err(origin, format!("cable {i} has no <attachments>")))?;
+        for a in attachments
+            .children()
+            .filter(|c| c.has_tag_name("attachment"))
+        {
+            let link = child_text(a, "link").map(str::trim);
+            let loc = child_text(a, "location").ok_or_else(|| {
+                err(
+                    origin,
+                    format!("cable {i}: an attachment has no <location>"),
+                )
+            })?;
+            let p = vec3(loc, origin, &format!("cable {i} location"))?;
+            match link {
+                Some("0") => frame_point = Some(p),
+                Some("1") => platform_point = Some(p),
+                other => {
+                    return Err(err(
+                        origin,
+                        format!("cable {i}: attachment on link {other:?}; only single-body robots (links 0 and 1) are supported"),
+                    ))
+                }
+            }
+        }
+        let (Some(frame_point), Some(platform_point)) = (frame_point, platform_point) else {
+            return Err(err(
+                origin,
+                format!("cable {i} needs attachments on link 0 (frame) and link 1 (platform)"),
+            ));
+        };
+        cables.push(Cable {
+            frame_point,
+            platform_point,
+            limits,
+        });
+    }
+    let mut platform = platform_from_cables(&cables);
+    let mut home = Vector3::zeros();
+    if let Some(text) = bodies_xml {
+        let bdoc = parse_doc(text, origin)?;
+        if let Some(link) = bdoc.descendants().find(|n| n.has_tag_name("link_rigid")) {
+            if let Some(phys) = child(link, "physical") {
+                if let Some(m) = child_text(phys, "mass") {
+                    platform.mass = m
+                        .trim()
+                        .parse()
+                        .map_err(|_| err(origin, format!("bodies: mass '{m}' is not a number")))?;
+                }
+                if let Some(c) = child_text(phys, "com_location") {
+                    platform.center_of_mass = vec3(c, origin, "bodies: com_location")?;
+                }
+                if let Some(inertia) = child(phys, "inertia") {
+                    let get = |tag: &str| -> Result<f64> {
+                        child_text(inertia, tag).map_or(Ok(0.0), |t| {
+                            t.trim().parse().map_err(|_| {
+                                err(origin, format!("bodies: {tag} '{t}' is not a number"))
+                            })
+                        })
+                    };
+                    let (ixx, iyy, izz) = (get("Ixx")?, get("Iyy")?, get("Izz")?);
+                    let (ixy, ixz, iyz) = (get("Ixy")?, get("Ixz")?, get("Iyz")?);
+                    platform.inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+                }
+            }
+            if let Some(q) = child(link, "joint").and_then(|j| j.attribute("q_initial")) {
+                let q = numbers(q, origin, "bodies: q_initial")?;
+                if q.len() >= 3 {
+                    home = Vector3::new(q[0], q[1], q[2]);
+                }
+            }
+        }
+    }
+    Robot {
+        name: name.to_string(),
+        description: format!("imported from CASPR ({} cables)", cables.len()),
+        source: origin.to_string(),
+        cables,
+        platform,
+        payload_mass: 0.0,
+        gravity: Vector3::new(0.0, 0.0, -9.81),
+        gripper: None,
+        home_position: home,
+    }
+    .validated()
+    .map_err(|e| match e {
+        Error::Model { message, .. } => err(origin, message),
+        other => other,
+    })
+}
+
+/// A robot from a WireX `.wcrfx` file's text.
+pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
+    let doc = parse_doc(text, origin)?;
+    let robot = doc
+        .descendants()
+        .find(|n| n.has_tag_name("robot"))
+        .ok_or_else(|| err(origin, "no <robot> element"))?;
+    let attr = |node: Node, key: &str, what: &str| -> Result<f64> {
+        let t = node
+            .attribute(key)
+            .ok_or_else(|| err(origin, format!("{what}: no attribute '{key}'")))?;
+        t.trim()
+            .parse()
+            .map_err(|_| err(origin, format!("{what}: {key} = '{t}' is not a number")))
+    };
+    let point = |node: Node, what: &str| -> Result<Vector3<f64>> {
+        Ok(Vector3::new(
+            attr(node, "x", what)?,
+            attr(node, "y", what)?,
+            attr(node, "z", what)?,
+        ))
+    };
+    let app = robot.descendants().find(|n| n.has_tag_name("application"));
+    let opt_attr = |key: &str| {
+        app.and_then(|a| a.attribute(key))
+            .and_then(|t| t.trim().parse::<f64>().ok())
+    };
+    let limits = TensionLimits {
+        min: opt_attr("min_cable_load").unwrap_or(0.0),
+        max: opt_attr("max_cable_load").unwrap_or(f64::INFINITY),
+    };
+    let mut cables = Vec::new();
+    for (k, chain) in robot
+        .descendants()
+        .filter(|n| n.has_tag_name("chain"))
+        .enumerate()
+    {
+        let i = k + 1;
+        let base =
+            child(chain, "base").ok_or_else(|| err(origin, format!("chain {i} has no <base>")))?;
+        let plat = child(chain, "platform")
+            .ok_or_else(|| err(origin, format!("chain {i} has no <platform>")))?;
+        cables.push(Cable {
+            frame_point: point(base, &format!("chain {i} base"))?,
+            platform_point: point(plat, &format!("chain {i} platform"))?,
+            limits,
+        });
+    }
+    let mut platform = platform_from_cables(&cables);
+    if let Some(p) = robot.children().find(|n| n.has_tag_name("platform")) {
+        if p.attribute("mass").is_some() {
+            platform.mass = attr(p, "mass", "platform")?;
+        }
+        if let Some(cog) = child(p, "centerofgravity") {
+            platform.center_of_mass = point(cog, "platform centerofgravity")?;
+        }
+    }
+    let mut robot = Robot {
+        name: name.to_string(),
+        description: format!("imported from WireX ({} cables)", cables.len()),
+        source: origin.to_string(),
+        cables,
+        platform,
+        payload_mass: 0.0,
+        gravity: Vector3::new(0.0, 0.0, -9.81),
+        gripper: None,
+        home_position: Vector3::zeros(),
+    };
+    // WireX files carry no start pose: the middle of the frame's box (floor to top) is one.
+    if !robot.cables.is_empty() {
+        let (lo, hi) = robot.frame_bounds();
+        robot.home_position = (lo + hi) / 2.0;
+    }
+    robot.validated().map_err(|e| match e {
+        Error::Model { message, .. } => err(origin, message),
+        other => other,
+    })
+}
+
+/// Loads a CASPR (`.xml`) or WireX (`.wcrfx`) file; `None` when the extension is neither.
+/// For `<robot>_cables.xml`, a `<robot>_bodies.xml` beside it is read too when it exists.
+pub fn import_robot(path: &Path) -> Option<Result<Robot>> {
+    let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+    if ext != "xml" && ext != "wcrfx" {
+        return None;
+    }
+    let origin = path.display().to_string();
+    let read = |p: &Path| {
+        std::fs::read_to_string(p)
+            .map_err(|e| Error::Invalid(format!("cannot read '{}': {e}", p.display())))
+    };
+    Some((|| {
+        let text = read(path)?;
+        if ext == "wcrfx" {
+            return robot_from_wirex(&stem(path), &text, &origin);
+        }
+        let stem_name = stem(path);
+        let (name, bodies) = match stem_name.strip_suffix("_cables") {
+            Some(base) => {
+                let bodies_path = path.with_file_name(format!("{base}_bodies.xml"));
+                let bodies = if bodies_path.exists() {
+                    Some(read(&bodies_path)?)
+                } else {
+                    None
+                };
+                (base.to_string(), bodies)
+            }
+            None => (stem_name, None),
+        };
+        robot_from_caspr(&name, &text, bodies.as_deref(), &origin)
+    })())
+}
