@@ -13,11 +13,11 @@
 //! statics `J_invᵀ τ = w` with `w` the external wrench on the platform; orientations roll, pitch,
 //! yaw (degrees at the interface), `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.
 
+#[cfg(feature = "gui")]
+pub mod app;
 pub mod cli;
 pub mod core;
 #[cfg(feature = "gui")]
 pub mod render;
 #[cfg(feature = "gui")]
 pub mod ui;
-#[cfg(feature = "gui")]
-pub mod app;

@@ -488,5 +488,5 @@ proptest! {
 
 mod common;
 mod fast;
-mod workspace;
 mod import;
+mod workspace;
