@@ -134,14 +134,35 @@ impl Drop for AtomicFile {
     }
 }
 
-fn margin_color(margin: f64, max: f64) -> [u8; 3] {
-    let t = if max > 0.0 {
-        (margin / max).clamp(0.0, 1.0)
+#[cfg(feature = "gui")]
+use crate::render::colormap::{margin_color, margin_scale};
+
+/// Without the renderer: the same margin colour as `render::colormap::margin_color`.
+#[cfg(not(feature = "gui"))]
+fn margin_color(margin: f64, scale: f64) -> [u8; 4] {
+    let t = if scale > 0.0 && scale.is_finite() && margin.is_finite() {
+        (margin / scale).clamp(0.0, 1.0)
     } else {
         0.0
     };
     let c = colorous::VIRIDIS.eval_continuous(t);
-    [c.r, c.g, c.b]
+    [c.r, c.g, c.b, 255]
+}
+
+/// Without the renderer: the same scale as `render::colormap::margin_scale`.
+#[cfg(not(feature = "gui"))]
+fn margin_scale(robot: &crate::core::Robot) -> f64 {
+    robot
+        .cables
+        .iter()
+        .map(|c| {
+            if c.limits.max.is_finite() {
+                (c.limits.max - c.limits.min) / 2.0
+            } else {
+                robot.total_mass() * robot.gravity.norm() / 2.0
+            }
+        })
+        .fold(0.0, f64::max)
 }
 
 fn opt(x: Option<f64>) -> String {
@@ -251,17 +272,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
     };
     let io_err =
         |e: std::io::Error| CliError::input(format!("cannot write '{}': {e}", a.out.display()));
-    let margin_scale = robot
-        .cables
-        .iter()
-        .map(|c| {
-            if c.limits.max.is_finite() {
-                (c.limits.max - c.limits.min) / 2.0
-            } else {
-                robot.total_mass() * robot.gravity.norm() / 2.0
-            }
-        })
-        .fold(0.0, f64::max);
+    let margin_scale = margin_scale(&robot);
     #[cfg(feature = "gui")]
     let mut picture: Vec<(Vector3<f64>, f64)> = Vec::new();
     #[cfg(feature = "gui")]
@@ -319,7 +330,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
                 Format::Ply => {
                     if let (true, Some(b)) = (r.feasible, body.as_mut()) {
                         let m = r.margin.unwrap_or(0.0);
-                        let [cr, cg, cb] = margin_color(m, margin_scale);
+                        let [cr, cg, cb, _] = margin_color(m, margin_scale);
                         writeln!(
                             b,
                             "{:.6} {:.6} {:.6} {:.4} {cr} {cg} {cb}",

@@ -11,6 +11,7 @@ use crate::core::kinematics::ik;
 use crate::core::tension::{TensionMethod, TensionSolver};
 use crate::core::workspace::WorkspaceOptions;
 use crate::core::{gravity_wrench, Pose, Robot};
+use crate::render::colormap::margin_color;
 use crate::render::offscreen::SnapshotView;
 use crate::render::scene::SceneSphere;
 use crate::render::{write_png_atomic, Offscreen, Scene, SceneStyle, ViewPreset};
@@ -46,16 +47,10 @@ pub fn write(
     let extent = (hi - lo).max();
     let radius = (extent / 160.0) as f32;
     for (p, margin) in points {
-        let t = if margin_scale > 0.0 {
-            (margin / margin_scale).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let c = colorous::VIRIDIS.eval_continuous(t);
         scene.spheres.push(SceneSphere {
             center: Vec3::new(p.x as f32, p.y as f32, p.z as f32),
             radius,
-            color: [c.r, c.g, c.b, 255],
+            color: margin_color(*margin, margin_scale),
         });
     }
     let mut offscreen = Offscreen::new().map_err(render_error)?;
