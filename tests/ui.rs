@@ -224,3 +224,208 @@ fn snapshot_of_the_whole_window() {
         &SnapshotOptions::new().threshold(2.0).max_failed_pixels(200),
     );
 }
+
+/// Runs harness steps until `done` holds, or panics after `seconds`.
+fn run_until(
+    h: &mut Harness<'static, ViewerState>,
+    seconds: f64,
+    done: impl Fn(&ViewerState) -> bool,
+) {
+    let start = std::time::Instant::now();
+    while !done(h.state()) {
+        assert!(
+            start.elapsed().as_secs_f64() < seconds,
+            "timed out after {seconds} s: {:?}",
+            h.state().workspace.status
+        );
+        h.step();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}
+
+/// A tall window, so the lower panel sections fit on screen once opened.
+fn tall_harness(state: ViewerState) -> Harness<'static, ViewerState> {
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 2000.0))
+        .build_ui_state(viewer_ui, state)
+}
+
+fn workspace_done(s: &ViewerState) -> bool {
+    !s.workspace.is_running()
+}
+
+#[test]
+fn the_workspace_job_matches_a_direct_explore() {
+    use cdpr::core::workspace::{explore, FeasibilityMethod, WorkspaceGrid, WorkspaceOptions};
+    use cdpr::ui::workspace::JobStatus;
+    let mut state = ViewerState::seed();
+    state.inputs.pose.rpy_deg = [0.0, 0.0, 10.0];
+    state.inputs.wrench.force = [40.0, 0.0, 0.0];
+    state.workspace.resolution = 12;
+    let mut h = tall_harness(state);
+    h.run();
+    h.get_by_label("Workspace").click();
+    h.run();
+    h.get_by_label("Compute").click();
+    h.step();
+    run_until(&mut h, 60.0, workspace_done);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.workspace.status, JobStatus::Done);
+    let r = s.workspace.result.as_ref().expect("a result");
+    // The same grid and load, straight from the core.
+    let pose = s.inputs.pose.to_pose().expect("pose");
+    let grid = WorkspaceGrid::with_resolution(&s.robot, 12).expect("grid");
+    let options = WorkspaceOptions {
+        orientations: vec![pose.rotation],
+        wrench: cdpr::core::workspace::WorkspaceWrench::FixedPlusWeight(cdpr::core::Wrench {
+            force: nalgebra::Vector3::new(40.0, 0.0, 0.0),
+            moment: nalgebra::Vector3::zeros(),
+        }),
+        method: FeasibilityMethod::Exact,
+        margin: true,
+        closure: false,
+        interference: false,
+        cable_diameter: 0.01,
+    };
+    let mut feasible = 0;
+    let summary = explore(&s.robot, &grid, &options, 1000, &|_| {}, |c| {
+        feasible += c.iter().filter(|p| p.feasible).count();
+        Ok::<(), ()>(())
+    })
+    .expect("explore");
+    assert!(summary.feasible > 0 && summary.feasible < grid.len());
+    assert_eq!(r.summary.feasible, summary.feasible);
+    assert_eq!(r.points.len(), feasible);
+    assert_eq!(r.grid, grid);
+    // The points are in the scene, coloured, after the robot's own spheres.
+    let scene = s.solved.scene.as_ref().expect("scene");
+    assert_eq!(
+        scene.spheres.len(),
+        s.solved.scene_base_spheres + r.points.len()
+    );
+    h.get_by_label(&format!(
+        "feasible {} of 1728 points (12×12×12), {:.3} m³",
+        summary.feasible, summary.volume
+    ));
+    // Changing the load marks it stale; hiding removes the points.
+    h.get_by_label("force x (N)").set_value_accesskit(0.0);
+    h.run();
+    assert!(cdpr::ui::workspace::WorkspaceView::is_stale(h.state()));
+    h.get_by_label("show workspace").click();
+    h.run();
+    let s = h.state();
+    let scene = s.solved.scene.as_ref().expect("scene");
+    assert_eq!(scene.spheres.len(), s.solved.scene_base_spheres);
+}
+
+#[test]
+fn cancelling_a_big_workspace_run_stops_it_without_a_result() {
+    use cdpr::ui::workspace::JobStatus;
+    let mut state = ViewerState::seed();
+    state.workspace.resolution = 64;
+    let mut h = tall_harness(state);
+    h.run();
+    h.get_by_label("Workspace").click();
+    h.run();
+    h.get_by_label("Compute").click();
+    h.step();
+    assert!(h.state().workspace.is_running());
+    h.get_by_label("Cancel").click();
+    h.step();
+    run_until(&mut h, 30.0, workspace_done);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.workspace.status, JobStatus::Cancelled);
+    assert!(s.workspace.result.is_none());
+    h.get_by_label("cancelled");
+}
+
+#[test]
+fn the_slice_keeps_only_points_in_its_layer() {
+    use cdpr::ui::workspace::{slice_points, Slice};
+    let mut state = ViewerState::seed();
+    state.workspace.resolution = 10;
+    state.workspace.show = true;
+    cdpr::ui::workspace::WorkspaceView::start(&mut state);
+    let mut h = tall_harness(state);
+    run_until(&mut h, 60.0, workspace_done);
+    h.run();
+    h.get_by_label("Workspace").click();
+    h.run();
+    h.get_by_label("slice").click();
+    h.run();
+    slider(&h, "slice z (m)").set_value_accesskit(1.0);
+    h.run();
+    let s = h.state();
+    let r = s.workspace.result.as_ref().expect("a result");
+    assert!(s.workspace.slice.enabled);
+    let dz = r.grid.spacing()[2];
+    let kept = slice_points(r, &s.workspace.slice);
+    assert!(!kept.is_empty() && kept.len() < r.points.len());
+    for p in &kept {
+        assert!((p.position[2] - 1.0).abs() <= 0.5 * dz + 1e-9, "{p:?}");
+    }
+    // Exactly the feasible points of that layer.
+    let layer = r
+        .points
+        .iter()
+        .filter(|p| (p.position[2] - 1.0).abs() <= 0.5 * dz + 1e-9)
+        .count();
+    assert_eq!(kept.len(), layer);
+    let scene = s.solved.scene.as_ref().expect("scene");
+    let drawn = &scene.spheres[s.solved.scene_base_spheres..];
+    assert_eq!(drawn.len(), layer);
+    assert!(drawn
+        .iter()
+        .all(|sp| (f64::from(sp.center.z) - 1.0).abs() <= 0.5 * dz + 1e-5));
+    // Across x instead.
+    let x = Slice {
+        enabled: true,
+        axis: 0,
+        value: 0.3,
+    };
+    let dx = r.grid.spacing()[0];
+    assert!(slice_points(r, &x)
+        .iter()
+        .all(|p| (p.position[0] - 0.3).abs() <= 0.5 * dx + 1e-9));
+}
+
+#[test]
+fn the_sweep_plot_shows_the_core_sweep_and_only_when_open() {
+    use cdpr::core::workspace::{sweep, WorkspaceWrench};
+    let mut state = ViewerState::seed();
+    state.inputs.pose.position = [0.3, -0.2, 1.1];
+    state.inputs.wrench.payload_mass = 120.0;
+    let mut h = tall_harness(state);
+    h.run();
+    assert_eq!(h.state().sweep.sweeps, 0, "closed: no sweep");
+    h.get_by_label("Tensions along a line").click();
+    h.run();
+    h.get_by_label("sweep axis y").click();
+    h.run();
+    let s = h.state();
+    assert_eq!(s.sweep.axis, 1);
+    let pose = s.inputs.pose.to_pose().expect("pose");
+    let (lo, hi) = s.robot.frame_bounds();
+    let expected = sweep(
+        &s.robot,
+        &pose,
+        1,
+        lo.y,
+        hi.y,
+        cdpr::ui::workspace::SWEEP_SAMPLES,
+        WorkspaceWrench::FixedPlusWeight(cdpr::core::Wrench::zero()),
+    )
+    .expect("sweep");
+    assert_eq!(s.sweep.samples, expected);
+    assert!(s.sweep.samples.iter().any(|x| x.feasible));
+    // Steady inputs: no new sweep; a pose change: one.
+    let n = s.sweep.sweeps;
+    h.run();
+    assert_eq!(h.state().sweep.sweeps, n);
+    slider(&h, "x (m)").set_value_accesskit(0.1);
+    h.run();
+    assert!(h.state().sweep.sweeps > n);
+    assert_eq!(h.state().sweep.samples.len(), expected.len());
+}

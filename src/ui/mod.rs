@@ -5,7 +5,9 @@
 //! [`history`]. It edits only [`ViewerState`]; the state calls the solver core once per change
 //! ([`ViewerState::solve`]) and holds the render [`crate::render::Scene`]. The window
 //! ([`crate::app`]) and the kittest tests are two hosts of this same function: each renders the
-//! scene into the texture the 3D view shows. The drag math is pure and tested ([`gizmo`]).
+//! scene into the texture the 3D view shows. The drag math is pure and tested ([`gizmo`]). The
+//! workspace toggle and the tensions-along-a-line plot keep their state in [`workspace`]; its
+//! points are put into the scene at the end of each frame ([`workspace::sync_scene`]).
 
 pub mod gizmo;
 pub mod history;
@@ -13,6 +15,7 @@ pub mod panels;
 pub mod scene_file;
 pub mod state;
 pub mod view3d;
+pub mod workspace;
 
 pub use scene_file::{load_scene, save_scene, SceneFile};
 pub use state::{Inputs, PoseInput, Verdict, ViewerState};
@@ -34,6 +37,11 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
         .show(ui, |ui| panels::side_panel_ui(ui, s));
     egui::CentralPanel::no_frame().show(ui, |ui| view3d::view3d_ui(ui, s));
     panels::help_window(ui.ctx(), &mut s.view.show_help);
+    workspace::sync_scene(s);
+    if s.workspace.is_running() {
+        ui.ctx()
+            .request_repaint_after(std::time::Duration::from_millis(50));
+    }
     let settled = !ui.input(|i| i.pointer.any_down());
     s.history.observe(&s.inputs.pose, settled);
 }

@@ -5,11 +5,14 @@
 //! (save / load), pose (sliders for x, y, z, roll, pitch, yaw; home, undo, redo), load (payload,
 //! gravity, force, moment), tensions (method, limits), results (table of length, speed, tension
 //! and margin per cable, condition number, a bar chart against the limits), grasp (mass, μ, γ,
-//! squeeze; contact forces, least squeeze, holds or slips). Widgets carry their labels as
+//! squeeze; contact forces, least squeeze, holds or slips), workspace (the background computation
+//! of the wrench-feasible workspace: resolution, progress and cancel, slice, legend) and tensions
+//! along a line (every cable's tension swept along x, y or z through the pose, with the limits
+//! and where feasibility is lost). Widgets carry their labels as
 //! accessibility names, which is how the kittest tests find them.
 
 use egui::{Color32, RichText, Ui};
-use egui_plot::{Bar, BarChart, HLine, Plot};
+use egui_plot::{Bar, BarChart, HLine, Legend, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 
 use crate::core::grasp::GraspMethod;
 use crate::core::model_file::BUILTIN_ROBOTS;
@@ -18,6 +21,7 @@ use crate::render::ColorMap;
 
 use super::scene_file::{load_scene, save_scene};
 use super::state::{Verdict, ViewerState};
+use super::workspace::{JobStatus, SweepView, WorkspaceView, RESOLUTION_RANGE};
 
 /// Green of a good status.
 pub const OK: Color32 = Color32::from_rgb(96, 200, 120);
@@ -58,6 +62,12 @@ pub fn side_panel_ui(ui: &mut Ui, s: &mut ViewerState) {
                     tension_plot_ui(ui, s);
                     results_ui(ui, s);
                 });
+            egui::CollapsingHeader::new("Workspace")
+                .default_open(false)
+                .show(ui, |ui| workspace_ui(ui, s));
+            egui::CollapsingHeader::new("Tensions along a line")
+                .default_open(false)
+                .show(ui, |ui| sweep_ui(ui, s));
             egui::CollapsingHeader::new("Grasp")
                 .default_open(false)
                 .show(ui, |ui| grasp_ui(ui, s));
@@ -522,4 +532,281 @@ pub fn help_window(ctx: &egui::Context, open: &mut bool) {
                 }
             });
         });
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+fn axis_choice(ui: &mut Ui, label: &str, axis: &mut usize) {
+    ui.horizontal(|ui| {
+        ui.label(label);
+        for (k, name) in AXES.iter().enumerate() {
+            ui.selectable_value(axis, k, *name).widget_info(|| {
+                egui::WidgetInfo::selected(
+                    egui::Role::RadioButton,
+                    true,
+                    *axis == k,
+                    format!("{label} {name}"),
+                )
+            });
+        }
+    });
+}
+
+/// The workspace toggle: show, resolution, compute / cancel with progress, slice, legend.
+pub fn workspace_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let was_shown = s.workspace.show;
+    ui.checkbox(&mut s.workspace.show, "show workspace");
+    if s.workspace.show && !was_shown && s.workspace.result.is_none() && !s.workspace.is_running() {
+        WorkspaceView::start(s);
+    }
+    ui.add(
+        egui::Slider::new(&mut s.workspace.resolution, RESOLUTION_RANGE)
+            .text("resolution (points per axis)"),
+    );
+    let running = s.workspace.is_running();
+    ui.horizontal(|ui| {
+        let label = if s.workspace.result.is_some() {
+            "Recompute"
+        } else {
+            "Compute"
+        };
+        if ui.add_enabled(!running, egui::Button::new(label)).clicked() {
+            s.workspace.show = true;
+            WorkspaceView::start(s);
+        }
+        if ui
+            .add_enabled(running, egui::Button::new("Cancel"))
+            .clicked()
+        {
+            s.workspace.cancel();
+        }
+    });
+    match &s.workspace.status {
+        JobStatus::Running {
+            done,
+            total,
+            cancelling,
+        } => {
+            let f = if *total > 0 {
+                *done as f32 / *total as f32
+            } else {
+                0.0
+            };
+            ui.add(
+                egui::ProgressBar::new(f)
+                    .show_percentage()
+                    .text(if *cancelling {
+                        "cancelling…".to_string()
+                    } else {
+                        format!("{done} of {total} points")
+                    }),
+            );
+        }
+        JobStatus::Cancelled => {
+            ui.label(RichText::new("cancelled").color(WARN));
+        }
+        JobStatus::Failed(e) => {
+            ui.label(RichText::new(format!("workspace: {e}")).color(BAD));
+        }
+        JobStatus::Idle | JobStatus::Done => {}
+    }
+    let stale = WorkspaceView::is_stale(s);
+    let Some(r) = &s.workspace.result else {
+        ui.label(RichText::new("not computed yet").weak());
+        return;
+    };
+    let n = r.grid.counts;
+    ui.label(format!(
+        "feasible {} of {} points ({}×{}×{}), {:.3} m³",
+        r.summary.feasible, r.summary.points, n[0], n[1], n[2], r.summary.volume
+    ));
+    match r.margin_range {
+        Some((lo, hi)) => ui.label(format!("margin {lo:.0} to {hi:.0} N")),
+        None => ui.label(RichText::new("no feasible point").color(BAD)),
+    };
+    margin_bar(ui, r.margin_scale);
+    if stale {
+        ui.label(
+            RichText::new("stale: the robot, orientation or load changed since; Recompute")
+                .color(WARN),
+        );
+    }
+    let (lo, hi) = (r.grid.lo, r.grid.hi);
+    let slice = &mut s.workspace.slice;
+    ui.checkbox(&mut slice.enabled, "slice");
+    ui.add_enabled_ui(slice.enabled, |ui| {
+        axis_choice(ui, "slice axis", &mut slice.axis);
+        let k = slice.axis.min(2);
+        if !slice.value.is_finite() || slice.value < lo[k] || slice.value > hi[k] {
+            slice.value = s.inputs.pose.position[k].clamp(lo[k], hi[k]);
+        }
+        ui.add(
+            egui::Slider::new(&mut slice.value, lo[k]..=hi[k])
+                .text(format!("slice {} (m)", AXES[k]))
+                .max_decimals(3),
+        );
+    });
+    let drawn = s.workspace.spheres().len();
+    ui.label(RichText::new(format!("{drawn} points drawn")).weak());
+}
+
+/// The viridis bar of the margin colours, 0 N to `scale` N.
+fn margin_bar(ui: &mut Ui, scale: f64) {
+    ui.horizontal(|ui| {
+        ui.label("0 N");
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(150.0, 10.0), egui::Sense::hover());
+        let steps = 30;
+        for i in 0..steps {
+            let t = (i as f64 + 0.5) / steps as f64;
+            let c = crate::render::colormap::margin_color(t * scale, scale);
+            let x0 = rect.min.x + rect.width() * i as f32 / steps as f32;
+            let x1 = rect.min.x + rect.width() * (i + 1) as f32 / steps as f32;
+            ui.painter().rect_filled(
+                egui::Rect::from_min_max(egui::pos2(x0, rect.min.y), egui::pos2(x1, rect.max.y)),
+                0.0,
+                Color32::from_rgb(c[0], c[1], c[2]),
+            );
+        }
+        ui.label(format!("≥ {scale:.0} N margin"));
+    });
+}
+
+/// A distinct colour for cable `i` of `n`.
+pub fn cable_color(i: usize, n: usize) -> Color32 {
+    let h = i as f32 / n.max(1) as f32;
+    egui::ecolor::Hsva::new(h, 0.75, 0.95, 1.0).into()
+}
+
+/// Every cable's tension along a line through the pose, with limits and lost feasibility.
+pub fn sweep_ui(ui: &mut Ui, s: &mut ViewerState) {
+    axis_choice(ui, "sweep axis", &mut s.sweep.axis);
+    SweepView::update(s);
+    let v = &s.sweep;
+    if let Some(e) = &v.error {
+        ui.label(RichText::new(format!("sweep: {e}")).color(BAD));
+        return;
+    }
+    let axis = v.axis.min(2);
+    let n = s.robot.n_cables();
+    let step = if v.samples.len() > 1 {
+        (v.range.1 - v.range.0) / (v.samples.len() - 1) as f64
+    } else {
+        0.0
+    };
+    let tmin = s
+        .robot
+        .cables
+        .iter()
+        .map(|c| c.limits.min)
+        .fold(f64::INFINITY, f64::min);
+    let tmax = s
+        .robot
+        .cables
+        .iter()
+        .map(|c| c.limits.max)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let here = s.inputs.pose.position[axis];
+    let feasible = v.samples.iter().filter(|x| x.feasible).count();
+    ui.label(
+        RichText::new(if v.changes.is_empty() {
+            format!(
+                "feasible at {feasible} of {} samples; no change along {}",
+                v.samples.len(),
+                AXES[axis]
+            )
+        } else {
+            format!(
+                "feasibility changes at {} ≈ {} m",
+                AXES[axis],
+                v.changes
+                    .iter()
+                    .map(|c| format!("{c:.2}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })
+        .weak(),
+    );
+    Plot::new("sweep_plot")
+        .height(200.0)
+        .legend(Legend::default())
+        .x_axis_label(format!("{} (m)", AXES[axis]))
+        .y_axis_label("tension (N)")
+        .include_y(0.0)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+        .show(ui, |p| {
+            // Bands where feasibility is lost (half a step either side of each infeasible sample).
+            for run in v.samples.chunk_by(|a, b| a.feasible == b.feasible) {
+                if let (false, Some(first), Some(last)) = (run[0].feasible, run.first(), run.last())
+                {
+                    p.span(
+                        Span::new(
+                            "infeasible",
+                            (first.coordinate - 0.5 * step)..=(last.coordinate + 0.5 * step),
+                        )
+                        .fill(Color32::from_rgba_unmultiplied(255, 80, 60, 40))
+                        .border_width(0.0),
+                    );
+                }
+            }
+            for i in 0..n {
+                let color = cable_color(i, n);
+                // One line per run of samples that have tensions (none outside the frame).
+                for run in v
+                    .samples
+                    .chunk_by(|a, b| a.tensions.is_empty() == b.tensions.is_empty())
+                {
+                    let pts: Vec<[f64; 2]> = run
+                        .iter()
+                        .filter_map(|x| {
+                            let t = *x.tensions.get(i)?;
+                            t.is_finite().then_some([x.coordinate, t])
+                        })
+                        .collect();
+                    if pts.is_empty() {
+                        continue;
+                    }
+                    p.line(
+                        Line::new(format!("cable {}", i + 1), PlotPoints::from(pts))
+                            .color(color)
+                            .width(1.5),
+                    );
+                }
+            }
+            if tmin.is_finite() {
+                p.hline(
+                    HLine::new("t_min", tmin)
+                        .color(Color32::from_rgb(120, 170, 255))
+                        .style(LineStyle::dashed_dense()),
+                );
+            }
+            if tmax.is_finite() {
+                p.hline(
+                    HLine::new("t_max", tmax)
+                        .color(BAD)
+                        .style(LineStyle::dashed_dense()),
+                );
+            }
+            for c in &v.changes {
+                p.vline(
+                    VLine::new("feasibility change", *c)
+                        .color(WARN)
+                        .style(LineStyle::dashed_loose()),
+                );
+            }
+            if here.is_finite() {
+                p.vline(
+                    VLine::new("current", here)
+                        .color(ui_text_color())
+                        .width(1.5),
+                );
+            }
+        });
+}
+
+fn ui_text_color() -> Color32 {
+    Color32::from_gray(220)
 }

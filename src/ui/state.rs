@@ -25,6 +25,7 @@ use crate::render::{Camera, Scene, SceneStyle, ViewPreset};
 
 use super::gizmo::{Drag, GizmoPose};
 use super::history::History;
+use super::workspace::{SweepView, WorkspaceView};
 
 /// Platform pose as the panel edits it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -301,6 +302,10 @@ pub struct Solved {
     pub wrench: Wrench,
     /// Time of the last solve (IK + tensions + grasp + scene), ms.
     pub solve_ms: f64,
+    /// Spheres of `scene` that belong to the robot; workspace points follow them.
+    pub scene_base_spheres: usize,
+    /// The [`WorkspaceView::drawn_generation`] whose points `scene` holds, if any.
+    pub workspace_drawn: Option<u64>,
 }
 
 impl Default for Solved {
@@ -316,6 +321,8 @@ impl Default for Solved {
             scene_stale: false,
             wrench: Wrench::zero(),
             solve_ms: 0.0,
+            scene_base_spheres: 0,
+            workspace_drawn: None,
         }
     }
 }
@@ -414,6 +421,12 @@ pub struct ViewerState {
     pub history: History<PoseInput>,
     /// View-only state.
     pub view: ViewState,
+    /// The workspace toggle (background computation and its points).
+    pub workspace: WorkspaceView,
+    /// The tensions-along-a-line plot.
+    pub sweep: SweepView,
+    /// Bumped whenever the robot is replaced or edited in place (results depending on it go stale).
+    pub robot_generation: u64,
 }
 
 impl ViewerState {
@@ -431,6 +444,9 @@ impl ViewerState {
             solved: Solved::default(),
             solved_for: None,
             view: ViewState::default(),
+            workspace: WorkspaceView::default(),
+            sweep: SweepView::default(),
+            robot_generation: 0,
         };
         s.fit_camera(16.0 / 9.0);
         s.solve();
@@ -480,6 +496,8 @@ impl ViewerState {
         self.solver = TensionSolver::new();
         self.solved_for = None;
         self.solved = Solved::default();
+        self.robot_generation += 1;
+        self.workspace.reset();
     }
 
     /// Shows a message.
@@ -560,9 +578,11 @@ impl ViewerState {
         }
         let t0 = Instant::now();
         let previous_scene = self.solved.scene.take();
+        let previous_base = self.solved.scene_base_spheres;
         self.solved = self.compute();
         if self.solved.scene.is_none() {
             self.solved.scene = previous_scene;
+            self.solved.scene_base_spheres = previous_base;
             self.solved.scene_stale = self.solved.scene.is_some();
         }
         self.solved.solve_ms = t0.elapsed().as_secs_f64() * 1e3;
@@ -684,7 +704,10 @@ impl ViewerState {
             out.grasp = Some(solve_grasp(robot, &pose, &request).map_err(|e| e.to_string()));
         }
         match Scene::build(robot, &pose, &cables, &solution, &SceneStyle::default()) {
-            Ok(scene) => out.scene = Some(scene),
+            Ok(scene) => {
+                out.scene_base_spheres = scene.spheres.len();
+                out.scene = Some(scene);
+            }
             Err(e) => {
                 out.verdict = Verdict::Failed(format!("picture: {e}"));
             }
@@ -697,5 +720,6 @@ impl ViewerState {
     /// Marks the state as needing a new solve (after editing the robot in place).
     pub fn invalidate(&mut self) {
         self.solved_for = None;
+        self.robot_generation += 1;
     }
 }
