@@ -420,6 +420,10 @@ fn the_sweep_plot_shows_the_core_sweep_and_only_when_open() {
     .expect("sweep");
     assert_eq!(s.sweep.samples, expected);
     assert!(s.sweep.samples.iter().any(|x| x.feasible));
+    // The legend names every cable.
+    for i in 1..=8 {
+        h.get_by_label(&format!("cable {i}"));
+    }
     // Steady inputs: no new sweep; a pose change: one.
     let n = s.sweep.sweeps;
     h.run();
@@ -428,4 +432,95 @@ fn the_sweep_plot_shows_the_core_sweep_and_only_when_open() {
     h.run();
     assert!(h.state().sweep.sweeps > n);
     assert_eq!(h.state().sweep.samples.len(), expected.len());
+}
+
+#[test]
+fn snapshot_with_the_workspace_and_the_sweep_plot() {
+    let mut state = ViewerState::seed();
+    state.inputs.pose.position = [0.4, -0.3, 1.2];
+    state.workspace.resolution = 16;
+    state.workspace.show = true;
+    cdpr::ui::workspace::WorkspaceView::start(&mut state);
+    let snap = Snap {
+        state,
+        offscreen: Offscreen::new().expect("a graphics adapter (see README: mesa-vulkan-drivers)"),
+        texture: None,
+    };
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 720.0))
+        .wgpu()
+        .build_ui_state(snap_ui, snap);
+    let start = std::time::Instant::now();
+    while h.state().state.workspace.is_running() {
+        assert!(start.elapsed().as_secs() < 60, "workspace did not finish");
+        h.step();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    h.run();
+    // Fold the upper sections, open the workspace and the sweep.
+    for header in [
+        "Robot",
+        "Pose",
+        "Load",
+        "Tensions",
+        "Workspace",
+        "Tensions along a line",
+    ] {
+        h.get_by_label(header).click();
+        h.run();
+    }
+    h.get_by_label("slice").click();
+    h.run();
+    h.run_steps(4);
+    h.run();
+    let s = &h.state().state;
+    assert!(s
+        .solved
+        .scene
+        .as_ref()
+        .is_some_and(|sc| sc.spheres.len() > s.solved.scene_base_spheres));
+    h.snapshot_options(
+        "ui_workspace",
+        &SnapshotOptions::new().threshold(2.0).max_failed_pixels(200),
+    );
+}
+
+#[test]
+fn the_drawn_points_are_capped_and_hidden_with_the_toggle() {
+    use cdpr::ui::workspace::{sync_scene, WorkspaceView, MAX_DRAWN_POINTS};
+    let mut s = ViewerState::seed();
+    s.workspace.resolution = 24;
+    s.workspace.show = true;
+    WorkspaceView::start(&mut s);
+    let start = std::time::Instant::now();
+    while s.workspace.is_running() {
+        assert!(start.elapsed().as_secs() < 60, "workspace did not finish");
+        s.workspace.poll();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    sync_scene(&mut s);
+    let feasible = s.workspace.result.as_ref().expect("result").points.len();
+    assert!(feasible > MAX_DRAWN_POINTS, "{feasible}");
+    let (drawn, kept) = s.workspace.drawn_counts();
+    assert_eq!(kept, feasible);
+    assert!(
+        drawn <= MAX_DRAWN_POINTS && drawn * 2 > MAX_DRAWN_POINTS,
+        "{drawn}"
+    );
+    let scene = s.solved.scene.as_ref().expect("scene");
+    let points = &scene.spheres[s.solved.scene_base_spheres..];
+    assert_eq!(points.len(), drawn);
+    assert!(points
+        .iter()
+        .all(|p| p.center.is_finite() && p.radius.is_finite() && p.radius > 0.0));
+    // A new pose rebuilds the scene; the points come back after the robot's spheres.
+    s.inputs.pose.position[0] = 0.2;
+    s.solve();
+    sync_scene(&mut s);
+    let scene = s.solved.scene.as_ref().expect("scene");
+    assert_eq!(scene.spheres.len(), s.solved.scene_base_spheres + drawn);
+    s.workspace.show = false;
+    sync_scene(&mut s);
+    let scene = s.solved.scene.as_ref().expect("scene");
+    assert_eq!(scene.spheres.len(), s.solved.scene_base_spheres);
 }

@@ -12,7 +12,7 @@
 //! accessibility names, which is how the kittest tests find them.
 
 use egui::{Color32, RichText, Ui};
-use egui_plot::{Bar, BarChart, HLine, Legend, Line, LineStyle, Plot, PlotPoints, Span, VLine};
+use egui_plot::{Bar, BarChart, HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 
 use crate::core::grasp::GraspMethod;
 use crate::core::model_file::BUILTIN_ROBOTS;
@@ -646,8 +646,15 @@ pub fn workspace_ui(ui: &mut Ui, s: &mut ViewerState) {
                 .max_decimals(3),
         );
     });
-    let drawn = s.workspace.spheres().len();
-    ui.label(RichText::new(format!("{drawn} points drawn")).weak());
+    let (drawn, kept) = s.workspace.drawn_counts();
+    ui.label(
+        RichText::new(if drawn < kept {
+            format!("{drawn} of {kept} points drawn (evenly subsampled)")
+        } else {
+            format!("{drawn} points drawn")
+        })
+        .weak(),
+    );
 }
 
 /// The viridis bar of the margin colours, 0 N to `scale` N.
@@ -728,8 +735,7 @@ pub fn sweep_ui(ui: &mut Ui, s: &mut ViewerState) {
         .weak(),
     );
     Plot::new("sweep_plot")
-        .height(200.0)
-        .legend(Legend::default())
+        .height(190.0)
         .x_axis_label(format!("{} (m)", AXES[axis]))
         .y_axis_label("tension (N)")
         .include_y(0.0)
@@ -744,10 +750,10 @@ pub fn sweep_ui(ui: &mut Ui, s: &mut ViewerState) {
                 {
                     p.span(
                         Span::new(
-                            "infeasible",
+                            "",
                             (first.coordinate - 0.5 * step)..=(last.coordinate + 0.5 * step),
                         )
-                        .fill(Color32::from_rgba_unmultiplied(255, 80, 60, 40))
+                        .fill(Color32::from_rgba_unmultiplied(255, 80, 60, 55))
                         .border_width(0.0),
                     );
                 }
@@ -778,35 +784,62 @@ pub fn sweep_ui(ui: &mut Ui, s: &mut ViewerState) {
             }
             if tmin.is_finite() {
                 p.hline(
-                    HLine::new("t_min", tmin)
+                    HLine::new("", tmin)
                         .color(Color32::from_rgb(120, 170, 255))
                         .style(LineStyle::dashed_dense()),
                 );
             }
             if tmax.is_finite() {
                 p.hline(
-                    HLine::new("t_max", tmax)
+                    HLine::new("", tmax)
                         .color(BAD)
                         .style(LineStyle::dashed_dense()),
                 );
             }
             for c in &v.changes {
                 p.vline(
-                    VLine::new("feasibility change", *c)
+                    VLine::new("", *c)
                         .color(WARN)
                         .style(LineStyle::dashed_loose()),
                 );
             }
             if here.is_finite() {
-                p.vline(
-                    VLine::new("current", here)
-                        .color(ui_text_color())
-                        .width(1.5),
-                );
+                p.vline(VLine::new("", here).color(ui_text_color()).width(1.5));
             }
         });
+    sweep_legend(ui, n, AXES[axis]);
 }
 
 fn ui_text_color() -> Color32 {
     Color32::from_gray(220)
+}
+
+/// The legend of the sweep plot: one coloured entry per cable, then what the other marks mean.
+fn sweep_legend(ui: &mut Ui, n: usize, axis: &str) {
+    egui::Grid::new("sweep_legend")
+        .num_columns(4)
+        .spacing([12.0, 2.0])
+        .show(ui, |ui| {
+            for i in 0..n {
+                let color = cable_color(i, n);
+                ui.horizontal(|ui| {
+                    ui.spacing_mut().item_spacing.x = 3.0;
+                    let (rect, _) =
+                        ui.allocate_exact_size(egui::vec2(14.0, 3.0), egui::Sense::hover());
+                    ui.painter().rect_filled(rect, 0.0, color);
+                    ui.label(RichText::new(format!("cable {}", i + 1)).color(color));
+                });
+                if i % 4 == 3 {
+                    ui.end_row();
+                }
+            }
+        });
+    ui.label(
+        RichText::new(format!(
+            "dashed: t_min (blue), t_max (red); orange: feasibility changes, red bands: \
+             infeasible; white: the current {axis}"
+        ))
+        .weak()
+        .small(),
+    );
 }

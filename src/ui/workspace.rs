@@ -33,8 +33,10 @@ use crate::render::scene::SceneSphere;
 
 use super::state::{Inputs, ViewerState};
 
-/// Most workspace points drawn at once (more are subsampled evenly).
-pub const MAX_DRAWN_POINTS: usize = 20_000;
+/// Most workspace points drawn at once (more are subsampled evenly). Each sphere costs about
+/// 60 µs of a lavapipe frame (900×700: 40 ms bare, 260 ms with 4000, 740 ms with 11 700), so the
+/// cap keeps a CPU-rendered view near 5 frames/s; a slice (at most 64² points) is rarely capped.
+pub const MAX_DRAWN_POINTS: usize = 3_000;
 /// Grid resolutions the panel offers, points per axis.
 pub const RESOLUTION_RANGE: std::ops::RangeInclusive<usize> = 4..=64;
 /// The default resolution.
@@ -197,6 +199,8 @@ pub struct WorkspaceView {
     job: Option<Job>,
     /// The spheres to draw (slice and cap applied); rebuilt when `drawn_for` changes.
     drawn: Vec<SceneSphere>,
+    /// How many points the slice keeps (before the cap).
+    kept: usize,
     drawn_for: Option<(u64, bool, Slice)>,
     /// Bumped whenever `result` changes.
     result_generation: u64,
@@ -218,6 +222,7 @@ impl Default for WorkspaceView {
             result: None,
             job: None,
             drawn: Vec::new(),
+            kept: 0,
             drawn_for: None,
             result_generation: 0,
             drawn_generation: 1,
@@ -340,14 +345,20 @@ impl WorkspaceView {
     pub fn spheres(&mut self) -> &[SceneSphere] {
         let want = (self.result_generation, self.show, self.slice);
         if self.drawn_for != Some(want) {
-            self.drawn = match (&self.result, self.show) {
+            (self.drawn, self.kept) = match (&self.result, self.show) {
                 (Some(r), true) => build_spheres(r, &self.slice),
-                _ => Vec::new(),
+                _ => (Vec::new(), 0),
             };
             self.drawn_for = Some(want);
             self.drawn_generation += 1;
         }
         &self.drawn
+    }
+
+    /// Points drawn and points the slice keeps (more than drawn when capped).
+    pub fn drawn_counts(&mut self) -> (usize, usize) {
+        let drawn = self.spheres().len();
+        (drawn, self.kept)
     }
 
     /// Lets go of everything (a new robot): cancels a run and forgets the result.
@@ -442,11 +453,13 @@ fn point_radius(grid: &WorkspaceGrid) -> f32 {
     }
 }
 
-fn build_spheres(result: &WorkspaceResult, slice: &Slice) -> Vec<SceneSphere> {
+/// The spheres of the points `slice` keeps, at most [`MAX_DRAWN_POINTS`], and how many it kept.
+fn build_spheres(result: &WorkspaceResult, slice: &Slice) -> (Vec<SceneSphere>, usize) {
     let kept = slice_points(result, slice);
     let stride = kept.len().div_ceil(MAX_DRAWN_POINTS).max(1);
     let radius = point_radius(&result.grid);
-    kept.iter()
+    let spheres = kept
+        .iter()
         .step_by(stride)
         .filter_map(|p| {
             let center = Vec3::new(
@@ -460,7 +473,8 @@ fn build_spheres(result: &WorkspaceResult, slice: &Slice) -> Vec<SceneSphere> {
                 color: margin_color(p.margin, result.margin_scale),
             })
         })
-        .collect()
+        .collect();
+    (spheres, kept.len())
 }
 
 /// Puts the workspace spheres into the current scene (replacing earlier ones) when they or the
