@@ -22,7 +22,7 @@ const H: u32 = 720;
 
 fn wiggle(s: &mut ViewerState, k: &mut u64) {
     *k += 1;
-    s.inputs.pose.position[0] = if *k % 2 == 0 { 0.1 } else { -0.1 };
+    s.inputs.pose.position[0] = if (*k).is_multiple_of(2) { 0.1 } else { -0.1 };
 }
 
 fn bench_ui(c: &mut Criterion) {

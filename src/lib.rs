@@ -17,6 +17,7 @@
 pub mod app;
 pub mod cli;
 pub mod core;
+pub mod palette;
 #[cfg(feature = "gui")]
 pub mod render;
 #[cfg(feature = "gui")]

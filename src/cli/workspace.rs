@@ -16,10 +16,11 @@ use nalgebra::Vector3;
 use serde_json::json;
 
 use crate::core::workspace::{
-    explore, tilt_orientations, FeasibilityMethod, PointResult, WorkspaceGrid, WorkspaceOptions,
-    WorkspaceSummary, WorkspaceWrench,
+    explore, margin_scale, tilt_orientations, FeasibilityMethod, PointResult, WorkspaceGrid,
+    WorkspaceOptions, WorkspaceSummary, WorkspaceWrench,
 };
 use crate::core::Wrench;
+use crate::palette::margin_color;
 
 use super::args::{parse_array, RobotArg};
 use super::output::num;
@@ -132,37 +133,6 @@ impl Drop for AtomicFile {
     fn drop(&mut self) {
         let _ = std::fs::remove_file(&self.tmp);
     }
-}
-
-#[cfg(feature = "gui")]
-use crate::render::colormap::{margin_color, margin_scale};
-
-/// Without the renderer: the same margin colour as `render::colormap::margin_color`.
-#[cfg(not(feature = "gui"))]
-fn margin_color(margin: f64, scale: f64) -> [u8; 4] {
-    let t = if scale > 0.0 && scale.is_finite() && margin.is_finite() {
-        (margin / scale).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let c = colorous::VIRIDIS.eval_continuous(t);
-    [c.r, c.g, c.b, 255]
-}
-
-/// Without the renderer: the same scale as `render::colormap::margin_scale`.
-#[cfg(not(feature = "gui"))]
-fn margin_scale(robot: &crate::core::Robot) -> f64 {
-    robot
-        .cables
-        .iter()
-        .map(|c| {
-            if c.limits.max.is_finite() {
-                (c.limits.max - c.limits.min) / 2.0
-            } else {
-                robot.total_mass() * robot.gravity.norm() / 2.0
-            }
-        })
-        .fold(0.0, f64::max)
 }
 
 fn opt(x: Option<f64>) -> String {
@@ -342,7 +312,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
                 }
             }
             #[cfg(feature = "gui")]
-            if r.feasible && index % picture_stride == 0 {
+            if r.feasible && index.is_multiple_of(picture_stride) {
                 picture.push((p, r.margin.unwrap_or(0.0)));
             }
             index += 1;

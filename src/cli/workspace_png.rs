@@ -11,7 +11,7 @@ use crate::core::kinematics::ik;
 use crate::core::tension::{TensionMethod, TensionSolver};
 use crate::core::workspace::WorkspaceOptions;
 use crate::core::{gravity_wrench, Pose, Robot};
-use crate::render::colormap::margin_color;
+use crate::palette::margin_color;
 use crate::render::offscreen::SnapshotView;
 use crate::render::scene::SceneSphere;
 use crate::render::{write_png_atomic, Offscreen, Scene, SceneStyle, ViewPreset};

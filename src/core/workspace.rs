@@ -646,3 +646,20 @@ pub fn sweep(
     }
     Ok(out)
 }
+
+/// The capacity margin that colour scales draw brightest for `robot`, N: half the widest finite
+/// tension range of its cables, or half the weight of platform and payload where a limit is
+/// unbounded.
+pub fn margin_scale(robot: &Robot) -> f64 {
+    robot
+        .cables
+        .iter()
+        .map(|c| {
+            if c.limits.max.is_finite() {
+                (c.limits.max - c.limits.min) / 2.0
+            } else {
+                robot.total_mass() * robot.gravity.norm() / 2.0
+            }
+        })
+        .fold(0.0, f64::max)
+}

@@ -5,8 +5,7 @@
 //! draws its colour bar from the very same function, so the legend always shows the mapping used.
 //! [`ColorMap::default_range`] picks the range from the cable limits, falling back to the current
 //! tensions where a limit is unbounded (seed8's `[0, inf)`), rounded outwards to a readable number.
-//! Workspace points are coloured by capacity margin with [`margin_color`] (viridis) on the scale
-//! [`margin_scale`], by the `workspace` command and the viewer alike.
+//! Workspace points are coloured by capacity margin with [`crate::palette::margin_color`].
 
 /// A colour as sRGB bytes plus alpha.
 pub type Rgba8 = [u8; 4];
@@ -89,35 +88,6 @@ impl ColorMap {
     }
 }
 
-/// The colour of a capacity margin (N) on the scale `scale` (N): viridis from 0 N (dark) to
-/// `scale` and above (bright); the dark end for a non-positive or non-finite scale or margin.
-/// The one margin colour of `cdpr workspace` (PLY and `--png`) and the viewer's workspace points.
-pub fn margin_color(margin: f64, scale: f64) -> Rgba8 {
-    let t = if scale > 0.0 && scale.is_finite() && margin.is_finite() {
-        (margin / scale).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let c = colorous::VIRIDIS.eval_continuous(t);
-    [c.r, c.g, c.b, 255]
-}
-
-/// The margin that [`margin_color`] draws brightest for `robot`, N: half the widest finite tension
-/// range of its cables, or half the weight where a limit is unbounded.
-pub fn margin_scale(robot: &crate::core::Robot) -> f64 {
-    robot
-        .cables
-        .iter()
-        .map(|c| {
-            if c.limits.max.is_finite() {
-                (c.limits.max - c.limits.min) / 2.0
-            } else {
-                robot.total_mass() * robot.gravity.norm() / 2.0
-            }
-        })
-        .fold(0.0, f64::max)
-}
-
 /// The smallest of 1, 2, 2.5, 5 × 10^k that is ≥ `x` (for `x > 0`; 0 otherwise).
 pub fn nice_ceil(x: f64) -> f64 {
     if !(x.is_finite() && x > 0.0) {
@@ -184,14 +154,5 @@ mod tests {
         assert_ne!(m.color(0.0), m.color(100.0));
         assert_eq!(m.normalized(f32::NAN), 0.0);
         assert!(ColorMap::new(1.0, 1.0).is_none());
-    }
-
-    #[test]
-    fn margin_colours_run_dark_to_bright_and_clamp() {
-        assert_eq!(margin_color(-1.0, 100.0), margin_color(0.0, 100.0));
-        assert_eq!(margin_color(500.0, 100.0), margin_color(100.0, 100.0));
-        assert_ne!(margin_color(0.0, 100.0), margin_color(100.0, 100.0));
-        assert_eq!(margin_color(f64::NAN, 100.0), margin_color(0.0, 100.0));
-        assert_eq!(margin_color(50.0, 0.0), margin_color(0.0, 100.0));
     }
 }

@@ -665,7 +665,7 @@ fn margin_bar(ui: &mut Ui, scale: f64) {
         let steps = 30;
         for i in 0..steps {
             let t = (i as f64 + 0.5) / steps as f64;
-            let c = crate::render::colormap::margin_color(t * scale, scale);
+            let c = crate::palette::margin_color(t * scale, scale);
             let x0 = rect.min.x + rect.width() * i as f32 / steps as f32;
             let x1 = rect.min.x + rect.width() * (i + 1) as f32 / steps as f32;
             ui.painter().rect_filled(

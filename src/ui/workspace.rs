@@ -23,12 +23,13 @@ use std::sync::Arc;
 use glam::Vec3;
 use nalgebra::Vector3;
 
+use crate::core::workspace::margin_scale;
 use crate::core::workspace::{
     explore, sweep, FeasibilityMethod, SweepSample, WorkspaceGrid, WorkspaceOptions,
     WorkspaceSummary, WorkspaceWrench,
 };
 use crate::core::{Robot, Wrench};
-use crate::render::colormap::{margin_color, margin_scale};
+use crate::palette::margin_color;
 use crate::render::scene::SceneSphere;
 
 use super::state::{Inputs, ViewerState};
