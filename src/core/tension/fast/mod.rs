@@ -3,7 +3,10 @@
 //! The structure matrix A (6×N, N ≥ 6) is factored by Gaussian elimination with complete
 //! pivoting (`nullspace.rs`), which yields the minimum-norm solution τ_p = A⁺w, an orthonormal
 //! null-space basis N (N×r, r = N − 6, τ_p ⟂ N) and the rank test (a pivot below 1e-9 × the
-//! largest ⇒ [`FastStatus::Singular`]).
+//! largest ⇒ [`FastStatus::Singular`]). For [`FastMethod::ExactQp`], τ_p alone is first
+//! computed from the normal equations (LDLᵀ of A Aᵀ with one refinement step, accepted only
+//! when well conditioned); when it lies within the limits it is the optimum and no null-space
+//! basis is built, otherwise the pivoted factorisation runs as for every other method.
 //! Every solution of Aτ = w is τ = τ_p + Nλ, and the limits become half-spaces in λ. For r = 2
 //! (8 cables) the feasible set is a convex polygon built exactly by half-plane clipping (see
 //! `polygon.rs`): the QP optimum is the polygon point closest to the origin (‖τ‖² = ‖τ_p‖² +
@@ -213,11 +216,23 @@ impl FastTensionSolver {
         if out.len() != structure.ncols() {
             return (FastStatus::Infeasible, f64::INFINITY);
         }
-        if let Err(st) = self.prepare(structure, wrench, t_min, t_max) {
+        // The QP needs no null-space basis when τ_p is within the limits (then it is the
+        // optimum): try the cheap τ_p-only path first.
+        let quick = method == FastMethod::ExactQp;
+        if let Err(st) = self.prepare(structure, wrench, t_min, t_max, quick) {
             return (st, f64::INFINITY);
         }
         let n = out.len();
         let (lo, hi) = (t_min, t_max);
+        if quick && self.within(&self.ns.tp[..n], lo, hi) {
+            out.copy_from_slice(&self.ns.tp[..n]);
+            return self.finish(method, FastStatus::Feasible, lo, hi, out);
+        }
+        if !self.ns.full {
+            if let Err(st) = self.prepare(structure, wrench, t_min, t_max, false) {
+                return (st, f64::INFINITY);
+            }
+        }
         let status = match method {
             FastMethod::ExactQp => self.exact_qp(lo, hi, out),
             FastMethod::ExactLp => self.exact_lp(structure, lo, hi, out),
@@ -245,6 +260,20 @@ impl FastTensionSolver {
                 }
             }
         };
+        self.finish(method, status, lo, hi, out)
+    }
+
+    /// Clamps a feasible result into the limits and computes the objective, or writes the
+    /// fallback tensions of a failure.
+    fn finish(
+        &self,
+        method: FastMethod,
+        status: FastStatus,
+        lo: &[f64],
+        hi: &[f64],
+        out: &mut [f64],
+    ) -> (FastStatus, f64) {
+        let n = out.len();
         if status == FastStatus::Feasible || status == FastStatus::Unbounded {
             for i in 0..n {
                 out[i] = out[i].clamp(lo[i], hi[i]);
@@ -278,7 +307,10 @@ impl FastTensionSolver {
         t_min: &[f64],
         t_max: &[f64],
     ) -> bool {
-        if self.prepare(structure, wrench, t_min, t_max).is_err() {
+        if self
+            .prepare(structure, wrench, t_min, t_max, false)
+            .is_err()
+        {
             return false;
         }
         self.feasible_exact(t_min, t_max)
@@ -290,6 +322,7 @@ impl FastTensionSolver {
         w: &Vector6<f64>,
         lo: &[f64],
         hi: &[f64],
+        tp_only: bool,
     ) -> Result<(), FastStatus> {
         let n = a.ncols();
         if a.nrows() != 6 || lo.len() != n || hi.len() != n {
@@ -298,33 +331,36 @@ impl FastTensionSolver {
         if n < 6 {
             return Err(FastStatus::Singular);
         }
-        for i in 0..n {
-            if !lo[i].is_finite() || hi[i].is_nan() || !(lo[i] <= hi[i]) {
-                return Err(FastStatus::Infeasible);
-            }
-        }
-        if !w.iter().all(|x| x.is_finite()) {
+        // Non-short-circuiting checks (`&`, `|` on bools): no data-dependent branches.
+        let bad_lim = lo.iter().zip(hi).fold(false, |acc, (l, h)| {
+            acc | !l.is_finite() | h.is_nan() | !(l <= h)
+        });
+        let bad_w = w.iter().fold(false, |acc, x| acc | !x.is_finite());
+        if bad_lim | bad_w {
             return Err(FastStatus::Infeasible);
         }
-        let s = a.as_slice();
-        if !s.iter().all(|x| x.is_finite()) {
-            return Err(FastStatus::Singular);
-        }
         self.w = [w[0], w[1], w[2], w[3], w[4], w[5]];
-        if !self.ns.factor(n, |i, j| s[i * 6 + j], &self.w) {
+        // With `tp_only`, τ_p alone from the normal equations when they are well conditioned
+        // (the basis is then computed later if needed); otherwise (and when that path
+        // declines) the pivoted factorisation, which also rejects a non-finite A.
+        let ok = (tp_only && self.ns.min_norm(a.as_slice(), &self.w))
+            || self.ns.factor_cols(a.as_slice(), &self.w);
+        if !ok {
             return Err(FastStatus::Singular);
         }
         if self.tau_m.len() < n {
             self.tau_m.resize(n, 0.0);
         }
-        let mut sc = 1.0f64;
-        for i in 0..n {
-            sc = sc.max(self.ns.tp[i].abs()).max(lo[i].abs());
-            if hi[i].is_finite() {
-                sc = sc.max(hi[i].abs());
-            }
+        // S = max(1, ‖τ_p‖∞, max |finite limit|); every value here is finite except possibly
+        // t_max = +∞ (skipped), and non-negative floats order like their bit patterns.
+        const INF: u64 = 0x7ff0_0000_0000_0000;
+        let mut sc = 1.0f64.to_bits();
+        for ((t, l), h) in self.ns.tp[..n].iter().zip(lo).zip(hi) {
+            let hb = h.abs().to_bits();
+            let hb = if hb < INF { hb } else { 0 };
+            sc = sc.max(t.abs().to_bits()).max(l.abs().to_bits()).max(hb);
         }
-        self.tol = FEAS_TOL * sc;
+        self.tol = FEAS_TOL * f64::from_bits(sc);
         Ok(())
     }
 

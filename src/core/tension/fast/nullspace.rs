@@ -5,11 +5,19 @@
 //! by modified Gram–Schmidt (two passes) into N, and the minimum-norm solution is
 //! τ_p = x₀ − N Nᵀ x₀ (two passes), so τ_p ⟂ ker A. The rank is declared deficient when a pivot
 //! falls below `RANK_TOL` times the first (largest) one. About 5× fewer flops than a Householder
-//! QR of Aᵀ with an explicit Q. The same routine factors any subset of the cables (used by the
-//! improved closed form).
+//! QR of Aᵀ with an explicit Q. N = 8 runs a fixed-size copy on stack arrays (no bounds checks,
+//! branch-free pivot maximum, reciprocal pivots); other N the general loop. The same routine
+//! factors any subset of the cables (used by the improved closed form). `min_norm` computes τ_p
+//! alone as Aᵀ(AAᵀ)⁻¹w by an LDLᵀ of the 6×6 Gram matrix plus one refinement step; it declines
+//! (leaving the rank decision to the pivoted path) when a pivot is below 1e-6 × the largest
+//! diagonal entry.
 
 /// Relative pivot threshold of the rank test.
 pub(crate) const RANK_TOL: f64 = 1e-9;
+/// Relative LDLᵀ pivot threshold of the normal-equation path: every pivot of A Aᵀ must exceed
+/// `LDL_TOL` times its largest diagonal entry (residual row norms ≥ 1e-3 × the largest), far
+/// above the rank test, so a matrix it accepts is one the pivoted path accepts too.
+const LDL_TOL: f64 = 1e-6;
 
 /// Reusable buffers of the pivoted QR and its products.
 #[derive(Clone, Debug)]
@@ -22,8 +30,11 @@ pub(crate) struct NullSpace {
     cperm: Vec<usize>,
     /// Minimum-norm particular solution τ_p (length n).
     pub tp: Vec<f64>,
-    /// Orthonormal null-space basis, n×r column-major.
+    /// Orthonormal null-space basis, n×r column-major; valid only when `full`.
     pub basis: Vec<f64>,
+    /// Whether the last call was a full factorisation (basis valid) rather than
+    /// [`NullSpace::min_norm`] (τ_p only).
+    pub full: bool,
 }
 
 impl NullSpace {
@@ -35,6 +46,7 @@ impl NullSpace {
             cperm: Vec::new(),
             tp: Vec::new(),
             basis: Vec::new(),
+            full: false,
         };
         s.reserve(n);
         s
@@ -67,6 +79,7 @@ impl NullSpace {
         self.reserve(n);
         self.n = n;
         self.r = n.saturating_sub(6);
+        self.full = true;
         if n < 6 {
             return false;
         }
@@ -182,10 +195,252 @@ impl NullSpace {
         true
     }
 
+    /// τ_p = Aᵀ(AAᵀ)⁻¹w only (no null-space basis; `full` becomes false) for the 6×n matrix
+    /// stored column-major in `a`, by an LDLᵀ factorisation of the 6×6 Gram matrix A Aᵀ and
+    /// one step of iterative refinement. Returns `false` (nothing usable) when a pivot falls
+    /// below `LDL_TOL` × the largest diagonal entry or the data are not finite: the caller then
+    /// runs the pivoted factorisation, which also makes the rank decision.
+    pub(crate) fn min_norm(&mut self, a: &[f64], w: &[f64; 6]) -> bool {
+        let n = a.len() / 6;
+        if n < 6 || a.len() != 6 * n {
+            return false;
+        }
+        self.reserve(n);
+        self.n = n;
+        self.r = n - 6;
+        self.full = false;
+        let mut g = [[0.0f64; 6]; 6];
+        for col in a.chunks_exact(6) {
+            for (gr, &x) in g.iter_mut().zip(col) {
+                for (gc, &y) in gr.iter_mut().zip(col) {
+                    *gc += x * y;
+                }
+            }
+        }
+        let gmax = (0..6).fold(0.0f64, |acc, j| acc.max(g[j][j]));
+        // `!(x > tol)` also rejects NaN (non-finite A).
+        if !(gmax > 0.0) || !gmax.is_finite() {
+            return false;
+        }
+        // G = L D Lᵀ, L unit lower triangular (row-major), dinv = D⁻¹.
+        let mut l = [[0.0f64; 6]; 6];
+        let mut d = [0.0f64; 6];
+        let mut dinv = [0.0f64; 6];
+        for j in 0..6 {
+            let mut dj = g[j][j];
+            for k in 0..j {
+                dj -= l[j][k] * l[j][k] * d[k];
+            }
+            if !(dj > LDL_TOL * gmax) {
+                return false;
+            }
+            d[j] = dj;
+            dinv[j] = 1.0 / dj;
+            l[j][j] = 1.0;
+            for i in j + 1..6 {
+                let mut s = g[i][j];
+                for k in 0..j {
+                    s -= l[i][k] * l[j][k] * d[k];
+                }
+                l[i][j] = s * dinv[j];
+            }
+        }
+        let tp = &mut self.tp[..n];
+        let mut y = ldl_solve(&l, &dinv, w);
+        mul_at(a, &y, tp);
+        // One refinement step: y += G⁻¹(w − A τ_p), τ_p = Aᵀ y.
+        let mut res = *w;
+        for (col, &t) in a.chunks_exact(6).zip(tp.iter()) {
+            for (r, &x) in res.iter_mut().zip(col) {
+                *r -= x * t;
+            }
+        }
+        let dy = ldl_solve(&l, &dinv, &res);
+        for (yy, e) in y.iter_mut().zip(dy) {
+            *yy += e;
+        }
+        mul_at(a, &y, tp);
+        tp.iter().all(|t| t.is_finite())
+    }
+
+    /// Factors the 6×n matrix stored column-major in `a` (length 6n, entry (row j, column i)
+    /// at `a[6i + j]`). Same result as [`NullSpace::factor`], and `false` for non-finite
+    /// entries; n = 8 takes a fixed-size path.
+    pub(crate) fn factor_cols(&mut self, a: &[f64], w: &[f64; 6]) -> bool {
+        let n = a.len() / 6;
+        if n == 8 && a.len() == 48 {
+            return self.factor_fixed::<8, 2>(a, w);
+        }
+        if !a.iter().fold(true, |acc, x| acc & x.is_finite()) {
+            return false;
+        }
+        self.factor(n, |i, j| a[i * 6 + j], w)
+    }
+
+    /// [`NullSpace::factor`] for a compile-time cable count `N` (redundancy `R = N − 6`) on
+    /// stack arrays: fully unrolled, no bounds checks in the inner loops, branch-free pivot
+    /// search, reciprocal pivots. The pivots are those of the general path.
+    fn factor_fixed<const N: usize, const R: usize>(&mut self, a: &[f64], w: &[f64; 6]) -> bool {
+        debug_assert!(N == R + 6);
+        self.reserve(N);
+        self.n = N;
+        self.r = R;
+        self.full = true;
+        let a = &a[..6 * N];
+        // Row-major copy (6×N) of the column-major input.
+        let mut m = [[0.0f64; N]; 6];
+        for (i, col) in a.chunks_exact(6).enumerate().take(N) {
+            for j in 0..6 {
+                m[j][i] = col[j];
+            }
+        }
+        let mut cperm = [0usize; N];
+        for (i, c) in cperm.iter_mut().enumerate() {
+            *c = i;
+        }
+        let mut rhs = *w;
+        let mut rmax = 0.0;
+        // Reciprocal pivots: one division per step, multiplications elsewhere.
+        let mut inv = [0.0f64; 6];
+        for k in 0..6 {
+            // Largest |entry| of the trailing block; ties go to the first in row-major order,
+            // as in the general path. Non-negative floats order like their bit patterns (a
+            // NaN above +∞).
+            let mut best = 0u64;
+            for row in m.iter().skip(k) {
+                for &x in &row[k..] {
+                    best = best.max(x.abs().to_bits());
+                }
+            }
+            let (mut pr, mut pc) = (k, k);
+            'find: for (ri, row) in m.iter().enumerate().skip(k) {
+                for (c, &x) in row.iter().enumerate().skip(k) {
+                    if x.abs().to_bits() == best {
+                        pr = ri;
+                        pc = c;
+                        break 'find;
+                    }
+                }
+            }
+            let best = f64::from_bits(best);
+            if k == 0 {
+                rmax = best;
+            }
+            // `!(a > b)` also rejects NaN (a NaN's bits exceed those of +∞).
+            if !(best > RANK_TOL * rmax) || !best.is_finite() {
+                return false;
+            }
+            m.swap(k, pr);
+            rhs.swap(k, pr);
+            for row in m.iter_mut() {
+                row.swap(k, pc);
+            }
+            cperm.swap(k, pc);
+            let (top, bot) = m.split_at_mut(k + 1);
+            let prow = &top[k];
+            inv[k] = 1.0 / prow[k];
+            for (i, row) in bot.iter_mut().enumerate() {
+                let f = row[k] * inv[k];
+                for (x, p) in row[k..].iter_mut().zip(&prow[k..]) {
+                    *x -= f * p;
+                }
+                rhs[k + 1 + i] -= f * rhs[k];
+            }
+        }
+        // Back substitution for the particular solution and the R null vectors at once.
+        let mut y = [[0.0f64; 6]; N];
+        // y[0] = U⁻¹ rhs; y[1 + f] = U⁻¹ (−C e_f).
+        let mut b = [[0.0f64; 6]; N];
+        b[0] = rhs;
+        for f in 0..R {
+            for k in 0..6 {
+                b[1 + f][k] = -m[k][6 + f];
+            }
+        }
+        for k in (0..6).rev() {
+            for (yy, bb) in y.iter_mut().zip(&b).take(R + 1) {
+                let mut s = bb[k];
+                for c in k + 1..6 {
+                    s -= m[k][c] * yy[c];
+                }
+                yy[k] = s * inv[k];
+            }
+        }
+        let mut tp = [0.0f64; N];
+        for k in 0..6 {
+            tp[cperm[k]] = y[0][k];
+        }
+        let mut basis = [[0.0f64; N]; R];
+        for (f, bf) in basis.iter_mut().enumerate() {
+            for k in 0..6 {
+                bf[cperm[k]] = y[1 + f][k];
+            }
+            bf[cperm[6 + f]] = 1.0;
+        }
+        // Orthonormalise (modified Gram–Schmidt, twice) and project τ_p onto range(Aᵀ).
+        for f in 0..R {
+            let (done, rest) = basis.split_at_mut(f);
+            let bf = &mut rest[0];
+            for _ in 0..2 {
+                for q in done.iter() {
+                    let d: f64 = q.iter().zip(bf.iter()).map(|(x, y)| x * y).sum();
+                    for (x, qq) in bf.iter_mut().zip(q) {
+                        *x -= d * qq;
+                    }
+                }
+            }
+            let rn = 1.0 / bf.iter().map(|x| x * x).sum::<f64>().sqrt();
+            for x in bf.iter_mut() {
+                *x *= rn;
+            }
+        }
+        for _ in 0..2 {
+            for q in basis.iter() {
+                let d: f64 = q.iter().zip(tp.iter()).map(|(x, y)| x * y).sum();
+                for (x, qq) in tp.iter_mut().zip(q) {
+                    *x -= d * qq;
+                }
+            }
+        }
+        self.tp[..N].copy_from_slice(&tp);
+        for (dst, src) in self.basis[..N * R].chunks_exact_mut(N).zip(&basis) {
+            dst.copy_from_slice(src);
+        }
+        true
+    }
+
     /// Row i of the null-space basis, entry j.
     #[inline]
     pub(crate) fn nb(&self, i: usize, j: usize) -> f64 {
         self.basis[j * self.n + i]
+    }
+}
+
+/// Solves L D Lᵀ y = b (L unit lower triangular, `dinv` = D⁻¹).
+#[inline]
+fn ldl_solve(l: &[[f64; 6]; 6], dinv: &[f64; 6], b: &[f64; 6]) -> [f64; 6] {
+    let mut z = *b;
+    for i in 1..6 {
+        for k in 0..i {
+            z[i] -= l[i][k] * z[k];
+        }
+    }
+    for (zi, di) in z.iter_mut().zip(dinv) {
+        *zi *= di;
+    }
+    for i in (0..5).rev() {
+        for k in i + 1..6 {
+            z[i] -= l[k][i] * z[k];
+        }
+    }
+    z
+}
+
+/// t = Aᵀ y for the column-major 6×n `a`.
+#[inline]
+fn mul_at(a: &[f64], y: &[f64; 6], t: &mut [f64]) {
+    for (ti, col) in t.iter_mut().zip(a.chunks_exact(6)) {
+        *ti = col.iter().zip(y).map(|(x, yy)| x * yy).sum();
     }
 }
 
