@@ -166,3 +166,66 @@ impl WrenchArg {
         Ok(w)
     }
 }
+
+/// Everything that defines one solved state: robot, limit overrides, pose, wrench and method.
+/// Shared by `solve` and `snapshot`, so both read the same flags the same way.
+#[derive(Debug, Clone, Args)]
+pub struct StateArg {
+    #[command(flatten)]
+    pub robot: RobotArg,
+    #[command(flatten)]
+    pub pose: PoseArg,
+    #[command(flatten)]
+    pub wrench: WrenchArg,
+    /// exact-qp (default), exact-lp, barycentric, closed-form, improved-closed-form, pinv, qp, lp.
+    #[arg(long, default_value = "exact-qp", value_name = "METHOD")]
+    pub method: String,
+    /// Least tension for every cable, N (overrides the model).
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub tension_min: Option<String>,
+    /// Greatest tension for every cable, N, or inf (overrides the model).
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub tension_max: Option<String>,
+}
+
+/// A state read from [`StateArg`] and solved: inverse kinematics and the tension distribution.
+pub struct SolvedState {
+    /// The robot, with the limit overrides applied.
+    pub robot: Robot,
+    /// The platform pose (checked to be inside the frame).
+    pub pose: crate::core::Pose,
+    /// The external wrench.
+    pub wrench: crate::core::Wrench,
+    /// The tension method.
+    pub method: crate::core::TensionMethod,
+    /// Inverse kinematics at the pose.
+    pub cables: crate::core::CableState,
+    /// The tension distribution.
+    pub solution: crate::core::TensionSolution,
+}
+
+impl StateArg {
+    /// Loads the robot, applies the limits, checks the pose and solves.
+    pub fn solve(&self) -> Result<SolvedState, CliError> {
+        let mut robot = self.robot.load()?;
+        apply_limits(
+            &mut robot,
+            self.tension_min.as_deref(),
+            self.tension_max.as_deref(),
+        )?;
+        let method: crate::core::TensionMethod = self.method.parse()?;
+        let pose = self.pose.pose(&robot)?;
+        crate::core::kinematics::check_inside_frame(&robot, &pose)?;
+        let wrench = self.wrench.wrench(&robot, &pose)?;
+        let cables = crate::core::ik(&robot, &pose)?;
+        let solution = crate::core::TensionSolver::new().solve(&robot, &cables, &wrench, method)?;
+        Ok(SolvedState {
+            robot,
+            pose,
+            wrench,
+            method,
+            cables,
+            solution,
+        })
+    }
+}

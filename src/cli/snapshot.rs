@@ -1,7 +1,7 @@
 //! `cdpr snapshot`: solve at a pose and write the 3D picture of the robot to a PNG, without a window.
 //!
-//! Same sequence as `cdpr solve` (load the robot, apply limit overrides, pose, check it is inside the
-//! frame, wrench, `ik`, tension distribution), then [`crate::render::Offscreen`] renders the scene on
+//! The same flags and sequence as `cdpr solve` ([`super::args::StateArg::solve`]: robot, limit
+//! overrides, pose inside the frame, wrench, `ik`, tension distribution), then [`crate::render::Offscreen`] renders the scene on
 //! whatever adapter wgpu finds (a software one such as lavapipe or llvmpipe is fine) and the PNG is
 //! written atomically. An infeasible distribution is still pictured (that is the point) and exits 0.
 
@@ -9,34 +9,19 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::core::kinematics::{check_inside_frame, ik};
-use crate::core::tension::{TensionMethod, TensionSolver};
 use crate::render::offscreen::SnapshotView;
 use crate::render::{
     write_png_atomic, ColorMap, Offscreen, RenderError, SceneStyle, SnapshotRequest, ViewPreset,
 };
 
-use super::args::{apply_limits, parse_array, PoseArg, RobotArg, WrenchArg};
+use super::args::{parse_array, SolvedState, StateArg};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr snapshot`.
 #[derive(Debug, Args)]
 pub struct SnapshotArgs {
     #[command(flatten)]
-    robot: RobotArg,
-    #[command(flatten)]
-    pose: PoseArg,
-    #[command(flatten)]
-    wrench: WrenchArg,
-    /// Tension distribution method.
-    #[arg(long, default_value = "qp", value_name = "METHOD")]
-    method: String,
-    /// Least tension for every cable, N (overrides the model).
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    tension_min: Option<String>,
-    /// Greatest tension for every cable, N, or inf (overrides the model).
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    tension_max: Option<String>,
+    state: StateArg,
     /// Tension range of the colour map LO,HI in N (default: the limits, or the tensions where unbounded).
     #[arg(long, value_name = "LO,HI", allow_hyphen_values = true)]
     color_range: Option<String>,
@@ -89,16 +74,6 @@ pub(super) fn render_error(e: RenderError) -> CliError {
 
 /// Runs `cdpr snapshot`.
 pub fn run(a: &SnapshotArgs) -> CliResult {
-    let mut robot = a.robot.load()?;
-    apply_limits(
-        &mut robot,
-        a.tension_min.as_deref(),
-        a.tension_max.as_deref(),
-    )?;
-    let method: TensionMethod = a.method.parse()?;
-    let pose = a.pose.pose(&robot)?;
-    check_inside_frame(&robot, &pose)?;
-    let wrench = a.wrench.wrench(&robot, &pose)?;
     let size = parse_size(&a.size)?;
     let color_range = a
         .color_range
@@ -132,8 +107,13 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
     if a.out.as_os_str().is_empty() {
         return Err(CliError::input("--out: an empty file name"));
     }
-    let cables = ik(&robot, &pose)?;
-    let solution = TensionSolver::new().solve(&robot, &cables, &wrench, method)?;
+    let SolvedState {
+        robot,
+        pose,
+        cables,
+        solution,
+        ..
+    } = a.state.solve()?;
     let mut offscreen = Offscreen::new().map_err(render_error)?;
     let image = offscreen
         .snapshot(&SnapshotRequest {

@@ -4,10 +4,9 @@ use clap::Args;
 use nalgebra::Vector6;
 use serde_json::json;
 
-use crate::core::kinematics::{check_inside_frame, ik};
-use crate::core::tension::{TensionMethod, TensionSolver, TensionStatus};
+use crate::core::tension::TensionStatus;
 
-use super::args::{apply_limits, parse_array, PoseArg, RobotArg, WrenchArg};
+use super::args::{parse_array, SolvedState, StateArg};
 use super::output::{fixed_list, fmt_num, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
@@ -15,20 +14,7 @@ use super::{CliError, CliResult};
 #[derive(Debug, Args)]
 pub struct SolveArgs {
     #[command(flatten)]
-    robot: RobotArg,
-    #[command(flatten)]
-    pose: PoseArg,
-    #[command(flatten)]
-    wrench: WrenchArg,
-    /// exact-qp (default), exact-lp, barycentric, closed-form, improved-closed-form, pinv, qp, lp.
-    #[arg(long, default_value = "exact-qp", value_name = "METHOD")]
-    method: String,
-    /// Least tension for every cable, N (overrides the model).
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    tension_min: Option<String>,
-    /// Greatest tension for every cable, N, or inf (overrides the model).
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    tension_max: Option<String>,
+    state: StateArg,
     /// Platform twist VX,VY,VZ,WX,WY,WZ (m/s, rad/s, world frame) for cable speeds.
     #[arg(long, value_name = "VX,VY,VZ,WX,WY,WZ", allow_hyphen_values = true)]
     twist: Option<String>,
@@ -39,24 +25,20 @@ pub struct SolveArgs {
 
 /// Runs `cdpr solve`.
 pub fn run(a: &SolveArgs) -> CliResult {
-    let mut robot = a.robot.load()?;
-    apply_limits(
-        &mut robot,
-        a.tension_min.as_deref(),
-        a.tension_max.as_deref(),
-    )?;
-    let method: TensionMethod = a.method.parse()?;
-    let pose = a.pose.pose(&robot)?;
-    check_inside_frame(&robot, &pose)?;
-    let wrench = a.wrench.wrench(&robot, &pose)?;
     let twist = a
         .twist
         .as_deref()
         .map(|t| parse_array::<6>("--twist", t).map(|v| Vector6::from_column_slice(&v)))
         .transpose()?;
-    let cables = ik(&robot, &pose)?;
+    let SolvedState {
+        robot,
+        pose,
+        wrench,
+        method,
+        cables,
+        solution,
+    } = a.state.solve()?;
     let cond = cables.conditioning();
-    let solution = TensionSolver::new().solve(&robot, &cables, &wrench, method)?;
     let speeds = twist.map(|t| cables.cable_speeds(&t));
     let n = robot.n_cables();
 
