@@ -14,7 +14,7 @@
 //!   home pose a whole edge of the feasible polygon is optimal, so compare objectives, not tensions.
 //! - `exact-qp`, `exact-lp` (the default is `exact-qp`): the same optima computed exactly and
 //!   without a general solver (module [`fast`]: the feasible polygon in null-space coordinates for
-//!   r = N − 6 = 2, a dual active-set QP and a bounded simplex for other r), about 50× faster
+//!   r = N − 6 = 2, a dual active-set QP and a bounded simplex for other r), about 100× faster
 //!   than clarabel.
 //! - `barycentric`: the centroid of the feasible polygon (r = 2), the tensions farthest from the
 //!   limits; undefined (status `unbounded`) when some `t_max` is infinite.
