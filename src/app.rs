@@ -206,14 +206,21 @@ impl Gfx {
             dimension: wgpu::TextureDimension::D2,
             format: FORMAT,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
+            view_formats: &[FORMAT.remove_srgb_suffix()],
         });
         let view = tex.create_view(&wgpu::TextureViewDescriptor::default());
+        // The renderer writes sRGB-encoded bytes through the sRGB view; egui blends in gamma space
+        // and must read those bytes as they are, so it samples the same texture through a plain
+        // (non-sRGB) view. Sampling the sRGB view would decode to linear and darken the picture.
+        let egui_view = tex.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(FORMAT.remove_srgb_suffix()),
+            ..wgpu::TextureViewDescriptor::default()
+        });
         let id = match self.view_texture.take() {
             Some((_, _, id)) => {
                 self.egui_renderer.update_egui_texture_from_wgpu_texture(
                     &self.gpu.device,
-                    &view,
+                    &egui_view,
                     wgpu::FilterMode::Linear,
                     id,
                 );
@@ -221,7 +228,7 @@ impl Gfx {
             }
             None => self.egui_renderer.register_native_texture(
                 &self.gpu.device,
-                &view,
+                &egui_view,
                 wgpu::FilterMode::Linear,
             ),
         };
