@@ -229,3 +229,33 @@ impl StateArg {
         })
     }
 }
+
+/// `--wrench` and `--gravity` for the commands that resist the weight by default (`workspace`,
+/// `sweep`): no `--wrench` means the weight of platform and payload.
+#[derive(Debug, Clone, Args)]
+pub struct LoadArg {
+    /// Wrench FX,FY,FZ,MX,MY,MZ to resist (default: the weight of platform and payload).
+    #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
+    pub wrench: Option<String>,
+    /// With --wrench: add the weight of platform and payload.
+    #[arg(long)]
+    pub gravity: bool,
+}
+
+impl LoadArg {
+    /// The load as the workspace module takes it.
+    pub fn load(&self) -> Result<crate::core::workspace::WorkspaceWrench, CliError> {
+        use crate::core::workspace::WorkspaceWrench;
+        Ok(match &self.wrench {
+            Some(t) => {
+                let w = crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?;
+                if self.gravity {
+                    WorkspaceWrench::FixedPlusWeight(w)
+                } else {
+                    WorkspaceWrench::Fixed(w)
+                }
+            }
+            None => WorkspaceWrench::Weight,
+        })
+    }
+}

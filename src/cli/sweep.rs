@@ -3,10 +3,9 @@
 use clap::Args;
 use serde_json::json;
 
-use crate::core::workspace::{sweep, WorkspaceWrench};
-use crate::core::Wrench;
+use crate::core::workspace::sweep;
 
-use super::args::{parse_array, PoseArg, RobotArg};
+use super::args::{parse_array, LoadArg, PoseArg, RobotArg};
 use super::output::{fixed, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
@@ -26,12 +25,8 @@ pub struct SweepArgs {
     /// Number of samples.
     #[arg(long, default_value_t = 41)]
     samples: usize,
-    /// Wrench FX,FY,FZ,MX,MY,MZ (default: the weight of platform and payload).
-    #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
-    wrench: Option<String>,
-    /// With --wrench: add the weight.
-    #[arg(long)]
-    gravity: bool,
+    #[command(flatten)]
+    load: LoadArg,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -56,17 +51,7 @@ pub fn run(a: &SweepArgs) -> CliResult {
         Some(t) => parse_array::<2>("--range", t)?,
         None => [lo[axis], hi[axis]],
     };
-    let wrench = match &a.wrench {
-        Some(t) => {
-            let w = Wrench::from_array(parse_array::<6>("--wrench", t)?)?;
-            if a.gravity {
-                WorkspaceWrench::FixedPlusWeight(w)
-            } else {
-                WorkspaceWrench::Fixed(w)
-            }
-        }
-        None => WorkspaceWrench::Weight,
-    };
+    let wrench = a.load.load()?;
     let samples = sweep(&robot, &pose, axis, from, to, a.samples, wrench)?;
     // Where the verdict changes between neighbouring samples.
     let changes: Vec<f64> = samples

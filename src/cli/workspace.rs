@@ -17,12 +17,11 @@ use serde_json::json;
 
 use crate::core::workspace::{
     explore, margin_scale, tilt_orientations, FeasibilityMethod, PointResult, WorkspaceGrid,
-    WorkspaceOptions, WorkspaceSummary, WorkspaceWrench,
+    WorkspaceOptions, WorkspaceSummary,
 };
-use crate::core::Wrench;
 use crate::palette::margin_color;
 
-use super::args::{parse_array, RobotArg};
+use super::args::{parse_array, LoadArg, RobotArg};
 use super::output::num;
 use super::{CliError, CliResult};
 
@@ -40,12 +39,8 @@ pub struct WorkspaceArgs {
     /// Tilt samples per axis (with --tilt; 3 means −DEG, 0, +DEG).
     #[arg(long, default_value_t = 3, value_name = "K")]
     tilt_samples: usize,
-    /// Wrench FX,FY,FZ,MX,MY,MZ to resist (default: the weight of platform and payload).
-    #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
-    wrench: Option<String>,
-    /// With --wrench: add the weight of platform and payload.
-    #[arg(long)]
-    gravity: bool,
+    #[command(flatten)]
+    load: LoadArg,
     /// Points per axis over the frame's box.
     #[arg(long, value_name = "N", conflicts_with = "step", default_value_t = 32)]
     resolution: usize,
@@ -174,17 +169,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
             "--tilt must be between 0 and 90 degrees, got {tilt}"
         )));
     }
-    let wrench = match &a.wrench {
-        Some(t) => {
-            let w = Wrench::from_array(parse_array::<6>("--wrench", t)?)?;
-            if a.gravity {
-                WorkspaceWrench::FixedPlusWeight(w)
-            } else {
-                WorkspaceWrench::Fixed(w)
-            }
-        }
-        None => WorkspaceWrench::Weight,
-    };
+    let wrench = a.load.load()?;
     let method = match a.method.as_str() {
         "exact" => FeasibilityMethod::Exact,
         "clarabel" => FeasibilityMethod::Clarabel,
