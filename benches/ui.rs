@@ -13,6 +13,7 @@
 use std::hint::black_box;
 
 use cdpr::render::offscreen::FORMAT;
+use cdpr::render::overlay::paint_egui;
 use cdpr::render::{Gpu, Renderer};
 use cdpr::ui::{viewer_ui, ViewerState};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -103,28 +104,16 @@ fn bench_ui(c: &mut Criterion) {
             size_in_pixels: [W, H],
             pixels_per_point: output.pixels_per_point,
         };
-        let mut cmds = egui_renderer.update_buffers(device, queue, &mut encoder, &jobs, &screen);
-        {
-            let mut pass = encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("bench egui"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Load,
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                })
-                .forget_lifetime();
-            egui_renderer.render(&mut pass, &jobs, &screen);
-        }
+        let mut cmds = paint_egui(
+            &mut egui_renderer,
+            device,
+            queue,
+            &mut encoder,
+            &view,
+            wgpu::LoadOp::Load,
+            &jobs,
+            &screen,
+        );
         cmds.push(encoder.finish());
         queue.submit(cmds);
         for id in delta.free.drain() {

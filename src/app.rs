@@ -314,35 +314,21 @@ impl App {
         let target = frame
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
-        let mut buffers =
-            gfx.egui_renderer
-                .update_buffers(&device, &queue, &mut encoder, &jobs, &screen);
-        {
-            let mut pass = encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("cdpr egui"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &target,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color {
-                                r: 0.1,
-                                g: 0.1,
-                                b: 0.12,
-                                a: 1.0,
-                            }),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                })
-                .forget_lifetime();
-            gfx.egui_renderer.render(&mut pass, &jobs, &screen);
-        }
+        let mut buffers = crate::render::overlay::paint_egui(
+            &mut gfx.egui_renderer,
+            &device,
+            &queue,
+            &mut encoder,
+            &target,
+            wgpu::LoadOp::Clear(wgpu::Color {
+                r: 0.1,
+                g: 0.1,
+                b: 0.12,
+                a: 1.0,
+            }),
+            &jobs,
+            &screen,
+        );
         buffers.push(encoder.finish());
         queue.submit(buffers);
         gfx.window.pre_present_notify();

@@ -15,7 +15,7 @@ use image::RgbaImage;
 
 use super::camera::{Camera, ViewPreset};
 use super::gpu::Gpu;
-use super::overlay::overlay_ui;
+use super::overlay::{overlay_ui, paint_egui};
 use super::renderer::Renderer;
 use super::scene::{Scene, SceneStyle};
 use super::RenderError;
@@ -198,30 +198,16 @@ impl Offscreen {
                 size_in_pixels: [w, h],
                 pixels_per_point: output.pixels_per_point,
             };
-            extra = self
-                .egui
-                .update_buffers(device, queue, &mut encoder, &jobs, &screen);
-            {
-                let mut pass = encoder
-                    .begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: Some("cdpr overlay"),
-                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                            view: &view,
-                            depth_slice: None,
-                            resolve_target: None,
-                            ops: wgpu::Operations {
-                                load: wgpu::LoadOp::Load,
-                                store: wgpu::StoreOp::Store,
-                            },
-                        })],
-                        depth_stencil_attachment: None,
-                        timestamp_writes: None,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    })
-                    .forget_lifetime();
-                self.egui.render(&mut pass, &jobs, &screen);
-            }
+            extra = paint_egui(
+                &mut self.egui,
+                device,
+                queue,
+                &mut encoder,
+                &view,
+                wgpu::LoadOp::Load,
+                &jobs,
+                &screen,
+            );
             for id in delta.free.drain() {
                 self.egui.free_texture(&id);
             }

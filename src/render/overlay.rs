@@ -256,3 +256,42 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
     }
     panel
 }
+
+/// Paints tessellated egui output into `view`: uploads its vertex buffers, then one render pass
+/// that loads (`load`) the view and draws the primitives. Returns the command buffers egui
+/// prepared, to submit before `encoder`'s. Texture deltas are the caller's (apply `set` before,
+/// `free` after the submit). Shared by the window, the offscreen snapshot and the bench.
+// The arguments are wgpu's and egui-wgpu's own pieces; bundling them in a struct would only rename them.
+#[allow(clippy::too_many_arguments)]
+pub fn paint_egui(
+    egui_renderer: &mut egui_wgpu::Renderer,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    encoder: &mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+    jobs: &[egui::ClippedPrimitive],
+    screen: &egui_wgpu::ScreenDescriptor,
+) -> Vec<wgpu::CommandBuffer> {
+    let buffers = egui_renderer.update_buffers(device, queue, encoder, jobs, screen);
+    let mut pass = encoder
+        .begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("cdpr egui"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+        .forget_lifetime();
+    egui_renderer.render(&mut pass, jobs, screen);
+    buffers
+}
