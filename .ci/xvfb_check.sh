@@ -9,6 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 fail() { echo "xvfb check FAILED: $*" >&2; exit 1; }
+# A display that could not be had (Xvfb did not start, or died, or the window could not connect)
+# is the machine's fault, not the viewer's: exit 3 so the caller below tries once more.
+no_display() { echo "xvfb check: no display: $*" >&2; exit 3; }
 for tool in Xvfb xdotool import compare convert; do
   command -v "$tool" >/dev/null || fail "$tool is missing; run .ci/install-packages"
 done
@@ -23,11 +26,6 @@ if [ -z "${CDPR_BIN:-}" ]; then
   CDPR_BIN=target/debug/cdpr
 fi
 
-# A free display number.
-n=97
-while [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ]; do n=$((n + 1)); done
-export DISPLAY=":$n"
-
 xvfb_pid=""
 view_pid=""
 cleanup() {
@@ -37,19 +35,31 @@ cleanup() {
 }
 trap cleanup EXIT
 
-Xvfb "$DISPLAY" -screen 0 1280x800x24 -nolisten tcp >"$out/xvfb.log" 2>&1 &
+# Xvfb picks a free display itself (-displayfd): it binds the socket, so it cannot collide with
+# another X server, even one in a container that shares our network namespace but not our /tmp
+# (lock files alone do not see those). It writes the number to fd 3 once it accepts clients.
+Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3>"$out/display" >"$out/xvfb.log" 2>&1 &
 xvfb_pid=$!
-for _ in $(seq 50); do
-  xdotool getdisplaygeometry >/dev/null 2>&1 && break
+for _ in $(seq 100); do
+  [ -s "$out/display" ] && break
+  kill -0 "$xvfb_pid" 2>/dev/null || no_display "Xvfb exited: $(tail -3 "$out/xvfb.log")"
   sleep 0.1
 done
-xdotool getdisplaygeometry >/dev/null 2>&1 || fail "Xvfb did not start on $DISPLAY (see $out/xvfb.log)"
+[ -s "$out/display" ] || no_display "Xvfb did not report a display within 10 s (see $out/xvfb.log)"
+export DISPLAY=":$(head -1 "$out/display")"
+xdotool getdisplaygeometry >/dev/null 2>&1 || no_display "cannot reach Xvfb on $DISPLAY (see $out/xvfb.log)"
+echo "Xvfb on $DISPLAY (pid $xvfb_pid)"
 
 "$CDPR_BIN" view >"$out/view.log" 2>&1 &
 view_pid=$!
 win=""
 for _ in $(seq 300); do
-  kill -0 "$view_pid" 2>/dev/null || fail "cdpr view exited early: $(tail -3 "$out/view.log")"
+  kill -0 "$xvfb_pid" 2>/dev/null || no_display "Xvfb on $DISPLAY died: $(tail -3 "$out/xvfb.log")"
+  if ! kill -0 "$view_pid" 2>/dev/null; then
+    grep -q "Failed to open connection to X server" "$out/view.log" &&
+      no_display "cdpr view could not connect to $DISPLAY: $(tail -3 "$out/view.log")"
+    fail "cdpr view exited early: $(tail -3 "$out/view.log")"
+  fi
   win=$(xdotool search --name "cdpr viewer" 2>/dev/null | head -1 || true)
   [ -n "$win" ] && break
   sleep 0.1
