@@ -7,7 +7,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use cdpr::core::kinematics::{ik, ik_into, CableState, FkOptions};
+use cdpr::core::kinematics::{ik, ik_into, CableState, FkOptions, PackedCables};
 use cdpr::core::model_file::builtin_robot;
 use cdpr::core::tension::fast::{FastMethod, FastTensionSolver};
 use cdpr::core::tension::{pinv_tensions, ClarabelTensionSolver, TensionMethod, TensionSolver};
@@ -59,6 +59,17 @@ fn poses() -> Vec<Pose> {
         .collect()
 }
 
+/// The next index into a set of `n` problems (a compare, not a `%`: an integer division would
+/// cost more than some of the solves measured).
+#[inline(always)]
+fn next(k: usize, n: usize) -> usize {
+    if k + 1 == n {
+        0
+    } else {
+        k + 1
+    }
+}
+
 fn weight() -> Vector6<f64> {
     Vector6::new(0.0, 0.0, -1470.0, 0.0, 0.0, 0.0)
 }
@@ -71,15 +82,15 @@ const FAST: [(&str, FastMethod); 5] = [
     ("improved-closed-form", FastMethod::ImprovedClosedForm),
 ];
 
-fn percentiles(structures: &[DMatrix<f64>]) {
+fn percentiles(jacobians: &[DMatrix<f64>]) {
     let w = weight();
     let (lo, hi) = ([T_MIN; 8], [T_MAX; 8]);
     let mut solver = FastTensionSolver::new(8);
     let mut out = [0.0; 8];
     for (name, method) in FAST {
-        let mut t = Vec::with_capacity(20 * structures.len());
+        let mut t = Vec::with_capacity(20 * jacobians.len());
         for _ in 0..20 {
-            for a in structures {
+            for a in jacobians {
                 let t0 = Instant::now();
                 black_box(solver.solve_into(a, &w, &lo, &hi, method, &mut out));
                 t.push(t0.elapsed().as_nanos());
@@ -99,8 +110,10 @@ fn bench(c: &mut Criterion) {
     let robot = robot();
     let poses = poses();
     let states: Vec<CableState> = poses.iter().map(|p| ik(&robot, p).expect("ik")).collect();
+    // The fast solvers read J_inv (N×6); pinv and clarabel the structure matrix A = J_invᵀ.
+    let jacobians: Vec<DMatrix<f64>> = states.iter().map(|s| s.jacobian.clone()).collect();
     let structures: Vec<DMatrix<f64>> = states.iter().map(CableState::structure_matrix).collect();
-    percentiles(&structures);
+    percentiles(&jacobians);
     let w = weight();
     let wrench = Wrench::from_array([0.0, 0.0, -1470.0, 0.0, 0.0, 0.0]).expect("finite");
     let (lo, hi) = (robot.tension_min(), robot.tension_max());
@@ -108,16 +121,26 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("seed8");
     let mut k = 0;
     let mut state = CableState::with_capacity(8);
+    let packed = PackedCables::new(&robot);
     g.bench_function("ik+jinv", |b| {
         b.iter(|| {
-            k = (k + 1) % poses.len();
+            k = next(k, poses.len());
+            packed
+                .ik_into(black_box(&poses[k]), &mut state)
+                .expect("ik");
+            black_box(state.jacobian[(0, 0)])
+        })
+    });
+    g.bench_function("ik+jinv (packing included)", |b| {
+        b.iter(|| {
+            k = next(k, poses.len());
             ik_into(&robot, black_box(&poses[k]), &mut state).expect("ik");
             black_box(state.jacobian[(0, 0)])
         })
     });
     g.bench_function("pinv", |b| {
         b.iter(|| {
-            k = (k + 1) % poses.len();
+            k = next(k, poses.len());
             black_box(pinv_tensions(black_box(&structures[k]), &w, &lo, &hi))
         })
     });
@@ -126,9 +149,9 @@ fn bench(c: &mut Criterion) {
         let mut out = [0.0; 8];
         g.bench_function(name, |b| {
             b.iter(|| {
-                k = (k + 1) % poses.len();
+                k = next(k, poses.len());
                 black_box(solver.solve_into(
-                    black_box(&structures[k]),
+                    black_box(&jacobians[k]),
                     &w,
                     &lo,
                     &hi,
@@ -141,13 +164,13 @@ fn bench(c: &mut Criterion) {
     let mut persistent = ClarabelTensionSolver::new();
     g.bench_function("clarabel-qp-persistent", |b| {
         b.iter(|| {
-            k = (k + 1) % poses.len();
+            k = next(k, poses.len());
             black_box(persistent.solve(black_box(&structures[k]), &w, &lo, &hi, false))
         })
     });
     g.bench_function("clarabel-qp-fresh", |b| {
         b.iter(|| {
-            k = (k + 1) % poses.len();
+            k = next(k, poses.len());
             black_box(ClarabelTensionSolver::new().solve(
                 black_box(&structures[k]),
                 &w,
@@ -160,7 +183,7 @@ fn bench(c: &mut Criterion) {
     let mut api = TensionSolver::new();
     g.bench_function("TensionSolver::solve exact-qp", |b| {
         b.iter(|| {
-            k = (k + 1) % poses.len();
+            k = next(k, poses.len());
             black_box(api.solve(
                 &robot,
                 black_box(&states[k]),
@@ -172,7 +195,7 @@ fn bench(c: &mut Criterion) {
     g.sample_size(20);
     g.bench_function("fk from home", |b| {
         b.iter(|| {
-            k = (k + 1) % poses.len();
+            k = next(k, poses.len());
             let home = Pose::from_position(robot.home_position);
             black_box(fk(&robot, &states[k].lengths, &home, &FkOptions::default()))
         })

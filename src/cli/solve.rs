@@ -51,7 +51,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
             "wrench": nums(&wrench.to_array()),
             "method": method.name(),
             "lengths": nums(&cables.lengths),
-            "unit_vectors": cables.unit_vectors.iter().map(|u| nums(u.as_slice())).collect::<Vec<_>>(),
+            "unit_vectors": (0..n).map(|i| nums(cables.unit_vector(i).as_slice())).collect::<Vec<_>>(),
             "jacobian": (0..n).map(|i| nums(&cables.jacobian.row(i).iter().copied().collect::<Vec<_>>())).collect::<Vec<_>>(),
             "condition_number": num(cond.condition_number),
             "rank": cond.rank,

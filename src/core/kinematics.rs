@@ -10,6 +10,7 @@
 //! lengths for exactly that step is `J_inv`, so no finite differences are needed.
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
+use wide::f64x4;
 
 use super::error::{Error, Result};
 use super::pose::Pose;
@@ -23,14 +24,14 @@ pub const SINGULAR_RATIO: f64 = 1e-10;
 pub const FRAME_TOLERANCE: f64 = 1e-9;
 
 /// Everything inverse kinematics gives for one pose.
+///
+/// `J_inv` is stored as an N×6 column-major matrix: each of its six columns holds one
+/// component for all N cables, contiguously, which is the layout [`PackedCables::ik_into`]
+/// writes four cables at a time and the one the fast tension solver reads.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CableState {
     /// Cable lengths `q_i`, m, cables 1..N.
     pub lengths: Vec<f64>,
-    /// Cable vectors `l_i` (frame exit point → platform point), world frame, m.
-    pub vectors: Vec<Vector3<f64>>,
-    /// Unit vectors `l̂_i`.
-    pub unit_vectors: Vec<Vector3<f64>>,
     /// Platform points in the world frame `R s_i + o`, m.
     pub platform_points_world: Vec<Vector3<f64>>,
     /// `J_inv`, N×6, rows `[l̂_iᵀ, (R s_i × l̂_i)ᵀ]`.
@@ -42,8 +43,6 @@ impl CableState {
     pub fn with_capacity(n: usize) -> Self {
         Self {
             lengths: vec![0.0; n],
-            vectors: vec![Vector3::zeros(); n],
-            unit_vectors: vec![Vector3::zeros(); n],
             platform_points_world: vec![Vector3::zeros(); n],
             jacobian: DMatrix::zeros(n, 6),
         }
@@ -54,7 +53,21 @@ impl CableState {
         self.lengths.len()
     }
 
-    /// The structure matrix `A = J_invᵀ` (6×N) of statics: `A τ = w`.
+    /// Unit vector `l̂_i` of cable `i` (0-based), from its frame exit point to the platform.
+    pub fn unit_vector(&self, i: usize) -> Vector3<f64> {
+        Vector3::new(
+            self.jacobian[(i, 0)],
+            self.jacobian[(i, 1)],
+            self.jacobian[(i, 2)],
+        )
+    }
+
+    /// Cable vector `l_i = q_i l̂_i` (frame exit point → platform point), world frame, m.
+    pub fn vector(&self, i: usize) -> Vector3<f64> {
+        self.unit_vector(i) * self.lengths[i]
+    }
+
+    /// The structure matrix `A = J_invᵀ` (6×N) of statics: `A τ = w` (a transposed copy).
     pub fn structure_matrix(&self) -> DMatrix<f64> {
         self.jacobian.transpose()
     }
@@ -90,10 +103,11 @@ impl Conditioning {
     }
 }
 
-/// Singular values, rank and condition number of an N×6 matrix.
-pub fn conditioning(jacobian: &DMatrix<f64>) -> Conditioning {
-    // An SVD of J_inv itself (not of the Gram matrix JᵀJ, whose σ² would lose half the digits).
-    let svd = jacobian.clone().svd(false, false);
+/// Singular values, rank and condition number of `J_inv` (N×6) or of its transpose `A` (6×N):
+/// both have the same singular values.
+pub fn conditioning(matrix: &DMatrix<f64>) -> Conditioning {
+    // An SVD of the matrix itself (not of the Gram matrix JᵀJ, whose σ² would lose half the digits).
+    let svd = matrix.clone().svd(false, false);
     let mut s: Vec<f64> = svd.singular_values.iter().copied().collect();
     s.sort_by(|a, b| b.total_cmp(a));
     let sigma_max = s.first().copied().unwrap_or(0.0);
@@ -125,44 +139,147 @@ pub fn ik(robot: &Robot, pose: &Pose) -> Result<CableState> {
     Ok(state)
 }
 
-/// Inverse kinematics into a reused [`CableState`] (no allocation when its size matches).
+/// Inverse kinematics into a reused [`CableState`] (no allocation when its size matches, apart
+/// from packing the geometry: a hot loop keeps a [`PackedCables`] and calls its `ik_into`).
 pub fn ik_into(robot: &Robot, pose: &Pose, state: &mut CableState) -> Result<()> {
-    if !pose.is_finite() {
-        return Err(Error::Pose(
-            "the pose has a non-finite number (NaN or infinity)".into(),
-        ));
-    }
-    let n = robot.n_cables();
-    if state.n_cables() != n {
-        *state = CableState::with_capacity(n);
-    }
-    let r = pose.rotation.to_rotation_matrix();
-    for (i, cable) in robot.cables.iter().enumerate() {
-        let rs = r * cable.platform_point;
-        let p = rs + pose.position;
-        let l = p - cable.frame_point;
-        let q = l.norm();
-        if q < MIN_CABLE_LENGTH {
-            return Err(Error::Pose(format!(
-                "cable {} has zero length: its platform point reaches its frame exit point; move the platform away from ({:.3}, {:.3}, {:.3})",
-                i + 1,
-                cable.frame_point.x,
-                cable.frame_point.y,
-                cable.frame_point.z
-            )));
+    PackedCables::new(robot).ik_into(pose, state)
+}
+
+/// Cables per group of [`PackedCables`]: the lanes of one `f64x4`.
+const LANES: usize = 4;
+
+/// A robot's cable points packed for fast inverse kinematics: groups of 4 cables, each
+/// coordinate of each point in its own 4-lane vector (structure of arrays), so that every step
+/// of `ik_into` is one SIMD operation over the group instead of a scalar one per cable. Build
+/// it once per robot and reuse it; it holds copies, so rebuild it after editing the robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PackedCables {
+    n: usize,
+    groups: Vec<CableGroup>,
+}
+
+/// Up to 4 cables' points, `[axis]` of lanes. Unused lanes repeat the group's first cable, so
+/// that they compute finite numbers (which are not stored).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct CableGroup {
+    len: usize,
+    platform_points: [f64x4; 3],
+    frame_points: [f64x4; 3],
+}
+
+impl PackedCables {
+    /// Packs the cable points of `robot`.
+    pub fn new(robot: &Robot) -> Self {
+        let mut groups = Vec::with_capacity(robot.n_cables().div_ceil(LANES));
+        for chunk in robot.cables.chunks(LANES) {
+            let mut s = [[0.0; LANES]; 3];
+            let mut f = [[0.0; LANES]; 3];
+            for j in 0..LANES {
+                let cable = &chunk[if j < chunk.len() { j } else { 0 }];
+                for a in 0..3 {
+                    s[a][j] = cable.platform_point[a];
+                    f[a][j] = cable.frame_point[a];
+                }
+            }
+            groups.push(CableGroup {
+                len: chunk.len(),
+                platform_points: s.map(f64x4::new),
+                frame_points: f.map(f64x4::new),
+            });
         }
-        let u = l / q;
-        let m = rs.cross(&u);
-        state.lengths[i] = q;
-        state.vectors[i] = l;
-        state.unit_vectors[i] = u;
-        state.platform_points_world[i] = p;
-        for k in 0..3 {
-            state.jacobian[(i, k)] = u[k];
-            state.jacobian[(i, k + 3)] = m[k];
+        Self {
+            n: robot.n_cables(),
+            groups,
         }
     }
-    Ok(())
+
+    /// Number of cables.
+    pub fn n_cables(&self) -> usize {
+        self.n
+    }
+
+    /// Inverse kinematics at `pose` into `state` (no allocation when its size matches).
+    ///
+    /// Errors when the pose is not finite or a cable has zero length (its direction is
+    /// undefined).
+    pub fn ik_into(&self, pose: &Pose, state: &mut CableState) -> Result<()> {
+        if !pose.is_finite() {
+            return Err(Error::Pose(
+                "the pose has a non-finite number (NaN or infinity)".into(),
+            ));
+        }
+        if state.n_cables() != self.n {
+            *state = CableState::with_capacity(self.n);
+        }
+        let r = pose.rotation.to_rotation_matrix().into_inner();
+        let rr = |a: usize, b: usize| f64x4::splat(r[(a, b)]);
+        let (r00, r01, r02) = (rr(0, 0), rr(0, 1), rr(0, 2));
+        let (r10, r11, r12) = (rr(1, 0), rr(1, 1), rr(1, 2));
+        let (r20, r21, r22) = (rr(2, 0), rr(2, 1), rr(2, 2));
+        let o = pose.position;
+        let (ox, oy, oz) = (f64x4::splat(o.x), f64x4::splat(o.y), f64x4::splat(o.z));
+        let mut first = 0;
+        for g in &self.groups {
+            let [sx, sy, sz] = g.platform_points;
+            let [fx, fy, fz] = g.frame_points;
+            // R s_i, l_i = R s_i + o − u_i, q_i and 1/q_i: four cables per operation.
+            let rsx = r00 * sx + r01 * sy + r02 * sz;
+            let rsy = r10 * sx + r11 * sy + r12 * sz;
+            let rsz = r20 * sx + r21 * sy + r22 * sz;
+            let (px, py, pz) = (rsx + ox, rsy + oy, rsz + oz);
+            let (lx, ly, lz) = (px - fx, py - fy, pz - fz);
+            // The square root and the division both start from q_i², so they run side by side
+            // rather than one after the other: 1/q_i = q_i / q_i².
+            let q2 = lx * lx + ly * ly + lz * lz;
+            let q = q2.sqrt();
+            let inv = q * (f64x4::ONE / q2);
+            // l̂_i = l_i / q_i and R s_i × l̂_i.
+            let (ux, uy, uz) = (lx * inv, ly * inv, lz * inv);
+            let mx = rsy * uz - rsz * uy;
+            let my = rsz * ux - rsx * uz;
+            let mz = rsx * uy - rsy * ux;
+            let k = g.len;
+            let q = q.to_array();
+            if let Some(j) = (0..k).find(|&j| q[j] < MIN_CABLE_LENGTH || q[j].is_nan()) {
+                let fj = [fx.to_array()[j], fy.to_array()[j], fz.to_array()[j]];
+                return Err(zero_length(first + j, fj));
+            }
+            // Column c of J_inv holds component c of every cable: one 4-wide store each.
+            let jac = state.jacobian.as_mut_slice();
+            let n = self.n;
+            let points = &mut state.platform_points_world[first..first + k];
+            let (px, py, pz) = (px.to_array(), py.to_array(), pz.to_array());
+            if k == LANES {
+                // Constant-length copies: plain vector stores.
+                for (c, v) in [ux, uy, uz, mx, my, mz].iter().enumerate() {
+                    jac[c * n + first..c * n + first + LANES].copy_from_slice(&v.to_array());
+                }
+                state.lengths[first..first + LANES].copy_from_slice(&q);
+            } else {
+                for (c, v) in [ux, uy, uz, mx, my, mz].iter().enumerate() {
+                    let v = v.to_array();
+                    jac[c * n + first..c * n + first + k].copy_from_slice(&v[..k]);
+                }
+                state.lengths[first..first + k].copy_from_slice(&q[..k]);
+            }
+            for (j, point) in points.iter_mut().enumerate() {
+                *point = Vector3::new(px[j], py[j], pz[j]);
+            }
+            first += k;
+        }
+        Ok(())
+    }
+}
+
+#[cold]
+fn zero_length(i: usize, frame_point: [f64; 3]) -> Error {
+    Error::Pose(format!(
+        "cable {} has zero length: its platform point reaches its frame exit point; move the platform away from ({:.3}, {:.3}, {:.3})",
+        i + 1,
+        frame_point[0],
+        frame_point[1],
+        frame_point[2]
+    ))
 }
 
 /// Cables (1-based) whose platform point lies outside the frame's box
@@ -263,9 +380,10 @@ pub fn fk(
     }
     let target = DVector::from_column_slice(lengths);
     let mut pose = *initial;
+    let packed = PackedCables::new(robot);
     let mut state = CableState::with_capacity(n);
     let residual_of = |state: &CableState| DVector::from_column_slice(&state.lengths) - &target;
-    ik_into(robot, &pose, &mut state)?;
+    packed.ik_into(&pose, &mut state)?;
     let mut r = residual_of(&state);
     let mut cost = r.norm_squared();
     let mut lambda = 1e-3;
@@ -273,8 +391,8 @@ pub fn fk(
     while iterations < options.max_iterations && cost.sqrt() > options.tolerance {
         iterations += 1;
         let j = &state.jacobian;
-        let jtj: Matrix6<f64> = (j.transpose() * j).fixed_view::<6, 6>(0, 0).into_owned();
-        let jtr: Vector6<f64> = (j.transpose() * &r).fixed_rows::<6>(0).into_owned();
+        let jtj: Matrix6<f64> = j.tr_mul(j).fixed_view::<6, 6>(0, 0).into_owned();
+        let jtr: Vector6<f64> = j.tr_mul(&r).fixed_rows::<6>(0).into_owned();
         let mut improved = false;
         for _ in 0..30 {
             let mut damped = jtj;
@@ -289,7 +407,7 @@ pub fn fk(
             let dtheta = Vector3::new(step[3], step[4], step[5]);
             let candidate = pose.perturbed(&dx, &dtheta);
             let mut cand_state = state.clone();
-            if ik_into(robot, &candidate, &mut cand_state).is_err() {
+            if packed.ik_into(&candidate, &mut cand_state).is_err() {
                 lambda *= 10.0;
                 continue;
             }

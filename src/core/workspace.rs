@@ -23,11 +23,11 @@
 
 use std::time::Instant;
 
-use nalgebra::{DMatrix, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
 use rayon::prelude::*;
 
 use super::error::{Error, Result};
-use super::kinematics::{ik_into, CableState, FRAME_TOLERANCE};
+use super::kinematics::{CableState, PackedCables, FRAME_TOLERANCE};
 use super::pose::{rotation_from_rpy, Pose};
 use super::robot::Robot;
 use super::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
@@ -255,10 +255,10 @@ impl WorkspaceSummary {
     }
 }
 
-/// Per-worker buffers.
+/// Per-worker buffers, for the robot it was made for.
 pub struct PointEvaluator {
+    packed: PackedCables,
     state: CableState,
-    structure: DMatrix<f64>,
     fast: FastTensionSolver,
     clarabel: ClarabelTensionSolver,
     tensions: Vec<f64>,
@@ -275,8 +275,8 @@ impl PointEvaluator {
     pub fn new(robot: &Robot) -> Self {
         let n = robot.n_cables();
         Self {
+            packed: PackedCables::new(robot),
             state: CableState::with_capacity(n),
-            structure: DMatrix::zeros(6, n),
             fast: FastTensionSolver::new(n),
             clarabel: ClarabelTensionSolver::new(),
             tensions: vec![0.0; n],
@@ -286,15 +286,6 @@ impl PointEvaluator {
             closure_max: vec![f64::INFINITY; n],
             shrunk_min: vec![0.0; n],
             shrunk_max: vec![0.0; n],
-        }
-    }
-
-    /// Copies `J_inv`ᵀ of the current cable state into the structure matrix buffer.
-    fn fill_structure(&mut self) {
-        for i in 0..self.state.n_cables() {
-            for k in 0..6 {
-                self.structure[(k, i)] = self.state.jacobian[(i, k)];
-            }
         }
     }
 
@@ -333,10 +324,10 @@ impl PointEvaluator {
             self.shrunk_max[i] = (self.t_max[i] - s).max(self.shrunk_min[i]);
         }
         self.fast
-            .is_feasible(&self.structure, w, &self.shrunk_min, &self.shrunk_max)
+            .is_feasible(&self.state.jacobian, w, &self.shrunk_min, &self.shrunk_max)
     }
 
-    /// Evaluates one position.
+    /// Evaluates one position; `robot` must be the one the evaluator was made for.
     pub fn evaluate(
         &mut self,
         robot: &Robot,
@@ -362,7 +353,7 @@ impl PointEvaluator {
                 let p = pose.world_from_platform(&c.platform_point);
                 (0..3).all(|k| p[k] >= lo[k] - FRAME_TOLERANCE && p[k] <= hi[k] + FRAME_TOLERANCE)
             });
-            if !inside || ik_into(robot, &pose, &mut self.state).is_err() {
+            if !inside || self.packed.ik_into(&pose, &mut self.state).is_err() {
                 result.inside_frame = inside;
                 result.feasible = false;
                 result.margin = None;
@@ -370,12 +361,11 @@ impl PointEvaluator {
                 result.min_cable_distance = None;
                 break;
             }
-            self.fill_structure();
             let w = options.wrench.at(robot, &pose);
             let feasible = match options.method {
                 FeasibilityMethod::Exact => {
                     let (status, _) = self.fast.solve_into(
-                        &self.structure,
+                        &self.state.jacobian,
                         &w,
                         &self.t_min,
                         &self.t_max,
@@ -385,9 +375,14 @@ impl PointEvaluator {
                     status == FastStatus::Feasible
                 }
                 FeasibilityMethod::Clarabel => {
-                    let sol =
-                        self.clarabel
-                            .solve(&self.structure, &w, &self.t_min, &self.t_max, false);
+                    // clarabel reads the structure matrix A = J_invᵀ.
+                    let sol = self.clarabel.solve(
+                        &self.state.structure_matrix(),
+                        &w,
+                        &self.t_min,
+                        &self.t_max,
+                        false,
+                    );
                     self.tensions.copy_from_slice(&sol.tensions);
                     sol.status.is_feasible()
                 }
@@ -404,7 +399,7 @@ impl PointEvaluator {
             if result.wrench_closure {
                 let zero = Vector6::zeros();
                 result.wrench_closure = self.fast.is_feasible(
-                    &self.structure,
+                    &self.state.jacobian,
                     &zero,
                     &self.closure_min,
                     &self.closure_max,
@@ -620,7 +615,7 @@ pub fn sweep(
         let c = from + (to - from) * k as f64 / (samples - 1) as f64;
         let mut p = *pose;
         p.position[axis] = c;
-        if !inside_box(robot, &p, &lo, &hi) || ik_into(robot, &p, &mut ev.state).is_err() {
+        if !inside_box(robot, &p, &lo, &hi) || ev.packed.ik_into(&p, &mut ev.state).is_err() {
             out.push(SweepSample {
                 coordinate: c,
                 tensions: Vec::new(),
@@ -628,10 +623,9 @@ pub fn sweep(
             });
             continue;
         }
-        ev.fill_structure();
         let w = wrench.at(robot, &p);
         let (status, _) = ev.fast.solve_into(
-            &ev.structure,
+            &ev.state.jacobian,
             &w,
             &ev.t_min,
             &ev.t_max,

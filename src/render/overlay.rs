@@ -195,13 +195,23 @@ fn color_bar(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
     panel
 }
 
+/// ‖J_invᵀ τ − w‖ for the status line. Below 1 nN it is rounding noise, whose digits would only
+/// flicker (and change with the summation order of the solver): it reads "< 1e-9 N".
+fn residual_text(residual: f32) -> String {
+    if residual < 1e-9 {
+        "residual < 1e-9 N".to_owned()
+    } else {
+        format!("residual {residual:.1e} N")
+    }
+}
+
 fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
     let s = &scene.status;
     let font = FontId::proportional(13.0);
     let warn = c32(palette::WARNING);
     let mut lines: Vec<(String, Color32)> = vec![(
         format!(
-            "{}  ·  method {}  ·  {}  ·  residual {:.1e}",
+            "{}  ·  method {}  ·  {}  ·  {}",
             s.robot,
             s.method,
             if s.feasible {
@@ -209,7 +219,7 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
             } else {
                 "NOT feasible"
             },
-            s.residual
+            residual_text(s.residual)
         ),
         if s.is_warning() { warn } else { INK },
     )];

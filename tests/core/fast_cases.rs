@@ -28,7 +28,7 @@ fn seed_fixture_qp_and_lp() {
     let lo = [0.0; 8];
     let hi = [f64::INFINITY; 8];
     let mut s = FastTensionSolver::new(8);
-    let qp = s.solve(&a, &weight(), &lo, &hi, FastMethod::ExactQp);
+    let qp = s.solve(&a.transpose(), &weight(), &lo, &hi, FastMethod::ExactQp);
     assert_eq!(qp.status, FastStatus::Feasible);
     let want = [
         419.143, 399.342, 399.342, 419.143, 419.143, 399.342, 399.342, 419.143,
@@ -37,7 +37,7 @@ fn seed_fixture_qp_and_lp() {
         assert!((t - w).abs() < 1e-3, "{}", qp.tensions);
     }
     check_tau(&a, &weight(), &lo, &hi, qp.tensions.as_slice(), 1e-12).unwrap();
-    let lp = s.solve(&a, &weight(), &lo, &hi, FastMethod::ExactLp);
+    let lp = s.solve(&a.transpose(), &weight(), &lo, &hi, FastMethod::ExactLp);
     assert_eq!(lp.status, FastStatus::Feasible);
     assert!((lp.objective - 3273.94).abs() < 1e-2, "{}", lp.objective);
     check_tau(&a, &weight(), &lo, &hi, lp.tensions.as_slice(), 1e-12).unwrap();
@@ -53,12 +53,12 @@ fn seed_fixture_qp_and_lp() {
     assert!(rel_diff(r.obj, qp.objective) < 1e-8);
     // Suspended robot: every cable pulls upwards, so the polygon is bounded even with
     // t_max = ∞ and the centroid exists.
-    let b = s.solve(&a, &weight(), &lo, &hi, FastMethod::Barycentric);
+    let b = s.solve(&a.transpose(), &weight(), &lo, &hi, FastMethod::Barycentric);
     assert_eq!(b.status, FastStatus::Feasible);
     check_tau(&a, &weight(), &lo, &hi, b.tensions.as_slice(), 1e-12).unwrap();
-    assert!(s.is_feasible(&a, &weight(), &lo, &hi));
+    assert!(s.is_feasible(&a.transpose(), &weight(), &lo, &hi));
     for m in [FastMethod::ClosedForm, FastMethod::ImprovedClosedForm] {
-        let o = s.solve(&a, &weight(), &lo, &hi, m);
+        let o = s.solve(&a.transpose(), &weight(), &lo, &hi, m);
         assert_eq!(o.status, FastStatus::Feasible, "{m:?}");
         check_tau(&a, &weight(), &lo, &hi, o.tensions.as_slice(), 1e-12).unwrap();
     }
@@ -80,12 +80,12 @@ fn unbounded_polygon_barycentric_and_bounded_lp() {
     let lo = [10.0; 8];
     let hi = [f64::INFINITY; 8];
     let mut s = FastTensionSolver::new(8);
-    let b = s.solve(&a, &weight(), &lo, &hi, FastMethod::Barycentric);
+    let b = s.solve(&a.transpose(), &weight(), &lo, &hi, FastMethod::Barycentric);
     assert_eq!(b.status, FastStatus::Unbounded);
     assert!(b.objective.is_infinite());
     check_tau(&a, &weight(), &lo, &hi, b.tensions.as_slice(), 1e-12).unwrap();
     // LP is bounded (t_min finite, cost 1 > 0) even on the unbounded polygon.
-    let lp = s.solve(&a, &weight(), &lo, &hi, FastMethod::ExactLp);
+    let lp = s.solve(&a.transpose(), &weight(), &lo, &hi, FastMethod::ExactLp);
     assert_eq!(lp.status, FastStatus::Feasible);
     let r = clarabel_ref(&a, &weight(), &lo, &hi, RefKind::Lp);
     assert!(
@@ -94,7 +94,7 @@ fn unbounded_polygon_barycentric_and_bounded_lp() {
         r.obj,
         lp.objective
     );
-    let qp = s.solve(&a, &weight(), &lo, &hi, FastMethod::ExactQp);
+    let qp = s.solve(&a.transpose(), &weight(), &lo, &hi, FastMethod::ExactQp);
     let r = clarabel_ref(&a, &weight(), &lo, &hi, RefKind::Qp);
     assert!(
         rel_diff(r.obj, qp.objective) < 1e-8,
@@ -104,7 +104,7 @@ fn unbounded_polygon_barycentric_and_bounded_lp() {
     );
     // With finite t_max the centroid is defined and strictly inside.
     let hi = [3000.0; 8];
-    let b = s.solve(&a, &weight(), &lo, &hi, FastMethod::Barycentric);
+    let b = s.solve(&a.transpose(), &weight(), &lo, &hi, FastMethod::Barycentric);
     assert_eq!(b.status, FastStatus::Feasible);
     for t in b.tensions.iter() {
         assert!(*t > 10.0 && *t < 3000.0);
@@ -128,7 +128,7 @@ fn symmetric_poses_non_unique_lp() {
         ] {
             let lo = [tmin; 8];
             let hi = [tmax; 8];
-            let lp = s.solve(&a, &weight(), &lo, &hi, FastMethod::ExactLp);
+            let lp = s.solve(&a.transpose(), &weight(), &lo, &hi, FastMethod::ExactLp);
             let r = clarabel_ref(&a, &weight(), &lo, &hi, RefKind::Lp);
             assert_eq!(lp.status, FastStatus::Feasible);
             assert!(
@@ -162,9 +162,9 @@ fn wrench_exactly_on_feasibility_boundary() {
         } else {
             ([0.0; 8], [c; 8])
         };
-        assert!(s.is_feasible(&a, &wb, &lo, &hi));
+        assert!(s.is_feasible(&a.transpose(), &wb, &lo, &hi));
         for m in ALL {
-            let out = s.solve(&a, &wb, &lo, &hi, m);
+            let out = s.solve(&a.transpose(), &wb, &lo, &hi, m);
             if matches!(m, FastMethod::ClosedForm | FastMethod::ImprovedClosedForm)
                 && out.status == FastStatus::MethodFailed
             {
@@ -182,14 +182,14 @@ fn wrench_exactly_on_feasibility_boundary() {
         } else {
             (1.0 - 1e-7, 1.0 + 1e-7)
         };
-        assert!(s.is_feasible(&a, &(wb * inward), &lo, &hi));
-        assert!(!s.is_feasible(&a, &(wb * outward), &lo, &hi));
+        assert!(s.is_feasible(&a.transpose(), &(wb * inward), &lo, &hi));
+        assert!(!s.is_feasible(&a.transpose(), &(wb * outward), &lo, &hi));
         for m in [
             FastMethod::ExactQp,
             FastMethod::ExactLp,
             FastMethod::Barycentric,
         ] {
-            let out = s.solve(&a, &(wb * outward), &lo, &hi, m);
+            let out = s.solve(&a.transpose(), &(wb * outward), &lo, &hi, m);
             assert_eq!(out.status, FastStatus::Infeasible, "{m:?}");
             assert!(out.tensions.iter().all(|t| t.is_finite()));
             assert_eq!(out.objective, f64::INFINITY);
@@ -208,7 +208,7 @@ fn feasibility_boundary_matches_clarabel_margin() {
     let (mut lo_s, mut hi_s) = (0.0, 5000.0);
     for _ in 0..100 {
         let mid = 0.5 * (lo_s + hi_s);
-        if s.is_feasible(&a, &w, &[mid; 8], &hi) {
+        if s.is_feasible(&a.transpose(), &w, &[mid; 8], &hi) {
             lo_s = mid;
         } else {
             hi_s = mid;
@@ -228,12 +228,12 @@ fn equal_limits_on_one_cable() {
         let w = weight();
         let mut lo = [10.0; 8];
         let mut hi = [3000.0; 8];
-        let free = s.solve(&a, &w, &lo, &hi, FastMethod::ExactQp);
+        let free = s.solve(&a.transpose(), &w, &lo, &hi, FastMethod::ExactQp);
         let pin = free.tensions[2] + 40.0;
         lo[2] = pin;
         hi[2] = pin;
         for m in ALL {
-            let out = s.solve(&a, &w, &lo, &hi, m);
+            let out = s.solve(&a.transpose(), &w, &lo, &hi, m);
             if matches!(m, FastMethod::ClosedForm | FastMethod::ImprovedClosedForm)
                 && out.status == FastStatus::MethodFailed
             {
@@ -244,7 +244,7 @@ fn equal_limits_on_one_cable() {
             check_tau(&a, &w, &lo, &hi, out.tensions.as_slice(), 1e-9).unwrap();
         }
         // Reference: clarabel handles the pinned cable less accurately (no interior), 1e-6.
-        let qp = s.solve(&a, &w, &lo, &hi, FastMethod::ExactQp);
+        let qp = s.solve(&a.transpose(), &w, &lo, &hi, FastMethod::ExactQp);
         let r = clarabel_ref(&a, &w, &lo, &hi, RefKind::Qp);
         assert!(
             rel_diff(qp.objective, r.obj) < 1e-6,
@@ -252,7 +252,7 @@ fn equal_limits_on_one_cable() {
             qp.objective,
             r.obj
         );
-        let lp = s.solve(&a, &w, &lo, &hi, FastMethod::ExactLp);
+        let lp = s.solve(&a.transpose(), &w, &lo, &hi, FastMethod::ExactLp);
         let r = clarabel_ref(&a, &w, &lo, &hi, RefKind::Lp);
         assert!(
             rel_diff(lp.objective, r.obj) < 1e-6,
@@ -286,12 +286,12 @@ fn rank_deficient_structure_is_singular() {
     let mut sv = FastTensionSolver::new(8);
     for a in [a3, a4, a5, DMatrix::zeros(6, 8)] {
         for m in ALL {
-            let out = sv.solve(&a, &weight(), &[0.0; 8], &[3000.0; 8], m);
+            let out = sv.solve(&a.transpose(), &weight(), &[0.0; 8], &[3000.0; 8], m);
             assert_eq!(out.status, FastStatus::Singular, "{m:?}");
             assert!(out.tensions.iter().all(|t| t.is_finite()));
             assert_eq!(out.tensions.len(), 8);
         }
-        assert!(!sv.is_feasible(&a, &weight(), &[0.0; 8], &[3000.0; 8]));
+        assert!(!sv.is_feasible(&a.transpose(), &weight(), &[0.0; 8], &[3000.0; 8]));
     }
 }
 
@@ -309,14 +309,20 @@ fn six_cables_unique_solution() {
     let w = Vector6::from_column_slice((&a * &tk).as_slice());
     let mut sv = FastTensionSolver::new(6);
     for m in ALL {
-        let out = sv.solve(&a, &w, &[10.0; 6], &[3000.0; 6], m);
+        let out = sv.solve(&a.transpose(), &w, &[10.0; 6], &[3000.0; 6], m);
         assert_eq!(out.status, FastStatus::Feasible, "{m:?}");
         assert!((&out.tensions - &tk).amax() < 1e-9 * 510.0, "{m:?}");
         // Limits excluding the unique solution.
-        let out = sv.solve(&a, &w, &[100.0; 6], &[3000.0; 6], m);
+        let out = sv.solve(&a.transpose(), &w, &[100.0; 6], &[3000.0; 6], m);
         assert_eq!(out.status, FastStatus::Infeasible, "{m:?}");
     }
-    let qp = sv.solve(&a, &w, &[10.0; 6], &[3000.0; 6], FastMethod::ExactQp);
+    let qp = sv.solve(
+        &a.transpose(),
+        &w,
+        &[10.0; 6],
+        &[3000.0; 6],
+        FastMethod::ExactQp,
+    );
     assert!(rel_diff(qp.objective, tk.norm_squared()) < 1e-12);
 }
 
@@ -332,14 +338,14 @@ fn ten_and_twelve_cables() {
         let lo = vec![20.0; n];
         let hi = vec![2500.0; n];
         let w = weight();
-        let qp = sv.solve(&a, &w, &lo, &hi, FastMethod::ExactQp);
+        let qp = sv.solve(&a.transpose(), &w, &lo, &hi, FastMethod::ExactQp);
         let rq = clarabel_ref(&a, &w, &lo, &hi, RefKind::Qp);
         if qp.status == FastStatus::Feasible {
             assert!(rel_diff(qp.objective, rq.obj) < 1e-8);
-            let lp = sv.solve(&a, &w, &lo, &hi, FastMethod::ExactLp);
+            let lp = sv.solve(&a.transpose(), &w, &lo, &hi, FastMethod::ExactLp);
             let rl = clarabel_ref(&a, &w, &lo, &hi, RefKind::Lp);
             assert!(rel_diff(lp.objective, rl.obj) < 1e-8);
-            let b = sv.solve(&a, &w, &lo, &hi, FastMethod::Barycentric);
+            let b = sv.solve(&a.transpose(), &w, &lo, &hi, FastMethod::Barycentric);
             assert_eq!(b.status, FastStatus::Feasible);
             check_tau(&a, &w, &lo, &hi, b.tensions.as_slice(), 1e-9).unwrap();
         } else {
@@ -416,10 +422,10 @@ fn invalid_input_is_reported() {
     ];
     for (a, w, lo, hi, want) in cases {
         for m in ALL {
-            let out = sv.solve(&a, &w, &lo, &hi, m);
+            let out = sv.solve(&a.transpose(), &w, &lo, &hi, m);
             assert_eq!(out.status, want, "{m:?}");
             assert!(out.tensions.iter().all(|t| t.is_finite()));
         }
-        assert!(!sv.is_feasible(&a, &w, &lo, &hi));
+        assert!(!sv.is_feasible(&a.transpose(), &w, &lo, &hi));
     }
 }

@@ -35,6 +35,8 @@ fn run(n: usize, count: usize, seed: u64) -> Stats {
         let (u, s) = random_geometry(&mut rng, n, p_low);
         let (o, r) = random_pose(&mut rng);
         let a = structure(&u, &s, &o, &r);
+        // The fast solver reads J_inv = Aᵀ; the references (clarabel) read A.
+        let jac = a.transpose();
         let w = Vector6::new(
             rng.range(-200.0, 200.0),
             rng.range(-200.0, 200.0),
@@ -69,12 +71,12 @@ fn run(n: usize, count: usize, seed: u64) -> Stats {
         done += 1;
         let feasible = margin.obj > 0.0;
         let ctx = |what: &str| format!("seed {seed} case {done} n {n}: {what}");
-        let qp = solver.solve(&a, &w, &lo, &hi, FastMethod::ExactQp);
-        let lp = solver.solve(&a, &w, &lo, &hi, FastMethod::ExactLp);
-        let bary = solver.solve(&a, &w, &lo, &hi, FastMethod::Barycentric);
-        let cf = solver.solve(&a, &w, &lo, &hi, FastMethod::ClosedForm);
-        let icf = solver.solve(&a, &w, &lo, &hi, FastMethod::ImprovedClosedForm);
-        let isf = solver.is_feasible(&a, &w, &lo, &hi);
+        let qp = solver.solve(&jac, &w, &lo, &hi, FastMethod::ExactQp);
+        let lp = solver.solve(&jac, &w, &lo, &hi, FastMethod::ExactLp);
+        let bary = solver.solve(&jac, &w, &lo, &hi, FastMethod::Barycentric);
+        let cf = solver.solve(&jac, &w, &lo, &hi, FastMethod::ClosedForm);
+        let icf = solver.solve(&jac, &w, &lo, &hi, FastMethod::ImprovedClosedForm);
+        let isf = solver.is_feasible(&jac, &w, &lo, &hi);
         for (m, out) in [
             ("qp", &qp),
             ("lp", &lp),

@@ -23,17 +23,19 @@ proptest! {
         let (u, s) = random_geometry(&mut rng, n, 0.25);
         let (o, r) = random_pose(&mut rng);
         let a = structure(&u, &s, &o, &r);
+        // The fast solver reads J_inv = Aᵀ; the references (clarabel) read A.
+        let jac = a.transpose();
         let w = Vector6::new(fx, 0.0, fz, 0.0, 0.0, mz);
         let lo = vec![tmin; n];
         let hi = vec![tmax; n];
         let mut sv = FastTensionSolver::new(n);
-        let qp = sv.solve(&a, &w, &lo, &hi, FastMethod::ExactQp);
-        let lp = sv.solve(&a, &w, &lo, &hi, FastMethod::ExactLp);
-        let feasible = sv.is_feasible(&a, &w, &lo, &hi);
+        let qp = sv.solve(&jac, &w, &lo, &hi, FastMethod::ExactQp);
+        let lp = sv.solve(&jac, &w, &lo, &hi, FastMethod::ExactLp);
+        let feasible = sv.is_feasible(&jac, &w, &lo, &hi);
         prop_assert_eq!(qp.status == FastStatus::Feasible, feasible);
         prop_assert_eq!(lp.status == FastStatus::Feasible, feasible);
         for m in [FastMethod::Barycentric, FastMethod::ClosedForm, FastMethod::ImprovedClosedForm] {
-            let out = sv.solve(&a, &w, &lo, &hi, m);
+            let out = sv.solve(&jac, &w, &lo, &hi, m);
             prop_assert!(out.tensions.iter().all(|t| t.is_finite()));
             if !feasible {
                 prop_assert_eq!(out.status, FastStatus::Infeasible);

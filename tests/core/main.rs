@@ -97,7 +97,7 @@ mod seed {
         // Moving straight up, every cable (all leave the frame at its top) gets shorter.
         let speeds = state.cable_speeds(&Vector6::new(0.0, 0.0, 0.1, 0.0, 0.0, 0.0));
         for (i, s) in speeds.iter().enumerate() {
-            let expected = 0.1 * state.unit_vectors[i].z;
+            let expected = 0.1 * state.unit_vector(i).z;
             assert_relative_eq!(*s, expected, epsilon = 1e-12);
             assert!(*s < 0.0);
         }
@@ -417,6 +417,59 @@ fn random_wrench() -> impl Strategy<Value = Wrench> {
         -80.0..80.0f64,
     )
         .prop_map(|(a, b, c, d, e, f)| Wrench::from_array([a, b, c, d, e, f]).expect("finite"))
+}
+
+/// The packed (4 cables per SIMD group) inverse kinematics against the per-cable textbook
+/// formula of `common::structure`, for cable counts that fill groups exactly, partly and more
+/// than twice (6 = 4 + 2, 8, 9, 13): lengths, J_inv, platform points.
+#[test]
+fn packed_ik_matches_the_per_cable_formula_for_any_cable_count() {
+    use cdpr::core::kinematics::PackedCables;
+    use cdpr::core::robot::Cable;
+    let mut rng = common::Rng(0x1C_0DE);
+    for n in [6, 8, 9, 13] {
+        let (u, s) = common::random_geometry(&mut rng, n, 0.3);
+        let mut robot = seed8();
+        let limits = robot.cables[0].limits;
+        robot.cables = u
+            .iter()
+            .zip(&s)
+            .map(|(u, s)| Cable {
+                frame_point: *u,
+                platform_point: *s,
+                limits,
+            })
+            .collect();
+        let packed = PackedCables::new(&robot);
+        let mut state = ik(&robot, &home()).expect("ik");
+        for _ in 0..50 {
+            let (o, r) = common::random_pose(&mut rng);
+            let pose = Pose {
+                position: o,
+                rotation: UnitQuaternion::from_matrix(&r),
+            };
+            packed.ik_into(&pose, &mut state).expect("ik");
+            let r = pose.rotation.to_rotation_matrix().into_inner();
+            let a = common::structure(&u, &s, &o, &r);
+            for i in 0..n {
+                let l = r * s[i] + o - u[i];
+                assert!(
+                    (state.lengths[i] - l.norm()).abs() < 1e-12,
+                    "n {n}, cable {}",
+                    i + 1
+                );
+                let p = r * s[i] + o;
+                assert!((state.platform_points_world[i] - p).norm() < 1e-12);
+                for k in 0..6 {
+                    let (got, want) = (state.jacobian[(i, k)], a[(k, i)]);
+                    assert!(
+                        (got - want).abs() < 1e-12,
+                        "n {n}, J_inv[{i}][{k}]: {got} vs {want}"
+                    );
+                }
+            }
+        }
+    }
 }
 
 proptest! {

@@ -297,27 +297,29 @@ impl TensionSolver {
                 "the wrench has a non-finite component".into(),
             ));
         }
-        let structure = cables.structure_matrix();
         let t_min = robot.tension_min();
         let t_max = robot.tension_max();
         let mut solution = match method {
-            TensionMethod::Pinv => pinv_tensions(&structure, &w, &t_min, &t_max),
-            TensionMethod::Qp | TensionMethod::Lp => {
-                self.clarabel
-                    .solve(&structure, &w, &t_min, &t_max, method == TensionMethod::Lp)
-            }
+            TensionMethod::Pinv => pinv_tensions(&cables.structure_matrix(), &w, &t_min, &t_max),
+            TensionMethod::Qp | TensionMethod::Lp => self.clarabel.solve(
+                &cables.structure_matrix(),
+                &w,
+                &t_min,
+                &t_max,
+                method == TensionMethod::Lp,
+            ),
             TensionMethod::ExactQp
             | TensionMethod::ExactLp
             | TensionMethod::Barycentric
             | TensionMethod::ClosedForm
             | TensionMethod::ImprovedClosedForm => {
-                self.solve_fast(&structure, &w, &t_min, &t_max, method)
+                self.solve_fast(&cables.jacobian, &w, &t_min, &t_max, method)
             }
         };
         solution.method = method;
         // Only a failed solve needs the (SVD-priced) rank test: report a singular J_inv as such.
         if !solution.status.is_feasible() {
-            let cond = conditioning(&cables.jacobian);
+            let cond = cables.conditioning();
             if cond.is_singular() {
                 solution.status = TensionStatus::Singular { rank: cond.rank };
             }
@@ -329,13 +331,13 @@ impl TensionSolver {
 impl TensionSolver {
     fn solve_fast(
         &mut self,
-        structure: &DMatrix<f64>,
+        jacobian: &DMatrix<f64>,
         w: &Vector6<f64>,
         t_min: &[f64],
         t_max: &[f64],
         method: TensionMethod,
     ) -> TensionSolution {
-        let n = structure.ncols();
+        let n = jacobian.nrows();
         let fast_method = match method {
             TensionMethod::ExactLp => fast::FastMethod::ExactLp,
             TensionMethod::Barycentric => fast::FastMethod::Barycentric,
@@ -346,7 +348,7 @@ impl TensionSolver {
         let solver = self
             .fast
             .get_or_insert_with(|| fast::FastTensionSolver::new(n));
-        let out = solver.solve(structure, w, t_min, t_max, fast_method);
+        let out = solver.solve(jacobian, w, t_min, t_max, fast_method);
         let tensions: Vec<f64> = out.tensions.iter().copied().collect();
         let status = match out.status {
             fast::FastStatus::Feasible => TensionStatus::Feasible,
@@ -362,7 +364,7 @@ impl TensionSolver {
                 ),
             },
             fast::FastStatus::Singular => TensionStatus::Singular {
-                rank: conditioning(&structure.transpose()).rank,
+                rank: conditioning(jacobian).rank,
             },
             fast::FastStatus::Unbounded => TensionStatus::Unbounded {
                 reason: "the feasible set is unbounded (a tension maximum is infinite), so it has no centroid; set --tension-max".into(),
@@ -374,7 +376,10 @@ impl TensionSolver {
             tensions.iter().map(|t| t * t).sum()
         };
         TensionSolution {
-            residual: equality_residual(structure, &tensions, w),
+            residual: {
+                let aw = jacobian.tr_mul(&out.tensions);
+                (0..6).map(|k| (aw[k] - w[k]).powi(2)).sum::<f64>().sqrt()
+            },
             tensions,
             status,
             method,

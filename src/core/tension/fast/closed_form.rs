@@ -84,7 +84,7 @@ impl ImprovedWs {
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn run(
         &mut self,
-        a: &DMatrix<f64>,
+        jac: &DMatrix<f64>,
         w: &[f64; 6],
         lo: &[f64],
         hi: &[f64],
@@ -115,12 +115,12 @@ impl ImprovedWs {
                     self.idx.push(k);
                 } else {
                     for (row, wv) in wr.iter_mut().enumerate() {
-                        *wv -= a[(row, k)] * out[k];
+                        *wv -= jac[(k, row)] * out[k];
                     }
                 }
             }
             let idx = &self.idx;
-            if !self.sub.factor(nfree, |ii, j| a[(j, idx[ii])], &wr) {
+            if !self.sub.factor(nfree, |ii, j| jac[(idx[ii], j)], &wr) {
                 return false;
             }
             for (ii, &k) in idx.iter().enumerate() {

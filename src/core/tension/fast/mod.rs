@@ -1,6 +1,8 @@
 //! Fast, exact tension distribution for cable-driven parallel robots.
 //!
-//! The structure matrix A (6×N, N ≥ 6) is factored by Gaussian elimination with complete
+//! The solver takes `J_inv` (N×6, N ≥ 6; what inverse kinematics gives, see
+//! [`crate::core::kinematics::CableState`]) and works with the structure matrix A = J_invᵀ
+//! (6×N), whose rows are J_inv's columns, contiguous in memory. A is factored by Gaussian elimination with complete
 //! pivoting (`nullspace.rs`), which yields the minimum-norm solution τ_p = A⁺w, an orthonormal
 //! null-space basis N (N×r, r = N − 6, τ_p ⟂ N) and the rank test (a pivot below 1e-9 × the
 //! largest ⇒ [`FastStatus::Singular`]). For [`FastMethod::ExactQp`], τ_p alone is first
@@ -174,20 +176,20 @@ impl FastTensionSolver {
         }
     }
 
-    /// Solves the tension distribution `structure · τ = wrench`, `t_min ≤ τ ≤ t_max` for
-    /// `method`. `structure` is 6×N (column i = [l̂_i; (R s_i) × l̂_i]); `t_max` entries may be
+    /// Solves the tension distribution `J_invᵀ τ = wrench`, `t_min ≤ τ ≤ t_max` for `method`.
+    /// `jacobian` is J_inv, N×6 (row i = [l̂_iᵀ, ((R s_i) × l̂_i)ᵀ]); `t_max` entries may be
     /// `+∞`, `t_min` must be finite.
     pub fn solve(
         &mut self,
-        structure: &DMatrix<f64>,
+        jacobian: &DMatrix<f64>,
         wrench: &Vector6<f64>,
         t_min: &[f64],
         t_max: &[f64],
         method: FastMethod,
     ) -> FastOutcome {
-        let mut tensions = DVector::zeros(structure.ncols());
+        let mut tensions = DVector::zeros(jacobian.nrows());
         let (status, objective) = self.solve_into(
-            structure,
+            jacobian,
             wrench,
             t_min,
             t_max,
@@ -205,7 +207,7 @@ impl FastTensionSolver {
     /// (length N) and returns the status and objective.
     pub fn solve_into(
         &mut self,
-        structure: &DMatrix<f64>,
+        jacobian: &DMatrix<f64>,
         wrench: &Vector6<f64>,
         t_min: &[f64],
         t_max: &[f64],
@@ -213,13 +215,13 @@ impl FastTensionSolver {
         out: &mut [f64],
     ) -> (FastStatus, f64) {
         out.fill(0.0);
-        if out.len() != structure.ncols() {
+        if out.len() != jacobian.nrows() {
             return (FastStatus::Infeasible, f64::INFINITY);
         }
         // The QP needs no null-space basis when τ_p is within the limits (then it is the
         // optimum): try the cheap τ_p-only path first.
         let quick = method == FastMethod::ExactQp;
-        if let Err(st) = self.prepare(structure, wrench, t_min, t_max, quick) {
+        if let Err(st) = self.prepare(jacobian, wrench, t_min, t_max, quick) {
             return (st, f64::INFINITY);
         }
         let n = out.len();
@@ -229,28 +231,22 @@ impl FastTensionSolver {
             return self.finish(method, FastStatus::Feasible, lo, hi, out);
         }
         if !self.ns.full {
-            if let Err(st) = self.prepare(structure, wrench, t_min, t_max, false) {
+            if let Err(st) = self.prepare(jacobian, wrench, t_min, t_max, false) {
                 return (st, f64::INFINITY);
             }
         }
         let status = match method {
             FastMethod::ExactQp => self.exact_qp(lo, hi, out),
-            FastMethod::ExactLp => self.exact_lp(structure, lo, hi, out),
-            FastMethod::Barycentric => self.barycentric(structure, lo, hi, out),
+            FastMethod::ExactLp => self.exact_lp(jacobian, lo, hi, out),
+            FastMethod::Barycentric => self.barycentric(jacobian, lo, hi, out),
             FastMethod::ClosedForm | FastMethod::ImprovedClosedForm => {
                 midpoints(lo, hi, &self.ns.tp[..n], &mut self.tau_m[..n]);
                 project(&self.ns, &self.tau_m[..n], out);
                 if self.within(out, lo, hi)
                     || (method == FastMethod::ImprovedClosedForm
-                        && self.imp.run(
-                            structure,
-                            &self.w,
-                            lo,
-                            hi,
-                            &self.tau_m[..n],
-                            out,
-                            self.tol,
-                        ))
+                        && self
+                            .imp
+                            .run(jacobian, &self.w, lo, hi, &self.tau_m[..n], out, self.tol))
                 {
                     FastStatus::Feasible
                 } else if self.feasible_exact(lo, hi) {
@@ -298,19 +294,17 @@ impl FastTensionSolver {
         }
     }
 
-    /// Whether some τ with `t_min ≤ τ ≤ t_max` satisfies `structure · τ = wrench` (within the
-    /// tolerance of the module docs). Rank-deficient or invalid input gives `false`.
+    /// Whether some τ with `t_min ≤ τ ≤ t_max` satisfies `J_invᵀ τ = wrench` (within the
+    /// tolerance of the module docs), `jacobian` = J_inv (N×6). Rank-deficient or invalid input
+    /// gives `false`.
     pub fn is_feasible(
         &mut self,
-        structure: &DMatrix<f64>,
+        jacobian: &DMatrix<f64>,
         wrench: &Vector6<f64>,
         t_min: &[f64],
         t_max: &[f64],
     ) -> bool {
-        if self
-            .prepare(structure, wrench, t_min, t_max, false)
-            .is_err()
-        {
+        if self.prepare(jacobian, wrench, t_min, t_max, false).is_err() {
             return false;
         }
         self.feasible_exact(t_min, t_max)
@@ -318,14 +312,14 @@ impl FastTensionSolver {
 
     fn prepare(
         &mut self,
-        a: &DMatrix<f64>,
+        jac: &DMatrix<f64>,
         w: &Vector6<f64>,
         lo: &[f64],
         hi: &[f64],
         tp_only: bool,
     ) -> Result<(), FastStatus> {
-        let n = a.ncols();
-        if a.nrows() != 6 || lo.len() != n || hi.len() != n {
+        let n = jac.nrows();
+        if jac.ncols() != 6 || lo.len() != n || hi.len() != n {
             return Err(FastStatus::Infeasible);
         }
         if n < 6 {
@@ -343,8 +337,8 @@ impl FastTensionSolver {
         // With `tp_only`, τ_p alone from the normal equations when they are well conditioned
         // (the basis is then computed later if needed); otherwise (and when that path
         // declines) the pivoted factorisation, which also rejects a non-finite A.
-        let ok = (tp_only && self.ns.min_norm(a.as_slice(), &self.w))
-            || self.ns.factor_cols(a.as_slice(), &self.w);
+        let ok = (tp_only && self.ns.min_norm(jac.as_slice(), &self.w))
+            || self.ns.factor_jacobian(jac.as_slice(), &self.w);
         if !ok {
             return Err(FastStatus::Singular);
         }
@@ -522,7 +516,7 @@ impl FastTensionSolver {
 
     fn exact_lp(
         &mut self,
-        a: &DMatrix<f64>,
+        jac: &DMatrix<f64>,
         lo: &[f64],
         hi: &[f64],
         out: &mut [f64],
@@ -573,7 +567,7 @@ impl FastTensionSolver {
                 self.lp.setup(6, n);
                 for i in 0..6 {
                     for j in 0..n {
-                        self.lp.a[i * n + j] = a[(i, j)];
+                        self.lp.a[i * n + j] = jac[(j, i)];
                     }
                     self.lp.b[i] = self.w[i];
                 }
@@ -616,7 +610,7 @@ impl FastTensionSolver {
 
     fn barycentric(
         &mut self,
-        a: &DMatrix<f64>,
+        jac: &DMatrix<f64>,
         lo: &[f64],
         hi: &[f64],
         out: &mut [f64],
@@ -662,7 +656,7 @@ impl FastTensionSolver {
                 self.lp.setup(6 + mc, nv);
                 for i in 0..6 {
                     for j in 0..n {
-                        self.lp.a[i * nv + j] = a[(i, j)];
+                        self.lp.a[i * nv + j] = jac[(j, i)];
                     }
                     self.lp.b[i] = self.w[i];
                 }

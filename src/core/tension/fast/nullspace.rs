@@ -1,5 +1,6 @@
-//! Null-space decomposition of the 6×N structure matrix without heap allocation in the hot
-//! path: Gaussian elimination with complete pivoting, `P A Q = L [U | C]` (U 6×6 upper
+//! Null-space decomposition of the 6×N structure matrix A = J_invᵀ without heap allocation in
+//! the hot path. The input is J_inv (N×6) column-major, whose memory is A row by row, the order
+//! the elimination works in: Gaussian elimination with complete pivoting, `P A Q = L [U | C]` (U 6×6 upper
 //! triangular). Back substitution gives a particular solution x₀ = Q [U⁻¹ L⁻¹ P w; 0] and one
 //! null vector Q [−U⁻¹C e_f; e_f] per free column; the r = N − 6 null vectors are orthonormalised
 //! by modified Gram–Schmidt (two passes) into N, and the minimum-norm solution is
@@ -195,26 +196,29 @@ impl NullSpace {
         true
     }
 
-    /// τ_p = Aᵀ(AAᵀ)⁻¹w only (no null-space basis; `full` becomes false) for the 6×n matrix
-    /// stored column-major in `a`, by an LDLᵀ factorisation of the 6×6 Gram matrix A Aᵀ and
-    /// one step of iterative refinement. Returns `false` (nothing usable) when a pivot falls
-    /// below `LDL_TOL` × the largest diagonal entry or the data are not finite: the caller then
-    /// runs the pivoted factorisation, which also makes the rank decision.
-    pub(crate) fn min_norm(&mut self, a: &[f64], w: &[f64; 6]) -> bool {
-        let n = a.len() / 6;
-        if n < 6 || a.len() != 6 * n {
+    /// τ_p = Aᵀ(AAᵀ)⁻¹w only (no null-space basis; `full` becomes false) for A = J_invᵀ, with
+    /// J_inv (n×6) stored column-major in `jac`, by an LDLᵀ factorisation of the 6×6 Gram matrix
+    /// A Aᵀ = J_invᵀ J_inv and one step of iterative refinement. Returns `false` (nothing usable)
+    /// when a pivot falls below `LDL_TOL` × the largest diagonal entry or the data are not
+    /// finite: the caller then runs the pivoted factorisation, which also makes the rank decision.
+    pub(crate) fn min_norm(&mut self, jac: &[f64], w: &[f64; 6]) -> bool {
+        let n = jac.len() / 6;
+        if n < 6 || jac.len() != 6 * n {
             return false;
         }
         self.reserve(n);
         self.n = n;
         self.r = n - 6;
         self.full = false;
+        // G[r][c] = column r of J_inv · column c (each column contiguous).
         let mut g = [[0.0f64; 6]; 6];
-        for col in a.chunks_exact(6) {
-            for (gr, &x) in g.iter_mut().zip(col) {
-                for (gc, &y) in gr.iter_mut().zip(col) {
-                    *gc += x * y;
-                }
+        for r in 0..6 {
+            let cr = &jac[r * n..r * n + n];
+            for c in 0..=r {
+                let cc = &jac[c * n..c * n + n];
+                let d: f64 = cr.iter().zip(cc).map(|(x, y)| x * y).sum();
+                g[r][c] = d;
+                g[c][r] = d;
             }
         }
         let gmax = (0..6).fold(0.0f64, |acc, j| acc.max(g[j][j]));
@@ -247,52 +251,47 @@ impl NullSpace {
         }
         let tp = &mut self.tp[..n];
         let mut y = ldl_solve(&l, &dinv, w);
-        mul_at(a, &y, tp);
-        // One refinement step: y += G⁻¹(w − A τ_p), τ_p = Aᵀ y.
+        mul_jac(jac, &y, tp);
+        // One refinement step: y += G⁻¹(w − A τ_p), τ_p = Aᵀ y = J_inv y.
         let mut res = *w;
-        for (col, &t) in a.chunks_exact(6).zip(tp.iter()) {
-            for (r, &x) in res.iter_mut().zip(col) {
-                *r -= x * t;
-            }
+        for (r, col) in res.iter_mut().zip(jac.chunks_exact(n)) {
+            *r -= col.iter().zip(tp.iter()).map(|(x, t)| x * t).sum::<f64>();
         }
         let dy = ldl_solve(&l, &dinv, &res);
         for (yy, e) in y.iter_mut().zip(dy) {
             *yy += e;
         }
-        mul_at(a, &y, tp);
+        mul_jac(jac, &y, tp);
         tp.iter().all(|t| t.is_finite())
     }
 
-    /// Factors the 6×n matrix stored column-major in `a` (length 6n, entry (row j, column i)
-    /// at `a[6i + j]`). Same result as [`NullSpace::factor`], and `false` for non-finite
+    /// Factors A = J_invᵀ for J_inv (n×6) stored column-major in `jac` (length 6n, entry
+    /// (row j of A, cable i) at `jac[j n + i]`: row j of A is contiguous). Same result as [`NullSpace::factor`], and `false` for non-finite
     /// entries; n = 8 takes a fixed-size path.
-    pub(crate) fn factor_cols(&mut self, a: &[f64], w: &[f64; 6]) -> bool {
-        let n = a.len() / 6;
-        if n == 8 && a.len() == 48 {
-            return self.factor_fixed::<8, 2>(a, w);
+    pub(crate) fn factor_jacobian(&mut self, jac: &[f64], w: &[f64; 6]) -> bool {
+        let n = jac.len() / 6;
+        if n == 8 && jac.len() == 48 {
+            return self.factor_fixed::<8, 2>(jac, w);
         }
-        if !a.iter().fold(true, |acc, x| acc & x.is_finite()) {
+        if !jac.iter().fold(true, |acc, x| acc & x.is_finite()) {
             return false;
         }
-        self.factor(n, |i, j| a[i * 6 + j], w)
+        self.factor(n, |i, j| jac[j * n + i], w)
     }
 
     /// [`NullSpace::factor`] for a compile-time cable count `N` (redundancy `R = N − 6`) on
     /// stack arrays: fully unrolled, no bounds checks in the inner loops, branch-free pivot
     /// search, reciprocal pivots. The pivots are those of the general path.
-    fn factor_fixed<const N: usize, const R: usize>(&mut self, a: &[f64], w: &[f64; 6]) -> bool {
+    fn factor_fixed<const N: usize, const R: usize>(&mut self, jac: &[f64], w: &[f64; 6]) -> bool {
         debug_assert!(N == R + 6);
         self.reserve(N);
         self.n = N;
         self.r = R;
         self.full = true;
-        let a = &a[..6 * N];
-        // Row-major copy (6×N) of the column-major input.
+        // Row j of A = J_invᵀ is column j of J_inv: a straight copy.
         let mut m = [[0.0f64; N]; 6];
-        for (i, col) in a.chunks_exact(6).enumerate().take(N) {
-            for j in 0..6 {
-                m[j][i] = col[j];
-            }
+        for (row, col) in m.iter_mut().zip(jac.chunks_exact(N)) {
+            row.copy_from_slice(col);
         }
         let mut cperm = [0usize; N];
         for (i, c) in cperm.iter_mut().enumerate() {
@@ -436,11 +435,15 @@ fn ldl_solve(l: &[[f64; 6]; 6], dinv: &[f64; 6], b: &[f64; 6]) -> [f64; 6] {
     z
 }
 
-/// t = Aᵀ y for the column-major 6×n `a`.
+/// t = Aᵀ y = J_inv y for J_inv (n×6, t.len() = n) stored column-major in `jac`.
 #[inline]
-fn mul_at(a: &[f64], y: &[f64; 6], t: &mut [f64]) {
-    for (ti, col) in t.iter_mut().zip(a.chunks_exact(6)) {
-        *ti = col.iter().zip(y).map(|(x, yy)| x * yy).sum();
+fn mul_jac(jac: &[f64], y: &[f64; 6], t: &mut [f64]) {
+    let n = t.len();
+    t.fill(0.0);
+    for (col, &yy) in jac.chunks_exact(n).zip(y) {
+        for (ti, &x) in t.iter_mut().zip(col) {
+            *ti += x * yy;
+        }
     }
 }
 
