@@ -5,12 +5,16 @@
 //! N×6 matrix `J_inv` with rows `[l̂_iᵀ, (R s_i × l̂_i)ᵀ]`, so that `q̇ = J_inv ξ` for a twist
 //! `ξ = [v; ω]` in the world frame. Its transpose is the structure matrix of statics.
 //!
+//! Inverse kinematics runs on [`PackedCables`], the cable points regrouped four cables to a SIMD
+//! vector, and stores `J_inv` N×6 column-major, so that each group's results leave as four-wide
+//! stores; [`ik`] and [`ik_into`] pack the robot on the way, a hot loop packs it once.
+//!
 //! Forward kinematics solves `q(pose) = q_measured` by Levenberg–Marquardt over the pose, stepping
 //! the position by `δx` and the rotation by `exp(δθ)` on the left (world frame); the Jacobian of the
 //! lengths for exactly that step is `J_inv`, so no finite differences are needed.
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
-use wide::f64x4;
+use wide::{f64x4, CmpLt};
 
 use super::error::{Error, Result};
 use super::pose::Pose;
@@ -239,11 +243,17 @@ impl PackedCables {
             let my = rsz * ux - rsx * uz;
             let mz = rsx * uy - rsy * ux;
             let k = g.len;
-            let q = q.to_array();
-            if let Some(j) = (0..k).find(|&j| q[j] < MIN_CABLE_LENGTH || q[j].is_nan()) {
+            // One vector test for the whole group (unused lanes repeat lane 0), the search
+            // for the culprit only when it fails.
+            if (q.cmp_lt(f64x4::splat(MIN_CABLE_LENGTH)) | q.is_nan()).any() {
+                let q = q.to_array();
+                let j = (0..k)
+                    .find(|&j| q[j] < MIN_CABLE_LENGTH || q[j].is_nan())
+                    .unwrap_or(0);
                 let fj = [fx.to_array()[j], fy.to_array()[j], fz.to_array()[j]];
                 return Err(zero_length(first + j, fj));
             }
+            let q = q.to_array();
             // Column c of J_inv holds component c of every cable: one 4-wide store each.
             let jac = state.jacobian.as_mut_slice();
             let n = self.n;

@@ -147,12 +147,19 @@ mod degenerate {
     #[test]
     fn zero_length_cable_is_an_error_not_nan() {
         let robot = seed8();
-        // Put platform point 1 exactly on exit point 1.
-        let pose =
-            Pose::from_position(robot.cables[0].frame_point - robot.cables[0].platform_point);
-        match ik(&robot, &pose) {
-            Err(Error::Pose(m)) => assert!(m.contains("cable 1"), "{m}"),
-            other => panic!("expected a pose error, got {other:?}"),
+        // Put platform point i exactly on exit point i, for every cable (both SIMD groups of
+        // the packed IK, every lane).
+        for (i, cable) in robot.cables.iter().enumerate() {
+            let pose = Pose::from_position(cable.frame_point - cable.platform_point);
+            match ik(&robot, &pose) {
+                Err(Error::Pose(m)) => {
+                    assert!(
+                        m.contains(&format!("cable {} has zero length", i + 1)),
+                        "{m}"
+                    )
+                }
+                other => panic!("expected a pose error, got {other:?}"),
+            }
         }
     }
 
