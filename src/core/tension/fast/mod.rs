@@ -1,23 +1,23 @@
 //! Fast, exact tension distribution for cable-driven parallel robots.
 //!
 //! The solver takes `J_inv` (N×6, N ≥ 6; what inverse kinematics gives, see
-//! [`crate::core::kinematics::CableState`]) and works with the structure matrix A = J_invᵀ
-//! (6×N), whose rows are J_inv's columns, contiguous in memory. A is factored by Gaussian elimination with complete
-//! pivoting (`nullspace.rs`), which yields the minimum-norm solution τ_p = A⁺w, an orthonormal
-//! null-space basis N (N×r, r = N − 6, τ_p ⟂ N) and the rank test (a pivot below 1e-9 × the
-//! largest ⇒ [`FastStatus::Singular`]). For [`FastMethod::ExactQp`], τ_p alone is first
-//! computed from the normal equations (LDLᵀ of A Aᵀ with one refinement step, accepted only
-//! when well conditioned); when it lies within the limits it is the optimum and no null-space
-//! basis is built, otherwise the pivoted factorisation runs as for every other method.
-//! Every solution of Aτ = w is τ = τ_p + Nλ, and the limits become half-spaces in λ. For r = 2
-//! (8 cables) the feasible set is a convex polygon built exactly by half-plane clipping (see
-//! `polygon.rs`): the QP optimum is the polygon point closest to the origin (‖τ‖² = ‖τ_p‖² +
-//! ‖λ‖²), the LP optimum the vertex minimising (Nᵀ1)·λ and the barycentric solution the area
-//! centroid. For other r the QP is a least-distance problem solved by the Goldfarb–Idnani dual
-//! active-set method (`ldp.rs`), the LP by a bounded-variable simplex in τ (`simplex.rs`), and
-//! the barycentric generalisation is the Chebyshev centre of the feasible polytope in λ (the
-//! centre of the largest inscribed ball, one LP; for r = 1 the midpoint of the segment, for r = 0
-//! the unique solution A⁻¹w). Closed-form methods are in `closed_form.rs`.
+//! [`crate::core::kinematics::CableState`]) and works with the structure matrix A = J_invᵀ (6×N),
+//! whose rows are J_inv's columns, contiguous in memory. A is factored by Gaussian elimination with
+//! complete pivoting (`nullspace.rs`), which yields the minimum-norm solution τ_p = A⁺w, an
+//! orthonormal null-space basis N (N×r, r = N − 6, τ_p ⟂ N) and the rank test (a pivot below 1e-9 ×
+//! the largest ⇒ [`FastStatus::Singular`]). For [`FastMethod::ExactQp`], τ_p alone is first
+//! computed from the normal equations (LDLᵀ of A Aᵀ with one refinement step, accepted only when
+//! well conditioned); when it lies within the limits it is the optimum and no null-space basis is
+//! built, otherwise the pivoted factorisation runs as for every other method. Every solution of
+//! Aτ = w is τ = τ_p + Nλ, and the limits become half-spaces in λ. For r = 2 (8 cables) the feasible
+//! set is a convex polygon built exactly by half-plane clipping (see `polygon.rs`): the QP optimum
+//! is the polygon point closest to the origin (‖τ‖² = ‖τ_p‖² + ‖λ‖²), the LP optimum the vertex
+//! minimising (Nᵀ1)·λ and the barycentric solution the area centroid. For other r the QP is a
+//! least-distance problem solved by the Goldfarb–Idnani dual active-set method (`ldp.rs`), the LP
+//! by a bounded-variable simplex in τ (`simplex.rs`), and the barycentric generalisation is the
+//! Chebyshev centre of the feasible polytope in λ (the centre of the largest inscribed ball, one
+//! LP; for r = 1 the midpoint of the segment, for r = 0 the unique solution A⁻¹w). Closed-form
+//! methods are in `closed_form.rs`.
 //!
 //! Tolerances: a limit counts as met when violated by at most `FEAS_TOL · S` newtons, with
 //! `S = max(1, ‖τ_p‖∞, max |finite limit|)`; feasible results are then clamped into the limits

@@ -1,17 +1,16 @@
-//! Null-space decomposition of the 6×N structure matrix A = J_invᵀ without heap allocation in
-//! the hot path. The input is J_inv (N×6) column-major, whose memory is A row by row, the order
-//! the elimination works in: Gaussian elimination with complete pivoting, `P A Q = L [U | C]` (U 6×6 upper
-//! triangular). Back substitution gives a particular solution x₀ = Q [U⁻¹ L⁻¹ P w; 0] and one
+//! Null-space decomposition of the 6×N structure matrix A = J_invᵀ without heap allocation in the
+//! hot path. The input is J_inv (N×6) column-major, whose memory is A row by row, the order the
+//! elimination works in: Gaussian elimination with complete pivoting, `P A Q = L [U | C]` (U 6×6
+//! upper triangular). Back substitution gives a particular solution x₀ = Q [U⁻¹ L⁻¹ P w; 0] and one
 //! null vector Q [−U⁻¹C e_f; e_f] per free column; the r = N − 6 null vectors are orthonormalised
-//! by modified Gram–Schmidt (two passes) into N, and the minimum-norm solution is
-//! τ_p = x₀ − N Nᵀ x₀ (two passes), so τ_p ⟂ ker A. The rank is declared deficient when a pivot
-//! falls below `RANK_TOL` times the first (largest) one. About 5× fewer flops than a Householder
-//! QR of Aᵀ with an explicit Q. N = 8 runs a fixed-size copy on stack arrays (no bounds checks,
-//! branch-free pivot maximum, reciprocal pivots); other N the general loop. The same routine
-//! factors any subset of the cables (used by the improved closed form). `min_norm` computes τ_p
-//! alone as Aᵀ(AAᵀ)⁻¹w by an LDLᵀ of the 6×6 Gram matrix plus one refinement step; it declines
-//! (leaving the rank decision to the pivoted path) when a pivot is below 1e-6 × the largest
-//! diagonal entry.
+//! by modified Gram–Schmidt (two passes) into N, and the minimum-norm solution is τ_p = x₀ − N Nᵀ
+//! x₀ (two passes), so τ_p ⟂ ker A. The rank is declared deficient when a pivot falls below
+//! `RANK_TOL` times the first (largest) one. About 5× fewer flops than a Householder QR of Aᵀ with
+//! an explicit Q. N = 8 runs a fixed-size copy on stack arrays (no bounds checks, branch-free pivot
+//! maximum, reciprocal pivots); other N the general loop. The same routine factors any subset of
+//! the cables (used by the improved closed form). `min_norm` computes τ_p alone as Aᵀ(AAᵀ)⁻¹w by an
+//! LDLᵀ of the 6×6 Gram matrix plus one refinement step; it declines (leaving the rank decision to
+//! the pivoted path) when a pivot is below 1e-6 × the largest diagonal entry.
 
 /// Relative pivot threshold of the rank test.
 pub(crate) const RANK_TOL: f64 = 1e-9;
@@ -265,9 +264,9 @@ impl NullSpace {
         tp.iter().all(|t| t.is_finite())
     }
 
-    /// Factors A = J_invᵀ for J_inv (n×6) stored column-major in `jac` (length 6n, entry
-    /// (row j of A, cable i) at `jac[j n + i]`: row j of A is contiguous). Same result as [`NullSpace::factor`], and `false` for non-finite
-    /// entries; n = 8 takes a fixed-size path.
+    /// Factors A = J_invᵀ for J_inv (n×6) stored column-major in `jac` (length 6n, entry (row j of
+    /// A, cable i) at `jac[j n + i]`: row j of A is contiguous). Same result as
+    /// [`NullSpace::factor`], and `false` for non-finite entries; n = 8 takes a fixed-size path.
     pub(crate) fn factor_jacobian(&mut self, jac: &[f64], w: &[f64; 6]) -> bool {
         let n = jac.len() / 6;
         if n == 8 && jac.len() == 48 {
