@@ -1,8 +1,9 @@
 //! Solver benchmarks on one seeded set of 1000 poses of seed8 (t_min = 10 N, t_max = 3000 N, the
 //! 1470 N load): IK + J_inv, pinv, every fast exact method, clarabel's QP (persistent solver with
 //! updated data, and a fresh solver per problem), the public `TensionSolver` path, forward
-//! kinematics and the SOCP grasp. Before the criterion groups it prints per-call p50/p99 of the
-//! fast methods (one `Instant` per call, so ~20 ns of timer overhead are included).
+//! kinematics and the SOCP grasp. Before the criterion groups it prints per-call p50/p99 of IK,
+//! pinv, the fast methods and clarabel (one `Instant` per call, so ~20 ns of timer overhead are
+//! included).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -82,28 +83,57 @@ const FAST: [(&str, FastMethod); 5] = [
     ("improved-closed-form", FastMethod::ImprovedClosedForm),
 ];
 
-fn percentiles(jacobians: &[DMatrix<f64>]) {
+/// Per-call p50 and p99 of `f` over `rounds` passes of problems `0..n` (one `Instant` per call).
+fn percentiles(name: &str, n: usize, rounds: usize, mut f: impl FnMut(usize)) {
+    let mut t = Vec::with_capacity(rounds * n);
+    for _ in 0..rounds {
+        for k in 0..n {
+            let t0 = Instant::now();
+            f(k);
+            t.push(t0.elapsed().as_nanos());
+        }
+    }
+    t.sort_unstable();
+    let q = |p: f64| t[((t.len() - 1) as f64 * p) as usize];
+    eprintln!(
+        "{name:>30}: p50 {} ns, p99 {} ns (per call)",
+        q(0.5),
+        q(0.99)
+    );
+}
+
+/// The per-call distribution of every operation the criterion group measures.
+fn tails(robot: &Robot, poses: &[Pose], jacobians: &[DMatrix<f64>], structures: &[DMatrix<f64>]) {
     let w = weight();
     let (lo, hi) = ([T_MIN; 8], [T_MAX; 8]);
+    let packed = PackedCables::new(robot);
+    let mut state = CableState::with_capacity(8);
+    let n = poses.len();
+    // What the two `Instant` reads cost by themselves.
+    percentiles("(timer alone)", n, 20, |k| {
+        black_box(k);
+    });
+    percentiles("ik+jinv", n, 20, |k| {
+        packed.ik_into(&poses[k], &mut state).expect("ik");
+        black_box(state.jacobian[(0, 0)]);
+    });
+    percentiles("pinv", n, 5, |k| {
+        black_box(pinv_tensions(&structures[k], &w, &lo, &hi));
+    });
     let mut solver = FastTensionSolver::new(8);
     let mut out = [0.0; 8];
     for (name, method) in FAST {
-        let mut t = Vec::with_capacity(20 * jacobians.len());
-        for _ in 0..20 {
-            for a in jacobians {
-                let t0 = Instant::now();
-                black_box(solver.solve_into(a, &w, &lo, &hi, method, &mut out));
-                t.push(t0.elapsed().as_nanos());
-            }
-        }
-        t.sort_unstable();
-        let q = |p: f64| t[((t.len() - 1) as f64 * p) as usize];
-        eprintln!(
-            "{name:>22}: p50 {} ns, p99 {} ns (per call)",
-            q(0.5),
-            q(0.99)
-        );
+        percentiles(name, n, 20, |k| {
+            black_box(solver.solve_into(&jacobians[k], &w, &lo, &hi, method, &mut out));
+        });
     }
+    let mut persistent = ClarabelTensionSolver::new();
+    percentiles("clarabel-qp-persistent", n, 2, |k| {
+        black_box(persistent.solve(&structures[k], &w, &lo, &hi, false));
+    });
+    percentiles("clarabel-qp-fresh", n, 2, |k| {
+        black_box(ClarabelTensionSolver::new().solve(&structures[k], &w, &lo, &hi, false));
+    });
 }
 
 fn bench(c: &mut Criterion) {
@@ -113,7 +143,7 @@ fn bench(c: &mut Criterion) {
     // The fast solvers read J_inv (N×6); pinv and clarabel the structure matrix A = J_invᵀ.
     let jacobians: Vec<DMatrix<f64>> = states.iter().map(|s| s.jacobian.clone()).collect();
     let structures: Vec<DMatrix<f64>> = states.iter().map(CableState::structure_matrix).collect();
-    percentiles(&jacobians);
+    tails(&robot, &poses, &jacobians, &structures);
     let w = weight();
     let wrench = Wrench::from_array([0.0, 0.0, -1470.0, 0.0, 0.0, 0.0]).expect("finite");
     let (lo, hi) = (robot.tension_min(), robot.tension_max());
