@@ -361,6 +361,10 @@ pub struct FkSolution {
 /// Forward kinematics: the pose whose cable lengths are `lengths`, starting from `initial`.
 ///
 /// Levenberg–Marquardt with the multiplicative rotation update described in the module docs.
+/// The lengths-residual can have local minima (a pose a few degrees off with millimetres of
+/// residual, seen near the frame's corners at large tilts): when the run from `initial` stops
+/// short of the tolerance, it restarts from the best pose found turned by ±[`FK_RESTART_ANGLE`]
+/// about each axis and keeps the first run that converges, else the one with the least residual.
 /// Errors on a wrong count or non-finite or negative lengths; a run that does not reach the
 /// tolerance returns `converged = false` with the best pose found.
 pub fn fk(
@@ -388,11 +392,52 @@ pub fn fk(
     if !initial.is_finite() {
         return Err(Error::Pose("the initial guess is not finite".into()));
     }
-    let target = DVector::from_column_slice(lengths);
-    let mut pose = *initial;
     let packed = PackedCables::new(robot);
+    let target = DVector::from_column_slice(lengths);
+    let mut best = levenberg_marquardt(&packed, &target, initial, options)?;
+    if best.converged {
+        return Ok(best);
+    }
+    let stuck = best.pose;
+    let mut iterations = best.iterations;
+    for axis in 0..6 {
+        let mut dtheta = Vector3::zeros();
+        dtheta[axis % 3] = if axis < 3 {
+            FK_RESTART_ANGLE
+        } else {
+            -FK_RESTART_ANGLE
+        };
+        let start = stuck.perturbed(&Vector3::zeros(), &dtheta);
+        // A restart that cannot even evaluate its start (a zero-length cable) is skipped.
+        let Ok(run) = levenberg_marquardt(&packed, &target, &start, options) else {
+            continue;
+        };
+        iterations += run.iterations;
+        if run.residual < best.residual {
+            best = run;
+        }
+        if best.converged {
+            break;
+        }
+    }
+    best.iterations = iterations;
+    Ok(best)
+}
+
+/// Rotation (rad) of the restarts of [`fk`] about each axis: 0.15 rad ≈ 8.6°.
+pub const FK_RESTART_ANGLE: f64 = 0.15;
+
+/// One Levenberg–Marquardt run of [`fk`] from `initial` (inputs already checked).
+fn levenberg_marquardt(
+    packed: &PackedCables,
+    target: &DVector<f64>,
+    initial: &Pose,
+    options: &FkOptions,
+) -> Result<FkSolution> {
+    let n = packed.n_cables();
+    let mut pose = *initial;
     let mut state = CableState::with_capacity(n);
-    let residual_of = |state: &CableState| DVector::from_column_slice(&state.lengths) - &target;
+    let residual_of = |state: &CableState| DVector::from_column_slice(&state.lengths) - target;
     packed.ik_into(&pose, &mut state)?;
     let mut r = residual_of(&state);
     let mut cost = r.norm_squared();

@@ -6,9 +6,15 @@ use crate::common::*;
 use cdpr::core::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
 use nalgebra::Vector6;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(512))]
+    // A fixed seed: CI sees the same cases on every run.
+    #![proptest_config(ProptestConfig {
+        cases: 512,
+        rng_seed: RngSeed::Fixed(0x5EED_0512),
+        ..ProptestConfig::default()
+    })]
     #[test]
     fn optimality_and_consistency(
         seed in any::<u64>(),

@@ -15,6 +15,7 @@ use cdpr::core::tension::{TensionMethod, TensionSolver, TensionStatus};
 use cdpr::core::{gravity_wrench, Error, Pose, Robot, Wrench};
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 const SEED_LENGTHS: [f64; 8] = [
     5.70263, 5.43323, 5.43323, 5.70263, 5.70263, 5.43323, 5.43323, 5.70263,
@@ -426,6 +427,62 @@ fn random_wrench() -> impl Strategy<Value = Wrench> {
         .prop_map(|(a, b, c, d, e, f)| Wrench::from_array([a, b, c, d, e, f]).expect("finite"))
 }
 
+/// A pose where Levenberg–Marquardt from home stops in a local minimum (rpy 15.2°, −11.6°,
+/// 30.5° with 1.8 mm of residual; found by the property test below): the restarts of `fk` reach
+/// the true pose.
+#[test]
+fn fk_escapes_the_local_minimum_near_a_corner() {
+    let robot = seed8();
+    let pose = Pose {
+        position: Vector3::new(-1.8686264093695402, -1.9846453633169323, 0.6),
+        rotation: UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            0.9298182160952492,
+            0.17945512386324144,
+            -0.10486076676123403,
+            0.30370736430143314,
+        )),
+    };
+    let lengths = ik(&robot, &pose).expect("ik").lengths;
+    let home = Pose::from_position(robot.home_position);
+    let sol = fk(&robot, &lengths, &home, &FkOptions::default()).expect("fk");
+    assert!(sol.converged, "residual {}", sol.residual);
+    assert!((sol.pose.position - pose.position).norm() < 1e-9);
+    assert!(sol.pose.rotation.angle_to(&pose.rotation) < 1e-9);
+}
+
+/// FK from home over 20,000 seeded poses of the property test's range (the whole frame, tilts up
+/// to 25°, yaw up to 40°): every one is recovered. Without the restarts one of them was not.
+#[test]
+fn fk_recovers_twenty_thousand_seeded_poses() {
+    let robot = seed8();
+    let home = Pose::from_position(robot.home_position);
+    let mut rng = common::Rng(42);
+    for _ in 0..20_000 {
+        let pose = Pose::from_rpy_deg(
+            [
+                rng.range(-2.0, 2.0),
+                rng.range(-2.0, 2.0),
+                rng.range(0.6, 2.5),
+            ],
+            [
+                rng.range(-25.0, 25.0),
+                rng.range(-25.0, 25.0),
+                rng.range(-40.0, 40.0),
+            ],
+        )
+        .expect("finite");
+        let lengths = ik(&robot, &pose).expect("ik").lengths;
+        let sol = fk(&robot, &lengths, &home, &FkOptions::default()).expect("fk");
+        assert!(
+            sol.converged && (sol.pose.position - pose.position).norm() < 1e-9,
+            "{:?} rpy {:?}: residual {}",
+            pose.position,
+            pose.rpy_deg(),
+            sol.residual
+        );
+    }
+}
+
 /// The packed (4 cables per SIMD group) inverse kinematics against the per-cable textbook
 /// formula of `common::structure`, for cable counts that fill groups exactly, partly and more
 /// than twice (6 = 4 + 2, 8, 9, 13): lengths, J_inv, platform points.
@@ -480,7 +537,12 @@ fn packed_ik_matches_the_per_cable_formula_for_any_cable_count() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    // A fixed seed: CI sees the same cases on every run (a failure is a bug to fix, not luck).
+    #![proptest_config(ProptestConfig {
+        cases: 200,
+        rng_seed: RngSeed::Fixed(0x5EED_0200),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn jinv_matches_finite_differences(pose in random_pose(), k in 0usize..6) {
