@@ -66,11 +66,6 @@ impl CableState {
         )
     }
 
-    /// Cable vector `l_i = q_i l̂_i` (frame exit point → platform point), world frame, m.
-    pub fn vector(&self, i: usize) -> Vector3<f64> {
-        self.unit_vector(i) * self.lengths[i]
-    }
-
     /// The structure matrix `A = J_invᵀ` (6×N) of statics: `A τ = w` (a transposed copy).
     pub fn structure_matrix(&self) -> DMatrix<f64> {
         self.jacobian.transpose()
