@@ -71,6 +71,29 @@ fn stem(path: &Path) -> String {
         .unwrap_or_else(|| "imported".into())
 }
 
+/// The robot an importer builds: what the file gave, plus what neither format carries (no
+/// payload, standard gravity along −z, no gripper).
+fn imported_robot(
+    name: &str,
+    format: &str,
+    origin: &str,
+    cables: Vec<Cable>,
+    platform: Platform,
+    home_position: Vector3<f64>,
+) -> Robot {
+    Robot {
+        name: name.to_string(),
+        description: format!("imported from {format} ({} cables)", cables.len()),
+        source: origin.to_string(),
+        cables,
+        platform,
+        payload_mass: 0.0,
+        gravity: Vector3::new(0.0, 0.0, -9.81),
+        gripper: None,
+        home_position,
+    }
+}
+
 fn platform_from_cables(cables: &[Cable]) -> Platform {
     let mut lo = Vector3::repeat(f64::INFINITY);
     let mut hi = Vector3::repeat(f64::NEG_INFINITY);
@@ -213,22 +236,12 @@ pub fn robot_from_caspr(
             }
         }
     }
-    Robot {
-        name: name.to_string(),
-        description: format!("imported from CASPR ({} cables)", cables.len()),
-        source: origin.to_string(),
-        cables,
-        platform,
-        payload_mass: 0.0,
-        gravity: Vector3::new(0.0, 0.0, -9.81),
-        gripper: None,
-        home_position: home,
-    }
-    .validated()
-    .map_err(|e| match e {
-        Error::Model { message, .. } => err(origin, message),
-        other => other,
-    })
+    imported_robot(name, "CASPR", origin, cables, platform, home)
+        .validated()
+        .map_err(|e| match e {
+            Error::Model { message, .. } => err(origin, message),
+            other => other,
+        })
 }
 
 /// A robot from a WireX `.wcrfx` file's text.
@@ -288,17 +301,7 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
             platform.center_of_mass = point(cog, "platform centerofgravity")?;
         }
     }
-    let mut robot = Robot {
-        name: name.to_string(),
-        description: format!("imported from WireX ({} cables)", cables.len()),
-        source: origin.to_string(),
-        cables,
-        platform,
-        payload_mass: 0.0,
-        gravity: Vector3::new(0.0, 0.0, -9.81),
-        gripper: None,
-        home_position: Vector3::zeros(),
-    };
+    let mut robot = imported_robot(name, "WireX", origin, cables, platform, Vector3::zeros());
     // WireX files carry no start pose: the middle of the frame's box (floor to top) is one.
     if !robot.cables.is_empty() {
         let (lo, hi) = robot.frame_bounds();
