@@ -65,9 +65,11 @@ pub fn run(c: &RobotCommand) -> CliResult {
                     "gravity": nums(r.gravity.as_slice()),
                     "home_position": nums(r.home_position.as_slice()),
                     "payload_mass": num(r.payload_mass),
+                    "payload_inertia": matrix3(&r.payload_inertia),
                     "platform": {
                         "mass": num(r.platform.mass),
                         "center_of_mass": nums(r.platform.center_of_mass.as_slice()),
+                        "inertia": matrix3(&r.platform.inertia),
                         "size": nums(r.platform.size.as_slice()),
                     },
                     "cables": r.cables.iter().map(|c| json!({
@@ -75,6 +77,9 @@ pub fn run(c: &RobotCommand) -> CliResult {
                         "platform_point": nums(c.platform_point.as_slice()),
                         "tension_min": num(c.limits.min),
                         "tension_max": num(c.limits.max),
+                        "diameter": num(c.properties.diameter),
+                        "linear_density": num(c.properties.linear_density),
+                        "axial_stiffness": num(c.properties.axial_stiffness),
                     })).collect::<Vec<_>>(),
                     "gripper": r.gripper.map(|g| json!({
                         "finger_size": nums(g.finger_size.as_slice()),
@@ -144,4 +149,13 @@ pub fn run(c: &RobotCommand) -> CliResult {
             Ok(())
         }
     }
+}
+
+/// A 3×3 matrix as rows, for JSON.
+fn matrix3(m: &nalgebra::Matrix3<f64>) -> serde_json::Value {
+    serde_json::Value::Array(
+        (0..3)
+            .map(|i| nums(&[m[(i, 0)], m[(i, 1)], m[(i, 2)]]))
+            .collect(),
+    )
 }

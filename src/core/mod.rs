@@ -1,10 +1,11 @@
-//! The solver core: robot models, kinematics, statics, grasping and workspace analysis.
+//! The solver core: robot models, kinematics, statics, dynamics, grasping and workspace analysis.
 //!
 //! Plain Rust with nalgebra and clarabel: no GPU, window or UI crate is imported anywhere below
 //! this module, so `cargo build --no-default-features` builds it alone. Functions are pure and take
 //! the types of this module; solvers report infeasibility as a status and keep errors for bad input.
 
 pub mod conic;
+pub mod dynamics;
 pub mod error;
 pub mod grasp;
 pub mod kinematics;
@@ -16,10 +17,11 @@ pub mod tension;
 pub mod workspace;
 pub mod wrench;
 
+pub use dynamics::{dynamic_wrench, MotionState, PlannedMotion, RigidBody};
 pub use error::{Error, Result};
 pub use kinematics::{fk, ik, CableState, FkOptions, FkSolution};
 pub use model_file::{builtin_robot, load_robot, robot_from_toml, robot_to_toml};
 pub use pose::Pose;
-pub use robot::{Cable, Gripper, Platform, Robot, TensionLimits};
+pub use robot::{Cable, CableProperties, Gripper, Platform, Robot, TensionLimits};
 pub use tension::{TensionMethod, TensionSolution, TensionSolver, TensionStatus};
 pub use wrench::{gravity_wrench, Wrench};

@@ -11,7 +11,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::error::{Error, Result};
-use super::robot::{Cable, Gripper, Platform, Robot, TensionLimits};
+use super::robot::{Cable, CableProperties, Gripper, Platform, Robot, TensionLimits};
 
 /// The built-in robots: `(name, TOML text)`. The first is the default everywhere.
 pub const BUILTIN_ROBOTS: &[(&str, &str)] = &[
@@ -40,8 +40,16 @@ struct RobotFile {
     home_position: [f64; 3],
     #[serde(default)]
     payload_mass: f64,
+    /// Payload Ixx, Iyy, Izz about its centre of mass, kg·m².
+    #[serde(default)]
+    payload_inertia_diagonal: [f64; 3],
+    /// Payload Ixy, Ixz, Iyz, kg·m².
+    #[serde(default)]
+    payload_inertia_products: [f64; 3],
     #[serde(default)]
     tension_limits: LimitsFile,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    cable_properties: Option<CablePropertiesFile>,
     #[serde(default)]
     platform: PlatformFile,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -122,6 +130,71 @@ struct CableFile {
     tension_min: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     tension_max: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    diameter: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    linear_density: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    axial_stiffness: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    youngs_modulus: Option<f64>,
+}
+
+impl CableFile {
+    fn properties(&self) -> CablePropertiesFile {
+        CablePropertiesFile {
+            diameter: self.diameter,
+            linear_density: self.linear_density,
+            axial_stiffness: self.axial_stiffness,
+            youngs_modulus: self.youngs_modulus,
+        }
+    }
+}
+
+/// Cable material keys, as the `[cable_properties]` default or on one `[[cable]]`. `axial_stiffness`
+/// (EA, N) or `youngs_modulus` (E, Pa, with the diameter: EA = E π d² / 4), not both.
+#[derive(Debug, Default, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CablePropertiesFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    diameter: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    linear_density: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    axial_stiffness: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    youngs_modulus: Option<f64>,
+}
+
+impl CablePropertiesFile {
+    /// These keys over `base`; `what` names the place in errors.
+    fn apply(&self, base: CableProperties, what: &str) -> Result<CableProperties> {
+        let mut p = base;
+        if let Some(d) = self.diameter {
+            p.diameter = d;
+        }
+        if let Some(rho) = self.linear_density {
+            p.linear_density = rho;
+        }
+        match (self.axial_stiffness, self.youngs_modulus) {
+            (Some(_), Some(_)) => {
+                return Err(Error::Invalid(format!(
+                    "{what}: give axial_stiffness (EA, N) or youngs_modulus (E, Pa), not both"
+                )))
+            }
+            (Some(ea), None) => p.axial_stiffness = ea,
+            (None, Some(e)) => {
+                if !(e.is_finite() && e > 0.0) {
+                    return Err(Error::Invalid(format!(
+                        "{what}: youngs_modulus must be a positive number of Pa, got {e}"
+                    )));
+                }
+                p.axial_stiffness = e * std::f64::consts::PI * p.diameter * p.diameter / 4.0;
+            }
+            (None, None) => {}
+        }
+        Ok(p)
+    }
 }
 
 fn v3(a: [f64; 3]) -> Vector3<f64> {
@@ -172,20 +245,29 @@ fn robot_from_file(f: RobotFile) -> Result<Robot> {
         min: f.tension_limits.min,
         max: f.tension_limits.max,
     };
+    let default_properties = f
+        .cable_properties
+        .unwrap_or_default()
+        .apply(CableProperties::default(), "[cable_properties]")?;
     let cables: Vec<Cable> = f
         .cables
         .iter()
-        .map(|c| Cable {
-            frame_point: v3(c.frame_point),
-            platform_point: v3(c.platform_point),
-            limits: TensionLimits {
-                min: c.tension_min.unwrap_or(default_limits.min),
-                max: c.tension_max.unwrap_or(default_limits.max),
-            },
+        .enumerate()
+        .map(|(k, c)| {
+            Ok(Cable {
+                frame_point: v3(c.frame_point),
+                platform_point: v3(c.platform_point),
+                limits: TensionLimits {
+                    min: c.tension_min.unwrap_or(default_limits.min),
+                    max: c.tension_max.unwrap_or(default_limits.max),
+                },
+                properties: c
+                    .properties()
+                    .apply(default_properties, &format!("cable {}", k + 1))?,
+            })
         })
-        .collect();
-    let [ixx, iyy, izz] = f.platform.inertia_diagonal;
-    let [ixy, ixz, iyz] = f.platform.inertia_products;
+        .collect::<Result<_>>()?;
+    let payload_inertia = inertia_matrix(f.payload_inertia_diagonal, f.payload_inertia_products);
     let (size, box_center) = match (f.platform.size, f.platform.box_center) {
         (Some(s), c) => (v3(s), v3(c.unwrap_or_default())),
         (None, c) => {
@@ -201,11 +283,12 @@ fn robot_from_file(f: RobotFile) -> Result<Robot> {
         platform: Platform {
             mass: f.platform.mass,
             center_of_mass: v3(f.platform.center_of_mass),
-            inertia: Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz),
+            inertia: inertia_matrix(f.platform.inertia_diagonal, f.platform.inertia_products),
             size,
             box_center,
         },
         payload_mass: f.payload_mass,
+        payload_inertia,
         gravity: v3(f.gravity),
         gripper: f.gripper.map(|g| Gripper {
             finger_size: v3(g.finger_size),
@@ -218,6 +301,21 @@ fn robot_from_file(f: RobotFile) -> Result<Robot> {
         home_position: v3(f.home_position),
     };
     robot.validated()
+}
+
+/// The symmetric inertia matrix from `[Ixx, Iyy, Izz]` and `[Ixy, Ixz, Iyz]`, kg·m².
+fn inertia_matrix(diagonal: [f64; 3], products: [f64; 3]) -> Matrix3<f64> {
+    let [ixx, iyy, izz] = diagonal;
+    let [ixy, ixz, iyz] = products;
+    Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
+}
+
+/// `[Ixx, Iyy, Izz]` and `[Ixy, Ixz, Iyz]` of an inertia matrix.
+fn inertia_parts(m: &Matrix3<f64>) -> ([f64; 3], [f64; 3]) {
+    (
+        [m[(0, 0)], m[(1, 1)], m[(2, 2)]],
+        [m[(0, 1)], m[(0, 2)], m[(1, 2)]],
+    )
 }
 
 /// The bounding box of the platform attachment points `(size, centre)`, at least 5 cm thick.
@@ -237,6 +335,9 @@ fn attachment_box(cables: &[Cable]) -> (Vector3<f64>, Vector3<f64>) {
 /// Writes a robot as TOML text that [`robot_from_toml`] reads back to the same robot.
 pub fn robot_to_toml(robot: &Robot) -> String {
     let p = &robot.platform;
+    let (inertia_diagonal, inertia_products) = inertia_parts(&p.inertia);
+    let (payload_inertia_diagonal, payload_inertia_products) =
+        inertia_parts(&robot.payload_inertia);
     let file = RobotFile {
         name: robot.name.clone(),
         description: robot.description.clone(),
@@ -244,12 +345,15 @@ pub fn robot_to_toml(robot: &Robot) -> String {
         gravity: a3(&robot.gravity),
         home_position: a3(&robot.home_position),
         payload_mass: robot.payload_mass,
+        payload_inertia_diagonal,
+        payload_inertia_products,
         tension_limits: LimitsFile::default(),
+        cable_properties: None,
         platform: PlatformFile {
             mass: p.mass,
             center_of_mass: a3(&p.center_of_mass),
-            inertia_diagonal: [p.inertia[(0, 0)], p.inertia[(1, 1)], p.inertia[(2, 2)]],
-            inertia_products: [p.inertia[(0, 1)], p.inertia[(0, 2)], p.inertia[(1, 2)]],
+            inertia_diagonal,
+            inertia_products,
             size: Some(a3(&p.size)),
             box_center: Some(a3(&p.box_center)),
         },
@@ -269,6 +373,10 @@ pub fn robot_to_toml(robot: &Robot) -> String {
                 platform_point: a3(&c.platform_point),
                 tension_min: Some(c.limits.min),
                 tension_max: Some(c.limits.max),
+                diameter: Some(c.properties.diameter),
+                linear_density: Some(c.properties.linear_density),
+                axial_stiffness: Some(c.properties.axial_stiffness),
+                youngs_modulus: None,
             })
             .collect(),
     };

@@ -18,7 +18,7 @@ use nalgebra::{Matrix3, Vector3};
 use roxmltree::{Document, Node};
 
 use super::error::{Error, Result};
-use super::robot::{Cable, Platform, Robot, TensionLimits};
+use super::robot::{Cable, CableProperties, Platform, Robot, TensionLimits};
 
 fn err(origin: &str, message: impl Into<String>) -> Error {
     Error::Model {
@@ -88,6 +88,7 @@ fn imported_robot(
         cables,
         platform,
         payload_mass: 0.0,
+        payload_inertia: Matrix3::zeros(),
         gravity: Vector3::new(0.0, 0.0, -9.81),
         gripper: None,
         home_position,
@@ -198,6 +199,7 @@ pub fn robot_from_caspr(
             frame_point,
             platform_point,
             limits,
+            properties: CableProperties::default(),
         });
     }
     let mut platform = platform_from_cables(&cables);
@@ -290,6 +292,7 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
             frame_point: point(base, &format!("chain {i} base"))?,
             platform_point: point(plat, &format!("chain {i} platform"))?,
             limits,
+            properties: CableProperties::default(),
         });
     }
     let mut platform = platform_from_cables(&cables);

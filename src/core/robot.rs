@@ -67,6 +67,65 @@ pub struct Cable {
     pub platform_point: Vector3<f64>,
     /// Tension limits of this cable, N.
     pub limits: TensionLimits,
+    /// What the cable is made of (diameter, weight, stiffness): used by the elastic and sagging
+    /// cable models and the simulation; the ideal model ignores it.
+    pub properties: CableProperties,
+}
+
+/// The material of one cable. The defaults are a 6 mm Dyneema (UHMWPE) braid as CDPRs use it
+/// (typical manufacturer data, e.g. LIROS D-Pro 6 mm: 2.4 kg per 100 m, about 36 kN breaking load
+/// and 0.4 % elongation at 10 % of it, so EA ≈ 3.6 kN / 0.004 ≈ 0.9 MN; rounded to 1 MN).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CableProperties {
+    /// Cable diameter, m.
+    pub diameter: f64,
+    /// Mass per unit (unstretched) length, kg/m.
+    pub linear_density: f64,
+    /// Axial stiffness EA (Young's modulus times the cross-section), N: a cable of unstretched
+    /// length L0 under tension T stretches by T L0 / EA.
+    pub axial_stiffness: f64,
+}
+
+impl CableProperties {
+    /// 6 mm Dyneema braid: diameter 0.006 m, 0.024 kg/m, EA = 1.0e6 N (see the type's doc).
+    pub const DYNEEMA_6MM: CableProperties = CableProperties {
+        diameter: 0.006,
+        linear_density: 0.024,
+        axial_stiffness: 1.0e6,
+    };
+
+    /// 4 mm steel wire rope as on CoGiRo (Lamaury, Gouttefarde et al.: 0.064 kg/m, metallic
+    /// cross-section 8.2e-6 m²) with a rope modulus of 100 GPa: EA = 8.2e5 N.
+    pub const STEEL_4MM: CableProperties = CableProperties {
+        diameter: 0.004,
+        linear_density: 0.064,
+        axial_stiffness: 8.2e5,
+    };
+
+    /// Checks that every property is a positive finite number; names cable `i` (1-based).
+    pub fn validate(&self, i: usize) -> Result<()> {
+        for (name, v, unit) in [
+            ("diameter", self.diameter, "m"),
+            ("linear_density", self.linear_density, "kg/m"),
+            ("axial_stiffness", self.axial_stiffness, "N"),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::Model {
+                    location: None,
+                    message: format!(
+                        "cable {i}: {name} must be a positive number of {unit}, got {v}"
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Default for CableProperties {
+    fn default() -> Self {
+        Self::DYNEEMA_6MM
+    }
 }
 
 /// The moving platform (end-effector) as a rigid body.
@@ -137,6 +196,9 @@ pub struct Robot {
     /// Mass of a payload carried by the platform, kg (its centre at the tool origin, or at the
     /// platform origin without a gripper).
     pub payload_mass: f64,
+    /// Inertia of the payload about its own centre of mass, platform axes, kg·m² (zero for a
+    /// point mass). [`Robot::with_payload_mass`] scales it with the mass (same shape).
+    pub payload_inertia: Matrix3<f64>,
     /// Gravity, world frame, m/s².
     pub gravity: Vector3<f64>,
     /// The gripper, when the robot has one.
@@ -182,6 +244,7 @@ impl Robot {
                     "cable {i}: tension limits must be numbers (tension_max may be inf)"
                 )));
             }
+            c.properties.validate(i)?;
             if c.limits.min > c.limits.max {
                 return Err(err(format!(
                     "cable {i}: tension_min ({} N) is greater than tension_max ({} N)",
@@ -217,6 +280,8 @@ impl Robot {
                 "platform centre of mass and inertia must be finite".into()
             ));
         }
+        check_inertia("platform inertia", &p.inertia).map_err(err)?;
+        check_inertia("payload inertia", &self.payload_inertia).map_err(err)?;
         if !finite3(&p.size) || p.size.iter().any(|&x| x <= 0.0) || !finite3(&p.box_center) {
             return Err(err(
                 "platform size must be three positive lengths in m".into()
@@ -294,4 +359,58 @@ impl Robot {
     pub fn total_mass(&self) -> f64 {
         self.platform.mass + self.payload_mass
     }
+
+    /// Where the payload's centre of mass sits, platform frame, m: the tool origin with a gripper,
+    /// else the platform origin.
+    pub fn payload_center(&self) -> Vector3<f64> {
+        self.gripper.map_or(Vector3::zeros(), |g| g.tool_offset)
+    }
+
+    /// The same robot carrying a payload of `mass` kg of the same shape: the payload inertia
+    /// scales with the mass (a payload that had none gets none).
+    pub fn with_payload_mass(&self, mass: f64) -> Result<Robot> {
+        if !(mass.is_finite() && (0.0..=1.0e6).contains(&mass)) {
+            return Err(Error::Invalid(format!(
+                "the payload must be a mass between 0 and 1e6 kg, got {mass}"
+            )));
+        }
+        let mut robot = self.clone();
+        robot.payload_inertia = if self.payload_mass > 0.0 {
+            self.payload_inertia * (mass / self.payload_mass)
+        } else {
+            Matrix3::zeros()
+        };
+        robot.payload_mass = mass;
+        Ok(robot)
+    }
+}
+
+/// An inertia matrix must be symmetric and positive semi-definite, and satisfy the triangle
+/// inequalities of its principal moments (I1 + I2 ≥ I3): any real body's does.
+fn check_inertia(what: &str, inertia: &Matrix3<f64>) -> std::result::Result<(), String> {
+    if !inertia.iter().all(|x| x.is_finite()) {
+        return Err(format!("{what} must be finite"));
+    }
+    let scale = inertia.abs().max().max(1e-300);
+    if (inertia - inertia.transpose()).abs().max() > 1e-9 * scale {
+        return Err(format!("{what} must be symmetric"));
+    }
+    if inertia.abs().max() == 0.0 {
+        return Ok(());
+    }
+    let eig = inertia.symmetric_eigenvalues();
+    let tol = 1e-9 * scale;
+    if eig.iter().any(|&e| e < -tol) {
+        return Err(format!(
+            "{what} must be positive semi-definite (its principal moments are {:.6}, {:.6}, {:.6} kg·m²)",
+            eig[0], eig[1], eig[2]
+        ));
+    }
+    let (a, b, c) = (eig[0], eig[1], eig[2]);
+    if a + b < c - tol || a + c < b - tol || b + c < a - tol {
+        return Err(format!(
+            "{what}: the principal moments {a:.6}, {b:.6}, {c:.6} kg·m² break the triangle inequality (no real body has them)"
+        ));
+    }
+    Ok(())
 }

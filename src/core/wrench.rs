@@ -83,7 +83,9 @@ pub fn gravity_wrench(robot: &Robot, pose: &Pose) -> Wrench {
         g * robot.platform.mass,
         pose.rotation * robot.platform.center_of_mass,
     );
-    let payload_offset = robot.gripper.map_or(Vector3::zeros(), |gr| gr.tool_offset);
-    let payload = Wrench::force_at(g * robot.payload_mass, pose.rotation * payload_offset);
+    let payload = Wrench::force_at(
+        g * robot.payload_mass,
+        pose.rotation * robot.payload_center(),
+    );
     platform + payload
 }

@@ -294,6 +294,54 @@ mod model {
         let m = message(&dup);
         assert!(m.contains("cables 1 and 7 coincide"), "{m}");
     }
+
+    #[test]
+    fn cable_properties_default_per_file_and_per_cable() {
+        let robot = robot_from_toml(&base_text(), "robot.toml").unwrap();
+        assert_eq!(
+            robot.cables[0].properties,
+            cdpr::core::CableProperties::DYNEEMA_6MM
+        );
+        // A file default, one cable overriding it with Young's modulus: EA = E π d² / 4.
+        let text = base_text().replacen(
+            "[[cable]]",
+            "[cable_properties]\ndiameter = 0.004\nlinear_density = 0.064\naxial_stiffness = 8.2e5\n[[cable]]\nyoungs_modulus = 1.0e11",
+            1,
+        );
+        let robot = robot_from_toml(&text, "robot.toml").unwrap();
+        let ea = 1.0e11 * std::f64::consts::PI * 0.004f64.powi(2) / 4.0;
+        assert_relative_eq!(robot.cables[0].properties.axial_stiffness, ea);
+        assert_eq!(robot.cables[0].properties.linear_density, 0.064);
+        assert_eq!(robot.cables[1].properties.axial_stiffness, 8.2e5);
+        let back = robot_from_toml(&robot_to_toml(&robot), "round trip").unwrap();
+        assert_eq!(back, robot);
+        let m = message(&base_text().replacen("[[cable]]", "[[cable]]\naxial_stiffness = -5.0", 1));
+        assert!(
+            m.contains("cable 1") && m.contains("axial_stiffness"),
+            "{m}"
+        );
+        let m = message(&base_text().replacen(
+            "[[cable]]",
+            "[[cable]]\naxial_stiffness = 5.0\nyoungs_modulus = 1e9",
+            1,
+        ));
+        assert!(m.contains("not both"), "{m}");
+    }
+
+    #[test]
+    fn an_impossible_inertia_is_refused() {
+        let text = |d: &str| {
+            format!(
+                "{}[platform]\nmass = 1.0\ninertia_diagonal = {d}\n",
+                base_text()
+            )
+        };
+        assert!(robot_from_toml(&text("[1.0, 1.0, 1.0]"), "r").is_ok());
+        let m = message(&text("[1.0, 1.0, -1.0]"));
+        assert!(m.contains("positive semi-definite"), "{m}");
+        let m = message(&text("[1.0, 1.0, 5.0]"));
+        assert!(m.contains("triangle"), "{m}");
+    }
 }
 
 mod grasp {
@@ -502,6 +550,7 @@ fn packed_ik_matches_the_per_cable_formula_for_any_cable_count() {
                 frame_point: *u,
                 platform_point: *s,
                 limits,
+                properties: Default::default(),
             })
             .collect();
         let packed = PackedCables::new(&robot);
@@ -609,6 +658,7 @@ proptest! {
 }
 
 mod common;
+mod dynamics;
 mod fast;
 mod import;
 mod workspace;
