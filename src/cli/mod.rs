@@ -5,14 +5,14 @@
 //! an unknown robot or file, an infeasible problem — ends with one line on stderr and exit status 2;
 //! an internal failure with status 1.
 
-mod args;
+pub mod args;
 mod fk;
 mod grasp;
 mod output;
 mod robot;
 #[cfg(feature = "gui")]
 mod snapshot;
-mod solve;
+pub mod solve;
 mod sweep;
 #[cfg(feature = "gui")]
 mod view;

@@ -1,13 +1,12 @@
 //! `cdpr robot list|show|check`: the built-in robots and robot files.
 
 use clap::Subcommand;
-use serde_json::json;
 
 use crate::core::kinematics::ik;
 use crate::core::model_file::{load_robot, robot_to_toml, BUILTIN_ROBOTS};
 use crate::core::Pose;
 
-use super::output::{fmt_num, num, nums, print_json, print_table, print_table_aligned};
+use super::output::{fmt_num, print_json, print_table, print_table_aligned};
 use super::CliResult;
 
 /// The `robot` subcommands.
@@ -58,38 +57,7 @@ pub fn run(c: &RobotCommand) -> CliResult {
             if *toml {
                 crate::outln!("{}", robot_to_toml(&r).trim_end());
             } else if *json {
-                print_json(&json!({
-                    "name": r.name,
-                    "description": r.description,
-                    "source": r.source,
-                    "gravity": nums(r.gravity.as_slice()),
-                    "home_position": nums(r.home_position.as_slice()),
-                    "payload_mass": num(r.payload_mass),
-                    "payload_inertia": matrix3(&r.payload_inertia),
-                    "platform": {
-                        "mass": num(r.platform.mass),
-                        "center_of_mass": nums(r.platform.center_of_mass.as_slice()),
-                        "inertia": matrix3(&r.platform.inertia),
-                        "size": nums(r.platform.size.as_slice()),
-                    },
-                    "cables": r.cables.iter().map(|c| json!({
-                        "frame_point": nums(c.frame_point.as_slice()),
-                        "platform_point": nums(c.platform_point.as_slice()),
-                        "tension_min": num(c.limits.min),
-                        "tension_max": num(c.limits.max),
-                        "diameter": num(c.properties.diameter),
-                        "linear_density": num(c.properties.linear_density),
-                        "axial_stiffness": num(c.properties.axial_stiffness),
-                    })).collect::<Vec<_>>(),
-                    "gripper": r.gripper.map(|g| json!({
-                        "finger_size": nums(g.finger_size.as_slice()),
-                        "grip_width": num(g.grip_width),
-                        "contact_size": nums(&g.contact_size),
-                        "tool_offset": nums(g.tool_offset.as_slice()),
-                        "mu": num(g.mu),
-                        "gamma": num(g.gamma),
-                    })),
-                }));
+                print_json(&crate::core::model_json::robot_to_json(&r));
             } else {
                 crate::outln!("{}: {}", r.name, r.description);
                 crate::outln!("source: {}", r.source);
@@ -149,13 +117,4 @@ pub fn run(c: &RobotCommand) -> CliResult {
             Ok(())
         }
     }
-}
-
-/// A 3×3 matrix as rows, for JSON.
-fn matrix3(m: &nalgebra::Matrix3<f64>) -> serde_json::Value {
-    serde_json::Value::Array(
-        (0..3)
-            .map(|i| nums(&[m[(i, 0)], m[(i, 1)], m[(i, 2)]]))
-            .collect(),
-    )
 }

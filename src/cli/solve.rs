@@ -2,7 +2,7 @@
 
 use clap::Args;
 use nalgebra::Vector6;
-use serde_json::json;
+use serde_json::{json, Value};
 
 use crate::core::tension::TensionStatus;
 
@@ -23,13 +23,9 @@ pub struct SolveArgs {
     json: bool,
 }
 
-/// Runs `cdpr solve`.
-pub fn run(a: &SolveArgs) -> CliResult {
-    let twist = a
-        .twist
-        .as_deref()
-        .map(|t| parse_array::<6>("--twist", t).map(|v| Vector6::from_column_slice(&v)))
-        .transpose()?;
+/// The `solve --json` document of a solved state (with `cable_speeds` for a twist). The Python
+/// package's `Robot.solve` returns the same document as a dict.
+pub fn solve_json(state: &SolvedState, twist: Option<&Vector6<f64>>) -> Value {
     let SolvedState {
         robot,
         pose,
@@ -37,37 +33,58 @@ pub fn run(a: &SolveArgs) -> CliResult {
         method,
         cables,
         solution,
-    } = a.state.solve()?;
+    } = state;
+    let n = robot.n_cables();
+    let cond = cables.conditioning();
+    let mut v = json!({
+        "robot": robot.name,
+        "position": nums(pose.position.as_slice()),
+        "rpy_deg": nums(&pose.rpy_deg()),
+        "quaternion": nums(&pose.quaternion_wxyz()),
+        "wrench": nums(&wrench.to_array()),
+        "method": method.name(),
+        "lengths": nums(&cables.lengths),
+        "unit_vectors": (0..n).map(|i| nums(cables.unit_vector(i).as_slice())).collect::<Vec<_>>(),
+        "jacobian": (0..n).map(|i| nums(&cables.jacobian.row(i).iter().copied().collect::<Vec<_>>())).collect::<Vec<_>>(),
+        "condition_number": num(cond.condition_number),
+        "rank": cond.rank,
+        "tensions": nums(&solution.tensions),
+        "tension_min": nums(&robot.tension_min()),
+        "tension_max": nums(&robot.tension_max()),
+        "status": solution.status.kind(),
+        "status_detail": solution.status.to_string(),
+        "cables_outside_limits": solution.cables_outside_limits(robot, 1e-7),
+        "residual": num(solution.residual),
+        "objective": num(solution.objective),
+    });
+    if let (Some(t), Some(obj)) = (twist, v.as_object_mut()) {
+        obj.insert("cable_speeds".into(), nums(&cables.cable_speeds(t)));
+    }
+    v
+}
+
+/// Runs `cdpr solve`.
+pub fn run(a: &SolveArgs) -> CliResult {
+    let twist = a
+        .twist
+        .as_deref()
+        .map(|t| parse_array::<6>("--twist", t).map(|v| Vector6::from_column_slice(&v)))
+        .transpose()?;
+    let state = a.state.solve()?;
+    let SolvedState {
+        robot,
+        pose,
+        wrench,
+        method,
+        cables,
+        solution,
+    } = &state;
     let cond = cables.conditioning();
     let speeds = twist.map(|t| cables.cable_speeds(&t));
     let n = robot.n_cables();
 
     if a.json {
-        let mut v = json!({
-            "robot": robot.name,
-            "position": nums(pose.position.as_slice()),
-            "rpy_deg": nums(&pose.rpy_deg()),
-            "quaternion": nums(&pose.quaternion_wxyz()),
-            "wrench": nums(&wrench.to_array()),
-            "method": method.name(),
-            "lengths": nums(&cables.lengths),
-            "unit_vectors": (0..n).map(|i| nums(cables.unit_vector(i).as_slice())).collect::<Vec<_>>(),
-            "jacobian": (0..n).map(|i| nums(&cables.jacobian.row(i).iter().copied().collect::<Vec<_>>())).collect::<Vec<_>>(),
-            "condition_number": num(cond.condition_number),
-            "rank": cond.rank,
-            "tensions": nums(&solution.tensions),
-            "tension_min": nums(&robot.tension_min()),
-            "tension_max": nums(&robot.tension_max()),
-            "status": solution.status.kind(),
-            "status_detail": solution.status.to_string(),
-            "cables_outside_limits": solution.cables_outside_limits(&robot, 1e-7),
-            "residual": num(solution.residual),
-            "objective": num(solution.objective),
-        });
-        if let (Some(s), Some(obj)) = (&speeds, v.as_object_mut()) {
-            obj.insert("cable_speeds".into(), nums(s));
-        }
-        print_json(&v);
+        print_json(&solve_json(&state, twist.as_ref()));
     } else {
         crate::outln!(
             "robot {}  position ({}) m  rpy ({}) deg",

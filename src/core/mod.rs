@@ -11,6 +11,7 @@ pub mod grasp;
 pub mod kinematics;
 pub mod model_file;
 pub mod model_import;
+pub mod model_json;
 pub mod pose;
 pub mod robot;
 pub mod tension;

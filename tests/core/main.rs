@@ -239,6 +239,25 @@ mod model {
         assert_eq!(builtin_robot("seed6").expect("seed6").n_cables(), 6);
     }
 
+    #[test]
+    fn builtins_round_trip_through_the_json_document() {
+        use cdpr::core::model_json::{robot_from_json, robot_to_json};
+        for (name, _) in BUILTIN_ROBOTS {
+            let robot = builtin_robot(name).expect("valid built-in");
+            let text = robot_to_json(&robot).to_string();
+            let back = robot_from_json(&serde_json::from_str(&text).unwrap()).expect("reads back");
+            assert_eq!(back, robot, "{name}");
+        }
+        let mut doc = robot_to_json(&seed8());
+        doc["cables"][1]["tension_min"] = serde_json::json!(5.0);
+        doc["cables"][1]["tension_max"] = serde_json::json!(1.0);
+        let e = robot_from_json(&doc).unwrap_err().to_string();
+        assert!(e.contains("robot dict") && e.contains("cable 2"), "{e}");
+        doc["colour"] = serde_json::json!("red");
+        let e = robot_from_json(&doc).unwrap_err().to_string();
+        assert!(e.contains("unknown field"), "{e}");
+    }
+
     fn base_text() -> String {
         let mut s = String::from("name = \"t\"\n");
         for i in 0..6 {

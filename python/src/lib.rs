@@ -1,0 +1,651 @@
+//! `cdpr._core`: the compiled half of the `cdpr` Python package, on the same solver core as the
+//! command line.
+//!
+//! Every function here takes inputs the Python layer (`cdpr/__init__.py`) has already normalised:
+//! C-contiguous float64 arrays of the documented shapes, broadcast to one row per pose. Batches run
+//! on rayon with the GIL released; each worker keeps its own kinematics buffers and tension solver,
+//! so a batch allocates per worker, not per pose. Bad input raises `ValueError` with the command
+//! line's one-line message (naming the row of a batch); an internal failure raises `RuntimeError`.
+//! A pose the robot cannot serve is a status in the result, never an exception.
+
+use std::sync::Arc;
+
+use cdpr::cli::args::SolvedState;
+use cdpr::cli::solve::solve_json;
+use cdpr::core::kinematics::{check_inside_frame, points_outside_frame, CableState, PackedCables};
+use cdpr::core::model_file::{
+    builtin_robot, load_robot, robot_from_toml, robot_to_toml, BUILTIN_ROBOTS,
+};
+use cdpr::core::model_json::{robot_from_json, robot_to_json};
+use cdpr::core::tension::{TensionMethod, TensionSolver, TensionStatus};
+use cdpr::core::workspace::{
+    tilt_orientations, PointEvaluator, WorkspaceGrid, WorkspaceOptions, WorkspaceWrench,
+};
+use cdpr::core::{gravity_wrench, ik, Pose, Robot, Wrench};
+use nalgebra::{Vector3, Vector6};
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use rayon::prelude::*;
+use serde_json::Value;
+
+/// The statuses of [`Robot::tensions`], in the order of the codes it returns. The first seven are
+/// the tension solver's; `outside-frame` marks a pose whose platform leaves the frame's box, and
+/// `invalid-pose` one the kinematics cannot serve (a cable of zero length).
+const STATUS_NAMES: [&str; 9] = [
+    "feasible",
+    "outside-limits",
+    "infeasible",
+    "singular",
+    "method-failed",
+    "unbounded",
+    "solver-failed",
+    "outside-frame",
+    "invalid-pose",
+];
+const OUTSIDE_FRAME: u8 = 7;
+const INVALID_POSE: u8 = 8;
+
+fn status_code(status: &TensionStatus) -> u8 {
+    let kind = status.kind();
+    STATUS_NAMES
+        .iter()
+        .position(|n| *n == kind)
+        .and_then(|i| u8::try_from(i).ok())
+        .unwrap_or(INVALID_POSE)
+}
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// A JSON value as the equivalent Python object (dicts, lists, floats, ints, str, None).
+fn to_py(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
+    Ok(match v {
+        Value::Null => py.None(),
+        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any().unbind(),
+        Value::Number(n) => {
+            if let Some(i) = n.as_i64() {
+                i.into_pyobject(py)?.into_any().unbind()
+            } else {
+                n.as_f64()
+                    .unwrap_or(f64::NAN)
+                    .into_pyobject(py)?
+                    .into_any()
+                    .unbind()
+            }
+        }
+        Value::String(s) => s.into_pyobject(py)?.into_any().unbind(),
+        Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(to_py(py, item)?)?;
+            }
+            list.into_any().unbind()
+        }
+        Value::Object(map) => {
+            let dict = PyDict::new(py);
+            for (k, item) in map {
+                dict.set_item(k, to_py(py, item)?)?;
+            }
+            dict.into_any().unbind()
+        }
+    })
+}
+
+/// Rows of a C-contiguous `(n, width)` array as one slice, checked.
+fn rows<'a>(a: &'a PyReadonlyArray2<'_, f64>, width: usize, what: &str) -> PyResult<&'a [f64]> {
+    let shape = a.shape();
+    if shape[1] != width {
+        return Err(value_error(format!(
+            "{what} must have {width} columns, got an array of shape ({}, {})",
+            shape[0], shape[1]
+        )));
+    }
+    a.as_slice()
+        .map_err(|_| PyRuntimeError::new_err(format!("{what} is not C-contiguous")))
+}
+
+/// The poses of a batch: positions `(n, 3)` and optional orientations `(n, 3)` roll-pitch-yaw in
+/// degrees or `(n, 4)` quaternions w, x, y, z.
+struct Poses<'a> {
+    positions: &'a [f64],
+    rpy_deg: Option<&'a [f64]>,
+    quaternions: Option<&'a [f64]>,
+}
+
+impl Poses<'_> {
+    fn len(&self) -> usize {
+        self.positions.len() / 3
+    }
+
+    fn check(&self) -> PyResult<()> {
+        let n = self.len();
+        let count = |s: Option<&[f64]>, w: usize| s.map_or(n, |s| s.len() / w);
+        if count(self.rpy_deg, 3) != n || count(self.quaternions, 4) != n {
+            return Err(value_error(
+                "positions and orientations must have the same number of rows",
+            ));
+        }
+        if self.rpy_deg.is_some() && self.quaternions.is_some() {
+            return Err(value_error("give rpy_deg or quaternions, not both"));
+        }
+        Ok(())
+    }
+
+    fn pose(&self, i: usize) -> Result<Pose, String> {
+        let p = &self.positions[3 * i..3 * i + 3];
+        let position = [p[0], p[1], p[2]];
+        let pose = match (self.rpy_deg, self.quaternions) {
+            (_, Some(q)) => {
+                let q = &q[4 * i..4 * i + 4];
+                Pose::from_quaternion(position, [q[0], q[1], q[2], q[3]])
+            }
+            (Some(r), None) => {
+                let r = &r[3 * i..3 * i + 3];
+                Pose::from_rpy_deg(position, [r[0], r[1], r[2]])
+            }
+            (None, None) => Pose::from_rpy_deg(position, [0.0; 3]),
+        };
+        pose.map_err(|e| format!("pose {i}: {e}"))
+    }
+}
+
+fn poses<'a>(
+    positions: &'a PyReadonlyArray2<'_, f64>,
+    rpy_deg: &'a Option<PyReadonlyArray2<'_, f64>>,
+    quaternions: &'a Option<PyReadonlyArray2<'_, f64>>,
+) -> PyResult<Poses<'a>> {
+    let p = Poses {
+        positions: rows(positions, 3, "positions")?,
+        rpy_deg: rpy_deg
+            .as_ref()
+            .map(|a| rows(a, 3, "rpy_deg"))
+            .transpose()?,
+        quaternions: quaternions
+            .as_ref()
+            .map(|a| rows(a, 4, "quaternions"))
+            .transpose()?,
+    };
+    p.check()?;
+    Ok(p)
+}
+
+fn parse_method(method: &str) -> PyResult<TensionMethod> {
+    method.parse().map_err(value_error)
+}
+
+/// The robot with every cable's limits overridden where given.
+fn with_limits(robot: &Robot, min: Option<f64>, max: Option<f64>) -> PyResult<Robot> {
+    let mut r = robot.clone();
+    if let Some(m) = min {
+        if !(m.is_finite() && m >= 0.0) {
+            return Err(value_error(format!(
+                "tension_min must be a finite number of N, at least 0, got {m}"
+            )));
+        }
+    }
+    if max.is_some_and(f64::is_nan) {
+        return Err(value_error("tension_max must be a number of N (or inf)"));
+    }
+    r.set_all_limits(min, max).map_err(value_error)?;
+    Ok(r)
+}
+
+/// A robot model: cables, platform, payload, gripper. Build one with `Robot.builtin(name)`,
+/// `Robot.load(path)` (TOML, CASPR XML, WireX .wcrfx), `Robot.from_dict(d)` or
+/// `Robot.from_toml(text)`.
+#[pyclass(name = "Robot", module = "cdpr._core", frozen)]
+struct PyRobot {
+    robot: Arc<Robot>,
+    packed: Arc<PackedCables>,
+}
+
+impl PyRobot {
+    fn new(robot: Robot) -> Self {
+        let packed = Arc::new(PackedCables::new(&robot));
+        Self {
+            robot: Arc::new(robot),
+            packed,
+        }
+    }
+}
+
+#[pymethods]
+impl PyRobot {
+    /// A built-in robot: `seed8` (the seed report's robot), `seed6`, `ipanema2`.
+    #[staticmethod]
+    fn builtin(name: &str) -> PyResult<Self> {
+        builtin_robot(name).map(Self::new).ok_or_else(|| {
+            let names: Vec<&str> = BUILTIN_ROBOTS.iter().map(|(n, _)| *n).collect();
+            value_error(format!(
+                "no built-in robot named '{name}' (built-in robots: {})",
+                names.join(", ")
+            ))
+        })
+    }
+
+    /// The built-in robots' names.
+    #[staticmethod]
+    fn builtin_names() -> Vec<&'static str> {
+        BUILTIN_ROBOTS.iter().map(|(n, _)| *n).collect()
+    }
+
+    /// A robot from a file: our TOML, a CASPR cables `.xml` or a WireX `.wcrfx` (or a built-in name).
+    #[staticmethod]
+    fn load(path: &str) -> PyResult<Self> {
+        load_robot(path).map(Self::new).map_err(value_error)
+    }
+
+    /// A robot from TOML text (the robot file format).
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        robot_from_toml(text, "toml text")
+            .map(Self::new)
+            .map_err(value_error)
+    }
+
+    /// A robot from the JSON text of its model dict (what `to_dict` gives, as JSON).
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<Self> {
+        let v: Value = serde_json::from_str(text)
+            .map_err(|e| value_error(format!("robot dict: not valid JSON: {e}")))?;
+        robot_from_json(&v).map(Self::new).map_err(value_error)
+    }
+
+    /// The model as TOML text.
+    fn to_toml(&self) -> String {
+        robot_to_toml(&self.robot)
+    }
+
+    /// The model as JSON text (the `robot show --json` document).
+    fn to_json(&self) -> String {
+        robot_to_json(&self.robot).to_string()
+    }
+
+    /// The model as a dict (the `robot show --json` document).
+    fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        to_py(py, &robot_to_json(&self.robot))
+    }
+
+    /// Short name, e.g. `seed8`.
+    #[getter]
+    fn name(&self) -> String {
+        self.robot.name.clone()
+    }
+
+    /// Number of cables N.
+    #[getter]
+    fn num_cables(&self) -> usize {
+        self.robot.n_cables()
+    }
+
+    /// The home position, m.
+    #[getter]
+    fn home_position(&self) -> [f64; 3] {
+        let h = self.robot.home_position;
+        [h.x, h.y, h.z]
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Robot('{}', {} cables)",
+            self.robot.name,
+            self.robot.n_cables()
+        )
+    }
+
+    /// One pose, solved as `cdpr solve --json` does; the same document as a dict.
+    #[pyo3(signature = (position, rpy_deg, quaternion, wrench, gravity, method, tension_min, tension_max, twist))]
+    #[allow(clippy::too_many_arguments)]
+    fn solve(
+        &self,
+        py: Python<'_>,
+        position: [f64; 3],
+        rpy_deg: Option<[f64; 3]>,
+        quaternion: Option<[f64; 4]>,
+        wrench: Option<[f64; 6]>,
+        gravity: bool,
+        method: &str,
+        tension_min: Option<f64>,
+        tension_max: Option<f64>,
+        twist: Option<[f64; 6]>,
+    ) -> PyResult<Py<PyAny>> {
+        let method = parse_method(method)?;
+        let robot = with_limits(&self.robot, tension_min, tension_max)?;
+        let pose = match (rpy_deg, quaternion) {
+            (Some(_), Some(_)) => return Err(value_error("give rpy_deg or quaternion, not both")),
+            (_, Some(q)) => Pose::from_quaternion(position, q),
+            (Some(r), None) => Pose::from_rpy_deg(position, r),
+            (None, None) => Pose::from_rpy_deg(position, [0.0; 3]),
+        }
+        .map_err(value_error)?;
+        check_inside_frame(&robot, &pose).map_err(value_error)?;
+        let mut w = match wrench {
+            Some(w) => Wrench::from_array(w).map_err(value_error)?,
+            None => Wrench::zero(),
+        };
+        if gravity {
+            w = w + gravity_wrench(&robot, &pose);
+        }
+        let twist = twist
+            .map(|t| {
+                if t.iter().all(|x| x.is_finite()) {
+                    Ok(Vector6::from_column_slice(&t))
+                } else {
+                    Err(value_error("twist must be six finite numbers"))
+                }
+            })
+            .transpose()?;
+        let cables = ik(&robot, &pose).map_err(value_error)?;
+        let solution = TensionSolver::new()
+            .solve(&robot, &cables, &w, method)
+            .map_err(value_error)?;
+        let state = SolvedState {
+            robot,
+            pose,
+            wrench: w,
+            method,
+            cables,
+            solution,
+        };
+        to_py(py, &solve_json(&state, twist.as_ref()))
+    }
+
+    /// Cable lengths `(n, N)`, m, for poses `(n, 3)` with optional orientations.
+    #[pyo3(signature = (positions, rpy_deg, quaternions))]
+    fn lengths<'py>(
+        &self,
+        py: Python<'py>,
+        positions: PyReadonlyArray2<'py, f64>,
+        rpy_deg: Option<PyReadonlyArray2<'py, f64>>,
+        quaternions: Option<PyReadonlyArray2<'py, f64>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let poses = poses(&positions, &rpy_deg, &quaternions)?;
+        let n = poses.len();
+        let nc = self.robot.n_cables();
+        let mut out = vec![0.0; n * nc];
+        let packed = &self.packed;
+        py.detach(|| {
+            out.par_chunks_mut(nc.max(1)).enumerate().try_for_each_init(
+                || CableState::with_capacity(nc),
+                |state, (i, row)| -> Result<(), String> {
+                    let pose = poses.pose(i)?;
+                    packed
+                        .ik_into(&pose, state)
+                        .map_err(|e| format!("pose {i}: {e}"))?;
+                    row.copy_from_slice(&state.lengths);
+                    Ok(())
+                },
+            )
+        })
+        .map_err(value_error)?;
+        PyArray1::from_vec(py, out).reshape([n, nc])
+    }
+
+    /// Rows of `J_inv` for each pose: `(n, N, 6)`.
+    #[pyo3(signature = (positions, rpy_deg, quaternions))]
+    fn jacobians<'py>(
+        &self,
+        py: Python<'py>,
+        positions: PyReadonlyArray2<'py, f64>,
+        rpy_deg: Option<PyReadonlyArray2<'py, f64>>,
+        quaternions: Option<PyReadonlyArray2<'py, f64>>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        let poses = poses(&positions, &rpy_deg, &quaternions)?;
+        let n = poses.len();
+        let nc = self.robot.n_cables();
+        let mut out = vec![0.0; n * nc * 6];
+        let packed = &self.packed;
+        py.detach(|| {
+            out.par_chunks_mut((nc * 6).max(1))
+                .enumerate()
+                .try_for_each_init(
+                    || CableState::with_capacity(nc),
+                    |state, (i, block)| -> Result<(), String> {
+                        let pose = poses.pose(i)?;
+                        packed
+                            .ik_into(&pose, state)
+                            .map_err(|e| format!("pose {i}: {e}"))?;
+                        for c in 0..nc {
+                            for k in 0..6 {
+                                block[6 * c + k] = state.jacobian[(c, k)];
+                            }
+                        }
+                        Ok(())
+                    },
+                )
+        })
+        .map_err(value_error)?;
+        PyArray1::from_vec(py, out).reshape([n, nc, 6])
+    }
+
+    /// Tensions `(n, N)` (N; NaN where the pose cannot be served) and status codes `(n,)` (indices
+    /// into `STATUS_NAMES`) for poses and wrenches `(n, 6)`.
+    #[pyo3(signature = (positions, rpy_deg, quaternions, wrenches, gravity, method, tension_min, tension_max))]
+    #[allow(clippy::too_many_arguments)]
+    fn tensions<'py>(
+        &self,
+        py: Python<'py>,
+        positions: PyReadonlyArray2<'py, f64>,
+        rpy_deg: Option<PyReadonlyArray2<'py, f64>>,
+        quaternions: Option<PyReadonlyArray2<'py, f64>>,
+        wrenches: Option<PyReadonlyArray2<'py, f64>>,
+        gravity: bool,
+        method: &str,
+        tension_min: Option<f64>,
+        tension_max: Option<f64>,
+    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<u8>>)> {
+        let method = parse_method(method)?;
+        let robot = with_limits(&self.robot, tension_min, tension_max)?;
+        let poses = poses(&positions, &rpy_deg, &quaternions)?;
+        let n = poses.len();
+        let wrenches = wrenches
+            .as_ref()
+            .map(|w| rows(w, 6, "wrenches"))
+            .transpose()?;
+        if wrenches.is_some_and(|w| w.len() / 6 != n) {
+            return Err(value_error(
+                "wrenches must have one row per pose (shape (n, 6))",
+            ));
+        }
+        if let Some(i) = wrenches.and_then(|w| w.iter().position(|x| !x.is_finite())) {
+            return Err(value_error(format!(
+                "wrench {}: every component must be a finite number",
+                i / 6
+            )));
+        }
+        let nc = robot.n_cables();
+        let mut tensions = vec![f64::NAN; n * nc];
+        let mut codes = vec![0u8; n];
+        let packed = &self.packed;
+        let robot = &robot;
+        py.detach(|| {
+            tensions
+                .par_chunks_mut(nc.max(1))
+                .zip(codes.par_iter_mut())
+                .enumerate()
+                .try_for_each_init(
+                    || (CableState::with_capacity(nc), TensionSolver::new()),
+                    |(state, solver), (i, (row, code))| -> Result<(), String> {
+                        let pose = poses.pose(i)?;
+                        if !points_outside_frame(robot, &pose).is_empty() {
+                            *code = OUTSIDE_FRAME;
+                            return Ok(());
+                        }
+                        if packed.ik_into(&pose, state).is_err() {
+                            *code = INVALID_POSE;
+                            return Ok(());
+                        }
+                        let mut w = match wrenches {
+                            Some(ws) => Wrench {
+                                force: Vector3::new(ws[6 * i], ws[6 * i + 1], ws[6 * i + 2]),
+                                moment: Vector3::new(ws[6 * i + 3], ws[6 * i + 4], ws[6 * i + 5]),
+                            },
+                            None => Wrench::zero(),
+                        };
+                        if gravity {
+                            w = w + gravity_wrench(robot, &pose);
+                        }
+                        let sol = solver
+                            .solve(robot, state, &w, method)
+                            .map_err(|e| format!("pose {i}: {e}"))?;
+                        row.copy_from_slice(&sol.tensions);
+                        *code = status_code(&sol.status);
+                        Ok(())
+                    },
+                )
+        })
+        .map_err(value_error)?;
+        Ok((
+            PyArray1::from_vec(py, tensions).reshape([n, nc])?,
+            PyArray1::from_vec(py, codes),
+        ))
+    }
+
+    /// The grid a workspace study evaluates: `(lo, hi, counts)` of the frame's box at `resolution`
+    /// points per axis.
+    fn workspace_grid(&self, resolution: usize) -> PyResult<([f64; 3], [f64; 3], [usize; 3])> {
+        let g = grid(&self.robot, resolution)?;
+        Ok(([g.lo.x, g.lo.y, g.lo.z], [g.hi.x, g.hi.y, g.hi.z], g.counts))
+    }
+
+    /// Evaluates the workspace grid points with flat indices `start..stop` (x fastest, then y,
+    /// then z): a dict of arrays. The whole grid is `start = 0, stop = resolution³`; a distributed
+    /// run evaluates ranges and concatenates them, with the same numbers bit for bit.
+    #[pyo3(signature = (resolution, start, stop, rpy_deg, tilt_deg, tilt_samples, wrench, gravity, feasibility_only, cable_diameter))]
+    #[allow(clippy::too_many_arguments)]
+    fn workspace_range<'py>(
+        &self,
+        py: Python<'py>,
+        resolution: usize,
+        start: usize,
+        stop: usize,
+        rpy_deg: [f64; 3],
+        tilt_deg: f64,
+        tilt_samples: usize,
+        wrench: Option<[f64; 6]>,
+        gravity: bool,
+        feasibility_only: bool,
+        cable_diameter: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let robot = &*self.robot;
+        let g = grid(robot, resolution)?;
+        if start > stop || stop > g.len() {
+            return Err(value_error(format!(
+                "the range {start}..{stop} is not within the grid's {} points",
+                g.len()
+            )));
+        }
+        if !rpy_deg.iter().all(|x| x.is_finite()) {
+            return Err(value_error("rpy_deg must be three finite numbers"));
+        }
+        if !(tilt_deg.is_finite() && (0.0..=90.0).contains(&tilt_deg)) {
+            return Err(value_error(format!(
+                "tilt_deg must be between 0 and 90 degrees, got {tilt_deg}"
+            )));
+        }
+        if tilt_deg > 0.0 && !(2..=MAX_TILT_SAMPLES).contains(&tilt_samples) {
+            return Err(value_error(format!(
+                "tilt_samples must be between 2 and {MAX_TILT_SAMPLES} with a tilt, got {tilt_samples}"
+            )));
+        }
+        if !(cable_diameter.is_finite() && cable_diameter >= 0.0) {
+            return Err(value_error(
+                "cable_diameter must be a non-negative number of m",
+            ));
+        }
+        let load = match (wrench, gravity) {
+            (None, true) => WorkspaceWrench::Weight,
+            (None, false) => WorkspaceWrench::Fixed(Wrench::zero()),
+            (Some(w), g) => {
+                let w = Wrench::from_array(w).map_err(value_error)?;
+                if g {
+                    WorkspaceWrench::FixedPlusWeight(w)
+                } else {
+                    WorkspaceWrench::Fixed(w)
+                }
+            }
+        };
+        let options = WorkspaceOptions {
+            orientations: tilt_orientations(
+                rpy_deg.map(f64::to_radians),
+                tilt_deg.to_radians(),
+                tilt_samples,
+            ),
+            wrench: load,
+            margin: !feasibility_only,
+            closure: !feasibility_only,
+            interference: !feasibility_only,
+            cable_diameter,
+            ..WorkspaceOptions::default()
+        };
+        let m = stop - start;
+        let results = py.detach(|| {
+            (start..stop)
+                .into_par_iter()
+                .with_min_len(256)
+                .map_init(
+                    || PointEvaluator::new(robot),
+                    |ev, i| ev.evaluate(robot, g.point(i), &options),
+                )
+                .collect::<Vec<_>>()
+        });
+        let mut positions = Vec::with_capacity(3 * m);
+        let mut inside = Vec::with_capacity(m);
+        let mut feasible = Vec::with_capacity(m);
+        let mut margin = Vec::with_capacity(m);
+        let mut closure = Vec::with_capacity(m);
+        let mut distance = Vec::with_capacity(m);
+        let mut interference = Vec::with_capacity(m);
+        for r in &results {
+            positions.extend_from_slice(r.position.as_slice());
+            inside.push(r.inside_frame);
+            feasible.push(r.feasible);
+            margin.push(r.margin.unwrap_or(f64::NAN));
+            closure.push(r.wrench_closure);
+            distance.push(r.min_cable_distance.unwrap_or(f64::NAN));
+            interference.push(r.interference);
+        }
+        let d = PyDict::new(py);
+        d.set_item(
+            "positions",
+            PyArray1::from_vec(py, positions).reshape([m, 3])?,
+        )?;
+        d.set_item("inside_frame", PyArray1::from_vec(py, inside))?;
+        d.set_item("feasible", PyArray1::from_vec(py, feasible))?;
+        d.set_item("margin", PyArray1::from_vec(py, margin))?;
+        d.set_item("wrench_closure", PyArray1::from_vec(py, closure))?;
+        d.set_item("min_cable_distance", PyArray1::from_vec(py, distance))?;
+        d.set_item("interference", PyArray1::from_vec(py, interference))?;
+        d.set_item("orientations", options.orientations.len())?;
+        d.set_item("cell_volume", g.cell_volume())?;
+        Ok(d)
+    }
+}
+
+/// Most tilt samples per axis (the orientation set has their square).
+const MAX_TILT_SAMPLES: usize = 64;
+/// Most points per axis of a workspace grid from Python (2048³ ≈ 8.6e9 would not fit in memory).
+const MAX_RESOLUTION: usize = 1024;
+
+fn grid(robot: &Robot, resolution: usize) -> PyResult<WorkspaceGrid> {
+    if !(1..=MAX_RESOLUTION).contains(&resolution) {
+        return Err(value_error(format!(
+            "resolution must be between 1 and {MAX_RESOLUTION} points per axis, got {resolution}"
+        )));
+    }
+    WorkspaceGrid::with_resolution(robot, resolution).map_err(value_error)
+}
+
+/// The compiled module `cdpr._core`.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyRobot>()?;
+    m.add("STATUS_NAMES", STATUS_NAMES.to_vec())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
