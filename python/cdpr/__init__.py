@@ -57,6 +57,11 @@ def _rows(x: Any, width: int, name: str, n: Optional[int] = None) -> np.ndarray:
 def _vector(x: Any, width: int, name: str) -> Optional[list]:
     if x is None:
         return None
+    if isinstance(x, (list, tuple)) and len(x) == width:
+        try:
+            return [float(v) for v in x]
+        except (TypeError, ValueError):
+            pass
     a = np.asarray(x, dtype=np.float64).reshape(-1)
     if a.shape != (width,):
         raise ValueError(f"{name} must have {width} values, got {np.shape(x)}")
@@ -141,6 +146,15 @@ class Robot:
     def name(self) -> str:
         """Short name, e.g. ``seed8``."""
         return self._r.name
+
+    @property
+    def payload_mass(self) -> float:
+        """Payload mass, kg."""
+        return self._r.payload_mass
+
+    def with_payload(self, mass: float) -> "Robot":
+        """The same robot carrying ``mass`` kg of payload of the same shape (inertia scaled)."""
+        return Robot(self._r.with_payload_mass(float(mass)))
 
     @property
     def num_cables(self) -> int:

@@ -178,8 +178,18 @@ fn parse_method(method: &str) -> PyResult<TensionMethod> {
     method.parse().map_err(value_error)
 }
 
-/// The robot with every cable's limits overridden where given.
-fn with_limits(robot: &Robot, min: Option<f64>, max: Option<f64>) -> PyResult<Robot> {
+/// Tensions `(n, N)` and status codes `(n,)` of a batch.
+type TensionsAndCodes<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<u8>>);
+
+/// The robot with every cable's limits overridden where given (borrowed when nothing changes).
+fn with_limits(
+    robot: &Robot,
+    min: Option<f64>,
+    max: Option<f64>,
+) -> PyResult<std::borrow::Cow<'_, Robot>> {
+    if min.is_none() && max.is_none() {
+        return Ok(std::borrow::Cow::Borrowed(robot));
+    }
     let mut r = robot.clone();
     if let Some(m) = min {
         if !(m.is_finite() && m >= 0.0) {
@@ -192,7 +202,32 @@ fn with_limits(robot: &Robot, min: Option<f64>, max: Option<f64>) -> PyResult<Ro
         return Err(value_error("tension_max must be a number of N (or inf)"));
     }
     r.set_all_limits(min, max).map_err(value_error)?;
-    Ok(r)
+    Ok(std::borrow::Cow::Owned(r))
+}
+
+/// Batches smaller than this run on the calling thread: handing a few poses to the rayon pool
+/// costs more than solving them.
+const PARALLEL_MIN_POSES: usize = 64;
+
+/// Runs `op(i, chunk, state)` over the `chunk`-sized pieces of `out`, in parallel for large batches,
+/// with one `init()` state per worker; the first error wins.
+fn for_each_pose<T: Send, S>(
+    out: &mut [T],
+    chunk: usize,
+    init: impl Fn() -> S + Sync + Send,
+    op: impl Fn(&mut S, usize, &mut [T]) -> Result<(), String> + Sync + Send,
+) -> Result<(), String> {
+    let chunk = chunk.max(1);
+    if out.len() / chunk < PARALLEL_MIN_POSES {
+        let mut state = init();
+        return out
+            .chunks_mut(chunk)
+            .enumerate()
+            .try_for_each(|(i, c)| op(&mut state, i, c));
+    }
+    out.par_chunks_mut(chunk)
+        .enumerate()
+        .try_for_each_init(init, |state, (i, c)| op(state, i, c))
 }
 
 /// A robot model: cables, platform, payload, gripper. Build one with `Robot.builtin(name)`,
@@ -271,6 +306,21 @@ impl PyRobot {
         to_py(py, &robot_to_json(&self.robot))
     }
 
+    /// The same robot carrying a payload of `mass` kg of the same shape (its inertia scales with
+    /// the mass).
+    fn with_payload_mass(&self, mass: f64) -> PyResult<Self> {
+        self.robot
+            .with_payload_mass(mass)
+            .map(Self::new)
+            .map_err(value_error)
+    }
+
+    /// Payload mass, kg.
+    #[getter]
+    fn payload_mass(&self) -> f64 {
+        self.robot.payload_mass
+    }
+
     /// Short name, e.g. `seed8`.
     #[getter]
     fn name(&self) -> String {
@@ -315,7 +365,7 @@ impl PyRobot {
         twist: Option<[f64; 6]>,
     ) -> PyResult<Py<PyAny>> {
         let method = parse_method(method)?;
-        let robot = with_limits(&self.robot, tension_min, tension_max)?;
+        let robot = with_limits(&self.robot, tension_min, tension_max)?.into_owned();
         let pose = match (rpy_deg, quaternion) {
             (Some(_), Some(_)) => return Err(value_error("give rpy_deg or quaternion, not both")),
             (_, Some(q)) => Pose::from_quaternion(position, q),
@@ -370,9 +420,11 @@ impl PyRobot {
         let mut out = vec![0.0; n * nc];
         let packed = &self.packed;
         py.detach(|| {
-            out.par_chunks_mut(nc.max(1)).enumerate().try_for_each_init(
+            for_each_pose(
+                &mut out,
+                nc,
                 || CableState::with_capacity(nc),
-                |state, (i, row)| -> Result<(), String> {
+                |state, i, row| {
                     let pose = poses.pose(i)?;
                     packed
                         .ik_into(&pose, state)
@@ -401,23 +453,23 @@ impl PyRobot {
         let mut out = vec![0.0; n * nc * 6];
         let packed = &self.packed;
         py.detach(|| {
-            out.par_chunks_mut((nc * 6).max(1))
-                .enumerate()
-                .try_for_each_init(
-                    || CableState::with_capacity(nc),
-                    |state, (i, block)| -> Result<(), String> {
-                        let pose = poses.pose(i)?;
-                        packed
-                            .ik_into(&pose, state)
-                            .map_err(|e| format!("pose {i}: {e}"))?;
-                        for c in 0..nc {
-                            for k in 0..6 {
-                                block[6 * c + k] = state.jacobian[(c, k)];
-                            }
+            for_each_pose(
+                &mut out,
+                nc * 6,
+                || CableState::with_capacity(nc),
+                |state, i, block| {
+                    let pose = poses.pose(i)?;
+                    packed
+                        .ik_into(&pose, state)
+                        .map_err(|e| format!("pose {i}: {e}"))?;
+                    for c in 0..nc {
+                        for k in 0..6 {
+                            block[6 * c + k] = state.jacobian[(c, k)];
                         }
-                        Ok(())
-                    },
-                )
+                    }
+                    Ok(())
+                },
+            )
         })
         .map_err(value_error)?;
         PyArray1::from_vec(py, out).reshape([n, nc, 6])
@@ -438,7 +490,7 @@ impl PyRobot {
         method: &str,
         tension_min: Option<f64>,
         tension_max: Option<f64>,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<u8>>)> {
+    ) -> PyResult<TensionsAndCodes<'py>> {
         let method = parse_method(method)?;
         let robot = with_limits(&self.robot, tension_min, tension_max)?;
         let poses = poses(&positions, &rpy_deg, &quaternions)?;
@@ -459,47 +511,52 @@ impl PyRobot {
             )));
         }
         let nc = robot.n_cables();
-        let mut tensions = vec![f64::NAN; n * nc];
-        let mut codes = vec![0u8; n];
+        // One row per pose: the N tensions, then the status code (as f64, split off below).
+        let mut out = vec![f64::NAN; n * (nc + 1)];
         let packed = &self.packed;
-        let robot = &robot;
+        let robot = &*robot;
         py.detach(|| {
-            tensions
-                .par_chunks_mut(nc.max(1))
-                .zip(codes.par_iter_mut())
-                .enumerate()
-                .try_for_each_init(
-                    || (CableState::with_capacity(nc), TensionSolver::new()),
-                    |(state, solver), (i, (row, code))| -> Result<(), String> {
-                        let pose = poses.pose(i)?;
-                        if !points_outside_frame(robot, &pose).is_empty() {
-                            *code = OUTSIDE_FRAME;
-                            return Ok(());
-                        }
-                        if packed.ik_into(&pose, state).is_err() {
-                            *code = INVALID_POSE;
-                            return Ok(());
-                        }
-                        let mut w = match wrenches {
-                            Some(ws) => Wrench {
-                                force: Vector3::new(ws[6 * i], ws[6 * i + 1], ws[6 * i + 2]),
-                                moment: Vector3::new(ws[6 * i + 3], ws[6 * i + 4], ws[6 * i + 5]),
-                            },
-                            None => Wrench::zero(),
-                        };
-                        if gravity {
-                            w = w + gravity_wrench(robot, &pose);
-                        }
-                        let sol = solver
-                            .solve(robot, state, &w, method)
-                            .map_err(|e| format!("pose {i}: {e}"))?;
-                        row.copy_from_slice(&sol.tensions);
-                        *code = status_code(&sol.status);
-                        Ok(())
-                    },
-                )
+            for_each_pose(
+                &mut out,
+                nc + 1,
+                || (CableState::with_capacity(nc), TensionSolver::new()),
+                |(state, solver), i, row| {
+                    let pose = poses.pose(i)?;
+                    if !points_outside_frame(robot, &pose).is_empty() {
+                        row[nc] = f64::from(OUTSIDE_FRAME);
+                        return Ok(());
+                    }
+                    if packed.ik_into(&pose, state).is_err() {
+                        row[nc] = f64::from(INVALID_POSE);
+                        return Ok(());
+                    }
+                    let mut w = match wrenches {
+                        Some(ws) => Wrench {
+                            force: Vector3::new(ws[6 * i], ws[6 * i + 1], ws[6 * i + 2]),
+                            moment: Vector3::new(ws[6 * i + 3], ws[6 * i + 4], ws[6 * i + 5]),
+                        },
+                        None => Wrench::zero(),
+                    };
+                    if gravity {
+                        w = w + gravity_wrench(robot, &pose);
+                    }
+                    let sol = solver
+                        .solve(robot, state, &w, method)
+                        .map_err(|e| format!("pose {i}: {e}"))?;
+                    row[..nc].copy_from_slice(&sol.tensions);
+                    row[nc] = f64::from(status_code(&sol.status));
+                    Ok(())
+                },
+            )
         })
         .map_err(value_error)?;
+        let mut tensions = Vec::with_capacity(n * nc);
+        let mut codes = Vec::with_capacity(n);
+        for row in out.chunks(nc + 1) {
+            tensions.extend_from_slice(&row[..nc]);
+            // Codes are small integers stored exactly.
+            codes.push(row[nc] as u8);
+        }
         Ok((
             PyArray1::from_vec(py, tensions).reshape([n, nc])?,
             PyArray1::from_vec(py, codes),
