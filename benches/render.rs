@@ -4,25 +4,21 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-use cdpr::core::kinematics::ik;
 use cdpr::core::model_file::load_robot;
-use cdpr::core::tension::{TensionMethod, TensionSolver};
-use cdpr::core::{gravity_wrench, Pose};
+use cdpr::core::tension::TensionMethod;
+use cdpr::core::{assess, Pose, Scenario};
 use cdpr::render::offscreen::SnapshotView;
+use cdpr::render::scene::Layers;
 use cdpr::render::{encode_png, Offscreen, Scene, SceneStyle, SnapshotRequest, ViewPreset};
 
 fn bench_render(c: &mut Criterion) {
     let robot = load_robot("seed8").expect("seed8");
     let pose = Pose::from_rpy_deg([0.0, 0.0, 1.0], [0.0; 3]).expect("pose");
-    let cables = ik(&robot, &pose).expect("ik");
-    let solution = TensionSolver::new()
-        .solve(
-            &robot,
-            &cables,
-            &gravity_wrench(&robot, &pose),
-            TensionMethod::Qp,
-        )
-        .expect("solve");
+    let assessment = assess(&Scenario {
+        gravity: true,
+        method: TensionMethod::Qp,
+        ..Scenario::new(robot, pose)
+    });
     let mut off = match Offscreen::new() {
         Ok(o) => o,
         Err(e) => panic!("the render bench needs a graphics adapter: {e}"),
@@ -30,7 +26,7 @@ fn bench_render(c: &mut Criterion) {
     println!("adapter: {}", off.gpu().adapter_name());
     let size = [1280, 720];
     let scene =
-        Scene::build(&robot, &pose, &cables, &solution, &SceneStyle::default()).expect("scene");
+        Scene::build(&assessment, &Layers::default(), &SceneStyle::default()).expect("scene");
     let camera = SnapshotView::Preset(ViewPreset::Iso).camera(&scene, 1280.0 / 720.0);
 
     let mut group = c.benchmark_group("render_1280x720");
@@ -45,10 +41,8 @@ fn bench_render(c: &mut Criterion) {
         b.iter(|| {
             let image = off
                 .snapshot(&SnapshotRequest {
-                    robot: &robot,
-                    pose: &pose,
-                    cables: &cables,
-                    solution: &solution,
+                    assessment: &assessment,
+                    layers: Layers::default(),
                     style: SceneStyle::default(),
                     view: SnapshotView::Preset(ViewPreset::Iso),
                     size,

@@ -1,29 +1,192 @@
-//! Viewer frame benchmarks at 1280×720, on the headless adapter (prints which).
+//! Viewer frame benchmarks on the headless adapter (prints which), hosted like the window hosts
+//! the viewer: [`ViewHost`] draws the 3D view, egui paints over it.
 //!
-//! - `solve_only`: a pose change → `ViewerState::solve` (IK, exact-qp tensions, conditioning,
+//! - `solve_only`: a pose change → `ViewerState::update` (IK, exact-qp tensions, conditioning,
 //!   speeds, grasp SOCP, scene build).
 //! - `solve_no_grasp`: the same with the grasp off.
-//! - `full_frame`: what the window does per frame, minus the present: a pose change, the egui pass
-//!   of the whole viewer (panel, plot, table, 3D view overlay and gizmo; it solves), the 3D scene
-//!   drawn with 4× MSAA into a 1280×720 texture, egui tessellated and painted over it, submitted,
-//!   and waited for (`device.poll`), so the GPU (here: the CPU rasteriser) time is included.
+//! - `drag_frame/{fxaa,msaa}`: one frame of a drag along a path of 240 poses (a loop through the
+//!   frame, moving and turning): the pose set as the gizmo would set it, the egui pass of the whole
+//!   viewer (panel, plot, table, 3D view overlay and gizmo; it assesses), the 3D view drawn by the
+//!   host at the 3D view's size (FXAA, the choice on a CPU adapter, or 4× MSAA), egui tessellated
+//!   and painted over a 1280×720 target, submitted, and waited for (`device.poll`), so the GPU
+//!   (here: the CPU rasteriser) time is included. Present is not (no window).
+//! - `idle_frame`: a frame where nothing changed: the 3D pass is skipped.
 //!
-//! `cargo bench --bench ui`.
+//! Before criterion's runs it drags the path once per anti-aliasing mode and prints the same
+//! figures as `cdpr view --frame-stats`: frames, p50, p95, max frame time, and the medians of the
+//! 3D pass, the egui pass and the assessment. `cargo bench --bench ui`.
 
 use std::hint::black_box;
+use std::time::Instant;
 
 use cdpr::render::offscreen::FORMAT;
 use cdpr::render::overlay::paint_egui;
-use cdpr::render::{Gpu, Renderer};
-use cdpr::ui::{viewer_ui, ViewerState};
+use cdpr::render::renderer::Antialiasing;
+use cdpr::render::Gpu;
+use cdpr::ui::stats::{FrameSample, FrameStats};
+use cdpr::ui::{viewer_ui, ViewHost, ViewerState};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 const W: u32 = 1280;
 const H: u32 = 720;
+/// Poses along the drag path.
+const PATH: usize = 240;
 
-fn wiggle(s: &mut ViewerState, k: &mut u64) {
-    *k += 1;
-    s.inputs.pose.position[0] = if (*k).is_multiple_of(2) { 0.1 } else { -0.1 };
+/// Pose `k` of the drag path: a loop around home, up and down, with a little roll and yaw.
+fn path_pose(s: &mut ViewerState, k: usize) {
+    let t = (k % PATH) as f64 / PATH as f64 * std::f64::consts::TAU;
+    s.inputs.pose.position = [
+        1.2 * t.cos() - 1.2,
+        0.9 * t.sin(),
+        1.0 + 0.4 * (2.0 * t).sin(),
+    ];
+    s.inputs.pose.rpy_deg = [4.0 * t.sin(), 0.0, 10.0 * t.cos() - 10.0];
+}
+
+/// One window-like frame: egui pass, 3D view through the host, egui painted, waited for.
+struct Frame {
+    gpu: Gpu,
+    host: ViewHost,
+    egui: egui_wgpu::Renderer,
+    ctx: egui::Context,
+    target: wgpu::TextureView,
+    time: f64,
+}
+
+impl Frame {
+    fn new(antialiasing: Antialiasing) -> Self {
+        let gpu = match Gpu::headless() {
+            Ok(g) => g,
+            Err(e) => panic!("the ui bench needs a graphics adapter: {e}"),
+        };
+        let host = ViewHost::new(&gpu.device, antialiasing);
+        let egui =
+            egui_wgpu::Renderer::new(&gpu.device, FORMAT, egui_wgpu::RendererOptions::default());
+        let target = gpu
+            .device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("bench target"),
+                size: wgpu::Extent3d {
+                    width: W,
+                    height: H,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let ctx = egui::Context::default();
+        ctx.set_visuals(egui::Visuals::dark());
+        Self {
+            gpu,
+            host,
+            egui,
+            ctx,
+            target,
+            time: 0.0,
+        }
+    }
+
+    fn run(&mut self, s: &mut ViewerState) -> FrameSample {
+        let t0 = Instant::now();
+        let assessed = s.assessment_generation;
+        let (device, queue) = (&self.gpu.device, &self.gpu.queue);
+        self.time += 1.0 / 60.0;
+        let raw = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(W as f32, H as f32),
+            )),
+            time: Some(self.time),
+            ..Default::default()
+        };
+        let output = self.ctx.run_ui(raw, |ui| viewer_ui(ui, s));
+        let t_ui = Instant::now();
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("bench 3D"),
+        });
+        let drew = self.host.draw(
+            device,
+            queue,
+            &mut encoder,
+            &mut self.egui,
+            s,
+            output.pixels_per_point,
+        );
+        if drew {
+            queue.submit([encoder.finish()]);
+            device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .expect("device poll");
+        }
+        let t_3d = Instant::now();
+        let mut delta = output.textures_delta;
+        for (id, d) in delta.set.drain() {
+            for img in &d {
+                self.egui.update_texture(device, queue, id, img);
+            }
+        }
+        let jobs = self.ctx.tessellate(output.shapes, output.pixels_per_point);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [W, H],
+            pixels_per_point: output.pixels_per_point,
+        };
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("bench egui"),
+        });
+        let mut cmds = paint_egui(
+            &mut self.egui,
+            device,
+            queue,
+            &mut encoder,
+            &self.target,
+            wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+            &jobs,
+            &screen,
+        );
+        cmds.push(encoder.finish());
+        queue.submit(cmds);
+        for id in delta.free.drain() {
+            self.egui.free_texture(&id);
+        }
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .expect("device poll");
+        let now = Instant::now();
+        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        FrameSample {
+            frame_ms: ms(t0, now),
+            ui_ms: ms(t0, t_ui),
+            render_ms: if drew { ms(t_ui, t_3d) } else { 0.0 },
+            egui_ms: ms(t_3d, now),
+            present_ms: 0.0,
+            solve_ms: (s.assessment_generation != assessed).then_some(s.solve_ms),
+        }
+    }
+}
+
+fn report(name: &str, frame: &mut Frame) {
+    let mut s = ViewerState::seed();
+    // Warm up: fonts, pipelines, the first layout.
+    for k in 0..5 {
+        path_pose(&mut s, k);
+        frame.run(&mut s);
+    }
+    let mut stats = FrameStats::default();
+    for k in 0..PATH {
+        path_pose(&mut s, k);
+        stats.record(frame.run(&mut s), 0.0);
+    }
+    let x = stats.summary();
+    println!(
+        "drag {name} at {W}x{H}: {} frames ({} with the 3D pass), p50 {:.1} ms, p95 {:.1} ms, max {:.1} ms; \
+         3D pass {:.1} ms, egui pass {:.1} ms, egui paint {:.1} ms, assessment {:.2} ms (medians)",
+        x.frames, x.frames_3d, x.p50_ms, x.p95_ms, x.max_ms, x.render_ms, x.ui_ms, x.egui_ms, x.solve_ms
+    );
 }
 
 fn bench_ui(c: &mut Criterion) {
@@ -34,137 +197,36 @@ fn bench_ui(c: &mut Criterion) {
     let mut k = 0;
     group.bench_function("solve_only", |b| {
         b.iter(|| {
-            wiggle(&mut s, &mut k);
-            black_box(s.solve())
+            k += 1;
+            path_pose(&mut s, k);
+            black_box(s.update())
         });
     });
     s.inputs.grasp.enabled = false;
     group.bench_function("solve_no_grasp", |b| {
         b.iter(|| {
-            wiggle(&mut s, &mut k);
-            black_box(s.solve())
+            k += 1;
+            path_pose(&mut s, k);
+            black_box(s.update())
         });
     });
     s.inputs.grasp.enabled = true;
 
-    let gpu = match Gpu::headless() {
-        Ok(g) => g,
-        Err(e) => panic!("the ui bench needs a graphics adapter: {e}"),
-    };
-    println!("adapter: {}", gpu.adapter_name());
-    let device = &gpu.device;
-    let queue = &gpu.queue;
-    let mut renderer = Renderer::new(device, FORMAT, 4);
-    let mut egui_renderer =
-        egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
-    let target = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("bench target"),
-        size: wgpu::Extent3d {
-            width: W,
-            height: H,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    });
-    let view = target.create_view(&wgpu::TextureViewDescriptor::default());
-    let ctx = egui::Context::default();
-    ctx.set_visuals(egui::Visuals::dark());
-    let mut time = 0.0;
-    let mut frame = |s: &mut ViewerState, k: &mut u64| {
-        wiggle(s, k);
-        time += 1.0 / 60.0;
-        let raw = egui::RawInput {
-            screen_rect: Some(egui::Rect::from_min_size(
-                egui::Pos2::ZERO,
-                egui::vec2(W as f32, H as f32),
-            )),
-            time: Some(time),
-            ..Default::default()
-        };
-        let output = ctx.run_ui(raw, |ui| viewer_ui(ui, s));
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("bench frame"),
-        });
-        if let Some(scene) = &s.solved.scene {
-            renderer.draw(device, queue, &mut encoder, &view, [W, H], scene, &s.camera);
-        }
-        let mut delta = output.textures_delta;
-        for (id, d) in delta.set.drain() {
-            for img in &d {
-                egui_renderer.update_texture(device, queue, id, img);
-            }
-        }
-        let jobs = ctx.tessellate(output.shapes, output.pixels_per_point);
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [W, H],
-            pixels_per_point: output.pixels_per_point,
-        };
-        let mut cmds = paint_egui(
-            &mut egui_renderer,
-            device,
-            queue,
-            &mut encoder,
-            &view,
-            wgpu::LoadOp::Load,
-            &jobs,
-            &screen,
-        );
-        cmds.push(encoder.finish());
-        queue.submit(cmds);
-        for id in delta.free.drain() {
-            egui_renderer.free_texture(&id);
-        }
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .expect("device poll");
-    };
-    // Warm up: fonts, pipelines, the first layout.
-    for _ in 0..3 {
-        frame(&mut s, &mut k);
-    }
-    group.bench_function("full_frame", |b| b.iter(|| frame(&mut s, &mut k)));
-
-    // The parts: the egui pass alone (UI + solve + tessellation), and the 3D draw alone.
-    let ctx2 = egui::Context::default();
-    let mut t2 = 0.0;
-    group.bench_function("egui_pass_only", |b| {
-        b.iter(|| {
-            wiggle(&mut s, &mut k);
-            t2 += 1.0 / 60.0;
-            let raw = egui::RawInput {
-                screen_rect: Some(egui::Rect::from_min_size(
-                    egui::Pos2::ZERO,
-                    egui::vec2(W as f32, H as f32),
-                )),
-                time: Some(t2),
-                ..Default::default()
-            };
-            let out = ctx2.run_ui(raw, |ui| viewer_ui(ui, &mut s));
-            black_box(ctx2.tessellate(out.shapes, out.pixels_per_point));
-            out.textures_delta
-        });
-    });
-    group.bench_function("draw_3d_only", |b| {
-        b.iter(|| {
-            wiggle(&mut s, &mut k);
-            s.solve();
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("bench 3d"),
+    for (name, aa) in [("fxaa", Antialiasing::Fxaa), ("msaa", Antialiasing::Msaa4)] {
+        let mut frame = Frame::new(aa);
+        println!("adapter: {}", frame.gpu.adapter_name());
+        report(name, &mut frame);
+        group.bench_function(format!("drag_frame/{name}"), |b| {
+            b.iter(|| {
+                k += 1;
+                path_pose(&mut s, k);
+                frame.run(&mut s)
             });
-            if let Some(scene) = &s.solved.scene {
-                renderer.draw(device, queue, &mut encoder, &view, [W, H], scene, &s.camera);
-            }
-            queue.submit([encoder.finish()]);
-            device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .expect("device poll");
         });
-    });
+        if aa == Antialiasing::Fxaa {
+            group.bench_function("idle_frame", |b| b.iter(|| frame.run(&mut s)));
+        }
+    }
     group.finish();
 }
 

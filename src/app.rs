@@ -3,24 +3,50 @@
 //!
 //! [`run_viewer`] checks for a display, opens a window and runs the event loop with
 //! `ControlFlow::Wait`: nothing is drawn until winit delivers input, a resize, or egui asks for a
-//! repaint (after an interaction, or while something animates, via `repaint_delay`). A frame is:
-//! egui input → `viewer_ui` (which edits the state and solves it) → the 3D scene rendered by
-//! [`Renderer`] (4× MSAA, resolved) into an sRGB texture the size of the 3D view, which egui shows
-//! as a native texture → egui painted over the cleared surface → present. The 3D texture and
-//! egui's image of it are made in the same encoder, so the picture never lags the panel. Frame
-//! times go into [`crate::ui::state::FrameStats`] for the F3 overlay.
+//! repaint (after an interaction, or while something animates, via `repaint_delay`), so an idle
+//! viewer draws no frames at all. A frame is: egui input → `viewer_ui` (which edits the state and
+//! updates it) → the 3D view drawn by the one [`ViewHost`] into its texture, only when the scene,
+//! camera or size changed (submitted and waited for, so its time is measured apart) → egui painted
+//! over the cleared surface → present. The 3D view is anti-aliased with 4× MSAA on a GPU and with
+//! the renderer's FXAA pass on a CPU rasteriser such as lavapipe (where 4× MSAA costs ~100 ms a
+//! frame); `CDPR_VIEW_AA=msaa|fxaa` overrides the choice. Frame times go into
+//! [`crate::ui::stats::FrameStats`] for the F3 overlay and, with [`ViewerOptions::frame_stats`],
+//! into a JSON file written when the viewer exits: window closed, Ctrl+Q, SIGINT or SIGTERM (a
+//! signal thread wakes the event loop).
 
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use winit::application::ApplicationHandler;
 use winit::event::{StartCause, WindowEvent};
-use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
-use crate::render::offscreen::FORMAT;
-use crate::render::{Gpu, Renderer};
-use crate::ui::{viewer_ui, ViewerState};
+use crate::render::renderer::Antialiasing;
+use crate::render::Gpu;
+use crate::ui::stats::FrameSample;
+use crate::ui::{viewer_ui, ViewHost, ViewerState};
+
+/// The default inner size of the window, logical pixels.
+pub const DEFAULT_SIZE: [u32; 2] = [1280, 800];
+
+/// How the window is opened and what it reports.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ViewerOptions {
+    /// Inner size of the window, logical pixels (default [`DEFAULT_SIZE`]).
+    pub size: Option<[u32; 2]>,
+    /// Write the frame statistics ([`crate::ui::stats::FrameSummary`], plus the final pose and
+    /// camera) to this JSON file on exit.
+    pub frame_stats: Option<PathBuf>,
+}
+
+/// Events sent to the event loop from other threads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UserEvent {
+    /// SIGINT or SIGTERM arrived: write the statistics and leave.
+    Quit,
+}
 
 /// Why the viewer could not run.
 #[derive(Debug, thiserror::Error)]
@@ -35,6 +61,9 @@ pub enum ViewerError {
     /// No adapter, device or surface.
     #[error("graphics: {0}")]
     Graphics(String),
+    /// The frame statistics could not be written.
+    #[error("{0}")]
+    Io(String),
 }
 
 /// True when a window can probably be opened (an X11 or Wayland display is named).
@@ -47,22 +76,44 @@ pub fn display_available() -> bool {
         .any(|k| std::env::var_os(k).is_some_and(|v| !v.is_empty()))
 }
 
+/// Forwards SIGINT and SIGTERM to the event loop as [`UserEvent::Quit`].
+fn forward_signals(proxy: EventLoopProxy<UserEvent>) -> Result<(), ViewerError> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])
+        .map_err(|e| ViewerError::Window(format!("cannot watch for signals: {e}")))?;
+    std::thread::Builder::new()
+        .name("cdpr-signals".into())
+        .spawn(move || {
+            if signals.forever().next().is_some() {
+                // The loop may already be gone: nothing more to do then.
+                let _ = proxy.send_event(UserEvent::Quit);
+            }
+        })
+        .map_err(|e| ViewerError::Window(format!("cannot start the signal thread: {e}")))?;
+    Ok(())
+}
+
 /// Opens the viewer window on `state` and runs until it is closed.
-pub fn run_viewer(state: ViewerState) -> Result<(), ViewerError> {
+pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError> {
     if !display_available() {
         return Err(ViewerError::NoDisplay);
     }
-    let event_loop = EventLoop::new().map_err(|e| ViewerError::Window(e.to_string()))?;
+    let event_loop = EventLoop::<UserEvent>::with_user_event()
+        .build()
+        .map_err(|e| ViewerError::Window(e.to_string()))?;
     event_loop.set_control_flow(ControlFlow::Wait);
+    forward_signals(event_loop.create_proxy())?;
     let mut app = App {
         state,
+        options,
         gfx: None,
         error: None,
         last_frame: None,
     };
-    event_loop
-        .run_app(&mut app)
-        .map_err(|e| ViewerError::Window(e.to_string()))?;
+    let run = event_loop.run_app(&mut app);
+    let written = app.write_frame_stats();
+    run.map_err(|e| ViewerError::Window(e.to_string()))?;
+    written?;
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
@@ -75,25 +126,27 @@ struct Gfx {
     gpu: Gpu,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
-    renderer: Renderer,
+    host: ViewHost,
     egui_renderer: egui_wgpu::Renderer,
     egui_state: egui_winit::State,
-    /// The 3D view's texture, its size in pixels and egui's id for it.
-    view_texture: Option<(wgpu::Texture, [u32; 2], egui::TextureId)>,
 }
 
 struct App {
     state: ViewerState,
+    options: ViewerOptions,
     gfx: Option<Gfx>,
     error: Option<ViewerError>,
     last_frame: Option<Instant>,
 }
 
 impl Gfx {
-    fn new(event_loop: &ActiveEventLoop) -> Result<Self, ViewerError> {
+    fn new(event_loop: &ActiveEventLoop, size: [u32; 2]) -> Result<Self, ViewerError> {
         let attrs = Window::default_attributes()
             .with_title("cdpr viewer")
-            .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 800.0))
+            .with_inner_size(winit::dpi::LogicalSize::new(
+                f64::from(size[0]),
+                f64::from(size[1]),
+            ))
             .with_min_inner_size(winit::dpi::LogicalSize::new(480.0, 320.0));
         let window = Arc::new(
             event_loop
@@ -148,7 +201,12 @@ impl Gfx {
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(&gpu.device, &config);
-        let renderer = Renderer::new(&gpu.device, FORMAT, 4);
+        let antialiasing = match std::env::var("CDPR_VIEW_AA").as_deref() {
+            Ok("msaa") => Antialiasing::Msaa4,
+            Ok("fxaa") => Antialiasing::Fxaa,
+            _ => Antialiasing::for_adapter(&gpu.adapter.get_info()),
+        };
+        let host = ViewHost::new(&gpu.device, antialiasing);
         let egui_renderer =
             egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
         let ctx = egui::Context::default();
@@ -166,10 +224,9 @@ impl Gfx {
             gpu,
             surface,
             config,
-            renderer,
+            host,
             egui_renderer,
             egui_state,
-            view_texture: None,
         })
     }
 
@@ -181,72 +238,51 @@ impl Gfx {
         self.config.height = h;
         self.surface.configure(&self.gpu.device, &self.config);
     }
-
-    /// The texture for a 3D view of `size` pixels, made or remade as needed.
-    fn view_texture(&mut self, size: [u32; 2]) -> (wgpu::TextureView, egui::TextureId) {
-        let max = self.gpu.max_texture_size();
-        let size = [size[0].clamp(1, max), size[1].clamp(1, max)];
-        if let Some((tex, s, id)) = &self.view_texture {
-            if *s == size {
-                return (
-                    tex.create_view(&wgpu::TextureViewDescriptor::default()),
-                    *id,
-                );
-            }
-        }
-        let tex = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("cdpr 3D view"),
-            size: wgpu::Extent3d {
-                width: size[0],
-                height: size[1],
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[FORMAT.remove_srgb_suffix()],
-        });
-        let view = tex.create_view(&wgpu::TextureViewDescriptor::default());
-        // The renderer writes sRGB-encoded bytes through the sRGB view; egui blends in gamma space
-        // and must read those bytes as they are, so it samples the same texture through a plain
-        // (non-sRGB) view. Sampling the sRGB view would decode to linear and darken the picture.
-        let egui_view = tex.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(FORMAT.remove_srgb_suffix()),
-            ..wgpu::TextureViewDescriptor::default()
-        });
-        let id = match self.view_texture.take() {
-            Some((_, _, id)) => {
-                self.egui_renderer.update_egui_texture_from_wgpu_texture(
-                    &self.gpu.device,
-                    &egui_view,
-                    wgpu::FilterMode::Linear,
-                    id,
-                );
-                id
-            }
-            None => self.egui_renderer.register_native_texture(
-                &self.gpu.device,
-                &egui_view,
-                wgpu::FilterMode::Linear,
-            ),
-        };
-        self.view_texture = Some((tex, size, id));
-        (view, id)
-    }
 }
 
 impl App {
+    /// Writes the frame statistics, the final pose and the camera to the `--frame-stats` file.
+    fn write_frame_stats(&self) -> Result<(), ViewerError> {
+        let Some(path) = &self.options.frame_stats else {
+            return Ok(());
+        };
+        let s = &self.state;
+        let summary = s.view.stats.summary();
+        let mut v = serde_json::to_value(&summary)
+            .map_err(|e| ViewerError::Io(format!("frame statistics: {e}")))?;
+        if let Some(obj) = v.as_object_mut() {
+            obj.insert("position".into(), serde_json::json!(s.inputs.pose.position));
+            obj.insert("rpy_deg".into(), serde_json::json!(s.inputs.pose.rpy_deg));
+            obj.insert(
+                "camera".into(),
+                serde_json::json!({
+                    "azimuth_deg": s.camera.azimuth_deg,
+                    "elevation_deg": s.camera.elevation_deg,
+                    "distance": s.camera.distance,
+                    "target": s.camera.target.to_array(),
+                }),
+            );
+            obj.insert("verdict".into(), s.assessment.verdict.kind().into());
+        }
+        let text = serde_json::to_string_pretty(&v)
+            .map_err(|e| ViewerError::Io(format!("frame statistics: {e}")))?;
+        std::fs::write(path, text + "\n")
+            .map_err(|e| ViewerError::Io(format!("cannot write {}: {e}", path.display())))
+    }
+
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
         let Some(gfx) = self.gfx.as_mut() else {
             return;
         };
         let t0 = Instant::now();
         let state = &mut self.state;
+        let assessed = state.assessment_generation;
         let raw = gfx.egui_state.take_egui_input(&gfx.window);
         let ctx = gfx.egui_state.egui_ctx().clone();
         let output = ctx.run_ui(raw, |ui| viewer_ui(ui, state));
+        if ctx.input(|i| i.modifiers.command && i.key_pressed(egui::Key::Q)) {
+            event_loop.exit();
+        }
         gfx.egui_state.handle_platform_output_with_event_loop(
             &gfx.window,
             event_loop,
@@ -257,31 +293,33 @@ impl App {
 
         let device = gfx.gpu.device.clone();
         let queue = gfx.gpu.queue.clone();
+        // The 3D view at this frame's state, into its texture, when anything it shows changed;
+        // submitted and waited for on its own so that its time is known.
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("cdpr frame"),
+            label: Some("cdpr 3D view"),
         });
-        // The 3D view at this frame's state, into its texture.
-        if let (Some(rect), Some(scene)) = (state.view.viewport, state.solved.scene.as_ref()) {
-            let px = [
-                (rect.width() * ppp).round().max(1.0) as u32,
-                (rect.height() * ppp).round().max(1.0) as u32,
-            ];
-            let (view, id) = gfx.view_texture(px);
-            // The camera's aspect comes from the size in points, the same as the UI's picking.
-            gfx.renderer.draw(
-                &device,
-                &queue,
-                &mut encoder,
-                &view,
-                px,
-                scene,
-                &state.camera,
-            );
-            if state.view.texture != Some(id) {
-                state.view.texture = Some(id);
-                ctx.request_repaint();
-            }
+        let previous_texture = state.view.texture;
+        let drew = gfx.host.draw(
+            &device,
+            &queue,
+            &mut encoder,
+            &mut gfx.egui_renderer,
+            state,
+            ppp,
+        );
+        if drew {
+            queue.submit([encoder.finish()]);
+            // A failed wait only spoils the timing; the frame goes on.
+            let _ = device.poll(wgpu::PollType::wait_indefinitely());
         }
+        if state.view.texture != previous_texture {
+            ctx.request_repaint();
+        }
+        let t_3d = Instant::now();
+
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("cdpr egui"),
+        });
         let mut delta = output.textures_delta;
         for (id, d) in delta.set.drain() {
             for img in &d {
@@ -293,6 +331,7 @@ impl App {
             size_in_pixels: [gfx.config.width, gfx.config.height],
             pixels_per_point: ppp,
         };
+        let t_tess = Instant::now();
         let frame = match gfx.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f)
             | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
@@ -311,6 +350,7 @@ impl App {
                 return;
             }
         };
+        let t_acquire = Instant::now();
         let target = frame
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
@@ -331,6 +371,7 @@ impl App {
         );
         buffers.push(encoder.finish());
         queue.submit(buffers);
+        let t_egui = Instant::now();
         gfx.window.pre_present_notify();
         queue.present(frame);
         for id in delta.free.drain() {
@@ -338,22 +379,22 @@ impl App {
         }
 
         let now = Instant::now();
-        let st = &mut state.view.stats;
-        st.frame_ms = (now - t0).as_secs_f64() * 1e3;
-        st.ui_ms = (t_ui - t0).as_secs_f64() * 1e3;
-        st.render_ms = (now - t_ui).as_secs_f64() * 1e3;
-        st.frame_ms_avg = if st.frames == 0 {
-            st.frame_ms
-        } else {
-            0.9 * st.frame_ms_avg + 0.1 * st.frame_ms
+        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        let sample = FrameSample {
+            frame_ms: ms(t0, now),
+            ui_ms: ms(t0, t_ui),
+            render_ms: if drew { ms(t_ui, t_3d) } else { 0.0 },
+            egui_ms: ms(t_3d, t_tess) + ms(t_acquire, t_egui),
+            present_ms: ms(t_tess, t_acquire) + ms(t_egui, now),
+            solve_ms: (state.assessment_generation != assessed).then_some(state.solve_ms),
         };
-        st.interval_ms = self
-            .last_frame
-            .map_or(0.0, |t| (now - t).as_secs_f64() * 1e3);
-        st.frames += 1;
+        let interval = self.last_frame.map_or(0.0, |t| ms(t, now));
+        let st = &mut state.view.stats;
+        st.record(sample, interval);
         self.last_frame = Some(now);
         if st.adapter.is_empty() {
             st.adapter = gfx.gpu.adapter_name();
+            st.antialiasing = gfx.host.antialiasing().name().to_owned();
         }
 
         let delay = output
@@ -370,12 +411,12 @@ impl App {
     }
 }
 
-impl ApplicationHandler for App {
+impl ApplicationHandler<UserEvent> for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.gfx.is_some() {
             return;
         }
-        match Gfx::new(event_loop) {
+        match Gfx::new(event_loop, self.options.size.unwrap_or(DEFAULT_SIZE)) {
             Ok(g) => {
                 g.window.request_redraw();
                 self.gfx = Some(g);
@@ -393,6 +434,12 @@ impl ApplicationHandler for App {
             if let Some(g) = &self.gfx {
                 g.window.request_redraw();
             }
+        }
+    }
+
+    fn user_event(&mut self, event_loop: &ActiveEventLoop, event: UserEvent) {
+        match event {
+            UserEvent::Quit => event_loop.exit(),
         }
     }
 

@@ -1,7 +1,7 @@
 //! Rendering tests: shader validation (no GPU) and snapshot tests of whole pictures.
 //!
-//! Each snapshot test solves one state with the core, renders it offscreen at 640×400 with the egui
-//! legend, and compares it with `tests/snapshots/NAME.png` (`egui_kittest::image_snapshot_options`;
+//! Each snapshot test assesses one scenario with the core ([`cdpr::core::assess`]), renders it
+//! offscreen at 640×400 with the egui legend, and compares it with `tests/snapshots/NAME.png` (`egui_kittest::image_snapshot_options`;
 //! a small per-pixel threshold and a few differing pixels are allowed, for other GPUs and Mesa
 //! versions). `UPDATE_SNAPSHOTS=1 cargo test --test render` rewrites the references; on a mismatch
 //! `NAME.new.png` and `NAME.diff.png` appear beside them. Without any graphics adapter the snapshot
@@ -10,11 +10,12 @@
 use std::path::Path;
 use std::process::Command;
 
-use cdpr::core::kinematics::ik;
+use cdpr::core::grasp::{GraspMethod, GraspRequest};
 use cdpr::core::model_file::load_robot;
-use cdpr::core::tension::{TensionMethod, TensionSolver};
-use cdpr::core::{gravity_wrench, Pose, Wrench};
+use cdpr::core::tension::TensionMethod;
+use cdpr::core::{assess, Pose, Scenario, Wrench};
 use cdpr::render::offscreen::SnapshotView;
+use cdpr::render::scene::Layers;
 use cdpr::render::{ColorMap, Offscreen, SceneStyle, SnapshotRequest, ViewPreset};
 use egui_kittest::SnapshotOptions;
 
@@ -52,6 +53,10 @@ struct Case {
     method: TensionMethod,
     color_range: Option<(f32, f32)>,
     view: ViewPreset,
+    /// Solve this grasp and draw its contact-force arrows.
+    grasp: Option<GraspRequest>,
+    /// A camera other than the preset `view`.
+    camera: Option<SnapshotView>,
 }
 
 impl Default for Case {
@@ -65,6 +70,8 @@ impl Default for Case {
             method: TensionMethod::Qp,
             color_range: None,
             view: ViewPreset::Iso,
+            grasp: None,
+            camera: None,
         }
     }
 }
@@ -86,25 +93,25 @@ fn render_on(off: &mut Offscreen, case: &Case) -> image::RgbaImage {
     let h = robot.home_position;
     let pose =
         Pose::from_rpy_deg(case.position.unwrap_or([h.x, h.y, h.z]), case.rpy).expect("pose");
-    let mut wrench = Wrench::from_array(case.wrench).expect("wrench");
-    if case.gravity {
-        wrench = wrench + gravity_wrench(&robot, &pose);
-    }
-    let cables = ik(&robot, &pose).expect("ik");
-    let solution = TensionSolver::new()
-        .solve(&robot, &cables, &wrench, case.method)
-        .expect("solve");
+    let assessment = assess(&Scenario {
+        wrench: Wrench::from_array(case.wrench).expect("wrench"),
+        gravity: case.gravity,
+        method: case.method,
+        grasp: case.grasp,
+        ..Scenario::new(robot, pose)
+    });
     eprintln!("adapter: {}", off.gpu().adapter_name());
     off.snapshot(&SnapshotRequest {
-        robot: &robot,
-        pose: &pose,
-        cables: &cables,
-        solution: &solution,
+        assessment: &assessment,
+        layers: Layers {
+            grasp_arrows: case.grasp.is_some(),
+            ..Layers::default()
+        },
         style: SceneStyle {
             color_range: case.color_range.and_then(|(lo, hi)| ColorMap::new(lo, hi)),
             ..SceneStyle::default()
         },
-        view: SnapshotView::Preset(case.view),
+        view: case.camera.unwrap_or(SnapshotView::Preset(case.view)),
         size: [640, 400],
         overlay: true,
     })
@@ -184,6 +191,30 @@ fn snapshot_color_range_by_hand() {
         ..Case::default()
     };
     check(&case, "seed8_color_range");
+}
+
+#[test]
+fn snapshot_seed8_grasp_arrows() {
+    // The gripper holds 5 kg with a squeeze of 60 N per finger: one arrow per contact, drawn in 3D
+    // over the fingers (green: the grasp holds), seen from close by.
+    let case = Case {
+        position: Some([0.0, 0.0, 2.2]),
+        camera: Some(SnapshotView::Orbit {
+            azimuth_deg: -35.0,
+            elevation_deg: 15.0,
+            distance: 4.5,
+        }),
+        grasp: Some(GraspRequest {
+            object_mass: 5.0,
+            com_offset: nalgebra::Vector3::zeros(),
+            mu: 0.5,
+            gamma: 0.01,
+            squeeze: Some(60.0),
+            method: GraspMethod::Socp,
+        }),
+        ..Case::default()
+    };
+    check(&case, "seed8_grasp_arrows");
 }
 
 #[test]

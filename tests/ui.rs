@@ -1,19 +1,24 @@
 //! Viewer tests: egui_kittest drives the real panel and checks what the solver core says back, and
 //! a snapshot of the whole window (panel and 3D view) at a fixed size.
 //!
-//! The harness hosts [`cdpr::ui::viewer_ui`] like the window does. For the snapshot the 3D view is
-//! rendered offscreen ([`Offscreen`], the same renderer the window uses) at the size the view had in
-//! the previous step, and given to the UI as an egui texture. Widgets are found by their labels
-//! (accessibility names) and set through accesskit actions, as a screen reader would.
+//! The harness hosts [`cdpr::ui::viewer_ui`] like the window does. For the snapshots the 3D view is
+//! drawn by the same host as in the window ([`ViewHost`], here with 4× MSAA like every snapshot)
+//! on the harness's own wgpu device, right after the UI pass, into the texture the view paints.
+//! Widgets are found by their labels (accessibility names) and set through accesskit actions, as a
+//! screen reader would; the 3D view is driven with pointer events on the projected gizmo.
 //! `UPDATE_SNAPSHOTS=1 cargo test --test ui` rewrites `tests/snapshots/ui_*.png`.
 
-use cdpr::render::Offscreen;
-use cdpr::ui::{viewer_ui, Verdict, ViewerState};
+use std::sync::Arc;
+
+use cdpr::render::renderer::Antialiasing;
+use cdpr::render::Gpu;
+use cdpr::ui::gizmo::{Gizmo, Handle};
+use cdpr::ui::{viewer_ui, Verdict, ViewHost, ViewerState};
 use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 
 fn tensions(s: &ViewerState) -> Vec<f64> {
-    s.solved
+    s.assessment
         .solution
         .as_ref()
         .expect("a solution")
@@ -35,7 +40,7 @@ fn harness(state: ViewerState) -> Harness<'static, ViewerState> {
 fn raising_the_payload_raises_every_tension() {
     let mut h = harness(ViewerState::seed());
     h.run();
-    assert_eq!(h.state().solved.verdict, Verdict::Feasible);
+    assert_eq!(h.state().assessment.verdict, Verdict::Feasible);
     let before = tensions(h.state());
     slider(&h, "payload (kg)").set_value_accesskit(300.0);
     h.run();
@@ -44,7 +49,7 @@ fn raising_the_payload_raises_every_tension() {
     for (i, (a, b)) in before.iter().zip(&after).enumerate() {
         assert!(b > a, "cable {}: {a} -> {b}", i + 1);
     }
-    assert!(h.state().solved.verdict.is_ok());
+    assert!(h.state().assessment.verdict.is_ok());
 }
 
 #[test]
@@ -56,16 +61,16 @@ fn a_huge_sideways_force_is_infeasible_and_marked() {
     let s = h.state();
     assert_eq!(s.inputs.wrench.force[0], 50_000.0);
     assert!(
-        matches!(s.solved.verdict, Verdict::Infeasible(_)),
+        matches!(s.assessment.verdict, Verdict::Infeasible { .. }),
         "{:?}",
-        s.solved.verdict
+        s.assessment.verdict
     );
     // The status line in the panel says so.
     h.get_by_label("NOT FEASIBLE");
     // Back to zero: feasible again.
     h.get_by_label("force x (N)").set_value_accesskit(0.0);
     h.run();
-    assert!(h.state().solved.verdict.is_ok());
+    assert!(h.state().assessment.verdict.is_ok());
     h.get_by_label("FEASIBLE");
 }
 
@@ -86,9 +91,9 @@ fn pinv_flags_cables_outside_limits_and_the_method_menu_lists_every_method() {
     let s = h.state();
     assert_eq!(s.inputs.method, cdpr::core::TensionMethod::Pinv);
     assert!(
-        matches!(s.solved.verdict, Verdict::OutsideLimits(_)),
+        matches!(s.assessment.verdict, Verdict::OutsideLimits { .. }),
         "{:?}",
-        s.solved.verdict
+        s.assessment.verdict
     );
 }
 
@@ -98,7 +103,7 @@ fn pose_slider_moves_the_platform_and_undo_redo_home_work() {
     h.run();
     let l0 = h
         .state()
-        .solved
+        .assessment
         .cables
         .as_ref()
         .expect("ik")
@@ -108,7 +113,7 @@ fn pose_slider_moves_the_platform_and_undo_redo_home_work() {
     h.run();
     let s = h.state();
     assert_eq!(s.inputs.pose.position[0], 0.5);
-    let l1 = &s.solved.cables.as_ref().expect("ik").lengths;
+    let l1 = &s.assessment.cables.as_ref().expect("ik").lengths;
     assert!(l0.iter().zip(l1).any(|(a, b)| (a - b).abs() > 1e-3));
     slider(&h, "z (m)").set_value_accesskit(1.4);
     h.run();
@@ -134,14 +139,14 @@ fn a_pose_outside_the_frame_is_marked_and_the_ui_keeps_going() {
     slider(&h, "x (m)").set_value_accesskit(3.4);
     h.run();
     let s = h.state();
-    assert!(!s.solved.verdict.is_ok(), "{:?}", s.solved.verdict);
+    assert!(!s.assessment.verdict.is_ok(), "{:?}", s.assessment.verdict);
     h.get_by_label("NOT FEASIBLE");
     // Far beyond the frame: clamped, finite, still answering.
     slider(&h, "x (m)").set_value_accesskit(1e9);
     h.run();
     let s = h.state();
     assert!(s.inputs.pose.position[0].is_finite() && s.inputs.pose.position[0] < 100.0);
-    assert!(s.solved.scene.is_some());
+    assert!(s.scene.is_some());
 }
 
 #[test]
@@ -159,7 +164,7 @@ fn a_bad_robot_path_shows_the_error_and_keeps_the_robot() {
         m.is_error && m.text.contains("/no/such/robot.toml"),
         "{m:?}"
     );
-    assert!(s.solved.verdict.is_ok());
+    assert!(s.assessment.verdict.is_ok());
     // A built-in from the menu switches robot.
     h.get_by_role_and_label(egui::accesskit::Role::ComboBox, "robot")
         .click();
@@ -170,37 +175,64 @@ fn a_bad_robot_path_shows_the_error_and_keeps_the_robot() {
     assert_eq!(tensions(h.state()).len(), 6);
 }
 
-/// Renders the 3D view offscreen at the size the UI gave it and hands it over as a texture.
-struct Snap {
+/// The viewer with the 3D view hosted on the harness's wgpu device.
+struct Hosted {
     state: ViewerState,
-    offscreen: Offscreen,
-    texture: Option<egui::TextureHandle>,
+    host: ViewHost,
+    render: egui_wgpu::RenderState,
 }
 
-fn snap_ui(ui: &mut egui::Ui, s: &mut Snap) {
-    if let (Some(rect), Some(scene)) = (s.state.view.viewport, &s.state.solved.scene) {
-        let size = [rect.width() as u32, rect.height() as u32];
-        let image = s
-            .offscreen
-            .render(scene, &s.state.camera, size, false)
-            .expect("offscreen render");
-        let color = egui::ColorImage::from_rgba_unmultiplied(
-            [size[0] as usize, size[1] as usize],
-            image.as_raw(),
-        );
-        match &mut s.texture {
-            Some(t) => t.set(color, egui::TextureOptions::LINEAR),
-            None => {
-                s.texture = Some(ui.ctx().load_texture(
-                    "view3d",
-                    color,
-                    egui::TextureOptions::LINEAR,
-                ))
-            }
-        }
-        s.state.view.texture = s.texture.as_ref().map(egui::TextureHandle::id);
-    }
+fn hosted_ui(ui: &mut egui::Ui, s: &mut Hosted) {
     viewer_ui(ui, &mut s.state);
+    let r = &s.render;
+    let mut encoder = r
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("test 3D view"),
+        });
+    let before = s.state.view.texture;
+    let drew = s.host.draw(
+        &r.device,
+        &r.queue,
+        &mut encoder,
+        &mut r.renderer.write(),
+        &mut s.state,
+        ui.ctx().pixels_per_point(),
+    );
+    if drew {
+        r.queue.submit([encoder.finish()]);
+    }
+    if s.state.view.texture != before {
+        ui.ctx().request_repaint();
+    }
+}
+
+/// A 1280×720 harness hosting `state`'s 3D view, and its render state.
+fn hosted_harness(state: ViewerState) -> Harness<'static, Hosted> {
+    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let format = wgpu::TextureFormat::Rgba8Unorm;
+    let renderer =
+        egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::PREDICTABLE);
+    let render = egui_wgpu::RenderState {
+        adapter: gpu.adapter.clone(),
+        available_adapters: vec![gpu.adapter.clone()],
+        instance: gpu.instance.clone(),
+        device: gpu.device.clone(),
+        queue: gpu.queue.clone(),
+        target_format: format,
+        renderer: Arc::new(egui::mutex::RwLock::new(renderer)),
+    };
+    let hosted = Hosted {
+        state,
+        host: ViewHost::new(&gpu.device, Antialiasing::Msaa4),
+        render: render.clone(),
+    };
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 720.0))
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            render,
+        ))
+        .build_ui_state(hosted_ui, hosted)
 }
 
 #[test]
@@ -208,17 +240,10 @@ fn snapshot_of_the_whole_window() {
     let mut state = ViewerState::seed();
     state.inputs.pose.position = [0.4, -0.3, 1.2];
     state.inputs.pose.rpy_deg = [0.0, 0.0, 15.0];
-    let snap = Snap {
-        state,
-        offscreen: Offscreen::new().expect("a graphics adapter (see README: mesa-vulkan-drivers)"),
-        texture: None,
-    };
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 720.0))
-        .wgpu()
-        .build_ui_state(snap_ui, snap);
+    let mut h = hosted_harness(state);
     h.run_steps(4);
     h.run();
+    assert!(h.state().host.texture().is_some(), "the 3D view was drawn");
     h.snapshot_options(
         "ui_window",
         &SnapshotOptions::new().threshold(2.0).max_failed_pixels(200),
@@ -275,7 +300,7 @@ fn the_workspace_job_matches_a_direct_explore() {
     let r = s.workspace.result.as_ref().expect("a result");
     // The same grid and load, straight from the core.
     let pose = s.inputs.pose.to_pose().expect("pose");
-    let grid = WorkspaceGrid::with_resolution(&s.robot, 12).expect("grid");
+    let grid = WorkspaceGrid::with_resolution(&s.assessment.robot, 12).expect("grid");
     let options = WorkspaceOptions {
         orientations: vec![pose.rotation],
         wrench: cdpr::core::workspace::WorkspaceWrench::FixedPlusWeight(cdpr::core::Wrench {
@@ -289,7 +314,7 @@ fn the_workspace_job_matches_a_direct_explore() {
         cable_diameter: 0.01,
     };
     let mut feasible = 0;
-    let summary = explore(&s.robot, &grid, &options, 1000, &|_| {}, |c| {
+    let summary = explore(&s.assessment.robot, &grid, &options, 1000, &|_| {}, |c| {
         feasible += c.iter().filter(|p| p.feasible).count();
         Ok::<(), ()>(())
     })
@@ -298,12 +323,10 @@ fn the_workspace_job_matches_a_direct_explore() {
     assert_eq!(r.summary.feasible, summary.feasible);
     assert_eq!(r.points.len(), feasible);
     assert_eq!(r.grid, grid);
-    // The points are in the scene, coloured, after the robot's own spheres.
-    let scene = s.solved.scene.as_ref().expect("scene");
-    assert_eq!(
-        scene.spheres.len(),
-        s.solved.scene_base_spheres + r.points.len()
-    );
+    // The points are the scene's point layer, coloured; the robot's own spheres stay.
+    let scene = s.scene.as_ref().expect("scene");
+    assert_eq!(scene.points.len(), r.points.len());
+    assert_eq!(scene.spheres.len(), 12, "4 pulleys and 8 attachment points");
     h.get_by_label(&format!(
         "feasible {} of 1728 points (12×12×12), {:.3} m³",
         summary.feasible, summary.volume
@@ -311,12 +334,13 @@ fn the_workspace_job_matches_a_direct_explore() {
     // Changing the load marks it stale; hiding removes the points.
     h.get_by_label("force x (N)").set_value_accesskit(0.0);
     h.run();
-    assert!(cdpr::ui::workspace::WorkspaceView::is_stale(h.state()));
+    assert!(h.state().workspace_is_stale());
     h.get_by_label("show workspace").click();
     h.run();
     let s = h.state();
-    let scene = s.solved.scene.as_ref().expect("scene");
-    assert_eq!(scene.spheres.len(), s.solved.scene_base_spheres);
+    let scene = s.scene.as_ref().expect("scene");
+    assert!(scene.points.is_empty());
+    assert_eq!(scene.spheres.len(), 12);
 }
 
 #[test]
@@ -347,7 +371,7 @@ fn the_slice_keeps_only_points_in_its_layer() {
     let mut state = ViewerState::seed();
     state.workspace.resolution = 10;
     state.workspace.show = true;
-    cdpr::ui::workspace::WorkspaceView::start(&mut state);
+    state.start_workspace();
     let mut h = tall_harness(state);
     run_until(&mut h, 60.0, workspace_done);
     h.run();
@@ -373,8 +397,8 @@ fn the_slice_keeps_only_points_in_its_layer() {
         .filter(|p| (p.position[2] - 1.0).abs() <= 0.5 * dz + 1e-9)
         .count();
     assert_eq!(kept.len(), layer);
-    let scene = s.solved.scene.as_ref().expect("scene");
-    let drawn = &scene.spheres[s.solved.scene_base_spheres..];
+    let scene = s.scene.as_ref().expect("scene");
+    let drawn = &scene.points;
     assert_eq!(drawn.len(), layer);
     assert!(drawn
         .iter()
@@ -407,14 +431,14 @@ fn the_sweep_plot_shows_the_core_sweep_and_only_when_open() {
     let s = h.state();
     assert_eq!(s.sweep.axis, 1);
     let pose = s.inputs.pose.to_pose().expect("pose");
-    let (lo, hi) = s.robot.frame_bounds();
+    let (lo, hi) = s.assessment.robot.frame_bounds();
     let expected = sweep(
-        &s.robot,
+        &s.assessment.robot,
         &pose,
         1,
         lo.y,
         hi.y,
-        cdpr::ui::workspace::SWEEP_SAMPLES,
+        cdpr::ui::sweep::SWEEP_SAMPLES,
         WorkspaceWrench::FixedPlusWeight(cdpr::core::Wrench::zero()),
     )
     .expect("sweep");
@@ -432,6 +456,21 @@ fn the_sweep_plot_shows_the_core_sweep_and_only_when_open() {
     h.run();
     assert!(h.state().sweep.sweeps > n);
     assert_eq!(h.state().sweep.samples.len(), expected.len());
+    // The sweep is a layer of the scene: its line and a mark per feasibility change.
+    let s = h.state();
+    let arrows = &s.scene.as_ref().expect("scene").arrows;
+    let rods = arrows.iter().filter(|a| !a.on_top).count();
+    assert_eq!(rods, 1 + s.sweep.changes.len());
+    // Closed again: no more sweeps, and the layer is gone.
+    h.get_by_label("Tensions along a line").click();
+    h.run();
+    let n = h.state().sweep.sweeps;
+    slider(&h, "x (m)").set_value_accesskit(0.2);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.sweep.sweeps, n);
+    let arrows = &s.scene.as_ref().expect("scene").arrows;
+    assert_eq!(arrows.iter().filter(|a| !a.on_top).count(), 0);
 }
 
 #[test]
@@ -440,16 +479,8 @@ fn snapshot_with_the_workspace_and_the_sweep_plot() {
     state.inputs.pose.position = [0.4, -0.3, 1.2];
     state.workspace.resolution = 16;
     state.workspace.show = true;
-    cdpr::ui::workspace::WorkspaceView::start(&mut state);
-    let snap = Snap {
-        state,
-        offscreen: Offscreen::new().expect("a graphics adapter (see README: mesa-vulkan-drivers)"),
-        texture: None,
-    };
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 720.0))
-        .wgpu()
-        .build_ui_state(snap_ui, snap);
+    state.start_workspace();
+    let mut h = hosted_harness(state);
     let start = std::time::Instant::now();
     while h.state().state.workspace.is_running() {
         assert!(start.elapsed().as_secs() < 60, "workspace did not finish");
@@ -474,11 +505,7 @@ fn snapshot_with_the_workspace_and_the_sweep_plot() {
     h.run_steps(4);
     h.run();
     let s = &h.state().state;
-    assert!(s
-        .solved
-        .scene
-        .as_ref()
-        .is_some_and(|sc| sc.spheres.len() > s.solved.scene_base_spheres));
+    assert!(s.scene.as_ref().is_some_and(|sc| !sc.points.is_empty()));
     h.snapshot_options(
         "ui_workspace",
         &SnapshotOptions::new().threshold(2.0).max_failed_pixels(200),
@@ -487,18 +514,18 @@ fn snapshot_with_the_workspace_and_the_sweep_plot() {
 
 #[test]
 fn the_drawn_points_are_capped_and_hidden_with_the_toggle() {
-    use cdpr::ui::workspace::{sync_scene, WorkspaceView, MAX_DRAWN_POINTS};
+    use cdpr::ui::workspace::MAX_DRAWN_POINTS;
     let mut s = ViewerState::seed();
     s.workspace.resolution = 24;
     s.workspace.show = true;
-    WorkspaceView::start(&mut s);
+    s.start_workspace();
     let start = std::time::Instant::now();
     while s.workspace.is_running() {
         assert!(start.elapsed().as_secs() < 60, "workspace did not finish");
-        s.workspace.poll();
+        s.update();
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    sync_scene(&mut s);
+    s.update();
     let feasible = s.workspace.result.as_ref().expect("result").points.len();
     assert!(feasible > MAX_DRAWN_POINTS, "{feasible}");
     let (drawn, kept) = s.workspace.drawn_counts();
@@ -507,20 +534,161 @@ fn the_drawn_points_are_capped_and_hidden_with_the_toggle() {
         drawn <= MAX_DRAWN_POINTS && drawn * 2 > MAX_DRAWN_POINTS,
         "{drawn}"
     );
-    let scene = s.solved.scene.as_ref().expect("scene");
-    let points = &scene.spheres[s.solved.scene_base_spheres..];
-    assert_eq!(points.len(), drawn);
-    assert!(points
+    let scene = s.scene.as_ref().expect("scene");
+    assert_eq!(scene.points.len(), drawn);
+    assert!(scene
+        .points
         .iter()
         .all(|p| p.center.is_finite() && p.radius.is_finite() && p.radius > 0.0));
-    // A new pose rebuilds the scene; the points come back after the robot's spheres.
+    // A new pose builds a new scene, with the points again.
+    let generation = s.scene_generation;
     s.inputs.pose.position[0] = 0.2;
-    s.solve();
-    sync_scene(&mut s);
-    let scene = s.solved.scene.as_ref().expect("scene");
-    assert_eq!(scene.spheres.len(), s.solved.scene_base_spheres + drawn);
+    s.update();
+    assert!(s.scene_generation > generation);
+    let scene = s.scene.as_ref().expect("scene");
+    assert_eq!(scene.points.len(), drawn);
+    // Nothing changed: no new scene.
+    let generation = s.scene_generation;
+    assert!(!s.update());
+    assert_eq!(s.scene_generation, generation);
     s.workspace.show = false;
-    sync_scene(&mut s);
-    let scene = s.solved.scene.as_ref().expect("scene");
-    assert_eq!(scene.spheres.len(), s.solved.scene_base_spheres);
+    s.update();
+    assert!(s.scene.as_ref().expect("scene").points.is_empty());
+}
+
+/// The 3D view's size in points and where a world point lands on the screen (points).
+fn on_screen(s: &ViewerState, p: glam::Vec3) -> egui::Pos2 {
+    let rect = s.view.viewport.expect("the 3D view was laid out");
+    let size = glam::Vec2::new(rect.width(), rect.height());
+    let (q, _) = s.camera.world_to_screen(p, size).expect("in view");
+    rect.min + egui::vec2(q.x, q.y)
+}
+
+fn gizmo(s: &ViewerState) -> (Gizmo, glam::Vec2) {
+    let rect = s.view.viewport.expect("the 3D view was laid out");
+    let size = glam::Vec2::new(rect.width(), rect.height());
+    let g = s.inputs.pose.to_gizmo().expect("a pose");
+    (Gizmo::new(g.position, g.rotation, &s.camera, size), size)
+}
+
+fn platform_on_screen(s: &ViewerState) -> egui::Pos2 {
+    let p = s.inputs.pose.position;
+    on_screen(s, glam::Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32))
+}
+
+/// A left-button drag from `from` by `by` points, in `steps` moves, a frame each.
+fn drag<S>(h: &mut Harness<'static, S>, from: egui::Pos2, by: egui::Vec2, steps: usize) {
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.event(egui::Event::PointerMoved(from));
+    h.step();
+    h.event(button(from, true));
+    h.step();
+    for k in 1..=steps {
+        let p = from + by * (k as f32 / steps as f32);
+        h.event(egui::Event::PointerMoved(p));
+        h.step();
+    }
+    h.event(button(from + by, false));
+    h.step();
+    h.run();
+}
+
+#[test]
+fn dragging_the_z_arrow_raises_the_platform_and_leaves_the_camera() {
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    let s = h.state();
+    let (g, size) = gizmo(s);
+    let grab = on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z);
+    let rect = s.view.viewport.expect("laid out");
+    let cursor = glam::Vec2::new(grab.x - rect.min.x, grab.y - rect.min.y);
+    assert_eq!(
+        g.pick(&s.camera, size, cursor),
+        Some(Handle::Axis(2)),
+        "the z arrow is at {grab:?}"
+    );
+    let (camera, before, centre) = (s.camera, s.inputs.pose, platform_on_screen(s));
+    // Up the screen by 60 points: the z arrow points up, so the platform rises.
+    drag(&mut h, grab, egui::vec2(0.0, -60.0), 12);
+    let s = h.state();
+    assert_eq!(s.camera, camera, "an arrow drag must not move the camera");
+    let after = s.inputs.pose;
+    assert_eq!(after.position[0], before.position[0]);
+    assert_eq!(after.position[1], before.position[1]);
+    assert_eq!(after.rpy_deg, before.rpy_deg);
+    assert!(
+        after.position[2] > before.position[2] + 0.1,
+        "z {} -> {}",
+        before.position[2],
+        after.position[2]
+    );
+    // The grabbed point stays under the cursor: the platform's picture moved up by the drag.
+    let moved = platform_on_screen(s) - centre;
+    assert!(
+        moved.x.abs() < 2.0 && (moved.y + 60.0).abs() < 3.0,
+        "{moved:?}"
+    );
+    // The new pose was assessed (lengths of the upper pose) and is one undo step.
+    assert_eq!(s.history.undo_len(), 1);
+    let cables = s.assessment.cables.as_ref().expect("ik");
+    let expected = cdpr::core::ik(&s.robot_file, &after.to_pose().expect("pose")).expect("ik");
+    assert_eq!(cables.lengths, expected.lengths);
+}
+
+#[test]
+fn dragging_the_centre_disc_follows_the_cursor_in_the_view_plane() {
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    let s = h.state();
+    let (g, size) = gizmo(s);
+    let grab = platform_on_screen(s);
+    let rect = s.view.viewport.expect("laid out");
+    let cursor = glam::Vec2::new(grab.x - rect.min.x, grab.y - rect.min.y);
+    assert_eq!(g.pick(&s.camera, size, cursor), Some(Handle::Plane));
+    let (camera, before) = (s.camera, s.inputs.pose);
+    drag(&mut h, grab, egui::vec2(45.0, 25.0), 10);
+    let s = h.state();
+    assert_eq!(s.camera, camera, "a gizmo drag must not move the camera");
+    assert_ne!(s.inputs.pose.position, before.position);
+    assert_eq!(s.inputs.pose.rpy_deg, before.rpy_deg);
+    let moved = platform_on_screen(s) - grab;
+    assert!(
+        (moved.x - 45.0).abs() < 2.0 && (moved.y - 25.0).abs() < 2.0,
+        "{moved:?}"
+    );
+    // In the plane facing the camera: the move is perpendicular to the viewing direction.
+    let d = glam::Vec3::new(
+        (s.inputs.pose.position[0] - before.position[0]) as f32,
+        (s.inputs.pose.position[1] - before.position[1]) as f32,
+        (s.inputs.pose.position[2] - before.position[2]) as f32,
+    );
+    assert!(d.normalize().dot(s.camera.back()).abs() < 1e-3, "{d}");
+}
+
+#[test]
+fn dragging_empty_space_orbits_and_leaves_the_pose() {
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    let s = h.state();
+    let rect = s.view.viewport.expect("laid out");
+    // The top right of the view: sky, far from the robot and the gizmo.
+    let from = rect.right_top() + egui::vec2(-60.0, 40.0);
+    let (camera, before) = (s.camera, s.inputs.pose);
+    drag(&mut h, from, egui::vec2(-120.0, 30.0), 10);
+    let s = h.state();
+    assert_eq!(s.inputs.pose, before, "an orbit must not move the platform");
+    assert_eq!(s.history.undo_len(), 0);
+    assert!(
+        (s.camera.azimuth_deg - camera.azimuth_deg).abs() > 5.0,
+        "azimuth {} -> {}",
+        camera.azimuth_deg,
+        s.camera.azimuth_deg
+    );
+    assert_ne!(s.camera.elevation_deg, camera.elevation_deg);
+    assert_eq!(s.camera.distance, camera.distance);
 }

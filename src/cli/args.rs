@@ -3,7 +3,7 @@
 use clap::Args;
 
 use crate::core::model_file::{load_robot, DEFAULT_ROBOT};
-use crate::core::{Robot, TensionLimits};
+use crate::core::{Assessment, LimitsOverride, Robot, Scenario, Verdict};
 
 use super::CliError;
 
@@ -75,26 +75,6 @@ pub fn parse_limit(what: &str, text: &str, allow_inf: bool) -> Result<f64, CliEr
     Ok(v)
 }
 
-/// Applies `--tension-min/--tension-max` to every cable.
-pub fn apply_limits(
-    robot: &mut Robot,
-    min: Option<&str>,
-    max: Option<&str>,
-) -> Result<(), CliError> {
-    let min = min
-        .map(|t| parse_limit("--tension-min", t, false))
-        .transpose()?;
-    let max = max
-        .map(|t| parse_limit("--tension-max", t, true))
-        .transpose()?;
-    if let (Some(lo), Some(hi)) = (min, max) {
-        TensionLimits::new(lo, hi).map_err(|e| CliError::input(format!("tension limits: {e}")))?;
-    }
-    robot
-        .set_all_limits(min, max)
-        .map_err(|e| CliError::input(format!("tension limits: {e}")))
-}
-
 /// `--position`, `--rpy`, `--quat`: the platform pose.
 #[derive(Debug, Clone, Args)]
 pub struct PoseArg {
@@ -150,20 +130,12 @@ pub struct WrenchArg {
 }
 
 impl WrenchArg {
-    /// The total wrench at `pose`.
-    pub fn wrench(
-        &self,
-        robot: &Robot,
-        pose: &crate::core::Pose,
-    ) -> Result<crate::core::Wrench, CliError> {
-        let mut w = match &self.wrench {
+    /// The external wrench of `--wrench` (zero without it); `--gravity` is the scenario's flag.
+    pub fn external(&self) -> Result<crate::core::Wrench, CliError> {
+        Ok(match &self.wrench {
             Some(t) => crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?,
             None => crate::core::Wrench::zero(),
-        };
-        if self.gravity {
-            w = w + crate::core::gravity_wrench(robot, pose);
-        }
-        Ok(w)
+        })
     }
 }
 
@@ -188,45 +160,49 @@ pub struct StateArg {
     pub tension_max: Option<String>,
 }
 
-/// A state read from [`StateArg`] and solved: inverse kinematics and the tension distribution.
-pub struct SolvedState {
-    /// The robot, with the limit overrides applied.
-    pub robot: Robot,
-    /// The platform pose (checked to be inside the frame).
-    pub pose: crate::core::Pose,
-    /// The external wrench.
-    pub wrench: crate::core::Wrench,
-    /// The tension method.
-    pub method: crate::core::TensionMethod,
-    /// Inverse kinematics at the pose.
-    pub cables: crate::core::CableState,
-    /// The tension distribution.
-    pub solution: crate::core::TensionSolution,
-}
-
 impl StateArg {
-    /// Loads the robot, applies the limits, checks the pose and solves.
-    pub fn solve(&self) -> Result<SolvedState, CliError> {
-        let mut robot = self.robot.load()?;
-        apply_limits(
-            &mut robot,
-            self.tension_min.as_deref(),
-            self.tension_max.as_deref(),
-        )?;
+    /// Reads the flags into a [`Scenario`]: the robot, the pose (checked to be inside the frame:
+    /// on the command line a pose outside it is bad input), the load, the method, the limits.
+    pub fn scenario(&self) -> Result<Scenario, CliError> {
+        let robot = self.robot.load()?;
         let method: crate::core::TensionMethod = self.method.parse()?;
         let pose = self.pose.pose(&robot)?;
         crate::core::kinematics::check_inside_frame(&robot, &pose)?;
-        let wrench = self.wrench.wrench(&robot, &pose)?;
-        let cables = crate::core::ik(&robot, &pose)?;
-        let solution = crate::core::TensionSolver::new().solve(&robot, &cables, &wrench, method)?;
-        Ok(SolvedState {
-            robot,
-            pose,
+        let wrench = self.wrench.external()?;
+        let limits = LimitsOverride {
+            min: self
+                .tension_min
+                .as_deref()
+                .map(|t| parse_limit("--tension-min", t, false))
+                .transpose()?,
+            max: self
+                .tension_max
+                .as_deref()
+                .map(|t| parse_limit("--tension-max", t, true))
+                .transpose()?,
+        };
+        Ok(Scenario {
             wrench,
+            gravity: self.wrench.gravity,
             method,
-            cables,
-            solution,
+            limits,
+            ..Scenario::new(robot, pose)
         })
+    }
+
+    /// Reads the flags and assesses them with [`crate::core::assess`]. A stage that could not run
+    /// (bad limits, inverse kinematics) is an error; an infeasible distribution is not (the caller
+    /// prints it, then exits with its status).
+    pub fn assess(&self, twist: Option<nalgebra::Vector6<f64>>) -> Result<Assessment, CliError> {
+        let scenario = Scenario {
+            twist,
+            ..self.scenario()?
+        };
+        let a = crate::core::assess(&scenario);
+        match &a.verdict {
+            Verdict::Failed { stage, error } => Err(CliError::input(format!("{stage}: {error}"))),
+            _ => Ok(a),
+        }
     }
 }
 

@@ -1,20 +1,23 @@
 //! `cdpr snapshot`: solve at a pose and write the 3D picture of the robot to a PNG, without a window.
 //!
-//! The same flags and sequence as `cdpr solve` ([`super::args::StateArg::solve`]: robot, limit
-//! overrides, pose inside the frame, wrench, `ik`, tension distribution), then [`crate::render::Offscreen`] renders the scene on
-//! whatever adapter wgpu finds (a software one such as lavapipe or llvmpipe is fine) and the PNG is
-//! written atomically. An infeasible distribution is still pictured (that is the point) and exits 0.
+//! The same flags and the same core step as `cdpr solve` ([`super::args::StateArg::assess`]: robot,
+//! limit overrides, pose inside the frame, load and method into a [`crate::core::Scenario`], then
+//! [`crate::core::assess`]); [`crate::render::Offscreen`] builds the scene from the assessment and
+//! renders it on whatever adapter wgpu finds (a software one such as lavapipe or llvmpipe is fine)
+//! and the PNG is written atomically. An infeasible distribution is still pictured (that is the
+//! point) and exits 0.
 
 use std::path::PathBuf;
 
 use clap::Args;
 
 use crate::render::offscreen::SnapshotView;
+use crate::render::scene::Layers;
 use crate::render::{
     write_png_atomic, ColorMap, Offscreen, RenderError, SceneStyle, SnapshotRequest, ViewPreset,
 };
 
-use super::args::{parse_array, SolvedState, StateArg};
+use super::args::{parse_array, StateArg};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr snapshot`.
@@ -107,20 +110,12 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
     if a.out.as_os_str().is_empty() {
         return Err(CliError::input("--out: an empty file name"));
     }
-    let SolvedState {
-        robot,
-        pose,
-        cables,
-        solution,
-        ..
-    } = a.state.solve()?;
+    let assessment = a.state.assess(None)?;
     let mut offscreen = Offscreen::new().map_err(render_error)?;
     let image = offscreen
         .snapshot(&SnapshotRequest {
-            robot: &robot,
-            pose: &pose,
-            cables: &cables,
-            solution: &solution,
+            assessment: &assessment,
+            layers: Layers::default(),
             style: SceneStyle {
                 color_range,
                 ..SceneStyle::default()
@@ -131,12 +126,16 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         })
         .map_err(render_error)?;
     write_png_atomic(&a.out, &image).map_err(render_error)?;
+    let status = assessment
+        .solution
+        .as_ref()
+        .map_or_else(|| assessment.verdict.text(), |s| s.status.to_string());
     println!(
         "wrote {} ({}x{}, status {}) on {}",
         a.out.display(),
         size[0],
         size[1],
-        solution.status,
+        status,
         offscreen.gpu().adapter_name()
     );
     Ok(())

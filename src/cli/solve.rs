@@ -6,7 +6,9 @@ use serde_json::json;
 
 use crate::core::tension::TensionStatus;
 
-use super::args::{parse_array, SolvedState, StateArg};
+use crate::core::{Assessment, Verdict};
+
+use super::args::{parse_array, StateArg};
 use super::output::{fixed_list, fmt_num, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
@@ -30,16 +32,25 @@ pub fn run(a: &SolveArgs) -> CliResult {
         .as_deref()
         .map(|t| parse_array::<6>("--twist", t).map(|v| Vector6::from_column_slice(&v)))
         .transpose()?;
-    let SolvedState {
+    let assessment = a.state.assess(twist)?;
+    let Assessment {
         robot,
         pose,
         wrench,
         method,
-        cables,
-        solution,
-    } = a.state.solve()?;
-    let cond = cables.conditioning();
-    let speeds = twist.map(|t| cables.cable_speeds(&t));
+        cables: Some(cables),
+        conditioning: Some(cond),
+        solution: Some(solution),
+        ..
+    } = &assessment
+    else {
+        // `StateArg::assess` returns the stages that could not run as errors.
+        return Err(CliError::internal(format!(
+            "no solution: {}",
+            assessment.verdict
+        )));
+    };
+    let speeds = twist.map(|_| &assessment.speeds);
     let n = robot.n_cables();
 
     if a.json {
@@ -60,7 +71,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
             "tension_max": nums(&robot.tension_max()),
             "status": solution.status.kind(),
             "status_detail": solution.status.to_string(),
-            "cables_outside_limits": solution.cables_outside_limits(&robot, 1e-7),
+            "cables_outside_limits": solution.cables_outside_limits(robot, 1e-7),
             "residual": num(solution.residual),
             "objective": num(solution.objective),
         });
@@ -119,9 +130,12 @@ pub fn run(a: &SolveArgs) -> CliResult {
             fmt_num(cond.condition_number, 3)
         );
     }
-    match &solution.status {
-        TensionStatus::Feasible => Ok(()),
-        // The table or JSON above already shows what happened; the exit status tells scripts.
-        status => Err(CliError::input(format!("tension distribution: {status}"))),
+    // The table or JSON above already shows what happened; the exit status tells scripts.
+    match (&assessment.verdict, &solution.status) {
+        (Verdict::Feasible, _) => Ok(()),
+        (verdict, TensionStatus::Feasible) => {
+            Err(CliError::input(format!("tension distribution: {verdict}")))
+        }
+        (_, status) => Err(CliError::input(format!("tension distribution: {status}"))),
     }
 }

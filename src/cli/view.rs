@@ -1,14 +1,15 @@
 //! `cdpr view` (and `cdpr` with no subcommand): the interactive viewer window.
 //!
 //! Loads the robot (`--robot`, a built-in name or a TOML file) or a whole scene file (`--scene`),
-//! then hands the state to [`crate::app::run_viewer`]. Without a display it fails with one line
+//! then hands the state to [`crate::app::run_viewer`] with the window size (`--size`) and where to
+//! write the frame statistics on exit (`--frame-stats`). Without a display it fails with one line
 //! that points to `cdpr snapshot`, exit status 2.
 
 use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::app::{run_viewer, ViewerError};
+use crate::app::{run_viewer, ViewerError, ViewerOptions};
 use crate::core::model_file::DEFAULT_ROBOT;
 use crate::ui::{load_scene, ViewerState};
 
@@ -23,6 +24,13 @@ pub struct ViewArgs {
     /// A scene file saved by the viewer (robot, pose, load, method, limits, camera).
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
+    /// Inner size of the window WIDTHxHEIGHT, logical pixels (default 1280x800).
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
+    /// On exit (window closed, Ctrl+Q, SIGINT, SIGTERM) write frame statistics to this JSON file:
+    /// frames, p50_ms, p95_ms, max_ms, render_ms, ui_ms, solve_ms, adapter, the pose and camera.
+    #[arg(long, value_name = "FILE.json")]
+    pub frame_stats: Option<PathBuf>,
 }
 
 impl Default for ViewArgs {
@@ -30,12 +38,39 @@ impl Default for ViewArgs {
         Self {
             robot: DEFAULT_ROBOT.to_owned(),
             scene: None,
+            size: None,
+            frame_stats: None,
         }
     }
 }
 
+/// The smallest window side the viewer opens, logical pixels.
+const MIN_SIDE: u32 = 320;
+/// The largest window side, logical pixels.
+const MAX_SIDE: u32 = 16_384;
+
 /// Opens the viewer.
 pub fn run(args: &ViewArgs) -> CliResult {
+    let size = args
+        .size
+        .as_deref()
+        .map(super::snapshot::parse_size)
+        .transpose()?;
+    if let Some([w, h]) = size {
+        if w.min(h) < MIN_SIDE || w.max(h) > MAX_SIDE {
+            return Err(CliError::input(format!(
+                "--size: {w}x{h} is outside {MIN_SIDE}..{MAX_SIDE} pixels a side"
+            )));
+        }
+    }
+    if let Some(path) = &args.frame_stats {
+        if path.as_os_str().is_empty() || path.is_dir() {
+            return Err(CliError::input(format!(
+                "--frame-stats: '{}' is not a file name",
+                path.display()
+            )));
+        }
+    }
     if !crate::app::display_available() {
         return Err(CliError::input(ViewerError::NoDisplay.to_string()));
     }
@@ -44,8 +79,14 @@ pub fn run(args: &ViewArgs) -> CliResult {
         load_scene(&mut state, path).map_err(CliError::input)?;
         state.view.scene_path = path.display().to_string();
     }
-    run_viewer(state).map_err(|e| match e {
-        ViewerError::NoDisplay | ViewerError::Window(_) => CliError::input(e.to_string()),
+    let options = ViewerOptions {
+        size,
+        frame_stats: args.frame_stats.clone(),
+    };
+    run_viewer(state, options).map_err(|e| match e {
+        ViewerError::NoDisplay | ViewerError::Window(_) | ViewerError::Io(_) => {
+            CliError::input(e.to_string())
+        }
         other => CliError::internal(other.to_string()),
     })
 }

@@ -1,19 +1,17 @@
 //! The picture of `cdpr workspace --png`: the robot at its home pose with the feasible grid points
 //! drawn as small spheres coloured by capacity margin (viridis, 0 N dark to the largest margin
-//! bright), rendered offscreen by the project's renderer.
+//! bright), rendered offscreen by the project's renderer: the robot is assessed with
+//! [`crate::core::assess`] and the points go into [`Scene::build`] as a point layer.
 
 use std::path::Path;
 
-use glam::Vec3;
 use nalgebra::Vector3;
 
-use crate::core::kinematics::ik;
-use crate::core::tension::{TensionMethod, TensionSolver};
 use crate::core::workspace::WorkspaceOptions;
-use crate::core::{gravity_wrench, Pose, Robot};
+use crate::core::{assess, Pose, Robot, Scenario, TensionMethod};
 use crate::palette::margin_color;
 use crate::render::offscreen::SnapshotView;
-use crate::render::scene::SceneSphere;
+use crate::render::scene::{LayerPoint, Layers, PointLayer};
 use crate::render::{write_png_atomic, Offscreen, Scene, SceneStyle, ViewPreset};
 
 use super::snapshot::render_error;
@@ -34,25 +32,31 @@ pub fn write(
         position: robot.home_position,
         rotation: options.orientations.first().copied().unwrap_or_default(),
     };
-    let cables = ik(robot, &pose)?;
-    let solution = TensionSolver::new().solve(
-        robot,
-        &cables,
-        &gravity_wrench(robot, &pose),
-        TensionMethod::ExactQp,
-    )?;
-    let mut scene = Scene::build(robot, &pose, &cables, &solution, &SceneStyle::default())
-        .map_err(render_error)?;
+    let assessment = assess(&Scenario {
+        gravity: true,
+        method: TensionMethod::ExactQp,
+        ..Scenario::new(robot.clone(), pose)
+    });
+    if let crate::core::Verdict::Failed { stage, error } = &assessment.verdict {
+        return Err(CliError::input(format!("{stage}: {error}")));
+    }
     let (lo, hi) = robot.frame_bounds();
     let extent = (hi - lo).max();
-    let radius = (extent / 160.0) as f32;
-    for (p, margin) in points {
-        scene.spheres.push(SceneSphere {
-            center: Vec3::new(p.x as f32, p.y as f32, p.z as f32),
-            radius,
+    let marked: Vec<LayerPoint> = points
+        .iter()
+        .map(|(p, margin)| LayerPoint {
+            position: [p.x, p.y, p.z],
             color: margin_color(*margin, margin_scale),
-        });
-    }
+        })
+        .collect();
+    let layers = Layers {
+        workspace: Some(PointLayer {
+            points: &marked,
+            radius: extent / 160.0,
+        }),
+        ..Layers::default()
+    };
+    let scene = Scene::build(&assessment, &layers, &SceneStyle::default()).map_err(render_error)?;
     let mut offscreen = Offscreen::new().map_err(render_error)?;
     let camera =
         SnapshotView::Preset(ViewPreset::Iso).camera(&scene, SIZE[0] as f32 / SIZE[1] as f32);

@@ -309,8 +309,13 @@ pub fn check_inside_frame(robot: &Robot, pose: &Pose) -> Result<()> {
     if outside.is_empty() {
         return Ok(());
     }
+    Err(Error::Pose(outside_frame_text(robot, &outside)))
+}
+
+/// The words for platform points `outside` (1-based cables) that leave the frame's box.
+pub fn outside_frame_text(robot: &Robot, outside: &[usize]) -> String {
     let (lo, hi) = robot.frame_bounds();
-    Err(Error::Pose(format!(
+    format!(
         "the platform is outside the frame: the attachment point of cable{} {} leaves the box x {:.3}..{:.3}, y {:.3}..{:.3}, z {:.3}..{:.3} m; choose a position inside it",
         if outside.len() > 1 { "s" } else { "" },
         outside
@@ -319,7 +324,7 @@ pub fn check_inside_frame(robot: &Robot, pose: &Pose) -> Result<()> {
             .collect::<Vec<_>>()
             .join(", "),
         lo.x, hi.x, lo.y, hi.y, lo.z, hi.z
-    )))
+    )
 }
 
 /// Options of forward kinematics.

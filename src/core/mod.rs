@@ -4,6 +4,7 @@
 //! this module, so `cargo build --no-default-features` builds it alone. Functions are pure and take
 //! the types of this module; solvers report infeasibility as a status and keep errors for bad input.
 
+pub mod assess;
 pub mod conic;
 pub mod error;
 pub mod grasp;
@@ -16,6 +17,7 @@ pub mod tension;
 pub mod workspace;
 pub mod wrench;
 
+pub use assess::{assess, assess_with, Assessment, LimitsOverride, Scenario, Stage, Verdict};
 pub use error::{Error, Result};
 pub use kinematics::{fk, ik, CableState, FkOptions, FkSolution};
 pub use model_file::{builtin_robot, load_robot, robot_from_toml, robot_to_toml};

@@ -16,12 +16,11 @@ use image::RgbaImage;
 use super::camera::{Camera, ViewPreset};
 use super::gpu::Gpu;
 use super::overlay::{overlay_ui, paint_egui};
+use super::renderer::Antialiasing;
 use super::renderer::Renderer;
-use super::scene::{Scene, SceneStyle};
+use super::scene::{Layers, Scene, SceneStyle};
 use super::RenderError;
-use crate::core::kinematics::CableState;
-use crate::core::tension::TensionSolution;
-use crate::core::{Pose, Robot};
+use crate::core::Assessment;
 
 /// The offscreen colour format (sRGB bytes, as PNG wants them).
 pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -67,14 +66,10 @@ impl SnapshotView {
 /// Everything one snapshot needs: the core's state and how to picture it.
 #[derive(Debug, Clone, Copy)]
 pub struct SnapshotRequest<'a> {
-    /// The robot.
-    pub robot: &'a Robot,
-    /// The platform pose.
-    pub pose: &'a Pose,
-    /// Inverse kinematics at that pose.
-    pub cables: &'a CableState,
-    /// The tension distribution.
-    pub solution: &'a TensionSolution,
+    /// What the core made of the state ([`crate::core::assess`]).
+    pub assessment: &'a Assessment,
+    /// The optional layers (workspace points, grasp arrows, sweep marks).
+    pub layers: Layers<'a>,
     /// Colour range and what to hide.
     pub style: SceneStyle,
     /// The camera.
@@ -100,7 +95,7 @@ impl Offscreen {
 
     /// Sets up the renderers on `gpu`.
     pub fn with_gpu(gpu: Gpu) -> Self {
-        let renderer = Renderer::new(&gpu.device, FORMAT, 4);
+        let renderer = Renderer::new(&gpu.device, FORMAT, Antialiasing::Msaa4);
         let egui =
             egui_wgpu::Renderer::new(&gpu.device, FORMAT, egui_wgpu::RendererOptions::PREDICTABLE);
         Self {
@@ -131,13 +126,7 @@ impl Offscreen {
     /// Builds the scene of `request`, renders it and reads it back.
     pub fn snapshot(&mut self, request: &SnapshotRequest<'_>) -> Result<RgbaImage, RenderError> {
         self.check_size(request.size)?;
-        let scene = Scene::build(
-            request.robot,
-            request.pose,
-            request.cables,
-            request.solution,
-            &request.style,
-        )?;
+        let scene = Scene::build(request.assessment, &request.layers, &request.style)?;
         let camera = request
             .view
             .camera(&scene, request.size[0] as f32 / request.size[1] as f32);

@@ -14,6 +14,7 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, Vec2};
 use super::camera::Camera;
 use super::colormap::{ColorMap, Rgba8};
 use super::scene::{palette, Scene};
+use crate::core::TensionStatus;
 
 fn c32(c: Rgba8) -> Color32 {
     Color32::from_rgba_unmultiplied(c[0], c[1], c[2], c[3])
@@ -224,7 +225,7 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
         if s.is_warning() { warn } else { INK },
     )];
     // The outside-limits status is spelled out by the next line already.
-    if !s.feasible && s.kind != "outside-limits" {
+    if !s.feasible && !matches!(s.tension_status, TensionStatus::OutsideLimits { .. }) {
         lines.push((s.text.clone(), warn));
     }
     if !s.outside_limits.is_empty() {

@@ -1,15 +1,26 @@
 //! The 3D renderer: wgpu pipelines and buffers that draw a [`Scene`] seen by a [`Camera`] into any
 //! texture view — a window's surface or an offscreen texture — with one code path.
 //!
-//! A frame is one render pass: a gradient background (full-screen triangle), the opaque instanced
-//! meshes (unit cube, cylinder, cone and sphere scaled and placed per instance: frame members,
-//! platform, fingers, cables, pulleys, axes), the outline hulls of the cables
-//! (a fatter cylinder with front faces culled, so only a rim around the cable shows: thin and dark
-//! for every cable, fat and magenta around the dashed cables outside their limits),
-//! and last the alpha-blended floor grid. The pass renders into a multisampled colour and depth
-//! buffer that the renderer keeps per target size, resolving into the target view. Shaders compute
-//! in linear colour; on a non-sRGB target they encode sRGB themselves. The renderer knows nothing
-//! of egui: an overlay is drawn afterwards, in a second pass on the same target.
+//! The scene pass draws the opaque instanced meshes (unit cube, cylinder, cone and sphere scaled
+//! and placed per instance: frame members, platform, fingers, cables, pulleys, axes, workspace
+//! points, layer rods and arrows), the outline hulls of the cables (a fatter cylinder with front
+//! faces culled, so only a rim around the cable shows: thin and dark for every cable, fat and
+//! magenta around the dashed cables outside their limits), the alpha-blended floor grid, and last
+//! the arrows that must stay visible (grasp forces: no depth test). How edges are smoothed is an
+//! [`Antialiasing`] choice made once:
+//! - [`Antialiasing::Msaa4`] (offscreen snapshots, real GPUs): a gradient background (full-screen
+//!   triangle) first, then the meshes into a 4× multisampled colour and depth buffer, resolved
+//!   into the target view.
+//! - [`Antialiasing::Fxaa`] (CPU rasterisers such as lavapipe, where 4× MSAA costs ~100 ms a
+//!   frame at 1280×720): one sample per pixel into a colour texture cleared to transparent, then a
+//!   post pass (`shaders/post.wgsl`) that lays that picture over the same gradient and smooths
+//!   its edges with a small FXAA-style filter: 5 taps, and 4 more only where the contrast is high.
+//!
+//! Instances are collected into one reused vector and uploaded only when they differ from what the
+//! GPU already holds: the static frame is uploaded once, a camera move uploads nothing, and a drawn
+//! frame allocates nothing. Targets are made once per size. Shaders compute in linear colour; on a
+//! non-sRGB target they encode sRGB themselves. The renderer knows nothing of egui: an overlay is
+//! drawn afterwards, in a second pass on the same target.
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Quat, Vec3};
@@ -18,7 +29,7 @@ use wgpu::util::DeviceExt;
 use super::camera::Camera;
 use super::colormap::{linear_rgba, Rgba8};
 use super::mesh::{Mesh, Vertex};
-use super::scene::{palette, Scene};
+use super::scene::{palette, Scene, SceneArrow};
 
 /// Depth buffer format.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -127,14 +138,61 @@ impl GpuMesh {
     }
 }
 
+/// How the renderer smooths edges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Antialiasing {
+    /// 4× multisampling, resolved into the target (the snapshots' quality).
+    Msaa4,
+    /// One sample per pixel and a post-process edge filter (cheap on a CPU rasteriser).
+    Fxaa,
+}
+
+impl Antialiasing {
+    /// The choice for an adapter: [`Antialiasing::Fxaa`] on a CPU rasteriser, else 4× MSAA.
+    pub fn for_adapter(info: &wgpu::AdapterInfo) -> Self {
+        if info.device_type == wgpu::DeviceType::Cpu {
+            Antialiasing::Fxaa
+        } else {
+            Antialiasing::Msaa4
+        }
+    }
+
+    /// Samples per pixel of the scene pass.
+    pub fn sample_count(self) -> u32 {
+        match self {
+            Antialiasing::Msaa4 => 4,
+            Antialiasing::Fxaa => 1,
+        }
+    }
+
+    /// A name for the frame-time overlay and the frame statistics.
+    pub fn name(self) -> &'static str {
+        match self {
+            Antialiasing::Msaa4 => "4x MSAA",
+            Antialiasing::Fxaa => "FXAA",
+        }
+    }
+}
+
 struct Targets {
     size: [u32; 2],
-    msaa: Option<wgpu::TextureView>,
+    /// The multisampled colour buffer (MSAA) or the one-sample scene picture (FXAA).
+    color: wgpu::TextureView,
     depth: wgpu::TextureView,
+    /// FXAA: the post pass's bindings (globals, the scene picture, the sampler).
+    post: Option<wgpu::BindGroup>,
+}
+
+/// Which pipeline a range of instances uses.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Pipe {
+    Lit,
+    Outline,
+    OnTop,
 }
 
 /// Which mesh a range of instances uses.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq, Eq)]
 enum MeshKind {
     Cube = 0,
     Cylinder = 1,
@@ -142,12 +200,8 @@ enum MeshKind {
     Sphere = 3,
 }
 
-/// The instances of one frame, grouped by mesh.
-#[derive(Default)]
-struct Batches {
-    lit: [Vec<Instance>; 4],
-    outline: Vec<Instance>,
-}
+/// Draw calls of one frame: pipeline, mesh and instance range, in order.
+const MAX_DRAWS: usize = 8;
 
 /// Lighting and background of the picture.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -170,25 +224,41 @@ impl Default for Look {
 /// Pipelines, meshes and buffers to draw scenes into textures of one format.
 pub struct Renderer {
     format: wgpu::TextureFormat,
-    sample_count: u32,
+    antialiasing: Antialiasing,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     background: wgpu::RenderPipeline,
     lit: wgpu::RenderPipeline,
     outline: wgpu::RenderPipeline,
+    on_top: wgpu::RenderPipeline,
     grid: wgpu::RenderPipeline,
+    post: wgpu::RenderPipeline,
+    post_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
     meshes: [GpuMesh; 4],
     instances: wgpu::Buffer,
     instance_capacity: usize,
+    /// This frame's instances (reused: no allocation per frame).
+    scratch: Vec<Instance>,
+    /// What the instance buffer holds now.
+    uploaded: Vec<Instance>,
+    /// The globals the uniform buffer holds now.
+    uploaded_globals: Option<Globals>,
+    draws: [(Pipe, MeshKind, u32, u32); MAX_DRAWS],
+    n_draws: usize,
     targets: Option<Targets>,
     /// Background and light.
     pub look: Look,
 }
 
 impl Renderer {
-    /// A renderer for targets of `format` with `sample_count` MSAA samples (1 or 4).
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Self {
-        let sample_count = if sample_count >= 4 { 4 } else { 1 };
+    /// A renderer for targets of `format`, smoothing edges with `antialiasing`.
+    pub fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        antialiasing: Antialiasing,
+    ) -> Self {
+        let sample_count = antialiasing.sample_count();
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("cdpr globals"),
             size: std::mem::size_of::<Globals>() as u64,
@@ -227,6 +297,8 @@ impl Renderer {
             device.create_shader_module(wgpu::include_wgsl!("../../shaders/background.wgsl"));
         let grid_shader =
             device.create_shader_module(wgpu::include_wgsl!("../../shaders/grid.wgsl"));
+        let post_shader =
+            device.create_shader_module(wgpu::include_wgsl!("../../shaders/post.wgsl"));
 
         let multisample = wgpu::MultisampleState {
             count: sample_count,
@@ -262,7 +334,7 @@ impl Renderer {
                 attributes: &INSTANCE_ATTRIBUTES,
             }),
         ];
-        let mesh_pipeline = |label: &str, fs: &str, cull: wgpu::Face| {
+        let mesh_pipeline = |label: &str, fs: &str, cull: wgpu::Face, on_top: bool| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
@@ -276,7 +348,11 @@ impl Renderer {
                     cull_mode: Some(cull),
                     ..Default::default()
                 },
-                depth_stencil: depth(true, wgpu::CompareFunction::Less),
+                depth_stencil: if on_top {
+                    depth(false, wgpu::CompareFunction::Always)
+                } else {
+                    depth(true, wgpu::CompareFunction::Less)
+                },
                 multisample,
                 fragment: Some(wgpu::FragmentState {
                     module: &mesh_shader,
@@ -288,8 +364,9 @@ impl Renderer {
                 cache: None,
             })
         };
-        let lit = mesh_pipeline("cdpr lit meshes", "fs_lit", wgpu::Face::Back);
-        let outline = mesh_pipeline("cdpr outlines", "fs_flat", wgpu::Face::Front);
+        let lit = mesh_pipeline("cdpr lit meshes", "fs_lit", wgpu::Face::Back, false);
+        let outline = mesh_pipeline("cdpr outlines", "fs_flat", wgpu::Face::Front, false);
+        let on_top = mesh_pipeline("cdpr arrows on top", "fs_lit", wgpu::Face::Back, true);
         let fullscreen = |label: &str,
                           module: &wgpu::ShaderModule,
                           targets: &[Option<wgpu::ColorTargetState>],
@@ -331,6 +408,69 @@ impl Renderer {
             false,
             wgpu::CompareFunction::LessEqual,
         );
+        let post_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("cdpr post"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let post_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("cdpr post"),
+            bind_group_layouts: &[Some(&post_layout)],
+            immediate_size: 0,
+        });
+        let post = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("cdpr post"),
+            layout: Some(&post_pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &post_shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &post_shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &opaque_target,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("cdpr post"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
         let meshes = [
             GpuMesh::new(device, &Mesh::cube(), "cube"),
             GpuMesh::new(device, &Mesh::cylinder(20), "cylinder"),
@@ -341,16 +481,25 @@ impl Renderer {
         let instances = Self::instance_buffer(device, instance_capacity);
         Self {
             format,
-            sample_count,
+            antialiasing,
             globals,
             bind_group,
             background,
             lit,
             outline,
+            on_top,
             grid,
+            post,
+            post_layout,
+            sampler,
             meshes,
             instances,
             instance_capacity,
+            scratch: Vec::with_capacity(instance_capacity),
+            uploaded: Vec::with_capacity(instance_capacity),
+            uploaded_globals: None,
+            draws: [(Pipe::Lit, MeshKind::Cube, 0, 0); MAX_DRAWS],
+            n_draws: 0,
             targets: None,
             look: Look::default(),
         }
@@ -370,9 +519,14 @@ impl Renderer {
         self.format
     }
 
-    /// MSAA samples (1 or 4).
+    /// MSAA samples of the scene pass (1 or 4).
     pub fn sample_count(&self) -> u32 {
-        self.sample_count
+        self.antialiasing.sample_count()
+    }
+
+    /// How this renderer smooths edges.
+    pub fn antialiasing(&self) -> Antialiasing {
+        self.antialiasing
     }
 
     fn ensure_targets(&mut self, device: &wgpu::Device, size: [u32; 2]) {
@@ -384,23 +538,69 @@ impl Renderer {
             height: size[1],
             depth_or_array_layers: 1,
         };
-        let texture = |label: &str, format: wgpu::TextureFormat| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: extent,
-                    mip_level_count: 1,
-                    sample_count: self.sample_count,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                    view_formats: &[],
-                })
-                .create_view(&wgpu::TextureViewDescriptor::default())
+        let samples = self.sample_count();
+        let texture = |label: &str, format: wgpu::TextureFormat, usage: wgpu::TextureUsages| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: extent,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
         };
-        let msaa = (self.sample_count > 1).then(|| texture("cdpr msaa colour", self.format));
-        let depth = texture("cdpr depth", DEPTH_FORMAT);
-        self.targets = Some(Targets { size, msaa, depth });
+        let depth = texture(
+            "cdpr depth",
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        )
+        .create_view(&wgpu::TextureViewDescriptor::default());
+        let (color, post) = match self.antialiasing {
+            Antialiasing::Msaa4 => (
+                texture(
+                    "cdpr msaa colour",
+                    self.format,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT,
+                )
+                .create_view(&wgpu::TextureViewDescriptor::default()),
+                None,
+            ),
+            Antialiasing::Fxaa => {
+                let color = texture(
+                    "cdpr scene picture",
+                    self.format,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                )
+                .create_view(&wgpu::TextureViewDescriptor::default());
+                let post = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("cdpr post"),
+                    layout: &self.post_layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: self.globals.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::TextureView(&color),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: wgpu::BindingResource::Sampler(&self.sampler),
+                        },
+                    ],
+                });
+                (color, Some(post))
+            }
+        };
+        self.targets = Some(Targets {
+            size,
+            color,
+            depth,
+            post,
+        });
     }
 
     fn globals(&self, scene: &Scene, camera: &Camera, size: [u32; 2]) -> Globals {
@@ -425,14 +625,30 @@ impl Renderer {
             bg_bottom: lin(self.look.background_bottom),
             floor_min,
             floor_max,
-            params: [if self.format.is_srgb() { 0.0 } else { 1.0 }, 0.0, 0.0, 0.0],
+            params: [
+                if self.format.is_srgb() { 0.0 } else { 1.0 },
+                1.0 / size[0] as f32,
+                1.0 / size[1] as f32,
+                0.0,
+            ],
         }
     }
 
-    fn batches(scene: &Scene) -> Batches {
-        let mut b = Batches::default();
+    /// Fills `scratch` with this frame's instances, grouped into `draws`.
+    fn collect(&mut self, scene: &Scene) {
+        let out = &mut self.scratch;
+        out.clear();
+        let mut draws = [(Pipe::Lit, MeshKind::Cube, 0u32, 0u32); MAX_DRAWS];
+        let mut n = 0;
+        let mut group = |out: &Vec<Instance>, start: usize, pipe: Pipe, mesh: MeshKind| {
+            if out.len() > start && n < MAX_DRAWS {
+                draws[n] = (pipe, mesh, start as u32, out.len() as u32);
+                n += 1;
+            }
+        };
+        let start = out.len();
         for bx in &scene.boxes {
-            b.lit[MeshKind::Cube as usize].push(Instance::new(
+            out.push(Instance::new(
                 bx.center,
                 bx.rotation,
                 bx.size,
@@ -441,17 +657,9 @@ impl Renderer {
                 0.0,
             ));
         }
-        for s in &scene.spheres {
-            b.lit[MeshKind::Sphere as usize].push(Instance::new(
-                s.center,
-                Quat::IDENTITY,
-                Vec3::splat(s.radius),
-                s.color,
-                1.0,
-                0.0,
-            ));
-        }
+        group(out, start, Pipe::Lit, MeshKind::Cube);
         let r = scene.cable_radius;
+        let start = out.len();
         for c in &scene.cables {
             let len = c.start.distance(c.end);
             let dashes = if c.outside_limits {
@@ -459,24 +667,17 @@ impl Renderer {
             } else {
                 0.0
             };
-            b.lit[MeshKind::Cylinder as usize]
-                .push(Instance::segment(c.start, c.end, r, c.color, 0.55, dashes));
-            // Every cable has a dark rim so light colours read on the light background; a cable
-            // outside its limits gets a fat magenta one instead.
-            let (rim, rim_color) = if c.outside_limits {
-                (2.3 * r, palette::OUTSIDE_LIMITS)
-            } else {
-                (1.45 * r, palette::CABLE_RIM)
-            };
-            b.outline
-                .push(Instance::segment(c.start, c.end, rim, rim_color, 0.0, 0.0));
+            out.push(Instance::segment(c.start, c.end, r, c.color, 0.55, dashes));
         }
-        if scene.axes_length > 0.0 {
-            let l = scene.axes_length;
-            let ra = 1.5 * r;
-            let colors: [Rgba8; 3] = [[220, 50, 47, 255], [40, 170, 70, 255], [38, 110, 230, 255]];
-            for (axis, color) in [Vec3::X, Vec3::Y, Vec3::Z].into_iter().zip(colors) {
-                b.lit[MeshKind::Cylinder as usize].push(Instance::segment(
+        let axes: [(Vec3, Rgba8); 3] = [
+            (Vec3::X, [220, 50, 47, 255]),
+            (Vec3::Y, [40, 170, 70, 255]),
+            (Vec3::Z, [38, 110, 230, 255]),
+        ];
+        let (l, ra) = (scene.axes_length, 1.5 * r);
+        if l > 0.0 {
+            for (axis, color) in axes {
+                out.push(Instance::segment(
                     Vec3::ZERO,
                     0.78 * l * axis,
                     ra,
@@ -484,7 +685,16 @@ impl Renderer {
                     0.6,
                     0.0,
                 ));
-                b.lit[MeshKind::Cone as usize].push(Instance::segment(
+            }
+        }
+        for a in scene.arrows.iter().filter(|a| !a.on_top) {
+            out.push(arrow_shaft(a));
+        }
+        group(out, start, Pipe::Lit, MeshKind::Cylinder);
+        let start = out.len();
+        if l > 0.0 {
+            for (axis, color) in axes {
+                out.push(Instance::segment(
                     0.76 * l * axis,
                     l * axis,
                     2.6 * ra,
@@ -493,7 +703,24 @@ impl Renderer {
                     0.0,
                 ));
             }
-            b.lit[MeshKind::Sphere as usize].push(Instance::new(
+        }
+        for a in scene.arrows.iter().filter(|a| !a.on_top && a.head) {
+            out.push(arrow_head(a));
+        }
+        group(out, start, Pipe::Lit, MeshKind::Cone);
+        let start = out.len();
+        for s in scene.spheres.iter().chain(&scene.points) {
+            out.push(Instance::new(
+                s.center,
+                Quat::IDENTITY,
+                Vec3::splat(s.radius),
+                s.color,
+                1.0,
+                0.0,
+            ));
+        }
+        if l > 0.0 {
+            out.push(Instance::new(
                 Vec3::ZERO,
                 Quat::IDENTITY,
                 Vec3::splat(1.6 * ra),
@@ -502,7 +729,31 @@ impl Renderer {
                 0.0,
             ));
         }
-        b
+        group(out, start, Pipe::Lit, MeshKind::Sphere);
+        let start = out.len();
+        for c in &scene.cables {
+            // Every cable has a dark rim so light colours read on the light background; a cable
+            // outside its limits gets a fat magenta one instead.
+            let (rim, rim_color) = if c.outside_limits {
+                (2.3 * r, palette::OUTSIDE_LIMITS)
+            } else {
+                (1.45 * r, palette::CABLE_RIM)
+            };
+            out.push(Instance::segment(c.start, c.end, rim, rim_color, 0.0, 0.0));
+        }
+        group(out, start, Pipe::Outline, MeshKind::Cylinder);
+        let start = out.len();
+        for a in scene.arrows.iter().filter(|a| a.on_top) {
+            out.push(arrow_shaft(a));
+        }
+        group(out, start, Pipe::OnTop, MeshKind::Cylinder);
+        let start = out.len();
+        for a in scene.arrows.iter().filter(|a| a.on_top && a.head) {
+            out.push(arrow_head(a));
+        }
+        group(out, start, Pipe::OnTop, MeshKind::Cone);
+        self.draws = draws;
+        self.n_draws = n;
     }
 
     /// Draws `scene` from `camera` into `target` (a view of a `size` texture of this renderer's
@@ -520,76 +771,126 @@ impl Renderer {
     ) {
         let size = [size[0].max(1), size[1].max(1)];
         self.ensure_targets(device, size);
-        queue.write_buffer(
-            &self.globals,
-            0,
-            bytemuck::bytes_of(&self.globals(scene, camera, size)),
-        );
-
-        let batches = Self::batches(scene);
-        let mut all: Vec<Instance> = Vec::new();
-        let mut ranges = Vec::new();
-        for (kind, list) in batches.lit.iter().enumerate() {
-            let start = all.len() as u32;
-            all.extend_from_slice(list);
-            ranges.push((kind, start..all.len() as u32, false));
+        let globals = self.globals(scene, camera, size);
+        if self.uploaded_globals != Some(globals) {
+            queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+            self.uploaded_globals = Some(globals);
         }
-        let start = all.len() as u32;
-        all.extend_from_slice(&batches.outline);
-        ranges.push((MeshKind::Cylinder as usize, start..all.len() as u32, true));
-        if all.len() > self.instance_capacity {
-            self.instance_capacity = all.len().next_power_of_two();
+        self.collect(scene);
+        if self.scratch.len() > self.instance_capacity {
+            self.instance_capacity = self.scratch.len().next_power_of_two();
             self.instances = Self::instance_buffer(device, self.instance_capacity);
+            self.uploaded.clear();
         }
-        if !all.is_empty() {
-            queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&all));
+        if !self.scratch.is_empty() && self.scratch != self.uploaded {
+            queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&self.scratch));
+            self.uploaded.clone_from(&self.scratch);
         }
 
         let Some(targets) = &self.targets else { return };
-        let (view, resolve) = match &targets.msaa {
-            Some(msaa) => (msaa, Some(target)),
-            None => (target, None),
+        let (view, resolve, clear) = match self.antialiasing {
+            Antialiasing::Msaa4 => (&targets.color, Some(target), wgpu::Color::BLACK),
+            Antialiasing::Fxaa => (&targets.color, None, wgpu::Color::TRANSPARENT),
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("cdpr scene"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: resolve,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("cdpr scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: resolve,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(clear),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
                 }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_bind_group(0, &self.bind_group, &[]);
-        pass.set_pipeline(&self.background);
-        pass.draw(0..3, 0..1);
-        pass.set_vertex_buffer(1, self.instances.slice(..));
-        for (kind, range, outline) in ranges {
-            if range.is_empty() {
-                continue;
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            if self.antialiasing == Antialiasing::Msaa4 {
+                pass.set_pipeline(&self.background);
+                pass.draw(0..3, 0..1);
             }
-            let mesh = &self.meshes[kind];
-            pass.set_pipeline(if outline { &self.outline } else { &self.lit });
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.count, 0, range);
+            pass.set_vertex_buffer(1, self.instances.slice(..));
+            let (solid, on_top) = self.draws[..self.n_draws].split_at(
+                self.draws[..self.n_draws]
+                    .iter()
+                    .position(|d| d.0 == Pipe::OnTop)
+                    .unwrap_or(self.n_draws),
+            );
+            let draw = |pass: &mut wgpu::RenderPass<'_>, list: &[(Pipe, MeshKind, u32, u32)]| {
+                for &(pipe, kind, start, end) in list {
+                    let mesh = &self.meshes[kind as usize];
+                    pass.set_pipeline(match pipe {
+                        Pipe::Lit => &self.lit,
+                        Pipe::Outline => &self.outline,
+                        Pipe::OnTop => &self.on_top,
+                    });
+                    pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                    pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..mesh.count, 0, start..end);
+                }
+            };
+            draw(&mut pass, solid);
+            if scene.floor.is_some() {
+                pass.set_pipeline(&self.grid);
+                pass.draw(0..6, 0..1);
+            }
+            draw(&mut pass, on_top);
         }
-        if scene.floor.is_some() {
-            pass.set_pipeline(&self.grid);
-            pass.draw(0..6, 0..1);
+        if let Some(post) = &targets.post {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("cdpr post"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.post);
+            pass.set_bind_group(0, post, &[]);
+            pass.draw(0..3, 0..1);
         }
     }
+}
+
+/// Share of an arrow's length taken by its head.
+const HEAD: f32 = 0.28;
+
+fn arrow_shaft(a: &SceneArrow) -> Instance {
+    let end = if a.head {
+        a.start.lerp(a.end, 1.0 - HEAD * 0.9)
+    } else {
+        a.end
+    };
+    Instance::segment(a.start, end, a.radius, a.color, 0.6, 0.0)
+}
+
+fn arrow_head(a: &SceneArrow) -> Instance {
+    Instance::segment(
+        a.start.lerp(a.end, 1.0 - HEAD),
+        a.end,
+        2.6 * a.radius,
+        a.color,
+        0.6,
+        0.0,
+    )
 }

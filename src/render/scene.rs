@@ -1,18 +1,24 @@
-//! The scene: everything the renderer and the overlay draw, in f32, built from the core's state.
+//! The scene: everything the renderer and the overlay draw, in f32, built from an assessment.
 //!
-//! [`Scene::build`] is the one place where the solver core's f64 nalgebra types (robot, pose, cable
-//! state, tension solution) become f32 glam data: positions of the frame members, pulleys, cables,
-//! platform box and gripper fingers; each cable's tension, colour and whether it is outside its
-//! limits; the colour map; the status line. The frame is derived from the exit points alone: their
-//! bounding box with vertical pillars at its corners down to the floor, beams along its top edges,
-//! and a ring of beams at every lower exit height. Sizes of members, pulleys and cables scale with
-//! the frame, so any robot gets a sensible picture. Nothing here touches a GPU; tests check it.
+//! [`Scene::build`] is the one place where the solver core's f64 nalgebra types become f32 glam
+//! data. It reads a [`crate::core::Assessment`] (robot with its overrides, pose, cable state,
+//! tension solution, grasp) and the optional [`Layers`] given as plain data (workspace points,
+//! grasp arrows, sweep marks; later motion paths and ghost platforms), and makes: the frame
+//! members, pulleys, cables, platform box and gripper fingers; each cable's tension, colour and
+//! whether it is outside its limits; the colour map; the status line; and one list per layer. The
+//! frame is derived from the exit points alone: their bounding box with vertical pillars at its
+//! corners down to the floor, beams along its top edges, and a ring of beams at every lower exit
+//! height. Sizes of members, pulleys, cables and arrows scale with the frame, so any robot gets a
+//! sensible picture. A built scene is never edited: a change of state or layers builds a new one.
+//! Nothing here touches a GPU; tests check it.
 
 use glam::{Quat, Vec2, Vec3};
 
-use crate::core::kinematics::CableState;
-use crate::core::tension::{TensionSolution, TensionStatus, LIMIT_TOLERANCE};
-use crate::core::{Pose, Robot};
+use nalgebra::Vector3;
+
+use crate::core::grasp::contacts;
+use crate::core::tension::TensionStatus;
+use crate::core::{Assessment, Robot};
 
 use super::colormap::{ColorMap, Rgba8};
 use super::RenderError;
@@ -111,8 +117,8 @@ pub struct SceneStatus {
     pub method: String,
     /// True when the tension distribution is feasible.
     pub feasible: bool,
-    /// The status kind: `feasible`, `outside-limits`, `infeasible`, `singular`, `solver-failed`.
-    pub kind: &'static str,
+    /// The tension distribution's status.
+    pub tension_status: TensionStatus,
     /// The status in words (`feasible`, `infeasible: …`, `singular: …`).
     pub text: String,
     /// `‖J_invᵀ τ − w‖`.
@@ -130,6 +136,63 @@ impl SceneStatus {
     pub fn is_warning(&self) -> bool {
         !self.feasible || !self.outside_limits.is_empty()
     }
+}
+
+/// One point of a point layer (a workspace point): where, and its colour.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LayerPoint {
+    /// Position, world, m.
+    pub position: [f64; 3],
+    /// sRGB colour.
+    pub color: Rgba8,
+}
+
+/// Points drawn as small spheres of one radius.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointLayer<'a> {
+    /// The points.
+    pub points: &'a [LayerPoint],
+    /// Sphere radius, m.
+    pub radius: f64,
+}
+
+/// A sweep through the pose: the line swept and where feasibility changes along it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepLayer<'a> {
+    /// The swept axis: 0 = x, 1 = y, 2 = z.
+    pub axis: usize,
+    /// Where the sweep starts and ends along the axis, m.
+    pub range: (f64, f64),
+    /// Coordinates along the axis where feasibility changes, m.
+    pub changes: &'a [f64],
+}
+
+/// Optional things drawn with the robot, as data. `Layers::default()` draws the robot alone.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Layers<'a> {
+    /// Workspace points.
+    pub workspace: Option<PointLayer<'a>>,
+    /// Arrows of the grasp's contact forces (when the assessment has a grasp).
+    pub grasp_arrows: bool,
+    /// The sweep line and its feasibility changes.
+    pub sweep: Option<SweepLayer<'a>>,
+}
+
+/// An arrow (or a plain rod) in the scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneArrow {
+    /// Tail, world, m.
+    pub start: Vec3,
+    /// Tip, world, m.
+    pub end: Vec3,
+    /// Shaft radius, m.
+    pub radius: f32,
+    /// sRGB colour.
+    pub color: Rgba8,
+    /// Draw a cone at the tip.
+    pub head: bool,
+    /// Drawn over everything (not hidden by the fingers it starts in).
+    pub on_top: bool,
 }
 
 /// Colours of the parts, sRGB.
@@ -151,6 +214,14 @@ pub mod palette {
     pub const OUTSIDE_LIMITS: Rgba8 = [255, 0, 200, 255];
     /// Warning text.
     pub const WARNING: Rgba8 = [255, 96, 64, 255];
+    /// Contact forces of a grasp that holds.
+    pub const GRASP_HOLDS: Rgba8 = [60, 230, 120, 255];
+    /// Contact forces of a grasp that slips.
+    pub const GRASP_SLIPS: Rgba8 = [255, 110, 90, 255];
+    /// The sweep line.
+    pub const SWEEP_LINE: Rgba8 = [250, 250, 250, 255];
+    /// Where feasibility changes along the sweep.
+    pub const SWEEP_CHANGE: Rgba8 = [240, 180, 60, 255];
 }
 
 /// Everything drawn: geometry, colours, labels, status.
@@ -160,6 +231,10 @@ pub struct Scene {
     pub boxes: Vec<SceneBox>,
     /// Pulleys and attachment points.
     pub spheres: Vec<SceneSphere>,
+    /// The workspace layer's points.
+    pub points: Vec<SceneSphere>,
+    /// Arrows and rods of the layers (grasp forces, the sweep line).
+    pub arrows: Vec<SceneArrow>,
     /// The cables 1..N.
     pub cables: Vec<SceneCable>,
     /// Cable radius, m.
@@ -185,15 +260,22 @@ fn quat(q: &nalgebra::UnitQuaternion<f64>) -> Quat {
 }
 
 impl Scene {
-    /// Builds the scene for `robot` at `pose` with the cable state `cables` (from `ik`) and the
-    /// tension `solution`. Fails only on non-finite geometry or a cable count that does not match.
+    /// Builds the scene of `assessment` with `layers`. Fails when the assessment has no cable
+    /// state or tension solution (a stage could not run), on a cable count that does not match,
+    /// and on non-finite geometry.
     pub fn build(
-        robot: &Robot,
-        pose: &Pose,
-        cables: &CableState,
-        solution: &TensionSolution,
+        assessment: &Assessment,
+        layers: &Layers<'_>,
         style: &SceneStyle,
     ) -> Result<Self, RenderError> {
+        let robot = &assessment.robot;
+        let pose = &assessment.pose;
+        let (Some(cables), Some(solution)) = (&assessment.cables, &assessment.solution) else {
+            return Err(RenderError::Scene(format!(
+                "nothing to draw: {}",
+                assessment.verdict
+            )));
+        };
         let n = robot.n_cables();
         if cables.n_cables() != n || solution.tensions.len() != n {
             return Err(RenderError::Scene(format!(
@@ -253,17 +335,7 @@ impl Scene {
             });
         }
 
-        let mut outside = solution.cables_outside_limits(robot, LIMIT_TOLERANCE);
-        if let TensionStatus::OutsideLimits { cables } = &solution.status {
-            outside.extend(cables.iter().copied());
-        }
-        for (i, t) in solution.tensions.iter().enumerate() {
-            if !t.is_finite() {
-                outside.push(i + 1);
-            }
-        }
-        outside.sort_unstable();
-        outside.dedup();
+        let outside = assessment.cables_outside_limits();
 
         let limits: Vec<(f64, f64)> = robot
             .cables
@@ -314,7 +386,7 @@ impl Scene {
             robot: robot.name.clone(),
             method: solution.method.name().to_owned(),
             feasible: solution.status.is_feasible(),
-            kind: solution.status.kind(),
+            tension_status: solution.status.clone(),
             text: solution.status.to_string(),
             residual: solution.residual as f32,
             outside_limits: outside,
@@ -322,9 +394,22 @@ impl Scene {
             // `+ 0.0` turns −0 into 0, so the status line never shows "-0.0".
             rpy_deg: Vec3::new(r as f32 + 0.0, pch as f32 + 0.0, y as f32 + 0.0),
         };
+        let points = layers
+            .workspace
+            .map(|w| point_spheres(&w))
+            .unwrap_or_default();
+        let mut arrows = Vec::new();
+        if layers.grasp_arrows {
+            grasp_arrows(assessment, diag, &mut arrows);
+        }
+        if let Some(sweep) = &layers.sweep {
+            sweep_marks(assessment, sweep, cable_radius, &mut arrows);
+        }
         let scene = Scene {
             boxes,
             spheres,
+            points,
+            arrows,
             cables: cables_vis,
             cable_radius,
             axes_length: if style.hide_axes { 0.0 } else { 0.065 * extent },
@@ -345,9 +430,14 @@ impl Scene {
                 return bad("a box of the scene");
             }
         }
-        for s in &self.spheres {
+        for s in self.spheres.iter().chain(&self.points) {
             if !(s.center.is_finite() && s.radius.is_finite()) {
-                return bad("a pulley or attachment point");
+                return bad("a pulley, attachment or workspace point");
+            }
+        }
+        for a in &self.arrows {
+            if !(a.start.is_finite() && a.end.is_finite() && a.radius.is_finite()) {
+                return bad("an arrow of the scene");
             }
         }
         for c in &self.cables {
@@ -359,6 +449,107 @@ impl Scene {
             return bad("the scene's bounds");
         }
         Ok(())
+    }
+}
+
+/// The spheres of a point layer (non-finite points are left out).
+fn point_spheres(layer: &PointLayer<'_>) -> Vec<SceneSphere> {
+    let radius = layer.radius as f32;
+    layer
+        .points
+        .iter()
+        .filter_map(|p| {
+            let center = Vec3::new(
+                p.position[0] as f32,
+                p.position[1] as f32,
+                p.position[2] as f32,
+            );
+            (center.is_finite() && radius.is_finite()).then_some(SceneSphere {
+                center,
+                radius,
+                color: p.color,
+            })
+        })
+        .collect()
+}
+
+/// One arrow per contact of the grasp, pointing along its force (finger on object) and ending at
+/// the contact point; the largest force is drawn 0.8 finger lengths long (at least 2 grip widths),
+/// the others in proportion. Green when the grasp holds, red when it slips. Drawn over the fingers.
+fn grasp_arrows(a: &Assessment, diag: f32, out: &mut Vec<SceneArrow>) {
+    let (Some(Ok(sol)), Some(gripper)) = (&a.grasp, a.robot.gripper) else {
+        return;
+    };
+    let force = |f: &[f64; 4]| Vector3::new(f[0], f[1], f[2]);
+    let fmax = sol
+        .contact_forces
+        .iter()
+        .map(|f| force(f).norm())
+        .fold(0.0, f64::max);
+    if !(fmax.is_finite() && fmax > 1e-9) {
+        return;
+    }
+    let color = if sol.holds {
+        palette::GRASP_HOLDS
+    } else {
+        palette::GRASP_SLIPS
+    };
+    let longest = (0.8 * gripper.finger_size.x).max(2.0 * gripper.grip_width);
+    for (c, f) in contacts(&gripper).iter().zip(&sol.contact_forces) {
+        let norm = force(f).norm();
+        if norm < 1e-6 * fmax {
+            continue;
+        }
+        let tip = a
+            .pose
+            .world_from_platform(&(gripper.tool_offset + c.position));
+        let dir = a.pose.rotation * (c.rotation * force(f)) / norm;
+        let tail = tip - dir * (longest * norm / fmax);
+        out.push(SceneArrow {
+            start: v3(&tail),
+            end: v3(&tip),
+            radius: (0.0025 * diag).min(0.06 * longest as f32),
+            color,
+            head: true,
+            on_top: true,
+        });
+    }
+}
+
+/// The sweep line through the pose along its axis, and a short thick disc at every coordinate
+/// where feasibility changes.
+fn sweep_marks(
+    a: &Assessment,
+    sweep: &SweepLayer<'_>,
+    cable_radius: f32,
+    out: &mut Vec<SceneArrow>,
+) {
+    let axis = sweep.axis.min(2);
+    let at = |c: f64| {
+        let mut p = a.pose.position;
+        p[axis] = c;
+        v3(&p)
+    };
+    out.push(SceneArrow {
+        start: at(sweep.range.0),
+        end: at(sweep.range.1),
+        radius: 0.6 * cable_radius,
+        color: palette::SWEEP_LINE,
+        head: false,
+        on_top: false,
+    });
+    let mut unit = Vec3::ZERO;
+    unit[axis] = 1.0;
+    for c in sweep.changes {
+        let p = at(*c);
+        out.push(SceneArrow {
+            start: p - 1.5 * cable_radius * unit,
+            end: p + 1.5 * cable_radius * unit,
+            radius: 4.0 * cable_radius,
+            color: palette::SWEEP_CHANGE,
+            head: false,
+            on_top: false,
+        });
     }
 }
 
@@ -419,10 +610,10 @@ fn frame_members(robot: &Robot, lo: Vec3, hi: Vec3, member: f32, out: &mut Vec<S
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::kinematics::ik;
+    use crate::core::grasp::{GraspMethod, GraspRequest};
     use crate::core::model_file::load_robot;
-    use crate::core::tension::{TensionMethod, TensionSolver};
-    use crate::core::{gravity_wrench, Wrench};
+    use crate::core::tension::TensionMethod;
+    use crate::core::{assess, Pose, Scenario, Wrench};
     use crate::render::Camera;
 
     fn scene(
@@ -432,14 +623,25 @@ mod tests {
         extra: [f64; 6],
         method: TensionMethod,
     ) -> Scene {
+        let a = assessment(robot, pos, rpy, extra, method);
+        Scene::build(&a, &Layers::default(), &SceneStyle::default()).expect("scene")
+    }
+
+    fn assessment(
+        robot: &str,
+        pos: [f64; 3],
+        rpy: [f64; 3],
+        extra: [f64; 6],
+        method: TensionMethod,
+    ) -> Assessment {
         let robot = load_robot(robot).expect("robot");
         let pose = Pose::from_rpy_deg(pos, rpy).expect("pose");
-        let w = Wrench::from_array(extra).expect("wrench") + gravity_wrench(&robot, &pose);
-        let cables = ik(&robot, &pose).expect("ik");
-        let sol = TensionSolver::new()
-            .solve(&robot, &cables, &w, method)
-            .expect("solve");
-        Scene::build(&robot, &pose, &cables, &sol, &SceneStyle::default()).expect("scene")
+        assess(&Scenario {
+            wrench: Wrench::from_array(extra).expect("wrench"),
+            gravity: true,
+            method,
+            ..Scenario::new(robot, pose)
+        })
     }
 
     #[test]
@@ -547,18 +749,98 @@ mod tests {
 
     #[test]
     fn colour_range_can_be_set_by_hand() {
-        let robot = load_robot("seed8").expect("robot");
-        let pose = Pose::from_rpy_deg([0.0, 0.0, 1.0], [0.0; 3]).expect("pose");
-        let cables = ik(&robot, &pose).expect("ik");
-        let w = gravity_wrench(&robot, &pose);
-        let sol = TensionSolver::new()
-            .solve(&robot, &cables, &w, TensionMethod::Qp)
-            .expect("solve");
+        let a = assessment(
+            "seed8",
+            [0.0, 0.0, 1.0],
+            [0.0; 3],
+            [0.0; 6],
+            TensionMethod::Qp,
+        );
         let style = SceneStyle {
             color_range: ColorMap::new(100.0, 200.0),
             ..SceneStyle::default()
         };
-        let s = Scene::build(&robot, &pose, &cables, &sol, &style).expect("scene");
+        let s = Scene::build(&a, &Layers::default(), &style).expect("scene");
         assert_eq!((s.color_map.min, s.color_map.max), (100.0, 200.0));
+    }
+
+    #[test]
+    fn layers_add_their_geometry_and_nothing_else() {
+        let mut a = assessment(
+            "seed8",
+            [0.0, 0.0, 1.0],
+            [0.0; 3],
+            [0.0; 6],
+            TensionMethod::ExactQp,
+        );
+        let bare = Scene::build(&a, &Layers::default(), &SceneStyle::default()).expect("scene");
+        assert!(bare.points.is_empty() && bare.arrows.is_empty());
+        // Grasp arrows: none without a grasp; one per contact (8) with one, ending on the contacts.
+        let asked = Layers {
+            grasp_arrows: true,
+            ..Layers::default()
+        };
+        let s = Scene::build(&a, &asked, &SceneStyle::default()).expect("scene");
+        assert!(s.arrows.is_empty());
+        let request = GraspRequest {
+            object_mass: 1.0,
+            com_offset: Vector3::zeros(),
+            mu: 1.0,
+            gamma: 1.0,
+            squeeze: Some(6.0),
+            method: GraspMethod::Socp,
+        };
+        a.grasp = Some(crate::core::grasp::solve_grasp(&a.robot, &a.pose, &request));
+        let s = Scene::build(&a, &asked, &SceneStyle::default()).expect("scene");
+        assert_eq!(s.arrows.len(), 8);
+        let gripper = a.robot.gripper.expect("seed8 has a gripper");
+        for (arrow, c) in s.arrows.iter().zip(contacts(&gripper)) {
+            let tip = a
+                .pose
+                .world_from_platform(&(gripper.tool_offset + c.position));
+            assert!((arrow.end - v3(&tip)).length() < 1e-5);
+            assert!(arrow.on_top && arrow.head && arrow.color == palette::GRASP_HOLDS);
+            assert!(arrow.start.distance(arrow.end) > 0.01);
+        }
+        // The robot itself is the same with or without layers.
+        assert_eq!(
+            (s.boxes.clone(), s.cables.clone()),
+            (bare.boxes.clone(), bare.cables.clone())
+        );
+        // Points and the sweep.
+        let points = [
+            LayerPoint {
+                position: [0.0, 0.0, 2.0],
+                color: [1, 2, 3, 255],
+            },
+            LayerPoint {
+                position: [1.0, f64::NAN, 2.0],
+                color: [1, 2, 3, 255],
+            },
+        ];
+        let changes = [0.5, 3.0];
+        let s = Scene::build(
+            &a,
+            &Layers {
+                workspace: Some(PointLayer {
+                    points: &points,
+                    radius: 0.05,
+                }),
+                grasp_arrows: false,
+                sweep: Some(SweepLayer {
+                    axis: 2,
+                    range: (0.0, 3.5),
+                    changes: &changes,
+                }),
+            },
+            &SceneStyle::default(),
+        )
+        .expect("scene");
+        assert_eq!(s.points.len(), 1, "the NaN point is left out");
+        assert_eq!(s.points[0].center, Vec3::new(0.0, 0.0, 2.0));
+        assert_eq!(s.arrows.len(), 3, "the line and two marks");
+        assert_eq!(s.arrows[0].start, Vec3::new(0.0, 0.0, 0.0));
+        assert_eq!(s.arrows[0].end, Vec3::new(0.0, 0.0, 3.5));
+        assert!((s.arrows[2].start.z + s.arrows[2].end.z) / 2.0 - 3.0 < 1e-6);
     }
 }

@@ -1,24 +1,35 @@
-//! The interactive viewer's user interface (egui): state, panels, gizmo, undo, scene files.
+//! The interactive viewer's user interface (egui): inputs, state, panels, gizmo, undo, scene files.
 //!
 //! [`viewer_ui`] draws one frame into any `egui::Ui`: keyboard shortcuts, the side panel
-//! ([`panels`]), the 3D view ([`view3d`]) and the help window, then records the pose in the undo
-//! [`history`]. It edits only [`ViewerState`]; the state calls the solver core once per change
-//! ([`ViewerState::solve`]) and holds the render [`crate::render::Scene`]. The window
-//! ([`crate::app`]) and the kittest tests are two hosts of this same function: each renders the
-//! scene into the texture the 3D view shows. The drag math is pure and tested ([`gizmo`]). The
-//! workspace toggle and the tensions-along-a-line plot keep their state in [`workspace`]; its
-//! points are put into the scene at the end of each frame ([`workspace::sync_scene`]).
+//! ([`panels`], [`workspace_panel`], [`sweep_panel`]), the 3D view ([`view3d`]) and the help
+//! window, then records the pose in the undo [`history`]. Input handlers edit only the
+//! [`Inputs`]; [`ViewerState::update`] runs after them (before the panels read the results, after
+//! the 3D view's drag, and once more at the end) and is the one place that calls the core
+//! ([`crate::core::assess_with`]), sweeps, and builds the [`crate::render::Scene`] with its layers.
+//! The window ([`crate::app`]), the kittest tests and the benches host the 3D view the same way,
+//! through [`host::ViewHost`]. The drag math is pure and tested ([`gizmo`]); frame timing is in
+//! [`stats`]. Module dependencies point one way: `inputs` ← `workspace`, `sweep` ← `state` ←
+//! panels and view.
 
 pub mod gizmo;
 pub mod history;
+pub mod host;
+pub mod inputs;
 pub mod panels;
 pub mod scene_file;
 pub mod state;
+pub mod stats;
+pub mod sweep;
+pub mod sweep_panel;
 pub mod view3d;
 pub mod workspace;
+pub mod workspace_panel;
 
+pub use crate::core::Verdict;
+pub use host::ViewHost;
+pub use inputs::{Inputs, PoseInput};
 pub use scene_file::{load_scene, save_scene, SceneFile};
-pub use state::{Inputs, PoseInput, Verdict, ViewerState};
+pub use state::ViewerState;
 
 use egui::{Key, Modifiers, Ui};
 
@@ -30,14 +41,18 @@ pub const PANEL_WIDTH: f32 = 370.0;
 /// One frame of the viewer in `ui`.
 pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
     shortcuts(ui.ctx(), s);
-    s.solve();
+    let mut changed = s.update();
     egui::Panel::left("cdpr_panel")
         .resizable(true)
         .default_size(PANEL_WIDTH)
         .show(ui, |ui| panels::side_panel_ui(ui, s));
     egui::CentralPanel::no_frame().show(ui, |ui| view3d::view3d_ui(ui, s));
     panels::help_window(ui.ctx(), &mut s.view.show_help);
-    workspace::sync_scene(s);
+    // The panels' edits of this frame: assessed now, so the host draws this frame's state.
+    changed |= s.update();
+    if changed {
+        ui.ctx().request_repaint();
+    }
     if s.workspace.is_running() {
         ui.ctx()
             .request_repaint_after(std::time::Duration::from_millis(50));

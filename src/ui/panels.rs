@@ -5,23 +5,26 @@
 //! (save / load), pose (sliders for x, y, z, roll, pitch, yaw; home, undo, redo), load (payload,
 //! gravity, force, moment), tensions (method, limits), results (table of length, speed, tension
 //! and margin per cable, condition number, a bar chart against the limits), grasp (mass, μ, γ,
-//! squeeze; contact forces, least squeeze, holds or slips), workspace (the background computation
-//! of the wrench-feasible workspace: resolution, progress and cancel, slice, legend) and tensions
-//! along a line (every cable's tension swept along x, y or z through the pose, with the limits
-//! and where feasibility is lost). Widgets carry their labels as
-//! accessibility names, which is how the kittest tests find them.
+//! squeeze; contact forces, least squeeze, holds or slips), and the two sections in their own
+//! files: workspace ([`super::workspace_panel`]) and tensions along a line
+//! ([`super::sweep_panel`]). Panels read what the state holds (the assessment) and edit only the
+//! inputs; none of them solves or sweeps. Widgets carry their labels as accessibility names, which
+//! is how the kittest tests find them.
 
 use egui::{Color32, RichText, Ui};
-use egui_plot::{Bar, BarChart, HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
+use egui_plot::{Bar, BarChart, HLine, Plot};
 
 use crate::core::grasp::GraspMethod;
 use crate::core::model_file::BUILTIN_ROBOTS;
 use crate::core::tension::TensionMethod;
+use crate::core::Verdict;
 use crate::render::ColorMap;
 
+use super::inputs::PoseInput;
 use super::scene_file::{load_scene, save_scene};
-use super::state::{Verdict, ViewerState};
-use super::workspace::{JobStatus, SweepView, WorkspaceView, RESOLUTION_RANGE};
+use super::state::ViewerState;
+use super::sweep_panel::sweep_ui;
+use super::workspace_panel::workspace_ui;
 
 /// Green of a good status.
 pub const OK: Color32 = Color32::from_rgb(96, 200, 120);
@@ -34,7 +37,7 @@ pub const WARN: Color32 = Color32::from_rgb(240, 180, 60);
 pub fn verdict_color(v: &Verdict) -> Color32 {
     match v {
         Verdict::Feasible => OK,
-        Verdict::OutsideLimits(_) | Verdict::OutsideFrame(_) => WARN,
+        Verdict::OutsideLimits { .. } | Verdict::OutsideFrame { .. } => WARN,
         _ => BAD,
     }
 }
@@ -65,9 +68,12 @@ pub fn side_panel_ui(ui: &mut Ui, s: &mut ViewerState) {
             egui::CollapsingHeader::new("Workspace")
                 .default_open(false)
                 .show(ui, |ui| workspace_ui(ui, s));
-            egui::CollapsingHeader::new("Tensions along a line")
+            // The state sweeps only while this section is open.
+            s.sweep.open = egui::CollapsingHeader::new("Tensions along a line")
                 .default_open(false)
-                .show(ui, |ui| sweep_ui(ui, s));
+                .show(ui, |ui| sweep_ui(ui, s))
+                .body_returned
+                .is_some();
             egui::CollapsingHeader::new("Grasp")
                 .default_open(false)
                 .show(ui, |ui| grasp_ui(ui, s));
@@ -79,7 +85,7 @@ pub fn side_panel_ui(ui: &mut Ui, s: &mut ViewerState) {
 
 /// The status: verdict, condition number, message.
 pub fn status_ui(ui: &mut Ui, s: &ViewerState) {
-    let v = &s.solved.verdict;
+    let v = &s.assessment.verdict;
     ui.horizontal_wrapped(|ui| {
         ui.label(
             RichText::new(if v.is_ok() {
@@ -90,7 +96,7 @@ pub fn status_ui(ui: &mut Ui, s: &ViewerState) {
             .strong()
             .color(verdict_color(v)),
         );
-        if let Some(c) = s.solved.condition_number {
+        if let Some(c) = s.assessment.condition_number() {
             let text = if c.is_finite() {
                 format!("cond(J_inv) {c:.1}")
             } else {
@@ -100,7 +106,10 @@ pub fn status_ui(ui: &mut Ui, s: &ViewerState) {
         }
     });
     ui.label(RichText::new(v.text()).color(verdict_color(v)));
-    if s.solved.scene_stale {
+    if !v.is_ok() {
+        ui.label(RichText::new(v.advice()).weak());
+    }
+    if s.scene_stale {
         ui.label(RichText::new("the 3D view shows the last pose that could be drawn").color(BAD));
     }
     if let Some(m) = &s.view.message {
@@ -206,6 +215,15 @@ pub fn pose_ui(ui: &mut Ui, s: &mut ViewerState) {
                 .clamping(egui::SliderClamping::Never),
         );
     }
+    // The sliders do not clamp (a typed value may leave their range): keep the pose finite and in
+    // the box around the frame here, where it comes in.
+    let home = PoseInput::home(&s.robot_file);
+    let (lo, hi) = s.position_bounds();
+    let (clamped, replaced) = s.inputs.pose.clamped(&home, lo, hi);
+    s.inputs.pose = clamped;
+    if replaced {
+        s.say("a pose value was not a finite number; it was reset", true);
+    }
     ui.horizontal(|ui| {
         if ui.button("Home").on_hover_text("H").clicked() {
             s.reset_home();
@@ -261,7 +279,7 @@ pub fn wrench_ui(ui: &mut Ui, s: &mut ViewerState) {
     ui.checkbox(&mut w.gravity, "gravity");
     drag3(ui, "force", &mut w.force, 5.0, "N");
     drag3(ui, "moment", &mut w.moment, 0.5, "N·m");
-    let f = s.solved.wrench;
+    let f = s.assessment.wrench;
     ui.label(
         RichText::new(format!(
             "total F = ({:.0}, {:.0}, {:.0}) N",
@@ -313,16 +331,18 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
     });
 }
 
-/// The bar chart of tensions against their limits.
+/// The bar chart of tensions against their limits, in the 3D view's colours.
 pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
-    let (Some(sol), Some(scene)) = (&s.solved.solution, &s.solved.scene) else {
+    let Some(sol) = &s.assessment.solution else {
         return;
     };
-    if s.solved.scene_stale {
-        return;
-    }
-    let map: ColorMap = scene.color_map;
-    let robot = &s.robot;
+    let robot = &s.assessment.robot;
+    let limits: Vec<(f64, f64)> = robot
+        .cables
+        .iter()
+        .map(|c| (c.limits.min, c.limits.max))
+        .collect();
+    let map = ColorMap::default_range(&limits, &sol.tensions);
     let bars: Vec<Bar> = sol
         .tensions
         .iter()
@@ -384,7 +404,8 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
 
 /// The results table: length, speed, tension and margin per cable; and the twist for the speeds.
 pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
-    let (Some(cables), Some(sol)) = (&s.solved.cables, &s.solved.solution) else {
+    let a = &s.assessment;
+    let (Some(cables), Some(sol)) = (&a.cables, &a.solution) else {
         ui.label(RichText::new("no results at this pose").color(BAD));
         return;
     };
@@ -399,7 +420,7 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
             ui.end_row();
             for i in 0..cables.lengths.len() {
                 let t = sol.tensions.get(i).copied().unwrap_or(f64::NAN);
-                let Some(limits) = s.robot.cables.get(i).map(|c| c.limits) else {
+                let Some(limits) = a.robot.cables.get(i).map(|c| c.limits) else {
                     continue;
                 };
                 let margin = limits.margin(t);
@@ -411,11 +432,8 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
                 ui.label(format!("{}", i + 1));
                 ui.label(RichText::new(format!("{:.4}", cables.lengths[i])).monospace());
                 ui.label(
-                    RichText::new(format!(
-                        "{:+.4}",
-                        s.solved.speeds.get(i).copied().unwrap_or(0.0)
-                    ))
-                    .monospace(),
+                    RichText::new(format!("{:+.4}", a.speeds.get(i).copied().unwrap_or(0.0)))
+                        .monospace(),
                 );
                 ui.label(RichText::new(format!("{t:.1}")).monospace().color(col));
                 ui.label(RichText::new(format!("{margin:.1}")).monospace().color(col));
@@ -425,7 +443,7 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
     ui.label(
         RichText::new(format!(
             "residual |J_inv^T t - w| = {:.2e}   solve {:.2} ms",
-            sol.residual, s.solved.solve_ms
+            sol.residual, s.solve_ms
         ))
         .weak(),
     );
@@ -458,10 +476,10 @@ pub fn grasp_ui(ui: &mut Ui, s: &mut ViewerState) {
                 }
             });
     });
-    match &s.solved.grasp {
+    match &s.assessment.grasp {
         None => {}
         Some(Err(e)) => {
-            ui.label(RichText::new(e).color(BAD));
+            ui.label(RichText::new(e.to_string()).color(BAD));
         }
         Some(Ok(sol)) => {
             let (word, col) = if sol.holds {
@@ -534,9 +552,11 @@ pub fn help_window(ctx: &egui::Context, open: &mut bool) {
         });
 }
 
-const AXES: [&str; 3] = ["x", "y", "z"];
+/// Axis names.
+pub const AXES: [&str; 3] = ["x", "y", "z"];
 
-fn axis_choice(ui: &mut Ui, label: &str, axis: &mut usize) {
+/// Three selectable axis buttons, named `{label} x` etc. for accessibility.
+pub fn axis_choice(ui: &mut Ui, label: &str, axis: &mut usize) {
     ui.horizontal(|ui| {
         ui.label(label);
         for (k, name) in AXES.iter().enumerate() {
@@ -550,296 +570,4 @@ fn axis_choice(ui: &mut Ui, label: &str, axis: &mut usize) {
             });
         }
     });
-}
-
-/// The workspace toggle: show, resolution, compute / cancel with progress, slice, legend.
-pub fn workspace_ui(ui: &mut Ui, s: &mut ViewerState) {
-    let was_shown = s.workspace.show;
-    ui.checkbox(&mut s.workspace.show, "show workspace");
-    if s.workspace.show && !was_shown && s.workspace.result.is_none() && !s.workspace.is_running() {
-        WorkspaceView::start(s);
-    }
-    ui.add(
-        egui::Slider::new(&mut s.workspace.resolution, RESOLUTION_RANGE)
-            .text("resolution (points per axis)"),
-    );
-    let running = s.workspace.is_running();
-    ui.horizontal(|ui| {
-        let label = if s.workspace.result.is_some() {
-            "Recompute"
-        } else {
-            "Compute"
-        };
-        if ui.add_enabled(!running, egui::Button::new(label)).clicked() {
-            s.workspace.show = true;
-            WorkspaceView::start(s);
-        }
-        if ui
-            .add_enabled(running, egui::Button::new("Cancel"))
-            .clicked()
-        {
-            s.workspace.cancel();
-        }
-    });
-    match &s.workspace.status {
-        JobStatus::Running {
-            done,
-            total,
-            cancelling,
-        } => {
-            let f = if *total > 0 {
-                *done as f32 / *total as f32
-            } else {
-                0.0
-            };
-            ui.add(
-                egui::ProgressBar::new(f)
-                    .show_percentage()
-                    .text(if *cancelling {
-                        "cancelling…".to_string()
-                    } else {
-                        format!("{done} of {total} points")
-                    }),
-            );
-        }
-        JobStatus::Cancelled => {
-            ui.label(RichText::new("cancelled").color(WARN));
-        }
-        JobStatus::Failed(e) => {
-            ui.label(RichText::new(format!("workspace: {e}")).color(BAD));
-        }
-        JobStatus::Idle | JobStatus::Done => {}
-    }
-    let stale = WorkspaceView::is_stale(s);
-    let Some(r) = &s.workspace.result else {
-        ui.label(RichText::new("not computed yet").weak());
-        return;
-    };
-    let n = r.grid.counts;
-    ui.label(format!(
-        "feasible {} of {} points ({}×{}×{}), {:.3} m³",
-        r.summary.feasible, r.summary.points, n[0], n[1], n[2], r.summary.volume
-    ));
-    match r.margin_range {
-        Some((lo, hi)) => ui.label(format!("margin {lo:.0} to {hi:.0} N")),
-        None => ui.label(RichText::new("no feasible point").color(BAD)),
-    };
-    margin_bar(ui, r.margin_scale);
-    if stale {
-        ui.label(
-            RichText::new("stale: the robot, orientation or load changed since; Recompute")
-                .color(WARN),
-        );
-    }
-    let (lo, hi) = (r.grid.lo, r.grid.hi);
-    let slice = &mut s.workspace.slice;
-    ui.checkbox(&mut slice.enabled, "slice");
-    ui.add_enabled_ui(slice.enabled, |ui| {
-        axis_choice(ui, "slice axis", &mut slice.axis);
-        let k = slice.axis.min(2);
-        if !slice.value.is_finite() || slice.value < lo[k] || slice.value > hi[k] {
-            slice.value = s.inputs.pose.position[k].clamp(lo[k], hi[k]);
-        }
-        ui.add(
-            egui::Slider::new(&mut slice.value, lo[k]..=hi[k])
-                .text(format!("slice {} (m)", AXES[k]))
-                .max_decimals(3),
-        );
-    });
-    let (drawn, kept) = s.workspace.drawn_counts();
-    ui.label(
-        RichText::new(if drawn < kept {
-            format!("{drawn} of {kept} points drawn (evenly subsampled)")
-        } else {
-            format!("{drawn} points drawn")
-        })
-        .weak(),
-    );
-}
-
-/// The viridis bar of the margin colours, 0 N to `scale` N.
-fn margin_bar(ui: &mut Ui, scale: f64) {
-    ui.horizontal(|ui| {
-        ui.label("0 N");
-        let (rect, _) = ui.allocate_exact_size(egui::vec2(150.0, 10.0), egui::Sense::hover());
-        let steps = 30;
-        for i in 0..steps {
-            let t = (i as f64 + 0.5) / steps as f64;
-            let c = crate::palette::margin_color(t * scale, scale);
-            let x0 = rect.min.x + rect.width() * i as f32 / steps as f32;
-            let x1 = rect.min.x + rect.width() * (i + 1) as f32 / steps as f32;
-            ui.painter().rect_filled(
-                egui::Rect::from_min_max(egui::pos2(x0, rect.min.y), egui::pos2(x1, rect.max.y)),
-                0.0,
-                Color32::from_rgb(c[0], c[1], c[2]),
-            );
-        }
-        ui.label(format!("≥ {scale:.0} N margin"));
-    });
-}
-
-/// A distinct colour for cable `i` of `n`.
-pub fn cable_color(i: usize, n: usize) -> Color32 {
-    let h = i as f32 / n.max(1) as f32;
-    egui::ecolor::Hsva::new(h, 0.75, 0.95, 1.0).into()
-}
-
-/// Every cable's tension along a line through the pose, with limits and lost feasibility.
-pub fn sweep_ui(ui: &mut Ui, s: &mut ViewerState) {
-    axis_choice(ui, "sweep axis", &mut s.sweep.axis);
-    SweepView::update(s);
-    let v = &s.sweep;
-    if let Some(e) = &v.error {
-        ui.label(RichText::new(format!("sweep: {e}")).color(BAD));
-        return;
-    }
-    let axis = v.axis.min(2);
-    let n = s.robot.n_cables();
-    let step = if v.samples.len() > 1 {
-        (v.range.1 - v.range.0) / (v.samples.len() - 1) as f64
-    } else {
-        0.0
-    };
-    let tmin = s
-        .robot
-        .cables
-        .iter()
-        .map(|c| c.limits.min)
-        .fold(f64::INFINITY, f64::min);
-    let tmax = s
-        .robot
-        .cables
-        .iter()
-        .map(|c| c.limits.max)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let here = s.inputs.pose.position[axis];
-    let feasible = v.samples.iter().filter(|x| x.feasible).count();
-    ui.label(
-        RichText::new(if v.changes.is_empty() {
-            format!(
-                "feasible at {feasible} of {} samples; no change along {}",
-                v.samples.len(),
-                AXES[axis]
-            )
-        } else {
-            format!(
-                "feasibility changes at {} ≈ {} m",
-                AXES[axis],
-                v.changes
-                    .iter()
-                    .map(|c| format!("{c:.2}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )
-        })
-        .weak(),
-    );
-    Plot::new("sweep_plot")
-        .height(190.0)
-        .x_axis_label(format!("{} (m)", AXES[axis]))
-        .y_axis_label("tension (N)")
-        .include_y(0.0)
-        .allow_drag(false)
-        .allow_zoom(false)
-        .allow_scroll(false)
-        .allow_boxed_zoom(false)
-        .show(ui, |p| {
-            // Bands where feasibility is lost (half a step either side of each infeasible sample).
-            for run in v.samples.chunk_by(|a, b| a.feasible == b.feasible) {
-                if let (false, Some(first), Some(last)) = (run[0].feasible, run.first(), run.last())
-                {
-                    p.span(
-                        Span::new(
-                            "",
-                            (first.coordinate - 0.5 * step)..=(last.coordinate + 0.5 * step),
-                        )
-                        .fill(Color32::from_rgba_unmultiplied(255, 80, 60, 55))
-                        .border_width(0.0),
-                    );
-                }
-            }
-            for i in 0..n {
-                let color = cable_color(i, n);
-                // One line per run of samples that have tensions (none outside the frame).
-                for run in v
-                    .samples
-                    .chunk_by(|a, b| a.tensions.is_empty() == b.tensions.is_empty())
-                {
-                    let pts: Vec<[f64; 2]> = run
-                        .iter()
-                        .filter_map(|x| {
-                            let t = *x.tensions.get(i)?;
-                            t.is_finite().then_some([x.coordinate, t])
-                        })
-                        .collect();
-                    if pts.is_empty() {
-                        continue;
-                    }
-                    p.line(
-                        Line::new(format!("cable {}", i + 1), PlotPoints::from(pts))
-                            .color(color)
-                            .width(1.5),
-                    );
-                }
-            }
-            if tmin.is_finite() {
-                p.hline(
-                    HLine::new("", tmin)
-                        .color(Color32::from_rgb(120, 170, 255))
-                        .style(LineStyle::dashed_dense()),
-                );
-            }
-            if tmax.is_finite() {
-                p.hline(
-                    HLine::new("", tmax)
-                        .color(BAD)
-                        .style(LineStyle::dashed_dense()),
-                );
-            }
-            for c in &v.changes {
-                p.vline(
-                    VLine::new("", *c)
-                        .color(WARN)
-                        .style(LineStyle::dashed_loose()),
-                );
-            }
-            if here.is_finite() {
-                p.vline(VLine::new("", here).color(ui_text_color()).width(1.5));
-            }
-        });
-    sweep_legend(ui, n, AXES[axis]);
-}
-
-fn ui_text_color() -> Color32 {
-    Color32::from_gray(220)
-}
-
-/// The legend of the sweep plot: one coloured entry per cable, then what the other marks mean.
-fn sweep_legend(ui: &mut Ui, n: usize, axis: &str) {
-    egui::Grid::new("sweep_legend")
-        .num_columns(4)
-        .spacing([12.0, 2.0])
-        .show(ui, |ui| {
-            for i in 0..n {
-                let color = cable_color(i, n);
-                ui.horizontal(|ui| {
-                    ui.spacing_mut().item_spacing.x = 3.0;
-                    let (rect, _) =
-                        ui.allocate_exact_size(egui::vec2(14.0, 3.0), egui::Sense::hover());
-                    ui.painter().rect_filled(rect, 0.0, color);
-                    ui.label(RichText::new(format!("cable {}", i + 1)).color(color));
-                });
-                if i % 4 == 3 {
-                    ui.end_row();
-                }
-            }
-        });
-    ui.label(
-        RichText::new(format!(
-            "dashed: t_min (blue), t_max (red); orange: feasibility changes, red bands: \
-             infeasible; white: the current {axis}"
-        ))
-        .weak()
-        .small(),
-    );
 }

@@ -16,9 +16,8 @@ use crate::core::model_file::load_robot;
 use crate::core::tension::TensionMethod;
 use crate::render::Camera;
 
-use super::state::{
-    GraspInput, Inputs, LimitsInput, PoseInput, TwistInput, ViewerState, WrenchInput,
-};
+use super::inputs::{GraspInput, Inputs, LimitsInput, PoseInput, TwistInput, WrenchInput};
+use super::state::ViewerState;
 
 /// The version written and understood.
 pub const SCENE_VERSION: u32 = 1;
@@ -219,7 +218,7 @@ pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<(), String> {
     state.history.reset(file.pose);
     state.camera = file.camera();
     state.view.fit_pending = false;
-    state.solve();
+    state.update();
     Ok(())
 }
 

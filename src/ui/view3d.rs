@@ -1,27 +1,27 @@
 //! The 3D view: pointer input (camera navigation and the pose gizmo), then the picture with its
-//! legend, the gizmo, the grasp's contact-force arrows, the status banner and the debug overlay.
+//! legend, the gizmo, the status banner and the debug overlay.
 //!
 //! The view does not render 3D itself: it records its rectangle in [`ViewState::viewport`] and
-//! paints [`ViewState::texture`], which the host (the window, or a test) fills with
-//! [`crate::render::Renderer`] output at that size from the same camera and scene, after this pass
-//! and before egui paints. Input is handled first and the state solved right after, so the legend,
-//! the gizmo and the texture all show this frame's pose.
+//! paints [`ViewState::texture`], which the host ([`super::host::ViewHost`], in the window, the
+//! tests and the benches) fills with the scene at that size from the same camera after this pass
+//! and before egui paints. Input is handled first and the state updated right after, so the
+//! legend, the gizmo and the texture all show this frame's pose. Picking uses the core's platform
+//! geometry at the input pose, never the built scene. Everything drawn in 3D (the grasp's
+//! contact-force arrows included) is in the scene, so snapshots show it too.
 //!
 //! [`ViewState::viewport`]: super::state::ViewState::viewport
 //! [`ViewState::texture`]: super::state::ViewState::texture
 
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Ui};
 use glam::{Vec2, Vec3};
-use nalgebra::Vector3;
 
-use crate::core::grasp::contacts;
 use crate::render::overlay::overlay_ui;
-use crate::render::scene::BoxKind;
 use crate::render::Camera;
 
 use super::gizmo::{self, Drag, Gizmo, Handle, Ray, WORLD_AXES};
-use super::panels::{verdict_color, BAD};
-use super::state::{PoseInput, ViewerState};
+use super::inputs::PoseInput;
+use super::panels::verdict_color;
+use super::state::ViewerState;
 
 /// Background where there is no picture yet.
 const EMPTY: Color32 = Color32::from_rgb(38, 42, 50);
@@ -49,7 +49,7 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
     }
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     handle_input(ui, s, &response, rect, size);
-    if s.solve() {
+    if s.update() {
         ui.ctx().request_repaint();
     }
 
@@ -67,10 +67,9 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
             painter.rect_filled(rect, 0.0, EMPTY);
         }
     }
-    if let Some(scene) = &s.solved.scene {
+    if let Some(scene) = &s.scene {
         overlay_ui(ui.ctx(), scene, &s.camera, rect);
     }
-    grasp_arrows(&painter, s, rect, size);
     paint_gizmo(&painter, s, rect, size);
     banner(&painter, s, rect);
     if s.view.show_debug {
@@ -86,16 +85,14 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
     }
 }
 
+/// The platform box at the input pose: centre, rotation and half extents (world, m).
 fn platform_box(s: &ViewerState) -> Option<(Vec3, glam::Quat, Vec3)> {
-    let scene = s.solved.scene.as_ref()?;
-    if s.solved.scene_stale {
-        return None;
-    }
-    scene
-        .boxes
-        .iter()
-        .find(|b| b.kind == BoxKind::Platform)
-        .map(|b| (b.center, b.rotation, 0.5 * b.size))
+    let gp = s.inputs.pose.to_gizmo()?;
+    let p = &s.robot_file.platform;
+    let v = |v: &nalgebra::Vector3<f64>| Vec3::new(v.x as f32, v.y as f32, v.z as f32);
+    let center = gp.position + gp.rotation * v(&p.box_center);
+    let half = 0.5 * v(&p.size);
+    (center.is_finite() && half.is_finite()).then_some((center, gp.rotation, half))
 }
 
 fn current_gizmo(s: &ViewerState, size: Vec2) -> Option<(Gizmo, gizmo::GizmoPose)> {
@@ -254,50 +251,8 @@ fn paint_gizmo(painter: &egui::Painter, s: &ViewerState, rect: Rect, size: Vec2)
     );
 }
 
-fn grasp_arrows(painter: &egui::Painter, s: &ViewerState, rect: Rect, size: Vec2) {
-    let (Some(Ok(sol)), Some(gripper)) = (&s.solved.grasp, s.robot.gripper) else {
-        return;
-    };
-    let Ok(pose) = s.inputs.pose.to_pose() else {
-        return;
-    };
-    let cs = contacts(&gripper);
-    let fmax = sol
-        .contact_forces
-        .iter()
-        .map(|f| Vector3::new(f[0], f[1], f[2]).norm())
-        .fold(0.0, f64::max);
-    if !(fmax.is_finite() && fmax > 1e-9) {
-        return;
-    }
-    let col = if sol.holds {
-        Color32::from_rgb(60, 230, 120)
-    } else {
-        BAD
-    };
-    for (c, f) in cs.iter().zip(&sol.contact_forces) {
-        let p = pose.world_from_platform(&(gripper.tool_offset + c.position));
-        let dir = pose.rotation * (c.rotation * Vector3::new(f[0], f[1], f[2]));
-        let v3 = |v: &Vector3<f64>| Vec3::new(v.x as f32, v.y as f32, v.z as f32);
-        let (Some(a), Some(b)) = (
-            project(&s.camera, v3(&p), rect, size),
-            project(&s.camera, v3(&(p + dir / fmax * 1e-3)), rect, size),
-        ) else {
-            continue;
-        };
-        // Arrow length in pixels proportional to the force, 32 px for the largest.
-        let d = b - a;
-        if d.length() < 1e-6 {
-            continue;
-        }
-        let len = 32.0 * (Vector3::new(f[0], f[1], f[2]).norm() / fmax) as f32;
-        let v = d.normalized() * len;
-        painter.arrow(a - v, v, Stroke::new(2.0, col));
-    }
-}
-
 fn banner(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
-    let v = &s.solved.verdict;
+    let v = &s.assessment.verdict;
     if v.is_ok() {
         return;
     }
@@ -309,7 +264,7 @@ fn banner(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
         egui::StrokeKind::Inside,
     );
     let mut text = v.text();
-    if s.solved.scene_stale {
+    if s.scene_stale {
         text.push_str("  (showing the last pose that could be drawn)");
     }
     let galley = painter.layout(
@@ -328,27 +283,36 @@ fn banner(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
 
 fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
     let st = &s.view.stats;
+    let f = &st.last;
     let fps = if st.interval_ms > 0.0 {
         1e3 / st.interval_ms
     } else {
         0.0
     };
     let text = format!(
-        "frame {:.1} ms (avg {:.1}; ui {:.1}, render+present {:.1})   solve {:.2} ms   {:.0} fps   frames {}\n{}   {}x{} pt   F3 hides",
-        st.frame_ms,
+        "frame {:.1} ms (avg {:.1})  ui {:.1}  3D {}  egui {:.1}  present {:.1}  solve {:.2} ms\n{:.0} fps  frames {} (3D drawn {})  {}x{} pt  {}  {}   F3 hides",
+        f.frame_ms,
         st.frame_ms_avg,
-        st.ui_ms,
-        st.render_ms,
-        s.solved.solve_ms,
+        f.ui_ms,
+        if f.render_ms > 0.0 {
+            format!("{:.1}", f.render_ms)
+        } else {
+            "reused".into()
+        },
+        f.egui_ms,
+        f.present_ms,
+        s.solve_ms,
         fps,
         st.frames,
+        st.frames_3d,
+        rect.width() as u32,
+        rect.height() as u32,
         if st.adapter.is_empty() {
             "adapter: ?"
         } else {
             &st.adapter
         },
-        rect.width() as u32,
-        rect.height() as u32,
+        st.antialiasing,
     );
     let galley = painter.layout_no_wrap(
         text,

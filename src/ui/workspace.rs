@@ -1,38 +1,32 @@
-//! The viewer's workspace toggle and its "tensions along a line" plot.
+//! The viewer's workspace job: the wrench-feasible workspace computed in the background.
 //!
-//! **Workspace.** [`WorkspaceView::start`] computes the wrench-feasible workspace of the current
+//! [`WorkspaceView::start`] computes the wrench-feasible workspace of the current
 //! robot at the current orientation under the current load (payload weight when gravity is on,
 //! plus the panel's force and moment) on a grid of the chosen resolution over the frame's box. The
 //! core's [`explore`] runs on rayon inside a `std::thread`; it reports the points done through an
 //! `Arc<AtomicUsize>` and stops when the `Arc<AtomicBool>` cancel flag is set (the sink returns an
 //! error). The UI polls the thread's channel once a frame ([`WorkspaceView::poll`]) and never
-//! waits. The feasible points are drawn into the 3D scene as small spheres coloured by capacity
-//! margin ([`margin_color`], the colours of `cdpr workspace --png`), optionally only those in one
-//! grid layer (the slice), and at most [`MAX_DRAWN_POINTS`] of them (evenly subsampled) so a CPU
-//! rasteriser stays interactive. The result remembers what it was computed for
-//! ([`WorkspaceKey`]) and is marked stale when the robot, orientation or load change.
-//!
-//! **Sweep.** [`SweepView`] holds every cable's tension along a line through the current pose
-//! (core [`sweep`] over the frame's extent along x, y or z), recomputed only while its panel
-//! section is open and only when the pose, load, robot or axis changed.
+//! waits. The feasible points become a point layer of the 3D scene ([`WorkspaceView::layer`]:
+//! small spheres coloured by capacity margin, [`margin_color`], the colours of
+//! `cdpr workspace --png`), optionally only those in one grid layer (the slice), and at most
+//! [`MAX_DRAWN_POINTS`] of them (evenly subsampled) so a CPU rasteriser stays interactive. The
+//! result remembers what it was computed for ([`WorkspaceKey`]) and is marked stale when the robot,
+//! orientation or load change. The module knows the inputs, not the viewer's state: the state
+//! hands it the robot and inputs it needs.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{self, Receiver, TryRecvError};
 use std::sync::Arc;
 
-use glam::Vec3;
-use nalgebra::Vector3;
-
 use crate::core::workspace::margin_scale;
 use crate::core::workspace::{
-    explore, sweep, FeasibilityMethod, SweepSample, WorkspaceGrid, WorkspaceOptions,
-    WorkspaceSummary, WorkspaceWrench,
+    explore, FeasibilityMethod, WorkspaceGrid, WorkspaceOptions, WorkspaceSummary,
 };
-use crate::core::{Robot, Wrench};
+use crate::core::Robot;
 use crate::palette::margin_color;
-use crate::render::scene::SceneSphere;
+use crate::render::scene::{LayerPoint, PointLayer};
 
-use super::state::{Inputs, ViewerState};
+use super::inputs::{Inputs, LimitsInput, WrenchInput};
 
 /// Most workspace points drawn at once (more are subsampled evenly). Each sphere costs about
 /// 60 µs of a lavapipe frame (900×700: 40 ms bare, 260 ms with 4000, 740 ms with 11 700), so the
@@ -44,20 +38,18 @@ pub const RESOLUTION_RANGE: std::ops::RangeInclusive<usize> = 4..=64;
 pub const DEFAULT_RESOLUTION: usize = 24;
 /// Points per chunk handed to the sink (how often the cancel flag is looked at).
 const CHUNK: usize = 2048;
-/// Samples of a sweep.
-pub const SWEEP_SAMPLES: usize = 41;
 
 /// What a workspace result depends on: the robot (as loaded, and its generation), the limits and
 /// payload applied to it, the load, the orientation and the resolution. The position does not
 /// matter.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WorkspaceKey {
-    /// [`ViewerState::robot_generation`] at the time.
+    /// The viewer's robot generation at the time (bumped whenever the robot is replaced).
     pub robot_generation: u64,
     /// The limits override.
-    pub limits: super::state::LimitsInput,
+    pub limits: LimitsInput,
     /// The load.
-    pub wrench: super::state::WrenchInput,
+    pub wrench: WrenchInput,
     /// Roll, pitch, yaw, degrees.
     pub rpy_deg: [f64; 3],
     /// Points per axis.
@@ -65,52 +57,38 @@ pub struct WorkspaceKey {
 }
 
 impl WorkspaceKey {
-    /// The key of `s`'s current inputs at `resolution`.
-    pub fn of(s: &ViewerState, resolution: usize) -> Self {
+    /// The key of `inputs` for the robot of `robot_generation` at `resolution`.
+    pub fn of(inputs: &Inputs, robot_generation: u64, resolution: usize) -> Self {
         Self {
-            robot_generation: s.robot_generation,
-            limits: s.inputs.limits,
-            wrench: s.inputs.wrench,
-            rpy_deg: s.inputs.pose.rpy_deg,
+            robot_generation,
+            limits: inputs.limits,
+            wrench: inputs.wrench,
+            rpy_deg: inputs.pose.rpy_deg,
             resolution,
         }
     }
 }
 
-/// The wrench of the panel's load as the workspace sees it: the extra force and moment, plus the
-/// weight of platform and payload (at each pose) when gravity is on.
-pub fn workspace_wrench(inputs: &Inputs) -> WorkspaceWrench {
-    let w = &inputs.wrench;
-    let extra = Wrench {
-        force: Vector3::from(w.force),
-        moment: Vector3::from(w.moment),
-    };
-    if w.gravity {
-        WorkspaceWrench::FixedPlusWeight(extra)
-    } else {
-        WorkspaceWrench::Fixed(extra)
-    }
-}
-
-/// The robot (limits and payload applied), grid and options of a workspace run for `s` at
-/// `resolution`; feasibility and margin only, the exact solver.
+/// The grid and options of a workspace run for `robot` (limits and payload applied) at the
+/// orientation and load of `inputs`, at `resolution`; feasibility and margin only, the exact
+/// solver.
 pub fn workspace_request(
-    s: &ViewerState,
+    robot: &Robot,
+    inputs: &Inputs,
     resolution: usize,
-) -> Result<(Robot, WorkspaceGrid, WorkspaceOptions), String> {
-    let pose = s.inputs.pose.to_pose().map_err(|e| e.to_string())?;
-    let robot = s.robot.clone();
-    let grid = WorkspaceGrid::with_resolution(&robot, resolution).map_err(|e| e.to_string())?;
+) -> Result<(WorkspaceGrid, WorkspaceOptions), String> {
+    let pose = inputs.pose.to_pose().map_err(|e| e.to_string())?;
+    let grid = WorkspaceGrid::with_resolution(robot, resolution).map_err(|e| e.to_string())?;
     let options = WorkspaceOptions {
         orientations: vec![pose.rotation],
-        wrench: workspace_wrench(&s.inputs),
+        wrench: inputs.workspace_wrench(),
         method: FeasibilityMethod::Exact,
         margin: true,
         closure: false,
         interference: false,
         cable_diameter: 0.01,
     };
-    Ok((robot, grid, options))
+    Ok((grid, options))
 }
 
 /// One feasible grid point.
@@ -198,14 +176,18 @@ pub struct WorkspaceView {
     /// The last finished result (kept while a new one runs).
     pub result: Option<WorkspaceResult>,
     job: Option<Job>,
-    /// The spheres to draw (slice and cap applied); rebuilt when `drawn_for` changes.
-    drawn: Vec<SceneSphere>,
+    /// The points to draw (slice and cap applied); rebuilt when `drawn_for` changes.
+    drawn: Vec<LayerPoint>,
+    /// Their radius, m.
+    drawn_radius: f64,
     /// How many points the slice keeps (before the cap).
     kept: usize,
-    drawn_for: Option<(u64, bool, Slice)>,
+    /// What `drawn` was made from: result generation, toggle, slice (its value as bits: the
+    /// value is NaN until first set, and NaN never equals itself).
+    drawn_for: Option<(u64, bool, bool, usize, u64)>,
     /// Bumped whenever `result` changes.
     result_generation: u64,
-    /// Bumped whenever `drawn` changes (what the scene holds is compared against it).
+    /// Bumped whenever `drawn` changes (the state rebuilds the scene when it does).
     pub drawn_generation: u64,
 }
 
@@ -223,6 +205,7 @@ impl Default for WorkspaceView {
             result: None,
             job: None,
             drawn: Vec::new(),
+            drawn_radius: 0.01,
             kept: 0,
             drawn_for: None,
             result_generation: 0,
@@ -237,23 +220,25 @@ impl WorkspaceView {
         self.job.is_some()
     }
 
-    /// Starts a run for `s`'s current inputs at `self.resolution` (cancelling one in progress).
-    pub fn start(s: &mut ViewerState) {
-        s.workspace.cancel();
-        s.workspace.job = None;
-        let resolution = s
-            .workspace
+    /// Starts a run for `robot` (limits and payload applied; the viewer's robot of
+    /// `robot_generation`) at the orientation and load of `inputs`, at `self.resolution`
+    /// (cancelling one in progress).
+    pub fn start(&mut self, robot: &Robot, inputs: &Inputs, robot_generation: u64) {
+        self.cancel();
+        self.job = None;
+        let resolution = self
             .resolution
             .clamp(*RESOLUTION_RANGE.start(), *RESOLUTION_RANGE.end());
-        s.workspace.resolution = resolution;
-        let key = WorkspaceKey::of(s, resolution);
-        let (robot, grid, options) = match workspace_request(s, resolution) {
+        self.resolution = resolution;
+        let key = WorkspaceKey::of(inputs, robot_generation, resolution);
+        let (grid, options) = match workspace_request(robot, inputs, resolution) {
             Ok(r) => r,
             Err(e) => {
-                s.workspace.status = JobStatus::Failed(e);
+                self.status = JobStatus::Failed(e);
                 return;
             }
         };
+        let robot = robot.clone();
         let total = grid.len();
         let progress = Arc::new(AtomicUsize::new(0));
         let cancel = Arc::new(AtomicBool::new(false));
@@ -269,21 +254,21 @@ impl WorkspaceView {
             });
         match spawned {
             Ok(_) => {
-                s.workspace.job = Some(Job {
+                self.job = Some(Job {
                     key,
                     total,
                     progress,
                     cancel,
                     rx,
                 });
-                s.workspace.status = JobStatus::Running {
+                self.status = JobStatus::Running {
                     done: 0,
                     total,
                     cancelling: false,
                 };
             }
             Err(e) => {
-                s.workspace.status = JobStatus::Failed(format!("cannot start a thread: {e}"));
+                self.status = JobStatus::Failed(format!("cannot start a thread: {e}"));
             }
         }
     }
@@ -334,32 +319,49 @@ impl WorkspaceView {
         self.job.as_ref().map(|j| &j.key)
     }
 
-    /// True when the result was computed for other inputs than `s`'s current ones.
-    pub fn is_stale(s: &ViewerState) -> bool {
-        s.workspace.result.as_ref().is_some_and(|r| {
-            let now = WorkspaceKey::of(s, r.key.resolution);
+    /// True when the result was computed for other inputs (or another robot) than these.
+    pub fn is_stale(&self, inputs: &Inputs, robot_generation: u64) -> bool {
+        self.result.as_ref().is_some_and(|r| {
+            let now = WorkspaceKey::of(inputs, robot_generation, r.key.resolution);
             now != r.key
         })
     }
 
-    /// The spheres to draw now (empty when hidden or without a result).
-    pub fn spheres(&mut self) -> &[SceneSphere] {
-        let want = (self.result_generation, self.show, self.slice);
+    /// Rebuilds the points to draw if the result, the toggle or the slice changed.
+    pub fn refresh(&mut self) {
+        let sl = &self.slice;
+        let want = (
+            self.result_generation,
+            self.show,
+            sl.enabled,
+            sl.axis,
+            sl.value.to_bits(),
+        );
         if self.drawn_for != Some(want) {
             (self.drawn, self.kept) = match (&self.result, self.show) {
-                (Some(r), true) => build_spheres(r, &self.slice),
+                (Some(r), true) => {
+                    self.drawn_radius = point_radius(&r.grid);
+                    build_points(r, &self.slice)
+                }
                 _ => (Vec::new(), 0),
             };
             self.drawn_for = Some(want);
             self.drawn_generation += 1;
         }
-        &self.drawn
     }
 
-    /// Points drawn and points the slice keeps (more than drawn when capped).
-    pub fn drawn_counts(&mut self) -> (usize, usize) {
-        let drawn = self.spheres().len();
-        (drawn, self.kept)
+    /// The point layer as last refreshed ([`WorkspaceView::refresh`]); `None` when nothing is
+    /// drawn.
+    pub fn layer(&self) -> Option<PointLayer<'_>> {
+        (!self.drawn.is_empty()).then_some(PointLayer {
+            points: &self.drawn,
+            radius: self.drawn_radius,
+        })
+    }
+
+    /// Points drawn and points the slice keeps (more than drawn when capped), as last refreshed.
+    pub fn drawn_counts(&self) -> (usize, usize) {
+        (self.drawn.len(), self.kept)
     }
 
     /// Lets go of everything (a new robot): cancels a run and forgets the result.
@@ -443,117 +445,30 @@ pub fn slice_points<'r>(result: &'r WorkspaceResult, slice: &Slice) -> Vec<&'r F
 }
 
 /// Sphere radius for a grid: a fifth of the smallest cell edge, kept within sight of the frame.
-fn point_radius(grid: &WorkspaceGrid) -> f32 {
+fn point_radius(grid: &WorkspaceGrid) -> f64 {
     let d = grid.spacing();
     let extent = (grid.hi - grid.lo).max().max(1e-3);
     let r = (0.2 * d.min()).clamp(extent / 400.0, extent / 80.0);
     if r.is_finite() && r > 0.0 {
-        r as f32
+        r
     } else {
         0.01
     }
 }
 
-/// The spheres of the points `slice` keeps, at most [`MAX_DRAWN_POINTS`], and how many it kept.
-fn build_spheres(result: &WorkspaceResult, slice: &Slice) -> (Vec<SceneSphere>, usize) {
+/// The points `slice` keeps, at most [`MAX_DRAWN_POINTS`] (evenly subsampled), coloured by
+/// margin; and how many it kept.
+fn build_points(result: &WorkspaceResult, slice: &Slice) -> (Vec<LayerPoint>, usize) {
     let kept = slice_points(result, slice);
     let stride = kept.len().div_ceil(MAX_DRAWN_POINTS).max(1);
-    let radius = point_radius(&result.grid);
-    let spheres = kept
+    let points = kept
         .iter()
         .step_by(stride)
-        .filter_map(|p| {
-            let center = Vec3::new(
-                p.position[0] as f32,
-                p.position[1] as f32,
-                p.position[2] as f32,
-            );
-            center.is_finite().then(|| SceneSphere {
-                center,
-                radius,
-                color: margin_color(p.margin, result.margin_scale),
-            })
+        .filter(|p| p.position.iter().all(|x| x.is_finite()))
+        .map(|p| LayerPoint {
+            position: p.position,
+            color: margin_color(p.margin, result.margin_scale),
         })
         .collect();
-    (spheres, kept.len())
-}
-
-/// Puts the workspace spheres into the current scene (replacing earlier ones) when they or the
-/// scene changed. Called once a frame after the solve.
-pub fn sync_scene(s: &mut ViewerState) {
-    s.workspace.poll();
-    let _ = s.workspace.spheres();
-    let generation = s.workspace.drawn_generation;
-    if s.solved.workspace_drawn == Some(generation) {
-        return;
-    }
-    let base = s.solved.scene_base_spheres;
-    if let Some(scene) = &mut s.solved.scene {
-        scene.spheres.truncate(base);
-        scene.spheres.extend_from_slice(&s.workspace.drawn);
-    }
-    s.solved.workspace_drawn = Some(generation);
-}
-
-/// The tensions-along-a-line plot's state.
-#[derive(Debug, Clone, Default)]
-pub struct SweepView {
-    /// The swept axis: 0 = x, 1 = y, 2 = z.
-    pub axis: usize,
-    /// The samples (empty before the first sweep or after a failure).
-    pub samples: Vec<SweepSample>,
-    /// Coordinates where feasibility changes (midway between neighbouring samples).
-    pub changes: Vec<f64>,
-    /// Why the last sweep failed, if it did.
-    pub error: Option<String>,
-    /// The swept range, m.
-    pub range: (f64, f64),
-    computed_for: Option<(u64, Inputs, usize)>,
-    /// Sweeps done so far (for tests: recomputed only when needed).
-    pub sweeps: u64,
-}
-
-impl SweepView {
-    /// Sweeps again if the robot, pose, load or axis changed since the last sweep.
-    pub fn update(s: &mut ViewerState) {
-        let axis = s.sweep.axis.min(2);
-        let key = (s.robot_generation, s.inputs.clone(), axis);
-        if s.sweep.computed_for.as_ref() == Some(&key) {
-            return;
-        }
-        let (lo, hi) = s.robot.frame_bounds();
-        let wrench = workspace_wrench(&s.inputs);
-        let result = s.inputs.pose.to_pose().and_then(|pose| {
-            sweep(
-                &s.robot,
-                &pose,
-                axis,
-                lo[axis],
-                hi[axis],
-                SWEEP_SAMPLES,
-                wrench,
-            )
-        });
-        let v = &mut s.sweep;
-        v.axis = axis;
-        v.range = (lo[axis], hi[axis]);
-        v.sweeps += 1;
-        match result {
-            Ok(samples) => {
-                v.changes = samples
-                    .windows(2)
-                    .filter(|w| w[0].feasible != w[1].feasible)
-                    .map(|w| 0.5 * (w[0].coordinate + w[1].coordinate))
-                    .collect();
-                v.samples = samples;
-                v.error = None;
-            }
-            Err(e) => {
-                v.samples.clear();
-                v.changes.clear();
-                v.error = Some(e.to_string());
-            }
-        }
-        v.computed_for = Some(key);
-    }
+    (points, kept.len())
 }

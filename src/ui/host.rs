@@ -1,0 +1,152 @@
+//! The one host of the 3D view: draws the state's scene into a texture that egui shows.
+//!
+//! The window ([`crate::app`]), the kittest tests and the benches all use [`ViewHost`]: after the
+//! egui pass of [`super::viewer_ui`] (which recorded the view's rectangle and brought the scene up
+//! to date), [`ViewHost::draw`] renders [`ViewerState::scene`] from [`ViewerState::camera`] with
+//! its [`Renderer`] into an sRGB texture the size of the view in pixels, registered with the
+//! host's `egui_wgpu::Renderer` as a native texture that [`super::view3d`] paints. The renderer
+//! writes sRGB-encoded bytes through the sRGB view; egui blends in gamma space and must read those
+//! bytes as they are, so it samples the same texture through a plain (non-sRGB) view.
+//!
+//! The texture is made once per size, and the 3D pass runs only when its inputs changed: the
+//! scene ([`ViewerState::scene_generation`]), the camera or the size. Otherwise the last picture
+//! is shown again at no cost, which is what keeps a software rasteriser responsive while the
+//! user only works in the panel.
+
+use crate::render::offscreen::FORMAT;
+use crate::render::renderer::Antialiasing;
+use crate::render::{Camera, Renderer};
+
+use super::state::ViewerState;
+
+/// What the texture shows: the scene generation, the camera and the size it was drawn at.
+type Drawn = (u64, Camera, [u32; 2]);
+
+struct ViewTexture {
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    size: [u32; 2],
+    id: egui::TextureId,
+}
+
+/// The 3D view's renderer and texture.
+pub struct ViewHost {
+    renderer: Renderer,
+    texture: Option<ViewTexture>,
+    drawn: Option<Drawn>,
+}
+
+impl ViewHost {
+    /// A host drawing with `antialiasing` on `device`.
+    pub fn new(device: &wgpu::Device, antialiasing: Antialiasing) -> Self {
+        Self {
+            renderer: Renderer::new(device, FORMAT, antialiasing),
+            texture: None,
+            drawn: None,
+        }
+    }
+
+    /// How the 3D view is anti-aliased.
+    pub fn antialiasing(&self) -> Antialiasing {
+        self.renderer.antialiasing()
+    }
+
+    /// The texture itself (for tests that read it back), once made.
+    pub fn texture(&self) -> Option<&wgpu::Texture> {
+        self.texture.as_ref().map(|t| &t.texture)
+    }
+
+    /// Records the 3D pass for `state` at `pixels_per_point` into `encoder`, if the scene, the
+    /// camera or the view's size changed since the last one, and points `state.view.texture` at
+    /// the picture. Returns true when it recorded a pass (submit `encoder` then); false when the
+    /// last picture still holds (or there is no view or scene yet).
+    pub fn draw(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        egui_renderer: &mut egui_wgpu::Renderer,
+        state: &mut ViewerState,
+        pixels_per_point: f32,
+    ) -> bool {
+        let (Some(rect), Some(scene)) = (state.view.viewport, state.scene.as_ref()) else {
+            return false;
+        };
+        let max = device.limits().max_texture_dimension_2d;
+        let px = [
+            ((rect.width() * pixels_per_point).round() as u32).clamp(1, max),
+            ((rect.height() * pixels_per_point).round() as u32).clamp(1, max),
+        ];
+        let key = (state.scene_generation, state.camera, px);
+        let id = self.ensure_texture(device, egui_renderer, px);
+        state.view.texture = Some(id);
+        if self.drawn == Some(key) {
+            return false;
+        }
+        let Some(t) = &self.texture else {
+            return false;
+        };
+        // The camera's aspect comes from the size, the same as the UI's picking.
+        self.renderer
+            .draw(device, queue, encoder, &t.view, px, scene, &state.camera);
+        self.drawn = Some(key);
+        true
+    }
+
+    /// The texture for a view of `size` pixels, made or remade as needed; egui's id for it.
+    fn ensure_texture(
+        &mut self,
+        device: &wgpu::Device,
+        egui_renderer: &mut egui_wgpu::Renderer,
+        size: [u32; 2],
+    ) -> egui::TextureId {
+        if let Some(t) = &self.texture {
+            if t.size == size {
+                return t.id;
+            }
+        }
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("cdpr 3D view"),
+            size: wgpu::Extent3d {
+                width: size[0],
+                height: size[1],
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[FORMAT.remove_srgb_suffix()],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let egui_view = texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(FORMAT.remove_srgb_suffix()),
+            ..wgpu::TextureViewDescriptor::default()
+        });
+        let id = match self.texture.take() {
+            Some(old) => {
+                egui_renderer.update_egui_texture_from_wgpu_texture(
+                    device,
+                    &egui_view,
+                    wgpu::FilterMode::Linear,
+                    old.id,
+                );
+                old.id
+            }
+            None => {
+                egui_renderer.register_native_texture(device, &egui_view, wgpu::FilterMode::Linear)
+            }
+        };
+        self.texture = Some(ViewTexture {
+            texture,
+            view,
+            size,
+            id,
+        });
+        self.drawn = None;
+        id
+    }
+}

@@ -1,0 +1,181 @@
+//! Frame timing: what the F3 overlay shows and what `cdpr view --frame-stats FILE.json` writes.
+//!
+//! The host (the window, a bench) records one [`FrameSample`] per frame: the whole frame, the
+//! egui pass (the UI, with the assessment inside it), the 3D pass (drawn and waited for, 0 when
+//! the picture was reused), egui's painting, the present, and the assessment alone when one ran.
+//! [`FrameStats::summary`] gives the medians and tails over every recorded frame
+//! ([`FrameSummary`], the keys of the JSON file). Samples are kept up to [`MAX_SAMPLES`] (about
+//! 45 minutes at 60 frames a second), then the oldest half is dropped.
+
+use serde::Serialize;
+
+/// Most frame samples kept.
+pub const MAX_SAMPLES: usize = 1 << 17;
+
+/// The times of one frame, ms.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FrameSample {
+    /// The whole frame: input to present.
+    pub frame_ms: f64,
+    /// The egui pass (panels, 3D view input, the assessment).
+    pub ui_ms: f64,
+    /// The 3D pass, submitted and finished (0 when the picture was reused).
+    pub render_ms: f64,
+    /// egui's tessellation and painting, submitted.
+    pub egui_ms: f64,
+    /// Getting the surface texture and presenting it.
+    pub present_ms: f64,
+    /// The assessment, when this frame ran one.
+    pub solve_ms: Option<f64>,
+}
+
+/// Frame timing, filled in by the host (the window or a bench).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FrameStats {
+    /// The last frame.
+    pub last: FrameSample,
+    /// Smoothed frame time, ms.
+    pub frame_ms_avg: f64,
+    /// Time between the last two frames, ms.
+    pub interval_ms: f64,
+    /// The adapter in words.
+    pub adapter: String,
+    /// How the 3D view is anti-aliased (`4x MSAA`, `FXAA`).
+    pub antialiasing: String,
+    /// Frames drawn so far.
+    pub frames: u64,
+    /// Frames whose 3D picture was drawn (the others reused the last one).
+    pub frames_3d: u64,
+    samples: Vec<FrameSample>,
+}
+
+/// Medians and tails of the recorded frames, as `--frame-stats` writes them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrameSummary {
+    /// Frames recorded.
+    pub frames: u64,
+    /// Of them, frames that drew the 3D picture.
+    pub frames_3d: u64,
+    /// Median frame time, ms.
+    pub p50_ms: f64,
+    /// 95th percentile of the frame time, ms.
+    pub p95_ms: f64,
+    /// Longest frame, ms.
+    pub max_ms: f64,
+    /// Median 3D pass over the frames that drew it, ms.
+    pub render_ms: f64,
+    /// Median egui pass, ms.
+    pub ui_ms: f64,
+    /// Median egui painting, ms.
+    pub egui_ms: f64,
+    /// Median present, ms.
+    pub present_ms: f64,
+    /// Median assessment over the frames that ran one, ms.
+    pub solve_ms: f64,
+    /// The adapter in words.
+    pub adapter: String,
+    /// The 3D view's anti-aliasing.
+    pub antialiasing: String,
+}
+
+/// The `q` quantile (0..1) of `values` by the nearest rank; 0 for none.
+pub fn quantile(values: &mut [f64], q: f64) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    values.sort_by(f64::total_cmp);
+    let rank = (q.clamp(0.0, 1.0) * values.len() as f64).ceil() as usize;
+    values[rank.clamp(1, values.len()) - 1]
+}
+
+impl FrameStats {
+    /// Records one frame that ended `interval_ms` after the previous one (0 for the first).
+    pub fn record(&mut self, sample: FrameSample, interval_ms: f64) {
+        self.frame_ms_avg = if self.frames == 0 {
+            sample.frame_ms
+        } else {
+            0.9 * self.frame_ms_avg + 0.1 * sample.frame_ms
+        };
+        self.interval_ms = interval_ms;
+        self.frames += 1;
+        if sample.render_ms > 0.0 {
+            self.frames_3d += 1;
+        }
+        self.last = sample;
+        if self.samples.len() >= MAX_SAMPLES {
+            self.samples.drain(..MAX_SAMPLES / 2);
+        }
+        self.samples.push(sample);
+    }
+
+    /// Forgets the recorded samples (the first frames, while pipelines and fonts are made).
+    pub fn clear_samples(&mut self) {
+        self.samples.clear();
+    }
+
+    /// The summary of the recorded frames.
+    pub fn summary(&self) -> FrameSummary {
+        let pick = |f: &dyn Fn(&FrameSample) -> Option<f64>| -> Vec<f64> {
+            self.samples.iter().filter_map(f).collect()
+        };
+        let mut frame = pick(&|s| Some(s.frame_ms));
+        let max_ms = frame.iter().copied().fold(0.0, f64::max);
+        FrameSummary {
+            frames: self.samples.len() as u64,
+            frames_3d: self.samples.iter().filter(|s| s.render_ms > 0.0).count() as u64,
+            p50_ms: quantile(&mut frame, 0.5),
+            p95_ms: quantile(&mut frame, 0.95),
+            max_ms,
+            render_ms: quantile(
+                &mut pick(&|s| (s.render_ms > 0.0).then_some(s.render_ms)),
+                0.5,
+            ),
+            ui_ms: quantile(&mut pick(&|s| Some(s.ui_ms)), 0.5),
+            egui_ms: quantile(&mut pick(&|s| Some(s.egui_ms)), 0.5),
+            present_ms: quantile(&mut pick(&|s| Some(s.present_ms)), 0.5),
+            solve_ms: quantile(&mut pick(&|s| s.solve_ms), 0.5),
+            adapter: self.adapter.clone(),
+            antialiasing: self.antialiasing.clone(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_by_nearest_rank() {
+        let mut v: Vec<f64> = (1..=100).map(f64::from).collect();
+        assert_eq!(quantile(&mut v, 0.5), 50.0);
+        assert_eq!(quantile(&mut v, 0.95), 95.0);
+        assert_eq!(quantile(&mut v, 1.0), 100.0);
+        assert_eq!(quantile(&mut [], 0.5), 0.0);
+        assert_eq!(quantile(&mut [7.0], 0.95), 7.0);
+    }
+
+    #[test]
+    fn the_summary_counts_3d_frames_and_solves_apart() {
+        let mut st = FrameStats::default();
+        for k in 0..10 {
+            st.record(
+                FrameSample {
+                    frame_ms: f64::from(k),
+                    ui_ms: 1.0,
+                    render_ms: if k % 2 == 0 { 4.0 } else { 0.0 },
+                    egui_ms: 2.0,
+                    present_ms: 0.5,
+                    solve_ms: (k < 3).then_some(0.25),
+                },
+                16.0,
+            );
+        }
+        let s = st.summary();
+        assert_eq!((s.frames, s.frames_3d), (10, 5));
+        assert_eq!((s.p50_ms, s.p95_ms, s.max_ms), (4.0, 9.0, 9.0));
+        assert_eq!((s.render_ms, s.ui_ms, s.solve_ms), (4.0, 1.0, 0.25));
+        st.clear_samples();
+        assert_eq!(st.summary().frames, 0);
+        assert_eq!(st.frames, 10);
+    }
+}
