@@ -1,18 +1,27 @@
 #!/usr/bin/env bash
-# The viewer really opens a window and draws it: start Xvfb, run `cdpr view`, take a screenshot
-# with ImageMagick's `import`, check that it is not blank, drag the mouse over the 3D view with
-# xdotool (the platform's z arrow, then empty space to orbit), check that each changed the picture
-# and that the window still answers. Kills everything it started; exits non-zero with a message
-# on failure. Screenshots stay in $CDPR_XVFB_OUT (default: a temporary directory, printed).
-# Needs: xvfb, xdotool, imagemagick, a software renderer (.ci/install-packages installs them).
+# The viewer really opens a window, draws it and answers drags fast enough: start Xvfb, run
+# `cdpr view --size 1280x720 --frame-stats FILE` twice, and with xdotool
+#  1. judge the 3D view's own area of a screenshot (right of the side panel): cable-coloured
+#     (saturated) pixels present and not one flat colour, so a black or blank 3D view fails even
+#     though the panel's text is there;
+#  2. check that an idle viewer uses no CPU (it draws no frames);
+#  3. drag the gizmo's z arrow up and down for a few seconds (where it is drawn is read from the
+#     frame-statistics file the viewer writes) and check from the statistics that the pose moved
+#     up and the camera did not; print the frame times (frames, p50, p95, max, 3D pass, UI,
+#     solve, adapter);
+#  4. in a second run, drag empty space (an orbit) and check the opposite: the camera turned, the
+#     pose stayed.
+# Kills everything it started; exits non-zero with a message on failure. Screenshots and the
+# statistics stay in $CDPR_XVFB_OUT (default: a temporary directory, printed).
+# Needs: xvfb, xdotool, imagemagick, python3, a software renderer (.ci/install-packages).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 fail() { echo "xvfb check FAILED: $*" >&2; exit 1; }
 # A display that could not be had (Xvfb did not start, or died, or the window could not connect)
-# is the machine's fault, not the viewer's: exit 3 so the caller below tries once more.
+# is the machine's fault, not the viewer's: exit 3 so the caller tries once more.
 no_display() { echo "xvfb check: no display: $*" >&2; exit 3; }
-for tool in Xvfb xdotool import compare convert; do
+for tool in Xvfb xdotool import convert python3; do
   command -v "$tool" >/dev/null || fail "$tool is missing; run .ci/install-packages"
 done
 
@@ -20,6 +29,10 @@ out="${CDPR_XVFB_OUT:-$(mktemp -d /tmp/cdpr-xvfb.XXXXXX)}"
 mkdir -p "$out"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$out/xdg}"
 mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
+# Window size (logical pixels) and how long each drag lasts (seconds).
+W=1280
+H=720
+DRAG_SECONDS="${CDPR_XVFB_DRAG_SECONDS:-4}"
 
 if [ -z "${CDPR_BIN:-}" ]; then
   cargo build --quiet --bin cdpr
@@ -36,8 +49,7 @@ cleanup() {
 trap cleanup EXIT
 
 # Xvfb picks a free display itself (-displayfd): it binds the socket, so it cannot collide with
-# another X server, even one in a container that shares our network namespace but not our /tmp
-# (lock files alone do not see those). It writes the number to fd 3 once it accepts clients.
+# another X server. It writes the number to fd 3 once it accepts clients.
 Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3>"$out/display" >"$out/xvfb.log" 2>&1 &
 xvfb_pid=$!
 for _ in $(seq 100); do
@@ -50,51 +62,132 @@ export DISPLAY=":$(head -1 "$out/display")"
 xdotool getdisplaygeometry >/dev/null 2>&1 || no_display "cannot reach Xvfb on $DISPLAY (see $out/xvfb.log)"
 echo "Xvfb on $DISPLAY (pid $xvfb_pid)"
 
-"$CDPR_BIN" view >"$out/view.log" 2>&1 &
-view_pid=$!
-win=""
-for _ in $(seq 300); do
-  kill -0 "$xvfb_pid" 2>/dev/null || no_display "Xvfb on $DISPLAY died: $(tail -3 "$out/xvfb.log")"
-  if ! kill -0 "$view_pid" 2>/dev/null; then
-    grep -q "Failed to open connection to X server" "$out/view.log" &&
-      no_display "cdpr view could not connect to $DISPLAY: $(tail -3 "$out/view.log")"
-    fail "cdpr view exited early: $(tail -3 "$out/view.log")"
-  fi
-  win=$(xdotool search --name "cdpr viewer" 2>/dev/null | head -1 || true)
-  [ -n "$win" ] && break
-  sleep 0.1
-done
-[ -n "$win" ] || fail "no window named 'cdpr viewer' appeared within 30 s"
-sleep 3 # first frames: adapter, pipelines, fonts
+# A value from the statistics file: json FILE 'expression on s'.
+json() { python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print($2)" "$1"; }
 
-shot() { import -window root "$out/$1.png" || fail "screenshot $1 failed"; }
-differ() { compare -metric AE "$out/$1.png" "$out/$2.png" null: 2>&1 | awk '{print int($1)}' || true; }
+# Starts the viewer writing statistics to $1 and waits until it has drawn its first frames.
+start_view() {
+  local stats="$1"
+  rm -f "$stats"
+  "$CDPR_BIN" view --size "${W}x${H}" --frame-stats "$stats" >"$out/view.log" 2>&1 &
+  view_pid=$!
+  local win=""
+  for _ in $(seq 300); do
+    kill -0 "$xvfb_pid" 2>/dev/null || no_display "Xvfb on $DISPLAY died: $(tail -3 "$out/xvfb.log")"
+    if ! kill -0 "$view_pid" 2>/dev/null; then
+      grep -q "Failed to open connection to X server" "$out/view.log" &&
+        no_display "cdpr view could not connect to $DISPLAY: $(tail -3 "$out/view.log")"
+      fail "cdpr view exited early: $(tail -3 "$out/view.log")"
+    fi
+    win=$(xdotool search --name "cdpr viewer" 2>/dev/null | head -1 || true)
+    [ -n "$win" ] && [ -s "$stats" ] && break
+    sleep 0.1
+  done
+  [ -n "$win" ] || fail "no window named 'cdpr viewer' appeared within 30 s"
+  [ -s "$stats" ] || fail "the viewer wrote no frame statistics to $stats"
+  sleep 3 # first frames: adapter, pipelines, fonts
+}
 
-shot before
-colors=$(identify -format '%k' "$out/before.png")
-spread=$(convert "$out/before.png" -colorspace Gray -format '%[fx:int(1000*standard_deviation)]' info:)
-echo "screenshot: $colors colours, grey spread $spread/1000"
-[ "$colors" -gt 200 ] && [ "$spread" -gt 30 ] || fail "the window looks blank ($colors colours, spread $spread) — see $out/before.png"
+# Stops the viewer with SIGTERM; it must write its statistics and exit 0.
+stop_view() {
+  kill -TERM "$view_pid"
+  local rc=0
+  wait "$view_pid" || rc=$?
+  view_pid=""
+  [ "$rc" -eq 0 ] || fail "cdpr view exited with $rc on SIGTERM: $(tail -3 "$out/view.log")"
+}
 
-# Gizmo: drag the platform's z arrow upwards (seed8 at home, default iso view, 1280x800 window:
-# the platform origin is drawn near (824, 449), the z arrow above it).
-xdotool mousemove 824 405 mousedown 1
-for y in $(seq 405 -5 330); do xdotool mousemove 824 "$y"; sleep 0.03; done
-xdotool mouseup 1
-sleep 1
-shot after_gizmo
-moved=$(differ before after_gizmo)
-echo "gizmo drag changed $moved pixels"
-[ "${moved:-0}" -gt 2000 ] || fail "dragging the z arrow did not move the platform ($moved pixels) — see $out/after_gizmo.png"
+# A left-button drag from (x0, y0) to (x1, y1) and back, repeated for $DRAG_SECONDS.
+drag() {
+  local x0=$1 y0=$2 x1=$3 y1=$4
+  xdotool mousemove "$x0" "$y0" mousedown 1
+  local end=$((SECONDS + DRAG_SECONDS)) n=24
+  while [ "$SECONDS" -lt "$end" ]; do
+    for i in $(seq 0 $n) $(seq $n -1 0); do
+      xdotool mousemove $((x0 + (x1 - x0) * i / n)) $((y0 + (y1 - y0) * i / n))
+      sleep 0.012
+    done
+  done
+  # End half-way, so the pose differs from where the drag began; let a frame see it before the
+  # button goes up (a slow frame takes its input all at once).
+  xdotool mousemove $((x0 + (x1 - x0) / 2)) $((y0 + (y1 - y0) / 2))
+  sleep 1
+  xdotool mouseup 1
+  sleep 0.5
+}
 
-# Orbit: drag over empty space in the 3D view (right of the 370 px panel, above the robot).
-xdotool mousemove 1000 120 mousedown 1
-for x in $(seq 1000 -20 760); do xdotool mousemove "$x" 150; sleep 0.02; done
-xdotool mouseup 1
-sleep 1
-shot after_orbit
-changed=$(differ after_gizmo after_orbit)
-echo "orbit drag changed $changed pixels"
-[ "${changed:-0}" -gt 5000 ] || fail "an xdotool drag did not change the picture ($changed pixels) — see $out/after_orbit.png"
-kill -0 "$view_pid" 2>/dev/null || fail "cdpr view died during the drags: $(tail -3 "$out/view.log")"
-echo "xvfb check passed: window drawn, gizmo and orbit drags changed the picture; screenshots in $out"
+# Prints the frame statistics of a run.
+report() {
+  json "$1" "'%s: %d frames (%d drew the 3D view), p50 %.1f ms, p95 %.1f ms, max %.1f ms; 3D pass %.1f ms, ui %.1f ms, egui %.1f ms, present %.1f ms, solve %.2f ms; %s, %s' % ('$2', s['frames'], s['frames_3d'], s['p50_ms'], s['p95_ms'], s['max_ms'], s['render_ms'], s['ui_ms'], s['egui_ms'], s['present_ms'], s['solve_ms'], s['adapter'], s['antialiasing'])"
+}
+
+# --- Run 1: picture, idle, gizmo drag -------------------------------------------------------
+stats1="$out/gizmo.json"
+start_view "$stats1"
+import -window root "$out/before.png" || fail "screenshot failed"
+# The 3D view's own area, from the statistics (window points; no window manager: at 0,0).
+read -r vx0 vy0 vx1 vy1 < <(json "$stats1" "' '.join(str(int(v)) for v in s['gizmo']['view'])")
+view_area="$((vx1 - vx0 - 4))x$((vy1 - vy0 - 4))+$((vx0 + 2))+$((vy0 + 2))"
+convert "$out/before.png" -crop "$view_area" +repage "$out/before_view.png"
+# Strongly coloured pixels (channel spread over 35 %): the cables (coloured by tension on a grey
+# frame and a blue-grey background), the gizmo and the colour bar.
+cable_px=$(convert "$out/before_view.png" -fx 'max(r,max(g,b))-min(r,min(g,b)) > 0.35 ? 1 : 0' \
+  -format '%[fx:int(w*h*mean)]' info:)
+spread=$(convert "$out/before_view.png" -colorspace Gray -format '%[fx:int(1000*standard_deviation)]' info:)
+colors=$(identify -format '%k' "$out/before_view.png")
+echo "3D view $view_area: $cable_px strongly coloured pixels, $colors colours, grey spread $spread/1000"
+[ "$cable_px" -gt 2000 ] || fail "the 3D view shows no cables ($cable_px coloured pixels) — see $out/before.png"
+[ "$colors" -gt 500 ] && [ "$spread" -gt 20 ] ||
+  fail "the 3D view looks flat ($colors colours, spread $spread) — see $out/before.png"
+
+# Idle: no input, no frames, (almost) no CPU.
+cpu() { awk '{print $14 + $15}' "/proc/$view_pid/stat"; }
+frames0=$(json "$stats1" "s['frames']")
+c0=$(cpu)
+sleep 2
+c1=$(cpu)
+ticks=$((c1 - c0))
+hz=$(getconf CLK_TCK)
+echo "idle for 2 s: $ticks CPU ticks (of $((2 * hz)) per core)"
+[ "$ticks" -le $((hz / 10)) ] || fail "the idle viewer used $ticks CPU ticks in 2 s (it should draw nothing)"
+
+read -r cx cy zx zy az0 < <(json "$stats1" "'%d %d %d %d %s' % (s['gizmo']['center'][0], s['gizmo']['center'][1], s['gizmo']['z_tip'][0], s['gizmo']['z_tip'][1], s['camera']['azimuth_deg'])")
+z0=$(json "$stats1" "s['position'][2]")
+# Grab the z arrow three quarters along, drag along its direction on the screen (up).
+gx=$((cx + (zx - cx) * 3 / 4)); gy=$((cy + (zy - cy) * 3 / 4))
+drag "$gx" "$gy" "$gx" $((gy - 90))
+import -window root "$out/after_gizmo.png" || fail "screenshot failed"
+stop_view
+report "$stats1" "gizmo drag"
+z1=$(json "$stats1" "s['position'][2]")
+az1=$(json "$stats1" "s['camera']['azimuth_deg']")
+xy=$(json "$stats1" "'%g,%g' % (s['position'][0], s['position'][1])")
+echo "gizmo drag: z $z0 -> $z1 m, x,y $xy, camera azimuth $az0 -> $az1 deg"
+python3 -c "import sys; sys.exit(0 if float('$z1') > float('$z0') + 0.05 else 1)" ||
+  fail "dragging the z arrow did not raise the platform (z $z0 -> $z1) — see $out/after_gizmo.png"
+[ "$xy" = "0,0" ] || fail "dragging the z arrow moved the platform sideways ($xy)"
+[ "$az0" = "$az1" ] || fail "dragging the z arrow turned the camera ($az0 -> $az1): that was an orbit"
+frames1=$(json "$stats1" "s['frames']")
+[ "$frames1" -gt "$frames0" ] || fail "no frames were drawn during the drag"
+if [ -n "${CDPR_XVFB_MAX_P50_MS:-}" ]; then
+  p50=$(json "$stats1" "s['p50_ms']")
+  python3 -c "import sys; sys.exit(0 if float('$p50') <= float('$CDPR_XVFB_MAX_P50_MS') else 1)" ||
+    fail "dragging ran at p50 $p50 ms per frame, above CDPR_XVFB_MAX_P50_MS=$CDPR_XVFB_MAX_P50_MS"
+fi
+
+# --- Run 2: an orbit ---------------------------------------------------------------------------
+stats2="$out/orbit.json"
+start_view "$stats2"
+read -r az0 pos0 < <(json "$stats2" "'%s %s' % (s['camera']['azimuth_deg'], s['position'])")
+# Empty space: the top right of the 3D view, above the robot.
+drag $((vx1 - 200)) $((vy0 + 60)) $((vx1 - 420)) $((vy0 + 90))
+import -window root "$out/after_orbit.png" || fail "screenshot failed"
+stop_view
+report "$stats2" "orbit drag"
+read -r az1 pos1 < <(json "$stats2" "'%s %s' % (s['camera']['azimuth_deg'], s['position'])")
+echo "orbit drag: camera azimuth $az0 -> $az1 deg, position $pos0 -> $pos1"
+[ "$az0" != "$az1" ] || fail "dragging empty space did not turn the camera — see $out/after_orbit.png"
+[ "$pos0" = "$pos1" ] || fail "dragging empty space moved the platform ($pos0 -> $pos1)"
+changed=$(compare -metric AE "$out/after_gizmo.png" "$out/after_orbit.png" null: 2>&1 | awk '{print int($1)}' || true)
+[ "${changed:-0}" -gt 5000 ] || fail "the orbit did not change the picture ($changed pixels)"
+echo "xvfb check passed: 3D view drawn, idle without frames, gizmo drag moved the pose, orbit turned the camera; screenshots and statistics in $out"

@@ -6,12 +6,13 @@
 // The background is the same vertical gradient as background.wgsl (0 at the top, 1 at the bottom,
 // smoothstep), computed here instead of in a pass of its own.
 //
-// The edge filter works on luma (the square root of the linear luma, close to perceptual). Four
-// taps half a pixel off along the diagonals (each a bilinear mean of four pixels) and the centre
-// give the local contrast; where it is low (most of the picture) the pixel is kept as it is. Where
-// it is high, the luma gradient gives the edge's direction, and the pixel becomes the mean of
-// samples along the edge: two close ones, or four reaching further when those stay within the
-// neighbourhood's luma range (so a thin line is not smeared into the background).
+// The edge filter works on luma (the square root of the linear luma, close to perceptual). The
+// centre and its four diagonal neighbours (plain texel loads, no filtering: this pass runs on a
+// CPU rasteriser) give the local contrast; where it is low (most of the picture) the pixel is
+// kept as it is. Where it is high, the luma gradient gives the edge's direction, and the pixel
+// becomes the mean of bilinear samples along the edge: two close ones, or four reaching further
+// when those stay within the neighbourhood's luma range (so a thin line is not smeared into the
+// background).
 
 struct Globals {
     clip_from_world: mat4x4<f32>,
@@ -59,10 +60,18 @@ fn background(v: f32) -> vec3<f32> {
     return mix(globals.bg_top.rgb, globals.bg_bottom.rgb, t * t * (3.0 - 2.0 * t));
 }
 
-// The picture over the background at `uv`.
+// The picture over the background at `uv` (bilinear).
 fn over(uv: vec2<f32>) -> vec3<f32> {
     let s = textureSampleLevel(picture, picture_sampler, uv, 0.0);
     return s.rgb + background(uv.y) * (1.0 - s.a);
+}
+
+// The picture over the background at pixel `p` (clamped to the picture).
+fn over_at(p: vec2<i32>) -> vec3<f32> {
+    let size = vec2<i32>(textureDimensions(picture));
+    let q = clamp(p, vec2<i32>(0), size - vec2<i32>(1));
+    let s = textureLoad(picture, q, 0);
+    return s.rgb + background((f32(q.y) + 0.5) * globals.params.z) * (1.0 - s.a);
 }
 
 fn luma(c: vec3<f32>) -> f32 {
@@ -72,12 +81,13 @@ fn luma(c: vec3<f32>) -> f32 {
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let px = globals.params.yz;
-    let m = over(in.uv);
+    let p = vec2<i32>(floor(in.clip.xy));
+    let m = over_at(p);
     let l_m = luma(m);
-    let l_nw = luma(over(in.uv + vec2<f32>(-0.5, -0.5) * px));
-    let l_ne = luma(over(in.uv + vec2<f32>(0.5, -0.5) * px));
-    let l_sw = luma(over(in.uv + vec2<f32>(-0.5, 0.5) * px));
-    let l_se = luma(over(in.uv + vec2<f32>(0.5, 0.5) * px));
+    let l_nw = luma(over_at(p + vec2<i32>(-1, -1)));
+    let l_ne = luma(over_at(p + vec2<i32>(1, -1)));
+    let l_sw = luma(over_at(p + vec2<i32>(-1, 1)));
+    let l_se = luma(over_at(p + vec2<i32>(1, 1)));
     let l_min = min(l_m, min(min(l_nw, l_ne), min(l_sw, l_se)));
     let l_max = max(l_m, max(max(l_nw, l_ne), max(l_sw, l_se)));
     var c = m;

@@ -28,6 +28,9 @@ use crate::render::Gpu;
 use crate::ui::stats::FrameSample;
 use crate::ui::{viewer_ui, ViewHost, ViewerState};
 
+/// Frames at the start not counted in the statistics.
+pub const WARM_UP_FRAMES: u64 = 3;
+
 /// The default inner size of the window, logical pixels.
 pub const DEFAULT_SIZE: [u32; 2] = [1280, 800];
 
@@ -109,6 +112,7 @@ pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), View
         gfx: None,
         error: None,
         last_frame: None,
+        last_stats_write: None,
     };
     let run = event_loop.run_app(&mut app);
     let written = app.write_frame_stats();
@@ -137,6 +141,29 @@ struct App {
     gfx: Option<Gfx>,
     error: Option<ViewerError>,
     last_frame: Option<Instant>,
+    last_stats_write: Option<Instant>,
+}
+
+/// Where the gizmo is drawn, window points: the platform origin and the tips of its x, y, z arrows
+/// (for scripts that drag it).
+fn gizmo_on_screen(s: &ViewerState) -> Option<serde_json::Value> {
+    let rect = s.view.viewport?;
+    let size = glam::Vec2::new(rect.width(), rect.height());
+    let g = s.inputs.pose.to_gizmo()?;
+    let gizmo = crate::ui::gizmo::Gizmo::new(g.position, g.rotation, &s.camera, size);
+    let at = |p: glam::Vec3| {
+        s.camera
+            .world_to_screen(p, size)
+            .map(|(q, _)| [rect.min.x + q.x, rect.min.y + q.y])
+    };
+    let tip = |axis: glam::Vec3| at(gizmo.center + gizmo.arrow_length * axis);
+    Some(serde_json::json!({
+        "center": at(gizmo.center)?,
+        "x_tip": tip(glam::Vec3::X)?,
+        "y_tip": tip(glam::Vec3::Y)?,
+        "z_tip": tip(glam::Vec3::Z)?,
+        "view": [rect.min.x, rect.min.y, rect.max.x, rect.max.y],
+    }))
 }
 
 impl Gfx {
@@ -241,7 +268,8 @@ impl Gfx {
 }
 
 impl App {
-    /// Writes the frame statistics, the final pose and the camera to the `--frame-stats` file.
+    /// Writes the frame statistics, the pose, the camera and where the gizmo is to the
+    /// `--frame-stats` file (atomically: a temporary file renamed over it).
     fn write_frame_stats(&self) -> Result<(), ViewerError> {
         let Some(path) = &self.options.frame_stats else {
             return Ok(());
@@ -263,11 +291,30 @@ impl App {
                 }),
             );
             obj.insert("verdict".into(), s.assessment.verdict.kind().into());
+            if let Some(g) = gizmo_on_screen(s) {
+                obj.insert("gizmo".into(), g);
+            }
         }
         let text = serde_json::to_string_pretty(&v)
             .map_err(|e| ViewerError::Io(format!("frame statistics: {e}")))?;
-        std::fs::write(path, text + "\n")
+        let tmp = path.with_extension("json.tmp");
+        std::fs::write(&tmp, text + "\n")
+            .and_then(|()| std::fs::rename(&tmp, path))
             .map_err(|e| ViewerError::Io(format!("cannot write {}: {e}", path.display())))
+    }
+
+    /// Writes the statistics while running too: during the first frames (so a script can read
+    /// where the gizmo is) and then at most once a second while frames are drawn.
+    fn refresh_frame_stats(&mut self) {
+        let due = self
+            .last_stats_write
+            .is_none_or(|t| t.elapsed() >= Duration::from_secs(1));
+        if self.options.frame_stats.is_some() && (self.state.view.stats.frames <= 5 || due) {
+            if let Err(e) = self.write_frame_stats() {
+                eprintln!("warning: {e}");
+            }
+            self.last_stats_write = Some(Instant::now());
+        }
     }
 
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
@@ -391,6 +438,10 @@ impl App {
         let interval = self.last_frame.map_or(0.0, |t| ms(t, now));
         let st = &mut state.view.stats;
         st.record(sample, interval);
+        if st.frames <= WARM_UP_FRAMES {
+            // Pipelines, fonts, the first layout: not what a user waits for while working.
+            st.clear_samples();
+        }
         self.last_frame = Some(now);
         if st.adapter.is_empty() {
             st.adapter = gfx.gpu.adapter_name();
@@ -408,6 +459,7 @@ impl App {
         } else {
             event_loop.set_control_flow(ControlFlow::Wait);
         }
+        self.refresh_frame_stats();
     }
 }
 

@@ -217,6 +217,58 @@ fn snapshot_seed8_grasp_arrows() {
     check(&case, "seed8_grasp_arrows");
 }
 
+/// Mean absolute difference per channel of two pictures of one size (0..255).
+fn mean_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
+    let sum: u64 = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(x, y)| u64::from(x.abs_diff(*y)))
+        .sum();
+    sum as f64 / a.as_raw().len() as f64
+}
+
+#[test]
+fn the_fxaa_path_of_cpu_adapters_stays_close_to_the_msaa_picture() {
+    use cdpr::render::renderer::Antialiasing;
+    let gpu = || cdpr::render::Gpu::headless().expect("a graphics adapter");
+    let case = Case {
+        position: Some([1.0, -0.8, 1.5]),
+        rpy: [10.0, -5.0, 20.0],
+        ..Case::default()
+    };
+    let msaa = render(&case);
+    let fxaa = render_on(
+        &mut Offscreen::with_antialiasing(gpu(), Antialiasing::Fxaa),
+        &case,
+    );
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    fxaa.save(out.join("seed8_tilted_fxaa.png")).expect("write");
+    // Same picture: background, frame, cables and legend where they were...
+    let d = mean_difference(&msaa, &fxaa);
+    assert!(
+        d < 1.5,
+        "FXAA differs from MSAA by {d:.2} per channel on average"
+    );
+    // ...but smoothed: edges are not left as hard as with one plain sample per pixel. Count the
+    // pixels that differ strongly from the MSAA picture: FXAA has far fewer than no AA would.
+    let strong = |img: &image::RgbaImage| {
+        img.pixels()
+            .zip(msaa.pixels())
+            .filter(|(p, q)| p.0.iter().zip(q.0).any(|(a, b)| a.abs_diff(b) > 60))
+            .count()
+    };
+    let fxaa_strong = strong(&fxaa);
+    assert!(
+        fxaa_strong < 2500,
+        "{fxaa_strong} pixels far from the MSAA picture"
+    );
+    assert!(
+        fxaa != msaa,
+        "the FXAA path must be a different picture (one sample per pixel)"
+    );
+}
+
 #[test]
 fn pictures_are_deterministic() {
     // The same scene twice, on a fresh device and on one that drew another picture in between.

@@ -93,9 +93,15 @@ impl Offscreen {
         Ok(Self::with_gpu(Gpu::headless()?))
     }
 
-    /// Sets up the renderers on `gpu`.
+    /// Sets up the renderers on `gpu` (4× MSAA, the snapshots' quality).
     pub fn with_gpu(gpu: Gpu) -> Self {
-        let renderer = Renderer::new(&gpu.device, FORMAT, Antialiasing::Msaa4);
+        Self::with_antialiasing(gpu, Antialiasing::Msaa4)
+    }
+
+    /// Sets up the renderers on `gpu`, the 3D picture smoothed with `antialiasing` (tests compare
+    /// the window's FXAA path with the snapshots' MSAA this way).
+    pub fn with_antialiasing(gpu: Gpu, antialiasing: Antialiasing) -> Self {
+        let renderer = Renderer::new(&gpu.device, FORMAT, antialiasing);
         let egui =
             egui_wgpu::Renderer::new(&gpu.device, FORMAT, egui_wgpu::RendererOptions::PREDICTABLE);
         Self {
