@@ -30,8 +30,8 @@ mkdir -p "$out"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$out/xdg}"
 mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
 # Window size (logical pixels) and how long each drag lasts (seconds).
-W=1280
-H=720
+W="${CDPR_XVFB_W:-1280}"
+H="${CDPR_XVFB_H:-720}"
 DRAG_SECONDS="${CDPR_XVFB_DRAG_SECONDS:-4}"
 
 if [ -z "${CDPR_BIN:-}" ]; then

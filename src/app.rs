@@ -418,6 +418,8 @@ impl App {
         );
         buffers.push(encoder.finish());
         queue.submit(buffers);
+        // Waited for, so that painting and presenting are timed apart (present waits anyway).
+        let _ = device.poll(wgpu::PollType::wait_indefinitely());
         let t_egui = Instant::now();
         gfx.window.pre_present_notify();
         queue.present(frame);

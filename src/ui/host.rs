@@ -6,7 +6,9 @@
 //! its [`Renderer`] into an sRGB texture the size of the view in pixels, registered with the
 //! host's `egui_wgpu::Renderer` as a native texture that [`super::view3d`] paints. The renderer
 //! writes sRGB-encoded bytes through the sRGB view; egui blends in gamma space and must read those
-//! bytes as they are, so it samples the same texture through a plain (non-sRGB) view.
+//! bytes as they are, so it samples the same texture through a plain (non-sRGB) view, with nearest
+//! filtering: the texture has the view's size in pixels, so each pixel is one texel (and a CPU
+//! rasteriser does not filter 0.6 million texels a frame for nothing).
 //!
 //! The texture is made once per size, and the 3D pass runs only when its inputs changed: the
 //! scene ([`ViewerState::scene_generation`]), the camera or the size. Otherwise the last picture
@@ -131,13 +133,13 @@ impl ViewHost {
                 egui_renderer.update_egui_texture_from_wgpu_texture(
                     device,
                     &egui_view,
-                    wgpu::FilterMode::Linear,
+                    wgpu::FilterMode::Nearest,
                     old.id,
                 );
                 old.id
             }
             None => {
-                egui_renderer.register_native_texture(device, &egui_view, wgpu::FilterMode::Linear)
+                egui_renderer.register_native_texture(device, &egui_view, wgpu::FilterMode::Nearest)
             }
         };
         self.texture = Some(ViewTexture {
