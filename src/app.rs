@@ -113,6 +113,7 @@ pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), View
         error: None,
         last_frame: None,
         last_stats_write: None,
+        modifiers: winit::keyboard::ModifiersState::empty(),
     };
     let run = event_loop.run_app(&mut app);
     let written = app.write_frame_stats();
@@ -142,6 +143,8 @@ struct App {
     error: Option<ViewerError>,
     last_frame: Option<Instant>,
     last_stats_write: Option<Instant>,
+    /// The keyboard modifiers held (for Ctrl+Q, handled before egui sees the key).
+    modifiers: winit::keyboard::ModifiersState,
 }
 
 /// Where the gizmo is drawn, window points: the platform origin and the tips of its x, y, z arrows
@@ -327,9 +330,6 @@ impl App {
         let raw = gfx.egui_state.take_egui_input(&gfx.window);
         let ctx = gfx.egui_state.egui_ctx().clone();
         let output = ctx.run_ui(raw, |ui| viewer_ui(ui, state));
-        if ctx.input(|i| i.modifiers.command && i.key_pressed(egui::Key::Q)) {
-            event_loop.exit();
-        }
         gfx.egui_state.handle_platform_output_with_event_loop(
             &gfx.window,
             event_loop,
@@ -504,6 +504,15 @@ impl ApplicationHandler<UserEvent> for App {
         let response = gfx.egui_state.on_window_event(&gfx.window, &event);
         match event {
             WindowEvent::CloseRequested | WindowEvent::Destroyed => event_loop.exit(),
+            WindowEvent::ModifiersChanged(m) => self.modifiers = m.state(),
+            WindowEvent::KeyboardInput { event: ref key, .. }
+                if key.state.is_pressed()
+                    && self.modifiers.control_key()
+                    && key.physical_key
+                        == winit::keyboard::PhysicalKey::Code(winit::keyboard::KeyCode::KeyQ) =>
+            {
+                event_loop.exit();
+            }
             WindowEvent::Resized(size) => {
                 gfx.resize(size.width, size.height);
                 gfx.window.request_redraw();

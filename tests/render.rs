@@ -354,3 +354,32 @@ fn snapshot_command_errors_are_one_line() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn view_flag_errors_are_one_line_before_any_window() {
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_cdpr"))
+            .args(args)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .expect("cdpr runs")
+    };
+    let cases: [(&[&str], &str); 5] = [
+        (&["view", "--size", "12x"], "WIDTHxHEIGHT"),
+        (&["view", "--size", "100x100"], "outside 320..16384"),
+        (
+            &["view", "--frame-stats", "/no/such/dir/stats.json"],
+            "does not exist",
+        ),
+        (&["view", "--frame-stats", "/tmp"], "not a file name"),
+        (&["view", "--size", "1280x720"], "no display"),
+    ];
+    for (args, needle) in cases {
+        let o = run(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}

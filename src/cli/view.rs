@@ -70,6 +70,17 @@ pub fn run(args: &ViewArgs) -> CliResult {
                 path.display()
             )));
         }
+        // Written on exit: say now, not after the session, that it cannot be.
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => std::path::Path::new("."),
+        };
+        if !dir.is_dir() {
+            return Err(CliError::input(format!(
+                "--frame-stats: the directory '{}' does not exist",
+                dir.display()
+            )));
+        }
     }
     if !crate::app::display_available() {
         return Err(CliError::input(ViewerError::NoDisplay.to_string()));

@@ -1,7 +1,8 @@
 //! The 3D picture of the robot, shared by the viewer, the `snapshot` command and the tests.
 //!
-//! Data flows one way: [`Scene::build`] turns the core's state (robot, pose, cable state, tension
-//! solution) into f32 geometry and colours; [`Renderer::draw`] draws a scene from a [`Camera`] into
+//! Data flows one way: [`Scene::build`] turns the core's [`crate::core::Assessment`] and the
+//! optional [`scene::Layers`] (workspace points, grasp arrows, sweep marks) into f32 geometry and
+//! colours; [`Renderer::draw`] draws a scene from a [`Camera`] into
 //! any texture view with wgpu; [`overlay::overlay_ui`] draws the legend (colour bar, cable numbers,
 //! status line) with egui on top, in a second pass. [`Offscreen`] puts the two together on a
 //! headless device and reads the pixels back as an image, for PNG snapshots. The renderer itself

@@ -155,7 +155,7 @@ pub struct GraspInput {
     pub method: GraspMethod,
 }
 
-/// Everything the solve depends on.
+/// Everything an assessment depends on (besides the robot).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Inputs {
     /// The pose.

@@ -347,10 +347,4 @@ impl ViewerState {
     pub fn workspace_is_stale(&self) -> bool {
         self.workspace.is_stale(&self.inputs, self.robot_generation)
     }
-
-    /// Marks the state as needing a new assessment (after editing the robot in place).
-    pub fn invalidate(&mut self) {
-        self.assessed_for = None;
-        self.robot_generation += 1;
-    }
 }
