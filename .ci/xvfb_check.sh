@@ -111,7 +111,7 @@ drag() {
   # End half-way, so the pose differs from where the drag began; let a frame see it before the
   # button goes up (a slow frame takes its input all at once).
   xdotool mousemove $((x0 + (x1 - x0) / 2)) $((y0 + (y1 - y0) / 2))
-  sleep 1
+  sleep 1.5
   xdotool mouseup 1
   sleep 0.5
 }
