@@ -1,7 +1,7 @@
 //! Rendering tests: shader validation (no GPU) and snapshot tests of whole pictures.
 //!
-//! Each snapshot test solves one state with the core, renders it offscreen at 640×400 with the egui
-//! legend, and compares it with `tests/snapshots/NAME.png` (`egui_kittest::image_snapshot_options`;
+//! Each snapshot test assesses one scenario with the core ([`cdpr::core::assess`]), renders it
+//! offscreen at 640×400 with the egui legend, and compares it with `tests/snapshots/NAME.png` (`egui_kittest::image_snapshot_options`;
 //! a small per-pixel threshold and a few differing pixels are allowed, for other GPUs and Mesa
 //! versions). `UPDATE_SNAPSHOTS=1 cargo test --test render` rewrites the references; on a mismatch
 //! `NAME.new.png` and `NAME.diff.png` appear beside them. Without any graphics adapter the snapshot
@@ -10,11 +10,12 @@
 use std::path::Path;
 use std::process::Command;
 
-use cdpr::core::kinematics::ik;
+use cdpr::core::grasp::{GraspMethod, GraspRequest};
 use cdpr::core::model_file::load_robot;
-use cdpr::core::tension::{TensionMethod, TensionSolver};
-use cdpr::core::{gravity_wrench, Pose, Wrench};
+use cdpr::core::tension::TensionMethod;
+use cdpr::core::{assess, Pose, Scenario, Wrench};
 use cdpr::render::offscreen::SnapshotView;
+use cdpr::render::scene::Layers;
 use cdpr::render::{ColorMap, Offscreen, SceneStyle, SnapshotRequest, ViewPreset};
 use egui_kittest::SnapshotOptions;
 
@@ -52,6 +53,10 @@ struct Case {
     method: TensionMethod,
     color_range: Option<(f32, f32)>,
     view: ViewPreset,
+    /// Solve this grasp and draw its contact-force arrows.
+    grasp: Option<GraspRequest>,
+    /// A camera other than the preset `view`.
+    camera: Option<SnapshotView>,
 }
 
 impl Default for Case {
@@ -65,6 +70,8 @@ impl Default for Case {
             method: TensionMethod::Qp,
             color_range: None,
             view: ViewPreset::Iso,
+            grasp: None,
+            camera: None,
         }
     }
 }
@@ -86,25 +93,25 @@ fn render_on(off: &mut Offscreen, case: &Case) -> image::RgbaImage {
     let h = robot.home_position;
     let pose =
         Pose::from_rpy_deg(case.position.unwrap_or([h.x, h.y, h.z]), case.rpy).expect("pose");
-    let mut wrench = Wrench::from_array(case.wrench).expect("wrench");
-    if case.gravity {
-        wrench = wrench + gravity_wrench(&robot, &pose);
-    }
-    let cables = ik(&robot, &pose).expect("ik");
-    let solution = TensionSolver::new()
-        .solve(&robot, &cables, &wrench, case.method)
-        .expect("solve");
+    let assessment = assess(&Scenario {
+        wrench: Wrench::from_array(case.wrench).expect("wrench"),
+        gravity: case.gravity,
+        method: case.method,
+        grasp: case.grasp,
+        ..Scenario::new(robot, pose)
+    });
     eprintln!("adapter: {}", off.gpu().adapter_name());
     off.snapshot(&SnapshotRequest {
-        robot: &robot,
-        pose: &pose,
-        cables: &cables,
-        solution: &solution,
+        assessment: &assessment,
+        layers: Layers {
+            grasp_arrows: case.grasp.is_some(),
+            ..Layers::default()
+        },
         style: SceneStyle {
             color_range: case.color_range.and_then(|(lo, hi)| ColorMap::new(lo, hi)),
             ..SceneStyle::default()
         },
-        view: SnapshotView::Preset(case.view),
+        view: case.camera.unwrap_or(SnapshotView::Preset(case.view)),
         size: [640, 400],
         overlay: true,
     })
@@ -184,6 +191,82 @@ fn snapshot_color_range_by_hand() {
         ..Case::default()
     };
     check(&case, "seed8_color_range");
+}
+
+#[test]
+fn snapshot_seed8_grasp_arrows() {
+    // The gripper holds 5 kg with a squeeze of 60 N per finger: one arrow per contact, drawn in 3D
+    // over the fingers (green: the grasp holds), seen from close by.
+    let case = Case {
+        position: Some([0.0, 0.0, 2.2]),
+        camera: Some(SnapshotView::Orbit {
+            azimuth_deg: -35.0,
+            elevation_deg: 15.0,
+            distance: 4.5,
+        }),
+        grasp: Some(GraspRequest {
+            object_mass: 5.0,
+            com_offset: nalgebra::Vector3::zeros(),
+            mu: 0.5,
+            gamma: 0.01,
+            squeeze: Some(60.0),
+            method: GraspMethod::Socp,
+        }),
+        ..Case::default()
+    };
+    check(&case, "seed8_grasp_arrows");
+}
+
+/// Mean absolute difference per channel of two pictures of one size (0..255).
+fn mean_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
+    let sum: u64 = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(x, y)| u64::from(x.abs_diff(*y)))
+        .sum();
+    sum as f64 / a.as_raw().len() as f64
+}
+
+#[test]
+fn the_fxaa_path_of_cpu_adapters_stays_close_to_the_msaa_picture() {
+    use cdpr::render::renderer::Antialiasing;
+    let gpu = || cdpr::render::Gpu::headless().expect("a graphics adapter");
+    let case = Case {
+        position: Some([1.0, -0.8, 1.5]),
+        rpy: [10.0, -5.0, 20.0],
+        ..Case::default()
+    };
+    let msaa = render(&case);
+    let fxaa = render_on(
+        &mut Offscreen::with_antialiasing(gpu(), Antialiasing::Fxaa),
+        &case,
+    );
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    fxaa.save(out.join("seed8_tilted_fxaa.png")).expect("write");
+    // Same picture: background, frame, cables and legend where they were...
+    let d = mean_difference(&msaa, &fxaa);
+    assert!(
+        d < 1.5,
+        "FXAA differs from MSAA by {d:.2} per channel on average"
+    );
+    // ...but smoothed: edges are not left as hard as with one plain sample per pixel. Count the
+    // pixels that differ strongly from the MSAA picture: FXAA has far fewer than no AA would.
+    let strong = |img: &image::RgbaImage| {
+        img.pixels()
+            .zip(msaa.pixels())
+            .filter(|(p, q)| p.0.iter().zip(q.0).any(|(a, b)| a.abs_diff(b) > 60))
+            .count()
+    };
+    let fxaa_strong = strong(&fxaa);
+    assert!(
+        fxaa_strong < 2500,
+        "{fxaa_strong} pixels far from the MSAA picture"
+    );
+    assert!(
+        fxaa != msaa,
+        "the FXAA path must be a different picture (one sample per pixel)"
+    );
 }
 
 #[test]
@@ -269,5 +352,34 @@ fn snapshot_command_errors_are_one_line() {
             "{err}"
         );
         assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+#[test]
+fn view_flag_errors_are_one_line_before_any_window() {
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_cdpr"))
+            .args(args)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .expect("cdpr runs")
+    };
+    let cases: [(&[&str], &str); 5] = [
+        (&["view", "--size", "12x"], "WIDTHxHEIGHT"),
+        (&["view", "--size", "100x100"], "outside 320..16384"),
+        (
+            &["view", "--frame-stats", "/no/such/dir/stats.json"],
+            "does not exist",
+        ),
+        (&["view", "--frame-stats", "/tmp"], "not a file name"),
+        (&["view", "--size", "1280x720"], "no display"),
+    ];
+    for (args, needle) in cases {
+        let o = run(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
 }

@@ -4,6 +4,7 @@
 //! this module, so `cargo build --no-default-features` builds it alone. Functions are pure and take
 //! the types of this module; solvers report infeasibility as a status and keep errors for bad input.
 
+pub mod assess;
 pub mod conic;
 pub mod dynamics;
 pub mod error;
@@ -17,6 +18,7 @@ pub mod tension;
 pub mod workspace;
 pub mod wrench;
 
+pub use assess::{assess, assess_with, Assessment, LimitsOverride, Scenario, Stage, Verdict};
 pub use dynamics::{dynamic_wrench, MotionState, PlannedMotion, RigidBody};
 pub use error::{Error, Result};
 pub use kinematics::{fk, ik, CableState, FkOptions, FkSolution};
