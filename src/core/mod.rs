@@ -13,6 +13,8 @@ pub mod model_file;
 pub mod model_import;
 pub mod pose;
 pub mod robot;
+pub mod sim;
+pub mod stiffness;
 pub mod tension;
 pub mod workspace;
 pub mod wrench;

@@ -1,0 +1,318 @@
+//! One simulation run: the loop over fixed steps, the control instants, the samples, the slack
+//! events and the divergence check.
+//!
+//! Per step `k` (time `t_k = k dt`): at a control instant the controller commands the period
+//! ahead; the winches pick their speed for the step; the stages are evaluated at `(t_k, x_k)` (the
+//! forces reported for `t_k`, and RK4's first stage); the integrator advances the body. A state
+//! that is not finite, a platform origin outside the frame's box or a stage that cannot be
+//! evaluated (a cable of zero length) ends the run: what was computed up to there is kept, with
+//! the status [`SimStatus::Diverged`], its time and why.
+
+use nalgebra::Vector3;
+
+use super::control::{command, Command, Controller};
+use super::forward::{Drive, DriveMode, SimData};
+use super::integrator::{step, Dynamics};
+use super::model::SimModel;
+use super::plan::Plan;
+use super::state::BodyState;
+use super::winch::winch_speed;
+use crate::core::error::{Error, Result};
+
+/// How long to run and how often to control and sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// Simulated time, s (rounded to whole steps).
+    pub duration: f64,
+    /// Time between recorded samples, s (rounded to whole steps, at least one).
+    pub sample_dt: f64,
+    /// Control period, s (rounded to whole steps, at least one).
+    pub control_dt: f64,
+    /// The state to start from (default: the plan's state at `t = 0`).
+    pub initial: Option<BodyState>,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SimStatus {
+    /// It ran for the whole duration.
+    Completed,
+    /// It stopped at `t`: the state left the frame, became non-finite, or a stage failed.
+    Diverged {
+        /// Time of the last good state, s.
+        t: f64,
+        /// Why, in words.
+        reason: String,
+    },
+}
+
+impl SimStatus {
+    /// `completed` or `diverged`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            SimStatus::Completed => "completed",
+            SimStatus::Diverged { .. } => "diverged",
+        }
+    }
+}
+
+/// A cable that went slack.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlackEvent {
+    /// When, s.
+    pub t: f64,
+    /// Which cable, 1-based.
+    pub cable: usize,
+}
+
+/// One recorded instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimSample {
+    /// Time, s.
+    pub t: f64,
+    /// The simulated body.
+    pub state: BodyState,
+    /// The planned pose position, m.
+    pub planned_position: Vector3<f64>,
+    /// The planned orientation `[w, x, y, z]`.
+    pub planned_quaternion: [f64; 4],
+    /// Cable lengths, m.
+    pub lengths: Vec<f64>,
+    /// Unstretched lengths the winches hold, m.
+    pub unstretched_lengths: Vec<f64>,
+    /// Tensions from the stretch (or the applied ones in force control), N.
+    pub tensions: Vec<f64>,
+    /// Inverse-dynamics tensions of the plan, N.
+    pub planned_tensions: Vec<f64>,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimResult {
+    /// Completed, or where and why it stopped.
+    pub status: SimStatus,
+    /// Time reached, s.
+    pub end_time: f64,
+    /// Integration steps taken.
+    pub steps: usize,
+    /// Recorded samples (every `sample_dt`, and the last state).
+    pub samples: Vec<SimSample>,
+    /// Every cable that went from taut to slack, and when (a cable slack at the start: t = 0).
+    pub slack_events: Vec<SlackEvent>,
+    /// Greatest tension of each cable over the run, N.
+    pub peak_tensions: Vec<f64>,
+    /// Greatest distance of the platform origin from the planned one, m.
+    pub max_position_error: f64,
+    /// Greatest angle between the simulated and the planned orientation, rad.
+    pub max_orientation_error: f64,
+    /// Position error at the end, m.
+    pub final_position_error: f64,
+    /// Orientation error at the end, rad.
+    pub final_orientation_error: f64,
+    /// The first time the plan's tension distribution was not feasible (checked at the control
+    /// instants), if ever.
+    pub plan_infeasible_at: Option<f64>,
+    /// The last good state.
+    pub final_state: BodyState,
+}
+
+fn steps_of(what: &str, seconds: f64, dt: f64) -> Result<usize> {
+    if !(seconds.is_finite() && seconds > 0.0) {
+        return Err(Error::Invalid(format!(
+            "the {what} must be a positive number of s, got {seconds}"
+        )));
+    }
+    let n = (seconds / dt).round().max(1.0);
+    if n > 1e9 {
+        return Err(Error::Invalid(format!(
+            "the {what} ({seconds} s) is more than 1e9 steps of {dt} s"
+        )));
+    }
+    Ok(n as usize)
+}
+
+/// Runs `controller` on `model` following `plan`.
+pub fn simulate(
+    model: &SimModel,
+    plan: &mut Plan,
+    controller: &Controller,
+    options: &RunOptions,
+) -> Result<SimResult> {
+    let dt = model.options.dt;
+    let n_steps = steps_of("duration", options.duration, dt)?;
+    let sample_every = steps_of("sample interval", options.sample_dt, dt)?;
+    let control_every = steps_of("control period", options.control_dt, dt)?;
+    let n = model.n_cables();
+    if plan.robot.n_cables() != n {
+        return Err(Error::WrongCount {
+            what: "cables of the plan".into(),
+            expected: n,
+            got: plan.robot.n_cables(),
+        });
+    }
+    let ea = model.axial_stiffness.clone();
+    let start = plan.at(0.0)?.clone();
+    let mut x = options
+        .initial
+        .unwrap_or_else(|| BodyState::of_motion(&start.state));
+    let mode = controller.drive_mode();
+    // The winches start at the command for t = 0.
+    let initial_values = match mode {
+        DriveMode::Winches => super::control::unstretched(&start.lengths, &start.tensions, &ea),
+        DriveMode::Tensions => start.tensions.clone(),
+    };
+    let mut data = SimData::new(
+        model,
+        Drive {
+            mode,
+            t0: 0.0,
+            values: initial_values,
+            rates: vec![0.0; n],
+        },
+    );
+    let mut winch_speeds = vec![0.0; n];
+    let mut targets = data.drive.values.clone();
+    let mut t_command = 0.0;
+
+    let mut result = SimResult {
+        status: SimStatus::Completed,
+        end_time: 0.0,
+        steps: 0,
+        samples: Vec::with_capacity(n_steps / sample_every + 2),
+        slack_events: Vec::new(),
+        peak_tensions: vec![0.0; n],
+        max_position_error: 0.0,
+        max_orientation_error: 0.0,
+        final_position_error: 0.0,
+        final_orientation_error: 0.0,
+        plan_infeasible_at: None,
+        final_state: x,
+    };
+    let mut taut = vec![true; n];
+
+    for k in 0..=n_steps {
+        let t = k as f64 * dt;
+        if k < n_steps && k % control_every == 0 {
+            let t_end = ((k + control_every).min(n_steps)) as f64 * dt;
+            if !plan.at(t)?.feasible && result.plan_infeasible_at.is_none() {
+                result.plan_infeasible_at = Some(t);
+            }
+            match command(controller, plan, &ea, t, t_end, &x)? {
+                Command::Lengths(l0) => targets = l0,
+                Command::Tensions(from, to) => {
+                    let h = t_end - t;
+                    data.drive.t0 = t;
+                    data.drive.rates = from.iter().zip(&to).map(|(a, b)| (b - a) / h).collect();
+                    data.drive.values = from;
+                }
+            }
+            t_command = t_end;
+        }
+        if mode == DriveMode::Winches {
+            data.drive.t0 = t;
+            for i in 0..n {
+                let v = winch_speed(
+                    data.drive.values[i],
+                    winch_speeds[i],
+                    targets[i],
+                    t_command - t,
+                    dt,
+                    &model.options.winch,
+                );
+                winch_speeds[i] = v;
+            }
+            data.drive.rates.copy_from_slice(&winch_speeds);
+        }
+        let k1 = match data.rate(t, &x) {
+            Ok(r) => r,
+            Err(reason) => {
+                result.status = SimStatus::Diverged { t, reason };
+                break;
+            }
+        };
+        // The forces at t_k: slack events, peaks, errors, samples.
+        for i in 0..n {
+            let tension = data.tensions[i];
+            result.peak_tensions[i] = result.peak_tensions[i].max(tension);
+            let now_taut = tension > 0.0;
+            if taut[i] && !now_taut {
+                result.slack_events.push(SlackEvent { t, cable: i + 1 });
+            }
+            taut[i] = now_taut;
+        }
+        let planned = plan.motion.state_at(t);
+        let pose = data.pose;
+        let e_p = (pose.position - planned.pose.position).norm();
+        let e_r = pose.rotation.angle_to(&planned.pose.rotation);
+        result.max_position_error = result.max_position_error.max(e_p);
+        result.max_orientation_error = result.max_orientation_error.max(e_r);
+        result.final_position_error = e_p;
+        result.final_orientation_error = e_r;
+        result.final_state = x;
+        result.end_time = t;
+        if k % sample_every == 0 || k == n_steps {
+            result.samples.push(sample(t, &x, &data, plan)?);
+        }
+        if k == n_steps {
+            break;
+        }
+        let next = match step(model.options.integrator, &mut data, t, dt, &x, &k1) {
+            Ok(next) => next,
+            Err(reason) => {
+                result.status = SimStatus::Diverged { t, reason };
+                break;
+            }
+        };
+        if let Some(reason) = leaves(model, &next) {
+            result.status = SimStatus::Diverged { t, reason };
+            break;
+        }
+        if mode == DriveMode::Winches {
+            for (l0, v) in data.drive.values.iter_mut().zip(&winch_speeds) {
+                *l0 += v * dt;
+            }
+        }
+        x = next;
+        result.steps = k + 1;
+    }
+    if let SimStatus::Diverged { t, .. } = result.status {
+        // The last good state is the one the failing step started from: sample it (its forces
+        // evaluated again, the failed stages overwrote them) unless it is sampled already or its
+        // forces are what failed.
+        if result.samples.last().is_some_and(|s| s.t < t) && data.rate(t, &x).is_ok() {
+            result.samples.push(sample(t, &x, &data, plan)?);
+        }
+    }
+    Ok(result)
+}
+
+/// The sample at `t` of the state `x` whose forces `data` holds.
+fn sample(t: f64, x: &BodyState, data: &SimData, plan: &mut Plan) -> Result<SimSample> {
+    let planned = plan.motion.state_at(t);
+    Ok(SimSample {
+        t,
+        state: *x,
+        planned_position: planned.pose.position,
+        planned_quaternion: planned.pose.quaternion_wxyz(),
+        lengths: data.cables.lengths.clone(),
+        unstretched_lengths: data.unstretched.clone(),
+        tensions: data.tensions.clone(),
+        planned_tensions: plan.at(t)?.tensions.clone(),
+    })
+}
+
+/// Why a state cannot be kept, if it cannot.
+fn leaves(model: &SimModel, x: &BodyState) -> Option<String> {
+    if !x.is_finite() {
+        return Some("the state became non-finite".into());
+    }
+    let (lo, hi) = model.bounds;
+    let p = x.position;
+    if (0..3).any(|k| p[k] < lo[k] || p[k] > hi[k]) {
+        return Some(format!(
+            "the platform left the frame at ({:.3}, {:.3}, {:.3}) m",
+            p.x, p.y, p.z
+        ));
+    }
+    None
+}

@@ -1,0 +1,534 @@
+//! Simulation: the forward stages against the mass matrix, the stiffness matrix against finite
+//! differences, holding and settling (against the statics and the static compliance `K⁻¹ Δw`),
+//! energy conservation and dissipation, the stable step, slack and divergence.
+
+use approx::assert_relative_eq;
+use cdpr::core::dynamics::RigidBody;
+use cdpr::core::kinematics::ik;
+use cdpr::core::sim::forward::{Drive, DriveMode, SimData};
+use cdpr::core::sim::integrator::Dynamics;
+use cdpr::core::sim::winch::winch_speed;
+use cdpr::core::sim::{
+    energy, simulate, stable_step, BodyState, Controller, Damping, Hold, IntegratorKind, Plan,
+    RunOptions, SimModel, SimOptions, SimResult, SimStatus, WinchLimits,
+};
+use cdpr::core::stiffness::{cable_stiffness, elastic_spring_rates, load_stiffness, stiffness_at};
+use cdpr::core::tension::{solve_tensions, TensionMethod};
+use cdpr::core::{dynamic_wrench, MotionState, Pose, Robot, Wrench};
+use nalgebra::{Matrix6, UnitQuaternion, Vector3, Vector6};
+
+use super::{common, home, seed8};
+
+fn tilted() -> Pose {
+    Pose::from_rpy_deg([0.5, -0.3, 1.4], [5.0, -3.0, 10.0]).unwrap()
+}
+
+fn options(dt: f64, zeta: f64) -> SimOptions {
+    SimOptions {
+        dt,
+        damping: Damping::Ratio(zeta),
+        ..SimOptions::default()
+    }
+}
+
+fn run(
+    model: &SimModel,
+    planned: &Robot,
+    pose: Pose,
+    controller: Controller,
+    duration: f64,
+    initial: Option<BodyState>,
+) -> SimResult {
+    let hold = Hold { pose, duration };
+    let mut plan = Plan::new(&hold, planned, Wrench::zero(), TensionMethod::ExactQp);
+    simulate(
+        model,
+        &mut plan,
+        &controller,
+        &RunOptions {
+            duration,
+            sample_dt: 0.01,
+            control_dt: model.options.dt,
+            initial,
+        },
+    )
+    .unwrap()
+}
+
+/// The acceleration stage (Newton–Euler about the centre of mass) solves `M [a; α] = w − b(ω)`
+/// with the spatial mass matrix and bias of `dynamics`.
+#[test]
+fn forward_stage_solves_the_mass_matrix_equation() {
+    let robot = seed8();
+    let model = SimModel::new(&robot, SimOptions::default()).unwrap();
+    let body = RigidBody::of_robot(&robot);
+    let mut rng = common::Rng(7);
+    for _ in 0..50 {
+        let (o, r) = common::random_pose(&mut rng);
+        let pose = Pose {
+            position: o,
+            rotation: UnitQuaternion::from_matrix(&r),
+        };
+        let v = Vector3::from_fn(|_, _| rng.range(-1.0, 1.0));
+        let w = Vector3::from_fn(|_, _| rng.range(-2.0, 2.0));
+        let tensions: Vec<f64> = (0..8).map(|_| rng.range(0.0, 800.0)).collect();
+        let drive = Drive {
+            mode: DriveMode::Tensions,
+            t0: 0.0,
+            values: tensions.clone(),
+            rates: vec![0.0; 8],
+        };
+        let mut data = SimData::new(&model, drive);
+        let rate = data.rate(0.0, &BodyState::moving(&pose, &v, &w)).unwrap();
+        let acc = Vector6::new(
+            rate.acceleration.x,
+            rate.acceleration.y,
+            rate.acceleration.z,
+            rate.angular_acceleration.x,
+            rate.angular_acceleration.y,
+            rate.angular_acceleration.z,
+        );
+        let cables = ik(&robot, &pose).unwrap();
+        let t = nalgebra::DVector::from_column_slice(&tensions);
+        let w_cables = -(cables.jacobian.transpose() * t);
+        let weight = body.weight(&pose, &robot.gravity).to_vector();
+        let expected = Vector6::from_fn(|k, _| w_cables[k]) + weight;
+        assert_relative_eq!(data.wrench, expected, epsilon = 1e-9);
+        let lhs = body.mass_matrix(&pose) * acc + body.bias_wrench(&pose, &w).to_vector();
+        assert_relative_eq!(lhs, data.wrench, epsilon = 1e-8);
+    }
+}
+
+/// K = −∂w_c/∂x of elastic cables with fixed unstretched lengths, against central differences of
+/// the cable wrench −J_invᵀ T(x), T_i = EA/L0_i (q_i − L0_i), along the six directions of J_inv.
+#[test]
+fn stiffness_matrix_matches_finite_differences() {
+    let robot = seed8();
+    for pose in [home(), tilted()] {
+        let cables = ik(&robot, &pose).unwrap();
+        let w = cdpr::core::gravity_wrench(&robot, &pose);
+        let tau = solve_tensions(&robot, &cables, &w, TensionMethod::ExactQp)
+            .unwrap()
+            .tensions;
+        let ea = robot.cables[0].properties.axial_stiffness;
+        let l0: Vec<f64> = cables
+            .lengths
+            .iter()
+            .zip(&tau)
+            .map(|(l, t)| l / (1.0 + t / ea))
+            .collect();
+        let wrench = |p: &Pose| -> Vector6<f64> {
+            let c = ik(&robot, p).unwrap();
+            let t: Vec<f64> = c
+                .lengths
+                .iter()
+                .zip(&l0)
+                .map(|(q, l0)| ea / l0 * (q - l0))
+                .collect();
+            -(c.jacobian.transpose() * nalgebra::DVector::from_column_slice(&t))
+                .fixed_rows::<6>(0)
+                .into_owned()
+        };
+        // At the pose, the stretch gives back the solved tensions.
+        for (t, want) in ik(&robot, &pose)
+            .unwrap()
+            .lengths
+            .iter()
+            .zip(&l0)
+            .map(|(q, l0)| ea / l0 * (q - l0))
+            .zip(&tau)
+        {
+            assert_relative_eq!(t, *want, max_relative = 1e-9);
+        }
+        let k = stiffness_at(&robot, &pose, &cables, &tau);
+        let rates = elastic_spring_rates(&robot, &cables, &tau);
+        assert_eq!(k, cable_stiffness(&cables, &pose.position, &tau, &rates));
+        let h = 1e-6;
+        let mut fd = Matrix6::zeros();
+        for j in 0..6 {
+            let mut d = [0.0; 6];
+            d[j] = h;
+            let dx = Vector3::new(d[0], d[1], d[2]);
+            let dth = Vector3::new(d[3], d[4], d[5]);
+            let col = -(wrench(&pose.perturbed(&dx, &dth)) - wrench(&pose.perturbed(&-dx, &-dth)))
+                / (2.0 * h);
+            fd.set_column(j, &col);
+        }
+        let scale = k.abs().max();
+        assert!(
+            (k - fd).abs().max() < 1e-6 * scale,
+            "K vs finite differences: {:.3e} of {scale:.3e}\n{k}\n{fd}",
+            (k - fd).abs().max()
+        );
+        // The geometric term is resolved: without it the difference is 30 times larger.
+        let elastic_only = cable_stiffness(&cables, &pose.position, &vec![0.0; 8], &rates);
+        let (with, without) = ((k - fd).abs().max(), (elastic_only - fd).abs().max());
+        assert!(without > 30.0 * with, "{with:.3e} vs {without:.3e}");
+    }
+}
+
+/// The pendulum term of a constant force at a platform point, against finite differences of its
+/// moment about the origin.
+#[test]
+fn load_stiffness_matches_finite_differences() {
+    let f = Vector3::new(10.0, -20.0, -1470.0);
+    let s = Vector3::new(0.1, -0.2, -0.4);
+    let pose = tilted();
+    let moment = |p: &Pose| (p.rotation * s).cross(&f);
+    let k = load_stiffness(&f, &(pose.rotation * s));
+    let h = 1e-6;
+    for j in 0..3 {
+        let mut d = Vector3::zeros();
+        d[j] = h;
+        let fd = -(moment(&pose.perturbed(&Vector3::zeros(), &d))
+            - moment(&pose.perturbed(&Vector3::zeros(), &-d)))
+            / (2.0 * h);
+        for r in 0..3 {
+            assert!((k[(3 + r, 3 + j)] - fd[r]).abs() < 1e-6, "{k}");
+        }
+    }
+}
+
+#[test]
+fn hold_with_tension_control_stays_to_a_nanometre_over_two_seconds() {
+    let robot = seed8();
+    for pose in [home(), tilted()] {
+        let model = SimModel::new(&robot, SimOptions::default()).unwrap();
+        let r = run(&model, &robot, pose, Controller::Tensions, 2.0, None);
+        assert_eq!(r.status, SimStatus::Completed);
+        assert!(
+            r.max_position_error < 1e-9,
+            "drifted {:.3e} m",
+            r.max_position_error
+        );
+        assert!(r.max_orientation_error < 1e-9);
+        assert!(r.slack_events.is_empty());
+    }
+}
+
+/// Length control from an offset start: the platform settles at the target to 1e-6 m, and its
+/// steady tensions (from the stretch) solve the statics J_invᵀ τ = w to 1e-6 N.
+#[test]
+fn hold_with_length_control_settles_at_the_target_and_its_tensions_solve_the_statics() {
+    let robot = seed8();
+    let pose = tilted();
+    let model = SimModel::new(&robot, options(0.5e-3, 0.3)).unwrap();
+    let start = BodyState::at_rest(&pose.perturbed(
+        &Vector3::new(0.002, -0.001, 0.003),
+        &Vector3::new(0.003, 0.0, -0.002),
+    ));
+    let r = run(&model, &robot, pose, Controller::Lengths, 8.0, Some(start));
+    assert_eq!(r.status, SimStatus::Completed);
+    assert!(r.max_position_error > 1e-3, "it did start off target");
+    assert!(
+        r.final_position_error < 1e-6,
+        "settled {:.3e} m off",
+        r.final_position_error
+    );
+    assert!(r.final_orientation_error < 1e-6);
+    let last = r.samples.last().unwrap();
+    let cables = ik(&robot, &last.state.pose()).unwrap();
+    let w = cdpr::core::gravity_wrench(&robot, &last.state.pose()).to_vector();
+    let t = nalgebra::DVector::from_column_slice(&last.tensions);
+    let residual = (cables.jacobian.transpose() * t - nalgebra::DVector::from_column_slice(w.as_slice())).norm();
+    assert!(residual < 1e-6, "J_inv^T tau - w = {residual:.3e} N");
+    for (t, p) in last.tensions.iter().zip(&last.planned_tensions) {
+        assert!((t - p).abs() < 1e-2, "{t} vs planned {p}");
+    }
+}
+
+/// A load that differs from the planned one by Δw: the platform settles off the target by the
+/// static compliance (K + K_load)⁻¹ Δw, to 1 %.
+#[test]
+fn a_load_off_by_delta_w_settles_off_target_by_the_static_compliance() {
+    let robot = seed8();
+    let pose = tilted();
+    let dw = Wrench::from_array([25.0, -15.0, -40.0, 6.0, -4.0, 8.0]).unwrap();
+    let model = SimModel::new(
+        &robot,
+        SimOptions {
+            applied: dw,
+            ..options(0.5e-3, 0.4)
+        },
+    )
+    .unwrap();
+    let r = run(&model, &robot, pose, Controller::Lengths, 6.0, None);
+    assert_eq!(r.status, SimStatus::Completed);
+    let end = r.final_state.pose();
+    let moved = Vector6::from_iterator(
+        (end.position - pose.position)
+            .iter()
+            .copied()
+            .chain((end.rotation * pose.rotation.inverse()).scaled_axis().iter().copied()),
+    );
+    let cables = ik(&robot, &pose).unwrap();
+    let body = RigidBody::of_robot(&robot);
+    let tau = solve_tensions(
+        &robot,
+        &cables,
+        &body.weight(&pose, &robot.gravity),
+        TensionMethod::ExactQp,
+    )
+    .unwrap()
+    .tensions;
+    let k = stiffness_at(&robot, &pose, &cables, &tau)
+        + load_stiffness(&(robot.gravity * body.mass), &body.com_offset(&pose));
+    let expected = k.lu().solve(&dw.to_vector()).unwrap();
+    let err = (moved - expected).norm() / expected.norm();
+    assert!(
+        err < 0.01,
+        "settled at {moved:.4e}\nexpected {expected:.4e}\n({:.2} %)",
+        100.0 * err
+    );
+    assert!(expected.fixed_rows::<3>(0).norm() > 1e-5, "a visible offset");
+}
+
+fn energy_run(dt: f64, zeta: f64, duration: f64) -> (SimModel, SimResult) {
+    let robot = seed8();
+    let pose = tilted();
+    let model = SimModel::new(&robot, options(dt, zeta)).unwrap();
+    let start = BodyState::moving(
+        &pose,
+        &Vector3::new(0.02, -0.01, 0.03),
+        &Vector3::new(0.01, 0.02, -0.01),
+    );
+    let hold = Hold { pose, duration };
+    let mut plan = Plan::new(&hold, &robot, Wrench::zero(), TensionMethod::ExactQp);
+    let r = simulate(
+        &model,
+        &mut plan,
+        &Controller::Lengths,
+        &RunOptions {
+            duration,
+            sample_dt: 0.005,
+            control_dt: dt,
+            initial: Some(start),
+        },
+    )
+    .unwrap();
+    (model, r)
+}
+
+#[test]
+fn undamped_energy_is_conserved_over_ten_seconds() {
+    let (model, r) = energy_run(1e-4, 0.0, 10.0);
+    assert_eq!(r.status, SimStatus::Completed);
+    assert!(r.slack_events.is_empty(), "the cables stay taut");
+    let e = |s: &cdpr::core::sim::SimSample| {
+        energy(&model, &s.state, &s.unstretched_lengths)
+            .unwrap()
+            .total()
+    };
+    let e0 = e(&r.samples[0]);
+    let drift = r
+        .samples
+        .iter()
+        .map(|s| (e(s) - e0).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        drift < 1e-6 * e0.abs(),
+        "energy drift {drift:.3e} J of {e0:.3} J"
+    );
+    // Stricter: against the energy of the oscillation itself (the kinetic energy at the start).
+    let ke0 = energy(&model, &r.samples[0].state, &r.samples[0].unstretched_lengths)
+        .unwrap()
+        .kinetic;
+    assert!(drift < 1e-6 * ke0, "drift {drift:.3e} J vs {ke0:.3e} J");
+}
+
+#[test]
+fn damped_energy_decreases_monotonically() {
+    let (model, r) = energy_run(0.5e-3, 0.1, 3.0);
+    let e: Vec<f64> = r
+        .samples
+        .iter()
+        .map(|s| {
+            energy(&model, &s.state, &s.unstretched_lengths)
+                .unwrap()
+                .total()
+        })
+        .collect();
+    for w in e.windows(2) {
+        assert!(w[1] <= w[0] + 1e-10, "energy rose from {} to {}", w[0], w[1]);
+    }
+    assert!(e[0] - e[e.len() - 1] > 0.9 * (e[0] - e.iter().copied().fold(f64::INFINITY, f64::min)));
+}
+
+/// The stable-step estimate is the real limit: 20 % below it an undamped run stays near its
+/// start; 20 % above it the stiffest mode grows until cables go slack (RK4 unstable).
+#[test]
+fn the_stable_step_estimate_separates_stable_from_unstable_steps() {
+    let robot = seed8();
+    let pose = tilted();
+    let probe = SimModel::new(&robot, options(1e-4, 0.0)).unwrap();
+    let hold = Hold {
+        pose,
+        duration: 1.0,
+    };
+    let mut plan = Plan::new(&hold, &robot, Wrench::zero(), TensionMethod::ExactQp);
+    let s = stable_step(&probe, &mut plan, 1).unwrap();
+    assert!(s.omega_max > 10.0 && s.dt_max > 0.5e-3, "{s:?}");
+    let mut grew = Vec::new();
+    for factor in [0.8, 1.2] {
+        let dt = s.dt_max * factor;
+        let model = SimModel::new(&robot, options(dt, 0.0)).unwrap();
+        let start = BodyState::moving(&pose, &Vector3::new(0.0, 0.0, 1e-4), &Vector3::zeros());
+        let mut plan = Plan::new(&hold, &robot, Wrench::zero(), TensionMethod::ExactQp);
+        let r = simulate(
+            &model,
+            &mut plan,
+            &Controller::Lengths,
+            &RunOptions {
+                duration: 2.0,
+                sample_dt: dt,
+                control_dt: dt,
+                initial: Some(start),
+            },
+        )
+        .unwrap();
+        grew.push((r.max_position_error, r.slack_events.len()));
+    }
+    assert!(grew[0].0 < 1e-5 && grew[0].1 == 0, "stable at 0.8 dt_max: {grew:?}");
+    assert!(grew[1].0 > 1e-3 && grew[1].1 > 0, "unstable at 1.2 dt_max: {grew:?}");
+}
+
+/// Semi-implicit and RK4 settle to the same pose (independent integrators), and semi-implicit
+/// stays stable at five times RK4's largest step.
+#[test]
+fn semi_implicit_settles_where_rk4_does_and_beyond_rk4s_step() {
+    let robot = seed8();
+    let pose = tilted();
+    let dw = Wrench::from_array([25.0, -15.0, -40.0, 6.0, -4.0, 8.0]).unwrap();
+    let settle = |integrator, dt| {
+        let model = SimModel::new(
+            &robot,
+            SimOptions {
+                applied: dw,
+                integrator,
+                ..options(dt, 0.4)
+            },
+        )
+        .unwrap();
+        run(&model, &robot, pose, Controller::Lengths, 6.0, None)
+    };
+    let rk4 = settle(IntegratorKind::Rk4, 0.5e-3);
+    let probe = SimModel::new(&robot, options(0.5e-3, 0.4)).unwrap();
+    let hold = Hold {
+        pose,
+        duration: 0.0,
+    };
+    let mut plan = Plan::new(
+        &hold,
+        &robot,
+        Wrench::zero(),
+        TensionMethod::ExactQp,
+    );
+    let dt_max = stable_step(&probe, &mut plan, 1).unwrap().dt_max;
+    for dt in [0.5e-3, 5.0 * dt_max] {
+        let semi = settle(IntegratorKind::SemiImplicit, dt);
+        assert_eq!(semi.status, SimStatus::Completed);
+        let d = (semi.final_state.position - rk4.final_state.position).norm();
+        assert!(d < 1e-7, "dt {dt}: semi-implicit settles {d:.3e} m from RK4");
+    }
+}
+
+/// Started 5 cm above the pose, every cable is slack (reported at t = 0); the platform falls back,
+/// the cables take the load again and it settles.
+#[test]
+fn slack_cables_are_reported_and_retension() {
+    let robot = seed8();
+    let pose = home();
+    let model = SimModel::new(&robot, options(0.5e-3, 0.3)).unwrap();
+    let start = BodyState::at_rest(&Pose::from_position(pose.position + Vector3::new(0.0, 0.0, 0.05)));
+    let r = run(&model, &robot, pose, Controller::Lengths, 5.0, Some(start));
+    assert_eq!(r.status, SimStatus::Completed);
+    let at_start: Vec<usize> = r
+        .slack_events
+        .iter()
+        .filter(|e| e.t == 0.0)
+        .map(|e| e.cable)
+        .collect();
+    assert_eq!(at_start, (1..=8).collect::<Vec<_>>());
+    assert!(r.samples[0].tensions.iter().all(|&t| t == 0.0));
+    let last = r.samples.last().unwrap();
+    assert!(last.tensions.iter().all(|&t| t > 300.0));
+    assert!(r.final_position_error < 1e-4, "{:.3e}", r.final_position_error);
+}
+
+/// Force control with a plan for 150 kg and a body of 400 kg: the platform falls out of the
+/// frame. The run stops there, says when and why, and keeps finite samples up to it.
+#[test]
+fn a_diverging_run_stops_keeps_its_samples_and_says_why() {
+    let robot = seed8();
+    let heavy = robot.with_payload_mass(400.0).unwrap();
+    let model = SimModel::new(&heavy, SimOptions::default()).unwrap();
+    let r = run(&model, &robot, home(), Controller::Tensions, 5.0, None);
+    match &r.status {
+        SimStatus::Diverged { t, reason } => {
+            assert!(*t > 0.1 && *t < 1.0, "t {t}");
+            assert!(reason.contains("left the frame"), "{reason}");
+            assert!((r.end_time - t).abs() < 1e-12);
+        }
+        other => panic!("expected a divergence, got {other:?}"),
+    }
+    // Falling 1 m (to the floor under the lowest platform point) under g (1 − 150/400).
+    let g: f64 = 9.8 * (1.0 - 150.0 / 400.0);
+    let fall = ((2.0 * 1.0) / g).sqrt();
+    assert!((r.end_time - fall).abs() < 0.05, "{} vs {fall}", r.end_time);
+    for s in &r.samples {
+        assert!(s.state.is_finite() && s.tensions.iter().all(|t| t.is_finite()));
+    }
+    assert!(r.samples.last().unwrap().t <= r.end_time + 1e-12);
+}
+
+#[test]
+fn winch_limits_clip_speed_and_acceleration() {
+    let limits = WinchLimits {
+        max_speed: 0.5,
+        max_accel: 2.0,
+    };
+    let dt = 1e-3;
+    let (mut l0, mut v, target) = (5.0, 0.0, 4.0);
+    let mut peak_v: f64 = 0.0;
+    for _ in 0..5000 {
+        let nv = winch_speed(l0, v, target, dt, dt, &limits);
+        assert!((nv - v).abs() <= 2.0 * dt + 1e-15);
+        assert!(nv.abs() <= 0.5 + 1e-15);
+        peak_v = peak_v.max(nv.abs());
+        v = nv;
+        l0 += v * dt;
+    }
+    assert_relative_eq!(peak_v, 0.5, epsilon = 1e-12);
+    assert!((l0 - target).abs() < 1e-3, "{l0}");
+    // No limits: exactly the command at its time.
+    let free = WinchLimits::default();
+    assert_relative_eq!(
+        winch_speed(5.0, 0.0, 4.9, 0.01, 1e-3, &free),
+        -10.0,
+        max_relative = 1e-12
+    );
+}
+
+/// The body really carries the payload it is given: with the planned 150 kg and the actual 150 kg,
+/// the length command at t = 0 carries exactly the weight.
+#[test]
+fn length_commands_compensate_the_pretension_stretch() {
+    let robot = seed8();
+    let pose = home();
+    let model = SimModel::new(&robot, SimOptions::default()).unwrap();
+    let r = run(&model, &robot, pose, Controller::Lengths, 0.1, None);
+    let s = &r.samples[0];
+    for ((t, p), (l, l0)) in s
+        .tensions
+        .iter()
+        .zip(&s.planned_tensions)
+        .zip(s.lengths.iter().zip(&s.unstretched_lengths))
+    {
+        assert_relative_eq!(*t, *p, max_relative = 1e-9);
+        assert_relative_eq!(*l0, l / (1.0 + p / 1.0e6), max_relative = 1e-12);
+    }
+    let body = RigidBody::of_robot(&robot);
+    let w = dynamic_wrench(&body, &robot.gravity, &Wrench::zero(), &MotionState::at_rest(pose));
+    assert_relative_eq!(w.force.z, -1470.0, epsilon = 1e-9);
+    assert!(r.max_position_error < 1e-9);
+}
