@@ -317,3 +317,225 @@ fn workspace_streams_csv_ply_and_json() {
         "at least 1",
     );
 }
+
+/// `cdpr simulate --hold` at home with length control: the documented keys, the seed's tensions
+/// carried by the stretched cables, unstretched lengths `l / (1 + τ/EA)`, and no motion.
+#[test]
+fn simulate_hold_json_has_the_documented_keys_and_holds_the_seed_tensions() {
+    let v = json(&["simulate", "--hold", "--duration", "0.5", "--json"]);
+    for key in [
+        "robot",
+        "controller",
+        "integrator",
+        "dt",
+        "stable_dt",
+        "duration",
+        "status",
+        "end_time",
+        "max_position_error",
+        "max_orientation_error",
+        "final_position_error",
+        "slack_events",
+        "peak_tensions",
+        "samples",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["robot"], "seed8");
+    assert_eq!(v["controller"], "lengths");
+    assert_eq!(v["status"], "completed");
+    assert_eq!(v["dt"].as_f64(), Some(0.0005));
+    assert!(v["max_position_error"].as_f64().expect("number") < 1e-9);
+    let samples = v["samples"].as_array().expect("samples");
+    assert_eq!(samples.len(), 51);
+    let last = &samples[50];
+    for key in [
+        "t",
+        "position",
+        "quaternion",
+        "velocity",
+        "angular_velocity",
+        "planned_position",
+        "planned_quaternion",
+        "lengths",
+        "unstretched_lengths",
+        "tensions",
+        "planned_tensions",
+    ] {
+        assert!(last.get(key).is_some(), "sample misses {key}");
+    }
+    assert!((last["t"].as_f64().expect("t") - 0.5).abs() < 1e-12);
+    let t = floats(&last["tensions"]);
+    let l = floats(&last["lengths"]);
+    let l0 = floats(&last["unstretched_lengths"]);
+    let want = [
+        419.143, 399.342, 399.342, 419.143, 419.143, 399.342, 399.342, 419.143,
+    ];
+    for i in 0..8 {
+        assert!((t[i] - want[i]).abs() < 1e-3, "cable {}: {}", i + 1, t[i]);
+        assert!((l0[i] - l[i] / (1.0 + t[i] / 1.0e6)).abs() < 1e-12);
+    }
+    assert!(v["slack_events"].as_array().expect("list").is_empty());
+}
+
+/// A heavier payload than planned sags the platform by the static compliance that `cdpr solve`
+/// reports: δz = (K⁻¹ Δw)_z with Δw = −Δm g (vertical, through the origin at home).
+#[test]
+fn simulate_a_heavier_payload_sags_by_the_stiffness_solve_reports() {
+    let sim = json(&[
+        "simulate",
+        "--hold",
+        "--actual-payload",
+        "160",
+        "--damping-ratio",
+        "0.4",
+        "--duration",
+        "4",
+        "--sample-dt",
+        "0.1",
+        "--json",
+    ]);
+    let samples = sim["samples"].as_array().expect("samples");
+    let z = floats(&samples[samples.len() - 1]["position"])[2];
+    let solve = json(&["solve", "--gravity", "--json"]);
+    let rows: Vec<Vec<f64>> = solve["stiffness"]
+        .as_array()
+        .expect("stiffness")
+        .iter()
+        .map(floats)
+        .collect();
+    assert_eq!(rows.len(), 6);
+    let k = nalgebra::Matrix6::from_fn(|r, c| rows[r][c]);
+    let dw = nalgebra::Vector6::new(0.0, 0.0, -10.0 * 9.8, 0.0, 0.0, 0.0);
+    let dx = k.lu().solve(&dw).expect("K is regular");
+    let sag = z - 1.0;
+    assert!(sag < -1e-4, "it sags: {sag}");
+    assert!(
+        (sag - dx[2]).abs() < 0.01 * dx[2].abs(),
+        "sag {sag:.4e} m vs K^-1 dw {:.4e} m",
+        dx[2]
+    );
+}
+
+#[test]
+fn simulate_writes_csv_and_json_atomically() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let csv = dir.path().join("sim.csv");
+    let out = cdpr(&[
+        "simulate",
+        "--hold",
+        "--controller",
+        "tensions",
+        "--duration",
+        "0.2",
+        "--out",
+        &csv.to_string_lossy(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("controller tensions") && text.contains("status completed"),
+        "{text}"
+    );
+    let body = std::fs::read_to_string(&csv).expect("csv");
+    let mut lines = body.lines();
+    let header = lines.next().expect("header");
+    assert!(header.starts_with("t,x,y,z,qw,qx,qy,qz,"));
+    assert_eq!(header.split(',').count(), 21 + 4 * 8);
+    assert_eq!(lines.count(), 21);
+    let js = dir.path().join("sim.json");
+    let v = json(&[
+        "simulate",
+        "--hold",
+        "--duration",
+        "0.2",
+        "--json",
+        "--out",
+        &js.to_string_lossy(),
+    ]);
+    let file: Value =
+        serde_json::from_str(&std::fs::read_to_string(&js).expect("json")).expect("valid");
+    assert_eq!(file, v);
+    assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 2);
+}
+
+/// Force control with a body far heavier than planned falls out of the frame: the run stops,
+/// the JSON still comes (status diverged, its time), then one error line and exit status 2.
+#[test]
+fn simulate_divergence_is_reported_with_its_time() {
+    let out = cdpr(&[
+        "simulate",
+        "--hold",
+        "--controller",
+        "tensions",
+        "--actual-payload",
+        "400",
+        "--duration",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("diverged at t =") && err.contains("left the frame"),
+        "{err}"
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
+    assert_eq!(v["status"], "diverged");
+    let t = v["diverged_at"].as_f64().expect("time");
+    assert!(t > 0.3 && t < 1.0, "{t}");
+    let samples = v["samples"].as_array().expect("samples");
+    assert!(samples.len() > 30);
+    assert!(floats(&samples[samples.len() - 1]["position"])
+        .iter()
+        .all(|x| x.is_finite()));
+}
+
+#[test]
+fn simulate_bad_input_gives_one_line_and_status_2() {
+    bad_input(&["simulate"], "--hold");
+    bad_input(
+        &["simulate", "--hold", "--controller", "pid"],
+        "unknown controller",
+    );
+    bad_input(&["simulate", "--hold", "--kp", "100"], "computed-torque");
+    bad_input(&["simulate", "--hold", "--dt", "nan"], "--dt");
+    bad_input(&["simulate", "--hold", "--dt", "0"], "--dt");
+    bad_input(
+        &["simulate", "--hold", "--damping-ratio", "-1"],
+        "--damping-ratio",
+    );
+    bad_input(&["simulate", "--hold", "--stiffness", "0"], "--stiffness");
+    bad_input(
+        &["simulate", "--hold", "--integrator", "euler"],
+        "unknown integrator",
+    );
+    bad_input(
+        &["simulate", "--hold", "--position", "9,0,1"],
+        "outside the frame",
+    );
+    bad_input(
+        &["simulate", "--hold", "--out", "sim.txt"],
+        "must end in .csv or .json",
+    );
+    bad_input(
+        &[
+            "simulate",
+            "--hold",
+            "--controller",
+            "computed-torque",
+            "--kp",
+            "1,2",
+        ],
+        "1 or 6",
+    );
+    // A step far beyond the stiffest cable's: refused, naming the largest stable step.
+    bad_input(
+        &["simulate", "--hold", "--stiffness", "1e10", "--dt", "0.005"],
+        "rk4 is stable up to dt =",
+    );
+}

@@ -10,6 +10,7 @@ mod fk;
 mod grasp;
 mod output;
 mod robot;
+mod simulate;
 #[cfg(feature = "gui")]
 mod snapshot;
 mod solve;
@@ -49,6 +50,8 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// The wrench-feasible workspace over a grid (CSV, PLY or JSON; optional PNG).
     Workspace(workspace::WorkspaceArgs),
+    /// Forward dynamics on elastic cables under a winch controller (hold a pose).
+    Simulate(simulate::SimulateArgs),
     /// List, show or check robot models.
     #[command(subcommand)]
     Robot(robot::RobotCommand),
@@ -111,6 +114,7 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Robot(c)) => robot::run(&c),
         Some(Command::Workspace(a)) => workspace::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
+        Some(Command::Simulate(a)) => simulate::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => snapshot::run(&a),
         #[cfg(feature = "gui")]

@@ -23,6 +23,22 @@ pub struct SolveArgs {
     json: bool,
 }
 
+/// The 6×6 cable stiffness matrix of elastic cables carrying `tensions` (rows; N/m, N/rad,
+/// N·m/m, N·m/rad): `core::stiffness::stiffness_at`.
+fn stiffness_rows(
+    robot: &crate::core::Robot,
+    pose: &crate::core::Pose,
+    cables: &crate::core::CableState,
+    tensions: &[f64],
+) -> serde_json::Value {
+    let k = crate::core::stiffness::stiffness_at(robot, pose, cables, tensions);
+    serde_json::Value::Array(
+        (0..6)
+            .map(|r| nums(&k.row(r).iter().copied().collect::<Vec<_>>()))
+            .collect(),
+    )
+}
+
 /// Runs `cdpr solve`.
 pub fn run(a: &SolveArgs) -> CliResult {
     let twist = a
@@ -63,6 +79,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
             "cables_outside_limits": solution.cables_outside_limits(&robot, 1e-7),
             "residual": num(solution.residual),
             "objective": num(solution.objective),
+            "stiffness": stiffness_rows(&robot, &pose, &cables, &solution.tensions),
         });
         if let (Some(s), Some(obj)) = (&speeds, v.as_object_mut()) {
             obj.insert("cable_speeds".into(), nums(s));
