@@ -230,7 +230,9 @@ fn hold_with_length_control_settles_at_the_target_and_its_tensions_solve_the_sta
     let cables = ik(&robot, &last.state.pose()).unwrap();
     let w = cdpr::core::gravity_wrench(&robot, &last.state.pose()).to_vector();
     let t = nalgebra::DVector::from_column_slice(&last.tensions);
-    let residual = (cables.jacobian.transpose() * t - nalgebra::DVector::from_column_slice(w.as_slice())).norm();
+    let residual = (cables.jacobian.transpose() * t
+        - nalgebra::DVector::from_column_slice(w.as_slice()))
+    .norm();
     assert!(residual < 1e-6, "J_inv^T tau - w = {residual:.3e} N");
     for (t, p) in last.tensions.iter().zip(&last.planned_tensions) {
         assert!((t - p).abs() < 1e-2, "{t} vs planned {p}");
@@ -256,10 +258,12 @@ fn a_load_off_by_delta_w_settles_off_target_by_the_static_compliance() {
     assert_eq!(r.status, SimStatus::Completed);
     let end = r.final_state.pose();
     let moved = Vector6::from_iterator(
-        (end.position - pose.position)
-            .iter()
-            .copied()
-            .chain((end.rotation * pose.rotation.inverse()).scaled_axis().iter().copied()),
+        (end.position - pose.position).iter().copied().chain(
+            (end.rotation * pose.rotation.inverse())
+                .scaled_axis()
+                .iter()
+                .copied(),
+        ),
     );
     let cables = ik(&robot, &pose).unwrap();
     let body = RigidBody::of_robot(&robot);
@@ -280,7 +284,10 @@ fn a_load_off_by_delta_w_settles_off_target_by_the_static_compliance() {
         "settled at {moved:.4e}\nexpected {expected:.4e}\n({:.2} %)",
         100.0 * err
     );
-    assert!(expected.fixed_rows::<3>(0).norm() > 1e-5, "a visible offset");
+    assert!(
+        expected.fixed_rows::<3>(0).norm() > 1e-5,
+        "a visible offset"
+    );
 }
 
 fn energy_run(dt: f64, zeta: f64, duration: f64) -> (SimModel, SimResult) {
@@ -330,9 +337,13 @@ fn undamped_energy_is_conserved_over_ten_seconds() {
         "energy drift {drift:.3e} J of {e0:.3} J"
     );
     // Stricter: against the energy of the oscillation itself (the kinetic energy at the start).
-    let ke0 = energy(&model, &r.samples[0].state, &r.samples[0].unstretched_lengths)
-        .unwrap()
-        .kinetic;
+    let ke0 = energy(
+        &model,
+        &r.samples[0].state,
+        &r.samples[0].unstretched_lengths,
+    )
+    .unwrap()
+    .kinetic;
     assert!(drift < 1e-6 * ke0, "drift {drift:.3e} J vs {ke0:.3e} J");
 }
 
@@ -349,7 +360,12 @@ fn damped_energy_decreases_monotonically() {
         })
         .collect();
     for w in e.windows(2) {
-        assert!(w[1] <= w[0] + 1e-10, "energy rose from {} to {}", w[0], w[1]);
+        assert!(
+            w[1] <= w[0] + 1e-10,
+            "energy rose from {} to {}",
+            w[0],
+            w[1]
+        );
     }
     assert!(e[0] - e[e.len() - 1] > 0.9 * (e[0] - e.iter().copied().fold(f64::INFINITY, f64::min)));
 }
@@ -388,8 +404,14 @@ fn the_stable_step_estimate_separates_stable_from_unstable_steps() {
         .unwrap();
         grew.push((r.max_position_error, r.slack_events.len()));
     }
-    assert!(grew[0].0 < 1e-5 && grew[0].1 == 0, "stable at 0.8 dt_max: {grew:?}");
-    assert!(grew[1].0 > 1e-3 && grew[1].1 > 0, "unstable at 1.2 dt_max: {grew:?}");
+    assert!(
+        grew[0].0 < 1e-5 && grew[0].1 == 0,
+        "stable at 0.8 dt_max: {grew:?}"
+    );
+    assert!(
+        grew[1].0 > 1e-3 && grew[1].1 > 0,
+        "unstable at 1.2 dt_max: {grew:?}"
+    );
 }
 
 /// Semi-implicit and RK4 settle to the same pose (independent integrators), and semi-implicit
@@ -417,18 +439,16 @@ fn semi_implicit_settles_where_rk4_does_and_beyond_rk4s_step() {
         pose,
         duration: 0.0,
     };
-    let mut plan = Plan::new(
-        &hold,
-        &robot,
-        Wrench::zero(),
-        TensionMethod::ExactQp,
-    );
+    let mut plan = Plan::new(&hold, &robot, Wrench::zero(), TensionMethod::ExactQp);
     let dt_max = stable_step(&probe, &mut plan, 1).unwrap().dt_max;
     for dt in [0.5e-3, 5.0 * dt_max] {
         let semi = settle(IntegratorKind::SemiImplicit, dt);
         assert_eq!(semi.status, SimStatus::Completed);
         let d = (semi.final_state.position - rk4.final_state.position).norm();
-        assert!(d < 1e-7, "dt {dt}: semi-implicit settles {d:.3e} m from RK4");
+        assert!(
+            d < 1e-7,
+            "dt {dt}: semi-implicit settles {d:.3e} m from RK4"
+        );
     }
 }
 
@@ -439,7 +459,9 @@ fn slack_cables_are_reported_and_retension() {
     let robot = seed8();
     let pose = home();
     let model = SimModel::new(&robot, options(0.5e-3, 0.3)).unwrap();
-    let start = BodyState::at_rest(&Pose::from_position(pose.position + Vector3::new(0.0, 0.0, 0.05)));
+    let start = BodyState::at_rest(&Pose::from_position(
+        pose.position + Vector3::new(0.0, 0.0, 0.05),
+    ));
     let r = run(&model, &robot, pose, Controller::Lengths, 5.0, Some(start));
     assert_eq!(r.status, SimStatus::Completed);
     let at_start: Vec<usize> = r
@@ -452,7 +474,11 @@ fn slack_cables_are_reported_and_retension() {
     assert!(r.samples[0].tensions.iter().all(|&t| t == 0.0));
     let last = r.samples.last().unwrap();
     assert!(last.tensions.iter().all(|&t| t > 300.0));
-    assert!(r.final_position_error < 1e-4, "{:.3e}", r.final_position_error);
+    assert!(
+        r.final_position_error < 1e-4,
+        "{:.3e}",
+        r.final_position_error
+    );
 }
 
 /// Force control with a plan for 150 kg and a body of 400 kg: the platform falls out of the
@@ -528,7 +554,12 @@ fn length_commands_compensate_the_pretension_stretch() {
         assert_relative_eq!(*l0, l / (1.0 + p / 1.0e6), max_relative = 1e-12);
     }
     let body = RigidBody::of_robot(&robot);
-    let w = dynamic_wrench(&body, &robot.gravity, &Wrench::zero(), &MotionState::at_rest(pose));
+    let w = dynamic_wrench(
+        &body,
+        &robot.gravity,
+        &Wrench::zero(),
+        &MotionState::at_rest(pose),
+    );
     assert_relative_eq!(w.force.z, -1470.0, epsilon = 1e-9);
     assert!(r.max_position_error < 1e-9);
 }

@@ -32,9 +32,12 @@ pub struct Gains {
 }
 
 impl Default for Gains {
-    /// A critically damped 2 Hz loop on every axis: `K_p = ω²`, `K_d = 2ω`, ω = 4π rad/s.
+    /// A critically damped 10 Hz loop on every axis: `K_p = ω²`, `K_d = 2ω`, ω = 20π rad/s.
+    /// (A load that differs from the planned one by `Δw` leaves a steady error of about
+    /// `Δw / (m K_p)`: with these gains less than the sag of open-loop length control on
+    /// seed8's 6 mm Dyneema, whose stiffness per unit mass is about 2000 1/s² vertically.)
     fn default() -> Self {
-        let w = 4.0 * std::f64::consts::PI;
+        let w = 20.0 * std::f64::consts::PI;
         Self {
             kp: Vector6::repeat(w * w),
             kd: Vector6::repeat(2.0 * w),
@@ -117,15 +120,14 @@ pub fn command(
             let a = planned.acceleration + Vector3::from_fn(|k, _| pd(k, &e_p, &e_v, 0));
             let alpha =
                 planned.angular_acceleration + Vector3::from_fn(|k, _| pd(k, &e_r, &e_w, 3));
-            let (tensions, lengths, speeds) = plan.tensions_for(
-                &pose,
-                &state.velocity,
-                &state.angular_velocity,
-                &a,
-                &alpha,
-            )?;
+            let (tensions, lengths, speeds) =
+                plan.tensions_for(&pose, &state.velocity, &state.angular_velocity, &a, &alpha)?;
             let h = t_end - t;
-            let predicted: Vec<f64> = lengths.iter().zip(&speeds).map(|(l, s)| l + s * h).collect();
+            let predicted: Vec<f64> = lengths
+                .iter()
+                .zip(&speeds)
+                .map(|(l, s)| l + s * h)
+                .collect();
             Ok(Command::Lengths(unstretched(
                 &predicted,
                 &tensions,

@@ -215,10 +215,7 @@ impl Dynamics for SimData<'_> {
             &self.tensions,
             &self.spring_rates,
         );
-        stiffness += load_stiffness(
-            &(m.robot.gravity * m.body.mass),
-            &m.body.com_offset(&pose),
-        );
+        stiffness += load_stiffness(&(m.robot.gravity * m.body.mass), &m.body.com_offset(&pose));
         let mut damping = Matrix6::zeros();
         for (i, &c) in self.damping.iter().enumerate() {
             if c > 0.0 {

@@ -80,7 +80,9 @@ pub fn step<D: Dynamics>(
             let k2 = dynamics.rate(t + 0.5 * h, &x.advanced(k1, 0.5 * h))?;
             let k3 = dynamics.rate(t + 0.5 * h, &x.advanced(&k2, 0.5 * h))?;
             let k4 = dynamics.rate(t + h, &x.advanced(&k3, h))?;
-            let sum = k1.combine(1.0, &k2, 2.0).combine(1.0, &k3.combine(2.0, &k4, 1.0), 1.0);
+            let sum = k1
+                .combine(1.0, &k2, 2.0)
+                .combine(1.0, &k3.combine(2.0, &k4, 1.0), 1.0);
             Ok(x.advanced(&sum, h / 6.0).normalised())
         }
         IntegratorKind::SemiImplicit => {

@@ -165,7 +165,11 @@ impl SimModel {
             IntegratorKind::SemiImplicit => f64::INFINITY,
             IntegratorKind::Rk4 => {
                 let z = self.options.damping.ratio(spring_rate, self.mass_share);
-                let rho = if z > 1.0 { z + (z * z - 1.0).sqrt() } else { 1.0 };
+                let rho = if z > 1.0 {
+                    z + (z * z - 1.0).sqrt()
+                } else {
+                    1.0
+                };
                 if omega > 0.0 {
                     RK4_STABILITY / (omega * rho)
                 } else {
