@@ -563,3 +563,87 @@ fn length_commands_compensate_the_pretension_stretch() {
     assert_relative_eq!(w.force.z, -1470.0, epsilon = 1e-9);
     assert!(r.max_position_error < 1e-9);
 }
+
+/// A rest-to-rest straight move with the quintic time scaling `s = 10τ³ − 15τ⁴ + 6τ⁵`: a planned
+/// motion written out here, so the tracking tests need nothing but the `PlannedMotion` trait.
+struct QuinticMove {
+    from: Vector3<f64>,
+    to: Vector3<f64>,
+    duration: f64,
+}
+
+impl cdpr::core::PlannedMotion for QuinticMove {
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+    fn state_at(&self, t: f64) -> MotionState {
+        let big_t = self.duration;
+        let tau = (t / big_t).clamp(0.0, 1.0);
+        let s = tau.powi(3) * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+        let ds = 30.0 * tau * tau * (1.0 - tau).powi(2) / big_t;
+        let dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (big_t * big_t);
+        let d = self.to - self.from;
+        let mut m = MotionState::at_rest(Pose::from_position(self.from + d * s));
+        m.velocity = d * ds;
+        m.acceleration = d * dds;
+        m
+    }
+}
+
+fn track(controller: Controller, ea: f64) -> SimResult {
+    let mut robot = seed8();
+    for c in &mut robot.cables {
+        c.properties.axial_stiffness = ea;
+    }
+    let motion = QuinticMove {
+        from: Vector3::new(-1.0, -0.5, 1.0),
+        to: Vector3::new(1.0, 0.8, 2.0),
+        duration: 3.0,
+    };
+    let model = SimModel::new(&robot, SimOptions::default()).unwrap();
+    let mut plan = Plan::new(&motion, &robot, Wrench::zero(), TensionMethod::ExactQp);
+    simulate(
+        &model,
+        &mut plan,
+        &controller,
+        &RunOptions {
+            duration: 3.5,
+            sample_dt: 0.01,
+            control_dt: model.options.dt,
+            initial: None,
+        },
+    )
+    .unwrap()
+}
+
+/// Replayed with force control the planned move is tracked to well within 1 mm; with open-loop
+/// length control the error shrinks as the cables get stiffer, about as EA^(−3/2): it comes from
+/// the cable damping acting on the changing stretch (a force ∝ √EA · 1/EA) against a stiffness
+/// ∝ EA. Measured: tensions 4.9e-6 m; lengths 1.9e-4, 7.1e-6, 2.4e-7 m at EA = 1e5, 1e6, 1e7 N.
+#[test]
+fn a_planned_move_is_tracked_with_tensions_and_better_with_stiffer_cables_with_lengths() {
+    let r = track(Controller::Tensions, 1.0e6);
+    assert_eq!(r.status, SimStatus::Completed);
+    assert!(
+        r.max_position_error < 1e-3,
+        "tensions: {:.3e} m",
+        r.max_position_error
+    );
+    let errors: Vec<f64> = [1.0e5, 1.0e6, 1.0e7]
+        .iter()
+        .map(|&ea| {
+            let r = track(Controller::Lengths, ea);
+            assert_eq!(r.status, SimStatus::Completed);
+            r.max_position_error
+        })
+        .collect();
+    eprintln!(
+        "max tracking error: tensions {:.3e} m; lengths at EA 1e5, 1e6, 1e7 N: {:.3e}, {:.3e}, {:.3e} m",
+        r.max_position_error, errors[0], errors[1], errors[2]
+    );
+    assert!(
+        errors[0] > 10.0 * errors[1] && errors[1] > 10.0 * errors[2],
+        "{errors:?}"
+    );
+    assert!(errors[1] < 5e-3, "{errors:?}");
+}
