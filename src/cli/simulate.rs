@@ -138,9 +138,11 @@ fn controller(a: &SimulateArgs) -> Result<Controller, CliError> {
                 kd: gains("--kd", a.kd.as_deref(), d.kd)?,
             })
         }
-        other => return Err(CliError::input(format!(
+        other => {
+            return Err(CliError::input(format!(
             "--controller: unknown controller '{other}'; use lengths, tensions or computed-torque"
-        ))),
+        )))
+        }
     };
     if ct && !matches!(c, Controller::ComputedTorque(_)) {
         return Err(CliError::input(
@@ -408,22 +410,15 @@ impl Report<'_> {
                 .take(10)
                 .map(|e| format!("cable {} at {:.4} s", e.cable, e.t))
                 .collect();
+            let more = if r.slack_events.len() > 10 {
+                ", ..."
+            } else {
+                ""
+            };
             crate::outln!(
-                "slack events: {}{}",
+                "slack events: {} ({}{more})",
                 r.slack_events.len(),
-                if list.is_empty() {
-                    String::new()
-                } else {
-                    format!(
-                        " ({}{})",
-                        list.join(", "),
-                        if r.slack_events.len() > 10 {
-                            ", ..."
-                        } else {
-                            ""
-                        }
-                    )
-                }
+                list.join(", ")
             );
         }
         if let Some(last) = r.samples.last() {

@@ -647,3 +647,28 @@ fn a_planned_move_is_tracked_with_tensions_and_better_with_stiffer_cables_with_l
     );
     assert!(errors[1] < 5e-3, "{errors:?}");
 }
+
+/// Not a test: the cost of the benchmark's case (10 s at 0.5 ms, RK4, 8 cables, lengths) in the
+/// test profile, for a quick look where `cargo bench --bench sim` is too slow to build:
+/// `cargo test --test core sim::timing -- --ignored --nocapture`. Asserts nothing about time.
+#[test]
+#[ignore]
+fn timing_ten_simulated_seconds() {
+    let robot = seed8();
+    let pose = tilted();
+    let model = SimModel::new(&robot, SimOptions::default()).unwrap();
+    let start =
+        BodyState::at_rest(&pose.perturbed(&Vector3::new(0.002, 0.0, 0.0), &Vector3::zeros()));
+    let mut times = Vec::new();
+    for _ in 0..21 {
+        let t0 = std::time::Instant::now();
+        let r = run(&model, &robot, pose, Controller::Lengths, 10.0, Some(start));
+        times.push(t0.elapsed().as_secs_f64() * 1e3);
+        assert_eq!(r.steps, 20_000);
+    }
+    times.sort_by(f64::total_cmp);
+    eprintln!(
+        "10 s simulated (20,000 RK4 steps): median {:.2} ms, min {:.2} ms",
+        times[10], times[0]
+    );
+}

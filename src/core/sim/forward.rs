@@ -65,6 +65,9 @@ pub struct SimData<'m> {
     pub spring_rates: Vec<f64>,
     /// Damping coefficients of the taut cables (0 for a slack one), N·s/m.
     pub damping: Vec<f64>,
+    /// Each cable's damping coefficient for the current step (from `L0` at its start: the
+    /// square root once per step, not per stage), N·s/m.
+    coefficients: Vec<f64>,
     /// The total wrench on the body, world frame, about the platform origin.
     pub wrench: Vector6<f64>,
     /// The pose of the last evaluation.
@@ -75,7 +78,7 @@ impl<'m> SimData<'m> {
     /// Data for `model`, driven by `drive`.
     pub fn new(model: &'m SimModel, drive: Drive) -> Self {
         let n = model.n_cables();
-        Self {
+        let mut data = Self {
             model,
             drive,
             cables: CableState::with_capacity(n),
@@ -84,8 +87,27 @@ impl<'m> SimData<'m> {
             tensions: vec![0.0; n],
             spring_rates: vec![0.0; n],
             damping: vec![0.0; n],
+            coefficients: vec![0.0; n],
             wrench: Vector6::zeros(),
             pose: Pose::identity(),
+        };
+        if data.drive.mode == DriveMode::Winches {
+            data.start_step();
+        }
+        data
+    }
+
+    /// Sets the damping coefficients for the step ahead from the unstretched lengths at its
+    /// start (`drive.values`); call once per step before the stages in winch mode.
+    pub fn start_step(&mut self) {
+        let m = self.model;
+        for ((c, l0), ea) in self
+            .coefficients
+            .iter_mut()
+            .zip(&self.drive.values)
+            .zip(&m.axial_stiffness)
+        {
+            *c = m.options.damping.coefficient(ea / l0, m.mass_share);
         }
     }
 
@@ -121,14 +143,14 @@ impl<'m> SimData<'m> {
             let l = self.cables.lengths[i];
             match self.drive.mode {
                 DriveMode::Winches => {
-                    if !(value > 0.0) {
+                    if value.is_nan() || value <= 0.0 {
                         return Err(format!(
                             "cable {}: the winch's unstretched length reached {value:.3e} m",
                             i + 1
                         ));
                     }
                     let k = ea / value;
-                    let c = m.options.damping.coefficient(k, m.mass_share);
+                    let c = self.coefficients[i];
                     let rate = self.speeds[i] - self.drive.rates[i];
                     let t = tension(l - value, rate, k, c);
                     self.tensions[i] = t;

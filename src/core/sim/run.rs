@@ -222,6 +222,7 @@ pub fn simulate(
                 winch_speeds[i] = v;
             }
             data.drive.rates.copy_from_slice(&winch_speeds);
+            data.start_step();
         }
         let k1 = match data.rate(t, &x) {
             Ok(r) => r,
@@ -280,6 +281,7 @@ pub fn simulate(
         // evaluated again, the failed stages overwrote them) unless it is sampled already or its
         // forces are what failed.
         if result.samples.last().is_some_and(|s| s.t < t) && data.rate(t, &x).is_ok() {
+            // (The drive still holds the failing step's values, which start at t.)
             result.samples.push(sample(t, &x, &data, plan)?);
         }
     }
