@@ -51,7 +51,7 @@ pub enum Command {
     /// The wrench-feasible workspace over a grid (CSV, PLY or JSON; optional PNG).
     Workspace(workspace::WorkspaceArgs),
     /// Forward dynamics on elastic cables under a winch controller (hold a pose).
-    Simulate(simulate::SimulateArgs),
+    Simulate(Box<simulate::SimulateArgs>),
     /// List, show or check robot models.
     #[command(subcommand)]
     Robot(robot::RobotCommand),

@@ -161,7 +161,7 @@ fn stiffness_matrix_matches_finite_differences() {
             (k - fd).abs().max()
         );
         // The geometric term is resolved: without it the difference is 30 times larger.
-        let elastic_only = cable_stiffness(&cables, &pose.position, &vec![0.0; 8], &rates);
+        let elastic_only = cable_stiffness(&cables, &pose.position, &[0.0; 8], &rates);
         let (with, without) = ((k - fd).abs().max(), (elastic_only - fd).abs().max());
         assert!(without > 30.0 * with, "{with:.3e} vs {without:.3e}");
     }

@@ -232,14 +232,18 @@ pub fn simulate(
             }
         };
         // The forces at t_k: slack events, peaks, errors, samples.
-        for i in 0..n {
-            let tension = data.tensions[i];
-            result.peak_tensions[i] = result.peak_tensions[i].max(tension);
+        for (i, (&tension, (peak, was_taut))) in data
+            .tensions
+            .iter()
+            .zip(result.peak_tensions.iter_mut().zip(taut.iter_mut()))
+            .enumerate()
+        {
+            *peak = peak.max(tension);
             let now_taut = tension > 0.0;
-            if taut[i] && !now_taut {
+            if *was_taut && !now_taut {
                 result.slack_events.push(SlackEvent { t, cable: i + 1 });
             }
-            taut[i] = now_taut;
+            *was_taut = now_taut;
         }
         let planned = plan.motion.state_at(t);
         let pose = data.pose;
