@@ -75,6 +75,28 @@ pub fn parse_limit(what: &str, text: &str, allow_inf: bool) -> Result<f64, CliEr
     Ok(v)
 }
 
+/// Applies `--tension-min` / `--tension-max` to every cable of `robot` (commands that work on a
+/// robot directly rather than through a [`Scenario`]).
+pub fn apply_limits(
+    robot: &mut Robot,
+    min: Option<&str>,
+    max: Option<&str>,
+) -> Result<(), CliError> {
+    let min = min
+        .map(|t| parse_limit("--tension-min", t, false))
+        .transpose()?;
+    let max = max
+        .map(|t| parse_limit("--tension-max", t, true))
+        .transpose()?;
+    if let (Some(lo), Some(hi)) = (min, max) {
+        crate::core::TensionLimits::new(lo, hi)
+            .map_err(|e| CliError::input(format!("tension limits: {e}")))?;
+    }
+    robot
+        .set_all_limits(min, max)
+        .map_err(|e| CliError::input(format!("tension limits: {e}")))
+}
+
 /// `--position`, `--rpy`, `--quat`: the platform pose.
 #[derive(Debug, Clone, Args)]
 pub struct PoseArg {
