@@ -1,4 +1,5 @@
-//! The solver core: robot models, kinematics, statics, dynamics, grasping and workspace analysis.
+//! The solver core: robot models, kinematics, statics, dynamics, trajectories, grasping and
+//! workspace analysis.
 //!
 //! Plain Rust with nalgebra and clarabel: no GPU, window or UI crate is imported anywhere below
 //! this module, so `cargo build --no-default-features` builds it alone. Functions are pure and take
@@ -14,6 +15,7 @@ pub mod model_import;
 pub mod pose;
 pub mod robot;
 pub mod tension;
+pub mod trajectory;
 pub mod workspace;
 pub mod wrench;
 

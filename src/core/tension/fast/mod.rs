@@ -41,7 +41,7 @@ mod simplex;
 use closed_form::{midpoints, project, ImprovedWs};
 use ldp::{Ldp, LdpStatus};
 use nalgebra::{DMatrix, DVector, Vector6};
-use nullspace::NullSpace;
+pub(crate) use nullspace::NullSpace;
 use polygon::{PolyLp, Polygon};
 use simplex::{LpStatus, Simplex};
 
