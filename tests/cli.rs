@@ -317,3 +317,292 @@ fn workspace_streams_csv_ply_and_json() {
         "at least 1",
     );
 }
+
+#[test]
+fn trajectory_json_has_the_documented_keys_and_rests_at_the_seed_statics() {
+    let v = json(&[
+        "trajectory",
+        "--via",
+        "0,0,1",
+        "--via",
+        "1,0.5,1.5,0,0,20",
+        "--profile",
+        "quintic",
+        "--duration",
+        "1.5",
+        "--dt",
+        "0.01",
+        "--json",
+    ]);
+    for key in [
+        "robot",
+        "profile",
+        "duration",
+        "segments",
+        "feasible",
+        "first_infeasible_time",
+        "peak_tensions",
+        "min_margin",
+        "max_cable_speeds",
+        "samples",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    assert_eq!(v["robot"], "seed8");
+    assert_eq!(v["profile"], "quintic");
+    assert_eq!(v["duration"].as_f64(), Some(1.5));
+    assert_eq!(v["feasible"], true);
+    assert!(v["first_infeasible_time"].is_null());
+    assert_eq!(v["segments"][0]["duration"].as_f64(), Some(1.5));
+    let samples = v["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 151);
+    let first = &samples[0];
+    for key in [
+        "t",
+        "position",
+        "quaternion",
+        "velocity",
+        "angular_velocity",
+        "acceleration",
+        "angular_acceleration",
+        "lengths",
+        "cable_speeds",
+        "cable_accelerations",
+        "wrench",
+        "tensions",
+        "status",
+    ] {
+        assert!(first.get(key).is_some(), "missing sample key {key}");
+    }
+    // At rest at home: the seed's tensions and the 1470 N load.
+    let t = floats(&first["tensions"]);
+    assert!(
+        (t[0] - 419.143).abs() < 1e-3 && (t[1] - 399.342).abs() < 1e-3,
+        "{t:?}"
+    );
+    assert!((floats(&first["wrench"])[2] + 1470.0).abs() < 1e-9);
+    // Halfway the quintic runs at 15/8 · L / T.
+    let mid = &samples[75];
+    let speed = floats(&mid["velocity"])
+        .iter()
+        .map(|x| x * x)
+        .sum::<f64>()
+        .sqrt();
+    let l = (1.0f64 + 0.25 + 0.25).sqrt();
+    assert!((speed - 15.0 / 8.0 * l / 1.5).abs() < 1e-9, "{speed}");
+    assert_eq!(samples[150]["t"].as_f64(), Some(1.5));
+}
+
+#[test]
+fn trajectory_task_file_time_optimal_is_feasible_and_writes_csv_atomically() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("pick.csv");
+    let v = json(&[
+        "trajectory",
+        "--task",
+        "assets/tasks/pick_place.toml",
+        "--grid",
+        "300",
+        "--out",
+        csv.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["profile"], "time-optimal");
+    assert_eq!(v["feasible"], true);
+    assert_eq!(v["segments"].as_array().unwrap().len(), 3);
+    let duration = v["duration"].as_f64().unwrap();
+    assert!(duration > 1.0 && duration < 10.0, "{duration}");
+    // Winch limits of the task (2 m/s) hold at every sample.
+    for s in v["samples"].as_array().unwrap() {
+        assert!(floats(&s["cable_speeds"])
+            .iter()
+            .all(|x| x.abs() <= 2.0 + 1e-9));
+        assert_eq!(s["status"], "feasible");
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("t,x,y,z,qw,qx,qy,qz,"));
+    assert!(header.contains("tension_8") && header.ends_with(",status"));
+    assert_eq!(lines.count(), v["samples"].as_array().unwrap().len());
+    // Nothing but the output is left in the folder (the temporary file was renamed).
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn trajectory_reports_an_infeasible_path_without_failing() {
+    // Too fast for the cables: quintic, 0.2 s for 0.9 m up.
+    let v = json(&[
+        "trajectory",
+        "--via",
+        "0,0,1",
+        "--via",
+        "0,0,1.9",
+        "--duration",
+        "0.2",
+        "--tension-min",
+        "10",
+        "--tension-max",
+        "3000",
+        "--json",
+    ]);
+    assert_eq!(v["feasible"], false);
+    let t = v["first_infeasible_time"].as_f64().unwrap();
+    assert!(t > 0.0 && t < 0.2, "{t}");
+    assert!(v["infeasible_reason"]
+        .as_str()
+        .unwrap()
+        .contains("no tensions"));
+    // Time-optimal on a path whose second pose cannot be held at rest names it.
+    let v = json(&[
+        "trajectory",
+        "--via",
+        "0,0,1",
+        "--via",
+        "-2.5,-2.5,1.5",
+        "--profile",
+        "time-optimal",
+        "--tension-max",
+        "600",
+        "--json",
+    ]);
+    assert_eq!(v["feasible"], false);
+    assert!(v["duration"].is_null());
+    let why = v["infeasible_reason"].as_str().unwrap();
+    assert!(
+        why.contains("pose 2") && why.contains("cannot be held"),
+        "{why}"
+    );
+    assert_eq!(floats(&v["infeasible_position"]), vec![-2.5, -2.5, 1.5]);
+}
+
+#[test]
+fn trajectory_bad_input_is_one_line_and_exit_2() {
+    bad_input(&["trajectory", "--via", "0,0,1"], "two or more poses");
+    bad_input(&["trajectory"], "two or more poses");
+    bad_input(&["trajectory", "--via", "0,0,1", "--via", "5,0,1"], "via 2");
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "1,0,1",
+            "--duration",
+            "0",
+        ],
+        "--duration",
+    );
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "1,0,1",
+            "--duration",
+            "-1",
+        ],
+        "--duration",
+    );
+    bad_input(
+        &["trajectory", "--via", "0,0,1", "--via", "nan,0,1"],
+        "finite",
+    );
+    bad_input(
+        &["trajectory", "--via", "0,0,1", "--via", "1,0"],
+        "3 or 6 numbers",
+    );
+    bad_input(
+        &["trajectory", "--via", "0,0,1", "--via", "0,0,1"],
+        "the same",
+    );
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "1,0,1",
+            "--profile",
+            "trapezoid",
+        ],
+        "speed limit",
+    );
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "1,0,1",
+            "--profile",
+            "fast",
+        ],
+        "unknown profile",
+    );
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "1,0,1",
+            "--max-jerk",
+            "5",
+        ],
+        "s-curve",
+    );
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "1,0,1",
+            "--cable-speed-max",
+            "0",
+        ],
+        "--cable-speed-max",
+    );
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "1,0,1",
+            "--dt",
+            "nan",
+        ],
+        "--dt",
+    );
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "1,0,1",
+            "--out",
+            "x.txt",
+        ],
+        ".csv or .json",
+    );
+    bad_input(
+        &["trajectory", "--task", "/nonexistent/task.toml"],
+        "cannot read task file",
+    );
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "1,0,1",
+            "--payload",
+            "-5",
+        ],
+        "payload",
+    );
+}

@@ -14,6 +14,7 @@ mod robot;
 mod snapshot;
 mod solve;
 mod sweep;
+mod trajectory;
 #[cfg(feature = "gui")]
 mod view;
 mod workspace;
@@ -47,6 +48,8 @@ pub enum Command {
     Grasp(grasp::GraspArgs),
     /// Every cable's tension along a line through a pose (x, y or z sweep).
     Sweep(sweep::SweepArgs),
+    /// Time a path of poses (quintic, trapezoid, s-curve or time-optimal) and sample it.
+    Trajectory(trajectory::TrajectoryArgs),
     /// The wrench-feasible workspace over a grid (CSV, PLY or JSON; optional PNG).
     Workspace(workspace::WorkspaceArgs),
     /// List, show or check robot models.
@@ -111,6 +114,7 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Robot(c)) => robot::run(&c),
         Some(Command::Workspace(a)) => workspace::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
+        Some(Command::Trajectory(a)) => trajectory::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => snapshot::run(&a),
         #[cfg(feature = "gui")]

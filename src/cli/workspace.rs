@@ -86,14 +86,15 @@ fn number(what: &str, text: &str) -> Result<f64, CliError> {
         .ok_or_else(|| CliError::input(format!("{what}: '{text}' is not a finite number")))
 }
 
-/// A temporary file next to `path`, renamed onto it by [`AtomicFile::commit`].
-struct AtomicFile {
+/// A temporary file next to `path`, renamed onto it by [`AtomicFile::commit`] (also used by
+/// `cdpr trajectory`).
+pub(super) struct AtomicFile {
     tmp: PathBuf,
     path: PathBuf,
 }
 
 impl AtomicFile {
-    fn create(path: &Path) -> Result<(Self, BufWriter<File>), CliError> {
+    pub(super) fn create(path: &Path) -> Result<(Self, BufWriter<File>), CliError> {
         let name = path
             .file_name()
             .ok_or_else(|| CliError::input(format!("'{}' is not a file name", path.display())))?;
@@ -113,7 +114,7 @@ impl AtomicFile {
         ))
     }
 
-    fn commit(self, writer: BufWriter<File>) -> Result<(), CliError> {
+    pub(super) fn commit(self, writer: BufWriter<File>) -> Result<(), CliError> {
         let file = writer
             .into_inner()
             .map_err(|e| CliError::input(format!("cannot write '{}': {e}", self.path.display())))?;

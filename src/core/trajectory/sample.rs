@@ -368,20 +368,22 @@ impl<'a> Sampler<'a> {
             SampleStatus::OutsideFrame
         } else if !status.is_feasible() {
             status
-        } else if let Some(c) = self.opts.winch.cable_speed_max.and_then(|vmax| {
-            speeds
-                .iter()
-                .position(|s| s.abs() > vmax * (1.0 + 1e-9))
-        }) {
+        } else if let Some(c) = self
+            .opts
+            .winch
+            .cable_speed_max
+            .and_then(|vmax| speeds.iter().position(|s| s.abs() > vmax * (1.0 + 1e-9)))
+        {
             SampleStatus::CableSpeed {
                 cable: c,
                 value: speeds[c],
             }
-        } else if let Some(c) = self.opts.winch.cable_accel_max.and_then(|amax| {
-            accels
-                .iter()
-                .position(|s| s.abs() > amax * (1.0 + 1e-9))
-        }) {
+        } else if let Some(c) = self
+            .opts
+            .winch
+            .cable_accel_max
+            .and_then(|amax| accels.iter().position(|s| s.abs() > amax * (1.0 + 1e-9)))
+        {
             SampleStatus::CableAccel {
                 cable: c,
                 value: accels[c],
@@ -402,14 +404,9 @@ impl<'a> Sampler<'a> {
             TensionMethod::Pinv | TensionMethod::Qp | TensionMethod::Lp => None,
         };
         if let Some(m) = fast {
-            let (st, _) = self.fast.solve_into(
-                &self.cables.jacobian,
-                wv,
-                &self.t_min,
-                &self.t_max,
-                m,
-                out,
-            );
+            let (st, _) =
+                self.fast
+                    .solve_into(&self.cables.jacobian, wv, &self.t_min, &self.t_max, m, out);
             return match st {
                 FastStatus::Feasible => SampleStatus::Feasible,
                 FastStatus::Infeasible => SampleStatus::Tension("infeasible"),

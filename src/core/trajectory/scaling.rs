@@ -142,17 +142,15 @@ impl TimeScaling {
         }
         let ap = j * tj;
         let tc = ta - 2.0 * tj;
-        from_jerk_phases(
-            &[
-                (tj, j, 0.0),
-                (tc, 0.0, ap),
-                (tj, -j, ap),
-                (tv, 0.0, 0.0),
-                (tj, -j, 0.0),
-                (tc, 0.0, -ap),
-                (tj, j, -ap),
-            ],
-        )
+        from_jerk_phases(&[
+            (tj, j, 0.0),
+            (tc, 0.0, ap),
+            (tj, -j, ap),
+            (tv, 0.0, 0.0),
+            (tj, -j, 0.0),
+            (tc, 0.0, -ap),
+            (tj, j, -ap),
+        ])
     }
 
     /// Peak `ṡ` over the segment (1/s): exact for the quintic and the phases.

@@ -258,9 +258,12 @@ impl<'a> Planner<'a> {
             .ik_into(&pose, &mut self.cables)
             .map_err(|e| PointError::Kinematics(e.to_string()))?;
         let tol = FRAME_TOLERANCE;
-        if self.cables.platform_points_world.iter().any(|p| {
-            (0..3).any(|k| p[k] < self.lo[k] - tol || p[k] > self.hi[k] + tol)
-        }) {
+        if self
+            .cables
+            .platform_points_world
+            .iter()
+            .any(|p| (0..3).any(|k| p[k] < self.lo[k] - tol || p[k] > self.hi[k] + tol))
+        {
             return Err(PointError::Frame);
         }
         let dir = Vector6::new(
@@ -273,10 +276,7 @@ impl<'a> Planner<'a> {
         );
         self.w0 = (self.body.weight(&pose, &self.robot.gravity) + self.opts.applied).to_vector();
         self.wm = self.body.mass_matrix(&pose) * dir;
-        self.wb = self
-            .body
-            .bias_wrench(&pose, &seg.rotation)
-            .to_vector();
+        self.wb = self.body.bias_wrench(&pose, &seg.rotation).to_vector();
         // Cable length derivatives along s: L = R s_i + o − u_i, L' = φ × r_i + Δp,
         // L'' = φ × (φ × r_i); l' = L̂·L', l'' = (|L'|² − l'²)/l + L̂·L''.
         let n = self.n();
@@ -348,12 +348,13 @@ impl<'a> Planner<'a> {
         let p = &self.opts.platform;
         let (mut x_max, mut u_max) = (f64::INFINITY, f64::INFINITY);
         let (mut x_num, mut u_num) = (f64::INFINITY, f64::INFINITY);
-        let mut bound = |x_lim: Option<f64>, x_cap: f64, u_lim: Option<f64>, u_cap: f64, size: f64| {
-            x_max = x_max.min((x_lim.unwrap_or(x_cap).min(x_cap) / size).powi(2));
-            x_num = x_num.min((x_cap / size).powi(2));
-            u_max = u_max.min(u_lim.unwrap_or(u_cap).min(u_cap) / size);
-            u_num = u_num.min(u_cap / size);
-        };
+        let mut bound =
+            |x_lim: Option<f64>, x_cap: f64, u_lim: Option<f64>, u_cap: f64, size: f64| {
+                x_max = x_max.min((x_lim.unwrap_or(x_cap).min(x_cap) / size).powi(2));
+                x_num = x_num.min((x_cap / size).powi(2));
+                u_max = u_max.min(u_lim.unwrap_or(u_cap).min(u_cap) / size);
+                u_num = u_num.min(u_cap / size);
+            };
         if len > MIN_SEGMENT {
             bound(p.speed, CAP_SPEED, p.accel, CAP_ACCEL, len);
         }
@@ -395,7 +396,11 @@ impl<'a> Planner<'a> {
             .iter()
             .zip(&self.t_max)
             .map(|(l, h)| {
-                let m = if h.is_finite() { margin.min(0.25 * (h - l)) } else { margin };
+                let m = if h.is_finite() {
+                    margin.min(0.25 * (h - l))
+                } else {
+                    margin
+                };
                 l + m
             })
             .collect();
@@ -510,7 +515,9 @@ impl<'a> Planner<'a> {
             .t_min
             .iter()
             .chain(self.t_max.iter().filter(|t| t.is_finite()))
-            .fold(self.body.mass * self.robot.gravity.norm(), |a, t| a.max(t.abs()))
+            .fold(self.body.mass * self.robot.gravity.norm(), |a, t| {
+                a.max(t.abs())
+            })
             .max(1.0);
         let mut margin = MARGIN0 * scale;
         let mut shrink_frac = MARGIN0;
@@ -640,7 +647,8 @@ impl<'a> Planner<'a> {
                 }
                 let sd = x.sqrt();
                 for c in 0..self.n() {
-                    let fast_cable = vmax.is_some_and(|v| (sd * self.dl[c]).abs() > v * (1.0 + 1e-9));
+                    let fast_cable =
+                        vmax.is_some_and(|v| (sd * self.dl[c]).abs() > v * (1.0 + 1e-9));
                     let hard_cable = amax.is_some_and(|a| {
                         (u * self.dl[c] + x * self.el[c]).abs() > a * (1.0 + 1e-9)
                     });
