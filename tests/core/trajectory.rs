@@ -70,7 +70,13 @@ fn at_rest_the_samples_are_the_seed_statics() {
     let robot = seed8();
     let home = pose([0.0, 0.0, 1.0], [0.0; 3]);
     let path = Path::new(vec![home, pose([0.5, 0.0, 1.5], [0.0, 0.0, 10.0])]).unwrap();
-    let traj = timed(&robot, &path, &Profile::Quintic { durations: vec![2.0] });
+    let traj = timed(
+        &robot,
+        &path,
+        &Profile::Quintic {
+            durations: vec![2.0],
+        },
+    );
     let s = sampled(&robot, &traj, 0.01);
     // t = 0: at home, at rest: the seed's 419.143 / 399.342 N.
     assert_eq!(s.states[0].twist(), Vector6::zeros());
@@ -102,7 +108,13 @@ fn quintic_meets_its_boundary_conditions_and_peaks_at_15_8_l_over_t() {
     let b = pose([1.0, -0.5, 2.0], [5.0, -5.0, 20.0]);
     let path = Path::new(vec![a, b]).unwrap();
     let t_seg = 2.5;
-    let traj = timed(&robot, &path, &Profile::Quintic { durations: vec![t_seg] });
+    let traj = timed(
+        &robot,
+        &path,
+        &Profile::Quintic {
+            durations: vec![t_seg],
+        },
+    );
     assert_relative_eq!(traj.duration(), t_seg);
     for t in [0.0, t_seg] {
         let st = traj.state_at(t);
@@ -111,20 +123,44 @@ fn quintic_meets_its_boundary_conditions_and_peaks_at_15_8_l_over_t() {
         assert_eq!(st.angular_acceleration, Vector3::zeros());
     }
     assert_relative_eq!(traj.state_at(0.0).pose.position, a.position);
-    assert_relative_eq!(traj.state_at(t_seg).pose.position, b.position, epsilon = 1e-12);
+    assert_relative_eq!(
+        traj.state_at(t_seg).pose.position,
+        b.position,
+        epsilon = 1e-12
+    );
     assert!(traj.state_at(t_seg).pose.rotation.angle_to(&b.rotation) < 1e-12);
     // Peak speed 15/8 · L / T at the middle; peak acceleration 10/√3 · L / T² at τ = ½ ∓ √3/6.
     let l = (b.position - a.position).norm();
     let mid = traj.state_at(t_seg / 2.0);
-    assert_relative_eq!(mid.velocity.norm(), 15.0 / 8.0 * l / t_seg, max_relative = 1e-12);
+    assert_relative_eq!(
+        mid.velocity.norm(),
+        15.0 / 8.0 * l / t_seg,
+        max_relative = 1e-12
+    );
     let s = sampled(&robot, &traj, 1e-3);
-    let peak = s.states.iter().map(|st| st.velocity.norm()).fold(0.0, f64::max);
+    let peak = s
+        .states
+        .iter()
+        .map(|st| st.velocity.norm())
+        .fold(0.0, f64::max);
     assert_relative_eq!(peak, 15.0 / 8.0 * l / t_seg, max_relative = 1e-9);
-    let peak_a = s.states.iter().map(|st| st.acceleration.norm()).fold(0.0, f64::max);
-    assert_relative_eq!(peak_a, 10.0 / 3f64.sqrt() * l / (t_seg * t_seg), max_relative = 1e-5);
+    let peak_a = s
+        .states
+        .iter()
+        .map(|st| st.acceleration.norm())
+        .fold(0.0, f64::max);
+    assert_relative_eq!(
+        peak_a,
+        10.0 / 3f64.sqrt() * l / (t_seg * t_seg),
+        max_relative = 1e-5
+    );
     // The rotation turns about one axis: ω ∥ φ and its peak is 15/8 · angle / T.
     let ang = a.rotation.angle_to(&b.rotation);
-    assert_relative_eq!(mid.angular_velocity.norm(), 15.0 / 8.0 * ang / t_seg, max_relative = 1e-12);
+    assert_relative_eq!(
+        mid.angular_velocity.norm(),
+        15.0 / 8.0 * ang / t_seg,
+        max_relative = 1e-12
+    );
 }
 
 #[test]
@@ -138,7 +174,9 @@ fn sampled_rates_match_finite_differences_of_the_sampled_positions() {
     .unwrap();
     let dt = 1e-4;
     for profile in [
-        Profile::Quintic { durations: vec![2.0, 1.5] },
+        Profile::Quintic {
+            durations: vec![2.0, 1.5],
+        },
         Profile::SCurve(MotionLimits {
             speed: Some(1.0),
             accel: Some(2.0),
@@ -158,15 +196,31 @@ fn sampled_rates_match_finite_differences_of_the_sampled_positions() {
             let w_fd = (p2.pose.rotation * p0.pose.rotation.inverse()).scaled_axis() / (2.0 * dt);
             let al_fd = (p2.angular_velocity - p0.angular_velocity) / (2.0 * dt);
             // Central differences are O(dt²) except where the s-curve's jerk switches.
-            let tol = if matches!(profile, Profile::Quintic { .. }) { 1e-6 } else { 2e-3 };
+            let tol = if matches!(profile, Profile::Quintic { .. }) {
+                1e-6
+            } else {
+                2e-3
+            };
             assert!((v_fd - p1.velocity).norm() < tol, "v at {}", s.times[k]);
-            assert!((w_fd - p1.angular_velocity).norm() < tol, "ω at {}", s.times[k]);
-            assert!((a_fd - p1.acceleration).norm() < tol * 10.0, "a at {}", s.times[k]);
+            assert!(
+                (w_fd - p1.angular_velocity).norm() < tol,
+                "ω at {}",
+                s.times[k]
+            );
+            assert!(
+                (a_fd - p1.acceleration).norm() < tol * 10.0,
+                "a at {}",
+                s.times[k]
+            );
             assert!((al_fd - p1.angular_acceleration).norm() < tol * 10.0);
             for i in 0..robot.n_cables() {
                 let qd = (s.lengths_at(k + 1)[i] - s.lengths_at(k - 1)[i]) / (2.0 * dt);
                 let qdd = (s.cable_speeds_at(k + 1)[i] - s.cable_speeds_at(k - 1)[i]) / (2.0 * dt);
-                assert!((qd - s.cable_speeds_at(k)[i]).abs() < tol, "q̇ {i} at {}", s.times[k]);
+                assert!(
+                    (qd - s.cable_speeds_at(k)[i]).abs() < tol,
+                    "q̇ {i} at {}",
+                    s.times[k]
+                );
                 assert!(
                     (qdd - s.cable_accels_at(k)[i]).abs() < tol * 10.0,
                     "q̈ {i} at {}: {qdd} vs {}",
@@ -310,7 +364,10 @@ fn time_optimal_agrees_with_an_independent_phase_plane_integration() {
         let traj = timed(&robot, &path, &time_optimal(1000, WinchLimits::default()));
         let t = traj.duration();
         eprintln!("{a:?} → {b:?}: TOPP-RA {t:.6} s, phase plane {reference:.6} s");
-        assert!((t - reference).abs() < 0.01 * reference, "{t} vs {reference}");
+        assert!(
+            (t - reference).abs() < 0.01 * reference,
+            "{t} vs {reference}"
+        );
     }
 }
 
@@ -332,14 +389,22 @@ fn time_optimal_converges_as_the_grid_is_refined_and_every_sample_is_feasible() 
     // Richardson extrapolation of the first-order error: T* ≈ 2 T(4000) − T(2000).
     let limit = 2.0 * finest - durations[durations.len() - 2];
     let at_1000 = durations[3];
-    assert!((at_1000 - limit).abs() < 0.01 * limit, "{at_1000} vs {limit}");
+    assert!(
+        (at_1000 - limit).abs() < 0.01 * limit,
+        "{at_1000} vs {limit}"
+    );
     // Every 1 ms sample of the 1000-interval answer is feasible with the true limits, re-checked
     // by the exact feasibility test (not only the method's status).
     let traj = timed(&robot, &path, &time_optimal(1000, WinchLimits::default()));
     let s = sampled(&robot, &traj, 1e-3);
     let mut fast = FastTensionSolver::new(robot.n_cables());
     for k in 0..s.len() {
-        assert!(s.status[k].is_feasible(), "t {}: {:?}", s.times[k], s.status[k]);
+        assert!(
+            s.status[k].is_feasible(),
+            "t {}: {:?}",
+            s.times[k],
+            s.status[k]
+        );
         let cables = ik(&robot, &s.states[k].pose).unwrap();
         assert!(fast.is_feasible(
             &cables.jacobian,
@@ -350,7 +415,11 @@ fn time_optimal_converges_as_the_grid_is_refined_and_every_sample_is_feasible() 
     }
     // It is the fastest: tensions reach a limit somewhere (the bang-bang switch).
     let summary = s.summary(&robot, &WinchLimits::default());
-    assert!(summary.min_margin < 0.01 * 2990.0, "margin {}", summary.min_margin);
+    assert!(
+        summary.min_margin < 0.01 * 2990.0,
+        "margin {}",
+        summary.min_margin
+    );
 }
 
 #[test]
@@ -382,13 +451,21 @@ fn time_optimal_respects_the_winch_limits() {
     .unwrap();
     let (mut vmax, mut amax) = (0.0f64, 0.0f64);
     for k in 0..s.len() {
-        assert!(s.status[k].is_feasible(), "t {}: {:?}", s.times[k], s.status[k]);
+        assert!(
+            s.status[k].is_feasible(),
+            "t {}: {:?}",
+            s.times[k],
+            s.status[k]
+        );
         for i in 0..robot.n_cables() {
             vmax = vmax.max(s.cable_speeds_at(k)[i].abs());
             amax = amax.max(s.cable_accels_at(k)[i].abs());
         }
     }
-    eprintln!("winch-limited: {:.4} s (free {free:.4} s), peak |l̇| {vmax:.5}, |l̈| {amax:.5}", traj.duration());
+    eprintln!(
+        "winch-limited: {:.4} s (free {free:.4} s), peak |l̇| {vmax:.5}, |l̈| {amax:.5}",
+        traj.duration()
+    );
     assert!(vmax <= 0.6 && vmax > 0.59, "{vmax}");
     assert!(amax <= 1.2 && amax > 1.18, "{amax}");
 }
@@ -407,7 +484,11 @@ fn time_optimal_names_the_first_pose_that_cannot_be_held() {
     match plan(&robot, &path, &time_optimal(200, WinchLimits::default())).unwrap() {
         Plan::Infeasible(inf) => {
             assert!(inf.reason.contains("pose 2"), "{}", inf.reason);
-            assert!(inf.reason.contains("cannot be held at rest"), "{}", inf.reason);
+            assert!(
+                inf.reason.contains("cannot be held at rest"),
+                "{}",
+                inf.reason
+            );
             assert_eq!(inf.segment, 0);
             assert_relative_eq!(inf.s, 1.0);
         }
@@ -420,13 +501,22 @@ fn a_quintic_too_fast_for_the_cables_reports_where_it_fails() {
     let robot = robot();
     let path = pick_place();
     // 0.3 s for a 0.9 m lift: 150 kg accelerated at 10/√3 · 0.9/0.09 ≈ 58 m/s².
-    let traj = timed(&robot, &path, &Profile::Quintic { durations: vec![0.3, 3.0, 3.0] });
+    let traj = timed(
+        &robot,
+        &path,
+        &Profile::Quintic {
+            durations: vec![0.3, 3.0, 3.0],
+        },
+    );
     let s = sampled(&robot, &traj, 1e-3);
     let sum = s.summary(&robot, &WinchLimits::default());
     assert!(!sum.feasible);
     let (t, why) = sum.first_infeasible.unwrap();
     assert!(t > 0.0 && t < 0.3, "{t}");
-    assert!(why.contains("segment 1") && why.contains("no tensions"), "{why}");
+    assert!(
+        why.contains("segment 1") && why.contains("no tensions"),
+        "{why}"
+    );
     // The state at that time really is infeasible, and the sample before it is not.
     let k = s.times.iter().position(|&x| x == t).unwrap();
     assert!(!s.status[k].is_feasible() && s.status[k - 1].is_feasible());

@@ -356,10 +356,12 @@ fn s_limit(
     if len > path::MIN_SEGMENT {
         match linear {
             Some(v) => best = best.min(v / len),
-            None => return Err(Error::Invalid(format!(
+            None => {
+                return Err(Error::Invalid(format!(
                 "segment {} moves {len:.3} m but no {what} limit is given; set the {what} limit",
                 k + 1
-            ))),
+            )))
+            }
         }
     }
     if ang > path::MIN_SEGMENT {
