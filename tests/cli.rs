@@ -354,7 +354,7 @@ fn trajectory_json_has_the_documented_keys_and_rests_at_the_seed_statics() {
     assert_eq!(v["feasible"], true);
     assert!(v["first_infeasible_time"].is_null());
     assert_eq!(v["segments"][0]["duration"].as_f64(), Some(1.5));
-    let samples = v["samples"].as_array().unwrap();
+    let samples = v["samples"].as_array().expect("present");
     assert_eq!(samples.len(), 151);
     let first = &samples[0];
     for key in [
@@ -395,7 +395,7 @@ fn trajectory_json_has_the_documented_keys_and_rests_at_the_seed_statics() {
 
 #[test]
 fn trajectory_task_file_time_optimal_is_feasible_and_writes_csv_atomically() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempfile::tempdir().expect("present");
     let csv = dir.path().join("pick.csv");
     let v = json(&[
         "trajectory",
@@ -404,29 +404,32 @@ fn trajectory_task_file_time_optimal_is_feasible_and_writes_csv_atomically() {
         "--grid",
         "300",
         "--out",
-        csv.to_str().unwrap(),
+        csv.to_str().expect("present"),
         "--json",
     ]);
     assert_eq!(v["profile"], "time-optimal");
     assert_eq!(v["feasible"], true);
-    assert_eq!(v["segments"].as_array().unwrap().len(), 3);
-    let duration = v["duration"].as_f64().unwrap();
+    assert_eq!(v["segments"].as_array().expect("present").len(), 3);
+    let duration = v["duration"].as_f64().expect("present");
     assert!(duration > 1.0 && duration < 10.0, "{duration}");
     // Winch limits of the task (2 m/s) hold at every sample.
-    for s in v["samples"].as_array().unwrap() {
+    for s in v["samples"].as_array().expect("present") {
         assert!(floats(&s["cable_speeds"])
             .iter()
             .all(|x| x.abs() <= 2.0 + 1e-9));
         assert_eq!(s["status"], "feasible");
     }
-    let text = std::fs::read_to_string(&csv).unwrap();
+    let text = std::fs::read_to_string(&csv).expect("present");
     let mut lines = text.lines();
-    let header = lines.next().unwrap();
+    let header = lines.next().expect("present");
     assert!(header.starts_with("t,x,y,z,qw,qx,qy,qz,"));
     assert!(header.contains("tension_8") && header.ends_with(",status"));
-    assert_eq!(lines.count(), v["samples"].as_array().unwrap().len());
+    assert_eq!(
+        lines.count(),
+        v["samples"].as_array().expect("present").len()
+    );
     // Nothing but the output is left in the folder (the temporary file was renamed).
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    assert_eq!(std::fs::read_dir(dir.path()).expect("present").count(), 1);
 }
 
 #[test]
@@ -447,11 +450,11 @@ fn trajectory_reports_an_infeasible_path_without_failing() {
         "--json",
     ]);
     assert_eq!(v["feasible"], false);
-    let t = v["first_infeasible_time"].as_f64().unwrap();
+    let t = v["first_infeasible_time"].as_f64().expect("present");
     assert!(t > 0.0 && t < 0.2, "{t}");
     assert!(v["infeasible_reason"]
         .as_str()
-        .unwrap()
+        .expect("present")
         .contains("no tensions"));
     // Time-optimal on a path whose second pose cannot be held at rest names it.
     let v = json(&[
@@ -468,7 +471,7 @@ fn trajectory_reports_an_infeasible_path_without_failing() {
     ]);
     assert_eq!(v["feasible"], false);
     assert!(v["duration"].is_null());
-    let why = v["infeasible_reason"].as_str().unwrap();
+    let why = v["infeasible_reason"].as_str().expect("present");
     assert!(
         why.contains("pose 2") && why.contains("cannot be held"),
         "{why}"

@@ -344,6 +344,8 @@ pub fn run(a: &TrajectoryArgs) -> CliResult {
     Ok(())
 }
 
+// One value per run: the size of the timed variant does not matter.
+#[allow(clippy::large_enum_variant)]
 enum Outcome {
     Timed {
         traj: Trajectory,

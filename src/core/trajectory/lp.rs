@@ -272,11 +272,12 @@ fn solve(a: &mut [[f64; MAX_VARS + 1]; MAX_VARS], d: usize) -> Option<[f64; MAX_
         }
         a.swap(col, p);
         let inv = 1.0 / a[col][col];
-        for r in col + 1..d {
-            let f = a[r][col] * inv;
+        let pivot = a[col];
+        for row in a.iter_mut().take(d).skip(col + 1) {
+            let f = row[col] * inv;
             if f != 0.0 {
-                for k in col..=d {
-                    a[r][k] -= f * a[col][k];
+                for (x, p) in row[col..=d].iter_mut().zip(&pivot[col..=d]) {
+                    *x -= f * p;
                 }
             }
         }

@@ -10,6 +10,10 @@
 //! [`sample::sample`] evaluates a trajectory every `dt`: pose, twist, acceleration, cable lengths,
 //! speeds and accelerations, the dynamic wrench, the tensions and their status.
 
+// `!(x > 0.0)` is used on purpose (as in the fast tension solver): unlike `x <= 0.0` it also
+// rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod lp;
 pub mod path;
 pub mod sample;
