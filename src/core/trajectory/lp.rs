@@ -307,7 +307,7 @@ mod tests {
         lp.push_row(&[3.0, 1.0], 6.0);
         assert_eq!(lp.maximize(&[1.0, 1.0]), LpStatus::Optimal);
         assert!((lp.z[0] - 1.6).abs() < 1e-12 && (lp.z[1] - 1.2).abs() < 1e-12);
-        // min x (max −x) with x ≥ 3 added: x = 3... and then x ≤ 2 makes it infeasible.
+        // min x (max −x) with x ≥ 1 added: x = 1; then x ≤ 0.5 makes it infeasible.
         lp.push_row(&[-1.0, 0.0], -1.0);
         assert_eq!(lp.maximize(&[-1.0, 0.0]), LpStatus::Optimal);
         assert!((lp.z[0] - 1.0).abs() < 1e-12);
