@@ -15,6 +15,7 @@ mod simulate;
 mod snapshot;
 mod solve;
 mod sweep;
+mod trajectory;
 #[cfg(feature = "gui")]
 mod view;
 mod workspace;
@@ -48,6 +49,8 @@ pub enum Command {
     Grasp(grasp::GraspArgs),
     /// Every cable's tension along a line through a pose (x, y or z sweep).
     Sweep(sweep::SweepArgs),
+    /// Time a path of poses (quintic, trapezoid, s-curve or time-optimal) and sample it.
+    Trajectory(trajectory::TrajectoryArgs),
     /// The wrench-feasible workspace over a grid (CSV, PLY or JSON; optional PNG).
     Workspace(workspace::WorkspaceArgs),
     /// Forward dynamics on elastic cables under a winch controller (hold a pose).
@@ -115,6 +118,7 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Workspace(a)) => workspace::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Simulate(a)) => simulate::run(&a),
+        Some(Command::Trajectory(a)) => trajectory::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => snapshot::run(&a),
         #[cfg(feature = "gui")]

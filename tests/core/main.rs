@@ -662,4 +662,5 @@ mod dynamics;
 mod fast;
 mod import;
 mod sim;
+mod trajectory;
 mod workspace;
