@@ -259,3 +259,23 @@ impl LoadArg {
         })
     }
 }
+
+/// `--cable-model` (solve, sweep, workspace).
+#[derive(Debug, Clone, Args)]
+pub struct CableModelArg {
+    /// Cable model: ideal (massless straight lines, the default), elastic (they stretch: also the
+    /// unstretched lengths) or catenary (they sag under their weight: Irvine's elastic catenary).
+    #[arg(
+        long = "cable-model",
+        default_value = "ideal",
+        value_name = "ideal|elastic|catenary"
+    )]
+    pub cable_model: String,
+}
+
+impl CableModelArg {
+    /// The model.
+    pub fn model(&self) -> Result<crate::core::cable::CableModel, CliError> {
+        Ok(self.cable_model.parse()?)
+    }
+}

@@ -6,6 +6,8 @@
 //! an internal failure with status 1.
 
 mod args;
+mod cable;
+mod cable_model;
 mod fk;
 mod grasp;
 mod output;
@@ -49,6 +51,8 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// The wrench-feasible workspace over a grid (CSV, PLY or JSON; optional PNG).
     Workspace(workspace::WorkspaceArgs),
+    /// One cable on its own: Irvine's elastic catenary between two points.
+    Cable(cable::CableArgs),
     /// List, show or check robot models.
     #[command(subcommand)]
     Robot(robot::RobotCommand),
@@ -111,6 +115,7 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Robot(c)) => robot::run(&c),
         Some(Command::Workspace(a)) => workspace::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
+        Some(Command::Cable(a)) => cable::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => snapshot::run(&a),
         #[cfg(feature = "gui")]

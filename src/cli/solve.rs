@@ -6,7 +6,10 @@ use serde_json::json;
 
 use crate::core::tension::TensionStatus;
 
-use super::args::{parse_array, SolvedState, StateArg};
+use crate::core::cable::model_statics;
+
+use super::args::{parse_array, CableModelArg, SolvedState, StateArg};
+use super::cable_model;
 use super::output::{fixed_list, fmt_num, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
@@ -18,6 +21,8 @@ pub struct SolveArgs {
     /// Platform twist VX,VY,VZ,WX,WY,WZ (m/s, rad/s, world frame) for cable speeds.
     #[arg(long, value_name = "VX,VY,VZ,WX,WY,WZ", allow_hyphen_values = true)]
     twist: Option<String>,
+    #[command(flatten)]
+    cable_model: CableModelArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -30,6 +35,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
         .as_deref()
         .map(|t| parse_array::<6>("--twist", t).map(|v| Vector6::from_column_slice(&v)))
         .transpose()?;
+    let model = a.cable_model.model()?;
     let SolvedState {
         robot,
         pose,
@@ -41,6 +47,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
     let cond = cables.conditioning();
     let speeds = twist.map(|t| cables.cable_speeds(&t));
     let n = robot.n_cables();
+    let statics = model_statics(&robot, &cables, &pose, &wrench, method, &solution, model);
 
     if a.json {
         let mut v = json!({
@@ -67,6 +74,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
         if let (Some(s), Some(obj)) = (&speeds, v.as_object_mut()) {
             obj.insert("cable_speeds".into(), nums(s));
         }
+        cable_model::extend_json(&mut v, &cables, &statics);
         print_json(&v);
     } else {
         crate::outln!(
@@ -118,6 +126,11 @@ pub fn run(a: &SolveArgs) -> CliResult {
             solution.residual,
             fmt_num(cond.condition_number, 3)
         );
+        cable_model::print_text(&robot, &statics);
+    }
+    // With sagging cables the catenary statics decide the exit status.
+    if let Some(verdict) = cable_model::verdict(&statics) {
+        return verdict;
     }
     match &solution.status {
         TensionStatus::Feasible => Ok(()),

@@ -3,9 +3,10 @@
 use clap::Args;
 use serde_json::json;
 
-use crate::core::workspace::sweep;
+use crate::core::cable::CableModel;
+use crate::core::workspace::sweep_with_cable_model;
 
-use super::args::{parse_array, LoadArg, PoseArg, RobotArg};
+use super::args::{parse_array, CableModelArg, LoadArg, PoseArg, RobotArg};
 use super::output::{fixed, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
@@ -27,6 +28,8 @@ pub struct SweepArgs {
     samples: usize,
     #[command(flatten)]
     load: LoadArg,
+    #[command(flatten)]
+    cable_model: CableModelArg,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -52,7 +55,9 @@ pub fn run(a: &SweepArgs) -> CliResult {
         None => [lo[axis], hi[axis]],
     };
     let wrench = a.load.load()?;
-    let samples = sweep(&robot, &pose, axis, from, to, a.samples, wrench)?;
+    let model = a.cable_model.model()?;
+    let samples =
+        sweep_with_cable_model(&robot, &pose, axis, [from, to], a.samples, wrench, model)?;
     // Where the verdict changes between neighbouring samples.
     let changes: Vec<f64> = samples
         .windows(2)
@@ -64,6 +69,7 @@ pub fn run(a: &SweepArgs) -> CliResult {
         print_json(&json!({
             "robot": robot.name,
             "axis": name,
+            "cable_model": model.name(),
             "samples": samples.iter().map(|s| json!({
                 "coordinate": num(s.coordinate),
                 "tensions": nums(&s.tensions),
@@ -91,6 +97,9 @@ pub fn run(a: &SweepArgs) -> CliResult {
         .collect();
     let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
     print_table(&header_refs, &rows);
+    if model != CableModel::Ideal {
+        crate::outln!("cable model {model} (tensions: the larger end force of each cable)");
+    }
     if changes.is_empty() {
         crate::outln!("feasibility does not change along {name}");
     } else {

@@ -15,13 +15,14 @@ use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Vector3;
 use serde_json::json;
 
+use crate::core::cable::CableModel;
 use crate::core::workspace::{
-    explore, margin_scale, tilt_orientations, FeasibilityMethod, PointResult, WorkspaceGrid,
-    WorkspaceOptions, WorkspaceSummary,
+    explore_with_cable_model, margin_scale, tilt_orientations, FeasibilityMethod, PointResult,
+    WorkspaceGrid, WorkspaceOptions, WorkspaceSummary,
 };
 use crate::palette::margin_color;
 
-use super::args::{parse_array, LoadArg, RobotArg};
+use super::args::{parse_array, CableModelArg, LoadArg, RobotArg};
 use super::output::num;
 use super::{CliError, CliResult};
 
@@ -41,6 +42,8 @@ pub struct WorkspaceArgs {
     tilt_samples: usize,
     #[command(flatten)]
     load: LoadArg,
+    #[command(flatten)]
+    cable_model: CableModelArg,
     /// Points per axis over the frame's box.
     #[arg(long, value_name = "N", conflicts_with = "step", default_value_t = 32)]
     resolution: usize,
@@ -170,6 +173,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         )));
     }
     let wrench = a.load.load()?;
+    let model = a.cable_model.model()?;
     let method = match a.method.as_str() {
         "exact" => FeasibilityMethod::Exact,
         "clarabel" => FeasibilityMethod::Clarabel,
@@ -305,14 +309,15 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         Ok(())
     };
     let progress = |done: usize| bar.set_position(done as u64);
-    let summary: WorkspaceSummary =
-        pool.install(|| explore(&robot, &grid, &options, 16_384, &progress, sink))?;
+    let summary: WorkspaceSummary = pool.install(|| {
+        explore_with_cable_model(&robot, &grid, &options, model, 16_384, &progress, sink)
+    })?;
     bar.finish_and_clear();
 
     match format {
         Format::Csv => {}
         Format::Json => {
-            let s = summary_json(&robot.name, &grid, &summary);
+            let s = summary_json(&robot.name, &grid, &summary, model);
             write!(out, "], \"summary\": {s}}}").map_err(io_err)?;
         }
         Format::Ply => {
@@ -334,7 +339,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
     }
 
     if a.json {
-        crate::outln!("{}", summary_json(&robot.name, &grid, &summary));
+        crate::outln!("{}", summary_json(&robot.name, &grid, &summary, model));
     } else {
         crate::outln!(
             "{} points checked ({} x {} x {}, {} orientation{}), {} feasible ({:.1} %), volume {:.3} m³, {} with wrench closure, {} feasible without interference; {:.3} s on {threads} thread{} ({})",
@@ -344,14 +349,23 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
             summary.feasible_clear, summary.seconds, if threads == 1 { "" } else { "s" },
             if method == FeasibilityMethod::Exact { "exact" } else { "clarabel" }
         );
+        if model != CableModel::Ideal {
+            crate::outln!("cable model {model}");
+        }
         crate::outln!("wrote {}", a.out.display());
     }
     Ok(())
 }
 
-fn summary_json(robot: &str, grid: &WorkspaceGrid, s: &WorkspaceSummary) -> serde_json::Value {
+fn summary_json(
+    robot: &str,
+    grid: &WorkspaceGrid,
+    s: &WorkspaceSummary,
+    model: CableModel,
+) -> serde_json::Value {
     json!({
         "robot": robot,
+        "cable_model": model.name(),
         "points": s.points,
         "counts": grid.counts,
         "feasible": s.feasible,

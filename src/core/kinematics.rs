@@ -9,6 +9,13 @@
 //! vector, and stores `J_inv` N×6 column-major, so that each group's results leave as four-wide
 //! stores; [`ik`] and [`ik_into`] pack the robot on the way, a hot loop packs it once.
 //!
+//! A robot whose cables leave over swivelling pulleys (`CableProperties::pulley`) takes the
+//! pulley path of [`crate::core::cable::pulley`] instead: the lengths are wrapped arc plus free
+//! segment, `J_inv` uses the free segments' directions, and the tangent points are the exit points
+//! (`CableState::exit_points`). The formula `J_inv` rows `[l̂_iᵀ, (R s_i × l̂_i)ᵀ]` stays, with `l̂_i`
+//! the free segment's direction; it is still the exact Jacobian of the lengths, so FK and the
+//! workspace need no change. Robots without pulleys never enter that path.
+//!
 //! Forward kinematics solves `q(pose) = q_measured` by Levenberg–Marquardt over the pose, stepping
 //! the position by `δx` and the rotation by `exp(δθ)` on the left (world frame); the Jacobian of the
 //! lengths for exactly that step is `J_inv`, so no finite differences are needed.
@@ -16,6 +23,7 @@
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 use wide::{f64x4, CmpLt};
 
+use super::cable::pulley::PackedPulleyCables;
 use super::error::{Error, Result};
 use super::pose::Pose;
 use super::robot::Robot;
@@ -40,6 +48,10 @@ pub struct CableState {
     pub platform_points_world: Vec<Vector3<f64>>,
     /// `J_inv`, N×6, rows `[l̂_iᵀ, (R s_i × l̂_i)ᵀ]`.
     pub jacobian: DMatrix<f64>,
+    /// Where each cable leaves the frame, world, m: the pulleys' tangent points for a robot
+    /// with pulleys; **empty** for a robot without (then they are the frame points `u_i`, and
+    /// the fast path does not copy them). Read them with [`CableState::exit_point`].
+    pub exit_points: Vec<Vector3<f64>>,
 }
 
 impl CableState {
@@ -49,7 +61,17 @@ impl CableState {
             lengths: vec![0.0; n],
             platform_points_world: vec![Vector3::zeros(); n],
             jacobian: DMatrix::zeros(n, 6),
+            exit_points: Vec::new(),
         }
+    }
+
+    /// Exit point of cable `i` (0-based) of `robot`: its pulley's tangent point, or its frame
+    /// point when the robot has no pulleys.
+    pub fn exit_point(&self, robot: &Robot, i: usize) -> Vector3<f64> {
+        self.exit_points
+            .get(i)
+            .copied()
+            .unwrap_or(robot.cables[i].frame_point)
     }
 
     /// Number of cables.
@@ -155,6 +177,8 @@ const LANES: usize = 4;
 pub struct PackedCables {
     n: usize,
     groups: Vec<CableGroup>,
+    /// The pulley path (module [`crate::core::cable::pulley`]) for a robot with pulleys.
+    pulleys: Option<Box<PackedPulleyCables>>,
 }
 
 /// Up to 4 cables' points, `[axis]` of lanes. Unused lanes repeat the group's first cable, so
@@ -189,6 +213,9 @@ impl PackedCables {
         Self {
             n: robot.n_cables(),
             groups,
+            pulleys: robot
+                .has_pulleys()
+                .then(|| Box::new(PackedPulleyCables::new(robot))),
         }
     }
 
@@ -211,6 +238,12 @@ impl PackedCables {
             *state = CableState::with_capacity(self.n);
         }
         let r = pose.rotation.to_rotation_matrix().into_inner();
+        if let Some(pulleys) = &self.pulleys {
+            return pulleys.ik_into(&r, &pose.position, state);
+        }
+        if !state.exit_points.is_empty() {
+            state.exit_points.clear();
+        }
         let rr = |a: usize, b: usize| f64x4::splat(r[(a, b)]);
         let (r00, r01, r02) = (rr(0, 0), rr(0, 1), rr(0, 2));
         let (r10, r11, r12) = (rr(1, 0), rr(1, 1), rr(1, 2));

@@ -4,6 +4,7 @@
 //! this module, so `cargo build --no-default-features` builds it alone. Functions are pure and take
 //! the types of this module; solvers report infeasibility as a status and keep errors for bad input.
 
+pub mod cable;
 pub mod conic;
 pub mod dynamics;
 pub mod error;

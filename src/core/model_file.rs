@@ -10,6 +10,7 @@ use std::path::Path;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::cable::pulley::{Pulley, PulleySide};
 use super::error::{Error, Result};
 use super::robot::{Cable, CableProperties, Gripper, Platform, Robot, TensionLimits};
 
@@ -21,6 +22,7 @@ pub const BUILTIN_ROBOTS: &[(&str, &str)] = &[
         "ipanema2",
         include_str!("../../assets/robots/ipanema2.toml"),
     ),
+    ("cogiro", include_str!("../../assets/robots/cogiro.toml")),
 ];
 
 /// Name of the default robot.
@@ -138,6 +140,12 @@ struct CableFile {
     axial_stiffness: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     youngs_modulus: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pulley_radius: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pulley_axis: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pulley_side: Option<String>,
 }
 
 impl CableFile {
@@ -147,13 +155,18 @@ impl CableFile {
             linear_density: self.linear_density,
             axial_stiffness: self.axial_stiffness,
             youngs_modulus: self.youngs_modulus,
+            pulley_radius: self.pulley_radius,
+            pulley_axis: self.pulley_axis,
+            pulley_side: self.pulley_side.clone(),
         }
     }
 }
 
 /// Cable material keys, as the `[cable_properties]` default or on one `[[cable]]`. `axial_stiffness`
-/// (EA, N) or `youngs_modulus` (E, Pa, with the diameter: EA = E π d² / 4), not both.
-#[derive(Debug, Default, Clone, Copy, Serialize, Deserialize)]
+/// (EA, N) or `youngs_modulus` (E, Pa, with the diameter: EA = E π d² / 4), not both. The exit
+/// pulley: `pulley_radius` (m), `pulley_axis` (the swivel axis, world, default `[0, 0, 1]`) and
+/// `pulley_side` (`over`, default, or `under`: see `core::cable::pulley`).
+#[derive(Debug, Default, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CablePropertiesFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -164,6 +177,12 @@ struct CablePropertiesFile {
     axial_stiffness: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     youngs_modulus: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pulley_radius: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pulley_axis: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pulley_side: Option<String>,
 }
 
 impl CablePropertiesFile {
@@ -192,6 +211,34 @@ impl CablePropertiesFile {
                 p.axial_stiffness = e * std::f64::consts::PI * p.diameter * p.diameter / 4.0;
             }
             (None, None) => {}
+        }
+        if self.pulley_radius.is_some() || self.pulley_axis.is_some() || self.pulley_side.is_some()
+        {
+            let base = p.pulley;
+            let radius = match (self.pulley_radius, base) {
+                (Some(r), _) => r,
+                (None, Some(b)) => b.radius,
+                (None, None) => {
+                    return Err(Error::Invalid(format!(
+                        "{what}: pulley_axis and pulley_side need a pulley_radius"
+                    )))
+                }
+            };
+            let axis = self
+                .pulley_axis
+                .map(v3)
+                .or(base.map(|b| b.axis))
+                .unwrap_or_else(Vector3::z);
+            let side = match &self.pulley_side {
+                Some(s) => s
+                    .parse::<PulleySide>()
+                    .map_err(|e| Error::Invalid(format!("{what}: {e}")))?,
+                None => base.map_or(PulleySide::Over, |b| b.side),
+            };
+            p.pulley = Some(
+                Pulley::new(radius, axis, side)
+                    .map_err(|e| Error::Invalid(format!("{what}: {e}")))?,
+            );
         }
         Ok(p)
     }
@@ -247,6 +294,7 @@ fn robot_from_file(f: RobotFile) -> Result<Robot> {
     };
     let default_properties = f
         .cable_properties
+        .clone()
         .unwrap_or_default()
         .apply(CableProperties::default(), "[cable_properties]")?;
     let cables: Vec<Cable> = f
@@ -377,6 +425,9 @@ pub fn robot_to_toml(robot: &Robot) -> String {
                 linear_density: Some(c.properties.linear_density),
                 axial_stiffness: Some(c.properties.axial_stiffness),
                 youngs_modulus: None,
+                pulley_radius: c.properties.pulley.map(|p| p.radius),
+                pulley_axis: c.properties.pulley.map(|p| a3(&p.axis)),
+                pulley_side: c.properties.pulley.map(|p| p.side.name().to_string()),
             })
             .collect(),
     };

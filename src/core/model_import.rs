@@ -7,7 +7,12 @@
 //!   inertia and `q_initial` (its first three numbers become the home position).
 //! - **WireX / WireLib** (`.wcrfx`): each `<chain>` has a `base` (frame point) and a `platform`
 //!   point in m; the platform's `mass` and `centerofgravity`; the application's
-//!   `min_cable_load` / `max_cable_load` become the tension limits.
+//!   `min_cable_load` / `max_cable_load` become the tension limits; a base's `radius` is its exit
+//!   pulley (swivel axis: the base frame's z axis) and the `<cable>` element's `weight`,
+//!   `radius` and `elasticity` the cable material.
+//!
+//! CASPR's `cable_ideal` cables carry no material or pulley data (the published IPAnema 2,
+//! CoGiRo and SEGESTA files have only `force_min` / `force_max`): they get the default material.
 //!
 //! Both give a [`Robot`] that is validated like a TOML model; errors name the file and what is
 //! missing or malformed.
@@ -17,6 +22,7 @@ use std::path::Path;
 use nalgebra::{Matrix3, Vector3};
 use roxmltree::{Document, Node};
 
+use super::cable::pulley::{Pulley, PulleySide};
 use super::error::{Error, Result};
 use super::robot::{Cable, CableProperties, Platform, Robot, TensionLimits};
 
@@ -277,6 +283,7 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
         min: opt_attr("min_cable_load").unwrap_or(0.0),
         max: opt_attr("max_cable_load").unwrap_or(f64::INFINITY),
     };
+    let properties = wirex_cable_properties(&doc, origin)?;
     let mut cables = Vec::new();
     for (k, chain) in robot
         .descendants()
@@ -288,11 +295,37 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
             child(chain, "base").ok_or_else(|| err(origin, format!("chain {i} has no <base>")))?;
         let plat = child(chain, "platform")
             .ok_or_else(|| err(origin, format!("chain {i} has no <platform>")))?;
+        let mut properties = properties;
+        // The base's `radius` is the exit pulley's; its swivel axis is the base frame's z axis
+        // (the third column a13, a23, a33 of its orientation; vertical when absent).
+        if let Some(r) = base.attribute("radius") {
+            let radius: f64 = r.trim().parse().map_err(|_| {
+                err(
+                    origin,
+                    format!("chain {i} base: radius = '{r}' is not a number"),
+                )
+            })?;
+            if radius > 0.0 {
+                let column = |key: &str, default: f64| -> Result<f64> {
+                    base.attribute(key)
+                        .map_or(Ok(default), |_| attr(base, key, &format!("chain {i} base")))
+                };
+                let axis = Vector3::new(
+                    column("a13", 0.0)?,
+                    column("a23", 0.0)?,
+                    column("a33", 1.0)?,
+                );
+                properties.pulley = Some(
+                    Pulley::new(radius, axis, PulleySide::Over)
+                        .map_err(|e| err(origin, format!("chain {i} base: {e}")))?,
+                );
+            }
+        }
         cables.push(Cable {
             frame_point: point(base, &format!("chain {i} base"))?,
             platform_point: point(plat, &format!("chain {i} platform"))?,
             limits,
-            properties: CableProperties::default(),
+            properties,
         });
     }
     let mut platform = platform_from_cables(&cables);
@@ -314,6 +347,40 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
         Error::Model { message, .. } => err(origin, message),
         other => other,
     })
+}
+
+/// The cable material of a WireX file's `<cable>` element (the one after `<robot>`): `weight` is
+/// the linear density (kg/m), `radius` the cable's radius (m; the diameter is twice it) and
+/// `elasticity` Young's modulus (Pa), so EA = E π radius². What it lacks stays at the default
+/// (6 mm Dyneema); with no `<cable>` element the default is used.
+fn wirex_cable_properties(doc: &Document, origin: &str) -> Result<CableProperties> {
+    let mut p = CableProperties::default();
+    let Some(cable) = doc
+        .root_element()
+        .children()
+        .find(|n| n.has_tag_name("cable"))
+    else {
+        return Ok(p);
+    };
+    let get = |key: &str| -> Result<Option<f64>> {
+        cable.attribute(key).map_or(Ok(None), |t| {
+            t.trim()
+                .parse::<f64>()
+                .map(Some)
+                .map_err(|_| err(origin, format!("cable: {key} = '{t}' is not a number")))
+        })
+    };
+    if let Some(w) = get("weight")?.filter(|w| *w > 0.0) {
+        p.linear_density = w;
+    }
+    if let Some(r) = get("radius")?.filter(|r| *r > 0.0) {
+        p.diameter = 2.0 * r;
+        if let Some(e) = get("elasticity")?.filter(|e| *e > 0.0) {
+            p.axial_stiffness = e * std::f64::consts::PI * r * r;
+        }
+    }
+    p.validate(1).map_err(|e| err(origin, e.to_string()))?;
+    Ok(p)
 }
 
 /// Loads a CASPR (`.xml`) or WireX (`.wcrfx`) file; `None` when the extension is neither.

@@ -8,6 +8,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::cable::pulley::Pulley;
 use super::error::{Error, Result};
 
 /// The least number of cables that can hold a 6-DOF platform.
@@ -84,6 +85,10 @@ pub struct CableProperties {
     /// Axial stiffness EA (Young's modulus times the cross-section), N: a cable of unstretched
     /// length L0 under tension T stretches by T L0 / EA.
     pub axial_stiffness: f64,
+    /// The swivelling pulley the cable leaves the frame over, if any (`None`: the cable leaves
+    /// from the frame point itself, the point model). See [`crate::core::cable::pulley`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pulley: Option<Pulley>,
 }
 
 impl CableProperties {
@@ -92,6 +97,7 @@ impl CableProperties {
         diameter: 0.006,
         linear_density: 0.024,
         axial_stiffness: 1.0e6,
+        pulley: None,
     };
 
     /// 4 mm steel wire rope as on CoGiRo (Lamaury, Gouttefarde et al.: 0.064 kg/m, metallic
@@ -100,6 +106,7 @@ impl CableProperties {
         diameter: 0.004,
         linear_density: 0.064,
         axial_stiffness: 8.2e5,
+        pulley: None,
     };
 
     /// Checks that every property is a positive finite number; names cable `i` (1-based).
@@ -117,6 +124,12 @@ impl CableProperties {
                     ),
                 });
             }
+        }
+        if let Some(p) = &self.pulley {
+            p.validate().map_err(|e| Error::Model {
+                location: None,
+                message: format!("cable {i}: {e}"),
+            })?;
         }
         Ok(())
     }
@@ -353,6 +366,11 @@ impl Robot {
         // or below the lowest point.
         lo.z = lo.z.min(0.0);
         (lo, hi)
+    }
+
+    /// True when some cable leaves the frame over a pulley.
+    pub fn has_pulleys(&self) -> bool {
+        self.cables.iter().any(|c| c.properties.pulley.is_some())
     }
 
     /// Total mass hanging on the cables: platform plus payload, kg.

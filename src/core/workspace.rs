@@ -26,12 +26,13 @@ use std::time::Instant;
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 use rayon::prelude::*;
 
+use super::cable::{CableModel, SaggingSolver};
 use super::error::{Error, Result};
 use super::kinematics::{CableState, PackedCables, FRAME_TOLERANCE};
 use super::pose::{rotation_from_rpy, Pose};
 use super::robot::Robot;
 use super::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
-use super::tension::ClarabelTensionSolver;
+use super::tension::{ClarabelTensionSolver, TensionMethod};
 use super::wrench::{gravity_wrench, Wrench};
 
 /// A box of grid points (cell centres), world frame.
@@ -257,6 +258,8 @@ impl WorkspaceSummary {
 
 /// Per-worker buffers, for the robot it was made for.
 pub struct PointEvaluator {
+    model: CableModel,
+    sagging: SaggingSolver,
     packed: PackedCables,
     state: CableState,
     fast: FastTensionSolver,
@@ -271,10 +274,20 @@ pub struct PointEvaluator {
 }
 
 impl PointEvaluator {
-    /// Buffers for `robot`.
+    /// Buffers for `robot` (ideal cables).
     pub fn new(robot: &Robot) -> Self {
+        Self::with_cable_model(robot, CableModel::Ideal)
+    }
+
+    /// Buffers for `robot` with a cable model: `catenary` judges feasibility by the sagging
+    /// statics ([`crate::core::cable::sagging`]: the larger end force of each catenary within the
+    /// limits) and computes the margin and closure with the catenaries' directions; `elastic` has
+    /// the straight cables' statics, so it is `ideal` here.
+    pub fn with_cable_model(robot: &Robot, model: CableModel) -> Self {
         let n = robot.n_cables();
         Self {
+            model,
+            sagging: SaggingSolver::new(),
             packed: PackedCables::new(robot),
             state: CableState::with_capacity(n),
             fast: FastTensionSolver::new(n),
@@ -316,6 +329,35 @@ impl PointEvaluator {
             }
         }
         lo
+    }
+
+    /// The sagging statics from the ideal tensions in `self.tensions`; on success `J_inv` is
+    /// replaced by the catenaries' `J_sag` for the margin and closure tests.
+    fn sag(
+        &mut self,
+        robot: &Robot,
+        pose: &Pose,
+        w: &Vector6<f64>,
+        method: FeasibilityMethod,
+    ) -> bool {
+        let method = match method {
+            FeasibilityMethod::Exact => TensionMethod::ExactQp,
+            FeasibilityMethod::Clarabel => TensionMethod::Qp,
+        };
+        let sag = self.sagging.solve(
+            robot,
+            &self.state,
+            &pose.position,
+            w,
+            method,
+            &self.tensions,
+        );
+        if sag.is_feasible() {
+            self.state.jacobian.copy_from(&sag.jacobian);
+            true
+        } else {
+            false
+        }
     }
 
     fn feasible_shrunk(&mut self, w: &Vector6<f64>, s: f64) -> bool {
@@ -372,7 +414,7 @@ impl PointEvaluator {
                         FastMethod::ExactQp,
                         &mut self.tensions,
                     );
-                    status == FastStatus::Feasible
+                    status == FastStatus::Feasible || self.model == CableModel::Catenary
                 }
                 FeasibilityMethod::Clarabel => {
                     // clarabel reads the structure matrix A = J_invᵀ.
@@ -384,9 +426,12 @@ impl PointEvaluator {
                         false,
                     );
                     self.tensions.copy_from_slice(&sol.tensions);
-                    sol.status.is_feasible()
+                    sol.status.is_feasible() || self.model == CableModel::Catenary
                 }
             };
+            let feasible = feasible
+                && (self.model != CableModel::Catenary
+                    || self.sag(robot, &pose, &w, options.method));
             if feasible {
                 if options.margin {
                     let m = self.capacity_margin(&w);
@@ -428,10 +473,13 @@ pub fn interference(robot: &Robot, pose: &Pose, state: &CableState) -> (f64, boo
     let n = robot.n_cables();
     let mut best = f64::INFINITY;
     for i in 0..n {
-        let (a0, a1) = (robot.cables[i].frame_point, state.platform_points_world[i]);
+        let (a0, a1) = (state.exit_point(robot, i), state.platform_points_world[i]);
         for j in (i + 1)..n {
-            let (b0, b1) = (robot.cables[j].frame_point, state.platform_points_world[j]);
-            if (a0 - b0).norm() < 1e-9 || (a1 - b1).norm() < 1e-9 {
+            let (b0, b1) = (state.exit_point(robot, j), state.platform_points_world[j]);
+            // Cables from one frame point (two pulleys at one corner) or to one platform point
+            // share an end: skipped.
+            let shared = (robot.cables[i].frame_point - robot.cables[j].frame_point).norm() < 1e-9;
+            if shared || (a1 - b1).norm() < 1e-9 {
                 continue;
             }
             best = best.min(segment_distance(&a0, &a1, &b0, &b1));
@@ -442,8 +490,8 @@ pub fn interference(robot: &Robot, pose: &Pose, state: &CableState) -> (f64, boo
     let inv = pose.rotation.inverse();
     let half = robot.platform.size / 2.0;
     let c = robot.platform.box_center;
-    let through = robot.cables.iter().enumerate().any(|(i, cable)| {
-        let p0 = inv * (cable.frame_point - pose.position) - c;
+    let through = (0..n).any(|i| {
+        let p0 = inv * (state.exit_point(robot, i) - pose.position) - c;
         let p1 = inv * (state.platform_points_world[i] - pose.position) - c;
         let len = (p1 - p0).norm();
         if len < 2e-3 {
@@ -534,6 +582,27 @@ pub fn explore<E>(
     options: &WorkspaceOptions,
     chunk: usize,
     progress: &(dyn Fn(usize) + Sync),
+    sink: impl FnMut(&[PointResult]) -> std::result::Result<(), E>,
+) -> std::result::Result<WorkspaceSummary, E> {
+    explore_with_cable_model(
+        robot,
+        grid,
+        options,
+        CableModel::Ideal,
+        chunk,
+        progress,
+        sink,
+    )
+}
+
+/// [`explore`] with a cable model (see [`PointEvaluator::with_cable_model`]).
+pub fn explore_with_cable_model<E>(
+    robot: &Robot,
+    grid: &WorkspaceGrid,
+    options: &WorkspaceOptions,
+    model: CableModel,
+    chunk: usize,
+    progress: &(dyn Fn(usize) + Sync),
     mut sink: impl FnMut(&[PointResult]) -> std::result::Result<(), E>,
 ) -> std::result::Result<WorkspaceSummary, E> {
     let start = Instant::now();
@@ -556,7 +625,7 @@ pub fn explore<E>(
             .into_par_iter()
             .with_min_len(256)
             .map_init(
-                || PointEvaluator::new(robot),
+                || PointEvaluator::with_cable_model(robot, model),
                 |ev, i| ev.evaluate(robot, grid.point(i), options),
             )
             .collect_into_vec(&mut buffer);
@@ -598,6 +667,28 @@ pub fn sweep(
     samples: usize,
     wrench: WorkspaceWrench,
 ) -> Result<Vec<SweepSample>> {
+    sweep_with_cable_model(
+        robot,
+        pose,
+        axis,
+        [from, to],
+        samples,
+        wrench,
+        CableModel::Ideal,
+    )
+}
+
+/// [`sweep`] with a cable model: for `catenary` the tensions are the sagging statics' larger end
+/// forces and feasibility is theirs (`elastic` has the ideal tensions).
+pub fn sweep_with_cable_model(
+    robot: &Robot,
+    pose: &Pose,
+    axis: usize,
+    [from, to]: [f64; 2],
+    samples: usize,
+    wrench: WorkspaceWrench,
+    model: CableModel,
+) -> Result<Vec<SweepSample>> {
     if axis > 2 {
         return Err(Error::Invalid(format!(
             "sweep axis must be 0, 1 or 2 (x, y, z), got {axis}"
@@ -632,6 +723,27 @@ pub fn sweep(
             FastMethod::ExactQp,
             &mut ev.tensions,
         );
+        if model == CableModel::Catenary {
+            let sag = ev.sagging.solve(
+                robot,
+                &ev.state,
+                &p.position,
+                &w,
+                TensionMethod::ExactQp,
+                &ev.tensions,
+            );
+            let feasible = sag.is_feasible();
+            out.push(SweepSample {
+                coordinate: c,
+                tensions: if sag.tensions.len() == robot.n_cables() {
+                    sag.tensions
+                } else {
+                    Vec::new()
+                },
+                feasible,
+            });
+            continue;
+        }
         out.push(SweepSample {
             coordinate: c,
             tensions: ev.tensions.clone(),

@@ -657,6 +657,7 @@ proptest! {
     }
 }
 
+mod cable;
 mod common;
 mod dynamics;
 mod fast;

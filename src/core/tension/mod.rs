@@ -299,13 +299,27 @@ impl TensionSolver {
         }
         let t_min = robot.tension_min();
         let t_max = robot.tension_max();
+        Ok(self.solve_with_limits(&cables.jacobian, &w, &t_min, &t_max, method))
+    }
+
+    /// The same solve for a given `J_inv` (N×6) and limits (the sagging-cable statics call it
+    /// with the catenaries' end directions and limits shifted by the cables' weight). The wrench
+    /// and limits must be finite (`t_max` may be infinite) and sized to `jacobian`.
+    pub fn solve_with_limits(
+        &mut self,
+        jacobian: &DMatrix<f64>,
+        w: &Vector6<f64>,
+        t_min: &[f64],
+        t_max: &[f64],
+        method: TensionMethod,
+    ) -> TensionSolution {
         let mut solution = match method {
-            TensionMethod::Pinv => pinv_tensions(&cables.structure_matrix(), &w, &t_min, &t_max),
+            TensionMethod::Pinv => pinv_tensions(&jacobian.transpose(), w, t_min, t_max),
             TensionMethod::Qp | TensionMethod::Lp => self.clarabel.solve(
-                &cables.structure_matrix(),
-                &w,
-                &t_min,
-                &t_max,
+                &jacobian.transpose(),
+                w,
+                t_min,
+                t_max,
                 method == TensionMethod::Lp,
             ),
             TensionMethod::ExactQp
@@ -313,18 +327,18 @@ impl TensionSolver {
             | TensionMethod::Barycentric
             | TensionMethod::ClosedForm
             | TensionMethod::ImprovedClosedForm => {
-                self.solve_fast(&cables.jacobian, &w, &t_min, &t_max, method)
+                self.solve_fast(jacobian, w, t_min, t_max, method)
             }
         };
         solution.method = method;
         // Only a failed solve needs the (SVD-priced) rank test: report a singular J_inv as such.
         if !solution.status.is_feasible() {
-            let cond = cables.conditioning();
+            let cond = conditioning(jacobian);
             if cond.is_singular() {
                 solution.status = TensionStatus::Singular { rank: cond.rank };
             }
         }
-        Ok(solution)
+        solution
     }
 }
 
