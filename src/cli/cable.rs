@@ -26,19 +26,24 @@ pub struct CableArgs {
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     to: String,
     /// Unstretched length L0, m.
-    #[arg(long, value_name = "L0")]
+    #[arg(long, value_name = "L0", allow_hyphen_values = true)]
     unstretched_length: Option<String>,
     /// Tension at the --to end, N (the unstretched length follows).
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
     tension_at_end: Option<String>,
     /// Mass per unstretched length, kg/m.
-    #[arg(long, value_name = "KG_M")]
+    #[arg(long, value_name = "KG_M", allow_hyphen_values = true)]
     linear_density: String,
     /// Axial stiffness EA, N (inf: inextensible).
-    #[arg(long, value_name = "EA_N")]
+    #[arg(long, value_name = "EA_N", allow_hyphen_values = true)]
     axial_stiffness: String,
     /// Gravity, m/s² (along −z).
-    #[arg(long, default_value = "9.81", value_name = "G")]
+    #[arg(
+        long,
+        default_value = "9.81",
+        value_name = "G",
+        allow_hyphen_values = true
+    )]
     gravity: String,
     /// Points of the profile.
     #[arg(long, default_value_t = 21, value_name = "N")]

@@ -106,7 +106,7 @@ pub fn print_text(robot: &Robot, statics: &ModelStatics) {
                     &[
                         "cable",
                         "unstretched m",
-                        "arc m",
+                        "stretched m",
                         "tension N",
                         "at exit N",
                         "at platform N",

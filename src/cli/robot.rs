@@ -80,6 +80,11 @@ pub fn run(c: &RobotCommand) -> CliResult {
                         "diameter": num(c.properties.diameter),
                         "linear_density": num(c.properties.linear_density),
                         "axial_stiffness": num(c.properties.axial_stiffness),
+                        "pulley": c.properties.pulley.map(|p| json!({
+                            "radius": num(p.radius),
+                            "axis": nums(p.axis.as_slice()),
+                            "side": p.side.name(),
+                        })),
                     })).collect::<Vec<_>>(),
                     "gripper": r.gripper.map(|g| json!({
                         "finger_size": nums(g.finger_size.as_slice()),
