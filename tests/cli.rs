@@ -353,21 +353,21 @@ fn cable_json_matches_the_closed_form_catenary() {
         "--json",
     ]);
     let h = closed_form_horizontal_force(9.81, 10.0, 10.5);
-    let got = v["horizontal_force"].as_f64().unwrap();
+    let got = v["horizontal_force"].as_f64().expect("present");
     assert!((got - h).abs() < 1e-9 * h, "{got} vs {h}");
     // Each end carries half the weight, 10.5 m × 9.81 N/m / 2.
     for key in ["vertical_force_from", "vertical_force_to"] {
-        assert!((v[key].as_f64().unwrap() - 51.5025).abs() < 1e-9, "{key}");
+        assert!((v[key].as_f64().expect("present") - 51.5025).abs() < 1e-9, "{key}");
     }
-    let sag = v["max_sag"].as_f64().unwrap();
+    let sag = v["max_sag"].as_f64().expect("present");
     assert!((sag - h / 9.81 * ((9.81 * 10.0 / (2.0 * h)).cosh() - 1.0)).abs() < 1e-9);
     assert_eq!(v["stretched_length"].as_f64(), Some(10.5));
-    let profile = v["profile"].as_array().unwrap();
+    let profile = v["profile"].as_array().expect("present");
     assert_eq!(profile.len(), 11);
     let mid = floats(&profile[5]);
     assert!((mid[0] - 5.0).abs() < 1e-9 && (mid[2] - (10.0 - sag)).abs() < 1e-9);
     // The same cable from its end tension gives back its unstretched length.
-    let t = v["tension_to"].as_f64().unwrap().to_string();
+    let t = v["tension_to"].as_f64().expect("present").to_string();
     let w = json(&[
         "cable",
         "--from",
@@ -382,7 +382,7 @@ fn cable_json_matches_the_closed_form_catenary() {
         "inf",
         "--json",
     ]);
-    assert!((w["unstretched_length"].as_f64().unwrap() - 10.5).abs() < 1e-9);
+    assert!((w["unstretched_length"].as_f64().expect("present") - 10.5).abs() < 1e-9);
 }
 
 #[test]
@@ -429,10 +429,10 @@ fn sweep_and_workspace_say_which_cable_model() {
     assert_eq!(v["cable_model"], "catenary");
     assert!(v["samples"]
         .as_array()
-        .unwrap()
+        .expect("present")
         .iter()
         .any(|s| s["feasible"] == true));
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempfile::tempdir().expect("present");
     let out = dir.path().join("ws.csv");
     let args = |model: &'static str| {
         vec![
@@ -454,8 +454,8 @@ fn sweep_and_workspace_say_which_cable_model() {
     let (ideal, cat) = (run("ideal"), run("catenary"));
     assert_eq!(cat["cable_model"], "catenary");
     let (fi, fc) = (
-        ideal["feasible"].as_u64().unwrap(),
-        cat["feasible"].as_u64().unwrap(),
+        ideal["feasible"].as_u64().expect("present"),
+        cat["feasible"].as_u64().expect("present"),
     );
     // Sagging changes the verdict only near the boundary of the feasible set.
     assert!(fc > 0 && fc.abs_diff(fi) <= fi / 5, "{fi} vs {fc}");
@@ -514,7 +514,7 @@ fn cable_bad_input_gives_one_line_and_status_2() {
         "unstretched-length",
     );
     bad_input(&["solve", "--cable-model", "rubber"], "unknown cable model");
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempfile::tempdir().expect("present");
     for (bad, needle) in [
         ("pulley_radius = 0.0", "pulley_radius"),
         (
@@ -529,7 +529,7 @@ fn cable_bad_input_gives_one_line_and_status_2() {
             1,
         );
         let path = dir.path().join("bad.toml");
-        std::fs::write(&path, text).unwrap();
-        bad_input(&["solve", "--robot", path.to_str().unwrap()], needle);
+        std::fs::write(&path, text).expect("present");
+        bad_input(&["solve", "--robot", path.to_str().expect("present")], needle);
     }
 }

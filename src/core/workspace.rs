@@ -17,6 +17,12 @@
 //!   point are skipped) and whether a cable passes through the platform box; the point interferes
 //!   when that distance is below the cable diameter or a cable crosses the box.
 //!
+//! With a cable model ([`explore_with_cable_model`], [`sweep_with_cable_model`]) `catenary` decides
+//! feasibility by the sagging statics ([`crate::core::cable::sagging`], started from the exact
+//! ideal tensions; the limits apply to the larger end force) and computes the margin and closure
+//! with the catenaries' directions; `elastic` has the ideal statics. A robot with pulleys gets
+//! their geometry everywhere through the kinematics (exit points, directions, interference).
+//!
 //! Points are evaluated in parallel (rayon) in chunks that are handed, in order, to a sink, so a
 //! grid of any size streams to its output with flat memory. Each worker keeps its own solver and
 //! kinematics buffers: the exact method allocates nothing per point.

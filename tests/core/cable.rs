@@ -565,3 +565,18 @@ fn wirex_import_carries_pulleys_and_the_cable_material() {
     );
     assert!(robot.has_pulleys());
 }
+
+#[test]
+fn pulley_arc_runs_on_the_wheel_from_the_entry_to_the_tangent_point() {
+    let u = Vector3::new(0.0, 0.0, 3.0);
+    let p = Pulley::new(0.1, Vector3::z(), PulleySide::Over).unwrap();
+    let path = pulley_path(&u, &p, &Vector3::new(2.0, 1.0, 0.5)).unwrap();
+    let arc = path.arc_points(&p.entry_axis(), 50);
+    assert_relative_eq!(arc[0], u, epsilon = 1e-12);
+    assert_relative_eq!(arc[49], path.exit_point, epsilon = 1e-12);
+    let length: f64 = arc.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    assert_relative_eq!(length, 0.1 * path.wrap_angle, max_relative = 1e-3);
+    for q in &arc {
+        assert_relative_eq!((q - path.wheel_center).norm(), 0.1, epsilon = 1e-12);
+    }
+}

@@ -47,7 +47,7 @@ impl CableMaterial {
                 "the linear density must be a positive number of kg/m, got {linear_density}"
             )));
         }
-        if !(axial_stiffness > 0.0) {
+        if axial_stiffness.is_nan() || axial_stiffness <= 0.0 {
             return Err(Error::Invalid(format!(
                 "the axial stiffness EA must be a positive number of N (or inf), got {axial_stiffness}"
             )));
@@ -351,7 +351,7 @@ impl CableMaterial {
                 2.0 * c / (-b - disc.sqrt())
             };
             let v = if rise < 0.0 { -tension } else { tension };
-            if !(l0 > 0.0) || (rise > 0.0 && tension < w * l0) {
+            if l0.is_nan() || l0 <= 0.0 || (rise > 0.0 && tension < w * l0) {
                 return Err(Error::Invalid(format!(
                     "a vertical cable rising {rise} m cannot hold its own weight at an end tension of {tension} N"
                 )));

@@ -151,6 +151,23 @@ pub struct PulleyPath {
     pub swivel_direction: Vector3<f64>,
 }
 
+impl PulleyPath {
+    /// `n ≥ 2` points of the wrapped arc, from the entry point `u` to the tangent point `C`,
+    /// world, m (for drawing the cable on the wheel). `axis` is the pulley's entry axis
+    /// ([`Pulley::entry_axis`]).
+    pub fn arc_points(&self, axis: &Vector3<f64>, n: usize) -> Vec<Vector3<f64>> {
+        let n = n.max(2);
+        let r = (self.exit_point - self.wheel_center).norm();
+        (0..n)
+            .map(|k| {
+                // φ runs from π (the entry point) down to π − β (the tangent point).
+                let phi = std::f64::consts::PI - self.wrap_angle * k as f64 / (n - 1) as f64;
+                self.wheel_center + (self.swivel_direction * phi.cos() + axis * phi.sin()) * r
+            })
+            .collect()
+    }
+}
+
 /// The cable from `frame_point` over `pulley` to the platform point `b_world`; `None` when the
 /// platform point touches or lies inside the wheel (no tangent exists).
 pub fn pulley_path(
@@ -172,7 +189,7 @@ pub fn pulley_path(
     let dr = rho - r;
     let d2 = dr * dr + zeta * zeta;
     let lf2 = d2 - r * r;
-    if !(lf2 > super::super::kinematics::MIN_CABLE_LENGTH.powi(2)) {
+    if lf2.is_nan() || lf2 <= super::super::kinematics::MIN_CABLE_LENGTH.powi(2) {
         return None;
     }
     let lf = lf2.sqrt();
