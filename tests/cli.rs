@@ -357,7 +357,10 @@ fn cable_json_matches_the_closed_form_catenary() {
     assert!((got - h).abs() < 1e-9 * h, "{got} vs {h}");
     // Each end carries half the weight, 10.5 m × 9.81 N/m / 2.
     for key in ["vertical_force_from", "vertical_force_to"] {
-        assert!((v[key].as_f64().expect("present") - 51.5025).abs() < 1e-9, "{key}");
+        assert!(
+            (v[key].as_f64().expect("present") - 51.5025).abs() < 1e-9,
+            "{key}"
+        );
     }
     let sag = v["max_sag"].as_f64().expect("present");
     assert!((sag - h / 9.81 * ((9.81 * 10.0 / (2.0 * h)).cosh() - 1.0)).abs() < 1e-9);
@@ -530,6 +533,9 @@ fn cable_bad_input_gives_one_line_and_status_2() {
         );
         let path = dir.path().join("bad.toml");
         std::fs::write(&path, text).expect("present");
-        bad_input(&["solve", "--robot", path.to_str().expect("present")], needle);
+        bad_input(
+            &["solve", "--robot", path.to_str().expect("present")],
+            needle,
+        );
     }
 }
