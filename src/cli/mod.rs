@@ -6,6 +6,8 @@
 //! an internal failure with status 1.
 
 mod args;
+mod cable;
+mod cable_model;
 mod fk;
 mod grasp;
 mod output;
@@ -55,6 +57,8 @@ pub enum Command {
     Workspace(workspace::WorkspaceArgs),
     /// Forward dynamics on elastic cables under a winch controller (hold a pose).
     Simulate(Box<simulate::SimulateArgs>),
+    /// One cable on its own: Irvine's elastic catenary between two points.
+    Cable(cable::CableArgs),
     /// List, show or check robot models.
     #[command(subcommand)]
     Robot(robot::RobotCommand),
@@ -119,6 +123,7 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Trajectory(a)) => trajectory::run(&a),
+        Some(Command::Cable(a)) => cable::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => snapshot::run(&a),
         #[cfg(feature = "gui")]

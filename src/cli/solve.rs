@@ -2,13 +2,16 @@
 
 use clap::Args;
 use nalgebra::Vector6;
-use serde_json::json;
+use serde_json::{json, Value};
 
 use crate::core::tension::TensionStatus;
 
-use crate::core::{Assessment, Verdict};
+use crate::core::cable::{model_statics, ModelStatics};
+use crate::core::kinematics::Conditioning;
+use crate::core::{Assessment, CableState, TensionSolution, Verdict};
 
-use super::args::{parse_array, StateArg};
+use super::args::{parse_array, CableModelArg, StateArg};
+use super::cable_model;
 use super::output::{fixed_list, fmt_num, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
@@ -20,6 +23,8 @@ pub struct SolveArgs {
     /// Platform twist VX,VY,VZ,WX,WY,WZ (m/s, rad/s, world frame) for cable speeds.
     #[arg(long, value_name = "VX,VY,VZ,WX,WY,WZ", allow_hyphen_values = true)]
     twist: Option<String>,
+    #[command(flatten)]
+    cable_model: CableModelArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -41,6 +46,55 @@ fn stiffness_rows(
     )
 }
 
+/// The parts of an assessment that a solve document needs; `None` where a stage did not run.
+fn solved(a: &Assessment) -> Option<(&CableState, &Conditioning, &TensionSolution)> {
+    Some((a.cables.as_ref()?, a.conditioning.as_ref()?, a.solution.as_ref()?))
+}
+
+/// The `solve --json` document of an assessment whose kinematics and tensions ran (keys in README;
+/// `cable_speeds` when the scenario had a twist; the cable model's keys from `statics`). The Python
+/// package's `Robot.solve` returns this document as a dict. `Value::Null` when no solution exists.
+pub fn solve_json(assessment: &Assessment, statics: &ModelStatics) -> Value {
+    let Some((cables, cond, solution)) = solved(assessment) else {
+        return Value::Null;
+    };
+    let Assessment {
+        robot,
+        pose,
+        wrench,
+        method,
+        ..
+    } = assessment;
+    let n = robot.n_cables();
+    let mut v = json!({
+        "robot": robot.name,
+        "position": nums(pose.position.as_slice()),
+        "rpy_deg": nums(&pose.rpy_deg()),
+        "quaternion": nums(&pose.quaternion_wxyz()),
+        "wrench": nums(&wrench.to_array()),
+        "method": method.name(),
+        "lengths": nums(&cables.lengths),
+        "unit_vectors": (0..n).map(|i| nums(cables.unit_vector(i).as_slice())).collect::<Vec<_>>(),
+        "jacobian": (0..n).map(|i| nums(&cables.jacobian.row(i).iter().copied().collect::<Vec<_>>())).collect::<Vec<_>>(),
+        "condition_number": num(cond.condition_number),
+        "rank": cond.rank,
+        "tensions": nums(&solution.tensions),
+        "tension_min": nums(&robot.tension_min()),
+        "tension_max": nums(&robot.tension_max()),
+        "status": solution.status.kind(),
+        "status_detail": solution.status.to_string(),
+        "cables_outside_limits": solution.cables_outside_limits(robot, 1e-7),
+        "residual": num(solution.residual),
+        "objective": num(solution.objective),
+        "stiffness": stiffness_rows(robot, pose, cables, &solution.tensions),
+    });
+    if let (false, Some(obj)) = (assessment.speeds.is_empty(), v.as_object_mut()) {
+        obj.insert("cable_speeds".into(), nums(&assessment.speeds));
+    }
+    cable_model::extend_json(&mut v, cables, statics);
+    v
+}
+
 /// Runs `cdpr solve`.
 pub fn run(a: &SolveArgs) -> CliResult {
     let twist = a
@@ -48,6 +102,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
         .as_deref()
         .map(|t| parse_array::<6>("--twist", t).map(|v| Vector6::from_column_slice(&v)))
         .transpose()?;
+    let model = a.cable_model.model()?;
     let assessment = a.state.assess(twist)?;
     let Assessment {
         robot,
@@ -68,34 +123,10 @@ pub fn run(a: &SolveArgs) -> CliResult {
     };
     let speeds = twist.map(|_| &assessment.speeds);
     let n = robot.n_cables();
+    let statics = model_statics(robot, cables, pose, wrench, *method, solution, model);
 
     if a.json {
-        let mut v = json!({
-            "robot": robot.name,
-            "position": nums(pose.position.as_slice()),
-            "rpy_deg": nums(&pose.rpy_deg()),
-            "quaternion": nums(&pose.quaternion_wxyz()),
-            "wrench": nums(&wrench.to_array()),
-            "method": method.name(),
-            "lengths": nums(&cables.lengths),
-            "unit_vectors": (0..n).map(|i| nums(cables.unit_vector(i).as_slice())).collect::<Vec<_>>(),
-            "jacobian": (0..n).map(|i| nums(&cables.jacobian.row(i).iter().copied().collect::<Vec<_>>())).collect::<Vec<_>>(),
-            "condition_number": num(cond.condition_number),
-            "rank": cond.rank,
-            "tensions": nums(&solution.tensions),
-            "tension_min": nums(&robot.tension_min()),
-            "tension_max": nums(&robot.tension_max()),
-            "status": solution.status.kind(),
-            "status_detail": solution.status.to_string(),
-            "cables_outside_limits": solution.cables_outside_limits(robot, 1e-7),
-            "residual": num(solution.residual),
-            "objective": num(solution.objective),
-            "stiffness": stiffness_rows(&robot, &pose, &cables, &solution.tensions),
-        });
-        if let (Some(s), Some(obj)) = (&speeds, v.as_object_mut()) {
-            obj.insert("cable_speeds".into(), nums(s));
-        }
-        print_json(&v);
+        print_json(&solve_json(&assessment, &statics));
     } else {
         crate::outln!(
             "robot {}  position ({}) m  rpy ({}) deg",
@@ -146,6 +177,11 @@ pub fn run(a: &SolveArgs) -> CliResult {
             solution.residual,
             fmt_num(cond.condition_number, 3)
         );
+        cable_model::print_text(&robot, &statics);
+    }
+    // With sagging cables the catenary statics decide the exit status.
+    if let Some(verdict) = cable_model::verdict(&statics) {
+        return verdict;
     }
     // The table or JSON above already shows what happened; the exit status tells scripts.
     match (&assessment.verdict, &solution.status) {

@@ -6,6 +6,7 @@
 //! the types of this module; solvers report infeasibility as a status and keep errors for bad input.
 
 pub mod assess;
+pub mod cable;
 pub mod conic;
 pub mod dynamics;
 pub mod error;
