@@ -15,6 +15,7 @@
 
 #[cfg(feature = "gui")]
 pub mod app;
+pub mod atomic_file;
 pub mod cli;
 pub mod core;
 pub mod palette;

@@ -138,33 +138,96 @@ impl PoseArg {
     }
 }
 
-/// `--wrench` and `--gravity`.
+/// The load flags of every command that balances a load (solve, snapshot, sweep, workspace):
+/// `--wrench`, `--gravity`, `--no-gravity`, with one convention everywhere:
+///
+/// - no load flag: the weight of platform and payload;
+/// - `--wrench W`: exactly W;
+/// - `--wrench W --gravity`: W plus the weight;
+/// - `--no-gravity` (without `--wrench`): no load at all.
 #[derive(Debug, Clone, Args)]
-pub struct WrenchArg {
-    /// External wrench on the platform FX,FY,FZ,MX,MY,MZ (N, N·m; world frame, about the platform origin).
+pub struct LoadArg {
+    /// External wrench on the platform FX,FY,FZ,MX,MY,MZ (N, N·m; world frame, about the platform
+    /// origin). Alone it is the whole load; with --gravity the weight is added. Without any load
+    /// flag the load is the weight of platform and payload.
     #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
     pub wrench: Option<String>,
-    /// Add the weight of platform and payload from the model (with the moment of an off-centre mass).
-    #[arg(long)]
+    /// Add the weight of platform and payload (the default when --wrench is not given).
+    #[arg(long, conflicts_with = "no_gravity")]
     pub gravity: bool,
+    /// No weight: with no --wrench the load is zero.
+    #[arg(long)]
+    pub no_gravity: bool,
 }
 
-impl WrenchArg {
+/// The old name of [`LoadArg`] (solve and snapshot).
+pub type WrenchArg = LoadArg;
+
+impl LoadArg {
+    /// The load as the workspace module takes it.
+    pub fn load(&self) -> Result<crate::core::workspace::WorkspaceWrench, CliError> {
+        use crate::core::workspace::WorkspaceWrench;
+        Ok(match &self.wrench {
+            Some(t) => {
+                let w = crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?;
+                if self.gravity {
+                    WorkspaceWrench::FixedPlusWeight(w)
+                } else {
+                    WorkspaceWrench::Fixed(w)
+                }
+            }
+            None if self.no_gravity => WorkspaceWrench::Fixed(crate::core::Wrench::zero()),
+            None => WorkspaceWrench::Weight,
+        })
+    }
+
     /// The total wrench at `pose`.
     pub fn wrench(
         &self,
         robot: &Robot,
         pose: &crate::core::Pose,
     ) -> Result<crate::core::Wrench, CliError> {
-        let mut w = match &self.wrench {
-            Some(t) => crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?,
-            None => crate::core::Wrench::zero(),
-        };
-        if self.gravity {
-            w = w + crate::core::gravity_wrench(robot, pose);
-        }
-        Ok(w)
+        use crate::core::workspace::WorkspaceWrench;
+        Ok(match self.load()? {
+            WorkspaceWrench::Fixed(w) => w,
+            WorkspaceWrench::Weight => crate::core::gravity_wrench(robot, pose),
+            WorkspaceWrench::FixedPlusWeight(w) => w + crate::core::gravity_wrench(robot, pose),
+        })
     }
+}
+
+/// `--twist VX,VY,VZ,WX,WY,WZ`: m/s and rad/s, each within the physical range of
+/// [`crate::core::limits`].
+pub fn parse_twist(text: &str) -> Result<nalgebra::Vector6<f64>, CliError> {
+    use crate::core::limits::{within, MAX_ANGULAR_SPEED, MAX_SPEED};
+    let v = parse_array::<6>("--twist", text)?;
+    for (k, (name, x)) in ["vx", "vy", "vz", "wx", "wy", "wz"]
+        .iter()
+        .zip(v)
+        .enumerate()
+    {
+        let (max, unit) = if k < 3 {
+            (MAX_SPEED, "m/s")
+        } else {
+            (MAX_ANGULAR_SPEED, "rad/s")
+        };
+        within(&format!("--twist {name}"), x, max, unit)?;
+    }
+    Ok(nalgebra::Vector6::from_column_slice(&v))
+}
+
+/// A count flag checked against `min ..= max`; `bytes_each` sizes the memory a refused request
+/// would need (0: not stated).
+pub fn check_count(
+    flag: &str,
+    value: usize,
+    min: usize,
+    max: usize,
+    bytes_each: u128,
+) -> Result<usize, CliError> {
+    Ok(crate::core::limits::count(
+        flag, value, min, max, bytes_each,
+    )?)
 }
 
 /// Everything that defines one solved state: robot, limit overrides, pose, wrench and method.
@@ -226,36 +289,6 @@ impl StateArg {
             method,
             cables,
             solution,
-        })
-    }
-}
-
-/// `--wrench` and `--gravity` for the commands that resist the weight by default (`workspace`,
-/// `sweep`): no `--wrench` means the weight of platform and payload.
-#[derive(Debug, Clone, Args)]
-pub struct LoadArg {
-    /// Wrench FX,FY,FZ,MX,MY,MZ to resist (default: the weight of platform and payload).
-    #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
-    pub wrench: Option<String>,
-    /// With --wrench: add the weight of platform and payload.
-    #[arg(long)]
-    pub gravity: bool,
-}
-
-impl LoadArg {
-    /// The load as the workspace module takes it.
-    pub fn load(&self) -> Result<crate::core::workspace::WorkspaceWrench, CliError> {
-        use crate::core::workspace::WorkspaceWrench;
-        Ok(match &self.wrench {
-            Some(t) => {
-                let w = crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?;
-                if self.gravity {
-                    WorkspaceWrench::FixedPlusWeight(w)
-                } else {
-                    WorkspaceWrench::Fixed(w)
-                }
-            }
-            None => WorkspaceWrench::Weight,
         })
     }
 }

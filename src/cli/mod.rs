@@ -8,7 +8,7 @@
 mod args;
 mod fk;
 mod grasp;
-mod output;
+pub(crate) mod output;
 mod robot;
 #[cfg(feature = "gui")]
 mod snapshot;
@@ -126,12 +126,72 @@ pub fn run(cli: Cli) -> CliResult {
 
 /// Parses `std::env::args`, runs, prints an error line, and returns the exit status.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match run(cli) {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return parse_error(&e),
+    };
+    crate::atomic_file::remove_on_signal();
+    let result = run(cli);
+    // Whatever the command printed must have reached stdout: a lost table is a failure.
+    let result = match (result, output::stdout_error()) {
+        (Err(e), _) => Err(e),
+        (Ok(()), Some(io)) => Err(CliError::internal(format!("cannot write to stdout: {io}"))),
+        (Ok(()), None) => Ok(()),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(e.code)
         }
+    }
+}
+
+/// An error of the argument parser as one line (what is wrong, which flag, where to read more),
+/// exit status 2; `--help` and `--version` print as usual and exit 0.
+fn parse_error(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp
+        | ErrorKind::DisplayVersion
+        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = e.print();
+            return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+        _ => {}
+    }
+    let text = e.render().to_string();
+    let first = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or("invalid arguments");
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    let tip = text
+        .lines()
+        .map(str::trim)
+        .find_map(|l| l.strip_prefix("tip: "))
+        .map(|t| format!(" ({t})"))
+        .unwrap_or_default();
+    let help = match std::env::args().nth(1) {
+        Some(sub) if !sub.starts_with('-') && Cli::command_has(&sub) => {
+            format!("cdpr {sub} --help")
+        }
+        _ => "cdpr --help".to_string(),
+    };
+    eprintln!("error: {first}{tip}; {help} for more");
+    ExitCode::from(2)
+}
+
+impl Cli {
+    fn command_has(name: &str) -> bool {
+        use clap::CommandFactory;
+        Cli::command()
+            .get_subcommands()
+            .any(|c| c.get_name() == name)
     }
 }

@@ -2,15 +2,38 @@
 
 use serde_json::Value;
 
-/// `println!` that ignores write errors: a closed pipe (`cdpr solve | head`) ends the output
-/// quietly instead of panicking.
+/// `println!` that never panics: a closed pipe (`cdpr solve | head`) ends the output quietly, any
+/// other failed write (a full disk, `> /dev/full`) is recorded and turns the exit status into 1
+/// with one line on stderr ([`stdout_error`], checked by [`super::main`]).
 #[macro_export]
 #[doc(hidden)]
 macro_rules! outln {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+        let r = writeln!(std::io::stdout().lock(), $($arg)*);
+        $crate::cli::output::note_write(r);
     }};
+}
+
+static STDOUT_ERROR: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+
+/// Records the first failed write to stdout that is not a closed pipe.
+#[doc(hidden)]
+pub fn note_write(result: std::io::Result<()>) {
+    if let Err(e) = result {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            if let Ok(mut slot) = STDOUT_ERROR.lock() {
+                slot.get_or_insert_with(|| e.to_string());
+            }
+        }
+    }
+}
+
+/// Flushes stdout and returns the first write error, if any (a closed pipe is not one).
+pub fn stdout_error() -> Option<String> {
+    use std::io::Write as _;
+    note_write(std::io::stdout().lock().flush());
+    STDOUT_ERROR.lock().ok().and_then(|s| s.clone())
 }
 
 /// A number for JSON: finite values as numbers, infinities and NaN as `null`.

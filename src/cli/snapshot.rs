@@ -65,9 +65,12 @@ pub fn parse_size(text: &str) -> Result<[u32; 2], CliError> {
 
 pub(super) fn render_error(e: RenderError) -> CliError {
     match e {
-        RenderError::NoAdapter(_) | RenderError::Device(_) | RenderError::Readback(_) => {
-            CliError::internal(e.to_string())
-        }
+        // The output path was checked before the work: a failed write now (a full disk) is an
+        // internal failure, like a device error.
+        RenderError::NoAdapter(_)
+        | RenderError::Device(_)
+        | RenderError::Readback(_)
+        | RenderError::Io(_) => CliError::internal(e.to_string()),
         _ => CliError::input(e.to_string()),
     }
 }
@@ -104,9 +107,8 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
                 .map_err(|e| CliError::input(format!("--view: {e}")))?,
         ),
     };
-    if a.out.as_os_str().is_empty() {
-        return Err(CliError::input("--out: an empty file name"));
-    }
+    let out =
+        crate::atomic_file::check_output("--out", &a.out, &["png"]).map_err(CliError::input)?;
     let SolvedState {
         robot,
         pose,
@@ -115,6 +117,7 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         ..
     } = a.state.solve()?;
     let mut offscreen = Offscreen::new().map_err(render_error)?;
+    offscreen.check_size(size).map_err(render_error)?;
     let image = offscreen
         .snapshot(&SnapshotRequest {
             robot: &robot,
@@ -130,8 +133,8 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
             overlay: !a.no_ui,
         })
         .map_err(render_error)?;
-    write_png_atomic(&a.out, &image).map_err(render_error)?;
-    println!(
+    write_png_atomic(&out, &image).map_err(render_error)?;
+    crate::outln!(
         "wrote {} ({}x{}, status {}) on {}",
         a.out.display(),
         size[0],

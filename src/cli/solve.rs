@@ -1,12 +1,11 @@
 //! `cdpr solve`: inverse kinematics, `J_inv`, cable speeds and the tension distribution at a pose.
 
 use clap::Args;
-use nalgebra::Vector6;
 use serde_json::json;
 
 use crate::core::tension::TensionStatus;
 
-use super::args::{parse_array, SolvedState, StateArg};
+use super::args::{SolvedState, StateArg};
 use super::output::{fixed_list, fmt_num, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
@@ -28,7 +27,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
     let twist = a
         .twist
         .as_deref()
-        .map(|t| parse_array::<6>("--twist", t).map(|v| Vector6::from_column_slice(&v)))
+        .map(super::args::parse_twist)
         .transpose()?;
     let SolvedState {
         robot,

@@ -5,7 +5,7 @@ use serde_json::json;
 
 use crate::core::workspace::sweep;
 
-use super::args::{parse_array, LoadArg, PoseArg, RobotArg};
+use super::args::{check_count, parse_array, LoadArg, PoseArg, RobotArg};
 use super::output::{fixed, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
@@ -22,8 +22,8 @@ pub struct SweepArgs {
     /// Range FROM,TO along the axis, m (default: the frame's extent).
     #[arg(long, value_name = "FROM,TO", allow_hyphen_values = true)]
     range: Option<String>,
-    /// Number of samples.
-    #[arg(long, default_value_t = 41)]
+    /// Number of samples, 2 to 100000.
+    #[arg(long, default_value_t = 41, allow_hyphen_values = true)]
     samples: usize,
     #[command(flatten)]
     load: LoadArg,
@@ -52,6 +52,15 @@ pub fn run(a: &SweepArgs) -> CliResult {
         None => [lo[axis], hi[axis]],
     };
     let wrench = a.load.load()?;
+    // Each sample keeps its N tensions and becomes a table row or JSON object.
+    let bytes_each = 32 * (robot.n_cables() as u128 + 4);
+    check_count(
+        "--samples",
+        a.samples,
+        2,
+        crate::core::limits::MAX_SWEEP_SAMPLES,
+        bytes_each,
+    )?;
     let samples = sweep(&robot, &pose, axis, from, to, a.samples, wrench)?;
     // Where the verdict changes between neighbouring samples.
     let changes: Vec<f64> = samples

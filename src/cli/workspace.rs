@@ -10,6 +10,8 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use crate::atomic_file::{check_output, same_file, AtomicFile};
+
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Vector3;
@@ -21,9 +23,10 @@ use crate::core::workspace::{
 };
 use crate::palette::margin_color;
 
-use super::args::{parse_array, LoadArg, RobotArg};
+use super::args::{check_count, parse_array, LoadArg, RobotArg};
 use super::output::num;
 use super::{CliError, CliResult};
+use crate::core::limits::{MAX_RESOLUTION, MAX_THREADS, MAX_TILT_SAMPLES};
 
 /// Arguments of `cdpr workspace`.
 #[derive(Debug, Args)]
@@ -34,27 +37,43 @@ pub struct WorkspaceArgs {
     #[arg(long, value_name = "R,P,Y", allow_hyphen_values = true)]
     rpy: Option<String>,
     /// Total-orientation workspace: every roll and pitch offset in ±DEG must be feasible.
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     tilt: Option<String>,
-    /// Tilt samples per axis (with --tilt; 3 means −DEG, 0, +DEG).
-    #[arg(long, default_value_t = 3, value_name = "K")]
+    /// Tilt samples per axis, 2 to 64 (with --tilt; 2 means ±DEG, 3 means −DEG, 0, +DEG).
+    #[arg(
+        long,
+        default_value_t = 3,
+        value_name = "K",
+        allow_hyphen_values = true
+    )]
     tilt_samples: usize,
     #[command(flatten)]
     load: LoadArg,
-    /// Points per axis over the frame's box.
-    #[arg(long, value_name = "N", conflicts_with = "step", default_value_t = 32)]
+    /// Points per axis over the frame's box, 1 to 1024.
+    #[arg(
+        long,
+        value_name = "N",
+        conflicts_with = "step",
+        default_value_t = 32,
+        allow_hyphen_values = true
+    )]
     resolution: usize,
-    /// Grid spacing in m (instead of --resolution).
-    #[arg(long, value_name = "M")]
+    /// Grid spacing in m (instead of --resolution; at most 1024 points per axis).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     step: Option<String>,
     /// Feasibility method: exact (fast exact solver) or clarabel (interior point, for comparison).
     #[arg(long, default_value = "exact", value_name = "exact|clarabel")]
     method: String,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "K")]
+    /// Worker threads, 1 to 256 (default: all cores).
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
     threads: Option<usize>,
     /// Cable diameter for the interference test, m.
-    #[arg(long, default_value = "0.01", value_name = "M")]
+    #[arg(
+        long,
+        default_value = "0.01",
+        value_name = "M",
+        allow_hyphen_values = true
+    )]
     cable_diameter: String,
     /// Feasibility only: skip the capacity margin, wrench closure and interference.
     #[arg(long)]
@@ -86,48 +105,8 @@ fn number(what: &str, text: &str) -> Result<f64, CliError> {
         .ok_or_else(|| CliError::input(format!("{what}: '{text}' is not a finite number")))
 }
 
-/// A temporary file next to `path`, renamed onto it by [`AtomicFile::commit`].
-struct AtomicFile {
-    tmp: PathBuf,
-    path: PathBuf,
-}
-
-impl AtomicFile {
-    fn create(path: &Path) -> Result<(Self, BufWriter<File>), CliError> {
-        let name = path
-            .file_name()
-            .ok_or_else(|| CliError::input(format!("'{}' is not a file name", path.display())))?;
-        let tmp = path.with_file_name(format!(
-            ".{}.tmp{}",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        let file = File::create(&tmp)
-            .map_err(|e| CliError::input(format!("cannot write '{}': {e}", path.display())))?;
-        Ok((
-            Self {
-                tmp,
-                path: path.to_path_buf(),
-            },
-            BufWriter::new(file),
-        ))
-    }
-
-    fn commit(self, writer: BufWriter<File>) -> Result<(), CliError> {
-        let file = writer
-            .into_inner()
-            .map_err(|e| CliError::input(format!("cannot write '{}': {e}", self.path.display())))?;
-        file.sync_all()
-            .map_err(|e| CliError::input(format!("cannot write '{}': {e}", self.path.display())))?;
-        std::fs::rename(&self.tmp, &self.path)
-            .map_err(|e| CliError::input(format!("cannot write '{}': {e}", self.path.display())))
-    }
-}
-
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.tmp);
-    }
+fn create(path: &Path) -> Result<(AtomicFile, BufWriter<File>), CliError> {
+    AtomicFile::create(path).map_err(CliError::internal)
 }
 
 fn opt(x: Option<f64>) -> String {
@@ -136,24 +115,36 @@ fn opt(x: Option<f64>) -> String {
 
 /// Runs `cdpr workspace`.
 pub fn run(a: &WorkspaceArgs) -> CliResult {
-    let robot = a.robot.load()?;
-    let format = match a
-        .out
+    // Every output path is checked before any work (and before anything is overwritten).
+    let out_path =
+        check_output("--out", &a.out, &["csv", "ply", "json"]).map_err(CliError::input)?;
+    let format = match out_path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .as_deref()
     {
-        Some("csv") => Format::Csv,
         Some("ply") => Format::Ply,
         Some("json") => Format::Json,
-        _ => {
-            return Err(CliError::input(format!(
-                "--out '{}': the file must end in .csv, .ply or .json",
-                a.out.display()
-            )))
-        }
+        _ => Format::Csv,
     };
+    #[cfg(feature = "gui")]
+    let png_path = match &a.png {
+        Some(png) => {
+            let p = check_output("--png", png, &["png"]).map_err(CliError::input)?;
+            if same_file(&out_path, &p) {
+                return Err(CliError::input(format!(
+                    "--out and --png name the same file '{}'; give two files",
+                    png.display()
+                )));
+            }
+            Some(p)
+        }
+        None => None,
+    };
+    #[cfg(not(feature = "gui"))]
+    let _ = same_file;
+    let robot = a.robot.load()?;
     let rpy = match &a.rpy {
         Some(t) => parse_array::<3>("--rpy", t)?.map(f64::to_radians),
         None => [0.0; 3],
@@ -187,6 +178,22 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         Some(s) => WorkspaceGrid::with_step(&robot, number("--step", s)?)?,
         None => WorkspaceGrid::with_resolution(&robot, a.resolution)?,
     };
+    if tilt > 0.0 {
+        // K² orientations of 32 bytes each, all checked at every point.
+        check_count(
+            "--tilt-samples",
+            a.tilt_samples,
+            2,
+            MAX_TILT_SAMPLES,
+            32 * a.tilt_samples as u128,
+        )?;
+    }
+    if grid.counts.iter().any(|&c| c > MAX_RESOLUTION) {
+        return Err(CliError::input(format!(
+            "the grid would have {} x {} x {} points; at most {MAX_RESOLUTION} per axis (use a larger --step or a smaller --resolution)",
+            grid.counts[0], grid.counts[1], grid.counts[2]
+        )));
+    }
     let options = WorkspaceOptions {
         orientations: tilt_orientations(rpy, tilt.to_radians(), a.tilt_samples),
         wrench,
@@ -197,9 +204,11 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         cable_diameter,
     };
     let threads = match a.threads {
-        Some(0) => return Err(CliError::input("--threads must be at least 1")),
-        Some(k) => k,
-        None => std::thread::available_parallelism().map_or(1, usize::from),
+        // Each worker reserves a 2 MiB stack.
+        Some(k) => check_count("--threads", k, 1, MAX_THREADS, 2 << 20)?,
+        None => std::thread::available_parallelism()
+            .map_or(1, usize::from)
+            .min(MAX_THREADS),
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -214,10 +223,10 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
-    let (out_file, mut out) = AtomicFile::create(&a.out)?;
+    let (out_file, mut out) = create(&out_path)?;
     // PLY body first goes to a side file (its header needs the count).
     let ply_body = if format == Format::Ply {
-        Some(AtomicFile::create(&a.out.with_extension("ply.body"))?)
+        Some(create(&out_path.with_extension("ply.body"))?)
     } else {
         None
     };
@@ -225,8 +234,9 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         Some((f, w)) => (Some(f), Some(w)),
         None => (None, None),
     };
+    // A write that fails once the work runs (a full disk) is a failure, not bad input.
     let io_err =
-        |e: std::io::Error| CliError::input(format!("cannot write '{}': {e}", a.out.display()));
+        |e: std::io::Error| CliError::internal(format!("cannot write '{}': {e}", a.out.display()));
     let margin_scale = margin_scale(&robot);
     #[cfg(feature = "gui")]
     let mut picture: Vec<(Vector3<f64>, f64)> = Vec::new();
@@ -318,7 +328,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         Format::Ply => {
             writeln!(out, "ply\nformat ascii 1.0\ncomment cdpr wrench-feasible workspace of {}, margin in N\nelement vertex {feasible_written}\nproperty float x\nproperty float y\nproperty float z\nproperty float margin\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header", robot.name).map_err(io_err)?;
             if let (Some(f), Some(b)) = (body_file.take(), body.take()) {
-                let tmp = f.tmp.clone();
+                let tmp = f.temporary().to_path_buf();
                 drop(b.into_inner().map_err(|e| io_err(e.into_error()))?);
                 let mut reader = File::open(&tmp).map_err(io_err)?;
                 std::io::copy(&mut reader, &mut out).map_err(io_err)?;
@@ -326,10 +336,10 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
             }
         }
     }
-    out_file.commit(out)?;
+    out_file.commit(out).map_err(CliError::internal)?;
 
     #[cfg(feature = "gui")]
-    if let Some(png) = &a.png {
+    if let Some(png) = &png_path {
         super::workspace_png::write(&robot, &options, &picture, margin_scale, png)?;
     }
 

@@ -27,7 +27,8 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 use super::conic::{ConicOutcome, ConicProblem};
-use super::error::{finite, Error, Result};
+use super::error::{Error, Result};
+use super::limits;
 use super::pose::{skew, Pose};
 use super::robot::{Gripper, Robot};
 
@@ -322,25 +323,25 @@ pub fn solve_grasp(robot: &Robot, pose: &Pose, request: &GraspRequest) -> Result
             robot.name
         ))
     })?;
-    let mass = finite("object mass", request.object_mass)?;
-    if mass < 0.0 {
-        return Err(Error::Invalid(format!(
-            "the object mass must not be negative, got {mass} kg"
-        )));
-    }
-    for (name, v) in [("mu", request.mu), ("gamma", request.gamma)] {
-        if finite(name, v)? < 0.0 {
-            return Err(Error::Invalid(format!(
-                "{name} must not be negative, got {v}"
-            )));
-        }
+    // Physical ranges (see `limits`): products of these stay finite.
+    let mass = limits::non_negative(
+        "the object mass",
+        request.object_mass,
+        limits::MAX_MASS,
+        "kg",
+    )?;
+    limits::non_negative("mu", request.mu, 1e3, "")?;
+    limits::non_negative("gamma", request.gamma, limits::MAX_LENGTH, "m")?;
+    for (axis, v) in ["x", "y", "z"].iter().zip(request.com_offset.iter()) {
+        limits::within(
+            &format!("object centre of mass {axis}"),
+            *v,
+            limits::MAX_LENGTH,
+            "m",
+        )?;
     }
     if let Some(s) = request.squeeze {
-        if finite("squeeze force", s)? < 0.0 {
-            return Err(Error::Invalid(format!(
-                "the squeeze force must not be negative, got {s} N"
-            )));
-        }
+        limits::non_negative("the squeeze force", s, limits::MAX_FORCE, "N")?;
     }
     if !pose.is_finite() {
         return Err(Error::Pose("the pose has a non-finite number".into()));

@@ -104,7 +104,18 @@ impl Conditioning {
 
 /// Singular values, rank and condition number of `J_inv` (N×6) or of its transpose `A` (6×N):
 /// both have the same singular values.
+///
+/// A matrix with a non-finite entry is reported as rank 0 without running the SVD (whose
+/// iteration would not end on NaN).
 pub fn conditioning(matrix: &DMatrix<f64>) -> Conditioning {
+    if !matrix.iter().all(|x| x.is_finite()) {
+        return Conditioning {
+            sigma_max: f64::NAN,
+            sigma_min: f64::NAN,
+            rank: 0,
+            condition_number: f64::INFINITY,
+        };
+    }
     // An SVD of the matrix itself (not of the Gram matrix JᵀJ, whose σ² would lose half the digits).
     let svd = matrix.clone().svd(false, false);
     let mut s: Vec<f64> = svd.singular_values.iter().copied().collect();
@@ -377,10 +388,11 @@ pub fn fk(
         });
     }
     for (i, &q) in lengths.iter().enumerate() {
-        if !q.is_finite() || q <= 0.0 {
+        if !q.is_finite() || q <= 0.0 || q > 4.0 * super::limits::MAX_LENGTH {
             return Err(Error::Invalid(format!(
-                "cable length {} must be a positive number of m, got {q}",
-                i + 1
+                "cable length {} must be a positive number of m up to {:e}, got {q}",
+                i + 1,
+                4.0 * super::limits::MAX_LENGTH
             )));
         }
     }

@@ -9,6 +9,7 @@ pub mod dynamics;
 pub mod error;
 pub mod grasp;
 pub mod kinematics;
+pub mod limits;
 pub mod model_file;
 pub mod model_import;
 pub mod pose;

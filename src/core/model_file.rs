@@ -35,16 +35,20 @@ struct RobotFile {
     #[serde(default)]
     source: String,
     #[serde(default = "default_gravity")]
+    #[serde(deserialize_with = "exact")]
     gravity: [f64; 3],
     #[serde(default)]
+    #[serde(deserialize_with = "exact")]
     home_position: [f64; 3],
     #[serde(default)]
     payload_mass: f64,
     /// Payload Ixx, Iyy, Izz about its centre of mass, kg·m².
     #[serde(default)]
+    #[serde(deserialize_with = "exact")]
     payload_inertia_diagonal: [f64; 3],
     /// Payload Ixy, Ixz, Iyz, kg·m².
     #[serde(default)]
+    #[serde(deserialize_with = "exact")]
     payload_inertia_products: [f64; 3],
     #[serde(default)]
     tension_limits: LimitsFile,
@@ -90,26 +94,34 @@ struct PlatformFile {
     #[serde(default)]
     mass: f64,
     #[serde(default)]
+    #[serde(deserialize_with = "exact")]
     center_of_mass: [f64; 3],
     /// Ixx, Iyy, Izz about the centre of mass, kg·m².
     #[serde(default)]
+    #[serde(deserialize_with = "exact")]
     inertia_diagonal: [f64; 3],
     /// Ixy, Ixz, Iyz, kg·m².
     #[serde(default)]
+    #[serde(deserialize_with = "exact")]
     inertia_products: [f64; 3],
     /// Box edge lengths for drawing; default: the bounding box of the attachment points.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "exact_opt")]
     size: Option<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "exact_opt")]
     box_center: Option<[f64; 3]>,
 }
 
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct GripperFile {
+    #[serde(deserialize_with = "exact")]
     finger_size: [f64; 3],
     grip_width: f64,
+    #[serde(deserialize_with = "exact")]
     contact_size: [f64; 2],
+    #[serde(deserialize_with = "exact")]
     tool_offset: [f64; 3],
     #[serde(default = "one")]
     mu: f64,
@@ -124,7 +136,9 @@ fn one() -> f64 {
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CableFile {
+    #[serde(deserialize_with = "exact")]
     frame_point: [f64; 3],
+    #[serde(deserialize_with = "exact")]
     platform_point: [f64; 3],
     #[serde(default, skip_serializing_if = "Option::is_none")]
     tension_min: Option<f64>,
@@ -197,6 +211,41 @@ impl CablePropertiesFile {
     }
 }
 
+/// A list of exactly `N` numbers: serde's fixed-size arrays would silently drop extra values
+/// (`frame_point = [x, y, z, 99]`); the error names the count, and [`robot_from_toml`] adds the
+/// key and line.
+fn exact<'de, D, const N: usize>(d: D) -> std::result::Result<[f64; N], D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    let n = v.len();
+    v.try_into()
+        .map_err(|_| serde::de::Error::custom(format!("needs exactly {N} numbers, got {n}")))
+}
+
+/// [`exact`] for an optional key.
+fn exact_opt<'de, D, const N: usize>(d: D) -> std::result::Result<Option<[f64; N]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    exact::<D, N>(d).map(Some)
+}
+
+/// The key of the `key = value` line that holds byte `offset` of `text`, if there is one.
+fn key_at(text: &str, offset: usize) -> Option<String> {
+    let before = &text[..offset.min(text.len())];
+    let start = before.rfind('\n').map_or(0, |i| i + 1);
+    let line = &before[start..];
+    let (key, _) = line.split_once('=')?;
+    let key = key.trim();
+    (!key.is_empty()
+        && key
+            .chars()
+            .all(|c| c.is_alphanumeric() || "_-.\"".contains(c)))
+    .then(|| key.to_string())
+}
+
 fn v3(a: [f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
@@ -216,16 +265,24 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 /// Parses a robot from TOML text; `origin` names the text in errors (a file name, `builtin:seed8`).
 pub fn robot_from_toml(text: &str, origin: &str) -> Result<Robot> {
     let file: RobotFile = toml::from_str(text).map_err(|e| {
-        let location = match e.span() {
+        let (location, key) = match e.span() {
             Some(span) => {
                 let (line, col) = line_col(text, span.start);
-                format!("{origin}, line {line}, column {col}")
+                (
+                    format!("{origin}, line {line}, column {col}"),
+                    key_at(text, span.start),
+                )
             }
-            None => origin.to_string(),
+            None => (origin.to_string(), None),
+        };
+        let message = e.message().trim().to_string();
+        let message = match key {
+            Some(k) if !message.contains(&k) => format!("{k}: {message}"),
+            _ => message,
         };
         Error::Model {
             location: Some(location),
-            message: e.message().trim().to_string(),
+            message,
         }
     })?;
     robot_from_file(file).map_err(|e| match e {

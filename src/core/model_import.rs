@@ -61,8 +61,15 @@ fn child<'a, 'i>(node: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
     node.children().find(|c| c.has_tag_name(name))
 }
 
-fn child_text<'a>(node: Node<'a, '_>, name: &str) -> Option<&'a str> {
-    child(node, name).and_then(|c| c.text())
+/// The text of child `name`: all its text, with comments and processing instructions left out
+/// (`2<!-- x -->50` is `250`, as XML defines an element's character data).
+fn child_text(node: Node<'_, '_>, name: &str) -> Option<String> {
+    child(node, name).map(|c| {
+        c.descendants()
+            .filter(|d| d.is_text())
+            .filter_map(|d| d.text())
+            .collect()
+    })
 }
 
 fn stem(path: &Path) -> String {
@@ -170,23 +177,32 @@ pub fn robot_from_caspr(
             .children()
             .filter(|c| c.has_tag_name("attachment"))
         {
-            let link = child_text(a, "link").map(str::trim);
+            let link = child_text(a, "link");
             let loc = child_text(a, "location").ok_or_else(|| {
                 err(
                     origin,
                     format!("cable {i}: an attachment has no <location>"),
                 )
             })?;
-            let p = vec3(loc, origin, &format!("cable {i} location"))?;
-            match link {
-                Some("0") => frame_point = Some(p),
-                Some("1") => platform_point = Some(p),
+            let p = vec3(&loc, origin, &format!("cable {i} location"))?;
+            let slot = match link.as_deref().map(str::trim) {
+                Some("0") => &mut frame_point,
+                Some("1") => &mut platform_point,
                 other => {
                     return Err(err(
                         origin,
                         format!("cable {i}: attachment on link {other:?}; only single-body robots (links 0 and 1) are supported"),
                     ))
                 }
+            };
+            if slot.replace(p).is_some() {
+                return Err(err(
+                    origin,
+                    format!(
+                        "cable {i} has two attachments on link {}; give one on link 0 (frame) and one on link 1 (platform)",
+                        link.as_deref().map_or("", str::trim)
+                    ),
+                ));
             }
         }
         let (Some(frame_point), Some(platform_point)) = (frame_point, platform_point) else {
@@ -203,7 +219,7 @@ pub fn robot_from_caspr(
         });
     }
     let mut platform = platform_from_cables(&cables);
-    let mut home = Vector3::zeros();
+    let mut home = None;
     if let Some(text) = bodies_xml {
         let bdoc = parse_doc(text, origin)?;
         if let Some(link) = bdoc.descendants().find(|n| n.has_tag_name("link_rigid")) {
@@ -215,7 +231,7 @@ pub fn robot_from_caspr(
                         .map_err(|_| err(origin, format!("bodies: mass '{m}' is not a number")))?;
                 }
                 if let Some(c) = child_text(phys, "com_location") {
-                    platform.center_of_mass = vec3(c, origin, "bodies: com_location")?;
+                    platform.center_of_mass = vec3(&c, origin, "bodies: com_location")?;
                 }
                 if let Some(inertia) = child(phys, "inertia") {
                     let get = |tag: &str| -> Result<f64> {
@@ -230,20 +246,54 @@ pub fn robot_from_caspr(
                     platform.inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
                 }
             }
-            if let Some(q) = child(link, "joint").and_then(|j| j.attribute("q_initial")) {
-                let q = numbers(q, origin, "bodies: q_initial")?;
-                if q.len() >= 3 {
-                    home = Vector3::new(q[0], q[1], q[2]);
+            if let Some(joint) = child(link, "joint") {
+                if let Some(q) = joint.attribute("q_initial") {
+                    let q = numbers(q, origin, "bodies: q_initial")?;
+                    // The joint's coordinates: 3 positions, then 3 Euler angles or a quaternion.
+                    let kind = joint.attribute("type").unwrap_or("SPATIAL_EULER_XYZ");
+                    let expected = match kind {
+                        "TRANSLATIONAL_XYZ" => 3,
+                        "SPATIAL_QUATERNION" => 7,
+                        k if k.starts_with("SPATIAL_EULER") => 6,
+                        other => {
+                            return Err(err(
+                                origin,
+                                format!("bodies: joint type '{other}' is not supported (SPATIAL_EULER_XYZ, SPATIAL_QUATERNION, TRANSLATIONAL_XYZ)"),
+                            ))
+                        }
+                    };
+                    if q.len() != expected {
+                        return Err(err(
+                            origin,
+                            format!(
+                                "bodies: q_initial of a {kind} joint needs {expected} numbers, got {}",
+                                q.len()
+                            ),
+                        ));
+                    }
+                    home = Some(Vector3::new(q[0], q[1], q[2]));
                 }
             }
         }
     }
-    imported_robot(name, "CASPR", origin, cables, platform, home)
-        .validated()
-        .map_err(|e| match e {
-            Error::Model { message, .. } => err(origin, message),
-            other => other,
-        })
+    let mut robot = imported_robot(
+        name,
+        "CASPR",
+        origin,
+        cables,
+        platform,
+        home.unwrap_or_default(),
+    );
+    if home.is_none() && !robot.cables.is_empty() {
+        // No start pose in the files: the middle of the frame's box (floor to top), as for WireX.
+        let (lo, hi) = robot.frame_bounds();
+        robot.home_position = (lo + hi) / 2.0;
+        robot.description += "; no q_initial: home position at the centre of the frame's box";
+    }
+    robot.validated().map_err(|e| match e {
+        Error::Model { message, .. } => err(origin, message),
+        other => other,
+    })
 }
 
 /// A robot from a WireX `.wcrfx` file's text.
@@ -269,13 +319,50 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
         ))
     };
     let app = robot.descendants().find(|n| n.has_tag_name("application"));
-    let opt_attr = |key: &str| {
-        app.and_then(|a| a.attribute(key))
-            .and_then(|t| t.trim().parse::<f64>().ok())
+    // An attribute that is there must be a number; one that is not takes the default.
+    let opt_attr = |node: Option<Node>, key: &str, what: &str| -> Result<Option<f64>> {
+        match node.and_then(|a| a.attribute(key)) {
+            Some(_) => node.map(|n| attr(n, key, what)).transpose(),
+            None => Ok(None),
+        }
     };
     let limits = TensionLimits {
-        min: opt_attr("min_cable_load").unwrap_or(0.0),
-        max: opt_attr("max_cable_load").unwrap_or(f64::INFINITY),
+        min: opt_attr(app, "min_cable_load", "application")?.unwrap_or(0.0),
+        max: opt_attr(app, "max_cable_load", "application")?.unwrap_or(f64::INFINITY),
+    };
+    // A winch's `f_max` (0: not given) also bounds the tension of every chain it drives.
+    let winch_f_max = |winch: &str| -> Result<Option<f64>> {
+        let Some(w) = doc
+            .descendants()
+            .find(|n| n.has_tag_name("winch") && n.attribute("name") == Some(winch))
+        else {
+            return Ok(None);
+        };
+        let f = opt_attr(
+            child(w, "cable"),
+            "f_max",
+            &format!("winch '{winch}' cable"),
+        )?;
+        Ok(f.filter(|&f| f > 0.0))
+    };
+    // The orientation a11…a33 of a base or platform frame: nine numbers forming a rotation.
+    let orientation = |node: Node, what: &str| -> Result<()> {
+        let mut m = Matrix3::identity();
+        for r in 0..3 {
+            for c in 0..3 {
+                if let Some(v) = opt_attr(Some(node), &format!("a{}{}", r + 1, c + 1), what)? {
+                    m[(r, c)] = v;
+                }
+            }
+        }
+        let off = (m.transpose() * m - Matrix3::identity()).abs().max();
+        if !(off <= 1e-3 && m.determinant() > 0.0) {
+            return Err(err(
+                origin,
+                format!("{what}: a11…a33 must form a rotation matrix (orthonormal, determinant 1)"),
+            ));
+        }
+        Ok(())
     };
     let mut cables = Vec::new();
     for (k, chain) in robot
@@ -288,6 +375,17 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
             child(chain, "base").ok_or_else(|| err(origin, format!("chain {i} has no <base>")))?;
         let plat = child(chain, "platform")
             .ok_or_else(|| err(origin, format!("chain {i} has no <platform>")))?;
+        orientation(base, &format!("chain {i} base"))?;
+        orientation(plat, &format!("chain {i} platform"))?;
+        let mut limits = limits;
+        if let Some(f) = chain
+            .attribute("winchtype")
+            .map(winch_f_max)
+            .transpose()?
+            .flatten()
+        {
+            limits.max = limits.max.min(f);
+        }
         cables.push(Cable {
             frame_point: point(base, &format!("chain {i} base"))?,
             platform_point: point(plat, &format!("chain {i} platform"))?,
@@ -303,8 +401,15 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
         if let Some(cog) = child(p, "centerofgravity") {
             platform.center_of_mass = point(cog, "platform centerofgravity")?;
         }
+        if let Some(t) = child(p, "inertiatensor") {
+            platform.inertia = wirex_inertia(t, &opt_attr)?;
+        }
     }
     let mut robot = imported_robot(name, "WireX", origin, cables, platform, Vector3::zeros());
+    // The application's load is the payload (a point mass at the platform origin).
+    if let Some(m) = opt_attr(app, "load_mass", "application")? {
+        robot.payload_mass = m;
+    }
     // WireX files carry no start pose: the middle of the frame's box (floor to top) is one.
     if !robot.cables.is_empty() {
         let (lo, hi) = robot.frame_bounds();
@@ -314,6 +419,30 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
         Error::Model { message, .. } => err(origin, message),
         other => other,
     })
+}
+
+/// The platform inertia of a WireX `<inertiatensor>` (kg·m², about the centre of gravity):
+/// `Ixx Iyy Izz Ixy Ixz Iyz`. The published files give `Ixx` alone: a missing diagonal moment takes
+/// the mean of those given (so `Ixx="14"` reads as 14 kg·m² about every axis), a missing product 0.
+fn wirex_inertia<'a, 'i>(
+    t: Node<'a, 'i>,
+    opt_attr: &dyn Fn(Option<Node<'a, 'i>>, &str, &str) -> Result<Option<f64>>,
+) -> Result<Matrix3<f64>> {
+    let get = |k: &str| opt_attr(Some(t), k, "platform inertiatensor");
+    let diagonal = [get("Ixx")?, get("Iyy")?, get("Izz")?];
+    let given: Vec<f64> = diagonal.iter().flatten().copied().collect();
+    let mean = if given.is_empty() {
+        0.0
+    } else {
+        given.iter().sum::<f64>() / given.len() as f64
+    };
+    let [ixx, iyy, izz] = diagonal.map(|d| d.unwrap_or(mean));
+    let (ixy, ixz, iyz) = (
+        get("Ixy")?.unwrap_or(0.0),
+        get("Ixz")?.unwrap_or(0.0),
+        get("Iyz")?.unwrap_or(0.0),
+    );
+    Ok(Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz))
 }
 
 /// Loads a CASPR (`.xml`) or WireX (`.wcrfx`) file; `None` when the extension is neither.

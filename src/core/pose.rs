@@ -8,7 +8,8 @@
 use nalgebra::{Matrix3, Point3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::error::{finite, Error, Result};
+use super::error::{Error, Result};
+use super::limits::{within, MAX_ANGLE_DEG, MAX_LENGTH};
 
 /// Position and orientation of the platform frame in the world frame (`world_from_platform`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -50,11 +51,12 @@ impl Pose {
         }
     }
 
-    /// A pose from a position (m) and roll, pitch, yaw in degrees; checks that all are finite.
+    /// A pose from a position (m) and roll, pitch, yaw in degrees; checks that all are finite
+    /// and in range (position within ±1e4 m, angles within ±1e6°: see [`super::limits`]).
     pub fn from_rpy_deg(position: [f64; 3], rpy_deg: [f64; 3]) -> Result<Self> {
         let position = checked_vector("position", position)?;
         for (name, v) in ["roll", "pitch", "yaw"].iter().zip(rpy_deg) {
-            finite(name, v)?;
+            within(name, v, MAX_ANGLE_DEG, "deg")?;
         }
         Ok(Self::from_rpy(
             position,
@@ -65,6 +67,9 @@ impl Pose {
     }
 
     /// A pose from a position (m) and a quaternion `w, x, y, z` (normalised here; zero is an error).
+    ///
+    /// The quaternion is first divided by its largest entry, so its norm cannot overflow or
+    /// underflow: `1e308, 1e308, 1e308, 1e308` is the same rotation as `1, 1, 1, 1`.
     pub fn from_quaternion(position: [f64; 3], wxyz: [f64; 4]) -> Result<Self> {
         let position = checked_vector("position", position)?;
         for (name, v) in [
@@ -76,12 +81,14 @@ impl Pose {
         .iter()
         .zip(wxyz)
         {
-            finite(name, v)?;
+            within(name, v, f64::MAX, "")?;
         }
-        let q = Quaternion::new(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
-        if q.norm() < 1e-12 {
+        let scale = wxyz.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if scale == 0.0 {
             return Err(Error::ZeroQuaternion(wxyz));
         }
+        let s = wxyz.map(|v| v / scale);
+        let q = Quaternion::new(s[0], s[1], s[2], s[3]);
         Ok(Self {
             position,
             rotation: UnitQuaternion::from_quaternion(q),
@@ -152,10 +159,10 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
-/// A vector from three numbers, each checked to be finite.
+/// A vector of lengths from three numbers, each checked to be finite and within ±1e4 m.
 pub fn checked_vector(what: &str, v: [f64; 3]) -> Result<Vector3<f64>> {
     for (axis, value) in ["x", "y", "z"].iter().zip(v) {
-        finite(&format!("{what} {axis}"), value)?;
+        within(&format!("{what} {axis}"), value, MAX_LENGTH, "m")?;
     }
     Ok(Vector3::new(v[0], v[1], v[2]))
 }

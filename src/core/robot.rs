@@ -9,6 +9,10 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::error::{Error, Result};
+use super::limits::{
+    MAX_ACCELERATION, MAX_AXIAL_STIFFNESS, MAX_CABLE_DIAMETER, MAX_FORCE, MAX_INERTIA, MAX_LENGTH,
+    MAX_LINEAR_DENSITY, MAX_MASS,
+};
 
 /// The least number of cables that can hold a 6-DOF platform.
 pub const MIN_CABLES: usize = 6;
@@ -32,11 +36,17 @@ impl Default for TensionLimits {
 }
 
 impl TensionLimits {
-    /// Limits `[min, max]`, checked: finite `min`, `max ≥ min`, `max` not NaN.
+    /// Limits `[min, max]`, checked: `0 ≤ min ≤ 1e9 N` (a cable cannot push), `max ≥ min`,
+    /// `max` at most 1e9 N or `inf` (see [`super::limits`]).
     pub fn new(min: f64, max: f64) -> Result<Self> {
-        if !min.is_finite() {
+        if !(min.is_finite() && (0.0..=MAX_FORCE).contains(&min)) {
             return Err(Error::Invalid(format!(
-                "the minimum tension must be finite, got {min}"
+                "the minimum tension must be a number of N from 0 to {MAX_FORCE:e} (a cable cannot push), got {min}"
+            )));
+        }
+        if max.is_finite() && max > MAX_FORCE {
+            return Err(Error::Invalid(format!(
+                "the maximum tension must be at most {MAX_FORCE:e} N or inf, got {max}"
             )));
         }
         if max.is_nan() || max < min {
@@ -104,16 +114,26 @@ impl CableProperties {
 
     /// Checks that every property is a positive finite number; names cable `i` (1-based).
     pub fn validate(&self, i: usize) -> Result<()> {
-        for (name, v, unit) in [
-            ("diameter", self.diameter, "m"),
-            ("linear_density", self.linear_density, "kg/m"),
-            ("axial_stiffness", self.axial_stiffness, "N"),
+        for (name, v, unit, max) in [
+            ("diameter", self.diameter, "m", MAX_CABLE_DIAMETER),
+            (
+                "linear_density",
+                self.linear_density,
+                "kg/m",
+                MAX_LINEAR_DENSITY,
+            ),
+            (
+                "axial_stiffness",
+                self.axial_stiffness,
+                "N",
+                MAX_AXIAL_STIFFNESS,
+            ),
         ] {
-            if !(v.is_finite() && v > 0.0) {
+            if !(v.is_finite() && v > 0.0 && v <= max) {
                 return Err(Error::Model {
                     location: None,
                     message: format!(
-                        "cable {i}: {name} must be a positive number of {unit}, got {v}"
+                        "cable {i}: {name} must be a positive number of {unit} up to {max:e}, got {v}"
                     ),
                 });
             }
@@ -226,22 +246,36 @@ impl Robot {
                 "the robot has {n} cables; a platform with 6 degrees of freedom needs at least {MIN_CABLES}"
             )));
         }
-        let finite3 = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+        // Every length within ±MAX_LENGTH (so squares and products stay finite: see `limits`).
+        let finite3 = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite() && x.abs() <= MAX_LENGTH);
+        let length3 = |what: &str, v: &Vector3<f64>| -> Result<()> {
+            if finite3(v) {
+                Ok(())
+            } else {
+                Err(err(format!(
+                    "{what} ({}, {}, {}) m has a coordinate that is not a number within ±{MAX_LENGTH:e} m",
+                    v.x, v.y, v.z
+                )))
+            }
+        };
         for (k, c) in self.cables.iter().enumerate() {
             let i = k + 1;
-            if !finite3(&c.frame_point) {
-                return Err(err(format!(
-                    "cable {i}: frame_point has a non-finite coordinate"
-                )));
-            }
-            if !finite3(&c.platform_point) {
-                return Err(err(format!(
-                    "cable {i}: platform_point has a non-finite coordinate"
-                )));
-            }
+            length3(&format!("cable {i}: frame_point"), &c.frame_point)?;
+            length3(&format!("cable {i}: platform_point"), &c.platform_point)?;
             if !c.limits.min.is_finite() || c.limits.max.is_nan() {
                 return Err(err(format!(
                     "cable {i}: tension limits must be numbers (tension_max may be inf)"
+                )));
+            }
+            if c.limits.min < 0.0 {
+                return Err(err(format!(
+                    "cable {i}: tension_min is {} N; a cable cannot push, so it must be at least 0",
+                    c.limits.min
+                )));
+            }
+            if c.limits.min > MAX_FORCE || (c.limits.max.is_finite() && c.limits.max > MAX_FORCE) {
+                return Err(err(format!(
+                    "cable {i}: tension limits must be at most {MAX_FORCE:e} N (tension_max may be inf)"
                 )));
             }
             c.properties.validate(i)?;
@@ -263,22 +297,28 @@ impl Robot {
             }
         }
         let p = &self.platform;
-        if !p.mass.is_finite() || p.mass < 0.0 {
+        if !(p.mass.is_finite() && (0.0..=MAX_MASS).contains(&p.mass)) {
             return Err(err(format!(
-                "platform mass must be a non-negative number of kg, got {}",
+                "platform mass must be a number of kg from 0 to {MAX_MASS:e}, got {}",
                 p.mass
             )));
         }
-        if !self.payload_mass.is_finite() || self.payload_mass < 0.0 {
+        if !(self.payload_mass.is_finite() && (0.0..=MAX_MASS).contains(&self.payload_mass)) {
             return Err(err(format!(
-                "payload mass must be a non-negative number of kg, got {}",
+                "payload mass must be a number of kg from 0 to {MAX_MASS:e}, got {}",
                 self.payload_mass
             )));
         }
-        if !finite3(&p.center_of_mass) || !p.inertia.iter().all(|x| x.is_finite()) {
-            return Err(err(
-                "platform centre of mass and inertia must be finite".into()
-            ));
+        length3("platform center_of_mass", &p.center_of_mass)?;
+        for (what, m) in [
+            ("platform inertia", &p.inertia),
+            ("payload inertia", &self.payload_inertia),
+        ] {
+            if !m.iter().all(|x| x.is_finite() && x.abs() <= MAX_INERTIA) {
+                return Err(err(format!(
+                    "{what} must have entries that are numbers within ±{MAX_INERTIA:e} kg·m²"
+                )));
+            }
         }
         check_inertia("platform inertia", &p.inertia).map_err(err)?;
         check_inertia("payload inertia", &self.payload_inertia).map_err(err)?;
@@ -287,20 +327,30 @@ impl Robot {
                 "platform size must be three positive lengths in m".into()
             ));
         }
-        if !finite3(&self.gravity) {
-            return Err(err("gravity must be finite".into()));
+        if !self
+            .gravity
+            .iter()
+            .all(|x| x.is_finite() && x.abs() <= MAX_ACCELERATION)
+        {
+            return Err(err(format!(
+                "gravity must have components that are numbers within ±{MAX_ACCELERATION:e} m/s²"
+            )));
         }
-        if !finite3(&self.home_position) {
-            return Err(err("home position must be finite".into()));
-        }
+        length3("home position", &self.home_position)?;
         if let Some(g) = &self.gripper {
-            if !(g.mu.is_finite() && g.mu >= 0.0 && g.gamma.is_finite() && g.gamma >= 0.0) {
+            if !(g.mu.is_finite()
+                && (0.0..=1e3).contains(&g.mu)
+                && g.gamma.is_finite()
+                && (0.0..=MAX_LENGTH).contains(&g.gamma))
+            {
                 return Err(err(
-                    "gripper mu and gamma must be non-negative numbers".into()
+                    "gripper mu must be a number from 0 to 1e3 and gamma from 0 to 1e4 m".into(),
                 ));
             }
-            if !(g.grip_width.is_finite() && g.grip_width > 0.0)
-                || g.contact_size.iter().any(|&x| !(x.is_finite() && x > 0.0))
+            if !(g.grip_width.is_finite() && g.grip_width > 0.0 && g.grip_width <= MAX_LENGTH)
+                || g.contact_size
+                    .iter()
+                    .any(|&x| !(x.is_finite() && x > 0.0 && x <= MAX_LENGTH))
                 || !finite3(&g.finger_size)
                 || g.finger_size.iter().any(|&x| x <= 0.0)
                 || !finite3(&g.tool_offset)

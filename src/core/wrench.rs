@@ -7,7 +7,8 @@
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
-use super::error::{finite, Result};
+use super::error::Result;
+use super::limits::{within, MAX_FORCE, MAX_MOMENT};
 use super::pose::Pose;
 use super::robot::Robot;
 
@@ -26,11 +27,18 @@ impl Wrench {
         Self::default()
     }
 
-    /// From `[fx, fy, fz, mx, my, mz]`, each checked to be finite.
+    /// From `[fx, fy, fz, mx, my, mz]`, each checked to be finite and in range (forces within
+    /// ±1e9 N, moments within ±1e13 N·m: see [`super::limits`]), so sums and residuals cannot
+    /// overflow.
     pub fn from_array(w: [f64; 6]) -> Result<Self> {
         let names = ["fx", "fy", "fz", "mx", "my", "mz"];
-        for (name, v) in names.iter().zip(w) {
-            finite(&format!("wrench {name}"), v)?;
+        for (k, (name, v)) in names.iter().zip(w).enumerate() {
+            let (max, unit) = if k < 3 {
+                (MAX_FORCE, "N")
+            } else {
+                (MAX_MOMENT, "N·m")
+            };
+            within(&format!("wrench {name}"), v, max, unit)?;
         }
         Ok(Self {
             force: Vector3::new(w[0], w[1], w[2]),

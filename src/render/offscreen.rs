@@ -26,6 +26,14 @@ use crate::core::{Pose, Robot};
 /// The offscreen colour format (sRGB bytes, as PNG wants them).
 pub const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
+/// Largest width or height of a snapshot, pixels (less where the adapter allows less).
+pub const MAX_SNAPSHOT_SIDE: u32 = 8192;
+/// Largest snapshot, pixels: 8192 × 4096.
+pub const MAX_SNAPSHOT_PIXELS: u64 = 8192 * 4096;
+/// Memory one pixel takes while a snapshot is made: 4× MSAA colour and depth (32 B), the resolved
+/// target, the readback buffer, the image and the PNG (about 16 B).
+pub const BYTES_PER_PIXEL: u64 = 48;
+
 /// Where the camera looks from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SnapshotView {
@@ -121,9 +129,19 @@ impl Offscreen {
         if w == 0 || h == 0 {
             return Err(RenderError::ZeroSize(w, h));
         }
-        let max = self.gpu.max_texture_size();
+        let max = self.gpu.max_texture_size().min(MAX_SNAPSHOT_SIDE);
         if w > max || h > max {
             return Err(RenderError::TooLarge { w, h, max });
+        }
+        let pixels = u64::from(w) * u64::from(h);
+        let readback = u64::from(w * 4).next_multiple_of(256) * u64::from(h);
+        if pixels > MAX_SNAPSHOT_PIXELS || readback > self.gpu.device.limits().max_buffer_size {
+            return Err(RenderError::Scene(format!(
+                "the picture size {w}x{h} ({:.1} Mpx) needs about {} of memory; at most {:.1} Mpx (e.g. 8192x4096) on this device",
+                pixels as f64 / 1e6,
+                crate::core::limits::human_bytes(u128::from(pixels) * u128::from(BYTES_PER_PIXEL)),
+                (MAX_SNAPSHOT_PIXELS.min(self.gpu.device.limits().max_buffer_size / 4)) as f64 / 1e6
+            )));
         }
         Ok(())
     }
@@ -156,6 +174,11 @@ impl Offscreen {
         let [w, h] = size;
         let device = &self.gpu.device;
         let queue = &self.gpu.queue;
+        // Device errors (out of memory above all) become an error, not wgpu's panic. Scopes pop
+        // in reverse order, also when an early return drops them.
+        let out_of_memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("cdpr offscreen"),
             size: wgpu::Extent3d {
@@ -243,6 +266,18 @@ impl Offscreen {
         );
         extra.push(encoder.finish());
         queue.submit(extra);
+        let errors = [
+            pollster::block_on(internal.pop()),
+            pollster::block_on(validation.pop()),
+            pollster::block_on(out_of_memory.pop()),
+        ];
+        if let Some(e) = errors.into_iter().flatten().next() {
+            let first = e.to_string();
+            let first = first.lines().next().unwrap_or("device error").to_string();
+            return Err(RenderError::Device(format!(
+                "rendering {w}x{h} failed: {first}"
+            )));
+        }
         let slice = buffer.slice(..);
         let (tx, rx) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {
@@ -282,22 +317,6 @@ pub fn encode_png(image: &RgbaImage) -> Result<Vec<u8>, RenderError> {
 /// over `path`, so readers never see a partial file.
 pub fn write_png_atomic(path: &Path, image: &RgbaImage) -> Result<(), RenderError> {
     let bytes = encode_png(image)?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    let name = path.file_name().ok_or_else(|| {
-        RenderError::Io(format!("cannot write {}: not a file name", path.display()))
-    })?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let fail = |e: std::io::Error| RenderError::Io(format!("cannot write {}: {e}", path.display()));
-    std::fs::write(&tmp, &bytes).map_err(fail)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
-    })
+    // A symbolic link is written through; the temporary is removed on any failure or signal.
+    crate::atomic_file::write_atomic(path, &bytes).map_err(RenderError::Io)
 }

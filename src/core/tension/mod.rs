@@ -261,6 +261,13 @@ pub fn equality_residual(structure: &DMatrix<f64>, tensions: &[f64], wrench: &Ve
     r.norm()
 }
 
+/// The largest equality residual `‖J_invᵀ τ − w‖` a feasible result may have: `1e-6` relative to
+/// the size of the wrench and of the tensions (and at least 1e-6 N).
+pub fn residual_tolerance(wrench: &Vector6<f64>, tensions: &[f64]) -> f64 {
+    let t = tensions.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    1e-6 * (1.0 + wrench.norm().max(t))
+}
+
 /// A tension solver that keeps its set-up between calls.
 #[derive(Default)]
 pub struct TensionSolver {
@@ -317,11 +324,49 @@ impl TensionSolver {
             }
         };
         solution.method = method;
+        // A result that does not balance the wrench is never feasible, whatever the method said
+        // (the pseudo-inverse at a singular pose returns the least-squares tensions).
+        let tolerance = residual_tolerance(&w, &solution.tensions);
+        let unbalanced = !(solution.residual <= tolerance);
+        if unbalanced
+            && matches!(
+                solution.status,
+                TensionStatus::Feasible | TensionStatus::OutsideLimits { .. }
+            )
+        {
+            solution.status = TensionStatus::Infeasible {
+                reason: format!(
+                    "the tensions leave a residual of {:.3e} (tolerance {tolerance:.1e}): no tensions balance the wrench here",
+                    solution.residual
+                ),
+            };
+        }
         // Only a failed solve needs the (SVD-priced) rank test: report a singular J_inv as such.
+        // The rank is always the one of `kinematics::conditioning` (one rank, one threshold, as
+        // `solve --json` prints it).
         if !solution.status.is_feasible() {
             let cond = cables.conditioning();
             if cond.is_singular() {
                 solution.status = TensionStatus::Singular { rank: cond.rank };
+            } else if matches!(solution.status, TensionStatus::Singular { .. }) {
+                // The fast elimination declined a matrix the SVD finds of full rank (nearly
+                // singular): answer with the interior-point solver instead of a wrong rank.
+                let lp = method == TensionMethod::ExactLp || method == TensionMethod::Lp;
+                let mut fallback =
+                    self.clarabel
+                        .solve(&cables.structure_matrix(), &w, &t_min, &t_max, lp);
+                fallback.method = method;
+                if fallback.status.is_feasible()
+                    && !(fallback.residual <= residual_tolerance(&w, &fallback.tensions))
+                {
+                    fallback.status = TensionStatus::Infeasible {
+                        reason: format!(
+                            "the tensions leave a residual of {:.3e}: no tensions balance the wrench here",
+                            fallback.residual
+                        ),
+                    };
+                }
+                solution = fallback;
             }
         }
         Ok(solution)

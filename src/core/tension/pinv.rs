@@ -40,6 +40,10 @@ pub fn pinv_tensions(
 
 /// `A⁺ w` by SVD; finite for any finite `A` and `w`.
 pub fn pinv_solve(structure: &DMatrix<f64>, wrench: &Vector6<f64>) -> Vec<f64> {
+    // The SVD's iteration does not end on NaN: never feed it one.
+    if !(structure.iter().all(|x| x.is_finite()) && wrench.iter().all(|x| x.is_finite())) {
+        return vec![0.0; structure.ncols()];
+    }
     let svd = structure.clone().svd(true, true);
     let smax = svd.singular_values.max();
     let eps = (1e-10 * smax).max(f64::MIN_POSITIVE);
