@@ -93,11 +93,11 @@ pub fn check_output(flag: &str, path: &Path, extensions: &[&str]) -> Result<Path
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     if !ext.as_deref().is_some_and(|e| extensions.contains(&e)) {
-        let list = extensions
-            .iter()
-            .map(|e| format!(".{e}"))
-            .collect::<Vec<_>>()
-            .join(", ");
+        let names: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
+        let list = match names.split_last() {
+            Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+            _ => names.join(""),
+        };
         return Err(format!(
             "{flag} '{}': the file name must end in {list}",
             path.display()

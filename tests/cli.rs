@@ -232,7 +232,10 @@ fn bad_input_gives_one_line_and_status_2() {
         &["grasp", "--robot", "ipanema2", "--object-mass", "1"],
         "has no gripper",
     );
-    bad_input(&["grasp", "--object-mass", "-1"], "must not be negative");
+    bad_input(
+        &["grasp", "--object-mass", "-1"],
+        "must be a number of kg from 0 to 1e6",
+    );
     bad_input(
         &[
             "solve",

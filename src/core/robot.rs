@@ -251,9 +251,11 @@ impl Robot {
         let length3 = |what: &str, v: &Vector3<f64>| -> Result<()> {
             if finite3(v) {
                 Ok(())
+            } else if !v.iter().all(|x| x.is_finite()) {
+                Err(err(format!("{what} has a non-finite coordinate")))
             } else {
                 Err(err(format!(
-                    "{what} ({}, {}, {}) m has a coordinate that is not a number within ±{MAX_LENGTH:e} m",
+                    "{what} ({:e}, {:e}, {:e}) m has a coordinate outside the physical range ±{MAX_LENGTH:e} m",
                     v.x, v.y, v.z
                 )))
             }

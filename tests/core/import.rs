@@ -18,7 +18,7 @@ fn corners() -> Vec<([f64; 3], [f64; 3])> {
     v
 }
 
-fn caspr_cables() -> String {
+pub fn caspr_cables() -> String {
     let mut s = String::from(
         "<?xml version=\"1.0\"?>\n<!DOCTYPE cables SYSTEM \"cables.dtd\">\n<cables default_cable_set=\"b\">\n<cable_set id=\"a\"></cable_set>\n<cable_set id=\"b\">\n",
     );
@@ -31,7 +31,7 @@ fn caspr_cables() -> String {
     s + "</cable_set>\n</cables>\n"
 }
 
-const BODIES: &str = r#"<?xml version="1.0"?>
+pub const BODIES: &str = r#"<?xml version="1.0"?>
 <bodies_system><links><link_rigid num="1" name="p">
 <joint type="SPATIAL_EULER_XYZ" q_initial="0.1 0.2 1.5 0 0 0"/>
 <physical><mass>12.5</mass><com_location>0.0 0.0 0.1</com_location>
@@ -60,24 +60,124 @@ fn caspr_cables_and_bodies_become_a_robot() {
     assert_eq!(r.home_position.as_slice(), &[0.1, 0.2, 1.5]);
 }
 
-#[test]
-fn wirex_chains_become_a_robot() {
+/// A WireX file of the fixture robot: chains with orientations, platform with inertia, the
+/// application's load and limits, and a winch whose f_max (600 N) is below the application's.
+pub fn wirex_text() -> String {
     let mut s = String::from("<models version=\"0.31\"><robot name=\"w\"><geometry>\n");
+    let rot =
+        "a11=\"1\" a21=\"0\" a31=\"0\" a12=\"0\" a22=\"1\" a32=\"0\" a13=\"0\" a23=\"0\" a33=\"1\"";
     for (i, (u, p)) in corners().iter().enumerate() {
+        let winch = if i < 4 { "W" } else { "none" };
         s += &format!(
-            "<chain id=\"{}\"><base x=\"{}\" y=\"{}\" z=\"{}\" radius=\"0.1\"/><platform x=\"{}\" y=\"{}\" z=\"{}\"/></chain>\n",
+            "<chain id=\"{}\" winchtype=\"{winch}\"><base x=\"{}\" y=\"{}\" z=\"{}\" {rot} radius=\"0.1\"/><platform x=\"{}\" y=\"{}\" z=\"{}\" {rot}/></chain>\n",
             i + 1, u[0], u[1], u[2], p[0], p[1], p[2]
         );
     }
-    s += "</geometry><platform mass=\"7\"><centerofgravity x=\"0\" y=\"0\" z=\"0.05\"/></platform><application min_cable_load=\"10\" max_cable_load=\"900\"/></robot></models>";
-    let r = robot_from_wirex("w", &s, "w.wcrfx").expect("import");
+    s += "</geometry><platform mass=\"7\"><inertiatensor Ixx=\"2\"/><centerofgravity x=\"0\" y=\"0\" z=\"0.05\"/></platform><application min_cable_load=\"10\" max_cable_load=\"900\" load_mass=\"3\"/></robot>";
+    s += "<winch name=\"W\"><cable nr_cables=\"1\" f_max=\"600\"/></winch></models>";
+    s
+}
+
+#[test]
+fn wirex_chains_become_a_robot() {
+    let r = robot_from_wirex("w", &wirex_text(), "w.wcrfx").expect("import");
     assert_eq!(r.n_cables(), 8);
     assert_eq!(r.platform.mass, 7.0);
     assert_eq!(
         (r.cables[5].limits.min, r.cables[5].limits.max),
         (10.0, 900.0)
     );
+    // The winch's f_max bounds the chains it drives.
+    assert_eq!(
+        (r.cables[2].limits.min, r.cables[2].limits.max),
+        (10.0, 600.0)
+    );
     assert_eq!(r.home_position.as_slice(), &[0.0, 0.0, 1.5]);
+    // Ixx alone: isotropic; the application's load is the payload.
+    assert_eq!(r.platform.inertia, nalgebra::Matrix3::identity() * 2.0);
+    assert_eq!(r.payload_mass, 3.0);
+}
+
+#[test]
+fn wirex_refuses_garbage_orientations_and_negative_loads() {
+    let e = robot_from_wirex(
+        "w",
+        &wirex_text().replacen("a22=\"1\"", "a22=\"x\"", 1),
+        "w.wcrfx",
+    )
+    .expect_err("garbage a22")
+    .to_string();
+    assert!(e.contains("chain 1 base") && e.contains("a22"), "{e}");
+    let e = robot_from_wirex(
+        "w",
+        &wirex_text().replacen("a22=\"1\"", "a22=\"3\"", 1),
+        "w.wcrfx",
+    )
+    .expect_err("not a rotation")
+    .to_string();
+    assert!(e.contains("rotation matrix"), "{e}");
+    let e = robot_from_wirex(
+        "w",
+        &wirex_text().replace("min_cable_load=\"10\"", "min_cable_load=\"-1\""),
+        "w.wcrfx",
+    )
+    .expect_err("negative minimum")
+    .to_string();
+    assert!(e.contains("cannot push"), "{e}");
+    let e = robot_from_wirex(
+        "w",
+        &wirex_text().replace("load_mass=\"3\"", "load_mass=\"lots\""),
+        "w.wcrfx",
+    )
+    .expect_err("garbage load")
+    .to_string();
+    assert!(e.contains("load_mass"), "{e}");
+}
+
+#[test]
+fn caspr_comments_duplicates_q_initial_and_home() {
+    // A comment inside a number is not a separator: 2<!-- x -->50 is 250.
+    let text = caspr_cables().replacen(
+        "<force_max>500</force_max>",
+        "<force_max>2<!-- x -->50</force_max>",
+        1,
+    );
+    let r = robot_from_caspr("f", &text, Some(BODIES), "f.xml").expect("import");
+    assert_eq!(r.cables[0].limits.max, 250.0);
+    // A second link-1 attachment is an error, not a silent winner.
+    let dup = caspr_cables().replacen(
+        "</attachments>",
+        "<attachment><link>1</link><location>0 0 0</location></attachment></attachments>",
+        1,
+    );
+    let e = robot_from_caspr("f", &dup, None, "f.xml")
+        .expect_err("duplicate")
+        .to_string();
+    assert!(e.contains("cable 1 has two attachments on link 1"), "{e}");
+    let short = BODIES.replace(
+        "q_initial=\"0.1 0.2 1.5 0 0 0\"",
+        "q_initial=\"0.1 0.2 1.5\"",
+    );
+    let e = robot_from_caspr("f", &caspr_cables(), Some(&short), "f.xml")
+        .expect_err("q_initial")
+        .to_string();
+    assert!(
+        e.contains("q_initial") && e.contains("needs 6 numbers, got 3"),
+        "{e}"
+    );
+    // Without a bodies file: the centre of the frame's box (0..3 m high), said in the description.
+    let r = robot_from_caspr("f", &caspr_cables(), None, "f.xml").expect("import");
+    assert_eq!(r.home_position.as_slice(), &[0.0, 0.0, 1.5]);
+    assert!(
+        r.description.contains("centre of the frame's box"),
+        "{}",
+        r.description
+    );
+    let neg = caspr_cables().replacen("<force_min>5</force_min>", "<force_min>-1</force_min>", 1);
+    let e = robot_from_caspr("f", &neg, None, "f.xml")
+        .expect_err("negative")
+        .to_string();
+    assert!(e.contains("cable 1") && e.contains("cannot push"), "{e}");
 }
 
 #[test]

@@ -661,4 +661,5 @@ mod common;
 mod dynamics;
 mod fast;
 mod import;
+mod mutation;
 mod workspace;
