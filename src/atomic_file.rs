@@ -116,7 +116,7 @@ pub fn check_output(flag: &str, path: &Path, extensions: &[&str]) -> Result<Path
     let dir = folder_of(&target);
     if !dir.is_dir() {
         return Err(format!(
-            "{flag} '{}': the folder '{}' does not exist",
+            "{flag} '{}': cannot write there, the folder '{}' does not exist",
             path.display(),
             dir.display()
         ));

@@ -41,9 +41,10 @@ fn bad_input(args: &[&str], needle: &str) {
         err.contains(needle),
         "{args:?}: expected '{needle}' in: {err}"
     );
-    assert!(
-        err.lines().count() <= 3,
-        "{args:?}: more than one short message: {err}"
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{args:?}: more than one line: {err}"
     );
 }
 
@@ -319,4 +320,476 @@ fn workspace_streams_csv_ply_and_json() {
         &["workspace", "--resolution", "0", "--out", "x.csv"],
         "at least 1",
     );
+}
+
+fn solve_json(extra: &[&str]) -> Value {
+    let mut args = vec!["solve", "--json"];
+    args.extend_from_slice(extra);
+    json(&args)
+}
+
+/// One load convention: no flag = the weight; --wrench W = W; --wrench W --gravity = W + weight;
+/// --no-gravity = no load. The same in solve and sweep.
+#[test]
+fn one_load_convention_everywhere() {
+    let v = solve_json(&[]);
+    assert_eq!(floats(&v["wrench"]), vec![0.0, 0.0, -1470.0, 0.0, 0.0, 0.0]);
+    let t = floats(&v["tensions"]);
+    for (i, expected) in [419.143, 399.342, 399.342, 419.143].iter().enumerate() {
+        assert!((t[i] - expected).abs() < 1e-3, "cable {}: {}", i + 1, t[i]);
+    }
+    let none = solve_json(&["--no-gravity"]);
+    assert_eq!(floats(&none["wrench"]), vec![0.0; 6]);
+    assert!(floats(&none["tensions"]).iter().all(|t| t.abs() < 1e-9));
+    let w = solve_json(&["--wrench", "10,0,-100,0,0,0"]);
+    assert_eq!(floats(&w["wrench"]), vec![10.0, 0.0, -100.0, 0.0, 0.0, 0.0]);
+    let wg = solve_json(&["--wrench", "10,0,-100,0,0,0", "--gravity"]);
+    assert_eq!(
+        floats(&wg["wrench"]),
+        vec![10.0, 0.0, -1570.0, 0.0, 0.0, 0.0]
+    );
+    // The text table says the same with no flags.
+    let out = cdpr(&["solve"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("419.143") && text.contains("399.342"),
+        "{text}"
+    );
+    // sweep: two samples along z ending at the home pose.
+    let s = json(&[
+        "sweep",
+        "--axis",
+        "z",
+        "--range",
+        "0.5,1",
+        "--samples",
+        "2",
+        "--json",
+    ]);
+    let samples = s["samples"].as_array().expect("samples");
+    assert_eq!(samples.len(), 2);
+    assert_eq!(samples[1]["coordinate"].as_f64(), Some(1.0));
+    let t = floats(&samples[1]["tensions"]);
+    assert!(
+        (t[0] - 419.143).abs() < 1e-3 && (t[1] - 399.342).abs() < 1e-3,
+        "{t:?}"
+    );
+    let s = json(&[
+        "sweep",
+        "--axis",
+        "z",
+        "--range",
+        "0.5,1",
+        "--samples",
+        "2",
+        "--no-gravity",
+        "--json",
+    ]);
+    assert!(floats(&s["samples"][1]["tensions"])
+        .iter()
+        .all(|t| t.abs() < 1e-9));
+}
+
+/// sweep: the samples, the verdicts and where feasibility changes (seed8 under its weight over
+/// the frame's height: infeasible on the floor, feasible above it).
+#[test]
+fn sweep_reports_samples_and_feasibility_changes() {
+    let s = json(&["sweep", "--axis", "z", "--samples", "12", "--json"]);
+    let samples = s["samples"].as_array().expect("samples");
+    assert_eq!(samples.len(), 12);
+    let z: Vec<f64> = samples
+        .iter()
+        .map(|x| x["coordinate"].as_f64().expect("z"))
+        .collect();
+    assert!(
+        (z[0] - 0.0).abs() < 1e-12 && (z[11] - 3.5).abs() < 1e-12,
+        "{z:?}"
+    );
+    assert_eq!(samples[0]["feasible"], false);
+    assert_eq!(samples[1]["feasible"], true);
+    let changes = floats(&s["feasibility_changes"]);
+    assert!(
+        !changes.is_empty() && (changes[0] - 0.159).abs() < 1e-3,
+        "{changes:?}"
+    );
+    for x in samples.iter().filter(|x| x["feasible"] == true) {
+        assert!(floats(&x["tensions"]).iter().all(|t| *t >= -1e-9));
+    }
+}
+
+/// Parser errors are one line naming the flag, with --help for more; negative values work with
+/// or without `=`.
+#[test]
+fn parser_errors_are_one_line_and_negatives_parse() {
+    bad_input(&["solve", "--bogus"], "--bogus");
+    bad_input(&["solve", "--bogus"], "cdpr solve --help for more");
+    bad_input(&["solve", "--position"], "--position");
+    bad_input(
+        &["workspace", "--resolution", "x", "--out", "a.csv"],
+        "--resolution",
+    );
+    bad_input(&["nosuchcommand"], "--help for more");
+    bad_input(
+        &["workspace", "--tilt", "-5", "--out", "a.csv"],
+        "between 0 and 90",
+    );
+    bad_input(&["sweep", "--axis", "z", "--samples", "-3"], "--samples");
+    for form in [&["--position=-1,0,1"][..], &["--position", "-1,0,1"][..]] {
+        let v = solve_json(form);
+        assert_eq!(floats(&v["position"]), vec![-1.0, 0.0, 1.0]);
+    }
+    let out = cdpr(&["solve", "--help"]);
+    assert!(out.status.success());
+    let help = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        help.contains("--no-gravity") && help.contains("weight of platform and payload"),
+        "{help}"
+    );
+}
+
+/// Counts have documented maxima; a refusal says what the request would need.
+#[test]
+fn counts_are_bounded() {
+    bad_input(
+        &["sweep", "--axis", "z", "--samples", "4294967297"],
+        "above the maximum 100000",
+    );
+    bad_input(
+        &["sweep", "--axis", "z", "--samples", "4294967297"],
+        "of memory",
+    );
+    bad_input(
+        &[
+            "workspace",
+            "--tilt",
+            "5",
+            "--tilt-samples",
+            "100000",
+            "--out",
+            "a.csv",
+        ],
+        "above the maximum 64",
+    );
+    bad_input(
+        &["workspace", "--threads", "4294967297", "--out", "a.csv"],
+        "above the maximum 256",
+    );
+    bad_input(
+        &["workspace", "--threads", "0", "--out", "a.csv"],
+        "at least 1",
+    );
+    for k in ["0", "1"] {
+        bad_input(
+            &[
+                "workspace",
+                "--tilt",
+                "45",
+                "--tilt-samples",
+                k,
+                "--out",
+                "a.csv",
+            ],
+            "at least 2",
+        );
+    }
+    bad_input(
+        &["workspace", "--resolution", "2000", "--out", "a.csv"],
+        "above the maximum 1024",
+    );
+    bad_input(
+        &["workspace", "--step", "0.0001", "--out", "a.csv"],
+        "at most 1024 per axis",
+    );
+}
+
+/// Numbers whose products overflow are refused before use; a quaternion is scaled before it is
+/// normalised; a 1e155 coordinate in a model is refused (it used to hang the SVD).
+#[test]
+fn overflowing_numbers_are_refused_or_scaled() {
+    let big = solve_json(&["--quat", "1e308,1e308,1e308,1e308"]);
+    let one = solve_json(&["--quat", "1,1,1,1"]);
+    assert_eq!(big["quaternion"], one["quaternion"]);
+    assert_eq!(big["tensions"], one["tensions"]);
+    assert_eq!(big["rank"], 6);
+    // A valid quaternion is normalised and printed with w >= 0.
+    let q = solve_json(&["--quat", "-2,0,0,0"]);
+    assert_eq!(floats(&q["quaternion"]), vec![1.0, 0.0, 0.0, 0.0]);
+    let q = solve_json(&["--quat", "-0.9990482,0,0,-0.0436194"]);
+    let qq = floats(&q["quaternion"]);
+    assert!(qq[0] > 0.0 && (qq[3] - 0.0436194).abs() < 1e-6, "{qq:?}");
+    assert!((floats(&q["rpy_deg"])[2] - 5.0).abs() < 1e-4);
+    bad_input(
+        &["solve", "--wrench=0,0,-1e200,0,0,0"],
+        "outside the physical range",
+    );
+    bad_input(
+        &["solve", "--twist", "1e300,0,0,0,0,0"],
+        "outside the physical range",
+    );
+    bad_input(&["grasp", "--object-mass", "1e308"], "from 0 to 1e6");
+    bad_input(
+        &["grasp", "--object-mass", "1", "--object-com", "1e200,0,0"],
+        "outside the physical range",
+    );
+    bad_input(
+        &["solve", "--position", "1e155,0,1"],
+        "outside the physical range",
+    );
+    bad_input(&["solve", "--tension-min=-1"], "cannot push");
+    let dir = tempfile::tempdir().expect("dir");
+    let seed = cdpr(&["robot", "show", "seed8", "--toml"]);
+    let text = String::from_utf8_lossy(&seed.stdout).to_string();
+    let huge = dir.path().join("huge.toml");
+    std::fs::write(
+        &huge,
+        text.replacen("frame_point = [-3.5", "frame_point = [-1e155", 1),
+    )
+    .expect("write");
+    bad_input(&["robot", "check", huge.to_str().expect("utf-8")], "±1e4 m");
+    bad_input(
+        &["solve", "--robot", huge.to_str().expect("utf-8")],
+        "±1e4 m",
+    );
+    let long = dir.path().join("long.toml");
+    std::fs::write(
+        &long,
+        text.replacen(
+            "gravity = [0.0, 0.0, -9.8]",
+            "gravity = [0.0, 0.0, -9.8, 5.0]",
+            1,
+        ),
+    )
+    .expect("write");
+    bad_input(
+        &["robot", "check", long.to_str().expect("utf-8")],
+        "gravity: needs exactly 3 numbers, got 4",
+    );
+    bad_input(&["robot", "check", long.to_str().expect("utf-8")], "line ");
+    let neg = dir.path().join("neg.toml");
+    std::fs::write(
+        &neg,
+        text.replacen("tension_min = 0.0", "tension_min = -1.0", 1),
+    )
+    .expect("write");
+    bad_input(
+        &["robot", "check", neg.to_str().expect("utf-8")],
+        "cannot push",
+    );
+}
+
+/// A result whose residual exceeds the tolerance is never feasible, for every method; the rank
+/// in the status is the one JSON prints.
+#[test]
+fn unbalanced_results_are_never_feasible_and_ranks_agree() {
+    for method in [
+        "pinv",
+        "qp",
+        "lp",
+        "exact-qp",
+        "exact-lp",
+        "barycentric",
+        "closed-form",
+        "improved-closed-form",
+    ] {
+        let out = cdpr(&[
+            "solve",
+            "--json",
+            "--rpy",
+            "180,0,0",
+            "--wrench",
+            "0,0,0,0,0,100",
+            "--gravity",
+            "--tension-max",
+            "5000",
+            "--method",
+            method,
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{method}");
+        let v: Value = serde_json::from_slice(&out.stdout).expect("json");
+        assert_ne!(v["status"], "feasible", "{method}: {v}");
+        assert_eq!(v["rank"], 5, "{method}");
+        assert!(
+            v["status_detail"]
+                .as_str()
+                .unwrap_or("")
+                .contains("rank 5 < 6"),
+            "{method}: {v}"
+        );
+    }
+    for rpy in ["179.999,0,0", "179.9999999,0,0"] {
+        let out = cdpr(&["solve", "--json", "--rpy", rpy]);
+        let v: Value = serde_json::from_slice(&out.stdout).expect("json");
+        let detail = v["status_detail"].as_str().unwrap_or("");
+        let rank = v["rank"].as_u64().unwrap_or(99);
+        assert!(!detail.contains("rank 6 < 6"), "{rpy}: {detail}");
+        if v["status"] == "singular" {
+            assert!(
+                rank < 6 && detail.contains(&format!("rank {rank} < 6")),
+                "{rpy}: {v}"
+            );
+        }
+    }
+}
+
+/// stdout on a full device: exit status 1 and one line, never a panic or a silent 0.
+#[test]
+fn stdout_write_failures_exit_1() {
+    if !std::path::Path::new("/dev/full").exists() {
+        return;
+    }
+    for args in [
+        &["solve", "--json"][..],
+        &["solve"][..],
+        &["robot", "show", "--toml"][..],
+        &["robot", "list"][..],
+    ] {
+        let full = std::fs::File::create("/dev/full").expect("/dev/full");
+        let out = Command::new(env!("CARGO_BIN_EXE_cdpr"))
+            .args(args)
+            .stdout(full)
+            .output()
+            .expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains("cannot write to stdout"), "{err}");
+    }
+}
+
+/// Output files are checked before any work, never the same for two outputs, written through
+/// links, and no temporary is left.
+#[test]
+fn workspace_output_files_are_checked_first() {
+    let dir = tempfile::tempdir().expect("dir");
+    let keep = dir.path().join("keep.csv");
+    std::fs::write(&keep, "precious").expect("write");
+    let k = keep.to_str().expect("utf-8");
+    bad_input(
+        &[
+            "workspace",
+            "--resolution",
+            "4",
+            "--out",
+            k,
+            "--png",
+            "/nonexistent/x.png",
+        ],
+        "does not exist",
+    );
+    assert_eq!(std::fs::read_to_string(&keep).expect("read"), "precious");
+    bad_input(
+        &["workspace", "--resolution", "4", "--out", k, "--png", k],
+        "must end in .png",
+    );
+    bad_input(
+        &[
+            "workspace",
+            "--resolution",
+            "4",
+            "--out",
+            "/nonexistent/dir/x.csv",
+        ],
+        "does not exist",
+    );
+    assert_eq!(std::fs::read_to_string(&keep).expect("read"), "precious");
+    #[cfg(unix)]
+    {
+        let target = dir.path().join("target.csv");
+        let link = dir.path().join("link.csv");
+        std::os::unix::fs::symlink(&target, &link).expect("symlink");
+        let out = cdpr(&[
+            "workspace",
+            "--resolution",
+            "4",
+            "--feasibility-only",
+            "--out",
+            link.to_str().expect("utf-8"),
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(std::fs::symlink_metadata(&link)
+            .expect("link")
+            .file_type()
+            .is_symlink());
+        let csv = std::fs::read_to_string(&target).expect("through the link");
+        assert_eq!(csv.lines().count(), 1 + 64);
+        // --out and --png naming one file (through a link) are refused.
+        let png = dir.path().join("pic.png");
+        let alias = dir.path().join("alias.csv");
+        std::os::unix::fs::symlink(&png, &alias).expect("symlink");
+        bad_input(
+            &[
+                "workspace",
+                "--resolution",
+                "4",
+                "--out",
+                alias.to_str().expect("utf-8"),
+                "--png",
+                png.to_str().expect("utf-8"),
+            ],
+            "name the same file",
+        );
+        assert!(!png.exists());
+    }
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .collect();
+    assert!(
+        names.iter().all(|n| !n.starts_with('.')),
+        "temporaries left: {names:?}"
+    );
+}
+
+/// SIGTERM or SIGINT during a workspace run removes the temporary output and exits 128 + signal.
+#[cfg(unix)]
+#[test]
+fn a_signal_during_workspace_leaves_no_temporary() {
+    for (signal, code) in [("TERM", 143), ("INT", 130)] {
+        let dir = tempfile::tempdir().expect("dir");
+        let out = dir.path().join("big.csv");
+        let mut child = Command::new(env!("CARGO_BIN_EXE_cdpr"))
+            .args([
+                "workspace",
+                "--resolution",
+                "400",
+                "--threads",
+                "1",
+                "--out",
+                out.to_str().expect("utf-8"),
+            ])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("spawn");
+        // Wait until the temporary exists (the run takes minutes in all).
+        let mut seen = false;
+        for _ in 0..400 {
+            let n = std::fs::read_dir(dir.path()).expect("dir").count();
+            if n > 0 {
+                seen = true;
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(25));
+        }
+        assert!(seen, "no temporary appeared");
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        let killed = Command::new("kill")
+            .args([&format!("-{signal}"), &child.id().to_string()])
+            .status()
+            .expect("kill");
+        assert!(killed.success());
+        let status = child.wait().expect("wait");
+        assert_eq!(status.code(), Some(code), "SIG{signal}");
+        let left: Vec<_> = std::fs::read_dir(dir.path())
+            .expect("dir")
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name())
+            .collect();
+        assert!(left.is_empty(), "SIG{signal} left {left:?}");
+    }
 }

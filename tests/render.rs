@@ -271,3 +271,135 @@ fn snapshot_command_errors_are_one_line() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+/// `cdpr snapshot` from the command line gives the reference pictures (the same pixels as the
+/// library path above): the default load is the weight, `--view`, `--color-range` and `--camera`
+/// reach the picture.
+#[test]
+fn snapshot_command_matches_the_references() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let options = SnapshotOptions::new().threshold(0.6).max_failed_pixels(40);
+    let cases: [(&[&str], &str); 3] = [
+        (&["--method", "qp"], "seed8_home"),
+        (
+            &["--method", "qp", "--robot", "ipanema2", "--view", "front"],
+            "ipanema2_front",
+        ),
+        (
+            &[
+                "--method",
+                "qp",
+                "--position",
+                "1,-0.8,1.5",
+                "--rpy",
+                "10,-5,20",
+                "--color-range",
+                "150,450",
+            ],
+            "seed8_color_range",
+        ),
+    ];
+    for (flags, name) in cases {
+        let out = dir.path().join(format!("{name}.png"));
+        let mut args = vec![
+            "snapshot",
+            "--size",
+            "640x400",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ];
+        args.extend_from_slice(flags);
+        let o = cdpr(&args);
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let img = image::open(&out).expect("a PNG").to_rgba8();
+        egui_kittest::image_snapshot_options(&img, name, &options);
+    }
+    // --camera: an orbit from straight above differs from the iso preset.
+    let iso = dir.path().join("iso.png");
+    let top = dir.path().join("top.png");
+    for (path, extra) in [(&iso, None), (&top, Some("0,89,25"))] {
+        let mut args = vec![
+            "snapshot",
+            "--size",
+            "160x100",
+            "--no-ui",
+            "--out",
+            path.to_str().expect("utf-8"),
+        ];
+        if let Some(c) = extra {
+            args.extend_from_slice(&["--camera", c]);
+        }
+        let o = cdpr(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let a = image::open(&iso).expect("png").to_rgba8();
+    let b = image::open(&top).expect("png").to_rgba8();
+    let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    assert!(differing > 1000, "--camera changed only {differing} pixels");
+}
+
+/// Output files: a wrong extension is refused before any work, a symbolic link is written
+/// through, and stdout on a full device is exit status 1 with one line.
+#[test]
+fn snapshot_output_files_and_stdout() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let txt = dir.path().join("x.txt");
+    let o = cdpr(&[
+        "snapshot",
+        "--size",
+        "64x64",
+        "--out",
+        txt.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("must end in .png"));
+    assert!(!txt.exists());
+    #[cfg(unix)]
+    {
+        let target = dir.path().join("real.png");
+        let link = dir.path().join("link.png");
+        std::os::unix::fs::symlink(&target, &link).expect("symlink");
+        let o = cdpr(&[
+            "snapshot",
+            "--size",
+            "64x48",
+            "--out",
+            link.to_str().expect("utf-8"),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(std::fs::symlink_metadata(&link)
+            .expect("link")
+            .file_type()
+            .is_symlink());
+        assert_eq!(
+            image::open(&target).expect("png").to_rgba8().dimensions(),
+            (64, 48)
+        );
+        if std::path::Path::new("/dev/full").exists() {
+            let full = std::fs::File::create("/dev/full").expect("/dev/full");
+            let o = Command::new(env!("CARGO_BIN_EXE_cdpr"))
+                .args([
+                    "snapshot",
+                    "--size",
+                    "32x32",
+                    "--out",
+                    target.to_str().expect("utf-8"),
+                ])
+                .stdout(full)
+                .output()
+                .expect("runs");
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(1), "{err}");
+            assert!(
+                err.contains("cannot write to stdout") && err.trim().lines().count() == 1,
+                "{err}"
+            );
+        }
+        // Nothing but the picture and the link is left.
+        assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 2);
+    }
+}

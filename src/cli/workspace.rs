@@ -175,8 +175,22 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         return Err(CliError::input("--cable-diameter must not be negative"));
     }
     let grid = match &a.step {
-        Some(s) => WorkspaceGrid::with_step(&robot, number("--step", s)?)?,
-        None => WorkspaceGrid::with_resolution(&robot, a.resolution)?,
+        Some(s) => {
+            let step = number("--step", s)?;
+            let (lo, hi) = robot.frame_bounds();
+            let widest = (hi - lo).max();
+            if step > 0.0 && widest / step > MAX_RESOLUTION as f64 + 0.5 {
+                return Err(CliError::input(format!(
+                    "--step {step} m gives {:.0} points along the widest side ({widest:.3} m); at most {MAX_RESOLUTION} per axis",
+                    (widest / step).round()
+                )));
+            }
+            WorkspaceGrid::with_step(&robot, step)?
+        }
+        None => WorkspaceGrid::with_resolution(
+            &robot,
+            check_count("--resolution", a.resolution, 1, MAX_RESOLUTION, 0)?,
+        )?,
     };
     if tilt > 0.0 {
         // K² orientations of 32 bytes each, all checked at every point.
