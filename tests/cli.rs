@@ -306,6 +306,9 @@ fn workspace_streams_csv_ply_and_json() {
         &json_path.to_string_lossy(),
     ]);
     assert_eq!(summary["points"], 216);
+    // The known count: the bottom and top layers (z = 0.29 and 3.21 m) put the 0.6 m platform
+    // outside the frame; every other point holds the weight.
+    assert_eq!(feasible, 144);
     assert_eq!(summary["feasible"].as_u64(), Some(feasible as u64));
     let full: Value =
         serde_json::from_str(&std::fs::read_to_string(&json_path).expect("json")).expect("valid");
@@ -792,4 +795,108 @@ fn a_signal_during_workspace_leaves_no_temporary() {
             .collect();
         assert!(left.is_empty(), "SIG{signal} left {left:?}");
     }
+}
+
+fn workspace_summary(extra: &[&str]) -> Value {
+    let dir = tempfile::tempdir().expect("dir");
+    let out = dir.path().join("w.csv");
+    let mut args = vec!["workspace", "--json", "--out", out.to_str().expect("utf-8")];
+    args.extend_from_slice(extra);
+    json(&args)
+}
+
+/// The workspace options that had no test: --method clarabel, --tilt, --step, --cable-diameter.
+#[test]
+fn workspace_options_change_the_counts_as_they_should() {
+    let base = workspace_summary(&["--resolution", "6"]);
+    assert_eq!(
+        (
+            base["feasible"].as_u64(),
+            base["feasible_without_interference"].as_u64()
+        ),
+        (Some(144), Some(144))
+    );
+    let clarabel = workspace_summary(&["--resolution", "6", "--method", "clarabel"]);
+    assert_eq!(clarabel["feasible"], base["feasible"]);
+    // Every roll and pitch of ±10° must hold too: fewer points.
+    let tilt = workspace_summary(&["--resolution", "6", "--tilt", "10", "--tilt-samples", "2"]);
+    assert_eq!(tilt["feasible"].as_u64(), Some(120));
+    let step = workspace_summary(&["--step", "1.0"]);
+    assert_eq!(step["counts"], serde_json::json!([7, 7, 4]));
+    assert_eq!(step["points"], 196);
+    // 0.5 m thick cables touch each other everywhere.
+    let thick = workspace_summary(&["--resolution", "6", "--cable-diameter", "0.5"]);
+    assert_eq!(thick["feasible"].as_u64(), Some(144));
+    assert_eq!(thick["feasible_without_interference"].as_u64(), Some(0));
+    bad_input(
+        &["workspace", "--cable-diameter", "-1", "--out", "a.csv"],
+        "must not be negative",
+    );
+}
+
+/// grasp with pinv and qp and an off-centre object: the fingers must apply F_g = −F_o with the
+/// moment of the offset, c × m g = (0.1, 0, 0) × (0, 0, −19.6) → m_g = (0, −1.96, 0).
+#[test]
+fn grasp_pinv_and_qp_with_an_object_com() {
+    for method in ["pinv", "qp", "socp"] {
+        let out = cdpr(&[
+            "grasp",
+            "--json",
+            "--object-mass",
+            "2",
+            "--object-com",
+            "0.1,0,0",
+            "--method",
+            method,
+        ]);
+        let v: Value = serde_json::from_slice(&out.stdout).expect("json");
+        let fg = floats(&v["required_wrench"]);
+        let want = [0.0, 0.0, 19.6, 0.0, -1.96, 0.0];
+        for (a, b) in fg.iter().zip(want) {
+            assert!((a - b).abs() < 1e-9, "{method}: {fg:?}");
+        }
+        assert!(
+            v["residual"].as_f64().expect("residual") < 1e-6,
+            "{method}: {v}"
+        );
+        assert_eq!(v["method"], method);
+    }
+}
+
+/// fk --initial: from a guess near the answer it converges to the same pose as from home.
+#[test]
+fn fk_from_an_initial_guess() {
+    let s = json(&[
+        "solve",
+        "--json",
+        "--position",
+        "0.5,-0.3,1.4",
+        "--rpy",
+        "5,-3,10",
+    ]);
+    let lengths: Vec<String> = floats(&s["lengths"])
+        .iter()
+        .map(|l| format!("{l:.12}"))
+        .collect();
+    let lengths = lengths.join(",");
+    for initial in [None, Some("0.4,-0.2,1.3,0,0,0")] {
+        let mut args = vec!["fk", "--json", "--lengths", &lengths];
+        if let Some(i) = initial {
+            args.extend_from_slice(&["--initial", i]);
+        }
+        let v = json(&args);
+        assert_eq!(v["converged"], true);
+        let p = floats(&v["position"]);
+        let r = floats(&v["rpy_deg"]);
+        for (a, b) in p.iter().zip([0.5, -0.3, 1.4]) {
+            assert!((a - b).abs() < 1e-8, "{initial:?}: {p:?}");
+        }
+        for (a, b) in r.iter().zip([5.0, -3.0, 10.0]) {
+            assert!((a - b).abs() < 1e-6, "{initial:?}: {r:?}");
+        }
+    }
+    bad_input(
+        &["fk", "--lengths", &lengths, "--initial", "0,0,1e155,0,0,0"],
+        "outside the physical range",
+    );
 }

@@ -8,7 +8,7 @@
 //!   `[t_min + s, t_max − s]` still balance the wrench, minimised over the orientations. It is the
 //!   distance to the nearer limit of the tensions that stay farthest from the limits: how far every
 //!   cable can stray from its tension before a limit is hit. Found by bisection on the exact
-//!   feasibility test to 0.01 N (or 1e-4 of the cap), capped at half the narrowest limit range, or
+//!   feasibility test to 0.01 N, capped at half the narrowest limit range, or
 //!   at `10 ‖w‖ + 1` N where a maximum is infinite; absent where the point is infeasible;
 //! - **wrench closure**: the cables positively span the wrench space, i.e. `J_inv` has rank 6 and
 //!   some strictly positive tensions lie in its null space (tested as: `A τ = 0, τ ≥ 1` is
@@ -302,7 +302,8 @@ impl PointEvaluator {
         } else {
             10.0 * w.norm() + 1.0
         };
-        let tol = (1e-4 * cap).max(0.01);
+        // 0.01 N, as README states (1e-4 of the cap was up to 0.1 N for a 2000 N range).
+        let tol = 0.01;
         let (mut lo, mut hi) = (0.0, cap);
         if self.feasible_shrunk(w, hi) {
             return hi;

@@ -7,7 +7,85 @@
 use crate::common::*;
 use cdpr::core::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
 use clarabel::solver::SolverStatus;
-use nalgebra::Vector6;
+use nalgebra::{DMatrix, DVector, Vector2, Vector6};
+
+/// The centroid of the feasible polygon of a problem with r = N − 6 = 2, computed independently of
+/// the solver: a null-space basis from nalgebra's SVD, the polygon clipped from a large square by
+/// every limit (Sutherland–Hodgman), its area centroid by the shoelace formula, mapped back to
+/// tensions. `None` when the polygon is empty or degenerate.
+fn independent_centroid(
+    a: &DMatrix<f64>,
+    w: &Vector6<f64>,
+    lo: &[f64],
+    hi: &[f64],
+) -> Option<Vec<f64>> {
+    let n = a.ncols();
+    let svd = a.clone().svd(true, true);
+    // The null space of A: the eigenvectors of the N×N matrix AᵀA with the two least eigenvalues.
+    let ata = a.transpose() * a;
+    let eig = ata.symmetric_eigen();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    let basis = [
+        eig.eigenvectors.column(order[0]).into_owned(),
+        eig.eigenvectors.column(order[1]).into_owned(),
+    ];
+    let tp = svd
+        .solve(&DVector::from_column_slice(w.as_slice()), 1e-12)
+        .ok()?;
+    let big = 1e7;
+    let mut poly: Vec<Vector2<f64>> = vec![
+        Vector2::new(-big, -big),
+        Vector2::new(big, -big),
+        Vector2::new(big, big),
+        Vector2::new(-big, big),
+    ];
+    for i in 0..n {
+        let g = Vector2::new(basis[0][i], basis[1][i]);
+        // lo_i ≤ tp_i + g·λ ≤ hi_i  as two half-planes  c·λ ≤ d.
+        let mut planes = vec![(-g, tp[i] - lo[i])];
+        if hi[i].is_finite() {
+            planes.push((g, hi[i] - tp[i]));
+        }
+        for (c, d) in planes {
+            let mut out = Vec::new();
+            for k in 0..poly.len() {
+                let p = poly[k];
+                let q = poly[(k + 1) % poly.len()];
+                let (fp, fq) = (c.dot(&p) - d, c.dot(&q) - d);
+                if fp <= 0.0 {
+                    out.push(p);
+                }
+                if (fp < 0.0) != (fq < 0.0) && fp != fq {
+                    let t = fp / (fp - fq);
+                    out.push(p + (q - p) * t);
+                }
+            }
+            poly = out;
+            if poly.len() < 3 {
+                return None;
+            }
+        }
+    }
+    let (mut area, mut cx, mut cy) = (0.0, 0.0, 0.0);
+    for k in 0..poly.len() {
+        let p = poly[k];
+        let q = poly[(k + 1) % poly.len()];
+        let cross = p.x * q.y - q.x * p.y;
+        area += cross;
+        cx += (p.x + q.x) * cross;
+        cy += (p.y + q.y) * cross;
+    }
+    if area.abs() < 1e-9 {
+        return None;
+    }
+    let (cx, cy) = (cx / (3.0 * area), cy / (3.0 * area));
+    Some(
+        (0..n)
+            .map(|i| tp[i] + basis[0][i] * cx + basis[1][i] * cy)
+            .collect(),
+    )
+}
 
 #[derive(Default, Debug)]
 struct Stats {
@@ -16,6 +94,7 @@ struct Stats {
     skipped: usize,
     ref_retries: usize,
     unbounded_bary: usize,
+    bary_checked: usize,
     cf_ok: usize,
     icf_ok: usize,
     failures: Vec<String>,
@@ -129,7 +208,24 @@ fn run(n: usize, count: usize, seed: u64) -> Stats {
                     .push(ctx(&format!("lp obj {} vs {}", lp.objective, rl.obj)));
             }
             match bary.status {
-                FastStatus::Feasible => {}
+                FastStatus::Feasible => {
+                    if n == 8 && st.bary_checked < 3000 {
+                        if let Some(c) = independent_centroid(&a, &w, &lo, &hi) {
+                            st.bary_checked += 1;
+                            let scale = c.iter().fold(1.0f64, |m, t| m.max(t.abs()));
+                            let diff = c
+                                .iter()
+                                .zip(bary.tensions.iter())
+                                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                            if diff > 1e-6 * scale {
+                                st.failures.push(ctx(&format!(
+                                    "barycentre {:?} vs independent centroid {c:?}",
+                                    bary.tensions.as_slice()
+                                )));
+                            }
+                        }
+                    }
+                }
                 FastStatus::Unbounded if inf_hi => st.unbounded_bary += 1,
                 s => st.failures.push(ctx(&format!("bary status {s:?}"))),
             }
@@ -175,7 +271,10 @@ fn run(n: usize, count: usize, seed: u64) -> Stats {
     st
 }
 
-fn run_parallel(n: usize, total: usize, seed: u64) {
+/// `cf` and `icf`: the fractions of the feasible problems that the closed form and the improved
+/// closed form solve (measured on these seeds; conservative methods, so below 1 but not by much
+/// for the improved one).
+fn run_parallel(n: usize, total: usize, seed: u64, cf: f64, icf: f64) {
     let half = total / 2;
     let (a, b) = std::thread::scope(|sc| {
         let h1 = sc.spawn(|| run(n, half, seed));
@@ -184,12 +283,13 @@ fn run_parallel(n: usize, total: usize, seed: u64) {
     });
     let mut fails: Vec<String> = a.failures.iter().chain(&b.failures).cloned().collect();
     eprintln!(
-        "n={n}: feasible {} infeasible {} skipped(near boundary) {} clarabel-QP retries {} bary-unbounded {} cf ok {} icf ok {} failures {}",
+        "n={n}: feasible {} infeasible {} skipped(near boundary) {} clarabel-QP retries {} bary-unbounded {} bary-checked {} cf ok {} icf ok {} failures {}",
         a.feasible + b.feasible,
         a.infeasible + b.infeasible,
         a.skipped + b.skipped,
         a.ref_retries + b.ref_retries,
         a.unbounded_bary + b.unbounded_bary,
+        a.bary_checked + b.bary_checked,
         a.cf_ok + b.cf_ok,
         a.icf_ok + b.icf_ok,
         fails.len()
@@ -202,26 +302,45 @@ fn run_parallel(n: usize, total: usize, seed: u64) {
         a.infeasible + b.infeasible > total / 20,
         "too few infeasible cases"
     );
+    let feasible = (a.feasible + b.feasible) as f64;
+    let tol = if total >= 50_000 { 0.005 } else { 0.02 };
+    let cf_frac = (a.cf_ok + b.cf_ok) as f64 / feasible;
+    let icf_frac = (a.icf_ok + b.icf_ok) as f64 / feasible;
+    assert!(
+        (cf_frac - cf).abs() < tol,
+        "closed form solves {cf_frac:.4} of the feasible problems, expected {cf}"
+    );
+    assert!(
+        (icf_frac - icf).abs() < tol,
+        "improved closed form solves {icf_frac:.4}, expected {icf}"
+    );
+    if n == 8 {
+        assert!(
+            a.bary_checked + b.bary_checked >= 2000,
+            "{} barycentres checked",
+            a.bary_checked + b.bary_checked
+        );
+    }
     fails.truncate(20);
     assert!(fails.is_empty(), "{}", fails.join("\n"));
 }
 
 #[test]
 fn differential_8_cables_100k() {
-    run_parallel(8, 100_000, 0x5EED_0008);
+    run_parallel(8, 100_000, 0x5EED_0008, 0.5971, 0.9925);
 }
 
 #[test]
 fn differential_6_cables() {
-    run_parallel(6, 4_000, 0x5EED_0006);
+    run_parallel(6, 4_000, 0x5EED_0006, 1.0, 1.0);
 }
 
 #[test]
 fn differential_10_cables() {
-    run_parallel(10, 4_000, 0x5EED_0010);
+    run_parallel(10, 4_000, 0x5EED_0010, 0.385, 0.9895);
 }
 
 #[test]
 fn differential_12_cables() {
-    run_parallel(12, 4_000, 0x5EED_0012);
+    run_parallel(12, 4_000, 0x5EED_0012, 0.3355, 0.9912);
 }

@@ -43,7 +43,7 @@ mod seed {
     fn lengths_match_the_seed_matlab_example() {
         let state = ik(&seed8(), &home()).expect("ik");
         for (q, expected) in state.lengths.iter().zip(SEED_LENGTHS) {
-            assert!((q - expected).abs() < 1e-3, "{q} vs {expected}");
+            assert!((q - expected).abs() < 1e-5, "{q} vs {expected}");
         }
     }
 
@@ -522,11 +522,14 @@ fn fk_recovers_twenty_thousand_seeded_poses() {
         let lengths = ik(&robot, &pose).expect("ik").lengths;
         let sol = fk(&robot, &lengths, &home, &FkOptions::default()).expect("fk");
         assert!(
-            sol.converged && (sol.pose.position - pose.position).norm() < 1e-9,
-            "{:?} rpy {:?}: residual {}",
+            sol.converged
+                && (sol.pose.position - pose.position).norm() < 1e-9
+                && sol.pose.rotation.angle_to(&pose.rotation) < 1e-9,
+            "{:?} rpy {:?}: residual {}, orientation off by {} rad",
             pose.position,
             pose.rpy_deg(),
-            sol.residual
+            sol.residual,
+            sol.pose.rotation.angle_to(&pose.rotation)
         );
     }
 }

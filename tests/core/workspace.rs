@@ -51,7 +51,7 @@ fn exact_and_clarabel_verdicts_agree_on_a_grid() {
     assert_eq!(exact.len(), 1000);
     assert_eq!(exact, clarabel);
     assert_eq!(s1.feasible, s2.feasible);
-    assert!(s1.feasible > 300 && s1.feasible < 1000, "{}", s1.feasible);
+    assert_eq!(s1.feasible, 800, "the known count");
     assert!((s1.volume - s1.feasible as f64 * grid.cell_volume()).abs() < 1e-9);
 }
 
@@ -69,8 +69,9 @@ fn capacity_margin_is_the_largest_shrink_of_the_limits() {
         .margin
         .expect("feasible with a margin");
     assert!(m > 0.0 && m < 995.0, "{m}");
-    // Shrinking every limit by m (less the tolerance) stays feasible, by m + 2 tol does not.
-    let tol = 0.2;
+    // Shrinking every limit by m less the bisection's tolerance (0.01 N, as README states) stays
+    // feasible, by m plus it does not.
+    let tol = 0.01;
     let mut inner = robot.clone();
     inner
         .set_all_limits(Some(10.0 + m - tol), Some(2000.0 - m + tol))
@@ -213,5 +214,60 @@ fn sweep_matches_single_solves_and_marks_the_frame_edges() {
         assert_eq!(sol.status.is_feasible(), s.feasible);
         let total_sq: f64 = s.tensions.iter().map(|t| t * t).sum();
         assert!((total_sq - sol.objective).abs() < 1e-6 * sol.objective.max(1.0));
+    }
+}
+
+/// The interference distance of the workspace (`min_cable_distance`) against an independent
+/// computation: for every pair of cables that share no end point, the closest points found from
+/// the best of a 60 × 60 grid of segment parameters, refined by alternating exact projections.
+#[test]
+fn interference_distances_match_an_independent_search() {
+    let robot = builtin_robot("seed8").expect("seed8");
+    let options = WorkspaceOptions::default();
+    let mut ev = PointEvaluator::new(&robot);
+    for p in [
+        Vector3::new(0.0, 0.0, 1.0),
+        Vector3::new(1.2, -0.7, 2.1),
+        Vector3::new(-2.0, 1.5, 0.8),
+    ] {
+        let r = ev.evaluate(&robot, p, &options);
+        let got = r.min_cable_distance.expect("distance computed");
+        let segs: Vec<(Vector3<f64>, Vector3<f64>)> = robot
+            .cables
+            .iter()
+            .map(|c| (c.frame_point, p + c.platform_point))
+            .collect();
+        let mut best = f64::INFINITY;
+        for i in 0..segs.len() {
+            for j in (i + 1)..segs.len() {
+                let (a0, a1) = segs[i];
+                let (b0, b1) = segs[j];
+                if (a0 - b0).norm() < 1e-9 || (a1 - b1).norm() < 1e-9 {
+                    continue;
+                }
+                let at = |s: f64, t: f64| (a0 + (a1 - a0) * s - (b0 + (b1 - b0) * t)).norm();
+                let (mut s, mut t, mut d) = (0.0, 0.0, f64::INFINITY);
+                for k in 0..=60 {
+                    for l in 0..=60 {
+                        let (ss, tt) = (f64::from(k) / 60.0, f64::from(l) / 60.0);
+                        if at(ss, tt) < d {
+                            (s, t, d) = (ss, tt, at(ss, tt));
+                        }
+                    }
+                }
+                for _ in 0..2000 {
+                    // The best s for this t, then the best t for that s (each exact, clamped).
+                    let q = b0 + (b1 - b0) * t;
+                    let u = a1 - a0;
+                    s = ((q - a0).dot(&u) / u.dot(&u)).clamp(0.0, 1.0);
+                    let pnt = a0 + u * s;
+                    let v = b1 - b0;
+                    t = ((pnt - b0).dot(&v) / v.dot(&v)).clamp(0.0, 1.0);
+                }
+                best = best.min(at(s, t));
+            }
+        }
+        assert!((got - best).abs() < 1e-6, "at {p:?}: {got} vs {best}");
+        assert!(best > 0.0 && best < 1.0, "{best}");
     }
 }
