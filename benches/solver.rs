@@ -231,6 +231,75 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+    limits_bind(c, &robot, &poses, &jacobians, &structures);
+}
+
+/// The set where limits bind: each pose with a sideways load and moment chosen so that the
+/// pseudo-inverse leaves the limits (10 … 3000 N) but tensions within them exist, so `exact-qp`
+/// must work on the polygon and clarabel meets active constraints. 1000 problems.
+fn limits_bind(
+    c: &mut Criterion,
+    robot: &Robot,
+    poses: &[Pose],
+    jacobians: &[DMatrix<f64>],
+    structures: &[DMatrix<f64>],
+) {
+    let (lo, hi) = (robot.tension_min(), robot.tension_max());
+    let mut rng = Rng(0xB17D_0008);
+    let mut solver = FastTensionSolver::new(8);
+    let mut out = [0.0; 8];
+    let mut set: Vec<(usize, Vector6<f64>)> = Vec::new();
+    let mut tried = 0usize;
+    while set.len() < 1000 && tried < 1_000_000 {
+        let k = tried % poses.len();
+        tried += 1;
+        let w = Vector6::new(
+            rng.range(-900.0, 900.0),
+            rng.range(-900.0, 900.0),
+            -1470.0 + rng.range(-500.0, 500.0),
+            rng.range(-150.0, 150.0),
+            rng.range(-150.0, 150.0),
+            rng.range(-150.0, 150.0),
+        );
+        let pinv = pinv_tensions(&structures[k], &w, &lo, &hi);
+        if pinv.status.is_feasible() {
+            continue;
+        }
+        let (status, _) =
+            solver.solve_into(&jacobians[k], &w, &lo, &hi, FastMethod::ExactQp, &mut out);
+        if status == cdpr::core::tension::fast::FastStatus::Feasible {
+            set.push((k, w));
+        }
+    }
+    println!(
+        "limits-bind set: {} problems from {tried} candidates",
+        set.len()
+    );
+    let mut g = c.benchmark_group("seed8 limits bind");
+    let mut i = 0;
+    g.bench_function("exact-qp", |b| {
+        b.iter(|| {
+            i = next(i, set.len());
+            let (k, w) = &set[i];
+            black_box(solver.solve_into(
+                black_box(&jacobians[*k]),
+                w,
+                &lo,
+                &hi,
+                FastMethod::ExactQp,
+                &mut out,
+            ))
+        })
+    });
+    let mut persistent = ClarabelTensionSolver::new();
+    g.bench_function("clarabel-qp-persistent", |b| {
+        b.iter(|| {
+            i = next(i, set.len());
+            let (k, w) = &set[i];
+            black_box(persistent.solve(black_box(&structures[*k]), w, &lo, &hi, false))
+        })
+    });
+    g.finish();
 }
 
 criterion_group! {

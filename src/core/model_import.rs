@@ -424,6 +424,8 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
 /// The platform inertia of a WireX `<inertiatensor>` (kg·m², about the centre of gravity):
 /// `Ixx Iyy Izz Ixy Ixz Iyz`. The published files give `Ixx` alone: a missing diagonal moment takes
 /// the mean of those given (so `Ixx="14"` reads as 14 kg·m² about every axis), a missing product 0.
+// `opt_attr` is the importer's reader of an optional numeric attribute (node, key, what).
+#[allow(clippy::type_complexity)]
 fn wirex_inertia<'a, 'i>(
     t: Node<'a, 'i>,
     opt_attr: &dyn Fn(Option<Node<'a, 'i>>, &str, &str) -> Result<Option<f64>>,

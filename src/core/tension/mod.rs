@@ -327,7 +327,8 @@ impl TensionSolver {
         // A result that does not balance the wrench is never feasible, whatever the method said
         // (the pseudo-inverse at a singular pose returns the least-squares tensions).
         let tolerance = residual_tolerance(&w, &solution.tensions);
-        let unbalanced = !(solution.residual <= tolerance);
+        // NaN counts as unbalanced.
+        let unbalanced = solution.residual.is_nan() || solution.residual > tolerance;
         if unbalanced
             && matches!(
                 solution.status,
@@ -357,7 +358,8 @@ impl TensionSolver {
                         .solve(&cables.structure_matrix(), &w, &t_min, &t_max, lp);
                 fallback.method = method;
                 if fallback.status.is_feasible()
-                    && !(fallback.residual <= residual_tolerance(&w, &fallback.tensions))
+                    && (fallback.residual.is_nan()
+                        || fallback.residual > residual_tolerance(&w, &fallback.tensions))
                 {
                     fallback.status = TensionStatus::Infeasible {
                         reason: format!(
