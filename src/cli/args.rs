@@ -140,25 +140,92 @@ impl PoseArg {
     }
 }
 
-/// `--wrench` and `--gravity`.
+/// The load flags of every command that balances a load (solve, snapshot, sweep, workspace):
+/// `--wrench`, `--gravity`, `--no-gravity`, with one convention everywhere:
+///
+/// - no load flag: the weight of platform and payload;
+/// - `--wrench W`: exactly W;
+/// - `--wrench W --gravity`: W plus the weight;
+/// - `--no-gravity` (without `--wrench`): no load at all.
 #[derive(Debug, Clone, Args)]
-pub struct WrenchArg {
-    /// External wrench on the platform FX,FY,FZ,MX,MY,MZ (N, N·m; world frame, about the platform origin).
+pub struct LoadArg {
+    /// External wrench on the platform FX,FY,FZ,MX,MY,MZ (N, N·m; world frame, about the platform
+    /// origin). Alone it is the whole load; with --gravity the weight is added. Without any load
+    /// flag the load is the weight of platform and payload.
     #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
     pub wrench: Option<String>,
-    /// Add the weight of platform and payload from the model (with the moment of an off-centre mass).
-    #[arg(long)]
+    /// Add the weight of platform and payload (the default when --wrench is not given).
+    #[arg(long, conflicts_with = "no_gravity")]
     pub gravity: bool,
+    /// No weight: with no --wrench the load is zero.
+    #[arg(long)]
+    pub no_gravity: bool,
 }
 
-impl WrenchArg {
-    /// The external wrench of `--wrench` (zero without it); `--gravity` is the scenario's flag.
+impl LoadArg {
+    /// The fixed external wrench of `--wrench` (zero without it).
     pub fn external(&self) -> Result<crate::core::Wrench, CliError> {
         Ok(match &self.wrench {
             Some(t) => crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?,
             None => crate::core::Wrench::zero(),
         })
     }
+
+    /// Whether the weight of platform and payload is part of the load (see the type's doc).
+    pub fn with_weight(&self) -> bool {
+        self.gravity || (self.wrench.is_none() && !self.no_gravity)
+    }
+
+    /// The load as the workspace module takes it.
+    pub fn load(&self) -> Result<crate::core::workspace::WorkspaceWrench, CliError> {
+        use crate::core::workspace::WorkspaceWrench;
+        Ok(match &self.wrench {
+            Some(t) => {
+                let w = crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?;
+                if self.gravity {
+                    WorkspaceWrench::FixedPlusWeight(w)
+                } else {
+                    WorkspaceWrench::Fixed(w)
+                }
+            }
+            None if self.no_gravity => WorkspaceWrench::Fixed(crate::core::Wrench::zero()),
+            None => WorkspaceWrench::Weight,
+        })
+    }
+}
+
+/// `--twist VX,VY,VZ,WX,WY,WZ`: m/s and rad/s, each within the physical range of
+/// [`crate::core::limits`].
+pub fn parse_twist(text: &str) -> Result<nalgebra::Vector6<f64>, CliError> {
+    use crate::core::limits::{within, MAX_ANGULAR_SPEED, MAX_SPEED};
+    let v = parse_array::<6>("--twist", text)?;
+    for (k, (name, x)) in ["vx", "vy", "vz", "wx", "wy", "wz"]
+        .iter()
+        .zip(v)
+        .enumerate()
+    {
+        let (max, unit) = if k < 3 {
+            (MAX_SPEED, "m/s")
+        } else {
+            (MAX_ANGULAR_SPEED, "rad/s")
+        };
+        within(&format!("--twist {name}"), x, max, unit)?;
+    }
+    Ok(nalgebra::Vector6::from_column_slice(&v))
+}
+
+/// A count flag checked against `min ..= max`; `bytes_each` sizes the memory a refused request
+/// would need (0: not stated).
+pub fn check_count(
+    flag: &str,
+    value: usize,
+    min: usize,
+    max: usize,
+    bytes_each: u128,
+) -> Result<usize, CliError> {
+    Ok(crate::core::limits::count(
+        flag, value, min, max, bytes_each,
+    )?)
 }
 
 /// Everything that defines one solved state: robot, limit overrides, pose, wrench and method.
@@ -170,7 +237,7 @@ pub struct StateArg {
     #[command(flatten)]
     pub pose: PoseArg,
     #[command(flatten)]
-    pub wrench: WrenchArg,
+    pub wrench: LoadArg,
     /// exact-qp (default), exact-lp, barycentric, closed-form, improved-closed-form, pinv, qp, lp.
     #[arg(long, default_value = "exact-qp", value_name = "METHOD")]
     pub method: String,
@@ -205,7 +272,7 @@ impl StateArg {
         };
         Ok(Scenario {
             wrench,
-            gravity: self.wrench.gravity,
+            gravity: self.wrench.with_weight(),
             method,
             limits,
             ..Scenario::new(robot, pose)
@@ -225,36 +292,6 @@ impl StateArg {
             Verdict::Failed { stage, error } => Err(CliError::input(format!("{stage}: {error}"))),
             _ => Ok(a),
         }
-    }
-}
-
-/// `--wrench` and `--gravity` for the commands that resist the weight by default (`workspace`,
-/// `sweep`): no `--wrench` means the weight of platform and payload.
-#[derive(Debug, Clone, Args)]
-pub struct LoadArg {
-    /// Wrench FX,FY,FZ,MX,MY,MZ to resist (default: the weight of platform and payload).
-    #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
-    pub wrench: Option<String>,
-    /// With --wrench: add the weight of platform and payload.
-    #[arg(long)]
-    pub gravity: bool,
-}
-
-impl LoadArg {
-    /// The load as the workspace module takes it.
-    pub fn load(&self) -> Result<crate::core::workspace::WorkspaceWrench, CliError> {
-        use crate::core::workspace::WorkspaceWrench;
-        Ok(match &self.wrench {
-            Some(t) => {
-                let w = crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?;
-                if self.gravity {
-                    WorkspaceWrench::FixedPlusWeight(w)
-                } else {
-                    WorkspaceWrench::Fixed(w)
-                }
-            }
-            None => WorkspaceWrench::Weight,
-        })
     }
 }
 

@@ -1,7 +1,6 @@
 //! `cdpr solve`: inverse kinematics, `J_inv`, cable speeds and the tension distribution at a pose.
 
 use clap::Args;
-use nalgebra::Vector6;
 use serde_json::{json, Value};
 
 use crate::core::tension::TensionStatus;
@@ -10,7 +9,7 @@ use crate::core::cable::{model_statics, ModelStatics};
 use crate::core::kinematics::Conditioning;
 use crate::core::{Assessment, CableState, TensionSolution, Verdict};
 
-use super::args::{parse_array, CableModelArg, StateArg};
+use super::args::{CableModelArg, StateArg};
 use super::cable_model;
 use super::output::{fixed_list, fmt_num, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
@@ -48,7 +47,11 @@ fn stiffness_rows(
 
 /// The parts of an assessment that a solve document needs; `None` where a stage did not run.
 fn solved(a: &Assessment) -> Option<(&CableState, &Conditioning, &TensionSolution)> {
-    Some((a.cables.as_ref()?, a.conditioning.as_ref()?, a.solution.as_ref()?))
+    Some((
+        a.cables.as_ref()?,
+        a.conditioning.as_ref()?,
+        a.solution.as_ref()?,
+    ))
 }
 
 /// The `solve --json` document of an assessment whose kinematics and tensions ran (keys in README;
@@ -100,7 +103,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
     let twist = a
         .twist
         .as_deref()
-        .map(|t| parse_array::<6>("--twist", t).map(|v| Vector6::from_column_slice(&v)))
+        .map(super::args::parse_twist)
         .transpose()?;
     let model = a.cable_model.model()?;
     let assessment = a.state.assess(twist)?;

@@ -20,8 +20,8 @@ use crate::core::{kinematics::check_inside_frame, load_robot, PlannedMotion, Rob
 
 use super::args::{apply_limits, parse_list};
 use super::output::{fixed, num, nums, print_json, print_table};
-use super::workspace::AtomicFile;
 use super::{CliError, CliResult};
+use crate::atomic_file::AtomicFile;
 
 /// Arguments of `cdpr trajectory`.
 #[derive(Debug, Args)]
@@ -317,7 +317,7 @@ pub fn run(a: &TrajectoryArgs) -> CliResult {
     };
     let doc = || document(&robot, &path, profile.kind(), &opts, &outcome);
     if let (Some(fmt), Some(file)) = (&out_format, &a.out) {
-        let (atomic, mut w) = AtomicFile::create(file)?;
+        let (atomic, mut w) = AtomicFile::create(file).map_err(CliError::input)?;
         let io =
             |e: std::io::Error| CliError::input(format!("cannot write '{}': {e}", file.display()));
         match fmt {
@@ -327,7 +327,7 @@ pub fn run(a: &TrajectoryArgs) -> CliResult {
             }
             OutFormat::Csv => write_csv(&mut w, robot.n_cables(), &outcome).map_err(io)?,
         }
-        atomic.commit(w)?;
+        atomic.commit(w).map_err(CliError::internal)?;
     }
     if a.json {
         print_json(&doc());
