@@ -10,8 +10,8 @@
 
 use std::sync::Arc;
 
-use cdpr::cli::args::SolvedState;
 use cdpr::cli::solve::solve_json;
+use cdpr::core::cable::{model_statics, CableModel};
 use cdpr::core::kinematics::{check_inside_frame, points_outside_frame, CableState, PackedCables};
 use cdpr::core::model_file::{
     builtin_robot, load_robot, robot_from_toml, robot_to_toml, BUILTIN_ROBOTS,
@@ -21,7 +21,7 @@ use cdpr::core::tension::{TensionMethod, TensionSolver, TensionStatus};
 use cdpr::core::workspace::{
     tilt_orientations, PointEvaluator, WorkspaceGrid, WorkspaceOptions, WorkspaceWrench,
 };
-use cdpr::core::{gravity_wrench, ik, Pose, Robot, Wrench};
+use cdpr::core::{assess, gravity_wrench, Pose, Robot, Scenario, Wrench};
 use nalgebra::{Vector3, Vector6};
 use numpy::{
     PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
@@ -348,7 +348,8 @@ impl PyRobot {
         )
     }
 
-    /// One pose, solved as `cdpr solve --json` does; the same document as a dict.
+    /// One pose, solved as `cdpr solve --json` does (through `core::assess`, the one solve step);
+    /// the same document as a dict.
     #[pyo3(signature = (position, rpy_deg, quaternion, wrench, gravity, method, tension_min, tension_max, twist))]
     #[allow(clippy::too_many_arguments)]
     fn solve(
@@ -374,13 +375,10 @@ impl PyRobot {
         }
         .map_err(value_error)?;
         check_inside_frame(&robot, &pose).map_err(value_error)?;
-        let mut w = match wrench {
+        let wrench = match wrench {
             Some(w) => Wrench::from_array(w).map_err(value_error)?,
             None => Wrench::zero(),
         };
-        if gravity {
-            w = w + gravity_wrench(&robot, &pose);
-        }
         let twist = twist
             .map(|t| {
                 if t.iter().all(|x| x.is_finite()) {
@@ -390,19 +388,27 @@ impl PyRobot {
                 }
             })
             .transpose()?;
-        let cables = ik(&robot, &pose).map_err(value_error)?;
-        let solution = TensionSolver::new()
-            .solve(&robot, &cables, &w, method)
-            .map_err(value_error)?;
-        let state = SolvedState {
-            robot,
-            pose,
-            wrench: w,
+        let scenario = Scenario {
+            wrench,
+            gravity,
             method,
-            cables,
-            solution,
+            twist,
+            ..Scenario::new(robot, pose)
         };
-        to_py(py, &solve_json(&state, twist.as_ref()))
+        let a = assess(&scenario);
+        let (Some(cables), Some(solution)) = (&a.cables, &a.solution) else {
+            return Err(value_error(a.verdict.text()));
+        };
+        let statics = model_statics(
+            &a.robot,
+            cables,
+            &a.pose,
+            &a.wrench,
+            a.method,
+            solution,
+            CableModel::Ideal,
+        );
+        to_py(py, &solve_json(&a, &statics))
     }
 
     /// Cable lengths `(n, N)`, m, for poses `(n, 3)` with optional orientations.

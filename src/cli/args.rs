@@ -3,7 +3,7 @@
 use clap::Args;
 
 use crate::core::model_file::{load_robot, DEFAULT_ROBOT};
-use crate::core::{Robot, TensionLimits};
+use crate::core::{Assessment, LimitsOverride, Robot, Scenario, Verdict};
 
 use super::CliError;
 
@@ -75,7 +75,8 @@ pub fn parse_limit(what: &str, text: &str, allow_inf: bool) -> Result<f64, CliEr
     Ok(v)
 }
 
-/// Applies `--tension-min/--tension-max` to every cable.
+/// Applies `--tension-min` / `--tension-max` to every cable of `robot` (commands that work on a
+/// robot directly rather than through a [`Scenario`]).
 pub fn apply_limits(
     robot: &mut Robot,
     min: Option<&str>,
@@ -88,7 +89,8 @@ pub fn apply_limits(
         .map(|t| parse_limit("--tension-max", t, true))
         .transpose()?;
     if let (Some(lo), Some(hi)) = (min, max) {
-        TensionLimits::new(lo, hi).map_err(|e| CliError::input(format!("tension limits: {e}")))?;
+        crate::core::TensionLimits::new(lo, hi)
+            .map_err(|e| CliError::input(format!("tension limits: {e}")))?;
     }
     robot
         .set_all_limits(min, max)
@@ -138,111 +140,42 @@ impl PoseArg {
     }
 }
 
-/// `--wrench` and `--gravity`.
-#[derive(Debug, Clone, Args)]
-pub struct WrenchArg {
-    /// External wrench on the platform FX,FY,FZ,MX,MY,MZ (N, N·m; world frame, about the platform origin).
-    #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
-    pub wrench: Option<String>,
-    /// Add the weight of platform and payload from the model (with the moment of an off-centre mass).
-    #[arg(long)]
-    pub gravity: bool,
-}
-
-impl WrenchArg {
-    /// The total wrench at `pose`.
-    pub fn wrench(
-        &self,
-        robot: &Robot,
-        pose: &crate::core::Pose,
-    ) -> Result<crate::core::Wrench, CliError> {
-        let mut w = match &self.wrench {
-            Some(t) => crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?,
-            None => crate::core::Wrench::zero(),
-        };
-        if self.gravity {
-            w = w + crate::core::gravity_wrench(robot, pose);
-        }
-        Ok(w)
-    }
-}
-
-/// Everything that defines one solved state: robot, limit overrides, pose, wrench and method.
-/// Shared by `solve` and `snapshot`, so both read the same flags the same way.
-#[derive(Debug, Clone, Args)]
-pub struct StateArg {
-    #[command(flatten)]
-    pub robot: RobotArg,
-    #[command(flatten)]
-    pub pose: PoseArg,
-    #[command(flatten)]
-    pub wrench: WrenchArg,
-    /// exact-qp (default), exact-lp, barycentric, closed-form, improved-closed-form, pinv, qp, lp.
-    #[arg(long, default_value = "exact-qp", value_name = "METHOD")]
-    pub method: String,
-    /// Least tension for every cable, N (overrides the model).
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    pub tension_min: Option<String>,
-    /// Greatest tension for every cable, N, or inf (overrides the model).
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    pub tension_max: Option<String>,
-}
-
-/// A state read from [`StateArg`] and solved: inverse kinematics and the tension distribution.
-pub struct SolvedState {
-    /// The robot, with the limit overrides applied.
-    pub robot: Robot,
-    /// The platform pose (checked to be inside the frame).
-    pub pose: crate::core::Pose,
-    /// The external wrench.
-    pub wrench: crate::core::Wrench,
-    /// The tension method.
-    pub method: crate::core::TensionMethod,
-    /// Inverse kinematics at the pose.
-    pub cables: crate::core::CableState,
-    /// The tension distribution.
-    pub solution: crate::core::TensionSolution,
-}
-
-impl StateArg {
-    /// Loads the robot, applies the limits, checks the pose and solves.
-    pub fn solve(&self) -> Result<SolvedState, CliError> {
-        let mut robot = self.robot.load()?;
-        apply_limits(
-            &mut robot,
-            self.tension_min.as_deref(),
-            self.tension_max.as_deref(),
-        )?;
-        let method: crate::core::TensionMethod = self.method.parse()?;
-        let pose = self.pose.pose(&robot)?;
-        crate::core::kinematics::check_inside_frame(&robot, &pose)?;
-        let wrench = self.wrench.wrench(&robot, &pose)?;
-        let cables = crate::core::ik(&robot, &pose)?;
-        let solution = crate::core::TensionSolver::new().solve(&robot, &cables, &wrench, method)?;
-        Ok(SolvedState {
-            robot,
-            pose,
-            wrench,
-            method,
-            cables,
-            solution,
-        })
-    }
-}
-
-/// `--wrench` and `--gravity` for the commands that resist the weight by default (`workspace`,
-/// `sweep`): no `--wrench` means the weight of platform and payload.
+/// The load flags of every command that balances a load (solve, snapshot, sweep, workspace):
+/// `--wrench`, `--gravity`, `--no-gravity`, with one convention everywhere:
+///
+/// - no load flag: the weight of platform and payload;
+/// - `--wrench W`: exactly W;
+/// - `--wrench W --gravity`: W plus the weight;
+/// - `--no-gravity` (without `--wrench`): no load at all.
 #[derive(Debug, Clone, Args)]
 pub struct LoadArg {
-    /// Wrench FX,FY,FZ,MX,MY,MZ to resist (default: the weight of platform and payload).
+    /// External wrench on the platform FX,FY,FZ,MX,MY,MZ (N, N·m; world frame, about the platform
+    /// origin). Alone it is the whole load; with --gravity the weight is added. Without any load
+    /// flag the load is the weight of platform and payload.
     #[arg(long, value_name = "FX,FY,FZ,MX,MY,MZ", allow_hyphen_values = true)]
     pub wrench: Option<String>,
-    /// With --wrench: add the weight of platform and payload.
-    #[arg(long)]
+    /// Add the weight of platform and payload (the default when --wrench is not given).
+    #[arg(long, conflicts_with = "no_gravity")]
     pub gravity: bool,
+    /// No weight: with no --wrench the load is zero.
+    #[arg(long)]
+    pub no_gravity: bool,
 }
 
 impl LoadArg {
+    /// The fixed external wrench of `--wrench` (zero without it).
+    pub fn external(&self) -> Result<crate::core::Wrench, CliError> {
+        Ok(match &self.wrench {
+            Some(t) => crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?,
+            None => crate::core::Wrench::zero(),
+        })
+    }
+
+    /// Whether the weight of platform and payload is part of the load (see the type's doc).
+    pub fn with_weight(&self) -> bool {
+        self.gravity || (self.wrench.is_none() && !self.no_gravity)
+    }
+
     /// The load as the workspace module takes it.
     pub fn load(&self) -> Result<crate::core::workspace::WorkspaceWrench, CliError> {
         use crate::core::workspace::WorkspaceWrench;
@@ -255,7 +188,129 @@ impl LoadArg {
                     WorkspaceWrench::Fixed(w)
                 }
             }
+            None if self.no_gravity => WorkspaceWrench::Fixed(crate::core::Wrench::zero()),
             None => WorkspaceWrench::Weight,
         })
+    }
+}
+
+/// `--twist VX,VY,VZ,WX,WY,WZ`: m/s and rad/s, each within the physical range of
+/// [`crate::core::limits`].
+pub fn parse_twist(text: &str) -> Result<nalgebra::Vector6<f64>, CliError> {
+    use crate::core::limits::{within, MAX_ANGULAR_SPEED, MAX_SPEED};
+    let v = parse_array::<6>("--twist", text)?;
+    for (k, (name, x)) in ["vx", "vy", "vz", "wx", "wy", "wz"]
+        .iter()
+        .zip(v)
+        .enumerate()
+    {
+        let (max, unit) = if k < 3 {
+            (MAX_SPEED, "m/s")
+        } else {
+            (MAX_ANGULAR_SPEED, "rad/s")
+        };
+        within(&format!("--twist {name}"), x, max, unit)?;
+    }
+    Ok(nalgebra::Vector6::from_column_slice(&v))
+}
+
+/// A count flag checked against `min ..= max`; `bytes_each` sizes the memory a refused request
+/// would need (0: not stated).
+pub fn check_count(
+    flag: &str,
+    value: usize,
+    min: usize,
+    max: usize,
+    bytes_each: u128,
+) -> Result<usize, CliError> {
+    Ok(crate::core::limits::count(
+        flag, value, min, max, bytes_each,
+    )?)
+}
+
+/// Everything that defines one solved state: robot, limit overrides, pose, wrench and method.
+/// Shared by `solve` and `snapshot`, so both read the same flags the same way.
+#[derive(Debug, Clone, Args)]
+pub struct StateArg {
+    #[command(flatten)]
+    pub robot: RobotArg,
+    #[command(flatten)]
+    pub pose: PoseArg,
+    #[command(flatten)]
+    pub wrench: LoadArg,
+    /// exact-qp (default), exact-lp, barycentric, closed-form, improved-closed-form, pinv, qp, lp.
+    #[arg(long, default_value = "exact-qp", value_name = "METHOD")]
+    pub method: String,
+    /// Least tension for every cable, N (overrides the model).
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub tension_min: Option<String>,
+    /// Greatest tension for every cable, N, or inf (overrides the model).
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub tension_max: Option<String>,
+}
+
+impl StateArg {
+    /// Reads the flags into a [`Scenario`]: the robot, the pose (checked to be inside the frame:
+    /// on the command line a pose outside it is bad input), the load, the method, the limits.
+    pub fn scenario(&self) -> Result<Scenario, CliError> {
+        let robot = self.robot.load()?;
+        let method: crate::core::TensionMethod = self.method.parse()?;
+        let pose = self.pose.pose(&robot)?;
+        crate::core::kinematics::check_inside_frame(&robot, &pose)?;
+        let wrench = self.wrench.external()?;
+        let limits = LimitsOverride {
+            min: self
+                .tension_min
+                .as_deref()
+                .map(|t| parse_limit("--tension-min", t, false))
+                .transpose()?,
+            max: self
+                .tension_max
+                .as_deref()
+                .map(|t| parse_limit("--tension-max", t, true))
+                .transpose()?,
+        };
+        Ok(Scenario {
+            wrench,
+            gravity: self.wrench.with_weight(),
+            method,
+            limits,
+            ..Scenario::new(robot, pose)
+        })
+    }
+
+    /// Reads the flags and assesses them with [`crate::core::assess`]. A stage that could not run
+    /// (bad limits, inverse kinematics) is an error; an infeasible distribution is not (the caller
+    /// prints it, then exits with its status).
+    pub fn assess(&self, twist: Option<nalgebra::Vector6<f64>>) -> Result<Assessment, CliError> {
+        let scenario = Scenario {
+            twist,
+            ..self.scenario()?
+        };
+        let a = crate::core::assess(&scenario);
+        match &a.verdict {
+            Verdict::Failed { stage, error } => Err(CliError::input(format!("{stage}: {error}"))),
+            _ => Ok(a),
+        }
+    }
+}
+
+/// `--cable-model` (solve, sweep, workspace).
+#[derive(Debug, Clone, Args)]
+pub struct CableModelArg {
+    /// Cable model: ideal (massless straight lines, the default), elastic (they stretch: also the
+    /// unstretched lengths) or catenary (they sag under their weight: Irvine's elastic catenary).
+    #[arg(
+        long = "cable-model",
+        default_value = "ideal",
+        value_name = "ideal|elastic|catenary"
+    )]
+    pub cable_model: String,
+}
+
+impl CableModelArg {
+    /// The model.
+    pub fn model(&self) -> Result<crate::core::cable::CableModel, CliError> {
+        Ok(self.cable_model.parse()?)
     }
 }

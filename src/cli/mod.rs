@@ -6,14 +6,18 @@
 //! an internal failure with status 1.
 
 pub mod args;
+mod cable;
+mod cable_model;
 mod fk;
 mod grasp;
-mod output;
+pub(crate) mod output;
 mod robot;
+mod simulate;
 #[cfg(feature = "gui")]
 mod snapshot;
 pub mod solve;
 mod sweep;
+mod trajectory;
 #[cfg(feature = "gui")]
 mod view;
 mod workspace;
@@ -47,8 +51,14 @@ pub enum Command {
     Grasp(grasp::GraspArgs),
     /// Every cable's tension along a line through a pose (x, y or z sweep).
     Sweep(sweep::SweepArgs),
+    /// Time a path of poses (quintic, trapezoid, s-curve or time-optimal) and sample it.
+    Trajectory(Box<trajectory::TrajectoryArgs>),
     /// The wrench-feasible workspace over a grid (CSV, PLY or JSON; optional PNG).
     Workspace(workspace::WorkspaceArgs),
+    /// Forward dynamics on elastic cables under a winch controller (hold a pose).
+    Simulate(Box<simulate::SimulateArgs>),
+    /// One cable on its own: Irvine's elastic catenary between two points.
+    Cable(cable::CableArgs),
     /// List, show or check robot models.
     #[command(subcommand)]
     Robot(robot::RobotCommand),
@@ -111,6 +121,9 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Robot(c)) => robot::run(&c),
         Some(Command::Workspace(a)) => workspace::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
+        Some(Command::Simulate(a)) => simulate::run(&a),
+        Some(Command::Trajectory(a)) => trajectory::run(&a),
+        Some(Command::Cable(a)) => cable::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => snapshot::run(&a),
         #[cfg(feature = "gui")]
@@ -126,12 +139,72 @@ pub fn run(cli: Cli) -> CliResult {
 
 /// Parses `std::env::args`, runs, prints an error line, and returns the exit status.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match run(cli) {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return parse_error(&e),
+    };
+    crate::atomic_file::remove_on_signal();
+    let result = run(cli);
+    // Whatever the command printed must have reached stdout: a lost table is a failure.
+    let result = match (result, output::stdout_error()) {
+        (Err(e), _) => Err(e),
+        (Ok(()), Some(io)) => Err(CliError::internal(format!("cannot write to stdout: {io}"))),
+        (Ok(()), None) => Ok(()),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(e.code)
         }
+    }
+}
+
+/// An error of the argument parser as one line (what is wrong, which flag, where to read more),
+/// exit status 2; `--help` and `--version` print as usual and exit 0.
+fn parse_error(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp
+        | ErrorKind::DisplayVersion
+        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = e.print();
+            return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+        _ => {}
+    }
+    let text = e.render().to_string();
+    let first = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or("invalid arguments");
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    let tip = text
+        .lines()
+        .map(str::trim)
+        .find_map(|l| l.strip_prefix("tip: "))
+        .map(|t| format!(" ({t})"))
+        .unwrap_or_default();
+    let help = match std::env::args().nth(1) {
+        Some(sub) if !sub.starts_with('-') && Cli::command_has(&sub) => {
+            format!("cdpr {sub} --help")
+        }
+        _ => "cdpr --help".to_string(),
+    };
+    eprintln!("error: {first}{tip}; {help} for more");
+    ExitCode::from(2)
+}
+
+impl Cli {
+    fn command_has(name: &str) -> bool {
+        use clap::CommandFactory;
+        Cli::command()
+            .get_subcommands()
+            .any(|c| c.get_name() == name)
     }
 }

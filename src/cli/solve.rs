@@ -1,12 +1,16 @@
 //! `cdpr solve`: inverse kinematics, `J_inv`, cable speeds and the tension distribution at a pose.
 
 use clap::Args;
-use nalgebra::Vector6;
 use serde_json::{json, Value};
 
 use crate::core::tension::TensionStatus;
 
-use super::args::{parse_array, SolvedState, StateArg};
+use crate::core::cable::{model_statics, ModelStatics};
+use crate::core::kinematics::Conditioning;
+use crate::core::{Assessment, CableState, TensionSolution, Verdict};
+
+use super::args::{CableModelArg, StateArg};
+use super::cable_model;
 use super::output::{fixed_list, fmt_num, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
@@ -18,24 +22,53 @@ pub struct SolveArgs {
     /// Platform twist VX,VY,VZ,WX,WY,WZ (m/s, rad/s, world frame) for cable speeds.
     #[arg(long, value_name = "VX,VY,VZ,WX,WY,WZ", allow_hyphen_values = true)]
     twist: Option<String>,
+    #[command(flatten)]
+    cable_model: CableModelArg,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
 }
 
-/// The `solve --json` document of a solved state (with `cable_speeds` for a twist). The Python
-/// package's `Robot.solve` returns the same document as a dict.
-pub fn solve_json(state: &SolvedState, twist: Option<&Vector6<f64>>) -> Value {
-    let SolvedState {
+/// The 6×6 cable stiffness matrix of elastic cables carrying `tensions` (rows; N/m, N/rad,
+/// N·m/m, N·m/rad): `core::stiffness::stiffness_at`.
+fn stiffness_rows(
+    robot: &crate::core::Robot,
+    pose: &crate::core::Pose,
+    cables: &crate::core::CableState,
+    tensions: &[f64],
+) -> serde_json::Value {
+    let k = crate::core::stiffness::stiffness_at(robot, pose, cables, tensions);
+    serde_json::Value::Array(
+        (0..6)
+            .map(|r| nums(&k.row(r).iter().copied().collect::<Vec<_>>()))
+            .collect(),
+    )
+}
+
+/// The parts of an assessment that a solve document needs; `None` where a stage did not run.
+fn solved(a: &Assessment) -> Option<(&CableState, &Conditioning, &TensionSolution)> {
+    Some((
+        a.cables.as_ref()?,
+        a.conditioning.as_ref()?,
+        a.solution.as_ref()?,
+    ))
+}
+
+/// The `solve --json` document of an assessment whose kinematics and tensions ran (keys in README;
+/// `cable_speeds` when the scenario had a twist; the cable model's keys from `statics`). The Python
+/// package's `Robot.solve` returns this document as a dict. `Value::Null` when no solution exists.
+pub fn solve_json(assessment: &Assessment, statics: &ModelStatics) -> Value {
+    let Some((cables, cond, solution)) = solved(assessment) else {
+        return Value::Null;
+    };
+    let Assessment {
         robot,
         pose,
         wrench,
         method,
-        cables,
-        solution,
-    } = state;
+        ..
+    } = assessment;
     let n = robot.n_cables();
-    let cond = cables.conditioning();
     let mut v = json!({
         "robot": robot.name,
         "position": nums(pose.position.as_slice()),
@@ -56,10 +89,12 @@ pub fn solve_json(state: &SolvedState, twist: Option<&Vector6<f64>>) -> Value {
         "cables_outside_limits": solution.cables_outside_limits(robot, 1e-7),
         "residual": num(solution.residual),
         "objective": num(solution.objective),
+        "stiffness": stiffness_rows(robot, pose, cables, &solution.tensions),
     });
-    if let (Some(t), Some(obj)) = (twist, v.as_object_mut()) {
-        obj.insert("cable_speeds".into(), nums(&cables.cable_speeds(t)));
+    if let (false, Some(obj)) = (assessment.speeds.is_empty(), v.as_object_mut()) {
+        obj.insert("cable_speeds".into(), nums(&assessment.speeds));
     }
+    cable_model::extend_json(&mut v, cables, statics);
     v
 }
 
@@ -68,23 +103,33 @@ pub fn run(a: &SolveArgs) -> CliResult {
     let twist = a
         .twist
         .as_deref()
-        .map(|t| parse_array::<6>("--twist", t).map(|v| Vector6::from_column_slice(&v)))
+        .map(super::args::parse_twist)
         .transpose()?;
-    let state = a.state.solve()?;
-    let SolvedState {
+    let model = a.cable_model.model()?;
+    let assessment = a.state.assess(twist)?;
+    let Assessment {
         robot,
         pose,
         wrench,
         method,
-        cables,
-        solution,
-    } = &state;
-    let cond = cables.conditioning();
-    let speeds = twist.map(|t| cables.cable_speeds(&t));
+        cables: Some(cables),
+        conditioning: Some(cond),
+        solution: Some(solution),
+        ..
+    } = &assessment
+    else {
+        // `StateArg::assess` returns the stages that could not run as errors.
+        return Err(CliError::internal(format!(
+            "no solution: {}",
+            assessment.verdict
+        )));
+    };
+    let speeds = twist.map(|_| &assessment.speeds);
     let n = robot.n_cables();
+    let statics = model_statics(robot, cables, pose, wrench, *method, solution, model);
 
     if a.json {
-        print_json(&solve_json(&state, twist.as_ref()));
+        print_json(&solve_json(&assessment, &statics));
     } else {
         crate::outln!(
             "robot {}  position ({}) m  rpy ({}) deg",
@@ -135,10 +180,18 @@ pub fn run(a: &SolveArgs) -> CliResult {
             solution.residual,
             fmt_num(cond.condition_number, 3)
         );
+        cable_model::print_text(robot, &statics);
     }
-    match &solution.status {
-        TensionStatus::Feasible => Ok(()),
-        // The table or JSON above already shows what happened; the exit status tells scripts.
-        status => Err(CliError::input(format!("tension distribution: {status}"))),
+    // With sagging cables the catenary statics decide the exit status.
+    if let Some(verdict) = cable_model::verdict(&statics) {
+        return verdict;
+    }
+    // The table or JSON above already shows what happened; the exit status tells scripts.
+    match (&assessment.verdict, &solution.status) {
+        (Verdict::Feasible, _) => Ok(()),
+        (verdict, TensionStatus::Feasible) => {
+            Err(CliError::input(format!("tension distribution: {verdict}")))
+        }
+        (_, status) => Err(CliError::input(format!("tension distribution: {status}"))),
     }
 }

@@ -3,9 +3,10 @@
 use clap::Args;
 use serde_json::json;
 
-use crate::core::workspace::sweep;
+use crate::core::cable::CableModel;
+use crate::core::workspace::sweep_with_cable_model;
 
-use super::args::{parse_array, LoadArg, PoseArg, RobotArg};
+use super::args::{check_count, parse_array, CableModelArg, LoadArg, PoseArg, RobotArg};
 use super::output::{fixed, num, nums, print_json, print_table};
 use super::{CliError, CliResult};
 
@@ -22,11 +23,13 @@ pub struct SweepArgs {
     /// Range FROM,TO along the axis, m (default: the frame's extent).
     #[arg(long, value_name = "FROM,TO", allow_hyphen_values = true)]
     range: Option<String>,
-    /// Number of samples.
-    #[arg(long, default_value_t = 41)]
+    /// Number of samples, 2 to 100000.
+    #[arg(long, default_value_t = 41, allow_hyphen_values = true)]
     samples: usize,
     #[command(flatten)]
     load: LoadArg,
+    #[command(flatten)]
+    cable_model: CableModelArg,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -52,7 +55,18 @@ pub fn run(a: &SweepArgs) -> CliResult {
         None => [lo[axis], hi[axis]],
     };
     let wrench = a.load.load()?;
-    let samples = sweep(&robot, &pose, axis, from, to, a.samples, wrench)?;
+    // Each sample keeps its N tensions and becomes a table row or JSON object.
+    let bytes_each = 32 * (robot.n_cables() as u128 + 4);
+    check_count(
+        "--samples",
+        a.samples,
+        2,
+        crate::core::limits::MAX_SWEEP_SAMPLES,
+        bytes_each,
+    )?;
+    let model = a.cable_model.model()?;
+    let samples =
+        sweep_with_cable_model(&robot, &pose, axis, [from, to], a.samples, wrench, model)?;
     // Where the verdict changes between neighbouring samples.
     let changes: Vec<f64> = samples
         .windows(2)
@@ -64,6 +78,7 @@ pub fn run(a: &SweepArgs) -> CliResult {
         print_json(&json!({
             "robot": robot.name,
             "axis": name,
+            "cable_model": model.name(),
             "samples": samples.iter().map(|s| json!({
                 "coordinate": num(s.coordinate),
                 "tensions": nums(&s.tensions),
@@ -91,6 +106,9 @@ pub fn run(a: &SweepArgs) -> CliResult {
         .collect();
     let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
     print_table(&header_refs, &rows);
+    if model != CableModel::Ideal {
+        crate::outln!("cable model {model} (tensions: the larger end force of each cable)");
+    }
     if changes.is_empty() {
         crate::outln!("feasibility does not change along {name}");
     } else {

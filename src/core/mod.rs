@@ -1,23 +1,31 @@
-//! The solver core: robot models, kinematics, statics, dynamics, grasping and workspace analysis.
+//! The solver core: robot models, kinematics, statics, dynamics, trajectories, grasping and
+//! workspace analysis.
 //!
 //! Plain Rust with nalgebra and clarabel: no GPU, window or UI crate is imported anywhere below
 //! this module, so `cargo build --no-default-features` builds it alone. Functions are pure and take
 //! the types of this module; solvers report infeasibility as a status and keep errors for bad input.
 
+pub mod assess;
+pub mod cable;
 pub mod conic;
 pub mod dynamics;
 pub mod error;
 pub mod grasp;
 pub mod kinematics;
+pub mod limits;
 pub mod model_file;
 pub mod model_import;
 pub mod model_json;
 pub mod pose;
 pub mod robot;
+pub mod sim;
+pub mod stiffness;
 pub mod tension;
+pub mod trajectory;
 pub mod workspace;
 pub mod wrench;
 
+pub use assess::{assess, assess_with, Assessment, LimitsOverride, Scenario, Stage, Verdict};
 pub use dynamics::{dynamic_wrench, MotionState, PlannedMotion, RigidBody};
 pub use error::{Error, Result};
 pub use kinematics::{fk, ik, CableState, FkOptions, FkSolution};

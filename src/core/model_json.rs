@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
+use super::cable::pulley::Pulley;
 use super::error::{Error, Result};
 use super::robot::{Cable, CableProperties, Gripper, Platform, Robot, TensionLimits};
 
@@ -53,6 +54,11 @@ pub fn robot_to_json(r: &Robot) -> Value {
             "diameter": num(c.properties.diameter),
             "linear_density": num(c.properties.linear_density),
             "axial_stiffness": num(c.properties.axial_stiffness),
+            "pulley": c.properties.pulley.map(|p| json!({
+                "radius": num(p.radius),
+                "axis": nums(p.axis.as_slice()),
+                "side": p.side.name(),
+            })),
         })).collect::<Vec<_>>(),
         "gripper": r.gripper.map(|g| json!({
             "finger_size": nums(g.finger_size.as_slice()),
@@ -111,6 +117,16 @@ struct CableDoc {
     linear_density: Option<f64>,
     #[serde(default)]
     axial_stiffness: Option<f64>,
+    #[serde(default)]
+    pulley: Option<PulleyDoc>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PulleyDoc {
+    radius: f64,
+    axis: [f64; 3],
+    side: String,
 }
 
 #[derive(Deserialize)]
@@ -139,6 +155,19 @@ pub fn robot_from_json(value: &Value) -> Result<Robot> {
         message: e.to_string(),
     })?;
     let defaults = CableProperties::default();
+    let mut pulleys = Vec::with_capacity(doc.cables.len());
+    for (k, c) in doc.cables.iter().enumerate() {
+        let bad = |e: Error| Error::Model {
+            location: Some("robot dict".into()),
+            message: format!("cable {}: {e}", k + 1),
+        };
+        pulleys.push(match &c.pulley {
+            Some(p) => {
+                Some(Pulley::new(p.radius, v3(p.axis), p.side.parse().map_err(bad)?).map_err(bad)?)
+            }
+            None => None,
+        });
+    }
     let robot = Robot {
         name: doc.name,
         description: doc.description,
@@ -146,7 +175,8 @@ pub fn robot_from_json(value: &Value) -> Result<Robot> {
         cables: doc
             .cables
             .iter()
-            .map(|c| Cable {
+            .zip(pulleys)
+            .map(|(c, pulley)| Cable {
                 frame_point: v3(c.frame_point),
                 platform_point: v3(c.platform_point),
                 limits: TensionLimits {
@@ -157,6 +187,7 @@ pub fn robot_from_json(value: &Value) -> Result<Robot> {
                     diameter: c.diameter.unwrap_or(defaults.diameter),
                     linear_density: c.linear_density.unwrap_or(defaults.linear_density),
                     axial_stiffness: c.axial_stiffness.unwrap_or(defaults.axial_stiffness),
+                    pulley,
                 },
             })
             .collect(),

@@ -261,6 +261,13 @@ pub fn equality_residual(structure: &DMatrix<f64>, tensions: &[f64], wrench: &Ve
     r.norm()
 }
 
+/// The largest equality residual `‖J_invᵀ τ − w‖` a feasible result may have: `1e-6` relative to
+/// the size of the wrench and of the tensions (and at least 1e-6 N).
+pub fn residual_tolerance(wrench: &Vector6<f64>, tensions: &[f64]) -> f64 {
+    let t = tensions.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    1e-6 * (1.0 + wrench.norm().max(t))
+}
+
 /// A tension solver that keeps its set-up between calls.
 #[derive(Default)]
 pub struct TensionSolver {
@@ -299,13 +306,27 @@ impl TensionSolver {
         }
         let t_min = robot.tension_min();
         let t_max = robot.tension_max();
+        Ok(self.solve_with_limits(&cables.jacobian, &w, &t_min, &t_max, method))
+    }
+
+    /// The same solve for a given `J_inv` (N×6) and limits (the sagging-cable statics call it
+    /// with the catenaries' end directions and limits shifted by the cables' weight). The wrench
+    /// and limits must be finite (`t_max` may be infinite) and sized to `jacobian`.
+    pub fn solve_with_limits(
+        &mut self,
+        jacobian: &DMatrix<f64>,
+        w: &Vector6<f64>,
+        t_min: &[f64],
+        t_max: &[f64],
+        method: TensionMethod,
+    ) -> TensionSolution {
         let mut solution = match method {
-            TensionMethod::Pinv => pinv_tensions(&cables.structure_matrix(), &w, &t_min, &t_max),
+            TensionMethod::Pinv => pinv_tensions(&jacobian.transpose(), w, t_min, t_max),
             TensionMethod::Qp | TensionMethod::Lp => self.clarabel.solve(
-                &cables.structure_matrix(),
-                &w,
-                &t_min,
-                &t_max,
+                &jacobian.transpose(),
+                w,
+                t_min,
+                t_max,
                 method == TensionMethod::Lp,
             ),
             TensionMethod::ExactQp
@@ -313,18 +334,58 @@ impl TensionSolver {
             | TensionMethod::Barycentric
             | TensionMethod::ClosedForm
             | TensionMethod::ImprovedClosedForm => {
-                self.solve_fast(&cables.jacobian, &w, &t_min, &t_max, method)
+                self.solve_fast(jacobian, w, t_min, t_max, method)
             }
         };
         solution.method = method;
+        // A result that does not balance the wrench is never feasible, whatever the method said
+        // (the pseudo-inverse at a singular pose returns the least-squares tensions).
+        let tolerance = residual_tolerance(w, &solution.tensions);
+        // NaN counts as unbalanced.
+        let unbalanced = solution.residual.is_nan() || solution.residual > tolerance;
+        if unbalanced
+            && matches!(
+                solution.status,
+                TensionStatus::Feasible | TensionStatus::OutsideLimits { .. }
+            )
+        {
+            solution.status = TensionStatus::Infeasible {
+                reason: format!(
+                    "the tensions leave a residual of {:.3e} (tolerance {tolerance:.1e}): no tensions balance the wrench here",
+                    solution.residual
+                ),
+            };
+        }
         // Only a failed solve needs the (SVD-priced) rank test: report a singular J_inv as such.
+        // The rank is always the one of `kinematics::conditioning` (one rank, one threshold, as
+        // `solve --json` prints it).
         if !solution.status.is_feasible() {
-            let cond = cables.conditioning();
+            let cond = conditioning(jacobian);
             if cond.is_singular() {
                 solution.status = TensionStatus::Singular { rank: cond.rank };
+            } else if matches!(solution.status, TensionStatus::Singular { .. }) {
+                // The fast elimination declined a matrix the SVD finds of full rank (nearly
+                // singular): answer with the interior-point solver instead of a wrong rank.
+                let lp = method == TensionMethod::ExactLp || method == TensionMethod::Lp;
+                let mut fallback = self
+                    .clarabel
+                    .solve(&jacobian.transpose(), w, t_min, t_max, lp);
+                fallback.method = method;
+                if fallback.status.is_feasible()
+                    && (fallback.residual.is_nan()
+                        || fallback.residual > residual_tolerance(w, &fallback.tensions))
+                {
+                    fallback.status = TensionStatus::Infeasible {
+                        reason: format!(
+                            "the tensions leave a residual of {:.3e}: no tensions balance the wrench here",
+                            fallback.residual
+                        ),
+                    };
+                }
+                solution = fallback;
             }
         }
-        Ok(solution)
+        solution
     }
 }
 
