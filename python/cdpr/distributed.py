@@ -7,9 +7,6 @@ evaluated by the same Rust code as :meth:`cdpr.Robot.workspace`, independently o
 so the merged arrays equal the single-process ones bit for bit. The robot travels to the workers
 as its model dict (pickled as JSON). A task whose worker dies is re-run by Dask on another worker
 (``retries``), so a lost worker costs time, not results; Dask's progress bar shows the run.
-
-For batch schedulers without Dask (Slurm arrays, Kubernetes jobs) the command line does the same
-with ``cdpr workspace ... --shard K/N`` and ``cdpr workspace-merge``.
 """
 
 from __future__ import annotations
