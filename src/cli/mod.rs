@@ -143,7 +143,15 @@ pub fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => return parse_error(&e),
     };
-    crate::atomic_file::remove_on_signal();
+    // The viewer handles SIGINT/SIGTERM itself (it writes its frame statistics and closes); every
+    // other command removes its temporary files and exits with 128 + the signal.
+    #[cfg(feature = "gui")]
+    let viewer = matches!(cli.command, None | Some(Command::View(_)));
+    #[cfg(not(feature = "gui"))]
+    let viewer = cli.command.is_none();
+    if !viewer {
+        crate::atomic_file::remove_on_signal();
+    }
     let result = run(cli);
     // Whatever the command printed must have reached stdout: a lost table is a failure.
     let result = match (result, output::stdout_error()) {
