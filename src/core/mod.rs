@@ -13,6 +13,7 @@ pub mod error;
 pub mod grasp;
 pub mod kinematics;
 pub mod limits;
+pub mod lp;
 pub mod model_file;
 pub mod model_import;
 pub mod model_json;

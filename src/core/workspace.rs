@@ -7,9 +7,9 @@
 //! - the **capacity margin** (N): the largest `s` such that tensions within the shrunken limits
 //!   `[t_min + s, t_max − s]` still balance the wrench, minimised over the orientations. It is the
 //!   distance to the nearer limit of the tensions that stay farthest from the limits: how far every
-//!   cable can stray from its tension before a limit is hit. Found by bisection on the exact
-//!   feasibility test to 0.01 N, capped at half the narrowest limit range, or
-//!   at `10 ‖w‖ + 1` N where a maximum is infinite; absent where the point is infeasible;
+//!   cable can stray from its tension before a limit is hit. One exact LP in the null space
+//!   ([`FastTensionSolver::capacity_margin`]), capped at half the narrowest limit range, or at
+//!   `10 ‖w‖ + 1` N where a maximum is infinite; absent where the point is infeasible;
 //! - **wrench closure**: the cables positively span the wrench space, i.e. `J_inv` has rank 6 and
 //!   some strictly positive tensions lie in its null space (tested as: `A τ = 0, τ ≥ 1` is
 //!   feasible). Suspended robots (all cables from above, like seed8) never have it;
@@ -275,8 +275,6 @@ pub struct PointEvaluator {
     t_max: Vec<f64>,
     closure_min: Vec<f64>,
     closure_max: Vec<f64>,
-    shrunk_min: Vec<f64>,
-    shrunk_max: Vec<f64>,
 }
 
 impl PointEvaluator {
@@ -303,12 +301,11 @@ impl PointEvaluator {
             t_max: robot.tension_max(),
             closure_min: vec![1.0; n],
             closure_max: vec![f64::INFINITY; n],
-            shrunk_min: vec![0.0; n],
-            shrunk_max: vec![0.0; n],
         }
     }
 
-    /// The capacity margin at the current structure matrix and wrench (see the module docs).
+    /// The capacity margin at the current structure matrix and wrench (see the module docs);
+    /// 0 where the one LP finds the pose infeasible within its tolerance (the exact test passed).
     fn capacity_margin(&mut self, w: &Vector6<f64>) -> f64 {
         let finite_half = self
             .t_min
@@ -321,21 +318,9 @@ impl PointEvaluator {
         } else {
             10.0 * w.norm() + 1.0
         };
-        // 0.01 N, as README states (1e-4 of the cap was up to 0.1 N for a 2000 N range).
-        let tol = 0.01;
-        let (mut lo, mut hi) = (0.0, cap);
-        if self.feasible_shrunk(w, hi) {
-            return hi;
-        }
-        while hi - lo > tol {
-            let mid = 0.5 * (lo + hi);
-            if self.feasible_shrunk(w, mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
+        self.fast
+            .capacity_margin(&self.state.jacobian, w, &self.t_min, &self.t_max, cap)
+            .unwrap_or(0.0)
     }
 
     /// The sagging statics from the ideal tensions in `self.tensions`; on success `J_inv` is
@@ -365,15 +350,6 @@ impl PointEvaluator {
         } else {
             false
         }
-    }
-
-    fn feasible_shrunk(&mut self, w: &Vector6<f64>, s: f64) -> bool {
-        for i in 0..self.t_min.len() {
-            self.shrunk_min[i] = self.t_min[i] + s;
-            self.shrunk_max[i] = (self.t_max[i] - s).max(self.shrunk_min[i]);
-        }
-        self.fast
-            .is_feasible(&self.state.jacobian, w, &self.shrunk_min, &self.shrunk_max)
     }
 
     /// Evaluates one position; `robot` must be the one the evaluator was made for.

@@ -153,13 +153,27 @@ fn dense_to_csc(rows: &[Vec<f64>], ncols: usize) -> CscMatrix<f64> {
     CscMatrix::new(rows.len(), ncols, colptr, rowval, nzval)
 }
 
-/// Solves the reference problem with tight clarabel tolerances.
+/// Solves the reference problem with tight clarabel tolerances (the margin capped at 1 N: its
+/// sign is the feasibility).
 pub fn clarabel_ref(
     a: &DMatrix<f64>,
     w: &Vector6<f64>,
     lo: &[f64],
     hi: &[f64],
     kind: RefKind,
+) -> RefSol {
+    clarabel_ref_capped(a, w, lo, hi, kind, 1.0)
+}
+
+/// [`clarabel_ref`] with the margin `ρ ≤ cap` (`kind` = [`RefKind::Margin`]: max ρ such that
+/// `t_min + ρ ≤ τ ≤ t_max − ρ`, `Aτ = w`).
+pub fn clarabel_ref_capped(
+    a: &DMatrix<f64>,
+    w: &Vector6<f64>,
+    lo: &[f64],
+    hi: &[f64],
+    kind: RefKind,
+    cap: f64,
 ) -> RefSol {
     let n = a.ncols();
     let nv = if kind == RefKind::Margin { n + 1 } else { n };
@@ -196,7 +210,7 @@ pub fn clarabel_ref(
         let mut row = vec![0.0; nv];
         row[n] = 1.0;
         rows.push(row);
-        b.push(1.0);
+        b.push(cap);
     }
     let nineq = rows.len() - 6;
     let acsc = dense_to_csc(&rows, nv);

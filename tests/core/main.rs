@@ -684,6 +684,7 @@ mod common;
 mod dynamics;
 mod fast;
 mod import;
+mod margin;
 mod mutation;
 mod sim;
 mod trajectory;

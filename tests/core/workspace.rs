@@ -69,9 +69,9 @@ fn capacity_margin_is_the_largest_shrink_of_the_limits() {
         .margin
         .expect("feasible with a margin");
     assert!(m > 0.0 && m < 995.0, "{m}");
-    // Shrinking every limit by m less the bisection's tolerance (0.01 N, as README states) stays
-    // feasible, by m plus it does not.
-    let tol = 0.01;
+    // The margin is one exact LP: shrinking every limit by m less 1e-6 N stays feasible, by m
+    // plus 1e-6 N it does not.
+    let tol = 1e-6;
     let mut inner = robot.clone();
     inner
         .set_all_limits(Some(10.0 + m - tol), Some(2000.0 - m + tol))

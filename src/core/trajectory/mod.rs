@@ -14,7 +14,6 @@
 // rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod lp;
 pub mod path;
 pub mod sample;
 pub mod scaling;

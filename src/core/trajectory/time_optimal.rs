@@ -15,7 +15,7 @@
 //! `|u l_i' + x l_i''| ≤ a_max` (`l'`, `l''`: derivatives of the cable length along the path, in
 //! closed form). Optional platform limits bound `x` and `|u|`. So the exact set of feasible
 //! `(u, x)` at a grid point is the projection of a polytope in `z`, and every question TOPP-RA
-//! asks is a small LP in `z` (`lp.rs`): no sampling of the tension problem.
+//! asks is a small LP in `z` (`core::lp`): no sampling of the tension problem.
 //!
 //! **Grid and passes.** `s_i = i/n`, `i = 0..n` (`n` = [`TimeOptimalOptions::grid`] intervals),
 //! `u` constant on each interval, so `x_{i+1} = x_i + 2Δ u_i`. Backward: the controllable sets
@@ -41,13 +41,13 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::lp::{unit_row, DenseLp, LpStatus};
 use super::path::{Path, Segment, MIN_SEGMENT};
 use super::scaling::{Phase, TimeScaling};
 use super::{Infeasibility, MotionLimits, Plan, Trajectory, WinchLimits};
 use crate::core::dynamics::RigidBody;
 use crate::core::error::Result;
 use crate::core::kinematics::{CableState, PackedCables, FRAME_TOLERANCE};
+use crate::core::lp::{unit_row, DenseLp, LpStatus};
 use crate::core::robot::Robot;
 use crate::core::tension::fast::{FastTensionSolver, NullSpace};
 use crate::core::wrench::Wrench;

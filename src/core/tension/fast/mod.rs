@@ -34,6 +34,7 @@
 
 mod closed_form;
 mod ldp;
+mod margin;
 mod nullspace;
 mod polygon;
 mod simplex;
@@ -147,6 +148,10 @@ pub struct FastTensionSolver {
     w: [f64; 6],
     tol: f64,
     fixed_ok: bool,
+    /// The capacity margin's LP (`margin.rs`), made on first use.
+    margin_lp: Option<crate::core::lp::DenseLp>,
+    /// Its unboundedness test (`margin.rs`), made on first use.
+    closure_lp: Option<crate::core::lp::DenseLp>,
 }
 
 impl FastTensionSolver {
@@ -173,6 +178,8 @@ impl FastTensionSolver {
             w: [0.0; 6],
             tol: 0.0,
             fixed_ok: true,
+            margin_lp: None,
+            closure_lp: None,
         }
     }
 

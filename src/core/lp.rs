@@ -1,6 +1,7 @@
-//! A tiny dense LP for the stages of the time-optimal scaling:
-//! `max cᵀz  s.t.  G z ≤ h,  lo ≤ z ≤ hi` with a handful of variables (2 + N − 6) and a few
-//! dozen rows, solved by the dual simplex method from a corner of the box.
+//! A tiny dense LP: `max cᵀz  s.t.  G z ≤ h,  lo ≤ z ≤ hi` with a handful of variables and a few
+//! dozen rows, solved by the dual simplex method from a corner of the box. It serves the stages
+//! of the time-optimal scaling (variables `s̈, ṡ², λ`: 2 + N − 6) and the capacity margin of the
+//! workspace (variables `λ, s`: N − 6 + 1).
 //!
 //! How it works: the box makes every LP bounded, and its corner that maximises `cᵀz` is a
 //! dual-feasible vertex (the active set is one bound per variable, the multipliers are `|c_k|`).
@@ -13,6 +14,9 @@
 //! After `BLAND_AFTER` iterations the entering row is the lowest-indexed violated one and ties in
 //! the ratio test go to the lowest index (Bland's rule), which rules out cycling on degenerate
 //! vertices; an iteration cap remains as a last guard and reports [`LpStatus::Failed`].
+
+// `!(x > tol)` on purpose: unlike `x <= tol` it is also true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 /// Outcome of [`DenseLp::maximize`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
