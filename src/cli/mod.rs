@@ -8,6 +8,7 @@
 pub mod args;
 mod cable;
 mod cable_model;
+mod fixed_text;
 mod fk;
 mod grasp;
 pub(crate) mod output;

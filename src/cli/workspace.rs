@@ -25,6 +25,7 @@ use crate::core::workspace::{
 use crate::palette::margin_color;
 
 use super::args::{check_count, parse_array, CableModelArg, LoadArg, RobotArg};
+use super::fixed_text::push_fixed;
 use super::output::num;
 use super::{CliError, CliResult};
 use crate::core::limits::{MAX_RESOLUTION, MAX_THREADS, MAX_TILT_SAMPLES};
@@ -112,8 +113,22 @@ fn create(path: &Path) -> Result<(AtomicFile, BufWriter<File>), CliError> {
     AtomicFile::create(path).map_err(CliError::internal)
 }
 
-fn opt(x: Option<f64>) -> String {
-    x.map_or(String::new(), |v| format!("{v:.6}"))
+/// One CSV row (with its newline) of a point: numbers with 6 decimals, an absent value empty.
+fn csv_line(line: &mut Vec<u8>, r: &PointResult) {
+    let flag = |b: bool| if b { b'1' } else { b'0' };
+    for v in [r.position.x, r.position.y, r.position.z] {
+        push_fixed(line, v, 6);
+        line.push(b',');
+    }
+    line.extend_from_slice(&[flag(r.inside_frame), b',', flag(r.feasible), b',']);
+    if let Some(m) = r.margin {
+        push_fixed(line, m, 6);
+    }
+    line.extend_from_slice(&[b',', flag(r.wrench_closure), b',']);
+    if let Some(d) = r.min_cable_distance {
+        push_fixed(line, d, 6);
+    }
+    line.extend_from_slice(&[b',', flag(r.interference), b'\n']);
 }
 
 /// Runs `cdpr workspace`.
@@ -281,26 +296,18 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         Format::Ply => {}
     }
     let mut first = true;
+    let mut line: Vec<u8> = Vec::with_capacity(128);
     let mut feasible_written = 0usize;
     let mut index = 0usize;
     let sink = |chunk: &[PointResult]| -> Result<(), CliError> {
         for r in chunk {
             let p = r.position;
             match format {
-                Format::Csv => writeln!(
-                    out,
-                    "{:.6},{:.6},{:.6},{},{},{},{},{},{}",
-                    p.x,
-                    p.y,
-                    p.z,
-                    u8::from(r.inside_frame),
-                    u8::from(r.feasible),
-                    opt(r.margin),
-                    u8::from(r.wrench_closure),
-                    opt(r.min_cable_distance),
-                    u8::from(r.interference)
-                )
-                .map_err(io_err)?,
+                Format::Csv => {
+                    line.clear();
+                    csv_line(&mut line, r);
+                    out.write_all(&line).map_err(io_err)?;
+                }
                 Format::Json => {
                     let v = json!({
                         "position": [p.x, p.y, p.z], "inside_frame": r.inside_frame, "feasible": r.feasible,
@@ -314,12 +321,14 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
                     if let (true, Some(b)) = (r.feasible, body.as_mut()) {
                         let m = r.margin.unwrap_or(0.0);
                         let [cr, cg, cb, _] = margin_color(m, margin_scale);
-                        writeln!(
-                            b,
-                            "{:.6} {:.6} {:.6} {:.4} {cr} {cg} {cb}",
-                            p.x, p.y, p.z, m
-                        )
-                        .map_err(io_err)?;
+                        line.clear();
+                        for v in [p.x, p.y, p.z] {
+                            push_fixed(&mut line, v, 6);
+                            line.push(b' ');
+                        }
+                        push_fixed(&mut line, m, 4);
+                        writeln!(line, " {cr} {cg} {cb}").map_err(io_err)?;
+                        b.write_all(&line).map_err(io_err)?;
                         feasible_written += 1;
                     }
                 }
