@@ -13,7 +13,11 @@
 //! `m a_c = f` and `I α + ω × I ω = m_o − r_c × f`, with `I⁻¹ = R I_c⁻¹ Rᵀ`, and then
 //! `a = a_c − α × r_c − ω × (ω × r_c)`. That is the same equation (tested against `M` and `b`).
 
+// `!(x > tol)` on purpose: unlike `x <= tol` it is also true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use nalgebra::{Matrix6, Vector3, Vector6};
+use wide::f64x4;
 
 use super::cable::tension;
 use super::integrator::{Dynamics, Linearisation};
@@ -120,51 +124,59 @@ impl<'m> SimData<'m> {
             .map_err(|e| e.to_string())
     }
 
-    /// Stage 2: cable speeds `J_inv ξ` (J_inv is column-major: one pass per column).
+    /// Stage 2: cable speeds `J_inv ξ` (J_inv is column-major: four cables per SIMD operation).
     fn velocity_stage(&mut self, x: &BodyState) {
         let xi = x.twist();
-        let n = self.speeds.len();
-        let jac = self.cables.jacobian.as_slice();
-        self.speeds.fill(0.0);
-        for (c, &xc) in xi.iter().enumerate() {
-            for (s, j) in self.speeds.iter_mut().zip(&jac[c * n..(c + 1) * n]) {
-                *s += j * xc;
-            }
-        }
+        jinv_times(self.cables.jacobian.as_slice(), &xi, &mut self.speeds);
     }
 
-    /// Stage 3: tensions.
+    /// Stage 3: tensions. One branch-free pass per drive mode over equal-length slices (no
+    /// bounds checks in the loop); a winch that reached a non-positive length is reported after it.
     fn actuation_stage(&mut self, t: f64) -> Result<(), String> {
         let m = self.model;
         let dt = t - self.drive.t0;
-        for i in 0..self.tensions.len() {
-            let value = self.drive.values[i] + self.drive.rates[i] * dt;
-            let ea = m.axial_stiffness[i];
-            let l = self.cables.lengths[i];
-            match self.drive.mode {
-                DriveMode::Winches => {
-                    if value.is_nan() || value <= 0.0 {
-                        return Err(format!(
-                            "cable {}: the winch's unstretched length reached {value:.3e} m",
-                            i + 1
-                        ));
-                    }
-                    let k = ea / value;
-                    let c = self.coefficients[i];
-                    let rate = self.speeds[i] - self.drive.rates[i];
-                    let t = tension(l - value, rate, k, c);
-                    self.tensions[i] = t;
-                    self.unstretched[i] = value;
-                    let taut = t > 0.0;
-                    self.spring_rates[i] = if taut { k } else { 0.0 };
-                    self.damping[i] = if taut { c } else { 0.0 };
+        let n = self.tensions.len();
+        let (values, rates) = (&self.drive.values[..n], &self.drive.rates[..n]);
+        let (ea, lengths) = (&m.axial_stiffness[..n], &self.cables.lengths[..n]);
+        let (tensions, unstretched) = (&mut self.tensions[..n], &mut self.unstretched[..n]);
+        let (spring_rates, damping) = (&mut self.spring_rates[..n], &mut self.damping[..n]);
+        match self.drive.mode {
+            DriveMode::Winches => {
+                let (speeds, coefficients) = (&self.speeds[..n], &self.coefficients[..n]);
+                let mut shortest = f64::INFINITY;
+                for i in 0..n {
+                    let l0 = values[i] + rates[i] * dt;
+                    // `min` would drop a NaN: keep it visible to the check below.
+                    shortest = if l0 < shortest || l0.is_nan() {
+                        l0
+                    } else {
+                        shortest
+                    };
+                    let k = ea[i] / l0;
+                    let c = coefficients[i];
+                    let tau = tension(lengths[i] - l0, speeds[i] - rates[i], k, c);
+                    tensions[i] = tau;
+                    unstretched[i] = l0;
+                    let taut = tau > 0.0;
+                    spring_rates[i] = if taut { k } else { 0.0 };
+                    damping[i] = if taut { c } else { 0.0 };
                 }
-                DriveMode::Tensions => {
-                    let t = value.max(0.0);
-                    self.tensions[i] = t;
-                    self.unstretched[i] = super::cable::unstretched_length(l, t, ea);
-                    self.spring_rates[i] = 0.0;
-                    self.damping[i] = 0.0;
+                if !(shortest > 0.0) {
+                    let i = unstretched.iter().position(|l0| !(*l0 > 0.0)).unwrap_or(0);
+                    return Err(format!(
+                        "cable {}: the winch's unstretched length reached {:.3e} m",
+                        i + 1,
+                        unstretched[i]
+                    ));
+                }
+            }
+            DriveMode::Tensions => {
+                for i in 0..n {
+                    let tau = (values[i] + rates[i] * dt).max(0.0);
+                    tensions[i] = tau;
+                    unstretched[i] = super::cable::unstretched_length(lengths[i], tau, ea[i]);
+                    spring_rates[i] = 0.0;
+                    damping[i] = 0.0;
                 }
             }
         }
@@ -175,16 +187,7 @@ impl<'m> SimData<'m> {
     fn acceleration_stage(&mut self, x: &BodyState) -> BodyRate {
         let m = self.model;
         let n = self.tensions.len();
-        let jac = self.cables.jacobian.as_slice();
-        let mut w = Vector6::zeros();
-        for c in 0..6 {
-            let col = &jac[c * n..(c + 1) * n];
-            w[c] = -col
-                .iter()
-                .zip(&self.tensions)
-                .map(|(j, t)| j * t)
-                .sum::<f64>();
-        }
+        let w = -jinv_transpose_times(self.cables.jacobian.as_slice(), &self.tensions[..n]);
         let rot = self.pose.rotation.to_rotation_matrix().into_inner();
         let r_c = rot * m.body.center_of_mass;
         let weight = m.robot.gravity * m.body.mass;
@@ -200,6 +203,58 @@ impl<'m> SimData<'m> {
             angular_acceleration: alpha,
         }
     }
+}
+
+/// Four lanes of a slice of exactly 4 (what `chunks_exact(4)` yields).
+#[inline(always)]
+fn lanes(x: &[f64]) -> f64x4 {
+    f64x4::new([x[0], x[1], x[2], x[3]])
+}
+
+/// `J_inv ξ` into `out` (length N) for the column-major N×6 `jac`: per column one multiply-add
+/// over four cables at a time (`wide::f64x4`), the last N mod 4 cables scalar.
+fn jinv_times(jac: &[f64], xi: &Vector6<f64>, out: &mut [f64]) {
+    let n = out.len();
+    let full = n - n % 4;
+    let cols: [&[f64]; 6] = std::array::from_fn(|c| &jac[c * n..(c + 1) * n]);
+    for (g, o) in out[..full].chunks_exact_mut(4).enumerate() {
+        let i = 4 * g;
+        let mut acc = f64x4::ZERO;
+        for (col, &x) in cols.iter().zip(xi.as_slice()) {
+            acc += lanes(&col[i..i + 4]) * f64x4::splat(x);
+        }
+        o.copy_from_slice(&acc.to_array());
+    }
+    for (i, o) in out.iter_mut().enumerate().skip(full) {
+        *o = cols
+            .iter()
+            .zip(xi.as_slice())
+            .map(|(col, x)| col[i] * x)
+            .sum();
+    }
+}
+
+/// `J_invᵀ t` (6) for the column-major N×6 `jac` and `t` (length N): each column's dot product
+/// with four lanes of partial sums.
+fn jinv_transpose_times(jac: &[f64], t: &[f64]) -> Vector6<f64> {
+    let n = t.len();
+    let mut w = [0.0; 6];
+    for (c, wc) in w.iter_mut().enumerate() {
+        let col = &jac[c * n..(c + 1) * n];
+        let mut acc = f64x4::ZERO;
+        let (cols, ts) = (col.chunks_exact(4), t.chunks_exact(4));
+        let rest: f64 = cols
+            .remainder()
+            .iter()
+            .zip(ts.remainder())
+            .map(|(j, x)| j * x)
+            .sum();
+        for (cj, tj) in cols.zip(ts) {
+            acc += lanes(cj) * lanes(tj);
+        }
+        *wc = acc.reduce_add() + rest;
+    }
+    Vector6::from(w)
 }
 
 /// Newton–Euler about the centre of mass (see the module doc): the accelerations `(a, α)` of the
