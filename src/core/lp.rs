@@ -56,6 +56,8 @@ pub struct DenseLp {
     pub hi: Vec<f64>,
     /// The solution of the last [`DenseLp::maximize`].
     pub z: Vec<f64>,
+    /// `d × (d + 1)` row-major scratch for the basis systems (every entry written before use).
+    scratch: Vec<f64>,
 }
 
 impl DenseLp {
@@ -69,6 +71,7 @@ impl DenseLp {
             lo: vec![0.0; d],
             hi: vec![0.0; d],
             z: vec![0.0; d],
+            scratch: vec![0.0; d * (d + 1)],
         }
     }
 
@@ -135,7 +138,13 @@ impl DenseLp {
         if self.lo.iter().zip(&self.hi).any(|(l, h)| !(l <= h)) {
             return LpStatus::Infeasible;
         }
-        self.vertex(&active);
+        if self.scratch.len() < d * (d + 1) {
+            self.scratch.resize(d * (d + 1), 0.0);
+        }
+        // The start: the corner of the box that maximises cᵀz.
+        for k in 0..d {
+            self.z[k] = if c[k] >= 0.0 { self.hi[k] } else { self.lo[k] };
+        }
         let cap = 50 * (m + d) + 100;
         for iter in 0..cap {
             // Entering constraint: the most violated row or bound (or, late, the first violated).
@@ -169,20 +178,17 @@ impl DenseLp {
                 return LpStatus::Optimal;
             };
             // α: a_enter = Σ α_k a_active(k), i.e. Bᵀ α = a_enter.
-            let mut bt = [[0.0; MAX_VARS + 1]; MAX_VARS];
-            for (k, act) in active.iter().take(d).enumerate() {
-                let row = self.active_row(*act);
-                for i in 0..d {
-                    bt[i][k] = row[i];
+            let w = d + 1;
+            for i in 0..d {
+                for (k, act) in active.iter().take(d).enumerate() {
+                    self.scratch[i * w + k] = row_entry(&self.g, d, *act, i);
                 }
+                self.scratch[i * w + d] = row_entry(&self.g, d, enter, i);
             }
-            let entering = self.active_row(enter);
-            for (i, r) in bt.iter_mut().take(d).enumerate() {
-                r[d] = entering[i];
-            }
-            let Some(alpha) = solve(&mut bt, d) else {
+            let mut alpha = [0.0; MAX_VARS];
+            if !solve(&mut self.scratch, d, &mut alpha) {
                 return LpStatus::Failed;
-            };
+            }
             let mut leave = usize::MAX;
             let mut best = f64::INFINITY;
             for k in 0..d {
@@ -213,37 +219,36 @@ impl DenseLp {
         self.z.iter().fold(0.0f64, |a, z| a.max(z.abs()))
     }
 
-    fn active_row(&self, a: Active) -> [f64; MAX_VARS] {
-        let d = self.d;
-        let mut r = [0.0; MAX_VARS];
-        match a {
-            Active::Row(j) => r[..d].copy_from_slice(&self.g[j * d..j * d + d]),
-            Active::Upper(k) => r[k] = 1.0,
-            Active::Lower(k) => r[k] = -1.0,
-        }
-        r
-    }
-
     /// `z` from the active rows held as equalities; false when they are singular.
     fn vertex(&mut self, active: &[Active; MAX_VARS]) -> bool {
         let d = self.d;
-        let mut b = [[0.0; MAX_VARS + 1]; MAX_VARS];
+        let w = d + 1;
         for (k, act) in active.iter().take(d).enumerate() {
-            let row = self.active_row(*act);
-            b[k][..d].copy_from_slice(&row[..d]);
-            b[k][d] = match *act {
+            for i in 0..d {
+                self.scratch[k * w + i] = row_entry(&self.g, d, *act, i);
+            }
+            self.scratch[k * w + d] = match *act {
                 Active::Row(j) => self.h[j],
                 Active::Upper(i) => self.hi[i],
                 Active::Lower(i) => -self.lo[i],
             };
         }
-        match solve(&mut b, d) {
-            Some(z) => {
-                self.z[..d].copy_from_slice(&z[..d]);
-                true
-            }
-            None => false,
+        let mut z = [0.0; MAX_VARS];
+        if !solve(&mut self.scratch, d, &mut z) {
+            return false;
         }
+        self.z[..d].copy_from_slice(&z[..d]);
+        true
+    }
+}
+
+/// Entry `i` of an active constraint's row: a row of `G` (row-major, `d` wide) or `±e_k`.
+#[inline(always)]
+fn row_entry(g: &[f64], d: usize, a: Active, i: usize) -> f64 {
+    match a {
+        Active::Row(j) => g[j * d + i],
+        Active::Upper(k) => f64::from(u8::from(k == i)),
+        Active::Lower(k) => -f64::from(u8::from(k == i)),
     }
 }
 
@@ -261,40 +266,44 @@ pub fn unit_row(a: &mut [f64], b: &mut f64) -> bool {
     true
 }
 
-/// Solves the `d × d` system in the augmented matrix `a` (column `d` is the right-hand side) by
-/// Gaussian elimination with partial pivoting.
-fn solve(a: &mut [[f64; MAX_VARS + 1]; MAX_VARS], d: usize) -> Option<[f64; MAX_VARS]> {
+/// Solves the `d × d` system in the row-major augmented matrix `a` (`d × (d + 1)`, the last
+/// column the right-hand side) by Gaussian elimination with partial pivoting into `x`; false when
+/// singular or not finite.
+fn solve(a: &mut [f64], d: usize, x: &mut [f64; MAX_VARS]) -> bool {
+    let w = d + 1;
     for col in 0..d {
         let mut p = col;
         for r in col + 1..d {
-            if a[r][col].abs() > a[p][col].abs() {
+            if a[r * w + col].abs() > a[p * w + col].abs() {
                 p = r;
             }
         }
-        if !(a[p][col].abs() > 1e-14) {
-            return None;
+        if !(a[p * w + col].abs() > 1e-14) {
+            return false;
         }
-        a.swap(col, p);
-        let inv = 1.0 / a[col][col];
-        let pivot = a[col];
-        for row in a.iter_mut().take(d).skip(col + 1) {
-            let f = row[col] * inv;
+        if p != col {
+            for j in col..w {
+                a.swap(col * w + j, p * w + j);
+            }
+        }
+        let inv = 1.0 / a[col * w + col];
+        for row in col + 1..d {
+            let f = a[row * w + col] * inv;
             if f != 0.0 {
-                for (x, p) in row[col..=d].iter_mut().zip(&pivot[col..=d]) {
-                    *x -= f * p;
+                for j in col..w {
+                    a[row * w + j] -= f * a[col * w + j];
                 }
             }
         }
     }
-    let mut x = [0.0; MAX_VARS];
     for r in (0..d).rev() {
-        let mut s = a[r][d];
+        let mut s = a[r * w + d];
         for k in r + 1..d {
-            s -= a[r][k] * x[k];
+            s -= a[r * w + k] * x[k];
         }
-        x[r] = s / a[r][r];
+        x[r] = s / a[r * w + r];
     }
-    x[..d].iter().all(|v| v.is_finite()).then_some(x)
+    x[..d].iter().all(|v| v.is_finite())
 }
 
 #[cfg(test)]

@@ -6,9 +6,9 @@
 //! limit, `N_i λ − s ≥ t_min,i − τ_p,i` and `−N_i λ − s ≥ τ_p,i − t_max,i`: a dense LP in r + 1
 //! variables ([`crate::core::lp::DenseLp`], dual simplex) instead of a bisection on the feasibility
 //! test. A cable whose null-space row vanishes has its tension fixed at `τ_p,i` and bounds `s` by
-//! its distances to its limits directly. When every maximum is infinite and some null-space
-//! direction raises every free tension (`max t` with `N_i λ ≥ t`, `|λ|∞ ≤ 1`, is positive: a
-//! second LP of the same size), the margin is the cap, whatever the box. The box of the LP: `0 ≤ s ≤ cap` (slightly below 0, by
+//! its distances to its limits directly. When every maximum is infinite and the box decided
+//! (some `|λ_k|` on it) while some null-space direction raises every free tension (`max t` with
+//! `N_i λ ≥ t`, `|λ|∞ ≤ 1`, is positive: a second LP of the same size), the margin is the cap. The box of the LP: `0 ≤ s ≤ cap` (slightly below 0, by
 //! the solver's feasibility tolerance, so that a pose feasible within that tolerance has margin
 //! 0 rather than none) and `|λ_k| ≤ L`, with `L` the bound on `‖τ‖` that every t_max finite gives
 //! (`‖λ‖ ≤ ‖τ‖` because `τ_p ⟂ N`), so the box never decides; with an infinite t_max, `L` is the
@@ -86,37 +86,35 @@ impl FastTensionSolver {
         }
         let mut c = [0.0; MAX_VARS];
         c[r] = 1.0;
-        if t_max.iter().all(|h| h.is_infinite()) {
-            // Every maximum infinite: when some null-space direction raises every free tension
-            // (max t with N_i λ ≥ t, |λ|∞ ≤ 1, is positive) the margin has no bound but the cap,
-            // however far along that direction the optimum lies.
-            let closure = self.closure_lp.get_or_insert_with(|| DenseLp::new(d));
-            if closure.dim() != d {
-                *closure = DenseLp::new(d);
-            }
-            closure.clear_rows();
-            closure.lo[..r].fill(-1.0);
-            closure.hi[..r].fill(1.0);
-            closure.lo[r] = -1.0;
-            closure.hi[r] = 1.0;
-            for k in 0..self.cons.m {
-                negated_row(&mut row, &self.cons.g[k * r..(k + 1) * r]);
-                closure.push_row(&row[..d], 0.0);
-            }
-            if closure.maximize(&c[..d]) == LpStatus::Optimal && closure.z[r] > CLOSURE_TOL {
-                // Still the question of feasibility at s = 0 (the lower limits alone).
-                lp.hi[r] = 0.0;
-                return match lp.maximize(&c[..d]) {
-                    LpStatus::Optimal => Some(s_max),
-                    _ => None,
-                };
-            }
-        }
         match lp.maximize(&c[..d]) {
-            LpStatus::Optimal => Some(lp.z[r].clamp(0.0, s_max)),
-            LpStatus::Infeasible => None,
-            LpStatus::Failed => self.margin_by_bisection(jacobian, wrench, t_min, t_max, cap),
+            LpStatus::Optimal => {}
+            LpStatus::Infeasible => return None,
+            LpStatus::Failed => {
+                return self.margin_by_bisection(jacobian, wrench, t_min, t_max, cap);
+            }
         }
+        let margin = lp.z[r].clamp(0.0, s_max);
+        let on_box = lp.z[..r].iter().any(|l| l.abs() >= 0.999 * half);
+        if margin >= s_max || !on_box || t_max.iter().any(|h| h.is_finite()) {
+            return Some(margin);
+        }
+        // Every maximum infinite and the box decided: when some null-space direction raises
+        // every free tension (max t with N_i λ ≥ t, |λ|∞ ≤ 1, is positive) the margin has no
+        // bound but the cap, however far along that direction the optimum lies.
+        let closure = self.closure_lp.get_or_insert_with(|| DenseLp::new(d));
+        if closure.dim() != d {
+            *closure = DenseLp::new(d);
+        }
+        closure.clear_rows();
+        closure.lo[..d].fill(-1.0);
+        closure.hi[..d].fill(1.0);
+        for k in 0..self.cons.m {
+            negated_row(&mut row, &self.cons.g[k * r..(k + 1) * r]);
+            closure.push_row(&row[..d], 0.0);
+        }
+        let unbounded =
+            closure.maximize(&c[..d]) == LpStatus::Optimal && closure.z[r] > CLOSURE_TOL;
+        Some(if unbounded { s_max } else { margin })
     }
 
     /// The margin by bisection on [`FastTensionSolver::is_feasible`] (the fallback of
