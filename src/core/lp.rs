@@ -142,8 +142,8 @@ impl DenseLp {
             self.scratch.resize(d * (d + 1), 0.0);
         }
         // The start: the corner of the box that maximises cᵀz.
-        for k in 0..d {
-            self.z[k] = if c[k] >= 0.0 { self.hi[k] } else { self.lo[k] };
+        for (k, (z, &ck)) in self.z.iter_mut().zip(c).enumerate().take(d) {
+            *z = if ck >= 0.0 { self.hi[k] } else { self.lo[k] };
         }
         let cap = 50 * (m + d) + 100;
         for iter in 0..cap {
