@@ -307,20 +307,26 @@ impl PointEvaluator {
     /// The capacity margin at the current structure matrix and wrench (see the module docs);
     /// 0 where the one LP finds the pose infeasible within its tolerance (the exact test passed).
     fn capacity_margin(&mut self, w: &Vector6<f64>) -> f64 {
+        let cap = self.margin_cap(w);
+        self.fast
+            .capacity_margin(&self.state.jacobian, w, &self.t_min, &self.t_max, cap)
+            .unwrap_or(0.0)
+    }
+
+    /// The margin's cap: half the narrowest limit range, or `10 ‖w‖ + 1` N where a maximum is
+    /// infinite.
+    fn margin_cap(&self, w: &Vector6<f64>) -> f64 {
         let finite_half = self
             .t_min
             .iter()
             .zip(&self.t_max)
             .map(|(lo, hi)| (hi - lo) / 2.0)
             .fold(f64::INFINITY, f64::min);
-        let cap = if finite_half.is_finite() {
+        if finite_half.is_finite() {
             finite_half
         } else {
             10.0 * w.norm() + 1.0
-        };
-        self.fast
-            .capacity_margin(&self.state.jacobian, w, &self.t_min, &self.t_max, cap)
-            .unwrap_or(0.0)
+        }
     }
 
     /// The sagging statics from the ideal tensions in `self.tensions`; on success `J_inv` is
@@ -387,6 +393,31 @@ impl PointEvaluator {
                 break;
             }
             let w = options.wrench.at(robot, &pose);
+            if options.margin
+                && options.method == FeasibilityMethod::Exact
+                && self.model != CableModel::Catenary
+            {
+                // One factorisation for the verdict, the margin and the closure: the margin LP
+                // is infeasible exactly where the tensions are.
+                let cap = self.margin_cap(&w);
+                let (margin, closure) = self.fast.capacity_margin_and_closure(
+                    &self.state.jacobian,
+                    &w,
+                    &self.t_min,
+                    &self.t_max,
+                    cap,
+                );
+                match margin {
+                    Some(m) => result.margin = result.margin.map(|old| old.min(m)),
+                    None => {
+                        result.feasible = false;
+                        result.margin = None;
+                    }
+                }
+                result.wrench_closure &= closure;
+                note_interference(&mut result, robot, &pose, &self.state, options);
+                continue;
+            }
             let feasible = match options.method {
                 FeasibilityMethod::Exact => {
                     let (status, _) = self.fast.solve_into(
@@ -433,11 +464,7 @@ impl PointEvaluator {
                     &self.closure_max,
                 );
             }
-            if options.interference {
-                let (d, through) = interference(robot, &pose, &self.state);
-                result.min_cable_distance = result.min_cable_distance.map(|old| old.min(d));
-                result.interference |= through || d < options.cable_diameter;
-            }
+            note_interference(&mut result, robot, &pose, &self.state, options);
         }
         if !options.margin || result.margin.is_some_and(|m| !m.is_finite()) {
             result.margin = None;
@@ -447,6 +474,21 @@ impl PointEvaluator {
             result.min_cable_distance = None;
         }
         result
+    }
+}
+
+/// Folds the interference at one orientation into `result` (when asked for).
+fn note_interference(
+    result: &mut PointResult,
+    robot: &Robot,
+    pose: &Pose,
+    state: &CableState,
+    options: &WorkspaceOptions,
+) {
+    if options.interference {
+        let (d, through) = interference(robot, pose, state);
+        result.min_cable_distance = result.min_cable_distance.map(|old| old.min(d));
+        result.interference |= through || d < options.cable_diameter;
     }
 }
 

@@ -12,11 +12,12 @@ use cdpr::core::Pose;
 use clarabel::solver::SolverStatus;
 use nalgebra::{Vector3, Vector6};
 
-/// Random problems as in the differential tests; returns how many were compared.
-fn against_clarabel(n: usize, count: usize, seed: u64) -> usize {
+/// Random problems as in the differential tests; returns how many margins were compared and how
+/// many problems had wrench closure.
+fn against_clarabel(n: usize, count: usize, seed: u64) -> (usize, usize) {
     let mut rng = Rng(seed);
     let mut solver = FastTensionSolver::new(n);
-    let (mut compared, mut infeasible) = (0, 0);
+    let (mut compared, mut infeasible, mut closures) = (0, 0, 0);
     for case in 0..count {
         let p_low = if rng.chance(0.3) { 0.4 } else { 0.0 };
         let (u, s) = random_geometry(&mut rng, n, p_low);
@@ -59,6 +60,18 @@ fn against_clarabel(n: usize, count: usize, seed: u64) -> usize {
             continue;
         }
         let ours = solver.capacity_margin(&jac, &w, &lo, &hi, cap);
+        // The closure from the same factorisation against the feasibility test of `A τ = 0,
+        // τ ≥ 1`.
+        let (both, closure) = solver.capacity_margin_and_closure(&jac, &w, &lo, &hi, cap);
+        assert_eq!(both, ours, "n {n} case {case}");
+        let expected = FastTensionSolver::new(n).is_feasible(
+            &jac,
+            &Vector6::zeros(),
+            &vec![1.0; n],
+            &vec![f64::INFINITY; n],
+        );
+        assert_eq!(closure, expected, "n {n} case {case}: closure");
+        closures += usize::from(closure);
         let scale = 1.0 + w.norm();
         if reference.obj < -1e-6 * scale {
             assert_eq!(ours, None, "n {n} case {case}: reference {}", reference.obj);
@@ -81,18 +94,21 @@ fn against_clarabel(n: usize, count: usize, seed: u64) -> usize {
         infeasible > 0 || n == 6,
         "n {n}: no infeasible case was drawn"
     );
-    compared
+    (compared, closures)
 }
 
 #[test]
-fn the_margin_lp_agrees_with_clarabel_for_six_to_twelve_cables() {
+fn the_margin_lp_agrees_with_clarabel_and_the_closure_with_the_feasibility_test() {
+    let mut closures = 0;
     for (n, seed) in [(6, 11), (7, 12), (8, 13), (9, 14), (12, 15)] {
-        let compared = against_clarabel(n, 300, seed);
+        let (compared, c) = against_clarabel(n, 300, seed);
         assert!(
             compared >= 60,
             "n {n}: only {compared} feasible cases compared"
         );
+        closures += c;
     }
+    assert!(closures > 0, "no problem with wrench closure was drawn");
 }
 
 /// At every point of a coarse seed8 grid, over tilted orientations, the LP margin `m` is the

@@ -45,6 +45,83 @@ impl FastTensionSolver {
             return None;
         }
         self.prepare(jacobian, wrench, t_min, t_max, false).ok()?;
+        self.margin_of_factor(jacobian, wrench, t_min, t_max, cap)
+    }
+
+    /// [`FastTensionSolver::capacity_margin`] and the wrench closure of `jacobian` (some τ ≥ 1
+    /// with `J_invᵀ τ = 0`: the cables can resist any wrench with enough pretension) from one
+    /// factorisation; the closure is false for a rank-deficient matrix or invalid input.
+    pub fn capacity_margin_and_closure(
+        &mut self,
+        jacobian: &DMatrix<f64>,
+        wrench: &Vector6<f64>,
+        t_min: &[f64],
+        t_max: &[f64],
+        cap: f64,
+    ) -> (Option<f64>, bool) {
+        if !(cap >= 0.0) || self.prepare(jacobian, wrench, t_min, t_max, false).is_err() {
+            return (None, false);
+        }
+        let margin = self.margin_of_factor(jacobian, wrench, t_min, t_max, cap);
+        // A column of J_inv of one strict sign (all cables pulling up, say) makes `J_invᵀ τ = 0`
+        // impossible for τ > 0: no LP needed.
+        let n = jacobian.nrows();
+        let one_signed = (0..6).any(|c| {
+            let col = &jacobian.as_slice()[c * n..(c + 1) * n];
+            col.iter().all(|&x| x > 0.0) || col.iter().all(|&x| x < 0.0)
+        });
+        (margin, !one_signed && self.positive_null_direction(false))
+    }
+
+    /// Whether some null-space direction raises every tension (`free_only`: every tension the
+    /// equality does not fix) of the current factorisation: `max t` with `N_i λ ≥ t`,
+    /// `|λ|∞ ≤ 1`, `|t| ≤ 1` is above [`CLOSURE_TOL`]. A fixed tension rules it out unless
+    /// `free_only`.
+    fn positive_null_direction(&mut self, free_only: bool) -> bool {
+        let (n, r) = (self.ns.n, self.ns.r);
+        if r == 0 || r + 1 > MAX_VARS {
+            return false;
+        }
+        let d = r + 1;
+        let closure = self.closure_lp.get_or_insert_with(|| DenseLp::new(d));
+        if closure.dim() != d {
+            *closure = DenseLp::new(d);
+        }
+        closure.clear_rows();
+        closure.lo[..d].fill(-1.0);
+        closure.hi[..d].fill(1.0);
+        let mut row = [0.0; MAX_VARS];
+        for i in 0..n {
+            let mut nr2 = 0.0;
+            for (j, x) in row.iter_mut().enumerate().take(r) {
+                let v = self.ns.nb(i, j);
+                nr2 += v * v;
+                *x = -v;
+            }
+            if !(nr2.sqrt() > FIXED_TOL) {
+                if free_only {
+                    continue;
+                }
+                return false;
+            }
+            row[r] = 1.0;
+            // N_i λ ≥ t  ⇔  (−N_i, 1)·(λ, t) ≤ 0.
+            closure.push_row(&row[..d], 0.0);
+        }
+        let mut c = [0.0; MAX_VARS];
+        c[r] = 1.0;
+        closure.maximize(&c[..d]) == LpStatus::Optimal && closure.z[r] > CLOSURE_TOL
+    }
+
+    /// The margin LP on the factorisation `prepare` just made.
+    fn margin_of_factor(
+        &mut self,
+        jacobian: &DMatrix<f64>,
+        wrench: &Vector6<f64>,
+        t_min: &[f64],
+        t_max: &[f64],
+        cap: f64,
+    ) -> Option<f64> {
         let (n, r) = (self.ns.n, self.ns.r);
         if r + 1 > MAX_VARS {
             return self.margin_by_bisection(jacobian, wrench, t_min, t_max, cap);
@@ -99,22 +176,13 @@ impl FastTensionSolver {
             return Some(margin);
         }
         // Every maximum infinite and the box decided: when some null-space direction raises
-        // every free tension (max t with N_i λ ≥ t, |λ|∞ ≤ 1, is positive) the margin has no
-        // bound but the cap, however far along that direction the optimum lies.
-        let closure = self.closure_lp.get_or_insert_with(|| DenseLp::new(d));
-        if closure.dim() != d {
-            *closure = DenseLp::new(d);
-        }
-        closure.clear_rows();
-        closure.lo[..d].fill(-1.0);
-        closure.hi[..d].fill(1.0);
-        for k in 0..self.cons.m {
-            negated_row(&mut row, &self.cons.g[k * r..(k + 1) * r]);
-            closure.push_row(&row[..d], 0.0);
-        }
-        let unbounded =
-            closure.maximize(&c[..d]) == LpStatus::Optimal && closure.z[r] > CLOSURE_TOL;
-        Some(if unbounded { s_max } else { margin })
+        // every free tension the margin has no bound but the cap, however far along that
+        // direction the optimum lies.
+        Some(if self.positive_null_direction(true) {
+            s_max
+        } else {
+            margin
+        })
     }
 
     /// The margin by bisection on [`FastTensionSolver::is_feasible`] (the fallback of
