@@ -2,14 +2,11 @@
 //! lines): the same characters as `format!("{v:.N$}")`, without the formatting machinery.
 //!
 //! How it works: `x = |v| · 10^N` is rounded to an integer and printed with `itoa`, the point
-//! inserted N digits from the right. For `x < 1e12` the product is within 1.2e-4 of the exact
-//! decimal value, so the rounding agrees with std's exact round-half-to-even everywhere except
-//! within that distance of a tie: values whose fraction is within 1e-3 of one half, huge values,
-//! and non-finite ones take std's path instead. The sign is the sign bit, as std prints it
-//! (`-0.000000` for −1e-9).
-
-// `!(x > tol)` on purpose: unlike `x <= tol` it is also true for NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
+//! inserted N digits from the right. The rounding is std's, exactly: the fraction `f = x − ⌊x⌋`
+//! is exact for `x < 2^52`, and near one half the error of the product (`fma(|v|, 10^N, −x)`, exact)
+//! decides the side; an exact tie (frequent: grid coordinates such as 0.0390625 m are binary
+//! fractions) goes to the even neighbour. Values with `x ≥ 2^52` and non-finite ones take std's
+//! path. The sign is the sign bit, as std prints it (`-0.000000` for −1e-9).
 
 use std::io::Write as _;
 
@@ -31,13 +28,21 @@ pub fn push_fixed(out: &mut Vec<u8>, v: f64, decimals: usize) {
     let decimals = decimals.min(9);
     let scale = POW10[decimals];
     let x = v.abs() * scale as f64;
-    let frac = x - x.floor();
-    if !(x < 1e12) || (frac - 0.5).abs() < 1e-3 {
+    if !(x < 4.5e15) {
         // Writing to a Vec cannot fail.
         let _ = write!(out, "{v:.decimals$}");
         return;
     }
-    let k = x.round() as u64;
+    let floor = x.floor();
+    let half = (x - floor) - 0.5;
+    let up = if half.abs() > 1e-3 {
+        half > 0.0
+    } else {
+        // The exact value is x + err; its side of ⌊x⌋ + ½ is the sign of half + err.
+        let side = half + v.abs().mul_add(scale as f64, -x);
+        side > 0.0 || (side == 0.0 && floor % 2.0 == 1.0)
+    };
+    let k = floor as u64 + u64::from(up);
     if v.is_sign_negative() {
         out.push(b'-');
     }
