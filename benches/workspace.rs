@@ -1,6 +1,7 @@
 //! Workspace benchmark: seed8's wrench-feasible workspace on a 64³ grid over its frame at one
 //! orientation (feasibility only, the 150 kg load), on ONE thread, with the exact method and with
-//! clarabel; and the full per-point analysis (margin, closure, interference) on a 32³ grid.
+//! clarabel; and the full per-point analysis (margin, closure, interference) on the same grid (the
+//! issue's target: ≤ 0.6 s, ≤ 2 µs per point).
 
 use std::time::Duration;
 
@@ -19,7 +20,6 @@ fn bench(c: &mut Criterion) {
             .expect("explore")
     };
     let g64 = WorkspaceGrid::with_resolution(&robot, 64).expect("grid");
-    let g32 = WorkspaceGrid::with_resolution(&robot, 32).expect("grid");
     let feasibility = WorkspaceOptions {
         margin: false,
         closure: false,
@@ -37,8 +37,8 @@ fn bench(c: &mut Criterion) {
     g.bench_function("64^3 feasibility, exact", |b| {
         b.iter(|| run(&g64, &feasibility))
     });
-    g.bench_function("32^3 margin+closure+interference, exact", |b| {
-        b.iter(|| run(&g32, &full))
+    g.bench_function("64^3 margin+closure+interference, exact", |b| {
+        b.iter(|| run(&g64, &full))
     });
     g.measurement_time(Duration::from_secs(30));
     g.bench_function("64^3 feasibility, clarabel", |b| {
