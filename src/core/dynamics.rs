@@ -83,8 +83,14 @@ impl MotionState {
 pub trait PlannedMotion {
     /// Length of the motion, s.
     fn duration(&self) -> f64;
-    /// The planned state at time `t` (clamped to `[0, duration]`).
+    /// The planned state at time `t` (clamped to `[0, duration]`); at a breakpoint, the state
+    /// just after it.
     fn state_at(&self, t: f64) -> MotionState;
+    /// The times, in order, at which the planned acceleration may jump (default: none, a smooth
+    /// motion). A simulation replaying the plan's tensions ends an integration step at each.
+    fn breakpoints(&self) -> Vec<f64> {
+        Vec::new()
+    }
 }
 
 fn stack(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {

@@ -610,10 +610,36 @@ pub fn explore_with_cable_model<E>(
     model: CableModel,
     chunk: usize,
     progress: &(dyn Fn(usize) + Sync),
+    sink: impl FnMut(&[PointResult]) -> std::result::Result<(), E>,
+) -> std::result::Result<WorkspaceSummary, E> {
+    explore_range(
+        robot,
+        grid,
+        0..grid.len(),
+        options,
+        model,
+        chunk,
+        progress,
+        sink,
+    )
+}
+
+/// [`explore_with_cable_model`] over the points with flat indices in `range` only (a shard,
+/// [`shard_range`]): the same results for those points, in the same order, as the whole grid
+/// gives; the summary counts them alone. `progress` gets the points done within the range.
+#[allow(clippy::too_many_arguments)]
+pub fn explore_range<E>(
+    robot: &Robot,
+    grid: &WorkspaceGrid,
+    range: std::ops::Range<usize>,
+    options: &WorkspaceOptions,
+    model: CableModel,
+    chunk: usize,
+    progress: &(dyn Fn(usize) + Sync),
     mut sink: impl FnMut(&[PointResult]) -> std::result::Result<(), E>,
 ) -> std::result::Result<WorkspaceSummary, E> {
     let start = Instant::now();
-    let total = grid.len();
+    let total = range.end.min(grid.len());
     let chunk = chunk.max(1);
     let mut summary = WorkspaceSummary {
         points: 0,
@@ -624,7 +650,7 @@ pub fn explore_with_cable_model<E>(
         seconds: 0.0,
     };
     let mut buffer: Vec<PointResult> = Vec::with_capacity(chunk);
-    let mut begin = 0;
+    let mut begin = range.start;
     while begin < total {
         let end = (begin + chunk).min(total);
         buffer.clear();
@@ -644,11 +670,32 @@ pub fn explore_with_cable_model<E>(
         }
         sink(&buffer)?;
         begin = end;
-        progress(begin);
+        progress(begin - range.start);
     }
     summary.volume = summary.feasible as f64 * grid.cell_volume();
     summary.seconds = start.elapsed().as_secs_f64();
     Ok(summary)
+}
+
+/// The flat grid indices of shard `k` (1-based) of `n` over `total` points: contiguous, in grid
+/// order, the first `total mod n` shards one point longer than the others, so shards `1..=n`
+/// cover `0..total` once each. `cdpr workspace --shard K/N` evaluates it, and the Python package's
+/// `cdpr.distributed.chunk_ranges` is made of these ranges.
+pub fn shard_range(total: usize, k: usize, n: usize) -> Result<std::ops::Range<usize>> {
+    if n == 0 || k == 0 || k > n {
+        return Err(Error::Invalid(format!(
+            "shard {k}/{n}: K must be between 1 and N (shards are numbered 1..N)"
+        )));
+    }
+    if n > total {
+        return Err(Error::Invalid(format!(
+            "shard {k}/{n}: {n} shards for a grid of {total} points; use at most {total} shards"
+        )));
+    }
+    let (base, extra) = (total / n, total % n);
+    let i = k - 1;
+    let start = i * base + i.min(extra);
+    Ok(start..start + base + usize::from(i < extra))
 }
 
 /// One sample of a sweep along a line.

@@ -10,7 +10,7 @@ use cdpr::core::sim::integrator::Dynamics;
 use cdpr::core::sim::winch::winch_speed;
 use cdpr::core::sim::{
     energy, simulate, stable_step, BodyState, Controller, Damping, Hold, IntegratorKind, Plan,
-    RunOptions, SimModel, SimOptions, SimResult, SimStatus, WinchLimits,
+    RunOptions, SimModel, SimOptions, SimResult, SimStatus, WinchLimits, DEFAULT_DAMPING_RATIO,
 };
 use cdpr::core::stiffness::{cable_stiffness, elastic_spring_rates, load_stiffness, stiffness_at};
 use cdpr::core::tension::{solve_tensions, TensionMethod};
@@ -77,6 +77,7 @@ fn forward_stage_solves_the_mass_matrix_equation() {
             t0: 0.0,
             values: tensions.clone(),
             rates: vec![0.0; 8],
+            curvatures: vec![0.0; 8],
         };
         let mut data = SimData::new(&model, drive);
         let rate = data.rate(0.0, &BodyState::moving(&pose, &v, &w)).unwrap();
@@ -646,4 +647,133 @@ fn a_planned_move_is_tracked_with_tensions_and_better_with_stiffer_cables_with_l
         "{errors:?}"
     );
     assert!(errors[1] < 5e-3, "{errors:?}");
+}
+
+/// The pick-and-place of `assets/tasks/pick_place.toml` (150 kg, 10 … 3000 N, winches at 2 m/s and
+/// 5 m/s²) timed by `profile`, as `cdpr trajectory --task` plans it; quintic takes the task's own
+/// segment durations (1.5, 3, 1.5 s).
+fn pick_place(profile: &str) -> (Robot, cdpr::core::trajectory::Trajectory) {
+    use cdpr::core::trajectory::{plan, Path, Plan as Timing, Task};
+
+    let mut task = Task::from_toml(
+        include_str!("../../assets/tasks/pick_place.toml"),
+        "pick_place.toml",
+    )
+    .unwrap();
+    task.profile = Some(profile.into());
+    let mut robot = seed8().with_payload_mass(task.payload.unwrap()).unwrap();
+    robot
+        .set_all_limits(task.tension_min, task.tension_max)
+        .unwrap();
+    let path = Path::new(task.poses().unwrap()).unwrap();
+    match plan(&robot, &path, &task.to_profile().unwrap()).unwrap() {
+        Timing::Timed(t, _) => (robot, t),
+        Timing::Infeasible(i) => panic!("the pick-and-place has no timing: {}", i.reason),
+    }
+}
+
+/// Replays `traj` (planned for `robot`) with `controller` on cables of axial stiffness `ea`, from
+/// the plan's first state, for the plan's duration; every cable's largest stretch `l τ / EA` along
+/// the plan comes back too.
+fn replay(
+    robot: &Robot,
+    traj: &cdpr::core::trajectory::Trajectory,
+    controller: Controller,
+    ea: f64,
+) -> (SimResult, f64) {
+    use cdpr::core::PlannedMotion;
+    let mut robot = robot.clone();
+    for c in &mut robot.cables {
+        c.properties.axial_stiffness = ea;
+    }
+    let model = SimModel::new(&robot, SimOptions::default()).unwrap();
+    let mut plan = Plan::new(traj, &robot, Wrench::zero(), TensionMethod::ExactQp);
+    let mut stretch: f64 = 0.0;
+    for k in 0..=200 {
+        let p = plan.at(traj.duration() * k as f64 / 200.0).unwrap();
+        assert!(p.feasible, "the plan is feasible at every instant");
+        for (l, t) in p.lengths.iter().zip(&p.tensions) {
+            stretch = stretch.max(l * t / ea);
+        }
+    }
+    let r = simulate(
+        &model,
+        &mut plan,
+        &controller,
+        &RunOptions {
+            duration: traj.duration(),
+            sample_dt: 0.01,
+            control_dt: model.options.dt,
+            initial: None,
+        },
+    )
+    .unwrap();
+    assert_eq!(r.status, SimStatus::Completed);
+    (r, stretch)
+}
+
+/// The pick-and-place of `cdpr trajectory` (time-optimal and quintic), replayed: with force
+/// control (`tensions`) the platform follows the plan to well within 1 mm; with open-loop length
+/// control the error shrinks strictly as EA grows (1e5, 1e6, 1e7 N), and at EA = 1e7 N it stays
+/// below `2 ζ` times the largest cable stretch `l τ / EA` of the plan (ζ = 0.1, the default
+/// damping ratio). Why that bound: the winches pay out the stretch the planned tension causes, so
+/// on the plan the spring force is exactly the planned tension; what is left is the cable damper,
+/// which sees the stretch change `Δe` whenever the planned tension changes. A change of `Δe` faster
+/// than the cable's period is an impulse `c Δe` on a mode of stiffness `k` and mass share `m`,
+/// `c = 2 ζ √(k m)`: it displaces the mode by at most `c Δe / √(k m) = 2 ζ Δe`, and `Δe` is at most
+/// the largest stretch. (Time-optimal tensions do change abruptly: its accelerations are bang-bang,
+/// and where it decelerates a lift some cables drop to the 10 N minimum, so that the cable modes
+/// it excites leave them slack for moments: reported as slack events, which the bound survives.)
+/// Force control replays the plan's tensions exactly (at every RK4 time, the steps split where the
+/// time-optimal acceleration jumps), so it tracks to the integrator's accuracy: measured 2.6e-12 m
+/// (time-optimal) and ~1e-9 m (quintic), although the platform is open-loop unstable in yaw under
+/// fixed tensions (the geometric stiffness has negative eigenvalues, about −113 N·m/rad at the
+/// traverse): any error there grows e-fold in about 0.2 s.
+#[test]
+fn the_planned_pick_and_place_is_tracked_with_tensions_and_with_lengths_as_ea_grows() {
+    use cdpr::core::PlannedMotion;
+    for profile in ["time-optimal", "quintic"] {
+        let (robot, traj) = pick_place(profile);
+        let (r, _) = replay(&robot, &traj, Controller::Tensions, 1.0e6);
+        assert!(
+            r.slack_events.is_empty(),
+            "{profile}: the planned tensions are at least 10 N: {:?}",
+            r.slack_events
+        );
+        let errors: Vec<(f64, f64)> = [1.0e5, 1.0e6, 1.0e7]
+            .iter()
+            .map(|&ea| {
+                let (r, stretch) = replay(&robot, &traj, Controller::Lengths, ea);
+                eprintln!(
+                    "{profile}, lengths, EA {ea:e} N: {} slack events",
+                    r.slack_events.len()
+                );
+                (r.max_position_error, stretch)
+            })
+            .collect();
+        eprintln!(
+            "{profile} pick-and-place ({:.3} s): tensions {:.3e} m; lengths at EA 1e5, 1e6, 1e7 N: {:.3e}, {:.3e}, {:.3e} m (largest stretch at 1e7: {:.3e} m)",
+            traj.duration(),
+            r.max_position_error,
+            errors[0].0,
+            errors[1].0,
+            errors[2].0,
+            errors[2].1
+        );
+        assert!(
+            r.max_position_error < 1e-3,
+            "{profile}, tensions: {:.3e} m",
+            r.max_position_error
+        );
+        assert!(
+            errors[0].0 > errors[1].0 && errors[1].0 > errors[2].0,
+            "{profile}: the error must shrink as EA grows: {errors:?}"
+        );
+        let bound = 2.0 * DEFAULT_DAMPING_RATIO * errors[2].1;
+        assert!(
+            errors[2].0 < bound,
+            "{profile}: {:.3e} m at EA 1e7 N, bound 2 ζ · stretch = {bound:.3e} m",
+            errors[2].0
+        );
+    }
 }

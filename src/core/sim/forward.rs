@@ -32,8 +32,10 @@ pub enum DriveMode {
     Tensions,
 }
 
-/// The drive over one step: per cable a value at `t0` and its rate, so that the stages see
-/// `value + rate (t − t0)`: unstretched lengths (m, m/s) or tensions (N, N/s).
+/// The drive over one step: per cable a value at `t0`, its rate and a curvature, so that the
+/// stages see `value + rate (t − t0) + curvature (t − t0)²`: unstretched lengths (m, m/s, m/s²)
+/// or tensions (N, N/s, N/s²). The curvature is zero but where force control replays a plan's
+/// tensions exactly (the parabola through the plan at a step's three RK4 times).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Drive {
     /// Winches or tensions.
@@ -44,6 +46,8 @@ pub struct Drive {
     pub values: Vec<f64>,
     /// Their rates, per s.
     pub rates: Vec<f64>,
+    /// Their curvatures, per s².
+    pub curvatures: Vec<f64>,
 }
 
 /// The mutable data the stages write: the results of the last evaluation.
@@ -138,7 +142,8 @@ impl<'m> SimData<'m> {
         let m = self.model;
         let dt = t - self.drive.t0;
         for i in 0..self.tensions.len() {
-            let value = self.drive.values[i] + self.drive.rates[i] * dt;
+            let value =
+                self.drive.values[i] + (self.drive.rates[i] + self.drive.curvatures[i] * dt) * dt;
             let ea = m.axial_stiffness[i];
             let l = self.cables.lengths[i];
             match self.drive.mode {

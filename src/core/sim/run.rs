@@ -2,7 +2,9 @@
 //! events and the divergence check.
 //!
 //! Per step `k` (time `t_k = k dt`): at a control instant the controller commands the period
-//! ahead; the winches pick their speed for the step; the stages are evaluated at `(t_k, x_k)` (the
+//! ahead (force control at every step instead replays the plan's tensions exactly: the parabola
+//! through them at the step's three RK4 times, the step split at the plan's breakpoints, where
+//! its acceleration jumps, so that no integration step straddles a jump); the winches pick their speed for the step; the stages are evaluated at `(t_k, x_k)` (the
 //! forces reported for `t_k`, and RK4's first stage); the integrator advances the body. A state
 //! that is not finite, a platform origin outside the frame's box or a stage that cannot be
 //! evaluated (a cable of zero length) ends the run: what was computed up to there is kept, with
@@ -168,8 +170,18 @@ pub fn simulate(
             t0: 0.0,
             values: initial_values,
             rates: vec![0.0; n],
+            curvatures: vec![0.0; n],
         },
     );
+    // Force control at every step replays the plan's tensions exactly: at each RK4 time, with the
+    // steps split where the plan's acceleration jumps.
+    let exact = mode == DriveMode::Tensions && control_every == 1;
+    let breaks: Vec<f64> = if exact {
+        plan.motion.breakpoints()
+    } else {
+        Vec::new()
+    };
+    let mut next_break = 0;
     let mut winch_speeds = vec![0.0; n];
     let mut targets = data.drive.values.clone();
     let mut t_command = 0.0;
@@ -192,14 +204,35 @@ pub fn simulate(
 
     for k in 0..=n_steps {
         let t = k as f64 * dt;
+        let t1 = (k + 1) as f64 * dt;
+        // The plan's breakpoints inside this step (none unless `exact`).
+        let gap = 1e-6 * dt;
+        while next_break < breaks.len() && breaks[next_break] <= t + gap {
+            next_break += 1;
+        }
+        let inner: Vec<f64> = breaks[next_break..]
+            .iter()
+            .copied()
+            .take_while(|&b| b < t1 - gap)
+            .collect();
+        if exact {
+            let end = inner.first().copied().unwrap_or(t1);
+            exact_tensions(&mut data.drive, plan, t, end)?;
+        }
         if k < n_steps && k % control_every == 0 {
             let t_end = ((k + control_every).min(n_steps)) as f64 * dt;
             if !plan.at(t)?.feasible && result.plan_infeasible_at.is_none() {
                 result.plan_infeasible_at = Some(t);
             }
-            match command(controller, plan, &ea, t, t_end, &x)? {
-                Command::Lengths(l0) => targets = l0,
-                Command::Tensions(from, to) => {
+            let cmd = if exact {
+                None
+            } else {
+                Some(command(controller, plan, &ea, t, t_end, &x)?)
+            };
+            match cmd {
+                None => {}
+                Some(Command::Lengths(l0)) => targets = l0,
+                Some(Command::Tensions(from, to)) => {
                     let h = t_end - t;
                     data.drive.t0 = t;
                     data.drive.rates = from.iter().zip(&to).map(|(a, b)| (b - a) / h).collect();
@@ -261,7 +294,12 @@ pub fn simulate(
         if k == n_steps {
             break;
         }
-        let next = match step(model.options.integrator, &mut data, t, dt, &x, &k1) {
+        let stepped = if inner.is_empty() {
+            step(model.options.integrator, &mut data, t, dt, &x, &k1)
+        } else {
+            split_step(model, &mut data, plan, t, t1, &inner, &x, &k1)?
+        };
+        let next = match stepped {
             Ok(next) => next,
             Err(reason) => {
                 result.status = SimStatus::Diverged { t, reason };
@@ -290,6 +328,58 @@ pub fn simulate(
         }
     }
     Ok(result)
+}
+
+/// Sets the drive to the parabola through the plan's tensions just after `a`, at `(a + b)/2` and
+/// just before `b`: RK4's three times on the step `[a, b]`, with the one-sided limits where `a` or
+/// `b` is a breakpoint (a motion's state at a jump, and at its start, is not the one its
+/// neighbourhood integrates to).
+fn exact_tensions(drive: &mut Drive, plan: &mut Plan, a: f64, b: f64) -> Result<()> {
+    let h = b - a;
+    let v0 = plan.at(a + 1e-9 * h)?.tensions.clone();
+    let mid = plan.at(a + 0.5 * h)?.tensions.clone();
+    let end = plan.at(b - 1e-9 * h)?.tensions.clone();
+    drive.t0 = a;
+    for i in 0..v0.len() {
+        let c = 2.0 * (end[i] + v0[i] - 2.0 * mid[i]) / (h * h);
+        drive.values[i] = v0[i];
+        drive.rates[i] = (4.0 * mid[i] - 3.0 * v0[i] - end[i]) / h;
+        drive.curvatures[i] = c;
+    }
+    Ok(())
+}
+
+/// One step from `(t, x)` to `t1` in pieces ending at the `inner` breakpoints, each with the
+/// drive [`exact_tensions`] gives it; `k1` is the rate at `(t, x)` for the first piece. A plan that
+/// cannot be evaluated is an error; a stage that fails, the integrator's `Err(reason)`.
+#[allow(clippy::too_many_arguments)]
+fn split_step(
+    model: &SimModel,
+    data: &mut SimData,
+    plan: &mut Plan,
+    t: f64,
+    t1: f64,
+    inner: &[f64],
+    x: &BodyState,
+    k1: &super::state::BodyRate,
+) -> Result<std::result::Result<BodyState, String>> {
+    let kind = model.options.integrator;
+    let (mut a, mut x, mut k) = (t, *x, *k1);
+    for (j, &b) in inner.iter().chain(std::iter::once(&t1)).enumerate() {
+        if j > 0 {
+            exact_tensions(&mut data.drive, plan, a, b)?;
+            k = match data.rate(a, &x) {
+                Ok(k) => k,
+                Err(reason) => return Ok(Err(reason)),
+            };
+        }
+        x = match step(kind, data, a, b - a, &x, &k) {
+            Ok(x) => x,
+            Err(reason) => return Ok(Err(reason)),
+        };
+        a = b;
+    }
+    Ok(Ok(x))
 }
 
 /// The sample at `t` of the state `x` whose forces `data` holds.

@@ -272,6 +272,22 @@ impl PlannedMotion for Trajectory {
     fn state_at(&self, t: f64) -> MotionState {
         self.state_and_segment(t).0
     }
+
+    /// The segment boundaries and, within a segment, the starts of its scaling's phases (where
+    /// `s̈` may jump: every grid interval of a time-optimal scaling).
+    fn breakpoints(&self) -> Vec<f64> {
+        let mut out = Vec::new();
+        for (start, sc) in self.starts.iter().zip(&self.scalings) {
+            out.push(*start);
+            if let TimeScaling::Phases { phases, .. } = sc {
+                out.extend(phases.iter().map(|p| start + p.t0));
+            }
+        }
+        out.push(self.duration);
+        out.sort_by(f64::total_cmp);
+        out.dedup();
+        out
+    }
 }
 
 /// Where a time-optimal plan found no timing.
