@@ -1636,3 +1636,354 @@ fn cable_bad_input_gives_one_line_and_status_2() {
         );
     }
 }
+
+const PICK_PLACE: &str = "assets/tasks/pick_place.toml";
+
+/// `cdpr simulate --task` plans the pick-and-place exactly as `cdpr trajectory --task` does (same
+/// duration, and at every sample the planned pose and tensions are the trajectory's at that time),
+/// runs for the plan's duration by default, and with force control tracks it to within 1 mm.
+#[test]
+fn simulate_task_follows_the_trajectory_of_cdpr_trajectory() {
+    let traj = json(&["trajectory", "--task", PICK_PLACE, "--json"]);
+    let sim = json(&[
+        "simulate",
+        "--task",
+        PICK_PLACE,
+        "--controller",
+        "tensions",
+        "--sample-dt",
+        "0.1",
+        "--json",
+    ]);
+    for key in [
+        "robot",
+        "controller",
+        "profile",
+        "plan_duration",
+        "dt",
+        "duration",
+        "payload",
+        "actual_payload",
+        "status",
+        "max_position_error",
+        "max_orientation_error",
+        "final_position_error",
+        "slack_events",
+        "peak_tensions",
+        "samples",
+    ] {
+        assert!(sim.get(key).is_some(), "simulate --json lacks {key}");
+    }
+    let duration = traj["duration"].as_f64().expect("timed");
+    assert_eq!(sim["profile"], "time-optimal");
+    assert_eq!(sim["plan_duration"].as_f64(), Some(duration));
+    assert!((sim["duration"].as_f64().expect("duration") - duration).abs() < 1e-12);
+    assert_eq!(sim["payload"].as_f64(), Some(150.0));
+    assert_eq!(sim["status"], "completed");
+    let err = sim["max_position_error"].as_f64().expect("error");
+    assert!(err < 1e-3, "tensions track to within 1 mm, got {err:.3e} m");
+    let planned = traj["samples"].as_array().expect("samples");
+    let samples = sim["samples"].as_array().expect("samples");
+    assert!(samples.len() > 30);
+    for s in samples {
+        let t = s["t"].as_f64().expect("t");
+        // The trajectory is sampled every 1 ms: the sample at t.
+        let k = (t / 1e-3).round() as usize;
+        let p = &planned[k.min(planned.len() - 1)];
+        if (p["t"].as_f64().expect("t") - t).abs() > 1e-9 {
+            continue;
+        }
+        for (a, b) in floats(&s["planned_position"])
+            .iter()
+            .zip(floats(&p["position"]))
+        {
+            assert!((a - b).abs() < 1e-9, "t = {t}: planned position {a} vs {b}");
+        }
+        for (a, b) in floats(&s["planned_tensions"])
+            .iter()
+            .zip(floats(&p["tensions"]))
+        {
+            assert!(
+                (a - b).abs() < 1e-6 * (1.0 + b.abs()),
+                "t = {t}: planned tension {a} vs the trajectory's {b}"
+            );
+        }
+    }
+    // The last sample is at the plan's end, at rest on the place pose.
+    let last = samples.last().expect("a sample");
+    assert!((last["t"].as_f64().expect("t") - duration).abs() < 1e-3);
+    assert_eq!(floats(&last["planned_position"]), vec![1.5, 1.0, 0.7]);
+}
+
+/// `--via` with quintic segments and length control: the tracking error is reported and shrinks
+/// strictly as the cables get stiffer.
+#[test]
+fn simulate_via_with_lengths_tracks_better_with_stiffer_cables() {
+    let errors: Vec<f64> = ["1e5", "1e6", "1e7"]
+        .iter()
+        .map(|ea| {
+            let v = json(&[
+                "simulate",
+                "--via",
+                "-1.5,-1,0.7",
+                "--via",
+                "-1.5,-1,1.6",
+                "--via",
+                "1.5,1,1.6,0,0,30",
+                "--profile",
+                "quintic",
+                "--segment-duration",
+                "2",
+                "--tension-min",
+                "10",
+                "--stiffness",
+                ea,
+                "--sample-dt",
+                "0.5",
+                "--json",
+            ]);
+            assert_eq!(v["controller"], "lengths");
+            assert_eq!(v["duration"].as_f64(), Some(4.0));
+            v["max_position_error"].as_f64().expect("error")
+        })
+        .collect();
+    assert!(
+        errors[0] > errors[1] && errors[1] > errors[2] && errors[2] > 0.0,
+        "{errors:?}"
+    );
+    let out = cdpr(&[
+        "simulate",
+        "--via",
+        "0,0,1",
+        "--via",
+        "0.5,0,1.2",
+        "--profile",
+        "quintic",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("plan: quintic trajectory of 2.0000 s")
+            && text.contains("position error max"),
+        "{text}"
+    );
+}
+
+#[test]
+fn simulate_plan_bad_input_and_infeasible_plans_are_one_line_and_exit_2() {
+    bad_input(&["simulate"], "--task");
+    bad_input(&["simulate", "--via", "0,0,1"], "two or more poses");
+    bad_input(
+        &["simulate", "--hold", "--via", "0,0,1", "--via", "1,0,1"],
+        "--hold holds one pose: --via",
+    );
+    bad_input(
+        &["simulate", "--hold", "--segment-duration", "2"],
+        "--segment-duration",
+    );
+    bad_input(
+        &["simulate", "--task", PICK_PLACE, "--position", "0,0,1"],
+        "--position is the pose of --hold",
+    );
+    bad_input(
+        &["simulate", "--task", PICK_PLACE, "--segment-duration", "2"],
+        "--segment-duration applies to the quintic profile",
+    );
+    bad_input(&["simulate", "--via", "0,0,1", "--via", "5,0,1"], "via 2");
+    bad_input(
+        &["simulate", "--task", PICK_PLACE, "--duration", "0"],
+        "--duration",
+    );
+    // Plans that cannot be followed are reported, not simulated.
+    bad_input(
+        &[
+            "simulate",
+            "--task",
+            PICK_PLACE,
+            "--profile",
+            "quintic",
+            "--segment-duration",
+            "0.5",
+        ],
+        "not simulated: not feasible: first at t = 0.0190 s",
+    );
+    bad_input(
+        &[
+            "simulate",
+            "--via",
+            "0,0,1",
+            "--via",
+            "-2.5,-2.5,1.5",
+            "--profile",
+            "time-optimal",
+            "--tension-max",
+            "600",
+        ],
+        "not simulated: no feasible timing: pose 2",
+    );
+}
+
+/// Writes a workspace CSV with `args` to `dir/name` and returns its bytes.
+fn workspace_csv(dir: &std::path::Path, name: &str, args: &[&str]) -> Vec<u8> {
+    let path = dir.join(name);
+    let p = path.to_string_lossy().to_string();
+    let mut all = vec!["workspace", "--out", p.as_str()];
+    all.extend_from_slice(args);
+    let out = cdpr(&all);
+    assert!(
+        out.status.success(),
+        "{all:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::read(&path).expect("written")
+}
+
+/// Shards 1..3 of an uneven grid (1000 points with four orientations: 334 + 333 + 333), merged in
+/// any order, are byte for byte the unsharded CSV; every way of getting the parts wrong is one
+/// line and exit 2.
+#[test]
+fn workspace_shards_merge_into_the_unsharded_csv() {
+    let dir = tempfile::tempdir().expect("dir");
+    let d = dir.path();
+    let grid = ["--resolution", "10", "--tilt", "5", "--tilt-samples", "2"];
+    let whole = workspace_csv(d, "all.csv", &grid);
+    let part = |k: &str| {
+        d.join(format!("part-{k}.csv"))
+            .to_string_lossy()
+            .to_string()
+    };
+    for k in ["1", "2", "3"] {
+        let shard = format!("{k}/3");
+        let mut args = grid.to_vec();
+        args.extend(["--shard", shard.as_str(), "--threads", k]);
+        let bytes = workspace_csv(d, &format!("part-{k}.csv"), &args);
+        let text = String::from_utf8_lossy(&bytes);
+        let first = text.lines().next().expect("a line");
+        let want = ["0..334", "334..667", "667..1000"][k.parse::<usize>().expect("k") - 1];
+        assert!(
+            first.starts_with(&format!(
+                "# cdpr workspace shard {k}/3 points {want} of 1000 settings {{"
+            )),
+            "{first}"
+        );
+    }
+    let merged = d.join("merged.csv").to_string_lossy().to_string();
+    let out = cdpr(&[
+        "workspace-merge",
+        &part("3"),
+        &part("1"),
+        &part("2"),
+        "--out",
+        &merged,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("merged 3 shards: 1000 points"));
+    assert!(
+        std::fs::read(&merged).expect("merged") == whole,
+        "merged CSV differs from the unsharded one"
+    );
+
+    // Bad shards on the command line.
+    let bad_out = d.join("x.csv").to_string_lossy().to_string();
+    for (shard, needle) in [
+        ("0/3", "1 ≤ K ≤ N"),
+        ("4/3", "1 ≤ K ≤ N"),
+        ("two", "write K/N"),
+        ("1/0", "write K/N"),
+    ] {
+        bad_input(
+            &[
+                "workspace",
+                "--resolution",
+                "4",
+                "--shard",
+                shard,
+                "--out",
+                &bad_out,
+            ],
+            needle,
+        );
+    }
+    bad_input(
+        &[
+            "workspace",
+            "--resolution",
+            "1",
+            "--shard",
+            "1/2",
+            "--out",
+            &bad_out,
+        ],
+        "at most 1 shards",
+    );
+    let ply = d.join("x.ply").to_string_lossy().to_string();
+    bad_input(
+        &[
+            "workspace",
+            "--resolution",
+            "4",
+            "--shard",
+            "1/2",
+            "--out",
+            &ply,
+        ],
+        "--shard writes CSV parts",
+    );
+    // Bad parts for the merge.
+    let merge = |parts: &[&str], needle: &str| {
+        let mut args = vec!["workspace-merge"];
+        args.extend_from_slice(parts);
+        args.extend(["--out", bad_out.as_str()]);
+        bad_input(&args, needle);
+    };
+    merge(&[&part("1"), &part("3")], "shard 2 of 3 is missing");
+    merge(&[&part("1")], "shards 2, 3 of 3 are missing");
+    merge(
+        &[&part("1"), &part("1"), &part("2"), &part("3")],
+        "shard 1/3 is given twice",
+    );
+    let all = d.join("all.csv").to_string_lossy().to_string();
+    merge(&[&all], "is not a workspace shard");
+    let mut other = grid.to_vec();
+    other[3] = "10";
+    other.extend(["--shard", "2/3"]);
+    workspace_csv(d, "other-2.csv", &other);
+    let other = d.join("other-2.csv").to_string_lossy().to_string();
+    merge(&[&part("1"), &other, &part("3")], "other settings than");
+    merge(&[&part("1"), &other, &part("3")], "tilt_deg (5.0 vs 10.0)");
+    let four = d.join("four.csv").to_string_lossy().to_string();
+    let mut args = grid.to_vec();
+    args.extend(["--shard", "2/4"]);
+    workspace_csv(d, "four.csv", &args);
+    merge(&[&part("1"), &four, &part("3")], "different runs");
+    // A part cut short (a job killed while writing would leave no file; an edited one might).
+    let text = std::fs::read_to_string(part("2")).expect("part");
+    let cut: Vec<&str> = text.lines().collect();
+    let short = d.join("short-2.csv");
+    std::fs::write(&short, cut[..cut.len() - 1].join("\n") + "\n").expect("write");
+    let short = short.to_string_lossy().to_string();
+    merge(
+        &[&part("1"), &short, &part("3")],
+        "has 332 rows, shard 2/3 has 333 points",
+    );
+    bad_input(
+        &[
+            "workspace-merge",
+            &part("1"),
+            &part("2"),
+            &part("3"),
+            "--out",
+            &part("2"),
+        ],
+        "is also one of the parts",
+    );
+    assert!(!d.join("x.csv").exists(), "no output from a failed merge");
+}

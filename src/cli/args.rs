@@ -98,7 +98,7 @@ pub fn apply_limits(
 }
 
 /// `--position`, `--rpy`, `--quat`: the platform pose.
-#[derive(Debug, Clone, Args)]
+#[derive(Debug, Clone, Default, Args)]
 pub struct PoseArg {
     /// Platform position X,Y,Z in m (default: the robot's home position).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]

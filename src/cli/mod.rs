@@ -12,15 +12,17 @@ mod fk;
 mod grasp;
 pub(crate) mod output;
 mod robot;
-mod simulate;
+pub mod simulate;
 #[cfg(feature = "gui")]
 mod snapshot;
 pub mod solve;
 mod sweep;
-mod trajectory;
+pub mod task_args;
+pub mod trajectory;
 #[cfg(feature = "gui")]
 mod view;
 mod workspace;
+mod workspace_merge;
 #[cfg(feature = "gui")]
 mod workspace_png;
 
@@ -55,7 +57,9 @@ pub enum Command {
     Trajectory(Box<trajectory::TrajectoryArgs>),
     /// The wrench-feasible workspace over a grid (CSV, PLY or JSON; optional PNG).
     Workspace(workspace::WorkspaceArgs),
-    /// Forward dynamics on elastic cables under a winch controller (hold a pose).
+    /// Join the CSV shards of `workspace --shard K/N` into the one unsharded CSV.
+    WorkspaceMerge(workspace_merge::WorkspaceMergeArgs),
+    /// Forward dynamics on elastic cables under a winch controller (a planned trajectory or a held pose).
     Simulate(Box<simulate::SimulateArgs>),
     /// One cable on its own: Irvine's elastic catenary between two points.
     Cable(cable::CableArgs),
@@ -120,6 +124,7 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Grasp(a)) => grasp::run(&a),
         Some(Command::Robot(c)) => robot::run(&c),
         Some(Command::Workspace(a)) => workspace::run(&a),
+        Some(Command::WorkspaceMerge(a)) => workspace_merge::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Trajectory(a)) => trajectory::run(&a),

@@ -1,5 +1,11 @@
 //! `cdpr simulate`: forward dynamics of the platform on elastic cables under a controller
-//! (`core::sim`), following a held pose; a summary table or JSON, and the samples as CSV or JSON.
+//! (`core::sim`), following a planned trajectory (`--task`, `--via`: planned by the same code as
+//! `cdpr trajectory`, `trajectory::compute`) or a held pose (`--hold`); a summary table or JSON,
+//! and the samples as CSV or JSON.
+//!
+//! A plan that cannot be followed (no timing, or a sample outside the tension or winch limits) is
+//! reported and not simulated. [`compute`] runs everything from the flags; [`simulate_json`] is
+//! the `--json` document, also what the Python package's `Robot.simulate` returns.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -8,6 +14,7 @@ use clap::Args;
 use nalgebra::Vector6;
 use serde_json::{json, Value};
 
+use crate::atomic_file::{check_output, AtomicFile};
 use crate::core::dynamics::PlannedMotion;
 use crate::core::kinematics::check_inside_frame;
 use crate::core::sim::{
@@ -16,77 +23,87 @@ use crate::core::sim::{
 };
 use crate::core::{Robot, TensionMethod, Wrench};
 
-use super::args::{apply_limits, parse_list, PoseArg, RobotArg};
+use super::args::{parse_list, PoseArg};
 use super::output::{fixed_list, num, nums, print_json, print_table};
+use super::task_args::{planned_robot, settings, task_robot, Overrides, PlanArgs};
+use super::trajectory::{compute_named, TrajectoryArgs};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr simulate`.
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Default, Args)]
 pub struct SimulateArgs {
-    #[command(flatten)]
-    robot: RobotArg,
+    /// A built-in robot (seed8, seed6, ipanema2, cogiro) or a robot file (default: the task's,
+    /// else seed8).
+    #[arg(long, value_name = "NAME|FILE")]
+    pub robot: Option<String>,
     /// Hold the platform at --position/--rpy (unstretched lengths from the statics).
     #[arg(long)]
-    hold: bool,
+    pub hold: bool,
     #[command(flatten)]
-    pose: PoseArg,
+    pub pose: PoseArg,
+    #[command(flatten)]
+    pub plan: PlanArgs,
+    /// Quintic: duration of every segment of the plan, s (`cdpr trajectory --duration`; default 2).
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
+    pub segment_duration: Option<String>,
     /// lengths (default: open-loop winch lengths), tensions (force control) or computed-torque.
-    #[arg(long, default_value = "lengths", value_name = "CONTROLLER")]
-    controller: String,
+    #[arg(long, value_name = "CONTROLLER")]
+    pub controller: Option<String>,
     /// Computed-torque proportional gain, 1/s²: one value or six (x, y, z, rx, ry, rz).
     #[arg(long, value_name = "KP", allow_hyphen_values = true)]
-    kp: Option<String>,
+    pub kp: Option<String>,
     /// Computed-torque derivative gain, 1/s: one value or six.
     #[arg(long, value_name = "KD", allow_hyphen_values = true)]
-    kd: Option<String>,
+    pub kd: Option<String>,
     /// Axial stiffness EA of every cable, N (default: the robot file's).
     #[arg(long, value_name = "EA_N", allow_hyphen_values = true)]
-    stiffness: Option<String>,
+    pub stiffness: Option<String>,
     /// Cable damping ratio ζ (default 0.1): c = 2 ζ √(k m / N).
     #[arg(long, value_name = "Z", allow_hyphen_values = true)]
-    damping_ratio: Option<String>,
+    pub damping_ratio: Option<String>,
     /// Integration step, s (default 0.0005).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
-    dt: Option<String>,
+    pub dt: Option<String>,
     /// rk4 (default) or semi-implicit.
-    #[arg(long, default_value = "rk4", value_name = "INTEGRATOR")]
-    integrator: String,
+    #[arg(long, value_name = "INTEGRATOR")]
+    pub integrator: Option<String>,
     /// Control period, s (default: the integration step; 0.001 for computed-torque).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
-    control_dt: Option<String>,
-    /// Simulated time, s (default 2 for --hold).
+    pub control_dt: Option<String>,
+    /// Simulated time, s (default: the plan's duration; 2 for --hold).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
-    duration: Option<String>,
-    /// The payload the plan and the length commands assume, kg (default: the robot file's).
+    pub duration: Option<String>,
+    /// The payload the plan and the length commands assume, kg (default: the task's, else the
+    /// robot file's).
     #[arg(long, value_name = "KG", allow_hyphen_values = true)]
-    payload: Option<String>,
+    pub payload: Option<String>,
     /// The payload the simulated body really carries, kg (default: --payload).
     #[arg(long, value_name = "KG", allow_hyphen_values = true)]
-    actual_payload: Option<String>,
+    pub actual_payload: Option<String>,
     /// Winch speed limit, m/s of unstretched length (default: none).
     #[arg(long, value_name = "M/S", allow_hyphen_values = true)]
-    winch_speed_max: Option<String>,
+    pub winch_speed_max: Option<String>,
     /// Winch acceleration limit, m/s² (default: none).
     #[arg(long, value_name = "M/S2", allow_hyphen_values = true)]
-    winch_accel_max: Option<String>,
-    /// Tension method of the inverse dynamics (default exact-qp).
-    #[arg(long, default_value = "exact-qp", value_name = "METHOD")]
-    method: String,
-    /// Least tension for every cable, N (overrides the model).
+    pub winch_accel_max: Option<String>,
+    /// Tension method of the inverse dynamics (default: the task's, else exact-qp).
+    #[arg(long, value_name = "METHOD")]
+    pub method: Option<String>,
+    /// Least tension for every cable, N (overrides the model and the task).
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    tension_min: Option<String>,
-    /// Greatest tension for every cable, N, or inf (overrides the model).
+    pub tension_min: Option<String>,
+    /// Greatest tension for every cable, N, or inf (overrides the model and the task).
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    tension_max: Option<String>,
+    pub tension_max: Option<String>,
     /// Time between samples, s (default 0.01).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
-    sample_dt: Option<String>,
+    pub sample_dt: Option<String>,
     /// Write the samples to FILE.csv or FILE.json (written atomically).
     #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
+    pub out: Option<PathBuf>,
     /// Print JSON instead of a summary.
     #[arg(long)]
-    json: bool,
+    pub json: bool,
 }
 
 /// A number within `[lo, hi]` from a flag, or `default` when the flag is absent.
@@ -128,7 +145,7 @@ fn gains(what: &str, text: Option<&str>, default: Vector6<f64>) -> Result<Vector
 
 fn controller(a: &SimulateArgs) -> Result<Controller, CliError> {
     let ct = a.kp.is_some() || a.kd.is_some();
-    let c = match a.controller.as_str() {
+    let c = match a.controller.as_deref().unwrap_or("lengths") {
         "lengths" => Controller::Lengths,
         "tensions" => Controller::Tensions,
         "computed-torque" => {
@@ -152,51 +169,164 @@ fn controller(a: &SimulateArgs) -> Result<Controller, CliError> {
     Ok(c)
 }
 
-/// The robots of the plan and of the simulated body (payloads, EA, limits).
-fn robots(a: &SimulateArgs) -> Result<(Robot, Robot), CliError> {
-    let mut robot = a.robot.load()?;
-    apply_limits(
-        &mut robot,
-        a.tension_min.as_deref(),
-        a.tension_max.as_deref(),
-    )?;
-    if let Some(text) = a.stiffness.as_deref() {
-        let ea = number("--stiffness", Some(text), 0.0, 1.0, 1e12)?;
+/// What the simulation follows: the motion, the robots of the plan and of the body, the tension
+/// method, and how long the plan lasts.
+struct Setup {
+    motion: Box<dyn PlannedMotion>,
+    planned: Robot,
+    actual: Robot,
+    method: TensionMethod,
+    profile: &'static str,
+    plan_duration: f64,
+}
+
+/// Every cable's axial stiffness set to `--stiffness` (when given).
+fn set_stiffness(robot: &mut Robot, ea: Option<f64>) {
+    if let Some(ea) = ea {
         for c in &mut robot.cables {
             c.properties.axial_stiffness = ea;
         }
     }
-    let payload = number(
-        "--payload",
-        a.payload.as_deref(),
-        robot.payload_mass,
-        0.0,
-        1e6,
-    )?;
+}
+
+/// The plan (a trajectory planned as `cdpr trajectory` plans it, or a held pose) and the robots.
+fn setup(a: &SimulateArgs, given: Option<Robot>) -> Result<Setup, CliError> {
+    let pose_flag = [
+        ("--position", a.pose.position.is_some()),
+        ("--rpy", a.pose.rpy.is_some()),
+        ("--quat", a.pose.quat.is_some()),
+    ]
+    .into_iter()
+    .find_map(|(f, given)| given.then_some(f));
+    match (a.hold, a.plan.has_path()) {
+        (false, false) => {
+            return Err(CliError::input(
+                "say what to follow: --task FILE.toml, --via X,Y,Z[,R,P,Y] (two or more), or --hold (hold --position/--rpy)",
+            ))
+        }
+        (true, _) => {
+            if let Some(flag) = a
+                .plan
+                .first_path_flag()
+                .or(a.segment_duration.as_ref().map(|_| "--segment-duration"))
+            {
+                return Err(CliError::input(format!(
+                    "--hold holds one pose: {flag} is for a trajectory (--task or --via)"
+                )));
+            }
+        }
+        (false, true) => {
+            if let Some(flag) = pose_flag {
+                return Err(CliError::input(format!(
+                    "{flag} is the pose of --hold; a trajectory starts at its first via"
+                )));
+            }
+        }
+    }
+    let ea = a
+        .stiffness
+        .as_deref()
+        .map(|t| number("--stiffness", Some(t), 0.0, 1.0, 1e12))
+        .transpose()?;
+    let payload = a
+        .payload
+        .as_deref()
+        .map(|t| number("--payload", Some(t), 0.0, 0.0, 1e6))
+        .transpose()?;
+    let (mut base, mut planned, method, motion, profile): (_, _, _, Box<dyn PlannedMotion>, _) =
+        if a.hold {
+            let (mut task, _) = settings(
+                &PlanArgs::default(),
+                &Overrides {
+                    robot: a.robot.as_deref(),
+                    method: a.method.as_deref(),
+                    ..Overrides::default()
+                },
+            )?;
+            task.payload = payload;
+            let base = task_robot(
+                &task,
+                None,
+                given,
+                a.tension_min.as_deref(),
+                a.tension_max.as_deref(),
+            )?;
+            let planned = planned_robot(&base, &task)?;
+            let method: TensionMethod = task.method.as_deref().unwrap_or("exact-qp").parse()?;
+            let pose = a.pose.pose(&planned)?;
+            check_inside_frame(&planned, &pose)?;
+            let hold = Hold {
+                pose,
+                duration: number("--duration", a.duration.as_deref(), 2.0, 1e-6, 3600.0)?,
+            };
+            (base, planned, method, Box::new(hold), "hold")
+        } else {
+            let plan_args = TrajectoryArgs {
+                robot: a.robot.clone(),
+                plan: a.plan.clone(),
+                duration: a.segment_duration.clone(),
+                payload: payload.map(|p| p.to_string()),
+                method: a.method.clone(),
+                tension_min: a.tension_min.clone(),
+                tension_max: a.tension_max.clone(),
+                ..TrajectoryArgs::default()
+            };
+            let run = compute_named(&plan_args, given, "--segment-duration")?;
+            if let Some(why) = run.infeasible() {
+                return Err(CliError::input(format!(
+                    "the plan cannot be followed, so it was not simulated: {why} (`cdpr trajectory` with the same flags shows the plan)"
+                )));
+            }
+            let Some(traj) = run.trajectory() else {
+                return Err(CliError::internal("a feasible plan without a trajectory"));
+            };
+            (
+                run.base.clone(),
+                run.robot.clone(),
+                run.opts.method,
+                Box::new(traj.clone()),
+                run.kind.name(),
+            )
+        };
+    set_stiffness(&mut base, ea);
+    set_stiffness(&mut planned, ea);
     let actual = number(
         "--actual-payload",
         a.actual_payload.as_deref(),
-        payload,
+        planned.payload_mass,
         0.0,
         1e6,
     )?;
-    Ok((
-        robot.with_payload_mass(payload)?,
-        robot.with_payload_mass(actual)?,
-    ))
+    let plan_duration = motion.duration();
+    Ok(Setup {
+        actual: base.with_payload_mass(actual)?,
+        planned,
+        method,
+        motion,
+        profile,
+        plan_duration,
+    })
 }
 
-/// Runs `cdpr simulate`.
-pub fn run(a: &SimulateArgs) -> CliResult {
-    if !a.hold {
-        return Err(CliError::input(
-            "say what to follow: --hold (hold --position/--rpy)",
-        ));
+/// A finished simulation: what `cdpr simulate` prints and writes.
+pub struct SimRun {
+    report: ReportData,
+    result: SimResult,
+}
+
+impl SimRun {
+    /// The run's result (status, samples, errors).
+    pub fn result(&self) -> &SimResult {
+        &self.result
     }
+}
+
+/// Runs the simulation the flags describe (for `robot` when given, else the robot the flags or
+/// the task name). Bad input, and a plan that cannot be followed, are errors; a run that diverges
+/// is not (see [`SimRun::result`]).
+pub fn compute(a: &SimulateArgs, robot: Option<Robot>) -> Result<SimRun, CliError> {
     let controller = controller(a)?;
-    let (planned, actual) = robots(a)?;
-    let method: TensionMethod = a.method.parse()?;
-    let integrator: IntegratorKind = a.integrator.parse()?;
+    let integrator: IntegratorKind = a.integrator.as_deref().unwrap_or("rk4").parse()?;
     let dt = number("--dt", a.dt.as_deref(), DEFAULT_DT, 1e-6, 0.01)?;
     let zeta = number(
         "--damping-ratio",
@@ -210,9 +340,14 @@ pub fn run(a: &SimulateArgs) -> CliResult {
         max_speed: limit("--winch-speed-max", a.winch_speed_max.as_deref())?,
         max_accel: limit("--winch-accel-max", a.winch_accel_max.as_deref())?,
     };
-    let pose = a.pose.pose(&planned)?;
-    check_inside_frame(&planned, &pose)?;
-    let duration = number("--duration", a.duration.as_deref(), 2.0, 1e-6, 3600.0)?;
+    let setup = setup(a, robot)?;
+    let duration = number(
+        "--duration",
+        a.duration.as_deref(),
+        setup.plan_duration,
+        1e-6,
+        3600.0,
+    )?;
     let sample_dt = number("--sample-dt", a.sample_dt.as_deref(), 0.01, dt, 3600.0)?;
     let default_control = match controller {
         Controller::ComputedTorque(_) => 1e-3_f64.max(dt),
@@ -230,9 +365,8 @@ pub fn run(a: &SimulateArgs) -> CliResult {
             "--duration {duration} s at --dt {dt} s is more than 1e8 steps"
         )));
     }
-    let hold = Hold { pose, duration };
     let model = SimModel::new(
-        &actual,
+        &setup.actual,
         SimOptions {
             dt,
             integrator,
@@ -241,12 +375,18 @@ pub fn run(a: &SimulateArgs) -> CliResult {
             applied: Wrench::zero(),
         },
     )?;
-    let mut plan = Plan::new(&hold, &planned, Wrench::zero(), method);
+    let mut plan = Plan::new(
+        setup.motion.as_ref(),
+        &setup.planned,
+        Wrench::zero(),
+        setup.method,
+    );
     if !plan.at(0.0)?.feasible {
+        let p = plan.at(0.0)?.state.pose.position;
         return Err(CliError::input(format!(
             "the pose cannot be held: no tensions within the limits balance the planned {} kg at ({}) m",
-            planned.payload_mass,
-            fixed_list(pose.position.as_slice(), 3)
+            setup.planned.payload_mass,
+            fixed_list(p.as_slice(), 3)
         )));
     }
     let stable = stable_step(&model, &mut plan, 50)?;
@@ -267,28 +407,41 @@ pub fn run(a: &SimulateArgs) -> CliResult {
             initial: None,
         },
     )?;
-    let report = Report {
-        robot: &actual.name,
-        controller: &controller,
-        integrator,
-        dt,
-        duration: hold.duration(),
-        stable_dt: stable.dt_max,
-        omega_max: stable.omega_max,
-        planned_payload: planned.payload_mass,
-        actual_payload: actual.payload_mass,
-        result: &result,
-    };
-    let doc = report.json();
-    if let Some(path) = &a.out {
-        write_out(path, &doc, &result)?;
+    Ok(SimRun {
+        report: ReportData {
+            robot: setup.actual.name.clone(),
+            controller: controller.name(),
+            integrator,
+            profile: setup.profile,
+            plan_duration: setup.plan_duration,
+            dt,
+            duration,
+            stable_dt: stable.dt_max,
+            omega_max: stable.omega_max,
+            planned_payload: setup.planned.payload_mass,
+            actual_payload: setup.actual.payload_mass,
+        },
+        result,
+    })
+}
+
+/// Runs `cdpr simulate`.
+pub fn run(a: &SimulateArgs) -> CliResult {
+    let out = a
+        .out
+        .as_deref()
+        .map(|p| check_output("--out", p, &["csv", "json"]).map_err(CliError::input))
+        .transpose()?;
+    let run = compute(a, None)?;
+    if let Some(path) = &out {
+        write_out(path, &run)?;
     }
     if a.json {
-        print_json(&doc);
+        print_json(&simulate_json(&run));
     } else {
-        report.print(a.out.as_deref());
+        run.print(a.out.as_deref());
     }
-    match &result.status {
+    match &run.result.status {
         SimStatus::Completed => Ok(()),
         SimStatus::Diverged { t, reason } => Err(CliError::input(format!(
             "the simulation diverged at t = {t:.4} s: {reason} (the output keeps what was computed up to there)"
@@ -296,94 +449,109 @@ pub fn run(a: &SimulateArgs) -> CliResult {
     }
 }
 
-struct Report<'a> {
-    robot: &'a str,
-    controller: &'a Controller,
+/// The settings a run reports besides its result.
+struct ReportData {
+    robot: String,
+    controller: &'static str,
     integrator: IntegratorKind,
+    profile: &'static str,
+    plan_duration: f64,
     dt: f64,
     duration: f64,
     stable_dt: f64,
     omega_max: f64,
     planned_payload: f64,
     actual_payload: f64,
-    result: &'a SimResult,
 }
 
-impl Report<'_> {
-    fn json(&self) -> Value {
-        let r = self.result;
-        let (status_detail, diverged_at) = match &r.status {
-            SimStatus::Completed => (Value::Null, Value::Null),
-            SimStatus::Diverged { t, reason } => (json!(reason), num(*t)),
-        };
-        let samples: Vec<Value> = r
-            .samples
-            .iter()
-            .map(|s| {
-                let pose = s.state.pose();
-                json!({
-                    "t": num(s.t),
-                    "position": nums(pose.position.as_slice()),
-                    "quaternion": nums(&pose.quaternion_wxyz()),
-                    "velocity": nums(s.state.velocity.as_slice()),
-                    "angular_velocity": nums(s.state.angular_velocity.as_slice()),
-                    "planned_position": nums(s.planned_position.as_slice()),
-                    "planned_quaternion": nums(&s.planned_quaternion),
-                    "lengths": nums(&s.lengths),
-                    "unstretched_lengths": nums(&s.unstretched_lengths),
-                    "tensions": nums(&s.tensions),
-                    "planned_tensions": nums(&s.planned_tensions),
-                })
+/// The `simulate --json` document (keys in README); the Python package's `Robot.simulate` returns
+/// it with the samples as arrays.
+pub fn simulate_json(run: &SimRun) -> Value {
+    let (d, r) = (&run.report, &run.result);
+    let (status_detail, diverged_at) = match &r.status {
+        SimStatus::Completed => (Value::Null, Value::Null),
+        SimStatus::Diverged { t, reason } => (json!(reason), num(*t)),
+    };
+    let samples: Vec<Value> = r
+        .samples
+        .iter()
+        .map(|s| {
+            let pose = s.state.pose();
+            json!({
+                "t": num(s.t),
+                "position": nums(pose.position.as_slice()),
+                "quaternion": nums(&pose.quaternion_wxyz()),
+                "velocity": nums(s.state.velocity.as_slice()),
+                "angular_velocity": nums(s.state.angular_velocity.as_slice()),
+                "planned_position": nums(s.planned_position.as_slice()),
+                "planned_quaternion": nums(&s.planned_quaternion),
+                "lengths": nums(&s.lengths),
+                "unstretched_lengths": nums(&s.unstretched_lengths),
+                "tensions": nums(&s.tensions),
+                "planned_tensions": nums(&s.planned_tensions),
             })
-            .collect();
-        json!({
-            "robot": self.robot,
-            "controller": self.controller.name(),
-            "integrator": self.integrator.name(),
-            "dt": num(self.dt),
-            "stable_dt": num(self.stable_dt),
-            "omega_max": num(self.omega_max),
-            "duration": num(self.duration),
-            "payload": num(self.planned_payload),
-            "actual_payload": num(self.actual_payload),
-            "status": r.status.kind(),
-            "status_detail": status_detail,
-            "diverged_at": diverged_at,
-            "end_time": num(r.end_time),
-            "steps": r.steps,
-            "max_position_error": num(r.max_position_error),
-            "max_orientation_error": num(r.max_orientation_error.to_degrees()),
-            "final_position_error": num(r.final_position_error),
-            "final_orientation_error": num(r.final_orientation_error.to_degrees()),
-            "plan_infeasible_at": r.plan_infeasible_at.map_or(Value::Null, num),
-            "slack_events": r.slack_events.iter().map(|e| json!({"t": num(e.t), "cable": e.cable})).collect::<Vec<_>>(),
-            "peak_tensions": nums(&r.peak_tensions),
-            "samples": samples,
         })
-    }
+        .collect();
+    json!({
+        "robot": d.robot,
+        "controller": d.controller,
+        "integrator": d.integrator.name(),
+        "profile": d.profile,
+        "plan_duration": num(d.plan_duration),
+        "dt": num(d.dt),
+        "stable_dt": num(d.stable_dt),
+        "omega_max": num(d.omega_max),
+        "duration": num(d.duration),
+        "payload": num(d.planned_payload),
+        "actual_payload": num(d.actual_payload),
+        "status": r.status.kind(),
+        "status_detail": status_detail,
+        "diverged_at": diverged_at,
+        "end_time": num(r.end_time),
+        "steps": r.steps,
+        "max_position_error": num(r.max_position_error),
+        "max_orientation_error": num(r.max_orientation_error.to_degrees()),
+        "final_position_error": num(r.final_position_error),
+        "final_orientation_error": num(r.final_orientation_error.to_degrees()),
+        "plan_infeasible_at": r.plan_infeasible_at.map_or(Value::Null, num),
+        "slack_events": r.slack_events.iter().map(|e| json!({"t": num(e.t), "cable": e.cable})).collect::<Vec<_>>(),
+        "peak_tensions": nums(&r.peak_tensions),
+        "samples": samples,
+    })
+}
 
+impl SimRun {
     fn print(&self, out: Option<&Path>) {
-        let r = self.result;
-        let stable = if self.stable_dt.is_finite() {
-            format!("stable up to {:.3} ms", self.stable_dt * 1e3)
+        let (d, r) = (&self.report, &self.result);
+        let stable = if d.stable_dt.is_finite() {
+            format!("stable up to {:.3} ms", d.stable_dt * 1e3)
         } else {
             "no stability limit".into()
         };
         crate::outln!(
             "robot {}  controller {}  integrator {}  dt {:.3} ms ({stable}; highest frequency {:.1} rad/s)",
-            self.robot,
-            self.controller.name(),
-            self.integrator.name(),
-            self.dt * 1e3,
-            self.omega_max
+            d.robot,
+            d.controller,
+            d.integrator.name(),
+            d.dt * 1e3,
+            d.omega_max
         );
+        if d.profile == "hold" {
+            crate::outln!("plan: hold one pose");
+        } else {
+            crate::outln!(
+                "plan: {} trajectory of {:.4} s, planned as `cdpr trajectory` plans it",
+                d.profile,
+                d.plan_duration
+            );
+        }
         crate::outln!(
             "payload {} kg planned, {} kg carried; {} steps, {:.3} of {:.3} s simulated",
-            self.planned_payload,
-            self.actual_payload,
+            d.planned_payload,
+            d.actual_payload,
             r.steps,
             r.end_time,
-            self.duration
+            d.duration
         );
         match &r.status {
             SimStatus::Completed => crate::outln!("status completed"),
@@ -513,31 +681,19 @@ fn csv(result: &SimResult) -> String {
     text
 }
 
-/// Writes the samples (CSV) or the whole document (JSON) to `path`: a temporary file beside it,
-/// renamed over it when complete.
-fn write_out(path: &Path, doc: &Value, result: &SimResult) -> CliResult {
-    let ext = path
+/// Writes the samples (CSV) or the whole document (JSON) to `path` (checked up front), atomically.
+fn write_out(path: &Path, run: &SimRun) -> CliResult {
+    let (atomic, mut w) = AtomicFile::create(path).map_err(CliError::input)?;
+    let io =
+        |e: std::io::Error| CliError::internal(format!("cannot write '{}': {e}", path.display()));
+    if path
         .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let text = match ext.as_deref() {
-        Some("csv") => csv(result),
-        Some("json") => serde_json::to_string_pretty(doc)
-            .map_err(|e| CliError::internal(format!("JSON: {e}")))?,
-        _ => {
-            return Err(CliError::input(format!(
-                "--out {}: the file name must end in .csv or .json",
-                path.display()
-            )))
-        }
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let fail = |e: std::io::Error| CliError::input(format!("--out {}: {e}", path.display()));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(fail)?;
-    tmp.write_all(text.as_bytes()).map_err(fail)?;
-    tmp.persist(path).map_err(|e| fail(e.error))?;
-    Ok(())
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+    {
+        serde_json::to_writer_pretty(&mut w, &simulate_json(run)).map_err(|e| io(e.into()))?;
+        writeln!(w).map_err(io)?;
+    } else {
+        w.write_all(csv(&run.result).as_bytes()).map_err(io)?;
+    }
+    atomic.commit(w).map_err(CliError::internal)
 }

@@ -1,7 +1,9 @@
 //! `cdpr trajectory`: time a path of via poses (flags or a task file), sample it every `dt`,
 //! and report the tensions, cable lengths, speeds and accelerations along the way.
 //!
-//! The flags override the task file's settings. A path the limits cannot serve is not an error:
+//! The flags (shared with `cdpr simulate`: `task_args.rs`) override the task file's settings.
+//! [`compute`] plans and samples; [`trajectory_json`] is the `--json` document, also what the
+//! Python package returns. A path the limits cannot serve is not an error:
 //! the output says where it fails (`feasible: false`, the first infeasible time and why, or, for
 //! `time-optimal`, the pose that cannot be held). Outputs are written atomically.
 
@@ -11,294 +13,135 @@ use std::path::{Path as FsPath, PathBuf};
 use clap::Args;
 use serde_json::{json, Value};
 
-use crate::core::model_file::{BUILTIN_ROBOTS, DEFAULT_ROBOT};
 use crate::core::trajectory::{
     plan, sample, Path, Plan, ProfileKind, SampleOptions, Samples, Summary, Task,
-    TimeOptimalReport, Trajectory, Via,
+    TimeOptimalReport, Trajectory,
 };
-use crate::core::{kinematics::check_inside_frame, load_robot, PlannedMotion, Robot};
+use crate::core::{PlannedMotion, Robot};
 
-use super::args::{apply_limits, parse_list};
 use super::output::{fixed, num, nums, print_json, print_table};
+use super::task_args::{planned_path, planned_robot, settings, task_robot, Overrides, PlanArgs};
 use super::{CliError, CliResult};
-use crate::atomic_file::AtomicFile;
+use crate::atomic_file::{check_output, AtomicFile};
 
 /// Arguments of `cdpr trajectory`.
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Default, Args)]
 pub struct TrajectoryArgs {
     /// A built-in robot (seed8, seed6, ipanema2) or a robot TOML file (default: the task's, else seed8).
     #[arg(long, value_name = "NAME|FILE")]
-    robot: Option<String>,
-    /// A pose X,Y,Z[,ROLL,PITCH,YAW] (m, degrees); repeat, in order (two or more).
-    #[arg(
-        long = "via",
-        value_name = "X,Y,Z[,R,P,Y]",
-        allow_hyphen_values = true,
-        conflicts_with = "task"
-    )]
-    vias: Vec<String>,
-    /// A task file (TOML: vias and settings; see README).
-    #[arg(long, value_name = "FILE.toml")]
-    task: Option<PathBuf>,
-    /// quintic (default), trapezoid, s-curve or time-optimal.
-    #[arg(long, value_name = "PROFILE")]
-    profile: Option<String>,
+    pub robot: Option<String>,
+    #[command(flatten)]
+    pub plan: PlanArgs,
     /// Quintic: duration of every segment, s (default 2).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
-    duration: Option<String>,
-    /// Trapezoid, s-curve: platform speed limit, m/s (a bound for time-optimal).
-    #[arg(long, value_name = "M/S", allow_hyphen_values = true)]
-    max_speed: Option<String>,
-    /// Trapezoid, s-curve: acceleration limit, m/s² (a bound for time-optimal).
-    #[arg(long, value_name = "M/S2", allow_hyphen_values = true)]
-    max_accel: Option<String>,
-    /// S-curve: jerk limit, m/s³.
-    #[arg(long, value_name = "M/S3", allow_hyphen_values = true)]
-    max_jerk: Option<String>,
-    /// Angular speed limit, deg/s (as --max-speed).
-    #[arg(long, value_name = "DEG/S", allow_hyphen_values = true)]
-    max_angular_speed: Option<String>,
-    /// Angular acceleration limit, deg/s² (as --max-accel).
-    #[arg(long, value_name = "DEG/S2", allow_hyphen_values = true)]
-    max_angular_accel: Option<String>,
-    /// S-curve: angular jerk limit, deg/s³.
-    #[arg(long, value_name = "DEG/S3", allow_hyphen_values = true)]
-    max_angular_jerk: Option<String>,
-    /// Winch speed limit |dl/dt| ≤ this, m/s (time-optimal keeps to it; the others are checked).
-    #[arg(long, value_name = "M/S", allow_hyphen_values = true)]
-    cable_speed_max: Option<String>,
-    /// Winch acceleration limit, m/s² (as --cable-speed-max).
-    #[arg(long, value_name = "M/S2", allow_hyphen_values = true)]
-    cable_accel_max: Option<String>,
-    /// Time-optimal: grid intervals per segment (default 1000).
-    #[arg(long, value_name = "N")]
-    grid: Option<usize>,
+    pub duration: Option<String>,
     /// Payload mass, kg (overrides the robot's; its inertia scales with it).
     #[arg(long, value_name = "KG", allow_hyphen_values = true)]
-    payload: Option<String>,
+    pub payload: Option<String>,
     /// Tension method of the samples: exact-qp (default), exact-lp, barycentric, closed-form,
     /// improved-closed-form, pinv, qp, lp.
     #[arg(long, value_name = "METHOD")]
-    method: Option<String>,
+    pub method: Option<String>,
     /// Least tension for every cable, N (overrides the model and the task).
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    tension_min: Option<String>,
+    pub tension_min: Option<String>,
     /// Greatest tension for every cable, N, or inf.
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
-    tension_max: Option<String>,
+    pub tension_max: Option<String>,
     /// Sampling step, s (default 0.001).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
-    dt: Option<String>,
+    pub dt: Option<String>,
     /// Write the samples to FILE.csv (one row per sample) or FILE.json (the --json document).
     #[arg(long, value_name = "FILE")]
-    out: Option<PathBuf>,
+    pub out: Option<PathBuf>,
     /// Print JSON (with every sample) on stdout.
     #[arg(long)]
-    json: bool,
+    pub json: bool,
 }
 
-fn positive(what: &str, text: &str) -> Result<f64, CliError> {
-    let v = parse_list(what, text, Some(1))?[0];
-    if v > 0.0 {
-        Ok(v)
-    } else {
-        Err(CliError::input(format!(
-            "{what} must be positive, got {text}"
-        )))
-    }
-}
-
-fn opt_positive(what: &str, text: &Option<String>) -> Result<Option<f64>, CliError> {
-    text.as_deref().map(|t| positive(what, t)).transpose()
-}
-
-enum OutFormat {
-    Csv,
-    Json,
-}
-
-/// The task with the flags laid over it, and where relative robot paths are resolved from.
-fn settings(a: &TrajectoryArgs) -> Result<(Task, Option<PathBuf>), CliError> {
-    let (mut task, dir) = match &a.task {
-        Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| {
-                CliError::input(format!("cannot read task file '{}': {e}", path.display()))
-            })?;
-            let task = Task::from_toml(&text, &path.display().to_string())?;
-            (task, path.parent().map(FsPath::to_path_buf))
-        }
-        None => (Task::default(), None),
-    };
-    if !a.vias.is_empty() {
-        task.vias = a
-            .vias
-            .iter()
-            .enumerate()
-            .map(|(k, t)| {
-                let what = format!("--via {}", k + 1);
-                let v = parse_list(&what, t, None)?;
-                match v.len() {
-                    3 | 6 => Ok(Via {
-                        name: None,
-                        position: [v[0], v[1], v[2]],
-                        rpy: if v.len() == 6 { [v[3], v[4], v[5]] } else { [0.0; 3] },
-                        duration: None,
-                    }),
-                    n => Err(CliError::input(format!(
-                        "{what} needs X,Y,Z or X,Y,Z,ROLL,PITCH,YAW (3 or 6 numbers), got {n} ('{t}')"
-                    ))),
-                }
-            })
-            .collect::<Result<_, _>>()?;
-    }
-    if let Some(p) = &a.profile {
-        task.profile = Some(p.clone());
-    }
-    let kind = task.profile_kind()?;
-    // A flag that does nothing for the chosen profile is a mistake worth saying.
-    let only = |flag: &str, given: bool, ok: &[ProfileKind]| -> Result<(), CliError> {
-        if given && !ok.contains(&kind) {
-            let names: Vec<&str> = ok.iter().map(|k| k.name()).collect();
-            return Err(CliError::input(format!(
-                "{flag} applies to the {} profile{}, not to {kind}",
-                names.join(", "),
-                if ok.len() > 1 { "s" } else { "" }
-            )));
-        }
-        Ok(())
-    };
-    use ProfileKind::{Quintic, SCurve, TimeOptimal, Trapezoid};
-    only("--duration", a.duration.is_some(), &[Quintic])?;
-    only("--max-jerk", a.max_jerk.is_some(), &[SCurve])?;
-    only(
-        "--max-angular-jerk",
-        a.max_angular_jerk.is_some(),
-        &[SCurve],
-    )?;
-    only("--grid", a.grid.is_some(), &[TimeOptimal])?;
-    for (flag, given) in [
-        ("--max-speed", a.max_speed.is_some()),
-        ("--max-accel", a.max_accel.is_some()),
-        ("--max-angular-speed", a.max_angular_speed.is_some()),
-        ("--max-angular-accel", a.max_angular_accel.is_some()),
-    ] {
-        only(flag, given, &[Trapezoid, SCurve, TimeOptimal])?;
-    }
-    let set = |field: &mut Option<f64>, v: Option<f64>| {
-        if v.is_some() {
-            *field = v;
-        }
-    };
-    set(&mut task.duration, opt_positive("--duration", &a.duration)?);
-    if a.duration.is_some() {
-        for v in &mut task.vias {
-            v.duration = None;
-        }
-    }
-    set(
-        &mut task.max_speed,
-        opt_positive("--max-speed", &a.max_speed)?,
-    );
-    set(
-        &mut task.max_accel,
-        opt_positive("--max-accel", &a.max_accel)?,
-    );
-    set(&mut task.max_jerk, opt_positive("--max-jerk", &a.max_jerk)?);
-    set(
-        &mut task.max_angular_speed,
-        opt_positive("--max-angular-speed", &a.max_angular_speed)?,
-    );
-    set(
-        &mut task.max_angular_accel,
-        opt_positive("--max-angular-accel", &a.max_angular_accel)?,
-    );
-    set(
-        &mut task.max_angular_jerk,
-        opt_positive("--max-angular-jerk", &a.max_angular_jerk)?,
-    );
-    set(
-        &mut task.cable_speed_max,
-        opt_positive("--cable-speed-max", &a.cable_speed_max)?,
-    );
-    set(
-        &mut task.cable_accel_max,
-        opt_positive("--cable-accel-max", &a.cable_accel_max)?,
-    );
-    set(&mut task.dt, opt_positive("--dt", &a.dt)?);
-    if let Some(p) = &a.payload {
-        task.payload = Some(parse_list("--payload", p, Some(1))?[0]);
-    }
-    if let Some(g) = a.grid {
-        task.grid = Some(g);
-    }
-    if let Some(m) = &a.method {
-        task.method = Some(m.clone());
-    }
-    if let Some(r) = &a.robot {
-        task.robot = Some(r.clone());
-        return Ok((task, None));
-    }
-    Ok((task, dir))
-}
-
-/// The robot of the task: a built-in name, or a file relative to the task file's folder.
-fn robot_of(task: &Task, dir: Option<&FsPath>, a: &TrajectoryArgs) -> Result<Robot, CliError> {
-    let name = task.robot.as_deref().unwrap_or(DEFAULT_ROBOT);
-    let builtin = BUILTIN_ROBOTS.iter().any(|(n, _)| *n == name);
-    let mut robot = match dir {
-        Some(d) if !builtin && FsPath::new(name).is_relative() => {
-            load_robot(&d.join(name).display().to_string())?
-        }
-        _ => load_robot(name)?,
-    };
-    if let Some(m) = task.payload {
-        robot = robot.with_payload_mass(m)?;
-    }
-    let num_text = |v: Option<f64>| v.map(|x| x.to_string());
-    let min = a.tension_min.clone().or(num_text(task.tension_min));
-    let max = a.tension_max.clone().or(num_text(task.tension_max));
-    apply_limits(&mut robot, min.as_deref(), max.as_deref())?;
-    Ok(robot)
-}
-
-/// Runs `cdpr trajectory`.
-pub fn run(a: &TrajectoryArgs) -> CliResult {
-    let out_format = match &a.out {
-        None => None,
-        Some(p) => match p.extension().and_then(|e| e.to_str()) {
-            Some("csv") => Some(OutFormat::Csv),
-            Some("json") => Some(OutFormat::Json),
-            _ => {
-                return Err(CliError::input(format!(
-                    "--out '{}': the file name must end in .csv or .json",
-                    p.display()
-                )))
-            }
-        },
-    };
-    let (task, dir) = settings(a)?;
-    if task.vias.len() < 2 {
-        return Err(CliError::input(format!(
-            "a trajectory needs two or more poses (--via X,Y,Z[,R,P,Y] repeated, or --task FILE), got {}",
-            task.vias.len()
-        )));
-    }
-    let robot = robot_of(&task, dir.as_deref(), a)?;
-    let poses = task.poses()?;
-    for (k, p) in poses.iter().enumerate() {
-        check_inside_frame(&robot, p)
-            .map_err(|e| CliError::input(format!("via {}: {e}", k + 1)))?;
-    }
-    let path = Path::new(poses)?;
-    let profile = task.to_profile()?;
+/// The sampling options of a task: its step (default 1 ms), tension method and winch limits.
+pub fn sample_options(task: &Task) -> Result<SampleOptions, CliError> {
     let method: crate::core::TensionMethod =
         task.method.as_deref().unwrap_or("exact-qp").parse()?;
-    let opts = SampleOptions {
+    Ok(SampleOptions {
         dt: task.dt.unwrap_or(1e-3),
         method,
         winch: task.winch_limits(),
         ..SampleOptions::default()
-    };
+    })
+}
+
+/// A planned and sampled trajectory: what `cdpr trajectory` prints and writes.
+pub struct TrajectoryRun {
+    /// The robot of the plan (its payload and limits).
+    pub robot: Robot,
+    /// The same robot with its own payload (the limits applied): what a different payload is made
+    /// from, keeping the payload's shape.
+    pub base: Robot,
+    /// The path.
+    pub path: Path,
+    /// Its profile.
+    pub kind: ProfileKind,
+    /// How it was sampled.
+    pub opts: SampleOptions,
+    outcome: Outcome,
+}
+
+impl TrajectoryRun {
+    /// The timed trajectory, unless time-optimal found no timing.
+    pub fn trajectory(&self) -> Option<&Trajectory> {
+        match &self.outcome {
+            Outcome::Timed { traj, .. } => Some(traj),
+            Outcome::Untimed { .. } => None,
+        }
+    }
+
+    /// Why the plan cannot be followed as it is, if it cannot: no timing exists, or a sample is not
+    /// feasible (tensions outside the limits, a winch limit exceeded); in words.
+    pub fn infeasible(&self) -> Option<String> {
+        match &self.outcome {
+            Outcome::Untimed { reason, .. } => Some(format!("no feasible timing: {reason}")),
+            Outcome::Timed { summary, .. } => summary
+                .first_infeasible
+                .as_ref()
+                .map(|(_, why)| format!("not feasible: first {why}")),
+        }
+    }
+}
+
+/// Plans and samples the trajectory of `a` (for `robot` when given, else the robot the flags or
+/// the task name). Bad input is an error; a path the limits cannot serve is not (see
+/// [`TrajectoryRun::infeasible`]).
+pub fn compute(a: &TrajectoryArgs, robot: Option<Robot>) -> Result<TrajectoryRun, CliError> {
+    compute_named(a, robot, "--duration")
+}
+
+/// [`compute`], with `duration_flag` the name of the flag that `a.duration` came from.
+pub(super) fn compute_named(
+    a: &TrajectoryArgs,
+    robot: Option<Robot>,
+    duration_flag: &'static str,
+) -> Result<TrajectoryRun, CliError> {
+    let (task, dir) = settings(
+        &a.plan,
+        &Overrides {
+            robot: a.robot.as_deref(),
+            segment_duration: a.duration.as_deref().map(|t| (duration_flag, t)),
+            payload: a.payload.as_deref(),
+            method: a.method.as_deref(),
+            dt: a.dt.as_deref(),
+        },
+    )?;
+    let base = task_robot(
+        &task,
+        dir.as_deref(),
+        robot,
+        a.tension_min.as_deref(),
+        a.tension_max.as_deref(),
+    )?;
+    let robot = planned_robot(&base, &task)?;
+    let (path, profile) = planned_path(&task, &robot)?;
+    let opts = sample_options(&task)?;
     let outcome = match plan(&robot, &path, &profile)? {
         Plan::Timed(traj, report) => {
             let samples = sample(&robot, &traj, &opts)?;
@@ -315,31 +158,44 @@ pub fn run(a: &TrajectoryArgs) -> CliResult {
             position: inf.pose.position.into(),
         },
     };
-    let doc = || document(&robot, &path, profile.kind(), &opts, &outcome);
-    if let (Some(fmt), Some(file)) = (&out_format, &a.out) {
+    Ok(TrajectoryRun {
+        robot,
+        base,
+        path,
+        kind: profile.kind(),
+        opts,
+        outcome,
+    })
+}
+
+/// Runs `cdpr trajectory`.
+pub fn run(a: &TrajectoryArgs) -> CliResult {
+    let out = a
+        .out
+        .as_deref()
+        .map(|p| check_output("--out", p, &["csv", "json"]).map_err(CliError::input))
+        .transpose()?;
+    let r = compute(a, None)?;
+    if let Some(file) = &out {
         let (atomic, mut w) = AtomicFile::create(file).map_err(CliError::input)?;
-        let io =
-            |e: std::io::Error| CliError::input(format!("cannot write '{}': {e}", file.display()));
-        match fmt {
-            OutFormat::Json => {
-                serde_json::to_writer_pretty(&mut w, &doc()).map_err(|e| io(e.into()))?;
-                writeln!(w).map_err(io)?;
-            }
-            OutFormat::Csv => write_csv(&mut w, robot.n_cables(), &outcome).map_err(io)?,
+        let io = |e: std::io::Error| {
+            CliError::internal(format!("cannot write '{}': {e}", file.display()))
+        };
+        if file
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        {
+            serde_json::to_writer_pretty(&mut w, &trajectory_json(&r)).map_err(|e| io(e.into()))?;
+            writeln!(w).map_err(io)?;
+        } else {
+            write_csv(&mut w, r.robot.n_cables(), &r.outcome).map_err(io)?;
         }
         atomic.commit(w).map_err(CliError::internal)?;
     }
     if a.json {
-        print_json(&doc());
+        print_json(&trajectory_json(&r));
     } else {
-        print_text(
-            &robot,
-            &path,
-            profile.kind(),
-            &opts,
-            &outcome,
-            a.out.as_deref(),
-        );
+        print_text(&r, a.out.as_deref());
     }
     Ok(())
 }
@@ -359,13 +215,17 @@ enum Outcome {
     },
 }
 
-fn document(
-    robot: &Robot,
-    path: &Path,
-    kind: ProfileKind,
-    opts: &SampleOptions,
-    outcome: &Outcome,
-) -> Value {
+/// The `trajectory --json` document (keys in README); the Python package's `Robot.trajectory`
+/// returns it with the samples as arrays.
+pub fn trajectory_json(r: &TrajectoryRun) -> Value {
+    let TrajectoryRun {
+        robot,
+        path,
+        kind,
+        opts,
+        outcome,
+        ..
+    } = r;
     let segment = |k: usize, start: Option<f64>, dur: Option<f64>| {
         let s = &path.segments()[k];
         json!({
@@ -498,14 +358,15 @@ fn write_csv(w: &mut impl Write, n: usize, outcome: &Outcome) -> std::io::Result
     Ok(())
 }
 
-fn print_text(
-    robot: &Robot,
-    path: &Path,
-    kind: ProfileKind,
-    opts: &SampleOptions,
-    outcome: &Outcome,
-    out: Option<&FsPath>,
-) {
+fn print_text(r: &TrajectoryRun, out: Option<&FsPath>) {
+    let TrajectoryRun {
+        robot,
+        path,
+        kind,
+        opts,
+        outcome,
+        ..
+    } = r;
     crate::outln!(
         "robot {}  profile {kind}  method {}  payload {:.1} kg",
         robot.name,

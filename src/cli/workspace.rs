@@ -4,7 +4,9 @@
 //! and each chunk is written before the next is computed, so memory stays flat for any grid size.
 //! PLY needs its point count in the header: the points go to a temporary file first, then the
 //! header and the points are copied into the output. Every output is written to a temporary file
-//! in the output's folder and renamed into place at the end (no half-written files).
+//! in the output's folder and renamed into place at the end (no half-written files). With
+//! `--shard K/N` only that shard's points are evaluated, and the CSV starts with the line that
+//! `cdpr workspace-merge` checks (`workspace_merge.rs`).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -15,17 +17,18 @@ use crate::atomic_file::{check_output, same_file, AtomicFile};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Vector3;
-use serde_json::json;
+use serde_json::{json, Value};
 
 use crate::core::cable::CableModel;
 use crate::core::workspace::{
-    explore_with_cable_model, margin_scale, tilt_orientations, FeasibilityMethod, PointResult,
-    WorkspaceGrid, WorkspaceOptions, WorkspaceSummary,
+    explore_range, margin_scale, shard_range, tilt_orientations, FeasibilityMethod, PointResult,
+    WorkspaceGrid, WorkspaceOptions, WorkspaceSummary, WorkspaceWrench,
 };
 use crate::palette::margin_color;
 
 use super::args::{check_count, parse_array, CableModelArg, LoadArg, RobotArg};
 use super::output::num;
+use super::workspace_merge::{parse_shard, robot_fingerprint, shard_line, CSV_HEADER};
 use super::{CliError, CliResult};
 use crate::core::limits::{MAX_RESOLUTION, MAX_THREADS, MAX_TILT_SAMPLES};
 
@@ -88,6 +91,10 @@ pub struct WorkspaceArgs {
     #[cfg(feature = "gui")]
     #[arg(long, value_name = "FILE")]
     png: Option<PathBuf>,
+    /// Evaluate only shard K of N (contiguous ranges of the grid, in grid order) for batch
+    /// schedulers; CSV only; `cdpr workspace-merge` joins the N parts into the unsharded CSV.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -131,20 +138,30 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         Some("json") => Format::Json,
         _ => Format::Csv,
     };
+    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    if shard.is_some() && format != Format::Csv {
+        return Err(CliError::input(
+            "--shard writes CSV parts (--out part-K.csv); a .ply or .json output needs the whole grid in one run",
+        ));
+    }
     #[cfg(feature = "gui")]
-    let png_path = match &a.png {
-        Some(png) => {
-            let p = check_output("--png", png, &["png"]).map_err(CliError::input)?;
-            if same_file(&out_path, &p) {
-                return Err(CliError::input(format!(
-                    "--out and --png name the same file '{}'; give two files",
-                    png.display()
-                )));
+    let png_path =
+        match &a.png {
+            Some(_) if shard.is_some() => return Err(CliError::input(
+                "--png draws the whole workspace: give it to an unsharded run, not with --shard",
+            )),
+            Some(png) => {
+                let p = check_output("--png", png, &["png"]).map_err(CliError::input)?;
+                if same_file(&out_path, &p) {
+                    return Err(CliError::input(format!(
+                        "--out and --png name the same file '{}'; give two files",
+                        png.display()
+                    )));
+                }
+                Some(p)
             }
-            Some(p)
-        }
-        None => None,
-    };
+            None => None,
+        };
     #[cfg(not(feature = "gui"))]
     let _ = same_file;
     let robot = a.robot.load()?;
@@ -221,6 +238,12 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         interference: !a.feasibility_only,
         cable_diameter,
     };
+    let range = match shard {
+        Some((k, n)) => {
+            shard_range(grid.len(), k, n).map_err(|e| CliError::input(format!("--shard: {e}")))?
+        }
+        None => 0..grid.len(),
+    };
     let threads = match a.threads {
         // Each worker reserves a 2 MiB stack.
         Some(k) => check_count("--threads", k, 1, MAX_THREADS, 2 << 20)?,
@@ -233,7 +256,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         .build()
         .map_err(|e| CliError::internal(format!("cannot start {threads} threads: {e}")))?;
 
-    let bar = ProgressBar::new(grid.len() as u64);
+    let bar = ProgressBar::new(range.len() as u64);
     bar.set_style(
         ProgressStyle::with_template(
             "{spinner} workspace [{bar:40}] {pos}/{len} points ({eta} left)",
@@ -264,11 +287,26 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
     let _ = Vector3::<f64>::zeros;
 
     match format {
-        Format::Csv => writeln!(
-            out,
-            "x,y,z,inside_frame,feasible,margin_n,wrench_closure,min_cable_distance_m,interference"
-        )
-        .map_err(io_err)?,
+        Format::Csv => {
+            if let Some((k, n)) = shard {
+                let settings = json!({
+                    "robot": robot.name,
+                    "model": robot_fingerprint(&robot),
+                    "grid": { "lo": [grid.lo.x, grid.lo.y, grid.lo.z], "hi": [grid.hi.x, grid.hi.y, grid.hi.z], "counts": grid.counts },
+                    "rpy_deg": rpy.map(f64::to_degrees),
+                    "tilt_deg": tilt,
+                    "tilt_samples": if tilt > 0.0 { json!(a.tilt_samples) } else { Value::Null },
+                    "load": load_json(&wrench),
+                    "method": a.method,
+                    "cable_model": model.name(),
+                    "feasibility_only": a.feasibility_only,
+                    "cable_diameter": cable_diameter,
+                });
+                writeln!(out, "{}", shard_line(k, n, &range, grid.len(), &settings))
+                    .map_err(io_err)?;
+            }
+            writeln!(out, "{CSV_HEADER}").map_err(io_err)?;
+        }
         Format::Json => {
             let head = json!({
                 "robot": robot.name,
@@ -334,7 +372,16 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
     };
     let progress = |done: usize| bar.set_position(done as u64);
     let summary: WorkspaceSummary = pool.install(|| {
-        explore_with_cable_model(&robot, &grid, &options, model, 16_384, &progress, sink)
+        explore_range(
+            &robot,
+            &grid,
+            range.clone(),
+            &options,
+            model,
+            16_384,
+            &progress,
+            sink,
+        )
     })?;
     bar.finish_and_clear();
 
@@ -362,9 +409,23 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         super::workspace_png::write(&robot, &options, &picture, margin_scale, png)?;
     }
 
+    let shard_text = shard.map(|(k, n)| format!("{k}/{n}"));
     if a.json {
-        crate::outln!("{}", summary_json(&robot.name, &grid, &summary, model));
+        let mut s = summary_json(&robot.name, &grid, &summary, model);
+        if let (Some(t), Value::Object(m)) = (&shard_text, &mut s) {
+            m.insert("shard".into(), json!(t));
+            m.insert("range".into(), json!([range.start, range.end]));
+        }
+        crate::outln!("{s}");
     } else {
+        if let Some(t) = &shard_text {
+            crate::outln!(
+                "shard {t}: points {}..{} of the {}-point grid",
+                range.start,
+                range.end,
+                grid.len()
+            );
+        }
         crate::outln!(
             "{} points checked ({} x {} x {}, {} orientation{}), {} feasible ({:.1} %), volume {:.3} m³, {} with wrench closure, {} feasible without interference; {:.3} s on {threads} thread{} ({})",
             summary.points, grid.counts[0], grid.counts[1], grid.counts[2], options.orientations.len(),
@@ -379,6 +440,15 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         crate::outln!("wrote {}", a.out.display());
     }
     Ok(())
+}
+
+/// The load of a workspace run, for a shard's settings line.
+fn load_json(w: &WorkspaceWrench) -> Value {
+    match w {
+        WorkspaceWrench::Weight => json!({ "weight": true }),
+        WorkspaceWrench::Fixed(f) => json!({ "weight": false, "wrench": f.to_array() }),
+        WorkspaceWrench::FixedPlusWeight(f) => json!({ "weight": true, "wrench": f.to_array() }),
+    }
 }
 
 fn summary_json(
