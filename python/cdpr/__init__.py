@@ -1,7 +1,8 @@
 """cdpr: cable-driven parallel robots on numpy arrays.
 
 The same solver core as the ``cdpr`` command line (Rust): inverse kinematics, ``J_inv``, tension
-distribution (eight methods, ``exact-qp`` by default) and the wrench-feasible workspace. Batched
+distribution (eight methods, ``exact-qp`` by default), the wrench-feasible workspace, trajectories
+(``cdpr trajectory``) and forward dynamics on elastic cables (``cdpr simulate``). Batched
 calls take arrays of poses and run in Rust on all cores with the GIL released.
 
 Conventions (as everywhere in cdpr): SI units (m, N, N·m, kg, s); orientations as roll, pitch, yaw
@@ -76,6 +77,15 @@ def _poses(positions: Any, rpy_deg: Any, quaternions: Any):
     r = None if rpy_deg is None else _rows(rpy_deg, 3, "rpy_deg", n)
     q = None if quaternions is None else _rows(quaternions, 4, "quaternions", n)
     return p, r, q
+
+
+def _gains(x: Any, name: str) -> Optional[list]:
+    if x is None:
+        return None
+    a = np.asarray(x, dtype=np.float64).reshape(-1)
+    if a.shape not in ((1,), (6,)):
+        raise ValueError(f"{name} needs 1 or 6 gains, got {np.shape(x)}")
+    return [float(v) for v in a]
 
 
 def _limit(x: Optional[float], name: str) -> Optional[float]:
@@ -237,6 +247,157 @@ class Robot:
             _limit(tension_max, "tension_max"),
         )
         return tau, _STATUS_ARRAY[codes]
+
+    # -- motion -----------------------------------------------------------------------------
+    def trajectory(
+        self,
+        vias: Any = None,
+        profile: Optional[str] = "time-optimal",
+        *,
+        task: Optional[str] = None,
+        duration: Optional[float] = None,
+        max_speed: Optional[float] = None,
+        max_accel: Optional[float] = None,
+        max_jerk: Optional[float] = None,
+        max_angular_speed: Optional[float] = None,
+        max_angular_accel: Optional[float] = None,
+        max_angular_jerk: Optional[float] = None,
+        cable_speed_max: Optional[float] = None,
+        cable_accel_max: Optional[float] = None,
+        grid: Optional[int] = None,
+        payload: Optional[float] = None,
+        method: Optional[str] = None,
+        tension_min: Optional[float] = None,
+        tension_max: Optional[float] = None,
+        dt: Optional[float] = None,
+    ) -> Dict[str, Any]:
+        """Times a path of via poses and samples it: the ``cdpr trajectory --json`` document.
+
+        ``vias`` is (n, 3) positions in m or (n, 6) positions and roll, pitch, yaw in degrees,
+        n ≥ 2, visited in order, rest to rest; or give ``task``, a task file (TOML, as
+        ``cdpr trajectory --task``: its vias and settings; this robot replaces the file's).
+        ``profile`` is ``quintic`` (``duration`` s per segment), ``trapezoid``, ``s-curve`` or
+        ``time-optimal``; ``None`` keeps the task file's. The limits are those of the command
+        line (m/s, m/s², m/s³, deg/s, deg/s², deg/s³; winch ``cable_speed_max``,
+        ``cable_accel_max``); ``grid`` is the time-optimal intervals per segment; ``payload``
+        (kg), ``method`` and the tension limits (N) override the robot's; ``dt`` is the sampling
+        step (s, default 1 ms).
+
+        Returns a dict with the document's keys. ``samples`` is a dict of arrays, one row per
+        sample: ``t`` (n,), ``position`` (n, 3), ``quaternion`` (n, 4), ``velocity``,
+        ``angular_velocity``, ``acceleration``, ``angular_acceleration`` (n, 3), ``lengths``,
+        ``cable_speeds``, ``cable_accelerations``, ``tensions`` (n, N), ``wrench`` (n, 6) and
+        ``status`` (n,) str; it is empty (``{}``) when time-optimal finds no timing.
+        ``peak_tensions`` and ``max_cable_speeds`` are arrays; ``segments`` a list of dicts. An
+        infeasible path is reported (``feasible`` False, ``infeasible_reason``), not raised; bad
+        input raises ``ValueError`` with the command line's message.
+        """
+        return self._motion(
+            self._r.trajectory,
+            vias=vias, profile=profile, task=task, duration=duration, max_speed=max_speed,
+            max_accel=max_accel, max_jerk=max_jerk, max_angular_speed=max_angular_speed,
+            max_angular_accel=max_angular_accel, max_angular_jerk=max_angular_jerk,
+            cable_speed_max=cable_speed_max, cable_accel_max=cable_accel_max, grid=grid,
+            payload=payload, method=method, tension_min=tension_min, tension_max=tension_max,
+            dt=dt,
+        )
+
+    def simulate(
+        self,
+        vias: Any = None,
+        profile: Optional[str] = "time-optimal",
+        *,
+        task: Optional[str] = None,
+        hold: Optional[Sequence[float]] = None,
+        rpy_deg: Optional[Sequence[float]] = None,
+        controller: str = "lengths",
+        kp: Any = None,
+        kd: Any = None,
+        stiffness: Optional[float] = None,
+        damping_ratio: Optional[float] = None,
+        dt: Optional[float] = None,
+        integrator: str = "rk4",
+        control_dt: Optional[float] = None,
+        duration: Optional[float] = None,
+        payload: Optional[float] = None,
+        actual_payload: Optional[float] = None,
+        winch_speed_max: Optional[float] = None,
+        winch_accel_max: Optional[float] = None,
+        method: Optional[str] = None,
+        tension_min: Optional[float] = None,
+        tension_max: Optional[float] = None,
+        sample_dt: Optional[float] = None,
+        segment_duration: Optional[float] = None,
+        max_speed: Optional[float] = None,
+        max_accel: Optional[float] = None,
+        max_jerk: Optional[float] = None,
+        max_angular_speed: Optional[float] = None,
+        max_angular_accel: Optional[float] = None,
+        max_angular_jerk: Optional[float] = None,
+        cable_speed_max: Optional[float] = None,
+        cable_accel_max: Optional[float] = None,
+        grid: Optional[int] = None,
+    ) -> Dict[str, Any]:
+        """Forward dynamics on elastic cables: the ``cdpr simulate --json`` document.
+
+        What to follow: a trajectory through ``vias`` (or the ``task`` file), planned exactly as
+        :meth:`trajectory` plans it (``profile``, the limits, ``segment_duration`` for quintic),
+        or ``hold``, a position (m) held at ``rpy_deg``. A plan that cannot be followed (no
+        timing, or a sample outside the tension or winch limits) raises ``ValueError`` and is not
+        simulated. ``controller`` is ``lengths`` (open-loop winch lengths), ``tensions`` or
+        ``computed-torque`` (gains ``kp``, ``kd``: one value or six); ``stiffness`` is every
+        cable's EA (N), ``damping_ratio`` ζ, ``dt`` the integration step (s, default 0.5 ms;
+        refused above the stable step), ``integrator`` ``rk4`` or ``semi-implicit``,
+        ``duration`` the simulated time (default: the plan's; 2 s for ``hold``), ``payload`` the
+        load the plan assumes and ``actual_payload`` the one carried (kg), ``sample_dt`` the
+        time between samples (default 10 ms).
+
+        Returns a dict with the document's keys: ``status`` (``completed`` or ``diverged``: a
+        run that diverges is returned, not raised), the tracking errors (m, deg),
+        ``peak_tensions`` (N,), ``slack_events`` (a list of dicts), and ``samples``, a dict of
+        arrays: ``t`` (n,), ``position``, ``velocity``, ``angular_velocity``,
+        ``planned_position`` (n, 3), ``quaternion``, ``planned_quaternion`` (n, 4), ``lengths``,
+        ``unstretched_lengths``, ``tensions`` (from the stretch), ``planned_tensions`` (n, N).
+        """
+        if hold is not None:
+            hold = _vector(hold, 3, "hold")
+            profile = None
+        return self._motion(
+            self._r.simulate,
+            vias=vias, profile=profile, task=task, hold=hold,
+            rpy_deg=_vector(rpy_deg, 3, "rpy_deg"), controller=controller,
+            kp=_gains(kp, "kp"), kd=_gains(kd, "kd"), stiffness=stiffness,
+            damping_ratio=damping_ratio, dt=dt, integrator=integrator, control_dt=control_dt,
+            duration=duration, payload=payload, actual_payload=actual_payload,
+            winch_speed_max=winch_speed_max, winch_accel_max=winch_accel_max, method=method,
+            tension_min=tension_min, tension_max=tension_max, sample_dt=sample_dt,
+            segment_duration=segment_duration, max_speed=max_speed, max_accel=max_accel,
+            max_jerk=max_jerk, max_angular_speed=max_angular_speed,
+            max_angular_accel=max_angular_accel, max_angular_jerk=max_angular_jerk,
+            cable_speed_max=cable_speed_max, cable_accel_max=cable_accel_max, grid=grid,
+        )
+
+    def _motion(self, call, vias=None, profile=None, task=None, **options) -> Dict[str, Any]:
+        if vias is not None:
+            v = np.asarray(vias, dtype=np.float64)
+            if v.ndim != 2 or v.shape[1] not in (3, 6):
+                raise ValueError(
+                    f"vias must have shape (n, 3) or (n, 6): x, y, z[, roll, pitch, yaw], got {np.shape(vias)}"
+                )
+            options["vias"] = v.tolist()
+        elif task is None and options.get("hold") is None:
+            raise ValueError("give vias (n, 3) or (n, 6), or a task file")
+        if task is not None:
+            options["task"] = str(task)
+        if (vias is not None or task is not None) and profile is not None:
+            options["profile"] = str(profile)
+        opts = {k: v for k, v in options.items() if v is not None}
+        doc = call(opts)
+        samples = doc.get("samples", {})
+        for k, col in samples.items():
+            if isinstance(col, list):
+                samples[k] = np.array(col)
+        return doc
 
     def workspace(
         self,

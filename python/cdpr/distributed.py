@@ -4,7 +4,9 @@
 orientations inside each point) into contiguous ranges of flat grid indices, submits one task per
 range to a ``dask.distributed.Client``, and concatenates the results in grid order. Each point is
 evaluated by the same Rust code as :meth:`cdpr.Robot.workspace`, independently of its neighbours,
-so the merged arrays equal the single-process ones bit for bit. The robot travels to the workers
+so the merged arrays equal the single-process ones bit for bit. The chunks are the shards of
+``cdpr workspace --shard K/N`` (:func:`chunk_ranges`): ``chunks=N`` runs the same N ranges that a
+Slurm array of N shard jobs would. The robot travels to the workers
 as its model dict (pickled as JSON). A task whose worker dies is re-run by Dask on another worker
 (``retries``), so a lost worker costs time, not results; Dask's progress bar shows the run.
 """
@@ -13,21 +15,22 @@ from __future__ import annotations
 
 from typing import Any, Dict, Optional, Sequence
 
-from . import Robot, _finish_workspace
+from . import Robot, _core, _finish_workspace
 
 __all__ = ["workspace", "chunk_ranges"]
 
 
 def chunk_ranges(total: int, chunks: int):
-    """``chunks`` contiguous ranges ``(start, stop)`` covering ``0..total``, sizes differing by ≤ 1."""
+    """``chunks`` contiguous ranges ``(start, stop)`` covering ``0..total``, sizes differing by ≤ 1.
+
+    Chunk ``k`` (0-based) is exactly the range of ``cdpr workspace --shard {k+1}/{chunks}``
+    (``core::workspace::shard_range``): the first ``total % chunks`` are one point longer. More
+    chunks than points are cut down to one per point.
+    """
     chunks = max(1, min(int(chunks), max(total, 1)))
-    base, extra = divmod(total, chunks)
-    out, start = [], 0
-    for k in range(chunks):
-        stop = start + base + (1 if k < extra else 0)
-        out.append((start, stop))
-        start = stop
-    return out
+    if total == 0:
+        return [(0, 0)]
+    return [_core.shard_range(total, k, chunks) for k in range(1, chunks + 1)]
 
 
 def _run_range(robot: Robot, args: tuple, start: int, stop: int) -> Dict[str, Any]:

@@ -10,7 +10,10 @@
 
 use std::sync::Arc;
 
+use cdpr::cli::simulate::{self as cli_simulate, simulate_json, SimulateArgs};
 use cdpr::cli::solve::solve_json;
+use cdpr::cli::task_args::PlanArgs;
+use cdpr::cli::trajectory::{self as cli_trajectory, trajectory_json, TrajectoryArgs};
 use cdpr::core::cable::{model_statics, CableModel};
 use cdpr::core::kinematics::{check_inside_frame, points_outside_frame, CableState, PackedCables};
 use cdpr::core::model_file::{
@@ -28,7 +31,7 @@ use numpy::{
 };
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyString};
 use rayon::prelude::*;
 use serde_json::Value;
 
@@ -228,6 +231,194 @@ fn for_each_pose<T: Send, S>(
     out.par_chunks_mut(chunk)
         .enumerate()
         .try_for_each_init(init, |state, (i, c)| op(state, i, c))
+}
+
+/// A number as a flag's text: the shortest decimal that reads back exactly, and `nan`, `inf`,
+/// `-inf` as Python writes them.
+fn float_text(x: f64) -> String {
+    if x.is_nan() {
+        "nan".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "inf" } else { "-inf" }.into()
+    } else {
+        x.to_string()
+    }
+}
+
+/// Keyword options of `trajectory` and `simulate`, named as the command line's flags (`max_speed`
+/// for `--max-speed`). Each value becomes the text of its flag (a number as its shortest exact
+/// decimal, a sequence as comma-separated numbers), so that it is parsed and checked by the command
+/// line's own code and its errors carry the command line's messages.
+struct Options<'py> {
+    dict: Bound<'py, PyDict>,
+    used: Vec<&'static str>,
+}
+
+impl<'py> Options<'py> {
+    fn text(&mut self, key: &'static str) -> PyResult<Option<String>> {
+        self.used.push(key);
+        let Some(v) = self.dict.get_item(key)? else {
+            return Ok(None);
+        };
+        if v.is_none() {
+            return Ok(None);
+        }
+        if let Ok(s) = v.cast::<PyString>() {
+            return Ok(Some(s.to_string()));
+        }
+        if let Ok(i) = v.extract::<i64>() {
+            return Ok(Some(i.to_string()));
+        }
+        if let Ok(x) = v.extract::<f64>() {
+            return Ok(Some(float_text(x)));
+        }
+        if let Ok(xs) = v.extract::<Vec<f64>>() {
+            let parts: Vec<String> = xs.iter().copied().map(float_text).collect();
+            return Ok(Some(parts.join(",")));
+        }
+        Err(value_error(format!(
+            "{key} must be a number (or a sequence of numbers), got {}",
+            v.get_type().name()?
+        )))
+    }
+
+    fn count(&mut self, key: &'static str) -> PyResult<Option<usize>> {
+        self.used.push(key);
+        match self.dict.get_item(key)? {
+            Some(v) if !v.is_none() => v
+                .extract::<usize>()
+                .map(Some)
+                .map_err(|_| value_error(format!("{key} must be a positive whole number"))),
+            _ => Ok(None),
+        }
+    }
+
+    fn vias(&mut self) -> PyResult<Vec<String>> {
+        self.used.push("vias");
+        let Some(v) = self.dict.get_item("vias")? else {
+            return Ok(Vec::new());
+        };
+        if v.is_none() {
+            return Ok(Vec::new());
+        }
+        let rows: Vec<Vec<f64>> = v.extract().map_err(|_| {
+            value_error("vias must be a sequence of rows x, y, z[, roll, pitch, yaw]")
+        })?;
+        Ok(rows
+            .iter()
+            .map(|r| {
+                r.iter()
+                    .copied()
+                    .map(float_text)
+                    .collect::<Vec<_>>()
+                    .join(",")
+            })
+            .collect())
+    }
+
+    /// The path flags (`PlanArgs`).
+    fn plan(&mut self) -> PyResult<PlanArgs> {
+        Ok(PlanArgs {
+            vias: self.vias()?,
+            task: self.text("task")?.map(Into::into),
+            profile: self.text("profile")?,
+            max_speed: self.text("max_speed")?,
+            max_accel: self.text("max_accel")?,
+            max_jerk: self.text("max_jerk")?,
+            max_angular_speed: self.text("max_angular_speed")?,
+            max_angular_accel: self.text("max_angular_accel")?,
+            max_angular_jerk: self.text("max_angular_jerk")?,
+            cable_speed_max: self.text("cable_speed_max")?,
+            cable_accel_max: self.text("cable_accel_max")?,
+            grid: self.count("grid")?,
+        })
+    }
+
+    /// Errors on a key no flag takes.
+    fn finish(self) -> PyResult<()> {
+        for (k, _) in self.dict.iter() {
+            let k: String = k.extract()?;
+            if !self.used.contains(&k.as_str()) {
+                return Err(value_error(format!("unknown option '{k}'")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A JSON array of numbers (or nulls) as floats, NaN for null; `None` if anything else is in it.
+fn floats(items: &[Value]) -> Option<Vec<f64>> {
+    items
+        .iter()
+        .map(|v| match v {
+            Value::Null => Some(f64::NAN),
+            Value::Number(n) => n.as_f64(),
+            _ => None,
+        })
+        .collect()
+}
+
+/// One column of a list of samples: floats `(n,)`, rows of floats `(n, k)`, or a list (text).
+fn column(py: Python<'_>, values: &[Value]) -> PyResult<Py<PyAny>> {
+    if let Some(xs) = floats(values) {
+        return Ok(PyArray1::from_vec(py, xs).into_any().unbind());
+    }
+    let rows: Option<Vec<Vec<f64>>> = values
+        .iter()
+        .map(|v| v.as_array().and_then(|a| floats(a)))
+        .collect();
+    if let Some(rows) = rows {
+        let width = rows.first().map_or(0, Vec::len);
+        if rows.iter().all(|r| r.len() == width) {
+            let n = rows.len();
+            let flat: Vec<f64> = rows.into_iter().flatten().collect();
+            return Ok(PyArray1::from_vec(py, flat)
+                .reshape([n, width])?
+                .into_any()
+                .unbind());
+        }
+    }
+    to_py(py, &Value::Array(values.to_vec()))
+}
+
+/// A `trajectory --json` or `simulate --json` document as a dict: `samples` as a dict of columns
+/// (keys of the samples; `{}` when there are none), lists of numbers as float arrays, the rest as
+/// `to_py` gives it.
+fn document_to_py(py: Python<'_>, doc: &Value) -> PyResult<Py<PyAny>> {
+    let Value::Object(map) = doc else {
+        return to_py(py, doc);
+    };
+    let d = PyDict::new(py);
+    for (k, v) in map {
+        match v {
+            Value::Array(items) if k == "samples" => {
+                let cols = PyDict::new(py);
+                if let Some(Value::Object(first)) = items.first() {
+                    for key in first.keys() {
+                        let values: Vec<Value> = items
+                            .iter()
+                            .map(|s| s.get(key).cloned().unwrap_or(Value::Null))
+                            .collect();
+                        cols.set_item(key, column(py, &values)?)?;
+                    }
+                }
+                d.set_item(k, cols)?;
+            }
+            Value::Array(items) if floats(items).is_some() => {
+                d.set_item(k, column(py, items)?)?;
+            }
+            _ => d.set_item(k, to_py(py, v)?)?,
+        }
+    }
+    Ok(d.into_any().unbind())
+}
+
+fn cli_error(e: cdpr::cli::CliError) -> PyErr {
+    if e.code == 2 {
+        PyValueError::new_err(e.message)
+    } else {
+        PyRuntimeError::new_err(e.message)
+    }
 }
 
 /// A robot model: cables, platform, payload, gripper. Build one with `Robot.builtin(name)`,
@@ -569,6 +760,80 @@ impl PyRobot {
         ))
     }
 
+    /// Plans and samples a trajectory as `cdpr trajectory --json` does, for this robot; the same
+    /// document (see `document_to_py`). `options` are the flags by name (`vias`, `task`,
+    /// `profile`, `duration`, the limits, `payload`, `method`, `tension_min`, `tension_max`, `dt`).
+    fn trajectory(&self, py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<Py<PyAny>> {
+        let mut o = Options {
+            dict: options,
+            used: Vec::new(),
+        };
+        let args = TrajectoryArgs {
+            plan: o.plan()?,
+            duration: o.text("duration")?,
+            payload: o.text("payload")?,
+            method: o.text("method")?,
+            tension_min: o.text("tension_min")?,
+            tension_max: o.text("tension_max")?,
+            dt: o.text("dt")?,
+            ..TrajectoryArgs::default()
+        };
+        o.finish()?;
+        let robot = (*self.robot).clone();
+        let run = py
+            .detach(|| cli_trajectory::compute(&args, Some(robot)))
+            .map_err(cli_error)?;
+        document_to_py(py, &trajectory_json(&run))
+    }
+
+    /// Simulates as `cdpr simulate --json` does, for this robot; the same document. `options` are
+    /// the flags by name: the path (as for `trajectory`, with `segment_duration` for the quintic
+    /// one) or `hold` (a position, with `rpy_deg`), and `controller`, `kp`, `kd`, `stiffness`,
+    /// `damping_ratio`, `dt`, `integrator`, `control_dt`, `duration`, `payload`,
+    /// `actual_payload`, `winch_speed_max`, `winch_accel_max`, `method`, `tension_min`,
+    /// `tension_max`, `sample_dt`.
+    fn simulate(&self, py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<Py<PyAny>> {
+        let mut o = Options {
+            dict: options,
+            used: Vec::new(),
+        };
+        let hold = o.text("hold")?;
+        let args = SimulateArgs {
+            hold: hold.is_some(),
+            pose: cdpr::cli::args::PoseArg {
+                position: hold,
+                rpy: o.text("rpy_deg")?,
+                quat: None,
+            },
+            plan: o.plan()?,
+            segment_duration: o.text("segment_duration")?,
+            controller: o.text("controller")?,
+            kp: o.text("kp")?,
+            kd: o.text("kd")?,
+            stiffness: o.text("stiffness")?,
+            damping_ratio: o.text("damping_ratio")?,
+            dt: o.text("dt")?,
+            integrator: o.text("integrator")?,
+            control_dt: o.text("control_dt")?,
+            duration: o.text("duration")?,
+            payload: o.text("payload")?,
+            actual_payload: o.text("actual_payload")?,
+            winch_speed_max: o.text("winch_speed_max")?,
+            winch_accel_max: o.text("winch_accel_max")?,
+            method: o.text("method")?,
+            tension_min: o.text("tension_min")?,
+            tension_max: o.text("tension_max")?,
+            sample_dt: o.text("sample_dt")?,
+            ..SimulateArgs::default()
+        };
+        o.finish()?;
+        let robot = (*self.robot).clone();
+        let run = py
+            .detach(|| cli_simulate::compute(&args, Some(robot)))
+            .map_err(cli_error)?;
+        document_to_py(py, &simulate_json(&run))
+    }
+
     /// The grid a workspace study evaluates: `(lo, hi, counts)` of the frame's box at `resolution`
     /// points per axis.
     fn workspace_grid(&self, resolution: usize) -> PyResult<([f64; 3], [f64; 3], [usize; 3])> {
@@ -704,10 +969,20 @@ fn grid(robot: &Robot, resolution: usize) -> PyResult<WorkspaceGrid> {
     WorkspaceGrid::with_resolution(robot, resolution).map_err(value_error)
 }
 
+/// The flat grid indices `(start, stop)` of shard `k` (1-based) of `n` over `total` points: the
+/// ranges of `cdpr workspace --shard K/N` (`core::workspace::shard_range`).
+#[pyfunction]
+fn shard_range(total: usize, k: usize, n: usize) -> PyResult<(usize, usize)> {
+    cdpr::core::workspace::shard_range(total, k, n)
+        .map(|r| (r.start, r.end))
+        .map_err(value_error)
+}
+
 /// The compiled module `cdpr._core`.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyRobot>()?;
+    m.add_function(wrap_pyfunction!(shard_range, m)?)?;
     m.add("STATUS_NAMES", STATUS_NAMES.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -75,3 +75,27 @@ def test_a_worker_killed_mid_run_costs_time_not_results(client):
 def test_bad_arguments_fail_once_before_any_task(client):
     with pytest.raises(ValueError, match="tilt_deg"):
         workspace(cdpr.Robot.builtin("seed8"), client, resolution=4, tilt_deg=120, progress=False)
+
+
+def test_chunks_are_the_shards_of_the_command_line(tmp_path):
+    """Chunk k of N is `cdpr workspace --shard k+1/N`: the same points, in the same order."""
+    import pathlib
+    import subprocess
+
+    repo = pathlib.Path(__file__).resolve().parents[2]
+    binary = os.environ.get("CDPR_BIN", str(repo / "target" / "debug" / "cdpr"))
+    if not pathlib.Path(binary).exists():
+        pytest.fail(f"build the cdpr binary first (cargo build), or set CDPR_BIN; not found: {binary}")
+    robot = cdpr.Robot.builtin("seed8")
+    ranges = chunk_ranges(7 ** 3, 5)
+    whole = robot.workspace(resolution=7)
+    for k, (start, stop) in enumerate(ranges, 1):
+        out = tmp_path / f"part-{k}.csv"
+        subprocess.run([binary, "workspace", "--resolution", "7", "--shard", f"{k}/5", "--out",
+                        str(out)], capture_output=True, check=True)
+        first = out.read_text().splitlines()[0]
+        assert f" points {start}..{stop} of 343 " in first, first
+        csv = np.genfromtxt(out, delimiter=",", names=True, skip_header=1)
+        np.testing.assert_allclose(np.c_[csv["x"], csv["y"], csv["z"]],
+                                   whole["positions"][start:stop], atol=1e-6)
+        np.testing.assert_array_equal(csv["feasible"] == 1, whole["feasible"][start:stop])
