@@ -273,8 +273,8 @@ class Robot:
     ) -> Dict[str, Any]:
         """Times a path of via poses and samples it: the ``cdpr trajectory --json`` document.
 
-        ``vias`` is (n, 3) positions in m or (n, 6) positions and roll, pitch, yaw in degrees,
-        n ≥ 2, visited in order, rest to rest; or give ``task``, a task file (TOML, as
+        ``vias`` is (n, 3) positions in m or (n, 6) positions and roll, pitch, yaw in degrees
+        (rows of both kinds may mix), n ≥ 2, visited in order, rest to rest; or give ``task``, a task file (TOML, as
         ``cdpr trajectory --task``: its vias and settings; this robot replaces the file's).
         ``profile`` is ``quintic`` (``duration`` s per segment), ``trapezoid``, ``s-curve`` or
         ``time-optimal``; ``None`` keeps the task file's. The limits are those of the command
@@ -379,12 +379,17 @@ class Robot:
 
     def _motion(self, call, vias=None, profile=None, task=None, **options) -> Dict[str, Any]:
         if vias is not None:
-            v = np.asarray(vias, dtype=np.float64)
-            if v.ndim != 2 or v.shape[1] not in (3, 6):
+            # One row per via: x, y, z or x, y, z, roll, pitch, yaw (rows of both kinds may mix).
+            try:
+                rows = [np.asarray(r, dtype=np.float64).reshape(-1) for r in vias]
+            except (TypeError, ValueError) as e:
+                raise ValueError(f"vias must be rows of numbers: {e}") from None
+            if any(r.shape not in ((3,), (6,)) for r in rows):
                 raise ValueError(
-                    f"vias must have shape (n, 3) or (n, 6): x, y, z[, roll, pitch, yaw], got {np.shape(vias)}"
+                    "vias must have shape (n, 3) or (n, 6): x, y, z[, roll, pitch, yaw], got rows of "
+                    + ", ".join(sorted({str(r.size) for r in rows}))
                 )
-            options["vias"] = v.tolist()
+            options["vias"] = [r.tolist() for r in rows]
         elif task is None and options.get("hold") is None:
             raise ValueError("give vias (n, 3) or (n, 6), or a task file")
         if task is not None:
