@@ -1891,6 +1891,31 @@ fn workspace_shards_merge_into_the_unsharded_csv() {
         "merged CSV differs from the unsharded one"
     );
 
+    // The summary of a shard counts its own points and says which they are.
+    let v = json(&[
+        "workspace",
+        "--resolution",
+        "10",
+        "--tilt",
+        "5",
+        "--tilt-samples",
+        "2",
+        "--shard",
+        "2/3",
+        "--json",
+        "--out",
+        &part("2"),
+    ]);
+    assert_eq!(v["shard"], "2/3");
+    assert_eq!(v["range"], serde_json::json!([334, 667]));
+    assert_eq!(v["points"], 333);
+    let feasible_rows = String::from_utf8_lossy(&std::fs::read(part("2")).expect("part"))
+        .lines()
+        .skip(2)
+        .filter(|l| l.split(',').nth(4) == Some("1"))
+        .count();
+    assert_eq!(v["feasible"].as_u64(), Some(feasible_rows as u64));
+
     // Bad shards on the command line.
     let bad_out = d.join("x.csv").to_string_lossy().to_string();
     for (shard, needle) in [
