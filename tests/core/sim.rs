@@ -1,6 +1,7 @@
 //! Simulation: the forward stages against the mass matrix, the stiffness matrix against finite
 //! differences, holding and settling (against the statics and the static compliance `K⁻¹ Δw`),
-//! energy conservation and dissipation, the stable step, slack and divergence.
+//! energy conservation and dissipation, the stable step, slack and divergence, and planned motions
+//! (a quintic move, the task file's pick-and-place) tracked with force and with length control.
 
 use approx::assert_relative_eq;
 use cdpr::core::dynamics::RigidBody;
@@ -620,7 +621,8 @@ fn track(controller: Controller, ea: f64) -> SimResult {
 /// Replayed with force control the planned move is tracked to well within 1 mm; with open-loop
 /// length control the error shrinks as the cables get stiffer, about as EA^(−3/2): it comes from
 /// the cable damping acting on the changing stretch (a force ∝ √EA · 1/EA) against a stiffness
-/// ∝ EA. Measured: tensions 4.9e-6 m; lengths 1.9e-4, 7.1e-6, 2.4e-7 m at EA = 1e5, 1e6, 1e7 N.
+/// ∝ EA. Measured: tensions 2.5e-13 m (4.9e-6 m before force control replayed the plan exactly);
+/// lengths 1.9e-4, 7.1e-6, 2.4e-7 m at EA = 1e5, 1e6, 1e7 N.
 #[test]
 fn a_planned_move_is_tracked_with_tensions_and_better_with_stiffer_cables_with_lengths() {
     let r = track(Controller::Tensions, 1.0e6);
