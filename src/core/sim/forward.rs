@@ -36,8 +36,11 @@ pub enum DriveMode {
     Tensions,
 }
 
-/// The drive over one step: per cable a value at `t0` and its rate, so that the stages see
-/// `value + rate (t − t0)`: unstretched lengths (m, m/s) or tensions (N, N/s).
+/// The drive over one step: per cable a value at `t0`, its rate and a curvature, so that the
+/// stages see `value + rate (t − t0) + curvature (t − t0)²`: unstretched lengths (m, m/s, m/s²)
+/// or tensions (N, N/s, N/s²). The curvature is used in force control only, where the run replays
+/// a plan's tensions exactly (the parabola through the plan at a step's three RK4 times); winches
+/// move at one speed within a step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Drive {
     /// Winches or tensions.
@@ -48,6 +51,8 @@ pub struct Drive {
     pub values: Vec<f64>,
     /// Their rates, per s.
     pub rates: Vec<f64>,
+    /// Their curvatures, per s².
+    pub curvatures: Vec<f64>,
 }
 
 /// The mutable data the stages write: the results of the last evaluation.
@@ -171,8 +176,9 @@ impl<'m> SimData<'m> {
                 }
             }
             DriveMode::Tensions => {
+                let curvatures = &self.drive.curvatures[..n];
                 for i in 0..n {
-                    let tau = (values[i] + rates[i] * dt).max(0.0);
+                    let tau = (values[i] + (rates[i] + curvatures[i] * dt) * dt).max(0.0);
                     tensions[i] = tau;
                     unstretched[i] = super::cable::unstretched_length(lengths[i], tau, ea[i]);
                     spring_rates[i] = 0.0;
