@@ -3,7 +3,8 @@
 // Each instance carries its model matrix, the matching normal matrix, a linear colour and params:
 // x = how much lighting applies (0 = flat colour, 1 = fully lit), y = number of dashes along the
 // mesh's local z (0 = solid; used for cables outside their limits). `fs_lit` shades, `fs_flat`
-// paints the flat colour (the outline hull of a flagged cable, drawn with front faces culled).
+// paints the flat colour (the outline hull of a flagged cable, drawn with front faces culled),
+// `fs_ghost` shades and keeps the colour's alpha (translucent boxes, alpha-blended).
 
 struct Globals {
     clip_from_world: mat4x4<f32>,
@@ -79,11 +80,7 @@ fn dashed_out(in: VertexOut) -> bool {
     return in.params.y > 0.0 && fract(in.local_z * in.params.y) > 0.55;
 }
 
-@fragment
-fn fs_lit(in: VertexOut) -> @location(0) vec4<f32> {
-    if dashed_out(in) {
-        discard;
-    }
+fn shade(in: VertexOut) -> vec3<f32> {
     let n = normalize(in.normal);
     let view = normalize(globals.eye.xyz - in.world);
     let key_l = normalize(globals.light_dir.xyz);
@@ -95,8 +92,20 @@ fn fs_lit(in: VertexOut) -> @location(0) vec4<f32> {
     let spec = 0.18 * pow(max(dot(n, half_v), 0.0), 48.0) * step(0.0, dot(n, key_l));
     let albedo = in.color.rgb;
     let lit = albedo * (hemi + vec3<f32>(key + fill)) + vec3<f32>(spec);
-    let c = mix(albedo, lit, in.params.x);
-    return encode(c);
+    return mix(albedo, lit, in.params.x);
+}
+
+@fragment
+fn fs_lit(in: VertexOut) -> @location(0) vec4<f32> {
+    if dashed_out(in) {
+        discard;
+    }
+    return encode(shade(in));
+}
+
+@fragment
+fn fs_ghost(in: VertexOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(encode(shade(in)).rgb, in.color.a);
 }
 
 @fragment

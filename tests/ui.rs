@@ -17,6 +17,9 @@ use cdpr::ui::{viewer_ui, Verdict, ViewHost, ViewerState};
 use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 
+#[path = "ui/motion.rs"]
+mod motion;
+
 fn tensions(s: &ViewerState) -> Vec<f64> {
     s.assessment
         .solution

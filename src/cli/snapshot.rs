@@ -6,12 +6,22 @@
 //! renders it on whatever adapter wgpu finds (a software one such as lavapipe or llvmpipe is fine)
 //! and the PNG is written atomically. An infeasible distribution is still pictured (that is the
 //! point) and exits 0.
+//!
+//! With `--task FILE` the picture is of a planned motion instead: the task is planned and sampled
+//! as `cdpr trajectory --task` does ([`crate::core::trajectory::Task::run`]), the path is drawn as
+//! the viewer draws it (a scene layer coloured by margin, infeasible stretches red), and the pose
+//! is the sample at `--at T` (default 0: the start) with its dynamic wrench and tensions, assessed
+//! like any other state. The task sets the robot, limits, load and method, so the flags that would
+//! set them are refused with `--task`.
 
 use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::core::trajectory::{Task, TaskRun};
+use crate::core::{Assessment, PlannedMotion};
 use crate::render::offscreen::SnapshotView;
+use crate::render::path::{path_margin_scale, path_points, PathLayer, PathPoint};
 use crate::render::scene::Layers;
 use crate::render::{
     write_png_atomic, ColorMap, Offscreen, RenderError, SceneStyle, SnapshotRequest, ViewPreset,
@@ -25,6 +35,16 @@ use super::{CliError, CliResult};
 pub struct SnapshotArgs {
     #[command(flatten)]
     state: StateArg,
+    /// Picture a planned motion: the task file's path and the pose at --at (see README, Motion).
+    #[arg(
+        long,
+        value_name = "FILE.toml",
+        conflicts_with_all = ["robot", "position", "rpy", "quat", "wrench", "gravity", "no_gravity", "method", "tension_min", "tension_max"]
+    )]
+    task: Option<PathBuf>,
+    /// With --task: the time of the pose drawn, s (default 0, the start).
+    #[arg(long, value_name = "T", requires = "task", allow_hyphen_values = true)]
+    at: Option<String>,
     /// Tension range of the colour map LO,HI in N (default: the limits, or the tensions where unbounded).
     #[arg(long, value_name = "LO,HI", allow_hyphen_values = true)]
     color_range: Option<String>,
@@ -112,13 +132,25 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
     };
     let out =
         crate::atomic_file::check_output("--out", &a.out, &["png"]).map_err(CliError::input)?;
-    let assessment = a.state.assess(None)?;
+    let (assessment, path, at) = match &a.task {
+        Some(file) => {
+            let (assessment, path, at) = task_state(file, a.at.as_deref())?;
+            (assessment, Some(path), Some(at))
+        }
+        None => (a.state.assess(None)?, None, None),
+    };
     let mut offscreen = Offscreen::new().map_err(render_error)?;
     offscreen.check_size(size).map_err(render_error)?;
     let image = offscreen
         .snapshot(&SnapshotRequest {
             assessment: &assessment,
-            layers: Layers::default(),
+            layers: Layers {
+                path: path.as_ref().map(|p| PathLayer {
+                    points: p,
+                    margin_scale: path_margin_scale(p),
+                }),
+                ..Layers::default()
+            },
             style: SceneStyle {
                 color_range,
                 ..SceneStyle::default()
@@ -133,8 +165,9 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         .solution
         .as_ref()
         .map_or_else(|| assessment.verdict.text(), |s| s.status.to_string());
+    let time = at.map_or(String::new(), |(t, d)| format!(", t = {t:.3} s of {d:.3} s"));
     crate::outln!(
-        "wrote {} ({}x{}, status {}) on {}",
+        "wrote {} ({}x{}{time}, status {}) on {}",
         a.out.display(),
         size[0],
         size[1],
@@ -142,6 +175,47 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         offscreen.gpu().adapter_name()
     );
     Ok(())
+}
+
+/// The state of a task at `at` (s; default 0): its sample's assessment, the path, and the time
+/// with the trajectory's duration.
+fn task_state(
+    file: &std::path::Path,
+    at: Option<&str>,
+) -> Result<(Assessment, Vec<PathPoint>, (f64, f64)), CliError> {
+    let at = at
+        .map(|t| super::args::parse_list("--at", t, Some(1)).map(|v| v[0]))
+        .transpose()?
+        .unwrap_or(0.0);
+    let task = Task::read(file)?;
+    let robot = task.load_robot(file.parent())?;
+    let method = task.sample_options()?.method;
+    let (trajectory, samples) = match task.run(&robot)? {
+        TaskRun::Timed {
+            trajectory,
+            samples,
+            ..
+        } => (trajectory, samples),
+        TaskRun::Untimed(inf) => {
+            return Err(CliError::input(format!(
+                "--task {}: no feasible timing: {}",
+                file.display(),
+                inf.reason
+            )))
+        }
+    };
+    let d = trajectory.duration();
+    if !(0.0..=d).contains(&at) {
+        return Err(CliError::input(format!(
+            "--at {at}: the trajectory runs from 0 to {d:.3} s; give a time in that range"
+        )));
+    }
+    let k = samples.index_at(at);
+    let scenario = samples
+        .scenario_at(k, &robot, method)
+        .ok_or_else(|| CliError::internal("the trajectory has no samples"))?;
+    let assessment = crate::core::assess(&scenario);
+    Ok((assessment, path_points(&samples, &robot), (at, d)))
 }
 
 #[cfg(test)]

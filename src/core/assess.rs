@@ -75,6 +75,17 @@ impl Scenario {
     }
 }
 
+impl Scenario {
+    /// The robot with the scenario's payload and limit overrides applied (what [`assess`]
+    /// solves for), or why they cannot be.
+    pub fn robot_with_overrides(&self) -> Result<Robot, Error> {
+        effective_robot(self).map_err(|(stage, error)| match error {
+            Error::Invalid(text) => Error::Invalid(format!("{stage}: {text}")),
+            other => other,
+        })
+    }
+}
+
 /// The stage of [`assess`] that could not run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stage {

@@ -1,7 +1,8 @@
 //! The 3D picture of the robot, shared by the viewer, the `snapshot` command and the tests.
 //!
 //! Data flows one way: [`Scene::build`] turns the core's [`crate::core::Assessment`] and the
-//! optional [`scene::Layers`] (workspace points, grasp arrows, sweep marks) into f32 geometry and
+//! optional [`scene::Layers`] (workspace points, grasp arrows, sweep marks, motion paths, a ghost
+//! platform, slack cables: [`path`]) into f32 geometry and
 //! colours; [`Renderer::draw`] draws a scene from a [`Camera`] into
 //! any texture view with wgpu; [`overlay::overlay_ui`] draws the legend (colour bar, cable numbers,
 //! status line) with egui on top, in a second pass. [`Offscreen`] puts the two together on a
@@ -14,6 +15,7 @@ pub mod gpu;
 pub mod mesh;
 pub mod offscreen;
 pub mod overlay;
+pub mod path;
 pub mod renderer;
 pub mod scene;
 

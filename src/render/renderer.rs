@@ -5,8 +5,10 @@
 //! and placed per instance: frame members, platform, fingers, cables, pulleys, axes, workspace
 //! points, layer rods and arrows), the outline hulls of the cables (a fatter cylinder with front
 //! faces culled, so only a rim around the cable shows: thin and dark for every cable, fat and
-//! magenta around the dashed cables outside their limits), the alpha-blended floor grid, and last
-//! the arrows that must stay visible (grasp forces: no depth test). How edges are smoothed is an
+//! magenta around the dashed cables outside their limits), the alpha-blended floor grid, then the
+//! translucent ghost boxes (alpha-blended, depth-tested but not written, so the opaque scene and the
+//! floor show through them), and last the arrows that must stay visible (grasp forces: no depth
+//! test). A slack cable is not drawn straight: the scene gives its hanging curve as rods. How edges are smoothed is an
 //! [`Antialiasing`] choice made once:
 //! - [`Antialiasing::Msaa4`] (offscreen snapshots, real GPUs): a gradient background (full-screen
 //!   triangle) first, then the meshes into a 4× multisampled colour and depth buffer, resolved
@@ -188,6 +190,7 @@ struct Targets {
 enum Pipe {
     Lit,
     Outline,
+    Ghost,
     OnTop,
 }
 
@@ -201,7 +204,7 @@ enum MeshKind {
 }
 
 /// Draw calls of one frame: pipeline, mesh and instance range, in order.
-const MAX_DRAWS: usize = 8;
+const MAX_DRAWS: usize = 10;
 
 /// Lighting and background of the picture.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -231,6 +234,7 @@ pub struct Renderer {
     lit: wgpu::RenderPipeline,
     outline: wgpu::RenderPipeline,
     on_top: wgpu::RenderPipeline,
+    ghost: wgpu::RenderPipeline,
     grid: wgpu::RenderPipeline,
     post: wgpu::RenderPipeline,
     post_layout: wgpu::BindGroupLayout,
@@ -334,7 +338,11 @@ impl Renderer {
                 attributes: &INSTANCE_ATTRIBUTES,
             }),
         ];
-        let mesh_pipeline = |label: &str, fs: &str, cull: wgpu::Face, on_top: bool| {
+        let mesh_pipeline = |label: &str,
+                             fs: &str,
+                             cull: wgpu::Face,
+                             depth_stencil: Option<wgpu::DepthStencilState>,
+                             targets: &[Option<wgpu::ColorTargetState>]| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
@@ -348,25 +356,47 @@ impl Renderer {
                     cull_mode: Some(cull),
                     ..Default::default()
                 },
-                depth_stencil: if on_top {
-                    depth(false, wgpu::CompareFunction::Always)
-                } else {
-                    depth(true, wgpu::CompareFunction::Less)
-                },
+                depth_stencil,
                 multisample,
                 fragment: Some(wgpu::FragmentState {
                     module: &mesh_shader,
                     entry_point: Some(fs),
                     compilation_options: Default::default(),
-                    targets: &opaque_target,
+                    targets,
                 }),
                 multiview_mask: None,
                 cache: None,
             })
         };
-        let lit = mesh_pipeline("cdpr lit meshes", "fs_lit", wgpu::Face::Back, false);
-        let outline = mesh_pipeline("cdpr outlines", "fs_flat", wgpu::Face::Front, false);
-        let on_top = mesh_pipeline("cdpr arrows on top", "fs_lit", wgpu::Face::Back, true);
+        let solid = depth(true, wgpu::CompareFunction::Less);
+        let lit = mesh_pipeline(
+            "cdpr lit meshes",
+            "fs_lit",
+            wgpu::Face::Back,
+            solid.clone(),
+            &opaque_target,
+        );
+        let outline = mesh_pipeline(
+            "cdpr outlines",
+            "fs_flat",
+            wgpu::Face::Front,
+            solid,
+            &opaque_target,
+        );
+        let on_top = mesh_pipeline(
+            "cdpr arrows on top",
+            "fs_lit",
+            wgpu::Face::Back,
+            depth(false, wgpu::CompareFunction::Always),
+            &opaque_target,
+        );
+        let ghost = mesh_pipeline(
+            "cdpr ghosts",
+            "fs_ghost",
+            wgpu::Face::Back,
+            depth(false, wgpu::CompareFunction::Less),
+            &blend_target,
+        );
         let fullscreen = |label: &str,
                           module: &wgpu::ShaderModule,
                           targets: &[Option<wgpu::ColorTargetState>],
@@ -488,6 +518,7 @@ impl Renderer {
             lit,
             outline,
             on_top,
+            ghost,
             grid,
             post,
             post_layout,
@@ -660,7 +691,7 @@ impl Renderer {
         group(out, start, Pipe::Lit, MeshKind::Cube);
         let r = scene.cable_radius;
         let start = out.len();
-        for c in &scene.cables {
+        for c in scene.cables.iter().filter(|c| !c.slack) {
             let len = c.start.distance(c.end);
             let dashes = if c.outside_limits {
                 (len / (10.0 * r)).max(1.0).round() + 0.45
@@ -731,7 +762,7 @@ impl Renderer {
         }
         group(out, start, Pipe::Lit, MeshKind::Sphere);
         let start = out.len();
-        for c in &scene.cables {
+        for c in scene.cables.iter().filter(|c| !c.slack) {
             // Every cable has a dark rim so light colours read on the light background; a cable
             // outside its limits gets a fat magenta one instead.
             let (rim, rim_color) = if c.outside_limits {
@@ -742,6 +773,18 @@ impl Renderer {
             out.push(Instance::segment(c.start, c.end, rim, rim_color, 0.0, 0.0));
         }
         group(out, start, Pipe::Outline, MeshKind::Cylinder);
+        let start = out.len();
+        for bx in &scene.ghosts {
+            out.push(Instance::new(
+                bx.center,
+                bx.rotation,
+                bx.size,
+                bx.color,
+                1.0,
+                0.0,
+            ));
+        }
+        group(out, start, Pipe::Ghost, MeshKind::Cube);
         let start = out.len();
         for a in scene.arrows.iter().filter(|a| a.on_top) {
             out.push(arrow_shaft(a));
@@ -822,10 +865,11 @@ impl Renderer {
                 pass.draw(0..3, 0..1);
             }
             pass.set_vertex_buffer(1, self.instances.slice(..));
-            let (solid, on_top) = self.draws[..self.n_draws].split_at(
+            // Opaque draws, then (after the floor) the translucent and the on-top ones, in order.
+            let (solid, after_floor) = self.draws[..self.n_draws].split_at(
                 self.draws[..self.n_draws]
                     .iter()
-                    .position(|d| d.0 == Pipe::OnTop)
+                    .position(|d| matches!(d.0, Pipe::Ghost | Pipe::OnTop))
                     .unwrap_or(self.n_draws),
             );
             let draw = |pass: &mut wgpu::RenderPass<'_>, list: &[(Pipe, MeshKind, u32, u32)]| {
@@ -834,6 +878,7 @@ impl Renderer {
                     pass.set_pipeline(match pipe {
                         Pipe::Lit => &self.lit,
                         Pipe::Outline => &self.outline,
+                        Pipe::Ghost => &self.ghost,
                         Pipe::OnTop => &self.on_top,
                     });
                     pass.set_vertex_buffer(0, mesh.vertices.slice(..));
@@ -846,7 +891,7 @@ impl Renderer {
                 pass.set_pipeline(&self.grid);
                 pass.draw(0..6, 0..1);
             }
-            draw(&mut pass, on_top);
+            draw(&mut pass, after_floor);
         }
         if let Some(post) = &targets.post {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {

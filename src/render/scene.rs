@@ -3,7 +3,8 @@
 //! [`Scene::build`] is the one place where the solver core's f64 nalgebra types become f32 glam
 //! data. It reads a [`crate::core::Assessment`] (robot with its overrides, pose, cable state,
 //! tension solution, grasp) and the optional [`Layers`] given as plain data (workspace points,
-//! grasp arrows, sweep marks; later motion paths and ghost platforms), and makes: the frame
+//! grasp arrows, sweep marks, a motion path, the planned platform as a translucent ghost, slack
+//! cables; see [`super::path`]), and makes: the frame
 //! members, pulleys, cables, platform box and gripper fingers; each cable's tension, colour and
 //! whether it is outside its limits; the colour map; the status line; and one list per layer. The
 //! frame is derived from the exit points alone: their bounding box with vertical pillars at its
@@ -21,6 +22,7 @@ use crate::core::tension::TensionStatus;
 use crate::core::{Assessment, Robot};
 
 use super::colormap::{ColorMap, Rgba8};
+use super::path::{path_rods, slack_curve, PathLayer};
 use super::RenderError;
 
 /// Choices about the picture that do not come from the robot's state.
@@ -86,6 +88,8 @@ pub struct SceneCable {
     pub color: Rgba8,
     /// True when the tension is outside the cable's limits: drawn dashed with a bright outline.
     pub outside_limits: bool,
+    /// True when the cable is slack: not drawn straight (its sagging curve is among the arrows).
+    pub slack: bool,
 }
 
 impl SceneCable {
@@ -176,6 +180,13 @@ pub struct Layers<'a> {
     pub grasp_arrows: bool,
     /// The sweep line and its feasibility changes.
     pub sweep: Option<SweepLayer<'a>>,
+    /// A motion path coloured by margin.
+    pub path: Option<PathLayer<'a>>,
+    /// The planned platform (and fingers), drawn translucent at this pose.
+    pub ghost: Option<crate::core::Pose>,
+    /// Per cable, how much longer than its chord the slack cable is, m (0 or less: taut); a
+    /// slack cable is drawn hanging ([`super::path::slack_curve`]).
+    pub slack: Option<&'a [f64]>,
 }
 
 /// An arrow (or a plain rod) in the scene.
@@ -222,6 +233,8 @@ pub mod palette {
     pub const SWEEP_LINE: Rgba8 = [250, 250, 250, 255];
     /// Where feasibility changes along the sweep.
     pub const SWEEP_CHANGE: Rgba8 = [240, 180, 60, 255];
+    /// The planned platform drawn as a ghost (translucent: alpha).
+    pub const GHOST: Rgba8 = [250, 250, 255, 90];
 }
 
 /// Everything drawn: geometry, colours, labels, status.
@@ -229,6 +242,8 @@ pub mod palette {
 pub struct Scene {
     /// Frame members, platform box and fingers.
     pub boxes: Vec<SceneBox>,
+    /// Translucent boxes drawn after everything opaque (the planned platform's ghost).
+    pub ghosts: Vec<SceneBox>,
     /// Pulleys and attachment points.
     pub spheres: Vec<SceneSphere>,
     /// The workspace layer's points.
@@ -293,27 +308,10 @@ impl Scene {
         let mut boxes = Vec::new();
         frame_members(robot, lo, hi, member, &mut boxes);
 
-        let rotation = quat(&pose.rotation);
-        let p = &robot.platform;
-        boxes.push(SceneBox {
-            kind: BoxKind::Platform,
-            center: v3(&pose.world_from_platform(&p.box_center)),
-            rotation,
-            size: v3(&p.size),
-            color: palette::PLATFORM,
-        });
-        if let Some(g) = &robot.gripper {
-            let offset = g.grip_width / 2.0 + g.finger_size.y / 2.0;
-            for side in [1.0, -1.0] {
-                let c = g.tool_offset + nalgebra::Vector3::new(0.0, side * offset, 0.0);
-                boxes.push(SceneBox {
-                    kind: BoxKind::Finger,
-                    center: v3(&pose.world_from_platform(&c)),
-                    rotation,
-                    size: v3(&g.finger_size),
-                    color: palette::FINGER,
-                });
-            }
+        platform_boxes(robot, pose, None, &mut boxes);
+        let mut ghosts = Vec::new();
+        if let Some(ghost) = &layers.ghost {
+            platform_boxes(robot, ghost, Some(palette::GHOST), &mut ghosts);
         }
 
         let mut spheres: Vec<SceneSphere> = Vec::new();
@@ -346,6 +344,12 @@ impl Scene {
             .color_range
             .unwrap_or_else(|| ColorMap::default_range(&limits, &solution.tensions));
 
+        let excess = |i: usize| {
+            layers
+                .slack
+                .and_then(|s| s.get(i).copied())
+                .filter(|e| e.is_finite() && *e > 0.0)
+        };
         let cables_vis: Vec<SceneCable> = (0..n)
             .map(|i| {
                 let t = solution.tensions[i];
@@ -357,6 +361,7 @@ impl Scene {
                     tension,
                     color: color_map.color(tension),
                     outside_limits: outside.contains(&(i + 1)),
+                    slack: excess(i).is_some(),
                 }
             })
             .collect();
@@ -364,7 +369,7 @@ impl Scene {
         // Bounds of everything drawn.
         let mut blo = lo - Vec3::splat(member);
         let mut bhi = hi + Vec3::splat(member);
-        for b in &boxes {
+        for b in boxes.iter().chain(&ghosts) {
             // Half extents of the rotated box's axis-aligned bounding box: |R| · size / 2.
             let m = glam::Mat3::from_quat(b.rotation);
             let h = 0.5 * b.size;
@@ -405,8 +410,17 @@ impl Scene {
         if let Some(sweep) = &layers.sweep {
             sweep_marks(assessment, sweep, cable_radius, &mut arrows);
         }
+        if let Some(path) = &layers.path {
+            path_rods(path, 0.8 * cable_radius, &mut arrows);
+        }
+        for c in &cables_vis {
+            if let Some(e) = excess(c.number - 1) {
+                slack_curve(c.start, c.end, e as f32, cable_radius, c.color, &mut arrows);
+            }
+        }
         let scene = Scene {
             boxes,
+            ghosts,
             spheres,
             points,
             arrows,
@@ -425,7 +439,7 @@ impl Scene {
     /// An error naming the first non-finite number, if any.
     fn check_finite(&self) -> Result<(), RenderError> {
         let bad = |what: &str| Err(RenderError::Scene(format!("{what} is not a finite number")));
-        for b in &self.boxes {
+        for b in self.boxes.iter().chain(&self.ghosts) {
             if !(b.center.is_finite() && b.size.is_finite() && b.rotation.is_finite()) {
                 return bad("a box of the scene");
             }
@@ -449,6 +463,37 @@ impl Scene {
             return bad("the scene's bounds");
         }
         Ok(())
+    }
+}
+
+/// The platform box and the gripper fingers at `pose`, in their own colours or all in `color`.
+fn platform_boxes(
+    robot: &Robot,
+    pose: &crate::core::Pose,
+    color: Option<Rgba8>,
+    out: &mut Vec<SceneBox>,
+) {
+    let rotation = quat(&pose.rotation);
+    let p = &robot.platform;
+    out.push(SceneBox {
+        kind: BoxKind::Platform,
+        center: v3(&pose.world_from_platform(&p.box_center)),
+        rotation,
+        size: v3(&p.size),
+        color: color.unwrap_or(palette::PLATFORM),
+    });
+    if let Some(g) = &robot.gripper {
+        let offset = g.grip_width / 2.0 + g.finger_size.y / 2.0;
+        for side in [1.0, -1.0] {
+            let c = g.tool_offset + nalgebra::Vector3::new(0.0, side * offset, 0.0);
+            out.push(SceneBox {
+                kind: BoxKind::Finger,
+                center: v3(&pose.world_from_platform(&c)),
+                rotation,
+                size: v3(&g.finger_size),
+                color: color.unwrap_or(palette::FINGER),
+            });
+        }
     }
 }
 
@@ -832,6 +877,7 @@ mod tests {
                     range: (0.0, 3.5),
                     changes: &changes,
                 }),
+                ..Layers::default()
             },
             &SceneStyle::default(),
         )
@@ -842,5 +888,62 @@ mod tests {
         assert_eq!(s.arrows[0].start, Vec3::new(0.0, 0.0, 0.0));
         assert_eq!(s.arrows[0].end, Vec3::new(0.0, 0.0, 3.5));
         assert!((s.arrows[2].start.z + s.arrows[2].end.z) / 2.0 - 3.0 < 1e-6);
+    }
+
+    #[test]
+    fn motion_layers_add_a_ghost_slack_cables_and_the_path() {
+        use super::super::path::{PathPoint, PATH_INFEASIBLE};
+        let a = assessment(
+            "seed8",
+            [0.0, 0.0, 1.0],
+            [0.0; 3],
+            [0.0; 6],
+            TensionMethod::ExactQp,
+        );
+        let bare = Scene::build(&a, &Layers::default(), &SceneStyle::default()).expect("scene");
+        assert!(bare.ghosts.is_empty() && bare.cables.iter().all(|c| !c.slack));
+        let ghost = Pose::from_rpy_deg([0.5, 0.2, 1.3], [0.0, 0.0, 30.0]).expect("pose");
+        let slack = [0.0, 0.01, 0.0, 0.0, 0.0, 0.0, f64::NAN, -1.0];
+        let points = [
+            PathPoint {
+                position: [0.0, 0.0, 1.0],
+                margin: 200.0,
+                feasible: true,
+            },
+            PathPoint {
+                position: [0.5, 0.2, 1.3],
+                margin: 100.0,
+                feasible: true,
+            },
+            PathPoint {
+                position: [1.0, 0.2, 1.3],
+                margin: -1.0,
+                feasible: false,
+            },
+        ];
+        let layers = Layers {
+            ghost: Some(ghost),
+            slack: Some(&slack),
+            path: Some(PathLayer {
+                points: &points,
+                margin_scale: 200.0,
+            }),
+            ..Layers::default()
+        };
+        let s = Scene::build(&a, &layers, &SceneStyle::default()).expect("scene");
+        // Platform and two fingers, translucent, at the ghost pose; the solid ones stay put.
+        assert_eq!(s.ghosts.len(), 3);
+        assert!(s.ghosts.iter().all(|b| b.color[3] < 255));
+        assert!((s.ghosts[0].center - Vec3::new(0.5, 0.2, 1.3)).length() < 1e-5);
+        assert_eq!(s.boxes, bare.boxes);
+        // Only cable 2 is slack (NaN and negative excess are taut): 16 rods of its curve.
+        let slack_cables: Vec<usize> = s.cables.iter().filter(|c| c.slack).map(|c| c.number).collect();
+        assert_eq!(slack_cables, vec![2]);
+        let curve: Vec<&SceneArrow> = s.arrows.iter().filter(|r| r.color == s.cables[1].color).collect();
+        assert_eq!(curve.len(), 16);
+        assert_eq!(curve[0].start, s.cables[1].start);
+        // Two path rods, the second infeasible.
+        assert_eq!(s.arrows.len(), 2 + 16);
+        assert_eq!(s.arrows[1].color, PATH_INFEASIBLE);
     }
 }

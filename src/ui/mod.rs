@@ -1,8 +1,9 @@
 //! The interactive viewer's user interface (egui): inputs, state, panels, gizmo, undo, scene files.
 //!
 //! [`viewer_ui`] draws one frame into any `egui::Ui`: keyboard shortcuts, the side panel
-//! ([`panels`], [`workspace_panel`], [`sweep_panel`]), the 3D view ([`view3d`]) and the help
-//! window, then records the pose in the undo [`history`]. Input handlers edit only the
+//! ([`panels`], [`workspace_panel`], [`sweep_panel`], [`motion_panel`]), the motion timeline
+//! under the 3D view once a trajectory exists ([`motion_panel::timeline_ui`]), the 3D view
+//! ([`view3d`]) and the help window, then records the pose in the undo [`history`]. Input handlers edit only the
 //! [`Inputs`]; [`ViewerState::update`] runs after them (before the panels read the results, after
 //! the 3D view's drag, and once more at the end) and is the one place that calls the core
 //! ([`crate::core::assess_with`]), sweeps, and builds the [`crate::render::Scene`] with its layers.
@@ -15,6 +16,8 @@ pub mod gizmo;
 pub mod history;
 pub mod host;
 pub mod inputs;
+pub mod motion;
+pub mod motion_panel;
 pub mod panels;
 pub mod scene_file;
 pub mod state;
@@ -41,11 +44,18 @@ pub const PANEL_WIDTH: f32 = 370.0;
 /// One frame of the viewer in `ui`.
 pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
     shortcuts(ui.ctx(), s);
+    let now = ui.input(|i| i.time);
+    s.motion.tick(now, &s.inputs.pose);
     let mut changed = s.update();
     egui::Panel::left("cdpr_panel")
         .resizable(true)
         .default_size(PANEL_WIDTH)
         .show(ui, |ui| panels::side_panel_ui(ui, s));
+    if s.motion.plan.is_some() {
+        egui::Panel::bottom("cdpr_timeline")
+            .resizable(false)
+            .show(ui, |ui| motion_panel::timeline_ui(ui, s));
+    }
     egui::CentralPanel::no_frame().show(ui, |ui| view3d::view3d_ui(ui, s));
     panels::help_window(ui.ctx(), &mut s.view.show_help);
     // The panels' edits of this frame: assessed now, so the host draws this frame's state.
@@ -53,9 +63,12 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
     if changed {
         ui.ctx().request_repaint();
     }
-    if s.workspace.is_running() {
+    if s.workspace.is_running() || s.motion.plan_running() || s.motion.sim_running() {
         ui.ctx()
             .request_repaint_after(std::time::Duration::from_millis(50));
+    }
+    if s.motion.playing {
+        ui.ctx().request_repaint();
     }
     let settled = !ui.input(|i| i.pointer.any_down());
     s.history.observe(&s.inputs.pose, settled);
@@ -109,6 +122,10 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
         || pressed(Modifiers::NONE, Key::Questionmark)
     {
         s.view.show_help = !s.view.show_help;
+    }
+    if pressed(Modifiers::NONE, Key::Space) && s.motion.samples().is_some() {
+        let pose = s.inputs.pose;
+        s.motion.toggle_play(&pose);
     }
     if pressed(Modifiers::NONE, Key::F3) {
         s.view.show_debug = !s.view.show_debug;

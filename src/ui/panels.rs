@@ -5,9 +5,9 @@
 //! (save / load), pose (sliders for x, y, z, roll, pitch, yaw; home, undo, redo), load (payload,
 //! gravity, force, moment), tensions (method, limits), results (table of length, speed, tension
 //! and margin per cable, condition number, a bar chart against the limits), grasp (mass, μ, γ,
-//! squeeze; contact forces, least squeeze, holds or slips), and the two sections in their own
-//! files: workspace ([`super::workspace_panel`]) and tensions along a line
-//! ([`super::sweep_panel`]). Panels read what the state holds (the assessment) and edit only the
+//! squeeze; contact forces, least squeeze, holds or slips), and the sections in their own
+//! files: workspace ([`super::workspace_panel`]), tensions along a line
+//! ([`super::sweep_panel`]) and motion ([`super::motion_panel`]). Panels read what the state holds (the assessment) and edit only the
 //! inputs; none of them solves or sweeps. Widgets carry their labels as accessibility names, which
 //! is how the kittest tests find them.
 
@@ -21,6 +21,7 @@ use crate::core::Verdict;
 use crate::render::ColorMap;
 
 use super::inputs::PoseInput;
+use super::motion_panel::motion_ui;
 use super::scene_file::{load_scene, save_scene};
 use super::state::ViewerState;
 use super::sweep_panel::sweep_ui;
@@ -74,6 +75,9 @@ pub fn side_panel_ui(ui: &mut Ui, s: &mut ViewerState) {
                 .show(ui, |ui| sweep_ui(ui, s))
                 .body_returned
                 .is_some();
+            egui::CollapsingHeader::new("Motion")
+                .default_open(false)
+                .show(ui, |ui| motion_ui(ui, s));
             egui::CollapsingHeader::new("Grasp")
                 .default_open(false)
                 .show(ui, |ui| grasp_ui(ui, s));
@@ -529,6 +533,7 @@ pub const HELP: &[(&str, &str)] = &[
     ("Ctrl+Z", "undo a pose edit"),
     ("Ctrl+Y, Ctrl+Shift+Z", "redo"),
     ("Ctrl+S / Ctrl+O", "save / load the scene file"),
+    ("Space", "play / pause the motion timeline"),
     ("F1 or ?", "this help"),
     ("F3", "frame-time overlay"),
 ];

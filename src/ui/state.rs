@@ -5,9 +5,11 @@
 //! and scene files only edit [`ViewerState::inputs`] (and the camera, and what the layers show).
 //! [`ViewerState::update`] is the one step after them: when the inputs differ from those last
 //! assessed it turns them into a [`crate::core::Scenario`] and calls the core's
-//! [`crate::core::assess_with`] with the one persistent [`TensionSolver`]; it polls the workspace
-//! job, sweeps when the sweep section is open, and rebuilds the [`Scene`] from the assessment and
-//! the layers (workspace points, grasp arrows, sweep marks) when either changed. It never edits
+//! [`crate::core::assess_with`] with the one persistent [`TensionSolver`] (while the motion
+//! timeline is shown, the timeline's scenario instead: [`super::motion`]); it polls the workspace
+//! and motion jobs, sweeps when the sweep section is open, and rebuilds the [`Scene`] from the
+//! assessment and the layers (workspace points, grasp arrows, sweep marks, the motion path, the
+//! planned ghost, slack cables) when either changed. It never edits
 //! the inputs and nobody edits a built scene. A state the core cannot picture (IK failed, bad
 //! limits) keeps the last good scene on screen, marked stale, so the UI never stops and no NaN
 //! reaches the GPU. [`ViewerState::scene_generation`] tells the host when the picture must be
@@ -25,6 +27,7 @@ use crate::render::{Camera, Scene, SceneStyle, ViewPreset};
 use super::gizmo::Drag;
 use super::history::History;
 use super::inputs::{Inputs, PoseInput};
+use super::motion::{DisplayKey, MotionView};
 use super::stats::FrameStats;
 use super::sweep::SweepView;
 use super::workspace::WorkspaceView;
@@ -89,6 +92,7 @@ struct SceneKey {
     assessment: u64,
     workspace: u64,
     sweep: Option<u64>,
+    motion: (u64, u64, bool, DisplayKey),
 }
 
 /// The whole viewer state.
@@ -106,7 +110,7 @@ pub struct ViewerState {
     /// The core's answer for the inputs last assessed (its `robot` has the panel's limits and
     /// payload applied).
     pub assessment: Assessment,
-    assessed_for: Option<(u64, Inputs)>,
+    assessed_for: Option<(u64, Inputs, DisplayKey)>,
     /// Bumped with every new assessment.
     pub assessment_generation: u64,
     /// Time of the last assessment, ms.
@@ -126,6 +130,8 @@ pub struct ViewerState {
     pub workspace: WorkspaceView,
     /// The tensions-along-a-line plot.
     pub sweep: SweepView,
+    /// Waypoints, the trajectory and simulation jobs, the timeline.
+    pub motion: MotionView,
     /// Bumped whenever the robot is replaced or edited in place (results depending on it go stale).
     pub robot_generation: u64,
 }
@@ -155,6 +161,7 @@ impl ViewerState {
             view: ViewState::default(),
             workspace: WorkspaceView::default(),
             sweep: SweepView::default(),
+            motion: MotionView::default(),
             robot_generation: 0,
         };
         s.fit_camera(16.0 / 9.0);
@@ -207,6 +214,7 @@ impl ViewerState {
         self.scene_stale = false;
         self.robot_generation += 1;
         self.workspace.reset();
+        self.motion.reset();
     }
 
     /// Shows a message.
@@ -275,13 +283,22 @@ impl ViewerState {
     /// assessment or a layer changed. Returns true when anything new came out (the UI should
     /// paint again).
     pub fn update(&mut self) -> bool {
-        let mut changed = false;
-        let key = (self.robot_generation, self.inputs.clone());
+        let mut changed = self.motion.poll();
+        let key = (
+            self.robot_generation,
+            self.inputs.clone(),
+            self.motion.display_key(),
+        );
         if self.assessed_for.as_ref() != Some(&key) {
             let t0 = Instant::now();
-            match self.inputs.scenario(&self.robot_file) {
+            let scenario = match self.motion.scenario() {
+                Some(s) => Ok(s),
+                None => self.inputs.scenario(&self.robot_file),
+            };
+            match scenario {
                 Ok(scenario) => {
                     self.assessment = assess_with(&mut self.solver, &scenario);
+                    self.motion.adjust(&mut self.assessment);
                     self.assessment_generation += 1;
                 }
                 Err(e) => self.say(format!("cannot assess this pose: {e}"), true),
@@ -303,6 +320,7 @@ impl ViewerState {
             assessment: self.assessment_generation,
             workspace: self.workspace.drawn_generation,
             sweep: self.sweep_layer().map(|_| self.sweep.generation()),
+            motion: self.motion.layer_generation(),
         };
         if self.scene_key != Some(key) {
             self.rebuild_scene();
@@ -321,10 +339,14 @@ impl ViewerState {
     }
 
     fn rebuild_scene(&mut self) {
+        let sim = self.motion.simulation_layers();
         let layers = Layers {
             workspace: self.workspace.layer(),
             grasp_arrows: true,
             sweep: self.sweep_layer(),
+            path: self.motion.path_layer(),
+            ghost: sim.as_ref().map(|(ghost, _)| *ghost),
+            slack: sim.as_ref().map(|(_, slack)| slack.as_slice()),
         };
         match Scene::build(&self.assessment, &layers, &SceneStyle::default()) {
             Ok(scene) => {

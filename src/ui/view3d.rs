@@ -96,6 +96,10 @@ fn platform_box(s: &ViewerState) -> Option<(Vec3, glam::Quat, Vec3)> {
 }
 
 fn current_gizmo(s: &ViewerState, size: Vec2) -> Option<(Gizmo, gizmo::GizmoPose)> {
+    // While the motion timeline is shown the platform is not the panel's pose: no gizmo.
+    if s.motion.showing() {
+        return None;
+    }
     let gp = s.inputs.pose.to_gizmo()?;
     Some((Gizmo::new(gp.position, gp.rotation, &s.camera, size), gp))
 }

@@ -116,8 +116,8 @@ pub fn workspace_ui(ui: &mut Ui, s: &mut ViewerState) {
     );
 }
 
-/// The viridis bar of the margin colours, 0 N to `scale` N.
-fn margin_bar(ui: &mut Ui, scale: f64) {
+/// The viridis bar of the margin colours, 0 N to `scale` N (also the motion path's legend).
+pub fn margin_bar(ui: &mut Ui, scale: f64) {
     ui.horizontal(|ui| {
         ui.label("0 N");
         let (rect, _) = ui.allocate_exact_size(egui::vec2(150.0, 10.0), egui::Sense::hover());

@@ -30,9 +30,9 @@ use crate::core::pose::Pose;
 use crate::core::robot::Robot;
 
 pub use path::{Path, Segment};
-pub use sample::{sample, SampleOptions, SampleStatus, Sampler, Samples, Summary};
+pub use sample::{index_at, sample, SampleOptions, SampleStatus, Sampler, Samples, Summary};
 pub use scaling::{Phase, ScalingState, TimeScaling};
-pub use task::{Task, Via};
+pub use task::{Task, TaskRun, Via};
 pub use time_optimal::{TimeOptimalOptions, TimeOptimalReport};
 
 /// The four ways of timing a segment.

@@ -184,6 +184,31 @@ impl Samples {
         self.row(&self.tensions, k)
     }
 
+    /// The sample shown at time `t` ([`index_at`] on the sample times).
+    pub fn index_at(&self, t: f64) -> usize {
+        index_at(&self.times, t)
+    }
+
+    /// The static scenario of sample `k` for `robot` (the robot sampled, its payload and limits
+    /// applied) and the tension `method`: its pose, the dynamic wrench it balances (gravity and
+    /// inertia included, so `gravity` is off), its twist for the cable speeds. Assessing it gives
+    /// the sample's tensions. `None` past the last sample.
+    pub fn scenario_at(
+        &self,
+        k: usize,
+        robot: &Robot,
+        method: TensionMethod,
+    ) -> Option<crate::core::Scenario> {
+        let state = self.states.get(k)?;
+        Some(crate::core::Scenario {
+            wrench: *self.wrenches.get(k)?,
+            gravity: false,
+            method,
+            twist: Some(state.twist()),
+            ..crate::core::Scenario::new(robot.clone(), state.pose)
+        })
+    }
+
     /// Peaks, margins and the first infeasible sample.
     pub fn summary(&self, robot: &Robot, winch: &WinchLimits) -> Summary {
         let n = self.n_cables;
@@ -237,6 +262,15 @@ pub struct Summary {
     pub min_margin: f64,
     /// Largest |q̇| of each cable, m/s.
     pub max_cable_speeds: Vec<f64>,
+}
+
+/// The index of the sample shown at time `t` among increasing sample `times`: the last at or
+/// before `t`, clamped to the first and the last (0 for none, or for a `t` that is not a number).
+pub fn index_at(times: &[f64], t: f64) -> usize {
+    if times.is_empty() || !t.is_finite() {
+        return 0;
+    }
+    times.partition_point(|&x| x <= t).saturating_sub(1)
 }
 
 /// Samples `trajectory` every `opts.dt` (and at its end) for `robot`.

@@ -30,9 +30,16 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{MotionLimits, Profile, ProfileKind, TimeOptimalOptions, WinchLimits};
+use super::{
+    plan, sample, MotionLimits, Path, Plan, Profile, ProfileKind, SampleOptions, Samples, Summary,
+    TimeOptimalOptions, TimeOptimalReport, Trajectory, WinchLimits,
+};
 use crate::core::error::{Error, Result};
+use crate::core::kinematics::check_inside_frame;
+use crate::core::model_file::{load_robot, BUILTIN_ROBOTS, DEFAULT_ROBOT};
 use crate::core::pose::Pose;
+use crate::core::robot::Robot;
+use crate::core::tension::TensionMethod;
 
 /// Default quintic segment duration, s.
 pub const DEFAULT_DURATION: f64 = 2.0;
@@ -188,5 +195,186 @@ impl Task {
                 ..TimeOptimalOptions::default()
             }),
         })
+    }
+}
+
+/// A task planned and sampled ([`Task::run`]).
+// One value per run: the size of the timed variant does not matter.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+pub enum TaskRun {
+    /// A timed trajectory, its samples and their summary.
+    Timed {
+        /// The trajectory.
+        trajectory: Trajectory,
+        /// The time-optimal planner's report (that profile only).
+        report: Option<TimeOptimalReport>,
+        /// The samples every `dt`.
+        samples: Samples,
+        /// Peaks, margins and the first infeasible sample.
+        summary: Summary,
+    },
+    /// No timing exists (time-optimal only): why, and where.
+    Untimed(super::Infeasibility),
+}
+
+impl Task {
+    /// Reads a task file.
+    pub fn read(path: &std::path::Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            Error::Invalid(format!("cannot read task file '{}': {e}", path.display()))
+        })?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
+    /// The robot the task names (default seed8): a built-in name as it is, a relative file name
+    /// resolved against `dir` (the task file's folder).
+    pub fn robot_source(&self, dir: Option<&std::path::Path>) -> String {
+        let name = self.robot.as_deref().unwrap_or(DEFAULT_ROBOT);
+        let builtin = BUILTIN_ROBOTS.iter().any(|(n, _)| *n == name);
+        match dir {
+            Some(d) if !builtin && std::path::Path::new(name).is_relative() => {
+                d.join(name).display().to_string()
+            }
+            _ => name.to_owned(),
+        }
+    }
+
+    /// The robot the task names, loaded ([`Task::robot_source`]) with the task's payload and
+    /// tension limits applied ([`Task::apply_to`]).
+    pub fn load_robot(&self, dir: Option<&std::path::Path>) -> Result<Robot> {
+        self.apply_to(&load_robot(&self.robot_source(dir))?)
+    }
+
+    /// `robot` with the task's payload (same shape: the inertia scales) and tension limits.
+    pub fn apply_to(&self, robot: &Robot) -> Result<Robot> {
+        let mut robot = match self.payload {
+            Some(m) => robot.with_payload_mass(m)?,
+            None => robot.clone(),
+        };
+        robot.set_all_limits(self.tension_min, self.tension_max)?;
+        Ok(robot)
+    }
+
+    /// How to sample: the step (default 1 ms), the tension method (default exact-qp) and the
+    /// winch limits to check.
+    pub fn sample_options(&self) -> Result<SampleOptions> {
+        let dt = self.dt.unwrap_or(1e-3);
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::Invalid(format!(
+                "the sampling step dt must be a positive number of seconds, got {dt}"
+            )));
+        }
+        Ok(SampleOptions {
+            dt,
+            method: self
+                .method
+                .as_deref()
+                .unwrap_or(TensionMethod::DEFAULT.name())
+                .parse()?,
+            winch: self.winch_limits(),
+            ..SampleOptions::default()
+        })
+    }
+
+    /// The path through the vias for `robot`: two or more poses, each inside the frame.
+    pub fn path_for(&self, robot: &Robot) -> Result<Path> {
+        if self.vias.len() < 2 {
+            return Err(Error::Invalid(format!(
+                "a trajectory needs two or more poses, got {}",
+                self.vias.len()
+            )));
+        }
+        let poses = self.poses()?;
+        for (k, p) in poses.iter().enumerate() {
+            check_inside_frame(robot, p)
+                .map_err(|e| Error::Invalid(format!("via {}: {e}", k + 1)))?;
+        }
+        Path::new(poses)
+    }
+
+    /// Plans the task on `robot` (its payload and limits already applied, see
+    /// [`Task::apply_to`]) and samples the trajectory: what `cdpr trajectory --task` computes.
+    /// Errors are for bad input; a path that cannot be timed is [`TaskRun::Untimed`].
+    pub fn run(&self, robot: &Robot) -> Result<TaskRun> {
+        let path = self.path_for(robot)?;
+        let profile = self.to_profile()?;
+        let opts = self.sample_options()?;
+        Ok(match plan(robot, &path, &profile)? {
+            Plan::Timed(trajectory, report) => {
+                let samples = sample(robot, &trajectory, &opts)?;
+                let summary = samples.summary(robot, &opts.winch);
+                TaskRun::Timed {
+                    trajectory,
+                    report,
+                    samples,
+                    summary,
+                }
+            }
+            Plan::Infeasible(inf) => TaskRun::Untimed(inf),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pick_place() -> Task {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/tasks/pick_place.toml");
+        Task::read(&path).expect("the example task reads")
+    }
+
+    #[test]
+    fn the_example_task_round_trips_through_toml() {
+        let task = pick_place();
+        assert_eq!(task.vias.len(), 4);
+        let again = Task::from_toml(&task.to_toml(), "again").expect("its own TOML reads back");
+        assert_eq!(again, task);
+        // An unbounded maximum survives too.
+        let open = Task {
+            tension_max: Some(f64::INFINITY),
+            ..task
+        };
+        let back = Task::from_toml(&open.to_toml(), "open").expect("reads back");
+        assert_eq!(back.tension_max, Some(f64::INFINITY));
+    }
+
+    #[test]
+    fn robots_limits_and_options_come_from_the_task() {
+        let task = pick_place();
+        let robot = task.load_robot(None).expect("seed8");
+        assert_eq!(robot.payload_mass, 150.0);
+        assert!(robot
+            .cables
+            .iter()
+            .all(|c| c.limits.min == 10.0 && c.limits.max == 3000.0));
+        let opts = task.sample_options().expect("options");
+        assert_eq!(opts.dt, 0.001);
+        assert_eq!(opts.winch.cable_speed_max, Some(2.0));
+        // A relative robot file is found beside the task; a built-in name is not a file.
+        let dir = std::path::Path::new("/tmp/tasks");
+        let file = Task {
+            robot: Some("my.toml".into()),
+            ..Task::default()
+        };
+        assert_eq!(file.robot_source(Some(dir)), "/tmp/tasks/my.toml");
+        assert_eq!(task.robot_source(Some(dir)), "seed8");
+        // Bad settings are errors that say what is wrong.
+        let bad = Task {
+            dt: Some(0.0),
+            ..Task::default()
+        };
+        assert!(bad.sample_options().is_err());
+        let one = Task {
+            vias: task.vias[..1].to_vec(),
+            ..Task::default()
+        };
+        let e = one.path_for(&robot).expect_err("one via");
+        assert!(e.to_string().contains("two or more"), "{e}");
+        let mut outside = task.clone();
+        outside.vias[1].position = [30.0, 0.0, 1.0];
+        let e = outside.path_for(&robot).expect_err("outside");
+        assert!(e.to_string().starts_with("via 2"), "{e}");
     }
 }

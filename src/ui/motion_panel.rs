@@ -1,0 +1,861 @@
+//! The Motion section of the side panel and the timeline under the 3D view.
+//!
+//! [`motion_ui`] (side panel): the waypoints (add the current pose, select one to edit its name,
+//! pose and quintic duration, move it up or down, delete it, put the platform there), the task
+//! file (load / save), the profile and its limits, *Compute* with the result's summary, and
+//! *Simulate* (controller, EA, damping ratio, payload carried). [`timeline_ui`] (a bottom panel,
+//! once a trajectory exists): play / pause, the time slider, the speed factor, what is played
+//! (plan or simulation), then the plots against time: every cable's tension with the limits and
+//! red bands where samples are infeasible, cable lengths or speeds, and after a simulation the
+//! tracking error and one cable's simulated against planned tension; a white cursor follows the
+//! time. Both edit only [`super::motion::MotionView`] (and the pose, for *Go to*); the state
+//! assesses and builds the scene.
+
+use egui::{Color32, RichText, Ui};
+use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
+
+use crate::core::tension::TensionMethod;
+use crate::core::trajectory::{ProfileKind, Samples};
+
+use super::inputs::PoseInput;
+use super::motion::{
+    load_task, ControllerChoice, JobStatus, PlanOutcome, PlanResult, Source, SPEEDS,
+};
+use super::panels::{BAD, OK, WARN};
+use super::state::ViewerState;
+use super::sweep_panel::cable_color;
+use super::workspace_panel::margin_bar;
+
+/// The viewer's robot with the panel's payload and limits (what a trajectory is planned for,
+/// before the task's own payload and limits).
+fn panel_robot(s: &ViewerState) -> Result<crate::core::Robot, String> {
+    s.inputs
+        .scenario(&s.robot_file)
+        .and_then(|sc| sc.robot_with_overrides())
+        .map_err(|e| e.to_string())
+}
+
+/// Most points per plotted line (samples are thinned evenly).
+const PLOT_POINTS: usize = 600;
+
+/// Height of each plot, points.
+const PLOT_HEIGHT: f32 = 150.0;
+
+/// Colour of the time cursor.
+const CURSOR: Color32 = Color32::from_gray(235);
+
+/// A number with a label as its accessibility name.
+fn number(
+    ui: &mut Ui,
+    label: &str,
+    value: &mut f64,
+    range: std::ops::RangeInclusive<f64>,
+    speed: f64,
+) -> egui::Response {
+    ui.horizontal(|ui| {
+        let r = ui.add(
+            egui::DragValue::new(value)
+                .range(range)
+                .speed(speed)
+                .max_decimals(4),
+        );
+        let v = *value;
+        r.widget_info(|| egui::WidgetInfo {
+            label: Some(label.to_owned()),
+            ..egui::WidgetInfo::drag_value(true, v)
+        });
+        ui.label(label);
+        r
+    })
+    .inner
+}
+
+/// An optional setting: a checkbox, and the number when it is on (`default` when turned on).
+fn optional(
+    ui: &mut Ui,
+    label: &str,
+    value: &mut Option<f64>,
+    default: f64,
+    range: std::ops::RangeInclusive<f64>,
+    speed: f64,
+) {
+    ui.horizontal(|ui| {
+        let mut on = value.is_some();
+        if ui.checkbox(&mut on, "").changed() {
+            *value = on.then_some(default);
+        }
+        match value {
+            Some(v) => {
+                number(ui, label, v, range, speed);
+            }
+            None => {
+                ui.label(RichText::new(format!("{label}: none")).weak());
+            }
+        }
+    });
+}
+
+/// The Motion section: waypoints, task file, profile and limits, Compute, Simulate.
+pub fn motion_ui(ui: &mut Ui, s: &mut ViewerState) {
+    waypoints_ui(ui, s);
+    ui.separator();
+    task_file_ui(ui, s);
+    ui.separator();
+    settings_ui(ui, s);
+    ui.separator();
+    compute_ui(ui, s);
+    ui.separator();
+    simulate_ui(ui, s);
+}
+
+fn via_text(k: usize, v: &crate::core::trajectory::Via) -> String {
+    let [x, y, z] = v.position;
+    format!(
+        "{} {}  ({x:.2}, {y:.2}, {z:.2}) m, yaw {:.0}°",
+        k + 1,
+        v.name.as_deref().unwrap_or(""),
+        v.rpy[2]
+    )
+}
+
+fn waypoints_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let m = &mut s.motion;
+    if m.task.vias.is_empty() {
+        ui.label(RichText::new("no waypoints: add the current pose, or load a task").weak());
+    }
+    for k in 0..m.task.vias.len() {
+        let selected = m.selected == Some(k);
+        if ui
+            .selectable_label(selected, via_text(k, &m.task.vias[k]))
+            .clicked()
+        {
+            m.selected = if selected { None } else { Some(k) };
+        }
+    }
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .button("Add current pose")
+            .on_hover_text("a waypoint at the panel's pose, after the selected one")
+            .clicked()
+        {
+            let pose = s.inputs.pose;
+            s.motion.add_via(&pose);
+        }
+        let m = &mut s.motion;
+        let some = m.selected.is_some();
+        if ui.add_enabled(some, egui::Button::new("Up")).clicked() {
+            m.move_selected(-1);
+        }
+        if ui.add_enabled(some, egui::Button::new("Down")).clicked() {
+            m.move_selected(1);
+        }
+        if ui.add_enabled(some, egui::Button::new("Delete")).clicked() {
+            m.delete_selected();
+        }
+    });
+    let Some(k) = s.motion.selected.filter(|k| *k < s.motion.task.vias.len()) else {
+        return;
+    };
+    let pose = s.inputs.pose;
+    let mut go_to = None;
+    let quintic = s.motion.task.profile_kind().ok() == Some(ProfileKind::Quintic);
+    let v = &mut s.motion.task.vias[k];
+    ui.group(|ui| {
+        ui.horizontal(|ui| {
+            ui.label(format!("waypoint {}", k + 1));
+            let mut name = v.name.clone().unwrap_or_default();
+            if ui
+                .add(egui::TextEdit::singleline(&mut name).desired_width(120.0))
+                .changed()
+            {
+                v.name = (!name.is_empty()).then_some(name);
+            }
+        });
+        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+            number(
+                ui,
+                &format!("waypoint {axis} (m)"),
+                &mut v.position[i],
+                -1e4..=1e4,
+                0.01,
+            );
+        }
+        for (i, axis) in ["roll", "pitch", "yaw"].iter().enumerate() {
+            number(
+                ui,
+                &format!("waypoint {axis} (°)"),
+                &mut v.rpy[i],
+                -180.0..=180.0,
+                0.5,
+            );
+        }
+        if quintic && k > 0 {
+            optional(
+                ui,
+                "segment duration (s)",
+                &mut v.duration,
+                2.0,
+                0.01..=3600.0,
+                0.05,
+            );
+        }
+        ui.horizontal(|ui| {
+            if ui
+                .button("Set to current pose")
+                .on_hover_text("this waypoint takes the panel's pose")
+                .clicked()
+            {
+                v.position = pose.position;
+                v.rpy = pose.rpy_deg;
+            }
+            if ui
+                .button("Go to")
+                .on_hover_text("the panel's pose takes this waypoint")
+                .clicked()
+            {
+                go_to = Some(PoseInput {
+                    position: v.position,
+                    rpy_deg: v.rpy,
+                });
+            }
+        });
+    });
+    if let Some(p) = go_to {
+        s.inputs.pose = p;
+    }
+}
+
+fn task_file_ui(ui: &mut Ui, s: &mut ViewerState) {
+    ui.horizontal(|ui| {
+        ui.label("task file");
+        ui.add(egui::TextEdit::singleline(&mut s.motion.task_path).desired_width(170.0));
+    });
+    ui.horizontal(|ui| {
+        if ui.button("Load task").clicked() {
+            load_task_action(s);
+        }
+        if ui.button("Save task").clicked() {
+            let path = std::path::PathBuf::from(s.motion.task_path.trim());
+            match s.motion.save_task(&path, &s.robot_source) {
+                Ok(()) => s.say(format!("saved task {}", path.display()), false),
+                Err(e) => s.say(e, true),
+            }
+        }
+    });
+}
+
+/// Loads the task named in the field: its robot (when it names another one), waypoints and
+/// settings. On failure nothing changes and the error shows.
+pub fn load_task_action(s: &mut ViewerState) {
+    let path = std::path::PathBuf::from(s.motion.task_path.trim());
+    let task = match load_task(&path) {
+        Ok(t) => t,
+        Err(e) => {
+            s.say(e, true);
+            return;
+        }
+    };
+    if task.robot.is_some() {
+        let source = task.robot_source(path.parent());
+        if source != s.robot_source {
+            if let Err(e) = s.open_robot(&source) {
+                s.say(format!("task {}: {e}", path.display()), true);
+                return;
+            }
+        }
+    }
+    let n = task.vias.len();
+    s.motion.task = task;
+    s.motion.selected = None;
+    s.say(
+        format!("loaded task {} ({n} waypoints)", path.display()),
+        false,
+    );
+}
+
+fn settings_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let payload = s.inputs.wrench.payload_mass;
+    let t = &mut s.motion.task;
+    let kind = t.profile_kind().unwrap_or(ProfileKind::Quintic);
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("profile")
+            .selected_text(kind.name())
+            .show_ui(ui, |ui| {
+                for p in ProfileKind::ALL {
+                    if ui.selectable_label(p == kind, p.name()).clicked() {
+                        t.profile = Some(p.name().to_owned());
+                    }
+                }
+            });
+    });
+    let kind = t.profile_kind().unwrap_or(ProfileKind::Quintic);
+    match kind {
+        ProfileKind::Quintic => {
+            let mut d = t.duration.unwrap_or(2.0);
+            number(ui, "duration per segment (s)", &mut d, 0.01..=3600.0, 0.05);
+            t.duration = Some(d);
+        }
+        ProfileKind::Trapezoid | ProfileKind::SCurve => {
+            let jerk = kind == ProfileKind::SCurve;
+            optional(ui, "max speed (m/s)", &mut t.max_speed, 1.0, 1e-3..=100.0, 0.01);
+            optional(ui, "max accel (m/s²)", &mut t.max_accel, 2.0, 1e-3..=1e3, 0.05);
+            if jerk {
+                optional(ui, "max jerk (m/s³)", &mut t.max_jerk, 10.0, 1e-3..=1e5, 0.5);
+            }
+            optional(
+                ui,
+                "max angular speed (°/s)",
+                &mut t.max_angular_speed,
+                30.0,
+                1e-3..=1e4,
+                0.5,
+            );
+            optional(
+                ui,
+                "max angular accel (°/s²)",
+                &mut t.max_angular_accel,
+                60.0,
+                1e-3..=1e5,
+                1.0,
+            );
+            if jerk {
+                optional(
+                    ui,
+                    "max angular jerk (°/s³)",
+                    &mut t.max_angular_jerk,
+                    300.0,
+                    1e-3..=1e6,
+                    5.0,
+                );
+            }
+        }
+        ProfileKind::TimeOptimal => {
+            let mut grid = t.grid.unwrap_or(1000) as f64;
+            number(ui, "grid intervals per segment", &mut grid, 10.0..=20000.0, 10.0);
+            t.grid = Some(grid.round() as usize);
+            optional(ui, "max speed (m/s)", &mut t.max_speed, 1.0, 1e-3..=100.0, 0.01);
+            optional(ui, "max accel (m/s²)", &mut t.max_accel, 2.0, 1e-3..=1e3, 0.05);
+        }
+    }
+    optional(
+        ui,
+        "winch speed max (m/s)",
+        &mut t.cable_speed_max,
+        2.0,
+        1e-3..=100.0,
+        0.01,
+    );
+    optional(
+        ui,
+        "winch accel max (m/s²)",
+        &mut t.cable_accel_max,
+        5.0,
+        1e-3..=1e3,
+        0.05,
+    );
+    optional(ui, "task payload (kg)", &mut t.payload, payload, 0.0..=1e6, 1.0);
+    optional(ui, "task t_min (N)", &mut t.tension_min, 10.0, 0.0..=1e9, 1.0);
+    optional(ui, "task t_max (N)", &mut t.tension_max, 3000.0, 0.0..=1e9, 10.0);
+    let method: TensionMethod = t
+        .method
+        .as_deref()
+        .and_then(|m| m.parse().ok())
+        .unwrap_or(TensionMethod::DEFAULT);
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("sample method")
+            .selected_text(method.name())
+            .show_ui(ui, |ui| {
+                for m in TensionMethod::ALL {
+                    if ui.selectable_label(*m == method, m.name()).clicked() {
+                        t.method = Some(m.name().to_owned());
+                    }
+                }
+            });
+    });
+    let mut dt = t.dt.unwrap_or(1e-3);
+    number(ui, "sample step (s)", &mut dt, 1e-4..=1.0, 1e-4);
+    t.dt = Some(dt);
+}
+
+fn status_line(ui: &mut Ui, what: &str, status: &JobStatus) {
+    match status {
+        JobStatus::Running => {
+            ui.horizontal(|ui| {
+                ui.spinner();
+                ui.label(format!("{what}…"));
+            });
+        }
+        JobStatus::Cancelled => {
+            ui.label(RichText::new(format!("{what}: cancelled")).color(WARN));
+        }
+        JobStatus::Failed(e) => {
+            ui.label(RichText::new(format!("{what}: {e}")).color(BAD));
+        }
+        JobStatus::Idle | JobStatus::Done => {}
+    }
+}
+
+fn compute_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let running = s.motion.plan_running();
+    ui.horizontal(|ui| {
+        let label = if s.motion.plan.is_some() {
+            "Recompute"
+        } else {
+            "Compute"
+        };
+        if ui
+            .add_enabled(!running, egui::Button::new(label))
+            .on_hover_text("plan and sample the trajectory in the background")
+            .clicked()
+        {
+            match panel_robot(s) {
+                Ok(robot) => s.motion.start_plan(&robot),
+                Err(e) => s.motion.plan_status = JobStatus::Failed(e),
+            }
+        }
+        if ui
+            .add_enabled(running, egui::Button::new("Cancel"))
+            .clicked()
+        {
+            s.motion.cancel_plan();
+        }
+        ui.checkbox(&mut s.motion.show_path, "show path");
+    });
+    status_line(ui, "computing the trajectory", &s.motion.plan_status);
+    let stale = panel_robot(s).map_or(true, |r| s.motion.plan_is_stale(&r));
+    let Some(PlanResult { outcome, .. }) = &s.motion.plan else {
+        ui.label(RichText::new("no trajectory yet").weak());
+        return;
+    };
+    match outcome {
+        PlanOutcome::Untimed(reason) => {
+            ui.label(RichText::new(format!("no feasible timing: {reason}")).color(BAD));
+        }
+        PlanOutcome::Timed {
+            trajectory,
+            report,
+            summary,
+            samples,
+            margin_scale,
+            ..
+        } => {
+            use crate::core::PlannedMotion;
+            ui.label(format!(
+                "{:.3} s, {} segments, {} samples",
+                trajectory.duration(),
+                trajectory.segment_durations().len(),
+                samples.len()
+            ));
+            match &summary.first_infeasible {
+                None => ui.label(RichText::new("feasible at every sample").color(OK)),
+                Some((_, why)) => ui.label(RichText::new(format!("NOT feasible {why}")).color(BAD)),
+            };
+            let peak = summary
+                .peak_tensions
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max);
+            ui.label(format!(
+                "peak tension {peak:.1} N, least margin {:.1} N",
+                summary.min_margin
+            ));
+            if let Some(r) = report {
+                ui.label(
+                    RichText::new(format!(
+                        "time-optimal: grid {}, margin {:.2e}, {} rounds{}{}",
+                        r.grid,
+                        r.margin,
+                        r.rounds,
+                        if r.verified { ", verified" } else { ", NOT verified" },
+                        if r.capped { ", a numerical cap decided" } else { "" }
+                    ))
+                    .weak(),
+                );
+            }
+            ui.label(RichText::new("path colour: least margin").weak());
+            margin_bar(ui, *margin_scale);
+            ui.label(
+                RichText::new("red, thick: infeasible samples")
+                    .color(BAD)
+                    .small(),
+            );
+        }
+    }
+    if stale {
+        ui.label(
+            RichText::new("stale: the robot, waypoints or settings changed since; Recompute")
+                .color(WARN),
+        );
+    }
+}
+
+fn simulate_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let default_ea = s
+        .robot_file
+        .cables
+        .first()
+        .map_or(1e6, |c| c.properties.axial_stiffness);
+    let planned_payload = s
+        .motion
+        .plan
+        .as_ref()
+        .map_or(s.inputs.wrench.payload_mass, |p| p.key.robot.payload_mass);
+    let m = &mut s.motion;
+    ui.label(RichText::new("Simulate (elastic cables, winches)").strong());
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("controller")
+            .selected_text(m.sim.controller.name())
+            .show_ui(ui, |ui| {
+                for c in ControllerChoice::ALL {
+                    ui.selectable_value(&mut m.sim.controller, c, c.name());
+                }
+            });
+    });
+    optional(
+        ui,
+        "cable EA (N)",
+        &mut m.sim.stiffness,
+        default_ea,
+        1e3..=1e10,
+        default_ea * 1e-3,
+    );
+    number(ui, "damping ratio", &mut m.sim.damping_ratio, 0.0..=10.0, 0.01);
+    optional(
+        ui,
+        "payload carried (kg)",
+        &mut m.sim.actual_payload,
+        planned_payload,
+        0.0..=1e6,
+        1.0,
+    );
+    let timed = m.samples().is_some();
+    let running = m.sim_running();
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(timed && !running, egui::Button::new("Simulate"))
+            .on_hover_text("simulate the computed trajectory in the background")
+            .clicked()
+        {
+            m.start_simulation();
+        }
+        if ui
+            .add_enabled(running, egui::Button::new("Cancel simulation"))
+            .clicked()
+        {
+            m.cancel_simulation();
+        }
+    });
+    status_line(ui, "simulating", &m.sim_status);
+    let stale = m.simulation_is_stale();
+    if let Some(sim) = &m.simulation {
+        let r = &sim.result;
+        ui.label(format!(
+            "{} on {:.3} s at dt {:.3} ms: {}",
+            sim.settings.controller.name(),
+            r.end_time,
+            sim.dt * 1e3,
+            r.status.kind()
+        ));
+        if let crate::core::sim::SimStatus::Diverged { t, reason } = &r.status {
+            ui.label(RichText::new(format!("diverged at {t:.3} s: {reason}")).color(BAD));
+        }
+        ui.label(format!(
+            "tracking error max {:.3} mm, {:.3}°; final {:.3} mm",
+            r.max_position_error * 1e3,
+            r.max_orientation_error.to_degrees(),
+            r.final_position_error * 1e3
+        ));
+        let slack = if r.slack_events.is_empty() {
+            "no cable went slack".to_owned()
+        } else {
+            let first = r.slack_events[0];
+            format!(
+                "{} slack events (first: cable {} at {:.3} s)",
+                r.slack_events.len(),
+                first.cable,
+                first.t
+            )
+        };
+        ui.label(RichText::new(slack).color(if r.slack_events.is_empty() {
+            OK
+        } else {
+            WARN
+        }));
+        if stale {
+            ui.label(RichText::new("stale: the settings changed since; Simulate").color(WARN));
+        }
+    }
+}
+
+/// Thins `n` points `(x(k), y(k))` evenly to at most [`PLOT_POINTS`], keeping the last; leaves
+/// out non-finite values.
+fn thinned(n: usize, xy: impl Fn(usize) -> (f64, f64)) -> PlotPoints<'static> {
+    let stride = n.div_ceil(PLOT_POINTS).max(1);
+    let mut pts: Vec<[f64; 2]> = (0..n)
+        .step_by(stride)
+        .chain((n > 0 && (n - 1) % stride != 0).then_some(n - 1))
+        .map(&xy)
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .map(|(x, y)| [x, y])
+        .collect();
+    pts.dedup();
+    PlotPoints::from(pts)
+}
+
+fn plot(id: &str, y_label: &str, width: f32) -> Plot<'static> {
+    Plot::new(id.to_owned())
+        .height(PLOT_HEIGHT)
+        .width(width)
+        .x_axis_label("t (s)")
+        .y_axis_label(y_label.to_owned())
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+}
+
+/// Red bands over runs of infeasible samples.
+fn infeasible_bands(p: &mut egui_plot::PlotUi<'_>, samples: &Samples) {
+    let mut k = 0;
+    let n = samples.len();
+    while k < n {
+        if samples.status[k].is_feasible() {
+            k += 1;
+            continue;
+        }
+        let start = k;
+        while k < n && !samples.status[k].is_feasible() {
+            k += 1;
+        }
+        let (a, b) = (samples.times[start], samples.times[k - 1]);
+        p.span(
+            Span::new("", a..=b.max(a + 1e-6))
+                .fill(Color32::from_rgba_unmultiplied(255, 80, 60, 60))
+                .border_width(0.0),
+        );
+    }
+}
+
+/// The timeline under the 3D view: controls, then the plots. Drawn only with a trajectory.
+pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
+    timeline_controls_ui(ui, s);
+    let m = &s.motion;
+    let Some(samples) = m.samples() else {
+        return;
+    };
+    let robot = &m.plan.as_ref().map(|p| &p.key.robot);
+    let Some(robot) = robot else { return };
+    let n = robot.n_cables();
+    let t_now = m.time;
+    let with_sim = m.simulation.is_some();
+    let columns = if with_sim { 4.0 } else { 2.0 };
+    let spacing = ui.spacing().item_spacing.x;
+    let width = ((ui.available_width() - (columns - 1.0) * spacing) / columns).max(120.0);
+    let tmin = robot
+        .cables
+        .iter()
+        .map(|c| c.limits.min)
+        .fold(f64::INFINITY, f64::min);
+    let tmax = robot
+        .cables
+        .iter()
+        .map(|c| c.limits.max)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let mut plot_speeds = m.plot_speeds;
+    let mut plot_cable = m.plot_cable.min(n.saturating_sub(1));
+    ui.horizontal_top(|ui| {
+        ui.vertical(|ui| {
+            ui.label(RichText::new("tensions").small());
+            plot("motion_tensions", "tension (N)", width)
+                .include_y(0.0)
+                .show(ui, |p| {
+                    infeasible_bands(p, samples);
+                    for i in 0..n {
+                        p.line(
+                            Line::new(
+                                format!("cable {}", i + 1),
+                                thinned(samples.len(), |k| {
+                                    (samples.times[k], samples.tensions_at(k)[i])
+                                }),
+                            )
+                            .color(cable_color(i, n))
+                            .width(1.2),
+                        );
+                    }
+                    if tmin.is_finite() {
+                        p.hline(
+                            HLine::new("t_min", tmin)
+                                .color(Color32::from_rgb(120, 170, 255))
+                                .style(LineStyle::dashed_dense()),
+                        );
+                    }
+                    if tmax.is_finite() {
+                        p.hline(
+                            HLine::new("t_max", tmax)
+                                .color(BAD)
+                                .style(LineStyle::dashed_dense()),
+                        );
+                    }
+                    p.vline(VLine::new("", t_now).color(CURSOR).width(1.5));
+                });
+        });
+        ui.vertical(|ui| {
+            ui.horizontal(|ui| {
+                ui.selectable_value(&mut plot_speeds, false, "lengths");
+                ui.selectable_value(&mut plot_speeds, true, "speeds");
+            });
+            let winch = m.task.cable_speed_max;
+            let (id, label) = if plot_speeds {
+                ("motion_speeds", "cable speed (m/s)")
+            } else {
+                ("motion_lengths", "cable length (m)")
+            };
+            plot(id, label, width).show(ui, |p| {
+                for i in 0..n {
+                    let pts = thinned(samples.len(), |k| {
+                        let v = if plot_speeds {
+                            samples.cable_speeds_at(k)[i]
+                        } else {
+                            samples.lengths_at(k)[i]
+                        };
+                        (samples.times[k], v)
+                    });
+                    p.line(
+                        Line::new(format!("cable {}", i + 1), pts)
+                            .color(cable_color(i, n))
+                            .width(1.2),
+                    );
+                }
+                if let (true, Some(v)) = (plot_speeds, winch) {
+                    for y in [v, -v] {
+                        p.hline(HLine::new("winch limit", y).color(BAD).style(LineStyle::dashed_dense()));
+                    }
+                }
+                p.vline(VLine::new("", t_now).color(CURSOR).width(1.5));
+            });
+        });
+        if let Some(sim) = &m.simulation {
+            ui.vertical(|ui| {
+                ui.label(RichText::new("tracking error").small());
+                plot("motion_tracking", "position error (mm)", width).include_y(0.0).show(ui, |p| {
+                    p.line(
+                        Line::new(
+                            "position error (mm)",
+                            thinned(sim.times.len(), |k| {
+                                (sim.times[k], sim.position_errors[k] * 1e3)
+                            }),
+                        )
+                        .color(Color32::from_rgb(250, 200, 90))
+                        .width(1.5),
+                    );
+                    p.vline(VLine::new("", t_now).color(CURSOR).width(1.5));
+                });
+            });
+            ui.vertical(|ui| {
+                ui.horizontal(|ui| {
+                    egui::ComboBox::from_id_salt("sim_cable")
+                        .selected_text(format!("cable {}", plot_cable + 1))
+                        .width(70.0)
+                        .show_ui(ui, |ui| {
+                            for i in 0..n {
+                                ui.selectable_value(&mut plot_cable, i, format!("cable {}", i + 1));
+                            }
+                        });
+                    ui.label(RichText::new("simulated (solid) vs planned (dashed)").small());
+                });
+                let color = cable_color(plot_cable, n);
+                let r = &sim.result.samples;
+                plot("motion_sim_tension", "tension (N)", width).include_y(0.0).show(ui, |p| {
+                    p.line(
+                        Line::new(
+                            "simulated",
+                            thinned(r.len(), |k| (r[k].t, r[k].tensions[plot_cable])),
+                        )
+                        .color(color)
+                        .width(1.5),
+                    );
+                    p.line(
+                        Line::new(
+                            "planned",
+                            thinned(r.len(), |k| (r[k].t, r[k].planned_tensions[plot_cable])),
+                        )
+                        .color(Color32::from_gray(230))
+                        .style(LineStyle::dashed_dense())
+                        .width(1.2),
+                    );
+                    p.vline(VLine::new("", t_now).color(CURSOR).width(1.5));
+                });
+            });
+        }
+    });
+    s.motion.plot_speeds = plot_speeds;
+    s.motion.plot_cable = plot_cable;
+}
+
+fn timeline_controls_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let pose = s.inputs.pose;
+    let duration = s.motion.duration();
+    let m = &mut s.motion;
+    ui.horizontal(|ui| {
+        let label = if m.playing { "Pause" } else { "Play" };
+        if ui.button(label).on_hover_text("Space").clicked() {
+            m.toggle_play(&pose);
+        }
+        if ui.button("Start").clicked() {
+            m.time = 0.0;
+            m.engage(&pose);
+        }
+        ui.spacing_mut().slider_width = (ui.available_width() - 520.0).max(120.0);
+        let slider = ui.add(
+            egui::Slider::new(&mut m.time, 0.0..=duration.max(1e-9))
+                .text("time (s)")
+                .max_decimals(3),
+        );
+        if slider.changed() {
+            m.playing = false;
+            m.engage(&pose);
+        }
+        egui::ComboBox::from_label("speed")
+            .selected_text(format!("{}×", m.speed))
+            .width(60.0)
+            .show_ui(ui, |ui| {
+                for v in SPEEDS {
+                    ui.selectable_value(&mut m.speed, v, format!("{v}×"));
+                }
+            });
+        let has_sim = m.simulation.is_some();
+        ui.add_enabled_ui(has_sim, |ui| {
+            let before = m.source;
+            ui.selectable_value(&mut m.source, Source::Plan, "plan");
+            ui.selectable_value(&mut m.source, Source::Simulation, "simulation");
+            if m.source != before {
+                m.engage(&pose);
+            }
+        });
+        if m.showing() {
+            if ui
+                .button("Show the pose")
+                .on_hover_text("the 3D view shows the panel's pose again")
+                .clicked()
+            {
+                m.disengage();
+            }
+        } else if ui.button("Show the motion").clicked() {
+            m.engage(&pose);
+        }
+    });
+    let m = &s.motion;
+    let what = match (m.showing(), m.played_simulation().is_some()) {
+        (false, _) => "the 3D view shows the panel's pose".to_owned(),
+        (true, false) => format!(
+            "planned: t = {:.3} s of {duration:.3} s (sample {})",
+            m.time,
+            m.plan_index().map_or(0, |k| k + 1)
+        ),
+        (true, true) => format!(
+            "simulated (solid) and planned (ghost): t = {:.3} s of {duration:.3} s",
+            m.time
+        ),
+    };
+    ui.label(RichText::new(what).weak());
+}

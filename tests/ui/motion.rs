@@ -1,0 +1,204 @@
+//! The Motion section driven through the panel: waypoints, Compute, the timeline, Simulate, and
+//! the task file (a module of `tests/ui.rs`, so it shares its harnesses and link).
+
+use super::{run_until, slider, tall_harness};
+use cdpr::core::trajectory::{index_at, Via};
+use cdpr::ui::motion::{JobStatus, Source};
+use cdpr::ui::ViewerState;
+use egui_kittest::kittest::Queryable;
+
+fn via(position: [f64; 3], yaw: f64) -> Via {
+    Via {
+        name: None,
+        position,
+        rpy: [0.0, 0.0, yaw],
+        duration: None,
+    }
+}
+
+fn open_motion(h: &mut egui_kittest::Harness<'static, ViewerState>) {
+    h.run();
+    h.get_by_label("Motion").click();
+    h.run();
+}
+
+fn plan_done(s: &ViewerState) -> bool {
+    !s.motion.plan_running()
+}
+
+#[test]
+fn waypoints_compute_and_a_scrub_show_the_trajectory_sample_at_that_time() {
+    let mut h = tall_harness(ViewerState::seed());
+    open_motion(&mut h);
+    // Three waypoints from the panel's pose: home, then two poses set with the sliders.
+    h.get_by_label("Add current pose").click();
+    h.run();
+    slider(&h, "x (m)").set_value_accesskit(1.0);
+    slider(&h, "z (m)").set_value_accesskit(1.5);
+    h.run();
+    h.get_by_label("Add current pose").click();
+    h.run();
+    slider(&h, "yaw (°)").set_value_accesskit(20.0);
+    slider(&h, "y (m)").set_value_accesskit(-0.5);
+    h.run();
+    h.get_by_label("Add current pose").click();
+    h.run();
+    let vias: Vec<([f64; 3], [f64; 3])> = h
+        .state()
+        .motion
+        .task
+        .vias
+        .iter()
+        .map(|v| (v.position, v.rpy))
+        .collect();
+    assert_eq!(
+        vias,
+        [
+            ([0.0, 0.0, 1.0], [0.0; 3]),
+            ([1.0, 0.0, 1.5], [0.0; 3]),
+            ([1.0, -0.5, 1.5], [0.0, 0.0, 20.0]),
+        ]
+    );
+    // Reorder: the selected (last) one up, then back down.
+    h.get_by_label("Up").click();
+    h.run();
+    assert_eq!(h.state().motion.task.vias[1].position, [1.0, -0.5, 1.5]);
+    h.get_by_label("Down").click();
+    h.run();
+    assert_eq!(h.state().motion.task.vias[2].position, [1.0, -0.5, 1.5]);
+    // Quintic, 2 s per segment (the defaults): Compute in the background.
+    h.get_by_label("Compute").click();
+    h.step();
+    run_until(&mut h, 60.0, plan_done);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.motion.plan_status, JobStatus::Done);
+    assert_eq!(s.motion.duration(), 4.0);
+    assert!(s.motion.showing(), "the new trajectory is shown");
+    // Scrub the timeline: the 3D view and the results show the sample at that time.
+    slider(&h, "time (s)").set_value_accesskit(1.234);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.motion.time, 1.234);
+    let samples = s.motion.samples().expect("samples");
+    let k = index_at(&samples.times, 1.234);
+    assert_eq!(k, 1234);
+    assert_eq!(s.assessment.pose, samples.states[k].pose);
+    let shown = &s.assessment.solution.as_ref().expect("a solution").tensions;
+    for (i, (a, b)) in shown.iter().zip(samples.tensions_at(k)).enumerate() {
+        assert!((a - b).abs() < 1e-6 * (1.0 + b.abs()), "cable {}: {a} vs {b}", i + 1);
+    }
+    // The cable speeds shown are the sample's.
+    for (a, b) in s.assessment.speeds.iter().zip(samples.cable_speeds_at(k)) {
+        assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    }
+    // The platform box is drawn there, the path is a layer, and the panel's pose is unchanged.
+    let scene = s.scene.as_ref().expect("scene");
+    let p = samples.states[k].pose.position;
+    let platform = scene
+        .boxes
+        .iter()
+        .find(|b| b.kind == cdpr::render::scene::BoxKind::Platform)
+        .expect("platform");
+    let c = platform.center;
+    assert!(
+        ((f64::from(c.x) - p.x).abs() + (f64::from(c.y) - p.y).abs()).abs() < 1e-5,
+        "{c} vs {p}"
+    );
+    assert!(scene.arrows.len() > 100, "the path's rods");
+    assert_eq!(s.inputs.pose.position, [1.0, -0.5, 1.5]);
+    // Editing the pose shows the pose again.
+    slider(&h, "x (m)").set_value_accesskit(0.5);
+    h.run();
+    h.run();
+    let s = h.state();
+    assert!(!s.motion.showing());
+    assert_eq!(s.assessment.pose.position.x, 0.5);
+}
+
+#[test]
+fn a_simulation_finishes_in_the_background_and_plays_the_simulated_pose() {
+    let mut state = ViewerState::seed();
+    state.motion.task.vias = vec![via([0.0, 0.0, 1.0], 0.0), via([0.6, 0.4, 1.4], 15.0)];
+    state.motion.task.duration = Some(1.5);
+    let robot = state.assessment.robot.clone();
+    state.motion.start_plan(&robot);
+    let mut h = tall_harness(state);
+    run_until(&mut h, 60.0, plan_done);
+    open_motion(&mut h);
+    h.get_by_label("Simulate").click();
+    h.step();
+    assert!(h.state().motion.sim_running());
+    run_until(&mut h, 120.0, |s| !s.motion.sim_running());
+    h.run();
+    let s = h.state();
+    assert_eq!(s.motion.sim_status, JobStatus::Done);
+    assert_eq!(s.motion.source, Source::Simulation);
+    let sim = s.motion.simulation.as_ref().expect("a simulation");
+    assert_eq!(sim.result.status.kind(), "completed");
+    // Length control tracks a 1.5 s move to well under a millimetre (EA 1 MN).
+    assert!(
+        sim.result.max_position_error < 1e-3,
+        "{}",
+        sim.result.max_position_error
+    );
+    slider(&h, "time (s)").set_value_accesskit(0.8);
+    h.run();
+    let s = h.state();
+    let sim = s.motion.simulation.as_ref().expect("a simulation");
+    let j = index_at(&sim.times, 0.8);
+    let played = &sim.result.samples[j];
+    assert!((played.t - 0.8).abs() < 1e-9, "{}", played.t);
+    // The simulated pose, with the tensions of the stretched cables.
+    assert_eq!(s.assessment.pose, played.state.pose());
+    assert_eq!(
+        s.assessment.solution.as_ref().expect("solution").tensions,
+        played.tensions
+    );
+    let scene = s.scene.as_ref().expect("scene");
+    for (c, t) in scene.cables.iter().zip(&played.tensions) {
+        assert!((f64::from(c.tension) - t).abs() < 1e-3 * t.max(1.0));
+    }
+    // The planned platform is the ghost: three translucent boxes at the planned pose.
+    assert_eq!(scene.ghosts.len(), 3);
+    let g = scene.ghosts[0].center;
+    let p = played.planned_position;
+    assert!((f64::from(g.x) - p.x).abs() < 1e-5 && (f64::from(g.y) - p.y).abs() < 1e-5);
+    // Back to the plan: the planned sample, no ghost.
+    h.get_by_label("plan").click();
+    h.run();
+    let s = h.state();
+    let samples = s.motion.samples().expect("samples");
+    assert_eq!(s.assessment.pose, samples.states[samples.index_at(0.8)].pose);
+    assert!(s.scene.as_ref().expect("scene").ghosts.is_empty());
+}
+
+#[test]
+fn the_pick_and_place_task_loads_and_saves_from_the_panel() {
+    let mut h = tall_harness(ViewerState::seed());
+    open_motion(&mut h);
+    let example = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/tasks/pick_place.toml");
+    h.state_mut().motion.task_path = example.into();
+    h.get_by_label("Load task").click();
+    h.run();
+    let task = h.state().motion.task.clone();
+    assert_eq!(task.vias.len(), 4);
+    assert_eq!(task.profile.as_deref(), Some("time-optimal"));
+    assert_eq!(task.vias[2].rpy, [0.0, 0.0, 30.0]);
+    h.get_by_label("1 pick  (-1.50, -1.00, 0.70) m, yaw 0°");
+    // Saved elsewhere and read back: the same waypoints and settings.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("copy.toml");
+    h.state_mut().motion.task_path = out.display().to_string();
+    h.get_by_label("Save task").click();
+    h.run();
+    let back = cdpr::ui::motion::load_task(&out).expect("saved task");
+    assert_eq!(back, task);
+    // A missing file is reported and changes nothing.
+    h.state_mut().motion.task_path = dir.path().join("none.toml").display().to_string();
+    h.get_by_label("Load task").click();
+    h.run();
+    assert_eq!(h.state().motion.task, task);
+    let m = h.state().view.message.clone().expect("a message");
+    assert!(m.is_error && m.text.contains("none.toml"), "{}", m.text);
+}
