@@ -81,7 +81,11 @@ fn optional(
 ) {
     ui.horizontal(|ui| {
         let mut on = value.is_some();
-        if ui.checkbox(&mut on, "").changed() {
+        let r = ui.checkbox(&mut on, "");
+        r.widget_info(|| {
+            egui::WidgetInfo::selected(egui::Role::CheckBox, true, on, format!("set {label}"))
+        });
+        if r.changed() {
             *value = on.then_some(default);
         }
         match value {
@@ -162,10 +166,11 @@ fn waypoints_ui(ui: &mut Ui, s: &mut ViewerState) {
     let v = &mut s.motion.task.vias[k];
     ui.group(|ui| {
         ui.horizontal(|ui| {
-            ui.label(format!("waypoint {}", k + 1));
+            let label = ui.label(format!("waypoint {} name", k + 1));
             let mut name = v.name.clone().unwrap_or_default();
             if ui
                 .add(egui::TextEdit::singleline(&mut name).desired_width(120.0))
+                .labelled_by(label.id)
                 .changed()
             {
                 v.name = (!name.is_empty()).then_some(name);
@@ -227,8 +232,9 @@ fn waypoints_ui(ui: &mut Ui, s: &mut ViewerState) {
 
 fn task_file_ui(ui: &mut Ui, s: &mut ViewerState) {
     ui.horizontal(|ui| {
-        ui.label("task file");
-        ui.add(egui::TextEdit::singleline(&mut s.motion.task_path).desired_width(170.0));
+        let label = ui.label("task file");
+        ui.add(egui::TextEdit::singleline(&mut s.motion.task_path).desired_width(170.0))
+            .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         if ui.button("Load task").clicked() {
@@ -753,7 +759,7 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
             });
             ui.vertical(|ui| {
                 ui.horizontal(|ui| {
-                    egui::ComboBox::from_id_salt("sim_cable")
+                    egui::ComboBox::from_label("simulated (solid) vs planned (dashed)")
                         .selected_text(format!("cable {}", plot_cable + 1))
                         .width(70.0)
                         .show_ui(ui, |ui| {
@@ -761,7 +767,6 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
                                 ui.selectable_value(&mut plot_cable, i, format!("cable {}", i + 1));
                             }
                         });
-                    ui.label(RichText::new("simulated (solid) vs planned (dashed)").small());
                 });
                 let color = cable_color(plot_cable, n);
                 let r = &sim.result.samples;
