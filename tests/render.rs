@@ -515,3 +515,103 @@ fn snapshot_output_files_and_stdout() {
         assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 2);
     }
 }
+
+/// `snapshot --task --at`: the pick-and-place's path (coloured by margin, white via markers) and
+/// the pose at 1.2 s, matching the reference; the pose drawn is the trajectory's sample there;
+/// bad uses are one-line errors.
+#[test]
+fn snapshot_of_a_task_draws_its_path_and_the_pose_at_a_time() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let task = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/tasks/pick_place.toml");
+    let out = dir.path().join("pick_place.png");
+    let out = out.to_str().expect("utf-8");
+    let o = cdpr(&[
+        "snapshot",
+        "--task",
+        task,
+        "--at",
+        "1.2",
+        "--camera=-60,30,17",
+        "--size",
+        "640x400",
+        "--out",
+        out,
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The sample at 1.2 s, computed here the way the viewer and `cdpr trajectory` do.
+    let t = cdpr::core::trajectory::Task::read(Path::new(task)).expect("task");
+    let robot = t.load_robot(None).expect("robot");
+    let cdpr::core::trajectory::TaskRun::Timed {
+        samples,
+        trajectory,
+        ..
+    } = t.run(&robot).expect("planned")
+    else {
+        panic!("the example task has a timing")
+    };
+    use cdpr::core::PlannedMotion;
+    let k = samples.index_at(1.2);
+    let p = samples.states[k].pose.position;
+    assert!(
+        stdout.contains(&format!("t = 1.200 s of {:.3} s", trajectory.duration())),
+        "{stdout}"
+    );
+    let img = image::open(out).expect("a PNG").to_rgba8();
+    egui_kittest::image_snapshot_options(
+        &img,
+        "seed8_pick_place",
+        &SnapshotOptions::new().threshold(0.6).max_failed_pixels(40),
+    );
+    // The state pictured is that sample's (its pose and the dynamic wrench's tensions).
+    let a = assess(
+        &samples
+            .scenario_at(k, &robot, TensionMethod::ExactQp)
+            .expect("k"),
+    );
+    assert_eq!(a.pose.position, p);
+    let shown = &a.solution.as_ref().expect("solution").tensions;
+    for (x, y) in shown.iter().zip(samples.tensions_at(k)) {
+        assert!((x - y).abs() < 1e-6 * (1.0 + y.abs()), "{x} vs {y}");
+    }
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["snapshot", "--task", task, "--at", "99", "--out", out],
+            "runs from 0 to",
+        ),
+        (
+            &["snapshot", "--at", "1", "--out", out],
+            "give it with --task",
+        ),
+        (
+            &[
+                "snapshot",
+                "--task",
+                task,
+                "--position",
+                "1,1,1",
+                "--out",
+                out,
+            ],
+            "cannot be used with",
+        ),
+        (
+            &["snapshot", "--task", "/nonexistent/t.toml", "--out", out],
+            "cannot read task file",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = cdpr(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert_eq!(
+            err.trim()
+                .lines()
+                .filter(|l| l.starts_with("error"))
+                .count(),
+            1,
+            "{err}"
+        );
+    }
+}

@@ -21,7 +21,7 @@ use clap::Args;
 use crate::core::trajectory::{Task, TaskRun};
 use crate::core::{Assessment, PlannedMotion};
 use crate::render::offscreen::SnapshotView;
-use crate::render::path::{path_margin_scale, path_points, PathLayer, PathPoint};
+use crate::render::path::{path_margin_scale, path_points, via_points, PathLayer, PathPoint};
 use crate::render::scene::Layers;
 use crate::render::{
     write_png_atomic, ColorMap, Offscreen, RenderError, SceneStyle, SnapshotRequest, ViewPreset,
@@ -43,7 +43,7 @@ pub struct SnapshotArgs {
     )]
     task: Option<PathBuf>,
     /// With --task: the time of the pose drawn, s (default 0, the start).
-    #[arg(long, value_name = "T", requires = "task", allow_hyphen_values = true)]
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
     at: Option<String>,
     /// Tension range of the colour map LO,HI in N (default: the limits, or the tensions where unbounded).
     #[arg(long, value_name = "LO,HI", allow_hyphen_values = true)]
@@ -137,6 +137,11 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
             let (assessment, path, at) = task_state(file, a.at.as_deref())?;
             (assessment, Some(path), Some(at))
         }
+        None if a.at.is_some() => {
+            return Err(CliError::input(
+                "--at T is the time along a task's trajectory: give it with --task FILE.toml",
+            ))
+        }
         None => (a.state.assess(None)?, None, None),
     };
     let mut offscreen = Offscreen::new().map_err(render_error)?;
@@ -145,8 +150,9 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         .snapshot(&SnapshotRequest {
             assessment: &assessment,
             layers: Layers {
-                path: path.as_ref().map(|p| PathLayer {
+                path: path.as_ref().map(|(p, vias)| PathLayer {
                     points: p,
+                    vias,
                     margin_scale: path_margin_scale(p),
                 }),
                 ..Layers::default()
@@ -165,7 +171,9 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         .solution
         .as_ref()
         .map_or_else(|| assessment.verdict.text(), |s| s.status.to_string());
-    let time = at.map_or(String::new(), |(t, d)| format!(", t = {t:.3} s of {d:.3} s"));
+    let time = at.map_or(String::new(), |(t, d)| {
+        format!(", t = {t:.3} s of {d:.3} s")
+    });
     crate::outln!(
         "wrote {} ({}x{}{time}, status {}) on {}",
         a.out.display(),
@@ -182,7 +190,7 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
 fn task_state(
     file: &std::path::Path,
     at: Option<&str>,
-) -> Result<(Assessment, Vec<PathPoint>, (f64, f64)), CliError> {
+) -> Result<(Assessment, (Vec<PathPoint>, Vec<[f64; 3]>), (f64, f64)), CliError> {
     let at = at
         .map(|t| super::args::parse_list("--at", t, Some(1)).map(|v| v[0]))
         .transpose()?
@@ -215,7 +223,8 @@ fn task_state(
         .scenario_at(k, &robot, method)
         .ok_or_else(|| CliError::internal("the trajectory has no samples"))?;
     let assessment = crate::core::assess(&scenario);
-    Ok((assessment, path_points(&samples, &robot), (at, d)))
+    let path = (path_points(&samples, &robot), via_points(&trajectory));
+    Ok((assessment, path, (at, d)))
 }
 
 #[cfg(test)]

@@ -6,7 +6,8 @@
 //! from a sampled trajectory, evenly thinned to at most [`MAX_PATH_POINTS`]. [`path_rods`] turns
 //! them into rods (no heads) coloured by margin on viridis, the colours of the workspace points
 //! ([`crate::palette::margin_color`]), from 0 N to the layer's `margin_scale`; a stretch whose
-//! either end is infeasible is drawn red and twice as thick. [`slack_curve`] draws a slack cable
+//! either end is infeasible is drawn red and twice as thick; [`via_markers`] puts a white sphere
+//! at each via. [`slack_curve`] draws a slack cable
 //! as a parabola hanging below its chord, as long as the unstretched cable
 //! (`L ≈ c + 8 d² / (3 c)` for a sag `d` over a chord `c`). Plain data in, f32 rods out; nothing
 //! here knows the UI or a GPU.
@@ -37,11 +38,13 @@ pub struct PathPoint {
     pub feasible: bool,
 }
 
-/// A path drawn as rods coloured by margin.
+/// A path drawn as rods coloured by margin, with a marker at every via.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathLayer<'a> {
     /// The points, in time order.
     pub points: &'a [PathPoint],
+    /// The vias (platform origins, world, m), drawn as white spheres.
+    pub vias: &'a [[f64; 3]],
     /// The margin drawn brightest, N.
     pub margin_scale: f64,
 }
@@ -84,6 +87,19 @@ pub fn path_points(samples: &Samples, robot: &Robot) -> Vec<PathPoint> {
         });
     }
     out
+}
+
+/// Colour of the via markers.
+pub const VIA_MARKER: Rgba8 = [250, 250, 250, 255];
+
+/// The vias of a trajectory's path: where the platform origin rests.
+pub fn via_points(trajectory: &crate::core::trajectory::Trajectory) -> Vec<[f64; 3]> {
+    trajectory
+        .path()
+        .poses()
+        .iter()
+        .map(|p| [p.position.x, p.position.y, p.position.z])
+        .collect()
 }
 
 /// A margin scale for a path: its largest finite margin rounded up to 1, 2 or 5 × 10^k N (at
@@ -129,6 +145,20 @@ pub fn path_rods(layer: &PathLayer<'_>, radius: f32, out: &mut Vec<SceneArrow>) 
             head: false,
             on_top: false,
         });
+    }
+}
+
+/// A white sphere of `radius` at each via of `layer` (those that are finite).
+pub fn via_markers(layer: &PathLayer<'_>, radius: f32, out: &mut Vec<super::scene::SceneSphere>) {
+    for v in layer.vias {
+        let center = v3(v);
+        if center.is_finite() {
+            out.push(super::scene::SceneSphere {
+                center,
+                radius,
+                color: VIA_MARKER,
+            });
+        }
     }
 }
 
@@ -215,8 +245,13 @@ mod tests {
         ];
         let layer = PathLayer {
             points: &points,
+            vias: &[[0.0, 0.0, 1.0], [f64::NAN, 0.0, 0.0]],
             margin_scale: 100.0,
         };
+        let mut spheres = Vec::new();
+        via_markers(&layer, 0.05, &mut spheres);
+        assert_eq!(spheres.len(), 1);
+        assert_eq!(spheres[0].color, VIA_MARKER);
         let mut rods = Vec::new();
         path_rods(&layer, 0.02, &mut rods);
         assert_eq!(rods.len(), 2, "the NaN point is left out");

@@ -338,36 +338,37 @@ impl Renderer {
                 attributes: &INSTANCE_ATTRIBUTES,
             }),
         ];
-        let mesh_pipeline = |label: &str,
-                             fs: &str,
-                             cull: wgpu::Face,
-                             depth_stencil: Option<wgpu::DepthStencilState>,
-                             targets: &[Option<wgpu::ColorTargetState>]| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &mesh_shader,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &buffers,
-                },
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: Some(cull),
-                    ..Default::default()
-                },
-                depth_stencil,
-                multisample,
-                fragment: Some(wgpu::FragmentState {
-                    module: &mesh_shader,
-                    entry_point: Some(fs),
-                    compilation_options: Default::default(),
-                    targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
+        let mesh_pipeline =
+            |label: &str,
+             fs: &str,
+             cull: wgpu::Face,
+             depth_stencil: Option<wgpu::DepthStencilState>,
+             targets: &[Option<wgpu::ColorTargetState>]| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &mesh_shader,
+                        entry_point: Some("vs_main"),
+                        compilation_options: Default::default(),
+                        buffers: &buffers,
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        cull_mode: Some(cull),
+                        ..Default::default()
+                    },
+                    depth_stencil,
+                    multisample,
+                    fragment: Some(wgpu::FragmentState {
+                        module: &mesh_shader,
+                        entry_point: Some(fs),
+                        compilation_options: Default::default(),
+                        targets,
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
         let solid = depth(true, wgpu::CompareFunction::Less);
         let lit = mesh_pipeline(
             "cdpr lit meshes",

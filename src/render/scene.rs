@@ -22,7 +22,7 @@ use crate::core::tension::TensionStatus;
 use crate::core::{Assessment, Robot};
 
 use super::colormap::{ColorMap, Rgba8};
-use super::path::{path_rods, slack_curve, PathLayer};
+use super::path::{path_rods, slack_curve, via_markers, PathLayer};
 use super::RenderError;
 
 /// Choices about the picture that do not come from the robot's state.
@@ -399,10 +399,13 @@ impl Scene {
             // `+ 0.0` turns −0 into 0, so the status line never shows "-0.0".
             rpy_deg: Vec3::new(r as f32 + 0.0, pch as f32 + 0.0, y as f32 + 0.0),
         };
-        let points = layers
+        let mut points = layers
             .workspace
             .map(|w| point_spheres(&w))
             .unwrap_or_default();
+        if let Some(path) = &layers.path {
+            via_markers(path, 2.4 * cable_radius, &mut points);
+        }
         let mut arrows = Vec::new();
         if layers.grasp_arrows {
             grasp_arrows(assessment, diag, &mut arrows);
@@ -411,7 +414,7 @@ impl Scene {
             sweep_marks(assessment, sweep, cable_radius, &mut arrows);
         }
         if let Some(path) = &layers.path {
-            path_rods(path, 0.8 * cable_radius, &mut arrows);
+            path_rods(path, 1.3 * cable_radius, &mut arrows);
         }
         for c in &cables_vis {
             if let Some(e) = excess(c.number - 1) {
@@ -926,6 +929,7 @@ mod tests {
             slack: Some(&slack),
             path: Some(PathLayer {
                 points: &points,
+                vias: &[[0.0, 0.0, 1.0], [1.0, 0.2, 1.3]],
                 margin_scale: 200.0,
             }),
             ..Layers::default()
@@ -937,12 +941,22 @@ mod tests {
         assert!((s.ghosts[0].center - Vec3::new(0.5, 0.2, 1.3)).length() < 1e-5);
         assert_eq!(s.boxes, bare.boxes);
         // Only cable 2 is slack (NaN and negative excess are taut): 16 rods of its curve.
-        let slack_cables: Vec<usize> = s.cables.iter().filter(|c| c.slack).map(|c| c.number).collect();
+        let slack_cables: Vec<usize> = s
+            .cables
+            .iter()
+            .filter(|c| c.slack)
+            .map(|c| c.number)
+            .collect();
         assert_eq!(slack_cables, vec![2]);
-        let curve: Vec<&SceneArrow> = s.arrows.iter().filter(|r| r.color == s.cables[1].color).collect();
+        let curve: Vec<&SceneArrow> = s
+            .arrows
+            .iter()
+            .filter(|r| r.color == s.cables[1].color)
+            .collect();
         assert_eq!(curve.len(), 16);
         assert_eq!(curve[0].start, s.cables[1].start);
-        // Two path rods, the second infeasible.
+        // Two path rods, the second infeasible, and two via markers.
+        assert_eq!(s.points.len(), 2);
         assert_eq!(s.arrows.len(), 2 + 16);
         assert_eq!(s.arrows[1].color, PATH_INFEASIBLE);
     }

@@ -35,7 +35,7 @@ use crate::core::trajectory::{
     Samples, Summary, Task, TaskRun, TimeOptimalReport, Trajectory, Via,
 };
 use crate::core::{Assessment, PlannedMotion, Pose, Robot, Scenario, TensionMethod, Wrench};
-use crate::render::path::{path_margin_scale, path_points, PathLayer, PathPoint};
+use crate::render::path::{path_margin_scale, path_points, via_points, PathLayer, PathPoint};
 
 use super::inputs::PoseInput;
 
@@ -126,6 +126,8 @@ pub enum PlanOutcome {
         summary: Summary,
         /// The path layer's points.
         path: Vec<PathPoint>,
+        /// The vias' positions.
+        vias: Vec<[f64; 3]>,
         /// The path's colour scale, N.
         margin_scale: f64,
     },
@@ -565,7 +567,9 @@ impl MotionView {
 
     /// True when the simulation was run with other settings than these.
     pub fn simulation_is_stale(&self) -> bool {
-        self.simulation.as_ref().is_some_and(|s| s.settings != self.sim)
+        self.simulation
+            .as_ref()
+            .is_some_and(|s| s.settings != self.sim)
     }
 
     /// Shows the timeline in the 3D view from now on (until the pose is edited), the panel's pose
@@ -689,8 +693,7 @@ impl MotionView {
             return;
         };
         if let Some(s) = sim.result.samples.get(k) {
-            if s.tensions.len() == sol.tensions.len() && s.tensions.iter().all(|t| t.is_finite())
-            {
+            if s.tensions.len() == sol.tensions.len() && s.tensions.iter().all(|t| t.is_finite()) {
                 sol.tensions.clone_from(&s.tensions);
             }
         }
@@ -712,11 +715,15 @@ impl MotionView {
             Some(PlanResult {
                 outcome:
                     PlanOutcome::Timed {
-                        path, margin_scale, ..
+                        path,
+                        vias,
+                        margin_scale,
+                        ..
                     },
                 ..
             }) if self.show_path => Some(PathLayer {
                 points: path,
+                vias,
                 margin_scale: *margin_scale,
             }),
             _ => None,
@@ -764,6 +771,7 @@ fn plan_job(task: &Task, robot: &Robot) -> PlanMessage {
             let path = path_points(&samples, robot);
             let margin_scale = path_margin_scale(&path);
             Ok(PlanOutcome::Timed {
+                vias: via_points(&trajectory),
                 trajectory,
                 report,
                 samples,
@@ -853,7 +861,12 @@ fn sim_job(
     Ok((result, dt))
 }
 
-fn sim_outcome(result: SimResult, plan_generation: u64, settings: SimSettings, dt: f64) -> SimOutcome {
+fn sim_outcome(
+    result: SimResult,
+    plan_generation: u64,
+    settings: SimSettings,
+    dt: f64,
+) -> SimOutcome {
     let times = result.samples.iter().map(|s| s.t).collect();
     let (mut pe, mut oe) = (Vec::new(), Vec::new());
     for s in &result.samples {

@@ -303,10 +303,31 @@ fn settings_ui(ui: &mut Ui, s: &mut ViewerState) {
         }
         ProfileKind::Trapezoid | ProfileKind::SCurve => {
             let jerk = kind == ProfileKind::SCurve;
-            optional(ui, "max speed (m/s)", &mut t.max_speed, 1.0, 1e-3..=100.0, 0.01);
-            optional(ui, "max accel (m/s²)", &mut t.max_accel, 2.0, 1e-3..=1e3, 0.05);
+            optional(
+                ui,
+                "max speed (m/s)",
+                &mut t.max_speed,
+                1.0,
+                1e-3..=100.0,
+                0.01,
+            );
+            optional(
+                ui,
+                "max accel (m/s²)",
+                &mut t.max_accel,
+                2.0,
+                1e-3..=1e3,
+                0.05,
+            );
             if jerk {
-                optional(ui, "max jerk (m/s³)", &mut t.max_jerk, 10.0, 1e-3..=1e5, 0.5);
+                optional(
+                    ui,
+                    "max jerk (m/s³)",
+                    &mut t.max_jerk,
+                    10.0,
+                    1e-3..=1e5,
+                    0.5,
+                );
             }
             optional(
                 ui,
@@ -337,10 +358,30 @@ fn settings_ui(ui: &mut Ui, s: &mut ViewerState) {
         }
         ProfileKind::TimeOptimal => {
             let mut grid = t.grid.unwrap_or(1000) as f64;
-            number(ui, "grid intervals per segment", &mut grid, 10.0..=20000.0, 10.0);
+            number(
+                ui,
+                "grid intervals per segment",
+                &mut grid,
+                10.0..=20000.0,
+                10.0,
+            );
             t.grid = Some(grid.round() as usize);
-            optional(ui, "max speed (m/s)", &mut t.max_speed, 1.0, 1e-3..=100.0, 0.01);
-            optional(ui, "max accel (m/s²)", &mut t.max_accel, 2.0, 1e-3..=1e3, 0.05);
+            optional(
+                ui,
+                "max speed (m/s)",
+                &mut t.max_speed,
+                1.0,
+                1e-3..=100.0,
+                0.01,
+            );
+            optional(
+                ui,
+                "max accel (m/s²)",
+                &mut t.max_accel,
+                2.0,
+                1e-3..=1e3,
+                0.05,
+            );
         }
     }
     optional(
@@ -359,9 +400,30 @@ fn settings_ui(ui: &mut Ui, s: &mut ViewerState) {
         1e-3..=1e3,
         0.05,
     );
-    optional(ui, "task payload (kg)", &mut t.payload, payload, 0.0..=1e6, 1.0);
-    optional(ui, "task t_min (N)", &mut t.tension_min, 10.0, 0.0..=1e9, 1.0);
-    optional(ui, "task t_max (N)", &mut t.tension_max, 3000.0, 0.0..=1e9, 10.0);
+    optional(
+        ui,
+        "task payload (kg)",
+        &mut t.payload,
+        payload,
+        0.0..=1e6,
+        1.0,
+    );
+    optional(
+        ui,
+        "task t_min (N)",
+        &mut t.tension_min,
+        10.0,
+        0.0..=1e9,
+        1.0,
+    );
+    optional(
+        ui,
+        "task t_max (N)",
+        &mut t.tension_max,
+        3000.0,
+        0.0..=1e9,
+        10.0,
+    );
     let method: TensionMethod = t
         .method
         .as_deref()
@@ -472,8 +534,16 @@ fn compute_ui(ui: &mut Ui, s: &mut ViewerState) {
                         r.grid,
                         r.margin,
                         r.rounds,
-                        if r.verified { ", verified" } else { ", NOT verified" },
-                        if r.capped { ", a numerical cap decided" } else { "" }
+                        if r.verified {
+                            ", verified"
+                        } else {
+                            ", NOT verified"
+                        },
+                        if r.capped {
+                            ", a numerical cap decided"
+                        } else {
+                            ""
+                        }
                     ))
                     .weak(),
                 );
@@ -525,7 +595,13 @@ fn simulate_ui(ui: &mut Ui, s: &mut ViewerState) {
         1e3..=1e10,
         default_ea * 1e-3,
     );
-    number(ui, "damping ratio", &mut m.sim.damping_ratio, 0.0..=10.0, 0.01);
+    number(
+        ui,
+        "damping ratio",
+        &mut m.sim.damping_ratio,
+        0.0..=10.0,
+        0.01,
+    );
     optional(
         ui,
         "payload carried (kg)",
@@ -582,11 +658,7 @@ fn simulate_ui(ui: &mut Ui, s: &mut ViewerState) {
                 first.t
             )
         };
-        ui.label(RichText::new(slack).color(if r.slack_events.is_empty() {
-            OK
-        } else {
-            WARN
-        }));
+        ui.label(RichText::new(slack).color(if r.slack_events.is_empty() { OK } else { WARN }));
         if stale {
             ui.label(RichText::new("stale: the settings changed since; Simulate").color(WARN));
         }
@@ -734,7 +806,11 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
                 }
                 if let (true, Some(v)) = (plot_speeds, winch) {
                     for y in [v, -v] {
-                        p.hline(HLine::new("winch limit", y).color(BAD).style(LineStyle::dashed_dense()));
+                        p.hline(
+                            HLine::new("winch limit", y)
+                                .color(BAD)
+                                .style(LineStyle::dashed_dense()),
+                        );
                     }
                 }
                 p.vline(VLine::new("", t_now).color(CURSOR).width(1.5));
@@ -743,19 +819,21 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
         if let Some(sim) = &m.simulation {
             ui.vertical(|ui| {
                 ui.label(RichText::new("tracking error").small());
-                plot("motion_tracking", "position error (mm)", width).include_y(0.0).show(ui, |p| {
-                    p.line(
-                        Line::new(
-                            "position error (mm)",
-                            thinned(sim.times.len(), |k| {
-                                (sim.times[k], sim.position_errors[k] * 1e3)
-                            }),
-                        )
-                        .color(Color32::from_rgb(250, 200, 90))
-                        .width(1.5),
-                    );
-                    p.vline(VLine::new("", t_now).color(CURSOR).width(1.5));
-                });
+                plot("motion_tracking", "position error (mm)", width)
+                    .include_y(0.0)
+                    .show(ui, |p| {
+                        p.line(
+                            Line::new(
+                                "position error (mm)",
+                                thinned(sim.times.len(), |k| {
+                                    (sim.times[k], sim.position_errors[k] * 1e3)
+                                }),
+                            )
+                            .color(Color32::from_rgb(250, 200, 90))
+                            .width(1.5),
+                        );
+                        p.vline(VLine::new("", t_now).color(CURSOR).width(1.5));
+                    });
             });
             ui.vertical(|ui| {
                 ui.horizontal(|ui| {
@@ -770,26 +848,28 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
                 });
                 let color = cable_color(plot_cable, n);
                 let r = &sim.result.samples;
-                plot("motion_sim_tension", "tension (N)", width).include_y(0.0).show(ui, |p| {
-                    p.line(
-                        Line::new(
-                            "simulated",
-                            thinned(r.len(), |k| (r[k].t, r[k].tensions[plot_cable])),
-                        )
-                        .color(color)
-                        .width(1.5),
-                    );
-                    p.line(
-                        Line::new(
-                            "planned",
-                            thinned(r.len(), |k| (r[k].t, r[k].planned_tensions[plot_cable])),
-                        )
-                        .color(Color32::from_gray(230))
-                        .style(LineStyle::dashed_dense())
-                        .width(1.2),
-                    );
-                    p.vline(VLine::new("", t_now).color(CURSOR).width(1.5));
-                });
+                plot("motion_sim_tension", "tension (N)", width)
+                    .include_y(0.0)
+                    .show(ui, |p| {
+                        p.line(
+                            Line::new(
+                                "simulated",
+                                thinned(r.len(), |k| (r[k].t, r[k].tensions[plot_cable])),
+                            )
+                            .color(color)
+                            .width(1.5),
+                        );
+                        p.line(
+                            Line::new(
+                                "planned",
+                                thinned(r.len(), |k| (r[k].t, r[k].planned_tensions[plot_cable])),
+                            )
+                            .color(Color32::from_gray(230))
+                            .style(LineStyle::dashed_dense())
+                            .width(1.2),
+                        );
+                        p.vline(VLine::new("", t_now).color(CURSOR).width(1.5));
+                    });
             });
         }
     });

@@ -86,7 +86,11 @@ fn waypoints_compute_and_a_scrub_show_the_trajectory_sample_at_that_time() {
     assert_eq!(s.assessment.pose, samples.states[k].pose);
     let shown = &s.assessment.solution.as_ref().expect("a solution").tensions;
     for (i, (a, b)) in shown.iter().zip(samples.tensions_at(k)).enumerate() {
-        assert!((a - b).abs() < 1e-6 * (1.0 + b.abs()), "cable {}: {a} vs {b}", i + 1);
+        assert!(
+            (a - b).abs() < 1e-6 * (1.0 + b.abs()),
+            "cable {}: {a} vs {b}",
+            i + 1
+        );
     }
     // The cable speeds shown are the sample's.
     for (a, b) in s.assessment.speeds.iter().zip(samples.cable_speeds_at(k)) {
@@ -169,7 +173,10 @@ fn a_simulation_finishes_in_the_background_and_plays_the_simulated_pose() {
     h.run();
     let s = h.state();
     let samples = s.motion.samples().expect("samples");
-    assert_eq!(s.assessment.pose, samples.states[samples.index_at(0.8)].pose);
+    assert_eq!(
+        s.assessment.pose,
+        samples.states[samples.index_at(0.8)].pose
+    );
     assert!(s.scene.as_ref().expect("scene").ghosts.is_empty());
 }
 

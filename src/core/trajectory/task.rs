@@ -321,7 +321,8 @@ mod tests {
     use super::*;
 
     fn pick_place() -> Task {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/tasks/pick_place.toml");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/tasks/pick_place.toml");
         Task::read(&path).expect("the example task reads")
     }
 
