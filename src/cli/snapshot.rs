@@ -185,12 +185,15 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
     Ok(())
 }
 
+/// A task's path: its points and its vias.
+type TaskPath = (Vec<PathPoint>, Vec<[f64; 3]>);
+
 /// The state of a task at `at` (s; default 0): its sample's assessment, the path, and the time
 /// with the trajectory's duration.
 fn task_state(
     file: &std::path::Path,
     at: Option<&str>,
-) -> Result<(Assessment, (Vec<PathPoint>, Vec<[f64; 3]>), (f64, f64)), CliError> {
+) -> Result<(Assessment, TaskPath, (f64, f64)), CliError> {
     let at = at
         .map(|t| super::args::parse_list("--at", t, Some(1)).map(|v| v[0]))
         .transpose()?

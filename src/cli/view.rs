@@ -1,7 +1,8 @@
 //! `cdpr view` (and `cdpr` with no subcommand): the interactive viewer window.
 //!
 //! Loads the robot (`--robot`, a built-in name or a TOML file) or a whole scene file (`--scene`),
-//! then hands the state to [`crate::app::run_viewer`] with the window size (`--size`) and where to
+//! and a task file (`--task`: its waypoints and settings in the Motion section, computed at
+//! once), then hands the state to [`crate::app::run_viewer`] with the window size (`--size`) and where to
 //! write the frame statistics on exit (`--frame-stats`). Without a display it fails with one line
 //! that points to `cdpr snapshot`, exit status 2.
 
@@ -24,6 +25,10 @@ pub struct ViewArgs {
     /// A scene file saved by the viewer (robot, pose, load, method, limits, camera).
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
+    /// A task file (waypoints and timing, as for `cdpr trajectory --task`): opens the Motion
+    /// section with it and computes its trajectory.
+    #[arg(long, value_name = "FILE.toml")]
+    pub task: Option<PathBuf>,
     /// Inner size of the window WIDTHxHEIGHT, logical pixels (default 1280x800).
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,
@@ -38,6 +43,7 @@ impl Default for ViewArgs {
         Self {
             robot: DEFAULT_ROBOT.to_owned(),
             scene: None,
+            task: None,
             size: None,
             frame_stats: None,
         }
@@ -89,6 +95,11 @@ pub fn run(args: &ViewArgs) -> CliResult {
     if let Some(path) = &args.scene {
         load_scene(&mut state, path).map_err(CliError::input)?;
         state.view.scene_path = path.display().to_string();
+    }
+    if let Some(path) = &args.task {
+        crate::ui::motion_panel::load_task_into(&mut state, path).map_err(CliError::input)?;
+        state.motion.open_section = true;
+        crate::ui::motion_panel::compute_action(&mut state);
     }
     let options = ViewerOptions {
         size,

@@ -267,6 +267,8 @@ pub struct MotionView {
     showing: Option<PoseInput>,
     /// Engage the timeline at the next tick (a new result came).
     engage_pending: bool,
+    /// Open the panel section at the next frame (`cdpr view --task`).
+    pub open_section: bool,
     last_tick: Option<f64>,
     /// Bumped whenever a layer or the displayed source changes.
     generation: u64,
@@ -300,6 +302,7 @@ impl Default for MotionView {
             plot_cable: 0,
             showing: None,
             engage_pending: false,
+            open_section: false,
             last_tick: None,
             generation: 0,
         }

@@ -250,33 +250,42 @@ fn task_file_ui(ui: &mut Ui, s: &mut ViewerState) {
     });
 }
 
-/// Loads the task named in the field: its robot (when it names another one), waypoints and
-/// settings. On failure nothing changes and the error shows.
+/// Loads the task named in the field and says how it went ([`load_task_into`]).
 pub fn load_task_action(s: &mut ViewerState) {
     let path = std::path::PathBuf::from(s.motion.task_path.trim());
-    let task = match load_task(&path) {
-        Ok(t) => t,
-        Err(e) => {
-            s.say(e, true);
-            return;
-        }
-    };
+    match load_task_into(s, &path) {
+        Ok(n) => s.say(
+            format!("loaded task {} ({n} waypoints)", path.display()),
+            false,
+        ),
+        Err(e) => s.say(e, true),
+    }
+}
+
+/// Loads the task at `path`: its robot (when it names another one than the viewer's), its
+/// waypoints and settings; returns the number of waypoints. On failure nothing changes.
+pub fn load_task_into(s: &mut ViewerState, path: &std::path::Path) -> Result<usize, String> {
+    let task = load_task(path)?;
     if task.robot.is_some() {
         let source = task.robot_source(path.parent());
         if source != s.robot_source {
-            if let Err(e) = s.open_robot(&source) {
-                s.say(format!("task {}: {e}", path.display()), true);
-                return;
-            }
+            s.open_robot(&source)
+                .map_err(|e| format!("task {}: {e}", path.display()))?;
         }
     }
     let n = task.vias.len();
     s.motion.task = task;
     s.motion.selected = None;
-    s.say(
-        format!("loaded task {} ({n} waypoints)", path.display()),
-        false,
-    );
+    s.motion.task_path = path.display().to_string();
+    Ok(n)
+}
+
+/// Starts computing the trajectory for the viewer's robot with the panel's limits and payload.
+pub fn compute_action(s: &mut ViewerState) {
+    match panel_robot(s) {
+        Ok(robot) => s.motion.start_plan(&robot),
+        Err(e) => s.motion.plan_status = JobStatus::Failed(e),
+    }
 }
 
 fn settings_ui(ui: &mut Ui, s: &mut ViewerState) {
@@ -476,10 +485,7 @@ fn compute_ui(ui: &mut Ui, s: &mut ViewerState) {
             .on_hover_text("plan and sample the trajectory in the background")
             .clicked()
         {
-            match panel_robot(s) {
-                Ok(robot) => s.motion.start_plan(&robot),
-                Err(e) => s.motion.plan_status = JobStatus::Failed(e),
-            }
+            compute_action(s);
         }
         if ui
             .add_enabled(running, egui::Button::new("Cancel"))
@@ -671,7 +677,7 @@ fn thinned(n: usize, xy: impl Fn(usize) -> (f64, f64)) -> PlotPoints<'static> {
     let stride = n.div_ceil(PLOT_POINTS).max(1);
     let mut pts: Vec<[f64; 2]> = (0..n)
         .step_by(stride)
-        .chain((n > 0 && (n - 1) % stride != 0).then_some(n - 1))
+        .chain((n > 0 && !(n - 1).is_multiple_of(stride)).then_some(n - 1))
         .map(&xy)
         .filter(|(x, y)| x.is_finite() && y.is_finite())
         .map(|(x, y)| [x, y])
@@ -741,9 +747,10 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
         .fold(f64::NEG_INFINITY, f64::max);
     let mut plot_speeds = m.plot_speeds;
     let mut plot_cable = m.plot_cable.min(n.saturating_sub(1));
+    cable_legend(ui, n);
     ui.horizontal_top(|ui| {
         ui.vertical(|ui| {
-            ui.label(RichText::new("tensions").small());
+            ui.label(RichText::new("planned tensions").small());
             plot("motion_tensions", "tension (N)", width)
                 .include_y(0.0)
                 .show(ui, |p| {
@@ -837,7 +844,7 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
             });
             ui.vertical(|ui| {
                 ui.horizontal(|ui| {
-                    egui::ComboBox::from_label("simulated (solid) vs planned (dashed)")
+                    egui::ComboBox::from_label("simulated (solid), planned (dashed)")
                         .selected_text(format!("cable {}", plot_cable + 1))
                         .width(70.0)
                         .show_ui(ui, |ui| {
@@ -875,6 +882,32 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
     });
     s.motion.plot_speeds = plot_speeds;
     s.motion.plot_cable = plot_cable;
+}
+
+/// One row: each cable's line colour in the plots, then what the other marks mean.
+fn cable_legend(ui: &mut Ui, n: usize) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 4.0;
+        for i in 0..n {
+            let color = cable_color(i, n);
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 3.0), egui::Sense::hover());
+            ui.painter().rect_filled(rect, 0.0, color);
+            ui.label(
+                RichText::new(format!("cable {}", i + 1))
+                    .color(color)
+                    .small(),
+            );
+            ui.add_space(6.0);
+        }
+        ui.label(
+            RichText::new(
+                "dashed: t_min (blue), t_max and winch limits (red); red bands: infeasible; \
+                 white: the time",
+            )
+            .weak()
+            .small(),
+        );
+    });
 }
 
 fn timeline_controls_ui(ui: &mut Ui, s: &mut ViewerState) {

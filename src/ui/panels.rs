@@ -75,9 +75,14 @@ pub fn side_panel_ui(ui: &mut Ui, s: &mut ViewerState) {
                 .show(ui, |ui| sweep_ui(ui, s))
                 .body_returned
                 .is_some();
-            egui::CollapsingHeader::new("Motion")
+            let open = std::mem::take(&mut s.motion.open_section);
+            let motion = egui::CollapsingHeader::new("Motion")
                 .default_open(false)
+                .open(open.then_some(true))
                 .show(ui, |ui| motion_ui(ui, s));
+            if open {
+                motion.header_response.scroll_to_me(Some(egui::Align::Min));
+            }
             egui::CollapsingHeader::new("Grasp")
                 .default_open(false)
                 .show(ui, |ui| grasp_ui(ui, s));
