@@ -338,6 +338,11 @@ fn snapshot_command_errors_are_one_line() {
             "cannot write",
         ),
     ];
+    one_line_errors(&cases);
+}
+
+/// Each command exits 2 with one error line that contains its words, and no panic.
+fn one_line_errors(cases: &[(&[&str], &str)]) {
     for (args, needle) in cases {
         let o = cdpr(args);
         let err = String::from_utf8_lossy(&o.stderr);
@@ -600,18 +605,5 @@ fn snapshot_of_a_task_draws_its_path_and_the_pose_at_a_time() {
             "cannot read task file",
         ),
     ];
-    for (args, needle) in cases {
-        let o = cdpr(args);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: {err}");
-        assert_eq!(
-            err.trim()
-                .lines()
-                .filter(|l| l.starts_with("error"))
-                .count(),
-            1,
-            "{err}"
-        );
-    }
+    one_line_errors(&cases);
 }

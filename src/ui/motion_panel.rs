@@ -23,7 +23,7 @@ use super::motion::{
 };
 use super::panels::{BAD, OK, WARN};
 use super::state::ViewerState;
-use super::sweep_panel::cable_color;
+use super::sweep_panel::{cable_color, limit_lines, limit_range};
 use super::workspace_panel::margin_bar;
 
 /// The viewer's robot with the panel's payload and limits (what a trajectory is planned for,
@@ -735,16 +735,7 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
     let columns = if with_sim { 4.0 } else { 2.0 };
     let spacing = ui.spacing().item_spacing.x;
     let width = ((ui.available_width() - (columns - 1.0) * spacing) / columns).max(120.0);
-    let tmin = robot
-        .cables
-        .iter()
-        .map(|c| c.limits.min)
-        .fold(f64::INFINITY, f64::min);
-    let tmax = robot
-        .cables
-        .iter()
-        .map(|c| c.limits.max)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let limits = limit_range(robot);
     let mut plot_speeds = m.plot_speeds;
     let mut plot_cable = m.plot_cable.min(n.saturating_sub(1));
     cable_legend(ui, n);
@@ -767,20 +758,7 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
                             .width(1.2),
                         );
                     }
-                    if tmin.is_finite() {
-                        p.hline(
-                            HLine::new("t_min", tmin)
-                                .color(Color32::from_rgb(120, 170, 255))
-                                .style(LineStyle::dashed_dense()),
-                        );
-                    }
-                    if tmax.is_finite() {
-                        p.hline(
-                            HLine::new("t_max", tmax)
-                                .color(BAD)
-                                .style(LineStyle::dashed_dense()),
-                        );
-                    }
+                    limit_lines(p, limits);
                     p.vline(VLine::new("", t_now).color(CURSOR).width(1.5));
                 });
         });

@@ -17,6 +17,34 @@ pub fn cable_color(i: usize, n: usize) -> Color32 {
     egui::ecolor::Hsva::new(h, 0.75, 0.95, 1.0).into()
 }
 
+/// The lowest minimum and the highest maximum of `robot`'s tension limits, N.
+pub fn limit_range(robot: &crate::core::Robot) -> (f64, f64) {
+    robot
+        .cables
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+            (lo.min(c.limits.min), hi.max(c.limits.max))
+        })
+}
+
+/// Dashed lines at the tension limits `(t_min, t_max)` (those that are finite): blue and red.
+pub fn limit_lines(p: &mut egui_plot::PlotUi<'_>, (tmin, tmax): (f64, f64)) {
+    if tmin.is_finite() {
+        p.hline(
+            HLine::new("t_min", tmin)
+                .color(Color32::from_rgb(120, 170, 255))
+                .style(LineStyle::dashed_dense()),
+        );
+    }
+    if tmax.is_finite() {
+        p.hline(
+            HLine::new("t_max", tmax)
+                .color(BAD)
+                .style(LineStyle::dashed_dense()),
+        );
+    }
+}
+
 /// Every cable's tension along a line through the pose, with limits and lost feasibility.
 pub fn sweep_ui(ui: &mut Ui, s: &mut ViewerState) {
     axis_choice(ui, "sweep axis", &mut s.sweep.axis);
@@ -33,16 +61,7 @@ pub fn sweep_ui(ui: &mut Ui, s: &mut ViewerState) {
     } else {
         0.0
     };
-    let tmin = robot
-        .cables
-        .iter()
-        .map(|c| c.limits.min)
-        .fold(f64::INFINITY, f64::min);
-    let tmax = robot
-        .cables
-        .iter()
-        .map(|c| c.limits.max)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let limits = limit_range(robot);
     let here = s.inputs.pose.position[axis];
     let feasible = v.samples.iter().filter(|x| x.feasible).count();
     ui.label(
@@ -113,20 +132,7 @@ pub fn sweep_ui(ui: &mut Ui, s: &mut ViewerState) {
                     );
                 }
             }
-            if tmin.is_finite() {
-                p.hline(
-                    HLine::new("", tmin)
-                        .color(Color32::from_rgb(120, 170, 255))
-                        .style(LineStyle::dashed_dense()),
-                );
-            }
-            if tmax.is_finite() {
-                p.hline(
-                    HLine::new("", tmax)
-                        .color(BAD)
-                        .style(LineStyle::dashed_dense()),
-                );
-            }
+            limit_lines(p, limits);
             for c in &v.changes {
                 p.vline(
                     VLine::new("", *c)
