@@ -240,10 +240,18 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
             warn,
         ));
     }
+    // Rounded before printing, so a tiny negative number shows as 0, not "-0.0".
+    let r = |v: f32, k: f32| (v * k).round() / k + 0.0;
+    let (p, a) = (s.position, s.rpy_deg);
     lines.push((
         format!(
             "position ({:.3}, {:.3}, {:.3}) m   rpy ({:.1}, {:.1}, {:.1}) deg",
-            s.position.x, s.position.y, s.position.z, s.rpy_deg.x, s.rpy_deg.y, s.rpy_deg.z
+            r(p.x, 1e3),
+            r(p.y, 1e3),
+            r(p.z, 1e3),
+            r(a.x, 10.0),
+            r(a.y, 10.0),
+            r(a.z, 10.0)
         ),
         INK,
     ));

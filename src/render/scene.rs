@@ -469,20 +469,22 @@ impl Scene {
     }
 }
 
-/// The platform box and the gripper fingers at `pose`, in their own colours or all in `color`.
+/// The platform box and the gripper fingers at `pose`, in their own colours, or all in `color`
+/// and 3 % larger (a ghost: its faces then never fight with a solid box in the same place).
 fn platform_boxes(
     robot: &Robot,
     pose: &crate::core::Pose,
     color: Option<Rgba8>,
     out: &mut Vec<SceneBox>,
 ) {
+    let grow = if color.is_some() { 1.03 } else { 1.0 };
     let rotation = quat(&pose.rotation);
     let p = &robot.platform;
     out.push(SceneBox {
         kind: BoxKind::Platform,
         center: v3(&pose.world_from_platform(&p.box_center)),
         rotation,
-        size: v3(&p.size),
+        size: grow * v3(&p.size),
         color: color.unwrap_or(palette::PLATFORM),
     });
     if let Some(g) = &robot.gripper {
@@ -493,7 +495,7 @@ fn platform_boxes(
                 kind: BoxKind::Finger,
                 center: v3(&pose.world_from_platform(&c)),
                 rotation,
-                size: v3(&g.finger_size),
+                size: grow * v3(&g.finger_size),
                 color: color.unwrap_or(palette::FINGER),
             });
         }
