@@ -51,7 +51,7 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
         .resizable(true)
         .default_size(PANEL_WIDTH)
         .show(ui, |ui| panels::side_panel_ui(ui, s));
-    if s.motion.plan.is_some() {
+    if s.motion.samples().is_some() {
         egui::Panel::bottom("cdpr_timeline")
             .resizable(false)
             .show(ui, |ui| motion_panel::timeline_ui(ui, s));
