@@ -31,10 +31,13 @@ use crate::core::sim::{
     SimModel, SimOptions, SimResult, WinchLimits as SimWinchLimits, DEFAULT_DAMPING_RATIO,
     DEFAULT_DT,
 };
+use crate::core::tension::LIMIT_TOLERANCE;
 use crate::core::trajectory::{
     Samples, Summary, Task, TaskRun, TimeOptimalReport, Trajectory, Via,
 };
-use crate::core::{Assessment, PlannedMotion, Pose, Robot, Scenario, TensionMethod, Wrench};
+use crate::core::{
+    Assessment, PlannedMotion, Pose, Robot, Scenario, TensionMethod, TensionStatus, Verdict, Wrench,
+};
 use crate::render::path::{path_margin_scale, path_points, via_points, PathLayer, PathPoint};
 
 use super::inputs::PoseInput;
@@ -686,7 +689,8 @@ impl MotionView {
     }
 
     /// Playing the simulation: replaces the assessment's tensions by the simulated ones (what
-    /// the stretched cables carry).
+    /// the stretched cables carry), and judges those: cables outside their limits (a slack cable
+    /// below its minimum) make the status and the verdict "outside limits".
     pub fn adjust(&self, assessment: &mut Assessment) {
         let Some((_, Source::Simulation, k)) = self.display_key() else {
             return;
@@ -695,9 +699,20 @@ impl MotionView {
         else {
             return;
         };
-        if let Some(s) = sim.result.samples.get(k) {
-            if s.tensions.len() == sol.tensions.len() && s.tensions.iter().all(|t| t.is_finite()) {
-                sol.tensions.clone_from(&s.tensions);
+        let Some(s) = sim.result.samples.get(k) else {
+            return;
+        };
+        if s.tensions.len() != sol.tensions.len() || !s.tensions.iter().all(|t| t.is_finite()) {
+            return;
+        }
+        sol.tensions.clone_from(&s.tensions);
+        let outside = sol.cables_outside_limits(&assessment.robot, LIMIT_TOLERANCE);
+        if !outside.is_empty() {
+            sol.status = TensionStatus::OutsideLimits {
+                cables: outside.clone(),
+            };
+            if matches!(assessment.verdict, Verdict::Feasible) {
+                assessment.verdict = Verdict::OutsideLimits { cables: outside };
             }
         }
     }

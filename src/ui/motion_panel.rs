@@ -822,7 +822,7 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
             });
             ui.vertical(|ui| {
                 ui.horizontal(|ui| {
-                    egui::ComboBox::from_label("simulated (solid), planned (dashed)")
+                    egui::ComboBox::from_label("sim (solid), plan (dashed)")
                         .selected_text(format!("cable {}", plot_cable + 1))
                         .width(70.0)
                         .show_ui(ui, |ui| {

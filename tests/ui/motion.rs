@@ -209,3 +209,80 @@ fn the_pick_and_place_task_loads_and_saves_from_the_panel() {
     let m = h.state().view.message.clone().expect("a message");
     assert!(m.is_error && m.text.contains("none.toml"), "{}", m.text);
 }
+
+/// Waits, updating `s` (no UI), until no motion job runs.
+fn wait_for_jobs(s: &mut ViewerState) {
+    let start = std::time::Instant::now();
+    while s.motion.plan_running() || s.motion.sim_running() {
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "the motion jobs did not finish"
+        );
+        s.update();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    s.update();
+}
+
+#[test]
+fn snapshot_of_a_simulated_pick_and_place_with_a_slack_cable() {
+    let mut state = ViewerState::seed();
+    let task = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/tasks/pick_place.toml"
+    ));
+    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    cdpr::ui::motion_panel::compute_action(&mut state);
+    wait_for_jobs(&mut state);
+    // The winches pay out cable for the planned 150 kg, the platform carries 100 kg: lighter, it
+    // rides up, and the cables the plan loads least go slack.
+    state.motion.sim.actual_payload = Some(100.0);
+    state.motion.start_simulation();
+    wait_for_jobs(&mut state);
+    let sim = state.motion.simulation.as_ref().expect("a simulation");
+    let j = sim
+        .result
+        .samples
+        .iter()
+        .position(|s| s.tensions.iter().any(|t| *t <= 0.0))
+        .expect("a sample with a slack cable");
+    let t = sim.times[j];
+    let slack_now: Vec<usize> = (0..8)
+        .filter(|i| sim.result.samples[j].tensions[*i] <= 0.0)
+        .map(|i| i + 1)
+        .collect();
+    assert!(!slack_now.is_empty(), "at {t} s");
+    state.motion.time = t;
+    let pose = state.inputs.pose;
+    state.motion.engage(&pose);
+    state.camera.azimuth_deg = -60.0;
+    state.camera.elevation_deg = 30.0;
+    let mut h = super::hosted_harness(state);
+    h.run_steps(4);
+    h.run();
+    let s = &h.state().state;
+    assert_eq!(s.motion.source, Source::Simulation);
+    let scene = s.scene.as_ref().expect("scene");
+    let drawn: Vec<usize> = scene
+        .cables
+        .iter()
+        .filter(|c| c.slack)
+        .map(|c| c.number)
+        .collect();
+    assert_eq!(drawn, slack_now, "the slack cables hang");
+    assert_eq!(scene.ghosts.len(), 3);
+    // Slack cables are below t_min: the verdict and the status line say so.
+    assert_eq!(
+        s.assessment.verdict,
+        cdpr::ui::Verdict::OutsideLimits {
+            cables: slack_now.clone()
+        }
+    );
+    assert!(scene.status.is_warning());
+    h.snapshot_options(
+        "ui_motion",
+        &egui_kittest::SnapshotOptions::new()
+            .threshold(2.0)
+            .max_failed_pixels(200),
+    );
+}
