@@ -1056,4 +1056,39 @@ mod tests {
         m.tick(20.0, &moved);
         assert!(!m.showing() && m.scenario().is_none());
     }
+
+    #[test]
+    fn a_simulation_that_arrives_while_playing_keeps_playing() {
+        let robot = crate::core::load_robot("seed8").expect("seed8");
+        let mut m = MotionView::default();
+        m.task.vias = vec![via(0.0), via(0.5)];
+        m.task.duration = Some(1.0);
+        m.start_plan(&robot);
+        while m.plan_running() {
+            m.poll();
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        let pose = PoseInput::home(&robot);
+        m.tick(0.0, &pose);
+        m.toggle_play(&pose);
+        m.start_simulation();
+        let mut now = 0.0;
+        while m.sim_running() {
+            m.poll();
+            now += 0.001;
+            m.tick(now, &pose);
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        m.poll();
+        now += 0.001;
+        m.tick(now, &pose);
+        assert_eq!(m.sim_status, JobStatus::Done);
+        assert!(
+            m.playing || m.time >= m.duration(),
+            "{} {}",
+            m.playing,
+            m.time
+        );
+        assert!(m.showing() && m.played_simulation().is_some());
+    }
 }
