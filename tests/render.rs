@@ -559,7 +559,10 @@ fn snapshot_of_a_task_draws_its_path_and_the_pose_at_a_time() {
     let k = samples.index_at(1.2);
     let p = samples.states[k].pose.position;
     assert!(
-        stdout.contains(&format!("t = 1.200 s of {:.3} s", trajectory.duration())),
+        stdout.contains(&format!(
+            "t = 1.200 s of {:.3} s, sample feasible",
+            trajectory.duration()
+        )),
         "{stdout}"
     );
     let img = image::open(out).expect("a PNG").to_rgba8();

@@ -171,8 +171,8 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         .solution
         .as_ref()
         .map_or_else(|| assessment.verdict.text(), |s| s.status.to_string());
-    let time = at.map_or(String::new(), |(t, d)| {
-        format!(", t = {t:.3} s of {d:.3} s")
+    let time = at.map_or(String::new(), |(t, d, sample)| {
+        format!(", t = {t:.3} s of {d:.3} s, sample {sample}")
     });
     crate::outln!(
         "wrote {} ({}x{}{time}, status {}) on {}",
@@ -189,11 +189,12 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
 type TaskPath = (Vec<PathPoint>, Vec<[f64; 3]>);
 
 /// The state of a task at `at` (s; default 0): its sample's assessment, the path, and the time
-/// with the trajectory's duration.
+/// with the trajectory's duration and the sample's status (feasible, or why not: a winch limit,
+/// the tensions).
 fn task_state(
     file: &std::path::Path,
     at: Option<&str>,
-) -> Result<(Assessment, TaskPath, (f64, f64)), CliError> {
+) -> Result<(Assessment, TaskPath, (f64, f64, String)), CliError> {
     let at = at
         .map(|t| super::args::parse_list("--at", t, Some(1)).map(|v| v[0]))
         .transpose()?
@@ -227,7 +228,17 @@ fn task_state(
         .ok_or_else(|| CliError::internal("the trajectory has no samples"))?;
     let assessment = crate::core::assess(&scenario);
     let path = (path_points(&samples, &robot), via_points(&trajectory));
-    Ok((assessment, path, (at, d)))
+    let status = samples.status[k];
+    let sample = if status.is_feasible() {
+        "feasible".to_owned()
+    } else {
+        format!(
+            "{}: {}",
+            status.kind(),
+            status.describe(&task.winch_limits())
+        )
+    };
+    Ok((assessment, path, (at, d, sample)))
 }
 
 #[cfg(test)]

@@ -953,5 +953,18 @@ fn timeline_controls_ui(ui: &mut Ui, s: &mut ViewerState) {
             m.time
         ),
     };
-    ui.label(RichText::new(what).weak());
+    ui.horizontal(|ui| {
+        ui.label(RichText::new(what).weak());
+        if let (true, Some(samples), Some(k), Some(plan)) =
+            (m.showing(), m.samples(), m.plan_index(), &m.plan)
+        {
+            let status = samples.status[k];
+            if status.is_feasible() {
+                ui.label(RichText::new("planned sample feasible").color(OK));
+            } else {
+                let why = status.describe(&plan.key.task.winch_limits());
+                ui.label(RichText::new(format!("planned sample NOT feasible: {why}")).color(BAD));
+            }
+        }
+    });
 }
