@@ -188,13 +188,16 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
 /// A task's path: its points and its vias.
 type TaskPath = (Vec<PathPoint>, Vec<[f64; 3]>);
 
+/// The time pictured (s), the trajectory's duration (s) and the sample's status in words.
+type TaskTime = (f64, f64, String);
+
 /// The state of a task at `at` (s; default 0): its sample's assessment, the path, and the time
 /// with the trajectory's duration and the sample's status (feasible, or why not: a winch limit,
 /// the tensions).
 fn task_state(
     file: &std::path::Path,
     at: Option<&str>,
-) -> Result<(Assessment, TaskPath, (f64, f64, String)), CliError> {
+) -> Result<(Assessment, TaskPath, TaskTime), CliError> {
     let at = at
         .map(|t| super::args::parse_list("--at", t, Some(1)).map(|v| v[0]))
         .transpose()?
