@@ -6,9 +6,9 @@
 //! limit, `N_i λ − s ≥ t_min,i − τ_p,i` and `−N_i λ − s ≥ τ_p,i − t_max,i`: a dense LP in r + 1
 //! variables ([`crate::core::lp::DenseLp`], dual simplex) instead of a bisection on the feasibility
 //! test. A cable whose null-space row vanishes has its tension fixed at `τ_p,i` and bounds `s` by
-//! its distances to its limits directly. When every maximum is infinite and some null-space
-//! direction raises every free tension (`max t` with `N_i λ ≥ t`, `|λ|∞ ≤ 1`, is positive: a
-//! second LP of the same size), the margin is the cap, whatever the box. The box of the LP: `0 ≤ s ≤ cap` (slightly below 0, by
+//! its distances to its limits directly. When every maximum is infinite and the box decided
+//! (some `|λ_k|` on it) while some null-space direction raises every free tension (`max t` with
+//! `N_i λ ≥ t`, `|λ|∞ ≤ 1`, is positive: a second LP of the same size), the margin is the cap. The box of the LP: `0 ≤ s ≤ cap` (slightly below 0, by
 //! the solver's feasibility tolerance, so that a pose feasible within that tolerance has margin
 //! 0 rather than none) and `|λ_k| ≤ L`, with `L` the bound on `‖τ‖` that every t_max finite gives
 //! (`‖λ‖ ≤ ‖τ‖` because `τ_p ⟂ N`), so the box never decides; with an infinite t_max, `L` is the
@@ -45,6 +45,83 @@ impl FastTensionSolver {
             return None;
         }
         self.prepare(jacobian, wrench, t_min, t_max, false).ok()?;
+        self.margin_of_factor(jacobian, wrench, t_min, t_max, cap)
+    }
+
+    /// [`FastTensionSolver::capacity_margin`] and the wrench closure of `jacobian` (some τ ≥ 1
+    /// with `J_invᵀ τ = 0`: the cables can resist any wrench with enough pretension) from one
+    /// factorisation; the closure is false for a rank-deficient matrix or invalid input.
+    pub fn capacity_margin_and_closure(
+        &mut self,
+        jacobian: &DMatrix<f64>,
+        wrench: &Vector6<f64>,
+        t_min: &[f64],
+        t_max: &[f64],
+        cap: f64,
+    ) -> (Option<f64>, bool) {
+        if !(cap >= 0.0) || self.prepare(jacobian, wrench, t_min, t_max, false).is_err() {
+            return (None, false);
+        }
+        let margin = self.margin_of_factor(jacobian, wrench, t_min, t_max, cap);
+        // A column of J_inv of one strict sign (all cables pulling up, say) makes `J_invᵀ τ = 0`
+        // impossible for τ > 0: no LP needed.
+        let n = jacobian.nrows();
+        let one_signed = (0..6).any(|c| {
+            let col = &jacobian.as_slice()[c * n..(c + 1) * n];
+            col.iter().all(|&x| x > 0.0) || col.iter().all(|&x| x < 0.0)
+        });
+        (margin, !one_signed && self.positive_null_direction(false))
+    }
+
+    /// Whether some null-space direction raises every tension (`free_only`: every tension the
+    /// equality does not fix) of the current factorisation: `max t` with `N_i λ ≥ t`,
+    /// `|λ|∞ ≤ 1`, `|t| ≤ 1` is above [`CLOSURE_TOL`]. A fixed tension rules it out unless
+    /// `free_only`.
+    fn positive_null_direction(&mut self, free_only: bool) -> bool {
+        let (n, r) = (self.ns.n, self.ns.r);
+        if r == 0 || r + 1 > MAX_VARS {
+            return false;
+        }
+        let d = r + 1;
+        let closure = self.closure_lp.get_or_insert_with(|| DenseLp::new(d));
+        if closure.dim() != d {
+            *closure = DenseLp::new(d);
+        }
+        closure.clear_rows();
+        closure.lo[..d].fill(-1.0);
+        closure.hi[..d].fill(1.0);
+        let mut row = [0.0; MAX_VARS];
+        for i in 0..n {
+            let mut nr2 = 0.0;
+            for (j, x) in row.iter_mut().enumerate().take(r) {
+                let v = self.ns.nb(i, j);
+                nr2 += v * v;
+                *x = -v;
+            }
+            if !(nr2.sqrt() > FIXED_TOL) {
+                if free_only {
+                    continue;
+                }
+                return false;
+            }
+            row[r] = 1.0;
+            // N_i λ ≥ t  ⇔  (−N_i, 1)·(λ, t) ≤ 0.
+            closure.push_row(&row[..d], 0.0);
+        }
+        let mut c = [0.0; MAX_VARS];
+        c[r] = 1.0;
+        closure.maximize(&c[..d]) == LpStatus::Optimal && closure.z[r] > CLOSURE_TOL
+    }
+
+    /// The margin LP on the factorisation `prepare` just made.
+    fn margin_of_factor(
+        &mut self,
+        jacobian: &DMatrix<f64>,
+        wrench: &Vector6<f64>,
+        t_min: &[f64],
+        t_max: &[f64],
+        cap: f64,
+    ) -> Option<f64> {
         let (n, r) = (self.ns.n, self.ns.r);
         if r + 1 > MAX_VARS {
             return self.margin_by_bisection(jacobian, wrench, t_min, t_max, cap);
@@ -86,37 +163,26 @@ impl FastTensionSolver {
         }
         let mut c = [0.0; MAX_VARS];
         c[r] = 1.0;
-        if t_max.iter().all(|h| h.is_infinite()) {
-            // Every maximum infinite: when some null-space direction raises every free tension
-            // (max t with N_i λ ≥ t, |λ|∞ ≤ 1, is positive) the margin has no bound but the cap,
-            // however far along that direction the optimum lies.
-            let closure = self.closure_lp.get_or_insert_with(|| DenseLp::new(d));
-            if closure.dim() != d {
-                *closure = DenseLp::new(d);
-            }
-            closure.clear_rows();
-            closure.lo[..r].fill(-1.0);
-            closure.hi[..r].fill(1.0);
-            closure.lo[r] = -1.0;
-            closure.hi[r] = 1.0;
-            for k in 0..self.cons.m {
-                negated_row(&mut row, &self.cons.g[k * r..(k + 1) * r]);
-                closure.push_row(&row[..d], 0.0);
-            }
-            if closure.maximize(&c[..d]) == LpStatus::Optimal && closure.z[r] > CLOSURE_TOL {
-                // Still the question of feasibility at s = 0 (the lower limits alone).
-                lp.hi[r] = 0.0;
-                return match lp.maximize(&c[..d]) {
-                    LpStatus::Optimal => Some(s_max),
-                    _ => None,
-                };
-            }
-        }
         match lp.maximize(&c[..d]) {
-            LpStatus::Optimal => Some(lp.z[r].clamp(0.0, s_max)),
-            LpStatus::Infeasible => None,
-            LpStatus::Failed => self.margin_by_bisection(jacobian, wrench, t_min, t_max, cap),
+            LpStatus::Optimal => {}
+            LpStatus::Infeasible => return None,
+            LpStatus::Failed => {
+                return self.margin_by_bisection(jacobian, wrench, t_min, t_max, cap);
+            }
         }
+        let margin = lp.z[r].clamp(0.0, s_max);
+        let on_box = lp.z[..r].iter().any(|l| l.abs() >= 0.999 * half);
+        if margin >= s_max || !on_box || t_max.iter().any(|h| h.is_finite()) {
+            return Some(margin);
+        }
+        // Every maximum infinite and the box decided: when some null-space direction raises
+        // every free tension the margin has no bound but the cap, however far along that
+        // direction the optimum lies.
+        Some(if self.positive_null_direction(true) {
+            s_max
+        } else {
+            margin
+        })
     }
 
     /// The margin by bisection on [`FastTensionSolver::is_feasible`] (the fallback of
