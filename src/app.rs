@@ -12,7 +12,12 @@
 //! frame); `CDPR_VIEW_AA=msaa|fxaa` overrides the choice. Frame times go into
 //! [`crate::ui::stats::FrameStats`] for the F3 overlay and, with [`ViewerOptions::frame_stats`],
 //! into a JSON file written when the viewer exits: window closed, Ctrl+Q, SIGINT or SIGTERM (a
-//! signal thread wakes the event loop).
+//! signal thread wakes the event loop). Closing the window (the window manager's close button,
+//! `WM_DELETE_WINDOW`) asks the state to quit, which opens the unsaved-changes prompt when there
+//! is unsaved work (its opening and its answer are logged on stderr, one line each, for scripts);
+//! the window closes once [`crate::ui::session::Session::quit`] is set. The title carries the
+//! scene file and a "modified" mark. The autosave is written when the viewer leaves, however it
+//! leaves (a signal included), besides the viewer's own writes while it runs.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -25,6 +30,7 @@ use winit::window::{Window, WindowId};
 
 use crate::render::renderer::Antialiasing;
 use crate::render::Gpu;
+use crate::ui::session::Action;
 use crate::ui::stats::FrameSample;
 use crate::ui::{viewer_ui, ViewHost, ViewerState};
 
@@ -113,9 +119,11 @@ pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), View
         error: None,
         last_frame: None,
         last_stats_write: None,
-        modifiers: winit::keyboard::ModifiersState::empty(),
+        title: String::new(),
+        prompting: false,
     };
     let run = event_loop.run_app(&mut app);
+    app.state.autosave(true);
     let written = app.write_frame_stats();
     run.map_err(|e| ViewerError::Window(e.to_string()))?;
     written?;
@@ -143,8 +151,10 @@ struct App {
     error: Option<ViewerError>,
     last_frame: Option<Instant>,
     last_stats_write: Option<Instant>,
-    /// The keyboard modifiers held (for Ctrl+Q, handled before egui sees the key).
-    modifiers: winit::keyboard::ModifiersState,
+    /// The window title set last.
+    title: String,
+    /// The unsaved-changes prompt was open at the last frame.
+    prompting: bool,
 }
 
 /// Where the gizmo is drawn, window points: the platform origin and the tips of its x, y, z arrows
@@ -462,6 +472,32 @@ impl App {
             event_loop.set_control_flow(ControlFlow::Wait);
         }
         self.refresh_frame_stats();
+        self.after_frame(event_loop);
+    }
+
+    /// The title, the prompt's log lines, and closing the window when the state quits.
+    fn after_frame(&mut self, event_loop: &ActiveEventLoop) {
+        let s = &self.state;
+        let prompting = s.session.prompt.is_some();
+        if prompting && !self.prompting {
+            eprintln!("cdpr view: unsaved changes: asking to save, discard or cancel");
+        } else if !prompting && self.prompting {
+            eprintln!(
+                "cdpr view: unsaved-changes prompt answered: {}",
+                s.session.answer.unwrap_or("none")
+            );
+        }
+        self.prompting = prompting;
+        if let Some(g) = &self.gfx {
+            let title = s.title();
+            if title != self.title {
+                g.window.set_title(&title);
+                self.title = title;
+            }
+        }
+        if s.session.quit {
+            event_loop.exit();
+        }
     }
 }
 
@@ -503,16 +539,15 @@ impl ApplicationHandler<UserEvent> for App {
         };
         let response = gfx.egui_state.on_window_event(&gfx.window, &event);
         match event {
-            WindowEvent::CloseRequested | WindowEvent::Destroyed => event_loop.exit(),
-            WindowEvent::ModifiersChanged(m) => self.modifiers = m.state(),
-            WindowEvent::KeyboardInput { event: ref key, .. }
-                if key.state.is_pressed()
-                    && self.modifiers.control_key()
-                    && key.physical_key
-                        == winit::keyboard::PhysicalKey::Code(winit::keyboard::KeyCode::KeyQ) =>
-            {
-                event_loop.exit();
+            WindowEvent::CloseRequested => {
+                self.state.request(Action::Quit);
+                if self.state.session.quit {
+                    event_loop.exit();
+                } else {
+                    gfx.window.request_redraw();
+                }
             }
+            WindowEvent::Destroyed => event_loop.exit(),
             WindowEvent::Resized(size) => {
                 gfx.resize(size.width, size.height);
                 gfx.window.request_redraw();

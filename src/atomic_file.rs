@@ -26,9 +26,24 @@ fn unregister(path: &Path) {
     }
 }
 
+/// Set by [`signals_handled_by_caller`]: [`remove_on_signal`] then installs nothing.
+static CALLER_HANDLES_SIGNALS: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+/// Says that the program handles SIGINT and SIGTERM itself and leaves by returning (the viewer:
+/// it writes its statistics and autosave first), so that [`AtomicFile::create`] installs no
+/// handler that would exit at once; its temporaries are then removed when they are dropped.
+pub fn signals_handled_by_caller() {
+    CALLER_HANDLES_SIGNALS.store(true, std::sync::atomic::Ordering::SeqCst);
+}
+
 /// Installs (once) the handler that removes the registered temporaries on SIGINT, SIGTERM and
-/// SIGHUP and then exits with 128 + the signal number.
+/// SIGHUP and then exits with 128 + the signal number (nothing after
+/// [`signals_handled_by_caller`]).
 pub fn remove_on_signal() {
+    if CALLER_HANDLES_SIGNALS.load(std::sync::atomic::Ordering::SeqCst) {
+        return;
+    }
     #[cfg(unix)]
     {
         static INSTALLED: std::sync::Once = std::sync::Once::new();

@@ -17,6 +17,9 @@ use cdpr::ui::{viewer_ui, Verdict, ViewHost, ViewerState};
 use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 
+#[path = "ui/daily.rs"]
+mod daily;
+
 fn tensions(s: &ViewerState) -> Vec<f64> {
     s.assessment
         .solution

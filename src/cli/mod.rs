@@ -149,7 +149,9 @@ pub fn main() -> ExitCode {
     let viewer = matches!(cli.command, None | Some(Command::View(_)));
     #[cfg(not(feature = "gui"))]
     let viewer = cli.command.is_none();
-    if !viewer {
+    if viewer {
+        crate::atomic_file::signals_handled_by_caller();
+    } else {
         crate::atomic_file::remove_on_signal();
     }
     let result = run(cli);

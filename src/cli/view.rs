@@ -2,8 +2,10 @@
 //!
 //! Loads the robot (`--robot`, a built-in name or a TOML file) or a whole scene file (`--scene`),
 //! then hands the state to [`crate::app::run_viewer`] with the window size (`--size`) and where to
-//! write the frame statistics on exit (`--frame-stats`). Without a display it fails with one line
-//! that points to `cdpr snapshot`, exit status 2.
+//! write the frame statistics on exit (`--frame-stats`). Without `--robot` and `--scene` it
+//! restores the last session from the autosave in the configuration folder
+//! ([`crate::ui::autosave`]; `$CDPR_CONFIG_DIR` overrides where that is). Without a display it
+//! fails with one line that points to `cdpr snapshot`, exit status 2.
 
 use std::path::PathBuf;
 
@@ -11,6 +13,7 @@ use clap::Args;
 
 use crate::app::{run_viewer, ViewerError, ViewerOptions};
 use crate::core::model_file::DEFAULT_ROBOT;
+use crate::ui::autosave::Store;
 use crate::ui::{load_scene, ViewerState};
 
 use super::{CliError, CliResult};
@@ -18,9 +21,10 @@ use super::{CliError, CliResult};
 /// Arguments of `cdpr view`.
 #[derive(Debug, Clone, Args)]
 pub struct ViewArgs {
-    /// A built-in robot (seed8, seed6, ipanema2) or a robot TOML file.
-    #[arg(long, default_value = DEFAULT_ROBOT, value_name = "NAME|FILE")]
-    pub robot: String,
+    /// A built-in robot (seed8, seed6, ipanema2) or a robot TOML file (default: the last session
+    /// from the autosave, else seed8).
+    #[arg(long, value_name = "NAME|FILE")]
+    pub robot: Option<String>,
     /// A scene file saved by the viewer (robot, pose, load, method, limits, camera).
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
@@ -36,7 +40,7 @@ pub struct ViewArgs {
 impl Default for ViewArgs {
     fn default() -> Self {
         Self {
-            robot: DEFAULT_ROBOT.to_owned(),
+            robot: None,
             scene: None,
             size: None,
             frame_stats: None,
@@ -85,10 +89,16 @@ pub fn run(args: &ViewArgs) -> CliResult {
     if !crate::app::display_available() {
         return Err(CliError::input(ViewerError::NoDisplay.to_string()));
     }
-    let mut state = ViewerState::load(&args.robot)?;
+    let mut state = ViewerState::load(args.robot.as_deref().unwrap_or(DEFAULT_ROBOT))?;
     if let Some(path) = &args.scene {
         load_scene(&mut state, path).map_err(CliError::input)?;
         state.view.scene_path = path.display().to_string();
+        state.history.reset(state.current_edit());
+        state.mark_saved();
+    }
+    if let Some(store) = Store::from_env() {
+        let restore = args.robot.is_none() && args.scene.is_none();
+        state.use_store(store, restore);
     }
     let options = ViewerOptions {
         size,

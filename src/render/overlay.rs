@@ -4,8 +4,8 @@
 //! the screen the 3D view covers, in points): a vertical colour bar at the right drawn from
 //! [`ColorMap::color_at`] itself, with its tension values in N and a marker per cable; each cable's
 //! number at the screen projection of its midpoint (flagged cables on a magenta tag); and a status
-//! line at the bottom left (robot, method, feasible or not, residual, pose), in a warning colour
-//! when the distribution is not feasible or cables are outside their limits. Only painter calls
+//! line at the bottom left (robot, method, the assessment's verdict, residual, pose), in a warning
+//! colour when the verdict is not feasible or cables are outside their limits. Only painter calls
 //! are used — no windows, no animation — so the pixels depend on nothing but the scene and camera.
 //! The offscreen snapshot and the viewer both call it.
 
@@ -14,7 +14,7 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, Vec2};
 use super::camera::Camera;
 use super::colormap::{ColorMap, Rgba8};
 use super::scene::{palette, Scene};
-use crate::core::TensionStatus;
+use crate::core::Verdict;
 
 fn c32(c: Rgba8) -> Color32 {
     Color32::from_rgba_unmultiplied(c[0], c[1], c[2], c[3])
@@ -224,8 +224,8 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
         ),
         if s.is_warning() { warn } else { INK },
     )];
-    // The outside-limits status is spelled out by the next line already.
-    if !s.feasible && !matches!(s.tension_status, TensionStatus::OutsideLimits { .. }) {
+    // The outside-limits verdict is spelled out by the next line already.
+    if !s.feasible && !matches!(s.verdict, Verdict::OutsideLimits { .. }) {
         lines.push((s.text.clone(), warn));
     }
     if !s.outside_limits.is_empty() {

@@ -5,7 +5,7 @@
 //! tension solution, grasp) and the optional [`Layers`] given as plain data (workspace points,
 //! grasp arrows, sweep marks; later motion paths and ghost platforms), and makes: the frame
 //! members, pulleys, cables, platform box and gripper fingers; each cable's tension, colour and
-//! whether it is outside its limits; the colour map; the status line; and one list per layer. The
+//! whether it is outside its limits; the colour map; the status line (the assessment's verdict); and one list per layer. The
 //! frame is derived from the exit points alone: their bounding box with vertical pillars at its
 //! corners down to the floor, beams along its top edges, and a ring of beams at every lower exit
 //! height. Sizes of members, pulleys, cables and arrows scale with the frame, so any robot gets a
@@ -17,8 +17,7 @@ use glam::{Quat, Vec2, Vec3};
 use nalgebra::Vector3;
 
 use crate::core::grasp::contacts;
-use crate::core::tension::TensionStatus;
-use crate::core::{Assessment, Robot};
+use crate::core::{Assessment, Robot, Verdict};
 
 use super::colormap::{ColorMap, Rgba8};
 use super::RenderError;
@@ -115,11 +114,11 @@ pub struct SceneStatus {
     pub robot: String,
     /// Tension method name (`pinv`, `qp`, `lp`).
     pub method: String,
-    /// True when the tension distribution is feasible.
+    /// True when the assessment's verdict is feasible.
     pub feasible: bool,
-    /// The tension distribution's status.
-    pub tension_status: TensionStatus,
-    /// The status in words (`feasible`, `infeasible: …`, `singular: …`).
+    /// The assessment's verdict: the one the viewer's header and border show too.
+    pub verdict: Verdict,
+    /// The verdict in words (`feasible: …`, `infeasible: …`, `outside the frame: …`).
     pub text: String,
     /// `‖J_invᵀ τ − w‖`.
     pub residual: f32,
@@ -385,9 +384,9 @@ impl Scene {
         let status = SceneStatus {
             robot: robot.name.clone(),
             method: solution.method.name().to_owned(),
-            feasible: solution.status.is_feasible(),
-            tension_status: solution.status.clone(),
-            text: solution.status.to_string(),
+            feasible: assessment.verdict.is_ok(),
+            verdict: assessment.verdict.clone(),
+            text: assessment.verdict.text(),
             residual: solution.residual as f32,
             outside_limits: outside,
             position: v3(&pose.position),

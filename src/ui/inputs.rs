@@ -210,6 +210,48 @@ impl Inputs {
     }
 }
 
+impl Inputs {
+    /// The inputs for `new` when switching to it from `old` with these inputs: every value the
+    /// user changed from `old`'s default is kept where it still applies (load, method, limits set
+    /// for every cable, twist, grasp); values left at `old`'s default take `new`'s. The pose goes
+    /// to `new`'s home (a pose in one frame means nothing in another); the grasp stays enabled
+    /// only on a robot with a gripper.
+    pub fn carried_to(&self, old: &Robot, new: &Robot) -> Inputs {
+        let was = Inputs::for_robot(old);
+        let mut out = Inputs::for_robot(new);
+        let keep = |mine: f64, old_default: f64, new_default: f64| {
+            if mine == old_default {
+                new_default
+            } else {
+                mine
+            }
+        };
+        out.wrench = WrenchInput {
+            payload_mass: keep(
+                self.wrench.payload_mass,
+                was.wrench.payload_mass,
+                out.wrench.payload_mass,
+            ),
+            ..self.wrench
+        };
+        out.method = self.method;
+        if self.limits.override_model {
+            out.limits = self.limits;
+        }
+        out.twist = self.twist;
+        let g = &self.grasp;
+        out.grasp = GraspInput {
+            enabled: new.gripper.is_some() && (g.enabled || old.gripper.is_none()),
+            object_mass: g.object_mass,
+            mu: keep(g.mu, was.grasp.mu, out.grasp.mu),
+            gamma: keep(g.gamma, was.grasp.gamma, out.grasp.gamma),
+            squeeze: g.squeeze,
+            method: g.method,
+        };
+        out
+    }
+}
+
 impl PoseInput {
     /// This pose with non-finite numbers replaced by `fallback`'s and the position clamped into
     /// the box `lo..hi` (m); the second value is true when a non-finite number was replaced.

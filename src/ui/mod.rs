@@ -8,15 +8,21 @@
 //! ([`crate::core::assess_with`]), sweeps, and builds the [`crate::render::Scene`] with its layers.
 //! The window ([`crate::app`]), the kittest tests and the benches host the 3D view the same way,
 //! through [`host::ViewHost`]. The drag math is pure and tested ([`gizmo`]); frame timing is in
-//! [`stats`]. Module dependencies point one way: `inputs` ← `workspace`, `sweep` ← `state` ←
+//! [`stats`]. Work is kept by [`session`] (undo over every input, the modified mark, the
+//! unsaved-changes prompt before quitting, loading or switching robot), [`autosave`] (the last
+//! state, in the user's configuration folder) and [`file_dialog`] (Open / Save As). Module dependencies point one way: `inputs` ← `workspace`, `sweep` ← `state` ←
 //! panels and view.
 
+pub mod autosave;
+pub mod fields;
+pub mod file_dialog;
 pub mod gizmo;
 pub mod history;
 pub mod host;
 pub mod inputs;
 pub mod panels;
 pub mod scene_file;
+pub mod session;
 pub mod state;
 pub mod stats;
 pub mod sweep;
@@ -48,6 +54,8 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
         .show(ui, |ui| panels::side_panel_ui(ui, s));
     egui::CentralPanel::no_frame().show(ui, |ui| view3d::view3d_ui(ui, s));
     panels::help_window(ui.ctx(), &mut s.view.show_help);
+    file_dialog::dialog_ui(ui.ctx(), s);
+    session::prompt_ui(ui.ctx(), s);
     // The panels' edits of this frame: assessed now, so the host draws this frame's state.
     changed |= s.update();
     if changed {
@@ -58,7 +66,10 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
             .request_repaint_after(std::time::Duration::from_millis(50));
     }
     let settled = !ui.input(|i| i.pointer.any_down());
-    s.history.observe(&s.inputs.pose, settled);
+    s.history.observe(&s.current_edit(), settled);
+    if settled && !s.autosave(false) && s.session.autosave_pending {
+        ui.ctx().request_repaint_after(autosave::AUTOSAVE_INTERVAL);
+    }
 }
 
 fn aspect(s: &ViewerState) -> f32 {
@@ -67,21 +78,31 @@ fn aspect(s: &ViewerState) -> f32 {
         .map_or(16.0 / 9.0, |r| r.width().max(1.0) / r.height().max(1.0))
 }
 
-/// The keyboard shortcuts (ignored while a text field has the keyboard).
+/// The keyboard shortcuts (none while the unsaved-changes prompt asks; only Ctrl+Q and Ctrl+S
+/// while a text field has the keyboard).
 pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
-    if ctx.egui_wants_keyboard_input() {
+    if s.session.prompt.is_some() {
         return;
     }
     let pressed = |m: Modifiers, k: Key| ctx.input_mut(|i| i.consume_key(m, k));
+    if pressed(Modifiers::COMMAND, Key::Q) {
+        s.request(session::Action::Quit);
+    }
+    if pressed(Modifiers::COMMAND | Modifiers::SHIFT, Key::S) {
+        file_dialog::open_dialog(s, file_dialog::Purpose::SaveSceneAs);
+    }
+    if pressed(Modifiers::COMMAND, Key::S) {
+        panels::save_action(s);
+    }
+    if ctx.egui_wants_keyboard_input() {
+        return;
+    }
     if pressed(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z) || pressed(Modifiers::COMMAND, Key::Y)
     {
         s.redo();
     }
     if pressed(Modifiers::COMMAND, Key::Z) {
         s.undo();
-    }
-    if pressed(Modifiers::COMMAND, Key::S) {
-        panels::save_action(s);
     }
     if pressed(Modifiers::COMMAND, Key::O) {
         panels::load_action(s);

@@ -15,13 +15,19 @@ use egui::{Color32, RichText, Ui};
 use egui_plot::{Bar, BarChart, HLine, Plot};
 
 use crate::core::grasp::GraspMethod;
+use crate::core::limits::{
+    MAX_ANGLE_DEG, MAX_ANGULAR_SPEED, MAX_FORCE, MAX_LENGTH, MAX_MASS, MAX_MOMENT, MAX_SPEED,
+};
 use crate::core::model_file::BUILTIN_ROBOTS;
 use crate::core::tension::TensionMethod;
-use crate::core::Verdict;
+use crate::core::{Stage, Verdict};
 use crate::render::ColorMap;
 
+use super::fields::{drag_field, fmt_value, note_ui, slider_field, Field, Notes};
+use super::file_dialog::{open_dialog, Purpose};
 use super::inputs::PoseInput;
-use super::scene_file::{load_scene, save_scene};
+use super::scene_file::save_scene;
+use super::session::Action;
 use super::state::ViewerState;
 use super::sweep_panel::sweep_ui;
 use super::workspace_panel::workspace_ui;
@@ -83,10 +89,35 @@ pub fn side_panel_ui(ui: &mut Ui, s: &mut ViewerState) {
         });
 }
 
-/// The status: verdict, condition number, message.
+/// Lines of the status area: verdict and cond(J_inv), what is the matter, what to do, the
+/// last message.
+pub const STATUS_LINES: usize = 4;
+
+/// One line of the status area: cut to the width, the whole text in its tooltip.
+fn status_line(ui: &mut Ui, text: RichText, full: &str) {
+    let r = ui.add(egui::Label::new(text).truncate());
+    if !full.is_empty() {
+        r.on_hover_text(full);
+    }
+}
+
+/// The status area, always [`STATUS_LINES`] lines high so that nothing below it moves when the
+/// verdict changes: the verdict and cond(J_inv); what is the matter; what to do about it (or that
+/// the 3D view is stale); the last message. A line too long for the panel is cut, and its whole
+/// text is in its tooltip.
 pub fn status_ui(ui: &mut Ui, s: &ViewerState) {
     let v = &s.assessment.verdict;
-    ui.horizontal_wrapped(|ui| {
+    let line = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
+    let size = egui::vec2(ui.available_width(), line * STATUS_LINES as f32);
+    let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
+    let mut ui = ui.new_child(
+        egui::UiBuilder::new()
+            .max_rect(rect)
+            .layout(egui::Layout::top_down(egui::Align::Min)),
+    );
+    ui.set_clip_rect(rect.intersect(ui.clip_rect()));
+    let ui = &mut ui;
+    ui.horizontal(|ui| {
         ui.label(
             RichText::new(if v.is_ok() {
                 "FEASIBLE"
@@ -105,19 +136,33 @@ pub fn status_ui(ui: &mut Ui, s: &ViewerState) {
             ui.label(RichText::new(text).monospace());
         }
     });
-    ui.label(RichText::new(v.text()).color(verdict_color(v)));
-    if !v.is_ok() {
-        ui.label(RichText::new(v.advice()).weak());
-    }
-    if s.scene_stale {
-        ui.label(RichText::new("the 3D view shows the last pose that could be drawn").color(BAD));
-    }
-    if let Some(m) = &s.view.message {
-        ui.label(RichText::new(&m.text).color(if m.is_error {
-            BAD
-        } else {
-            ui.visuals().weak_text_color()
-        }));
+    let text = v.text();
+    status_line(ui, RichText::new(&text).color(verdict_color(v)), &text);
+    let (advice, col) = if s.scene_stale {
+        (
+            format!(
+                "the 3D view shows the last pose that could be drawn; {}",
+                v.advice()
+            ),
+            BAD,
+        )
+    } else if v.is_ok() {
+        (String::new(), ui.visuals().weak_text_color())
+    } else {
+        (v.advice().to_owned(), ui.visuals().weak_text_color())
+    };
+    status_line(ui, RichText::new(&advice).color(col), &advice);
+    match &s.view.message {
+        Some(m) => status_line(
+            ui,
+            RichText::new(&m.text).color(if m.is_error {
+                BAD
+            } else {
+                ui.visuals().weak_text_color()
+            }),
+            &m.text,
+        ),
+        None => status_line(ui, RichText::new(""), ""),
     }
 }
 
@@ -148,9 +193,16 @@ pub fn robot_ui(ui: &mut Ui, s: &mut ViewerState) {
         if ui.button("Open").clicked() || enter {
             chosen = Some(s.view.robot_path.clone());
         }
+        if ui
+            .button("Browse…")
+            .on_hover_text("choose a robot TOML file")
+            .clicked()
+        {
+            open_dialog(s, Purpose::OpenRobot);
+        }
     });
     if let Some(src) = chosen {
-        let _ = s.open_robot(&src);
+        s.request(Action::OpenRobot(src));
     }
     let r = &s.robot_file;
     ui.label(
@@ -164,59 +216,103 @@ pub fn robot_ui(ui: &mut Ui, s: &mut ViewerState) {
     );
 }
 
-/// Scene file: path, save, load.
+/// Scene file: path, save, save as, load, open with a dialog, and the recent files.
 pub fn scene_file_ui(ui: &mut Ui, s: &mut ViewerState) {
-    ui.add(egui::TextEdit::singleline(&mut s.view.scene_path).desired_width(230.0));
+    let r = ui.add(egui::TextEdit::singleline(&mut s.view.scene_path).desired_width(230.0));
+    r.widget_info(|| egui::WidgetInfo::labeled(egui::Role::TextInput, true, "scene file"));
     ui.horizontal(|ui| {
         if ui.button("Save scene").on_hover_text("Ctrl+S").clicked() {
             save_action(s);
         }
+        if ui
+            .button("Save as…")
+            .on_hover_text("Ctrl+Shift+S")
+            .clicked()
+        {
+            open_dialog(s, Purpose::SaveSceneAs);
+        }
         if ui.button("Load scene").on_hover_text("Ctrl+O").clicked() {
             load_action(s);
         }
+        if ui
+            .button("Open…")
+            .on_hover_text("choose a scene file")
+            .clicked()
+        {
+            open_dialog(s, Purpose::OpenScene);
+        }
     });
+    if !s.session.recent.is_empty() {
+        ui.label(RichText::new("recent").weak());
+        let mut chosen = None;
+        for p in &s.session.recent {
+            let name = p.file_name().map_or_else(
+                || p.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            if ui
+                .add(egui::Button::new(name).small())
+                .on_hover_text(p.display().to_string())
+                .clicked()
+            {
+                chosen = Some(p.clone());
+            }
+        }
+        if let Some(p) = chosen {
+            s.request(Action::LoadScene(p));
+        }
+    }
 }
 
 /// Saves the scene to the path in the field and says how it went.
 pub fn save_action(s: &mut ViewerState) {
     let path = std::path::PathBuf::from(s.view.scene_path.trim());
-    match save_scene(s, &path) {
-        Ok(()) => s.say(format!("saved {}", path.display()), false),
+    save_to(s, &path);
+}
+
+/// Saves the scene to `path`; on success the path becomes the scene file's, the state counts as
+/// saved and the path goes to the recent files.
+pub fn save_to(s: &mut ViewerState, path: &std::path::Path) {
+    if path.as_os_str().is_empty() {
+        s.say("type a scene file name (or use Save as…) to save", true);
+        return;
+    }
+    match save_scene(s, path) {
+        Ok(()) => {
+            s.view.scene_path = path.display().to_string();
+            s.mark_saved();
+            s.remember_recent(path);
+            s.say(format!("saved {}", path.display()), false);
+        }
         Err(e) => s.say(e, true),
     }
 }
 
-/// Loads the scene from the path in the field; on failure the scene stays and the error shows.
+/// Loads the scene from the path in the field (after the unsaved-changes prompt when there are
+/// unsaved changes); on failure the scene stays and the error shows.
 pub fn load_action(s: &mut ViewerState) {
     let path = std::path::PathBuf::from(s.view.scene_path.trim());
-    match load_scene(s, &path) {
-        Ok(()) => s.say(format!("loaded {}", path.display()), false),
-        Err(e) => s.say(e, true),
-    }
+    s.request(Action::LoadScene(path));
 }
 
 /// Pose sliders and the home / undo / redo buttons.
 pub fn pose_ui(ui: &mut Ui, s: &mut ViewerState) {
     let (lo, hi) = s.robot_file.frame_bounds();
+    let (blo, bhi) = s.position_bounds();
+    let notes = &mut s.view.notes;
     let p = &mut s.inputs.pose;
     for (k, name) in ["x (m)", "y (m)", "z (m)"].iter().enumerate() {
-        ui.add(
-            egui::Slider::new(&mut p.position[k], lo[k]..=hi[k])
-                .text(*name)
-                .max_decimals(3)
-                .clamping(egui::SliderClamping::Never),
-        );
+        // Typed values may leave the slider's range (the frame) up to the box around it.
+        let valid = f64::from(blo[k])..=f64::from(bhi[k]);
+        let field = Field::new(name, "m", valid);
+        slider_field(ui, notes, &mut p.position[k], &field, lo[k]..=hi[k], 3);
     }
     for (k, name) in ["roll (°)", "pitch (°)", "yaw (°)"].iter().enumerate() {
-        ui.add(
-            egui::Slider::new(&mut p.rpy_deg[k], -90.0..=90.0)
-                .text(*name)
-                .max_decimals(2)
-                .clamping(egui::SliderClamping::Never),
-        );
+        let field = Field::new(name, "°", -MAX_ANGLE_DEG..=MAX_ANGLE_DEG);
+        slider_field(ui, notes, &mut p.rpy_deg[k], &field, -90.0..=90.0, 2);
     }
-    // The sliders do not clamp (a typed value may leave their range): keep the pose finite and in
-    // the box around the frame here, where it comes in.
+    // The fields keep the pose finite and in the box around the frame; this is the safety net
+    // for a pose set any other way.
     let home = PoseInput::home(&s.robot_file);
     let (lo, hi) = s.position_bounds();
     let (clamped, replaced) = s.inputs.pose.clamped(&home, lo, hi);
@@ -246,47 +342,54 @@ pub fn pose_ui(ui: &mut Ui, s: &mut ViewerState) {
     });
 }
 
-fn drag3(ui: &mut Ui, label: &str, v: &mut [f64; 3], speed: f64, unit: &str) {
+/// Three drag values `{label} x ({unit})` etc. in a row, valid within ±`max`, and their messages.
+fn drag3(
+    ui: &mut Ui,
+    notes: &mut Notes,
+    label: &str,
+    v: &mut [f64; 3],
+    speed: f64,
+    unit: &str,
+    max: f64,
+) {
+    let names = ["x", "y", "z"].map(|axis| format!("{label} {axis} ({unit})"));
     ui.horizontal(|ui| {
         ui.label(label);
         for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-            let r = ui.add(
-                egui::DragValue::new(&mut v[k])
-                    .speed(speed)
-                    .max_decimals(3)
-                    .prefix(format!("{axis} ")),
-            );
-            r.widget_info(|| egui::WidgetInfo {
-                label: Some(format!("{label} {axis} ({unit})")),
-                ..egui::WidgetInfo::drag_value(true, v[k])
-            });
+            let field = Field::new(&names[k], unit, -max..=max);
+            drag_field(ui, notes, &mut v[k], &field, &format!("{axis} "), speed);
         }
     });
+    for n in &names {
+        note_ui(ui, notes, n);
+    }
 }
 
 /// Payload, gravity, extra force and moment.
 pub fn wrench_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let notes = &mut s.view.notes;
     let w = &mut s.inputs.wrench;
-    ui.add(
-        egui::Slider::new(&mut w.payload_mass, 0.0..=500.0)
-            .text("payload (kg)")
-            .clamping(egui::SliderClamping::Never)
-            .max_decimals(2),
-    );
-    if w.payload_mass < 0.0 {
-        w.payload_mass = 0.0;
-    }
+    let field = Field::new("payload (kg)", "kg", 0.0..=MAX_MASS);
+    slider_field(ui, notes, &mut w.payload_mass, &field, 0.0..=500.0, 2);
     ui.checkbox(&mut w.gravity, "gravity");
-    drag3(ui, "force", &mut w.force, 5.0, "N");
-    drag3(ui, "moment", &mut w.moment, 0.5, "N·m");
+    drag3(ui, notes, "force", &mut w.force, 5.0, "N", MAX_FORCE);
+    drag3(ui, notes, "moment", &mut w.moment, 0.5, "N·m", MAX_MOMENT);
     let f = s.assessment.wrench;
-    ui.label(
-        RichText::new(format!(
+    // `round() + 0.0`: never "-0".
+    let n = |v: f64| v.round() + 0.0;
+    let text = match &s.assessment.verdict {
+        Verdict::Failed {
+            stage: Stage::Payload | Stage::Limits,
+            ..
+        } => "total F: not computed (see the status above)".to_owned(),
+        _ => format!(
             "total F = ({:.0}, {:.0}, {:.0}) N",
-            f.force.x, f.force.y, f.force.z
-        ))
-        .weak(),
-    );
+            n(f.force.x),
+            n(f.force.y),
+            n(f.force.z)
+        ),
+    };
+    ui.label(RichText::new(text).weak());
 }
 
 /// Tension method and limits.
@@ -301,33 +404,31 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
                 }
             });
     });
+    let notes = &mut s.view.notes;
     let l = &mut s.inputs.limits;
     ui.checkbox(&mut l.override_model, "same limits for every cable");
     ui.add_enabled_ui(l.override_model, |ui| {
         ui.horizontal(|ui| {
             ui.label("min");
-            let r = ui.add(
-                egui::DragValue::new(&mut l.min)
-                    .speed(1.0)
-                    .range(0.0..=1e6)
-                    .suffix(" N"),
-            );
-            r.widget_info(|| egui::WidgetInfo {
-                label: Some("t_min (N)".into()),
-                ..egui::WidgetInfo::drag_value(true, l.min)
-            });
+            let field = Field::new("t_min (N)", "N", 0.0..=MAX_FORCE);
+            drag_field(ui, notes, &mut l.min, &field, "", 1.0);
             ui.label("max");
-            let r = ui.add(
-                egui::DragValue::new(&mut l.max)
-                    .speed(5.0)
-                    .range(0.0..=1e7)
-                    .suffix(" N"),
-            );
-            r.widget_info(|| egui::WidgetInfo {
-                label: Some("t_max (N)".into()),
-                ..egui::WidgetInfo::drag_value(true, l.max)
-            });
+            let field = Field::new("t_max (N)", "N", 0.0..=MAX_FORCE);
+            drag_field(ui, notes, &mut l.max, &field, "", 5.0);
         });
+        note_ui(ui, notes, "t_min (N)");
+        note_ui(ui, notes, "t_max (N)");
+        if l.override_model && l.min >= l.max {
+            ui.label(
+                RichText::new(format!(
+                    "min {} N must be below max {} N",
+                    fmt_value(l.min),
+                    fmt_value(l.max)
+                ))
+                .small()
+                .color(BAD),
+            );
+        }
     });
 }
 
@@ -450,8 +551,18 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
     egui::CollapsingHeader::new("twist for the speeds")
         .default_open(false)
         .show(ui, |ui| {
-            drag3(ui, "v", &mut s.inputs.twist.linear, 0.01, "m/s");
-            drag3(ui, "ω", &mut s.inputs.twist.angular, 0.01, "rad/s");
+            let notes = &mut s.view.notes;
+            let t = &mut s.inputs.twist;
+            drag3(ui, notes, "v", &mut t.linear, 0.01, "m/s", MAX_SPEED);
+            drag3(
+                ui,
+                notes,
+                "ω",
+                &mut t.angular,
+                0.01,
+                "rad/s",
+                MAX_ANGULAR_SPEED,
+            );
         });
 }
 
@@ -461,12 +572,19 @@ pub fn grasp_ui(ui: &mut Ui, s: &mut ViewerState) {
         ui.label(RichText::new("this robot has no gripper").weak());
         return;
     }
+    let notes = &mut s.view.notes;
     let g = &mut s.inputs.grasp;
     ui.checkbox(&mut g.enabled, "solve the grasp");
-    ui.add(egui::Slider::new(&mut g.object_mass, 0.0..=20.0).text("object (kg)"));
-    ui.add(egui::Slider::new(&mut g.mu, 0.0..=1.5).text("μ"));
-    ui.add(egui::Slider::new(&mut g.gamma, 0.0..=0.1).text("γ (m)"));
-    ui.add(egui::Slider::new(&mut g.squeeze, 0.0..=500.0).text("squeeze (N)"));
+    // The sliders span the usual values; any typed value in the physical range is taken (the
+    // robot file's γ of 1.0 included).
+    let f = Field::new("object (kg)", "kg", 0.0..=MAX_MASS);
+    slider_field(ui, notes, &mut g.object_mass, &f, 0.0..=20.0, 3);
+    let f = Field::new("μ", "", 0.0..=1e3);
+    slider_field(ui, notes, &mut g.mu, &f, 0.0..=1.5, 3);
+    let f = Field::new("γ (m)", "m", 0.0..=MAX_LENGTH);
+    slider_field(ui, notes, &mut g.gamma, &f, 0.0..=2.0, 3);
+    let f = Field::new("squeeze (N)", "N", 0.0..=MAX_FORCE);
+    slider_field(ui, notes, &mut g.squeeze, &f, 0.0..=500.0, 1);
     ui.horizontal(|ui| {
         egui::ComboBox::from_label("grasp method")
             .selected_text(g.method.name())
@@ -526,9 +644,11 @@ pub const HELP: &[(&str, &str)] = &[
     ("F", "fit the robot in view"),
     ("1 2 3 4", "iso, front, top, side view"),
     ("H", "platform to home"),
-    ("Ctrl+Z", "undo a pose edit"),
+    ("Ctrl+Z", "undo an edit (pose, load, robot, scene loaded)"),
     ("Ctrl+Y, Ctrl+Shift+Z", "redo"),
     ("Ctrl+S / Ctrl+O", "save / load the scene file"),
+    ("Ctrl+Shift+S", "save the scene as…"),
+    ("Ctrl+Q", "quit (asks first when changes are unsaved)"),
     ("F1 or ?", "this help"),
     ("F3", "frame-time overlay"),
 ];

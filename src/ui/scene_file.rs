@@ -7,7 +7,7 @@
 //! built-in name, or a path, tried as written and then relative to the scene file) *before*
 //! touching the state: any error is returned with the file name and the current scene stays.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -65,11 +65,14 @@ pub struct SceneFile {
 impl SceneFile {
     /// The scene of `state`.
     pub fn from_state(state: &ViewerState) -> Self {
-        let c = &state.camera;
-        let i = &state.inputs;
+        Self::from_parts(&state.robot_source, &state.inputs, &state.camera)
+    }
+
+    /// The scene of a robot source, inputs and a camera.
+    pub fn from_parts(robot: &str, i: &Inputs, c: &Camera) -> Self {
         Self {
             version: SCENE_VERSION,
-            robot: state.robot_source.clone(),
+            robot: robot.to_owned(),
             method: i.method,
             pose: i.pose,
             wrench: i.wrench,
@@ -157,31 +160,10 @@ impl SceneFile {
     }
 }
 
-/// Writes `text` to `path` atomically: a temporary file in the same directory, then a rename.
-pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .ok_or_else(|| format!("cannot write {}: not a file name", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let fail = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
-    std::fs::write(&tmp, text).map_err(fail)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
-    })
-}
-
-/// Saves the scene of `state` to `path` (atomically).
+/// Saves the scene of `state` to `path` (atomically: [`crate::atomic_file::write_atomic`]).
 pub fn save_scene(state: &ViewerState, path: &Path) -> Result<(), String> {
-    write_atomic(path, &SceneFile::from_state(state).to_toml()?)
+    let text = SceneFile::from_state(state).to_toml()?;
+    crate::atomic_file::write_atomic(path, text.as_bytes())
 }
 
 /// Loads the scene at `path` into `state`. On any error `state` is unchanged and the error says
@@ -190,23 +172,28 @@ pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<(), String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read scene {}: {e}", path.display()))?;
     let file = SceneFile::from_toml(&text).map_err(|e| format!("scene {}: {e}", path.display()))?;
+    apply_scene(state, &file, path.parent()).map_err(|e| format!("scene {}: {e}", path.display()))
+}
+
+/// Puts `file` (checked) into `state`: loads its robot (a built-in name, or a path tried as
+/// written and then relative to `dir`) first, so that on an error `state` is unchanged. One undo
+/// step; the camera is the file's.
+pub fn apply_scene(
+    state: &mut ViewerState,
+    file: &SceneFile,
+    dir: Option<&Path>,
+) -> Result<(), String> {
     let robot = match load_robot(&file.robot) {
         Ok(r) => r,
         Err(first) => {
-            let beside = path.parent().map(|d| d.join(&file.robot));
+            let beside = dir.map(|d| d.join(&file.robot));
             match beside.as_deref().map(|p| load_robot(&p.to_string_lossy())) {
                 Some(Ok(r)) => r,
-                _ => {
-                    return Err(format!(
-                        "scene {}: robot '{}': {first}",
-                        path.display(),
-                        file.robot
-                    ))
-                }
+                _ => return Err(format!("robot '{}': {first}", file.robot)),
             }
         }
     };
-    state.set_robot(robot, &file.robot);
+    state.replace_robot(std::sync::Arc::new(robot), &file.robot);
     state.inputs = Inputs {
         pose: file.pose,
         wrench: file.wrench,
@@ -215,7 +202,6 @@ pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<(), String> {
         twist: file.twist,
         grasp: file.grasp,
     };
-    state.history.reset(file.pose);
     state.camera = file.camera();
     state.view.fit_pending = false;
     state.update();

@@ -13,6 +13,7 @@
 //! reaches the GPU. [`ViewerState::scene_generation`] tells the host when the picture must be
 //! drawn again.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use glam::Vec3;
@@ -25,6 +26,7 @@ use crate::render::{Camera, Scene, SceneStyle, ViewPreset};
 use super::gizmo::Drag;
 use super::history::History;
 use super::inputs::{Inputs, PoseInput};
+use super::session::{Edit, Session};
 use super::stats::FrameStats;
 use super::sweep::SweepView;
 use super::workspace::WorkspaceView;
@@ -51,6 +53,8 @@ pub struct ViewState {
     pub scene_path: String,
     /// The last message.
     pub message: Option<Message>,
+    /// Messages at panel fields (a refused or cut value), by field label.
+    pub notes: super::fields::Notes,
     /// The drag in progress, if any.
     pub drag: Option<Drag>,
     /// Handle under the cursor.
@@ -73,6 +77,7 @@ impl Default for ViewState {
             robot_path: String::new(),
             scene_path: "scene.toml".into(),
             message: None,
+            notes: super::fields::Notes::new(),
             drag: None,
             hovered: None,
             fit_pending: true,
@@ -93,8 +98,8 @@ struct SceneKey {
 
 /// The whole viewer state.
 pub struct ViewerState {
-    /// The robot as loaded (its own limits and payload).
-    pub robot_file: Robot,
+    /// The robot as loaded (its own limits and payload), shared with the undo steps.
+    pub robot_file: Arc<Robot>,
     /// Where it came from: a built-in name or a path.
     pub robot_source: String,
     /// What the user set.
@@ -118,8 +123,10 @@ pub struct ViewerState {
     /// Bumped whenever `scene` is rebuilt.
     pub scene_generation: u64,
     scene_key: Option<SceneKey>,
-    /// Undo/redo of the pose.
-    pub history: History<PoseInput>,
+    /// Undo/redo of the robot and every input.
+    pub history: History<Edit>,
+    /// What was saved, the unsaved-changes prompt, quitting, autosave, recent files, dialogs.
+    pub session: Session,
     /// View-only state.
     pub view: ViewState,
     /// The workspace toggle (background computation and its points).
@@ -137,10 +144,15 @@ impl ViewerState {
         let mut solver = TensionSolver::new();
         let pose = crate::core::Pose::from_position(robot.home_position);
         let assessment = assess_with(&mut solver, &Scenario::new(robot.clone(), pose));
+        let robot = Arc::new(robot);
         let mut s = Self {
+            history: History::new(Edit {
+                robot: robot.clone(),
+                source: source.to_owned(),
+                inputs: inputs.clone(),
+            }),
             robot_file: robot,
             robot_source: source.to_owned(),
-            history: History::new(inputs.pose),
             inputs,
             camera: Camera::default(),
             solver,
@@ -156,7 +168,9 @@ impl ViewerState {
             workspace: WorkspaceView::default(),
             sweep: SweepView::default(),
             robot_generation: 0,
+            session: Session::default(),
         };
+        s.mark_saved();
         s.fit_camera(16.0 / 9.0);
         s.update();
         s
@@ -182,7 +196,13 @@ impl ViewerState {
         match load_robot(source.trim()) {
             Ok(robot) => {
                 self.set_robot(robot, source.trim());
-                self.say(format!("opened robot '{}'", self.robot_file.name), false);
+                self.say(
+                    format!(
+                        "opened robot '{}' at its home pose; the load, method and limits you set are kept (Ctrl+Z goes back)",
+                        self.robot_file.name
+                    ),
+                    false,
+                );
                 Ok(())
             }
             Err(e) => {
@@ -193,12 +213,17 @@ impl ViewerState {
         }
     }
 
-    /// Replaces the robot, resets the inputs to its defaults and the history.
+    /// Replaces the robot, keeping the inputs the user set where they still apply
+    /// ([`Inputs::carried_to`]); one undo step.
     pub fn set_robot(&mut self, robot: Robot, source: &str) {
-        self.inputs = Inputs::for_robot(&robot);
+        self.inputs = self.inputs.carried_to(&self.robot_file, &robot);
+        self.replace_robot(Arc::new(robot), source);
+    }
+
+    /// Replaces the robot and everything computed for the old one; the inputs stay.
+    pub(crate) fn replace_robot(&mut self, robot: Arc<Robot>, source: &str) {
         self.robot_file = robot;
         self.robot_source = source.to_owned();
-        self.history.reset(self.inputs.pose);
         self.view.drag = None;
         self.view.fit_pending = true;
         self.solver = TensionSolver::new();
@@ -245,19 +270,17 @@ impl ViewerState {
         self.inputs.pose = PoseInput::home(&self.robot_file);
     }
 
-    /// Undoes the last pose edit.
+    /// Undoes the last edit (of the pose, any other input, the robot or a scene loaded).
     pub fn undo(&mut self) {
-        if let Some(p) = self.history.undo(&self.inputs.pose) {
-            self.inputs.pose = p;
-            self.view.drag = None;
+        if let Some(e) = self.history.undo(&self.current_edit()) {
+            self.restore_edit(e);
         }
     }
 
-    /// Redoes the last undone pose edit.
+    /// Redoes the last undone edit.
     pub fn redo(&mut self) {
-        if let Some(p) = self.history.redo() {
-            self.inputs.pose = p;
-            self.view.drag = None;
+        if let Some(e) = self.history.redo() {
+            self.restore_edit(e);
         }
     }
 

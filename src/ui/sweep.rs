@@ -3,12 +3,15 @@
 //!
 //! [`SweepView::update`] runs the core's [`sweep`] over the frame's extent along the chosen axis
 //! ([`SWEEP_SAMPLES`] samples, the load of the inputs) and finds where feasibility changes. The
+//! tensions are those of the method chosen in the panel: for `exact-qp` the core's sweep (the
+//! same numbers as `cdpr sweep`), for any other method one [`assess_with`] per sample with that
+//! method (so the plot and the results table agree), feasible where the verdict is. The
 //! state calls it in its update step, only while the panel section is open ([`SweepView::open`])
 //! and only when the robot, the inputs or the axis changed since the last sweep; the panel only
 //! draws what it holds. The feasibility changes also go into the 3D scene as a layer.
 
 use crate::core::workspace::{sweep, SweepSample};
-use crate::core::Robot;
+use crate::core::{assess_with, Robot, TensionMethod, TensionSolver};
 
 use super::inputs::Inputs;
 
@@ -33,6 +36,8 @@ pub struct SweepView {
     computed_for: Option<(u64, Inputs, usize)>,
     /// Sweeps done so far (for tests: recomputed only when needed).
     pub sweeps: u64,
+    /// The tension method of the samples (`None` before the first sweep).
+    pub method: Option<TensionMethod>,
 }
 
 impl SweepView {
@@ -46,17 +51,22 @@ impl SweepView {
             return false;
         }
         let (lo, hi) = robot.frame_bounds();
-        let result = inputs.pose.to_pose().and_then(|pose| {
-            sweep(
-                robot,
-                &pose,
-                axis,
-                lo[axis],
-                hi[axis],
-                SWEEP_SAMPLES,
-                inputs.workspace_wrench(),
-            )
-        });
+        let result = if inputs.method == TensionMethod::ExactQp {
+            inputs.pose.to_pose().and_then(|pose| {
+                sweep(
+                    robot,
+                    &pose,
+                    axis,
+                    lo[axis],
+                    hi[axis],
+                    SWEEP_SAMPLES,
+                    inputs.workspace_wrench(),
+                )
+            })
+        } else {
+            sweep_assessed(robot, inputs, axis, [lo[axis], hi[axis]])
+        };
+        self.method = Some(inputs.method);
         self.axis = axis;
         self.range = (lo[axis], hi[axis]);
         self.sweeps += 1;
@@ -84,4 +94,33 @@ impl SweepView {
     pub fn generation(&self) -> u64 {
         self.sweeps
     }
+}
+
+/// The sweep with the inputs' own method: one assessment per sample (no grasp, no twist), the
+/// tensions empty where the pose cannot be served (outside the frame, no kinematics).
+fn sweep_assessed(
+    robot: &Robot,
+    inputs: &Inputs,
+    axis: usize,
+    [from, to]: [f64; 2],
+) -> crate::core::Result<Vec<SweepSample>> {
+    let mut solver = TensionSolver::new();
+    let mut at = inputs.clone();
+    at.grasp.enabled = false;
+    (0..SWEEP_SAMPLES)
+        .map(|k| {
+            let c = from + (to - from) * k as f64 / (SWEEP_SAMPLES - 1) as f64;
+            at.pose.position[axis] = c;
+            let a = assess_with(&mut solver, &at.scenario(robot)?);
+            let tensions = match &a.solution {
+                Some(sol) if a.outside_frame.is_empty() => sol.tensions.clone(),
+                _ => Vec::new(),
+            };
+            Ok(SweepSample {
+                coordinate: c,
+                tensions,
+                feasible: a.verdict.is_ok(),
+            })
+        })
+        .collect()
 }

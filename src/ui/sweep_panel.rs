@@ -46,6 +46,13 @@ pub fn sweep_ui(ui: &mut Ui, s: &mut ViewerState) {
     let here = s.inputs.pose.position[axis];
     let feasible = v.samples.iter().filter(|x| x.feasible).count();
     ui.label(
+        RichText::new(format!(
+            "tensions by {} (the method under Tensions)",
+            v.method.unwrap_or(s.inputs.method).name()
+        ))
+        .weak(),
+    );
+    ui.label(
         RichText::new(if v.changes.is_empty() {
             format!(
                 "feasible at {feasible} of {} samples; no change along {}",

@@ -1,5 +1,6 @@
 //! The 3D view: pointer input (camera navigation and the pose gizmo), then the picture with its
-//! legend, the gizmo, the status banner and the debug overlay.
+//! legend, the gizmo, the status banner (the assessment's verdict and its advice) and the debug
+//! overlay.
 //!
 //! The view does not render 3D itself: it records its rectangle in [`ViewState::viewport`] and
 //! paints [`ViewState::texture`], which the host ([`super::host::ViewHost`], in the window, the
@@ -67,7 +68,9 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
             painter.rect_filled(rect, 0.0, EMPTY);
         }
     }
-    if let Some(scene) = &s.scene {
+    // A stale picture's legend (colour bar, status box) belongs to the earlier state: not shown,
+    // so that the only verdict on screen is this state's (the banner says it).
+    if let Some(scene) = s.scene.as_ref().filter(|_| !s.scene_stale) {
         overlay_ui(ui.ctx(), scene, &s.camera, rect);
     }
     paint_gizmo(&painter, s, rect, size);
@@ -267,6 +270,8 @@ fn banner(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
     if s.scene_stale {
         text.push_str("  (showing the last pose that could be drawn)");
     }
+    text.push('\n');
+    text.push_str(v.advice());
     let galley = painter.layout(
         text,
         FontId::proportional(14.0),

@@ -1,0 +1,328 @@
+//! The autosave and the recent files, in the user's configuration folder.
+//!
+//! [`Store::from_env`] picks the folder: `$CDPR_CONFIG_DIR` when set (tests and scripts point it
+//! at a temporary folder), otherwise `cdpr` in the platform's configuration folder (the `dirs`
+//! crate: `$XDG_CONFIG_HOME/cdpr`, else `~/.config/cdpr` on Linux; `~/Library/Application
+//! Support/cdpr` on macOS; `%APPDATA%\cdpr` on Windows). It holds `autosave.toml` (the scene
+//! file format of [`SceneFile`] under `[scene]`, with the scene path and whether it was saved)
+//! and `recent.toml` (`files = [...]`, latest first). Both are written atomically
+//! ([`crate::atomic_file::write_atomic`]). The viewer writes the autosave at most once a second
+//! while something changed ([`ViewerState::autosave`]) and when it closes; the next start restores
+//! it ([`ViewerState::restore_autosave`]). A file that cannot be read is reported once, moved
+//! aside to `autosave.toml.bad` (so nothing is lost) and ignored.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
+use super::scene_file::{apply_scene, SceneFile};
+use super::state::ViewerState;
+
+/// The environment variable that names the configuration folder.
+pub const CONFIG_DIR_VAR: &str = "CDPR_CONFIG_DIR";
+
+/// Least time between two autosaves while the user works.
+pub const AUTOSAVE_INTERVAL: Duration = Duration::from_secs(1);
+
+/// The configuration folder.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Store {
+    /// The folder (created when first written).
+    pub dir: PathBuf,
+}
+
+/// `autosave.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AutosaveFile {
+    /// The scene file field's text.
+    pub scene_path: String,
+    /// True when the state had changes not saved in `scene_path`.
+    pub modified: bool,
+    /// The state.
+    pub scene: SceneFile,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RecentFile {
+    files: Vec<PathBuf>,
+}
+
+impl Store {
+    /// The folder `dir`.
+    pub fn at(dir: impl Into<PathBuf>) -> Self {
+        Self { dir: dir.into() }
+    }
+
+    /// `$CDPR_CONFIG_DIR`, or `cdpr` in the platform's configuration folder; `None` when there is
+    /// neither.
+    pub fn from_env() -> Option<Self> {
+        match std::env::var_os(CONFIG_DIR_VAR) {
+            Some(d) if !d.is_empty() => Some(Self::at(d)),
+            _ => dirs::config_dir().map(|d| Self::at(d.join("cdpr"))),
+        }
+    }
+
+    /// The autosave's path.
+    pub fn autosave_path(&self) -> PathBuf {
+        self.dir.join("autosave.toml")
+    }
+
+    fn recent_path(&self) -> PathBuf {
+        self.dir.join("recent.toml")
+    }
+
+    fn write(&self, path: &Path, text: &str) -> Result<(), String> {
+        std::fs::create_dir_all(&self.dir)
+            .map_err(|e| format!("cannot create {}: {e}", self.dir.display()))?;
+        crate::atomic_file::write_atomic(path, text.as_bytes())
+    }
+
+    /// Writes the autosave.
+    pub fn write_autosave(&self, file: &AutosaveFile) -> Result<(), String> {
+        let text = toml::to_string_pretty(file)
+            .map_err(|e| format!("cannot write the autosave as TOML: {e}"))?;
+        self.write(&self.autosave_path(), &text)
+    }
+
+    /// The autosave: `Ok(None)` when there is none; an error (the file moved aside) when it cannot
+    /// be read or checked.
+    pub fn read_autosave(&self) -> Result<Option<AutosaveFile>, String> {
+        let path = self.autosave_path();
+        let text = match std::fs::read_to_string(&path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => return Err(self.set_aside(&path, &e.to_string())),
+        };
+        let parsed = toml::from_str::<AutosaveFile>(&text)
+            .map_err(|e| e.to_string())
+            .and_then(|f| f.scene.check().map(|()| f));
+        parsed.map(Some).map_err(|e| self.set_aside(&path, &e))
+    }
+
+    fn set_aside(&self, path: &Path, why: &str) -> String {
+        let bad = path.with_extension("toml.bad");
+        let moved = match std::fs::rename(path, &bad) {
+            Ok(()) => format!("moved to {}", bad.display()),
+            Err(e) => format!("could not be moved aside: {e}"),
+        };
+        format!(
+            "the autosave {} could not be read ({}); starting fresh (it was {moved})",
+            path.display(),
+            why.lines().next().unwrap_or(why).trim()
+        )
+    }
+
+    /// The recent files (empty when there are none or the list cannot be read).
+    pub fn read_recent(&self) -> Vec<PathBuf> {
+        std::fs::read_to_string(self.recent_path())
+            .ok()
+            .and_then(|t| toml::from_str::<RecentFile>(&t).ok())
+            .map(|r| r.files)
+            .unwrap_or_default()
+    }
+
+    /// Writes the recent files.
+    pub fn write_recent(&self, files: &[PathBuf]) -> Result<(), String> {
+        let text = toml::to_string_pretty(&RecentFile {
+            files: files.to_vec(),
+        })
+        .map_err(|e| format!("cannot write the recent files: {e}"))?;
+        self.write(&self.recent_path(), &text)
+    }
+}
+
+impl ViewerState {
+    /// What the autosave holds now: the current state, or after "discard" on quitting the state
+    /// last saved.
+    fn autosave_file(&self) -> AutosaveFile {
+        let (scene, modified) = match (&self.session.saved, self.session.discarded) {
+            (Some(saved), true) => (
+                SceneFile::from_parts(&saved.source, &saved.inputs, &self.camera),
+                false,
+            ),
+            _ => (SceneFile::from_state(self), self.is_modified()),
+        };
+        AutosaveFile {
+            scene_path: self.view.scene_path.clone(),
+            modified,
+            scene,
+        }
+    }
+
+    /// Writes the autosave when it would differ from the last one written and, unless `now`, the
+    /// last was written at least [`AUTOSAVE_INTERVAL`] ago. Returns true when it wrote; when it
+    /// did not write only because the last write was too recent, [`Session::autosave_pending`]
+    /// is set (the viewer asks for a frame after the interval). A failure is shown.
+    ///
+    /// [`Session::autosave_pending`]: super::session::Session::autosave_pending
+    pub fn autosave(&mut self, now: bool) -> bool {
+        let Some(store) = self.session.store.clone() else {
+            return false;
+        };
+        let file = self.autosave_file();
+        let Ok(text) = toml::to_string_pretty(&file) else {
+            return false;
+        };
+        let due = match &self.session.autosaved {
+            Some((last, _)) if *last == text => false,
+            Some((_, at)) => now || at.elapsed() >= AUTOSAVE_INTERVAL,
+            None => true,
+        };
+        self.session.autosave_pending = !due
+            && self
+                .session
+                .autosaved
+                .as_ref()
+                .is_some_and(|(last, _)| *last != text);
+        if !due {
+            return false;
+        }
+        let result = store.write_autosave(&file);
+        self.session.autosaved = Some((text, Instant::now()));
+        match result {
+            Ok(()) => true,
+            Err(e) => {
+                self.say(format!("autosave: {e}"), true);
+                false
+            }
+        }
+    }
+
+    /// Uses `store` for the autosave and the recent files, and restores the autosave found there
+    /// (when `restore`). A bad autosave is reported in the status and ignored. Returns true when
+    /// a state was restored.
+    pub fn use_store(&mut self, store: Store, restore: bool) -> bool {
+        self.session.recent = store.read_recent();
+        self.session.store = Some(store.clone());
+        if !restore {
+            return false;
+        }
+        let file = match store.read_autosave() {
+            Ok(Some(f)) => f,
+            Ok(None) => return false,
+            Err(e) => {
+                self.say(e, true);
+                return false;
+            }
+        };
+        let base = Path::new(&file.scene_path).parent().map(Path::to_path_buf);
+        match apply_scene(self, &file.scene, base.as_deref()) {
+            Ok(()) => {
+                self.view.scene_path = file.scene_path;
+                self.history.reset(self.current_edit());
+                if file.modified {
+                    self.session.saved = None;
+                } else {
+                    self.mark_saved();
+                }
+                self.say(
+                    format!(
+                        "restored the last session from {}{}",
+                        store.autosave_path().display(),
+                        if file.modified {
+                            " (with changes not saved yet)"
+                        } else {
+                            ""
+                        }
+                    ),
+                    false,
+                );
+                true
+            }
+            Err(e) => {
+                self.say(
+                    format!(
+                        "the autosave {} could not be restored ({e}); starting fresh",
+                        store.autosave_path().display()
+                    ),
+                    true,
+                );
+                false
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::TensionMethod;
+
+    #[test]
+    fn the_autosave_restores_the_state_and_its_modified_mark() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let store = Store::at(dir.path().join("cfg"));
+        let mut s = ViewerState::seed();
+        s.use_store(store.clone(), true);
+        s.inputs.pose.position = [0.5, -0.25, 1.5];
+        s.inputs.method = TensionMethod::Barycentric;
+        s.camera.azimuth_deg = 12.5;
+        assert!(s.is_modified());
+        assert!(s.autosave(true));
+        // Nothing new: nothing written.
+        assert!(!s.autosave(true));
+        let mut t = ViewerState::load("seed6").expect("seed6");
+        assert!(t.use_store(store.clone(), true));
+        assert_eq!(t.robot_file.name, "seed8");
+        assert_eq!(t.inputs, s.inputs);
+        assert_eq!(t.camera, s.camera);
+        assert!(t.is_modified(), "unsaved work stays marked unsaved");
+        assert_eq!(t.history.undo_len(), 0);
+    }
+
+    #[test]
+    fn a_corrupt_autosave_is_reported_once_and_kept_aside() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let store = Store::at(dir.path());
+        for text in ["this is [not toml", "scene_path = 1", ""] {
+            std::fs::write(store.autosave_path(), text).expect("write");
+            let mut s = ViewerState::seed();
+            assert!(!s.use_store(store.clone(), true));
+            let m = s.view.message.clone().expect("a message");
+            assert!(m.is_error && m.text.contains("autosave"), "{m:?}");
+            assert_eq!(s.robot_file.name, "seed8");
+            assert!(!s.is_modified());
+            assert!(dir.path().join("autosave.toml.bad").exists());
+            // Set aside: the next start says nothing.
+            let mut t = ViewerState::seed();
+            assert!(!t.use_store(store.clone(), true));
+            assert_eq!(t.view.message, None);
+        }
+    }
+
+    #[test]
+    fn discarding_on_quit_autosaves_the_saved_state() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let store = Store::at(dir.path());
+        let mut s = ViewerState::seed();
+        s.use_store(store.clone(), true);
+        let saved = s.inputs.clone();
+        s.inputs.wrench.payload_mass = 20.0;
+        s.session.discarded = true;
+        assert!(s.autosave(true));
+        let mut t = ViewerState::seed();
+        t.use_store(store, true);
+        assert_eq!(t.inputs, saved);
+        assert!(!t.is_modified());
+    }
+
+    #[test]
+    fn recent_files_are_kept_latest_first_without_repeats() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let store = Store::at(dir.path());
+        let mut s = ViewerState::seed();
+        s.use_store(store.clone(), false);
+        for name in ["a.toml", "b.toml", "a.toml"] {
+            s.remember_recent(&dir.path().join(name));
+        }
+        let names: Vec<String> = store
+            .read_recent()
+            .iter()
+            .map(|p| p.file_name().expect("name").to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, ["a.toml", "b.toml"]);
+    }
+}

@@ -1,0 +1,335 @@
+//! Open and Save As dialogs: the desktop's own where there is one, an egui dialog otherwise.
+//!
+//! [`open_dialog`] starts a dialog for a [`Purpose`] (open a scene, save the scene as, open a
+//! robot file). With a native dialog available ([`native_available`]) it runs the `rfd` crate's
+//! blocking dialog on a thread (the XDG desktop portal over D-Bus on Linux, or `zenity`; the
+//! system dialog on macOS and Windows) and the UI goes on; [`dialog_ui`] polls it each frame. rfd
+//! cannot tell "no portal" from "cancelled": a native dialog that comes back empty within
+//! [`NATIVE_FAILED_WITHIN`] is taken as unavailable and the egui dialog opens instead, for the
+//! rest of the session. The egui dialog lists the folder (folders first, then `.toml` files), has
+//! a file name field, Up, and OK / Cancel; it needs nothing from the desktop, so it works under
+//! Xvfb and in CI. `CDPR_FILE_DIALOG=egui|native` forces one. The chosen path goes back to the
+//! panel's actions ([`apply_choice`]): loading and opening a robot go through the unsaved-changes
+//! prompt.
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{channel, Receiver};
+use std::time::{Duration, Instant};
+
+use egui::{RichText, Ui};
+
+use super::panels::{save_to, BAD};
+use super::session::Action;
+use super::state::ViewerState;
+
+/// A native dialog answering "nothing chosen" faster than this is taken as unavailable.
+pub const NATIVE_FAILED_WITHIN: Duration = Duration::from_millis(400);
+
+/// What the dialog is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Purpose {
+    /// Choose a scene file to load.
+    OpenScene,
+    /// Choose where to save the scene.
+    SaveSceneAs,
+    /// Choose a robot TOML file.
+    OpenRobot,
+}
+
+impl Purpose {
+    fn title(self) -> &'static str {
+        match self {
+            Purpose::OpenScene => "Open scene",
+            Purpose::SaveSceneAs => "Save scene as",
+            Purpose::OpenRobot => "Open robot file",
+        }
+    }
+}
+
+/// The egui dialog's state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EguiDialog {
+    /// What for.
+    pub purpose: Purpose,
+    /// The folder shown.
+    pub dir: PathBuf,
+    /// The file name field.
+    pub name: String,
+    /// Why the folder cannot be listed, or the name is not usable.
+    pub error: Option<String>,
+}
+
+/// An open dialog, if any.
+#[derive(Default)]
+pub struct DialogState {
+    /// A native dialog running on its thread: what for, and its answer with how long it took.
+    native: Option<(Purpose, Receiver<(Option<PathBuf>, Duration)>)>,
+    /// The egui dialog.
+    pub egui: Option<EguiDialog>,
+    /// A native dialog failed this session: use the egui one.
+    pub native_failed: bool,
+}
+
+impl DialogState {
+    /// True while a dialog is open.
+    pub fn is_open(&self) -> bool {
+        self.native.is_some() || self.egui.is_some()
+    }
+}
+
+/// True when a native dialog can be tried: `CDPR_FILE_DIALOG` says so, or on Linux a D-Bus
+/// session (for the desktop portal) or `zenity` is there; always on macOS and Windows.
+pub fn native_available() -> bool {
+    match std::env::var("CDPR_FILE_DIALOG").as_deref() {
+        Ok("egui") => return false,
+        Ok("native") => return true,
+        _ => {}
+    }
+    if cfg!(any(target_os = "windows", target_os = "macos")) {
+        return true;
+    }
+    let dbus = std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_some_and(|v| !v.is_empty());
+    let zenity = std::env::var_os("PATH")
+        .is_some_and(|paths| std::env::split_paths(&paths).any(|d| d.join("zenity").is_file()));
+    dbus || zenity
+}
+
+/// The folder and file name a dialog starts from: those of `current` (a path typed in the panel).
+fn start_of(current: &str) -> (PathBuf, String) {
+    let p = Path::new(current.trim());
+    let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
+    let dir = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => cwd.join(d),
+        _ => cwd,
+    };
+    let name = p
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    (dir, name)
+}
+
+/// Opens a dialog for `purpose`, starting at the path typed in the panel.
+pub fn open_dialog(s: &mut ViewerState, purpose: Purpose) {
+    let current = match purpose {
+        Purpose::OpenRobot => s.view.robot_path.clone(),
+        _ => s.view.scene_path.clone(),
+    };
+    let (dir, name) = start_of(&current);
+    let d = &mut s.session.dialog;
+    if native_available() && !d.native_failed {
+        let (tx, rx) = channel();
+        let (dir2, name2) = (dir.clone(), name.clone());
+        let spawned = std::thread::Builder::new()
+            .name("cdpr-file-dialog".into())
+            .spawn(move || {
+                let started = Instant::now();
+                let dialog = rfd::FileDialog::new()
+                    .set_title(purpose.title())
+                    .set_directory(&dir2)
+                    .add_filter("TOML", &["toml"]);
+                let chosen = match purpose {
+                    Purpose::SaveSceneAs => dialog.set_file_name(&name2).save_file(),
+                    _ => dialog.pick_file(),
+                };
+                // The viewer may be gone already: nothing to do then.
+                let _ = tx.send((chosen, started.elapsed()));
+            });
+        if spawned.is_ok() {
+            d.native = Some((purpose, rx));
+            return;
+        }
+    }
+    d.egui = Some(EguiDialog {
+        purpose,
+        dir,
+        name,
+        error: None,
+    });
+}
+
+/// Acts on a chosen path: load (through the prompt), save, or open the robot (through the prompt).
+pub fn apply_choice(s: &mut ViewerState, purpose: Purpose, path: PathBuf) {
+    match purpose {
+        Purpose::OpenScene => s.request(Action::LoadScene(path)),
+        Purpose::SaveSceneAs => save_to(s, &path),
+        Purpose::OpenRobot => {
+            s.view.robot_path = path.display().to_string();
+            s.request(Action::OpenRobot(path.display().to_string()));
+        }
+    }
+}
+
+/// Polls a native dialog and draws the egui one.
+pub fn dialog_ui(ctx: &egui::Context, s: &mut ViewerState) {
+    if let Some((purpose, rx)) = &s.session.dialog.native {
+        let purpose = *purpose;
+        match rx.try_recv() {
+            Ok((Some(path), _)) => {
+                s.session.dialog.native = None;
+                apply_choice(s, purpose, path);
+            }
+            Ok((None, took)) => {
+                s.session.dialog.native = None;
+                if took < NATIVE_FAILED_WITHIN {
+                    // No portal or zenity answered: the egui dialog, now and from now on.
+                    s.session.dialog.native_failed = true;
+                    open_dialog(s, purpose);
+                }
+            }
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                s.session.dialog.native = None;
+                s.session.dialog.native_failed = true;
+                open_dialog(s, purpose);
+            }
+            Err(std::sync::mpsc::TryRecvError::Empty) => {
+                ctx.request_repaint_after(Duration::from_millis(100));
+            }
+        }
+    }
+    let Some(mut d) = s.session.dialog.egui.take() else {
+        return;
+    };
+    let mut open = true;
+    let mut chosen = None;
+    let mut cancel = false;
+    egui::Window::new(d.purpose.title())
+        .id(egui::Id::unique("cdpr_file_dialog"))
+        .open(&mut open)
+        .collapsible(false)
+        .resizable(true)
+        .default_size([440.0, 360.0])
+        .show(ctx, |ui| {
+            chosen = egui_dialog_body(ui, &mut d);
+            ui.horizontal(|ui| {
+                if ui.button("Cancel").clicked() {
+                    cancel = true;
+                }
+            });
+        });
+    if let Some(path) = chosen {
+        apply_choice(s, d.purpose, path);
+    } else if open && !cancel {
+        s.session.dialog.egui = Some(d);
+    }
+}
+
+/// Entries of `dir`: folders, then `.toml` files, each sorted by name.
+pub fn list_dir(dir: &Path) -> Result<(Vec<String>, Vec<String>), String> {
+    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let (mut dirs, mut files) = (Vec::new(), Vec::new());
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') {
+            continue;
+        }
+        if e.path().is_dir() {
+            dirs.push(name);
+        } else if Path::new(&name)
+            .extension()
+            .is_some_and(|x| x.eq_ignore_ascii_case("toml"))
+        {
+            files.push(name);
+        }
+    }
+    dirs.sort();
+    files.sort();
+    Ok((dirs, files))
+}
+
+/// The egui dialog's folder, list and name field; returns the path chosen with OK (or a double
+/// click on a file).
+fn egui_dialog_body(ui: &mut Ui, d: &mut EguiDialog) -> Option<PathBuf> {
+    let mut chosen = None;
+    ui.horizontal(|ui| {
+        if ui.button("Up").clicked() {
+            if let Some(p) = d.dir.parent() {
+                d.dir = p.to_path_buf();
+            }
+        }
+        ui.label(RichText::new(d.dir.display().to_string()).monospace());
+    });
+    let listing = list_dir(&d.dir);
+    egui::ScrollArea::vertical()
+        .max_height(220.0)
+        .auto_shrink([false, true])
+        .show(ui, |ui| match &listing {
+            Err(e) => {
+                ui.label(RichText::new(e).color(BAD));
+            }
+            Ok((dirs, files)) => {
+                for name in dirs {
+                    if ui.selectable_label(false, format!("📁 {name}")).clicked() {
+                        d.dir = d.dir.join(name);
+                    }
+                }
+                for name in files {
+                    let r = ui.selectable_label(d.name == *name, name.as_str());
+                    if r.clicked() {
+                        d.name.clone_from(name);
+                    }
+                    if r.double_clicked() {
+                        chosen = Some(d.dir.join(name));
+                    }
+                }
+            }
+        });
+    ui.horizontal(|ui| {
+        ui.label("file");
+        let r = ui.add(egui::TextEdit::singleline(&mut d.name).desired_width(260.0));
+        r.widget_info(|| egui::WidgetInfo::labeled(egui::Role::TextInput, true, "file name"));
+        let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        let ok = if d.purpose == Purpose::SaveSceneAs {
+            "Save"
+        } else {
+            "Open"
+        };
+        if ui.button(ok).clicked() || enter {
+            let name = d.name.trim();
+            if name.is_empty() {
+                d.error = Some("type or pick a file name".into());
+            } else {
+                let p = d.dir.join(name);
+                if d.purpose == Purpose::SaveSceneAs || p.is_file() {
+                    chosen = Some(p);
+                } else {
+                    d.error = Some(format!("{} is not a file", p.display()));
+                }
+            }
+        }
+    });
+    if let Some(e) = &d.error {
+        ui.label(RichText::new(e).color(BAD));
+    }
+    chosen
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_listing_has_folders_then_toml_files_and_hides_the_rest() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        for f in ["b.toml", "a.TOML", "notes.txt", ".hidden.toml"] {
+            std::fs::write(dir.path().join(f), "").expect("write");
+        }
+        std::fs::create_dir(dir.path().join("sub")).expect("mkdir");
+        let (dirs, files) = list_dir(dir.path()).expect("list");
+        assert_eq!(dirs, ["sub"]);
+        assert_eq!(files, ["a.TOML", "b.toml"]);
+        assert!(list_dir(&dir.path().join("missing")).is_err());
+    }
+
+    #[test]
+    fn a_dialog_starts_in_the_folder_of_the_typed_path() {
+        let cwd = std::env::current_dir().expect("cwd");
+        assert_eq!(start_of("scene.toml"), (cwd.clone(), "scene.toml".into()));
+        assert_eq!(start_of("a/b/c.toml"), (cwd.join("a/b"), "c.toml".into()));
+        assert_eq!(
+            start_of("/tmp/x.toml"),
+            (PathBuf::from("/tmp"), "x.toml".into())
+        );
+        assert_eq!(start_of(""), (cwd, String::new()));
+    }
+}
