@@ -7,7 +7,7 @@
 //! theirs. [`assess`] applies the overrides to the robot, runs inverse kinematics, the conditioning
 //! of `J_inv`, the cable speeds, the tension distribution and the grasp, and judges the result in
 //! one typed [`Verdict`] (worst first: failed, singular, outside the frame, infeasible, outside the
-//! limits, feasible), each with its words ([`Verdict::text`]) and what to do about it
+//! limits, the grasp slips, feasible), each with its words ([`Verdict::text`]) and what to do about it
 //! ([`Verdict::advice`]). The command line (`solve`, `snapshot`), the viewer and the tests all call
 //! it; nothing else derives a verdict. It never panics and never returns NaN where a picture needs
 //! numbers: a stage that cannot run leaves its results `None` and says why in the verdict.
@@ -132,6 +132,14 @@ pub enum Verdict {
         /// The cables.
         cables: Vec<usize>,
     },
+    /// The cables hold the load, but the grasp asked for slips: the fingers' friction does not
+    /// hold the object at the squeeze given.
+    GraspSlips {
+        /// The squeeze per finger asked for, N (`None`: the method's own forces).
+        squeeze: Option<f64>,
+        /// The least squeeze per finger that holds it, N (`None`: no squeeze does).
+        min_squeeze: Option<f64>,
+    },
     /// Tensions within every limit balance the load, the platform inside the frame.
     Feasible,
 }
@@ -149,11 +157,13 @@ impl Verdict {
         matches!(self, Verdict::Feasible)
     }
 
-    /// A short word: feasible, outside-limits, infeasible, singular, outside-frame, failed.
+    /// A short word: feasible, grasp-slips, outside-limits, infeasible, singular, outside-frame,
+    /// failed.
     pub fn kind(&self) -> &'static str {
         match self {
             Verdict::Feasible => "feasible",
             Verdict::OutsideLimits { .. } => "outside-limits",
+            Verdict::GraspSlips { .. } => "grasp-slips",
             Verdict::Infeasible { .. } => "infeasible",
             Verdict::Singular { .. } => "singular",
             Verdict::OutsideFrame { .. } => "outside-frame",
@@ -167,6 +177,18 @@ impl Verdict {
             Verdict::Feasible => "feasible: every tension within its limits".into(),
             Verdict::OutsideLimits { cables } => {
                 format!("not feasible: cables {} outside their limits", list(cables))
+            }
+            Verdict::GraspSlips {
+                squeeze,
+                min_squeeze,
+            } => {
+                let at = squeeze.map_or_else(String::new, |s| format!(" at {s:.1} N per finger"));
+                match min_squeeze {
+                    Some(m) => format!(
+                        "the grasp slips{at}: the object needs at least {m:.1} N per finger"
+                    ),
+                    None => format!("the grasp slips{at}: friction cannot hold the object"),
+                }
             }
             Verdict::Infeasible {
                 status: TensionStatus::Infeasible { reason },
@@ -190,6 +212,11 @@ impl Verdict {
             Verdict::OutsideLimits { .. } => {
                 "use a method that respects the limits (exact-qp), or reduce the load"
             }
+            Verdict::GraspSlips {
+                min_squeeze: Some(_),
+                ..
+            } => "squeeze harder (at least the least squeeze), or raise the friction",
+            Verdict::GraspSlips { .. } => "raise the friction coefficient μ or lighten the object",
             Verdict::Infeasible {
                 status: TensionStatus::MethodFailed { .. },
             } => "this method is conservative: try exact-qp",
@@ -380,6 +407,14 @@ pub fn assess_with(solver: &mut TensionSolver, scenario: &Scenario) -> Assessmen
             status: status.clone(),
         },
     };
+    if let (Verdict::Feasible, Some(Ok(g))) = (&out.verdict, &out.grasp) {
+        if !g.holds {
+            out.verdict = Verdict::GraspSlips {
+                squeeze: scenario.grasp.as_ref().and_then(|r| r.squeeze),
+                min_squeeze: g.min_squeeze,
+            };
+        }
+    }
     out.cables = Some(cables);
     out.solution = Some(solution);
     out
@@ -495,5 +530,45 @@ mod tests {
         assert!((a.speeds[0] - 0.06664).abs() < 1e-4, "{:?}", a.speeds);
         let g = a.grasp.as_ref().expect("asked").as_ref().expect("solved");
         assert!(g.holds);
+        assert_eq!(a.verdict, Verdict::Feasible);
+    }
+
+    #[test]
+    fn a_slipping_grasp_is_the_verdict_when_the_cables_hold() {
+        // 1 kg between two fingers with μ = 1: each finger must squeeze at least m g / (2 μ) =
+        // 4.9 N (the seed's g = 9.8); 3 N slips, 6 N holds.
+        let grasp = |squeeze| GraspRequest {
+            object_mass: 1.0,
+            com_offset: nalgebra::Vector3::zeros(),
+            mu: 1.0,
+            gamma: 1.0,
+            squeeze: Some(squeeze),
+            method: crate::core::grasp::GraspMethod::Socp,
+        };
+        let mut s = seed([0.0, 0.0, 1.0]);
+        s.grasp = Some(grasp(3.0));
+        let a = assess(&s);
+        let Verdict::GraspSlips {
+            squeeze: Some(sq),
+            min_squeeze: Some(m),
+        } = a.verdict
+        else {
+            panic!("{:?}", a.verdict)
+        };
+        assert_eq!(sq, 3.0);
+        assert!((m - 4.9).abs() < 1e-3, "{m}");
+        assert_eq!(a.verdict.kind(), "grasp-slips");
+        assert!(
+            a.verdict.text().contains("4.9 N per finger"),
+            "{}",
+            a.verdict
+        );
+        assert!(!a.verdict.is_ok());
+        s.grasp = Some(grasp(6.0));
+        assert_eq!(assess(&s).verdict, Verdict::Feasible);
+        // Worse verdicts come first: outside the frame beats a slipping grasp.
+        s.grasp = Some(grasp(3.0));
+        s.pose = Pose::from_rpy_deg([3.4, 0.0, 1.0], [0.0; 3]).expect("pose");
+        assert_eq!(assess(&s).verdict.kind(), "outside-frame");
     }
 }

@@ -42,6 +42,8 @@ pub enum BoxKind {
     Platform,
     /// A gripper finger.
     Finger,
+    /// The object the gripper holds (drawn when the grasp was solved).
+    Object,
 }
 
 /// A box: centre, orientation, edge lengths (world frame, m) and colour.
@@ -217,6 +219,12 @@ pub mod palette {
     pub const GRASP_HOLDS: Rgba8 = [60, 230, 120, 255];
     /// Contact forces of a grasp that slips.
     pub const GRASP_SLIPS: Rgba8 = [255, 110, 90, 255];
+    /// Fingers of a grasp that holds.
+    pub const FINGER_HOLDS: Rgba8 = [46, 120, 72, 255];
+    /// Fingers of a grasp that slips.
+    pub const FINGER_SLIPS: Rgba8 = [176, 62, 50, 255];
+    /// The grasped object.
+    pub const OBJECT: Rgba8 = [196, 156, 98, 255];
     /// The sweep line.
     pub const SWEEP_LINE: Rgba8 = [250, 250, 250, 255];
     /// Where feasibility changes along the sweep.
@@ -302,6 +310,11 @@ impl Scene {
             color: palette::PLATFORM,
         });
         if let Some(g) = &robot.gripper {
+            // A solved grasp: the fingers say whether it holds, and the object is between them.
+            let holds = match &assessment.grasp {
+                Some(Ok(sol)) => Some(sol.holds),
+                _ => None,
+            };
             let offset = g.grip_width / 2.0 + g.finger_size.y / 2.0;
             for side in [1.0, -1.0] {
                 let c = g.tool_offset + nalgebra::Vector3::new(0.0, side * offset, 0.0);
@@ -310,7 +323,27 @@ impl Scene {
                     center: v3(&pose.world_from_platform(&c)),
                     rotation,
                     size: v3(&g.finger_size),
-                    color: palette::FINGER,
+                    color: match holds {
+                        None => palette::FINGER,
+                        Some(true) => palette::FINGER_HOLDS,
+                        Some(false) => palette::FINGER_SLIPS,
+                    },
+                });
+            }
+            if holds.is_some() {
+                // The handle between the contact planes, hanging below the fingers.
+                let size = nalgebra::Vector3::new(
+                    0.5 * g.finger_size.x,
+                    g.grip_width,
+                    1.6 * g.finger_size.z,
+                );
+                let c = g.tool_offset - nalgebra::Vector3::new(0.0, 0.0, 0.3 * g.finger_size.z);
+                boxes.push(SceneBox {
+                    kind: BoxKind::Object,
+                    center: v3(&pose.world_from_platform(&c)),
+                    rotation,
+                    size: v3(&size),
+                    color: palette::OBJECT,
                 });
             }
         }
@@ -801,11 +834,46 @@ mod tests {
             assert!(arrow.on_top && arrow.head && arrow.color == palette::GRASP_HOLDS);
             assert!(arrow.start.distance(arrow.end) > 0.01);
         }
-        // The robot itself is the same with or without layers.
+        // The robot itself is the same with or without layers; a solved grasp colours the
+        // fingers (green: it holds) and adds the object between them.
+        let robot_boxes = |s: &Scene| -> Vec<SceneBox> {
+            s.boxes
+                .iter()
+                .filter(|b| !matches!(b.kind, BoxKind::Finger | BoxKind::Object))
+                .copied()
+                .collect()
+        };
         assert_eq!(
-            (s.boxes.clone(), s.cables.clone()),
-            (bare.boxes.clone(), bare.cables.clone())
+            (robot_boxes(&s), s.cables.clone()),
+            (robot_boxes(&bare), bare.cables.clone())
         );
+        let colours = |s: &Scene, kind| -> Vec<Rgba8> {
+            s.boxes
+                .iter()
+                .filter(|b| b.kind == kind)
+                .map(|b| b.color)
+                .collect()
+        };
+        assert_eq!(colours(&bare, BoxKind::Finger), [palette::FINGER; 2]);
+        assert!(colours(&bare, BoxKind::Object).is_empty());
+        assert_eq!(colours(&s, BoxKind::Finger), [palette::FINGER_HOLDS; 2]);
+        assert_eq!(colours(&s, BoxKind::Object), [palette::OBJECT]);
+        let object = s
+            .boxes
+            .iter()
+            .find(|b| b.kind == BoxKind::Object)
+            .expect("object");
+        // Between the fingers (at y = ±0.1): centred on the tool's y, as thick as the grip.
+        assert!((object.size.y - gripper.grip_width as f32).abs() < 1e-6);
+        assert!(object.center.y.abs() < 1e-6);
+        let mut slips = a.clone();
+        let weak = GraspRequest {
+            squeeze: Some(3.0),
+            ..request
+        };
+        slips.grasp = Some(crate::core::grasp::solve_grasp(&a.robot, &a.pose, &weak));
+        let s2 = Scene::build(&slips, &asked, &SceneStyle::default()).expect("scene");
+        assert_eq!(colours(&s2, BoxKind::Finger), [palette::FINGER_SLIPS; 2]);
         // Points and the sweep.
         let points = [
             LayerPoint {

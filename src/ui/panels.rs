@@ -43,7 +43,9 @@ pub const WARN: Color32 = Color32::from_rgb(240, 180, 60);
 pub fn verdict_color(v: &Verdict) -> Color32 {
     match v {
         Verdict::Feasible => OK,
-        Verdict::OutsideLimits { .. } | Verdict::OutsideFrame { .. } => WARN,
+        Verdict::OutsideLimits { .. }
+        | Verdict::OutsideFrame { .. }
+        | Verdict::GraspSlips { .. } => WARN,
         _ => BAD,
     }
 }

@@ -211,3 +211,178 @@ fn the_status_area_keeps_its_height_whatever_the_verdict() {
         assert_eq!(t.0, tops[0].0, "the panel moved: {tops:?}");
     }
 }
+
+/// Opens every collapsed section of the side panel.
+fn open_all_sections(h: &mut egui_kittest::Harness<'static, ViewerState>) {
+    for section in ["Workspace", "Tensions along a line", "Grasp", "Scene file"] {
+        h.get_by_label(section).click();
+        h.run();
+    }
+    h.get_by_label("twist for the speeds").click();
+    h.run();
+}
+
+#[test]
+fn every_panel_field_keeps_the_robot_files_values() {
+    for robot in ["seed8", "seed6", "ipanema2"] {
+        let s = ViewerState::load(robot).expect("robot");
+        let expected = cdpr::ui::Inputs::for_robot(&s.robot_file);
+        let mut h = tall_harness(s);
+        h.run();
+        open_all_sections(&mut h);
+        let s = h.state();
+        assert_eq!(
+            s.inputs, expected,
+            "{robot}: a field changed a value it only showed"
+        );
+        assert!(s.view.notes.is_empty(), "{robot}: {:?}", s.view.notes);
+        if let Some(g) = s.robot_file.gripper {
+            assert_eq!(s.inputs.grasp.gamma, g.gamma, "{robot}: γ");
+            assert_eq!(s.inputs.grasp.mu, g.mu, "{robot}: μ");
+        }
+    }
+    // seed8's file has γ = 1.0 (the grasp command's value too): the panel keeps it, and so does
+    // a scene saved from it.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("g.toml");
+    let mut h = tall_harness(ViewerState::seed());
+    h.run();
+    open_all_sections(&mut h);
+    assert_eq!(h.state().inputs.grasp.gamma, 1.0);
+    cdpr::ui::save_scene(h.state(), &path).expect("save");
+    let text = std::fs::read_to_string(&path).expect("read");
+    assert!(text.contains("gamma = 1.0"), "{text}");
+}
+
+#[test]
+fn a_value_out_of_range_or_not_a_number_is_explained_at_the_field() {
+    let mut h = tall_harness(ViewerState::seed());
+    h.run();
+    let (blo, bhi) = h.state().position_bounds();
+    slider(&h, "x (m)").set_value_accesskit(10.0);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.inputs.pose.position[0], f64::from(bhi.x));
+    let note = s.view.notes.get("x (m)").expect("a note at x").clone();
+    assert!(
+        note.contains("10 is outside")
+            && note.contains(&format!(
+                "set to {}",
+                cdpr::ui::fields::fmt_value(f64::from(bhi.x))
+            )),
+        "{note}"
+    );
+    assert!(f64::from(blo.x) < -8.0, "the box around the frame");
+    h.get_by_label(&note);
+    // A value in range takes the message away.
+    slider(&h, "x (m)").set_value_accesskit(1.0);
+    h.run();
+    assert!(h.state().view.notes.get("x (m)").is_none());
+    assert!(h.query_by_label(&note).is_none());
+
+    // Typed text that is not a number: the value stays and the field says why.
+    for (text, says) in [
+        ("abc", "'abc' is not a number"),
+        ("2,5", "write the decimals after a point (2.5)"),
+    ] {
+        let before = h.state().inputs.wrench.force[0];
+        h.get_by_label("force x (N)").click();
+        h.run();
+        h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+        h.event(egui::Event::Text(text.into()));
+        h.run();
+        h.key_press(Key::Enter);
+        h.run();
+        let s = h.state();
+        assert_eq!(s.inputs.wrench.force[0], before, "{text}");
+        let note = s.view.notes.get("force x (N)").expect("a note").clone();
+        assert!(note.contains(says), "{text}: {note}");
+        h.get_by_label(&note);
+    }
+    // Typed out of range: cut to the physical range, and said so.
+    h.get_by_label("force x (N)").click();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.event(egui::Event::Text("5e12".into()));
+    h.run();
+    h.key_press(Key::Enter);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.inputs.wrench.force[0], 1e9);
+    let note = s.view.notes.get("force x (N)").expect("a note");
+    assert!(
+        note.contains("is outside") && note.contains("set to 1000000000"),
+        "{note}"
+    );
+}
+
+#[test]
+fn the_sweep_uses_the_chosen_method_and_says_so() {
+    let mut state = ViewerState::seed();
+    state.inputs.method = TensionMethod::ExactLp;
+    let mut h = tall_harness(state);
+    h.run();
+    h.get_by_label("Tensions along a line").click();
+    h.run();
+    h.get_by_label("tensions by exact-lp (the method under Tensions)");
+    let s = h.state();
+    assert_eq!(s.sweep.method, Some(TensionMethod::ExactLp));
+    // seed8's frame is symmetric about x = 0: the middle sample is the current pose, and its
+    // tensions are the table's (the LP's vertex, not exact-qp's least-norm tensions).
+    let mid = &s.sweep.samples[cdpr::ui::sweep::SWEEP_SAMPLES / 2];
+    assert!(mid.coordinate.abs() < 1e-12, "{}", mid.coordinate);
+    let table = &s.assessment.solution.as_ref().expect("solution").tensions;
+    for (a, b) in mid.tensions.iter().zip(table) {
+        assert!((a - b).abs() < 1e-9, "{:?} vs {table:?}", mid.tensions);
+    }
+    let qp = cdpr::core::assess(&cdpr::core::Scenario {
+        method: TensionMethod::ExactQp,
+        ..s.inputs.scenario(&s.robot_file).expect("scenario")
+    });
+    let qp = qp.solution.expect("qp").tensions;
+    assert!(
+        qp.iter().zip(table).any(|(a, b)| (a - b).abs() > 1.0),
+        "the two methods differ here, so the test can tell them apart: {qp:?} {table:?}"
+    );
+}
+
+#[test]
+fn a_slipping_grasp_is_the_verdict_in_the_header() {
+    let mut state = ViewerState::seed();
+    state.inputs.grasp.enabled = true;
+    state.inputs.grasp.object_mass = 1.0;
+    state.inputs.grasp.squeeze = 30.0;
+    let mut h = tall_harness(state);
+    h.run();
+    assert!(h.state().assessment.verdict.is_ok());
+    h.get_by_label("Grasp").click();
+    h.run();
+    slider(&h, "squeeze (N)").set_value_accesskit(2.0);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.assessment.verdict.kind(), "grasp-slips");
+    h.get_by_label("NOT FEASIBLE");
+    h.get_by_label(&s.assessment.verdict.text());
+    // The 3D view's status box says the same.
+    let scene = s.scene.as_ref().expect("scene");
+    assert_eq!(scene.status.verdict, s.assessment.verdict);
+    assert!(!scene.status.feasible);
+}
+
+#[test]
+fn impossible_limits_are_one_verdict_everywhere() {
+    let mut state = ViewerState::seed();
+    state.inputs.limits.override_model = true;
+    state.inputs.limits.min = 5000.0;
+    state.inputs.limits.max = 3000.0;
+    let mut h = tall_harness(state);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.assessment.verdict.kind(), "failed");
+    h.get_by_label("NOT FEASIBLE");
+    h.get_by_label("min 5000 N must be below max 3000 N");
+    // No invented total force, and no legend of an earlier state.
+    h.get_by_label("total F: not computed (see the status above)");
+    assert!(h.query_by_label("total F = (0, 0, 0) N").is_none());
+    assert!(s.scene.is_none() || s.scene_stale);
+}
