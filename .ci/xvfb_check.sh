@@ -10,7 +10,13 @@
 #     up and the camera did not; print the frame times (frames, p50, p95, max, 3D pass, UI,
 #     solve, adapter);
 #  4. in a second run, drag empty space (an orbit) and check the opposite: the camera turned, the
-#     pose stayed.
+#     pose stayed;
+#  5. in a third run on the first run's configuration folder: the first run's unsaved pose is
+#     restored from the autosave and the title says "modified"; closing the window the way a window
+#     manager does (WM_DELETE_WINDOW, .ci/wm_delete.py) opens the unsaved-changes prompt (the
+#     viewer's log line, a window still there, a screenshot); D discards, and the viewer exits 0
+#     with an autosave that no longer holds the discarded pose.
+# Each run has its own configuration folder (CDPR_CONFIG_DIR), so nothing touches the user's.
 # Kills everything it started; exits non-zero with a message on failure. Screenshots and the
 # statistics stay in $CDPR_XVFB_OUT (default: a temporary directory, printed).
 # Needs: xvfb, xdotool, imagemagick, python3, a software renderer (.ci/install-packages).
@@ -69,7 +75,8 @@ json() { python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print($2)"
 start_view() {
   local stats="$1"
   rm -f "$stats"
-  "$CDPR_BIN" view --size "${W}x${H}" --frame-stats "$stats" >"$out/view.log" 2>&1 &
+  CDPR_CONFIG_DIR="$2" CDPR_FILE_DIALOG=egui \
+    "$CDPR_BIN" view --size "${W}x${H}" --frame-stats "$stats" >"$out/view.log" 2>&1 &
   view_pid=$!
   local win=""
   for _ in $(seq 300); do
@@ -123,7 +130,9 @@ report() {
 
 # --- Run 1: picture, idle, gizmo drag -------------------------------------------------------
 stats1="$out/gizmo.json"
-start_view "$stats1"
+config1="$out/config1"
+rm -rf "$config1" "$out/config2"
+start_view "$stats1" "$config1"
 import -window root "$out/before.png" || fail "screenshot failed"
 # The 3D view's own area, from the statistics (window points; no window manager: at 0,0).
 read -r vx0 vy0 vx1 vy1 < <(json "$stats1" "' '.join(str(int(v)) for v in s['gizmo']['view'])")
@@ -177,7 +186,7 @@ fi
 
 # --- Run 2: an orbit ---------------------------------------------------------------------------
 stats2="$out/orbit.json"
-start_view "$stats2"
+start_view "$stats2" "$out/config2"
 read -r az0 pos0 < <(json "$stats2" "'%s %s' % (s['camera']['azimuth_deg'], s['position'])")
 # Empty space: the top right of the 3D view, above the robot.
 drag $((vx1 - 200)) $((vy0 + 60)) $((vx1 - 420)) $((vy0 + 90))
@@ -190,4 +199,48 @@ echo "orbit drag: camera azimuth $az0 -> $az1 deg, position $pos0 -> $pos1"
 [ "$pos0" = "$pos1" ] || fail "dragging empty space moved the platform ($pos0 -> $pos1)"
 changed=$(compare -metric AE "$out/after_gizmo.png" "$out/after_orbit.png" null: 2>&1 | awk '{print int($1)}' || true)
 [ "${changed:-0}" -gt 5000 ] || fail "the orbit did not change the picture ($changed pixels)"
-echo "xvfb check passed: 3D view drawn, idle without frames, gizmo drag moved the pose, orbit turned the camera; screenshots and statistics in $out"
+
+# --- Run 3: the last session restored, then the window closed with unsaved work ------------
+[ -s "$config1/autosave.toml" ] || fail "the first run left no autosave in $config1"
+grep -q "modified = true" "$config1/autosave.toml" ||
+  fail "the first run's autosave does not mark its dragged pose unsaved: $(head -3 "$config1/autosave.toml")"
+stats3="$out/close.json"
+start_view "$stats3" "$config1"
+z3=$(json "$stats3" "s['position'][2]")
+echo "restored from the autosave: z $z3 m (the first run ended at $z1 m)"
+[ "$z3" = "$z1" ] || fail "the autosave did not restore the first run's pose (z $z3, expected $z1)"
+win=$(xdotool search --name "cdpr viewer" | head -1)
+title=$(xdotool getwindowname "$win")
+echo "title: $title"
+case "$title" in *modified*) ;; *) fail "the title has no modified mark with unsaved work: '$title'" ;; esac
+python3 .ci/wm_delete.py "$win" || fail "could not send WM_DELETE_WINDOW"
+for _ in $(seq 100); do
+  grep -q "unsaved changes: asking" "$out/view.log" && break
+  kill -0 "$view_pid" 2>/dev/null || fail "the viewer closed with unsaved changes instead of asking: $(tail -3 "$out/view.log")"
+  sleep 0.1
+done
+grep -q "unsaved changes: asking" "$out/view.log" || fail "no unsaved-changes prompt within 10 s of WM_DELETE_WINDOW"
+sleep 1
+kill -0 "$view_pid" 2>/dev/null || fail "the viewer closed while its prompt asked"
+import -window root "$out/prompt.png" || fail "screenshot failed"
+# The prompt darkens the whole window behind it: the 3D view's area is darker than before.
+dark0=$(convert "$out/before_view.png" -colorspace Gray -format '%[fx:int(1000*mean)]' info:)
+dark1=$(convert "$out/prompt.png" -crop "$view_area" +repage -colorspace Gray -format '%[fx:int(1000*mean)]' info:)
+echo "prompt shown (log line, window open); 3D view brightness $dark0 -> $dark1 /1000"
+[ "$dark1" -lt "$dark0" ] || fail "the prompt does not show over the window — see $out/prompt.png"
+# No window manager gives the window the keyboard focus: set it, then press D (discard).
+xdotool windowfocus "$win"
+sleep 0.3
+xdotool key d
+rc=0
+for _ in $(seq 100); do kill -0 "$view_pid" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$view_pid" 2>/dev/null && fail "the viewer did not close within 10 s of D (discard) in its prompt"
+wait "$view_pid" || rc=$?
+view_pid=""
+[ "$rc" -eq 0 ] || fail "the viewer exited with $rc after discarding: $(tail -3 "$out/view.log")"
+grep -q "prompt answered: discard" "$out/view.log" || fail "no 'discard' answer in the log: $(tail -3 "$out/view.log")"
+if [ -e "$config1/autosave.toml" ] && grep -q "modified = true" "$config1/autosave.toml"; then
+  fail "after discarding, the autosave still holds the unsaved pose"
+fi
+echo "closing with unsaved work: prompt shown, discarded, clean exit (0)"
+echo "xvfb check passed: 3D view drawn, idle without frames, gizmo drag moved the pose, orbit turned the camera, the last session restored, the unsaved-changes prompt on closing; screenshots and statistics in $out"

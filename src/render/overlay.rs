@@ -38,8 +38,10 @@ fn fmt_tension(t: f32, span: f32) -> String {
 
 /// Paints the legend of `scene` seen by `camera` in `viewport` (points) of `ctx`.
 pub fn overlay_ui(ctx: &egui::Context, scene: &Scene, camera: &Camera, viewport: Rect) {
+    // A background layer of its own: egui paints it after the panels (so over the 3D picture)
+    // and below every window, menu and the modal prompt.
     let painter = ctx.layer_painter(egui::LayerId::new(
-        egui::Order::Foreground,
+        egui::Order::Background,
         egui::Id::unique("cdpr_overlay"),
     ));
     let painter = painter.with_clip_rect(viewport);

@@ -136,7 +136,7 @@ impl Store {
 
 impl ViewerState {
     /// What the autosave holds now: the current state, or after "discard" on quitting the state
-    /// last saved.
+    /// last saved (with nothing saved, [`ViewerState::autosave`] removes the autosave instead).
     fn autosave_file(&self) -> AutosaveFile {
         let (scene, modified) = match (&self.session.saved, self.session.discarded) {
             (Some(saved), true) => (
@@ -162,6 +162,12 @@ impl ViewerState {
         let Some(store) = self.session.store.clone() else {
             return false;
         };
+        if self.session.discarded && self.session.saved.is_none() {
+            // Discarded, and nothing was ever saved: there is no state to come back to.
+            let removed = std::fs::remove_file(store.autosave_path()).is_ok();
+            self.session.autosaved = None;
+            return removed;
+        }
         let file = self.autosave_file();
         let Ok(text) = toml::to_string_pretty(&file) else {
             return false;
@@ -304,9 +310,18 @@ mod tests {
         s.session.discarded = true;
         assert!(s.autosave(true));
         let mut t = ViewerState::seed();
-        t.use_store(store, true);
+        t.use_store(store.clone(), true);
         assert_eq!(t.inputs, saved);
         assert!(!t.is_modified());
+        // Restored unsaved work that is then discarded: nothing saved, so nothing to restore.
+        t.inputs.wrench.payload_mass = 30.0;
+        t.autosave(true);
+        let mut u = ViewerState::seed();
+        u.use_store(store.clone(), true);
+        assert!(u.is_modified() && u.session.saved.is_none());
+        u.session.discarded = true;
+        assert!(u.autosave(true));
+        assert!(!store.autosave_path().exists());
     }
 
     #[test]
