@@ -55,6 +55,8 @@ pub struct ViewerOptions {
 pub enum UserEvent {
     /// SIGINT or SIGTERM arrived: write the statistics and leave.
     Quit,
+    /// egui was asked for a frame from another thread (a background job) after this delay.
+    Repaint(Duration),
 }
 
 /// Why the viewer could not run.
@@ -112,7 +114,9 @@ pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), View
         .map_err(|e| ViewerError::Window(e.to_string()))?;
     event_loop.set_control_flow(ControlFlow::Wait);
     forward_signals(event_loop.create_proxy())?;
+    let proxy = event_loop.create_proxy();
     let mut app = App {
+        proxy,
         state,
         options,
         gfx: None,
@@ -145,6 +149,8 @@ struct Gfx {
 }
 
 struct App {
+    /// Wakes the event loop when egui is asked for a frame off the UI thread.
+    proxy: EventLoopProxy<UserEvent>,
     state: ViewerState,
     options: ViewerOptions,
     gfx: Option<Gfx>,
@@ -401,8 +407,13 @@ impl App {
                 return;
             }
             _ => {
+                // Timeout or occluded: try again shortly, or the frame (a finished job's
+                // result, say) would wait for the next input.
                 for id in delta.free.drain() {
                     gfx.egui_renderer.free_texture(&id);
+                }
+                if let Some(at) = Instant::now().checked_add(Duration::from_millis(50)) {
+                    event_loop.set_control_flow(ControlFlow::WaitUntil(at));
                 }
                 return;
             }
@@ -508,6 +519,15 @@ impl ApplicationHandler<UserEvent> for App {
         }
         match Gfx::new(event_loop, self.options.size.unwrap_or(DEFAULT_SIZE)) {
             Ok(g) => {
+                // A background job (the workspace) asks egui for a frame from its thread: turn
+                // that into an event, or the loop would sleep until the next input.
+                let proxy = self.proxy.clone();
+                g.egui_state
+                    .egui_ctx()
+                    .set_request_repaint_callback(move |info| {
+                        // The loop may already be gone: nothing to wake then.
+                        let _ = proxy.send_event(UserEvent::Repaint(info.delay));
+                    });
                 g.window.request_redraw();
                 self.gfx = Some(g);
             }
@@ -530,6 +550,15 @@ impl ApplicationHandler<UserEvent> for App {
     fn user_event(&mut self, event_loop: &ActiveEventLoop, event: UserEvent) {
         match event {
             UserEvent::Quit => event_loop.exit(),
+            UserEvent::Repaint(delay) => {
+                if let Some(g) = &self.gfx {
+                    if delay.is_zero() {
+                        g.window.request_redraw();
+                    } else if let Some(at) = Instant::now().checked_add(delay) {
+                        event_loop.set_control_flow(ControlFlow::WaitUntil(at));
+                    }
+                }
+            }
         }
     }
 

@@ -125,7 +125,7 @@ pub struct LimitsInput {
     pub override_model: bool,
     /// Least tension, N.
     pub min: f64,
-    /// Greatest tension, N.
+    /// Greatest tension, N (∞: none).
     pub max: f64,
 }
 
@@ -136,6 +136,13 @@ pub struct TwistInput {
     pub linear: [f64; 3],
     /// Angular velocity, world, rad/s.
     pub angular: [f64; 3],
+}
+
+impl TwistInput {
+    /// True when any component is non-zero (only then are cable speeds computed and shown).
+    pub fn is_set(&self) -> bool {
+        self.linear.iter().chain(&self.angular).any(|v| *v != 0.0)
+    }
 }
 
 /// The grasp problem.
@@ -173,7 +180,7 @@ pub struct Inputs {
 }
 
 impl Inputs {
-    /// Defaults for `robot`: home pose, its payload and limits, gravity on, exact-qp.
+    /// Defaults for `robot`: home pose, its payload and limits, gravity on, exact-qp, no twist.
     pub fn for_robot(robot: &Robot) -> Self {
         let (min, max) = robot
             .cables
@@ -192,10 +199,12 @@ impl Inputs {
             limits: LimitsInput {
                 override_model: false,
                 min,
-                max: if max.is_finite() { max } else { 1e4 },
+                // The robot file's maximum, ∞ included: nothing invented.
+                max,
             },
+            // No twist unless the user sets one: the speed column stays empty.
             twist: TwistInput {
-                linear: [0.1, 0.0, 0.0],
+                linear: [0.0; 3],
                 angular: [0.0; 3],
             },
             grasp: GraspInput {
@@ -305,14 +314,16 @@ impl Inputs {
             } else {
                 LimitsOverride::default()
             },
-            twist: Some(Vector6::new(
-                t.linear[0],
-                t.linear[1],
-                t.linear[2],
-                t.angular[0],
-                t.angular[1],
-                t.angular[2],
-            )),
+            twist: t.is_set().then(|| {
+                Vector6::new(
+                    t.linear[0],
+                    t.linear[1],
+                    t.linear[2],
+                    t.angular[0],
+                    t.angular[1],
+                    t.angular[2],
+                )
+            }),
             grasp: g.enabled.then_some(GraspRequest {
                 object_mass: g.object_mass,
                 com_offset: Vector3::zeros(),

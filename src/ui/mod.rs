@@ -47,6 +47,9 @@ pub const PANEL_WIDTH: f32 = 370.0;
 /// One frame of the viewer in `ui`.
 pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
     shortcuts(ui.ctx(), s);
+    if s.workspace.repaint.is_none() {
+        s.workspace.repaint = Some(ui.ctx().clone());
+    }
     let mut changed = s.update();
     egui::Panel::left("cdpr_panel")
         .resizable(true)

@@ -409,18 +409,71 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
     let notes = &mut s.view.notes;
     let l = &mut s.inputs.limits;
     ui.checkbox(&mut l.override_model, "same limits for every cable");
-    ui.add_enabled_ui(l.override_model, |ui| {
+    if !l.override_model {
+        // What is in effect: the robot file's limits (no greyed numbers that are not).
+        let cables = &s.robot_file.cables;
+        let span = |f: fn(&crate::core::Cable) -> f64| {
+            let lo = cables.iter().map(f).fold(f64::INFINITY, f64::min);
+            let hi = cables.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
+            let one = |v: f64| {
+                if v.is_finite() {
+                    format!("{} N", fmt_value(v))
+                } else {
+                    "∞".to_owned()
+                }
+            };
+            if lo == hi {
+                one(lo)
+            } else {
+                format!("{} … {}", one(lo), one(hi))
+            }
+        };
+        ui.label(
+            RichText::new(format!(
+                "the robot file's limits: min {}, max {}",
+                span(|c| c.limits.min),
+                span(|c| c.limits.max)
+            ))
+            .weak(),
+        );
+        return;
+    }
+    let top = s.assessment.solution.as_ref().map_or(0.0, |sol| {
+        sol.tensions
+            .iter()
+            .copied()
+            .filter(|t| t.is_finite())
+            .fold(0.0, f64::max)
+    });
+    {
         ui.horizontal(|ui| {
             ui.label("min");
             let field = Field::new("t_min (N)", "N", 0.0..=MAX_FORCE);
             drag_field(ui, notes, &mut l.min, &field, "", 1.0);
             ui.label("max");
-            let field = Field::new("t_max (N)", "N", 0.0..=MAX_FORCE);
-            drag_field(ui, notes, &mut l.max, &field, "", 5.0);
+            let mut bounded = l.max.is_finite();
+            if bounded {
+                let field = Field::new("t_max (N)", "N", 0.0..=MAX_FORCE);
+                drag_field(ui, notes, &mut l.max, &field, "", 5.0);
+            } else {
+                ui.label("∞");
+            }
+            if ui
+                .checkbox(&mut bounded, "bounded")
+                .on_hover_text("untick for no maximum (∞)")
+                .changed()
+            {
+                l.max = if bounded {
+                    // A start the user then edits: twice the largest tension now, in 100 N.
+                    ((2.0 * top.max(l.min)) / 100.0).ceil().max(1.0) * 100.0
+                } else {
+                    f64::INFINITY
+                };
+            }
         });
         note_ui(ui, notes, "t_min (N)");
         note_ui(ui, notes, "t_max (N)");
-        if l.override_model && l.min >= l.max {
+        if l.min >= l.max {
             ui.label(
                 RichText::new(format!(
                     "min {} N must be below max {} N",
@@ -431,7 +484,7 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
                 .color(BAD),
             );
         }
-    });
+    }
 }
 
 /// The bar chart of tensions against their limits, in the 3D view's colours.
@@ -534,10 +587,12 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
                 };
                 ui.label(format!("{}", i + 1));
                 ui.label(RichText::new(format!("{:.4}", cables.lengths[i])).monospace());
-                ui.label(
-                    RichText::new(format!("{:+.4}", a.speeds.get(i).copied().unwrap_or(0.0)))
-                        .monospace(),
-                );
+                // Speeds only for a twist the user set (none by default).
+                let speed = a
+                    .speeds
+                    .get(i)
+                    .map_or_else(|| "–".to_owned(), |v| format!("{:+.4}", v + 0.0));
+                ui.label(RichText::new(speed).monospace());
                 ui.label(RichText::new(format!("{t:.1}")).monospace().color(col));
                 ui.label(RichText::new(format!("{margin:.1}")).monospace().color(col));
                 ui.end_row();
@@ -553,6 +608,9 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
     egui::CollapsingHeader::new("twist for the speeds")
         .default_open(false)
         .show(ui, |ui| {
+            if !s.inputs.twist.is_set() {
+                ui.label(RichText::new("no twist: set v or ω to see the cable speeds").weak());
+            }
             let notes = &mut s.view.notes;
             let t = &mut s.inputs.twist;
             drag3(ui, notes, "v", &mut t.linear, 0.01, "m/s", MAX_SPEED);

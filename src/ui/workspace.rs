@@ -6,7 +6,8 @@
 //! core's [`explore`] runs on rayon inside a `std::thread`; it reports the points done through an
 //! `Arc<AtomicUsize>` and stops when the `Arc<AtomicBool>` cancel flag is set (the sink returns an
 //! error). The UI polls the thread's channel once a frame ([`WorkspaceView::poll`]) and never
-//! waits. The feasible points become a point layer of the 3D scene ([`WorkspaceView::layer`]:
+//! waits; the thread asks the UI for a frame ([`WorkspaceView::repaint`]) as it progresses and
+//! when it has finished, so the result shows even when nothing else happens on screen. The feasible points become a point layer of the 3D scene ([`WorkspaceView::layer`]:
 //! small spheres coloured by capacity margin, [`margin_color`], the colours of
 //! `cdpr workspace --png`), optionally only those in one grid layer (the slice), and at most
 //! [`MAX_DRAWN_POINTS`] of them (evenly subsampled) so a CPU rasteriser stays interactive. The
@@ -189,6 +190,8 @@ pub struct WorkspaceView {
     result_generation: u64,
     /// Bumped whenever `drawn` changes (the state rebuilds the scene when it does).
     pub drawn_generation: u64,
+    /// The UI to wake when a run progresses or finishes (set by the viewer).
+    pub repaint: Option<egui::Context>,
 }
 
 impl Default for WorkspaceView {
@@ -210,6 +213,7 @@ impl Default for WorkspaceView {
             drawn_for: None,
             result_generation: 0,
             drawn_generation: 1,
+            repaint: None,
         }
     }
 }
@@ -245,12 +249,16 @@ impl WorkspaceView {
         let (tx, rx) = mpsc::channel();
         let job_key = key.clone();
         let (p, c) = (progress.clone(), cancel.clone());
+        let repaint = self.repaint.clone();
         let spawned = std::thread::Builder::new()
             .name("cdpr-workspace".into())
             .spawn(move || {
-                let message = run_job(&robot, &grid, &options, job_key, &p, &c);
+                let message = run_job(&robot, &grid, &options, job_key, &p, &c, repaint.as_ref());
                 // The viewer may have gone or started another run: nobody to tell.
                 let _ = tx.send(message);
+                if let Some(ctx) = &repaint {
+                    ctx.request_repaint();
+                }
             });
         match spawned {
             Ok(_) => {
@@ -388,10 +396,17 @@ fn run_job(
     key: WorkspaceKey,
     progress: &AtomicUsize,
     cancel: &AtomicBool,
+    repaint: Option<&egui::Context>,
 ) -> JobMessage {
     struct Stop;
     let mut points = Vec::new();
-    let report = |n: usize| progress.store(n, Ordering::Relaxed);
+    let report = |n: usize| {
+        progress.store(n, Ordering::Relaxed);
+        // A frame to show the progress (egui merges requests, so this is cheap).
+        if let Some(ctx) = repaint {
+            ctx.request_repaint_after(std::time::Duration::from_millis(50));
+        }
+    };
     let sink = |chunk: &[crate::core::workspace::PointResult]| {
         if cancel.load(Ordering::Relaxed) {
             return Err(Stop);

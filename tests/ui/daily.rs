@@ -386,3 +386,79 @@ fn impossible_limits_are_one_verdict_everywhere() {
     assert!(h.query_by_label("total F = (0, 0, 0) N").is_none());
     assert!(s.scene.is_none() || s.scene_stale);
 }
+
+#[test]
+fn a_finished_workspace_job_asks_for_a_frame_by_itself() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let ctx = egui::Context::default();
+    let calls = std::sync::Arc::new(AtomicUsize::new(0));
+    let c = calls.clone();
+    ctx.set_request_repaint_callback(move |_| {
+        c.fetch_add(1, Ordering::SeqCst);
+    });
+    let mut s = ViewerState::seed();
+    s.workspace.repaint = Some(ctx);
+    s.workspace.resolution = 6;
+    s.start_workspace();
+    assert!(s.workspace.is_running());
+    // No frame runs here: only the job can ask for one, and it must once it has finished.
+    let start = std::time::Instant::now();
+    loop {
+        s.workspace.poll();
+        if !s.workspace.is_running() {
+            break;
+        }
+        assert!(start.elapsed().as_secs() < 60, "the job did not finish");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    assert!(s.workspace.result.is_some(), "{:?}", s.workspace.status);
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(5);
+    while calls.load(Ordering::SeqCst) == 0 && std::time::Instant::now() < deadline {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    assert!(
+        calls.load(Ordering::SeqCst) > 0,
+        "the finished job asked for no frame"
+    );
+}
+
+#[test]
+fn no_invented_twist_or_maximum_tension() {
+    let mut h = tall_harness(ViewerState::seed());
+    h.run();
+    let s = h.state();
+    // seed8's file has no maximum tension and there is no twist until the user sets one.
+    assert!(s
+        .robot_file
+        .cables
+        .iter()
+        .all(|c| c.limits.max.is_infinite()));
+    assert_eq!(s.inputs.limits.max, f64::INFINITY);
+    assert!(s.assessment.speeds.is_empty(), "{:?}", s.assessment.speeds);
+    h.get_by_label("the robot file's limits: min 0 N, max ∞");
+    assert!(h.query_by_label("10000").is_none());
+    // Same limits for every cable: still no maximum until asked for one.
+    h.get_by_label("same limits for every cable").click();
+    h.run();
+    assert_eq!(
+        h.state().assessment.robot.cables[0].limits.max,
+        f64::INFINITY
+    );
+    h.get_by_label("bounded").click();
+    h.run();
+    let s = h.state();
+    // Twice the largest tension (419.143 N at home), rounded up to 100 N: 900 N, in effect.
+    assert_eq!(s.inputs.limits.max, 900.0);
+    assert_eq!(s.assessment.robot.cables[0].limits.max, 900.0);
+    // A twist the user sets gives the speeds (cable 1 at vx = 0.1 m/s: 0.06664 m/s, as solve).
+    h.get_by_label("twist for the speeds").click();
+    h.run();
+    h.get_by_label("v x (m/s)").set_value_accesskit(0.1);
+    h.run();
+    let s = h.state();
+    assert!(
+        (s.assessment.speeds[0] - 0.06664).abs() < 1e-4,
+        "{:?}",
+        s.assessment.speeds
+    );
+}
