@@ -19,7 +19,7 @@ use crate::ui::{load_scene, ViewerState};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr view`.
-#[derive(Debug, Clone, Args)]
+#[derive(Debug, Clone, Default, Args)]
 pub struct ViewArgs {
     /// A built-in robot (seed8, seed6, ipanema2) or a robot TOML file (default: the last session
     /// from the autosave, else seed8).
@@ -35,17 +35,6 @@ pub struct ViewArgs {
     /// frames, p50_ms, p95_ms, max_ms, render_ms, ui_ms, solve_ms, adapter, the pose and camera.
     #[arg(long, value_name = "FILE.json")]
     pub frame_stats: Option<PathBuf>,
-}
-
-impl Default for ViewArgs {
-    fn default() -> Self {
-        Self {
-            robot: None,
-            scene: None,
-            size: None,
-            frame_stats: None,
-        }
-    }
 }
 
 /// The smallest window side the viewer opens, logical pixels.

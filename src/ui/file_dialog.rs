@@ -59,11 +59,14 @@ pub struct EguiDialog {
     pub error: Option<String>,
 }
 
+/// A native dialog's answer: the path chosen (if any) and how long the dialog took.
+type NativeAnswer = Receiver<(Option<PathBuf>, Duration)>;
+
 /// An open dialog, if any.
 #[derive(Default)]
 pub struct DialogState {
     /// A native dialog running on its thread: what for, and its answer with how long it took.
-    native: Option<(Purpose, Receiver<(Option<PathBuf>, Duration)>)>,
+    native: Option<(Purpose, NativeAnswer)>,
     /// The egui dialog.
     pub egui: Option<EguiDialog>,
     /// A native dialog failed this session: use the egui one.

@@ -184,7 +184,8 @@ fn the_status_area_keeps_its_height_whatever_the_verdict() {
         let node = h.get_by_label("Robot");
         (node.rect().min.y, h.state().assessment.verdict.kind())
     };
-    let cases: Vec<Box<dyn Fn(&mut ViewerState)>> = vec![
+    type Setup = Box<dyn Fn(&mut ViewerState)>;
+    let cases: Vec<Setup> = vec![
         Box::new(|_| {}),
         Box::new(|s| s.inputs.wrench.force[0] = 50_000.0),
         Box::new(|s| s.inputs.pose.position[0] = 3.4),
@@ -277,7 +278,7 @@ fn a_value_out_of_range_or_not_a_number_is_explained_at_the_field() {
     // A value in range takes the message away.
     slider(&h, "x (m)").set_value_accesskit(1.0);
     h.run();
-    assert!(h.state().view.notes.get("x (m)").is_none());
+    assert!(!h.state().view.notes.contains_key("x (m)"));
     assert!(h.query_by_label(&note).is_none());
 
     // Typed text that is not a number: the value stays and the field says why.
