@@ -79,12 +79,33 @@ impl ColorMap {
         Self::color_at(self.normalized(tension))
     }
 
-    /// `n ≥ 2` evenly spaced tick values from `min` to `max`, N.
+    /// Tick values for the colour bar, ascending, N: the multiples of a round step (1, 2, 2.5 or
+    /// 5 × 10^k, about `n` ticks over the range) within `min` … `max`, and both ends of the range
+    /// (an end closer than half a step to a round tick takes its place, so labels never crowd).
     pub fn ticks(&self, n: usize) -> Vec<f32> {
-        let n = n.max(2);
-        (0..n)
-            .map(|i| self.min + (self.max - self.min) * i as f32 / (n - 1) as f32)
-            .collect()
+        let (lo, hi) = (f64::from(self.min), f64::from(self.max));
+        let step = nice_ceil((hi - lo) / n.max(2).saturating_sub(1) as f64);
+        if !(step > 0.0 && lo.is_finite() && hi.is_finite()) {
+            return vec![self.min, self.max];
+        }
+        let eps = 1e-9 * step;
+        let first = (lo / step - 1e-9).ceil();
+        let mut out: Vec<f64> = (0..)
+            .map(|k| (first + f64::from(k)) * step + 0.0)
+            .take_while(|t| *t <= hi + eps)
+            .take(1000)
+            .collect();
+        // The ends: added, or in place of a round tick closer than half a step.
+        match out.first_mut() {
+            Some(t) if *t - lo < 0.5 * step - eps => *t = lo,
+            _ => out.insert(0, lo),
+        }
+        match out.last_mut() {
+            Some(t) if hi - *t < 0.5 * step - eps => *t = hi,
+            _ => out.push(hi),
+        }
+        out.dedup();
+        out.into_iter().map(|t| t as f32).collect()
     }
 }
 
@@ -134,6 +155,26 @@ pub fn linear_rgba(c: Rgba8) -> [f32; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ticks_are_round_numbers_and_the_ends_of_the_range() {
+        let ticks = |lo: f32, hi: f32| ColorMap { min: lo, max: hi }.ticks(5);
+        assert_eq!(ticks(0.0, 1000.0), [0.0, 250.0, 500.0, 750.0, 1000.0]);
+        assert_eq!(ticks(0.0, 500.0), [0.0, 200.0, 400.0, 500.0]);
+        // The 10 / 758 / 1505 / 2252: now round, with the range's ends.
+        assert_eq!(ticks(10.0, 3000.0), [10.0, 1000.0, 2000.0, 3000.0]);
+        assert_eq!(ticks(50.0, 3000.0), [50.0, 1000.0, 2000.0, 3000.0]);
+        assert_eq!(ticks(0.0, 100.0), [0.0, 25.0, 50.0, 75.0, 100.0]);
+        assert_eq!(ticks(-0.5, 0.5), [-0.5, -0.25, 0.0, 0.25, 0.5]);
+        for (lo, hi) in [(0.0, 419.143), (3.3, 7.9), (100.0, 101.0), (0.0, 1e6)] {
+            let t = ticks(lo, hi);
+            assert!(t.windows(2).all(|w| w[0] < w[1]), "{t:?}");
+            assert!(t.len() >= 2 && t.len() <= 8, "{t:?}");
+            assert_eq!((t[0], t[t.len() - 1]), (lo, hi), "{t:?}");
+        }
+        assert_eq!(ticks(0.0, 419.143), [0.0, 200.0, 419.143]);
+        assert_eq!(ticks(5.0, 5.0), [5.0, 5.0]);
+    }
 
     #[test]
     fn default_range_uses_limits_then_tensions() {

@@ -94,6 +94,8 @@ struct SceneKey {
     assessment: u64,
     workspace: u64,
     sweep: Option<u64>,
+    /// A gizmo drag is in progress (the colour range is held steady during it).
+    dragging: bool,
 }
 
 /// The whole viewer state.
@@ -326,6 +328,7 @@ impl ViewerState {
             assessment: self.assessment_generation,
             workspace: self.workspace.drawn_generation,
             sweep: self.sweep_layer().map(|_| self.sweep.generation()),
+            dragging: self.view.drag.is_some(),
         };
         if self.scene_key != Some(key) {
             self.rebuild_scene();
@@ -349,7 +352,13 @@ impl ViewerState {
             grasp_arrows: true,
             sweep: self.sweep_layer(),
         };
-        match Scene::build(&self.assessment, &layers, &SceneStyle::default()) {
+        // During a drag the colour range stays that of the picture before it, so colours and the
+        // colour bar do not jump mid-drag; the range is worked out again when the drag ends.
+        let style = SceneStyle {
+            color_range: self.view.drag.and(self.scene.as_ref()).map(|s| s.color_map),
+            ..SceneStyle::default()
+        };
+        match Scene::build(&self.assessment, &layers, &style) {
             Ok(scene) => {
                 self.scene = Some(scene);
                 self.scene_stale = false;

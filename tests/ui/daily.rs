@@ -463,3 +463,66 @@ fn no_invented_twist_or_maximum_tension() {
         s.assessment.speeds
     );
 }
+
+#[test]
+fn the_colour_range_holds_during_a_drag_and_follows_after_it() {
+    use cdpr::render::ColorMap;
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    let s = h.state();
+    let range = |s: &ViewerState| {
+        let m = s.scene.as_ref().expect("scene").color_map;
+        (m.min, m.max)
+    };
+    let before = range(s);
+    // Grab the disc and drag the platform far to one side: the largest tension grows past the
+    // range's top (0 … 500 N at home).
+    let from = super::platform_on_screen(s);
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::NONE,
+    };
+    h.event(egui::Event::PointerMoved(from));
+    h.step();
+    h.event(button(from, true));
+    h.step();
+    let by = egui::vec2(-260.0, -40.0);
+    for k in 1..=12 {
+        h.event(egui::Event::PointerMoved(from + by * (k as f32 / 12.0)));
+        h.step();
+        let s = h.state();
+        assert!(s.view.drag.is_some(), "still dragging at step {k}");
+        assert_eq!(
+            range(s),
+            before,
+            "the colour range moved mid-drag (step {k})"
+        );
+    }
+    let s = h.state();
+    let sol = s.assessment.solution.as_ref().expect("solution");
+    let limits: Vec<(f64, f64)> = s
+        .assessment
+        .robot
+        .cables
+        .iter()
+        .map(|c| (c.limits.min, c.limits.max))
+        .collect();
+    let after = ColorMap::default_range(&limits, &sol.tensions);
+    assert_ne!(
+        (after.min, after.max),
+        before,
+        "the drag must change the range to test it"
+    );
+    h.event(button(from + by, false));
+    h.step();
+    h.run();
+    let s = h.state();
+    assert!(s.view.drag.is_none());
+    assert_eq!(
+        range(s),
+        (after.min, after.max),
+        "the range follows once the drag ends"
+    );
+}
