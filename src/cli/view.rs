@@ -82,6 +82,7 @@ pub fn run(args: &ViewArgs) -> CliResult {
     if let Some(path) = &args.scene {
         load_scene(&mut state, path).map_err(CliError::input)?;
         state.view.scene_path = path.display().to_string();
+        state.session.document = Some(path.clone());
         state.history.reset(state.current_edit());
         state.mark_saved();
     }

@@ -36,7 +36,7 @@ pub struct Store {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AutosaveFile {
-    /// The scene file field's text.
+    /// The scene file last saved or loaded (empty: untitled).
     pub scene_path: String,
     /// True when the state had changes not saved in `scene_path`.
     pub modified: bool,
@@ -146,7 +146,12 @@ impl ViewerState {
             _ => (SceneFile::from_state(self), self.is_modified()),
         };
         AutosaveFile {
-            scene_path: self.view.scene_path.clone(),
+            scene_path: self
+                .session
+                .document
+                .as_ref()
+                .map(|p| p.display().to_string())
+                .unwrap_or_default(),
             modified,
             scene,
         }
@@ -217,7 +222,10 @@ impl ViewerState {
         let base = Path::new(&file.scene_path).parent().map(Path::to_path_buf);
         match apply_scene(self, &file.scene, base.as_deref()) {
             Ok(()) => {
-                self.view.scene_path = file.scene_path;
+                if !file.scene_path.is_empty() {
+                    self.session.document = Some(PathBuf::from(&file.scene_path));
+                    self.view.scene_path = file.scene_path;
+                }
                 self.history.reset(self.current_edit());
                 if file.modified {
                     self.session.saved = None;

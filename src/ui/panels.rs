@@ -282,6 +282,7 @@ pub fn save_to(s: &mut ViewerState, path: &std::path::Path) {
     match save_scene(s, path) {
         Ok(()) => {
             s.view.scene_path = path.display().to_string();
+            s.session.document = Some(path.to_path_buf());
             s.mark_saved();
             s.remember_recent(path);
             s.say(format!("saved {}", path.display()), false);

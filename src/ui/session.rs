@@ -23,7 +23,7 @@ use crate::core::Robot;
 use super::autosave::Store;
 use super::file_dialog::DialogState;
 use super::inputs::Inputs;
-use super::panels::{save_action, BAD};
+use super::panels::{save_to, BAD};
 use super::scene_file::load_scene;
 use super::state::ViewerState;
 
@@ -72,6 +72,9 @@ impl Action {
 pub struct Session {
     /// The edit last saved or loaded (`None`: nothing saved since the work was restored).
     pub saved: Option<Edit>,
+    /// The scene file last saved or loaded: the title names it and the prompt's Save writes it
+    /// (`None`: untitled; the prompt then saves to the path typed in the panel).
+    pub document: Option<PathBuf>,
     /// The action waiting for an answer to the unsaved-changes prompt.
     pub prompt: Option<Action>,
     /// Why the prompt's save failed, shown in it.
@@ -115,12 +118,22 @@ impl ViewerState {
         self.session.saved = Some(self.current_edit());
     }
 
+    /// Where the prompt's Save writes: the scene file last saved or loaded, else the path typed
+    /// in the panel.
+    pub fn save_target(&self) -> PathBuf {
+        self.session
+            .document
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(self.view.scene_path.trim()))
+    }
+
     /// The window title: the scene file, the robot, and a mark when modified.
     pub fn title(&self) -> String {
-        let file = match self.view.scene_path.trim() {
-            "" => "untitled".to_owned(),
-            p => p.to_owned(),
-        };
+        let file = self
+            .session
+            .document
+            .as_ref()
+            .map_or_else(|| "untitled".to_owned(), |p| p.display().to_string());
         let mark = if self.is_modified() {
             " — modified"
         } else {
@@ -148,6 +161,7 @@ impl ViewerState {
             Action::LoadScene(path) => match load_scene(self, &path) {
                 Ok(()) => {
                     self.view.scene_path = path.display().to_string();
+                    self.session.document = Some(path.clone());
                     self.mark_saved();
                     self.remember_recent(&path);
                     self.say(format!("loaded {}", path.display()), false);
@@ -207,7 +221,7 @@ pub fn prompt_ui(ctx: &egui::Context, s: &mut ViewerState) {
         ui.heading("Unsaved changes");
         ui.label(format!(
             "The scene has changes that are not saved in '{}'. Save them before {}?",
-            s.view.scene_path.trim(),
+            s.save_target().display(),
             action.describe()
         ));
         if let Some(e) = &s.session.prompt_error {
@@ -250,7 +264,18 @@ pub fn prompt_ui(ctx: &egui::Context, s: &mut ViewerState) {
             s.perform(action);
         }
         Some(Answer::Save) => {
-            save_action(s);
+            let target = s.save_target();
+            let overwrites = matches!(&action, Action::LoadScene(p)
+                if crate::atomic_file::same_file(p, &target) || *p == target);
+            if overwrites {
+                // Saving there would overwrite the very file being loaded.
+                s.session.prompt_error = Some(format!(
+                    "saving to '{}' would overwrite the scene being loaded: use Save as… first, or Discard",
+                    target.display()
+                ));
+                return;
+            }
+            save_to(s, &target);
             if s.is_modified() {
                 // The save failed: say why in the prompt and keep asking.
                 s.session.prompt_error = s.view.message.as_ref().map(|m| m.text.clone());

@@ -526,3 +526,44 @@ fn the_colour_range_holds_during_a_drag_and_follows_after_it() {
         "the range follows once the drag ends"
     );
 }
+
+#[test]
+fn the_prompt_never_saves_over_the_scene_being_loaded() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let other = dir.path().join("other.toml");
+    let o = ViewerState::load("seed6").expect("seed6");
+    cdpr::ui::save_scene(&o, &other).expect("save");
+    let text = std::fs::read_to_string(&other).expect("read");
+    let mut h = tall_harness(ViewerState::seed());
+    h.run();
+    slider(&h, "payload (kg)").set_value_accesskit(99.0);
+    h.run();
+    // The path typed in the panel is the file to load: "Save" must not write the edit into it.
+    h.state_mut().view.scene_path = other.display().to_string();
+    h.get_by_label("Scene file").click();
+    h.run();
+    h.get_by_label("Load scene").click();
+    h.run();
+    assert_eq!(
+        h.state().session.prompt,
+        Some(Action::LoadScene(other.clone()))
+    );
+    h.get_by_label("Save").click();
+    h.run();
+    let s = h.state();
+    let e = s.session.prompt_error.clone().expect("the prompt says why");
+    assert!(e.contains("would overwrite the scene being loaded"), "{e}");
+    assert!(s.session.prompt.is_some(), "still asking");
+    assert_eq!(
+        std::fs::read_to_string(&other).expect("read"),
+        text,
+        "untouched"
+    );
+    h.get_by_label("Discard").click();
+    h.run();
+    assert_eq!(h.state().robot_file.name, "seed6");
+    assert!(h
+        .state()
+        .title()
+        .starts_with(&format!("cdpr viewer — {}", other.display())));
+}
