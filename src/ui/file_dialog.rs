@@ -7,7 +7,7 @@
 //! cannot tell "no portal" from "cancelled": a native dialog that comes back empty within
 //! [`NATIVE_FAILED_WITHIN`] is taken as unavailable and the egui dialog opens instead, for the
 //! rest of the session. The egui dialog lists the folder (folders first, then `.toml` files), has
-//! a file name field, Up, and OK / Cancel; it needs nothing from the desktop, so it works under
+//! a file name field, Up, and OK / Cancel (Esc); it needs nothing from the desktop, so it works under
 //! Xvfb and in CI. `CDPR_FILE_DIALOG=egui|native` forces one. The chosen path goes back to the
 //! panel's actions ([`apply_choice`]): loading and opening a robot go through the unsaved-changes
 //! prompt.
@@ -195,12 +195,14 @@ pub fn dialog_ui(ctx: &egui::Context, s: &mut ViewerState) {
     };
     let mut open = true;
     let mut chosen = None;
-    let mut cancel = false;
+    let mut cancel = ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape));
     egui::Window::new(d.purpose.title())
         .id(egui::Id::unique("cdpr_file_dialog"))
         .open(&mut open)
         .collapsible(false)
         .resizable(true)
+        .pivot(egui::Align2::CENTER_CENTER)
+        .default_pos(ctx.content_rect().center())
         .default_size([440.0, 360.0])
         .show(ctx, |ui| {
             chosen = egui_dialog_body(ui, &mut d);
@@ -262,7 +264,7 @@ fn egui_dialog_body(ui: &mut Ui, d: &mut EguiDialog) -> Option<PathBuf> {
             }
             Ok((dirs, files)) => {
                 for name in dirs {
-                    if ui.selectable_label(false, format!("📁 {name}")).clicked() {
+                    if ui.selectable_label(false, format!("{name}/")).clicked() {
                         d.dir = d.dir.join(name);
                     }
                 }

@@ -137,7 +137,8 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
     if pressed(Modifiers::NONE, Key::F3) {
         s.view.show_debug = !s.view.show_debug;
     }
-    if pressed(Modifiers::NONE, Key::Escape) {
+    // Esc closes an open file dialog first (the dialog takes it).
+    if !s.session.dialog.is_open() && pressed(Modifiers::NONE, Key::Escape) {
         s.view.drag = None;
         s.view.show_help = false;
     }

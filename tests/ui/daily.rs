@@ -567,3 +567,58 @@ fn the_prompt_never_saves_over_the_scene_being_loaded() {
         .title()
         .starts_with(&format!("cdpr viewer — {}", other.display())));
 }
+
+#[test]
+fn save_as_in_the_egui_dialog_writes_the_file_and_names_the_window() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut state = ViewerState::seed();
+    // The viewer's own dialog (as where no desktop portal answers).
+    state.session.dialog.native_failed = true;
+    state.view.scene_path = dir.path().join("start.toml").display().to_string();
+    let mut h = tall_harness(state);
+    h.run();
+    slider(&h, "payload (kg)").set_value_accesskit(42.0);
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::S);
+    h.run();
+    h.get_by_label("Save scene as");
+    let d = h
+        .state()
+        .session
+        .dialog
+        .egui
+        .clone()
+        .expect("the egui dialog");
+    assert_eq!(d.dir, dir.path());
+    assert_eq!(d.name, "start.toml");
+    h.get_by_label("file name").focus();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.event(egui::Event::Text("mine.toml".into()));
+    h.run();
+    h.get_by_label("Save").click();
+    h.run();
+    let s = h.state();
+    let path = dir.path().join("mine.toml");
+    assert!(s.session.dialog.egui.is_none(), "closed");
+    let text = std::fs::read_to_string(&path).expect("written");
+    assert!(text.contains("payload_mass = 42.0"), "{text}");
+    assert!(!s.is_modified());
+    assert_eq!(s.session.document.as_deref(), Some(path.as_path()));
+    assert_eq!(
+        s.title(),
+        format!("cdpr viewer — {} [seed8]", path.display())
+    );
+    // Open… lists it; Esc closes the dialog without doing anything.
+    h.get_by_label("Scene file").click();
+    h.run();
+    // (The recent files list it already.)
+    let listed = h.query_all_by_label("mine.toml").count();
+    h.get_by_label("Open…").click();
+    h.run();
+    h.get_by_label("Open scene");
+    assert_eq!(h.query_all_by_label("mine.toml").count(), listed + 1);
+    h.key_press(Key::Escape);
+    h.run();
+    assert!(!h.state().session.dialog.is_open());
+}
