@@ -32,6 +32,8 @@ pub const AXIS_COLORS: [Color32; 3] = [
     Color32::from_rgb(80, 200, 90),
     Color32::from_rgb(80, 130, 255),
 ];
+/// Room kept free right of the verdict banner for the colour bar, points.
+const BANNER_RIGHT_GAP: f32 = 130.0;
 /// Colour of the handle under the cursor or being dragged.
 const ACTIVE: Color32 = Color32::from_rgb(255, 220, 60);
 
@@ -74,9 +76,10 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
         overlay_ui(ui.ctx(), scene, &s.camera, rect);
     }
     paint_gizmo(&painter, s, rect, size);
-    banner(&painter, s, rect);
+    // The frame-time overlay goes below the banner, never over it.
+    let top = banner(&painter, s, rect).map_or(rect.top(), |b| b.bottom());
     if s.view.show_debug {
-        debug_overlay(&painter, s, rect);
+        debug_overlay(&painter, s, rect, top);
     }
     let hint = match (s.view.drag, s.view.hovered) {
         (Some(d), _) => Some(d.handle.describe()),
@@ -254,10 +257,12 @@ fn paint_gizmo(painter: &egui::Painter, s: &ViewerState, rect: Rect, size: Vec2)
     );
 }
 
-fn banner(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
+/// The verdict banner at the top left of the view, when the verdict is not feasible; returns
+/// where it is.
+fn banner(painter: &egui::Painter, s: &ViewerState, rect: Rect) -> Option<Rect> {
     let v = &s.assessment.verdict;
     if v.is_ok() {
-        return;
+        return None;
     }
     let col = verdict_color(v);
     painter.rect_stroke(
@@ -272,21 +277,24 @@ fn banner(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
     }
     text.push('\n');
     text.push_str(v.advice());
+    // Left of the colour bar (at the top right, about 110 points wide), so they never overlap.
+    let room = (rect.width() - BANNER_RIGHT_GAP - 16.0).max(120.0);
     let galley = painter.layout(
         text,
         FontId::proportional(14.0),
         Color32::WHITE,
-        rect.width() - 80.0,
+        room - 20.0,
     );
-    let box_rect = Rect::from_center_size(
-        Pos2::new(rect.center().x, rect.top() + 22.0 + galley.size().y / 2.0),
+    let box_rect = Rect::from_min_size(
+        Pos2::new(rect.left() + 12.0, rect.top() + 12.0),
         galley.size() + egui::vec2(20.0, 10.0),
     );
     painter.rect_filled(box_rect, 6.0, col.gamma_multiply(0.85));
     painter.galley(box_rect.min + egui::vec2(10.0, 5.0), galley, Color32::WHITE);
+    Some(box_rect)
 }
 
-fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
+fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect, top: f32) {
     let st = &s.view.stats;
     let f = &st.last;
     let fps = if st.interval_ms > 0.0 {
@@ -325,7 +333,7 @@ fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect) {
         Color32::from_rgb(255, 240, 160),
     );
     let r = Rect::from_min_size(
-        rect.min + egui::vec2(10.0, 10.0),
+        egui::pos2(rect.left() + 10.0, top + 10.0),
         galley.size() + egui::vec2(12.0, 8.0),
     );
     painter.rect_filled(r, 4.0, Color32::from_black_alpha(190));
