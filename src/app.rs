@@ -127,6 +127,10 @@ pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), View
         prompting: false,
     };
     let run = event_loop.run_app(&mut app);
+    // Only a session that had a window has work to keep (a failed start writes nothing).
+    if app.title.is_empty() {
+        app.state.session.store = None;
+    }
     app.state.autosave(true);
     let written = app.write_frame_stats();
     run.map_err(|e| ViewerError::Window(e.to_string()))?;
