@@ -12,7 +12,12 @@
 //! frame); `CDPR_VIEW_AA=msaa|fxaa` overrides the choice. Frame times go into
 //! [`crate::ui::stats::FrameStats`] for the F3 overlay and, with [`ViewerOptions::frame_stats`],
 //! into a JSON file written when the viewer exits: window closed, Ctrl+Q, SIGINT or SIGTERM (a
-//! signal thread wakes the event loop).
+//! signal thread wakes the event loop). Closing the window (the window manager's close button,
+//! `WM_DELETE_WINDOW`) asks the state to quit, which opens the unsaved-changes prompt when there
+//! is unsaved work (its opening and its answer are logged on stderr, one line each, for scripts);
+//! the window closes once [`crate::ui::session::Session::quit`] is set. The title carries the
+//! scene file and a "modified" mark. The autosave is written when the viewer leaves, however it
+//! leaves (a signal included), besides the viewer's own writes while it runs.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -25,6 +30,7 @@ use winit::window::{Window, WindowId};
 
 use crate::render::renderer::Antialiasing;
 use crate::render::Gpu;
+use crate::ui::session::Action;
 use crate::ui::stats::FrameSample;
 use crate::ui::{viewer_ui, ViewHost, ViewerState};
 
@@ -49,6 +55,8 @@ pub struct ViewerOptions {
 pub enum UserEvent {
     /// SIGINT or SIGTERM arrived: write the statistics and leave.
     Quit,
+    /// egui was asked for a frame from another thread (a background job) after this delay.
+    Repaint(Duration),
 }
 
 /// Why the viewer could not run.
@@ -106,16 +114,24 @@ pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), View
         .map_err(|e| ViewerError::Window(e.to_string()))?;
     event_loop.set_control_flow(ControlFlow::Wait);
     forward_signals(event_loop.create_proxy())?;
+    let proxy = event_loop.create_proxy();
     let mut app = App {
+        proxy,
         state,
         options,
         gfx: None,
         error: None,
         last_frame: None,
         last_stats_write: None,
-        modifiers: winit::keyboard::ModifiersState::empty(),
+        title: String::new(),
+        prompting: false,
     };
     let run = event_loop.run_app(&mut app);
+    // Only a session that had a window has work to keep (a failed start writes nothing).
+    if app.title.is_empty() {
+        app.state.session.store = None;
+    }
+    app.state.autosave(true);
     let written = app.write_frame_stats();
     run.map_err(|e| ViewerError::Window(e.to_string()))?;
     written?;
@@ -137,14 +153,18 @@ struct Gfx {
 }
 
 struct App {
+    /// Wakes the event loop when egui is asked for a frame off the UI thread.
+    proxy: EventLoopProxy<UserEvent>,
     state: ViewerState,
     options: ViewerOptions,
     gfx: Option<Gfx>,
     error: Option<ViewerError>,
     last_frame: Option<Instant>,
     last_stats_write: Option<Instant>,
-    /// The keyboard modifiers held (for Ctrl+Q, handled before egui sees the key).
-    modifiers: winit::keyboard::ModifiersState,
+    /// The window title set last.
+    title: String,
+    /// The unsaved-changes prompt was open at the last frame.
+    prompting: bool,
 }
 
 /// Where the gizmo is drawn, window points: the platform origin and the tips of its x, y, z arrows
@@ -391,8 +411,13 @@ impl App {
                 return;
             }
             _ => {
+                // Timeout or occluded: try again shortly, or the frame (a finished job's
+                // result, say) would wait for the next input.
                 for id in delta.free.drain() {
                     gfx.egui_renderer.free_texture(&id);
+                }
+                if let Some(at) = Instant::now().checked_add(Duration::from_millis(50)) {
+                    event_loop.set_control_flow(ControlFlow::WaitUntil(at));
                 }
                 return;
             }
@@ -462,6 +487,32 @@ impl App {
             event_loop.set_control_flow(ControlFlow::Wait);
         }
         self.refresh_frame_stats();
+        self.after_frame(event_loop);
+    }
+
+    /// The title, the prompt's log lines, and closing the window when the state quits.
+    fn after_frame(&mut self, event_loop: &ActiveEventLoop) {
+        let s = &self.state;
+        let prompting = s.session.prompt.is_some();
+        if prompting && !self.prompting {
+            eprintln!("cdpr view: unsaved changes: asking to save, discard or cancel");
+        } else if !prompting && self.prompting {
+            eprintln!(
+                "cdpr view: unsaved-changes prompt answered: {}",
+                s.session.answer.unwrap_or("none")
+            );
+        }
+        self.prompting = prompting;
+        if let Some(g) = &self.gfx {
+            let title = s.title();
+            if title != self.title {
+                g.window.set_title(&title);
+                self.title = title;
+            }
+        }
+        if s.session.quit {
+            event_loop.exit();
+        }
     }
 }
 
@@ -472,6 +523,15 @@ impl ApplicationHandler<UserEvent> for App {
         }
         match Gfx::new(event_loop, self.options.size.unwrap_or(DEFAULT_SIZE)) {
             Ok(g) => {
+                // A background job (the workspace) asks egui for a frame from its thread: turn
+                // that into an event, or the loop would sleep until the next input.
+                let proxy = self.proxy.clone();
+                g.egui_state
+                    .egui_ctx()
+                    .set_request_repaint_callback(move |info| {
+                        // The loop may already be gone: nothing to wake then.
+                        let _ = proxy.send_event(UserEvent::Repaint(info.delay));
+                    });
                 g.window.request_redraw();
                 self.gfx = Some(g);
             }
@@ -494,6 +554,15 @@ impl ApplicationHandler<UserEvent> for App {
     fn user_event(&mut self, event_loop: &ActiveEventLoop, event: UserEvent) {
         match event {
             UserEvent::Quit => event_loop.exit(),
+            UserEvent::Repaint(delay) => {
+                if let Some(g) = &self.gfx {
+                    if delay.is_zero() {
+                        g.window.request_redraw();
+                    } else if let Some(at) = Instant::now().checked_add(delay) {
+                        event_loop.set_control_flow(ControlFlow::WaitUntil(at));
+                    }
+                }
+            }
         }
     }
 
@@ -503,16 +572,15 @@ impl ApplicationHandler<UserEvent> for App {
         };
         let response = gfx.egui_state.on_window_event(&gfx.window, &event);
         match event {
-            WindowEvent::CloseRequested | WindowEvent::Destroyed => event_loop.exit(),
-            WindowEvent::ModifiersChanged(m) => self.modifiers = m.state(),
-            WindowEvent::KeyboardInput { event: ref key, .. }
-                if key.state.is_pressed()
-                    && self.modifiers.control_key()
-                    && key.physical_key
-                        == winit::keyboard::PhysicalKey::Code(winit::keyboard::KeyCode::KeyQ) =>
-            {
-                event_loop.exit();
+            WindowEvent::CloseRequested => {
+                self.state.request(Action::Quit);
+                if self.state.session.quit {
+                    event_loop.exit();
+                } else {
+                    gfx.window.request_redraw();
+                }
             }
+            WindowEvent::Destroyed => event_loop.exit(),
             WindowEvent::Resized(size) => {
                 gfx.resize(size.width, size.height);
                 gfx.window.request_redraw();

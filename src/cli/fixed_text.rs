@@ -8,6 +8,9 @@
 //! fractions) goes to the even neighbour. Values with `x ≥ 2^52` and non-finite ones take std's
 //! path. The sign is the sign bit, as std prints it (`-0.000000` for −1e-9).
 
+// `!(x < limit)` on purpose: unlike `x >= limit` it is also true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::io::Write as _;
 
 const POW10: [u64; 10] = [

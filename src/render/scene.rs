@@ -6,7 +6,7 @@
 //! grasp arrows, sweep marks, a motion path, the planned platform as a translucent ghost, slack
 //! cables; see [`super::path`]), and makes: the frame
 //! members, pulleys, cables, platform box and gripper fingers; each cable's tension, colour and
-//! whether it is outside its limits; the colour map; the status line; and one list per layer. The
+//! whether it is outside its limits; the colour map; the status line (the assessment's verdict); and one list per layer. The
 //! frame is derived from the exit points alone: their bounding box with vertical pillars at its
 //! corners down to the floor, beams along its top edges, and a ring of beams at every lower exit
 //! height. Sizes of members, pulleys, cables and arrows scale with the frame, so any robot gets a
@@ -18,8 +18,7 @@ use glam::{Quat, Vec2, Vec3};
 use nalgebra::Vector3;
 
 use crate::core::grasp::contacts;
-use crate::core::tension::TensionStatus;
-use crate::core::{Assessment, Robot};
+use crate::core::{Assessment, Robot, Verdict};
 
 use super::colormap::{ColorMap, Rgba8};
 use super::path::{path_rods, slack_curve, via_markers, PathLayer};
@@ -45,6 +44,8 @@ pub enum BoxKind {
     Platform,
     /// A gripper finger.
     Finger,
+    /// The object the gripper holds (drawn when the grasp was solved).
+    Object,
 }
 
 /// A box: centre, orientation, edge lengths (world frame, m) and colour.
@@ -119,11 +120,11 @@ pub struct SceneStatus {
     pub robot: String,
     /// Tension method name (`pinv`, `qp`, `lp`).
     pub method: String,
-    /// True when the tension distribution is feasible.
+    /// True when the assessment's verdict is feasible.
     pub feasible: bool,
-    /// The tension distribution's status.
-    pub tension_status: TensionStatus,
-    /// The status in words (`feasible`, `infeasible: …`, `singular: …`).
+    /// The assessment's verdict: the one the viewer's header and border show too.
+    pub verdict: Verdict,
+    /// The verdict in words (`feasible: …`, `infeasible: …`, `outside the frame: …`).
     pub text: String,
     /// `‖J_invᵀ τ − w‖`.
     pub residual: f32,
@@ -229,6 +230,12 @@ pub mod palette {
     pub const GRASP_HOLDS: Rgba8 = [60, 230, 120, 255];
     /// Contact forces of a grasp that slips.
     pub const GRASP_SLIPS: Rgba8 = [255, 110, 90, 255];
+    /// Fingers of a grasp that holds.
+    pub const FINGER_HOLDS: Rgba8 = [46, 120, 72, 255];
+    /// Fingers of a grasp that slips.
+    pub const FINGER_SLIPS: Rgba8 = [176, 62, 50, 255];
+    /// The grasped object.
+    pub const OBJECT: Rgba8 = [196, 156, 98, 255];
     /// The sweep line.
     pub const SWEEP_LINE: Rgba8 = [250, 250, 250, 255];
     /// Where feasibility changes along the sweep.
@@ -308,10 +315,15 @@ impl Scene {
         let mut boxes = Vec::new();
         frame_members(robot, lo, hi, member, &mut boxes);
 
-        platform_boxes(robot, pose, None, &mut boxes);
+        // A solved grasp: the fingers say whether it holds, and the object is between them.
+        let holds = match &assessment.grasp {
+            Some(Ok(sol)) => Some(sol.holds),
+            _ => None,
+        };
+        platform_boxes(robot, pose, None, holds, &mut boxes);
         let mut ghosts = Vec::new();
         if let Some(ghost) = &layers.ghost {
-            platform_boxes(robot, ghost, Some(palette::GHOST), &mut ghosts);
+            platform_boxes(robot, ghost, Some(palette::GHOST), None, &mut ghosts);
         }
 
         let mut spheres: Vec<SceneSphere> = Vec::new();
@@ -390,9 +402,9 @@ impl Scene {
         let status = SceneStatus {
             robot: robot.name.clone(),
             method: solution.method.name().to_owned(),
-            feasible: solution.status.is_feasible(),
-            tension_status: solution.status.clone(),
-            text: solution.status.to_string(),
+            feasible: assessment.verdict.is_ok(),
+            verdict: assessment.verdict.clone(),
+            text: assessment.verdict.text(),
             residual: solution.residual as f32,
             outside_limits: outside,
             position: v3(&pose.position),
@@ -475,6 +487,7 @@ fn platform_boxes(
     robot: &Robot,
     pose: &crate::core::Pose,
     color: Option<Rgba8>,
+    holds: Option<bool>,
     out: &mut Vec<SceneBox>,
 ) {
     let grow = if color.is_some() { 1.03 } else { 1.0 };
@@ -489,6 +502,11 @@ fn platform_boxes(
     });
     if let Some(g) = &robot.gripper {
         let offset = g.grip_width / 2.0 + g.finger_size.y / 2.0;
+        let finger = match holds {
+            None => palette::FINGER,
+            Some(true) => palette::FINGER_HOLDS,
+            Some(false) => palette::FINGER_SLIPS,
+        };
         for side in [1.0, -1.0] {
             let c = g.tool_offset + nalgebra::Vector3::new(0.0, side * offset, 0.0);
             out.push(SceneBox {
@@ -496,7 +514,20 @@ fn platform_boxes(
                 center: v3(&pose.world_from_platform(&c)),
                 rotation,
                 size: grow * v3(&g.finger_size),
-                color: color.unwrap_or(palette::FINGER),
+                color: color.unwrap_or(finger),
+            });
+        }
+        if holds.is_some() {
+            // The handle between the contact planes, hanging below the fingers.
+            let size =
+                nalgebra::Vector3::new(0.5 * g.finger_size.x, g.grip_width, 1.6 * g.finger_size.z);
+            let c = g.tool_offset - nalgebra::Vector3::new(0.0, 0.0, 0.3 * g.finger_size.z);
+            out.push(SceneBox {
+                kind: BoxKind::Object,
+                center: v3(&pose.world_from_platform(&c)),
+                rotation,
+                size: v3(&size),
+                color: palette::OBJECT,
             });
         }
     }
@@ -852,11 +883,46 @@ mod tests {
             assert!(arrow.on_top && arrow.head && arrow.color == palette::GRASP_HOLDS);
             assert!(arrow.start.distance(arrow.end) > 0.01);
         }
-        // The robot itself is the same with or without layers.
+        // The robot itself is the same with or without layers; a solved grasp colours the
+        // fingers (green: it holds) and adds the object between them.
+        let robot_boxes = |s: &Scene| -> Vec<SceneBox> {
+            s.boxes
+                .iter()
+                .filter(|b| !matches!(b.kind, BoxKind::Finger | BoxKind::Object))
+                .copied()
+                .collect()
+        };
         assert_eq!(
-            (s.boxes.clone(), s.cables.clone()),
-            (bare.boxes.clone(), bare.cables.clone())
+            (robot_boxes(&s), s.cables.clone()),
+            (robot_boxes(&bare), bare.cables.clone())
         );
+        let colours = |s: &Scene, kind| -> Vec<Rgba8> {
+            s.boxes
+                .iter()
+                .filter(|b| b.kind == kind)
+                .map(|b| b.color)
+                .collect()
+        };
+        assert_eq!(colours(&bare, BoxKind::Finger), [palette::FINGER; 2]);
+        assert!(colours(&bare, BoxKind::Object).is_empty());
+        assert_eq!(colours(&s, BoxKind::Finger), [palette::FINGER_HOLDS; 2]);
+        assert_eq!(colours(&s, BoxKind::Object), [palette::OBJECT]);
+        let object = s
+            .boxes
+            .iter()
+            .find(|b| b.kind == BoxKind::Object)
+            .expect("object");
+        // Between the fingers (at y = ±0.1): centred on the tool's y, as thick as the grip.
+        assert!((object.size.y - gripper.grip_width as f32).abs() < 1e-6);
+        assert!(object.center.y.abs() < 1e-6);
+        let mut slips = a.clone();
+        let weak = GraspRequest {
+            squeeze: Some(3.0),
+            ..request
+        };
+        slips.grasp = Some(crate::core::grasp::solve_grasp(&a.robot, &a.pose, &weak));
+        let s2 = Scene::build(&slips, &asked, &SceneStyle::default()).expect("scene");
+        assert_eq!(colours(&s2, BoxKind::Finger), [palette::FINGER_SLIPS; 2]);
         // Points and the sweep.
         let points = [
             LayerPoint {

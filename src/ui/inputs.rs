@@ -125,7 +125,7 @@ pub struct LimitsInput {
     pub override_model: bool,
     /// Least tension, N.
     pub min: f64,
-    /// Greatest tension, N.
+    /// Greatest tension, N (∞: none).
     pub max: f64,
 }
 
@@ -136,6 +136,13 @@ pub struct TwistInput {
     pub linear: [f64; 3],
     /// Angular velocity, world, rad/s.
     pub angular: [f64; 3],
+}
+
+impl TwistInput {
+    /// True when any component is non-zero (only then are cable speeds computed and shown).
+    pub fn is_set(&self) -> bool {
+        self.linear.iter().chain(&self.angular).any(|v| *v != 0.0)
+    }
 }
 
 /// The grasp problem.
@@ -173,7 +180,7 @@ pub struct Inputs {
 }
 
 impl Inputs {
-    /// Defaults for `robot`: home pose, its payload and limits, gravity on, exact-qp.
+    /// Defaults for `robot`: home pose, its payload and limits, gravity on, exact-qp, no twist.
     pub fn for_robot(robot: &Robot) -> Self {
         let (min, max) = robot
             .cables
@@ -192,10 +199,12 @@ impl Inputs {
             limits: LimitsInput {
                 override_model: false,
                 min,
-                max: if max.is_finite() { max } else { 1e4 },
+                // The robot file's maximum, ∞ included: nothing invented.
+                max,
             },
+            // No twist unless the user sets one: the speed column stays empty.
             twist: TwistInput {
-                linear: [0.1, 0.0, 0.0],
+                linear: [0.0; 3],
                 angular: [0.0; 3],
             },
             grasp: GraspInput {
@@ -207,6 +216,48 @@ impl Inputs {
                 method: GraspMethod::Socp,
             },
         }
+    }
+}
+
+impl Inputs {
+    /// The inputs for `new` when switching to it from `old` with these inputs: every value the
+    /// user changed from `old`'s default is kept where it still applies (load, method, limits set
+    /// for every cable, twist, grasp); values left at `old`'s default take `new`'s. The pose goes
+    /// to `new`'s home (a pose in one frame means nothing in another); the grasp stays enabled
+    /// only on a robot with a gripper.
+    pub fn carried_to(&self, old: &Robot, new: &Robot) -> Inputs {
+        let was = Inputs::for_robot(old);
+        let mut out = Inputs::for_robot(new);
+        let keep = |mine: f64, old_default: f64, new_default: f64| {
+            if mine == old_default {
+                new_default
+            } else {
+                mine
+            }
+        };
+        out.wrench = WrenchInput {
+            payload_mass: keep(
+                self.wrench.payload_mass,
+                was.wrench.payload_mass,
+                out.wrench.payload_mass,
+            ),
+            ..self.wrench
+        };
+        out.method = self.method;
+        if self.limits.override_model {
+            out.limits = self.limits;
+        }
+        out.twist = self.twist;
+        let g = &self.grasp;
+        out.grasp = GraspInput {
+            enabled: new.gripper.is_some() && (g.enabled || old.gripper.is_none()),
+            object_mass: g.object_mass,
+            mu: keep(g.mu, was.grasp.mu, out.grasp.mu),
+            gamma: keep(g.gamma, was.grasp.gamma, out.grasp.gamma),
+            squeeze: g.squeeze,
+            method: g.method,
+        };
+        out
     }
 }
 
@@ -263,14 +314,16 @@ impl Inputs {
             } else {
                 LimitsOverride::default()
             },
-            twist: Some(Vector6::new(
-                t.linear[0],
-                t.linear[1],
-                t.linear[2],
-                t.angular[0],
-                t.angular[1],
-                t.angular[2],
-            )),
+            twist: t.is_set().then(|| {
+                Vector6::new(
+                    t.linear[0],
+                    t.linear[1],
+                    t.linear[2],
+                    t.angular[0],
+                    t.angular[1],
+                    t.angular[2],
+                )
+            }),
             grasp: g.enabled.then_some(GraspRequest {
                 object_mass: g.object_mass,
                 com_offset: Vector3::zeros(),

@@ -9,9 +9,14 @@
 //! ([`crate::core::assess_with`]), sweeps, and builds the [`crate::render::Scene`] with its layers.
 //! The window ([`crate::app`]), the kittest tests and the benches host the 3D view the same way,
 //! through [`host::ViewHost`]. The drag math is pure and tested ([`gizmo`]); frame timing is in
-//! [`stats`]. Module dependencies point one way: `inputs` ← `workspace`, `sweep` ← `state` ←
+//! [`stats`]. Work is kept by [`session`] (undo over every input, the modified mark, the
+//! unsaved-changes prompt before quitting, loading or switching robot), [`autosave`] (the last
+//! state, in the user's configuration folder) and [`file_dialog`] (Open / Save As). Module dependencies point one way: `inputs` ← `workspace`, `sweep` ← `state` ←
 //! panels and view.
 
+pub mod autosave;
+pub mod fields;
+pub mod file_dialog;
 pub mod gizmo;
 pub mod history;
 pub mod host;
@@ -20,6 +25,7 @@ pub mod motion;
 pub mod motion_panel;
 pub mod panels;
 pub mod scene_file;
+pub mod session;
 pub mod state;
 pub mod stats;
 pub mod sweep;
@@ -46,6 +52,9 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
     shortcuts(ui.ctx(), s);
     let now = ui.input(|i| i.time);
     s.motion.tick(now, &s.inputs.pose);
+    if s.workspace.repaint.is_none() {
+        s.workspace.repaint = Some(ui.ctx().clone());
+    }
     let mut changed = s.update();
     egui::Panel::left("cdpr_panel")
         .resizable(true)
@@ -58,6 +67,8 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
     }
     egui::CentralPanel::no_frame().show(ui, |ui| view3d::view3d_ui(ui, s));
     panels::help_window(ui.ctx(), &mut s.view.show_help);
+    file_dialog::dialog_ui(ui.ctx(), s);
+    session::prompt_ui(ui.ctx(), s);
     // The panels' edits of this frame: assessed now, so the host draws this frame's state.
     changed |= s.update();
     if changed {
@@ -71,7 +82,10 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
         ui.ctx().request_repaint();
     }
     let settled = !ui.input(|i| i.pointer.any_down());
-    s.history.observe(&s.inputs.pose, settled);
+    s.history.observe(&s.current_edit(), settled);
+    if settled && !s.autosave(false) && s.session.autosave_pending {
+        ui.ctx().request_repaint_after(autosave::AUTOSAVE_INTERVAL);
+    }
 }
 
 fn aspect(s: &ViewerState) -> f32 {
@@ -80,21 +94,31 @@ fn aspect(s: &ViewerState) -> f32 {
         .map_or(16.0 / 9.0, |r| r.width().max(1.0) / r.height().max(1.0))
 }
 
-/// The keyboard shortcuts (ignored while a text field has the keyboard).
+/// The keyboard shortcuts (none while the unsaved-changes prompt asks; only Ctrl+Q and Ctrl+S
+/// while a text field has the keyboard).
 pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
-    if ctx.egui_wants_keyboard_input() {
+    if s.session.prompt.is_some() {
         return;
     }
     let pressed = |m: Modifiers, k: Key| ctx.input_mut(|i| i.consume_key(m, k));
+    if pressed(Modifiers::COMMAND, Key::Q) {
+        s.request(session::Action::Quit);
+    }
+    if pressed(Modifiers::COMMAND | Modifiers::SHIFT, Key::S) {
+        file_dialog::open_dialog(s, file_dialog::Purpose::SaveSceneAs);
+    }
+    if pressed(Modifiers::COMMAND, Key::S) {
+        panels::save_action(s);
+    }
+    if ctx.egui_wants_keyboard_input() {
+        return;
+    }
     if pressed(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z) || pressed(Modifiers::COMMAND, Key::Y)
     {
         s.redo();
     }
     if pressed(Modifiers::COMMAND, Key::Z) {
         s.undo();
-    }
-    if pressed(Modifiers::COMMAND, Key::S) {
-        panels::save_action(s);
     }
     if pressed(Modifiers::COMMAND, Key::O) {
         panels::load_action(s);
@@ -130,7 +154,8 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
     if pressed(Modifiers::NONE, Key::F3) {
         s.view.show_debug = !s.view.show_debug;
     }
-    if pressed(Modifiers::NONE, Key::Escape) {
+    // Esc closes an open file dialog first (the dialog takes it).
+    if !s.session.dialog.is_open() && pressed(Modifiers::NONE, Key::Escape) {
         s.view.drag = None;
         s.view.show_help = false;
     }

@@ -690,7 +690,8 @@ impl MotionView {
 
     /// Playing the simulation: replaces the assessment's tensions by the simulated ones (what
     /// the stretched cables carry), and judges those: cables outside their limits (a slack cable
-    /// below its minimum) make the status and the verdict "outside limits".
+    /// below its minimum) make the status "outside limits" and the verdict
+    /// [`Verdict::SimulatedOutsideLimits`], whose advice is about the cables and the plan.
     pub fn adjust(&self, assessment: &mut Assessment) {
         let Some((_, Source::Simulation, k)) = self.display_key() else {
             return;
@@ -712,7 +713,7 @@ impl MotionView {
                 cables: outside.clone(),
             };
             if matches!(assessment.verdict, Verdict::Feasible) {
-                assessment.verdict = Verdict::OutsideLimits { cables: outside };
+                assessment.verdict = Verdict::SimulatedOutsideLimits { cables: outside };
             }
         }
     }

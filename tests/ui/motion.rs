@@ -274,7 +274,7 @@ fn snapshot_of_a_simulated_pick_and_place_with_a_slack_cable() {
     // Slack cables are below t_min: the verdict and the status line say so.
     assert_eq!(
         s.assessment.verdict,
-        cdpr::ui::Verdict::OutsideLimits {
+        cdpr::ui::Verdict::SimulatedOutsideLimits {
             cables: slack_now.clone()
         }
     );
