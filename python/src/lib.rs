@@ -708,6 +708,7 @@ impl PyRobot {
             )));
         }
         let nc = robot.n_cables();
+        let (t_min, t_max) = (robot.tension_min(), robot.tension_max());
         // One row per pose: the N tensions, then the status code (as f64, split off below).
         let mut out = vec![f64::NAN; n * (nc + 1)];
         let packed = &self.packed;
@@ -737,9 +738,14 @@ impl PyRobot {
                     if gravity {
                         w = w + gravity_wrench(robot, &pose);
                     }
-                    let sol = solver
-                        .solve(robot, state, &w, method)
-                        .map_err(|e| format!("pose {i}: {e}"))?;
+                    // The limits once for the batch (what `TensionSolver::solve` reads from the
+                    // robot on every call); the wrenches were checked finite above.
+                    let wv = w.to_vector();
+                    if !wv.iter().all(|x| x.is_finite()) {
+                        return Err(format!("pose {i}: the wrench has a non-finite component"));
+                    }
+                    let sol =
+                        solver.solve_with_limits(&state.jacobian, &wv, &t_min, &t_max, method);
                     row[..nc].copy_from_slice(&sol.tensions);
                     row[nc] = f64::from(status_code(&sol.status));
                     Ok(())
