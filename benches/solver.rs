@@ -222,6 +222,28 @@ fn bench(c: &mut Criterion) {
             ))
         })
     });
+    // What `cdpr solve --json` and Python's `robot.solve` compute in Rust for one pose: the
+    // assessment, the statics of the cable model and the JSON document (the Python call adds its
+    // argument parsing and the conversion to dicts; README compares the two).
+    g.bench_function("solve --json document (assess, statics, JSON)", |b| {
+        b.iter(|| {
+            k = next(k, poses.len());
+            let a = cdpr::core::assess(&cdpr::core::Scenario::new(robot.clone(), poses[k]));
+            let (Some(cables), Some(solution)) = (&a.cables, &a.solution) else {
+                return black_box(serde_json::Value::Null);
+            };
+            let statics = cdpr::core::cable::model_statics(
+                &a.robot,
+                cables,
+                &a.pose,
+                &a.wrench,
+                a.method,
+                solution,
+                cdpr::core::cable::CableModel::Ideal,
+            );
+            black_box(cdpr::cli::solve::solve_json(&a, &statics))
+        })
+    });
     g.sample_size(20);
     g.bench_function("fk from home", |b| {
         b.iter(|| {
