@@ -2012,3 +2012,100 @@ fn workspace_shards_merge_into_the_unsharded_csv() {
     );
     assert!(!d.join("x.csv").exists(), "no output from a failed merge");
 }
+
+#[test]
+fn trajectory_with_the_elastic_cable_model_reports_unstretched_lengths() {
+    let dir = tempfile::tempdir().expect("present");
+    let csv = dir.path().join("elastic.csv");
+    fn args<'a>(model: &'a str, out: Option<&'a str>) -> Vec<&'a str> {
+        let mut a = vec![
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "0.5,0.2,1.3",
+            "--profile",
+            "quintic",
+            "--duration",
+            "1",
+            "--dt",
+            "0.05",
+            "--json",
+            "--cable-model",
+            model,
+        ];
+        if let Some(o) = out {
+            a.extend(["--out", o]);
+        }
+        a
+    }
+    let ideal = json(&args("ideal", None));
+    assert_eq!(ideal["cable_model"], "ideal");
+    assert!(ideal["samples"][0].get("unstretched_lengths").is_none());
+    let v = json(&args("elastic", Some(csv.to_str().expect("utf-8"))));
+    assert_eq!(v["cable_model"], "elastic");
+    let samples = v["samples"].as_array().expect("present");
+    assert_eq!(samples.len(), 21);
+    // The samples are the ideal ones; only the unstretched lengths are added.
+    assert_eq!(samples[10]["tensions"], ideal["samples"][10]["tensions"]);
+    // seed8's cables: EA = 1e6 N. l / L0 − 1 = τ / EA for every taut cable.
+    for s in samples {
+        let (l, t, l0) = (
+            floats(&s["lengths"]),
+            floats(&s["tensions"]),
+            floats(&s["unstretched_lengths"]),
+        );
+        for i in 0..8 {
+            assert!(t[i] > 0.0 && l0[i] < l[i], "{t:?} {l:?} {l0:?}");
+            let stretch = l[i] / l0[i] - 1.0;
+            assert!(
+                (stretch - t[i] / 1e6).abs() <= 1e-9 * (t[i] / 1e6),
+                "cable {}: {stretch} vs {}",
+                i + 1,
+                t[i] / 1e6
+            );
+        }
+    }
+    // The CSV carries the same numbers in unstretched_length_1..8.
+    let text = std::fs::read_to_string(&csv).expect("present");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("present").split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "unstretched_length_1")
+        .expect("unstretched_length_1 column");
+    assert_eq!(header[col + 7], "unstretched_length_8");
+    assert_eq!(header.last(), Some(&"status"));
+    let last: Vec<&str> = lines.last().expect("present").split(',').collect();
+    let l0 = floats(&samples[20]["unstretched_lengths"]);
+    let from_csv: f64 = last[col].parse().expect("number");
+    assert!((from_csv - l0[0]).abs() < 1e-8, "{from_csv} {}", l0[0]);
+}
+
+#[test]
+fn trajectory_refuses_the_catenary_model_with_the_reason() {
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "0.5,0,1",
+            "--cable-model",
+            "catenary",
+        ],
+        "not for cables accelerating along a motion",
+    );
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "0.5,0,1",
+            "--cable-model",
+            "rubber",
+        ],
+        "unknown cable model",
+    );
+}

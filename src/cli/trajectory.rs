@@ -6,6 +6,14 @@
 //! Python package returns. A path the limits cannot serve is not an error:
 //! the output says where it fails (`feasible: false`, the first infeasible time and why, or, for
 //! `time-optimal`, the pose that cannot be held). Outputs are written atomically.
+//!
+//! `--cable-model elastic` adds each sample's unstretched lengths `L0 = l / (1 + τ/EA)`
+//! ([`crate::core::cable::elastic`]) to the samples (JSON `unstretched_lengths`, CSV
+//! `unstretched_length_i`); the tensions stay the ideal ones (straight elastic cables pull along
+//! the same directions). `catenary` is refused: the sagging statics is the equilibrium of cables
+//! hanging still under their own weight, and along a motion each cable's own mass accelerates
+//! with it, so a catenary profile under the dynamic wrench is not a model of anything (a cable
+//! whose inertia matters needs a dynamic cable model, not a static one).
 
 use std::io::Write;
 use std::path::{Path as FsPath, PathBuf};
@@ -13,6 +21,8 @@ use std::path::{Path as FsPath, PathBuf};
 use clap::Args;
 use serde_json::{json, Value};
 
+use crate::core::cable::elastic::unstretched_lengths;
+use crate::core::cable::CableModel;
 use crate::core::trajectory::{
     plan, sample, Path, Plan, ProfileKind, SampleOptions, Samples, Summary, Task,
     TimeOptimalReport, Trajectory,
@@ -57,6 +67,23 @@ pub struct TrajectoryArgs {
     /// Print JSON (with every sample) on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Cable model: ideal (the default) or elastic (also each sample's unstretched lengths);
+    /// catenary is refused (a static sag model does not hold along a motion: README).
+    #[arg(long = "cable-model", value_name = "ideal|elastic|catenary")]
+    pub cable_model: Option<String>,
+}
+
+/// The cable model of `a` (default ideal); `catenary` is refused with the reason.
+fn trajectory_cable_model(a: &TrajectoryArgs) -> Result<CableModel, CliError> {
+    let model: CableModel = a.cable_model.as_deref().unwrap_or("ideal").parse()?;
+    if model == CableModel::Catenary {
+        return Err(CliError::input(
+            "--cable-model catenary: the sagging statics holds for cables hanging still, not for \
+             cables accelerating along a motion; use elastic (or picture one pose with \
+             `cdpr solve`/`cdpr snapshot --cable-model catenary`)",
+        ));
+    }
+    Ok(model)
 }
 
 /// The sampling options of a task: its step (default 1 ms), tension method and winch limits.
@@ -84,6 +111,8 @@ pub struct TrajectoryRun {
     pub kind: ProfileKind,
     /// How it was sampled.
     pub opts: SampleOptions,
+    /// The cable model (ideal or elastic).
+    pub cable_model: CableModel,
     outcome: Outcome,
 }
 
@@ -122,6 +151,7 @@ pub(super) fn compute_named(
     robot: Option<Robot>,
     duration_flag: &'static str,
 ) -> Result<TrajectoryRun, CliError> {
+    let cable_model = trajectory_cable_model(a)?;
     let (task, dir) = settings(
         &a.plan,
         &Overrides {
@@ -164,6 +194,7 @@ pub(super) fn compute_named(
         path,
         kind: profile.kind(),
         opts,
+        cable_model,
         outcome,
     })
 }
@@ -188,7 +219,7 @@ pub fn run(a: &TrajectoryArgs) -> CliResult {
             serde_json::to_writer_pretty(&mut w, &trajectory_json(&r)).map_err(|e| io(e.into()))?;
             writeln!(w).map_err(io)?;
         } else {
-            write_csv(&mut w, r.robot.n_cables(), &r.outcome).map_err(io)?;
+            write_csv(&mut w, &r, &r.outcome).map_err(io)?;
         }
         atomic.commit(w).map_err(CliError::internal)?;
     }
@@ -223,6 +254,7 @@ pub fn trajectory_json(r: &TrajectoryRun) -> Value {
         path,
         kind,
         opts,
+        cable_model,
         outcome,
         ..
     } = r;
@@ -243,6 +275,7 @@ pub fn trajectory_json(r: &TrajectoryRun) -> Value {
         "method": opts.method.name(),
         "payload_mass": num(robot.payload_mass),
         "dt": num(opts.dt),
+        "cable_model": cable_model.name(),
     });
     let fields = match outcome {
         Outcome::Timed {
@@ -266,7 +299,7 @@ pub fn trajectory_json(r: &TrajectoryRun) -> Value {
                     "grid": r.grid, "margin": num(r.margin), "rounds": r.rounds,
                     "verified": r.verified, "capped": r.capped,
                 })),
-                "samples": samples_json(samples),
+                "samples": samples_json(r, samples),
             })
         }
         Outcome::Untimed { reason, position } => json!({
@@ -289,12 +322,18 @@ pub fn trajectory_json(r: &TrajectoryRun) -> Value {
     doc
 }
 
-fn samples_json(s: &Samples) -> Value {
+/// The unstretched lengths of sample `k` under `r`'s cable model (`None` for ideal).
+fn unstretched_at(r: &TrajectoryRun, s: &Samples, k: usize) -> Option<Vec<f64>> {
+    (r.cable_model == CableModel::Elastic)
+        .then(|| unstretched_lengths(&r.robot, s.lengths_at(k), s.tensions_at(k)))
+}
+
+fn samples_json(r: &TrajectoryRun, s: &Samples) -> Value {
     Value::Array(
         (0..s.len())
             .map(|k| {
                 let st = &s.states[k];
-                json!({
+                let mut v = json!({
                     "t": num(s.times[k]),
                     "position": nums(st.pose.position.as_slice()),
                     "quaternion": nums(&st.pose.quaternion_wxyz()),
@@ -308,13 +347,19 @@ fn samples_json(s: &Samples) -> Value {
                     "wrench": nums(&s.wrenches[k].to_array()),
                     "tensions": nums(s.tensions_at(k)),
                     "status": s.status[k].kind(),
-                })
+                });
+                if let (Some(l0), Value::Object(o)) = (unstretched_at(r, s, k), &mut v) {
+                    o.insert("unstretched_lengths".into(), nums(&l0));
+                }
+                v
             })
             .collect(),
     )
 }
 
-fn write_csv(w: &mut impl Write, n: usize, outcome: &Outcome) -> std::io::Result<()> {
+fn write_csv(w: &mut impl Write, r: &TrajectoryRun, outcome: &Outcome) -> std::io::Result<()> {
+    let n = r.robot.n_cables();
+    let elastic = r.cable_model == CableModel::Elastic;
     let mut header: Vec<String> = [
         "t", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz", "ax", "ay",
         "az", "alpha_x", "alpha_y", "alpha_z",
@@ -327,6 +372,9 @@ fn write_csv(w: &mut impl Write, n: usize, outcome: &Outcome) -> std::io::Result
     }
     header.extend(["fx", "fy", "fz", "mx", "my", "mz"].map(String::from));
     header.extend((1..=n).map(|i| format!("tension_{i}")));
+    if elastic {
+        header.extend((1..=n).map(|i| format!("unstretched_length_{i}")));
+    }
     header.push("status".into());
     writeln!(w, "{}", header.join(","))?;
     let Outcome::Timed { samples: s, .. } = outcome else {
@@ -348,7 +396,8 @@ fn write_csv(w: &mut impl Write, n: usize, outcome: &Outcome) -> std::io::Result
             &s.wrenches[k].to_array(),
             s.tensions_at(k),
         ];
-        for v in vecs {
+        let l0 = unstretched_at(r, s, k).unwrap_or_default();
+        for v in vecs.into_iter().chain([l0.as_slice()]) {
             for x in v {
                 write!(w, ",{x:.9}")?;
             }
@@ -368,10 +417,14 @@ fn print_text(r: &TrajectoryRun, out: Option<&FsPath>) {
         ..
     } = r;
     crate::outln!(
-        "robot {}  profile {kind}  method {}  payload {:.1} kg",
+        "robot {}  profile {kind}  method {}  payload {:.1} kg{}",
         robot.name,
         opts.method.name(),
-        robot.payload_mass
+        robot.payload_mass,
+        match r.cable_model {
+            CableModel::Ideal => String::new(),
+            m => format!("  cable model {m} (unstretched lengths in --json and --out)"),
+        }
     );
     let p3 = |v: &nalgebra::Vector3<f64>| {
         format!("({}, {}, {})", fixed(v.x, 3), fixed(v.y, 3), fixed(v.z, 3))
