@@ -13,21 +13,28 @@
 //! is the sample at `--at T` (default 0: the start) with its dynamic wrench and tensions, assessed
 //! like any other state. The task sets the robot, limits, load and method, so the flags that would
 //! set them are refused with `--task`.
+//!
+//! `--cable-model` adds what the model says to the assessment as `cdpr solve` does
+//! ([`crate::core::cable::model_statics`]): with `catenary` the cables are drawn as their
+//! catenaries ([`crate::core::cable::cable_curves`]), the status line names the model and its
+//! outcome, and the printed status is the sagging statics' verdict. Pulleys, when the robot has
+//! them, are drawn as wheels with every model.
 
 use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::core::cable::{cable_curves, model_statics, CableModel};
 use crate::core::trajectory::{Task, TaskRun};
 use crate::core::{Assessment, PlannedMotion};
 use crate::render::offscreen::SnapshotView;
 use crate::render::path::{path_margin_scale, path_points, via_points, PathLayer, PathPoint};
-use crate::render::scene::Layers;
+use crate::render::scene::{CableLayer, Layers};
 use crate::render::{
     write_png_atomic, ColorMap, Offscreen, RenderError, SceneStyle, SnapshotRequest, ViewPreset,
 };
 
-use super::args::{parse_array, StateArg};
+use super::args::{parse_array, CableModelArg, StateArg};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr snapshot`.
@@ -35,6 +42,8 @@ use super::{CliError, CliResult};
 pub struct SnapshotArgs {
     #[command(flatten)]
     state: StateArg,
+    #[command(flatten)]
+    cable_model: CableModelArg,
     /// Picture a planned motion: the task file's path and the pose at --at (see README, Motion).
     #[arg(
         long,
@@ -62,6 +71,10 @@ pub struct SnapshotArgs {
     /// Preset view, fitted to the frame: iso, front, top, side.
     #[arg(long, default_value = "iso", value_name = "VIEW")]
     view: String,
+    /// With --cable-model catenary: draw the sag below each cable's chord F times larger (default 1:
+    /// true to scale; the numbers are not changed).
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
+    sag_exaggeration: Option<String>,
     /// Leave out the legend (colour bar, cable numbers, status line).
     #[arg(long)]
     no_ui: bool,
@@ -144,6 +157,24 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         }
         None => (a.state.assess(None)?, None, None),
     };
+    let model = a.cable_model.model()?;
+    let exaggeration = a
+        .sag_exaggeration
+        .as_deref()
+        .map(|t| super::args::parse_list("--sag-exaggeration", t, Some(1)).map(|v| v[0]))
+        .transpose()?
+        .unwrap_or(1.0);
+    if !(exaggeration > 0.0 && exaggeration <= MAX_SAG_EXAGGERATION) {
+        return Err(CliError::input(format!(
+            "--sag-exaggeration: {exaggeration} is outside 0 < F <= {MAX_SAG_EXAGGERATION}; 1 draws the sag to scale"
+        )));
+    }
+    if a.sag_exaggeration.is_some() && model != CableModel::Catenary {
+        return Err(CliError::input(
+            "--sag-exaggeration scales the catenary's sag: give it with --cable-model catenary",
+        ));
+    }
+    let (curves, model_status, verdict) = model_layer(&assessment, model)?;
     let mut offscreen = Offscreen::new().map_err(render_error)?;
     offscreen.check_size(size).map_err(render_error)?;
     let image = offscreen
@@ -154,6 +185,12 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
                     points: p,
                     vias,
                     margin_scale: path_margin_scale(p),
+                }),
+                // The ideal model draws as it always did: straight cables, no model line.
+                cables: (model != CableModel::Ideal).then_some(CableLayer {
+                    curves: &curves,
+                    sag_exaggeration: exaggeration as f32,
+                    status: &model_status,
                 }),
                 ..Layers::default()
             },
@@ -167,15 +204,17 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         })
         .map_err(render_error)?;
     write_png_atomic(&out, &image).map_err(render_error)?;
-    let status = assessment
-        .solution
-        .as_ref()
-        .map_or_else(|| assessment.verdict.text(), |s| s.status.to_string());
+    let status = verdict.unwrap_or_else(|| {
+        assessment
+            .solution
+            .as_ref()
+            .map_or_else(|| assessment.verdict.text(), |s| s.status.to_string())
+    });
     let time = at.map_or(String::new(), |(t, d, sample)| {
         format!(", t = {t:.3} s of {d:.3} s, sample {sample}")
     });
     crate::outln!(
-        "wrote {} ({}x{}{time}, status {}) on {}",
+        "wrote {} ({}x{}{time}, cable model {model}, status {}) on {}",
         a.out.display(),
         size[0],
         size[1],
@@ -183,6 +222,49 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         offscreen.gpu().adapter_name()
     );
     Ok(())
+}
+
+/// The largest `--sag-exaggeration` (a 10 m CoGiRo cable sags 17 mm: ×100 is 1.7 m).
+pub const MAX_SAG_EXAGGERATION: f64 = 1000.0;
+
+/// Points per drawn catenary.
+const CURVE_POINTS: usize = 48;
+
+/// The cable model's curves for the scene, its words for the status line and, for `catenary`, the
+/// status the sagging statics give (`None`: the assessment's).
+fn model_layer(
+    a: &Assessment,
+    model: CableModel,
+) -> Result<(Vec<Vec<nalgebra::Vector3<f64>>>, String, Option<String>), CliError> {
+    let (Some(cables), Some(solution)) = (&a.cables, &a.solution) else {
+        return Err(CliError::internal(format!(
+            "nothing to draw: {}",
+            a.verdict
+        )));
+    };
+    let statics = model_statics(
+        &a.robot, cables, &a.pose, &a.wrench, a.method, solution, model,
+    );
+    let curves = cable_curves(&a.robot, cables, Some(&statics), CURVE_POINTS);
+    let (words, verdict) = match &statics.sagging {
+        Some(sag) => (
+            format!(
+                "cable model {model}: {} in {} iterations, residual {:.1e} N, tensions {}",
+                sag.status, sag.iterations, sag.residual, sag.tension_status
+            ),
+            Some(if sag.is_feasible() {
+                sag.tension_status.to_string()
+            } else {
+                format!("sagging cables: {}", sag.status)
+            }),
+        ),
+        None if model == CableModel::Elastic => (
+            "cable model elastic: straight cables that stretch (L0 = l / (1 + t/EA))".to_owned(),
+            None,
+        ),
+        None => ("cable model ideal".to_owned(), None),
+    };
+    Ok((curves, words, verdict))
 }
 
 /// A task's path: its points and its vias.

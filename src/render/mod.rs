@@ -9,6 +9,7 @@
 //! headless device and reads the pixels back as an image, for PNG snapshots. The renderer itself
 //! has no egui import; only `overlay` and `offscreen` use egui.
 
+pub mod cables;
 pub mod camera;
 pub mod colormap;
 pub mod gpu;

@@ -226,6 +226,9 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
         ),
         if s.is_warning() { warn } else { INK },
     )];
+    if let Some(model) = &s.cable_model {
+        lines.push((model.clone(), INK));
+    }
     // The outside-limits verdict is spelled out by the next line already.
     if !s.feasible
         && !matches!(

@@ -189,16 +189,26 @@ pub fn slack_curve(
         along.any_orthonormal_vector()
     };
     let at = |s: f32| a + d * s + down * (4.0 * sag * s * (1.0 - s));
-    for k in 0..SEGMENTS {
-        let (s0, s1) = (k as f32 / SEGMENTS as f32, (k + 1) as f32 / SEGMENTS as f32);
-        out.push(SceneArrow {
-            start: at(s0),
-            end: at(s1),
-            radius,
-            color,
-            head: false,
-            on_top: false,
-        });
+    let points: Vec<Vec3> = (0..=SEGMENTS)
+        .map(|k| at(k as f32 / SEGMENTS as f32))
+        .collect();
+    polyline_rods(&points, radius, color, out);
+}
+
+/// Rods of `radius` and `color` joining consecutive `points` (a curved cable, a pulley's rim);
+/// pairs with a non-finite point are left out.
+pub fn polyline_rods(points: &[Vec3], radius: f32, color: Rgba8, out: &mut Vec<SceneArrow>) {
+    for w in points.windows(2) {
+        if w[0].is_finite() && w[1].is_finite() {
+            out.push(SceneArrow {
+                start: w[0],
+                end: w[1],
+                radius,
+                color,
+                head: false,
+                on_top: false,
+            });
+        }
     }
 }
 

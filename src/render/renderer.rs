@@ -692,7 +692,7 @@ impl Renderer {
         group(out, start, Pipe::Lit, MeshKind::Cube);
         let r = scene.cable_radius;
         let start = out.len();
-        for c in scene.cables.iter().filter(|c| !c.slack) {
+        for c in scene.cables.iter().filter(|c| c.is_straight()) {
             let len = c.start.distance(c.end);
             let dashes = if c.outside_limits {
                 (len / (10.0 * r)).max(1.0).round() + 0.45
@@ -763,7 +763,7 @@ impl Renderer {
         }
         group(out, start, Pipe::Lit, MeshKind::Sphere);
         let start = out.len();
-        for c in scene.cables.iter().filter(|c| !c.slack) {
+        for c in scene.cables.iter().filter(|c| c.is_straight()) {
             // Every cable has a dark rim so light colours read on the light background; a cable
             // outside its limits gets a fat magenta one instead.
             let (rim, rim_color) = if c.outside_limits {

@@ -20,6 +20,7 @@ use nalgebra::Vector3;
 use crate::core::grasp::contacts;
 use crate::core::{Assessment, Robot, Verdict};
 
+use super::cables::{curve_rods, pulley_wheels};
 use super::colormap::{ColorMap, Rgba8};
 use super::path::{path_rods, slack_curve, via_markers, PathLayer};
 use super::RenderError;
@@ -79,7 +80,8 @@ pub struct SceneSphere {
 pub struct SceneCable {
     /// Cable number, 1..N.
     pub number: usize,
-    /// Frame exit point `u_i`, world, m.
+    /// Where the cable leaves the frame, world, m: the frame point `u_i`, or its pulley's
+    /// tangent point.
     pub start: Vec3,
     /// Platform point `R s_i + o`, world, m.
     pub end: Vec3,
@@ -91,9 +93,17 @@ pub struct SceneCable {
     pub outside_limits: bool,
     /// True when the cable is slack: not drawn straight (its sagging curve is among the arrows).
     pub slack: bool,
+    /// True when the cable model gave it a curve (catenary): not drawn straight (its curve is
+    /// among the arrows, [`super::cables::curve_rods`]).
+    pub curved: bool,
 }
 
 impl SceneCable {
+    /// True when the cable is drawn as a straight segment (neither slack nor curved).
+    pub fn is_straight(&self) -> bool {
+        !self.slack && !self.curved
+    }
+
     /// The middle of the cable, where its number is written.
     pub fn midpoint(&self) -> Vec3 {
         0.5 * (self.start + self.end)
@@ -134,6 +144,9 @@ pub struct SceneStatus {
     pub position: Vec3,
     /// Platform roll, pitch, yaw, degrees.
     pub rpy_deg: Vec3,
+    /// The cable model in words (`cable model catenary (sag ×1): converged, …`), when a cable
+    /// layer names one.
+    pub cable_model: Option<String>,
 }
 
 impl SceneStatus {
@@ -188,6 +201,21 @@ pub struct Layers<'a> {
     /// Per cable, how much longer than its chord the slack cable is, m (0 or less: taut); a
     /// slack cable is drawn hanging ([`super::path::slack_curve`]).
     pub slack: Option<&'a [f64]>,
+    /// The cable model's curves and its name for the status line.
+    pub cables: Option<CableLayer<'a>>,
+}
+
+/// What a cable model says about the cables' shape: per cable its points from the exit to the
+/// platform ([`crate::core::cable::cable_curves`]); a curve of more than two points is drawn as a
+/// polyline instead of the straight cable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CableLayer<'a> {
+    /// The curves, world, m, cables 1..N.
+    pub curves: &'a [Vec<Vector3<f64>>],
+    /// How many times the sag below the chord is drawn (1: true to scale).
+    pub sag_exaggeration: f32,
+    /// The model and its outcome in words, for the status line.
+    pub status: &'a str,
 }
 
 /// An arrow (or a plain rod) in the scene.
@@ -327,7 +355,12 @@ impl Scene {
         }
 
         let mut spheres: Vec<SceneSphere> = Vec::new();
-        for c in &robot.cables {
+        // A cable with a pulley gets a wheel instead ([`super::cables::pulley_wheels`]).
+        for c in robot
+            .cables
+            .iter()
+            .filter(|c| c.properties.pulley.is_none())
+        {
             let u = v3(&c.frame_point);
             if spheres.iter().all(|s| s.center.distance(u) > 1e-4) {
                 spheres.push(SceneSphere {
@@ -362,18 +395,25 @@ impl Scene {
                 .and_then(|s| s.get(i).copied())
                 .filter(|e| e.is_finite() && *e > 0.0)
         };
+        let curve = |i: usize| {
+            layers
+                .cables
+                .and_then(|l| l.curves.get(i))
+                .filter(|c| c.len() > 2)
+        };
         let cables_vis: Vec<SceneCable> = (0..n)
             .map(|i| {
                 let t = solution.tensions[i];
                 let tension = if t.is_finite() { t as f32 } else { 0.0 };
                 SceneCable {
                     number: i + 1,
-                    start: v3(&robot.cables[i].frame_point),
+                    start: v3(&cables.exit_point(robot, i)),
                     end: v3(&cables.platform_points_world[i]),
                     tension,
                     color: color_map.color(tension),
                     outside_limits: outside.contains(&(i + 1)),
                     slack: excess(i).is_some(),
+                    curved: curve(i).is_some(),
                 }
             })
             .collect();
@@ -410,6 +450,7 @@ impl Scene {
             position: v3(&pose.position),
             // `+ 0.0` turns −0 into 0, so the status line never shows "-0.0".
             rpy_deg: Vec3::new(r as f32 + 0.0, pch as f32 + 0.0, y as f32 + 0.0),
+            cable_model: layers.cables.map(|l| l.status.to_owned()),
         };
         let mut points = layers
             .workspace
@@ -431,8 +472,20 @@ impl Scene {
         for c in &cables_vis {
             if let Some(e) = excess(c.number - 1) {
                 slack_curve(c.start, c.end, e as f32, cable_radius, c.color, &mut arrows);
+            } else if let Some(points) = curve(c.number - 1) {
+                let f = layers.cables.map_or(1.0, |l| l.sag_exaggeration);
+                curve_rods(points, f, cable_radius, c.color, &mut arrows);
             }
         }
+        let colors: Vec<Rgba8> = cables_vis.iter().map(|c| c.color).collect();
+        pulley_wheels(
+            robot,
+            &cables.platform_points_world,
+            &colors,
+            0.45 * member,
+            cable_radius,
+            &mut arrows,
+        );
         let scene = Scene {
             boxes,
             ghosts,

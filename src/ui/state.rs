@@ -373,6 +373,7 @@ impl ViewerState {
             path: self.motion.path_layer(),
             ghost: sim.as_ref().map(|(ghost, _)| *ghost),
             slack: sim.as_ref().map(|(_, slack)| slack.as_slice()),
+            cables: None,
         };
         // During a drag the colour range stays that of the picture before it, so colours and the
         // colour bar do not jump mid-drag; the range is worked out again when the drag ends.
