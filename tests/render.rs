@@ -610,3 +610,115 @@ fn snapshot_of_a_task_draws_its_path_and_the_pose_at_a_time() {
     ];
     one_line_errors(&cases);
 }
+
+/// CoGiRo with the 0.1 m swivelling pulleys of its WireX file: the built-in model with
+/// `pulley_radius = 0.1` added to its `[cable_properties]`, written into `dir`.
+fn cogiro_with_pulleys(dir: &Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/robots/cogiro.toml"
+    ))
+    .expect("cogiro.toml");
+    let text = text.replacen(
+        "[cable_properties]",
+        "[cable_properties]\npulley_radius = 0.1",
+        1,
+    );
+    assert!(text.contains("pulley_radius = 0.1"));
+    let file = dir.join("cogiro_pulleys.toml");
+    std::fs::write(&file, text).expect("written");
+    file
+}
+
+/// `snapshot --cable-model catenary`: CoGiRo's cables drawn as their catenaries (sag ×30 so that
+/// the 17 mm sags show), its pulleys as wheels, the model in the status line; to scale the sag is
+/// about a pixel; bad uses are one-line errors.
+#[test]
+fn snapshot_with_catenary_cables_and_pulleys() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let robot = cogiro_with_pulleys(dir.path());
+    let robot = robot.to_str().expect("utf-8");
+    let shot = |name: &str, flags: &[&str]| {
+        let out = dir.path().join(format!("{name}.png"));
+        let mut args = vec![
+            "snapshot",
+            "--robot",
+            robot,
+            "--size",
+            "640x400",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ];
+        args.extend_from_slice(flags);
+        let o = cdpr(&args);
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        (
+            image::open(&out).expect("a PNG").to_rgba8(),
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+        )
+    };
+    let (sagging, stdout) = shot(
+        "catenary",
+        &["--cable-model", "catenary", "--sag-exaggeration", "30"],
+    );
+    assert!(
+        stdout.contains("cable model catenary, status feasible"),
+        "{stdout}"
+    );
+    egui_kittest::image_snapshot_options(
+        &sagging,
+        "cogiro_catenary_pulleys",
+        &SnapshotOptions::new().threshold(0.6).max_failed_pixels(40),
+    );
+    let (to_scale, _) = shot("to_scale", &["--cable-model", "catenary", "--no-ui"]);
+    let (ideal, stdout) = shot("ideal", &["--no-ui"]);
+    assert!(stdout.contains("cable model ideal"), "{stdout}");
+    let (big, _) = shot(
+        "big",
+        &[
+            "--cable-model",
+            "catenary",
+            "--sag-exaggeration",
+            "30",
+            "--no-ui",
+        ],
+    );
+    let differing = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        a.pixels()
+            .zip(b.pixels())
+            .filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 40))
+            .count()
+    };
+    // To scale a 17 mm sag on a 15 m robot is about a pixel (the curves differ from the straight
+    // cables by their rim); ×30 moves whole cables.
+    let (near, far) = (differing(&ideal, &to_scale), differing(&to_scale, &big));
+    assert!(near > 0 && far > 1000 && far > 2 * near, "{near} {far}");
+    let out = dir.path().join("bad.png");
+    let out = out.to_str().expect("utf-8");
+    one_line_errors(&[
+        (
+            &["snapshot", "--sag-exaggeration", "10", "--out", out],
+            "give it with --cable-model catenary",
+        ),
+        (
+            &[
+                "snapshot",
+                "--cable-model",
+                "catenary",
+                "--sag-exaggeration",
+                "0",
+                "--out",
+                out,
+            ],
+            "outside 0 < F <= 1000",
+        ),
+        (
+            &["snapshot", "--cable-model", "rubber", "--out", out],
+            "unknown cable model",
+        ),
+    ]);
+}

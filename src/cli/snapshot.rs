@@ -174,7 +174,10 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
             "--sag-exaggeration scales the catenary's sag: give it with --cable-model catenary",
         ));
     }
-    let (curves, model_status, verdict) = model_layer(&assessment, model)?;
+    let (curves, mut model_status, verdict) = model_layer(&assessment, model)?;
+    if exaggeration != 1.0 {
+        model_status.push_str(&format!("; sag drawn ×{exaggeration}"));
+    }
     let mut offscreen = Offscreen::new().map_err(render_error)?;
     offscreen.check_size(size).map_err(render_error)?;
     let image = offscreen
