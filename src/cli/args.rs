@@ -295,7 +295,7 @@ impl StateArg {
     }
 }
 
-/// `--cable-model` (solve, sweep, workspace).
+/// `--cable-model` (solve, sweep, workspace, snapshot).
 #[derive(Debug, Clone, Args)]
 pub struct CableModelArg {
     /// Cable model: ideal (massless straight lines, the default), elastic (they stretch: also the
