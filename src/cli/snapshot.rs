@@ -233,12 +233,12 @@ pub const MAX_SAG_EXAGGERATION: f64 = 1000.0;
 /// Points per drawn catenary.
 const CURVE_POINTS: usize = 48;
 
+/// Per cable its drawn points, the model's words for the status line, and the verdict it gives.
+type ModelLayer = (Vec<Vec<nalgebra::Vector3<f64>>>, String, Option<String>);
+
 /// The cable model's curves for the scene, its words for the status line and, for `catenary`, the
 /// status the sagging statics give (`None`: the assessment's).
-fn model_layer(
-    a: &Assessment,
-    model: CableModel,
-) -> Result<(Vec<Vec<nalgebra::Vector3<f64>>>, String, Option<String>), CliError> {
+fn model_layer(a: &Assessment, model: CableModel) -> Result<ModelLayer, CliError> {
     let (Some(cables), Some(solution)) = (&a.cables, &a.solution) else {
         return Err(CliError::internal(format!(
             "nothing to draw: {}",

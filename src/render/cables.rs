@@ -154,9 +154,9 @@ mod tests {
         let sag = statics.sagging.as_ref().expect("catenary");
         assert!(sag.is_feasible(), "{}", sag.status);
         let curves = cable_curves(&a.robot, cables, Some(&statics), 64);
-        for i in 0..8 {
+        for (i, curve) in curves.iter().enumerate() {
             let mut rods = Vec::new();
-            curve_rods(&curves[i], 1.0, 0.01, [1, 2, 3, 255], &mut rods);
+            curve_rods(curve, 1.0, 0.01, [1, 2, 3, 255], &mut rods);
             assert_eq!(rods.len(), 63);
             let exit = v3(&cables.exit_point(&a.robot, i));
             let b = v3(&cables.platform_points_world[i]);
@@ -178,7 +178,7 @@ mod tests {
             );
             // Exaggerated ten times, it sags ten times as much, between the same ends.
             let mut big = Vec::new();
-            curve_rods(&curves[i], 10.0, 0.01, [1, 2, 3, 255], &mut big);
+            curve_rods(curve, 10.0, 0.01, [1, 2, 3, 255], &mut big);
             let mut bp: Vec<Vec3> = big.iter().map(|r| r.start).collect();
             bp.push(big[62].end);
             assert!(bp[0].distance(exit) < 1e-5 && bp[63].distance(b) < 1e-5);
