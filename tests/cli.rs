@@ -2084,28 +2084,21 @@ fn trajectory_with_the_elastic_cable_model_reports_unstretched_lengths() {
 
 #[test]
 fn trajectory_refuses_the_catenary_model_with_the_reason() {
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "0.5,0,1",
-            "--cable-model",
-            "catenary",
-        ],
-        "not for cables accelerating along a motion",
-    );
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "0.5,0,1",
-            "--cable-model",
-            "rubber",
-        ],
-        "unknown cable model",
-    );
+    for (model, why) in [
+        ("catenary", "not for cables accelerating along a motion"),
+        ("rubber", "unknown cable model"),
+    ] {
+        bad_input(
+            &[
+                "trajectory",
+                "--via",
+                "0,0,1",
+                "--via",
+                "0.5,0,1",
+                "--cable-model",
+                model,
+            ],
+            why,
+        );
+    }
 }
