@@ -697,3 +697,77 @@ fn dragging_empty_space_orbits_and_leaves_the_pose() {
     assert_ne!(s.camera.elevation_deg, camera.elevation_deg);
     assert_eq!(s.camera.distance, camera.distance);
 }
+
+/// The panel's cable model reaches the one verdict: at (3, 3, 1) m the seed's straight cables
+/// hold the load, its sagging cables do not (the ideal distribution leaves a cable near 0 N, where
+/// a real one hangs slack); the picture's status line names the model and the exaggeration, the
+/// cables are curves, elastic adds the unstretched lengths, and ideal gives the straight-cable
+/// picture again.
+#[test]
+fn the_cable_model_menu_switches_the_verdict_and_the_status_line() {
+    let mut s = ViewerState::seed();
+    s.inputs.pose.position = [3.0, 3.0, 1.0];
+    let mut h = harness(s);
+    h.run();
+    assert_eq!(h.state().assessment.verdict, Verdict::Feasible);
+    assert!(h.state().assessment.cable_statics.is_none());
+    let scene = h.state().scene.as_ref().expect("a picture");
+    assert_eq!(scene.status.cable_model, None);
+    assert!(h.query_by_label("sag drawn ×").is_none());
+    let choose = |h: &mut Harness<'static, ViewerState>, name: &str| {
+        h.get_by_role_and_label(egui::accesskit::Role::ComboBox, "cable model")
+            .click();
+        h.run();
+        h.get_by_label(name).click();
+        h.run();
+    };
+    choose(&mut h, "catenary");
+    let st = h.state();
+    assert_eq!(
+        st.inputs.cable_model,
+        cdpr::core::cable::CableModel::Catenary
+    );
+    assert!(
+        matches!(st.assessment.verdict, Verdict::SaggingInfeasible { .. }),
+        "{:?}",
+        st.assessment.verdict
+    );
+    assert!(st.assessment.verdict.text().contains("sagging cables"));
+    let line = st
+        .scene
+        .as_ref()
+        .and_then(|s| s.status.cable_model.clone())
+        .expect("the model in the status line");
+    assert!(line.starts_with("cable model catenary: "), "{line}");
+    // Where the cable failed there is no catenary to draw: the picture has straight cables.
+    // At home every catenary is solved, the sagging statics hold, and the cables are curves.
+    h.state_mut().inputs.pose.position = [0.0, 0.0, 1.0];
+    h.run();
+    let st = h.state();
+    assert_eq!(st.assessment.verdict, Verdict::Feasible);
+    let picture = st.scene.as_ref().expect("picture");
+    assert!(picture.cables.iter().all(|c| c.curved));
+    // The exaggeration slider shows with catenary cables and reaches the status line.
+    slider(&h, "sag drawn ×").set_value_accesskit(20.0);
+    h.run();
+    let line = h
+        .state()
+        .scene
+        .as_ref()
+        .and_then(|s| s.status.cable_model.clone());
+    assert!(line.is_some_and(|l| l.ends_with("sag drawn ×20")));
+    choose(&mut h, "elastic");
+    let st = h.state();
+    assert_eq!(st.assessment.verdict, Verdict::Feasible);
+    let statics = st
+        .assessment
+        .cable_statics
+        .as_ref()
+        .expect("elastic statics");
+    assert_eq!(statics.unstretched_lengths.len(), 8);
+    choose(&mut h, "ideal");
+    let st = h.state();
+    assert_eq!(st.assessment.verdict, Verdict::Feasible);
+    assert!(st.assessment.cable_statics.is_none());
+    assert_eq!(st.scene.as_ref().expect("picture").status.cable_model, None);
+}

@@ -24,9 +24,10 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::core::cable::{cable_curves, model_statics, CableModel};
+use crate::core::cable::{cable_curves, model_statics, CableModel, ModelStatics};
 use crate::core::trajectory::{Task, TaskRun};
 use crate::core::{Assessment, PlannedMotion};
+use crate::render::cables::{model_words, CURVE_POINTS};
 use crate::render::offscreen::SnapshotView;
 use crate::render::path::{path_margin_scale, path_points, via_points, PathLayer, PathPoint};
 use crate::render::scene::{CableLayer, Layers};
@@ -174,10 +175,8 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
             "--sag-exaggeration scales the catenary's sag: give it with --cable-model catenary",
         ));
     }
-    let (curves, mut model_status, verdict) = model_layer(&assessment, model)?;
-    if exaggeration != 1.0 {
-        model_status.push_str(&format!("; sag drawn ×{exaggeration}"));
-    }
+    let (curves, statics, verdict) = model_layer(&assessment, model)?;
+    let model_status = model_words(&statics, exaggeration as f32);
     let mut offscreen = Offscreen::new().map_err(render_error)?;
     offscreen.check_size(size).map_err(render_error)?;
     let image = offscreen
@@ -230,14 +229,15 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
 /// The largest `--sag-exaggeration` (a 10 m CoGiRo cable sags 17 mm: ×100 is 1.7 m).
 pub const MAX_SAG_EXAGGERATION: f64 = 1000.0;
 
-/// Points per drawn catenary.
-const CURVE_POINTS: usize = 48;
+/// Per cable its drawn points, and the verdict the model gives (`None`: the assessment's).
+type ModelLayer = (
+    Vec<Vec<nalgebra::Vector3<f64>>>,
+    ModelStatics,
+    Option<String>,
+);
 
-/// Per cable its drawn points, the model's words for the status line, and the verdict it gives.
-type ModelLayer = (Vec<Vec<nalgebra::Vector3<f64>>>, String, Option<String>);
-
-/// The cable model's curves for the scene, its words for the status line and, for `catenary`, the
-/// status the sagging statics give (`None`: the assessment's).
+/// The cable model's curves for the scene, what it adds to the assessment and, for `catenary`,
+/// the status the sagging statics give.
 fn model_layer(a: &Assessment, model: CableModel) -> Result<ModelLayer, CliError> {
     let (Some(cables), Some(solution)) = (&a.cables, &a.solution) else {
         return Err(CliError::internal(format!(
@@ -249,25 +249,14 @@ fn model_layer(a: &Assessment, model: CableModel) -> Result<ModelLayer, CliError
         &a.robot, cables, &a.pose, &a.wrench, a.method, solution, model,
     );
     let curves = cable_curves(&a.robot, cables, Some(&statics), CURVE_POINTS);
-    let (words, verdict) = match &statics.sagging {
-        Some(sag) => (
-            format!(
-                "cable model {model}: {} in {} iterations, residual {:.1e} N, tensions {}",
-                sag.status, sag.iterations, sag.residual, sag.tension_status
-            ),
-            Some(if sag.is_feasible() {
-                sag.tension_status.to_string()
-            } else {
-                format!("sagging cables: {}", sag.status)
-            }),
-        ),
-        None if model == CableModel::Elastic => (
-            "cable model elastic: straight cables that stretch (L0 = l / (1 + t/EA))".to_owned(),
-            None,
-        ),
-        None => ("cable model ideal".to_owned(), None),
-    };
-    Ok((curves, words, verdict))
+    let verdict = statics.sagging.as_ref().map(|sag| {
+        if sag.is_feasible() {
+            sag.tension_status.to_string()
+        } else {
+            format!("sagging cables: {}", sag.status)
+        }
+    });
+    Ok((curves, statics, verdict))
 }
 
 /// A task's path: its points and its vias.

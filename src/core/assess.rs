@@ -7,15 +7,19 @@
 //! theirs. [`assess`] applies the overrides to the robot, runs inverse kinematics, the conditioning
 //! of `J_inv`, the cable speeds, the tension distribution and the grasp, and judges the result in
 //! one typed [`Verdict`] (worst first: failed, singular, outside the frame, infeasible, outside the
-//! limits, the grasp slips, feasible), each with its words ([`Verdict::text`]) and what to do about it
+//! limits, the grasp slips, not feasible with sagging cables, feasible), each with its words ([`Verdict::text`]) and what to do about it
 //! ([`Verdict::advice`]). The command line (`solve`, `snapshot`), the viewer and the tests all call
 //! it; nothing else derives a verdict. It never panics and never returns NaN where a picture needs
 //! numbers: a stage that cannot run leaves its results `None` and says why in the verdict.
+//! With a cable model other than `ideal` ([`Scenario::cable_model`]) the assessment also holds what
+//! the model adds ([`crate::core::cable::model_statics`]); for `catenary` a pose the straight
+//! cables hold is judged by the sagging statics.
 
 use std::fmt;
 
 use nalgebra::Vector6;
 
+use super::cable::{model_statics, CableModel, ModelStatics, SaggingStatus};
 use super::error::Error;
 use super::grasp::{solve_grasp, GraspRequest, GraspSolution};
 use super::kinematics::{ik, outside_frame_text, points_outside_frame, CableState, Conditioning};
@@ -56,6 +60,9 @@ pub struct Scenario {
     pub twist: Option<Vector6<f64>>,
     /// A grasp to solve (needs a robot with a gripper; ignored without one).
     pub grasp: Option<GraspRequest>,
+    /// The cable model (`ideal`: the straight-cable statics alone). `elastic` adds the
+    /// unstretched lengths; `catenary` the sagging statics, whose outcome decides the verdict.
+    pub cable_model: CableModel,
 }
 
 impl Scenario {
@@ -71,6 +78,7 @@ impl Scenario {
             limits: LimitsOverride::default(),
             twist: None,
             grasp: None,
+            cable_model: CableModel::Ideal,
         }
     }
 }
@@ -157,6 +165,12 @@ pub enum Verdict {
         /// The least squeeze per finger that holds it, N (`None`: no squeeze does).
         min_squeeze: Option<f64>,
     },
+    /// The straight-cable tensions hold, but with sagging cables (the catenary model) the
+    /// statics do not: the sagging statics' status in words.
+    SaggingInfeasible {
+        /// What the sagging statics say.
+        detail: String,
+    },
     /// Tensions within every limit balance the load, the platform inside the frame.
     Feasible,
 }
@@ -182,6 +196,7 @@ impl Verdict {
             Verdict::OutsideLimits { .. } => "outside-limits",
             Verdict::SimulatedOutsideLimits { .. } => "simulated-outside-limits",
             Verdict::GraspSlips { .. } => "grasp-slips",
+            Verdict::SaggingInfeasible { .. } => "sagging-infeasible",
             Verdict::Infeasible { .. } => "infeasible",
             Verdict::Singular { .. } => "singular",
             Verdict::OutsideFrame { .. } => "outside-frame",
@@ -216,6 +231,9 @@ impl Verdict {
                 status: TensionStatus::Infeasible { reason },
             } => format!("infeasible: {reason}"),
             Verdict::Infeasible { status } => format!("infeasible: {status}"),
+            Verdict::SaggingInfeasible { detail } => {
+                format!("not feasible with sagging cables: {detail}")
+            }
             Verdict::Singular { rank } => format!(
                 "singular: J_inv has rank {rank} < 6; the cables cannot hold a general load here"
             ),
@@ -247,6 +265,9 @@ impl Verdict {
             } => "this method is conservative: try exact-qp",
             Verdict::Infeasible { .. } => {
                 "reduce the load, widen the limits, or move the platform towards the centre"
+            }
+            Verdict::SaggingInfeasible { .. } => {
+                "raise the minimum tension (sagging cables go slack near 0 N), or move the platform"
             }
             Verdict::Singular { .. } => "move or turn the platform away from this configuration",
             Verdict::OutsideFrame { .. } => "move the platform back inside the frame",
@@ -292,6 +313,8 @@ pub struct Assessment {
     pub outside_frame: Vec<usize>,
     /// The grasp, or why it could not be solved; `None` when not asked or without a gripper.
     pub grasp: Option<Result<GraspSolution, Error>>,
+    /// What the scenario's cable model adds (`None` for `ideal`).
+    pub cable_statics: Option<ModelStatics>,
     /// The judgement.
     pub verdict: Verdict,
 }
@@ -368,6 +391,7 @@ pub fn assess_with(solver: &mut TensionSolver, scenario: &Scenario) -> Assessmen
         solution: None,
         outside_frame: Vec::new(),
         grasp: None,
+        cable_statics: None,
         verdict: Verdict::Feasible,
     };
     let robot = match effective_robot(scenario) {
@@ -439,6 +463,30 @@ pub fn assess_with(solver: &mut TensionSolver, scenario: &Scenario) -> Assessmen
                 min_squeeze: g.min_squeeze,
             };
         }
+    }
+    if scenario.cable_model != CableModel::Ideal {
+        let statics = model_statics(
+            robot,
+            &cables,
+            &pose,
+            &out.wrench,
+            scenario.method,
+            &solution,
+            scenario.cable_model,
+        );
+        // One verdict: with sagging cables their statics decide a pose the straight cables hold.
+        if let (Verdict::Feasible, Some(sag)) = (&out.verdict, &statics.sagging) {
+            if !sag.is_feasible() {
+                out.verdict = Verdict::SaggingInfeasible {
+                    detail: if sag.status == SaggingStatus::Converged {
+                        sag.tension_status.to_string()
+                    } else {
+                        sag.status.to_string()
+                    },
+                };
+            }
+        }
+        out.cable_statics = Some(statics);
     }
     out.cables = Some(cables);
     out.solution = Some(solution);

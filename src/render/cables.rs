@@ -13,8 +13,31 @@ use glam::Vec3;
 use super::colormap::Rgba8;
 use super::path::polyline_rods;
 use super::scene::{palette, SceneArrow};
-use crate::core::cable::pulley_path;
+use crate::core::cable::{pulley_path, CableModel, ModelStatics};
 use crate::core::Robot;
+
+/// Points per drawn catenary (the snapshot and the viewer).
+pub const CURVE_POINTS: usize = 48;
+
+/// The status line's row for a cable model: its name and outcome (`cable model catenary:
+/// converged in 6 iterations, residual …, tensions feasible`), and the exaggeration when it is
+/// not 1.
+pub fn model_words(statics: &ModelStatics, exaggeration: f32) -> String {
+    let mut words = match (&statics.sagging, statics.model) {
+        (Some(sag), model) => format!(
+            "cable model {model}: {} in {} iterations, residual {:.1e} N, tensions {}",
+            sag.status, sag.iterations, sag.residual, sag.tension_status
+        ),
+        (None, CableModel::Elastic) => {
+            "cable model elastic: straight cables that stretch (L0 = l / (1 + t/EA))".to_owned()
+        }
+        (None, model) => format!("cable model {model}"),
+    };
+    if exaggeration != 1.0 && statics.sagging.is_some() {
+        words.push_str(&format!("; sag drawn ×{exaggeration}"));
+    }
+    words
+}
 
 /// Rods of the ring drawn for a wheel.
 const WHEEL_SEGMENTS: usize = 24;
@@ -95,7 +118,7 @@ pub fn pulley_wheels(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::cable::{cable_curves, model_statics, CableModel, ModelStatics};
+    use crate::core::cable::{cable_curves, model_statics};
     use crate::core::model_file::load_robot;
     use crate::core::{assess, Assessment, Pose, Scenario};
     use crate::render::scene::{CableLayer, Layers, Scene, SceneStyle};

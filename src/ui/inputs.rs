@@ -177,6 +177,8 @@ pub struct Inputs {
     pub twist: TwistInput,
     /// The grasp.
     pub grasp: GraspInput,
+    /// The cable model of the statics (ideal, elastic, catenary).
+    pub cable_model: crate::core::cable::CableModel,
 }
 
 impl Inputs {
@@ -215,6 +217,7 @@ impl Inputs {
                 squeeze: 30.0,
                 method: GraspMethod::Socp,
             },
+            cable_model: crate::core::cable::CableModel::Ideal,
         }
     }
 }
@@ -222,7 +225,7 @@ impl Inputs {
 impl Inputs {
     /// The inputs for `new` when switching to it from `old` with these inputs: every value the
     /// user changed from `old`'s default is kept where it still applies (load, method, limits set
-    /// for every cable, twist, grasp); values left at `old`'s default take `new`'s. The pose goes
+    /// for every cable, twist, grasp, cable model); values left at `old`'s default take `new`'s. The pose goes
     /// to `new`'s home (a pose in one frame means nothing in another); the grasp stays enabled
     /// only on a robot with a gripper.
     pub fn carried_to(&self, old: &Robot, new: &Robot) -> Inputs {
@@ -244,6 +247,7 @@ impl Inputs {
             ..self.wrench
         };
         out.method = self.method;
+        out.cable_model = self.cable_model;
         if self.limits.override_model {
             out.limits = self.limits;
         }
@@ -332,6 +336,7 @@ impl Inputs {
                 squeeze: Some(g.squeeze),
                 method: g.method,
             }),
+            cable_model: self.cable_model,
             ..Scenario::new(robot.clone(), pose)
         })
     }

@@ -405,6 +405,39 @@ pub fn wrench_ui(ui: &mut Ui, s: &mut ViewerState) {
     ui.label(RichText::new(text).weak());
 }
 
+/// The cable model of the statics and, for catenary cables, how much their sag is drawn enlarged.
+fn cable_model_ui(ui: &mut Ui, s: &mut ViewerState) {
+    use crate::core::cable::CableModel;
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("cable model")
+            .selected_text(s.inputs.cable_model.name())
+            .show_ui(ui, |ui| {
+                for (m, what) in [
+                    (CableModel::Ideal, "massless straight lines"),
+                    (
+                        CableModel::Elastic,
+                        "straight cables that stretch: unstretched lengths",
+                    ),
+                    (
+                        CableModel::Catenary,
+                        "cables that sag under their weight (Irvine)",
+                    ),
+                ] {
+                    ui.selectable_value(&mut s.inputs.cable_model, m, m.name())
+                        .on_hover_text(what);
+                }
+            });
+    });
+    if s.inputs.cable_model == CableModel::Catenary {
+        ui.add(
+            egui::Slider::new(&mut s.view.sag_exaggeration, 1.0..=100.0)
+                .logarithmic(true)
+                .text("sag drawn ×"),
+        )
+        .on_hover_text("draws the sag below each chord this many times larger; the numbers stay");
+    }
+}
+
 /// Tension method and limits.
 pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
     ui.horizontal(|ui| {
@@ -417,6 +450,7 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
                 }
             });
     });
+    cable_model_ui(ui, s);
     let notes = &mut s.view.notes;
     let l = &mut s.inputs.limits;
     ui.checkbox(&mut l.override_model, "same limits for every cable");

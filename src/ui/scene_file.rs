@@ -201,6 +201,8 @@ pub fn apply_scene(
         limits: file.limits,
         twist: file.twist,
         grasp: file.grasp,
+        // Scene files do not hold the cable model: the viewer's choice stays.
+        cable_model: state.inputs.cable_model,
     };
     state.camera = file.camera();
     state.view.fit_pending = false;

@@ -20,9 +20,11 @@ use std::time::Instant;
 
 use glam::Vec3;
 
+use crate::core::cable::cable_curves;
 use crate::core::model_file::{load_robot, DEFAULT_ROBOT};
 use crate::core::{assess_with, Assessment, Robot, Scenario, TensionSolver};
-use crate::render::scene::{Layers, SweepLayer};
+use crate::render::cables::{model_words as cable_model_words, CURVE_POINTS};
+use crate::render::scene::{CableLayer, Layers, SweepLayer};
 use crate::render::{Camera, Scene, SceneStyle, ViewPreset};
 
 use super::gizmo::Drag;
@@ -70,6 +72,9 @@ pub struct ViewState {
     pub texture: Option<egui::TextureId>,
     /// Timing.
     pub stats: FrameStats,
+    /// With catenary cables: how many times their sag is drawn (1: to scale; the numbers are
+    /// not changed).
+    pub sag_exaggeration: f32,
 }
 
 impl Default for ViewState {
@@ -87,6 +92,7 @@ impl Default for ViewState {
             viewport: None,
             texture: None,
             stats: FrameStats::default(),
+            sag_exaggeration: 1.0,
         }
     }
 }
@@ -100,6 +106,8 @@ struct SceneKey {
     motion: (u64, u64, bool, DisplayKey),
     /// A gizmo drag is in progress (the colour range is held steady during it).
     dragging: bool,
+    /// The sag exaggeration's bits.
+    sag_exaggeration: u32,
 }
 
 /// The whole viewer state.
@@ -347,6 +355,7 @@ impl ViewerState {
             sweep: self.sweep_layer().map(|_| self.sweep.generation()),
             motion: self.motion.layer_generation(),
             dragging: self.view.drag.is_some(),
+            sag_exaggeration: self.view.sag_exaggeration.to_bits(),
         };
         if self.scene_key != Some(key) {
             self.rebuild_scene();
@@ -366,6 +375,13 @@ impl ViewerState {
 
     fn rebuild_scene(&mut self) {
         let sim = self.motion.simulation_layers();
+        // The cable model's curves and words, as `cdpr snapshot --cable-model` draws them.
+        let model = self.assessment.cable_statics.as_ref();
+        let curves = match (model, &self.assessment.cables) {
+            (Some(m), Some(c)) => cable_curves(&self.assessment.robot, c, Some(m), CURVE_POINTS),
+            _ => Vec::new(),
+        };
+        let model_words = model.map(|m| cable_model_words(m, self.view.sag_exaggeration));
         let layers = Layers {
             workspace: self.workspace.layer(),
             grasp_arrows: true,
@@ -373,7 +389,11 @@ impl ViewerState {
             path: self.motion.path_layer(),
             ghost: sim.as_ref().map(|(ghost, _)| *ghost),
             slack: sim.as_ref().map(|(_, slack)| slack.as_slice()),
-            cables: None,
+            cables: model_words.as_deref().map(|status| CableLayer {
+                curves: &curves,
+                sag_exaggeration: self.view.sag_exaggeration,
+                status,
+            }),
         };
         // During a drag the colour range stays that of the picture before it, so colours and the
         // colour bar do not jump mid-drag; the range is worked out again when the drag ends.
