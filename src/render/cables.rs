@@ -34,7 +34,10 @@ pub fn model_words(statics: &ModelStatics, exaggeration: f32) -> String {
         (None, model) => format!("cable model {model}"),
     };
     if exaggeration != 1.0 && statics.sagging.is_some() {
-        words.push_str(&format!("; sag drawn ×{exaggeration}"));
+        // Two decimals at most (a dragged slider gives any float).
+        let f = format!("{exaggeration:.2}");
+        let f = f.trim_end_matches('0').trim_end_matches('.');
+        words.push_str(&format!("; sag drawn ×{f}"));
     }
     words
 }
