@@ -283,8 +283,19 @@ impl StateArg {
     /// (bad limits, inverse kinematics) is an error; an infeasible distribution is not (the caller
     /// prints it, then exits with its status).
     pub fn assess(&self, twist: Option<nalgebra::Vector6<f64>>) -> Result<Assessment, CliError> {
+        self.assess_model(twist, crate::core::cable::CableModel::Ideal)
+    }
+
+    /// [`StateArg::assess`] with a cable model in the scenario (its statics and verdict in the
+    /// assessment).
+    pub fn assess_model(
+        &self,
+        twist: Option<nalgebra::Vector6<f64>>,
+        cable_model: crate::core::cable::CableModel,
+    ) -> Result<Assessment, CliError> {
         let scenario = Scenario {
             twist,
+            cable_model,
             ..self.scenario()?
         };
         let a = crate::core::assess(&scenario);

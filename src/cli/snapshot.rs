@@ -14,8 +14,8 @@
 //! like any other state. The task sets the robot, limits, load and method, so the flags that would
 //! set them are refused with `--task`.
 //!
-//! `--cable-model` adds what the model says to the assessment as `cdpr solve` does
-//! ([`crate::core::cable::model_statics`]): with `catenary` the cables are drawn as their
+//! `--cable-model` goes into the scenario ([`crate::core::Scenario::cable_model`]), so the
+//! assessment holds what the model adds and its one verdict: with `catenary` the cables are drawn as their
 //! catenaries ([`crate::core::cable::cable_curves`]), the status line names the model and its
 //! outcome, and the printed status is the sagging statics' verdict. Pulleys, when the robot has
 //! them, are drawn as wheels with every model.
@@ -24,7 +24,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::core::cable::{cable_curves, model_statics, CableModel, ModelStatics};
+use crate::core::cable::{cable_curves, CableModel};
 use crate::core::trajectory::{Task, TaskRun};
 use crate::core::{Assessment, PlannedMotion};
 use crate::render::cables::{model_words, CURVE_POINTS};
@@ -146,18 +146,6 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
     };
     let out =
         crate::atomic_file::check_output("--out", &a.out, &["png"]).map_err(CliError::input)?;
-    let (assessment, path, at) = match &a.task {
-        Some(file) => {
-            let (assessment, path, at) = task_state(file, a.at.as_deref())?;
-            (assessment, Some(path), Some(at))
-        }
-        None if a.at.is_some() => {
-            return Err(CliError::input(
-                "--at T is the time along a task's trajectory: give it with --task FILE.toml",
-            ))
-        }
-        None => (a.state.assess(None)?, None, None),
-    };
     let model = a.cable_model.model()?;
     let exaggeration = a
         .sag_exaggeration
@@ -175,8 +163,27 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
             "--sag-exaggeration scales the catenary's sag: give it with --cable-model catenary",
         ));
     }
-    let (curves, statics, verdict) = model_layer(&assessment, model)?;
-    let model_status = model_words(&statics, exaggeration as f32);
+    let (assessment, path, at) = match &a.task {
+        Some(file) => {
+            let (assessment, path, at) = task_state(file, a.at.as_deref(), model)?;
+            (assessment, Some(path), Some(at))
+        }
+        None if a.at.is_some() => {
+            return Err(CliError::input(
+                "--at T is the time along a task's trajectory: give it with --task FILE.toml",
+            ))
+        }
+        None => (a.state.assess_model(None, model)?, None, None),
+    };
+    // What the model adds is in the assessment (`Scenario::cable_model`), verdict included.
+    let curves = match (&assessment.cables, &assessment.cable_statics) {
+        (Some(c), Some(m)) => cable_curves(&assessment.robot, c, Some(m), CURVE_POINTS),
+        _ => Vec::new(),
+    };
+    let model_status = assessment
+        .cable_statics
+        .as_ref()
+        .map(|m| model_words(m, exaggeration as f32));
     let mut offscreen = Offscreen::new().map_err(render_error)?;
     offscreen.check_size(size).map_err(render_error)?;
     let image = offscreen
@@ -189,10 +196,10 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
                     margin_scale: path_margin_scale(p),
                 }),
                 // The ideal model draws as it always did: straight cables, no model line.
-                cables: (model != CableModel::Ideal).then_some(CableLayer {
+                cables: model_status.as_deref().map(|status| CableLayer {
                     curves: &curves,
                     sag_exaggeration: exaggeration as f32,
-                    status: &model_status,
+                    status,
                 }),
                 ..Layers::default()
             },
@@ -206,12 +213,13 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         })
         .map_err(render_error)?;
     write_png_atomic(&out, &image).map_err(render_error)?;
-    let status = verdict.unwrap_or_else(|| {
-        assessment
+    let status = match &assessment.verdict {
+        v @ crate::core::Verdict::SaggingInfeasible { .. } => v.text(),
+        v => assessment
             .solution
             .as_ref()
-            .map_or_else(|| assessment.verdict.text(), |s| s.status.to_string())
-    });
+            .map_or_else(|| v.text(), |s| s.status.to_string()),
+    };
     let time = at.map_or(String::new(), |(t, d, sample)| {
         format!(", t = {t:.3} s of {d:.3} s, sample {sample}")
     });
@@ -229,36 +237,6 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
 /// The largest `--sag-exaggeration` (a 10 m CoGiRo cable sags 17 mm: ×100 is 1.7 m).
 pub const MAX_SAG_EXAGGERATION: f64 = 1000.0;
 
-/// Per cable its drawn points, and the verdict the model gives (`None`: the assessment's).
-type ModelLayer = (
-    Vec<Vec<nalgebra::Vector3<f64>>>,
-    ModelStatics,
-    Option<String>,
-);
-
-/// The cable model's curves for the scene, what it adds to the assessment and, for `catenary`,
-/// the status the sagging statics give.
-fn model_layer(a: &Assessment, model: CableModel) -> Result<ModelLayer, CliError> {
-    let (Some(cables), Some(solution)) = (&a.cables, &a.solution) else {
-        return Err(CliError::internal(format!(
-            "nothing to draw: {}",
-            a.verdict
-        )));
-    };
-    let statics = model_statics(
-        &a.robot, cables, &a.pose, &a.wrench, a.method, solution, model,
-    );
-    let curves = cable_curves(&a.robot, cables, Some(&statics), CURVE_POINTS);
-    let verdict = statics.sagging.as_ref().map(|sag| {
-        if sag.is_feasible() {
-            sag.tension_status.to_string()
-        } else {
-            format!("sagging cables: {}", sag.status)
-        }
-    });
-    Ok((curves, statics, verdict))
-}
-
 /// A task's path: its points and its vias.
 type TaskPath = (Vec<PathPoint>, Vec<[f64; 3]>);
 
@@ -271,6 +249,7 @@ type TaskTime = (f64, f64, String);
 fn task_state(
     file: &std::path::Path,
     at: Option<&str>,
+    cable_model: CableModel,
 ) -> Result<(Assessment, TaskPath, TaskTime), CliError> {
     let at = at
         .map(|t| super::args::parse_list("--at", t, Some(1)).map(|v| v[0]))
@@ -303,7 +282,10 @@ fn task_state(
     let scenario = samples
         .scenario_at(k, &robot, method)
         .ok_or_else(|| CliError::internal("the trajectory has no samples"))?;
-    let assessment = crate::core::assess(&scenario);
+    let assessment = crate::core::assess(&crate::core::Scenario {
+        cable_model,
+        ..scenario
+    });
     let path = (path_points(&samples, &robot), via_points(&trajectory));
     let status = samples.status[k];
     let sample = if status.is_feasible() {

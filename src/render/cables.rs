@@ -13,7 +13,7 @@ use glam::Vec3;
 use super::colormap::Rgba8;
 use super::path::polyline_rods;
 use super::scene::{palette, SceneArrow};
-use crate::core::cable::{pulley_path, CableModel, ModelStatics};
+use crate::core::cable::{pulley_path, CableModel, ModelStatics, SaggingStatus};
 use crate::core::Robot;
 
 /// Points per drawn catenary (the snapshot and the viewer).
@@ -24,9 +24,13 @@ pub const CURVE_POINTS: usize = 48;
 /// not 1.
 pub fn model_words(statics: &ModelStatics, exaggeration: f32) -> String {
     let mut words = match (&statics.sagging, statics.model) {
+        (Some(sag), model) if sag.status == SaggingStatus::Converged => format!(
+            "cable model {model}: converged in {} iterations, residual {:.1e} N, tensions {}",
+            sag.iterations, sag.residual, sag.tension_status
+        ),
         (Some(sag), model) => format!(
-            "cable model {model}: {} in {} iterations, residual {:.1e} N, tensions {}",
-            sag.status, sag.iterations, sag.residual, sag.tension_status
+            "cable model {model}: {} (iteration {})",
+            sag.status, sag.iterations
         ),
         (None, CableModel::Elastic) => {
             "cable model elastic: straight cables that stretch (L0 = l / (1 + t/EA))".to_owned()
