@@ -13,21 +13,29 @@
 //! is the sample at `--at T` (default 0: the start) with its dynamic wrench and tensions, assessed
 //! like any other state. The task sets the robot, limits, load and method, so the flags that would
 //! set them are refused with `--task`.
+//!
+//! `--cable-model` goes into the scenario ([`crate::core::Scenario::cable_model`]), so the
+//! assessment holds what the model adds and its one verdict: with `catenary` the cables are drawn as their
+//! catenaries ([`crate::core::cable::cable_curves`]), the status line names the model and its
+//! outcome, and the printed status is the sagging statics' verdict. Pulleys, when the robot has
+//! them, are drawn as wheels with every model.
 
 use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::core::cable::{cable_curves, CableModel};
 use crate::core::trajectory::{Task, TaskRun};
 use crate::core::{Assessment, PlannedMotion};
+use crate::render::cables::{model_words, CURVE_POINTS};
 use crate::render::offscreen::SnapshotView;
 use crate::render::path::{path_margin_scale, path_points, via_points, PathLayer, PathPoint};
-use crate::render::scene::Layers;
+use crate::render::scene::{CableLayer, Layers};
 use crate::render::{
     write_png_atomic, ColorMap, Offscreen, RenderError, SceneStyle, SnapshotRequest, ViewPreset,
 };
 
-use super::args::{parse_array, StateArg};
+use super::args::{parse_array, CableModelArg, StateArg};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr snapshot`.
@@ -35,6 +43,8 @@ use super::{CliError, CliResult};
 pub struct SnapshotArgs {
     #[command(flatten)]
     state: StateArg,
+    #[command(flatten)]
+    cable_model: CableModelArg,
     /// Picture a planned motion: the task file's path and the pose at --at (see README, Motion).
     #[arg(
         long,
@@ -62,6 +72,10 @@ pub struct SnapshotArgs {
     /// Preset view, fitted to the frame: iso, front, top, side.
     #[arg(long, default_value = "iso", value_name = "VIEW")]
     view: String,
+    /// With --cable-model catenary: draw the sag below each cable's chord F times larger (default 1:
+    /// true to scale; the numbers are not changed).
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
+    sag_exaggeration: Option<String>,
     /// Leave out the legend (colour bar, cable numbers, status line).
     #[arg(long)]
     no_ui: bool,
@@ -132,9 +146,26 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
     };
     let out =
         crate::atomic_file::check_output("--out", &a.out, &["png"]).map_err(CliError::input)?;
+    let model = a.cable_model.model()?;
+    let exaggeration = a
+        .sag_exaggeration
+        .as_deref()
+        .map(|t| super::args::parse_list("--sag-exaggeration", t, Some(1)).map(|v| v[0]))
+        .transpose()?
+        .unwrap_or(1.0);
+    if !(exaggeration > 0.0 && exaggeration <= MAX_SAG_EXAGGERATION) {
+        return Err(CliError::input(format!(
+            "--sag-exaggeration: {exaggeration} is outside 0 < F <= {MAX_SAG_EXAGGERATION}; 1 draws the sag to scale"
+        )));
+    }
+    if a.sag_exaggeration.is_some() && model != CableModel::Catenary {
+        return Err(CliError::input(
+            "--sag-exaggeration scales the catenary's sag: give it with --cable-model catenary",
+        ));
+    }
     let (assessment, path, at) = match &a.task {
         Some(file) => {
-            let (assessment, path, at) = task_state(file, a.at.as_deref())?;
+            let (assessment, path, at) = task_state(file, a.at.as_deref(), model)?;
             (assessment, Some(path), Some(at))
         }
         None if a.at.is_some() => {
@@ -142,8 +173,17 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
                 "--at T is the time along a task's trajectory: give it with --task FILE.toml",
             ))
         }
-        None => (a.state.assess(None)?, None, None),
+        None => (a.state.assess_model(None, model)?, None, None),
     };
+    // What the model adds is in the assessment (`Scenario::cable_model`), verdict included.
+    let curves = match (&assessment.cables, &assessment.cable_statics) {
+        (Some(c), Some(m)) => cable_curves(&assessment.robot, c, Some(m), CURVE_POINTS),
+        _ => Vec::new(),
+    };
+    let model_status = assessment
+        .cable_statics
+        .as_ref()
+        .map(|m| model_words(m, exaggeration as f32));
     let mut offscreen = Offscreen::new().map_err(render_error)?;
     offscreen.check_size(size).map_err(render_error)?;
     let image = offscreen
@@ -154,6 +194,12 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
                     points: p,
                     vias,
                     margin_scale: path_margin_scale(p),
+                }),
+                // The ideal model draws as it always did: straight cables, no model line.
+                cables: model_status.as_deref().map(|status| CableLayer {
+                    curves: &curves,
+                    sag_exaggeration: exaggeration as f32,
+                    status,
                 }),
                 ..Layers::default()
             },
@@ -167,15 +213,18 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         })
         .map_err(render_error)?;
     write_png_atomic(&out, &image).map_err(render_error)?;
-    let status = assessment
-        .solution
-        .as_ref()
-        .map_or_else(|| assessment.verdict.text(), |s| s.status.to_string());
+    let status = match &assessment.verdict {
+        v @ crate::core::Verdict::SaggingInfeasible { .. } => v.text(),
+        v => assessment
+            .solution
+            .as_ref()
+            .map_or_else(|| v.text(), |s| s.status.to_string()),
+    };
     let time = at.map_or(String::new(), |(t, d, sample)| {
         format!(", t = {t:.3} s of {d:.3} s, sample {sample}")
     });
     crate::outln!(
-        "wrote {} ({}x{}{time}, status {}) on {}",
+        "wrote {} ({}x{}{time}, cable model {model}, status {}) on {}",
         a.out.display(),
         size[0],
         size[1],
@@ -184,6 +233,9 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
     );
     Ok(())
 }
+
+/// The largest `--sag-exaggeration` (a 10 m CoGiRo cable sags 17 mm: ×100 is 1.7 m).
+pub const MAX_SAG_EXAGGERATION: f64 = 1000.0;
 
 /// A task's path: its points and its vias.
 type TaskPath = (Vec<PathPoint>, Vec<[f64; 3]>);
@@ -197,6 +249,7 @@ type TaskTime = (f64, f64, String);
 fn task_state(
     file: &std::path::Path,
     at: Option<&str>,
+    cable_model: CableModel,
 ) -> Result<(Assessment, TaskPath, TaskTime), CliError> {
     let at = at
         .map(|t| super::args::parse_list("--at", t, Some(1)).map(|v| v[0]))
@@ -229,7 +282,10 @@ fn task_state(
     let scenario = samples
         .scenario_at(k, &robot, method)
         .ok_or_else(|| CliError::internal("the trajectory has no samples"))?;
-    let assessment = crate::core::assess(&scenario);
+    let assessment = crate::core::assess(&crate::core::Scenario {
+        cable_model,
+        ..scenario
+    });
     let path = (path_points(&samples, &robot), via_points(&trajectory));
     let status = samples.status[k];
     let sample = if status.is_feasible() {
