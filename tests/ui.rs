@@ -17,6 +17,8 @@ use cdpr::ui::{viewer_ui, Verdict, ViewHost, ViewerState};
 use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 
+#[path = "ui/cad.rs"]
+mod cad;
 #[path = "ui/daily.rs"]
 mod daily;
 #[path = "ui/motion.rs"]

@@ -12,6 +12,7 @@
 pub mod camera;
 pub mod colormap;
 pub mod gpu;
+pub mod load;
 pub mod mesh;
 pub mod offscreen;
 pub mod overlay;

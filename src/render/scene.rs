@@ -3,7 +3,7 @@
 //! [`Scene::build`] is the one place where the solver core's f64 nalgebra types become f32 glam
 //! data. It reads a [`crate::core::Assessment`] (robot with its overrides, pose, cable state,
 //! tension solution, grasp) and the optional [`Layers`] given as plain data (workspace points,
-//! grasp arrows, sweep marks, a motion path, the planned platform as a translucent ghost, slack
+//! grasp arrows, load arrows ([`super::load`]), sweep marks, a motion path, the planned platform as a translucent ghost, slack
 //! cables; see [`super::path`]), and makes: the frame
 //! members, pulleys, cables, platform box and gripper fingers; each cable's tension, colour and
 //! whether it is outside its limits; the colour map; the status line (the assessment's verdict); and one list per layer. The
@@ -21,6 +21,7 @@ use crate::core::grasp::contacts;
 use crate::core::{Assessment, Robot, Verdict};
 
 use super::colormap::{ColorMap, Rgba8};
+use super::load::{load_arrows, LoadLayer};
 use super::path::{path_rods, slack_curve, via_markers, PathLayer};
 use super::RenderError;
 
@@ -188,6 +189,8 @@ pub struct Layers<'a> {
     /// Per cable, how much longer than its chord the slack cable is, m (0 or less: taut); a
     /// slack cable is drawn hanging ([`super::path::slack_curve`]).
     pub slack: Option<&'a [f64]>,
+    /// Arrows of the applied wrench and the weight ([`super::load`]).
+    pub load: Option<LoadLayer>,
 }
 
 /// An arrow (or a plain rod) in the scene.
@@ -421,6 +424,9 @@ impl Scene {
         let mut arrows = Vec::new();
         if layers.grasp_arrows {
             grasp_arrows(assessment, diag, &mut arrows);
+        }
+        if let Some(load) = &layers.load {
+            load_arrows(assessment, load, diag, &mut arrows);
         }
         if let Some(sweep) = &layers.sweep {
             sweep_marks(assessment, sweep, cable_radius, &mut arrows);

@@ -387,6 +387,8 @@ pub fn wrench_ui(ui: &mut Ui, s: &mut ViewerState) {
     ui.checkbox(&mut w.gravity, "gravity");
     drag3(ui, notes, "force", &mut w.force, 5.0, "N", MAX_FORCE);
     drag3(ui, notes, "moment", &mut w.moment, 0.5, "N·m", MAX_MOMENT);
+    ui.checkbox(&mut s.view.show_load, "show load arrows")
+        .on_hover_text("force (yellow) and weight (violet) arrows, moment as a curved arrow (blue)");
     let f = s.assessment.wrench;
     // `round() + 0.0`: never "-0".
     let n = |v: f64| v.round() + 0.0;

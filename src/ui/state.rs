@@ -22,6 +22,7 @@ use glam::Vec3;
 
 use crate::core::model_file::{load_robot, DEFAULT_ROBOT};
 use crate::core::{assess_with, Assessment, Robot, Scenario, TensionSolver};
+use crate::render::load::LoadLayer;
 use crate::render::scene::{Layers, SweepLayer};
 use crate::render::{Camera, Scene, SceneStyle, ViewPreset};
 
@@ -50,6 +51,8 @@ pub struct ViewState {
     pub show_help: bool,
     /// Show the frame-time overlay.
     pub show_debug: bool,
+    /// Draw the applied wrench and the weight as arrows in the 3D view.
+    pub show_load: bool,
     /// Text of the robot file field.
     pub robot_path: String,
     /// Text of the scene file field.
@@ -77,6 +80,7 @@ impl Default for ViewState {
         Self {
             show_help: false,
             show_debug: false,
+            show_load: true,
             robot_path: String::new(),
             scene_path: "scene.toml".into(),
             message: None,
@@ -100,6 +104,8 @@ struct SceneKey {
     motion: (u64, u64, bool, DisplayKey),
     /// A gizmo drag is in progress (the colour range is held steady during it).
     dragging: bool,
+    /// The load arrows are shown.
+    load: bool,
 }
 
 /// The whole viewer state.
@@ -347,6 +353,7 @@ impl ViewerState {
             sweep: self.sweep_layer().map(|_| self.sweep.generation()),
             motion: self.motion.layer_generation(),
             dragging: self.view.drag.is_some(),
+            load: self.view.show_load,
         };
         if self.scene_key != Some(key) {
             self.rebuild_scene();
@@ -373,6 +380,10 @@ impl ViewerState {
             path: self.motion.path_layer(),
             ghost: sim.as_ref().map(|(ghost, _)| *ghost),
             slack: sim.as_ref().map(|(_, slack)| slack.as_slice()),
+            load: self.view.show_load.then(|| LoadLayer {
+                applied: self.inputs.extra_wrench(),
+                gravity: self.inputs.wrench.gravity,
+            }),
         };
         // During a drag the colour range stays that of the picture before it, so colours and the
         // colour bar do not jump mid-drag; the range is worked out again when the drag ends.

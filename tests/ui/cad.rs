@@ -1,0 +1,70 @@
+//! What CASPR and CAD users expect in the 3D view: arrows for the load (a module of `tests/ui.rs`,
+//! so it shares its harnesses and link).
+
+use super::harness;
+use cdpr::render::load::{palette, weight_at, LONGEST};
+use cdpr::render::scene::SceneArrow;
+use cdpr::ui::ViewerState;
+use egui_kittest::kittest::Queryable;
+use glam::Vec3;
+
+fn arrows(s: &ViewerState, color: [u8; 4]) -> Vec<SceneArrow> {
+    let scene = s.scene.as_ref().expect("a scene");
+    scene
+        .arrows
+        .iter()
+        .filter(|a| a.color == color)
+        .copied()
+        .collect()
+}
+
+#[test]
+fn the_load_is_drawn_as_arrows_that_follow_the_panel() {
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    // Gravity on, nothing applied: one weight arrow at the centre of mass, pointing down.
+    let (com, weight) = weight_at(&h.state().assessment).expect("the seed has a weight");
+    let w = arrows(h.state(), palette::WEIGHT);
+    assert_eq!(w.len(), 1);
+    assert!((w[0].start - com).length() < 1e-6);
+    assert!((w[0].end - w[0].start).normalize().dot(Vec3::NEG_Z) > 0.999_999);
+    assert!(arrows(h.state(), palette::FORCE).is_empty());
+    assert!(arrows(h.state(), palette::MOMENT).is_empty());
+    // A sideways force of twice the weight: a force arrow along +x from the platform origin,
+    // twice as long as the weight's (now the longest).
+    let fx = 2.0 * f64::from(weight.length());
+    h.get_by_label("force x (N)").set_value_accesskit(fx);
+    h.run();
+    let s = h.state();
+    let origin = s.assessment.pose.position.map(|v| v as f32);
+    let f = arrows(s, palette::FORCE);
+    assert_eq!(f.len(), 1);
+    assert!((f[0].start - Vec3::from(<[f32; 3]>::from(origin))).length() < 1e-6);
+    let flen = (f[0].end - f[0].start).length();
+    let wlen = {
+        let w = arrows(s, palette::WEIGHT);
+        (w[0].end - w[0].start).length()
+    };
+    assert!((flen / wlen - 2.0).abs() < 1e-4, "{flen} vs {wlen}");
+    let (lo, hi) = s.scene.as_ref().expect("scene").bounds;
+    assert!(flen < LONGEST * (hi - lo).length());
+    assert!((f[0].end - f[0].start).normalize().dot(Vec3::X) > 0.999_999);
+    // A moment about z: the curved arrow appears.
+    h.get_by_label("moment z (N·m)").set_value_accesskit(40.0);
+    h.run();
+    assert_eq!(arrows(h.state(), palette::MOMENT).len(), 13);
+    // Gravity off: the weight arrow goes.
+    h.get_by_label("gravity").click();
+    h.run();
+    assert!(arrows(h.state(), palette::WEIGHT).is_empty());
+    assert_eq!(arrows(h.state(), palette::FORCE).len(), 1);
+    // The checkbox hides all of them, and brings them back.
+    h.get_by_label("show load arrows").click();
+    h.run();
+    assert!(!h.state().view.show_load);
+    assert!(arrows(h.state(), palette::FORCE).is_empty());
+    assert!(arrows(h.state(), palette::MOMENT).is_empty());
+    h.get_by_label("show load arrows").click();
+    h.run();
+    assert_eq!(arrows(h.state(), palette::FORCE).len(), 1);
+}
