@@ -15,6 +15,7 @@
 //! panels and view.
 
 pub mod autosave;
+pub mod cable_hover;
 pub mod fields;
 pub mod file_dialog;
 pub mod gizmo;

@@ -65,6 +65,8 @@ pub struct ViewState {
     pub drag: Option<Drag>,
     /// Handle under the cursor.
     pub hovered: Option<super::gizmo::Handle>,
+    /// Cable (1..N) under the cursor, when no handle is.
+    pub hovered_cable: Option<usize>,
     /// Fit the camera to the scene at the next frame.
     pub fit_pending: bool,
     /// The 3D view's rectangle, points (set by the UI each frame; the host renders at its size).
@@ -87,6 +89,7 @@ impl Default for ViewState {
             notes: super::fields::Notes::new(),
             drag: None,
             hovered: None,
+            hovered_cable: None,
             fit_pending: true,
             viewport: None,
             texture: None,

@@ -7,7 +7,8 @@
 //! tests and the benches) fills with the scene at that size from the same camera after this pass
 //! and before egui paints. Input is handled first and the state updated right after, so the
 //! legend, the gizmo and the texture all show this frame's pose. Picking uses the core's platform
-//! geometry at the input pose, never the built scene. Everything drawn in 3D (the grasp's
+//! geometry at the input pose, never the built scene; a cable under the cursor (no handle being
+//! there) shows its tension, limits and length in a tooltip ([`super::cable_hover`]). Everything drawn in 3D (the grasp's
 //! contact-force arrows included) is in the scene, so snapshots show it too.
 //!
 //! [`ViewState::viewport`]: super::state::ViewState::viewport
@@ -19,6 +20,7 @@ use glam::{Vec2, Vec3};
 use crate::render::overlay::overlay_ui;
 use crate::render::Camera;
 
+use super::cable_hover::{cable_text, cable_under};
 use super::gizmo::{self, Drag, Gizmo, Handle, Ray, WORLD_AXES};
 use super::inputs::PoseInput;
 use super::panels::verdict_color;
@@ -81,9 +83,17 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
     if s.view.show_debug {
         debug_overlay(&painter, s, rect, top);
     }
-    let hint = match (s.view.drag, s.view.hovered) {
-        (Some(d), _) => Some(d.handle.describe()),
-        (None, Some(h)) => Some(h.describe()),
+    // A cable under the cursor (when no handle is): its tension, limits and length.
+    s.view.hovered_cable = match (s.view.drag, s.view.hovered, response.hover_pos(), &s.scene) {
+        (None, None, Some(p), Some(scene)) if !s.scene_stale => {
+            cable_under(scene, &s.camera, size, gv(p, rect))
+        }
+        _ => None,
+    };
+    let hint = match (s.view.drag, s.view.hovered, s.view.hovered_cable) {
+        (Some(d), _, _) => Some(d.handle.describe().to_owned()),
+        (None, Some(h), _) => Some(h.describe().to_owned()),
+        (None, None, Some(c)) => cable_text(&s.assessment, c),
         _ => None,
     };
     if let Some(h) = hint {

@@ -68,3 +68,30 @@ fn the_load_is_drawn_as_arrows_that_follow_the_panel() {
     h.run();
     assert_eq!(arrows(h.state(), palette::FORCE).len(), 1);
 }
+
+#[test]
+fn hovering_a_cable_tells_its_tension_limits_and_length() {
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    // Cable 2 at its projected midpoint (where its number is written).
+    let mid = {
+        let scene = h.state().scene.as_ref().expect("scene");
+        super::on_screen(h.state(), scene.cables[1].midpoint())
+    };
+    h.event(egui::Event::PointerMoved(mid));
+    h.run();
+    let s = h.state();
+    assert_eq!(s.view.hovered, None);
+    assert_eq!(s.view.hovered_cable, Some(2));
+    let t = s.assessment.solution.as_ref().expect("solution").tensions[1];
+    let l = s.assessment.cables.as_ref().expect("cables").lengths[1];
+    let text = format!("cable 2: {t:.1} N (limits 0.0 to ∞ N), length {l:.4} m");
+    // The tooltip is on screen (egui gives it a node and its label one).
+    assert!(h.query_all_by_label(&text).next().is_some(), "{text}");
+    // Away from every cable and handle (the floor's far corner): no cable, no tooltip.
+    let rect = h.state().view.viewport.expect("laid out");
+    h.event(egui::Event::PointerMoved(rect.right_bottom() - egui::vec2(8.0, 8.0)));
+    h.run();
+    assert_eq!(h.state().view.hovered_cable, None);
+    assert!(h.query_all_by_label(&text).next().is_none());
+}
