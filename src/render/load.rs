@@ -3,11 +3,13 @@
 //! A [`LoadLayer`] is plain data: the external wrench besides gravity (world frame, about the
 //! platform origin, as the panel and `--wrench` give it) and whether the weight is added.
 //! [`load_arrows`] turns it into [`SceneArrow`]s drawn over everything: the applied force as an
-//! arrow starting at the platform origin and pointing along the force ([`palette::FORCE`]); the
-//! weight of platform and payload as an arrow starting at their combined centre of mass and pointing
-//! along gravity ([`palette::WEIGHT`]); the applied moment as a curved arrow, three quarters of a
-//! turn around the moment's axis through the platform origin, turning by the right-hand rule
-//! ([`palette::MOMENT`]). The two force arrows share one scale: the larger is
+//! arrow along the force ending at the platform origin, where it acts ([`palette::FORCE`]; ending
+//! there, it stays clear of the pose gizmo's axis arrows); the weight of platform and payload as
+//! an arrow starting at their combined centre of mass and pointing along gravity
+//! ([`palette::WEIGHT`]); the applied moment as a thin rod from the platform origin along the
+//! moment's axis and, at its end, a curved arrow three quarters of a turn around that axis,
+//! turning by the right-hand rule ([`palette::MOMENT`]; lifted along the axis so that it does not
+//! lie on the gizmo's ring). The two force arrows share one scale: the larger is
 //! [`LONGEST`] × the frame's diagonal long, the other in proportion but never shorter than a tenth
 //! of that (so a small force next to a large weight stays visible). The moment's arc has a fixed
 //! size (its magnitude is in the panel, not in the picture). A force or moment below 1e-9 of
@@ -22,7 +24,9 @@ use super::scene::SceneArrow;
 /// Length of the longer force arrow, as a share of the frame's diagonal.
 pub const LONGEST: f32 = 0.18;
 /// Radius of the moment's arc, as a share of the frame's diagonal.
-pub const ARC_RADIUS: f32 = 0.07;
+pub const ARC_RADIUS: f32 = 0.06;
+/// How far the moment's arc sits from the platform origin along the axis, share of the diagonal.
+pub const ARC_LIFT: f32 = 0.08;
 
 /// Colours of the load arrows, sRGB.
 pub mod palette {
@@ -73,31 +77,36 @@ pub fn load_arrows(a: &Assessment, layer: &LoadLayer, diag: f32, out: &mut Vec<S
         .length()
         .max(weight.map_or(0.0, |(_, w)| w.length()));
     let longest = LONGEST * diag;
-    let mut arrow = |at: Vec3, f: Vec3, color| {
+    let mut arrow = |at: Vec3, f: Vec3, tip_at_point: bool, color| {
         let n = f.length();
         if !(n.is_finite() && n > 1e-9 && n > 1e-9 * fmax) {
             return;
         }
         let len = (longest * n / fmax).max(0.1 * longest);
+        let (start, end) = if tip_at_point {
+            (at - f / n * len, at)
+        } else {
+            (at, at + f / n * len)
+        };
         out.push(SceneArrow {
-            start: at,
-            end: at + f / n * len,
+            start,
+            end,
             radius,
             color,
             head: true,
             on_top: true,
         });
     };
-    arrow(origin, force, palette::FORCE);
+    arrow(origin, force, true, palette::FORCE);
     if let Some((at, w)) = weight {
-        arrow(at, w, palette::WEIGHT);
+        arrow(at, w, false, palette::WEIGHT);
     }
     moment_arc(origin, v3(&layer.applied.moment), diag, radius, out);
 }
 
-/// Three quarters of a turn around `moment` through `center`, turning by the right-hand rule: 12
-/// rods and a last stretch with a head.
-fn moment_arc(center: Vec3, moment: Vec3, diag: f32, radius: f32, out: &mut Vec<SceneArrow>) {
+/// A rod from `origin` along `moment`, then three quarters of a turn around that axis at the rod's
+/// end, turning by the right-hand rule: 12 rods and a last stretch with a head.
+fn moment_arc(origin: Vec3, moment: Vec3, diag: f32, radius: f32, out: &mut Vec<SceneArrow>) {
     let n = moment.length();
     if !(n.is_finite() && n > 1e-9) {
         return;
@@ -106,6 +115,15 @@ fn moment_arc(center: Vec3, moment: Vec3, diag: f32, radius: f32, out: &mut Vec<
     let u = axis.any_orthonormal_vector();
     let v = axis.cross(u);
     let r = ARC_RADIUS * diag;
+    let center = origin + ARC_LIFT * diag * axis;
+    out.push(SceneArrow {
+        start: origin,
+        end: center,
+        radius: 0.5 * radius,
+        color: palette::MOMENT,
+        head: false,
+        on_top: true,
+    });
     let at = |deg: f32| {
         let t = deg.to_radians();
         center + r * (t.cos() * u + t.sin() * v)
@@ -187,13 +205,13 @@ mod tests {
         let a = assessment(load_robot("seed8").expect("robot"), pose);
         let weight = weight_at(&a).expect("weight").1.length();
         let diag = 10.0;
-        // A sideways force half the weight: half as long, along +x from the origin.
+        // A sideways force half the weight: half as long, along +x, ending at the origin.
         let mut out = Vec::new();
         let l = layer([0.5 * f64::from(weight), 0.0, 0.0], [0.0; 3], true);
         load_arrows(&a, &l, diag, &mut out);
         assert_eq!(out.len(), 2);
         let (f, w) = (out[0], out[1]);
-        assert_eq!(f.start, Vec3::new(0.5, -0.4, 1.2));
+        assert_eq!(f.end, Vec3::new(0.5, -0.4, 1.2));
         let fdir = (f.end - f.start).normalize();
         assert!((fdir - Vec3::X).length() < 1e-6);
         assert!(((w.end - w.start).length() - LONGEST * diag).abs() < 1e-4);
@@ -206,13 +224,18 @@ mod tests {
         load_arrows(&a, &layer([3.0, 0.0, 0.0], [0.0; 3], false), diag, &mut out);
         assert_eq!(out.len(), 1);
         assert!(((out[0].end - out[0].start).length() - LONGEST * diag).abs() < 1e-4);
-        // A moment about +z: an arc of 13 pieces at the arc radius, turning counter-clockwise
-        // seen from +z (each piece's cross product with the radius points along +z).
+        // A moment about +z: a rod up the axis, then an arc of 13 pieces at the arc radius around
+        // its end, turning counter-clockwise seen from +z (each piece's cross product with the
+        // radius points along +z).
         out.clear();
         load_arrows(&a, &layer([0.0; 3], [0.0, 0.0, 20.0], false), diag, &mut out);
-        assert_eq!(out.len(), 13);
-        let c = Vec3::new(0.5, -0.4, 1.2);
-        for p in &out {
+        assert_eq!(out.len(), 14);
+        let o = Vec3::new(0.5, -0.4, 1.2);
+        let c = o + ARC_LIFT * diag * Vec3::Z;
+        assert_eq!(out[0].start, o);
+        assert!((out[0].end - c).length() < 1e-5 && !out[0].head);
+        let out = &out[1..];
+        for p in out {
             assert!(((p.start - c).length() - ARC_RADIUS * diag).abs() < 1e-4);
             assert!(((p.end - c).length() - ARC_RADIUS * diag).abs() < 1e-4);
             assert!((p.start - c).cross(p.end - c).normalize().dot(Vec3::Z) > 0.999);
@@ -220,7 +243,7 @@ mod tests {
         }
         assert!(out[12].head && !out[0].head);
         // Nothing applied, no gravity: nothing.
-        out.clear();
+        let mut out = Vec::new();
         load_arrows(&a, &layer([0.0; 3], [0.0; 3], false), diag, &mut out);
         assert!(out.is_empty());
     }

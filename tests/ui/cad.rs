@@ -30,7 +30,7 @@ fn the_load_is_drawn_as_arrows_that_follow_the_panel() {
     assert!((w[0].end - w[0].start).normalize().dot(Vec3::NEG_Z) > 0.999_999);
     assert!(arrows(h.state(), palette::FORCE).is_empty());
     assert!(arrows(h.state(), palette::MOMENT).is_empty());
-    // A sideways force of twice the weight: a force arrow along +x from the platform origin,
+    // A sideways force of twice the weight: a force arrow along +x ending at the platform origin,
     // twice as long as the weight's (now the longest).
     let fx = 2.0 * f64::from(weight.length());
     h.get_by_label("force x (N)").set_value_accesskit(fx);
@@ -39,7 +39,7 @@ fn the_load_is_drawn_as_arrows_that_follow_the_panel() {
     let origin = s.assessment.pose.position.map(|v| v as f32);
     let f = arrows(s, palette::FORCE);
     assert_eq!(f.len(), 1);
-    assert!((f[0].start - Vec3::from(<[f32; 3]>::from(origin))).length() < 1e-6);
+    assert!((f[0].end - Vec3::from(<[f32; 3]>::from(origin))).length() < 1e-6);
     let flen = (f[0].end - f[0].start).length();
     let wlen = {
         let w = arrows(s, palette::WEIGHT);
@@ -52,7 +52,7 @@ fn the_load_is_drawn_as_arrows_that_follow_the_panel() {
     // A moment about z: the curved arrow appears.
     h.get_by_label("moment z (N·m)").set_value_accesskit(40.0);
     h.run();
-    assert_eq!(arrows(h.state(), palette::MOMENT).len(), 13);
+    assert_eq!(arrows(h.state(), palette::MOMENT).len(), 14);
     // Gravity off: the weight arrow goes.
     h.get_by_label("gravity").click();
     h.run();
