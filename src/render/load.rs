@@ -73,9 +73,7 @@ pub fn load_arrows(a: &Assessment, layer: &LoadLayer, diag: f32, out: &mut Vec<S
     let origin = v3(&a.pose.position);
     let force = v3(&layer.applied.force);
     let weight = layer.gravity.then(|| weight_at(a)).flatten();
-    let fmax = force
-        .length()
-        .max(weight.map_or(0.0, |(_, w)| w.length()));
+    let fmax = force.length().max(weight.map_or(0.0, |(_, w)| w.length()));
     let longest = LONGEST * diag;
     let mut arrow = |at: Vec3, f: Vec3, tip_at_point: bool, color| {
         let n = f.length();
@@ -228,7 +226,12 @@ mod tests {
         // its end, turning counter-clockwise seen from +z (each piece's cross product with the
         // radius points along +z).
         out.clear();
-        load_arrows(&a, &layer([0.0; 3], [0.0, 0.0, 20.0], false), diag, &mut out);
+        load_arrows(
+            &a,
+            &layer([0.0; 3], [0.0, 0.0, 20.0], false),
+            diag,
+            &mut out,
+        );
         assert_eq!(out.len(), 14);
         let o = Vec3::new(0.5, -0.4, 1.2);
         let c = o + ARC_LIFT * diag * Vec3::Z;

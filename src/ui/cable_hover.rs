@@ -95,7 +95,10 @@ mod tests {
             picked += usize::from(got == c.number);
         }
         assert!(picked >= 6, "{picked} of 8 picked by themselves");
-        assert_eq!(cable_under(&scene, &camera, size, Vec2::new(1.0, 1.0)), None);
+        assert_eq!(
+            cable_under(&scene, &camera, size, Vec2::new(1.0, 1.0)),
+            None
+        );
         // The text: tension, limits and length as the solver has them.
         let t = a.solution.as_ref().expect("solution").tensions[2];
         let l = a.cables.as_ref().expect("cables").lengths[2];

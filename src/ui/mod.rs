@@ -95,6 +95,11 @@ fn aspect(s: &ViewerState) -> f32 {
         .map_or(16.0 / 9.0, |r| r.width().max(1.0) / r.height().max(1.0))
 }
 
+/// One arrow-key nudge of the platform, m.
+pub const NUDGE_M: f64 = 0.01;
+/// One Shift+arrow-key nudge of the platform, m.
+pub const NUDGE_LARGE_M: f64 = 0.1;
+
 /// The keyboard shortcuts (none while the unsaved-changes prompt asks; only Ctrl+Q and Ctrl+S
 /// while a text field has the keyboard).
 pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
@@ -126,6 +131,25 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
     }
     if pressed(Modifiers::NONE, Key::H) {
         s.reset_home();
+    }
+    // Arrow keys nudge the platform along x and y, Page Up / Page Down along z (Shift: larger).
+    let step = if ctx.input(|i| i.modifiers.shift) {
+        NUDGE_LARGE_M
+    } else {
+        NUDGE_M
+    };
+    for (key, axis, sign) in [
+        (Key::ArrowRight, 0, 1.0),
+        (Key::ArrowLeft, 0, -1.0),
+        (Key::ArrowUp, 1, 1.0),
+        (Key::ArrowDown, 1, -1.0),
+        (Key::PageUp, 2, 1.0),
+        (Key::PageDown, 2, -1.0),
+    ] {
+        // `NONE` matches with Shift held too (egui ignores an unasked Shift).
+        if pressed(Modifiers::NONE, key) {
+            s.nudge(axis, sign * step);
+        }
     }
     if pressed(Modifiers::NONE, Key::F) {
         let a = aspect(s);

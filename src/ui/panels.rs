@@ -388,7 +388,9 @@ pub fn wrench_ui(ui: &mut Ui, s: &mut ViewerState) {
     drag3(ui, notes, "force", &mut w.force, 5.0, "N", MAX_FORCE);
     drag3(ui, notes, "moment", &mut w.moment, 0.5, "N·m", MAX_MOMENT);
     ui.checkbox(&mut s.view.show_load, "show load arrows")
-        .on_hover_text("force (yellow) and weight (violet) arrows, moment as a curved arrow (blue)");
+        .on_hover_text(
+            "force (yellow) and weight (violet) arrows, moment as a curved arrow (blue)",
+        );
     let f = s.assessment.wrench;
     // `round() + 0.0`: never "-0".
     let n = |v: f64| v.round() + 0.0;
@@ -717,6 +719,11 @@ pub const HELP: &[(&str, &str)] = &[
     ("F", "fit the robot in view"),
     ("1 2 3 4", "iso, front, top, side view"),
     ("H", "platform to home"),
+    (
+        "arrows / PgUp PgDn",
+        "nudge the platform 1 cm along x, y / z (Shift: 10 cm)",
+    ),
+    ("hover a cable", "its tension, limits and length"),
     ("Ctrl+Z", "undo an edit (pose, load, robot, scene loaded)"),
     ("Ctrl+Y, Ctrl+Shift+Z", "redo"),
     ("Ctrl+S / Ctrl+O", "save / load the scene file"),

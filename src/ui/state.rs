@@ -289,6 +289,17 @@ impl ViewerState {
         self.inputs.pose = PoseInput::home(&self.robot_file);
     }
 
+    /// Moves the platform by `by` m along world axis `axis` (0 = x, 1 = y, 2 = z: the arrow and
+    /// Page keys), rounded to µm and kept within [`Self::position_bounds`] (one undo step).
+    pub fn nudge(&mut self, axis: usize, by: f64) {
+        let (lo, hi) = self.position_bounds();
+        let Some(p) = self.inputs.pose.position.get_mut(axis) else {
+            return;
+        };
+        let moved = ((*p + by) * 1e6).round() / 1e6;
+        *p = moved.clamp(f64::from(lo[axis]), f64::from(hi[axis]));
+    }
+
     /// Undoes the last edit (of the pose, any other input, the robot or a scene loaded).
     pub fn undo(&mut self) {
         if let Some(e) = self.history.undo(&self.current_edit()) {

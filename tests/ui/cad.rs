@@ -90,8 +90,46 @@ fn hovering_a_cable_tells_its_tension_limits_and_length() {
     assert!(h.query_all_by_label(&text).next().is_some(), "{text}");
     // Away from every cable and handle (the floor's far corner): no cable, no tooltip.
     let rect = h.state().view.viewport.expect("laid out");
-    h.event(egui::Event::PointerMoved(rect.right_bottom() - egui::vec2(8.0, 8.0)));
+    h.event(egui::Event::PointerMoved(
+        rect.right_bottom() - egui::vec2(8.0, 8.0),
+    ));
     h.run();
     assert_eq!(h.state().view.hovered_cable, None);
     assert!(h.query_all_by_label(&text).next().is_none());
+}
+
+#[test]
+fn arrow_keys_nudge_the_platform_and_each_press_is_one_undo_step() {
+    use egui::{Key, Modifiers};
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    let start = h.state().inputs.pose.position;
+    let near = |a: [f64; 3], b: [f64; 3]| a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-9);
+    h.key_press(Key::ArrowRight);
+    h.run();
+    h.key_press_modifiers(Modifiers::SHIFT, Key::ArrowUp);
+    h.run();
+    h.key_press(Key::PageDown);
+    h.run();
+    h.key_press(Key::ArrowLeft);
+    h.run();
+    h.key_press(Key::ArrowLeft);
+    h.run();
+    let (dx, big) = (cdpr::ui::NUDGE_M, cdpr::ui::NUDGE_LARGE_M);
+    let want = [start[0] - dx, start[1] + big, start[2] - dx];
+    assert!(
+        near(h.state().inputs.pose.position, want),
+        "{:?}",
+        h.state().inputs.pose.position
+    );
+    // The solver followed: the assessment is at the nudged pose.
+    let p = h.state().assessment.pose.position;
+    assert!(near([p.x, p.y, p.z], want));
+    // One Ctrl+Z undoes one press.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run();
+    assert!(near(
+        h.state().inputs.pose.position,
+        [start[0], want[1], want[2]]
+    ));
 }
