@@ -19,7 +19,7 @@ use glam::Vec3;
 
 use crate::core::{Assessment, Wrench};
 
-use super::scene::SceneArrow;
+use super::scene::{v3, SceneArrow};
 
 /// Length of the longer force arrow, as a share of the frame's diagonal.
 pub const LONGEST: f32 = 0.18;
@@ -46,10 +46,6 @@ pub struct LoadLayer {
     pub applied: Wrench,
     /// Draw the weight of platform and payload at their centre of mass.
     pub gravity: bool,
-}
-
-fn v3(v: &nalgebra::Vector3<f64>) -> Vec3 {
-    Vec3::new(v.x as f32, v.y as f32, v.z as f32)
 }
 
 /// Where the weight of platform and payload acts, world, m, and the weight, N (`None` without

@@ -276,7 +276,8 @@ pub struct Scene {
     pub status: SceneStatus,
 }
 
-fn v3(v: &nalgebra::Vector3<f64>) -> Vec3 {
+/// A world point or vector in f32.
+pub(super) fn v3(v: &nalgebra::Vector3<f64>) -> Vec3 {
     Vec3::new(v.x as f32, v.y as f32, v.z as f32)
 }
 
