@@ -14,7 +14,8 @@
 //! angle between the start and current hits on the ring's plane. Computing from the start (not
 //! frame by frame) means no drift. Near-degenerate cases (a ray parallel to the plane or the axis)
 //! return `None` and the pose stays; moves are clamped to a box around the frame so nothing
-//! non-finite or absurd comes out.
+//! non-finite or absurd comes out. With Ctrl held, [`Drag::snapped`] rounds the move from the
+//! start to a grid: [`SNAP_M`] along each world axis, [`SNAP_DEG`] of turn on a ring.
 
 use glam::{Quat, Vec2, Vec3};
 
@@ -329,7 +330,45 @@ impl Drag {
     fn clamp(&self, p: Vec3) -> Vec3 {
         p.clamp(self.bounds.0, self.bounds.1)
     }
+
+    /// `pose` (from [`Self::pose_for`]) with its move from the start rounded to the grid: the
+    /// translation to whole steps of `step_m` along each world axis, a ring's turn to whole steps
+    /// of `step_deg` (the position kept within the bounds).
+    pub fn snapped(&self, pose: GizmoPose, step_m: f32, step_deg: f32) -> GizmoPose {
+        let round = |v: f32, step: f32| (v / step).round() * step;
+        match self.handle {
+            Handle::Axis(_) | Handle::Plane => {
+                let d = pose.position - self.start.position;
+                let d = Vec3::new(round(d.x, step_m), round(d.y, step_m), round(d.z, step_m));
+                GizmoPose {
+                    position: self.clamp(self.start.position + d),
+                    rotation: pose.rotation,
+                }
+            }
+            Handle::Ring(_) => {
+                let turn = pose.rotation * self.start.rotation.inverse();
+                let (axis, angle) = turn.to_axis_angle();
+                // The turn is about ±`self.axis`: measure it about `self.axis` itself.
+                let angle = if axis.dot(self.axis) < 0.0 {
+                    -angle
+                } else {
+                    angle
+                };
+                let angle = round(angle.to_degrees(), step_deg).to_radians();
+                GizmoPose {
+                    position: pose.position,
+                    rotation: (Quat::from_axis_angle(self.axis, angle) * self.start.rotation)
+                        .normalize(),
+                }
+            }
+        }
+    }
 }
+
+/// Grid step of a Ctrl-drag along an axis or in the view plane, m.
+pub const SNAP_M: f32 = 0.05;
+/// Grid step of a Ctrl-drag on a ring, degrees.
+pub const SNAP_DEG: f32 = 5.0;
 
 /// Camera navigation: orbit by a pointer move of `delta` pixels.
 pub fn orbit(camera: &mut Camera, delta: Vec2) {
@@ -417,6 +456,46 @@ mod tests {
 
     fn bounds() -> (Vec3, Vec3) {
         (Vec3::splat(-10.0), Vec3::splat(10.0))
+    }
+
+    #[test]
+    fn a_ctrl_drag_moves_and_turns_in_whole_grid_steps() {
+        let drag = |handle, axis| Drag {
+            handle,
+            start: start(),
+            start_ray: Ray {
+                origin: Vec3::ZERO,
+                dir: Vec3::X,
+            },
+            anchor: start().position,
+            axis,
+            bounds: (Vec3::splat(-1.0), Vec3::splat(1.12)),
+        };
+        // A plane move of (0.237, 0.04, -0.126) m: (0.25, 0.05, -0.15) in 5 cm steps.
+        let d = drag(Handle::Plane, Vec3::Y);
+        let moved = GizmoPose {
+            position: start().position + Vec3::new(0.237, 0.04, -0.126),
+            rotation: Quat::IDENTITY,
+        };
+        let p = d.snapped(moved, 0.05, 5.0).position - start().position;
+        assert!((p - Vec3::new(0.25, 0.05, -0.15)).length() < 1e-5, "{p}");
+        // A snap past the bounds is clamped (z 1.0 + 0.15 > 1.12).
+        let up = GizmoPose {
+            position: start().position + Vec3::new(0.0, 0.0, 0.13),
+            rotation: Quat::IDENTITY,
+        };
+        assert!((d.snapped(up, 0.05, 5.0).position.z - 1.12).abs() < 1e-6);
+        // A ring turn of 23° about z: 25°; of −2.4°: none; and −12.6°: −15°.
+        let r = drag(Handle::Ring(2), Vec3::Z);
+        for (deg, want) in [(23.0f32, 25.0f32), (-2.4, 0.0), (-12.6, -15.0)] {
+            let turned = GizmoPose {
+                position: start().position,
+                rotation: Quat::from_rotation_z(deg.to_radians()),
+            };
+            let got = r.snapped(turned, 0.05, 5.0).rotation;
+            let expect = Quat::from_rotation_z(want.to_radians());
+            assert!(got.angle_between(expect) < 1e-4, "{deg}° -> {got:?}");
+        }
     }
 
     fn drag(handle: Handle, from: Vec2, to: Vec2) -> Option<GizmoPose> {

@@ -713,6 +713,7 @@ pub const HELP: &[(&str, &str)] = &[
         "left-drag rings",
         "rotate about the platform's x, y, z axes",
     ),
+    ("Ctrl + drag", "snap: 5 cm steps, 5° on a ring"),
     ("left-drag empty space", "orbit"),
     ("right- or middle-drag", "pan"),
     ("wheel", "zoom towards the cursor"),

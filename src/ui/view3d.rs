@@ -158,7 +158,15 @@ fn handle_input(ui: &Ui, s: &mut ViewerState, r: &egui::Response, rect: Rect, si
         match (s.view.drag, pointer) {
             (Some(d), Some(p)) => {
                 let ray = Ray::from_camera(&s.camera, gv(p, rect), size);
-                if let Some(new) = d.pose_for(&ray).and_then(|g| PoseInput::from_gizmo(&g)) {
+                let snap = ui.input(|i| i.modifiers.ctrl);
+                let pose = d.pose_for(&ray).map(|g| {
+                    if snap {
+                        d.snapped(g, gizmo::SNAP_M, gizmo::SNAP_DEG)
+                    } else {
+                        g
+                    }
+                });
+                if let Some(new) = pose.and_then(|g| PoseInput::from_gizmo(&g)) {
                     s.inputs.pose = new;
                 }
             }

@@ -133,3 +133,42 @@ fn arrow_keys_nudge_the_platform_and_each_press_is_one_undo_step() {
         [start[0], want[1], want[2]]
     ));
 }
+
+#[test]
+fn a_ctrl_drag_of_the_z_arrow_moves_in_whole_grid_steps() {
+    let run = |ctrl: bool| {
+        let mut h = harness(ViewerState::seed());
+        h.run();
+        let s = h.state();
+        let (g, _) = super::gizmo(s);
+        let grab = super::on_screen(s, g.center + 0.75 * g.arrow_length * Vec3::Z);
+        let before = s.inputs.pose.position;
+        if ctrl {
+            h.event(egui::Event::ModifiersChanged(egui::Modifiers::CTRL));
+        }
+        super::drag(&mut h, grab, egui::vec2(0.0, -53.0), 10);
+        h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+        h.run();
+        let after = h.state().inputs.pose.position;
+        assert_eq!((after[0], after[1]), (before[0], before[1]));
+        after[2] - before[2]
+    };
+    let step = f64::from(cdpr::ui::gizmo::SNAP_M);
+    let free = run(false);
+    let snapped = run(true);
+    // The free drag ends between grid steps (53 points is not a whole number of them here); the
+    // Ctrl drag ends on the nearest whole step to it.
+    assert!(free > step, "{free}");
+    assert!(
+        ((free / step).round() * step - snapped).abs() < 1e-5,
+        "{free} vs {snapped}"
+    );
+    assert!(
+        ((snapped / step).round() - snapped / step).abs() < 1e-4,
+        "{snapped}"
+    );
+    assert!(
+        (free - snapped).abs() > 1e-4,
+        "{free} is already on the grid: pick another drag"
+    );
+}
