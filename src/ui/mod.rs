@@ -176,6 +176,10 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
         let pose = s.inputs.pose;
         s.motion.toggle_play(&pose);
     }
+    if pressed(Modifiers::NONE, Key::G) {
+        s.view.show_gizmo = !s.view.show_gizmo;
+        s.view.drag = None;
+    }
     if pressed(Modifiers::NONE, Key::F3) {
         s.view.show_debug = !s.view.show_debug;
     }

@@ -720,6 +720,7 @@ pub const HELP: &[(&str, &str)] = &[
     ("F", "fit the robot in view"),
     ("1 2 3 4", "iso, front, top, side view"),
     ("H", "platform to home"),
+    ("G", "hide / show the pose gizmo"),
     (
         "arrows / PgUp PgDn",
         "nudge the platform 1 cm along x, y / z (Shift: 10 cm)",

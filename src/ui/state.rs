@@ -53,6 +53,8 @@ pub struct ViewState {
     pub show_debug: bool,
     /// Draw the applied wrench and the weight as arrows in the 3D view.
     pub show_load: bool,
+    /// Show the pose gizmo (G); hidden, the 3D view has no handles and a left-drag orbits.
+    pub show_gizmo: bool,
     /// Text of the robot file field.
     pub robot_path: String,
     /// Text of the scene file field.
@@ -83,6 +85,7 @@ impl Default for ViewState {
             show_help: false,
             show_debug: false,
             show_load: true,
+            show_gizmo: true,
             robot_path: String::new(),
             scene_path: "scene.toml".into(),
             message: None,

@@ -112,8 +112,9 @@ fn platform_box(s: &ViewerState) -> Option<(Vec3, glam::Quat, Vec3)> {
 }
 
 fn current_gizmo(s: &ViewerState, size: Vec2) -> Option<(Gizmo, gizmo::GizmoPose)> {
-    // While the motion timeline is shown the platform is not the panel's pose: no gizmo.
-    if s.motion.showing() {
+    // While the motion timeline is shown the platform is not the panel's pose: no gizmo; nor
+    // when the user hid it (G).
+    if s.motion.showing() || !s.view.show_gizmo {
         return None;
     }
     let gp = s.inputs.pose.to_gizmo()?;

@@ -172,3 +172,31 @@ fn a_ctrl_drag_of_the_z_arrow_moves_in_whole_grid_steps() {
         "{free} is already on the grid: pick another drag"
     );
 }
+
+#[test]
+fn g_hides_the_gizmo_and_a_drag_there_then_orbits() {
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    let s = h.state();
+    let (g, _) = super::gizmo(s);
+    let grab = super::on_screen(s, g.center + 0.75 * g.arrow_length * Vec3::Z);
+    let (pose, camera) = (s.inputs.pose, s.camera);
+    h.key_press(egui::Key::G);
+    h.run();
+    assert!(!h.state().view.show_gizmo);
+    super::drag(&mut h, grab, egui::vec2(0.0, -40.0), 8);
+    let s = h.state();
+    assert_eq!(s.inputs.pose, pose, "no handle to drag");
+    assert_ne!(s.camera, camera, "the drag orbited");
+    assert_eq!(s.view.hovered, None);
+    h.key_press(egui::Key::G);
+    h.run();
+    assert!(h.state().view.show_gizmo);
+    let camera = h.state().camera;
+    let s = h.state();
+    let (g, _) = super::gizmo(s);
+    let grab = super::on_screen(s, g.center + 0.75 * g.arrow_length * Vec3::Z);
+    super::drag(&mut h, grab, egui::vec2(0.0, -40.0), 8);
+    assert_eq!(h.state().camera, camera);
+    assert!(h.state().inputs.pose.position[2] > pose.position[2]);
+}
