@@ -100,6 +100,19 @@ pub const NUDGE_M: f64 = 0.01;
 /// One Shift+arrow-key nudge of the platform, m.
 pub const NUDGE_LARGE_M: f64 = 0.1;
 
+/// The world axis and sense an arrow or Page key nudges the platform along.
+fn nudge_axis(key: Key) -> Option<(usize, f64)> {
+    match key {
+        Key::ArrowRight => Some((0, 1.0)),
+        Key::ArrowLeft => Some((0, -1.0)),
+        Key::ArrowUp => Some((1, 1.0)),
+        Key::ArrowDown => Some((1, -1.0)),
+        Key::PageUp => Some((2, 1.0)),
+        Key::PageDown => Some((2, -1.0)),
+        _ => None,
+    }
+}
+
 /// The keyboard shortcuts (none while the unsaved-changes prompt asks; only Ctrl+Q and Ctrl+S
 /// while a text field has the keyboard).
 pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
@@ -133,23 +146,33 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
         s.reset_home();
     }
     // Arrow keys nudge the platform along x and y, Page Up / Page Down along z (Shift: larger).
-    let step = if ctx.input(|i| i.modifiers.shift) {
-        NUDGE_LARGE_M
-    } else {
-        NUDGE_M
-    };
-    for (key, axis, sign) in [
-        (Key::ArrowRight, 0, 1.0),
-        (Key::ArrowLeft, 0, -1.0),
-        (Key::ArrowUp, 1, 1.0),
-        (Key::ArrowDown, 1, -1.0),
-        (Key::PageUp, 2, 1.0),
-        (Key::PageDown, 2, -1.0),
-    ] {
-        // `NONE` matches with Shift held too (egui ignores an unasked Shift).
-        if pressed(Modifiers::NONE, key) {
-            s.nudge(axis, sign * step);
-        }
+    // Every press counts, with the Shift it was pressed with (several can come in one frame).
+    let nudges: Vec<(usize, f64)> = ctx.input_mut(|i| {
+        let mut out = Vec::new();
+        i.events.retain(|e| match e {
+            egui::Event::Key {
+                key,
+                pressed: true,
+                modifiers,
+                ..
+            } if !modifiers.command && !modifiers.alt => match nudge_axis(*key) {
+                Some((axis, sign)) => {
+                    let step = if modifiers.shift {
+                        NUDGE_LARGE_M
+                    } else {
+                        NUDGE_M
+                    };
+                    out.push((axis, sign * step));
+                    false
+                }
+                None => true,
+            },
+            _ => true,
+        });
+        out
+    });
+    for (axis, by) in nudges {
+        s.nudge(axis, by);
     }
     if pressed(Modifiers::NONE, Key::F) {
         let a = aspect(s);

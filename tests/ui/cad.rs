@@ -113,10 +113,8 @@ fn arrow_keys_nudge_the_platform_and_each_press_is_one_undo_step() {
     h.run();
     h.key_press(Key::ArrowLeft);
     h.run();
-    h.key_press(Key::ArrowLeft);
-    h.run();
     let (dx, big) = (cdpr::ui::NUDGE_M, cdpr::ui::NUDGE_LARGE_M);
-    let want = [start[0] - dx, start[1] + big, start[2] - dx];
+    let want = [start[0], start[1] + big, start[2] - dx];
     assert!(
         near(h.state().inputs.pose.position, want),
         "{:?}",
@@ -125,12 +123,27 @@ fn arrow_keys_nudge_the_platform_and_each_press_is_one_undo_step() {
     // The solver followed: the assessment is at the nudged pose.
     let p = h.state().assessment.pose.position;
     assert!(near([p.x, p.y, p.z], want));
-    // One Ctrl+Z undoes one press.
+    // One Ctrl+Z undoes one press (the last ←).
     h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     h.run();
     assert!(near(
         h.state().inputs.pose.position,
-        [start[0], want[1], want[2]]
+        [start[0] + dx, want[1], want[2]]
+    ));
+    // Two presses that come in one frame (a slow frame on a CPU rasteriser) are two nudges.
+    let left = egui::Event::Key {
+        key: Key::ArrowLeft,
+        physical_key: None,
+        pressed: true,
+        repeat: false,
+        modifiers: Modifiers::NONE,
+    };
+    h.event(left.clone());
+    h.event(left);
+    h.run();
+    assert!(near(
+        h.state().inputs.pose.position,
+        [start[0] - dx, want[1], want[2]]
     ));
 }
 
