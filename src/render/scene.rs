@@ -3,7 +3,7 @@
 //! [`Scene::build`] is the one place where the solver core's f64 nalgebra types become f32 glam
 //! data. It reads a [`crate::core::Assessment`] (robot with its overrides, pose, cable state,
 //! tension solution, grasp) and the optional [`Layers`] given as plain data (workspace points,
-//! grasp arrows, sweep marks, a motion path, the planned platform as a translucent ghost, slack
+//! grasp arrows, load arrows ([`super::load`]), sweep marks, a motion path, the planned platform as a translucent ghost, slack
 //! cables; see [`super::path`]), and makes: the frame
 //! members, pulleys, cables, platform box and gripper fingers; each cable's tension, colour and
 //! whether it is outside its limits; the colour map; the status line (the assessment's verdict); and one list per layer. The
@@ -22,6 +22,7 @@ use crate::core::{Assessment, Robot, Verdict};
 
 use super::cables::{curve_rods, pulley_wheels};
 use super::colormap::{ColorMap, Rgba8};
+use super::load::{load_arrows, LoadLayer};
 use super::path::{path_rods, slack_curve, via_markers, PathLayer};
 use super::RenderError;
 
@@ -203,6 +204,8 @@ pub struct Layers<'a> {
     pub slack: Option<&'a [f64]>,
     /// The cable model's curves and its name for the status line.
     pub cables: Option<CableLayer<'a>>,
+    /// Arrows of the applied wrench and the weight ([`super::load`]).
+    pub load: Option<LoadLayer>,
 }
 
 /// What a cable model says about the cables' shape: per cable its points from the exit to the
@@ -301,7 +304,8 @@ pub struct Scene {
     pub status: SceneStatus,
 }
 
-fn v3(v: &nalgebra::Vector3<f64>) -> Vec3 {
+/// A world point or vector in f32.
+pub(super) fn v3(v: &nalgebra::Vector3<f64>) -> Vec3 {
     Vec3::new(v.x as f32, v.y as f32, v.z as f32)
 }
 
@@ -462,6 +466,9 @@ impl Scene {
         let mut arrows = Vec::new();
         if layers.grasp_arrows {
             grasp_arrows(assessment, diag, &mut arrows);
+        }
+        if let Some(load) = &layers.load {
+            load_arrows(assessment, load, diag, &mut arrows);
         }
         if let Some(sweep) = &layers.sweep {
             sweep_marks(assessment, sweep, cable_radius, &mut arrows);

@@ -15,6 +15,7 @@
 //! panels and view.
 
 pub mod autosave;
+pub mod cable_hover;
 pub mod fields;
 pub mod file_dialog;
 pub mod gizmo;
@@ -94,6 +95,24 @@ fn aspect(s: &ViewerState) -> f32 {
         .map_or(16.0 / 9.0, |r| r.width().max(1.0) / r.height().max(1.0))
 }
 
+/// One arrow-key nudge of the platform, m.
+pub const NUDGE_M: f64 = 0.01;
+/// One Shift+arrow-key nudge of the platform, m.
+pub const NUDGE_LARGE_M: f64 = 0.1;
+
+/// The world axis and sense an arrow or Page key nudges the platform along.
+fn nudge_axis(key: Key) -> Option<(usize, f64)> {
+    match key {
+        Key::ArrowRight => Some((0, 1.0)),
+        Key::ArrowLeft => Some((0, -1.0)),
+        Key::ArrowUp => Some((1, 1.0)),
+        Key::ArrowDown => Some((1, -1.0)),
+        Key::PageUp => Some((2, 1.0)),
+        Key::PageDown => Some((2, -1.0)),
+        _ => None,
+    }
+}
+
 /// The keyboard shortcuts (none while the unsaved-changes prompt asks; only Ctrl+Q and Ctrl+S
 /// while a text field has the keyboard).
 pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
@@ -126,6 +145,35 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
     if pressed(Modifiers::NONE, Key::H) {
         s.reset_home();
     }
+    // Arrow keys nudge the platform along x and y, Page Up / Page Down along z (Shift: larger).
+    // Every press counts, with the Shift it was pressed with (several can come in one frame).
+    let nudges: Vec<(usize, f64)> = ctx.input_mut(|i| {
+        let mut out = Vec::new();
+        i.events.retain(|e| match e {
+            egui::Event::Key {
+                key,
+                pressed: true,
+                modifiers,
+                ..
+            } if !modifiers.command && !modifiers.alt => match nudge_axis(*key) {
+                Some((axis, sign)) => {
+                    let step = if modifiers.shift {
+                        NUDGE_LARGE_M
+                    } else {
+                        NUDGE_M
+                    };
+                    out.push((axis, sign * step));
+                    false
+                }
+                None => true,
+            },
+            _ => true,
+        });
+        out
+    });
+    for (axis, by) in nudges {
+        s.nudge(axis, by);
+    }
     if pressed(Modifiers::NONE, Key::F) {
         let a = aspect(s);
         s.fit_camera(a);
@@ -150,6 +198,10 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
     if pressed(Modifiers::NONE, Key::Space) && s.motion.samples().is_some() {
         let pose = s.inputs.pose;
         s.motion.toggle_play(&pose);
+    }
+    if pressed(Modifiers::NONE, Key::G) {
+        s.view.show_gizmo = !s.view.show_gizmo;
+        s.view.drag = None;
     }
     if pressed(Modifiers::NONE, Key::F3) {
         s.view.show_debug = !s.view.show_debug;

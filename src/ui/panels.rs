@@ -387,6 +387,10 @@ pub fn wrench_ui(ui: &mut Ui, s: &mut ViewerState) {
     ui.checkbox(&mut w.gravity, "gravity");
     drag3(ui, notes, "force", &mut w.force, 5.0, "N", MAX_FORCE);
     drag3(ui, notes, "moment", &mut w.moment, 0.5, "N·m", MAX_MOMENT);
+    ui.checkbox(&mut s.view.show_load, "show load arrows")
+        .on_hover_text(
+            "force (yellow) and weight (violet) arrows, moment as a curved arrow (blue)",
+        );
     let f = s.assessment.wrench;
     // `round() + 0.0`: never "-0".
     let n = |v: f64| v.round() + 0.0;
@@ -743,12 +747,19 @@ pub const HELP: &[(&str, &str)] = &[
         "left-drag rings",
         "rotate about the platform's x, y, z axes",
     ),
+    ("Ctrl + drag", "snap: 5 cm steps, 5° on a ring"),
     ("left-drag empty space", "orbit"),
     ("right- or middle-drag", "pan"),
     ("wheel", "zoom towards the cursor"),
     ("F", "fit the robot in view"),
     ("1 2 3 4", "iso, front, top, side view"),
     ("H", "platform to home"),
+    ("G", "hide / show the pose gizmo"),
+    (
+        "arrows / PgUp PgDn",
+        "nudge the platform 1 cm along x, y / z (Shift: 10 cm)",
+    ),
+    ("hover a cable", "its tension, limits and length"),
     ("Ctrl+Z", "undo an edit (pose, load, robot, scene loaded)"),
     ("Ctrl+Y, Ctrl+Shift+Z", "redo"),
     ("Ctrl+S / Ctrl+O", "save / load the scene file"),

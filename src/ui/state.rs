@@ -24,6 +24,7 @@ use crate::core::cable::cable_curves;
 use crate::core::model_file::{load_robot, DEFAULT_ROBOT};
 use crate::core::{assess_with, Assessment, Robot, Scenario, TensionSolver};
 use crate::render::cables::{model_words as cable_model_words, CURVE_POINTS};
+use crate::render::load::LoadLayer;
 use crate::render::scene::{CableLayer, Layers, SweepLayer};
 use crate::render::{Camera, Scene, SceneStyle, ViewPreset};
 
@@ -52,6 +53,10 @@ pub struct ViewState {
     pub show_help: bool,
     /// Show the frame-time overlay.
     pub show_debug: bool,
+    /// Draw the applied wrench and the weight as arrows in the 3D view.
+    pub show_load: bool,
+    /// Show the pose gizmo (G); hidden, the 3D view has no handles and a left-drag orbits.
+    pub show_gizmo: bool,
     /// Text of the robot file field.
     pub robot_path: String,
     /// Text of the scene file field.
@@ -64,6 +69,8 @@ pub struct ViewState {
     pub drag: Option<Drag>,
     /// Handle under the cursor.
     pub hovered: Option<super::gizmo::Handle>,
+    /// Cable (1..N) under the cursor, when no handle is.
+    pub hovered_cable: Option<usize>,
     /// Fit the camera to the scene at the next frame.
     pub fit_pending: bool,
     /// The 3D view's rectangle, points (set by the UI each frame; the host renders at its size).
@@ -82,12 +89,15 @@ impl Default for ViewState {
         Self {
             show_help: false,
             show_debug: false,
+            show_load: true,
+            show_gizmo: true,
             robot_path: String::new(),
             scene_path: "scene.toml".into(),
             message: None,
             notes: super::fields::Notes::new(),
             drag: None,
             hovered: None,
+            hovered_cable: None,
             fit_pending: true,
             viewport: None,
             texture: None,
@@ -108,6 +118,8 @@ struct SceneKey {
     dragging: bool,
     /// The sag exaggeration's bits.
     sag_exaggeration: u32,
+    /// The load arrows are shown.
+    load: bool,
 }
 
 /// The whole viewer state.
@@ -288,6 +300,17 @@ impl ViewerState {
         self.inputs.pose = PoseInput::home(&self.robot_file);
     }
 
+    /// Moves the platform by `by` m along world axis `axis` (0 = x, 1 = y, 2 = z: the arrow and
+    /// Page keys), rounded to µm and kept within [`Self::position_bounds`] (one undo step).
+    pub fn nudge(&mut self, axis: usize, by: f64) {
+        let (lo, hi) = self.position_bounds();
+        let Some(p) = self.inputs.pose.position.get_mut(axis) else {
+            return;
+        };
+        let moved = ((*p + by) * 1e6).round() / 1e6;
+        *p = moved.clamp(f64::from(lo[axis]), f64::from(hi[axis]));
+    }
+
     /// Undoes the last edit (of the pose, any other input, the robot or a scene loaded).
     pub fn undo(&mut self) {
         if let Some(e) = self.history.undo(&self.current_edit()) {
@@ -356,6 +379,7 @@ impl ViewerState {
             motion: self.motion.layer_generation(),
             dragging: self.view.drag.is_some(),
             sag_exaggeration: self.view.sag_exaggeration.to_bits(),
+            load: self.view.show_load,
         };
         if self.scene_key != Some(key) {
             self.rebuild_scene();
@@ -393,6 +417,10 @@ impl ViewerState {
                 curves: &curves,
                 sag_exaggeration: self.view.sag_exaggeration,
                 status,
+            }),
+            load: self.view.show_load.then(|| LoadLayer {
+                applied: self.inputs.extra_wrench(),
+                gravity: self.inputs.wrench.gravity,
             }),
         };
         // During a drag the colour range stays that of the picture before it, so colours and the
