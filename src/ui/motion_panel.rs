@@ -15,7 +15,7 @@ use egui::{Color32, RichText, Ui};
 use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 
 use crate::core::tension::TensionMethod;
-use crate::core::trajectory::{ProfileKind, Samples};
+use crate::core::trajectory::{ProfileKind, Samples, Task};
 
 use super::inputs::PoseInput;
 use super::motion::{
@@ -68,6 +68,26 @@ fn number(
         r
     })
     .inner
+}
+
+/// The platform's linear speed and acceleration bounds (trapezoid, s-curve, time-optimal).
+fn speed_and_accel(ui: &mut Ui, t: &mut Task) {
+    optional(
+        ui,
+        "max speed (m/s)",
+        &mut t.max_speed,
+        1.0,
+        1e-3..=100.0,
+        0.01,
+    );
+    optional(
+        ui,
+        "max accel (m/s²)",
+        &mut t.max_accel,
+        2.0,
+        1e-3..=1e3,
+        0.05,
+    );
 }
 
 /// An optional setting: a checkbox, and the number when it is on (`default` when turned on).
@@ -312,22 +332,7 @@ fn settings_ui(ui: &mut Ui, s: &mut ViewerState) {
         }
         ProfileKind::Trapezoid | ProfileKind::SCurve => {
             let jerk = kind == ProfileKind::SCurve;
-            optional(
-                ui,
-                "max speed (m/s)",
-                &mut t.max_speed,
-                1.0,
-                1e-3..=100.0,
-                0.01,
-            );
-            optional(
-                ui,
-                "max accel (m/s²)",
-                &mut t.max_accel,
-                2.0,
-                1e-3..=1e3,
-                0.05,
-            );
+            speed_and_accel(ui, t);
             if jerk {
                 optional(
                     ui,
@@ -375,22 +380,7 @@ fn settings_ui(ui: &mut Ui, s: &mut ViewerState) {
                 10.0,
             );
             t.grid = Some(grid.round() as usize);
-            optional(
-                ui,
-                "max speed (m/s)",
-                &mut t.max_speed,
-                1.0,
-                1e-3..=100.0,
-                0.01,
-            );
-            optional(
-                ui,
-                "max accel (m/s²)",
-                &mut t.max_accel,
-                2.0,
-                1e-3..=1e3,
-                0.05,
-            );
+            speed_and_accel(ui, t);
         }
     }
     optional(
