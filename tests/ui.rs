@@ -216,6 +216,11 @@ fn hosted_ui(ui: &mut egui::Ui, s: &mut Hosted) {
 
 /// A 1280×720 harness hosting `state`'s 3D view, and its render state.
 fn hosted_harness(state: ViewerState) -> Harness<'static, Hosted> {
+    hosted_harness_sized(state, egui::vec2(1280.0, 720.0))
+}
+
+/// A harness of `size` points hosting `state`'s 3D view.
+fn hosted_harness_sized(state: ViewerState, size: egui::Vec2) -> Harness<'static, Hosted> {
     let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
     let format = wgpu::TextureFormat::Rgba8Unorm;
     let renderer =
@@ -235,7 +240,7 @@ fn hosted_harness(state: ViewerState) -> Harness<'static, Hosted> {
         render: render.clone(),
     };
     Harness::builder()
-        .with_size(egui::vec2(1280.0, 720.0))
+        .with_size(size)
         .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
             render,
         ))
@@ -255,6 +260,45 @@ fn snapshot_of_the_whole_window() {
         "ui_window",
         &SnapshotOptions::new().threshold(2.0).max_failed_pixels(200),
     );
+}
+
+/// Every overlay at once (the verdict banner of cables outside their limits, the F3 frame times,
+/// the colour bar, the cable numbers, the status box and the view cube) in the smallest window the
+/// viewer is made for and in a common one: each in its own rectangle of the one layout
+/// (`render::layout`, unit-tested for overlaps), none over another.
+fn snapshot_of_every_overlay(width: f32, height: f32) {
+    let mut state = ViewerState::seed();
+    state.inputs.method = cdpr::core::TensionMethod::Pinv;
+    state.inputs.wrench.force = [1500.0, 600.0, 0.0];
+    state.view.show_debug = true;
+    let mut h = hosted_harness_sized(state, egui::vec2(width, height));
+    h.run_steps(4);
+    h.run();
+    assert!(
+        matches!(
+            h.state().state.assessment.verdict,
+            Verdict::OutsideLimits { .. }
+        ),
+        "{:?}",
+        h.state().state.assessment.verdict
+    );
+    // The one number that is measured, fixed for the picture.
+    h.state_mut().state.solve_ms = 0.25;
+    h.run();
+    h.snapshot_options(
+        format!("ui_overlays_{width}x{height}"),
+        &SnapshotOptions::new().threshold(2.0).max_failed_pixels(200),
+    );
+}
+
+#[test]
+fn snapshot_of_every_overlay_at_800x600() {
+    snapshot_of_every_overlay(800.0, 600.0);
+}
+
+#[test]
+fn snapshot_of_every_overlay_at_1280x800() {
+    snapshot_of_every_overlay(1280.0, 800.0);
 }
 
 /// Runs harness steps until `done` holds, or panics after `seconds`.

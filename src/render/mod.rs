@@ -13,6 +13,7 @@ pub mod cables;
 pub mod camera;
 pub mod colormap;
 pub mod gpu;
+pub mod layout;
 pub mod load;
 pub mod mesh;
 pub mod offscreen;

@@ -15,6 +15,7 @@ use image::RgbaImage;
 
 use super::camera::{Camera, ViewPreset};
 use super::gpu::Gpu;
+use super::layout::OverlayLayout;
 use super::overlay::{overlay_ui, paint_egui};
 use super::renderer::Antialiasing;
 use super::renderer::Renderer;
@@ -204,7 +205,8 @@ impl Offscreen {
                 screen_rect: Some(rect),
                 ..Default::default()
             };
-            let output = ctx.run_pass(raw, |ctx| overlay_ui(ctx, scene, camera, rect));
+            let layout = OverlayLayout::for_viewport(rect);
+            let output = ctx.run_pass(raw, |ctx| overlay_ui(ctx, scene, camera, &layout, &[]));
             let mut delta = output.textures_delta;
             let jobs = ctx.tessellate(output.shapes, output.pixels_per_point);
             for (id, deltas) in delta.set.drain() {

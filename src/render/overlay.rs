@@ -1,11 +1,14 @@
 //! The legend drawn with egui over the 3D picture: colour bar, cable numbers and status line.
 //!
-//! [`overlay_ui`] paints on a foreground layer of an egui context, inside `viewport` (the part of
-//! the screen the 3D view covers, in points): a vertical colour bar at the right drawn from
+//! [`overlay_ui`] paints on a foreground layer of an egui context, inside the rectangles that
+//! [`OverlayLayout`] reserved in the 3D view (points): a vertical colour bar at the right drawn from
 //! [`ColorMap::color_at`] itself, with its tension values in N and a marker per cable; each cable's
 //! number at the screen projection of its midpoint (flagged cables on a magenta tag); and a status
 //! line at the bottom left (robot, method, the assessment's verdict, residual, pose), in a warning
-//! colour when the verdict is not feasible or cables are outside their limits. Only painter calls
+//! colour when the verdict is not feasible or cables are outside their limits. Each part is drawn
+//! only inside its own rectangle (the status line wraps its lines and leaves out the least
+//! important ones when they do not fit), and a cable number never lands on a rectangle drawn (the
+//! legend's, or the viewer's own: banner, frame times, view cube). Only painter calls
 //! are used — no windows, no animation — so the pixels depend on nothing but the scene and camera.
 //! The offscreen snapshot and the viewer both call it.
 
@@ -13,6 +16,7 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, Vec2};
 
 use super::camera::Camera;
 use super::colormap::{ColorMap, Rgba8};
+use super::layout::{anchored, OverlayLayout};
 use super::scene::{palette, Scene};
 use crate::core::Verdict;
 
@@ -36,20 +40,34 @@ fn fmt_tension(t: f32, span: f32) -> String {
     }
 }
 
-/// Paints the legend of `scene` seen by `camera` in `viewport` (points) of `ctx`.
-pub fn overlay_ui(ctx: &egui::Context, scene: &Scene, camera: &Camera, viewport: Rect) {
+/// Paints the legend of `scene` seen by `camera` in the 3D view of `layout` (points) of `ctx`;
+/// the cable numbers also keep clear of `occupied` (what the viewer drew there itself).
+pub fn overlay_ui(
+    ctx: &egui::Context,
+    scene: &Scene,
+    camera: &Camera,
+    layout: &OverlayLayout,
+    occupied: &[Rect],
+) {
     // A background layer of its own: egui paints it after the panels (so over the 3D picture)
     // and below every window, menu and the modal prompt.
     let painter = ctx.layer_painter(egui::LayerId::new(
         egui::Order::Background,
         egui::Id::unique("cdpr_overlay"),
     ));
-    let painter = painter.with_clip_rect(viewport);
-    let panels = [
-        color_bar(&painter, scene, viewport),
-        status_line(&painter, scene, viewport),
+    let viewport = layout.viewport;
+    let mut panels = vec![
+        color_bar(&painter.with_clip_rect(layout.color_bar), scene, layout),
+        status_line(&painter.with_clip_rect(layout.status), scene, layout.status),
     ];
-    cable_labels(&painter, scene, camera, viewport, &panels);
+    panels.extend_from_slice(occupied);
+    cable_labels(
+        &painter.with_clip_rect(viewport),
+        scene,
+        camera,
+        viewport,
+        &panels,
+    );
 }
 
 /// Cable numbers; a tag that would fall on a legend panel is left out (the panel wins).
@@ -111,9 +129,9 @@ fn cable_labels(
     }
 }
 
-fn color_bar(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
+fn color_bar(painter: &egui::Painter, scene: &Scene, layout: &OverlayLayout) -> Rect {
     let map = scene.color_map;
-    let bar_h = (viewport.height() * 0.42).clamp(80.0, 320.0);
+    let room = layout.color_bar;
     let bar_w = 14.0;
     let font = FontId::proportional(12.0);
     let span = map.max - map.min;
@@ -129,9 +147,15 @@ fn color_bar(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
         .fold(0.0f32, f32::max);
     let title = painter.layout_no_wrap("tension (N)".to_owned(), font.clone(), INK);
     let panel_w = (bar_w + 8.0 + 6.0 + label_w + 10.0 + 10.0).max(title.size().x + 20.0);
-    let panel = Rect::from_min_size(
-        Pos2::new(viewport.right() - panel_w - 12.0, viewport.top() + 12.0),
+    // As tall as the view's height asks for, within the rectangle reserved.
+    let bar_h = (layout.viewport.height() * 0.42)
+        .clamp(80.0, 320.0)
+        .min(room.height() - title.size().y - 30.0)
+        .max(8.0);
+    let panel = anchored(
+        room,
         Vec2::new(panel_w, bar_h + title.size().y + 30.0),
+        Vec2::new(1.0, 0.0),
     );
     painter.rect_filled(panel, 6.0, PANEL);
     painter.galley(panel.min + Vec2::new(10.0, 8.0), title.clone(), INK);
@@ -208,11 +232,11 @@ fn residual_text(residual: f32) -> String {
     }
 }
 
-fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
+/// Lines of the status box as (text, colour, importance: lower is kept longer).
+fn status_lines(scene: &Scene) -> Vec<(String, Color32, u8)> {
     let s = &scene.status;
-    let font = FontId::proportional(13.0);
     let warn = c32(palette::WARNING);
-    let mut lines: Vec<(String, Color32)> = vec![(
+    let mut lines: Vec<(String, Color32, u8)> = vec![(
         format!(
             "{}  ·  method {}  ·  {}  ·  {}",
             s.robot,
@@ -225,9 +249,10 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
             residual_text(s.residual)
         ),
         if s.is_warning() { warn } else { INK },
+        0,
     )];
     if let Some(model) = &s.cable_model {
-        lines.push((model.clone(), INK));
+        lines.push((model.clone(), INK, 2));
     }
     // The outside-limits verdict is spelled out by the next line already.
     if !s.feasible
@@ -236,7 +261,7 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
             Verdict::OutsideLimits { .. } | Verdict::SimulatedOutsideLimits { .. }
         )
     {
-        lines.push((s.text.clone(), warn));
+        lines.push((s.text.clone(), warn, 1));
     }
     if !s.outside_limits.is_empty() {
         let list: Vec<String> = s.outside_limits.iter().map(ToString::to_string).collect();
@@ -248,6 +273,7 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
                 if list.len() > 1 { "their" } else { "its" }
             ),
             warn,
+            1,
         ));
     }
     // Rounded before printing, so a tiny negative number shows as 0, not "-0.0".
@@ -264,24 +290,53 @@ fn status_line(painter: &egui::Painter, scene: &Scene, viewport: Rect) -> Rect {
             r(a.z, 10.0)
         ),
         INK,
+        3,
     ));
-    let galleys: Vec<_> = lines
+    lines
+}
+
+/// The status box at the bottom left of `room`: its lines wrapped to the room's width; when they
+/// do not all fit its height, the least important go (pose, then the model row).
+fn status_line(painter: &egui::Painter, scene: &Scene, room: Rect) -> Rect {
+    let font = FontId::proportional(13.0);
+    let wrap = (room.width() - 20.0).max(1.0);
+    let mut lines: Vec<_> = status_lines(scene)
         .into_iter()
-        .map(|(text, color)| painter.layout_no_wrap(text, font.clone(), color))
+        .map(|(text, color, rank)| {
+            let galley = painter.layout(text, font.clone(), color, wrap);
+            (galley, rank)
+        })
         .collect();
-    let w = galleys.iter().map(|g| g.size().x).fold(0.0f32, f32::max);
-    let line_h = galleys.first().map_or(16.0, |g| g.size().y) + 3.0;
-    let h = line_h * galleys.len() as f32;
-    let panel = Rect::from_min_size(
-        Pos2::new(viewport.left() + 12.0, viewport.bottom() - h - 12.0 - 12.0),
-        Vec2::new(w + 20.0, h + 12.0),
+    let height = |lines: &[(std::sync::Arc<egui::Galley>, u8)]| {
+        lines.iter().map(|(g, _)| g.size().y + 3.0).sum::<f32>() + 12.0
+    };
+    while height(&lines) > room.height() && lines.len() > 1 {
+        let Some(worst) = lines
+            .iter()
+            .enumerate()
+            .max_by_key(|(k, (_, rank))| (*rank, *k))
+            .map(|(k, _)| k)
+        else {
+            break;
+        };
+        lines.remove(worst);
+    }
+    let w = lines.iter().map(|(g, _)| g.size().x).fold(0.0f32, f32::max);
+    let panel = anchored(
+        room,
+        Vec2::new(w + 20.0, height(&lines)),
+        Vec2::new(0.0, 1.0),
     );
     painter.rect_filled(panel, 6.0, PANEL);
-    if s.is_warning() {
+    if scene.status.is_warning() {
+        let warn = c32(palette::WARNING);
         painter.rect_stroke(panel, 6.0, Stroke::new(2.0, warn), egui::StrokeKind::Inside);
     }
-    for (k, g) in galleys.into_iter().enumerate() {
-        painter.galley(panel.min + Vec2::new(10.0, 6.0 + k as f32 * line_h), g, INK);
+    let mut y = panel.top() + 6.0;
+    for (g, _) in lines {
+        let h = g.size().y + 3.0;
+        painter.galley(Pos2::new(panel.left() + 10.0, y), g, INK);
+        y += h;
     }
     panel
 }

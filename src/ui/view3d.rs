@@ -17,6 +17,7 @@
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Ui};
 use glam::{Vec2, Vec3};
 
+use crate::render::layout::OverlayLayout;
 use crate::render::overlay::overlay_ui;
 use crate::render::Camera;
 
@@ -34,8 +35,6 @@ pub const AXIS_COLORS: [Color32; 3] = [
     Color32::from_rgb(80, 200, 90),
     Color32::from_rgb(80, 130, 255),
 ];
-/// Room kept free right of the verdict banner for the colour bar, points.
-const BANNER_RIGHT_GAP: f32 = 130.0;
 /// Colour of the handle under the cursor or being dragged.
 const ACTIVE: Color32 = Color32::from_rgb(255, 220, 60);
 
@@ -72,16 +71,18 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
             painter.rect_filled(rect, 0.0, EMPTY);
         }
     }
+    paint_gizmo(&painter, s, rect, size);
+    // Every overlay in its own rectangle of the one layout: none covers another.
+    let layout = OverlayLayout::for_viewport(rect);
+    let mut occupied: Vec<Rect> = Vec::new();
+    occupied.extend(banner(&painter, s, &layout));
+    if let (true, Some(room)) = (s.view.show_debug, layout.stats) {
+        occupied.push(debug_overlay(&painter.with_clip_rect(room), s, rect, room));
+    }
     // A stale picture's legend (colour bar, status box) belongs to the earlier state: not shown,
     // so that the only verdict on screen is this state's (the banner says it).
     if let Some(scene) = s.scene.as_ref().filter(|_| !s.scene_stale) {
-        overlay_ui(ui.ctx(), scene, &s.camera, rect);
-    }
-    paint_gizmo(&painter, s, rect, size);
-    // The frame-time overlay goes below the banner, never over it.
-    let top = banner(&painter, s, rect).map_or(rect.top(), |b| b.bottom());
-    if s.view.show_debug {
-        debug_overlay(&painter, s, rect, top);
+        overlay_ui(ui.ctx(), scene, &s.camera, &layout, &occupied);
     }
     // A cable under the cursor (when no handle is): its tension, limits and length.
     s.view.hovered_cable = match (s.view.drag, s.view.hovered, response.hover_pos(), &s.scene) {
@@ -280,16 +281,31 @@ fn paint_gizmo(painter: &egui::Painter, s: &ViewerState, rect: Rect, size: Vec2)
     );
 }
 
-/// The verdict banner at the top left of the view, when the verdict is not feasible; returns
-/// where it is.
-fn banner(painter: &egui::Painter, s: &ViewerState, rect: Rect) -> Option<Rect> {
+/// Text wrapped to `width` and cut (with an ellipsis) to the rows that fit `height`.
+fn fitted(
+    painter: &egui::Painter,
+    text: String,
+    font: FontId,
+    color: Color32,
+    width: f32,
+    height: f32,
+) -> std::sync::Arc<egui::Galley> {
+    let row = painter.fonts_mut(|f| f.row_height(&font)).max(1.0);
+    let mut job = egui::text::LayoutJob::simple(text, font, color, width.max(1.0));
+    job.wrap.max_rows = ((height / row).floor() as usize).max(1);
+    painter.layout_job(job)
+}
+
+/// The verdict banner in the layout's banner rectangle, when the verdict is not feasible (with a
+/// coloured border around the whole view); returns where it is.
+fn banner(painter: &egui::Painter, s: &ViewerState, layout: &OverlayLayout) -> Option<Rect> {
     let v = &s.assessment.verdict;
     if v.is_ok() {
         return None;
     }
     let col = verdict_color(v);
     painter.rect_stroke(
-        rect.shrink(1.5),
+        layout.viewport.shrink(1.5),
         0.0,
         Stroke::new(3.0, col),
         egui::StrokeKind::Inside,
@@ -300,24 +316,26 @@ fn banner(painter: &egui::Painter, s: &ViewerState, rect: Rect) -> Option<Rect> 
     }
     text.push('\n');
     text.push_str(v.advice());
-    // Left of the colour bar (at the top right, about 110 points wide), so they never overlap.
-    let room = (rect.width() - BANNER_RIGHT_GAP - 16.0).max(120.0);
-    let galley = painter.layout(
+    let room = layout.banner;
+    let painter = painter.with_clip_rect(room);
+    let galley = fitted(
+        &painter,
         text,
         FontId::proportional(14.0),
         Color32::WHITE,
-        room - 20.0,
+        room.width() - 20.0,
+        room.height() - 10.0,
     );
-    let box_rect = Rect::from_min_size(
-        Pos2::new(rect.left() + 12.0, rect.top() + 12.0),
-        galley.size() + egui::vec2(20.0, 10.0),
-    );
+    let box_rect =
+        Rect::from_min_size(room.min, galley.size() + egui::vec2(20.0, 10.0)).intersect(room);
     painter.rect_filled(box_rect, 6.0, col.gamma_multiply(0.85));
     painter.galley(box_rect.min + egui::vec2(10.0, 5.0), galley, Color32::WHITE);
     Some(box_rect)
 }
 
-fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect, top: f32) {
+/// The F3 frame-time text in `room` (short lines, wrapped and cut to the room); returns where it
+/// is drawn.
+fn debug_overlay(painter: &egui::Painter, s: &ViewerState, view: Rect, room: Rect) -> Rect {
     let st = &s.view.stats;
     let f = &st.last;
     let fps = if st.interval_ms > 0.0 {
@@ -326,9 +344,10 @@ fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect, top: f32)
         0.0
     };
     let text = format!(
-        "frame {:.1} ms (avg {:.1})  ui {:.1}  3D {}  egui {:.1}  present {:.1}  solve {:.2} ms\n{:.0} fps  frames {} (3D drawn {})  {}x{} pt  {}  {}   F3 hides",
+        "frame {:.1} ms (avg {:.1})  {:.0} fps\nui {:.1}  3D {}  egui {:.1}\npresent {:.1}  solve {:.2} ms\nframes {} (3D drawn {})  {}x{} pt\n{}  {}\nF3 hides",
         f.frame_ms,
         st.frame_ms_avg,
+        fps,
         f.ui_ms,
         if f.render_ms > 0.0 {
             format!("{:.1}", f.render_ms)
@@ -338,11 +357,10 @@ fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect, top: f32)
         f.egui_ms,
         f.present_ms,
         s.solve_ms,
-        fps,
         st.frames,
         st.frames_3d,
-        rect.width() as u32,
-        rect.height() as u32,
+        view.width() as u32,
+        view.height() as u32,
         if st.adapter.is_empty() {
             "adapter: ?"
         } else {
@@ -350,15 +368,16 @@ fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect, top: f32)
         },
         st.antialiasing,
     );
-    let galley = painter.layout_no_wrap(
+    let galley = fitted(
+        painter,
         text,
         FontId::monospace(12.0),
         Color32::from_rgb(255, 240, 160),
+        room.width() - 12.0,
+        room.height() - 8.0,
     );
-    let r = Rect::from_min_size(
-        egui::pos2(rect.left() + 10.0, top + 10.0),
-        galley.size() + egui::vec2(12.0, 8.0),
-    );
+    let r = Rect::from_min_size(room.min, galley.size() + egui::vec2(12.0, 8.0)).intersect(room);
     painter.rect_filled(r, 4.0, Color32::from_black_alpha(190));
     painter.galley(r.min + egui::vec2(6.0, 4.0), galley, Color32::WHITE);
+    r
 }
