@@ -18,6 +18,7 @@ pub mod app;
 pub mod atomic_file;
 pub mod cli;
 pub mod core;
+pub mod numbers;
 pub mod palette;
 #[cfg(feature = "gui")]
 pub mod render;

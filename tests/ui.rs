@@ -23,6 +23,8 @@ mod cad;
 mod daily;
 #[path = "ui/motion.rs"]
 mod motion;
+#[path = "ui/views.rs"]
+mod views;
 
 fn tensions(s: &ViewerState) -> Vec<f64> {
     s.assessment

@@ -19,6 +19,7 @@ use super::colormap::{ColorMap, Rgba8};
 use super::layout::{anchored, OverlayLayout};
 use super::scene::{palette, Scene};
 use crate::core::Verdict;
+use crate::numbers::fixed;
 
 fn c32(c: Rgba8) -> Color32 {
     Color32::from_rgba_unmultiplied(c[0], c[1], c[2], c[3])
@@ -31,13 +32,14 @@ const PANEL: Color32 = Color32::from_rgba_premultiplied(22, 26, 33, 214);
 
 /// A tension as text: no decimals for ranges of 10 N and more.
 fn fmt_tension(t: f32, span: f32) -> String {
-    if span >= 10.0 {
-        format!("{t:.0}")
+    let decimals = if span >= 10.0 {
+        0
     } else if span >= 1.0 {
-        format!("{t:.1}")
+        1
     } else {
-        format!("{t:.3}")
-    }
+        3
+    };
+    fixed(f64::from(t), decimals)
 }
 
 /// Paints the legend of `scene` seen by `camera` in the 3D view of `layout` (points) of `ctx`;
@@ -276,18 +278,17 @@ fn status_lines(scene: &Scene) -> Vec<(String, Color32, u8)> {
             1,
         ));
     }
-    // Rounded before printing, so a tiny negative number shows as 0, not "-0.0".
-    let r = |v: f32, k: f32| (v * k).round() / k + 0.0;
     let (p, a) = (s.position, s.rpy_deg);
+    let f = |v: f32, decimals: usize| fixed(f64::from(v), decimals);
     lines.push((
         format!(
-            "position ({:.3}, {:.3}, {:.3}) m   rpy ({:.1}, {:.1}, {:.1}) deg",
-            r(p.x, 1e3),
-            r(p.y, 1e3),
-            r(p.z, 1e3),
-            r(a.x, 10.0),
-            r(a.y, 10.0),
-            r(a.z, 10.0)
+            "position ({}, {}, {}) m   rpy ({}, {}, {}) deg",
+            f(p.x, 3),
+            f(p.y, 3),
+            f(p.z, 3),
+            f(a.x, 1),
+            f(a.y, 1),
+            f(a.z, 1)
         ),
         INK,
         3,

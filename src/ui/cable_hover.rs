@@ -10,6 +10,7 @@
 use glam::Vec2;
 
 use crate::core::Assessment;
+use crate::numbers::fixed;
 use crate::render::{Camera, Scene};
 
 use super::gizmo::distance_to_segment;
@@ -41,7 +42,7 @@ pub fn cable_text(a: &Assessment, number: usize) -> Option<String> {
     let length = *a.cables.as_ref()?.lengths.get(i)?;
     let tension = *a.solution.as_ref()?.tensions.get(i)?;
     let max = if limits.max.is_finite() {
-        format!("{:.1}", limits.max)
+        fixed(limits.max, 1)
     } else {
         "∞".to_owned()
     };
@@ -51,8 +52,9 @@ pub fn cable_text(a: &Assessment, number: usize) -> Option<String> {
         ", outside its limits"
     };
     Some(format!(
-        "cable {number}: {tension:.1} N (limits {:.1} to {max} N{outside}), length {length:.4} m",
-        limits.min
+        "cable {number}: {} N (limits {} to {max} N{outside}), length {length:.4} m",
+        fixed(tension, 1),
+        fixed(limits.min, 1)
     ))
 }
 

@@ -15,6 +15,8 @@ use std::ops::RangeInclusive;
 
 use egui::{Response, RichText, Ui};
 
+use crate::numbers::{fixed, without_negative_zero};
+
 use super::panels::BAD;
 
 /// Messages at fields, by field label.
@@ -25,13 +27,13 @@ pub type Parsed = Cell<Option<Result<(), String>>>;
 
 /// A number written for a message: up to 4 decimals, no trailing zeros, never "-0".
 pub fn fmt_value(v: f64) -> String {
-    let s = format!("{:.4}", v + 0.0);
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.to_owned()
-    }
+    let s = fixed(v, 4);
+    s.trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
+/// What a slider or drag value shows: egui's own text with `decimals`, never "-0.00".
+pub fn shown_value(v: f64, decimals: RangeInclusive<usize>) -> String {
+    without_negative_zero(egui::emath::format_with_decimals_in_range(v, decimals))
 }
 
 fn range_text(range: &RangeInclusive<f64>, unit: &str) -> String {
@@ -205,6 +207,7 @@ pub fn slider_field(
             .text(*name)
             .max_decimals(decimals)
             .clamping(egui::SliderClamping::Never)
+            .custom_formatter(shown_value)
             .custom_parser(checked_parser(name, unit, valid.clone(), &parsed)),
     );
     if settle(notes, name, unit, value, valid, &parsed, r.changed()) {
@@ -232,6 +235,7 @@ pub fn drag_field(
             .max_decimals(3)
             .prefix(prefix)
             .range(valid.clone())
+            .custom_formatter(shown_value)
             .custom_parser(checked_parser(name, unit, valid.clone(), &parsed)),
     );
     let shown = *value;
@@ -285,5 +289,8 @@ mod tests {
         assert_eq!(fmt_value(10.0), "10");
         assert_eq!(fmt_value(-0.00001), "0");
         assert_eq!(fmt_value(1e6), "1000000");
+        // What a slider shows for a value a drag left a hair below zero.
+        assert_eq!(shown_value(-1e-12, 2..=2), "0.00");
+        assert_eq!(shown_value(-0.3, 2..=2), "-0.30");
     }
 }

@@ -25,6 +25,7 @@ pub mod inputs;
 pub mod motion;
 pub mod motion_panel;
 pub mod panels;
+pub mod plot_axes;
 pub mod scene_file;
 pub mod session;
 pub mod state;

@@ -57,7 +57,8 @@ fn number(
             egui::DragValue::new(value)
                 .range(range)
                 .speed(speed)
-                .max_decimals(4),
+                .max_decimals(4)
+                .custom_formatter(super::fields::shown_value),
         );
         let v = *value;
         r.widget_info(|| egui::WidgetInfo {
@@ -133,12 +134,12 @@ pub fn motion_ui(ui: &mut Ui, s: &mut ViewerState) {
 }
 
 fn via_text(k: usize, v: &crate::core::trajectory::Via) -> String {
-    let [x, y, z] = v.position;
+    let [x, y, z] = v.position.map(|c| crate::numbers::fixed(c, 2));
     format!(
-        "{} {}  ({x:.2}, {y:.2}, {z:.2}) m, yaw {:.0}°",
+        "{} {}  ({x}, {y}, {z}) m, yaw {}°",
         k + 1,
         v.name.as_deref().unwrap_or(""),
-        v.rpy[2]
+        crate::numbers::fixed(v.rpy[2], 0)
     )
 }
 
@@ -677,7 +678,7 @@ fn thinned(n: usize, xy: impl Fn(usize) -> (f64, f64)) -> PlotPoints<'static> {
 }
 
 fn plot(id: &str, y_label: &str, width: f32) -> Plot<'static> {
-    Plot::new(id.to_owned())
+    super::plot_axes::readable(Plot::new(id.to_owned()))
         .height(PLOT_HEIGHT)
         .width(width)
         .x_axis_label("t (s)")

@@ -21,12 +21,14 @@ use crate::core::limits::{
 use crate::core::model_file::BUILTIN_ROBOTS;
 use crate::core::tension::TensionMethod;
 use crate::core::{Stage, Verdict};
+use crate::numbers::{fixed, signed};
 use crate::render::ColorMap;
 
 use super::fields::{drag_field, fmt_value, note_ui, slider_field, Field, Notes};
 use super::file_dialog::{open_dialog, Purpose};
 use super::inputs::PoseInput;
 use super::motion_panel::motion_ui;
+use super::plot_axes::readable_y;
 use super::scene_file::save_scene;
 use super::session::Action;
 use super::state::ViewerState;
@@ -392,15 +394,14 @@ pub fn wrench_ui(ui: &mut Ui, s: &mut ViewerState) {
             "force (yellow) and weight (violet) arrows, moment as a curved arrow (blue)",
         );
     let f = s.assessment.wrench;
-    // `round() + 0.0`: never "-0".
-    let n = |v: f64| v.round() + 0.0;
+    let n = |v: f64| fixed(v, 0);
     let text = match &s.assessment.verdict {
         Verdict::Failed {
             stage: Stage::Payload | Stage::Limits,
             ..
         } => "total F: not computed (see the status above)".to_owned(),
         _ => format!(
-            "total F = ({:.0}, {:.0}, {:.0}) N",
+            "total F = ({}, {}, {}) N",
             n(f.force.x),
             n(f.force.y),
             n(f.force.z)
@@ -586,7 +587,7 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
         .copied()
         .filter(|t| t.is_finite())
         .fold(0.0, f64::max);
-    let mut plot = Plot::new("tension_plot")
+    let mut plot = readable_y(Plot::new("tension_plot"))
         .height(130.0)
         .allow_drag(false)
         .allow_zoom(false)
@@ -640,10 +641,10 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
                 let speed = a
                     .speeds
                     .get(i)
-                    .map_or_else(|| "–".to_owned(), |v| format!("{:+.4}", v + 0.0));
+                    .map_or_else(|| "–".to_owned(), |v| signed(*v, 4));
                 ui.label(RichText::new(speed).monospace());
-                ui.label(RichText::new(format!("{t:.1}")).monospace().color(col));
-                ui.label(RichText::new(format!("{margin:.1}")).monospace().color(col));
+                ui.label(RichText::new(fixed(t, 1)).monospace().color(col));
+                ui.label(RichText::new(fixed(margin, 1)).monospace().color(col));
                 ui.end_row();
             }
         });
@@ -728,7 +729,7 @@ pub fn grasp_ui(ui: &mut Ui, s: &mut ViewerState) {
                 for (i, f) in sol.contact_forces.iter().enumerate() {
                     ui.label(format!("{}", i + 1));
                     for v in f {
-                        ui.label(RichText::new(format!("{v:.2}")).monospace());
+                        ui.label(RichText::new(fixed(*v, 2)).monospace());
                     }
                     ui.end_row();
                 }

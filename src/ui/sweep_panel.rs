@@ -9,6 +9,7 @@ use egui::{Color32, RichText, Ui};
 use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 
 use super::panels::{axis_choice, AXES, BAD, WARN};
+use super::plot_axes::readable;
 use super::state::ViewerState;
 
 /// A distinct colour for cable `i` of `n`.
@@ -84,14 +85,14 @@ pub fn sweep_ui(ui: &mut Ui, s: &mut ViewerState) {
                 AXES[axis],
                 v.changes
                     .iter()
-                    .map(|c| format!("{c:.2}"))
+                    .map(|c| crate::numbers::fixed(*c, 2))
                     .collect::<Vec<_>>()
                     .join(", ")
             )
         })
         .weak(),
     );
-    Plot::new("sweep_plot")
+    readable(Plot::new("sweep_plot"))
         .height(190.0)
         .x_axis_label(format!("{} (m)", AXES[axis]))
         .y_axis_label("tension (N)")

@@ -80,7 +80,11 @@ pub fn workspace_ui(ui: &mut Ui, s: &mut ViewerState) {
         r.summary.feasible, r.summary.points, n[0], n[1], n[2], r.summary.volume
     ));
     match r.margin_range {
-        Some((lo, hi)) => ui.label(format!("margin {lo:.0} to {hi:.0} N")),
+        Some((lo, hi)) => ui.label(format!(
+            "margin {} to {} N",
+            crate::numbers::fixed(lo, 0),
+            crate::numbers::fixed(hi, 0)
+        )),
         None => ui.label(RichText::new("no feasible point").color(BAD)),
     };
     margin_bar(ui, r.margin_scale);
