@@ -390,14 +390,16 @@ fn view_flag_errors_are_one_line_before_any_window() {
 }
 
 /// `cdpr snapshot` from the command line gives the reference pictures (the same pixels as the
-/// library path above): the default load is the weight, `--view`, `--color-range` and `--camera`
-/// reach the picture.
+/// library path above): the default load is the weight, `--view` (an orthographic top view),
+/// `--color-range` and `--camera` reach the picture.
 #[test]
 fn snapshot_command_matches_the_references() {
     let dir = tempfile::tempdir().expect("temp dir");
     let options = SnapshotOptions::new().threshold(0.6).max_failed_pixels(40);
-    let cases: [(&[&str], &str); 3] = [
+    let cases: [(&[&str], &str); 4] = [
         (&["--method", "qp"], "seed8_home"),
+        // The orthographic top view (front, top, side… are orthographic, as in the viewer).
+        (&["--method", "qp", "--view", "top"], "seed8_top"),
         (
             &["--method", "qp", "--robot", "ipanema2", "--view", "front"],
             "ipanema2_front",

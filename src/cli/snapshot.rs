@@ -69,7 +69,8 @@ pub struct SnapshotArgs {
         conflicts_with = "view"
     )]
     camera: Option<String>,
-    /// Preset view, fitted to the frame: iso, front, top, side.
+    /// Preset view, fitted to the frame: iso (perspective), or the orthographic front, top, side
+    /// (= right), back, left, bottom.
     #[arg(long, default_value = "iso", value_name = "VIEW")]
     view: String,
     /// With --cable-model catenary: draw the sag below each cable's chord F times larger (default 1:

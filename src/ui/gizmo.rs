@@ -180,9 +180,7 @@ impl Gizmo {
     /// The gizmo at `center` with the platform's `rotation`, sized for `camera` and a viewport of
     /// `size` pixels.
     pub fn new(center: Vec3, rotation: Quat, camera: &Camera, size: Vec2) -> Self {
-        let depth = (center - camera.eye()).dot(-camera.back()).max(1e-3);
-        let m_per_px = 2.0 * depth * (0.5 * camera.fov_y_deg.clamp(1.0, 170.0).to_radians()).tan()
-            / size.y.max(1.0);
+        let m_per_px = camera.metres_per_pixel(center, size.y);
         Self {
             center,
             platform_axes: [rotation * Vec3::X, rotation * Vec3::Y, rotation * Vec3::Z],
@@ -385,8 +383,7 @@ pub fn orbit(camera: &mut Camera, delta: Vec2) {
 
 /// Metres per pixel at the camera's target depth in a viewport `height` pixels tall.
 fn metres_per_pixel(camera: &Camera, height: f32) -> f32 {
-    2.0 * camera.distance * (0.5 * camera.fov_y_deg.clamp(1.0, 170.0).to_radians()).tan()
-        / height.max(1.0)
+    camera.metres_per_pixel(camera.target, height)
 }
 
 /// Camera navigation: pan so the point under the cursor follows a move of `delta` pixels.

@@ -33,6 +33,7 @@ pub mod stats;
 pub mod sweep;
 pub mod sweep_panel;
 pub mod view3d;
+pub mod view_cube;
 pub mod workspace;
 pub mod workspace_panel;
 
@@ -189,6 +190,9 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
             let a = aspect(s);
             s.set_preset(preset, a);
         }
+    }
+    if pressed(Modifiers::NONE, Key::Num5) {
+        s.toggle_projection();
     }
     if pressed(Modifiers::NONE, Key::F1)
         || pressed(Modifiers::SHIFT, Key::Questionmark)

@@ -753,7 +753,12 @@ pub const HELP: &[(&str, &str)] = &[
     ("right- or middle-drag", "pan"),
     ("wheel", "zoom towards the cursor"),
     ("F", "fit the robot in view"),
-    ("1 2 3 4", "iso, front, top, side view"),
+    (
+        "1 2 3 4",
+        "iso (perspective); front, top, side (orthographic)",
+    ),
+    ("5", "perspective / orthographic"),
+    ("view cube", "click a face: that orthographic view"),
     ("H", "platform to home"),
     ("G", "hide / show the pose gizmo"),
     (

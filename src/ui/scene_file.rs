@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::core::model_file::load_robot;
 use crate::core::tension::TensionMethod;
+use crate::render::camera::Projection;
 use crate::render::Camera;
 
 use super::inputs::{GraspInput, Inputs, LimitsInput, PoseInput, TwistInput, WrenchInput};
@@ -36,6 +37,9 @@ pub struct CameraFile {
     pub distance: f32,
     /// Degrees.
     pub fov_y_deg: f32,
+    /// An orthographic view (front, top, side…); absent in older files: perspective.
+    #[serde(default)]
+    pub orthographic: bool,
 }
 
 /// A scene file.
@@ -85,6 +89,7 @@ impl SceneFile {
                 elevation_deg: c.elevation_deg,
                 distance: c.distance,
                 fov_y_deg: c.fov_y_deg,
+                orthographic: c.projection == Projection::Orthographic,
             },
         }
     }
@@ -156,6 +161,11 @@ impl SceneFile {
                 .clamp(-Camera::MAX_ELEVATION_DEG, Camera::MAX_ELEVATION_DEG),
             distance: c.distance,
             fov_y_deg: c.fov_y_deg.clamp(5.0, 120.0),
+            projection: if c.orthographic {
+                Projection::Orthographic
+            } else {
+                Projection::Perspective
+            },
         }
     }
 }
@@ -226,6 +236,7 @@ mod tests {
         s.inputs.limits.override_model = true;
         s.inputs.limits.max = 2500.0;
         s.camera.azimuth_deg = 33.0;
+        s.camera.projection = Projection::Orthographic;
         save_scene(&s, &path).expect("save");
         let mut t = ViewerState::load("seed6").expect("seed6");
         load_scene(&mut t, &path).expect("load");

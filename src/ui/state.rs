@@ -289,10 +289,17 @@ impl ViewerState {
         }
     }
 
-    /// Turns the camera to a preset and fits the robot.
+    /// Turns the camera to a preset with its projection (orthographic for front, top, side…;
+    /// perspective for iso) and fits the robot.
     pub fn set_preset(&mut self, preset: ViewPreset, aspect: f32) {
-        self.camera.set_preset(preset);
+        self.camera.set_view(preset);
         self.fit_camera(aspect);
+    }
+
+    /// Switches between perspective and orthographic, keeping the direction and the size of what
+    /// is at the target.
+    pub fn toggle_projection(&mut self) {
+        self.camera.projection = self.camera.projection.toggled();
     }
 
     /// Puts the platform back at the robot's home pose (one undo step).

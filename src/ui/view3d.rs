@@ -8,7 +8,9 @@
 //! and before egui paints. Input is handled first and the state updated right after, so the
 //! legend, the gizmo and the texture all show this frame's pose. Picking uses the core's platform
 //! geometry at the input pose, never the built scene; a cable under the cursor (no handle being
-//! there) shows its tension, limits and length in a tooltip ([`super::cable_hover`]). Everything drawn in 3D (the grasp's
+//! there) shows its tension, limits and length in a tooltip ([`super::cable_hover`]). The view
+//! cube in the bottom-right corner picks an orthographic view ([`super::view_cube`]); all the
+//! overlays sit in the rectangles of one layout ([`OverlayLayout`]). Everything drawn in 3D (the grasp's
 //! contact-force arrows included) is in the scene, so snapshots show it too.
 //!
 //! [`ViewState::viewport`]: super::state::ViewState::viewport
@@ -26,6 +28,7 @@ use super::gizmo::{self, Drag, Gizmo, Handle, Ray, WORLD_AXES};
 use super::inputs::PoseInput;
 use super::panels::verdict_color;
 use super::state::ViewerState;
+use super::view_cube::view_cube_ui;
 
 /// Background where there is no picture yet.
 const EMPTY: Color32 = Color32::from_rgb(38, 42, 50);
@@ -78,6 +81,9 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
     occupied.extend(banner(&painter, s, &layout));
     if let (true, Some(room)) = (s.view.show_debug, layout.stats) {
         occupied.push(debug_overlay(&painter.with_clip_rect(room), s, rect, room));
+    }
+    if let Some(room) = layout.view_cube {
+        occupied.push(view_cube_ui(ui, s, room));
     }
     // A stale picture's legend (colour bar, status box) belongs to the earlier state: not shown,
     // so that the only verdict on screen is this state's (the banner says it).
