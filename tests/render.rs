@@ -14,6 +14,7 @@ use cdpr::core::grasp::{GraspMethod, GraspRequest};
 use cdpr::core::model_file::load_robot;
 use cdpr::core::tension::TensionMethod;
 use cdpr::core::{assess, Pose, Scenario, Wrench};
+use cdpr::render::load::LoadLayer;
 use cdpr::render::offscreen::SnapshotView;
 use cdpr::render::scene::Layers;
 use cdpr::render::{ColorMap, Offscreen, SceneStyle, SnapshotRequest, ViewPreset};
@@ -105,6 +106,11 @@ fn render_on(off: &mut Offscreen, case: &Case) -> image::RgbaImage {
         assessment: &assessment,
         layers: Layers {
             grasp_arrows: case.grasp.is_some(),
+            // The load arrows, as `cdpr snapshot` and the viewer draw them.
+            load: Some(LoadLayer {
+                applied: Wrench::from_array(case.wrench).expect("wrench"),
+                gravity: case.gravity,
+            }),
             ..Layers::default()
         },
         style: SceneStyle {
@@ -459,6 +465,53 @@ fn snapshot_command_matches_the_references() {
     let b = image::open(&top).expect("png").to_rgba8();
     let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
     assert!(differing > 1000, "--camera changed only {differing} pixels");
+}
+
+/// `cdpr snapshot` draws the load arrows (the references above show the weight, and the applied
+/// force where there is one); `--no-load-arrows` leaves them out and changes nothing else.
+#[test]
+fn snapshot_draws_the_load_arrows_unless_told_not_to() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let shot = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        let mut args = vec![
+            "snapshot",
+            "--size",
+            "320x200",
+            "--wrench",
+            "300,0,0,0,0,40",
+            "--gravity",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ];
+        args.extend_from_slice(extra);
+        let o = cdpr(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        image::open(&out).expect("a PNG").to_rgba8()
+    };
+    let with = shot("with.png", &[]);
+    let without = shot("without.png", &["--no-load-arrows"]);
+    let differing = with
+        .pixels()
+        .zip(without.pixels())
+        .filter(|(p, q)| p != q)
+        .count();
+    assert!(
+        differing > 150,
+        "the arrows changed only {differing} pixels"
+    );
+    // The arrows' own colours (force yellow, weight violet) are only in the picture with them.
+    let has = |img: &image::RgbaImage, c: [u8; 4]| {
+        img.pixels().any(|p| {
+            p.0.iter()
+                .zip(c)
+                .take(3)
+                .all(|(a, b)| (i32::from(*a) - i32::from(b)).abs() <= 12)
+        })
+    };
+    use cdpr::render::load::palette::{FORCE, WEIGHT};
+    assert!(has(&with, FORCE) && has(&with, WEIGHT));
+    assert!(!has(&without, WEIGHT), "no violet without the weight arrow");
 }
 
 /// Output files: a wrong extension is refused before any work, a symbolic link is written

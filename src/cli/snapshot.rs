@@ -14,6 +14,11 @@
 //! like any other state. The task sets the robot, limits, load and method, so the flags that would
 //! set them are refused with `--task`.
 //!
+//! The load is drawn as the viewer draws it ([`crate::render::load`]): the applied force and
+//! moment of `--wrench` and, when the load includes it, the weight at the centre of mass of
+//! platform and payload (for `--task`, the weight of the task's payload); `--no-load-arrows`
+//! leaves them out.
+//!
 //! `--cable-model` goes into the scenario ([`crate::core::Scenario::cable_model`]), so the
 //! assessment holds what the model adds and its one verdict: with `catenary` the cables are drawn as their
 //! catenaries ([`crate::core::cable::cable_curves`]), the status line names the model and its
@@ -26,8 +31,9 @@ use clap::Args;
 
 use crate::core::cable::{cable_curves, CableModel};
 use crate::core::trajectory::{Task, TaskRun};
-use crate::core::{Assessment, PlannedMotion};
+use crate::core::{Assessment, PlannedMotion, Wrench};
 use crate::render::cables::{model_words, CURVE_POINTS};
+use crate::render::load::LoadLayer;
 use crate::render::offscreen::SnapshotView;
 use crate::render::path::{path_margin_scale, path_points, via_points, PathLayer, PathPoint};
 use crate::render::scene::{CableLayer, Layers};
@@ -80,6 +86,9 @@ pub struct SnapshotArgs {
     /// Leave out the legend (colour bar, cable numbers, status line).
     #[arg(long)]
     no_ui: bool,
+    /// Leave out the load arrows (applied force and moment, the weight at the centre of mass).
+    #[arg(long)]
+    no_load_arrows: bool,
     /// The PNG file to write.
     #[arg(long, value_name = "FILE.png")]
     out: PathBuf,
@@ -164,6 +173,19 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
             "--sag-exaggeration scales the catenary's sag: give it with --cable-model catenary",
         ));
     }
+    // The load as the viewer draws it: the applied wrench besides gravity, and the weight. A task
+    // carries its payload's weight (its dynamic wrench is the cables', not an applied load).
+    let load = if a.task.is_some() {
+        LoadLayer {
+            applied: Wrench::zero(),
+            gravity: true,
+        }
+    } else {
+        LoadLayer {
+            applied: a.state.wrench.external()?,
+            gravity: a.state.wrench.with_weight(),
+        }
+    };
     let (assessment, path, at) = match &a.task {
         Some(file) => {
             let (assessment, path, at) = task_state(file, a.at.as_deref(), model)?;
@@ -202,6 +224,7 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
                     sag_exaggeration: exaggeration as f32,
                     status,
                 }),
+                load: (!a.no_load_arrows).then_some(load),
                 ..Layers::default()
             },
             style: SceneStyle {
