@@ -629,6 +629,34 @@ fn platform_on_screen(s: &ViewerState) -> egui::Pos2 {
     on_screen(s, glam::Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32))
 }
 
+/// Grabs the z arrow at three quarters of its length and drags it `px` points up the screen,
+/// checking that it was the z arrow and that the camera, x, y and the orientation did not move.
+/// Returns the pose before and after and how far the platform's picture moved, points.
+fn drag_the_z_arrow_up(
+    h: &mut Harness<'static, ViewerState>,
+    px: f32,
+) -> (cdpr::ui::PoseInput, cdpr::ui::PoseInput, egui::Vec2) {
+    let s = h.state();
+    let (g, size) = gizmo(s);
+    let grab = on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z);
+    let rect = s.view.viewport.expect("laid out");
+    let cursor = glam::Vec2::new(grab.x - rect.min.x, grab.y - rect.min.y);
+    assert_eq!(
+        g.pick(&s.camera, size, cursor),
+        Some(Handle::Axis(2)),
+        "the z arrow is at {grab:?}"
+    );
+    let (camera, before, centre) = (s.camera, s.inputs.pose, platform_on_screen(s));
+    drag(h, grab, egui::vec2(0.0, -px), 12);
+    let s = h.state();
+    assert_eq!(s.camera, camera, "an arrow drag must not move the camera");
+    let after = s.inputs.pose;
+    assert_eq!(after.position[0], before.position[0]);
+    assert_eq!(after.position[1], before.position[1]);
+    assert_eq!(after.rpy_deg, before.rpy_deg);
+    (before, after, platform_on_screen(s) - centre)
+}
+
 /// A left-button drag from `from` by `by` points, in `steps` moves, a frame each.
 fn drag<S>(h: &mut Harness<'static, S>, from: egui::Pos2, by: egui::Vec2, steps: usize) {
     let button = |pos, pressed| egui::Event::PointerButton {
@@ -655,25 +683,7 @@ fn drag<S>(h: &mut Harness<'static, S>, from: egui::Pos2, by: egui::Vec2, steps:
 fn dragging_the_z_arrow_raises_the_platform_and_leaves_the_camera() {
     let mut h = harness(ViewerState::seed());
     h.run();
-    let s = h.state();
-    let (g, size) = gizmo(s);
-    let grab = on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z);
-    let rect = s.view.viewport.expect("laid out");
-    let cursor = glam::Vec2::new(grab.x - rect.min.x, grab.y - rect.min.y);
-    assert_eq!(
-        g.pick(&s.camera, size, cursor),
-        Some(Handle::Axis(2)),
-        "the z arrow is at {grab:?}"
-    );
-    let (camera, before, centre) = (s.camera, s.inputs.pose, platform_on_screen(s));
-    // Up the screen by 60 points: the z arrow points up, so the platform rises.
-    drag(&mut h, grab, egui::vec2(0.0, -60.0), 12);
-    let s = h.state();
-    assert_eq!(s.camera, camera, "an arrow drag must not move the camera");
-    let after = s.inputs.pose;
-    assert_eq!(after.position[0], before.position[0]);
-    assert_eq!(after.position[1], before.position[1]);
-    assert_eq!(after.rpy_deg, before.rpy_deg);
+    let (before, after, moved) = drag_the_z_arrow_up(&mut h, 60.0);
     assert!(
         after.position[2] > before.position[2] + 0.1,
         "z {} -> {}",
@@ -681,11 +691,11 @@ fn dragging_the_z_arrow_raises_the_platform_and_leaves_the_camera() {
         after.position[2]
     );
     // The grabbed point stays under the cursor: the platform's picture moved up by the drag.
-    let moved = platform_on_screen(s) - centre;
     assert!(
         moved.x.abs() < 2.0 && (moved.y + 60.0).abs() < 3.0,
         "{moved:?}"
     );
+    let s = h.state();
     // The new pose was assessed (lengths of the upper pose) and is one undo step.
     assert_eq!(s.history.undo_len(), 1);
     let cables = s.assessment.cables.as_ref().expect("ik");

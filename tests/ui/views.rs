@@ -12,7 +12,9 @@ use egui::Key;
 use egui_kittest::kittest::{NodeT, Queryable};
 use egui_kittest::Harness;
 
-use super::{drag, gizmo, harness, on_screen, platform_on_screen, tall_harness};
+use super::{
+    drag, drag_the_z_arrow_up, gizmo, harness, on_screen, platform_on_screen, tall_harness,
+};
 
 /// Where the view cube shows the face of `preset` on the screen, points.
 fn cube_face(h: &Harness<'static, ViewerState>, preset: ViewPreset) -> egui::Pos2 {
@@ -102,26 +104,15 @@ fn the_gizmo_drags_the_platform_in_an_orthographic_view() {
     h.run();
     let s = h.state();
     assert_eq!(s.camera.projection, Projection::Orthographic);
-    let (g, size) = gizmo(s);
-    let grab = on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z);
     let rect = s.view.viewport.expect("laid out");
-    let cursor = glam::Vec2::new(grab.x - rect.min.x, grab.y - rect.min.y);
-    assert_eq!(g.pick(&s.camera, size, cursor), Some(Handle::Axis(2)));
-    let (camera, before, centre) = (s.camera, s.inputs.pose, platform_on_screen(s));
-    let m_per_px = s.camera.metres_per_pixel(s.camera.target, size.y);
-    drag(&mut h, grab, egui::vec2(0.0, -60.0), 12);
-    let s = h.state();
-    assert_eq!(s.camera, camera, "an arrow drag must not move the camera");
-    let after = s.inputs.pose;
-    assert_eq!(after.position[0], before.position[0]);
-    assert_eq!(after.position[1], before.position[1]);
+    let m_per_px = s.camera.metres_per_pixel(s.camera.target, rect.height());
+    let (before, after, moved) = drag_the_z_arrow_up(&mut h, 60.0);
     let rise = after.position[2] - before.position[2];
     let expected = f64::from(60.0 * m_per_px);
     assert!(
         (rise - expected).abs() < 0.03 * expected,
         "rose {rise} m, expected {expected} m"
     );
-    let moved = platform_on_screen(s) - centre;
     assert!(
         moved.x.abs() < 1.0 && (moved.y + 60.0).abs() < 2.0,
         "{moved:?}"
