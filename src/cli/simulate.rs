@@ -546,7 +546,7 @@ impl SimRun {
             );
         }
         crate::outln!(
-            "payload {} kg planned, {} kg carried; {} steps, {:.3} of {:.3} s simulated",
+            "payload {} kg planned, {} kg carried; {} steps, {:.4} of {:.4} s simulated",
             d.planned_payload,
             d.actual_payload,
             r.steps,

@@ -14,6 +14,13 @@
 //! After `BLAND_AFTER` iterations the entering row is the lowest-indexed violated one and ties in
 //! the ratio test go to the lowest index (Bland's rule), which rules out cycling on degenerate
 //! vertices; an iteration cap remains as a last guard and reports [`LpStatus::Failed`].
+//!
+//! Warm start ([`DenseLp::maximize_warm`]): a sweep of similar LPs (the grid points of a path)
+//! keeps its binding constraints from one LP to the next, so the previous optimal active set is
+//! tried first: when its rows exist, it is nonsingular and its multipliers for the new objective
+//! are nonnegative, it is a dual-feasible start and the dual simplex goes on from there (usually
+//! zero or one pivot); otherwise the solve starts from the box corner as usual. Either start
+//! gives the same optimum.
 
 // `!(x > tol)` on purpose: unlike `x <= tol` it is also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -43,6 +50,23 @@ enum Active {
     Lower(usize),
 }
 
+/// The active set of an optimal solve, to start the next similar LP from
+/// ([`DenseLp::maximize_warm`]); the default is empty (a cold start).
+#[derive(Debug, Clone, Copy)]
+pub struct Basis {
+    active: [Active; MAX_VARS],
+    valid: bool,
+}
+
+impl Default for Basis {
+    fn default() -> Self {
+        Self {
+            active: [Active::Upper(0); MAX_VARS],
+            valid: false,
+        }
+    }
+}
+
 /// Rows and box of one LP, reusable between solves (no allocation once sized).
 #[derive(Debug, Clone, Default)]
 pub struct DenseLp {
@@ -58,6 +82,8 @@ pub struct DenseLp {
     pub z: Vec<f64>,
     /// `d × (d + 1)` row-major scratch for the basis systems (every entry written before use).
     scratch: Vec<f64>,
+    /// Pivots (basis changes) of the last solve.
+    pub pivots: usize,
 }
 
 impl DenseLp {
@@ -72,6 +98,7 @@ impl DenseLp {
             hi: vec![0.0; d],
             z: vec![0.0; d],
             scratch: vec![0.0; d * (d + 1)],
+            pivots: 0,
         }
     }
 
@@ -122,31 +149,97 @@ impl DenseLp {
 
     /// Solves `max cᵀz` over the rows and the box; the solution is in [`DenseLp::z`].
     pub fn maximize(&mut self, c: &[f64]) -> LpStatus {
+        let mut cold = Basis::default();
+        self.maximize_warm(c, &mut cold)
+    }
+
+    /// [`DenseLp::maximize`] started from `basis`, the optimal active set of a similar LP (same
+    /// rows in the same order, slightly different numbers: the next grid point of a sweep), when
+    /// that set is still dual feasible for `c`; otherwise from the box corner. On an optimal
+    /// answer `basis` holds the new active set, else it is cleared.
+    pub fn maximize_warm(&mut self, c: &[f64], basis: &mut Basis) -> LpStatus {
         let d = self.d;
-        let m = self.h.len();
-        let mut active = [Active::Upper(0); MAX_VARS];
-        let mut y = [0.0; MAX_VARS];
-        for k in 0..d {
-            if c[k] >= 0.0 {
-                active[k] = Active::Upper(k);
-                y[k] = c[k];
-            } else {
-                active[k] = Active::Lower(k);
-                y[k] = -c[k];
-            }
-        }
         if self.lo.iter().zip(&self.hi).any(|(l, h)| !(l <= h)) {
+            basis.valid = false;
             return LpStatus::Infeasible;
         }
         if self.scratch.len() < d * (d + 1) {
             self.scratch.resize(d * (d + 1), 0.0);
         }
-        // The start: the corner of the box that maximises cᵀz.
-        for (k, (z, &ck)) in self.z.iter_mut().zip(c).enumerate().take(d) {
-            *z = if ck >= 0.0 { self.hi[k] } else { self.lo[k] };
+        let mut active = [Active::Upper(0); MAX_VARS];
+        let mut y = [0.0; MAX_VARS];
+        if !(basis.valid && self.warm_start(c, &basis.active, &mut y)) {
+            // The start: the corner of the box that maximises cᵀz.
+            for k in 0..d {
+                if c[k] >= 0.0 {
+                    active[k] = Active::Upper(k);
+                    y[k] = c[k];
+                    self.z[k] = self.hi[k];
+                } else {
+                    active[k] = Active::Lower(k);
+                    y[k] = -c[k];
+                    self.z[k] = self.lo[k];
+                }
+            }
+        } else {
+            active = basis.active;
         }
+        let status = self.dual_simplex(&mut active, &mut y);
+        basis.valid = status == LpStatus::Optimal;
+        basis.active = active;
+        status
+    }
+
+    /// Takes `active` as the start when it names rows that exist, is nonsingular and its
+    /// multipliers for `c` are nonnegative (`y`), leaving its vertex in `z`.
+    fn warm_start(
+        &mut self,
+        c: &[f64],
+        active: &[Active; MAX_VARS],
+        y: &mut [f64; MAX_VARS],
+    ) -> bool {
+        let d = self.d;
+        let m = self.h.len();
+        if active[..d]
+            .iter()
+            .any(|a| matches!(*a, Active::Row(j) if j >= m))
+        {
+            return false;
+        }
+        // Multipliers: Bᵀ y = c.
+        let w = d + 1;
+        for (i, &ci) in c.iter().enumerate().take(d) {
+            for (k, act) in active.iter().take(d).enumerate() {
+                self.scratch[i * w + k] = row_entry(&self.g, d, *act, i);
+            }
+            self.scratch[i * w + d] = ci;
+        }
+        if !solve(&mut self.scratch, d, y) {
+            return false;
+        }
+        let tol = PIVOT_TOL * (1.0 + c[..d].iter().fold(0.0f64, |a, x| a.max(x.abs())));
+        if y[..d].iter().any(|&v| !(v >= -tol)) {
+            return false;
+        }
+        for v in &mut y[..d] {
+            *v = v.max(0.0);
+        }
+        self.vertex(active)
+    }
+
+    /// The dual simplex iterations from a dual-feasible `active` set with multipliers `y` and
+    /// its vertex in `z`.
+    fn dual_simplex(
+        &mut self,
+        active: &mut [Active; MAX_VARS],
+        y: &mut [f64; MAX_VARS],
+    ) -> LpStatus {
+        let d = self.d;
+        let m = self.h.len();
         let cap = 50 * (m + d) + 100;
+        self.pivots = 0;
         for iter in 0..cap {
+            self.pivots = iter;
             // Entering constraint: the most violated row or bound (or, late, the first violated).
             let bland = iter >= BLAND_AFTER;
             let mut enter = None;
@@ -208,7 +301,7 @@ impl DenseLp {
             }
             y[leave] = best;
             active[leave] = enter;
-            if !self.vertex(&active) {
+            if !self.vertex(active) {
                 return LpStatus::Failed;
             }
         }
@@ -309,6 +402,107 @@ fn solve(a: &mut [f64], d: usize, x: &mut [f64; MAX_VARS]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A random bounded LP: `m` rows through a box of half-width 10 around a feasible point.
+    fn random_lp(rng: &mut u64, d: usize, m: usize) -> DenseLp {
+        let mut next = || {
+            *rng ^= *rng << 13;
+            *rng ^= *rng >> 7;
+            *rng ^= *rng << 17;
+            (*rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut lp = DenseLp::new(d);
+        lp.lo.fill(-10.0);
+        lp.hi.fill(10.0);
+        let z0: Vec<f64> = (0..d).map(|_| 3.0 * next()).collect();
+        for _ in 0..m {
+            let a: Vec<f64> = (0..d).map(|_| next()).collect();
+            let slack = 0.5 * (next() + 1.0);
+            let b = a.iter().zip(&z0).map(|(x, z)| x * z).sum::<f64>() + slack;
+            lp.push_row(&a, b);
+        }
+        lp
+    }
+
+    #[test]
+    fn warm_starts_give_the_cold_optimum_along_a_sweep_of_similar_lps() {
+        // A sweep as the time-optimal planner makes one: the same rows with slowly moving
+        // right-hand sides (only loosened, so every LP stays feasible), each LP started from the
+        // previous optimum's active set.
+        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        let (mut warm_starts, mut cold_pivots, mut warm_pivots) = (0, 0, 0);
+        for d in 2..=6 {
+            let base = random_lp(&mut rng, d, 30);
+            let c: Vec<f64> = (0..d)
+                .map(|k| if k % 2 == 0 { 1.0 } else { -0.5 })
+                .collect();
+            let mut basis = Basis::default();
+            for step in 0..200 {
+                let mut lp = base.clone();
+                for (j, h) in lp.h.iter_mut().enumerate() {
+                    *h += 0.3 * (1.0 + (0.05 * step as f64 + j as f64).sin());
+                }
+                let mut cold = lp.clone();
+                let cold_status = cold.maximize(&c);
+                warm_starts += usize::from(basis.valid);
+                let warm_status = lp.maximize_warm(&c, &mut basis);
+                assert_eq!(warm_status, LpStatus::Optimal, "d {d} step {step}");
+                assert_eq!(cold_status, LpStatus::Optimal, "d {d} step {step}");
+                (cold_pivots, warm_pivots) = (cold_pivots + cold.pivots, warm_pivots + lp.pivots);
+                let obj = |z: &[f64]| z.iter().zip(&c).map(|(a, b)| a * b).sum::<f64>();
+                assert!(
+                    (obj(&lp.z) - obj(&cold.z)).abs() < 1e-9 * (1.0 + obj(&cold.z).abs()),
+                    "d {d} step {step}: warm {} cold {}",
+                    obj(&lp.z),
+                    obj(&cold.z)
+                );
+                assert!(basis.valid);
+            }
+        }
+        // Every LP after the first of each sweep had a basis to start from.
+        assert_eq!(warm_starts, 5 * 199);
+        // ... and needed far fewer pivots than from the box corner.
+        assert!(
+            3 * warm_pivots < cold_pivots,
+            "warm {warm_pivots} cold {cold_pivots} pivots"
+        );
+    }
+
+    #[test]
+    fn a_stale_basis_falls_back_to_the_cold_start() {
+        // A basis from a larger LP names rows this one does not have; one from the opposite
+        // objective is not dual feasible. Both still give the optimum.
+        let mut rng = 7u64;
+        let mut big = random_lp(&mut rng, 3, 20);
+        let mut basis = Basis::default();
+        assert_eq!(
+            big.maximize_warm(&[1.0, 1.0, 1.0], &mut basis),
+            LpStatus::Optimal
+        );
+        let mut small = big.clone();
+        small.truncate_rows(2);
+        let mut cold = small.clone();
+        assert_eq!(cold.maximize(&[1.0, 1.0, 1.0]), LpStatus::Optimal);
+        assert_eq!(
+            small.maximize_warm(&[1.0, 1.0, 1.0], &mut basis),
+            LpStatus::Optimal
+        );
+        assert_eq!(small.z, cold.z);
+        let mut flipped = Basis::default();
+        assert_eq!(
+            big.maximize_warm(&[1.0, 1.0, 1.0], &mut flipped),
+            LpStatus::Optimal
+        );
+        let mut cold = big.clone();
+        assert_eq!(cold.maximize(&[-1.0, -1.0, -1.0]), LpStatus::Optimal);
+        assert_eq!(
+            big.maximize_warm(&[-1.0, -1.0, -1.0], &mut flipped),
+            LpStatus::Optimal
+        );
+        for (a, b) in big.z.iter().zip(&cold.z) {
+            assert!((a - b).abs() < 1e-9, "{:?} {:?}", big.z, cold.z);
+        }
+    }
 
     #[test]
     fn a_triangle_and_an_infeasible_pair() {

@@ -435,6 +435,9 @@ fn time_optimal_respects_the_winch_limits() {
         Plan::Timed(t, report) => {
             let report = report.unwrap();
             assert!(report.verified, "{report:?}");
+            // The winch acceleration holds at both ends of every interval (the end point's rows
+            // are in the start's LP), so the first round passes the check between grid points.
+            assert_eq!(report.rounds, 1, "{report:?}");
             t
         }
         Plan::Infeasible(i) => panic!("{}", i.reason),

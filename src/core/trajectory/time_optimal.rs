@@ -22,13 +22,19 @@
 //! `K_n = {0}` (rest at the end), `K_i = {x : ∃u feasible at s_i, x + 2Δu ∈ K_{i+1}}` (two LPs:
 //! min and max x). Forward from `x_0 = 0`: `u_i` = the largest feasible `u` at `(s_i, x_i)` with
 //! `x_i + 2Δu ∈ K_{i+1}` (one LP). The greedy forward pass is time-optimal for the discretised
-//! problem; each interval takes `2Δ/(√x_i + √x_{i+1})`.
+//! problem; each interval takes `2Δ/(√x_i + √x_{i+1})`. Each LP starts from the optimal active
+//! set of the same LP at the neighbouring grid point ([`DenseLp::maximize_warm`]), which is
+//! almost always still optimal or one pivot away.
 //!
 //! **Convergence and feasibility between grid points.** Constraints hold exactly at the grid
 //! points (collocation); the duration converges as the grid is refined, with an error of order
 //! `Δ` (tests: the duration at 1000 intervals is within a fraction of a per cent of the limit of
 //! refinement and of an independent phase-plane integration). Between grid points `(u_i, x(s))`
-//! differs from what was checked by O(Δ), so the plan keeps a small margin: the tension limits
+//! differs from what was checked by O(Δ), except for the winch accelerations: with `u` constant on
+//! an interval, `x_{i+1} = x_i + 2Δu` is linear in `(u, x_i)`, so the end point's rows
+//! `|u (l'_{i+1} + 2Δ l''_{i+1}) + x_i l''_{i+1}| ≤ a_max` join the LP at `s_i` (first-order
+//! interpolation, as TOPP-RA's paper offers besides collocation) and `l̈` holds at both ends of
+//! every interval. For the rest the plan keeps a small margin: the tension limits
 //! are narrowed by `δ` (start: 1e-4 of the tension scale) and the winch limits by the same
 //! fraction; after planning, every interval is checked with the exact feasibility test and the
 //! true limits at its midpoint and its end, and on a failure `δ` grows ×4 and the plan is redone
@@ -47,7 +53,7 @@ use super::{Infeasibility, MotionLimits, Plan, Trajectory, WinchLimits};
 use crate::core::dynamics::RigidBody;
 use crate::core::error::Result;
 use crate::core::kinematics::{CableState, PackedCables, FRAME_TOLERANCE};
-use crate::core::lp::{unit_row, DenseLp, LpStatus};
+use crate::core::lp::{unit_row, Basis, DenseLp, LpStatus};
 use crate::core::robot::Robot;
 use crate::core::tension::fast::{FastTensionSolver, NullSpace};
 use crate::core::wrench::Wrench;
@@ -183,9 +189,16 @@ struct Stages {
     g: Vec<f64>,
     h: Vec<f64>,
     start: Vec<usize>,
+    /// Winch acceleration rows of each interval's end point in `(u, x)` of its start.
+    g_end: Vec<f64>,
+    h_end: Vec<f64>,
+    start_end: Vec<usize>,
     u_max: Vec<f64>,
     x_max: Vec<f64>,
     lambda_max: Vec<f64>,
+    /// Per grid point, from [`Planner::factor_points`]: `tg, tm, tb` (n each), the null-space
+    /// basis (n·r) and `dl, el` (n each), so that a new round only re-emits the rows.
+    coef: Vec<f64>,
 }
 
 struct Planner<'a> {
@@ -370,15 +383,67 @@ impl<'a> Planner<'a> {
         (x_max, u_max, x_max >= x_num, u_max >= u_num)
     }
 
-    /// Builds the LP rows of every grid point of `seg` with tension margin `margin` (N) and winch
-    /// limits scaled by `shrink`. Err: the first grid point that cannot be used, and why.
-    fn build(
+    /// Kinematics and null-space coefficients of every grid point of `seg`, kept in
+    /// `stages.coef` for the rounds. Err: the first grid point that cannot be used, and why.
+    fn factor_points(
         &mut self,
         seg: &Segment,
         n_grid: usize,
-        margin: f64,
-        shrink: f64,
     ) -> std::result::Result<(), (f64, String)> {
+        let mut coef = std::mem::take(&mut self.stages.coef);
+        coef.clear();
+        for i in 0..=n_grid {
+            let s = i as f64 / n_grid as f64;
+            let res = self.kinematics(seg, s).and_then(|()| self.factor());
+            if let Err(e) = res {
+                self.stages.coef = coef;
+                return Err((
+                    s,
+                    match e {
+                        PointError::Frame => "the platform leaves the frame".into(),
+                        PointError::Kinematics(m) => m,
+                        PointError::Singular => "J_inv is singular".into(),
+                    },
+                ));
+            }
+            for v in [
+                &self.tg,
+                &self.tm,
+                &self.tb,
+                &self.basis,
+                &self.dl,
+                &self.el,
+            ] {
+                coef.extend_from_slice(v);
+            }
+        }
+        self.stages.coef = coef;
+        Ok(())
+    }
+
+    /// Loads grid point `i`'s coefficients from `coef` into the planner's working vectors.
+    fn restore_point(&mut self, coef: &[f64], i: usize) {
+        let n = self.n();
+        let stride = 5 * n + n * (n - 6);
+        let mut at = i * stride;
+        for v in [
+            &mut self.tg,
+            &mut self.tm,
+            &mut self.tb,
+            &mut self.basis,
+            &mut self.dl,
+            &mut self.el,
+        ] {
+            let len = v.len();
+            v.copy_from_slice(&coef[at..at + len]);
+            at += len;
+        }
+    }
+
+    /// Builds the LP rows of every grid point of `seg` (factored by
+    /// [`Planner::factor_points`]) with tension margin `margin` (N) and winch limits scaled by
+    /// `shrink`.
+    fn build(&mut self, seg: &Segment, n_grid: usize, margin: f64, shrink: f64) {
         let n = self.n();
         let r = n - 6;
         let d = 2 + r;
@@ -388,6 +453,9 @@ impl<'a> Planner<'a> {
         st.g.clear();
         st.h.clear();
         st.start.clear();
+        st.g_end.clear();
+        st.h_end.clear();
+        st.start_end.clear();
         st.u_max.clear();
         st.x_max.clear();
         st.lambda_max.clear();
@@ -413,19 +481,23 @@ impl<'a> Planner<'a> {
         let vmax = self.opts.winch.cable_speed_max.map(|v| v * shrink);
         let amax = self.opts.winch.cable_accel_max.map(|a| a * shrink);
         for i in 0..=n_grid {
-            let s = i as f64 / n_grid as f64;
-            let res = self.kinematics(seg, s).and_then(|()| self.factor());
-            if let Err(e) = res {
-                self.stages = st;
-                return Err((
-                    s,
-                    match e {
-                        PointError::Frame => "the platform leaves the frame".into(),
-                        PointError::Kinematics(m) => m,
-                        PointError::Singular => "J_inv is singular".into(),
-                    },
-                ));
+            self.restore_point(&st.coef, i);
+            if let (Some(a), true) = (amax, i > 0) {
+                // Interval i − 1 ends here: with u constant on it, x = x_{i−1} + 2Δu, so
+                // l̈ = u l' + x l'' is linear in (u, x_{i−1}) and holds exactly at both ends.
+                let two_delta = 2.0 / n_grid as f64;
+                for c in 0..n {
+                    for sign in [1.0, -1.0] {
+                        self.row.fill(0.0);
+                        self.row[0] = sign * (self.dl[c] + two_delta * self.el[c]);
+                        self.row[1] = sign * self.el[c];
+                        let mut b = a;
+                        push_into(&mut st.g_end, &mut st.h_end, &mut self.row, &mut b);
+                    }
+                }
             }
+            // Interval i's end rows start here (none before the first point).
+            st.start_end.push(st.h_end.len());
             st.start.push(st.h.len());
             let mut scale = 1.0f64;
             let mut x_max = x_cap;
@@ -473,7 +545,6 @@ impl<'a> Planner<'a> {
         }
         st.start.push(st.h.len());
         self.stages = st;
-        Ok(())
     }
 
     /// Loads grid point `i` into the LP with the box `u ∈ ±u_max`, `x ∈ [x_lo, x_hi]`.
@@ -483,6 +554,11 @@ impl<'a> Planner<'a> {
         let (a, b) = (st.start[i], st.start[i + 1]);
         self.lp.clear_rows();
         self.lp.extend_unit_rows(&st.g[a * d..b * d], &st.h[a..b]);
+        if i + 1 < st.start_end.len() {
+            let (a, b) = (st.start_end[i], st.start_end[i + 1]);
+            self.lp
+                .extend_unit_rows(&st.g_end[a * d..b * d], &st.h_end[a..b]);
+        }
         self.lp.lo[0] = -st.u_max[i];
         self.lp.hi[0] = st.u_max[i];
         self.lp.lo[1] = x_lo;
@@ -522,8 +598,9 @@ impl<'a> Planner<'a> {
         let mut margin = MARGIN0 * scale;
         let mut shrink_frac = MARGIN0;
         let mut last = None;
+        self.factor_points(seg, n_grid)?;
         for round in 1..=ROUNDS {
-            self.build(seg, n_grid, margin, 1.0 - shrink_frac)?;
+            self.build(seg, n_grid, margin, 1.0 - shrink_frac);
             let (xs, us) = self.passes(n_grid)?;
             let scaling = phases(&xs, &us).ok_or((
                 0.0,
@@ -565,13 +642,17 @@ impl<'a> Planner<'a> {
         let mut c = vec![0.0; d];
         let mut k_lo = vec![0.0; n_grid + 1];
         let mut k_hi = vec![0.0; n_grid + 1];
+        // Neighbouring grid points share their binding constraints: each LP starts from the
+        // optimal active set of the previous point's LP of the same kind.
+        let (mut basis_hi, mut basis_lo, mut basis_fw) =
+            (Basis::default(), Basis::default(), Basis::default());
         for i in (0..n_grid).rev() {
             self.load(i, 0.0, f64::INFINITY);
             let tol = 1e-9 * (1.0 + k_hi[i + 1]);
             self.push_reach(delta, k_lo[i + 1] - tol, k_hi[i + 1] + tol);
             c.fill(0.0);
             c[1] = 1.0;
-            if self.lp.maximize(&c) != LpStatus::Optimal {
+            if self.lp.maximize_warm(&c, &mut basis_hi) != LpStatus::Optimal {
                 return Err((
                     i as f64 * delta,
                     "no motion within the limits can reach the end at rest from here".into(),
@@ -579,7 +660,7 @@ impl<'a> Planner<'a> {
             }
             k_hi[i] = self.lp.z[1].max(0.0);
             c[1] = -1.0;
-            if self.lp.maximize(&c) != LpStatus::Optimal {
+            if self.lp.maximize_warm(&c, &mut basis_lo) != LpStatus::Optimal {
                 return Err((i as f64 * delta, "the reachability LP failed".into()));
             }
             k_lo[i] = self.lp.z[1].max(0.0);
@@ -600,7 +681,7 @@ impl<'a> Planner<'a> {
                 self.lp.hi[1] = x;
                 let tol = relax * (1.0 + k_hi[i + 1]);
                 self.push_reach(delta, k_lo[i + 1] - tol, k_hi[i + 1] + tol);
-                if self.lp.maximize(&c) == LpStatus::Optimal {
+                if self.lp.maximize_warm(&c, &mut basis_fw) == LpStatus::Optimal {
                     ok = true;
                     break;
                 }
@@ -670,16 +751,21 @@ enum Check {
     Winch,
 }
 
-/// Scales a row to unit norm and appends it.
+/// Scales a row to unit norm and appends it to a stage's rows.
 fn push(st: &mut Stages, row: &mut [f64], b: &mut f64) {
+    push_into(&mut st.g, &mut st.h, row, b);
+}
+
+/// Scales a row to unit norm and appends it to `g`, `h`.
+fn push_into(g: &mut Vec<f64>, h: &mut Vec<f64>, row: &mut [f64], b: &mut f64) {
     if unit_row(row, b) {
-        st.g.extend_from_slice(row);
-        st.h.push(*b);
+        g.extend_from_slice(row);
+        h.push(*b);
     } else if *b < 0.0 {
         // 0 ≤ b < 0: never satisfiable; a row that no z meets.
         let d = row.len();
-        st.g.extend(std::iter::repeat_n(0.0, d));
-        st.h.push(-1.0);
+        g.extend(std::iter::repeat_n(0.0, d));
+        h.push(-1.0);
     }
 }
 
