@@ -17,7 +17,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use nalgebra::{Matrix6, Vector3, Vector6};
-use wide::f64x4;
+use wide::{f64x4, CmpGt, CmpLe};
 
 use super::cable::tension;
 use super::integrator::{Dynamics, Linearisation};
@@ -148,8 +148,30 @@ impl<'m> SimData<'m> {
         match self.drive.mode {
             DriveMode::Winches => {
                 let (speeds, coefficients) = (&self.speeds[..n], &self.coefficients[..n]);
-                let mut shortest = f64::INFINITY;
-                for i in 0..n {
+                // Four cables per operation (the same arithmetic, lane by lane, as the scalar
+                // loop below, which takes the last N mod 4): a lane is slack when its stretch is
+                // not positive or its spring-damper force is not.
+                let full = n - n % 4;
+                let dtv = f64x4::splat(dt);
+                // All lanes false (a mask is the lanes' bits).
+                let mut bad = f64x4::ZERO;
+                for g in (0..full).step_by(4) {
+                    let l0 = lanes(&values[g..g + 4]) + lanes(&rates[g..g + 4]) * dtv;
+                    bad |= l0.cmp_le(f64x4::ZERO) | l0.is_nan();
+                    let k = lanes(&ea[g..g + 4]) / l0;
+                    let c = lanes(&coefficients[g..g + 4]);
+                    let stretch = lanes(&lengths[g..g + 4]) - l0;
+                    let rate = lanes(&speeds[g..g + 4]) - lanes(&rates[g..g + 4]);
+                    let force = (k * stretch + c * rate).max(f64x4::ZERO);
+                    let tau = stretch.cmp_gt(f64x4::ZERO).blend(force, f64x4::ZERO);
+                    let taut = tau.cmp_gt(f64x4::ZERO);
+                    tensions[g..g + 4].copy_from_slice(&tau.to_array());
+                    unstretched[g..g + 4].copy_from_slice(&l0.to_array());
+                    spring_rates[g..g + 4].copy_from_slice(&taut.blend(k, f64x4::ZERO).to_array());
+                    damping[g..g + 4].copy_from_slice(&taut.blend(c, f64x4::ZERO).to_array());
+                }
+                let mut shortest = if bad.any() { f64::NAN } else { f64::INFINITY };
+                for i in full..n {
                     let l0 = values[i] + rates[i] * dt;
                     // `min` would drop a NaN: keep it visible to the check below.
                     shortest = if l0 < shortest || l0.is_nan() {
