@@ -325,6 +325,21 @@ impl Assessment {
         self.conditioning.map(|c| c.condition_number)
     }
 
+    /// The tensions the tools show, N: under the catenary model, once the sagging statics
+    /// converged with one force per cable, their larger end force per cable (what the limits and
+    /// the verdict apply to); otherwise the tension solution's. `None` without a solution.
+    pub fn tensions(&self) -> Option<&[f64]> {
+        let sol = self.solution.as_ref()?;
+        let sagging = self
+            .cable_statics
+            .as_ref()
+            .and_then(|m| m.sagging.as_ref())
+            .filter(|s| {
+                s.status == SaggingStatus::Converged && s.tensions.len() == sol.tensions.len()
+            });
+        Some(sagging.map_or(sol.tensions.as_slice(), |s| s.tensions.as_slice()))
+    }
+
     /// The cables outside their limits (1-based): those the method flagged, those beyond the
     /// limits by more than [`LIMIT_TOLERANCE`], and those with a non-finite tension.
     pub fn cables_outside_limits(&self) -> Vec<usize> {

@@ -3,8 +3,11 @@
 //! A [`ColorMap`] maps a tension in N to a colour by normalising it into `[0, 1]` over its range
 //! (values outside are clamped to the ends). The renderer colours cables with it and the overlay
 //! draws its colour bar from the very same function, so the legend always shows the mapping used.
-//! [`ColorMap::default_range`] picks the range from the cable limits, falling back to the current
-//! tensions where a limit is unbounded (seed8's `[0, inf)`), rounded outwards to a readable number.
+//! [`ColorMap::default_range`] picks the range from 0 N (or a negative least limit) to the largest
+//! cable limit, falling back to the current tensions where it is unbounded (seed8's `[0, inf)`),
+//! rounded outwards to a readable number. Starting at 0 rather than at a positive minimum keeps a
+//! cable held at its pretension (IPAnema 2's 40 N, CoGiRo's 100 N) in a colour of its own instead
+//! of the gradient's first, nearly black one, which would read as slack.
 //! Workspace points are coloured by capacity margin with [`crate::palette::margin_color`].
 
 /// A colour as sRGB bytes plus alpha.
@@ -25,8 +28,9 @@ impl ColorMap {
         (min.is_finite() && max.is_finite() && max > min).then_some(Self { min, max })
     }
 
-    /// The default range: the tightest finite limits of the cables, else the current tensions,
-    /// rounded outwards to a "nice" number; never empty.
+    /// The default range: from 0 (or the least limit, when negative) to the largest finite
+    /// limit of the cables, else to the current tensions rounded outwards to a "nice" number;
+    /// never empty.
     pub fn default_range(limits: &[(f64, f64)], tensions: &[f64]) -> Self {
         let finite_t: Vec<f64> = tensions.iter().copied().filter(|t| t.is_finite()).collect();
         let t_lo = finite_t.iter().copied().fold(f64::INFINITY, f64::min);
@@ -34,7 +38,7 @@ impl ColorMap {
         let lim_lo = limits.iter().map(|l| l.0).fold(f64::INFINITY, f64::min);
         let lim_hi = limits.iter().map(|l| l.1).fold(f64::NEG_INFINITY, f64::max);
         let lo = if lim_lo.is_finite() {
-            lim_lo
+            lim_lo.min(0.0)
         } else if t_lo.is_finite() {
             nice_floor(t_lo)
         } else {
@@ -185,6 +189,10 @@ mod tests {
         assert_eq!(m.max, 500.0);
         let m = ColorMap::default_range(&[(5.0, 5.0)], &[5.0]);
         assert!(m.max > m.min);
+        // A positive minimum (a pretension) is a colour above the gradient's first.
+        let m = ColorMap::default_range(&[(40.0, 200.0); 8], &[40.0, 120.0]);
+        assert_eq!((m.min, m.max), (0.0, 200.0));
+        assert_ne!(m.color(40.0), ColorMap::color_at(0.0));
     }
 
     #[test]

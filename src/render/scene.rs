@@ -92,7 +92,10 @@ pub struct SceneCable {
     pub color: Rgba8,
     /// True when the tension is outside the cable's limits: drawn dashed with a bright outline.
     pub outside_limits: bool,
-    /// True when the cable is slack: not drawn straight (its sagging curve is among the arrows).
+    /// True when the cable is slack: it carries no tension (at most [`SLACK_TENSION`]) or the
+    /// simulation says it is longer than its chord. Not drawn straight: thin grey rods among the
+    /// arrows, dashed along the chord or, when simulated, hanging ([`slack_rods`]), so a slack
+    /// cable never looks like a taut one at its minimum (drawn in the colour map's first colour).
     pub slack: bool,
     /// True when the cable model gave it a curve (catenary): not drawn straight (its curve is
     /// among the arrows, [`super::cables::curve_rods`]).
@@ -238,6 +241,37 @@ pub struct SceneArrow {
     pub on_top: bool,
 }
 
+/// A cable carrying at most this tension, N, is drawn slack (the solvers' zero comes out within
+/// round-off of 0; a taut cable at a minimum tension above this is drawn in its colour).
+pub const SLACK_TENSION: f64 = 1e-3;
+
+/// Dashes along a slack cable's chord.
+const SLACK_DASHES: usize = 24;
+
+/// The drawing of a slack cable from `a` to `b`: thin grey rods of a third of the cable radius
+/// `r`, hanging by `excess` m of cable beyond the chord when the simulation gives one
+/// ([`slack_curve`]), else [`SLACK_DASHES`] dashes along the chord, each half its period.
+pub fn slack_rods(a: Vec3, b: Vec3, excess: Option<f32>, r: f32, out: &mut Vec<SceneArrow>) {
+    let radius = r / 3.0;
+    match excess {
+        Some(e) => slack_curve(a, b, e, radius, palette::SLACK, out),
+        None => {
+            let n = SLACK_DASHES as f32;
+            for k in 0..SLACK_DASHES {
+                let s = k as f32 / n;
+                out.push(SceneArrow {
+                    start: a.lerp(b, s),
+                    end: a.lerp(b, s + 0.5 / n),
+                    radius,
+                    color: palette::SLACK,
+                    head: false,
+                    on_top: false,
+                });
+            }
+        }
+    }
+}
+
 /// Colours of the parts, sRGB.
 pub mod palette {
     use super::Rgba8;
@@ -253,6 +287,8 @@ pub mod palette {
     pub const ATTACHMENT: Rgba8 = [36, 38, 44, 255];
     /// Thin rim around every cable.
     pub const CABLE_RIM: Rgba8 = [34, 38, 46, 255];
+    /// A slack cable (no tension, or simulated slack).
+    pub const SLACK: Rgba8 = [150, 154, 162, 255];
     /// Outline of a cable outside its limits.
     pub const OUTSIDE_LIMITS: Rgba8 = [255, 0, 200, 255];
     /// Warning text.
@@ -383,6 +419,8 @@ impl Scene {
         }
 
         let outside = assessment.cables_outside_limits();
+        // The tensions the verdict judges: with sagging cables, their larger end forces.
+        let tensions = assessment.tensions().unwrap_or(&solution.tensions);
 
         let limits: Vec<(f64, f64)> = robot
             .cables
@@ -391,7 +429,7 @@ impl Scene {
             .collect();
         let color_map = style
             .color_range
-            .unwrap_or_else(|| ColorMap::default_range(&limits, &solution.tensions));
+            .unwrap_or_else(|| ColorMap::default_range(&limits, tensions));
 
         let excess = |i: usize| {
             layers
@@ -407,7 +445,7 @@ impl Scene {
         };
         let cables_vis: Vec<SceneCable> = (0..n)
             .map(|i| {
-                let t = solution.tensions[i];
+                let t = tensions[i];
                 let tension = if t.is_finite() { t as f32 } else { 0.0 };
                 SceneCable {
                     number: i + 1,
@@ -416,7 +454,7 @@ impl Scene {
                     tension,
                     color: color_map.color(tension),
                     outside_limits: outside.contains(&(i + 1)),
-                    slack: excess(i).is_some(),
+                    slack: excess(i).is_some() || (t.is_finite() && t.abs() <= SLACK_TENSION),
                     curved: curve(i).is_some(),
                 }
             })
@@ -477,8 +515,9 @@ impl Scene {
             path_rods(path, 1.3 * cable_radius, &mut arrows);
         }
         for c in &cables_vis {
-            if let Some(e) = excess(c.number - 1) {
-                slack_curve(c.start, c.end, e as f32, cable_radius, c.color, &mut arrows);
+            if c.slack {
+                let e = excess(c.number - 1).map(|e| e as f32);
+                slack_rods(c.start, c.end, e, cable_radius, &mut arrows);
             } else if let Some(points) = curve(c.number - 1) {
                 let f = layers.cables.map_or(1.0, |l| l.sag_exaggeration);
                 curve_rods(points, f, cable_radius, c.color, &mut arrows);
@@ -785,6 +824,56 @@ mod tests {
         })
     }
 
+    /// IPAnema 2 at home: with the robot file's 40 N minimum every cable is taut (the lower ones
+    /// at 40 N, in the colour map's first colour, drawn straight); with a 0 N minimum the exact
+    /// solver leaves the lower four at 0 N, and they are drawn slack: no straight cable, thin grey
+    /// dashes along the chord instead.
+    #[test]
+    fn cables_at_zero_tension_are_drawn_slack_and_taut_ones_at_their_minimum_are_not() {
+        let robot = load_robot("ipanema2").expect("robot");
+        assert!(robot.cables.iter().all(|c| c.limits.min == 40.0));
+        let pose = Pose::from_position(robot.home_position);
+        let scenario = Scenario {
+            gravity: true,
+            ..Scenario::new(robot, pose)
+        };
+        let a = assess(&scenario);
+        assert_eq!(a.verdict, Verdict::Feasible);
+        let s = Scene::build(&a, &Layers::default(), &SceneStyle::default()).expect("scene");
+        let t = &a.solution.as_ref().expect("solution").tensions;
+        for c in &s.cables {
+            assert!(!c.slack && c.is_straight(), "cable {}", c.number);
+        }
+        let at_min: Vec<&SceneCable> = s.cables.iter().filter(|c| c.number > 4).collect();
+        for c in &at_min {
+            assert!((t[c.number - 1] - 40.0).abs() < 1e-4, "{t:?}");
+            assert_eq!(c.color, s.color_map.color(40.0));
+        }
+        assert!(s.arrows.iter().all(|r| r.color != palette::SLACK));
+        let zero = assess(&Scenario {
+            limits: crate::core::LimitsOverride {
+                min: Some(0.0),
+                max: None,
+            },
+            ..scenario
+        });
+        let t = &zero.solution.as_ref().expect("solution").tensions;
+        let s = Scene::build(&zero, &Layers::default(), &SceneStyle::default()).expect("scene");
+        let slack: Vec<usize> = s.cables.iter().filter(|c| c.slack).map(|c| c.number).collect();
+        let unloaded: Vec<usize> = (1..=8).filter(|i| t[i - 1] <= SLACK_TENSION).collect();
+        assert_eq!(slack, unloaded, "{t:?}");
+        assert!(!slack.is_empty(), "{t:?}");
+        let grey: Vec<&SceneArrow> = s.arrows.iter().filter(|r| r.color == palette::SLACK).collect();
+        assert_eq!(grey.len(), SLACK_DASHES * slack.len());
+        // The dashes lie on the chord of their cable, from its exit point, a third as thick.
+        let c = &s.cables[slack[0] - 1];
+        let first = grey[0];
+        assert_eq!(first.start, c.start);
+        let along = (c.end - c.start).normalize();
+        assert!(((first.end - first.start).normalize() - along).length() < 1e-5);
+        assert!((first.radius - s.cable_radius / 3.0).abs() < 1e-9);
+    }
+
     #[test]
     fn cable_colours_follow_tensions() {
         let s = scene(
@@ -1076,12 +1165,14 @@ mod tests {
             .map(|c| c.number)
             .collect();
         assert_eq!(slack_cables, vec![2]);
+        // Drawn thin and grey: slack, whatever its tension's colour.
         let curve: Vec<&SceneArrow> = s
             .arrows
             .iter()
-            .filter(|r| r.color == s.cables[1].color)
+            .filter(|r| r.color == palette::SLACK)
             .collect();
         assert_eq!(curve.len(), 16);
+        assert!(curve.iter().all(|r| (r.radius - s.cable_radius / 3.0).abs() < 1e-9));
         assert_eq!(curve[0].start, s.cables[1].start);
         // Two path rods, the second infeasible, and two via markers.
         assert_eq!(s.points.len(), 2);

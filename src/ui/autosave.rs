@@ -140,7 +140,12 @@ impl ViewerState {
     fn autosave_file(&self) -> AutosaveFile {
         let (scene, modified) = match (&self.session.saved, self.session.discarded) {
             (Some(saved), true) => (
-                SceneFile::from_parts(&saved.source, &saved.inputs, &self.camera),
+                SceneFile::from_parts(
+                    &saved.source,
+                    &saved.inputs,
+                    self.view.sag_exaggeration,
+                    &self.camera,
+                ),
                 false,
             ),
             _ => (SceneFile::from_state(self), self.is_modified()),

@@ -3,7 +3,8 @@
 //! [`cable_under`] projects each drawn cable's straight segment, exit point to platform point
 //! (a slack cable's chord), with the view's camera and takes the cable whose segment passes
 //! nearest the cursor in screen space, within [`PICK_RADIUS_PX`] points; a cable with an end
-//! behind the camera is not picked. [`cable_text`] is the tooltip: the cable's tension, its limits
+//! behind the camera is not picked. [`cable_text`] is the tooltip: the cable's tension (the one the verdict judges:
+//! [`Assessment::tensions`]), its limits
 //! (the robot file's or the panel's override, as the solver used them) and its length, from the
 //! assessment, never from the f32 scene. Pure functions of plain data; the view calls them.
 
@@ -39,7 +40,7 @@ pub fn cable_text(a: &Assessment, number: usize) -> Option<String> {
     let i = number.checked_sub(1)?;
     let limits = a.robot.cables.get(i)?.limits;
     let length = *a.cables.as_ref()?.lengths.get(i)?;
-    let tension = *a.solution.as_ref()?.tensions.get(i)?;
+    let tension = *a.tensions()?.get(i)?;
     let max = if limits.max.is_finite() {
         format!("{:.1}", limits.max)
     } else {

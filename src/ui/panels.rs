@@ -434,7 +434,10 @@ fn cable_model_ui(ui: &mut Ui, s: &mut ViewerState) {
     });
     if s.inputs.cable_model == CableModel::Catenary {
         ui.add(
-            egui::Slider::new(&mut s.view.sag_exaggeration, 1.0..=100.0)
+            egui::Slider::new(
+                &mut s.view.sag_exaggeration,
+                super::scene_file::SAG_EXAGGERATION,
+            )
                 .logarithmic(true)
                 .text("sag drawn ×"),
         )
@@ -538,7 +541,8 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
 
 /// The bar chart of tensions against their limits, in the 3D view's colours.
 pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
-    let Some(sol) = &s.assessment.solution else {
+    // The tensions the verdict judges (under catenary cables, the sagging statics' end forces).
+    let Some(tensions) = s.assessment.tensions() else {
         return;
     };
     let robot = &s.assessment.robot;
@@ -547,9 +551,8 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
         .iter()
         .map(|c| (c.limits.min, c.limits.max))
         .collect();
-    let map = ColorMap::default_range(&limits, &sol.tensions);
-    let bars: Vec<Bar> = sol
-        .tensions
+    let map = ColorMap::default_range(&limits, tensions);
+    let bars: Vec<Bar> = tensions
         .iter()
         .enumerate()
         .map(|(i, t)| {
@@ -580,8 +583,7 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
         .iter()
         .map(|c| c.limits.max)
         .fold(f64::NEG_INFINITY, f64::max);
-    let top = sol
-        .tensions
+    let top = tensions
         .iter()
         .copied()
         .filter(|t| t.is_finite())
@@ -610,7 +612,7 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
 /// The results table: length, speed, tension and margin per cable; and the twist for the speeds.
 pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
     let a = &s.assessment;
-    let (Some(cables), Some(sol)) = (&a.cables, &a.solution) else {
+    let (Some(cables), Some(sol), Some(tensions)) = (&a.cables, &a.solution, a.tensions()) else {
         ui.label(RichText::new("no results at this pose").color(BAD));
         return;
     };
@@ -624,7 +626,7 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
             }
             ui.end_row();
             for i in 0..cables.lengths.len() {
-                let t = sol.tensions.get(i).copied().unwrap_or(f64::NAN);
+                let t = tensions.get(i).copied().unwrap_or(f64::NAN);
                 let Some(limits) = a.robot.cables.get(i).map(|c| c.limits) else {
                     continue;
                 };
@@ -647,13 +649,23 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
                 ui.end_row();
             }
         });
-    ui.label(
-        RichText::new(format!(
+    // Whose tensions the table shows: the sagging statics' (their residual) or the straight cables'.
+    let sagging = a
+        .cable_statics
+        .as_ref()
+        .and_then(|m| m.sagging.as_ref())
+        .filter(|g| std::ptr::eq(g.tensions.as_slice(), tensions));
+    let line = match sagging {
+        Some(g) => format!(
+            "sagging cables: the larger end force of each; residual |J_sag^T t - w| = {:.2e}   solve {:.2} ms",
+            g.residual, s.solve_ms
+        ),
+        None => format!(
             "residual |J_inv^T t - w| = {:.2e}   solve {:.2} ms",
             sol.residual, s.solve_ms
-        ))
-        .weak(),
-    );
+        ),
+    };
+    ui.label(RichText::new(line).weak());
     egui::CollapsingHeader::new("twist for the speeds")
         .default_open(false)
         .show(ui, |ui| {

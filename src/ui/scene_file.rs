@@ -1,4 +1,5 @@
-//! Scene files: the robot, pose, load, method, limits, twist, grasp and camera as TOML.
+//! Scene files: the robot, pose, load, method, limits, twist, grasp, cable model (with the sag
+//! exaggeration it is drawn with) and camera as TOML.
 //!
 //! [`SceneFile`] is the serde form (`version = 1`; unknown keys are errors, so typos do not pass
 //! silently). [`SceneFile::from_state`] captures a [`ViewerState`]; [`save_scene`] writes it to a
@@ -12,12 +13,16 @@ use std::path::Path;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
+use crate::core::cable::CableModel;
 use crate::core::model_file::load_robot;
 use crate::core::tension::TensionMethod;
 use crate::render::Camera;
 
 use super::inputs::{GraspInput, Inputs, LimitsInput, PoseInput, TwistInput, WrenchInput};
 use super::state::ViewerState;
+
+/// The sag exaggerations the panel offers and files may hold.
+pub const SAG_EXAGGERATION: std::ops::RangeInclusive<f32> = 1.0..=100.0;
 
 /// The version written and understood.
 pub const SCENE_VERSION: u32 = 1;
@@ -58,18 +63,33 @@ pub struct SceneFile {
     pub twist: TwistInput,
     /// The grasp.
     pub grasp: GraspInput,
+    /// The cable model of the statics (`ideal` in files written before it was saved).
+    #[serde(default)]
+    pub cable_model: CableModel,
+    /// How many times the catenary sag is drawn (1 in files written before it was saved).
+    #[serde(default = "one")]
+    pub sag_exaggeration: f32,
     /// The camera.
     pub camera: CameraFile,
+}
+
+fn one() -> f32 {
+    1.0
 }
 
 impl SceneFile {
     /// The scene of `state`.
     pub fn from_state(state: &ViewerState) -> Self {
-        Self::from_parts(&state.robot_source, &state.inputs, &state.camera)
+        Self::from_parts(
+            &state.robot_source,
+            &state.inputs,
+            state.view.sag_exaggeration,
+            &state.camera,
+        )
     }
 
-    /// The scene of a robot source, inputs and a camera.
-    pub fn from_parts(robot: &str, i: &Inputs, c: &Camera) -> Self {
+    /// The scene of a robot source, inputs, the sag exaggeration and a camera.
+    pub fn from_parts(robot: &str, i: &Inputs, sag_exaggeration: f32, c: &Camera) -> Self {
         Self {
             version: SCENE_VERSION,
             robot: robot.to_owned(),
@@ -79,6 +99,8 @@ impl SceneFile {
             limits: i.limits,
             twist: i.twist,
             grasp: i.grasp,
+            cable_model: i.cable_model,
+            sag_exaggeration,
             camera: CameraFile {
                 target: c.target.to_array(),
                 azimuth_deg: c.azimuth_deg,
@@ -135,6 +157,14 @@ impl SceneFile {
             return Err(format!(
                 "limits must satisfy 0 <= min < max, got min {} max {}",
                 l.min, l.max
+            ));
+        }
+        if !SAG_EXAGGERATION.contains(&self.sag_exaggeration) {
+            return Err(format!(
+                "sag_exaggeration must be a number from {} to {}, got {}",
+                SAG_EXAGGERATION.start(),
+                SAG_EXAGGERATION.end(),
+                self.sag_exaggeration
             ));
         }
         let c = &self.camera;
@@ -201,9 +231,9 @@ pub fn apply_scene(
         limits: file.limits,
         twist: file.twist,
         grasp: file.grasp,
-        // Scene files do not hold the cable model: the viewer's choice stays.
-        cable_model: state.inputs.cable_model,
+        cable_model: file.cable_model,
     };
+    state.view.sag_exaggeration = file.sag_exaggeration;
     state.camera = file.camera();
     state.view.fit_pending = false;
     state.update();
@@ -226,13 +256,27 @@ mod tests {
         s.inputs.limits.override_model = true;
         s.inputs.limits.max = 2500.0;
         s.camera.azimuth_deg = 33.0;
+        s.inputs.cable_model = CableModel::Catenary;
+        s.view.sag_exaggeration = 12.5;
         save_scene(&s, &path).expect("save");
+        let text = std::fs::read_to_string(&path).expect("read");
+        assert!(text.contains("cable_model = \"catenary\""), "{text}");
         let mut t = ViewerState::load("seed6").expect("seed6");
         load_scene(&mut t, &path).expect("load");
         assert_eq!(t.robot_file.name, s.robot_file.name);
         assert_eq!(t.inputs, s.inputs);
         assert_eq!(t.camera, s.camera);
+        assert_eq!(t.inputs.cable_model, CableModel::Catenary);
+        assert_eq!(t.view.sag_exaggeration, 12.5);
         assert_eq!(SceneFile::from_state(&t), SceneFile::from_state(&s));
+        // A file written before the cable model was saved loads as ideal cables drawn to scale.
+        let old = text
+            .lines()
+            .filter(|l| !l.starts_with("cable_model") && !l.starts_with("sag_exaggeration"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let f = SceneFile::from_toml(&old).expect("an older file");
+        assert_eq!((f.cable_model, f.sag_exaggeration), (CableModel::Ideal, 1.0));
         // No temporary file is left behind.
         let names: Vec<_> = std::fs::read_dir(dir.path())
             .expect("dir")
@@ -257,6 +301,14 @@ mod tests {
             ),
             ("version.toml", good.replace("version = 1", "version = 7")),
             ("extra.toml", format!("{good}\nbogus = 1\n")),
+            (
+                "model.toml",
+                good.replace("cable_model = \"ideal\"", "cable_model = \"rubber\""),
+            ),
+            (
+                "sag.toml",
+                good.replace("sag_exaggeration = 1.0", "sag_exaggeration = 0.0"),
+            ),
         ];
         for (name, text) in cases {
             let path = dir.path().join(name);

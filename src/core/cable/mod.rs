@@ -33,8 +33,11 @@ pub use catenary::{CableMaterial, Catenary};
 pub use pulley::{pulley_path, Pulley, PulleyPath, PulleySide};
 pub use sagging::{SaggingCable, SaggingOptions, SaggingSolver, SaggingStatics, SaggingStatus};
 
-/// How cables are modelled in the statics.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+/// How cables are modelled in the statics (in files by its [`CableModel::name`]).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum CableModel {
     /// Massless, inextensible straight lines (the model so far).
     #[default]
