@@ -21,6 +21,8 @@ use egui_kittest::{Harness, SnapshotOptions};
 mod cad;
 #[path = "ui/daily.rs"]
 mod daily;
+#[path = "ui/edit.rs"]
+mod edit;
 #[path = "ui/motion.rs"]
 mod motion;
 

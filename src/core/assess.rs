@@ -56,6 +56,9 @@ pub struct Scenario {
     pub method: TensionMethod,
     /// Limits that replace the model's.
     pub limits: LimitsOverride,
+    /// Limits of single cables, `(cable 1..N, limits)`: they replace the model's and the
+    /// `limits` override for that cable (a cable clicked in the viewer and given its own).
+    pub cable_limits: Vec<(usize, TensionLimits)>,
     /// A twist `[v; ω]` (world, m/s and rad/s) for the cable speeds.
     pub twist: Option<Vector6<f64>>,
     /// A grasp to solve (needs a robot with a gripper; ignored without one).
@@ -76,6 +79,7 @@ impl Scenario {
             payload_mass: None,
             method: TensionMethod::DEFAULT,
             limits: LimitsOverride::default(),
+            cable_limits: Vec::new(),
             twist: None,
             grasp: None,
             cable_model: CableModel::Ideal,
@@ -388,6 +392,16 @@ fn effective_robot(s: &Scenario) -> Result<Robot, (Stage, Error)> {
             .set_all_limits(l.min, l.max)
             .map_err(|e| (Stage::Limits, e))?;
     }
+    let n = robot.n_cables();
+    for &(number, limits) in &s.cable_limits {
+        let bad = |text: String| (Stage::Limits, Error::Invalid(text));
+        let cable = number
+            .checked_sub(1)
+            .and_then(|i| robot.cables.get_mut(i))
+            .ok_or_else(|| bad(format!("cable {number} does not exist (the robot has {n})")))?;
+        cable.limits = TensionLimits::new(limits.min, limits.max)
+            .map_err(|e| bad(format!("cable {number}: {e}")))?;
+    }
     Ok(robot)
 }
 
@@ -619,6 +633,65 @@ mod tests {
         let g = a.grasp.as_ref().expect("asked").as_ref().expect("solved");
         assert!(g.holds);
         assert_eq!(a.verdict, Verdict::Feasible);
+    }
+
+    /// A cable's own limits replace the model's and the all-cable override for that cable only;
+    /// the solver keeps the others as they were, and a bad pair or cable fails at the limits.
+    #[test]
+    fn one_cables_own_limits_apply_to_it_alone() {
+        let mut s = seed([0.0, 0.0, 1.0]);
+        s.limits = LimitsOverride {
+            min: Some(10.0),
+            max: Some(3000.0),
+        };
+        let base = assess(&s);
+        let t3 = base.solution.as_ref().expect("solution").tensions[2];
+        // Cable 3 must carry at least 100 N more than it does: the exact solver obeys.
+        let own = TensionLimits::new(t3 + 100.0, 2000.0).expect("limits");
+        s.cable_limits = vec![(3, own)];
+        let a = assess(&s);
+        assert_eq!(a.verdict, Verdict::Feasible);
+        assert_eq!(a.robot.cables[2].limits, own);
+        for (i, c) in a.robot.cables.iter().enumerate().filter(|(i, _)| *i != 2) {
+            assert_eq!(
+                (c.limits.min, c.limits.max),
+                (10.0, 3000.0),
+                "cable {}",
+                i + 1
+            );
+        }
+        let t = &a.solution.as_ref().expect("solution").tensions;
+        assert!(t[2] >= t3 + 100.0 - 1e-6, "{t:?}");
+        assert!(t.iter().all(|t| *t >= 10.0 - 1e-6), "{t:?}");
+        // Still in equilibrium with the same load.
+        let j = &a.cables.as_ref().expect("ik").jacobian;
+        let w = j.transpose() * nalgebra::DVector::from_column_slice(t);
+        assert!((w[2] - a.wrench.force.z).abs() < 1e-6, "{w}");
+        for (cable_limits, words) in [
+            (vec![(9, own)], "cable 9 does not exist (the robot has 8)"),
+            (vec![(0, own)], "cable 0 does not exist"),
+            (
+                vec![(
+                    2,
+                    TensionLimits {
+                        min: 500.0,
+                        max: 300.0,
+                    },
+                )],
+                "cable 2: the maximum tension (300 N) must not be below the minimum (500 N)",
+            ),
+        ] {
+            s.cable_limits = cable_limits;
+            let a = assess(&s);
+            let Verdict::Failed {
+                stage: Stage::Limits,
+                error,
+            } = &a.verdict
+            else {
+                panic!("{:?}", a.verdict)
+            };
+            assert!(error.to_string().contains(words), "{error}");
+        }
     }
 
     #[test]

@@ -859,11 +859,20 @@ mod tests {
         });
         let t = &zero.solution.as_ref().expect("solution").tensions;
         let s = Scene::build(&zero, &Layers::default(), &SceneStyle::default()).expect("scene");
-        let slack: Vec<usize> = s.cables.iter().filter(|c| c.slack).map(|c| c.number).collect();
+        let slack: Vec<usize> = s
+            .cables
+            .iter()
+            .filter(|c| c.slack)
+            .map(|c| c.number)
+            .collect();
         let unloaded: Vec<usize> = (1..=8).filter(|i| t[i - 1] <= SLACK_TENSION).collect();
         assert_eq!(slack, unloaded, "{t:?}");
         assert!(!slack.is_empty(), "{t:?}");
-        let grey: Vec<&SceneArrow> = s.arrows.iter().filter(|r| r.color == palette::SLACK).collect();
+        let grey: Vec<&SceneArrow> = s
+            .arrows
+            .iter()
+            .filter(|r| r.color == palette::SLACK)
+            .collect();
         assert_eq!(grey.len(), SLACK_DASHES * slack.len());
         // The dashes lie on the chord of their cable, from its exit point, a third as thick.
         let c = &s.cables[slack[0] - 1];
@@ -1172,7 +1181,9 @@ mod tests {
             .filter(|r| r.color == palette::SLACK)
             .collect();
         assert_eq!(curve.len(), 16);
-        assert!(curve.iter().all(|r| (r.radius - s.cable_radius / 3.0).abs() < 1e-9));
+        assert!(curve
+            .iter()
+            .all(|r| (r.radius - s.cable_radius / 3.0).abs() < 1e-9));
         assert_eq!(curve[0].start, s.cables[1].start);
         // Two path rods, the second infeasible, and two via markers.
         assert_eq!(s.points.len(), 2);

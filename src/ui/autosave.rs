@@ -279,6 +279,15 @@ mod tests {
         s.inputs.pose.position = [0.5, -0.25, 1.5];
         s.inputs.method = TensionMethod::Barycentric;
         s.camera.azimuth_deg = 12.5;
+        // A cable's own limits, the cable model and the sag drawn come back too.
+        s.inputs
+            .set_own_limits(super::super::inputs::CableLimitsInput {
+                cable: 4,
+                min: 25.0,
+                max: 1500.0,
+            });
+        s.inputs.cable_model = crate::core::cable::CableModel::Catenary;
+        s.view.sag_exaggeration = 8.0;
         assert!(s.is_modified());
         assert!(s.autosave(true));
         // Nothing new: nothing written.
@@ -287,6 +296,12 @@ mod tests {
         assert!(t.use_store(store.clone(), true));
         assert_eq!(t.robot_file.name, "seed8");
         assert_eq!(t.inputs, s.inputs);
+        assert_eq!(
+            t.inputs.own_limits(4).map(|c| (c.min, c.max)),
+            Some((25.0, 1500.0))
+        );
+        assert_eq!(t.assessment.robot.cables[3].limits.min, 25.0);
+        assert_eq!(t.view.sag_exaggeration, 8.0);
         assert_eq!(t.camera, s.camera);
         assert!(t.is_modified(), "unsaved work stays marked unsaved");
         assert_eq!(t.history.undo_len(), 0);

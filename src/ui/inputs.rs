@@ -12,6 +12,7 @@ use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 use crate::core::grasp::{GraspMethod, GraspRequest};
+use crate::core::robot::TensionLimits;
 use crate::core::workspace::WorkspaceWrench;
 use crate::core::{LimitsOverride, Pose, Robot, Scenario, TensionMethod, Wrench};
 
@@ -129,6 +130,26 @@ pub struct LimitsInput {
     pub max: f64,
 }
 
+/// One cable's own tension limits (set by clicking the cable in the 3D view): they replace the
+/// robot file's and the panel's *same limits for every cable* for this cable.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CableLimitsInput {
+    /// The cable, 1..N.
+    pub cable: usize,
+    /// Least tension, N.
+    pub min: f64,
+    /// Greatest tension, N (∞: none).
+    pub max: f64,
+}
+
+impl CableLimitsInput {
+    /// The core's limits, or why these are not limits (negative, NaN, min above max).
+    pub fn limits(&self) -> crate::core::Result<TensionLimits> {
+        TensionLimits::new(self.min, self.max)
+    }
+}
+
 /// The twist for which cable speeds are shown.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TwistInput {
@@ -173,12 +194,36 @@ pub struct Inputs {
     pub method: TensionMethod,
     /// The limits.
     pub limits: LimitsInput,
+    /// Cables given their own limits, by cable number (at most one entry a cable).
+    pub cable_limits: Vec<CableLimitsInput>,
     /// The twist for cable speeds.
     pub twist: TwistInput,
     /// The grasp.
     pub grasp: GraspInput,
     /// The cable model of the statics (ideal, elastic, catenary).
     pub cable_model: crate::core::cable::CableModel,
+}
+
+impl Inputs {
+    /// Cable `number`'s own limits, if it has them.
+    pub fn own_limits(&self, number: usize) -> Option<CableLimitsInput> {
+        self.cable_limits
+            .iter()
+            .find(|c| c.cable == number)
+            .copied()
+    }
+
+    /// Gives cable `limits.cable` these limits (replacing its earlier ones), kept in cable order.
+    pub fn set_own_limits(&mut self, limits: CableLimitsInput) {
+        self.clear_own_limits(limits.cable);
+        self.cable_limits.push(limits);
+        self.cable_limits.sort_by_key(|c| c.cable);
+    }
+
+    /// Cable `number` goes back to the limits of the robot file or the panel.
+    pub fn clear_own_limits(&mut self, number: usize) {
+        self.cable_limits.retain(|c| c.cable != number);
+    }
 }
 
 impl Inputs {
@@ -204,6 +249,7 @@ impl Inputs {
                 // The robot file's maximum, ∞ included: nothing invented.
                 max,
             },
+            cable_limits: Vec::new(),
             // No twist unless the user sets one: the speed column stays empty.
             twist: TwistInput {
                 linear: [0.0; 3],
@@ -225,7 +271,8 @@ impl Inputs {
 impl Inputs {
     /// The inputs for `new` when switching to it from `old` with these inputs: every value the
     /// user changed from `old`'s default is kept where it still applies (load, method, limits set
-    /// for every cable, twist, grasp, cable model); values left at `old`'s default take `new`'s. The pose goes
+    /// for every cable, a cable's own limits while `new` has that cable, twist, grasp, cable
+    /// model); values left at `old`'s default take `new`'s. The pose goes
     /// to `new`'s home (a pose in one frame means nothing in another); the grasp stays enabled
     /// only on a robot with a gripper.
     pub fn carried_to(&self, old: &Robot, new: &Robot) -> Inputs {
@@ -251,6 +298,13 @@ impl Inputs {
         if self.limits.override_model {
             out.limits = self.limits;
         }
+        // A cable's own limits stay while the new robot has that cable.
+        out.cable_limits = self
+            .cable_limits
+            .iter()
+            .filter(|c| c.cable <= new.n_cables())
+            .copied()
+            .collect();
         out.twist = self.twist;
         let g = &self.grasp;
         out.grasp = GraspInput {
@@ -318,6 +372,20 @@ impl Inputs {
             } else {
                 LimitsOverride::default()
             },
+            // Checked by the core (a bad pair is the verdict, named at the editor's fields).
+            cable_limits: self
+                .cable_limits
+                .iter()
+                .map(|c| {
+                    (
+                        c.cable,
+                        TensionLimits {
+                            min: c.min,
+                            max: c.max,
+                        },
+                    )
+                })
+                .collect(),
             twist: t.is_set().then(|| {
                 Vector6::new(
                     t.linear[0],

@@ -3,7 +3,7 @@
 //! [`viewer_ui`] draws one frame into any `egui::Ui`: keyboard shortcuts, the side panel
 //! ([`panels`], [`workspace_panel`], [`sweep_panel`], [`motion_panel`]), the motion timeline
 //! under the 3D view once a trajectory exists ([`motion_panel::timeline_ui`]), the 3D view
-//! ([`view3d`]) and the help window, then records the pose in the undo [`history`]. Input handlers edit only the
+//! ([`view3d`]), the help window and a clicked cable's limits editor ([`cable_editor`]), then records the pose in the undo [`history`]. Input handlers edit only the
 //! [`Inputs`]; [`ViewerState::update`] runs after them (before the panels read the results, after
 //! the 3D view's drag, and once more at the end) and is the one place that calls the core
 //! ([`crate::core::assess_with`]), sweeps, and builds the [`crate::render::Scene`] with its layers.
@@ -15,6 +15,7 @@
 //! panels and view.
 
 pub mod autosave;
+pub mod cable_editor;
 pub mod cable_hover;
 pub mod fields;
 pub mod file_dialog;
@@ -68,6 +69,7 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
     }
     egui::CentralPanel::no_frame().show(ui, |ui| view3d::view3d_ui(ui, s));
     panels::help_window(ui.ctx(), &mut s.view.show_help);
+    cable_editor::cable_editor_ui(ui.ctx(), s);
     file_dialog::dialog_ui(ui.ctx(), s);
     session::prompt_ui(ui.ctx(), s);
     // The panels' edits of this frame: assessed now, so the host draws this frame's state.
@@ -210,5 +212,6 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
     if !s.session.dialog.is_open() && pressed(Modifiers::NONE, Key::Escape) {
         s.view.drag = None;
         s.view.show_help = false;
+        s.view.cable_editor = None;
     }
 }

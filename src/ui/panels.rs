@@ -12,7 +12,7 @@
 //! is how the kittest tests find them.
 
 use egui::{Color32, RichText, Ui};
-use egui_plot::{Bar, BarChart, HLine, Plot};
+use egui_plot::{Bar, BarChart, HLine, Line, Plot, PlotPoints};
 
 use crate::core::grasp::GraspMethod;
 use crate::core::limits::{
@@ -438,8 +438,8 @@ fn cable_model_ui(ui: &mut Ui, s: &mut ViewerState) {
                 &mut s.view.sag_exaggeration,
                 super::scene_file::SAG_EXAGGERATION,
             )
-                .logarithmic(true)
-                .text("sag drawn ×"),
+            .logarithmic(true)
+            .text("sag drawn ×"),
         )
         .on_hover_text("draws the sag below each chord this many times larger; the numbers stay");
     }
@@ -516,8 +516,7 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
                 .changed()
             {
                 l.max = if bounded {
-                    // A start the user then edits: twice the largest tension now, in 100 N.
-                    ((2.0 * top.max(l.min)) / 100.0).ceil().max(1.0) * 100.0
+                    bounded_max_start(top, l.min)
                 } else {
                     f64::INFINITY
                 };
@@ -537,6 +536,12 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
             );
         }
     }
+}
+
+/// Where a maximum starts when *bounded* is ticked, N: a start the user then edits, twice the
+/// larger of `tension` and `min`, rounded up to 100 N.
+pub fn bounded_max_start(tension: f64, min: f64) -> f64 {
+    ((2.0 * tension.max(min)) / 100.0).ceil().max(1.0) * 100.0
 }
 
 /// The bar chart of tensions against their limits, in the 3D view's colours.
@@ -600,11 +605,26 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
     if tmax.is_finite() {
         plot = plot.include_y(tmax);
     }
+    // One pair of limits for every cable: two lines across; cables with limits of their own:
+    // each cable's limits as short marks over its bar.
+    let shared = limits.windows(2).all(|w| w[0] == w[1]);
+    let blue = Color32::from_rgb(120, 170, 255);
     plot.show(ui, |p| {
         p.bar_chart(BarChart::new("tension (N)", bars));
-        p.hline(HLine::new("t_min", tmin).color(Color32::from_rgb(120, 170, 255)));
-        if tmax.is_finite() {
-            p.hline(HLine::new("t_max", tmax).color(BAD));
+        if shared {
+            p.hline(HLine::new("t_min", tmin).color(blue));
+            if tmax.is_finite() {
+                p.hline(HLine::new("t_max", tmax).color(BAD));
+            }
+            return;
+        }
+        for (i, (lo, hi)) in limits.iter().enumerate() {
+            let x = (i + 1) as f64;
+            let mark = |y: f64| PlotPoints::from(vec![[x - 0.45, y], [x + 0.45, y]]);
+            p.line(Line::new(format!("t_min {}", i + 1), mark(*lo)).color(blue));
+            if hi.is_finite() {
+                p.line(Line::new(format!("t_max {}", i + 1), mark(*hi)).color(BAD));
+            }
         }
     });
 }
@@ -616,6 +636,7 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
         ui.label(RichText::new("no results at this pose").color(BAD));
         return;
     };
+    let mut clicked = None;
     egui::Grid::new("results")
         .striped(true)
         .num_columns(5)
@@ -636,7 +657,33 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
                 } else {
                     ui.visuals().text_color()
                 };
-                ui.label(format!("{}", i + 1));
+                // The number opens the cable's limits editor (as clicking it in 3D does); a
+                // cable with limits of its own is starred.
+                let own = s.inputs.own_limits(i + 1);
+                let name = if own.is_some() {
+                    format!("{}*", i + 1)
+                } else {
+                    format!("{}", i + 1)
+                };
+                let hint = match own {
+                    Some(o) => format!(
+                        "its own limits {} to {} N; click to edit",
+                        fmt_value(o.min),
+                        if o.max.is_finite() {
+                            fmt_value(o.max)
+                        } else {
+                            "∞".to_owned()
+                        }
+                    ),
+                    None => "click to give this cable its own limits".to_owned(),
+                };
+                if ui
+                    .add(egui::Label::new(name).sense(egui::Sense::click()))
+                    .on_hover_text(hint)
+                    .clicked()
+                {
+                    clicked = Some(i + 1);
+                }
                 ui.label(RichText::new(format!("{:.4}", cables.lengths[i])).monospace());
                 // Speeds only for a twist the user set (none by default).
                 let speed = a
@@ -666,6 +713,10 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
         ),
     };
     ui.label(RichText::new(line).weak());
+    if clicked.is_some() {
+        s.view.cable_editor = clicked;
+        s.view.cable_editor_at = None;
+    }
     egui::CollapsingHeader::new("twist for the speeds")
         .default_open(false)
         .show(ui, |ui| {
@@ -772,6 +823,7 @@ pub const HELP: &[(&str, &str)] = &[
         "nudge the platform 1 cm along x, y / z (Shift: 10 cm)",
     ),
     ("hover a cable", "its tension, limits and length"),
+    ("click a cable", "edit its own min / max tension"),
     ("Ctrl+Z", "undo an edit (pose, load, robot, scene loaded)"),
     ("Ctrl+Y, Ctrl+Shift+Z", "redo"),
     ("Ctrl+S / Ctrl+O", "save / load the scene file"),

@@ -1,5 +1,6 @@
-//! Scene files: the robot, pose, load, method, limits, twist, grasp, cable model (with the sag
-//! exaggeration it is drawn with) and camera as TOML.
+//! Scene files: the robot, pose, load, method, limits (and single cables' own limits, as
+//! `[[cable_limits]]`), twist, grasp, cable model (with the sag exaggeration it is drawn with) and
+//! camera as TOML.
 //!
 //! [`SceneFile`] is the serde form (`version = 1`; unknown keys are errors, so typos do not pass
 //! silently). [`SceneFile::from_state`] captures a [`ViewerState`]; [`save_scene`] writes it to a
@@ -18,7 +19,9 @@ use crate::core::model_file::load_robot;
 use crate::core::tension::TensionMethod;
 use crate::render::Camera;
 
-use super::inputs::{GraspInput, Inputs, LimitsInput, PoseInput, TwistInput, WrenchInput};
+use super::inputs::{
+    CableLimitsInput, GraspInput, Inputs, LimitsInput, PoseInput, TwistInput, WrenchInput,
+};
 use super::state::ViewerState;
 
 /// The sag exaggerations the panel offers and files may hold.
@@ -59,6 +62,9 @@ pub struct SceneFile {
     pub wrench: WrenchInput,
     /// The limits.
     pub limits: LimitsInput,
+    /// Cables given their own limits (none in files written before they were saved).
+    #[serde(default)]
+    pub cable_limits: Vec<CableLimitsInput>,
     /// The twist for cable speeds.
     pub twist: TwistInput,
     /// The grasp.
@@ -97,6 +103,7 @@ impl SceneFile {
             pose: i.pose,
             wrench: i.wrench,
             limits: i.limits,
+            cable_limits: i.cable_limits.clone(),
             twist: i.twist,
             grasp: i.grasp,
             cable_model: i.cable_model,
@@ -158,6 +165,19 @@ impl SceneFile {
                 "limits must satisfy 0 <= min < max, got min {} max {}",
                 l.min, l.max
             ));
+        }
+        for (k, c) in self.cable_limits.iter().enumerate() {
+            if c.cable == 0 {
+                return Err("cable_limits: cables are numbered from 1, got cable 0".into());
+            }
+            if self.cable_limits[..k].iter().any(|d| d.cable == c.cable) {
+                return Err(format!(
+                    "cable_limits: cable {} is listed twice; keep one",
+                    c.cable
+                ));
+            }
+            c.limits()
+                .map_err(|e| format!("cable_limits: cable {}: {e}", c.cable))?;
         }
         if !SAG_EXAGGERATION.contains(&self.sag_exaggeration) {
             return Err(format!(
@@ -223,12 +243,25 @@ pub fn apply_scene(
             }
         }
     };
+    if let Some(c) = file
+        .cable_limits
+        .iter()
+        .find(|c| c.cable > robot.n_cables())
+    {
+        return Err(format!(
+            "cable_limits: cable {} does not exist (robot '{}' has {} cables)",
+            c.cable,
+            file.robot,
+            robot.n_cables()
+        ));
+    }
     state.replace_robot(std::sync::Arc::new(robot), &file.robot);
     state.inputs = Inputs {
         pose: file.pose,
         wrench: file.wrench,
         method: file.method,
         limits: file.limits,
+        cable_limits: file.cable_limits.clone(),
         twist: file.twist,
         grasp: file.grasp,
         cable_model: file.cable_model,
@@ -258,6 +291,16 @@ mod tests {
         s.camera.azimuth_deg = 33.0;
         s.inputs.cable_model = CableModel::Catenary;
         s.view.sag_exaggeration = 12.5;
+        s.inputs.set_own_limits(CableLimitsInput {
+            cable: 5,
+            min: 20.0,
+            max: f64::INFINITY,
+        });
+        s.inputs.set_own_limits(CableLimitsInput {
+            cable: 2,
+            min: 50.0,
+            max: 900.0,
+        });
         save_scene(&s, &path).expect("save");
         let text = std::fs::read_to_string(&path).expect("read");
         assert!(text.contains("cable_model = \"catenary\""), "{text}");
@@ -268,15 +311,27 @@ mod tests {
         assert_eq!(t.camera, s.camera);
         assert_eq!(t.inputs.cable_model, CableModel::Catenary);
         assert_eq!(t.view.sag_exaggeration, 12.5);
+        let own: Vec<(usize, f64, f64)> = t
+            .inputs
+            .cable_limits
+            .iter()
+            .map(|c| (c.cable, c.min, c.max))
+            .collect();
+        assert_eq!(own, [(2, 50.0, 900.0), (5, 20.0, f64::INFINITY)]);
+        assert_eq!(t.assessment.robot.cables[1].limits.max, 900.0);
         assert_eq!(SceneFile::from_state(&t), SceneFile::from_state(&s));
-        // A file written before the cable model was saved loads as ideal cables drawn to scale.
-        let old = text
-            .lines()
-            .filter(|l| !l.starts_with("cable_model") && !l.starts_with("sag_exaggeration"))
-            .collect::<Vec<_>>()
-            .join("\n");
-        let f = SceneFile::from_toml(&old).expect("an older file");
-        assert_eq!((f.cable_model, f.sag_exaggeration), (CableModel::Ideal, 1.0));
+        // A file written before the cable model and the cables' own limits were saved loads as
+        // ideal cables drawn to scale, with none.
+        let mut old: toml::Table = toml::from_str(&text).expect("toml");
+        for key in ["cable_model", "sag_exaggeration", "cable_limits"] {
+            assert!(old.remove(key).is_some(), "{key}");
+        }
+        let f = SceneFile::from_toml(&toml::to_string(&old).expect("toml")).expect("older file");
+        assert!(f.cable_limits.is_empty());
+        assert_eq!(
+            (f.cable_model, f.sag_exaggeration),
+            (CableModel::Ideal, 1.0)
+        );
         // No temporary file is left behind.
         let names: Vec<_> = std::fs::read_dir(dir.path())
             .expect("dir")
@@ -292,6 +347,12 @@ mod tests {
         s.inputs.pose.position = [0.1, 0.1, 1.0];
         let before = s.inputs.clone();
         let good = SceneFile::from_state(&s).to_toml().expect("toml");
+        // No cable has its own limits: the empty list goes, so tables of them can be added.
+        assert!(good.contains("cable_limits = []\n"), "{good}");
+        let good = good.replace("cable_limits = []\n", "");
+        let own = |cable: usize, min: f64, max: f64| {
+            format!("\n[[cable_limits]]\ncable = {cable}\nmin = {min:?}\nmax = {max:?}\n")
+        };
         let cases = [
             ("garbage.toml", "this is [not toml".to_owned()),
             ("nan.toml", good.replace("distance = ", "distance = nan #")),
@@ -309,12 +370,23 @@ mod tests {
                 "sag.toml",
                 good.replace("sag_exaggeration = 1.0", "sag_exaggeration = 0.0"),
             ),
+            ("cable9.toml", format!("{good}{}", own(9, 0.0, 10.0))),
+            ("cable0.toml", format!("{good}{}", own(0, 0.0, 10.0))),
+            ("minmax.toml", format!("{good}{}", own(3, 500.0, 300.0))),
+            ("negative.toml", format!("{good}{}", own(3, -5.0, 300.0))),
+            (
+                "twice.toml",
+                format!("{good}{}{}", own(3, 5.0, 300.0), own(3, 5.0, 400.0)),
+            ),
         ];
         for (name, text) in cases {
             let path = dir.path().join(name);
             std::fs::write(&path, text).expect("write");
             let err = load_scene(&mut s, &path).expect_err(name);
             assert!(err.contains(name), "{err}");
+            if name.starts_with("cable") || name.ends_with("minmax.toml") || name == "twice.toml" {
+                assert!(err.contains("cable_limits: cable"), "{err}");
+            }
             assert_eq!(s.inputs, before, "{name}");
             assert_eq!(s.robot_file.name, "seed8");
         }

@@ -71,6 +71,10 @@ pub struct ViewState {
     pub hovered: Option<super::gizmo::Handle>,
     /// Cable (1..N) under the cursor, when no handle is.
     pub hovered_cable: Option<usize>,
+    /// Cable (1..N) whose own limits are being edited ([`super::cable_editor`]).
+    pub cable_editor: Option<usize>,
+    /// Where it was clicked in the 3D view (the editor opens beside it), points.
+    pub cable_editor_at: Option<egui::Pos2>,
     /// Fit the camera to the scene at the next frame.
     pub fit_pending: bool,
     /// The 3D view's rectangle, points (set by the UI each frame; the host renders at its size).
@@ -98,6 +102,8 @@ impl Default for ViewState {
             drag: None,
             hovered: None,
             hovered_cable: None,
+            cable_editor: None,
+            cable_editor_at: None,
             fit_pending: true,
             viewport: None,
             texture: None,

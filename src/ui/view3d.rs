@@ -8,7 +8,8 @@
 //! and before egui paints. Input is handled first and the state updated right after, so the
 //! legend, the gizmo and the texture all show this frame's pose. Picking uses the core's platform
 //! geometry at the input pose, never the built scene; a cable under the cursor (no handle being
-//! there) shows its tension, limits and length in a tooltip ([`super::cable_hover`]). Everything drawn in 3D (the grasp's
+//! there) shows its tension, limits and length in a tooltip ([`super::cable_hover`]), and a click
+//! on it opens its limits editor ([`super::cable_editor`]). Everything drawn in 3D (the grasp's
 //! contact-force arrows included) is in the scene, so snapshots show it too.
 //!
 //! [`ViewState::viewport`]: super::state::ViewState::viewport
@@ -180,6 +181,13 @@ fn handle_input(ui: &Ui, s: &mut ViewerState, r: &egui::Response, rect: Rect, si
     if r.dragged_by(egui::PointerButton::Secondary) || r.dragged_by(egui::PointerButton::Middle) {
         let d = r.drag_delta();
         gizmo::pan(&mut s.camera, Vec2::new(d.x, d.y), size);
+    }
+    // A click on a cable (no handle under the cursor) opens its limits editor beside it.
+    if r.clicked_by(egui::PointerButton::Primary) && s.view.hovered.is_none() {
+        if let Some(c) = s.view.hovered_cable {
+            s.view.cable_editor = Some(c);
+            s.view.cable_editor_at = r.interact_pointer_pos();
+        }
     }
     if r.drag_stopped() || !ui.input(|i| i.pointer.primary_down()) {
         s.view.drag = None;

@@ -27,7 +27,7 @@ use crate::core::Robot;
 use crate::palette::margin_color;
 use crate::render::scene::{LayerPoint, PointLayer};
 
-use super::inputs::{Inputs, LimitsInput, WrenchInput};
+use super::inputs::{CableLimitsInput, Inputs, LimitsInput, WrenchInput};
 
 /// Most workspace points drawn at once (more are subsampled evenly). Each sphere costs about
 /// 60 µs of a lavapipe frame (900×700: 40 ms bare, 260 ms with 4000, 740 ms with 11 700), so the
@@ -49,6 +49,8 @@ pub struct WorkspaceKey {
     pub robot_generation: u64,
     /// The limits override.
     pub limits: LimitsInput,
+    /// Cables' own limits.
+    pub cable_limits: Vec<CableLimitsInput>,
     /// The load.
     pub wrench: WrenchInput,
     /// Roll, pitch, yaw, degrees.
@@ -63,6 +65,7 @@ impl WorkspaceKey {
         Self {
             robot_generation,
             limits: inputs.limits,
+            cable_limits: inputs.cable_limits.clone(),
             wrench: inputs.wrench,
             rpy_deg: inputs.pose.rpy_deg,
             resolution,
