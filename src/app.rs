@@ -173,7 +173,13 @@ fn gizmo_on_screen(s: &ViewerState) -> Option<serde_json::Value> {
     let rect = s.view.viewport?;
     let size = glam::Vec2::new(rect.width(), rect.height());
     let g = s.inputs.pose.to_gizmo()?;
-    let gizmo = crate::ui::gizmo::Gizmo::new(g.position, g.rotation, &s.camera, size);
+    let gizmo = crate::ui::gizmo::Gizmo::scaled(
+        g.position,
+        g.rotation,
+        &s.camera,
+        size,
+        s.view.gizmo_scale,
+    );
     let at = |p: glam::Vec3| {
         s.camera
             .world_to_screen(p, size)

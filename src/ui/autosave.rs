@@ -4,8 +4,8 @@
 //! at a temporary folder), otherwise `cdpr` in the platform's configuration folder (the `dirs`
 //! crate: `$XDG_CONFIG_HOME/cdpr`, else `~/.config/cdpr` on Linux; `~/Library/Application
 //! Support/cdpr` on macOS; `%APPDATA%\cdpr` on Windows). It holds `autosave.toml` (the scene
-//! file format of [`SceneFile`] under `[scene]`, with the scene path and whether it was saved)
-//! and `recent.toml` (`files = [...]`, latest first). Both are written atomically
+//! file format of [`SceneFile`] under `[scene]`, with the scene path, whether it was saved and
+//! the pose gizmo's size) and `recent.toml` (`files = [...]`, latest first). Both are written atomically
 //! ([`crate::atomic_file::write_atomic`]). The viewer writes the autosave at most once a second
 //! while something changed ([`ViewerState::autosave`]) and when it closes; the next start restores
 //! it ([`ViewerState::restore_autosave`]). A file that cannot be read is reported once, moved
@@ -40,8 +40,15 @@ pub struct AutosaveFile {
     pub scene_path: String,
     /// True when the state had changes not saved in `scene_path`.
     pub modified: bool,
+    /// The pose gizmo's size, times its default (1 in autosaves written before it was kept).
+    #[serde(default = "one")]
+    pub gizmo_scale: f32,
     /// The state.
     pub scene: SceneFile,
+}
+
+fn one() -> f32 {
+    1.0
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -158,6 +165,7 @@ impl ViewerState {
                 .map(|p| p.display().to_string())
                 .unwrap_or_default(),
             modified,
+            gizmo_scale: self.view.gizmo_scale,
             scene,
         }
     }
@@ -227,6 +235,7 @@ impl ViewerState {
         let base = Path::new(&file.scene_path).parent().map(Path::to_path_buf);
         match apply_scene(self, &file.scene, base.as_deref()) {
             Ok(()) => {
+                self.view.gizmo_scale = super::gizmo::clamp_gizmo_scale(file.gizmo_scale);
                 if !file.scene_path.is_empty() {
                     self.session.document = Some(PathBuf::from(&file.scene_path));
                     self.view.scene_path = file.scene_path;
@@ -288,6 +297,7 @@ mod tests {
             });
         s.inputs.cable_model = crate::core::cable::CableModel::Catenary;
         s.view.sag_exaggeration = 8.0;
+        s.view.gizmo_scale = 1.75;
         assert!(s.is_modified());
         assert!(s.autosave(true));
         // Nothing new: nothing written.
@@ -302,6 +312,7 @@ mod tests {
         );
         assert_eq!(t.assessment.robot.cables[3].limits.min, 25.0);
         assert_eq!(t.view.sag_exaggeration, 8.0);
+        assert_eq!(t.view.gizmo_scale, 1.75);
         assert_eq!(t.camera, s.camera);
         assert!(t.is_modified(), "unsaved work stays marked unsaved");
         assert_eq!(t.history.undo_len(), 0);

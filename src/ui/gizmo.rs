@@ -3,8 +3,8 @@
 //! The gizmo sits at the platform origin: three arrows along the world x, y, z axes (translation
 //! along one axis), a disc at the centre and the platform box itself (translation in the plane
 //! through the grab point facing the camera), and three rings about the platform's own axes
-//! (rotation). Its size is fixed in pixels: [`Gizmo::new`] turns pixels into metres at the
-//! platform's depth. Picking ([`Gizmo::pick`]) works in screen space: the handle whose projected
+//! (rotation). Its size is fixed in pixels (times a user setting, [`Gizmo::scaled`]):
+//! [`Gizmo::new`] turns pixels into metres at the platform's depth. Picking ([`Gizmo::pick`]) works in screen space: the handle whose projected
 //! line or ring passes nearest the cursor, within a tolerance, wins; otherwise a ray–box test on
 //! the platform ([`ray_box`]) gives a plane drag.
 //!
@@ -162,6 +162,23 @@ pub struct Gizmo {
     pub ring_radius: f32,
     /// Radius of the centre disc (plane drag), m.
     pub disc_radius: f32,
+    /// How many times its default size it is drawn ([`GIZMO_SCALE`]); the pixel sizes below are
+    /// for 1.
+    pub scale: f32,
+}
+
+/// The gizmo sizes the viewer offers, times the default ([`ARROW_PX`], [`RING_PX`], [`DISC_PX`]).
+pub const GIZMO_SCALE: std::ops::RangeInclusive<f32> = 0.5..=3.0;
+/// One step of the `[` and `]` keys, a factor.
+pub const GIZMO_SCALE_STEP: f32 = 1.25;
+
+/// `scale` kept within [`GIZMO_SCALE`] (1 for anything non-finite).
+pub fn clamp_gizmo_scale(scale: f32) -> f32 {
+    if scale.is_finite() {
+        scale.clamp(*GIZMO_SCALE.start(), *GIZMO_SCALE.end())
+    } else {
+        1.0
+    }
 }
 
 /// Arrow length on screen, pixels.
@@ -178,18 +195,31 @@ pub const WORLD_AXES: [Vec3; 3] = [Vec3::X, Vec3::Y, Vec3::Z];
 
 impl Gizmo {
     /// The gizmo at `center` with the platform's `rotation`, sized for `camera` and a viewport of
-    /// `size` pixels.
+    /// `size` pixels, at its default size.
     pub fn new(center: Vec3, rotation: Quat, camera: &Camera, size: Vec2) -> Self {
+        Self::scaled(center, rotation, camera, size, 1.0)
+    }
+
+    /// [`Gizmo::new`] drawn `scale` times as large (kept within [`GIZMO_SCALE`]): arrows, rings
+    /// and disc, and so the distances at which they are picked.
+    pub fn scaled(center: Vec3, rotation: Quat, camera: &Camera, size: Vec2, scale: f32) -> Self {
+        let scale = clamp_gizmo_scale(scale);
         let depth = (center - camera.eye()).dot(-camera.back()).max(1e-3);
         let m_per_px = 2.0 * depth * (0.5 * camera.fov_y_deg.clamp(1.0, 170.0).to_radians()).tan()
             / size.y.max(1.0);
         Self {
             center,
             platform_axes: [rotation * Vec3::X, rotation * Vec3::Y, rotation * Vec3::Z],
-            arrow_length: ARROW_PX * m_per_px,
-            ring_radius: RING_PX * m_per_px,
-            disc_radius: DISC_PX * m_per_px,
+            arrow_length: scale * ARROW_PX * m_per_px,
+            ring_radius: scale * RING_PX * m_per_px,
+            disc_radius: scale * DISC_PX * m_per_px,
+            scale,
         }
+    }
+
+    /// The centre disc's radius on screen, pixels.
+    pub fn disc_px(&self) -> f32 {
+        self.scale * DISC_PX
     }
 
     /// The handle under `cursor` (pixels in a viewport of `size`), if any: arrows first, then the
@@ -197,7 +227,7 @@ impl Gizmo {
     pub fn pick(&self, camera: &Camera, size: Vec2, cursor: Vec2) -> Option<Handle> {
         let project = |p: Vec3| camera.world_to_screen(p, size).map(|(s, _)| s);
         let c = project(self.center)?;
-        if c.distance(cursor) <= DISC_PX + 2.0 {
+        if c.distance(cursor) <= self.disc_px() + 2.0 {
             return Some(Handle::Plane);
         }
         fn consider(best: &mut Option<(f32, Handle)>, d: f32, h: Handle) {

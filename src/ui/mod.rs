@@ -68,7 +68,7 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
             .show(ui, |ui| motion_panel::timeline_ui(ui, s));
     }
     egui::CentralPanel::no_frame().show(ui, |ui| view3d::view3d_ui(ui, s));
-    panels::help_window(ui.ctx(), &mut s.view.show_help);
+    panels::help_window(ui.ctx(), &mut s.view.show_help, &mut s.view.gizmo_scale);
     cable_editor::cable_editor_ui(ui.ctx(), s);
     file_dialog::dialog_ui(ui.ctx(), s);
     session::prompt_ui(ui.ctx(), s);
@@ -204,6 +204,15 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
     if pressed(Modifiers::NONE, Key::G) {
         s.view.show_gizmo = !s.view.show_gizmo;
         s.view.drag = None;
+    }
+    // [ and ] shrink and grow the gizmo by one step, within its range.
+    for (key, factor) in [
+        (Key::OpenBracket, 1.0 / gizmo::GIZMO_SCALE_STEP),
+        (Key::CloseBracket, gizmo::GIZMO_SCALE_STEP),
+    ] {
+        if pressed(Modifiers::NONE, key) {
+            s.view.gizmo_scale = gizmo::clamp_gizmo_scale(s.view.gizmo_scale * factor);
+        }
     }
     if pressed(Modifiers::NONE, Key::F3) {
         s.view.show_debug = !s.view.show_debug;

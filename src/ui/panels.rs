@@ -818,6 +818,7 @@ pub const HELP: &[(&str, &str)] = &[
     ("1 2 3 4", "iso, front, top, side view"),
     ("H", "platform to home"),
     ("G", "hide / show the pose gizmo"),
+    ("[ / ]", "smaller / larger pose gizmo (or the slider below)"),
     (
         "arrows / PgUp PgDn",
         "nudge the platform 1 cm along x, y / z (Shift: 10 cm)",
@@ -834,8 +835,8 @@ pub const HELP: &[(&str, &str)] = &[
     ("F3", "frame-time overlay"),
 ];
 
-/// The help window.
-pub fn help_window(ctx: &egui::Context, open: &mut bool) {
+/// The help window, with the gizmo size setting (`gizmo_scale`, times the default).
+pub fn help_window(ctx: &egui::Context, open: &mut bool, gizmo_scale: &mut f32) {
     egui::Window::new("Help")
         .open(open)
         .order(egui::Order::Tooltip)
@@ -850,6 +851,12 @@ pub fn help_window(ctx: &egui::Context, open: &mut bool) {
                     ui.end_row();
                 }
             });
+            ui.add(
+                egui::Slider::new(gizmo_scale, super::gizmo::GIZMO_SCALE)
+                    .logarithmic(true)
+                    .max_decimals(2)
+                    .text("gizmo size ×"),
+            );
         });
 }
 

@@ -57,6 +57,9 @@ pub struct ViewState {
     pub show_load: bool,
     /// Show the pose gizmo (G); hidden, the 3D view has no handles and a left-drag orbits.
     pub show_gizmo: bool,
+    /// The gizmo's size, times its default ([`super::gizmo::GIZMO_SCALE`]; keys `[` and `]`, the
+    /// *gizmo size* slider; kept in the autosave).
+    pub gizmo_scale: f32,
     /// Text of the robot file field.
     pub robot_path: String,
     /// Text of the scene file field.
@@ -95,6 +98,7 @@ impl Default for ViewState {
             show_debug: false,
             show_load: true,
             show_gizmo: true,
+            gizmo_scale: 1.0,
             robot_path: String::new(),
             scene_path: "scene.toml".into(),
             message: None,

@@ -119,7 +119,14 @@ fn current_gizmo(s: &ViewerState, size: Vec2) -> Option<(Gizmo, gizmo::GizmoPose
         return None;
     }
     let gp = s.inputs.pose.to_gizmo()?;
-    Some((Gizmo::new(gp.position, gp.rotation, &s.camera, size), gp))
+    let g = Gizmo::scaled(
+        gp.position,
+        gp.rotation,
+        &s.camera,
+        size,
+        s.view.gizmo_scale,
+    );
+    Some((g, gp))
 }
 
 fn handle_input(ui: &Ui, s: &mut ViewerState, r: &egui::Response, rect: Rect, size: Vec2) {
@@ -282,7 +289,7 @@ fn paint_gizmo(painter: &egui::Painter, s: &ViewerState, rect: Rect, size: Vec2)
     };
     painter.circle(
         c,
-        gizmo::DISC_PX,
+        g.disc_px(),
         disc.gamma_multiply(0.8),
         Stroke::new(1.5, Color32::from_black_alpha(160)),
     );

@@ -213,3 +213,50 @@ fn g_hides_the_gizmo_and_a_drag_there_then_orbits() {
     assert_eq!(h.state().camera, camera);
     assert!(h.state().inputs.pose.position[2] > pose.position[2]);
 }
+
+/// `]` grows the gizmo by 1.25 a press and `[` shrinks it, within 0.5 … 3; the help window's
+/// slider sets it too. A grab at 1.5 times the default arrow's length picks and drags the grown z
+/// arrow, where the default one ends short of it.
+#[test]
+fn the_gizmo_can_be_resized_and_its_grown_arrow_dragged() {
+    use cdpr::ui::gizmo::{Gizmo, Handle, GIZMO_SCALE};
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    let (g1, size) = super::gizmo(h.state());
+    h.key_press(egui::Key::CloseBracket);
+    h.key_press(egui::Key::CloseBracket);
+    h.run();
+    let scale = h.state().view.gizmo_scale;
+    assert!((scale - 1.5625).abs() < 1e-6, "{scale}");
+    let s = h.state();
+    let gp = s.inputs.pose.to_gizmo().expect("pose");
+    let g = Gizmo::scaled(gp.position, gp.rotation, &s.camera, size, scale);
+    assert!((g.arrow_length / g1.arrow_length - scale).abs() < 1e-5);
+    assert!((g.ring_radius / g1.ring_radius - scale).abs() < 1e-5);
+    assert!((g.disc_px() - scale * cdpr::ui::gizmo::DISC_PX).abs() < 1e-5);
+    let grab = super::on_screen(s, g.center + 1.5 * g1.arrow_length * Vec3::Z);
+    let rect = s.view.viewport.expect("laid out");
+    let cursor = glam::Vec2::new(grab.x - rect.min.x, grab.y - rect.min.y);
+    assert_eq!(g.pick(&s.camera, size, cursor), Some(Handle::Axis(2)));
+    assert_eq!(
+        g1.pick(&s.camera, size, cursor),
+        None,
+        "past the default tip"
+    );
+    let (z, camera) = (s.inputs.pose.position[2], s.camera);
+    super::drag(&mut h, grab, egui::vec2(0.0, -40.0), 8);
+    assert_eq!(h.state().camera, camera);
+    assert!(h.state().inputs.pose.position[2] > z + 0.05);
+    // Within its range however often pressed.
+    for _ in 0..20 {
+        h.key_press(egui::Key::OpenBracket);
+    }
+    h.run();
+    assert_eq!(h.state().view.gizmo_scale, *GIZMO_SCALE.start());
+    // The slider in the help window (F1).
+    h.key_press(egui::Key::F1);
+    h.run();
+    super::slider(&h, "gizmo size ×").set_value_accesskit(2.0);
+    h.run();
+    assert_eq!(h.state().view.gizmo_scale, 2.0);
+}
