@@ -35,11 +35,13 @@
 pub mod grid;
 pub mod interference;
 pub mod point;
+pub mod surface;
 pub mod sweep;
 
 pub use grid::{tilt_orientations, WorkspaceGrid, MAX_GRID_POINTS};
 pub use interference::{interference, segment_distance, segment_hits_box};
 pub use point::PointEvaluator;
+pub use surface::{feasible_surface, grid_mask, isosurface, SurfaceMesh};
 pub use sweep::{sweep, sweep_with_cable_model, SweepSample};
 
 use std::time::Instant;
