@@ -18,8 +18,10 @@ pub mod app;
 pub mod atomic_file;
 pub mod cli;
 pub mod core;
+pub mod fixed_text;
 pub mod palette;
 #[cfg(feature = "gui")]
 pub mod render;
 #[cfg(feature = "gui")]
 pub mod ui;
+pub mod workspace_ply;

@@ -25,6 +25,8 @@ mod daily;
 mod edit;
 #[path = "ui/motion.rs"]
 mod motion;
+#[path = "ui/surface.rs"]
+mod surface;
 
 fn tensions(s: &ViewerState) -> Vec<f64> {
     s.assessment

@@ -8,7 +8,6 @@
 pub mod args;
 mod cable;
 mod cable_model;
-mod fixed_text;
 mod fk;
 mod grasp;
 pub(crate) mod output;

@@ -24,14 +24,14 @@ use crate::core::workspace::{
     explore_range, margin_scale, shard_range, tilt_orientations, FeasibilityMethod, PointResult,
     WorkspaceGrid, WorkspaceOptions, WorkspaceSummary, WorkspaceWrench,
 };
-use crate::palette::margin_color;
 
 use super::args::{check_count, parse_array, CableModelArg, LoadArg, RobotArg};
-use super::fixed_text::push_fixed;
 use super::output::num;
 use super::workspace_merge::{parse_shard, robot_fingerprint, shard_line, CSV_HEADER};
 use super::{CliError, CliResult};
 use crate::core::limits::{MAX_RESOLUTION, MAX_THREADS, MAX_TILT_SAMPLES};
+use crate::fixed_text::push_fixed;
+use crate::workspace_ply::{ply_header, push_ply_vertex};
 
 /// Arguments of `cdpr workspace`.
 #[derive(Debug, Args)]
@@ -357,15 +357,9 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
                 }
                 Format::Ply => {
                     if let (true, Some(b)) = (r.feasible, body.as_mut()) {
-                        let m = r.margin.unwrap_or(0.0);
-                        let [cr, cg, cb, _] = margin_color(m, margin_scale);
                         line.clear();
-                        for v in [p.x, p.y, p.z] {
-                            push_fixed(&mut line, v, 6);
-                            line.push(b' ');
-                        }
-                        push_fixed(&mut line, m, 4);
-                        writeln!(line, " {cr} {cg} {cb}").map_err(io_err)?;
+                        let m = r.margin.unwrap_or(0.0);
+                        push_ply_vertex(&mut line, [p.x, p.y, p.z], m, margin_scale);
                         b.write_all(&line).map_err(io_err)?;
                         feasible_written += 1;
                     }
@@ -401,7 +395,8 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
             write!(out, "], \"summary\": {s}}}").map_err(io_err)?;
         }
         Format::Ply => {
-            writeln!(out, "ply\nformat ascii 1.0\ncomment cdpr wrench-feasible workspace of {}, margin in N\nelement vertex {feasible_written}\nproperty float x\nproperty float y\nproperty float z\nproperty float margin\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header", robot.name).map_err(io_err)?;
+            out.write_all(ply_header(&robot.name, feasible_written).as_bytes())
+                .map_err(io_err)?;
             if let (Some(f), Some(b)) = (body_file.take(), body.take()) {
                 let tmp = f.temporary().to_path_buf();
                 drop(b.into_inner().map_err(|e| io_err(e.into_error()))?);

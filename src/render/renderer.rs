@@ -6,7 +6,8 @@
 //! points, layer rods and arrows), the outline hulls of the cables (a fatter cylinder with front
 //! faces culled, so only a rim around the cable shows: thin and dark for every cable, fat and
 //! magenta around the dashed cables outside their limits), the alpha-blended floor grid, then the
-//! translucent ghost boxes (alpha-blended, depth-tested but not written, so the opaque scene and the
+//! translucent ghost boxes and the workspace surface (a mesh of its own, uploaded when the scene
+//! brings a new one; alpha-blended, depth-tested but not written, so the opaque scene and the
 //! floor show through them), and last the arrows that must stay visible (grasp forces: no depth
 //! test). A slack cable is not drawn straight: the scene gives its hanging curve as rods. How edges are smoothed is an
 //! [`Antialiasing`] choice made once:
@@ -23,6 +24,8 @@
 //! frame allocates nothing. Targets are made once per size. Shaders compute in linear colour; on a
 //! non-sRGB target they encode sRGB themselves. The renderer knows nothing of egui: an overlay is
 //! drawn afterwards, in a second pass on the same target.
+
+use std::sync::Arc;
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Quat, Vec3};
@@ -201,6 +204,8 @@ enum MeshKind {
     Cylinder = 1,
     Cone = 2,
     Sphere = 3,
+    /// The scene's workspace surface (one mesh of its own, uploaded when it is a new one).
+    Surface = 4,
 }
 
 /// Draw calls of one frame: pipeline, mesh and instance range, in order.
@@ -240,6 +245,8 @@ pub struct Renderer {
     post_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     meshes: [GpuMesh; 4],
+    /// The workspace surface the GPU holds, and the scene mesh it was made from.
+    surface: Option<(std::sync::Arc<Mesh>, GpuMesh)>,
     instances: wgpu::Buffer,
     instance_capacity: usize,
     /// This frame's instances (reused: no allocation per frame).
@@ -530,6 +537,7 @@ impl Renderer {
             scratch: Vec::with_capacity(instance_capacity),
             uploaded: Vec::with_capacity(instance_capacity),
             uploaded_globals: None,
+            surface: None,
             draws: [(Pipe::Lit, MeshKind::Cube, 0, 0); MAX_DRAWS],
             n_draws: 0,
             targets: None,
@@ -787,6 +795,19 @@ impl Renderer {
         }
         group(out, start, Pipe::Ghost, MeshKind::Cube);
         let start = out.len();
+        if let Some(surface) = &scene.surface {
+            let (at, size) = (Vec3::ZERO, Vec3::ONE);
+            out.push(Instance::new(
+                at,
+                Quat::IDENTITY,
+                size,
+                surface.color,
+                1.0,
+                0.0,
+            ));
+        }
+        group(out, start, Pipe::Ghost, MeshKind::Surface);
+        let start = out.len();
         for a in scene.arrows.iter().filter(|a| a.on_top) {
             out.push(arrow_shaft(a));
         }
@@ -821,6 +842,19 @@ impl Renderer {
             self.uploaded_globals = Some(globals);
         }
         self.collect(scene);
+        match &scene.surface {
+            Some(sf)
+                if !self
+                    .surface
+                    .as_ref()
+                    .is_some_and(|(m, _)| Arc::ptr_eq(m, &sf.mesh)) =>
+            {
+                let gpu = GpuMesh::new(device, &sf.mesh, "cdpr workspace surface");
+                self.surface = Some((sf.mesh.clone(), gpu));
+            }
+            None => self.surface = None,
+            _ => {}
+        }
         if self.scratch.len() > self.instance_capacity {
             self.instance_capacity = self.scratch.len().next_power_of_two();
             self.instances = Self::instance_buffer(device, self.instance_capacity);
@@ -875,7 +909,11 @@ impl Renderer {
             );
             let draw = |pass: &mut wgpu::RenderPass<'_>, list: &[(Pipe, MeshKind, u32, u32)]| {
                 for &(pipe, kind, start, end) in list {
-                    let mesh = &self.meshes[kind as usize];
+                    let mesh = match (kind, &self.surface) {
+                        (MeshKind::Surface, Some((_, m))) => m,
+                        (MeshKind::Surface, None) => continue,
+                        _ => &self.meshes[kind as usize],
+                    };
                     pass.set_pipeline(match pipe {
                         Pipe::Lit => &self.lit,
                         Pipe::Outline => &self.outline,

@@ -4,7 +4,8 @@
 //! data. It reads a [`crate::core::Assessment`] (robot with its overrides, pose, cable state,
 //! tension solution, grasp) and the optional [`Layers`] given as plain data (workspace points,
 //! grasp arrows, load arrows ([`super::load`]), sweep marks, a motion path, the planned platform as a translucent ghost, slack
-//! cables; see [`super::path`]), and makes: the frame
+//! cables; see [`super::path`]; the workspace's feasible region as a translucent surface,
+//! [`surface_mesh`], with the platform's position marked), and makes: the frame
 //! members, pulleys, cables, platform box and gripper fingers; each cable's tension, colour and
 //! whether it is outside its limits; the colour map; the status line (the assessment's verdict); and one list per layer. The
 //! frame is derived from the exit points alone: their bounding box with vertical pillars at its
@@ -13,16 +14,20 @@
 //! sensible picture. A built scene is never edited: a change of state or layers builds a new one.
 //! Nothing here touches a GPU; tests check it.
 
+use std::sync::Arc;
+
 use glam::{Quat, Vec2, Vec3};
 
 use nalgebra::Vector3;
 
 use crate::core::grasp::contacts;
+use crate::core::workspace::SurfaceMesh;
 use crate::core::{Assessment, Robot, Verdict};
 
 use super::cables::{curve_rods, pulley_wheels};
 use super::colormap::{ColorMap, Rgba8};
 use super::load::{load_arrows, LoadLayer};
+use super::mesh::{Mesh, Vertex};
 use super::path::{path_rods, slack_curve, via_markers, PathLayer};
 use super::RenderError;
 
@@ -209,6 +214,41 @@ pub struct Layers<'a> {
     pub cables: Option<CableLayer<'a>>,
     /// Arrows of the applied wrench and the weight ([`super::load`]).
     pub load: Option<LoadLayer>,
+    /// The workspace's feasible region as a translucent surface ([`surface_mesh`]), with the
+    /// platform's position marked by a cross drawn over it.
+    pub surface: Option<&'a Arc<Mesh>>,
+}
+
+/// The workspace's feasible region as drawn: a closed mesh, translucent.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneSurface {
+    /// World-frame triangles (shared: the renderer uploads a mesh only when it is a new one).
+    pub mesh: Arc<Mesh>,
+    /// sRGB colour, alpha for translucency.
+    pub color: Rgba8,
+}
+
+/// The core's surface mesh in f32 for the renderer; empty when any number is not finite.
+pub fn surface_mesh(m: &SurfaceMesh) -> Mesh {
+    let vertices: Vec<Vertex> = m
+        .positions
+        .iter()
+        .zip(&m.normals)
+        .map(|(p, n)| Vertex {
+            position: v3(p).to_array(),
+            normal: v3(n).to_array(),
+        })
+        .collect();
+    let finite = vertices
+        .iter()
+        .all(|v| v.position.iter().chain(&v.normal).all(|x| x.is_finite()));
+    if !finite {
+        return Mesh::default();
+    }
+    Mesh {
+        vertices,
+        indices: m.triangles.iter().flatten().copied().collect(),
+    }
 }
 
 /// What a cable model says about the cables' shape: per cable its points from the exit to the
@@ -309,6 +349,10 @@ pub mod palette {
     pub const SWEEP_CHANGE: Rgba8 = [240, 180, 60, 255];
     /// The planned platform drawn as a ghost (translucent: alpha).
     pub const GHOST: Rgba8 = [250, 250, 255, 90];
+    /// The workspace surface (translucent: alpha).
+    pub const SURFACE: Rgba8 = [70, 190, 150, 105];
+    /// The cross marking the platform's position on the workspace surface.
+    pub const POSE_MARK: Rgba8 = [255, 225, 40, 255];
 }
 
 /// Everything drawn: geometry, colours, labels, status.
@@ -326,6 +370,8 @@ pub struct Scene {
     pub arrows: Vec<SceneArrow>,
     /// The cables 1..N.
     pub cables: Vec<SceneCable>,
+    /// The workspace surface layer, if drawn.
+    pub surface: Option<SceneSurface>,
     /// Cable radius, m.
     pub cable_radius: f32,
     /// Length of each world axis arrow, m (0: no axes).
@@ -523,6 +569,25 @@ impl Scene {
                 curve_rods(points, f, cable_radius, c.color, &mut arrows);
             }
         }
+        let surface = layers.surface.filter(|m| !m.indices.is_empty()).map(|m| {
+            // The platform's position, a cross seen through the surface.
+            let o = v3(&pose.position);
+            for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
+                let half = 0.03 * diag * axis;
+                arrows.push(SceneArrow {
+                    start: o - half,
+                    end: o + half,
+                    radius: 0.9 * cable_radius,
+                    color: palette::POSE_MARK,
+                    head: false,
+                    on_top: true,
+                });
+            }
+            SceneSurface {
+                mesh: m.clone(),
+                color: palette::SURFACE,
+            }
+        });
         let colors: Vec<Rgba8> = cables_vis.iter().map(|c| c.color).collect();
         pulley_wheels(
             robot,
@@ -539,6 +604,7 @@ impl Scene {
             points,
             arrows,
             cables: cables_vis,
+            surface,
             cable_radius,
             axes_length: if style.hide_axes { 0.0 } else { 0.065 * extent },
             floor,

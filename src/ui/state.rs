@@ -432,6 +432,7 @@ impl ViewerState {
                 applied: self.inputs.extra_wrench(),
                 gravity: self.inputs.wrench.gravity,
             }),
+            surface: self.workspace.surface_layer(),
         };
         // During a drag the colour range stays that of the picture before it, so colours and the
         // colour bar do not jump mid-drag; the range is worked out again when the drag ends.

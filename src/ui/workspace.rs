@@ -10,7 +10,9 @@
 //! when it has finished, so the result shows even when nothing else happens on screen. The feasible points become a point layer of the 3D scene ([`WorkspaceView::layer`]:
 //! small spheres coloured by capacity margin, [`margin_color`], the colours of
 //! `cdpr workspace --png`), optionally only those in one grid layer (the slice), and at most
-//! [`MAX_DRAWN_POINTS`] of them (evenly subsampled) so a CPU rasteriser stays interactive. The
+//! [`MAX_DRAWN_POINTS`] of them (evenly subsampled) so a CPU rasteriser stays interactive; or,
+//! with [`WorkspaceView::draw_surface`], the closed surface of the feasible grid points
+//! ([`result_surface`]: [`feasible_surface`] on the grid), made once per result. The
 //! result remembers what it was computed for ([`WorkspaceKey`]) and is marked stale when the robot,
 //! orientation or load change. The module knows the inputs, not the viewer's state: the state
 //! hands it the robot and inputs it needs.
@@ -19,13 +21,14 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{self, Receiver, TryRecvError};
 use std::sync::Arc;
 
-use crate::core::workspace::margin_scale;
 use crate::core::workspace::{
     explore, FeasibilityMethod, WorkspaceGrid, WorkspaceOptions, WorkspaceSummary,
 };
+use crate::core::workspace::{feasible_surface, grid_mask, margin_scale};
 use crate::core::Robot;
 use crate::palette::margin_color;
-use crate::render::scene::{LayerPoint, PointLayer};
+use crate::render::mesh::Mesh;
+use crate::render::scene::{surface_mesh, LayerPoint, PointLayer};
 
 use super::inputs::{CableLimitsInput, Inputs, LimitsInput, WrenchInput};
 
@@ -173,7 +176,11 @@ pub struct WorkspaceView {
     pub show: bool,
     /// Points per axis of the next run.
     pub resolution: usize,
-    /// The slice.
+    /// Draw the feasible region as a surface instead of points.
+    pub draw_surface: bool,
+    /// The file *Export PLY* writes.
+    pub export_path: String,
+    /// The slice (of the points).
     pub slice: Slice,
     /// Where the computation stands.
     pub status: JobStatus,
@@ -184,11 +191,14 @@ pub struct WorkspaceView {
     drawn: Vec<LayerPoint>,
     /// Their radius, m.
     drawn_radius: f64,
+    /// The result's surface, drawn instead of the points with `draw_surface`; made when first
+    /// drawn for a result (and for which result generation).
+    surface: Option<(u64, Arc<Mesh>)>,
     /// How many points the slice keeps (before the cap).
     kept: usize,
     /// What `drawn` was made from: result generation, toggle, slice (its value as bits: the
     /// value is NaN until first set, and NaN never equals itself).
-    drawn_for: Option<(u64, bool, bool, usize, u64)>,
+    drawn_for: Option<(u64, bool, bool, bool, usize, u64)>,
     /// Bumped whenever `result` changes.
     result_generation: u64,
     /// Bumped whenever `drawn` changes (the state rebuilds the scene when it does).
@@ -202,6 +212,8 @@ impl Default for WorkspaceView {
         Self {
             show: false,
             resolution: DEFAULT_RESOLUTION,
+            draw_surface: false,
+            export_path: "workspace.ply".into(),
             slice: Slice {
                 enabled: false,
                 axis: 2,
@@ -212,6 +224,7 @@ impl Default for WorkspaceView {
             job: None,
             drawn: Vec::new(),
             drawn_radius: 0.01,
+            surface: None,
             kept: 0,
             drawn_for: None,
             result_generation: 0,
@@ -344,12 +357,20 @@ impl WorkspaceView {
         let want = (
             self.result_generation,
             self.show,
+            self.draw_surface,
             sl.enabled,
             sl.axis,
             sl.value.to_bits(),
         );
         if self.drawn_for != Some(want) {
-            (self.drawn, self.kept) = match (&self.result, self.show) {
+            let gen = self.result_generation;
+            if self.draw_surface && self.surface.as_ref().is_none_or(|(g, _)| *g != gen) {
+                self.surface = self
+                    .result
+                    .as_ref()
+                    .map(|r| (gen, Arc::new(result_surface(r))));
+            }
+            (self.drawn, self.kept) = match (&self.result, self.show && !self.draw_surface) {
                 (Some(r), true) => {
                     self.drawn_radius = point_radius(&r.grid);
                     build_points(r, &self.slice)
@@ -368,6 +389,32 @@ impl WorkspaceView {
             points: &self.drawn,
             radius: self.drawn_radius,
         })
+    }
+
+    /// The surface layer: the feasible region's surface when it is shown as one and there is a
+    /// result for the current robot (empty when nothing is feasible).
+    pub fn surface_layer(&self) -> Option<&Arc<Mesh>> {
+        let gen = self.result_generation;
+        match &self.surface {
+            Some((g, m)) if self.show && self.draw_surface && *g == gen => Some(m),
+            _ => None,
+        }
+    }
+
+    /// Writes the result's feasible points to `path` as PLY (`robot` names it in the header),
+    /// atomically; returns how many. An error says why (no result, not a `.ply` name, the
+    /// folder cannot be written).
+    pub fn export_ply(&self, robot: &str, path: &std::path::Path) -> Result<usize, String> {
+        let Some(r) = &self.result else {
+            return Err("export: compute the workspace first".into());
+        };
+        crate::atomic_file::check_output("export file", path, &["ply"])
+            .map_err(|e| format!("export: {e}"))?;
+        let points: Vec<([f64; 3], f64)> =
+            r.points.iter().map(|p| (p.position, p.margin)).collect();
+        let bytes = crate::workspace_ply::ply_bytes(robot, &points, r.margin_scale);
+        crate::atomic_file::write_atomic(path, &bytes).map_err(|e| format!("export: {e}"))?;
+        Ok(points.len())
     }
 
     /// Points drawn and points the slice keeps (more than drawn when capped), as last refreshed.
@@ -460,6 +507,15 @@ pub fn slice_points<'r>(result: &'r WorkspaceResult, slice: &Slice) -> Vec<&'r F
                 || (p.position[axis] - slice.value).abs() <= half * (1.0 + 1e-9)
         })
         .collect()
+}
+
+/// The surface of `result`'s feasible points on its grid ([`feasible_surface`]), in f32.
+pub fn result_surface(result: &WorkspaceResult) -> Mesh {
+    let mask = grid_mask(&result.grid, result.points.iter().map(|p| p.position));
+    // The mask has one value a grid point by construction: the surface cannot fail.
+    feasible_surface(&result.grid, &mask)
+        .map(|m| surface_mesh(&m))
+        .unwrap_or_default()
 }
 
 /// Sphere radius for a grid: a fifth of the smallest cell edge, kept within sight of the frame.

@@ -90,6 +90,16 @@ pub fn workspace_ui(ui: &mut Ui, s: &mut ViewerState) {
                 .color(WARN),
         );
     }
+    ui.horizontal(|ui| {
+        ui.label("draw as");
+        ui.selectable_value(&mut s.workspace.draw_surface, false, "points");
+        ui.selectable_value(&mut s.workspace.draw_surface, true, "surface")
+            .on_hover_text("the closed surface around the feasible grid points, translucent, with the platform's position marked");
+    });
+    export_ui(ui, s);
+    let Some(r) = &s.workspace.result else {
+        return;
+    };
     let (lo, hi) = (r.grid.lo, r.grid.hi);
     let slice = &mut s.workspace.slice;
     ui.checkbox(&mut slice.enabled, "slice");
@@ -105,6 +115,19 @@ pub fn workspace_ui(ui: &mut Ui, s: &mut ViewerState) {
                 .max_decimals(3),
         );
     });
+    if s.workspace.draw_surface {
+        let triangles = s
+            .workspace
+            .surface_layer()
+            .map_or(0, |m| m.indices.len() / 3);
+        ui.label(
+            RichText::new(format!(
+                "surface of {triangles} triangles (the slice applies to points)"
+            ))
+            .weak(),
+        );
+        return;
+    }
     let (drawn, kept) = s.workspace.drawn_counts();
     ui.label(
         RichText::new(if drawn < kept {
@@ -114,6 +137,35 @@ pub fn workspace_ui(ui: &mut Ui, s: &mut ViewerState) {
         })
         .weak(),
     );
+}
+
+/// The export row: a file name and *Export PLY*, writing the result's feasible points with their
+/// margins and colours as `cdpr workspace --out FILE.ply` does ([`crate::workspace_ply`]),
+/// atomically.
+fn export_ui(ui: &mut Ui, s: &mut ViewerState) {
+    let mut export = false;
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::TextEdit::singleline(&mut s.workspace.export_path)
+                .desired_width(170.0)
+                .hint_text("workspace.ply"),
+        )
+        .widget_info(|| egui::WidgetInfo::labeled(egui::Role::TextInput, true, "export file"));
+        export = ui
+            .button("Export PLY")
+            .on_hover_text("the feasible points with their margins and colours, as cdpr workspace --out FILE.ply")
+            .clicked();
+    });
+    if export {
+        let path = std::path::PathBuf::from(s.workspace.export_path.trim());
+        match s.workspace.export_ply(&s.robot_file.name, &path) {
+            Ok(n) => s.say(
+                format!("exported {n} feasible points to {}", path.display()),
+                false,
+            ),
+            Err(e) => s.say(e, true),
+        }
+    }
 }
 
 /// The viridis bar of the margin colours, 0 N to `scale` N (also the motion path's legend).
