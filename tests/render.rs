@@ -722,3 +722,42 @@ fn snapshot_with_catenary_cables_and_pulleys() {
         ),
     ]);
 }
+
+/// `cdpr workspace --png --png-surface`: IPAnema 2's feasible region as the viewer's translucent
+/// surface around the feasible grid points, with the home position marked (checked against a
+/// reference picture); asking for it on a grid above 256³ points is refused in one line.
+#[test]
+fn snapshot_of_the_workspace_surface_from_the_command_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("surface.png");
+    let ply = dir.path().join("w.ply");
+    let o = cdpr(&[
+        "workspace",
+        "--robot",
+        "ipanema2",
+        "--resolution",
+        "16",
+        "--out",
+        ply.to_str().expect("utf-8"),
+        "--png",
+        png.to_str().expect("utf-8"),
+        "--png-surface",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = image::open(&png).expect("a PNG").to_rgba8();
+    let options = SnapshotOptions::new().threshold(0.6).max_failed_pixels(40);
+    egui_kittest::image_snapshot_options(&img, "ipanema2_workspace_surface", &options);
+    one_line_errors(&[(
+        &[
+            "workspace",
+            "--resolution",
+            "300",
+            "--out",
+            ply.to_str().expect("utf-8"),
+            "--png",
+            png.to_str().expect("utf-8"),
+            "--png-surface",
+        ],
+        "--png-surface draws grids of up to 256³ points",
+    )]);
+}

@@ -20,6 +20,8 @@ use nalgebra::Vector3;
 use serde_json::{json, Value};
 
 use crate::core::cable::CableModel;
+#[cfg(feature = "gui")]
+use crate::core::workspace::feasible_surface;
 use crate::core::workspace::{
     explore_range, margin_scale, shard_range, tilt_orientations, FeasibilityMethod, PointResult,
     WorkspaceGrid, WorkspaceOptions, WorkspaceSummary, WorkspaceWrench,
@@ -92,6 +94,12 @@ pub struct WorkspaceArgs {
     #[cfg(feature = "gui")]
     #[arg(long, value_name = "FILE")]
     png: Option<PathBuf>,
+    /// Draw the feasible region in the --png picture as a closed translucent surface around the
+    /// feasible grid points (with the home position marked) instead of points; grids up to
+    /// 256³ points.
+    #[cfg(feature = "gui")]
+    #[arg(long, requires = "png")]
+    png_surface: bool,
     /// Evaluate only shard K of N (contiguous ranges of the grid, in grid order) for batch
     /// schedulers; CSV only; `cdpr workspace-merge` joins the N parts into the unsharded CSV.
     #[arg(long, value_name = "K/N")]
@@ -100,6 +108,10 @@ pub struct WorkspaceArgs {
     #[arg(long)]
     json: bool,
 }
+
+/// The largest grid `--png-surface` takes (a byte a point for the feasibility field).
+#[cfg(feature = "gui")]
+const PNG_SURFACE_MAX_POINTS: usize = 256 * 256 * 256;
 
 #[derive(Clone, Copy, PartialEq)]
 enum Format {
@@ -298,6 +310,19 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
     let mut picture: Vec<(Vector3<f64>, f64)> = Vec::new();
     #[cfg(feature = "gui")]
     let picture_stride = (grid.len() / 40_000).max(1);
+    // The feasibility of every grid point, for the picture's surface.
+    #[cfg(feature = "gui")]
+    let mut mask: Vec<bool> = if a.png_surface {
+        if grid.len() > PNG_SURFACE_MAX_POINTS {
+            return Err(CliError::input(format!(
+                "--png-surface draws grids of up to 256³ points; this one has {}: lower --resolution or leave --png-surface out",
+                grid.len()
+            )));
+        }
+        vec![false; grid.len()]
+    } else {
+        Vec::new()
+    };
     #[cfg(not(feature = "gui"))]
     let _ = Vector3::<f64>::zeros;
 
@@ -369,6 +394,10 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
             if r.feasible && index.is_multiple_of(picture_stride) {
                 picture.push((p, r.margin.unwrap_or(0.0)));
             }
+            #[cfg(feature = "gui")]
+            if let Some(m) = mask.get_mut(index) {
+                *m = r.feasible;
+            }
             index += 1;
         }
         Ok(())
@@ -410,7 +439,19 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
 
     #[cfg(feature = "gui")]
     if let Some(png) = &png_path {
-        super::workspace_png::write(&robot, &options, &picture, margin_scale, png)?;
+        let surface = if a.png_surface {
+            Some(feasible_surface(&grid, &mask).map_err(|e| CliError::internal(e.to_string()))?)
+        } else {
+            None
+        };
+        super::workspace_png::write(
+            &robot,
+            &options,
+            &picture,
+            surface.as_ref(),
+            margin_scale,
+            png,
+        )?;
     }
 
     let shard_text = shard.map(|(k, n)| format!("{k}/{n}"));

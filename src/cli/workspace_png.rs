@@ -1,17 +1,20 @@
 //! The picture of `cdpr workspace --png`: the robot at its home pose with the feasible grid points
 //! drawn as small spheres coloured by capacity margin (viridis, 0 N dark to the largest margin
 //! bright), rendered offscreen by the project's renderer: the robot is assessed with
-//! [`crate::core::assess`] and the points go into [`Scene::build`] as a point layer.
+//! [`crate::core::assess`] and the points go into [`Scene::build`] as a point layer; with
+//! `--png-surface` the closed surface of the feasible grid points goes in instead, as the
+//! viewer's surface layer (the home position marked).
 
 use std::path::Path;
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 
-use crate::core::workspace::WorkspaceOptions;
+use crate::core::workspace::{SurfaceMesh, WorkspaceOptions};
 use crate::core::{assess, Pose, Robot, Scenario, TensionMethod};
 use crate::palette::margin_color;
 use crate::render::offscreen::SnapshotView;
-use crate::render::scene::{LayerPoint, Layers, PointLayer};
+use crate::render::scene::{surface_mesh, LayerPoint, Layers, PointLayer};
 use crate::render::{write_png_atomic, Offscreen, Scene, SceneStyle, ViewPreset};
 
 use super::snapshot::render_error;
@@ -25,6 +28,7 @@ pub fn write(
     robot: &Robot,
     options: &WorkspaceOptions,
     points: &[(Vector3<f64>, f64)],
+    surface: Option<&SurfaceMesh>,
     margin_scale: f64,
     path: &Path,
 ) -> Result<(), CliError> {
@@ -49,11 +53,13 @@ pub fn write(
             color: margin_color(*margin, margin_scale),
         })
         .collect();
+    let mesh = surface.map(|m| Arc::new(surface_mesh(m)));
     let layers = Layers {
-        workspace: Some(PointLayer {
+        workspace: mesh.is_none().then_some(PointLayer {
             points: &marked,
             radius: extent / 160.0,
         }),
+        surface: mesh.as_ref(),
         ..Layers::default()
     };
     let scene = Scene::build(&assessment, &layers, &SceneStyle::default()).map_err(render_error)?;
