@@ -484,11 +484,8 @@ fn the_sweep_plot_shows_the_core_sweep_and_only_when_open() {
     assert_eq!(arrows.iter().filter(|a| !a.on_top).count(), 0);
 }
 
-#[test]
-fn snapshot_with_the_workspace_and_the_sweep_plot() {
-    let mut state = ViewerState::seed();
-    state.inputs.pose.position = [0.4, -0.3, 1.2];
-    state.workspace.resolution = 16;
+/// The hosted window with the workspace shown and computed (waited for, a minute at most).
+fn hosted_with_workspace(mut state: ViewerState) -> Harness<'static, Hosted> {
     state.workspace.show = true;
     state.start_workspace();
     let mut h = hosted_harness(state);
@@ -499,6 +496,15 @@ fn snapshot_with_the_workspace_and_the_sweep_plot() {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     h.run();
+    h
+}
+
+#[test]
+fn snapshot_with_the_workspace_and_the_sweep_plot() {
+    let mut state = ViewerState::seed();
+    state.inputs.pose.position = [0.4, -0.3, 1.2];
+    state.workspace.resolution = 16;
+    let mut h = hosted_with_workspace(state);
     // Fold the upper sections, open the workspace and the sweep.
     for header in [
         "Robot",

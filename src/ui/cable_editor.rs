@@ -14,12 +14,11 @@
 
 use egui::{Context, RichText};
 
-use crate::core::limits::MAX_FORCE;
 use crate::core::TensionLimits;
 
-use super::fields::{drag_field, fmt_value, note_ui, Field};
+use super::fields::fmt_value;
 use super::inputs::CableLimitsInput;
-use super::panels::{bounded_max_start, BAD};
+use super::panels::{limits_fields_ui, BAD};
 use super::state::ViewerState;
 
 /// The min field's label (also its accessibility name).
@@ -86,45 +85,13 @@ fn editor_ui(ui: &mut egui::Ui, s: &mut ViewerState, number: usize, shared: Tens
         max: shared.max,
     });
     let mut v = before;
-    let notes = &mut s.view.notes;
-    ui.horizontal(|ui| {
-        ui.label("min");
-        drag_field(
-            ui,
-            notes,
-            &mut v.min,
-            &Field::new(MIN_FIELD, "N", 0.0..=MAX_FORCE),
-            "",
-            1.0,
-        );
-        ui.label("max");
-        let mut bounded = v.max.is_finite();
-        if bounded {
-            drag_field(
-                ui,
-                notes,
-                &mut v.max,
-                &Field::new(MAX_FIELD, "N", 0.0..=MAX_FORCE),
-                "",
-                5.0,
-            );
-        } else {
-            ui.label("∞");
-        }
-        if ui
-            .checkbox(&mut bounded, "bounded")
-            .on_hover_text("untick for no maximum (∞)")
-            .changed()
-        {
-            v.max = if bounded {
-                bounded_max_start(tension.unwrap_or(0.0), v.min)
-            } else {
-                f64::INFINITY
-            };
-        }
-    });
-    note_ui(ui, notes, MIN_FIELD);
-    note_ui(ui, notes, MAX_FIELD);
+    limits_fields_ui(
+        ui,
+        &mut s.view.notes,
+        (&mut v.min, &mut v.max),
+        [MIN_FIELD, MAX_FIELD],
+        tension.unwrap_or(0.0),
+    );
     if v.min > v.max {
         ui.label(
             RichText::new(format!(

@@ -498,32 +498,13 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
             .fold(0.0, f64::max)
     });
     {
-        ui.horizontal(|ui| {
-            ui.label("min");
-            let field = Field::new("t_min (N)", "N", 0.0..=MAX_FORCE);
-            drag_field(ui, notes, &mut l.min, &field, "", 1.0);
-            ui.label("max");
-            let mut bounded = l.max.is_finite();
-            if bounded {
-                let field = Field::new("t_max (N)", "N", 0.0..=MAX_FORCE);
-                drag_field(ui, notes, &mut l.max, &field, "", 5.0);
-            } else {
-                ui.label("∞");
-            }
-            if ui
-                .checkbox(&mut bounded, "bounded")
-                .on_hover_text("untick for no maximum (∞)")
-                .changed()
-            {
-                l.max = if bounded {
-                    bounded_max_start(top, l.min)
-                } else {
-                    f64::INFINITY
-                };
-            }
-        });
-        note_ui(ui, notes, "t_min (N)");
-        note_ui(ui, notes, "t_max (N)");
+        limits_fields_ui(
+            ui,
+            notes,
+            (&mut l.min, &mut l.max),
+            ["t_min (N)", "t_max (N)"],
+            top,
+        );
         if l.min >= l.max {
             ui.label(
                 RichText::new(format!(
@@ -536,6 +517,50 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
             );
         }
     }
+}
+
+/// The min and max fields of a pair of limits (N) in a row, named `names` (min, max), the max
+/// shown only while *bounded* (ticking it starts the max at [`bounded_max_start`] of `tension`),
+/// and their messages under the row.
+pub fn limits_fields_ui(
+    ui: &mut Ui,
+    notes: &mut Notes,
+    (min, max): (&mut f64, &mut f64),
+    names: [&str; 2],
+    tension: f64,
+) {
+    ui.horizontal(|ui| {
+        ui.label("min");
+        drag_field(
+            ui,
+            notes,
+            min,
+            &Field::new(names[0], "N", 0.0..=MAX_FORCE),
+            "",
+            1.0,
+        );
+        ui.label("max");
+        let mut bounded = max.is_finite();
+        if bounded {
+            let field = Field::new(names[1], "N", 0.0..=MAX_FORCE);
+            drag_field(ui, notes, max, &field, "", 5.0);
+        } else {
+            ui.label("∞");
+        }
+        if ui
+            .checkbox(&mut bounded, "bounded")
+            .on_hover_text("untick for no maximum (∞)")
+            .changed()
+        {
+            *max = if bounded {
+                bounded_max_start(tension, *min)
+            } else {
+                f64::INFINITY
+            };
+        }
+    });
+    note_ui(ui, notes, names[0]);
+    note_ui(ui, notes, names[1]);
 }
 
 /// Where a maximum starts when *bounded* is ticked, N: a start the user then edits, twice the

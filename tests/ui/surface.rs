@@ -1,7 +1,7 @@
 //! The workspace drawn as a surface, and its export (a module of `tests/ui.rs`, so it shares its
 //! harnesses and link).
 
-use super::{hosted_harness, run_until, tall_harness, workspace_done};
+use super::{hosted_with_workspace, run_until, tall_harness, workspace_done};
 use cdpr::render::scene::palette;
 use cdpr::ui::ViewerState;
 use egui_kittest::kittest::Queryable;
@@ -115,17 +115,8 @@ fn snapshot_of_the_workspace_surface() {
     let mut state = ViewerState::seed();
     state.inputs.pose.position = [0.4, -0.3, 1.2];
     state.workspace.resolution = 16;
-    state.workspace.show = true;
     state.workspace.draw_surface = true;
-    state.start_workspace();
-    let mut h = hosted_harness(state);
-    let start = std::time::Instant::now();
-    while h.state().state.workspace.is_running() {
-        assert!(start.elapsed().as_secs() < 60, "workspace did not finish");
-        h.step();
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    h.run();
+    let mut h = hosted_with_workspace(state);
     h.run_steps(4);
     h.run();
     let s = &h.state().state;
