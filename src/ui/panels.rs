@@ -458,6 +458,22 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
             });
     });
     cable_model_ui(ui, s);
+    // Cables given their own limits (clicked in the 3D view) say so here, where limits are set.
+    if !s.inputs.cable_limits.is_empty() {
+        let list: Vec<String> = s
+            .inputs
+            .cable_limits
+            .iter()
+            .map(|c| c.cable.to_string())
+            .collect();
+        ui.label(
+            RichText::new(format!(
+                "own limits: cable {} (click a cable to edit)",
+                list.join(", ")
+            ))
+            .weak(),
+        );
+    }
     let notes = &mut s.view.notes;
     let l = &mut s.inputs.limits;
     ui.checkbox(&mut l.override_model, "same limits for every cable");

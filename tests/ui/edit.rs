@@ -65,6 +65,9 @@ fn clicking_a_cable_edits_its_own_limits() {
     assert!(t[1] >= t2 + 100.0 - 1e-6, "{t:?}");
     assert_eq!(s.history.undo_len(), undo_before + 1, "one undo step");
     assert!(h.query_by_label("2*").is_some(), "starred in the table");
+    assert!(h
+        .query_by_label("own limits: cable 2 (click a cable to edit)")
+        .is_some());
     // Bounded at 500 N, then a minimum above it: said at the fields, and the verdict.
     h.get_by_label("bounded").click();
     h.run();
