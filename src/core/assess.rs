@@ -635,6 +635,38 @@ mod tests {
         assert_eq!(a.verdict, Verdict::Feasible);
     }
 
+    /// The tensions shown: the solution's with straight cables; with sagging cables the sagging
+    /// statics' larger end forces (what the verdict judges), which differ from the ideal ones by
+    /// the cables' weight.
+    #[test]
+    fn the_tensions_shown_are_the_sagging_ones_under_the_catenary_model() {
+        let s = seed([0.0, 0.0, 1.0]);
+        let ideal = assess(&s);
+        let t = ideal.solution.as_ref().expect("solution").tensions.clone();
+        assert_eq!(ideal.tensions(), Some(t.as_slice()));
+        let cat = assess(&Scenario {
+            cable_model: CableModel::Catenary,
+            ..s
+        });
+        let sag = cat
+            .cable_statics
+            .as_ref()
+            .and_then(|m| m.sagging.as_ref())
+            .expect("sagging statics");
+        assert_eq!(sag.status, SaggingStatus::Converged);
+        assert_eq!(cat.tensions(), Some(sag.tensions.as_slice()));
+        let shown = cat.tensions().expect("tensions");
+        assert!(
+            shown.iter().zip(&t).any(|(a, b)| (a - b).abs() > 1e-3),
+            "{shown:?} {t:?}"
+        );
+        // Each is the larger of the two end forces.
+        for (i, v) in shown.iter().enumerate() {
+            let larger = sag.tensions_at_platform[i].max(sag.tensions_at_exit[i]);
+            assert!((v - larger).abs() < 1e-9, "cable {}", i + 1);
+        }
+    }
+
     /// A cable's own limits replace the model's and the all-cable override for that cable only;
     /// the solver keeps the others as they were, and a bad pair or cable fails at the limits.
     #[test]

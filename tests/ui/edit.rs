@@ -138,3 +138,45 @@ fn own_limits_survive_a_robot_switch_where_the_cable_exists() {
     assert_eq!(s.assessment.robot.cables[2].limits.max, 2500.0);
     assert_eq!(s.view.cable_editor, None, "seed6 has no cable 7");
 }
+
+/// Under the catenary model the results table shows the sagging statics' tensions (the larger end
+/// force of each cable, what the verdict judges), not the straight-cable ones.
+#[test]
+fn the_table_shows_the_sagging_tensions_under_catenary_cables() {
+    let mut s = ViewerState::seed();
+    s.inputs.cable_model = cdpr::core::cable::CableModel::Catenary;
+    let mut h = tall_harness(s);
+    h.run();
+    let st = h.state();
+    let ideal = tensions(st);
+    let shown = st.assessment.tensions().expect("tensions").to_vec();
+    let sag = st
+        .assessment
+        .cable_statics
+        .as_ref()
+        .and_then(|m| m.sagging.as_ref())
+        .expect("sagging statics");
+    assert_eq!(shown, sag.tensions);
+    let differs: Vec<usize> = (0..8)
+        .filter(|&i| format!("{:.1}", shown[i]) != format!("{:.1}", ideal[i]))
+        .collect();
+    assert!(!differs.is_empty(), "{shown:?} {ideal:?}");
+    for i in differs {
+        let label = format!("{:.1}", shown[i]);
+        assert!(
+            h.query_all_by_label(&label).next().is_some(),
+            "cable {}: {label}",
+            i + 1
+        );
+        let old = format!("{:.1}", ideal[i]);
+        assert!(
+            shown.iter().any(|t| format!("{t:.1}") == old)
+                || h.query_all_by_label(&old).next().is_none(),
+            "the ideal {old} N is not shown"
+        );
+    }
+    assert!(h
+        .query_all_by_label_contains("sagging cables: the larger end force of each")
+        .next()
+        .is_some());
+}
