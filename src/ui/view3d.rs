@@ -193,7 +193,7 @@ fn handle_input(ui: &Ui, s: &mut ViewerState, r: &egui::Response, rect: Rect, si
     if r.clicked_by(egui::PointerButton::Primary) && s.view.hovered.is_none() {
         if let Some(c) = s.view.hovered_cable {
             s.view.cable_editor = Some(c);
-            s.view.cable_editor_at = r.interact_pointer_pos();
+            s.view.cable_editor_at = r.interact_pointer_pos().or(pointer);
         }
     }
     if r.drag_stopped() || !ui.input(|i| i.pointer.primary_down()) {
