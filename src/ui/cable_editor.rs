@@ -59,8 +59,9 @@ pub fn cable_editor_ui(ctx: &Context, s: &mut ViewerState) {
         .collapsible(false)
         .resizable(false)
         .open(&mut open);
-    if let Some(p) = s.view.cable_editor_at {
-        window = window.default_pos(p + egui::vec2(12.0, 12.0));
+    // Placed beside the click once, when it opens; the user may move it after.
+    if let Some(p) = s.view.cable_editor_at.take() {
+        window = window.current_pos(p + egui::vec2(12.0, 12.0));
     }
     window.show(ctx, |ui| editor_ui(ui, s, number, shared));
     if !open {

@@ -76,7 +76,7 @@ pub struct ViewState {
     pub hovered_cable: Option<usize>,
     /// Cable (1..N) whose own limits are being edited ([`super::cable_editor`]).
     pub cable_editor: Option<usize>,
-    /// Where it was clicked in the 3D view (the editor opens beside it), points.
+    /// Where it was clicked in the 3D view, points: the editor opens beside it (then taken).
     pub cable_editor_at: Option<egui::Pos2>,
     /// Fit the camera to the scene at the next frame.
     pub fit_pending: bool,

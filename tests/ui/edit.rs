@@ -38,13 +38,12 @@ fn clicking_a_cable_edits_its_own_limits() {
     };
     click(&mut h, mid);
     assert_eq!(h.state().view.cable_editor, Some(2));
-    // It opens beside the click.
-    let at = h
-        .state()
-        .view
-        .cable_editor_at
-        .expect("where it was clicked");
-    assert!(at.distance(mid) < 1.0, "{at:?} {mid:?}");
+    // It opens beside the click: its left edge 12 points right of it, its top near its height.
+    let window = h.get_by_label("cable 2").rect();
+    assert!(
+        (window.left() - mid.x - 12.0).abs() < 2.0 && (window.top() - mid.y).abs() < 40.0,
+        "{window:?} {mid:?}"
+    );
     assert!(h.query_by_label("cable 2").is_some(), "the editor's title");
     let t2 = tensions(h.state())[1];
     let undo_before = h.state().history.undo_len();
