@@ -57,6 +57,9 @@ pub struct ViewState {
     pub show_load: bool,
     /// Show the pose gizmo (G); hidden, the 3D view has no handles and a left-drag orbits.
     pub show_gizmo: bool,
+    /// The gizmo's size, times its default ([`super::gizmo::GIZMO_SCALE`]; keys `[` and `]`, the
+    /// *gizmo size* slider; kept in the autosave).
+    pub gizmo_scale: f32,
     /// Text of the robot file field.
     pub robot_path: String,
     /// Text of the scene file field.
@@ -71,6 +74,10 @@ pub struct ViewState {
     pub hovered: Option<super::gizmo::Handle>,
     /// Cable (1..N) under the cursor, when no handle is.
     pub hovered_cable: Option<usize>,
+    /// Cable (1..N) whose own limits are being edited ([`super::cable_editor`]).
+    pub cable_editor: Option<usize>,
+    /// Where it was clicked in the 3D view, points: the editor opens beside it (then taken).
+    pub cable_editor_at: Option<egui::Pos2>,
     /// Fit the camera to the scene at the next frame.
     pub fit_pending: bool,
     /// The 3D view's rectangle, points (set by the UI each frame; the host renders at its size).
@@ -91,6 +98,7 @@ impl Default for ViewState {
             show_debug: false,
             show_load: true,
             show_gizmo: true,
+            gizmo_scale: 1.0,
             robot_path: String::new(),
             scene_path: "scene.toml".into(),
             message: None,
@@ -98,6 +106,8 @@ impl Default for ViewState {
             drag: None,
             hovered: None,
             hovered_cable: None,
+            cable_editor: None,
+            cable_editor_at: None,
             fit_pending: true,
             viewport: None,
             texture: None,
@@ -429,6 +439,7 @@ impl ViewerState {
                 applied: self.inputs.extra_wrench(),
                 gravity: self.inputs.wrench.gravity,
             }),
+            surface: self.workspace.surface_layer(),
         };
         // During a drag the colour range stays that of the picture before it, so colours and the
         // colour bar do not jump mid-drag; the range is worked out again when the drag ends.
