@@ -1,18 +1,16 @@
-// The post pass of the one-sample path (CPU rasterisers): lays the scene picture over the
-// background gradient and smooths its edges.
+// The post pass of the one-sample path (CPU rasterisers): smooths the edges of the scene picture.
 //
-// The scene pass cleared its picture to transparent and blended the floor over it, so the
-// picture holds premultiplied colour: over the background it is `scene.rgb + bg * (1 - scene.a)`.
-// The background is the same vertical gradient as background.wgsl (0 at the top, 1 at the bottom,
-// smoothstep), computed here instead of in a pass of its own.
+// The scene pass drew the background gradient first, so the picture is opaque and final but for
+// its edges; it holds sRGB-encoded bytes in a plain format (read as they are, no decoding per
+// texel), and the filter works on those encoded values, as FXAA usually does. The edge filter works on luma (the square root of the linear luma, close to
+// perceptual; here simply the luma of the encoded colour): the centre and its four diagonal neighbours (plain texel loads) give the local
+// contrast and the edge's direction; where the contrast is high the pixel becomes the mean of two
+// bilinear samples a third of a pixel or more to either side along the edge, otherwise it stays.
 //
-// The edge filter works on luma (the square root of the linear luma, close to perceptual). The
-// centre and its four diagonal neighbours (plain texel loads, no filtering: this pass runs on a
-// CPU rasteriser) give the local contrast; where it is low (most of the picture) the pixel is
-// kept as it is. Where it is high, the luma gradient gives the edge's direction, and the pixel
-// becomes the mean of bilinear samples along the edge: two close ones, or four reaching further
-// when those stay within the neighbourhood's luma range (so a thin line is not smeared into the
-// background).
+// Written for a CPU rasteriser, which shades vectors of pixels and runs both sides of every
+// branch: the pass costs its texture reads whatever the picture, so it makes seven (five loads,
+// two filtered samples) and no more; a longer search along the edge (two more samples) cost more
+// than the whole scene pass.
 
 struct Globals {
     clip_from_world: mat4x4<f32>,
@@ -25,7 +23,7 @@ struct Globals {
     bg_bottom: vec4<f32>,
     floor_min: vec4<f32>,
     floor_max: vec4<f32>,
-    // x: 1 to encode sRGB here (non-sRGB target); y, z: 1 / width, 1 / height in pixels.
+    // x: unused here; y, z: 1 / width, 1 / height in pixels.
     params: vec4<f32>,
 };
 
@@ -49,61 +47,53 @@ fn vs_main(@builtin(vertex_index) index: u32) -> VertexOut {
     return out;
 }
 
-fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
-    let lo = c * 12.92;
-    let hi = 1.055 * pow(max(c, vec3<f32>(0.0)), vec3<f32>(1.0 / 2.4)) - 0.055;
-    return select(hi, lo, c <= vec3<f32>(0.0031308));
+// 1 when the target is an sRGB texture (it encodes what it is given): the result is decoded
+// first. Set when the pipeline is made.
+override SRGB_TARGET: f32 = 0.0;
+
+fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
+    let lo = c / 12.92;
+    let hi = pow((c + vec3<f32>(0.055)) / 1.055, vec3<f32>(2.4));
+    return select(hi, lo, c <= vec3<f32>(0.04045));
 }
 
-fn background(v: f32) -> vec3<f32> {
-    let t = clamp(v, 0.0, 1.0);
-    return mix(globals.bg_top.rgb, globals.bg_bottom.rgb, t * t * (3.0 - 2.0 * t));
+// The picture at `uv` (bilinear).
+fn sample(uv: vec2<f32>) -> vec3<f32> {
+    return textureSampleLevel(picture, picture_sampler, uv, 0.0).rgb;
 }
 
-// The picture over the background at `uv` (bilinear).
-fn over(uv: vec2<f32>) -> vec3<f32> {
-    let s = textureSampleLevel(picture, picture_sampler, uv, 0.0);
-    return s.rgb + background(uv.y) * (1.0 - s.a);
-}
-
-// The picture over the background at pixel `p` (clamped to the picture).
-fn over_at(p: vec2<i32>) -> vec3<f32> {
+// The picture at pixel `p` (clamped to the picture).
+fn load(p: vec2<i32>) -> vec3<f32> {
     let size = vec2<i32>(textureDimensions(picture));
-    let q = clamp(p, vec2<i32>(0), size - vec2<i32>(1));
-    let s = textureLoad(picture, q, 0);
-    return s.rgb + background((f32(q.y) + 0.5) * globals.params.z) * (1.0 - s.a);
+    return textureLoad(picture, clamp(p, vec2<i32>(0), size - vec2<i32>(1)), 0).rgb;
 }
 
 fn luma(c: vec3<f32>) -> f32 {
-    return sqrt(dot(c, vec3<f32>(0.299, 0.587, 0.114)));
+    return dot(c, vec3<f32>(0.299, 0.587, 0.114));
 }
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let px = globals.params.yz;
     let p = vec2<i32>(floor(in.clip.xy));
-    let m = over_at(p);
+    let m = load(p);
     let l_m = luma(m);
-    let l_nw = luma(over_at(p + vec2<i32>(-1, -1)));
-    let l_ne = luma(over_at(p + vec2<i32>(1, -1)));
-    let l_sw = luma(over_at(p + vec2<i32>(-1, 1)));
-    let l_se = luma(over_at(p + vec2<i32>(1, 1)));
+    let l_nw = luma(load(p + vec2<i32>(-1, -1)));
+    let l_ne = luma(load(p + vec2<i32>(1, -1)));
+    let l_sw = luma(load(p + vec2<i32>(-1, 1)));
+    let l_se = luma(load(p + vec2<i32>(1, 1)));
     let l_min = min(l_m, min(min(l_nw, l_ne), min(l_sw, l_se)));
     let l_max = max(l_m, max(max(l_nw, l_ne), max(l_sw, l_se)));
-    var c = m;
-    if l_max - l_min > max(0.04, 0.12 * l_max) {
-        // Across the luma gradient is along the edge.
-        var dir = vec2<f32>(-((l_nw + l_ne) - (l_sw + l_se)), (l_nw + l_sw) - (l_ne + l_se));
-        let reduce = max(0.03125 * (l_nw + l_ne + l_sw + l_se), 1.0 / 128.0);
-        let scale = 1.0 / (min(abs(dir.x), abs(dir.y)) + reduce);
-        dir = clamp(dir * scale, vec2<f32>(-6.0), vec2<f32>(6.0)) * px;
-        let near = 0.5 * (over(in.uv - dir / 6.0) + over(in.uv + dir / 6.0));
-        let far = 0.5 * near + 0.25 * (over(in.uv - dir * 0.5) + over(in.uv + dir * 0.5));
-        let l_far = luma(far);
-        c = select(far, near, l_far < l_min || l_far > l_max);
-    }
-    if globals.params.x > 0.5 {
-        return vec4<f32>(linear_to_srgb(c), 1.0);
+    // Across the luma gradient is along the edge.
+    var dir = vec2<f32>(-((l_nw + l_ne) - (l_sw + l_se)), (l_nw + l_sw) - (l_ne + l_se));
+    let reduce = max(0.03125 * (l_nw + l_ne + l_sw + l_se), 1.0 / 128.0);
+    let scale = 1.0 / (min(abs(dir.x), abs(dir.y)) + reduce);
+    dir = clamp(dir * scale, vec2<f32>(-6.0), vec2<f32>(6.0)) * px;
+    let near = 0.5 * (sample(in.uv - dir / 6.0) + sample(in.uv + dir / 6.0));
+    let edge = l_max - l_min > max(0.04, 0.12 * l_max);
+    let c = select(m, near, edge);
+    if SRGB_TARGET > 0.5 {
+        return vec4<f32>(srgb_to_linear(c), 1.0);
     }
     return vec4<f32>(c, 1.0);
 }

@@ -28,6 +28,7 @@ use winit::event::{StartCause, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
+use crate::render::egui_paint::EguiPainter;
 use crate::render::renderer::Antialiasing;
 use crate::render::Gpu;
 use crate::ui::session::Action;
@@ -148,7 +149,10 @@ struct Gfx {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     host: ViewHost,
+    /// egui's textures (the font atlas, the 3D view's texture).
     egui_renderer: egui_wgpu::Renderer,
+    /// Paints egui's meshes with those textures.
+    painter: EguiPainter,
     egui_state: egui_winit::State,
 }
 
@@ -259,6 +263,7 @@ impl Gfx {
         let host = ViewHost::new(&gpu.device, antialiasing);
         let egui_renderer =
             egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
+        let painter = EguiPainter::new(&gpu.device, format);
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::dark());
         let egui_state = egui_winit::State::new(
@@ -276,6 +281,7 @@ impl Gfx {
             config,
             host,
             egui_renderer,
+            painter,
             egui_state,
         })
     }
@@ -394,10 +400,7 @@ impl App {
             }
         }
         let jobs = ctx.tessellate(output.shapes, ppp);
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [gfx.config.width, gfx.config.height],
-            pixels_per_point: ppp,
-        };
+        let size_px = [gfx.config.width, gfx.config.height];
         let t_tess = Instant::now();
         let frame = match gfx.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f)
@@ -426,11 +429,11 @@ impl App {
         let target = frame
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
-        let mut buffers = crate::render::overlay::paint_egui(
-            &mut gfx.egui_renderer,
+        gfx.painter.paint(
             &device,
             &queue,
             &mut encoder,
+            &gfx.egui_renderer,
             &target,
             wgpu::LoadOp::Clear(wgpu::Color {
                 r: 0.1,
@@ -439,10 +442,10 @@ impl App {
                 a: 1.0,
             }),
             &jobs,
-            &screen,
+            size_px,
+            ppp,
         );
-        buffers.push(encoder.finish());
-        queue.submit(buffers);
+        queue.submit([encoder.finish()]);
         // Waited for, so that painting and presenting are timed apart (present waits anyway).
         let _ = device.poll(wgpu::PollType::wait_indefinitely());
         let t_egui = Instant::now();

@@ -6,12 +6,14 @@
 //! colours; [`Renderer::draw`] draws a scene from a [`Camera`] into
 //! any texture view with wgpu; [`overlay::overlay_ui`] draws the legend (colour bar, cable numbers,
 //! status line) with egui on top, in a second pass. [`Offscreen`] puts the two together on a
-//! headless device and reads the pixels back as an image, for PNG snapshots. The renderer itself
-//! has no egui import; only `overlay` and `offscreen` use egui.
+//! headless device and reads the pixels back as an image, for PNG snapshots. [`egui_paint`] paints
+//! the window's egui output with a shader that is cheap on a CPU rasteriser. The renderer itself
+//! has no egui import; only `overlay`, `offscreen` and `egui_paint` use egui.
 
 pub mod cables;
 pub mod camera;
 pub mod colormap;
+pub mod egui_paint;
 pub mod gpu;
 pub mod load;
 pub mod mesh;

@@ -14,9 +14,11 @@
 //!   triangle) first, then the meshes into a 4× multisampled colour and depth buffer, resolved
 //!   into the target view.
 //! - [`Antialiasing::Fxaa`] (CPU rasterisers such as lavapipe, where 4× MSAA costs ~100 ms a
-//!   frame at 1280×720): one sample per pixel into a colour texture cleared to transparent, then a
-//!   post pass (`shaders/post.wgsl`) that lays that picture over the same gradient and smooths
-//!   its edges with a small FXAA-style filter: 5 taps, and 4 more only where the contrast is high.
+//!   frame at 1280×720): the same gradient and meshes with one sample per pixel into a picture
+//!   holding sRGB-encoded bytes in the target's non-sRGB twin format (so reading it decodes
+//!   nothing), then a post pass (`shaders/post.wgsl`) that smooths its edges with a small
+//!   FXAA-style filter of seven texture reads per pixel. A CPU rasteriser runs both sides of a
+//!   shader's branches, so the filter has none: what it reads is what it costs.
 //!
 //! Instances are collected into one reused vector and uploaded only when they differ from what the
 //! GPU already holds: the static frame is uploaded once, a camera move uploads nothing, and a drawn
@@ -317,9 +319,15 @@ impl Renderer {
                 bias: wgpu::DepthBiasState::default(),
             })
         };
+        // FXAA: the scene is drawn into a picture holding sRGB-encoded bytes in a plain (non-sRGB)
+        // format, so that the post pass reads them without decoding each texel.
+        let scene_format = match antialiasing {
+            Antialiasing::Msaa4 => format,
+            Antialiasing::Fxaa => format.remove_srgb_suffix(),
+        };
         let target = |blend: Option<wgpu::BlendState>| {
             [Some(wgpu::ColorTargetState {
-                format,
+                format: scene_format,
                 blend,
                 write_mask: wgpu::ColorWrites::ALL,
             })]
@@ -490,8 +498,16 @@ impl Renderer {
             fragment: Some(wgpu::FragmentState {
                 module: &post_shader,
                 entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &opaque_target,
+                // Fixed when the pipeline is made, so the shader has no branch on it.
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &[("SRGB_TARGET", if format.is_srgb() { 1.0 } else { 0.0 })],
+                    ..Default::default()
+                },
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
             }),
             multiview_mask: None,
             cache: None,
@@ -544,6 +560,15 @@ impl Renderer {
             usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         })
+    }
+
+    /// The format the scene pass draws into: the target's with MSAA (resolved into it), its
+    /// non-sRGB twin with FXAA (the post pass's input).
+    fn scene_format(&self) -> wgpu::TextureFormat {
+        match self.antialiasing {
+            Antialiasing::Msaa4 => self.format,
+            Antialiasing::Fxaa => self.format.remove_srgb_suffix(),
+        }
     }
 
     /// The colour format this renderer draws into.
@@ -602,7 +627,7 @@ impl Renderer {
             Antialiasing::Fxaa => {
                 let color = texture(
                     "cdpr scene picture",
-                    self.format,
+                    self.scene_format(),
                     wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
                 )
                 .create_view(&wgpu::TextureViewDescriptor::default());
@@ -658,7 +683,11 @@ impl Renderer {
             floor_min,
             floor_max,
             params: [
-                if self.format.is_srgb() { 0.0 } else { 1.0 },
+                if self.scene_format().is_srgb() {
+                    0.0
+                } else {
+                    1.0
+                },
                 1.0 / size[0] as f32,
                 1.0 / size[1] as f32,
                 0.0,
@@ -832,10 +861,11 @@ impl Renderer {
         }
 
         let Some(targets) = &self.targets else { return };
-        let (view, resolve, clear) = match self.antialiasing {
-            Antialiasing::Msaa4 => (&targets.color, Some(target), wgpu::Color::BLACK),
-            Antialiasing::Fxaa => (&targets.color, None, wgpu::Color::TRANSPARENT),
+        let resolve = match self.antialiasing {
+            Antialiasing::Msaa4 => Some(target),
+            Antialiasing::Fxaa => None,
         };
+        let view = &targets.color;
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("cdpr scene"),
@@ -844,7 +874,8 @@ impl Renderer {
                     depth_slice: None,
                     resolve_target: resolve,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(clear),
+                        // The background covers every pixel.
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
                         store: wgpu::StoreOp::Store,
                     },
                 })],
@@ -861,10 +892,8 @@ impl Renderer {
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &self.bind_group, &[]);
-            if self.antialiasing == Antialiasing::Msaa4 {
-                pass.set_pipeline(&self.background);
-                pass.draw(0..3, 0..1);
-            }
+            pass.set_pipeline(&self.background);
+            pass.draw(0..3, 0..1);
             pass.set_vertex_buffer(1, self.instances.slice(..));
             // Opaque draws, then (after the floor) the translucent and the on-top ones, in order.
             let (solid, after_floor) = self.draws[..self.n_draws].split_at(

@@ -1,0 +1,309 @@
+//! The window's egui painter: egui's tessellated meshes drawn with a lean shader
+//! (`shaders/egui_lean.wgsl`), cheap on a CPU rasteriser.
+//!
+//! egui-wgpu's own shader keeps a branch for its snapshot tests (manual bilinear filtering with
+//! integer-modulo wrapping) behind a uniform flag. A GPU skips it; llvmpipe and lavapipe shade
+//! vectors of pixels and run both sides of such a branch, so every pixel egui painted cost ~130 ns
+//! (126 ms for a full 1280×720 window on two cores, measured here; one sample and a multiply cost a
+//! tenth of that). [`EguiPainter`] draws the same vertices, with the same premultiplied-alpha
+//! blending, scissor rectangles and textures, but one texture sample per pixel. Textures stay
+//! egui-wgpu's: the caller applies egui's texture deltas to its `egui_wgpu::Renderer` (and
+//! registers native textures there) as before, and the painter binds the bind group egui-wgpu made
+//! for each texture (its layout is rebuilt here entry for entry; wgpu treats equal layouts as one).
+//! Paint callbacks are not drawn (the viewer has none). The offscreen snapshots keep egui-wgpu's
+//! own painting ([`super::overlay::paint_egui`]), so their references do not move.
+//!
+//! Vertex and index data go into two buffers that grow by doubling and are otherwise reused: a
+//! frame allocates no GPU buffer.
+
+use std::num::NonZeroU64;
+
+use egui::epaint::{ClippedPrimitive, Primitive, Vertex};
+
+/// Size of one egui vertex: position, uv (2 × f32 each), colour (u32).
+const VERTEX_SIZE: u64 = std::mem::size_of::<Vertex>() as u64;
+
+/// egui's meshes drawn into a target of one format.
+pub struct EguiPainter {
+    pipeline: wgpu::RenderPipeline,
+    locals: wgpu::Buffer,
+    locals_bind_group: wgpu::BindGroup,
+    /// The screen size the uniform buffer holds, points.
+    locals_size: [f32; 2],
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    /// Byte offsets of each mesh's vertices and indices in this frame's buffers.
+    ranges: Vec<(u64, u64)>,
+    /// This frame's vertex and index bytes (reused).
+    vertex_bytes: Vec<u8>,
+    index_bytes: Vec<u8>,
+}
+
+/// egui-wgpu's texture bind group layout, entry for entry.
+fn texture_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("egui_texture_bind_group_layout"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    multisampled: false,
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 2,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    has_dynamic_offset: false,
+                    min_binding_size: NonZeroU64::new(16),
+                    ty: wgpu::BufferBindingType::Uniform,
+                },
+                count: None,
+            },
+        ],
+    })
+}
+
+fn buffer(device: &wgpu::Device, usage: wgpu::BufferUsages, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("cdpr egui meshes"),
+        size,
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+/// The scissor rectangle of `clip` (points) in a `size` target, pixels: x, y, width, height.
+fn scissor(clip: egui::Rect, pixels_per_point: f32, size: [u32; 2]) -> [u32; 4] {
+    let px = |v: f32, max: u32| ((v * pixels_per_point).round().max(0.0) as u32).min(max);
+    let (x0, y0) = (px(clip.min.x, size[0]), px(clip.min.y, size[1]));
+    let (x1, y1) = (
+        px(clip.max.x, size[0]).max(x0),
+        px(clip.max.y, size[1]).max(y0),
+    );
+    [x0, y0, x1 - x0, y1 - y0]
+}
+
+impl EguiPainter {
+    /// A painter for targets of `format` (non-sRGB, as egui prefers: it blends in gamma space).
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let module =
+            device.create_shader_module(wgpu::include_wgsl!("../../shaders/egui_lean.wgsl"));
+        let locals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("cdpr egui locals"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: NonZeroU64::new(16),
+                },
+                count: None,
+            }],
+        });
+        let locals = buffer(device, wgpu::BufferUsages::UNIFORM, 16);
+        let locals_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("cdpr egui locals"),
+            layout: &locals_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: locals.as_entire_binding(),
+            }],
+        });
+        let textures = texture_layout(device);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("cdpr egui"),
+            bind_group_layouts: &[Some(&locals_layout), Some(&textures)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("cdpr egui"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: VERTEX_SIZE,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Uint32],
+                })],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                // egui-wgpu's blending: premultiplied colour; alpha accumulates coverage.
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: Some(wgpu::BlendState {
+                        color: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::One,
+                            dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+                            operation: wgpu::BlendOperation::Add,
+                        },
+                        alpha: wgpu::BlendComponent {
+                            src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
+                            dst_factor: wgpu::BlendFactor::One,
+                            operation: wgpu::BlendOperation::Add,
+                        },
+                    }),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self {
+            pipeline,
+            locals,
+            locals_bind_group,
+            locals_size: [0.0; 2],
+            vertices: buffer(device, wgpu::BufferUsages::VERTEX, 1 << 16),
+            indices: buffer(device, wgpu::BufferUsages::INDEX, 1 << 16),
+            ranges: Vec::new(),
+            vertex_bytes: Vec::new(),
+            index_bytes: Vec::new(),
+        }
+    }
+
+    /// Draws `jobs` into `view` (`size` pixels at `pixels_per_point`) in one render pass that
+    /// starts with `load`, recorded into `encoder`. The textures are `textures`' (egui-wgpu's
+    /// renderer, with this frame's texture deltas applied); a mesh whose texture it does not know
+    /// is skipped.
+    #[allow(clippy::too_many_arguments)]
+    pub fn paint(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        textures: &egui_wgpu::Renderer,
+        view: &wgpu::TextureView,
+        load: wgpu::LoadOp<wgpu::Color>,
+        jobs: &[ClippedPrimitive],
+        size: [u32; 2],
+        pixels_per_point: f32,
+    ) {
+        let points = [
+            size[0] as f32 / pixels_per_point,
+            size[1] as f32 / pixels_per_point,
+        ];
+        if points != self.locals_size {
+            let data = [points[0], points[1], 0.0, 0.0];
+            queue.write_buffer(&self.locals, 0, bytemuck::cast_slice(&data));
+            self.locals_size = points;
+        }
+        self.vertex_bytes.clear();
+        self.index_bytes.clear();
+        self.ranges.clear();
+        for job in jobs {
+            if let Primitive::Mesh(mesh) = &job.primitive {
+                self.ranges.push((
+                    self.vertex_bytes.len() as u64,
+                    self.index_bytes.len() as u64,
+                ));
+                self.vertex_bytes
+                    .extend_from_slice(bytemuck::cast_slice(&mesh.vertices));
+                self.index_bytes
+                    .extend_from_slice(bytemuck::cast_slice(&mesh.indices));
+            }
+        }
+        let grow = |buf: &mut wgpu::Buffer, need: usize, usage| {
+            let need = (need as u64).next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT);
+            if buf.size() < need {
+                *buf = buffer(device, usage, need.next_power_of_two());
+            }
+        };
+        grow(
+            &mut self.vertices,
+            self.vertex_bytes.len(),
+            wgpu::BufferUsages::VERTEX,
+        );
+        grow(
+            &mut self.indices,
+            self.index_bytes.len(),
+            wgpu::BufferUsages::INDEX,
+        );
+        // Vertices are 20 bytes and indices 4: both totals are multiples of 4, as wgpu asks.
+        if !self.vertex_bytes.is_empty() {
+            queue.write_buffer(&self.vertices, 0, &self.vertex_bytes);
+            queue.write_buffer(&self.indices, 0, &self.index_bytes);
+        }
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("cdpr egui"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.locals_bind_group, &[]);
+        let meshes = jobs.iter().filter_map(|j| match &j.primitive {
+            Primitive::Mesh(m) => Some((j.clip_rect, m)),
+            Primitive::Callback(_) => None,
+        });
+        for ((clip, mesh), &(v0, i0)) in meshes.zip(&self.ranges) {
+            let [x, y, w, h] = scissor(clip, pixels_per_point, size);
+            let Some(texture) = textures.texture(&mesh.texture_id) else {
+                continue;
+            };
+            if w == 0 || h == 0 || mesh.indices.is_empty() {
+                continue;
+            }
+            pass.set_scissor_rect(x, y, w, h);
+            pass.set_bind_group(1, &texture.bind_group, &[]);
+            let v1 = v0 + VERTEX_SIZE * mesh.vertices.len() as u64;
+            let i1 = i0 + 4 * mesh.indices.len() as u64;
+            pass.set_vertex_buffer(0, self.vertices.slice(v0..v1));
+            pass.set_index_buffer(self.indices.slice(i0..i1), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.indices.len() as u32, 0, 0..1);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scissor_rounds_to_pixels_and_stays_in_the_target() {
+        let r = |x0, y0, x1, y1| egui::Rect::from_min_max(egui::pos2(x0, y0), egui::pos2(x1, y1));
+        assert_eq!(
+            scissor(r(10.2, 5.0, 20.6, 9.0), 2.0, [100, 100]),
+            [20, 10, 21, 8]
+        );
+        // Beyond the target: cut at its edges; inverted or outside: empty.
+        assert_eq!(
+            scissor(r(-5.0, -5.0, 500.0, 60.0), 1.0, [100, 50]),
+            [0, 0, 100, 50]
+        );
+        assert_eq!(
+            scissor(r(30.0, 10.0, 20.0, 40.0), 1.0, [100, 50]),
+            [30, 10, 0, 30]
+        );
+        assert_eq!(scissor(r(120.0, 10.0, 130.0, 20.0), 1.0, [100, 50])[2], 0);
+    }
+}
