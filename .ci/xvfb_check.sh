@@ -41,7 +41,10 @@ H="${CDPR_XVFB_H:-720}"
 DRAG_SECONDS="${CDPR_XVFB_DRAG_SECONDS:-4}"
 
 if [ -z "${CDPR_BIN:-}" ]; then
-  cargo build --quiet --bin cdpr
+  # The test profile (the crate at opt-level 2, as `cargo test` builds it; .ci/run has just done
+  # so): in the plain dev profile the grasp's conic solver, generic code instantiated in this
+  # crate, runs unoptimised and takes 7 ms of every drag frame, which no user sees.
+  cargo build --quiet --profile test --bin cdpr
   CDPR_BIN=target/debug/cdpr
 fi
 
@@ -125,7 +128,7 @@ drag() {
 
 # Prints the frame statistics of a run.
 report() {
-  json "$1" "'%s: %d frames (%d drew the 3D view), p50 %.1f ms, p95 %.1f ms, max %.1f ms; 3D pass %.1f ms, ui %.1f ms, egui %.1f ms, present %.1f ms, solve %.2f ms; %s, %s' % ('$2', s['frames'], s['frames_3d'], s['p50_ms'], s['p95_ms'], s['max_ms'], s['render_ms'], s['ui_ms'], s['egui_ms'], s['present_ms'], s['solve_ms'], s['adapter'], s['antialiasing'])"
+  json "$1" "'%s: %d frames (%d drew the 3D view), p50 %.1f ms, p95 %.1f ms, max %.1f ms; 3D pass %.1f ms, ui %.1f ms, egui %.1f ms, present %.1f ms, solve %.2f ms; %s, %s, 3D at %g scale while dragging' % ('$2', s['frames'], s['frames_3d'], s['p50_ms'], s['p95_ms'], s['max_ms'], s['render_ms'], s['ui_ms'], s['egui_ms'], s['present_ms'], s['solve_ms'], s['adapter'], s['antialiasing'], s['drag_scale'])"
 }
 
 # --- Run 1: picture, idle, gizmo drag -------------------------------------------------------

@@ -4,12 +4,14 @@
 //! - `solve_only`: a pose change → `ViewerState::update` (IK, exact-qp tensions, conditioning,
 //!   speeds, grasp SOCP, scene build).
 //! - `solve_no_grasp`: the same with the grasp off.
-//! - `drag_frame/{fxaa,msaa}`: one frame of a drag along a path of 240 poses (a loop through the
-//!   frame, moving and turning): the pose set as the gizmo would set it, the egui pass of the whole
-//!   viewer (panel, plot, table, 3D view overlay and gizmo; it assesses), the 3D view drawn by the
-//!   host at the 3D view's size (FXAA, the choice on a CPU adapter, or 4× MSAA), egui tessellated
-//!   and painted over a 1280×720 target, submitted, and waited for (`device.poll`), so the GPU
-//!   (here: the CPU rasteriser) time is included. Present is not (no window).
+//! - `drag_frame/{fxaa_half,fxaa,msaa}`: one frame of a drag along a path of 240 poses (a loop
+//!   through the frame, moving and turning): the pose set as the gizmo would set it, the egui pass
+//!   of the whole viewer (panel, plot, table, 3D view overlay and gizmo; it assesses), the 3D view
+//!   drawn by the host (FXAA at half the view's pixels per side, what the window does during a
+//!   drag on a CPU adapter; FXAA at full size; or 4× MSAA at full size), egui tessellated and
+//!   painted over a 1280×720 target by the window's painter ([`EguiPainter`]), submitted, and
+//!   waited for (`device.poll`), so the GPU (here: the CPU rasteriser) time is included. Present
+//!   is not (no window).
 //! - `idle_frame`: a frame where nothing changed: the 3D pass is skipped.
 //!
 //! Before criterion's runs it drags the path once per anti-aliasing mode and prints the same
@@ -19,8 +21,8 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use cdpr::render::egui_paint::EguiPainter;
 use cdpr::render::offscreen::FORMAT;
-use cdpr::render::overlay::paint_egui;
 use cdpr::render::renderer::Antialiasing;
 use cdpr::render::Gpu;
 use cdpr::ui::stats::{FrameSample, FrameStats};
@@ -47,21 +49,27 @@ fn path_pose(s: &mut ViewerState, k: usize) {
 struct Frame {
     gpu: Gpu,
     host: ViewHost,
+    /// egui's textures.
     egui: egui_wgpu::Renderer,
+    painter: EguiPainter,
+    /// The frames are drag frames (the host may draw at its interactive scale).
+    dragging: bool,
     ctx: egui::Context,
     target: wgpu::TextureView,
     time: f64,
 }
 
 impl Frame {
-    fn new(antialiasing: Antialiasing) -> Self {
+    fn new(antialiasing: Antialiasing, drag_scale: f32) -> Self {
         let gpu = match Gpu::headless() {
             Ok(g) => g,
             Err(e) => panic!("the ui bench needs a graphics adapter: {e}"),
         };
-        let host = ViewHost::new(&gpu.device, antialiasing);
+        let mut host = ViewHost::new(&gpu.device, antialiasing);
+        host.set_interactive_scale(drag_scale);
         let egui =
             egui_wgpu::Renderer::new(&gpu.device, FORMAT, egui_wgpu::RendererOptions::default());
+        let painter = EguiPainter::new(&gpu.device, FORMAT);
         let target = gpu
             .device
             .create_texture(&wgpu::TextureDescriptor {
@@ -85,6 +93,8 @@ impl Frame {
             gpu,
             host,
             egui,
+            painter,
+            dragging: true,
             ctx,
             target,
             time: 0.0,
@@ -105,6 +115,8 @@ impl Frame {
             ..Default::default()
         };
         let output = self.ctx.run_ui(raw, |ui| viewer_ui(ui, s));
+        // No pointer here: the drag is scripted, so say it is one as the 3D view would.
+        s.view.interacting = self.dragging;
         let t_ui = Instant::now();
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("bench 3D"),
@@ -131,25 +143,21 @@ impl Frame {
             }
         }
         let jobs = self.ctx.tessellate(output.shapes, output.pixels_per_point);
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [W, H],
-            pixels_per_point: output.pixels_per_point,
-        };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("bench egui"),
         });
-        let mut cmds = paint_egui(
-            &mut self.egui,
+        self.painter.paint(
             device,
             queue,
             &mut encoder,
+            &self.egui,
             &self.target,
             wgpu::LoadOp::Clear(wgpu::Color::BLACK),
             &jobs,
-            &screen,
+            [W, H],
+            output.pixels_per_point,
         );
-        cmds.push(encoder.finish());
-        queue.submit(cmds);
+        queue.submit([encoder.finish()]);
         for id in delta.free.drain() {
             self.egui.free_texture(&id);
         }
@@ -212,8 +220,12 @@ fn bench_ui(c: &mut Criterion) {
     });
     s.inputs.grasp.enabled = true;
 
-    for (name, aa) in [("fxaa", Antialiasing::Fxaa), ("msaa", Antialiasing::Msaa4)] {
-        let mut frame = Frame::new(aa);
+    for (name, aa, scale) in [
+        ("fxaa_half", Antialiasing::Fxaa, 0.5),
+        ("fxaa", Antialiasing::Fxaa, 1.0),
+        ("msaa", Antialiasing::Msaa4, 1.0),
+    ] {
+        let mut frame = Frame::new(aa, scale);
         println!("adapter: {}", frame.gpu.adapter_name());
         report(name, &mut frame);
         group.bench_function(format!("drag_frame/{name}"), |b| {
@@ -223,7 +235,8 @@ fn bench_ui(c: &mut Criterion) {
                 frame.run(&mut s)
             });
         });
-        if aa == Antialiasing::Fxaa {
+        if name == "fxaa" {
+            frame.dragging = false;
             group.bench_function("idle_frame", |b| b.iter(|| frame.run(&mut s)));
         }
     }

@@ -105,6 +105,20 @@ fn forward_signals(proxy: EventLoopProxy<UserEvent>) -> Result<(), ViewerError> 
     Ok(())
 }
 
+/// The 3D view's scale during a drag in it: half the pixels along each side on a CPU rasteriser
+/// (a quarter of the 3D pass's pixel work), full resolution on a GPU; `CDPR_VIEW_DRAG_SCALE`
+/// (0.25 … 1) overrides it.
+fn drag_scale(info: &wgpu::AdapterInfo) -> f32 {
+    match std::env::var("CDPR_VIEW_DRAG_SCALE")
+        .ok()
+        .and_then(|v| v.trim().parse::<f32>().ok())
+    {
+        Some(v) => v,
+        None if info.device_type == wgpu::DeviceType::Cpu => 0.5,
+        None => 1.0,
+    }
+}
+
 /// Opens the viewer window on `state` and runs until it is closed.
 pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError> {
     if !display_available() {
@@ -260,7 +274,8 @@ impl Gfx {
             Ok("fxaa") => Antialiasing::Fxaa,
             _ => Antialiasing::for_adapter(&gpu.adapter.get_info()),
         };
-        let host = ViewHost::new(&gpu.device, antialiasing);
+        let mut host = ViewHost::new(&gpu.device, antialiasing);
+        host.set_interactive_scale(drag_scale(&gpu.adapter.get_info()));
         let egui_renderer =
             egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
         let painter = EguiPainter::new(&gpu.device, format);
@@ -476,6 +491,7 @@ impl App {
         if st.adapter.is_empty() {
             st.adapter = gfx.gpu.adapter_name();
             st.antialiasing = gfx.host.antialiasing().name().to_owned();
+            st.drag_scale = gfx.host.interactive_scale();
         }
 
         let delay = output

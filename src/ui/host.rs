@@ -14,6 +14,13 @@
 //! scene ([`ViewerState::scene_generation`]), the camera or the size. Otherwise the last picture
 //! is shown again at no cost, which is what keeps a software rasteriser responsive while the
 //! user only works in the panel.
+//!
+//! With an interactive scale below 1 ([`ViewHost::set_interactive_scale`]; the window sets one on
+//! a CPU rasteriser) the picture is drawn at that fraction of the view's pixels along each side
+//! while a pointer drag in the view is in progress ([`super::state::ViewState::interacting`]), and
+//! egui stretches it over the view with linear filtering: a softer picture during the drag at a
+//! quarter of the 3D pass's pixel work, and the full-resolution picture again in the frame the
+//! drag ends (the size is part of what the texture shows, so it is drawn again then).
 
 use crate::render::offscreen::FORMAT;
 use crate::render::renderer::Antialiasing;
@@ -28,6 +35,7 @@ struct ViewTexture {
     texture: wgpu::Texture,
     view: wgpu::TextureView,
     size: [u32; 2],
+    filter: wgpu::FilterMode,
     id: egui::TextureId,
 }
 
@@ -36,6 +44,8 @@ pub struct ViewHost {
     renderer: Renderer,
     texture: Option<ViewTexture>,
     drawn: Option<Drawn>,
+    /// Fraction of the view's pixels (per side) drawn during a drag in the view.
+    interactive_scale: f32,
 }
 
 impl ViewHost {
@@ -45,7 +55,23 @@ impl ViewHost {
             renderer: Renderer::new(device, FORMAT, antialiasing),
             texture: None,
             drawn: None,
+            interactive_scale: 1.0,
         }
+    }
+
+    /// Draws the picture at `scale` (clamped to 0.25 … 1) of the view's pixels along each side
+    /// while a pointer drag in the view is in progress; 1 (the default) keeps full resolution.
+    pub fn set_interactive_scale(&mut self, scale: f32) {
+        self.interactive_scale = if scale.is_finite() {
+            scale.clamp(0.25, 1.0)
+        } else {
+            1.0
+        };
+    }
+
+    /// The interactive scale set.
+    pub fn interactive_scale(&self) -> f32 {
+        self.interactive_scale
     }
 
     /// How the 3D view is anti-aliased.
@@ -75,12 +101,23 @@ impl ViewHost {
             return false;
         };
         let max = device.limits().max_texture_dimension_2d;
+        let scale = if state.view.interacting {
+            pixels_per_point * self.interactive_scale
+        } else {
+            pixels_per_point
+        };
         let px = [
-            ((rect.width() * pixels_per_point).round() as u32).clamp(1, max),
-            ((rect.height() * pixels_per_point).round() as u32).clamp(1, max),
+            ((rect.width() * scale).round() as u32).clamp(1, max),
+            ((rect.height() * scale).round() as u32).clamp(1, max),
         ];
+        // One texel per pixel at full resolution; a reduced picture is filtered when stretched.
+        let filter = if scale < pixels_per_point {
+            wgpu::FilterMode::Linear
+        } else {
+            wgpu::FilterMode::Nearest
+        };
         let key = (state.scene_generation, state.camera, px);
-        let id = self.ensure_texture(device, egui_renderer, px);
+        let id = self.ensure_texture(device, egui_renderer, px, filter);
         state.view.texture = Some(id);
         if self.drawn == Some(key) {
             return false;
@@ -95,15 +132,17 @@ impl ViewHost {
         true
     }
 
-    /// The texture for a view of `size` pixels, made or remade as needed; egui's id for it.
+    /// The texture for a picture of `size` pixels shown through `filter`, made or remade as
+    /// needed; egui's id for it.
     fn ensure_texture(
         &mut self,
         device: &wgpu::Device,
         egui_renderer: &mut egui_wgpu::Renderer,
         size: [u32; 2],
+        filter: wgpu::FilterMode,
     ) -> egui::TextureId {
         if let Some(t) = &self.texture {
-            if t.size == size {
+            if t.size == size && t.filter == filter {
                 return t.id;
             }
         }
@@ -130,22 +169,17 @@ impl ViewHost {
         });
         let id = match self.texture.take() {
             Some(old) => {
-                egui_renderer.update_egui_texture_from_wgpu_texture(
-                    device,
-                    &egui_view,
-                    wgpu::FilterMode::Nearest,
-                    old.id,
-                );
+                egui_renderer
+                    .update_egui_texture_from_wgpu_texture(device, &egui_view, filter, old.id);
                 old.id
             }
-            None => {
-                egui_renderer.register_native_texture(device, &egui_view, wgpu::FilterMode::Nearest)
-            }
+            None => egui_renderer.register_native_texture(device, &egui_view, filter),
         };
         self.texture = Some(ViewTexture {
             texture,
             view,
             size,
+            filter,
             id,
         });
         self.drawn = None;

@@ -75,6 +75,9 @@ pub struct ViewState {
     pub fit_pending: bool,
     /// The 3D view's rectangle, points (set by the UI each frame; the host renders at its size).
     pub viewport: Option<egui::Rect>,
+    /// A pointer drag in the 3D view is in progress this frame (gizmo, orbit or pan; set by the
+    /// UI): the host may draw the picture at a reduced scale until it ends.
+    pub interacting: bool,
     /// The texture holding the rendered 3D view (set by the host).
     pub texture: Option<egui::TextureId>,
     /// Timing.
@@ -100,6 +103,7 @@ impl Default for ViewState {
             hovered_cable: None,
             fit_pending: true,
             viewport: None,
+            interacting: false,
             texture: None,
             stats: FrameStats::default(),
             sag_exaggeration: 1.0,

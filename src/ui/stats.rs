@@ -42,6 +42,8 @@ pub struct FrameStats {
     pub adapter: String,
     /// How the 3D view is anti-aliased (`4x MSAA`, `FXAA`).
     pub antialiasing: String,
+    /// Scale of the 3D picture during a drag in the view (1: full resolution).
+    pub drag_scale: f32,
     /// Frames drawn so far.
     pub frames: u64,
     /// Frames whose 3D picture was drawn (the others reused the last one).
@@ -76,6 +78,8 @@ pub struct FrameSummary {
     pub adapter: String,
     /// The 3D view's anti-aliasing.
     pub antialiasing: String,
+    /// Scale of the 3D picture during a drag in the view.
+    pub drag_scale: f32,
 }
 
 /// The `q` quantile (0..1) of `values` by the nearest rank; 0 for none.
@@ -136,6 +140,7 @@ impl FrameStats {
             solve_ms: quantile(&mut pick(&|s| s.solve_ms), 0.5),
             adapter: self.adapter.clone(),
             antialiasing: self.antialiasing.clone(),
+            drag_scale: self.drag_scale,
         }
     }
 }

@@ -54,6 +54,7 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
     }
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     handle_input(ui, s, &response, rect, size);
+    s.view.interacting = response.dragged() && !response.drag_stopped();
     if s.update() {
         ui.ctx().request_repaint();
     }
