@@ -7,9 +7,12 @@
 //! viewer draws no frames at all. A frame is: egui input → `viewer_ui` (which edits the state and
 //! updates it) → the 3D view drawn by the one [`ViewHost`] into its texture, only when the scene,
 //! camera or size changed (submitted and waited for, so its time is measured apart) → egui painted
-//! over the cleared surface → present. The 3D view is anti-aliased with 4× MSAA on a GPU and with
-//! the renderer's FXAA pass on a CPU rasteriser such as lavapipe (where 4× MSAA costs ~100 ms a
-//! frame); `CDPR_VIEW_AA=msaa|fxaa` overrides the choice. Frame times go into
+//! over the cleared surface by [`EguiPainter`] (egui-wgpu keeps the textures; its own shader costs
+//! ten times as much per pixel on a CPU rasteriser) → present. The 3D view is anti-aliased with
+//! 4× MSAA on a GPU and with the renderer's FXAA pass on a CPU rasteriser such as lavapipe (where
+//! 4× MSAA costs ~100 ms a frame); `CDPR_VIEW_AA=msaa|fxaa` overrides the choice. On a CPU
+//! rasteriser the host also draws the 3D view at half its pixels per side while a drag in it is in
+//! progress ([`ViewHost::set_interactive_scale`]; `CDPR_VIEW_DRAG_SCALE` overrides). Frame times go into
 //! [`crate::ui::stats::FrameStats`] for the F3 overlay and, with [`ViewerOptions::frame_stats`],
 //! into a JSON file written when the viewer exits: window closed, Ctrl+Q, SIGINT or SIGTERM (a
 //! signal thread wakes the event loop). Closing the window (the window manager's close button,

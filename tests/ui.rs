@@ -257,6 +257,56 @@ fn snapshot_of_the_whole_window() {
     );
 }
 
+#[test]
+fn a_drag_in_the_view_draws_it_at_the_interactive_scale_and_at_full_size_when_it_ends() {
+    let mut h = hosted_harness(ViewerState::seed());
+    h.run();
+    let size = |h: &Harness<'static, Hosted>| {
+        let t = h.state().host.texture().expect("the 3D view was drawn");
+        [t.width(), t.height()]
+    };
+    let rect = h.state().state.view.viewport.expect("laid out");
+    let full = [rect.width().round() as u32, rect.height().round() as u32];
+    assert_eq!(
+        size(&h),
+        full,
+        "one texel per pixel (1 pixel per point here)"
+    );
+    h.state_mut().host.set_interactive_scale(0.5);
+    // Orbit from empty space at the top right of the view; look while the button is down.
+    let from = egui::pos2(rect.max.x - 200.0, rect.min.y + 60.0);
+    let button = |pressed| egui::Event::PointerButton {
+        pos: from,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.event(egui::Event::PointerMoved(from));
+    h.step();
+    h.event(button(true));
+    h.step();
+    let azimuth = h.state().state.camera.azimuth_deg;
+    for k in 1..=4 {
+        h.event(egui::Event::PointerMoved(
+            from + egui::vec2(-20.0 * k as f32, 0.0),
+        ));
+        h.step();
+    }
+    assert!(h.state().state.view.interacting, "a drag is in progress");
+    assert_ne!(h.state().state.camera.azimuth_deg, azimuth, "it orbits");
+    let half = [full[0].div_ceil(2), full[1].div_ceil(2)];
+    let during = size(&h);
+    assert!(
+        during[0].abs_diff(half[0]) <= 1 && during[1].abs_diff(half[1]) <= 1,
+        "during the drag {during:?}, half of {full:?}"
+    );
+    h.event(button(false));
+    h.step();
+    h.run();
+    assert!(!h.state().state.view.interacting);
+    assert_eq!(size(&h), full, "full resolution again once the drag ended");
+}
+
 /// Runs harness steps until `done` holds, or panics after `seconds`.
 fn run_until(
     h: &mut Harness<'static, ViewerState>,
