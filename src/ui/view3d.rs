@@ -327,7 +327,7 @@ fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect, top: f32)
         0.0
     };
     let text = format!(
-        "frame {:.1} ms (avg {:.1})  ui {:.1}  3D {}  egui {:.1}  present {:.1}  solve {:.2} ms\n{:.0} fps  frames {} (3D drawn {})  {}x{} pt  {}  {}   F3 hides",
+        "frame {:.1} ms (avg {:.1})  ui {:.1}  3D {}  egui {:.1}  present {:.1}  solve {:.2} ms\n{:.0} fps  frames {} (3D drawn {})  {}x{} pt  {}  {}{}   F3 hides",
         f.frame_ms,
         st.frame_ms_avg,
         f.ui_ms,
@@ -350,6 +350,11 @@ fn debug_overlay(painter: &egui::Painter, s: &ViewerState, rect: Rect, top: f32)
             &st.adapter
         },
         st.antialiasing,
+        if st.drag_scale > 0.0 && st.drag_scale < 1.0 {
+            format!(", drag ×{}", st.drag_scale)
+        } else {
+            String::new()
+        },
     );
     let galley = painter.layout_no_wrap(
         text,
