@@ -22,13 +22,14 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use cdpr::render::egui_paint::EguiPainter;
-use cdpr::render::offscreen::FORMAT;
 use cdpr::render::renderer::Antialiasing;
 use cdpr::render::Gpu;
 use cdpr::ui::stats::{FrameSample, FrameStats};
 use cdpr::ui::{viewer_ui, ViewHost, ViewerState};
 use criterion::{criterion_group, criterion_main, Criterion};
 
+/// The target's format: a window surface's usual one (non-sRGB, as the window picks).
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Bgra8Unorm;
 const W: u32 = 1280;
 const H: u32 = 720;
 /// Poses along the drag path.
@@ -156,6 +157,7 @@ impl Frame {
             &jobs,
             [W, H],
             output.pixels_per_point,
+            s.view.texture,
         );
         queue.submit([encoder.finish()]);
         for id in delta.free.drain() {

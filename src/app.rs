@@ -462,6 +462,7 @@ impl App {
             &jobs,
             size_px,
             ppp,
+            state.view.texture,
         );
         queue.submit([encoder.finish()]);
         // Waited for, so that painting and presenting are timed apart (present waits anyway).

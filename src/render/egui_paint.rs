@@ -26,6 +26,8 @@ const VERTEX_SIZE: u64 = std::mem::size_of::<Vertex>() as u64;
 /// egui's meshes drawn into a target of one format.
 pub struct EguiPainter {
     pipeline: wgpu::RenderPipeline,
+    /// The same without blending, for an opaque texture drawn whole (the 3D view).
+    opaque_pipeline: wgpu::RenderPipeline,
     locals: wgpu::Buffer,
     locals_bind_group: wgpu::BindGroup,
     /// The screen size the uniform buffer holds, points.
@@ -127,7 +129,8 @@ impl EguiPainter {
             bind_group_layouts: &[Some(&locals_layout), Some(&textures)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        let pipeline = |blend| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("cdpr egui"),
             layout: Some(&layout),
             vertex: wgpu::VertexState {
@@ -147,29 +150,32 @@ impl EguiPainter {
                 module: &module,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
-                // egui-wgpu's blending: premultiplied colour; alpha accumulates coverage.
                 targets: &[Some(wgpu::ColorTargetState {
                     format,
-                    blend: Some(wgpu::BlendState {
-                        color: wgpu::BlendComponent {
-                            src_factor: wgpu::BlendFactor::One,
-                            dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
-                            operation: wgpu::BlendOperation::Add,
-                        },
-                        alpha: wgpu::BlendComponent {
-                            src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
-                            dst_factor: wgpu::BlendFactor::One,
-                            operation: wgpu::BlendOperation::Add,
-                        },
-                    }),
+                    blend,
                     write_mask: wgpu::ColorWrites::ALL,
                 })],
             }),
             multiview_mask: None,
             cache: None,
-        });
+        })
+        };
+        // egui-wgpu's blending: premultiplied colour; alpha accumulates coverage.
+        let blend = wgpu::BlendState {
+            color: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::One,
+                dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+                operation: wgpu::BlendOperation::Add,
+            },
+            alpha: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Add,
+            },
+        };
         Self {
-            pipeline,
+            pipeline: pipeline(Some(blend)),
+            opaque_pipeline: pipeline(None),
             locals,
             locals_bind_group,
             locals_size: [0.0; 2],
@@ -184,7 +190,9 @@ impl EguiPainter {
     /// Draws `jobs` into `view` (`size` pixels at `pixels_per_point`) in one render pass that
     /// starts with `load`, recorded into `encoder`. The textures are `textures`' (egui-wgpu's
     /// renderer, with this frame's texture deltas applied); a mesh whose texture it does not know
-    /// is skipped.
+    /// is skipped. Meshes of the `opaque` texture (every texel opaque, painted in white: the 3D
+    /// view) replace what is under them instead of blending over it, which gives the same pixels
+    /// without reading the target.
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
@@ -197,6 +205,7 @@ impl EguiPainter {
         jobs: &[ClippedPrimitive],
         size: [u32; 2],
         pixels_per_point: f32,
+        opaque: Option<egui::TextureId>,
     ) {
         let points = [
             size[0] as f32 / pixels_per_point,
@@ -259,8 +268,8 @@ impl EguiPainter {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.locals_bind_group, &[]);
+        let mut blending = None;
         let meshes = jobs.iter().filter_map(|j| match &j.primitive {
             Primitive::Mesh(m) => Some((j.clip_rect, m)),
             Primitive::Callback(_) => None,
@@ -272,6 +281,19 @@ impl EguiPainter {
             };
             if w == 0 || h == 0 || mesh.indices.is_empty() {
                 continue;
+            }
+            let blend = Some(mesh.texture_id) != opaque
+                || mesh
+                    .vertices
+                    .iter()
+                    .any(|v| v.color != egui::Color32::WHITE);
+            if blending != Some(blend) {
+                pass.set_pipeline(if blend {
+                    &self.pipeline
+                } else {
+                    &self.opaque_pipeline
+                });
+                blending = Some(blend);
             }
             pass.set_scissor_rect(x, y, w, h);
             pass.set_bind_group(1, &texture.bind_group, &[]);
