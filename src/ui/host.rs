@@ -3,12 +3,15 @@
 //! The window ([`crate::app`]), the kittest tests and the benches all use [`ViewHost`]: after the
 //! egui pass of [`super::viewer_ui`] (which recorded the view's rectangle and brought the scene up
 //! to date), [`ViewHost::draw`] renders [`ViewerState::scene`] from [`ViewerState::camera`] with
-//! its [`Renderer`] into an sRGB texture the size of the view in pixels, registered with the
-//! host's `egui_wgpu::Renderer` as a native texture that [`super::view3d`] paints. The renderer
-//! writes sRGB-encoded bytes through the sRGB view; egui blends in gamma space and must read those
-//! bytes as they are, so it samples the same texture through a plain (non-sRGB) view, with nearest
-//! filtering: the texture has the view's size in pixels, so each pixel is one texel (and a CPU
-//! rasteriser does not filter 0.6 million texels a frame for nothing).
+//! its [`Renderer`] into a texture the size of the view in pixels, registered with the
+//! host's `egui_wgpu::Renderer` as a native texture that [`super::view3d`] paints. egui blends in
+//! gamma space and must read sRGB-encoded bytes as they are, so it samples the texture through a
+//! plain (non-sRGB) view, with nearest filtering: the texture has the view's size in pixels, so
+//! each pixel is one texel (and a CPU rasteriser does not filter 0.6 million texels a frame for
+//! nothing). With 4× MSAA the texture is sRGB and the renderer writes through an sRGB view (the
+//! resolve averages linear colours); with FXAA it is a plain texture that the post pass fills
+//! with encoded bytes directly (an sRGB target would make it decode and the store encode again,
+//! per pixel, for nothing).
 //!
 //! The texture is made once per size, and the 3D pass runs only when its inputs changed: the
 //! scene ([`ViewerState::scene_generation`]), the camera or the size. Otherwise the last picture
@@ -39,6 +42,14 @@ struct ViewTexture {
     id: egui::TextureId,
 }
 
+/// The picture's format: sRGB with MSAA, its plain twin with FXAA (see the module's notes).
+fn texture_format(antialiasing: Antialiasing) -> wgpu::TextureFormat {
+    match antialiasing {
+        Antialiasing::Msaa4 => FORMAT,
+        Antialiasing::Fxaa => FORMAT.remove_srgb_suffix(),
+    }
+}
+
 /// The 3D view's renderer and texture.
 pub struct ViewHost {
     renderer: Renderer,
@@ -52,7 +63,7 @@ impl ViewHost {
     /// A host drawing with `antialiasing` on `device`.
     pub fn new(device: &wgpu::Device, antialiasing: Antialiasing) -> Self {
         Self {
-            renderer: Renderer::new(device, FORMAT, antialiasing),
+            renderer: Renderer::new(device, texture_format(antialiasing), antialiasing),
             texture: None,
             drawn: None,
             interactive_scale: 1.0,
@@ -156,7 +167,7 @@ impl ViewHost {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
+            format: self.renderer.format(),
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
