@@ -112,13 +112,22 @@ fn forward_signals(proxy: EventLoopProxy<UserEvent>) -> Result<(), ViewerError> 
 /// (a quarter of the 3D pass's pixel work), full resolution on a GPU; `CDPR_VIEW_DRAG_SCALE`
 /// (0.25 … 1) overrides it.
 fn drag_scale(info: &wgpu::AdapterInfo) -> f32 {
-    match std::env::var("CDPR_VIEW_DRAG_SCALE")
-        .ok()
-        .and_then(|v| v.trim().parse::<f32>().ok())
-    {
-        Some(v) => v,
-        None if info.device_type == wgpu::DeviceType::Cpu => 0.5,
-        None => 1.0,
+    let default = if info.device_type == wgpu::DeviceType::Cpu {
+        0.5
+    } else {
+        1.0
+    };
+    let Ok(text) = std::env::var("CDPR_VIEW_DRAG_SCALE") else {
+        return default;
+    };
+    match text.trim().parse::<f32>() {
+        Ok(v) if (0.25..=1.0).contains(&v) => v,
+        _ => {
+            eprintln!(
+                "warning: CDPR_VIEW_DRAG_SCALE={text:?} is not a number from 0.25 to 1; using {default}"
+            );
+            default
+        }
     }
 }
 
