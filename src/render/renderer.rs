@@ -14,7 +14,8 @@
 //!   triangle) first, then the meshes into a 4× multisampled colour and depth buffer, resolved
 //!   into the target view.
 //! - [`Antialiasing::Fxaa`] (CPU rasterisers such as lavapipe, where 4× MSAA costs ~100 ms a
-//!   frame at 1280×720): the same gradient and meshes with one sample per pixel into a picture
+//!   frame at 1280×720): the gradient (from 32 bands shaded per vertex) and the same meshes with
+//!   one sample per pixel into a picture
 //!   holding sRGB-encoded bytes in the target's non-sRGB twin format (so reading it decodes
 //!   nothing), then a post pass (`shaders/post.wgsl`) that smooths its edges with a small
 //!   FXAA-style filter of seven texture reads per pixel. A CPU rasteriser runs both sides of a
@@ -34,6 +35,9 @@ use super::camera::Camera;
 use super::colormap::{linear_rgba, Rgba8};
 use super::mesh::{Mesh, Vertex};
 use super::scene::{palette, Scene, SceneArrow};
+
+/// Bands of the one-sample path's background (`BANDS` in shaders/background.wgsl).
+const BACKGROUND_BANDS: u32 = 32;
 
 /// Depth buffer format.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -233,6 +237,8 @@ pub struct Renderer {
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     background: wgpu::RenderPipeline,
+    /// Vertices of the background draw (one triangle, or the FXAA path's bands).
+    background_vertices: u32,
     lit: wgpu::RenderPipeline,
     outline: wgpu::RenderPipeline,
     on_top: wgpu::RenderPipeline,
@@ -408,6 +414,7 @@ impl Renderer {
         );
         let fullscreen = |label: &str,
                           module: &wgpu::ShaderModule,
+                          (vs, fs): (&str, &str),
                           targets: &[Option<wgpu::ColorTargetState>],
                           write: bool,
                           compare| {
@@ -416,7 +423,7 @@ impl Renderer {
                 layout: Some(&pipeline_layout),
                 vertex: wgpu::VertexState {
                     module,
-                    entry_point: Some("vs_main"),
+                    entry_point: Some(vs),
                     compilation_options: Default::default(),
                     buffers: &[],
                 },
@@ -425,7 +432,7 @@ impl Renderer {
                 multisample,
                 fragment: Some(wgpu::FragmentState {
                     module,
-                    entry_point: Some("fs_main"),
+                    entry_point: Some(fs),
                     compilation_options: Default::default(),
                     targets,
                 }),
@@ -433,9 +440,15 @@ impl Renderer {
                 cache: None,
             })
         };
+        // MSAA (the snapshots): the gradient per pixel; FXAA: from bands shaded per vertex.
+        let (background_entries, background_vertices) = match antialiasing {
+            Antialiasing::Msaa4 => (("vs_main", "fs_main"), 3),
+            Antialiasing::Fxaa => (("vs_bands", "fs_bands"), 6 * BACKGROUND_BANDS),
+        };
         let background = fullscreen(
             "cdpr background",
             &bg_shader,
+            background_entries,
             &opaque_target,
             false,
             wgpu::CompareFunction::Always,
@@ -443,6 +456,7 @@ impl Renderer {
         let grid = fullscreen(
             "cdpr floor",
             &grid_shader,
+            ("vs_main", "fs_main"),
             &blend_target,
             false,
             wgpu::CompareFunction::LessEqual,
@@ -532,6 +546,7 @@ impl Renderer {
             globals,
             bind_group,
             background,
+            background_vertices,
             lit,
             outline,
             on_top,
@@ -893,7 +908,7 @@ impl Renderer {
             });
             pass.set_bind_group(0, &self.bind_group, &[]);
             pass.set_pipeline(&self.background);
-            pass.draw(0..3, 0..1);
+            pass.draw(0..self.background_vertices, 0..1);
             pass.set_vertex_buffer(1, self.instances.slice(..));
             // Opaque draws, then (after the floor) the translucent and the on-top ones, in order.
             let (solid, after_floor) = self.draws[..self.n_draws].split_at(
