@@ -21,8 +21,14 @@ use egui_kittest::{Harness, SnapshotOptions};
 mod cad;
 #[path = "ui/daily.rs"]
 mod daily;
+#[path = "ui/edit.rs"]
+mod edit;
 #[path = "ui/motion.rs"]
 mod motion;
+#[path = "ui/surface.rs"]
+mod surface;
+#[path = "ui/views.rs"]
+mod views;
 
 fn tensions(s: &ViewerState) -> Vec<f64> {
     s.assessment
@@ -216,6 +222,11 @@ fn hosted_ui(ui: &mut egui::Ui, s: &mut Hosted) {
 
 /// A 1280×720 harness hosting `state`'s 3D view, and its render state.
 fn hosted_harness(state: ViewerState) -> Harness<'static, Hosted> {
+    hosted_harness_sized(state, egui::vec2(1280.0, 720.0))
+}
+
+/// A harness of `size` points hosting `state`'s 3D view.
+fn hosted_harness_sized(state: ViewerState, size: egui::Vec2) -> Harness<'static, Hosted> {
     let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
     let format = wgpu::TextureFormat::Rgba8Unorm;
     let renderer =
@@ -235,7 +246,7 @@ fn hosted_harness(state: ViewerState) -> Harness<'static, Hosted> {
         render: render.clone(),
     };
     Harness::builder()
-        .with_size(egui::vec2(1280.0, 720.0))
+        .with_size(size)
         .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
             render,
         ))
@@ -305,6 +316,45 @@ fn a_drag_in_the_view_draws_it_at_the_interactive_scale_and_at_full_size_when_it
     h.run();
     assert!(!h.state().state.view.interacting);
     assert_eq!(size(&h), full, "full resolution again once the drag ended");
+}
+
+/// Every overlay at once (the verdict banner of cables outside their limits, the F3 frame times,
+/// the colour bar, the cable numbers, the status box and the view cube) in the smallest window the
+/// viewer is made for and in a common one: each in its own rectangle of the one layout
+/// (`render::layout`, unit-tested for overlaps), none over another.
+fn snapshot_of_every_overlay(width: f32, height: f32) {
+    let mut state = ViewerState::seed();
+    state.inputs.method = cdpr::core::TensionMethod::Pinv;
+    state.inputs.wrench.force = [1500.0, 600.0, 0.0];
+    state.view.show_debug = true;
+    let mut h = hosted_harness_sized(state, egui::vec2(width, height));
+    h.run_steps(4);
+    h.run();
+    assert!(
+        matches!(
+            h.state().state.assessment.verdict,
+            Verdict::OutsideLimits { .. }
+        ),
+        "{:?}",
+        h.state().state.assessment.verdict
+    );
+    // The one number that is measured, fixed for the picture.
+    h.state_mut().state.solve_ms = 0.25;
+    h.run();
+    h.snapshot_options(
+        format!("ui_overlays_{width}x{height}"),
+        &SnapshotOptions::new().threshold(2.0).max_failed_pixels(200),
+    );
+}
+
+#[test]
+fn snapshot_of_every_overlay_at_800x600() {
+    snapshot_of_every_overlay(800.0, 600.0);
+}
+
+#[test]
+fn snapshot_of_every_overlay_at_1280x800() {
+    snapshot_of_every_overlay(1280.0, 800.0);
 }
 
 /// Runs harness steps until `done` holds, or panics after `seconds`.
@@ -530,11 +580,8 @@ fn the_sweep_plot_shows_the_core_sweep_and_only_when_open() {
     assert_eq!(arrows.iter().filter(|a| !a.on_top).count(), 0);
 }
 
-#[test]
-fn snapshot_with_the_workspace_and_the_sweep_plot() {
-    let mut state = ViewerState::seed();
-    state.inputs.pose.position = [0.4, -0.3, 1.2];
-    state.workspace.resolution = 16;
+/// The hosted window with the workspace shown and computed (waited for, a minute at most).
+fn hosted_with_workspace(mut state: ViewerState) -> Harness<'static, Hosted> {
     state.workspace.show = true;
     state.start_workspace();
     let mut h = hosted_harness(state);
@@ -545,6 +592,15 @@ fn snapshot_with_the_workspace_and_the_sweep_plot() {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     h.run();
+    h
+}
+
+#[test]
+fn snapshot_with_the_workspace_and_the_sweep_plot() {
+    let mut state = ViewerState::seed();
+    state.inputs.pose.position = [0.4, -0.3, 1.2];
+    state.workspace.resolution = 16;
+    let mut h = hosted_with_workspace(state);
     // Fold the upper sections, open the workspace and the sweep.
     for header in [
         "Robot",
@@ -633,6 +689,34 @@ fn platform_on_screen(s: &ViewerState) -> egui::Pos2 {
     on_screen(s, glam::Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32))
 }
 
+/// Grabs the z arrow at three quarters of its length and drags it `px` points up the screen,
+/// checking that it was the z arrow and that the camera, x, y and the orientation did not move.
+/// Returns the pose before and after and how far the platform's picture moved, points.
+fn drag_the_z_arrow_up(
+    h: &mut Harness<'static, ViewerState>,
+    px: f32,
+) -> (cdpr::ui::PoseInput, cdpr::ui::PoseInput, egui::Vec2) {
+    let s = h.state();
+    let (g, size) = gizmo(s);
+    let grab = on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z);
+    let rect = s.view.viewport.expect("laid out");
+    let cursor = glam::Vec2::new(grab.x - rect.min.x, grab.y - rect.min.y);
+    assert_eq!(
+        g.pick(&s.camera, size, cursor),
+        Some(Handle::Axis(2)),
+        "the z arrow is at {grab:?}"
+    );
+    let (camera, before, centre) = (s.camera, s.inputs.pose, platform_on_screen(s));
+    drag(h, grab, egui::vec2(0.0, -px), 12);
+    let s = h.state();
+    assert_eq!(s.camera, camera, "an arrow drag must not move the camera");
+    let after = s.inputs.pose;
+    assert_eq!(after.position[0], before.position[0]);
+    assert_eq!(after.position[1], before.position[1]);
+    assert_eq!(after.rpy_deg, before.rpy_deg);
+    (before, after, platform_on_screen(s) - centre)
+}
+
 /// A left-button drag from `from` by `by` points, in `steps` moves, a frame each.
 fn drag<S>(h: &mut Harness<'static, S>, from: egui::Pos2, by: egui::Vec2, steps: usize) {
     let button = |pos, pressed| egui::Event::PointerButton {
@@ -659,25 +743,7 @@ fn drag<S>(h: &mut Harness<'static, S>, from: egui::Pos2, by: egui::Vec2, steps:
 fn dragging_the_z_arrow_raises_the_platform_and_leaves_the_camera() {
     let mut h = harness(ViewerState::seed());
     h.run();
-    let s = h.state();
-    let (g, size) = gizmo(s);
-    let grab = on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z);
-    let rect = s.view.viewport.expect("laid out");
-    let cursor = glam::Vec2::new(grab.x - rect.min.x, grab.y - rect.min.y);
-    assert_eq!(
-        g.pick(&s.camera, size, cursor),
-        Some(Handle::Axis(2)),
-        "the z arrow is at {grab:?}"
-    );
-    let (camera, before, centre) = (s.camera, s.inputs.pose, platform_on_screen(s));
-    // Up the screen by 60 points: the z arrow points up, so the platform rises.
-    drag(&mut h, grab, egui::vec2(0.0, -60.0), 12);
-    let s = h.state();
-    assert_eq!(s.camera, camera, "an arrow drag must not move the camera");
-    let after = s.inputs.pose;
-    assert_eq!(after.position[0], before.position[0]);
-    assert_eq!(after.position[1], before.position[1]);
-    assert_eq!(after.rpy_deg, before.rpy_deg);
+    let (before, after, moved) = drag_the_z_arrow_up(&mut h, 60.0);
     assert!(
         after.position[2] > before.position[2] + 0.1,
         "z {} -> {}",
@@ -685,11 +751,11 @@ fn dragging_the_z_arrow_raises_the_platform_and_leaves_the_camera() {
         after.position[2]
     );
     // The grabbed point stays under the cursor: the platform's picture moved up by the drag.
-    let moved = platform_on_screen(s) - centre;
     assert!(
         moved.x.abs() < 2.0 && (moved.y + 60.0).abs() < 3.0,
         "{moved:?}"
     );
+    let s = h.state();
     // The new pose was assessed (lengths of the upper pose) and is one undo step.
     assert_eq!(s.history.undo_len(), 1);
     let cables = s.assessment.cables.as_ref().expect("ik");

@@ -15,6 +15,7 @@ pub mod camera;
 pub mod colormap;
 pub mod egui_paint;
 pub mod gpu;
+pub mod layout;
 pub mod load;
 pub mod mesh;
 pub mod offscreen;

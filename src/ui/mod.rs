@@ -3,7 +3,7 @@
 //! [`viewer_ui`] draws one frame into any `egui::Ui`: keyboard shortcuts, the side panel
 //! ([`panels`], [`workspace_panel`], [`sweep_panel`], [`motion_panel`]), the motion timeline
 //! under the 3D view once a trajectory exists ([`motion_panel::timeline_ui`]), the 3D view
-//! ([`view3d`]) and the help window, then records the pose in the undo [`history`]. Input handlers edit only the
+//! ([`view3d`]), the help window and a clicked cable's limits editor ([`cable_editor`]), then records the pose in the undo [`history`]. Input handlers edit only the
 //! [`Inputs`]; [`ViewerState::update`] runs after them (before the panels read the results, after
 //! the 3D view's drag, and once more at the end) and is the one place that calls the core
 //! ([`crate::core::assess_with`]), sweeps, and builds the [`crate::render::Scene`] with its layers.
@@ -15,6 +15,7 @@
 //! panels and view.
 
 pub mod autosave;
+pub mod cable_editor;
 pub mod cable_hover;
 pub mod fields;
 pub mod file_dialog;
@@ -25,6 +26,7 @@ pub mod inputs;
 pub mod motion;
 pub mod motion_panel;
 pub mod panels;
+pub mod plot_axes;
 pub mod scene_file;
 pub mod session;
 pub mod state;
@@ -32,6 +34,7 @@ pub mod stats;
 pub mod sweep;
 pub mod sweep_panel;
 pub mod view3d;
+pub mod view_cube;
 pub mod workspace;
 pub mod workspace_panel;
 
@@ -67,7 +70,8 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
             .show(ui, |ui| motion_panel::timeline_ui(ui, s));
     }
     egui::CentralPanel::no_frame().show(ui, |ui| view3d::view3d_ui(ui, s));
-    panels::help_window(ui.ctx(), &mut s.view.show_help);
+    panels::help_window(ui.ctx(), &mut s.view.show_help, &mut s.view.gizmo_scale);
+    cable_editor::cable_editor_ui(ui.ctx(), s);
     file_dialog::dialog_ui(ui.ctx(), s);
     session::prompt_ui(ui.ctx(), s);
     // The panels' edits of this frame: assessed now, so the host draws this frame's state.
@@ -189,6 +193,9 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
             s.set_preset(preset, a);
         }
     }
+    if pressed(Modifiers::NONE, Key::Num5) {
+        s.toggle_projection();
+    }
     if pressed(Modifiers::NONE, Key::F1)
         || pressed(Modifiers::SHIFT, Key::Questionmark)
         || pressed(Modifiers::NONE, Key::Questionmark)
@@ -203,6 +210,15 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
         s.view.show_gizmo = !s.view.show_gizmo;
         s.view.drag = None;
     }
+    // [ and ] shrink and grow the gizmo by one step, within its range.
+    for (key, factor) in [
+        (Key::OpenBracket, 1.0 / gizmo::GIZMO_SCALE_STEP),
+        (Key::CloseBracket, gizmo::GIZMO_SCALE_STEP),
+    ] {
+        if pressed(Modifiers::NONE, key) {
+            s.view.gizmo_scale = gizmo::clamp_gizmo_scale(s.view.gizmo_scale * factor);
+        }
+    }
     if pressed(Modifiers::NONE, Key::F3) {
         s.view.show_debug = !s.view.show_debug;
     }
@@ -210,5 +226,6 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
     if !s.session.dialog.is_open() && pressed(Modifiers::NONE, Key::Escape) {
         s.view.drag = None;
         s.view.show_help = false;
+        s.view.cable_editor = None;
     }
 }

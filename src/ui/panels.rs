@@ -12,7 +12,7 @@
 //! is how the kittest tests find them.
 
 use egui::{Color32, RichText, Ui};
-use egui_plot::{Bar, BarChart, HLine, Plot};
+use egui_plot::{Bar, BarChart, HLine, Line, Plot, PlotPoints};
 
 use crate::core::grasp::GraspMethod;
 use crate::core::limits::{
@@ -21,12 +21,14 @@ use crate::core::limits::{
 use crate::core::model_file::BUILTIN_ROBOTS;
 use crate::core::tension::TensionMethod;
 use crate::core::{Stage, Verdict};
+use crate::numbers::{fixed, signed};
 use crate::render::ColorMap;
 
 use super::fields::{drag_field, fmt_value, note_ui, slider_field, Field, Notes};
 use super::file_dialog::{open_dialog, Purpose};
 use super::inputs::PoseInput;
 use super::motion_panel::motion_ui;
+use super::plot_axes::readable_y;
 use super::scene_file::save_scene;
 use super::session::Action;
 use super::state::ViewerState;
@@ -392,15 +394,14 @@ pub fn wrench_ui(ui: &mut Ui, s: &mut ViewerState) {
             "force (yellow) and weight (violet) arrows, moment as a curved arrow (blue)",
         );
     let f = s.assessment.wrench;
-    // `round() + 0.0`: never "-0".
-    let n = |v: f64| v.round() + 0.0;
+    let n = |v: f64| fixed(v, 0);
     let text = match &s.assessment.verdict {
         Verdict::Failed {
             stage: Stage::Payload | Stage::Limits,
             ..
         } => "total F: not computed (see the status above)".to_owned(),
         _ => format!(
-            "total F = ({:.0}, {:.0}, {:.0}) N",
+            "total F = ({}, {}, {}) N",
             n(f.force.x),
             n(f.force.y),
             n(f.force.z)
@@ -434,9 +435,12 @@ fn cable_model_ui(ui: &mut Ui, s: &mut ViewerState) {
     });
     if s.inputs.cable_model == CableModel::Catenary {
         ui.add(
-            egui::Slider::new(&mut s.view.sag_exaggeration, 1.0..=100.0)
-                .logarithmic(true)
-                .text("sag drawn ×"),
+            egui::Slider::new(
+                &mut s.view.sag_exaggeration,
+                super::scene_file::SAG_EXAGGERATION,
+            )
+            .logarithmic(true)
+            .text("sag drawn ×"),
         )
         .on_hover_text("draws the sag below each chord this many times larger; the numbers stay");
     }
@@ -455,6 +459,22 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
             });
     });
     cable_model_ui(ui, s);
+    // Cables given their own limits (clicked in the 3D view) say so here, where limits are set.
+    if !s.inputs.cable_limits.is_empty() {
+        let list: Vec<String> = s
+            .inputs
+            .cable_limits
+            .iter()
+            .map(|c| c.cable.to_string())
+            .collect();
+        ui.label(
+            RichText::new(format!(
+                "own limits: cable {} (click a cable to edit)",
+                list.join(", ")
+            ))
+            .weak(),
+        );
+    }
     let notes = &mut s.view.notes;
     let l = &mut s.inputs.limits;
     ui.checkbox(&mut l.override_model, "same limits for every cable");
@@ -495,33 +515,13 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
             .fold(0.0, f64::max)
     });
     {
-        ui.horizontal(|ui| {
-            ui.label("min");
-            let field = Field::new("t_min (N)", "N", 0.0..=MAX_FORCE);
-            drag_field(ui, notes, &mut l.min, &field, "", 1.0);
-            ui.label("max");
-            let mut bounded = l.max.is_finite();
-            if bounded {
-                let field = Field::new("t_max (N)", "N", 0.0..=MAX_FORCE);
-                drag_field(ui, notes, &mut l.max, &field, "", 5.0);
-            } else {
-                ui.label("∞");
-            }
-            if ui
-                .checkbox(&mut bounded, "bounded")
-                .on_hover_text("untick for no maximum (∞)")
-                .changed()
-            {
-                l.max = if bounded {
-                    // A start the user then edits: twice the largest tension now, in 100 N.
-                    ((2.0 * top.max(l.min)) / 100.0).ceil().max(1.0) * 100.0
-                } else {
-                    f64::INFINITY
-                };
-            }
-        });
-        note_ui(ui, notes, "t_min (N)");
-        note_ui(ui, notes, "t_max (N)");
+        limits_fields_ui(
+            ui,
+            notes,
+            (&mut l.min, &mut l.max),
+            ["t_min (N)", "t_max (N)"],
+            top,
+        );
         if l.min >= l.max {
             ui.label(
                 RichText::new(format!(
@@ -536,9 +536,60 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
     }
 }
 
+/// The min and max fields of a pair of limits (N) in a row, named `names` (min, max), the max
+/// shown only while *bounded* (ticking it starts the max at [`bounded_max_start`] of `tension`),
+/// and their messages under the row.
+pub fn limits_fields_ui(
+    ui: &mut Ui,
+    notes: &mut Notes,
+    (min, max): (&mut f64, &mut f64),
+    names: [&str; 2],
+    tension: f64,
+) {
+    ui.horizontal(|ui| {
+        ui.label("min");
+        drag_field(
+            ui,
+            notes,
+            min,
+            &Field::new(names[0], "N", 0.0..=MAX_FORCE),
+            "",
+            1.0,
+        );
+        ui.label("max");
+        let mut bounded = max.is_finite();
+        if bounded {
+            let field = Field::new(names[1], "N", 0.0..=MAX_FORCE);
+            drag_field(ui, notes, max, &field, "", 5.0);
+        } else {
+            ui.label("∞");
+        }
+        if ui
+            .checkbox(&mut bounded, "bounded")
+            .on_hover_text("untick for no maximum (∞)")
+            .changed()
+        {
+            *max = if bounded {
+                bounded_max_start(tension, *min)
+            } else {
+                f64::INFINITY
+            };
+        }
+    });
+    note_ui(ui, notes, names[0]);
+    note_ui(ui, notes, names[1]);
+}
+
+/// Where a maximum starts when *bounded* is ticked, N: a start the user then edits, twice the
+/// larger of `tension` and `min`, rounded up to 100 N.
+pub fn bounded_max_start(tension: f64, min: f64) -> f64 {
+    ((2.0 * tension.max(min)) / 100.0).ceil().max(1.0) * 100.0
+}
+
 /// The bar chart of tensions against their limits, in the 3D view's colours.
 pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
-    let Some(sol) = &s.assessment.solution else {
+    // The tensions the verdict judges (under catenary cables, the sagging statics' end forces).
+    let Some(tensions) = s.assessment.tensions() else {
         return;
     };
     let robot = &s.assessment.robot;
@@ -547,9 +598,8 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
         .iter()
         .map(|c| (c.limits.min, c.limits.max))
         .collect();
-    let map = ColorMap::default_range(&limits, &sol.tensions);
-    let bars: Vec<Bar> = sol
-        .tensions
+    let map = ColorMap::default_range(&limits, tensions);
+    let bars: Vec<Bar> = tensions
         .iter()
         .enumerate()
         .map(|(i, t)| {
@@ -580,13 +630,12 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
         .iter()
         .map(|c| c.limits.max)
         .fold(f64::NEG_INFINITY, f64::max);
-    let top = sol
-        .tensions
+    let top = tensions
         .iter()
         .copied()
         .filter(|t| t.is_finite())
         .fold(0.0, f64::max);
-    let mut plot = Plot::new("tension_plot")
+    let mut plot = readable_y(Plot::new("tension_plot"))
         .height(130.0)
         .allow_drag(false)
         .allow_zoom(false)
@@ -598,11 +647,26 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
     if tmax.is_finite() {
         plot = plot.include_y(tmax);
     }
+    // One pair of limits for every cable: two lines across; cables with limits of their own:
+    // each cable's limits as short marks over its bar.
+    let shared = limits.windows(2).all(|w| w[0] == w[1]);
+    let blue = Color32::from_rgb(120, 170, 255);
     plot.show(ui, |p| {
         p.bar_chart(BarChart::new("tension (N)", bars));
-        p.hline(HLine::new("t_min", tmin).color(Color32::from_rgb(120, 170, 255)));
-        if tmax.is_finite() {
-            p.hline(HLine::new("t_max", tmax).color(BAD));
+        if shared {
+            p.hline(HLine::new("t_min", tmin).color(blue));
+            if tmax.is_finite() {
+                p.hline(HLine::new("t_max", tmax).color(BAD));
+            }
+            return;
+        }
+        for (i, (lo, hi)) in limits.iter().enumerate() {
+            let x = (i + 1) as f64;
+            let mark = |y: f64| PlotPoints::from(vec![[x - 0.45, y], [x + 0.45, y]]);
+            p.line(Line::new(format!("t_min {}", i + 1), mark(*lo)).color(blue));
+            if hi.is_finite() {
+                p.line(Line::new(format!("t_max {}", i + 1), mark(*hi)).color(BAD));
+            }
         }
     });
 }
@@ -610,10 +674,11 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
 /// The results table: length, speed, tension and margin per cable; and the twist for the speeds.
 pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
     let a = &s.assessment;
-    let (Some(cables), Some(sol)) = (&a.cables, &a.solution) else {
+    let (Some(cables), Some(sol), Some(tensions)) = (&a.cables, &a.solution, a.tensions()) else {
         ui.label(RichText::new("no results at this pose").color(BAD));
         return;
     };
+    let mut clicked = None;
     egui::Grid::new("results")
         .striped(true)
         .num_columns(5)
@@ -624,7 +689,7 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
             }
             ui.end_row();
             for i in 0..cables.lengths.len() {
-                let t = sol.tensions.get(i).copied().unwrap_or(f64::NAN);
+                let t = tensions.get(i).copied().unwrap_or(f64::NAN);
                 let Some(limits) = a.robot.cables.get(i).map(|c| c.limits) else {
                     continue;
                 };
@@ -634,26 +699,66 @@ pub fn results_ui(ui: &mut Ui, s: &mut ViewerState) {
                 } else {
                     ui.visuals().text_color()
                 };
-                ui.label(format!("{}", i + 1));
+                // The number opens the cable's limits editor (as clicking it in 3D does); a
+                // cable with limits of its own is starred.
+                let own = s.inputs.own_limits(i + 1);
+                let name = if own.is_some() {
+                    format!("{}*", i + 1)
+                } else {
+                    format!("{}", i + 1)
+                };
+                let hint = match own {
+                    Some(o) => format!(
+                        "its own limits {} to {} N; click to edit",
+                        fmt_value(o.min),
+                        if o.max.is_finite() {
+                            fmt_value(o.max)
+                        } else {
+                            "∞".to_owned()
+                        }
+                    ),
+                    None => "click to give this cable its own limits".to_owned(),
+                };
+                if ui
+                    .add(egui::Label::new(name).sense(egui::Sense::click()))
+                    .on_hover_text(hint)
+                    .clicked()
+                {
+                    clicked = Some(i + 1);
+                }
                 ui.label(RichText::new(format!("{:.4}", cables.lengths[i])).monospace());
                 // Speeds only for a twist the user set (none by default).
                 let speed = a
                     .speeds
                     .get(i)
-                    .map_or_else(|| "–".to_owned(), |v| format!("{:+.4}", v + 0.0));
+                    .map_or_else(|| "–".to_owned(), |v| signed(*v, 4));
                 ui.label(RichText::new(speed).monospace());
-                ui.label(RichText::new(format!("{t:.1}")).monospace().color(col));
-                ui.label(RichText::new(format!("{margin:.1}")).monospace().color(col));
+                ui.label(RichText::new(fixed(t, 1)).monospace().color(col));
+                ui.label(RichText::new(fixed(margin, 1)).monospace().color(col));
                 ui.end_row();
             }
         });
-    ui.label(
-        RichText::new(format!(
+    // Whose tensions the table shows: the sagging statics' (their residual) or the straight cables'.
+    let sagging = a
+        .cable_statics
+        .as_ref()
+        .and_then(|m| m.sagging.as_ref())
+        .filter(|g| std::ptr::eq(g.tensions.as_slice(), tensions));
+    let line = match sagging {
+        Some(g) => format!(
+            "sagging cables: the larger end force of each; residual |J_sag^T t - w| = {:.2e}   solve {:.2} ms",
+            g.residual, s.solve_ms
+        ),
+        None => format!(
             "residual |J_inv^T t - w| = {:.2e}   solve {:.2} ms",
             sol.residual, s.solve_ms
-        ))
-        .weak(),
-    );
+        ),
+    };
+    ui.label(RichText::new(line).weak());
+    if clicked.is_some() {
+        s.view.cable_editor = clicked;
+        s.view.cable_editor_at = None;
+    }
     egui::CollapsingHeader::new("twist for the speeds")
         .default_open(false)
         .show(ui, |ui| {
@@ -728,7 +833,7 @@ pub fn grasp_ui(ui: &mut Ui, s: &mut ViewerState) {
                 for (i, f) in sol.contact_forces.iter().enumerate() {
                     ui.label(format!("{}", i + 1));
                     for v in f {
-                        ui.label(RichText::new(format!("{v:.2}")).monospace());
+                        ui.label(RichText::new(fixed(*v, 2)).monospace());
                     }
                     ui.end_row();
                 }
@@ -752,14 +857,21 @@ pub const HELP: &[(&str, &str)] = &[
     ("right- or middle-drag", "pan"),
     ("wheel", "zoom towards the cursor"),
     ("F", "fit the robot in view"),
-    ("1 2 3 4", "iso, front, top, side view"),
+    (
+        "1 2 3 4",
+        "iso (perspective); front, top, side (orthographic)",
+    ),
+    ("5", "perspective / orthographic"),
+    ("view cube", "click a face: that orthographic view"),
     ("H", "platform to home"),
     ("G", "hide / show the pose gizmo"),
+    ("[ / ]", "smaller / larger pose gizmo (or the slider below)"),
     (
         "arrows / PgUp PgDn",
         "nudge the platform 1 cm along x, y / z (Shift: 10 cm)",
     ),
     ("hover a cable", "its tension, limits and length"),
+    ("click a cable", "edit its own min / max tension"),
     ("Ctrl+Z", "undo an edit (pose, load, robot, scene loaded)"),
     ("Ctrl+Y, Ctrl+Shift+Z", "redo"),
     ("Ctrl+S / Ctrl+O", "save / load the scene file"),
@@ -770,8 +882,8 @@ pub const HELP: &[(&str, &str)] = &[
     ("F3", "frame-time overlay"),
 ];
 
-/// The help window.
-pub fn help_window(ctx: &egui::Context, open: &mut bool) {
+/// The help window, with the gizmo size setting (`gizmo_scale`, times the default).
+pub fn help_window(ctx: &egui::Context, open: &mut bool, gizmo_scale: &mut f32) {
     egui::Window::new("Help")
         .open(open)
         .order(egui::Order::Tooltip)
@@ -786,6 +898,12 @@ pub fn help_window(ctx: &egui::Context, open: &mut bool) {
                     ui.end_row();
                 }
             });
+            ui.add(
+                egui::Slider::new(gizmo_scale, super::gizmo::GIZMO_SCALE)
+                    .logarithmic(true)
+                    .max_decimals(2)
+                    .text("gizmo size ×"),
+            );
         });
 }
 
