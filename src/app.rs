@@ -7,9 +7,12 @@
 //! viewer draws no frames at all. A frame is: egui input → `viewer_ui` (which edits the state and
 //! updates it) → the 3D view drawn by the one [`ViewHost`] into its texture, only when the scene,
 //! camera or size changed (submitted and waited for, so its time is measured apart) → egui painted
-//! over the cleared surface → present. The 3D view is anti-aliased with 4× MSAA on a GPU and with
-//! the renderer's FXAA pass on a CPU rasteriser such as lavapipe (where 4× MSAA costs ~100 ms a
-//! frame); `CDPR_VIEW_AA=msaa|fxaa` overrides the choice. Frame times go into
+//! over the cleared surface by [`EguiPainter`] (egui-wgpu keeps the textures; its own shader costs
+//! ten times as much per pixel on a CPU rasteriser) → present. The 3D view is anti-aliased with
+//! 4× MSAA on a GPU and with the renderer's FXAA pass on a CPU rasteriser such as lavapipe (where
+//! 4× MSAA costs ~100 ms a frame); `CDPR_VIEW_AA=msaa|fxaa` overrides the choice. On a CPU
+//! rasteriser the host also draws the 3D view at half its pixels per side while a drag in it is in
+//! progress ([`ViewHost::set_interactive_scale`]; `CDPR_VIEW_DRAG_SCALE` overrides). Frame times go into
 //! [`crate::ui::stats::FrameStats`] for the F3 overlay and, with [`ViewerOptions::frame_stats`],
 //! into a JSON file written when the viewer exits: window closed, Ctrl+Q, SIGINT or SIGTERM (a
 //! signal thread wakes the event loop). Closing the window (the window manager's close button,
@@ -28,6 +31,7 @@ use winit::event::{StartCause, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
+use crate::render::egui_paint::EguiPainter;
 use crate::render::renderer::Antialiasing;
 use crate::render::Gpu;
 use crate::ui::session::Action;
@@ -104,6 +108,29 @@ fn forward_signals(proxy: EventLoopProxy<UserEvent>) -> Result<(), ViewerError> 
     Ok(())
 }
 
+/// The 3D view's scale during a drag in it: half the pixels along each side on a CPU rasteriser
+/// (a quarter of the 3D pass's pixel work), full resolution on a GPU; `CDPR_VIEW_DRAG_SCALE`
+/// (0.25 … 1) overrides it.
+fn drag_scale(info: &wgpu::AdapterInfo) -> f32 {
+    let default = if info.device_type == wgpu::DeviceType::Cpu {
+        0.5
+    } else {
+        1.0
+    };
+    let Ok(text) = std::env::var("CDPR_VIEW_DRAG_SCALE") else {
+        return default;
+    };
+    match text.trim().parse::<f32>() {
+        Ok(v) if (0.25..=1.0).contains(&v) => v,
+        _ => {
+            eprintln!(
+                "warning: CDPR_VIEW_DRAG_SCALE={text:?} is not a number from 0.25 to 1; using {default}"
+            );
+            default
+        }
+    }
+}
+
 /// Opens the viewer window on `state` and runs until it is closed.
 pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError> {
     if !display_available() {
@@ -148,7 +175,10 @@ struct Gfx {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     host: ViewHost,
+    /// egui's textures (the font atlas, the 3D view's texture).
     egui_renderer: egui_wgpu::Renderer,
+    /// Paints egui's meshes with those textures.
+    painter: EguiPainter,
     egui_state: egui_winit::State,
 }
 
@@ -262,9 +292,11 @@ impl Gfx {
             Ok("fxaa") => Antialiasing::Fxaa,
             _ => Antialiasing::for_adapter(&gpu.adapter.get_info()),
         };
-        let host = ViewHost::new(&gpu.device, antialiasing);
+        let mut host = ViewHost::new(&gpu.device, antialiasing);
+        host.set_interactive_scale(drag_scale(&gpu.adapter.get_info()));
         let egui_renderer =
             egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
+        let painter = EguiPainter::new(&gpu.device, format);
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::dark());
         let egui_state = egui_winit::State::new(
@@ -282,6 +314,7 @@ impl Gfx {
             config,
             host,
             egui_renderer,
+            painter,
             egui_state,
         })
     }
@@ -400,10 +433,7 @@ impl App {
             }
         }
         let jobs = ctx.tessellate(output.shapes, ppp);
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [gfx.config.width, gfx.config.height],
-            pixels_per_point: ppp,
-        };
+        let size_px = [gfx.config.width, gfx.config.height];
         let t_tess = Instant::now();
         let frame = match gfx.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f)
@@ -432,11 +462,11 @@ impl App {
         let target = frame
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
-        let mut buffers = crate::render::overlay::paint_egui(
-            &mut gfx.egui_renderer,
+        gfx.painter.paint(
             &device,
             &queue,
             &mut encoder,
+            &gfx.egui_renderer,
             &target,
             wgpu::LoadOp::Clear(wgpu::Color {
                 r: 0.1,
@@ -445,10 +475,11 @@ impl App {
                 a: 1.0,
             }),
             &jobs,
-            &screen,
+            size_px,
+            ppp,
+            state.view.texture,
         );
-        buffers.push(encoder.finish());
-        queue.submit(buffers);
+        queue.submit([encoder.finish()]);
         // Waited for, so that painting and presenting are timed apart (present waits anyway).
         let _ = device.poll(wgpu::PollType::wait_indefinitely());
         let t_egui = Instant::now();
@@ -479,6 +510,7 @@ impl App {
         if st.adapter.is_empty() {
             st.adapter = gfx.gpu.adapter_name();
             st.antialiasing = gfx.host.antialiasing().name().to_owned();
+            st.drag_scale = gfx.host.interactive_scale();
         }
 
         let delay = output

@@ -3,17 +3,27 @@
 //! The window ([`crate::app`]), the kittest tests and the benches all use [`ViewHost`]: after the
 //! egui pass of [`super::viewer_ui`] (which recorded the view's rectangle and brought the scene up
 //! to date), [`ViewHost::draw`] renders [`ViewerState::scene`] from [`ViewerState::camera`] with
-//! its [`Renderer`] into an sRGB texture the size of the view in pixels, registered with the
-//! host's `egui_wgpu::Renderer` as a native texture that [`super::view3d`] paints. The renderer
-//! writes sRGB-encoded bytes through the sRGB view; egui blends in gamma space and must read those
-//! bytes as they are, so it samples the same texture through a plain (non-sRGB) view, with nearest
-//! filtering: the texture has the view's size in pixels, so each pixel is one texel (and a CPU
-//! rasteriser does not filter 0.6 million texels a frame for nothing).
+//! its [`Renderer`] into a texture the size of the view in pixels, registered with the
+//! host's `egui_wgpu::Renderer` as a native texture that [`super::view3d`] paints. egui blends in
+//! gamma space and must read sRGB-encoded bytes as they are, so it samples the texture through a
+//! plain (non-sRGB) view, with nearest filtering: the texture has the view's size in pixels, so
+//! each pixel is one texel (and a CPU rasteriser does not filter 0.6 million texels a frame for
+//! nothing). With 4× MSAA the texture is sRGB and the renderer writes through an sRGB view (the
+//! resolve averages linear colours); with FXAA it is a plain texture that the post pass fills
+//! with encoded bytes directly (an sRGB target would make it decode and the store encode again,
+//! per pixel, for nothing).
 //!
 //! The texture is made once per size, and the 3D pass runs only when its inputs changed: the
 //! scene ([`ViewerState::scene_generation`]), the camera or the size. Otherwise the last picture
 //! is shown again at no cost, which is what keeps a software rasteriser responsive while the
 //! user only works in the panel.
+//!
+//! With an interactive scale below 1 ([`ViewHost::set_interactive_scale`]; the window sets one on
+//! a CPU rasteriser) the picture is drawn at that fraction of the view's pixels along each side
+//! while a pointer drag in the view is in progress ([`super::state::ViewState::interacting`]), and
+//! egui stretches it over the view with linear filtering: a softer picture during the drag at a
+//! quarter of the 3D pass's pixel work, and the full-resolution picture again in the frame the
+//! drag ends (the size is part of what the texture shows, so it is drawn again then).
 
 use crate::render::offscreen::FORMAT;
 use crate::render::renderer::Antialiasing;
@@ -28,7 +38,16 @@ struct ViewTexture {
     texture: wgpu::Texture,
     view: wgpu::TextureView,
     size: [u32; 2],
+    filter: wgpu::FilterMode,
     id: egui::TextureId,
+}
+
+/// The picture's format: sRGB with MSAA, its plain twin with FXAA (see the module's notes).
+fn texture_format(antialiasing: Antialiasing) -> wgpu::TextureFormat {
+    match antialiasing {
+        Antialiasing::Msaa4 => FORMAT,
+        Antialiasing::Fxaa => FORMAT.remove_srgb_suffix(),
+    }
 }
 
 /// The 3D view's renderer and texture.
@@ -36,16 +55,34 @@ pub struct ViewHost {
     renderer: Renderer,
     texture: Option<ViewTexture>,
     drawn: Option<Drawn>,
+    /// Fraction of the view's pixels (per side) drawn during a drag in the view.
+    interactive_scale: f32,
 }
 
 impl ViewHost {
     /// A host drawing with `antialiasing` on `device`.
     pub fn new(device: &wgpu::Device, antialiasing: Antialiasing) -> Self {
         Self {
-            renderer: Renderer::new(device, FORMAT, antialiasing),
+            renderer: Renderer::new(device, texture_format(antialiasing), antialiasing),
             texture: None,
             drawn: None,
+            interactive_scale: 1.0,
         }
+    }
+
+    /// Draws the picture at `scale` (clamped to 0.25 … 1) of the view's pixels along each side
+    /// while a pointer drag in the view is in progress; 1 (the default) keeps full resolution.
+    pub fn set_interactive_scale(&mut self, scale: f32) {
+        self.interactive_scale = if scale.is_finite() {
+            scale.clamp(0.25, 1.0)
+        } else {
+            1.0
+        };
+    }
+
+    /// The interactive scale set.
+    pub fn interactive_scale(&self) -> f32 {
+        self.interactive_scale
     }
 
     /// How the 3D view is anti-aliased.
@@ -75,12 +112,23 @@ impl ViewHost {
             return false;
         };
         let max = device.limits().max_texture_dimension_2d;
+        let scale = if state.view.interacting {
+            pixels_per_point * self.interactive_scale
+        } else {
+            pixels_per_point
+        };
         let px = [
-            ((rect.width() * pixels_per_point).round() as u32).clamp(1, max),
-            ((rect.height() * pixels_per_point).round() as u32).clamp(1, max),
+            ((rect.width() * scale).round() as u32).clamp(1, max),
+            ((rect.height() * scale).round() as u32).clamp(1, max),
         ];
+        // One texel per pixel at full resolution; a reduced picture is filtered when stretched.
+        let filter = if scale < pixels_per_point {
+            wgpu::FilterMode::Linear
+        } else {
+            wgpu::FilterMode::Nearest
+        };
         let key = (state.scene_generation, state.camera, px);
-        let id = self.ensure_texture(device, egui_renderer, px);
+        let id = self.ensure_texture(device, egui_renderer, px, filter);
         state.view.texture = Some(id);
         if self.drawn == Some(key) {
             return false;
@@ -95,15 +143,17 @@ impl ViewHost {
         true
     }
 
-    /// The texture for a view of `size` pixels, made or remade as needed; egui's id for it.
+    /// The texture for a picture of `size` pixels shown through `filter`, made or remade as
+    /// needed; egui's id for it.
     fn ensure_texture(
         &mut self,
         device: &wgpu::Device,
         egui_renderer: &mut egui_wgpu::Renderer,
         size: [u32; 2],
+        filter: wgpu::FilterMode,
     ) -> egui::TextureId {
         if let Some(t) = &self.texture {
-            if t.size == size {
+            if t.size == size && t.filter == filter {
                 return t.id;
             }
         }
@@ -117,7 +167,7 @@ impl ViewHost {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
+            format: self.renderer.format(),
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
@@ -130,22 +180,17 @@ impl ViewHost {
         });
         let id = match self.texture.take() {
             Some(old) => {
-                egui_renderer.update_egui_texture_from_wgpu_texture(
-                    device,
-                    &egui_view,
-                    wgpu::FilterMode::Nearest,
-                    old.id,
-                );
+                egui_renderer
+                    .update_egui_texture_from_wgpu_texture(device, &egui_view, filter, old.id);
                 old.id
             }
-            None => {
-                egui_renderer.register_native_texture(device, &egui_view, wgpu::FilterMode::Nearest)
-            }
+            None => egui_renderer.register_native_texture(device, &egui_view, filter),
         };
         self.texture = Some(ViewTexture {
             texture,
             view,
             size,
+            filter,
             id,
         });
         self.drawn = None;

@@ -57,6 +57,7 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
     }
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     handle_input(ui, s, &response, rect, size);
+    s.view.interacting = response.dragged() && !response.drag_stopped();
     if s.update() {
         ui.ctx().request_repaint();
     }
@@ -365,7 +366,7 @@ fn debug_overlay(painter: &egui::Painter, s: &ViewerState, view: Rect, room: Rec
         0.0
     };
     let text = format!(
-        "frame {:.1} ms (avg {:.1})  {:.0} fps\nui {:.1}  3D {}  egui {:.1}\npresent {:.1}  solve {:.2} ms\nframes {} (3D drawn {})  {}x{} pt\n{}  {}\nF3 hides",
+        "frame {:.1} ms (avg {:.1})  {:.0} fps\nui {:.1}  3D {}  egui {:.1}\npresent {:.1}  solve {:.2} ms\nframes {} (3D drawn {})  {}x{} pt\n{}  {}{}\nF3 hides",
         f.frame_ms,
         st.frame_ms_avg,
         fps,
@@ -388,6 +389,11 @@ fn debug_overlay(painter: &egui::Painter, s: &ViewerState, view: Rect, room: Rec
             &st.adapter
         },
         st.antialiasing,
+        if st.drag_scale > 0.0 && st.drag_scale < 1.0 {
+            format!(", drag ×{}", st.drag_scale)
+        } else {
+            String::new()
+        },
     );
     let galley = fitted(
         painter,
