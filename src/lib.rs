@@ -25,4 +25,4 @@ pub mod palette;
 pub mod render;
 #[cfg(feature = "gui")]
 pub mod ui;
-pub mod workspace_ply;
+pub mod workspace_export;

@@ -33,7 +33,7 @@ use super::workspace_merge::{parse_shard, robot_fingerprint, shard_line, CSV_HEA
 use super::{CliError, CliResult};
 use crate::core::limits::{MAX_RESOLUTION, MAX_THREADS, MAX_TILT_SAMPLES};
 use crate::fixed_text::push_fixed;
-use crate::workspace_ply::{ply_header, push_ply_vertex};
+use crate::workspace_export::{ply_header, push_ply_vertex};
 
 /// Arguments of `cdpr workspace`.
 #[derive(Debug, Args)]

@@ -178,7 +178,7 @@ pub struct WorkspaceView {
     pub resolution: usize,
     /// Draw the feasible region as a surface instead of points.
     pub draw_surface: bool,
-    /// The file *Export PLY* writes.
+    /// The file *Export* writes (`.ply` or `.csv`).
     pub export_path: String,
     /// The slice (of the points).
     pub slice: Slice,
@@ -401,18 +401,25 @@ impl WorkspaceView {
         }
     }
 
-    /// Writes the result's feasible points to `path` as PLY (`robot` names it in the header),
-    /// atomically; returns how many. An error says why (no result, not a `.ply` name, the
-    /// folder cannot be written).
-    pub fn export_ply(&self, robot: &str, path: &std::path::Path) -> Result<usize, String> {
+    /// Writes the result's feasible points to `path` as PLY or CSV, by its extension (`robot`
+    /// names it in the PLY header), atomically; returns how many. An error says why (no result,
+    /// not a `.ply` or `.csv` name, the folder cannot be written).
+    pub fn export(&self, robot: &str, path: &std::path::Path) -> Result<usize, String> {
         let Some(r) = &self.result else {
             return Err("export: compute the workspace first".into());
         };
-        crate::atomic_file::check_output("export file", path, &["ply"])
+        crate::atomic_file::check_output("export file", path, &["ply", "csv"])
             .map_err(|e| format!("export: {e}"))?;
         let points: Vec<([f64; 3], f64)> =
             r.points.iter().map(|p| (p.position, p.margin)).collect();
-        let bytes = crate::workspace_ply::ply_bytes(robot, &points, r.margin_scale);
+        let csv = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+        let bytes = if csv {
+            crate::workspace_export::feasible_csv_bytes(&points)
+        } else {
+            crate::workspace_export::ply_bytes(robot, &points, r.margin_scale)
+        };
         crate::atomic_file::write_atomic(path, &bytes).map_err(|e| format!("export: {e}"))?;
         Ok(points.len())
     }

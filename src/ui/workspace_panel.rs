@@ -143,9 +143,9 @@ pub fn workspace_ui(ui: &mut Ui, s: &mut ViewerState) {
     );
 }
 
-/// The export row: a file name and *Export PLY*, writing the result's feasible points with their
-/// margins and colours as `cdpr workspace --out FILE.ply` does ([`crate::workspace_ply`]),
-/// atomically.
+/// The export row: a file name and *Export*, writing the result's feasible points with their
+/// margins as `cdpr workspace --out FILE.ply` does (a `.ply` name, with colours) or as a CSV of
+/// `x,y,z,margin` (a `.csv` name), atomically ([`crate::workspace_export`]).
 fn export_ui(ui: &mut Ui, s: &mut ViewerState) {
     let mut export = false;
     ui.horizontal(|ui| {
@@ -156,13 +156,15 @@ fn export_ui(ui: &mut Ui, s: &mut ViewerState) {
         )
         .widget_info(|| egui::WidgetInfo::labeled(egui::Role::TextInput, true, "export file"));
         export = ui
-            .button("Export PLY")
-            .on_hover_text("the feasible points with their margins and colours, as cdpr workspace --out FILE.ply")
+            .button("Export")
+            .on_hover_text(
+                "the feasible points with their margins: .ply with colours, as cdpr workspace --out FILE.ply, or .csv (x,y,z,margin)",
+            )
             .clicked();
     });
     if export {
         let path = std::path::PathBuf::from(s.workspace.export_path.trim());
-        match s.workspace.export_ply(&s.robot_file.name, &path) {
+        match s.workspace.export(&s.robot_file.name, &path) {
             Ok(n) => s.say(
                 format!("exported {n} feasible points to {}", path.display()),
                 false,

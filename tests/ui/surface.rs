@@ -9,8 +9,9 @@ use egui_kittest::SnapshotOptions;
 
 /// Computed at 10³, *surface* replaces the points by the closed surface of the feasible grid
 /// points: every vertex lies within a cell of a feasible point, the platform's position is
-/// marked by three rods drawn on top, and *points* brings the points back. *Export PLY* writes
-/// every feasible point, as the command line's PLY has them; a name that is not `.ply` is refused.
+/// marked by three rods drawn on top, and *points* brings the points back. *Export* writes
+/// every feasible point, as the command line's PLY has them, or as a CSV with the same numbers; a
+/// name that is neither `.ply` nor `.csv` is refused.
 #[test]
 fn the_workspace_surface_wraps_the_feasible_points_and_exports() {
     let mut state = ViewerState::seed();
@@ -57,7 +58,7 @@ fn the_workspace_surface_wraps_the_feasible_points_and_exports() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("ws.ply");
     h.state_mut().workspace.export_path = path.display().to_string();
-    h.get_by_label("Export PLY").click();
+    h.get_by_label("Export").click();
     h.run();
     let text = std::fs::read_to_string(&path).expect("the file");
     let (header, body) = text.split_once("end_header\n").expect("PLY");
@@ -94,12 +95,26 @@ fn the_workspace_surface_wraps_the_feasible_points_and_exports() {
                 .text
                 .contains(&format!("{feasible} feasible points"))
     );
+    // The same points as CSV, with the PLY's numbers.
+    let csv_path = dir.path().join("ws.csv");
+    h.state_mut().workspace.export_path = csv_path.display().to_string();
+    h.get_by_label("Export").click();
+    h.run();
+    let csv = std::fs::read_to_string(&csv_path).expect("the CSV");
+    let mut rows = csv.lines();
+    assert_eq!(rows.next(), Some("x,y,z,margin"));
+    assert_eq!(rows.clone().count(), feasible);
+    for (row, vertex) in rows.zip(body.lines()) {
+        let a: Vec<&str> = row.split(',').collect();
+        let b: Vec<&str> = vertex.split(' ').take(4).collect();
+        assert_eq!(a, b);
+    }
     h.state_mut().workspace.export_path = dir.path().join("ws.txt").display().to_string();
-    h.get_by_label("Export PLY").click();
+    h.get_by_label("Export").click();
     h.run();
     let message = h.state().view.message.clone().expect("a message");
     assert!(
-        message.is_error && message.text.contains(".ply"),
+        message.is_error && message.text.contains(".ply or .csv"),
         "{}",
         message.text
     );
