@@ -292,31 +292,51 @@ impl PackedCables {
                 let fj = [fx.to_array()[j], fy.to_array()[j], fz.to_array()[j]];
                 return Err(zero_length(first + j, fj));
             }
-            let q = q.to_array();
-            // Column c of J_inv holds component c of every cable: one 4-wide store each.
-            let jac = state.jacobian.as_mut_slice();
-            let n = self.n;
-            let points = &mut state.platform_points_world[first..first + k];
-            let (px, py, pz) = (px.to_array(), py.to_array(), pz.to_array());
-            if k == LANES {
-                // Constant-length copies: plain vector stores.
-                for (c, v) in [ux, uy, uz, mx, my, mz].iter().enumerate() {
-                    jac[c * n + first..c * n + first + LANES].copy_from_slice(&v.to_array());
-                }
-                state.lengths[first..first + LANES].copy_from_slice(&q);
-            } else {
-                for (c, v) in [ux, uy, uz, mx, my, mz].iter().enumerate() {
-                    let v = v.to_array();
-                    jac[c * n + first..c * n + first + k].copy_from_slice(&v[..k]);
-                }
-                state.lengths[first..first + k].copy_from_slice(&q[..k]);
-            }
-            for (j, point) in points.iter_mut().enumerate() {
-                *point = Vector3::new(px[j], py[j], pz[j]);
-            }
+            store_group(state, first, k, q, [ux, uy, uz, mx, my, mz], [px, py, pz]);
             first += k;
         }
         Ok(())
+    }
+}
+
+/// Writes one group's results for cables `first..first + k` into `state`: the lengths, the six
+/// columns of `J_inv` (column `c` holds component `c` of every cable, so each is one 4-wide
+/// store) and the platform points. A full group leaves as constant-length copies (plain vector
+/// stores): a copy of run-time length `k` calls `memcpy`, which costs more than the arithmetic.
+#[inline(always)]
+pub(crate) fn store_group(
+    state: &mut CableState,
+    first: usize,
+    k: usize,
+    lengths: f64x4,
+    columns: [f64x4; 6],
+    platform_points: [f64x4; 3],
+) {
+    let n = state.lengths.len();
+    let jac = state.jacobian.as_mut_slice();
+    if k == LANES {
+        for (c, v) in columns.iter().enumerate() {
+            jac[c * n + first..c * n + first + LANES].copy_from_slice(&v.to_array());
+        }
+        state.lengths[first..first + LANES].copy_from_slice(&lengths.to_array());
+    } else {
+        for (c, v) in columns.iter().enumerate() {
+            jac[c * n + first..c * n + first + k].copy_from_slice(&v.to_array()[..k]);
+        }
+        state.lengths[first..first + k].copy_from_slice(&lengths.to_array()[..k]);
+    }
+    store_points(
+        &mut state.platform_points_world[first..first + k],
+        platform_points,
+    );
+}
+
+/// Writes lanes `0..points.len()` (at most 4) of the coordinates `xyz` into `points`.
+#[inline(always)]
+pub(crate) fn store_points(points: &mut [Vector3<f64>], xyz: [f64x4; 3]) {
+    let [x, y, z] = xyz.map(|v| v.to_array());
+    for (j, point) in points.iter_mut().enumerate() {
+        *point = Vector3::new(x[j], y[j], z[j]);
     }
 }
 

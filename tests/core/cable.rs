@@ -4,6 +4,7 @@ use std::f64::consts::PI;
 
 use approx::assert_relative_eq;
 use cdpr::core::cable::elastic::unstretched_length;
+use cdpr::core::cable::pulley::NO_PULLEY_RADIUS;
 use cdpr::core::cable::sagging::{SaggingSolver, SaggingStatus, SpanPlane};
 use cdpr::core::cable::{
     cable_curves, model_statics, pulley_path, CableMaterial, CableModel, Pulley, PulleySide,
@@ -13,6 +14,8 @@ use cdpr::core::model_file::{builtin_robot, robot_from_toml, robot_to_toml};
 use cdpr::core::tension::{TensionMethod, TensionSolver};
 use cdpr::core::{Pose, Robot, Wrench};
 use nalgebra::{Vector3, Vector6};
+use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 use super::common::Rng;
 
@@ -160,6 +163,91 @@ fn packed_pulley_ik_matches_the_per_cable_formula() {
             assert_relative_eq!(state.lengths[i], path.length, epsilon = 1e-12);
             assert_relative_eq!(state.exit_points[i], path.exit_point, epsilon = 1e-12);
             assert_relative_eq!(state.unit_vector(i), path.direction, epsilon = 1e-12);
+        }
+    }
+}
+
+proptest! {
+    // A fixed seed: CI sees the same cases on every run.
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        rng_seed: RngSeed::Fixed(0x5EED_0010),
+        ..ProptestConfig::default()
+    })]
+    /// The packed SIMD pulley IK against the scalar `pulley_path`, cable by cable, to 1e-12, over
+    /// random robots (6 to 13 cables, so partial groups too; random exits, platform points,
+    /// radii, axes in every direction, both sides, some cables without a pulley, some platform
+    /// points exactly on their swivel axis, a few inside their wheel) and random poses. Where the SIMD path refuses a pose,
+    /// the first cable it names is the first one the scalar path finds inside its wheel.
+    #[test]
+    fn packed_pulley_ik_is_the_scalar_path(seed in any::<u64>(), n in 6usize..14) {
+        let mut rng = Rng(seed);
+        let mut robot = builtin_robot("seed8").unwrap();
+        let template = robot.cables[0].clone();
+        robot.cables = vec![template; n];
+        let pose = Pose::from_rpy(
+            Vector3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(0.0, 3.0)),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-PI, PI),
+        );
+        let with_pulley = rng.chance(0.9);
+        for c in &mut robot.cables {
+            let axis = Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            let side = if rng.chance(0.5) { PulleySide::Over } else { PulleySide::Under };
+            c.platform_point = Vector3::new(rng.range(-0.5, 0.5), rng.range(-0.5, 0.5), rng.range(-0.5, 0.5));
+            c.properties.pulley = (with_pulley || rng.chance(0.5))
+                .then(|| Pulley::new(rng.range(0.005, 0.3), axis, side).unwrap());
+            c.frame_point = match c.properties.pulley {
+                // Straight below the wheel's entry along the axis: ρ = 0, the wheel turns to its
+                // reference direction.
+                Some(p) if rng.chance(0.1) => {
+                    pose.world_from_platform(&c.platform_point) + p.entry_axis() * rng.range(0.5, 4.0)
+                }
+                // The platform point inside the wheel, half a radius from the swivel axis.
+                Some(p) if rng.chance(0.02) => {
+                    pose.world_from_platform(&c.platform_point) - p.reference_direction() * (0.5 * p.radius)
+                }
+                _ => Vector3::new(rng.range(-4.0, 4.0), rng.range(-4.0, 4.0), rng.range(-1.0, 4.0)),
+            };
+        }
+        let scalar: Vec<_> = robot
+            .cables
+            .iter()
+            .map(|c| {
+                let p = c.properties.pulley.unwrap_or(Pulley {
+                    radius: NO_PULLEY_RADIUS,
+                    axis: Vector3::z(),
+                    side: PulleySide::Over,
+                });
+                let b = pose.world_from_platform(&c.platform_point);
+                (b, pulley_path(&c.frame_point, &p, &b))
+            })
+            .collect();
+        if !robot.has_pulleys() {
+            return Ok(());
+        }
+        match ik(&robot, &pose) {
+            Err(e) => {
+                let first = scalar.iter().position(|(_, path)| path.is_none());
+                prop_assert!(first.is_some(), "SIMD refused a pose the scalar path takes: {e}");
+                let needle = format!("cable {}:", first.unwrap() + 1);
+                prop_assert!(e.to_string().contains(&needle), "{e}");
+            }
+            Ok(state) => {
+                for (i, (b, path)) in scalar.iter().enumerate() {
+                    let path = path.unwrap();
+                    let t = path.direction;
+                    let moment = (b - pose.position).cross(&t);
+                    prop_assert!((state.lengths[i] - path.length).abs() < 1e-12, "cable {i}: {} vs {}", state.lengths[i], path.length);
+                    prop_assert!((state.exit_points[i] - path.exit_point).amax() < 1e-12, "cable {i}");
+                    prop_assert!((state.platform_points_world[i] - b).amax() < 1e-12, "cable {i}");
+                    for k in 0..3 {
+                        prop_assert!((state.jacobian[(i, k)] - t[k]).abs() < 1e-12, "cable {i}, column {k}");
+                        prop_assert!((state.jacobian[(i, k + 3)] - moment[k]).abs() < 1e-12, "cable {i}, column {}", k + 3);
+                    }
+                }
+            }
         }
     }
 }

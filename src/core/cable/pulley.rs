@@ -17,6 +17,9 @@
 //!   angles, so that four cables run as one SIMD operation).
 //! - The wrap angle is `β = atan2(n_ζ, −n_ρ)` in `[0, 2π)` (β = π for a cable that leaves the wheel
 //!   straight down after wrapping over its top); the length the winch winds is `L = r β + l_f`.
+//!   The packed path (`PackedPulleyCables`) evaluates this `atan2` with one division
+//!   (`wrap_angle`: Cephes' rational `atan` over a common denominator) and takes `1/ρ` and `1/D²`
+//!   from one more: divisions, not multiplications, are what IK costs on SSE2.
 //! - The free segment's unit vector is `t = n_ζ e − n_ρ a` (from `C` towards `B`). `∂L/∂B = t`
 //!   (the wrap and the swivel are stationary), so `J_inv`'s rows are `[tᵀ, (R s × t)ᵀ]`, the same
 //!   formula as the point model with `l̂` replaced by `t`, and `C` is the exit point for statics.
@@ -28,9 +31,10 @@
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-use wide::{f64x4, CmpLt};
+use wide::{f64x4, CmpGe, CmpGt, CmpLt};
 
 use crate::core::error::{Error, Result};
+use crate::core::kinematics::{store_group, store_points, MIN_CABLE_LENGTH};
 
 /// Which way the cable reaches the wheel along the swivel axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -189,7 +193,7 @@ pub fn pulley_path(
     let dr = rho - r;
     let d2 = dr * dr + zeta * zeta;
     let lf2 = d2 - r * r;
-    if lf2.is_nan() || lf2 <= super::super::kinematics::MIN_CABLE_LENGTH.powi(2) {
+    if lf2.is_nan() || lf2 <= MIN_CABLE_LENGTH * MIN_CABLE_LENGTH {
         return None;
     }
     let lf = lf2.sqrt();
@@ -306,9 +310,9 @@ impl PackedPulleyCables {
         if state.exit_points.len() != self.n {
             state.exit_points = vec![Vector3::zeros(); self.n];
         }
-        let n = self.n;
         let tiny = f64x4::splat(1e-12);
-        let min_lf2 = f64x4::splat(super::super::kinematics::MIN_CABLE_LENGTH.powi(2));
+        let min_lf2_scalar = MIN_CABLE_LENGTH * MIN_CABLE_LENGTH;
+        let min_lf2 = f64x4::splat(min_lf2_scalar);
         let mut first = 0;
         for g in &self.groups {
             let [sx, sy, sz] = g.platform_points;
@@ -325,33 +329,30 @@ impl PackedPulleyCables {
             let (qx, qy, qz) = (bx - zeta * ax, by - zeta * ay, bz - zeta * az);
             let rho = (qx * qx + qy * qy + qz * qz).sqrt();
             let on_axis = rho.cmp_lt(tiny);
-            let inv_rho = f64x4::ONE / rho;
-            let [e0x, e0y, e0z] = g.references;
-            let ex = on_axis.blend(e0x, qx * inv_rho);
-            let ey = on_axis.blend(e0y, qy * inv_rho);
-            let ez = on_axis.blend(e0z, qz * inv_rho);
             // Tangent point in the wheel plane (module docs).
             let dr = rho - r;
             let d2 = dr * dr + zeta * zeta;
             let lf2 = d2 - r * r;
             let k = g.len;
-            if (lf2.cmp_lt(min_lf2) | lf2.is_nan()).any() {
+            // `!(lf2 ≥ min)` also catches NaN.
+            if !lf2.cmp_ge(min_lf2).all() {
                 let l = lf2.to_array();
-                let j = (0..k)
-                    .find(|&j| {
-                        l[j] < super::super::kinematics::MIN_CABLE_LENGTH.powi(2) || l[j].is_nan()
-                    })
-                    .unwrap_or(0);
+                let j = (0..k).find(|&j| !(l[j] >= min_lf2_scalar)).unwrap_or(0);
                 return Err(inside_wheel(first + j));
             }
             let lf = lf2.sqrt();
-            let inv_d2 = f64x4::ONE / d2;
+            // 1/ρ and 1/D² from one division: 1/(ρ D²). On the axis (ρ < 1e-12, e = e0) ρ is
+            // replaced by 1e-12 so that 1/D² stays finite.
+            let rho_safe = rho.max(tiny);
+            let inv = f64x4::ONE / (rho_safe * d2);
+            let (inv_rho, inv_d2) = (d2 * inv, rho_safe * inv);
+            let [e0x, e0y, e0z] = g.references;
+            let ex = on_axis.blend(e0x, qx * inv_rho);
+            let ey = on_axis.blend(e0y, qy * inv_rho);
+            let ez = on_axis.blend(e0z, qz * inv_rho);
             let n_rho = (r * dr - lf * zeta) * inv_d2;
             let n_zeta = (r * zeta + lf * dr) * inv_d2;
-            let beta = n_zeta.atan2(-n_rho);
-            let beta = beta
-                .cmp_lt(f64x4::ZERO)
-                .blend(beta + f64x4::splat(std::f64::consts::TAU), beta);
+            let beta = wrap_angle(n_rho, n_zeta);
             let length = r * beta + lf;
             let (ux, uy, uz) = (
                 n_zeta * ex - n_rho * ax,
@@ -367,22 +368,71 @@ impl PackedPulleyCables {
             let mx = rsy * uz - rsz * uy;
             let my = rsz * ux - rsx * uz;
             let mz = rsx * uy - rsy * ux;
-            let jac = state.jacobian.as_mut_slice();
-            for (c, v) in [ux, uy, uz, mx, my, mz].iter().enumerate() {
-                let v = v.to_array();
-                jac[c * n + first..c * n + first + k].copy_from_slice(&v[..k]);
-            }
-            state.lengths[first..first + k].copy_from_slice(&length.to_array()[..k]);
-            let (px, py, pz) = (px.to_array(), py.to_array(), pz.to_array());
-            let (cx, cy, cz) = (cx.to_array(), cy.to_array(), cz.to_array());
-            for j in 0..k {
-                state.platform_points_world[first + j] = Vector3::new(px[j], py[j], pz[j]);
-                state.exit_points[first + j] = Vector3::new(cx[j], cy[j], cz[j]);
-            }
+            store_group(
+                state,
+                first,
+                k,
+                length,
+                [ux, uy, uz, mx, my, mz],
+                [px, py, pz],
+            );
+            store_points(&mut state.exit_points[first..first + k], [cx, cy, cz]);
             first += k;
         }
         Ok(())
     }
+}
+
+/// The wrap angle `β = atan2(n_ζ, −n_ρ)` in `[0, 2π)` of four unit vectors `n` (module docs),
+/// with one division where `wide`'s `atan2` takes three.
+///
+/// The same reduction as Cephes' `atan` (S. L. Moshier; the rational approximation and its
+/// constants as in `wide` and Agner Fog's vector class library): with `x = −n_ρ`, `y = n_ζ`, the
+/// angle of `(|x|, |y|)` folded into the first octant is `atan(t)`, `t = min/max ∈ [0, 1]`;
+/// for `t ≥ 0.66` it is `π/4 + atan(z)`, `z = (t − 1)/(t + 1)`; and
+/// `atan(z) = z + z³ P(z²)/Q(z²)` (`P` of degree 4, `Q` monic of degree 5) for `|z| ≤ 0.66`.
+/// Written with `z = N/M` (`N = min`, `M = max`, or `N = min − max`, `M = min + max`) and
+/// multiplied through by `M¹⁰`, `P` and `Q` become homogeneous polynomials `P_h(N², M²)`,
+/// `Q_h(N², M²)` and `atan(z) = N (Q_h + N² P_h) / (M Q_h)`: the ratio `t`, the reduced `z` and
+/// `P/Q` (a division each) become one division. `|n| = 1` keeps the powers far from overflow
+/// and underflow (`M ≥ 1/√2`). The octant is then unfolded as `atan2` does. Agrees with
+/// `f64::atan2` to 1e-15 rad (the unit test sweeps the circle).
+#[inline(always)]
+fn wrap_angle(n_rho: f64x4, n_zeta: f64x4) -> f64x4 {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
+    let c = f64x4::splat;
+    let (x, y) = (-n_rho, n_zeta);
+    let (xa, ya) = (x.abs(), y.abs());
+    let (big, small) = (xa.max(ya), xa.min(ya));
+    // t ≥ 0.66 without forming t.
+    let medium = small.cmp_ge(c(0.66) * big);
+    let num = medium.blend(small - big, small);
+    let den = medium.blend(small + big, big);
+    let (a, b) = (num * num, den * den);
+    let b2 = b * b;
+    let (b3, b4) = (b2 * b, b2 * b2);
+    // P(z²) b⁴ and Q(z²) b⁵ (Cephes' atan.c coefficients).
+    let p = (((c(-8.750608600031904122785e-1) * a + c(-1.615753718733365076637e1) * b) * a
+        + c(-7.500855792314704667340e1) * b2)
+        * a
+        + c(-1.228866684490136173410e2) * b3)
+        * a
+        + c(-6.485021904942025371773e1) * b4;
+    let q = ((((a + c(2.485846490142306297962e1) * b) * a + c(1.650270098316988542046e2) * b2)
+        * a
+        + c(4.328810604912902668951e2) * b3)
+        * a
+        + c(4.853903996359136964868e2) * b4)
+        * a
+        + c(1.945506571482613964425e2) * (b4 * b);
+    let atan = num * (q + a * p) / (den * q);
+    // π/4 in two parts (the second, 6.12e-17 / 2, is what f64 π/4 lacks).
+    let octant = medium & (c(FRAC_PI_4) + c(3.061616997868383e-17));
+    let folded = atan + octant;
+    let folded = (ya.cmp_gt(xa)).blend(c(FRAC_PI_2) - folded, folded);
+    // Back to the half plane y ≥ 0 (β ∈ [0, π]), then y < 0 is the other half turn.
+    let half = x.cmp_lt(f64x4::ZERO).blend(c(PI) - folded, folded);
+    y.cmp_lt(f64x4::ZERO).blend(c(TAU) - half, half)
 }
 
 #[cold]
@@ -391,4 +441,70 @@ fn inside_wheel(i: usize) -> Error {
         "cable {}: the platform point touches its exit pulley's wheel (no tangent point); move the platform away from the pulley",
         i + 1
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `wrap_angle` against `f64::atan2` mapped to `[0, 2π)`, all round the circle: a dense sweep,
+    /// the axes and diagonals exactly, and both sides of the reduction's switch at t = 0.66 in
+    /// every octant.
+    #[test]
+    fn wrap_angle_is_atan2_in_zero_to_two_pi() {
+        let reference = |n_rho: f64, n_zeta: f64| {
+            let b = n_zeta.atan2(-n_rho);
+            if b < 0.0 {
+                b + std::f64::consts::TAU
+            } else {
+                b
+            }
+        };
+        let mut angles: Vec<f64> = (0..100_000).map(|k| k as f64 * 6.283e-5).collect();
+        let switch = 0.66_f64.atan();
+        for octant in 0..8 {
+            let base = octant as f64 * std::f64::consts::FRAC_PI_4;
+            angles.extend([base, base + switch, base - switch, base + 1e-9, base - 1e-9]);
+            for d in [-1e-15, 1e-15, -1e-12, 1e-12] {
+                angles.extend([base + switch + d, base - switch + d]);
+            }
+        }
+        for chunk in angles.chunks(4) {
+            let mut n_rho = [1.0; 4];
+            let mut n_zeta = [0.0; 4];
+            for (j, phi) in chunk.iter().enumerate() {
+                // β = atan2(n_ζ, −n_ρ) = φ for n = (−cos φ, sin φ).
+                n_rho[j] = -phi.cos();
+                n_zeta[j] = phi.sin();
+            }
+            let beta = wrap_angle(f64x4::new(n_rho), f64x4::new(n_zeta)).to_array();
+            for j in 0..chunk.len() {
+                let want = reference(n_rho[j], n_zeta[j]);
+                let err = (beta[j] - want).abs();
+                // Just below 2π the two may round to either side of the seam.
+                let err = err.min((err - std::f64::consts::TAU).abs());
+                assert!(
+                    err < 1e-15,
+                    "n = ({}, {}): {} vs atan2 {want}",
+                    n_rho[j],
+                    n_zeta[j],
+                    beta[j]
+                );
+                assert!((0.0..=std::f64::consts::TAU).contains(&beta[j]));
+            }
+        }
+    }
+
+    /// Exactly on the axes and the seam: β = 0 entering, π/2 over the top, π straight down,
+    /// 3π/2 under.
+    #[test]
+    fn wrap_angle_on_the_axes() {
+        let beta = wrap_angle(
+            f64x4::new([-1.0, 0.0, 1.0, 0.0]),
+            f64x4::new([0.0, 1.0, 0.0, -1.0]),
+        )
+        .to_array();
+        let pi = std::f64::consts::PI;
+        assert_eq!(beta, [0.0, pi / 2.0, pi, 1.5 * pi]);
+    }
 }
