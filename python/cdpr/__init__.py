@@ -69,6 +69,11 @@ def _vector(x: Any, width: int, name: str) -> Optional[list]:
     return [float(v) for v in a]
 
 
+def _plain(x: Any, width: int) -> bool:
+    """None, or a list or tuple of ``width`` items (which `_core` reads as numbers directly)."""
+    return x is None or (type(x) in (list, tuple) and len(x) == width)
+
+
 def _poses(positions: Any, rpy_deg: Any, quaternions: Any):
     p = _rows(positions, 3, "positions")
     n = p.shape[0]
@@ -194,6 +199,23 @@ class Robot:
         Raises ``ValueError`` for bad input (NaN, a pose outside the frame, an unknown method);
         an infeasible tension distribution is ``result["status"]``, not an exception.
         """
+        if (
+            _plain(position, 3)
+            and _plain(rpy_deg, 3)
+            and _plain(quaternion, 4)
+            and _plain(wrench, 6)
+            and _plain(twist, 6)
+        ):
+            # Lists or tuples of the right lengths go straight to Rust, which reads any numbers in
+            # them; anything else it cannot read (a TypeError) takes the checks below, with their
+            # messages.
+            try:
+                return self._r.solve(
+                    position, rpy_deg, quaternion, wrench, gravity, method,
+                    tension_min, tension_max, twist,
+                )
+            except TypeError:
+                pass
         return self._r.solve(
             _vector(position, 3, "position"),
             _vector(rpy_deg, 3, "rpy_deg"),

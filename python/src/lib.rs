@@ -31,7 +31,7 @@ use numpy::{
 };
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyDict, PyFloat, PyList, PyString};
 use rayon::prelude::*;
 use serde_json::Value;
 
@@ -70,18 +70,19 @@ fn to_py(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
     Ok(match v {
         Value::Null => py.None(),
         Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any().unbind(),
-        Value::Number(n) => {
-            if let Some(i) = n.as_i64() {
-                i.into_pyobject(py)?.into_any().unbind()
-            } else {
-                n.as_f64()
-                    .unwrap_or(f64::NAN)
-                    .into_pyobject(py)?
-                    .into_any()
-                    .unbind()
-            }
-        }
+        Value::Number(n) => number(py, n)?,
         Value::String(s) => s.into_pyobject(py)?.into_any().unbind(),
+        // A list of floats (most of a document: lengths, J_inv rows, tensions, stiffness) straight
+        // from the numbers, without a list of converted items in between.
+        Value::Array(items)
+            if items
+                .iter()
+                .all(|i| matches!(i, Value::Number(n) if n.is_f64())) =>
+        {
+            PyList::new(py, items.iter().map(|i| i.as_f64().unwrap_or(f64::NAN)))?
+                .into_any()
+                .unbind()
+        }
         Value::Array(items) => {
             // Built at its final length in one call (no append and regrowth per item).
             let items = items
@@ -97,6 +98,16 @@ fn to_py(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
             }
             dict.into_any().unbind()
         }
+    })
+}
+
+/// A JSON number as a Python `int` (when it is one) or `float`.
+fn number(py: Python<'_>, n: &serde_json::Number) -> PyResult<Py<PyAny>> {
+    Ok(match n.as_i64() {
+        Some(i) => i.into_pyobject(py)?.into_any().unbind(),
+        None => PyFloat::new(py, n.as_f64().unwrap_or(f64::NAN))
+            .into_any()
+            .unbind(),
     })
 }
 

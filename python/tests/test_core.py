@@ -56,6 +56,56 @@ def test_solve_matches_the_command_line_document(seed8):
     assert py["status"] == cli["status"] and py["rank"] == cli["rank"]
 
 
+def _same_document(a, b, path="document"):
+    """Equal JSON documents: the same keys, types and lengths; numbers to 1e-12."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and set(a) == set(b), path
+        for k in a:
+            _same_document(a[k], b[k], f"{path}[{k!r}]")
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            _same_document(x, y, f"{path}[{i}]")
+    elif isinstance(a, float) or isinstance(b, float):
+        assert type(a) is type(b), path
+        assert a == pytest.approx(b, rel=1e-12, abs=1e-12), path
+    else:
+        assert type(a) is type(b) and a == b, path
+
+
+def test_solve_is_the_whole_command_line_document(seed8):
+    """Every key, nested list, type (int, float, str, None) and number of ``solve --json``."""
+    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
+    if not pathlib.Path(binary).exists():
+        pytest.fail(f"build the cdpr binary first (cargo build), or set CDPR_BIN; not found: {binary}")
+    for flags, kwargs in [
+        (["--position=0.5,-0.3,1.4", "--rpy=5,-3,10", "--gravity", "--wrench=10,0,0,0,0,2",
+          "--twist=0.1,0,0,0,0,0.2"],
+         dict(rpy_deg=[5, -3, 10], wrench=[10, 0, 0, 0, 0, 2], twist=[0.1, 0, 0, 0, 0, 0.2])),
+        (["--position=0.5,-0.3,1.4", "--tension-min=500", "--tension-max=600"],
+         dict(tension_min=500, tension_max=600)),
+    ]:
+        # An infeasible distribution (the second case) still prints its document, then exits 2.
+        out = subprocess.run([binary, "solve", *flags, "--json"], capture_output=True, text=True)
+        assert out.stdout, out.stderr
+        _same_document(seed8.solve([0.5, -0.3, 1.4], **kwargs), json.loads(out.stdout))
+
+
+def test_solve_reads_lists_tuples_and_arrays_alike(seed8):
+    """The direct path (lists, tuples) and the checked one (numpy arrays, ints) give one document,
+    and input Rust cannot read still gets the checked path's messages."""
+    a = seed8.solve([0.5, -0.3, 1.4], rpy_deg=(5, -3, 10), wrench=[10, 0, 0, 0, 0, 2])
+    b = seed8.solve(np.array([0.5, -0.3, 1.4]), rpy_deg=np.array([5.0, -3.0, 10.0]),
+                    wrench=np.array([10, 0, 0, 0, 0, 2]), gravity=1, method="exact-qp")
+    _same_document(a, b)
+    with pytest.raises(ValueError, match="could not convert"):
+        seed8.solve(["a", 0, 1])
+    with pytest.raises(ValueError, match="position must have 3 values"):
+        seed8.solve([0, 0, 1, 2])
+    with pytest.raises(ValueError, match="tension_min must be a number"):
+        seed8.solve([0, 0, 1], tension_min="low")
+
+
 def test_jacobian_translation_columns_are_the_length_gradient(seed8):
     p = random_positions(20)
     rpy = np.random.default_rng(2).uniform(-15, 15, (20, 3))
