@@ -183,7 +183,7 @@ proptest! {
     fn packed_pulley_ik_is_the_scalar_path(seed in any::<u64>(), n in 6usize..14) {
         let mut rng = Rng(seed);
         let mut robot = builtin_robot("seed8").unwrap();
-        let template = robot.cables[0].clone();
+        let template = robot.cables[0];
         robot.cables = vec![template; n];
         let pose = Pose::from_rpy(
             Vector3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(0.0, 3.0)),

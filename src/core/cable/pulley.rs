@@ -337,7 +337,9 @@ impl PackedPulleyCables {
             // `!(lf2 ≥ min)` also catches NaN.
             if !lf2.cmp_ge(min_lf2).all() {
                 let l = lf2.to_array();
-                let j = (0..k).find(|&j| !(l[j] >= min_lf2_scalar)).unwrap_or(0);
+                let j = (0..k)
+                    .find(|&j| l[j] < min_lf2_scalar || l[j].is_nan())
+                    .unwrap_or(0);
                 return Err(inside_wheel(first + j));
             }
             let lf = lf2.sqrt();
@@ -397,6 +399,8 @@ impl PackedPulleyCables {
 /// `P/Q` (a division each) become one division. `|n| = 1` keeps the powers far from overflow
 /// and underflow (`M ≥ 1/√2`). The octant is then unfolded as `atan2` does. Agrees with
 /// `f64::atan2` to 1e-15 rad (the unit test sweeps the circle).
+// Cephes' coefficients as published (more digits than an f64 holds).
+#[allow(clippy::excessive_precision)]
 #[inline(always)]
 fn wrap_angle(n_rho: f64x4, n_zeta: f64x4) -> f64x4 {
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
