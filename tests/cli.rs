@@ -432,6 +432,11 @@ fn parser_errors_are_one_line_and_negatives_parse() {
         "--resolution",
     );
     bad_input(&["nosuchcommand"], "--help for more");
+    // A missing required flag is named on the one line (clap lists it below its heading).
+    bad_input(
+        &["workspace", "--resolution", "8"],
+        "required arguments were not provided: --out <FILE>",
+    );
     bad_input(
         &["workspace", "--tilt", "-5", "--out", "a.csv"],
         "between 0 and 90",

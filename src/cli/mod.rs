@@ -199,6 +199,20 @@ fn parse_error(e: &clap::Error) -> ExitCode {
         .find(|l| !l.is_empty())
         .unwrap_or("invalid arguments");
     let first = first.strip_prefix("error: ").unwrap_or(first);
+    // A heading such as "the following required arguments were not provided:" has its items on
+    // the indented lines below it: keep them on the one line.
+    let items: Vec<&str> = text
+        .lines()
+        .skip_while(|l| l.trim().is_empty())
+        .skip(1)
+        .take_while(|l| l.starts_with(char::is_whitespace) && !l.trim().is_empty())
+        .map(str::trim)
+        .collect();
+    let first = if first.ends_with(':') && !items.is_empty() {
+        format!("{first} {}", items.join(", "))
+    } else {
+        first.to_string()
+    };
     let tip = text
         .lines()
         .map(str::trim)
