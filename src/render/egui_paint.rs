@@ -252,22 +252,7 @@ impl EguiPainter {
             queue.write_buffer(&self.vertices, 0, &self.vertex_bytes);
             queue.write_buffer(&self.indices, 0, &self.index_bytes);
         }
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("cdpr egui"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = super::gpu::color_pass(encoder, "cdpr egui", view, load);
         pass.set_bind_group(0, &self.locals_bind_group, &[]);
         let mut blending = None;
         let meshes = jobs.iter().filter_map(|j| match &j.primitive {

@@ -4,7 +4,8 @@
 //! `WGPU_BACKEND`), preferring a real GPU and falling back to a software one (Mesa's lavapipe on
 //! Vulkan or llvmpipe on OpenGL/EGL). When none is found the error says which Debian packages
 //! provide one. The device gets the adapter's own limits, so large offscreen pictures work where
-//! the adapter allows them.
+//! the adapter allows them. [`color_pass`] begins the passes that draw into one colour target
+//! without depth (egui's, the post pass).
 
 use super::RenderError;
 
@@ -80,4 +81,29 @@ impl Gpu {
 fn adapter_name(adapter: &wgpu::Adapter) -> String {
     let info = adapter.get_info();
     format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+}
+
+/// A render pass into the single colour target `view`, loaded with `load`, stored, no depth.
+pub fn color_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    view: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }

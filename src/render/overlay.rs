@@ -359,24 +359,7 @@ pub fn paint_egui(
     screen: &egui_wgpu::ScreenDescriptor,
 ) -> Vec<wgpu::CommandBuffer> {
     let buffers = egui_renderer.update_buffers(device, queue, encoder, jobs, screen);
-    let mut pass = encoder
-        .begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("cdpr egui"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        })
-        .forget_lifetime();
+    let mut pass = super::gpu::color_pass(encoder, "cdpr egui", view, load).forget_lifetime();
     egui_renderer.render(&mut pass, jobs, screen);
     buffers
 }

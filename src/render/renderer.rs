@@ -977,22 +977,12 @@ impl Renderer {
             draw(&mut pass, after_floor);
         }
         if let Some(post) = &targets.post {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("cdpr post"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = super::gpu::color_pass(
+                encoder,
+                "cdpr post",
+                target,
+                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+            );
             pass.set_pipeline(&self.post);
             pass.set_bind_group(0, post, &[]);
             pass.draw(0..3, 0..1);
