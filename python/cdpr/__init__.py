@@ -69,9 +69,8 @@ def _vector(x: Any, width: int, name: str) -> Optional[list]:
     return [float(v) for v in a]
 
 
-def _plain(x: Any, width: int) -> bool:
-    """None, or a list or tuple of ``width`` items (which `_core` reads as numbers directly)."""
-    return x is None or (type(x) in (list, tuple) and len(x) == width)
+# The argument types `Robot.solve` hands straight to `_core`, which reads numbers from them.
+_SEQUENCES = (list, tuple)
 
 
 def _poses(positions: Any, rpy_deg: Any, quaternions: Any):
@@ -199,12 +198,15 @@ class Robot:
         Raises ``ValueError`` for bad input (NaN, a pose outside the frame, an unknown method);
         an infeasible tension distribution is ``result["status"]``, not an exception.
         """
+        # Each argument None or a list or tuple of its length, tested inline (a helper function
+        # called five times cost half a microsecond, a tenth of the whole boundary).
         if (
-            _plain(position, 3)
-            and _plain(rpy_deg, 3)
-            and _plain(quaternion, 4)
-            and _plain(wrench, 6)
-            and _plain(twist, 6)
+            type(position) in _SEQUENCES
+            and len(position) == 3
+            and (rpy_deg is None or (type(rpy_deg) in _SEQUENCES and len(rpy_deg) == 3))
+            and (quaternion is None or (type(quaternion) in _SEQUENCES and len(quaternion) == 4))
+            and (wrench is None or (type(wrench) in _SEQUENCES and len(wrench) == 6))
+            and (twist is None or (type(twist) in _SEQUENCES and len(twist) == 6))
         ):
             # Lists or tuples of the right lengths go straight to Rust, which reads any numbers in
             # them; anything else it cannot read (a TypeError) takes the checks below, with their

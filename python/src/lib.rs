@@ -8,6 +8,7 @@
 //! line's one-line message (naming the row of a batch); an internal failure raises `RuntimeError`.
 //! A pose the robot cannot serve is a status in the result, never an exception.
 
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use cdpr::cli::simulate::{self as cli_simulate, simulate_json, SimulateArgs};
@@ -15,11 +16,14 @@ use cdpr::cli::solve::solve_json;
 use cdpr::cli::task_args::PlanArgs;
 use cdpr::cli::trajectory::{self as cli_trajectory, trajectory_json, TrajectoryArgs};
 use cdpr::core::cable::{model_statics, CableModel};
-use cdpr::core::kinematics::{check_inside_frame, points_outside_frame, CableState, PackedCables};
+use cdpr::core::kinematics::{
+    check_inside_frame, outside_box, points_outside_frame, CableState, PackedCables,
+};
 use cdpr::core::model_file::{
     builtin_robot, load_robot, robot_from_toml, robot_to_toml, BUILTIN_ROBOTS,
 };
 use cdpr::core::model_json::{robot_from_json, robot_to_json};
+use cdpr::core::pose::checked_vector;
 use cdpr::core::tension::{TensionMethod, TensionSolver, TensionStatus};
 use cdpr::core::workspace::{
     tilt_orientations, PointEvaluator, WorkspaceGrid, WorkspaceOptions, WorkspaceWrench,
@@ -67,6 +71,29 @@ fn value_error(e: impl std::fmt::Display) -> PyErr {
 
 /// A JSON value as the equivalent Python object (dicts, lists, floats, ints, str, None).
 fn to_py(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
+    // One lock for the whole document: its keys come from the cache below. Never waited for:
+    // should it be held (a finaliser run by the garbage collector inside a conversion, calling
+    // back in on the same thread), this document makes its own keys.
+    match KEYS.try_lock() {
+        Ok(mut keys) => to_py_with(py, v, &mut keys),
+        Err(_) => to_py_with(py, v, &mut HashMap::new()),
+    }
+}
+
+/// The Python strings of the documents' keys, made once: a key (`"tensions"`, `"lengths"`, …)
+/// then costs a lookup and no new string, and the dict reuses the string's cached hash. The
+/// documents have a fixed set of keys; anything past [`KEYS_CACHED`] keys is made per call.
+static KEYS: std::sync::LazyLock<std::sync::Mutex<HashMap<String, Py<PyString>>>> =
+    std::sync::LazyLock::new(Default::default);
+
+/// At most this many keys are kept.
+const KEYS_CACHED: usize = 4096;
+
+fn to_py_with(
+    py: Python<'_>,
+    v: &Value,
+    keys: &mut HashMap<String, Py<PyString>>,
+) -> PyResult<Py<PyAny>> {
     Ok(match v {
         Value::Null => py.None(),
         Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any().unbind(),
@@ -87,14 +114,24 @@ fn to_py(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
             // Built at its final length in one call (no append and regrowth per item).
             let items = items
                 .iter()
-                .map(|item| to_py(py, item))
+                .map(|item| to_py_with(py, item, keys))
                 .collect::<PyResult<Vec<_>>>()?;
             PyList::new(py, items)?.into_any().unbind()
         }
         Value::Object(map) => {
             let dict = PyDict::new(py);
             for (k, item) in map {
-                dict.set_item(k, to_py(py, item)?)?;
+                let value = to_py_with(py, item, keys)?;
+                match keys.get(k) {
+                    Some(key) => dict.set_item(key.bind(py), value)?,
+                    None => {
+                        let key = PyString::new(py, k);
+                        dict.set_item(&key, value)?;
+                        if keys.len() < KEYS_CACHED {
+                            keys.insert(k.clone(), key.unbind());
+                        }
+                    }
+                }
             }
             dict.into_any().unbind()
         }
@@ -163,7 +200,7 @@ impl Poses<'_> {
                 let r = &r[3 * i..3 * i + 3];
                 Pose::from_rpy_deg(position, [r[0], r[1], r[2]])
             }
-            (None, None) => Pose::from_rpy_deg(position, [0.0; 3]),
+            (None, None) => checked_vector("position", position).map(Pose::from_position),
         };
         pose.map_err(|e| format!("pose {i}: {e}"))
     }
@@ -574,7 +611,7 @@ impl PyRobot {
             (Some(_), Some(_)) => return Err(value_error("give rpy_deg or quaternion, not both")),
             (_, Some(q)) => Pose::from_quaternion(position, q),
             (Some(r), None) => Pose::from_rpy_deg(position, r),
-            (None, None) => Pose::from_rpy_deg(position, [0.0; 3]),
+            (None, None) => checked_vector("position", position).map(Pose::from_position),
         }
         .map_err(value_error)?;
         check_inside_frame(&robot, &pose).map_err(value_error)?;
@@ -725,6 +762,7 @@ impl PyRobot {
         let mut out = vec![f64::NAN; n * (nc + 1)];
         let packed = &self.packed;
         let robot = &*robot;
+        let bounds = robot.frame_bounds();
         py.detach(|| {
             for_each_pose(
                 &mut out,
@@ -732,11 +770,21 @@ impl PyRobot {
                 || (CableState::with_capacity(nc), TensionSolver::new()),
                 |(state, solver), i, row| {
                     let pose = poses.pose(i)?;
-                    if !points_outside_frame(robot, &pose).is_empty() {
+                    // The inverse kinematics first: the frame test reads the platform points it
+                    // computed. A pose it refuses (a zero-length cable) is tested on its own.
+                    let ik = packed.ik_into(&pose, state);
+                    let outside = match ik {
+                        Ok(()) => state
+                            .platform_points_world
+                            .iter()
+                            .any(|p| outside_box(&bounds, p)),
+                        Err(_) => !points_outside_frame(robot, &pose).is_empty(),
+                    };
+                    if outside {
                         row[nc] = f64::from(OUTSIDE_FRAME);
                         return Ok(());
                     }
-                    if packed.ik_into(&pose, state).is_err() {
+                    if ik.is_err() {
                         row[nc] = f64::from(INVALID_POSE);
                         return Ok(());
                     }
@@ -756,10 +804,16 @@ impl PyRobot {
                     if !wv.iter().all(|x| x.is_finite()) {
                         return Err(format!("pose {i}: the wrench has a non-finite component"));
                     }
-                    let sol =
-                        solver.solve_with_limits(&state.jacobian, &wv, &t_min, &t_max, method);
-                    row[..nc].copy_from_slice(&sol.tensions);
-                    row[nc] = f64::from(status_code(&sol.status));
+                    let (tensions, code) = row.split_at_mut(nc);
+                    let status = solver.solve_with_limits_into(
+                        &state.jacobian,
+                        &wv,
+                        &t_min,
+                        &t_max,
+                        method,
+                        tensions,
+                    );
+                    code[0] = f64::from(status_code(&status));
                     Ok(())
                 },
             )

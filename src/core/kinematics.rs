@@ -354,17 +354,23 @@ fn zero_length(i: usize, frame_point: [f64; 3]) -> Error {
 /// Cables (1-based) whose platform point lies outside the frame's box
 /// ([`Robot::frame_bounds`]) at `pose`.
 pub fn points_outside_frame(robot: &Robot, pose: &Pose) -> Vec<usize> {
-    let (lo, hi) = robot.frame_bounds();
+    let bounds = robot.frame_bounds();
     robot
         .cables
         .iter()
         .enumerate()
-        .filter(|(_, c)| {
-            let p = pose.world_from_platform(&c.platform_point);
-            (0..3).any(|k| p[k] < lo[k] - FRAME_TOLERANCE || p[k] > hi[k] + FRAME_TOLERANCE)
-        })
+        .filter(|(_, c)| outside_box(&bounds, &pose.world_from_platform(&c.platform_point)))
         .map(|(i, _)| i + 1)
         .collect()
+}
+
+/// True when the world point `p` lies outside the box `bounds` ([`Robot::frame_bounds`]) by
+/// more than [`FRAME_TOLERANCE`]: the test of [`points_outside_frame`], for a hot loop that
+/// has the platform points already (a [`CableState`]'s `platform_points_world`) and the bounds
+/// computed once.
+pub fn outside_box(bounds: &(Vector3<f64>, Vector3<f64>), p: &Vector3<f64>) -> bool {
+    let (lo, hi) = bounds;
+    (0..3).any(|k| p[k] < lo[k] - FRAME_TOLERANCE || p[k] > hi[k] + FRAME_TOLERANCE)
 }
 
 /// Errors when any platform point is outside the frame (the CLI's check of a user's pose).

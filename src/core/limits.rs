@@ -57,14 +57,26 @@ pub const MAX_RESOLUTION: usize = 1024;
 
 /// `value` if it is finite and `|value| ≤ max`, else an error naming `what` and `unit`.
 pub fn within(what: &str, value: f64, max: f64, unit: &str) -> Result<f64> {
+    within_named(value, max, unit, || what.to_string())
+}
+
+/// [`within`] with the name made only when the value is refused (`what` formats it): a hot path
+/// that checks every number it reads (a batch of poses) builds no string for a good one.
+pub fn within_named(
+    value: f64,
+    max: f64,
+    unit: &str,
+    what: impl FnOnce() -> String,
+) -> Result<f64> {
     if value.is_finite() && value.abs() <= max {
         Ok(value)
     } else if !value.is_finite() {
         Err(Error::NonFinite {
-            what: what.to_string(),
+            what: what(),
             value,
         })
     } else {
+        let what = what();
         Err(Error::Invalid(format!(
             "{what} is {value:e} {unit}, outside the physical range ±{max:e} {unit}"
         )))
@@ -85,7 +97,7 @@ pub fn non_negative(what: &str, value: f64, max: f64, unit: &str) -> Result<f64>
 /// Every entry of `values` [`within`] `±max`; entry `k` is named `what[k]`.
 pub fn all_within(what: &str, values: &[f64], max: f64, unit: &str) -> Result<()> {
     for (k, &v) in values.iter().enumerate() {
-        within(&format!("{what} entry {}", k + 1), v, max, unit)?;
+        within_named(v, max, unit, || format!("{what} entry {}", k + 1))?;
     }
     Ok(())
 }

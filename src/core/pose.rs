@@ -5,11 +5,11 @@
 //! XYZ: `R = Rz(yaw) · Ry(pitch) · Rx(roll)`; quaternions are written `w, x, y, z`. Inside, angles
 //! are radians.
 
-use nalgebra::{Matrix3, Point3, Quaternion, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Point3, Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::error::{Error, Result};
-use super::limits::{within, MAX_ANGLE_DEG, MAX_LENGTH};
+use super::limits::{within, within_named, MAX_ANGLE_DEG, MAX_LENGTH};
 
 /// Position and orientation of the platform frame in the world frame (`world_from_platform`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -146,12 +146,10 @@ impl Pose {
 
 /// `R = Rz(yaw) · Ry(pitch) · Rx(roll)`, angles in radians.
 pub fn rotation_from_rpy(roll: f64, pitch: f64, yaw: f64) -> UnitQuaternion<f64> {
-    // nalgebra's from_euler_angles is exactly this fixed-axis XYZ convention; spelled out here so the
-    // convention is visible where it is used.
-    let r = Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)
-        * Rotation3::from_axis_angle(&Vector3::y_axis(), pitch)
-        * Rotation3::from_axis_angle(&Vector3::x_axis(), roll);
-    UnitQuaternion::from_rotation_matrix(&r)
+    // nalgebra's from_euler_angles is exactly this fixed-axis XYZ convention (roll about x first,
+    // then pitch about the fixed y, then yaw about the fixed z), built from the half angles
+    // without a matrix (tests/core `rpy_is_fixed_axis_xyz` checks it against the matrix product).
+    UnitQuaternion::from_euler_angles(roll, pitch, yaw)
 }
 
 /// The skew-symmetric matrix `S(v)` with `S(v) u = v × u` (seed §4.2).
@@ -162,7 +160,7 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 /// A vector of lengths from three numbers, each checked to be finite and within ±1e4 m.
 pub fn checked_vector(what: &str, v: [f64; 3]) -> Result<Vector3<f64>> {
     for (axis, value) in ["x", "y", "z"].iter().zip(v) {
-        within(&format!("{what} {axis}"), value, MAX_LENGTH, "m")?;
+        within_named(value, MAX_LENGTH, "m", || format!("{what} {axis}"))?;
     }
     Ok(Vector3::new(v[0], v[1], v[2]))
 }

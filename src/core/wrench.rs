@@ -8,7 +8,7 @@ use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 use super::error::Result;
-use super::limits::{within, MAX_FORCE, MAX_MOMENT};
+use super::limits::{within_named, MAX_FORCE, MAX_MOMENT};
 use super::pose::Pose;
 use super::robot::Robot;
 
@@ -38,7 +38,7 @@ impl Wrench {
             } else {
                 (MAX_MOMENT, "N·m")
             };
-            within(&format!("wrench {name}"), v, max, unit)?;
+            within_named(v, max, unit, || format!("wrench {name}"))?;
         }
         Ok(Self {
             force: Vector3::new(w[0], w[1], w[2]),

@@ -124,6 +124,23 @@ mod pose {
             * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), pi)
             * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), ro);
         assert!(combined.angle_to(&composed) < 1e-12);
+        // And over a grid of angles (past ±180°, gimbal lock at pitch ±90° included), against the
+        // product of the three elementary matrices.
+        let angles = [
+            -250.0, -180.0, -90.0, -37.5, 0.0, 12.0, 90.0, 179.0, 333.0_f64,
+        ];
+        for &r in &angles {
+            for &p in &angles {
+                for &y in &angles {
+                    let (r, p, y) = (r.to_radians(), p.to_radians(), y.to_radians());
+                    let matrix = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), y)
+                        * nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), p)
+                        * nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), r);
+                    let got = Pose::from_rpy(Vector3::zeros(), r, p, y).rotation_matrix();
+                    assert_relative_eq!(got, *matrix.matrix(), epsilon = 1e-14);
+                }
+            }
+        }
         let back = Pose::from_rpy(Vector3::zeros(), ro, pi, ya).rpy();
         assert_relative_eq!(back[0], ro, epsilon = 1e-12);
         assert_relative_eq!(back[1], pi, epsilon = 1e-12);

@@ -261,6 +261,33 @@ pub fn equality_residual(structure: &DMatrix<f64>, tensions: &[f64], wrench: &Ve
     r.norm()
 }
 
+/// `‖J_invᵀ τ − w‖` from `J_inv` itself (N×6, column-major: each wrench component is one
+/// contiguous column's dot product with `τ`), without forming the transpose.
+fn equality_residual_columns(jacobian: &DMatrix<f64>, tensions: &[f64], w: &Vector6<f64>) -> f64 {
+    let n = tensions.len();
+    let data = jacobian.as_slice();
+    (0..6)
+        .map(|k| {
+            let column = &data[k * n..(k + 1) * n];
+            let aw: f64 = column.iter().zip(tensions).map(|(a, t)| a * t).sum();
+            (aw - w[k]).powi(2)
+        })
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The fast solver of `method`, if it has one.
+fn fast_method(method: TensionMethod) -> Option<fast::FastMethod> {
+    match method {
+        TensionMethod::ExactQp => Some(fast::FastMethod::ExactQp),
+        TensionMethod::ExactLp => Some(fast::FastMethod::ExactLp),
+        TensionMethod::Barycentric => Some(fast::FastMethod::Barycentric),
+        TensionMethod::ClosedForm => Some(fast::FastMethod::ClosedForm),
+        TensionMethod::ImprovedClosedForm => Some(fast::FastMethod::ImprovedClosedForm),
+        TensionMethod::Pinv | TensionMethod::Qp | TensionMethod::Lp => None,
+    }
+}
+
 /// The largest equality residual `‖J_invᵀ τ − w‖` a feasible result may have: `1e-6` relative to
 /// the size of the wrench and of the tensions (and at least 1e-6 N).
 pub fn residual_tolerance(wrench: &Vector6<f64>, tensions: &[f64]) -> f64 {
@@ -390,6 +417,38 @@ impl TensionSolver {
 }
 
 impl TensionSolver {
+    /// [`TensionSolver::solve_with_limits`] with the tensions written to `tensions` (length N):
+    /// the same tensions and status, and no allocation when a fast method (exact-qp, exact-lp,
+    /// the closed forms) finds a balanced feasible answer, a batch's common case. Anything else
+    /// (infeasible, singular, an unbalanced result, pinv, clarabel) takes the full path.
+    pub fn solve_with_limits_into(
+        &mut self,
+        jacobian: &DMatrix<f64>,
+        w: &Vector6<f64>,
+        t_min: &[f64],
+        t_max: &[f64],
+        method: TensionMethod,
+        tensions: &mut [f64],
+    ) -> TensionStatus {
+        if let Some(fast_method) = fast_method(method) {
+            let n = jacobian.nrows();
+            let solver = self
+                .fast
+                .get_or_insert_with(|| fast::FastTensionSolver::new(n));
+            let (status, _) = solver.solve_into(jacobian, w, t_min, t_max, fast_method, tensions);
+            if status == fast::FastStatus::Feasible {
+                let residual = equality_residual_columns(jacobian, tensions, w);
+                // The test of `solve_with_limits` (NaN counts as unbalanced).
+                if residual <= residual_tolerance(w, tensions) {
+                    return TensionStatus::Feasible;
+                }
+            }
+        }
+        let solution = self.solve_with_limits(jacobian, w, t_min, t_max, method);
+        tensions.copy_from_slice(&solution.tensions);
+        solution.status
+    }
+
     fn solve_fast(
         &mut self,
         jacobian: &DMatrix<f64>,
@@ -399,13 +458,7 @@ impl TensionSolver {
         method: TensionMethod,
     ) -> TensionSolution {
         let n = jacobian.nrows();
-        let fast_method = match method {
-            TensionMethod::ExactLp => fast::FastMethod::ExactLp,
-            TensionMethod::Barycentric => fast::FastMethod::Barycentric,
-            TensionMethod::ClosedForm => fast::FastMethod::ClosedForm,
-            TensionMethod::ImprovedClosedForm => fast::FastMethod::ImprovedClosedForm,
-            _ => fast::FastMethod::ExactQp,
-        };
+        let fast_method = fast_method(method).unwrap_or(fast::FastMethod::ExactQp);
         let solver = self
             .fast
             .get_or_insert_with(|| fast::FastTensionSolver::new(n));
@@ -437,10 +490,7 @@ impl TensionSolver {
             tensions.iter().map(|t| t * t).sum()
         };
         TensionSolution {
-            residual: {
-                let aw = jacobian.tr_mul(&out.tensions);
-                (0..6).map(|k| (aw[k] - w[k]).powi(2)).sum::<f64>().sqrt()
-            },
+            residual: equality_residual_columns(jacobian, &tensions, w),
             tensions,
             status,
             method,
