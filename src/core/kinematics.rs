@@ -240,6 +240,22 @@ impl PackedCables {
     /// Errors when the pose is not finite or a cable has zero length (its direction is
     /// undefined).
     pub fn ik_into(&self, pose: &Pose, state: &mut CableState) -> Result<()> {
+        let r = pose.rotation.to_rotation_matrix().into_inner();
+        self.ik_into_visiting(pose, &r, state, &mut ())
+    }
+
+    /// [`PackedCables::ik_into`] given the pose's rotation matrix `r` (a caller that needs it
+    /// too computes it once), handing each group's results as lanes to `visit` right after
+    /// they are stored: a hot loop that goes on with them (the simulation's cable speeds and
+    /// tensions) reads them from registers instead of reloading them from `state`.
+    #[inline(always)]
+    pub(crate) fn ik_into_visiting(
+        &self,
+        pose: &Pose,
+        r: &nalgebra::Matrix3<f64>,
+        state: &mut CableState,
+        visit: &mut impl VisitGroup,
+    ) -> Result<()> {
         if !pose.is_finite() {
             return Err(Error::Pose(
                 "the pose has a non-finite number (NaN or infinity)".into(),
@@ -248,9 +264,8 @@ impl PackedCables {
         if state.n_cables() != self.n {
             *state = CableState::with_capacity(self.n);
         }
-        let r = pose.rotation.to_rotation_matrix().into_inner();
         if let Some(pulleys) = &self.pulleys {
-            return pulleys.ik_into(&r, &pose.position, state);
+            return pulleys.ik_into(r, &pose.position, state, visit);
         }
         if !state.exit_points.is_empty() {
             state.exit_points.clear();
@@ -292,11 +307,45 @@ impl PackedCables {
                 let fj = [fx.to_array()[j], fy.to_array()[j], fz.to_array()[j]];
                 return Err(zero_length(first + j, fj));
             }
-            store_group(state, first, k, q, [ux, uy, uz, mx, my, mz], [px, py, pz]);
+            let columns = [ux, uy, uz, mx, my, mz];
+            store_group(state, first, k, q, columns, [px, py, pz]);
+            visit.visit(&GroupLanes {
+                first,
+                len: k,
+                lengths: q,
+                columns,
+            });
             first += k;
         }
         Ok(())
     }
+}
+
+/// What goes on with each group's lanes in [`PackedCables::ik_into_visiting`]; an
+/// implementation marks `visit` `#[inline(always)]`, so that the lanes stay in registers.
+pub(crate) trait VisitGroup {
+    /// Called once per group, right after its results are stored.
+    fn visit(&mut self, group: &GroupLanes);
+}
+
+/// Nothing goes on.
+impl VisitGroup for () {
+    #[inline(always)]
+    fn visit(&mut self, _: &GroupLanes) {}
+}
+
+/// One group's inverse kinematics as lanes (see [`PackedCables::ik_into_visiting`]): cables
+/// `first..first + len`, lane `j` cable `first + j`; lanes from `len` on repeat lane 0.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GroupLanes {
+    /// The group's first cable (0-based).
+    pub first: usize,
+    /// Cables in the group, 1 ..= 4.
+    pub len: usize,
+    /// Lengths (the wound lengths with pulleys), m.
+    pub lengths: f64x4,
+    /// The group's rows of `J_inv`, column by column: `l̂` x, y, z, then `R s × l̂` x, y, z.
+    pub columns: [f64x4; 6],
 }
 
 /// Writes one group's results for cables `first..first + k` into `state`: the lengths, the six

@@ -34,7 +34,9 @@ use serde::{Deserialize, Serialize};
 use wide::{f64x4, CmpGe, CmpGt, CmpLt};
 
 use crate::core::error::{Error, Result};
-use crate::core::kinematics::{store_group, store_points, MIN_CABLE_LENGTH};
+use crate::core::kinematics::{
+    store_group, store_points, GroupLanes, VisitGroup, MIN_CABLE_LENGTH,
+};
 
 /// Which way the cable reaches the wheel along the swivel axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -292,11 +294,13 @@ impl PackedPulleyCables {
     /// segments' directions, the tangent points in `state.exit_points`). The pose must be finite
     /// and `state` sized for this robot (the caller, `PackedCables::ik_into`, sees to both).
     /// Errors when a platform point touches a wheel.
-    pub fn ik_into(
+    #[inline(always)]
+    pub(crate) fn ik_into(
         &self,
         rotation: &nalgebra::Matrix3<f64>,
         origin: &Vector3<f64>,
         state: &mut crate::core::CableState,
+        visit: &mut impl VisitGroup,
     ) -> Result<()> {
         let rr = |a: usize, b: usize| f64x4::splat(rotation[(a, b)]);
         let (r00, r01, r02) = (rr(0, 0), rr(0, 1), rr(0, 2));
@@ -370,15 +374,15 @@ impl PackedPulleyCables {
             let mx = rsy * uz - rsz * uy;
             let my = rsz * ux - rsx * uz;
             let mz = rsx * uy - rsy * ux;
-            store_group(
-                state,
-                first,
-                k,
-                length,
-                [ux, uy, uz, mx, my, mz],
-                [px, py, pz],
-            );
+            let columns = [ux, uy, uz, mx, my, mz];
+            store_group(state, first, k, length, columns, [px, py, pz]);
             store_points(&mut state.exit_points[first..first + k], [cx, cy, cz]);
+            visit.visit(&GroupLanes {
+                first,
+                len: k,
+                lengths: length,
+                columns,
+            });
             first += k;
         }
         Ok(())

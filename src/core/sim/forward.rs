@@ -9,6 +9,12 @@
 //! 4. **acceleration**: the wrench on the body `w = −J_invᵀ T + w_gravity + w_applied` (cables pull
 //!    towards their exit points) and `M [a; α] = w − b(ω)`.
 //!
+//! Under winch drive stages 1 to 3 and the cables' wrench run as one pass over the groups of
+//! four cables (`SimData::winch_stages`: each group's `J_inv` rows go from the inverse kinematics
+//! to its speeds, tensions and share of `J_invᵀ T` in registers), and the rotation matrix is
+//! made from the state's quaternion without normalising it first: the evaluation is one long
+//! chain of dependent operations (RK4's four per step), and these shorten it.
+//!
 //! The last stage does not factor the 6×6 `M`: about the centre of mass Newton–Euler decouples,
 //! `m a_c = f` and `I α + ω × I ω = m_o − r_c × f`, with `I⁻¹ = R I_c⁻¹ Rᵀ`, and then
 //! `a = a_c − α × r_c − ω × (ω × r_c)`. That is the same equation (tested against `M` and `b`).
@@ -19,11 +25,10 @@
 use nalgebra::{Matrix6, Vector3, Vector6};
 use wide::{f64x4, CmpGt, CmpLe};
 
-use super::cable::tension;
 use super::integrator::{Dynamics, Linearisation};
 use super::model::SimModel;
 use super::state::{quaternion_rate, BodyRate, BodyState};
-use crate::core::kinematics::CableState;
+use crate::core::kinematics::{CableState, GroupLanes, VisitGroup};
 use crate::core::pose::Pose;
 use crate::core::stiffness::{cable_stiffness, load_stiffness};
 
@@ -120,13 +125,67 @@ impl<'m> SimData<'m> {
         }
     }
 
-    /// Stage 1: inverse kinematics.
-    fn position_stage(&mut self, x: &BodyState) -> Result<(), String> {
-        self.pose = x.pose();
+    /// Stage 1: inverse kinematics at `self.pose` (its rotation matrix `rot`).
+    fn position_stage(&mut self, rot: &nalgebra::Matrix3<f64>) -> Result<(), String> {
         self.model
             .packed
-            .ik_into(&self.pose, &mut self.cables)
+            .ik_into_visiting(&self.pose, rot, &mut self.cables, &mut ())
             .map_err(|e| e.to_string())
+    }
+
+    /// Stages 1 to 3 and the cables' wrench `J_invᵀ T` in one pass over the groups of four
+    /// cables, for winch drive: each group's `J_inv` rows and lengths go from the inverse
+    /// kinematics straight on, in registers, to its cable speeds `J_inv ξ`, its spring-damper
+    /// tensions and its share of `J_invᵀ T` (the arithmetic of the stages one after the other,
+    /// lane by lane; lanes past a short group's cables carry no tension). A winch that reached
+    /// a non-positive length is reported after the pass.
+    fn winch_stages(
+        &mut self,
+        t: f64,
+        x: &BodyState,
+        rot: &nalgebra::Matrix3<f64>,
+    ) -> Result<Vector6<f64>, String> {
+        let m = self.model;
+        let xi = x.twist();
+        let mut pass = WinchPass {
+            xi: [
+                f64x4::splat(xi[0]),
+                f64x4::splat(xi[1]),
+                f64x4::splat(xi[2]),
+                f64x4::splat(xi[3]),
+                f64x4::splat(xi[4]),
+                f64x4::splat(xi[5]),
+            ],
+            dt: f64x4::splat(t - self.drive.t0),
+            values: &self.drive.values,
+            rates: &self.drive.rates,
+            ea: &m.axial_stiffness,
+            coefficients: &self.coefficients,
+            speeds: &mut self.speeds,
+            tensions: &mut self.tensions,
+            unstretched: &mut self.unstretched,
+            spring_rates: &mut self.spring_rates,
+            damping: &mut self.damping,
+            bad: f64x4::ZERO,
+            wrench: [f64x4::ZERO; 6],
+        };
+        m.packed
+            .ik_into_visiting(&self.pose, rot, &mut self.cables, &mut pass)
+            .map_err(|e| e.to_string())?;
+        let (bad, w) = (pass.bad, pass.wrench);
+        if bad.any() {
+            let i = self
+                .unstretched
+                .iter()
+                .position(|l0| !(*l0 > 0.0))
+                .unwrap_or(0);
+            return Err(format!(
+                "cable {}: the winch's unstretched length reached {:.3e} m",
+                i + 1,
+                self.unstretched[i]
+            ));
+        }
+        Ok(Vector6::from(w.map(|v| v.reduce_add())))
     }
 
     /// Stage 2: cable speeds `J_inv ξ` (J_inv is column-major: four cables per SIMD operation).
@@ -135,95 +194,40 @@ impl<'m> SimData<'m> {
         jinv_times(self.cables.jacobian.as_slice(), &xi, &mut self.speeds);
     }
 
-    /// Stage 3: tensions. One branch-free pass per drive mode over equal-length slices (no
-    /// bounds checks in the loop); a winch that reached a non-positive length is reported after it.
-    fn actuation_stage(&mut self, t: f64) -> Result<(), String> {
+    /// Stage 3 under force control: the commanded tensions (never negative), and the lengths
+    /// that would carry them.
+    fn tension_stage(&mut self, t: f64) {
         let m = self.model;
         let dt = t - self.drive.t0;
         let n = self.tensions.len();
         let (values, rates) = (&self.drive.values[..n], &self.drive.rates[..n]);
+        let curvatures = &self.drive.curvatures[..n];
         let (ea, lengths) = (&m.axial_stiffness[..n], &self.cables.lengths[..n]);
-        let (tensions, unstretched) = (&mut self.tensions[..n], &mut self.unstretched[..n]);
-        let (spring_rates, damping) = (&mut self.spring_rates[..n], &mut self.damping[..n]);
-        match self.drive.mode {
-            DriveMode::Winches => {
-                let (speeds, coefficients) = (&self.speeds[..n], &self.coefficients[..n]);
-                // Four cables per operation (the same arithmetic, lane by lane, as the scalar
-                // loop below, which takes the last N mod 4): a lane is slack when its stretch is
-                // not positive or its spring-damper force is not.
-                let full = n - n % 4;
-                let dtv = f64x4::splat(dt);
-                // All lanes false (a mask is the lanes' bits).
-                let mut bad = f64x4::ZERO;
-                for g in (0..full).step_by(4) {
-                    let l0 = lanes(&values[g..g + 4]) + lanes(&rates[g..g + 4]) * dtv;
-                    bad |= l0.cmp_le(f64x4::ZERO) | l0.is_nan();
-                    let k = lanes(&ea[g..g + 4]) / l0;
-                    let c = lanes(&coefficients[g..g + 4]);
-                    let stretch = lanes(&lengths[g..g + 4]) - l0;
-                    let rate = lanes(&speeds[g..g + 4]) - lanes(&rates[g..g + 4]);
-                    let force = (k * stretch + c * rate).max(f64x4::ZERO);
-                    let tau = stretch.cmp_gt(f64x4::ZERO).blend(force, f64x4::ZERO);
-                    let taut = tau.cmp_gt(f64x4::ZERO);
-                    tensions[g..g + 4].copy_from_slice(&tau.to_array());
-                    unstretched[g..g + 4].copy_from_slice(&l0.to_array());
-                    spring_rates[g..g + 4].copy_from_slice(&taut.blend(k, f64x4::ZERO).to_array());
-                    damping[g..g + 4].copy_from_slice(&taut.blend(c, f64x4::ZERO).to_array());
-                }
-                let mut shortest = if bad.any() { f64::NAN } else { f64::INFINITY };
-                for i in full..n {
-                    let l0 = values[i] + rates[i] * dt;
-                    // `min` would drop a NaN: keep it visible to the check below.
-                    shortest = if l0 < shortest || l0.is_nan() {
-                        l0
-                    } else {
-                        shortest
-                    };
-                    let k = ea[i] / l0;
-                    let c = coefficients[i];
-                    let tau = tension(lengths[i] - l0, speeds[i] - rates[i], k, c);
-                    tensions[i] = tau;
-                    unstretched[i] = l0;
-                    let taut = tau > 0.0;
-                    spring_rates[i] = if taut { k } else { 0.0 };
-                    damping[i] = if taut { c } else { 0.0 };
-                }
-                if !(shortest > 0.0) {
-                    let i = unstretched.iter().position(|l0| !(*l0 > 0.0)).unwrap_or(0);
-                    return Err(format!(
-                        "cable {}: the winch's unstretched length reached {:.3e} m",
-                        i + 1,
-                        unstretched[i]
-                    ));
-                }
-            }
-            DriveMode::Tensions => {
-                let curvatures = &self.drive.curvatures[..n];
-                for i in 0..n {
-                    let tau = (values[i] + (rates[i] + curvatures[i] * dt) * dt).max(0.0);
-                    tensions[i] = tau;
-                    unstretched[i] = super::cable::unstretched_length(lengths[i], tau, ea[i]);
-                    spring_rates[i] = 0.0;
-                    damping[i] = 0.0;
-                }
-            }
+        for i in 0..n {
+            let tau = (values[i] + (rates[i] + curvatures[i] * dt) * dt).max(0.0);
+            self.tensions[i] = tau;
+            self.unstretched[i] = super::cable::unstretched_length(lengths[i], tau, ea[i]);
+            self.spring_rates[i] = 0.0;
+            self.damping[i] = 0.0;
         }
-        Ok(())
     }
 
-    /// Stage 4: the wrench and the accelerations.
-    fn acceleration_stage(&mut self, x: &BodyState) -> BodyRate {
+    /// Stage 4: the wrench (the cables' `J_invᵀ T` given) and the accelerations.
+    fn acceleration_stage(
+        &mut self,
+        x: &BodyState,
+        rot: &nalgebra::Matrix3<f64>,
+        cable_wrench: &Vector6<f64>,
+    ) -> BodyRate {
         let m = self.model;
-        let n = self.tensions.len();
-        let w = -jinv_transpose_times(self.cables.jacobian.as_slice(), &self.tensions[..n]);
-        let rot = self.pose.rotation.to_rotation_matrix().into_inner();
+        let w = -cable_wrench;
         let r_c = rot * m.body.center_of_mass;
         let weight = m.robot.gravity * m.body.mass;
         let applied = &m.options.applied;
         let force = Vector3::new(w[0], w[1], w[2]) + weight + applied.force;
         let moment = Vector3::new(w[3], w[4], w[5]) + r_c.cross(&weight) + applied.moment;
         self.wrench = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
-        let (a, alpha) = body_acceleration(m, &rot, &r_c, &x.angular_velocity, &force, &moment);
+        let (a, alpha) = body_acceleration(m, rot, &r_c, &x.angular_velocity, &force, &moment);
         BodyRate {
             velocity: x.velocity,
             orientation: quaternion_rate(&x.orientation, &x.angular_velocity),
@@ -233,10 +237,125 @@ impl<'m> SimData<'m> {
     }
 }
 
+/// Newton–Euler about the centre of mass (see the module doc): the accelerations `(a, α)` of the
+/// platform origin under the wrench `(force, moment)` about it.
+pub(crate) fn body_acceleration(
+    m: &SimModel,
+    rot: &nalgebra::Matrix3<f64>,
+    r_c: &Vector3<f64>,
+    omega: &Vector3<f64>,
+    force: &Vector3<f64>,
+    moment: &Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let a_c = force * m.inverse_mass;
+    let moment_c = moment - r_c.cross(force);
+    let i_omega = rot * (m.body.inertia * (rot.transpose() * omega));
+    let alpha = rot * (m.inverse_inertia * (rot.transpose() * (moment_c - omega.cross(&i_omega))));
+    let a = a_c - alpha.cross(r_c) - omega.cross(&omega.cross(r_c));
+    (a, alpha)
+}
+
+/// The per-group work of [`SimData::winch_stages`]: what it reads and writes.
+struct WinchPass<'a> {
+    xi: [f64x4; 6],
+    dt: f64x4,
+    values: &'a [f64],
+    rates: &'a [f64],
+    ea: &'a [f64],
+    coefficients: &'a [f64],
+    speeds: &'a mut [f64],
+    tensions: &'a mut [f64],
+    unstretched: &'a mut [f64],
+    spring_rates: &'a mut [f64],
+    damping: &'a mut [f64],
+    /// Lanes whose unstretched length is not positive (all bits set), so far.
+    bad: f64x4,
+    /// `J_invᵀ T` so far, lane by lane.
+    wrench: [f64x4; 6],
+}
+
+impl VisitGroup for WinchPass<'_> {
+    #[inline(always)]
+    fn visit(&mut self, g: &GroupLanes) {
+        let (i, k) = (g.first, g.len);
+        let load = |v: &[f64], pad: f64| padded_lanes(&v[i..i + k], pad);
+        // `J_inv ξ` summed as a tree (three short chains, not one of six).
+        let [c0, c1, c2, c3, c4, c5] = g.columns;
+        let [x0, x1, x2, x3, x4, x5] = self.xi;
+        let speed = (c0 * x0 + c1 * x1) + (c2 * x2 + c3 * x3) + (c4 * x4 + c5 * x5);
+        let rate_l0 = load(self.rates, 0.0);
+        // Padding lanes: a unit length, no stiffness, no damping: no tension.
+        let l0 = load(self.values, 1.0) + rate_l0 * self.dt;
+        self.bad |= l0.cmp_le(f64x4::ZERO) | l0.is_nan();
+        let kk = load(self.ea, 0.0) / l0;
+        let c = load(self.coefficients, 0.0);
+        let stretch = g.lengths - l0;
+        let force = (kk * stretch + c * (speed - rate_l0)).max(f64x4::ZERO);
+        let tau = stretch.cmp_gt(f64x4::ZERO).blend(force, f64x4::ZERO);
+        let taut = tau.cmp_gt(f64x4::ZERO);
+        for (wc, col) in self.wrench.iter_mut().zip(&g.columns) {
+            *wc += *col * tau;
+        }
+        store_lanes(&mut self.speeds[i..i + k], speed);
+        store_lanes(&mut self.tensions[i..i + k], tau);
+        store_lanes(&mut self.unstretched[i..i + k], l0);
+        store_lanes(
+            &mut self.spring_rates[i..i + k],
+            taut.blend(kk, f64x4::ZERO),
+        );
+        store_lanes(&mut self.damping[i..i + k], taut.blend(c, f64x4::ZERO));
+    }
+}
+
+/// The rotation matrix of the quaternion `q` of any non-zero norm: that of `q / |q|`, from the
+/// products of its components over `|q|²` (no square root).
+#[inline(always)]
+fn rotation_matrix(q: &nalgebra::Quaternion<f64>) -> nalgebra::Matrix3<f64> {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    let s = 2.0 / (w * w + x * x + y * y + z * z);
+    let (xs, ys, zs) = (x * s, y * s, z * s);
+    let (wx, wy, wz) = (w * xs, w * ys, w * zs);
+    let (xx, xy, xz) = (x * xs, x * ys, x * zs);
+    let (yy, yz, zz) = (y * ys, y * zs, z * zs);
+    nalgebra::Matrix3::new(
+        1.0 - (yy + zz),
+        xy - wz,
+        xz + wy,
+        xy + wz,
+        1.0 - (xx + zz),
+        yz - wx,
+        xz - wy,
+        yz + wx,
+        1.0 - (xx + yy),
+    )
+}
+
 /// Four lanes of a slice of exactly 4 (what `chunks_exact(4)` yields).
 #[inline(always)]
 fn lanes(x: &[f64]) -> f64x4 {
     f64x4::new([x[0], x[1], x[2], x[3]])
+}
+
+/// Lanes from a slice of 1 to 4 values, the lanes past its end set to `pad`.
+#[inline(always)]
+fn padded_lanes(x: &[f64], pad: f64) -> f64x4 {
+    if let [a, b, c, d] = *x {
+        return f64x4::new([a, b, c, d]);
+    }
+    let mut v = [pad; 4];
+    v[..x.len()].copy_from_slice(x);
+    f64x4::new(v)
+}
+
+/// Lanes `0..out.len()` (1 to 4) of `v` into `out`.
+#[inline(always)]
+fn store_lanes(out: &mut [f64], v: f64x4) {
+    let v = v.to_array();
+    if let Ok(out) = <&mut [f64; 4]>::try_from(&mut *out) {
+        *out = v;
+    } else {
+        out.copy_from_slice(&v[..out.len()]);
+    }
 }
 
 /// `J_inv ξ` into `out` (length N) for the column-major N×6 `jac`: per column one multiply-add
@@ -285,30 +404,23 @@ fn jinv_transpose_times(jac: &[f64], t: &[f64]) -> Vector6<f64> {
     Vector6::from(w)
 }
 
-/// Newton–Euler about the centre of mass (see the module doc): the accelerations `(a, α)` of the
-/// platform origin under the wrench `(force, moment)` about it.
-pub(crate) fn body_acceleration(
-    m: &SimModel,
-    rot: &nalgebra::Matrix3<f64>,
-    r_c: &Vector3<f64>,
-    omega: &Vector3<f64>,
-    force: &Vector3<f64>,
-    moment: &Vector3<f64>,
-) -> (Vector3<f64>, Vector3<f64>) {
-    let a_c = force / m.body.mass;
-    let moment_c = moment - r_c.cross(force);
-    let i_omega = rot * (m.body.inertia * (rot.transpose() * omega));
-    let alpha = rot * (m.inverse_inertia * (rot.transpose() * (moment_c - omega.cross(&i_omega))));
-    let a = a_c - alpha.cross(r_c) - omega.cross(&omega.cross(r_c));
-    (a, alpha)
-}
-
 impl Dynamics for SimData<'_> {
     fn rate(&mut self, t: f64, x: &BodyState) -> Result<BodyRate, String> {
-        self.position_stage(x)?;
-        self.velocity_stage(x);
-        self.actuation_stage(t)?;
-        Ok(self.acceleration_stage(x))
+        // The rotation from the four numbers as they are, `R(q) = R(q/|q|)` with one division
+        // by `|q|²`: the stages do not wait for the square root that normalises the pose
+        // (RK4's intermediate states are not unit quaternions).
+        let rot = rotation_matrix(&x.orientation);
+        self.pose = x.pose();
+        let cable_wrench = match self.drive.mode {
+            DriveMode::Winches => self.winch_stages(t, x, &rot)?,
+            DriveMode::Tensions => {
+                self.position_stage(&rot)?;
+                self.velocity_stage(x);
+                self.tension_stage(t);
+                jinv_transpose_times(self.cables.jacobian.as_slice(), &self.tensions)
+            }
+        };
+        Ok(self.acceleration_stage(x, &rot, &cable_wrench))
     }
 
     fn linearisation(&self, x: &BodyState) -> Linearisation {

@@ -61,6 +61,8 @@ pub struct SimModel {
     pub options: SimOptions,
     /// `I_c⁻¹` in platform axes.
     pub(crate) inverse_inertia: Matrix3<f64>,
+    /// `1 / m`, 1/kg.
+    pub(crate) inverse_mass: f64,
     /// The cable points packed for the fast inverse kinematics.
     pub(crate) packed: PackedCables,
     /// Each cable's EA, N.
@@ -116,6 +118,7 @@ impl SimModel {
             packed: PackedCables::new(robot),
             bounds: robot.frame_bounds(),
             robot: robot.clone(),
+            inverse_mass: 1.0 / body.mass,
             body,
             inverse_inertia,
             options,
