@@ -43,7 +43,24 @@ pub fn num(x: f64) -> Value {
 
 /// A list of numbers for JSON.
 pub fn nums(xs: &[f64]) -> Value {
-    Value::Array(xs.iter().map(|&x| num(x)).collect())
+    nums_of(xs.iter().copied())
+}
+
+/// A list of numbers for JSON, from any iterator of them (a matrix row, say).
+pub fn nums_of(xs: impl IntoIterator<Item = f64>) -> Value {
+    Value::Array(xs.into_iter().map(num).collect())
+}
+
+/// A JSON object from its entries, which move in as they are: `json!` would copy each value
+/// that is a `Value` already (it serialises every entry again), the deep copy of a whole
+/// document for the large ones (`solve --json`).
+pub fn object<const N: usize>(entries: [(&str, Value); N]) -> Value {
+    Value::Object(
+        entries
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect(),
+    )
 }
 
 /// Prints a JSON value, pretty.

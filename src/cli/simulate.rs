@@ -24,7 +24,7 @@ use crate::core::sim::{
 use crate::core::{Robot, TensionMethod, Wrench};
 
 use super::args::{parse_list, PoseArg};
-use super::output::{fixed_list, num, nums, print_json, print_table};
+use super::output::{fixed_list, num, nums, object, print_json, print_table};
 use super::task_args::{planned_robot, settings, task_robot, Overrides, PlanArgs};
 use super::trajectory::{compute_named, TrajectoryArgs};
 use super::{CliError, CliResult};
@@ -477,47 +477,68 @@ pub fn simulate_json(run: &SimRun) -> Value {
         .iter()
         .map(|s| {
             let pose = s.state.pose();
-            json!({
-                "t": num(s.t),
-                "position": nums(pose.position.as_slice()),
-                "quaternion": nums(&pose.quaternion_wxyz()),
-                "velocity": nums(s.state.velocity.as_slice()),
-                "angular_velocity": nums(s.state.angular_velocity.as_slice()),
-                "planned_position": nums(s.planned_position.as_slice()),
-                "planned_quaternion": nums(&s.planned_quaternion),
-                "lengths": nums(&s.lengths),
-                "unstretched_lengths": nums(&s.unstretched_lengths),
-                "tensions": nums(&s.tensions),
-                "planned_tensions": nums(&s.planned_tensions),
-            })
+            object([
+                ("t", num(s.t)),
+                ("position", nums(pose.position.as_slice())),
+                ("quaternion", nums(&pose.quaternion_wxyz())),
+                ("velocity", nums(s.state.velocity.as_slice())),
+                (
+                    "angular_velocity",
+                    nums(s.state.angular_velocity.as_slice()),
+                ),
+                ("planned_position", nums(s.planned_position.as_slice())),
+                ("planned_quaternion", nums(&s.planned_quaternion)),
+                ("lengths", nums(&s.lengths)),
+                ("unstretched_lengths", nums(&s.unstretched_lengths)),
+                ("tensions", nums(&s.tensions)),
+                ("planned_tensions", nums(&s.planned_tensions)),
+            ])
         })
         .collect();
-    json!({
-        "robot": d.robot,
-        "controller": d.controller,
-        "integrator": d.integrator.name(),
-        "profile": d.profile,
-        "plan_duration": num(d.plan_duration),
-        "dt": num(d.dt),
-        "stable_dt": num(d.stable_dt),
-        "omega_max": num(d.omega_max),
-        "duration": num(d.duration),
-        "payload": num(d.planned_payload),
-        "actual_payload": num(d.actual_payload),
-        "status": r.status.kind(),
-        "status_detail": status_detail,
-        "diverged_at": diverged_at,
-        "end_time": num(r.end_time),
-        "steps": r.steps,
-        "max_position_error": num(r.max_position_error),
-        "max_orientation_error": num(r.max_orientation_error.to_degrees()),
-        "final_position_error": num(r.final_position_error),
-        "final_orientation_error": num(r.final_orientation_error.to_degrees()),
-        "plan_infeasible_at": r.plan_infeasible_at.map_or(Value::Null, num),
-        "slack_events": r.slack_events.iter().map(|e| json!({"t": num(e.t), "cable": e.cable})).collect::<Vec<_>>(),
-        "peak_tensions": nums(&r.peak_tensions),
-        "samples": samples,
-    })
+    // `object` moves the samples in (`json!` would copy every one of them).
+    object([
+        ("robot", json!(d.robot)),
+        ("controller", json!(d.controller)),
+        ("integrator", json!(d.integrator.name())),
+        ("profile", json!(d.profile)),
+        ("plan_duration", num(d.plan_duration)),
+        ("dt", num(d.dt)),
+        ("stable_dt", num(d.stable_dt)),
+        ("omega_max", num(d.omega_max)),
+        ("duration", num(d.duration)),
+        ("payload", num(d.planned_payload)),
+        ("actual_payload", num(d.actual_payload)),
+        ("status", json!(r.status.kind())),
+        ("status_detail", status_detail),
+        ("diverged_at", diverged_at),
+        ("end_time", num(r.end_time)),
+        ("steps", json!(r.steps)),
+        ("max_position_error", num(r.max_position_error)),
+        (
+            "max_orientation_error",
+            num(r.max_orientation_error.to_degrees()),
+        ),
+        ("final_position_error", num(r.final_position_error)),
+        (
+            "final_orientation_error",
+            num(r.final_orientation_error.to_degrees()),
+        ),
+        (
+            "plan_infeasible_at",
+            r.plan_infeasible_at.map_or(Value::Null, num),
+        ),
+        (
+            "slack_events",
+            Value::Array(
+                r.slack_events
+                    .iter()
+                    .map(|e| object([("t", num(e.t)), ("cable", json!(e.cable))]))
+                    .collect(),
+            ),
+        ),
+        ("peak_tensions", nums(&r.peak_tensions)),
+        ("samples", Value::Array(samples)),
+    ])
 }
 
 impl SimRun {

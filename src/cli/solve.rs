@@ -1,7 +1,7 @@
 //! `cdpr solve`: inverse kinematics, `J_inv`, cable speeds and the tension distribution at a pose.
 
 use clap::Args;
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use crate::core::tension::TensionStatus;
 
@@ -11,7 +11,7 @@ use crate::core::{Assessment, CableState, TensionSolution, Verdict};
 
 use super::args::{CableModelArg, StateArg};
 use super::cable_model;
-use super::output::{fixed_list, fmt_num, num, nums, print_json, print_table};
+use super::output::{fixed_list, fmt_num, num, nums, nums_of, object, print_json, print_table};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr solve`.
@@ -38,11 +38,7 @@ fn stiffness_rows(
     tensions: &[f64],
 ) -> serde_json::Value {
     let k = crate::core::stiffness::stiffness_at(robot, pose, cables, tensions);
-    serde_json::Value::Array(
-        (0..6)
-            .map(|r| nums(&k.row(r).iter().copied().collect::<Vec<_>>()))
-            .collect(),
-    )
+    serde_json::Value::Array((0..6).map(|r| nums_of(k.row(r).iter().copied())).collect())
 }
 
 /// The parts of an assessment that a solve document needs; `None` where a stage did not run.
@@ -69,28 +65,48 @@ pub fn solve_json(assessment: &Assessment, statics: &ModelStatics) -> Value {
         ..
     } = assessment;
     let n = robot.n_cables();
-    let mut v = json!({
-        "robot": robot.name,
-        "position": nums(pose.position.as_slice()),
-        "rpy_deg": nums(&pose.rpy_deg()),
-        "quaternion": nums(&pose.quaternion_wxyz()),
-        "wrench": nums(&wrench.to_array()),
-        "method": method.name(),
-        "lengths": nums(&cables.lengths),
-        "unit_vectors": (0..n).map(|i| nums(cables.unit_vector(i).as_slice())).collect::<Vec<_>>(),
-        "jacobian": (0..n).map(|i| nums(&cables.jacobian.row(i).iter().copied().collect::<Vec<_>>())).collect::<Vec<_>>(),
-        "condition_number": num(cond.condition_number),
-        "rank": cond.rank,
-        "tensions": nums(&solution.tensions),
-        "tension_min": nums(&robot.tension_min()),
-        "tension_max": nums(&robot.tension_max()),
-        "status": solution.status.kind(),
-        "status_detail": solution.status.to_string(),
-        "cables_outside_limits": solution.cables_outside_limits(robot, 1e-7),
-        "residual": num(solution.residual),
-        "objective": num(solution.objective),
-        "stiffness": stiffness_rows(robot, pose, cables, &solution.tensions),
-    });
+    let mut v = object([
+        ("robot", robot.name.as_str().into()),
+        ("position", nums(pose.position.as_slice())),
+        ("rpy_deg", nums(&pose.rpy_deg())),
+        ("quaternion", nums(&pose.quaternion_wxyz())),
+        ("wrench", nums(&wrench.to_array())),
+        ("method", method.name().into()),
+        ("lengths", nums(&cables.lengths)),
+        (
+            "unit_vectors",
+            Value::Array(
+                (0..n)
+                    .map(|i| nums(cables.unit_vector(i).as_slice()))
+                    .collect(),
+            ),
+        ),
+        (
+            "jacobian",
+            Value::Array(
+                (0..n)
+                    .map(|i| nums_of(cables.jacobian.row(i).iter().copied()))
+                    .collect(),
+            ),
+        ),
+        ("condition_number", num(cond.condition_number)),
+        ("rank", cond.rank.into()),
+        ("tensions", nums(&solution.tensions)),
+        ("tension_min", nums(&robot.tension_min())),
+        ("tension_max", nums(&robot.tension_max())),
+        ("status", solution.status.kind().into()),
+        ("status_detail", solution.status.to_string().into()),
+        (
+            "cables_outside_limits",
+            solution.cables_outside_limits(robot, 1e-7).into(),
+        ),
+        ("residual", num(solution.residual)),
+        ("objective", num(solution.objective)),
+        (
+            "stiffness",
+            stiffness_rows(robot, pose, cables, &solution.tensions),
+        ),
+    ]);
     if let (false, Some(obj)) = (assessment.speeds.is_empty(), v.as_object_mut()) {
         obj.insert("cable_speeds".into(), nums(&assessment.speeds));
     }

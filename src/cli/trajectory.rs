@@ -29,7 +29,7 @@ use crate::core::trajectory::{
 };
 use crate::core::{PlannedMotion, Robot};
 
-use super::output::{fixed, num, nums, print_json, print_table};
+use super::output::{fixed, num, nums, object, print_json, print_table};
 use super::task_args::{planned_path, planned_robot, settings, task_robot, Overrides, PlanArgs};
 use super::{CliError, CliResult};
 use crate::atomic_file::{check_output, AtomicFile};
@@ -286,7 +286,7 @@ pub fn trajectory_json(r: &TrajectoryRun) -> Value {
         } => {
             let starts = traj.segment_starts();
             let durs = traj.segment_durations();
-            json!({
+            let mut timed = json!({
                 "duration": num(traj.duration()),
                 "segments": (0..durs.len()).map(|k| segment(k, Some(starts[k]), Some(durs[k]))).collect::<Vec<_>>(),
                 "feasible": summary.feasible,
@@ -299,8 +299,13 @@ pub fn trajectory_json(r: &TrajectoryRun) -> Value {
                     "grid": r.grid, "margin": num(r.margin), "rounds": r.rounds,
                     "verified": r.verified, "capped": r.capped,
                 })),
-                "samples": samples_json(r, samples),
-            })
+                "samples": [],
+            });
+            // The samples moved in (`json!` would copy them all).
+            if let Value::Object(o) = &mut timed {
+                o.insert("samples".into(), samples_json(r, samples));
+            }
+            timed
         }
         Outcome::Untimed { reason, position } => json!({
             "duration": Value::Null,
@@ -333,21 +338,24 @@ fn samples_json(r: &TrajectoryRun, s: &Samples) -> Value {
         (0..s.len())
             .map(|k| {
                 let st = &s.states[k];
-                let mut v = json!({
-                    "t": num(s.times[k]),
-                    "position": nums(st.pose.position.as_slice()),
-                    "quaternion": nums(&st.pose.quaternion_wxyz()),
-                    "velocity": nums(st.velocity.as_slice()),
-                    "angular_velocity": nums(st.angular_velocity.as_slice()),
-                    "acceleration": nums(st.acceleration.as_slice()),
-                    "angular_acceleration": nums(st.angular_acceleration.as_slice()),
-                    "lengths": nums(s.lengths_at(k)),
-                    "cable_speeds": nums(s.cable_speeds_at(k)),
-                    "cable_accelerations": nums(s.cable_accels_at(k)),
-                    "wrench": nums(&s.wrenches[k].to_array()),
-                    "tensions": nums(s.tensions_at(k)),
-                    "status": s.status[k].kind(),
-                });
+                let mut v = object([
+                    ("t", num(s.times[k])),
+                    ("position", nums(st.pose.position.as_slice())),
+                    ("quaternion", nums(&st.pose.quaternion_wxyz())),
+                    ("velocity", nums(st.velocity.as_slice())),
+                    ("angular_velocity", nums(st.angular_velocity.as_slice())),
+                    ("acceleration", nums(st.acceleration.as_slice())),
+                    (
+                        "angular_acceleration",
+                        nums(st.angular_acceleration.as_slice()),
+                    ),
+                    ("lengths", nums(s.lengths_at(k))),
+                    ("cable_speeds", nums(s.cable_speeds_at(k))),
+                    ("cable_accelerations", nums(s.cable_accels_at(k))),
+                    ("wrench", nums(&s.wrenches[k].to_array())),
+                    ("tensions", nums(s.tensions_at(k))),
+                    ("status", json!(s.status[k].kind())),
+                ]);
                 if let (Some(l0), Value::Object(o)) = (unstretched_at(r, s, k), &mut v) {
                     o.insert("unstretched_lengths".into(), nums(&l0));
                 }
