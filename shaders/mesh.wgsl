@@ -5,6 +5,12 @@
 // mesh's local z (0 = solid; used for cables outside their limits). `fs_lit` shades, `fs_flat`
 // paints the flat colour (the outline hull of a flagged cable, drawn with front faces culled),
 // `fs_ghost` shades and keeps the colour's alpha (translucent boxes, alpha-blended).
+//
+// The one-sample path of CPU rasterisers (`vs_gouraud` with `fs_gouraud` / `fs_gouraud_ghost`)
+// lights and encodes each vertex instead of each pixel: a CPU rasteriser pays for every
+// per-pixel instruction (the normalisations, the specular power, the sRGB encoding), and the
+// meshes are fine enough (20 sides round a cylinder, flat box faces) that per-vertex light looks
+// the same. Only the dashes stay per pixel.
 
 struct Globals {
     clip_from_world: mat4x4<f32>,
@@ -50,6 +56,10 @@ struct VertexOut {
 
 @vertex
 fn vs_main(v: VertexIn, i: InstanceIn) -> VertexOut {
+    return transform(v, i);
+}
+
+fn transform(v: VertexIn, i: InstanceIn) -> VertexOut {
     let model = mat4x4<f32>(i.model_0, i.model_1, i.model_2, i.model_3);
     let normal_m = mat3x3<f32>(i.normal_0.xyz, i.normal_1.xyz, i.normal_2.xyz);
     let world = model * vec4<f32>(v.position, 1.0);
@@ -111,4 +121,36 @@ fn fs_ghost(in: VertexOut) -> @location(0) vec4<f32> {
 @fragment
 fn fs_flat(in: VertexOut) -> @location(0) vec4<f32> {
     return encode(in.color.rgb);
+}
+
+struct GouraudOut {
+    @builtin(position) clip: vec4<f32>,
+    // Shaded and encoded for the target; alpha as given.
+    @location(0) color: vec4<f32>,
+    @location(1) dashes: f32,
+    @location(2) local_z: f32,
+};
+
+@vertex
+fn vs_gouraud(v: VertexIn, i: InstanceIn) -> GouraudOut {
+    let lit = transform(v, i);
+    var out: GouraudOut;
+    out.clip = lit.clip;
+    out.color = vec4<f32>(encode(shade(lit)).rgb, i.color.a);
+    out.dashes = i.params.y;
+    out.local_z = v.position.z;
+    return out;
+}
+
+@fragment
+fn fs_gouraud(in: GouraudOut) -> @location(0) vec4<f32> {
+    if in.dashes > 0.0 && fract(in.local_z * in.dashes) > 0.55 {
+        discard;
+    }
+    return vec4<f32>(in.color.rgb, 1.0);
+}
+
+@fragment
+fn fs_gouraud_ghost(in: GouraudOut) -> @location(0) vec4<f32> {
+    return in.color;
 }

@@ -359,6 +359,14 @@ impl Renderer {
                 attributes: &INSTANCE_ATTRIBUTES,
             }),
         ];
+        // MSAA lights each pixel; the one-sample path lights each vertex (shaders/mesh.wgsl).
+        let gouraud = antialiasing == Antialiasing::Fxaa;
+        let vs = if gouraud { "vs_gouraud" } else { "vs_main" };
+        let (fs_lit, fs_flat, fs_ghost) = if gouraud {
+            ("fs_gouraud", "fs_gouraud", "fs_gouraud_ghost")
+        } else {
+            ("fs_lit", "fs_flat", "fs_ghost")
+        };
         let mesh_pipeline =
             |label: &str,
              fs: &str,
@@ -370,7 +378,7 @@ impl Renderer {
                     layout: Some(&pipeline_layout),
                     vertex: wgpu::VertexState {
                         module: &mesh_shader,
-                        entry_point: Some("vs_main"),
+                        entry_point: Some(vs),
                         compilation_options: Default::default(),
                         buffers: &buffers,
                     },
@@ -393,28 +401,28 @@ impl Renderer {
         let solid = depth(true, wgpu::CompareFunction::Less);
         let lit = mesh_pipeline(
             "cdpr lit meshes",
-            "fs_lit",
+            fs_lit,
             wgpu::Face::Back,
             solid.clone(),
             &opaque_target,
         );
         let outline = mesh_pipeline(
             "cdpr outlines",
-            "fs_flat",
+            fs_flat,
             wgpu::Face::Front,
             solid,
             &opaque_target,
         );
         let on_top = mesh_pipeline(
             "cdpr arrows on top",
-            "fs_lit",
+            fs_lit,
             wgpu::Face::Back,
             depth(false, wgpu::CompareFunction::Always),
             &opaque_target,
         );
         let ghost = mesh_pipeline(
             "cdpr ghosts",
-            "fs_ghost",
+            fs_ghost,
             wgpu::Face::Back,
             depth(false, wgpu::CompareFunction::Less),
             &blend_target,
@@ -423,8 +431,7 @@ impl Renderer {
                           module: &wgpu::ShaderModule,
                           (vs, fs): (&str, &str),
                           targets: &[Option<wgpu::ColorTargetState>],
-                          write: bool,
-                          compare| {
+                          depth_stencil: Option<wgpu::DepthStencilState>| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
@@ -435,7 +442,7 @@ impl Renderer {
                     buffers: &[],
                 },
                 primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: depth(write, compare),
+                depth_stencil,
                 multisample,
                 fragment: Some(wgpu::FragmentState {
                     module,
@@ -452,21 +459,28 @@ impl Renderer {
             Antialiasing::Msaa4 => (("vs_main", "fs_main"), 3),
             Antialiasing::Fxaa => (("vs_bands", "fs_bands"), 6 * BACKGROUND_BANDS),
         };
+        // The one-sample path draws the background in a pass of its own, without the depth
+        // buffer: bound, it costs a CPU rasteriser a depth test on every pixel even when the test
+        // always passes (3 ms of a 0.65 Mpixel view here, against 1 ms without).
         let background = fullscreen(
             "cdpr background",
             &bg_shader,
             background_entries,
             &opaque_target,
-            false,
-            wgpu::CompareFunction::Always,
+            match antialiasing {
+                Antialiasing::Msaa4 => depth(false, wgpu::CompareFunction::Always),
+                Antialiasing::Fxaa => None,
+            },
         );
         let grid = fullscreen(
             "cdpr floor",
             &grid_shader,
-            ("vs_main", "fs_main"),
+            match antialiasing {
+                Antialiasing::Msaa4 => ("vs_main", "fs_main"),
+                Antialiasing::Fxaa => ("vs_main", "fs_encoded"),
+            },
             &blend_target,
-            false,
-            wgpu::CompareFunction::LessEqual,
+            depth(false, wgpu::CompareFunction::LessEqual),
         );
         let post_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("cdpr post"),
@@ -878,6 +892,27 @@ impl Renderer {
         scene: &Scene,
         camera: &Camera,
     ) {
+        self.draw_filtered(device, queue, encoder, target, size, scene, camera, true);
+    }
+
+    /// [`Renderer::draw`] with or without the one-sample path's edge filter: unfiltered, the
+    /// scene pass writes the target itself and no post pass runs (hard edges, at less than half
+    /// the cost at full size on a CPU rasteriser: what the window draws during a drag). The
+    /// filter is always applied with MSAA (nothing to skip) and with an sRGB target (the scene
+    /// pass writes encoded bytes into a plain format).
+    #[allow(clippy::too_many_arguments)]
+    pub fn draw_filtered(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        size: [u32; 2],
+        scene: &Scene,
+        camera: &Camera,
+        filter: bool,
+    ) {
+        let filter = filter || self.format.is_srgb();
         let size = [size[0].max(1), size[1].max(1)];
         self.ensure_targets(device, size);
         let globals = self.globals(scene, camera, size);
@@ -914,7 +949,23 @@ impl Renderer {
             Antialiasing::Msaa4 => Some(target),
             Antialiasing::Fxaa => None,
         };
-        let view = &targets.color;
+        let view = match (&targets.post, filter) {
+            (Some(_), false) => target,
+            _ => &targets.color,
+        };
+        // The background covers every pixel; on the one-sample path it has a pass of its own.
+        let separate_background = self.antialiasing == Antialiasing::Fxaa;
+        if separate_background {
+            let mut pass = super::gpu::color_pass(
+                encoder,
+                "cdpr background",
+                view,
+                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+            );
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_pipeline(&self.background);
+            pass.draw(0..self.background_vertices, 0..1);
+        }
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("cdpr scene"),
@@ -923,8 +974,11 @@ impl Renderer {
                     depth_slice: None,
                     resolve_target: resolve,
                     ops: wgpu::Operations {
-                        // The background covers every pixel.
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        load: if separate_background {
+                            wgpu::LoadOp::Load
+                        } else {
+                            wgpu::LoadOp::Clear(wgpu::Color::BLACK)
+                        },
                         store: wgpu::StoreOp::Store,
                     },
                 })],
@@ -941,8 +995,10 @@ impl Renderer {
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &self.bind_group, &[]);
-            pass.set_pipeline(&self.background);
-            pass.draw(0..self.background_vertices, 0..1);
+            if !separate_background {
+                pass.set_pipeline(&self.background);
+                pass.draw(0..self.background_vertices, 0..1);
+            }
             pass.set_vertex_buffer(1, self.instances.slice(..));
             // Opaque draws, then (after the floor) the translucent and the on-top ones, in order.
             let (solid, after_floor) = self.draws[..self.n_draws].split_at(
@@ -976,7 +1032,7 @@ impl Renderer {
             }
             draw(&mut pass, after_floor);
         }
-        if let Some(post) = &targets.post {
+        if let (Some(post), true) = (&targets.post, filter) {
             let mut pass = super::gpu::color_pass(
                 encoder,
                 "cdpr post",
