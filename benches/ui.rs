@@ -21,7 +21,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use cdpr::render::egui_paint::EguiPainter;
+use cdpr::render::egui_paint::{EguiPainter, ViewPicture};
 use cdpr::render::renderer::Antialiasing;
 use cdpr::render::Gpu;
 use cdpr::ui::stats::{FrameSample, FrameStats};
@@ -157,7 +157,7 @@ impl Frame {
             &jobs,
             [W, H],
             output.pixels_per_point,
-            s.view.texture,
+            s.view.texture.map(ViewPicture::Painted),
         );
         queue.submit([encoder.finish()]);
         for id in delta.free.drain() {

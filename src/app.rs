@@ -31,7 +31,7 @@ use winit::event::{StartCause, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
-use crate::render::egui_paint::EguiPainter;
+use crate::render::egui_paint::{EguiPainter, ViewPicture};
 use crate::render::renderer::Antialiasing;
 use crate::render::Gpu;
 use crate::ui::session::Action;
@@ -108,15 +108,11 @@ fn forward_signals(proxy: EventLoopProxy<UserEvent>) -> Result<(), ViewerError> 
     Ok(())
 }
 
-/// The 3D view's scale during a drag in it: half the pixels along each side on a CPU rasteriser
-/// (a quarter of the 3D pass's pixel work), full resolution on a GPU; `CDPR_VIEW_DRAG_SCALE`
-/// (0.25 … 1) overrides it.
-fn drag_scale(info: &wgpu::AdapterInfo) -> f32 {
-    let default = if info.device_type == wgpu::DeviceType::Cpu {
-        0.5
-    } else {
-        1.0
-    };
+/// The 3D view's scale during a drag in it: full resolution (on a CPU rasteriser the drag skips
+/// the edge filter instead, [`ViewHost::set_interactive_unfiltered`], which costs less than a
+/// reduced picture filtered and stretched); `CDPR_VIEW_DRAG_SCALE` (0.25 … 1) sets a reduced one.
+fn drag_scale() -> f32 {
+    let default = 1.0;
     let Ok(text) = std::env::var("CDPR_VIEW_DRAG_SCALE") else {
         return default;
     };
@@ -271,8 +267,21 @@ impl Gfx {
             .find(|f| !f.is_srgb())
             .or_else(|| caps.formats.first().copied())
             .ok_or_else(|| ViewerError::Graphics("the surface offers no format".into()))?;
+        let antialiasing = match std::env::var("CDPR_VIEW_AA").as_deref() {
+            Ok("msaa") => Antialiasing::Msaa4,
+            Ok("fxaa") => Antialiasing::Fxaa,
+            _ => Antialiasing::for_adapter(&gpu.adapter.get_info()),
+        };
+        // The one-sample path (CPU rasterisers) copies the 3D picture into the surface rather than
+        // have egui paint it: the surface must take copies.
+        let copy_picture = antialiasing == Antialiasing::Fxaa
+            && caps.usages.contains(wgpu::TextureUsages::COPY_DST);
         let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage: if copy_picture {
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
+            } else {
+                wgpu::TextureUsages::RENDER_ATTACHMENT
+            },
             format,
             width: size.width.max(1),
             height: size.height.max(1),
@@ -287,13 +296,13 @@ impl Gfx {
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(&gpu.device, &config);
-        let antialiasing = match std::env::var("CDPR_VIEW_AA").as_deref() {
-            Ok("msaa") => Antialiasing::Msaa4,
-            Ok("fxaa") => Antialiasing::Fxaa,
-            _ => Antialiasing::for_adapter(&gpu.adapter.get_info()),
+        let mut host = if copy_picture {
+            ViewHost::for_target(&gpu.device, antialiasing, format)
+        } else {
+            ViewHost::new(&gpu.device, antialiasing)
         };
-        let mut host = ViewHost::new(&gpu.device, antialiasing);
-        host.set_interactive_scale(drag_scale(&gpu.adapter.get_info()));
+        host.set_interactive_scale(drag_scale());
+        host.set_interactive_unfiltered(true);
         let egui_renderer =
             egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
         let painter = EguiPainter::new(&gpu.device, format);
@@ -462,11 +471,12 @@ impl App {
         let target = frame
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
-        gfx.painter.paint(
-            &device,
-            &queue,
+        // The surface cleared, then the 3D picture copied into it where egui would paint it (its
+        // first pixel: the first whose centre is inside the view), else painted by egui as an
+        // image; egui painted over that.
+        drop(crate::render::gpu::color_pass(
             &mut encoder,
-            &gfx.egui_renderer,
+            "cdpr clear",
             &target,
             wgpu::LoadOp::Clear(wgpu::Color {
                 r: 0.1,
@@ -474,10 +484,29 @@ impl App {
                 b: 0.12,
                 a: 1.0,
             }),
+        ));
+        let picture = state.view.texture.map(|id| {
+            let corner = |v: f32| (v * ppp - 0.5).ceil().max(0.0) as u32;
+            state
+                .view
+                .viewport
+                .and_then(|r| {
+                    let origin = [corner(r.min.x), corner(r.min.y)];
+                    gfx.host.copy_into(&mut encoder, &frame.texture, origin)
+                })
+                .map_or(ViewPicture::Painted(id), |px| ViewPicture::InTarget(id, px))
+        });
+        gfx.painter.paint(
+            &device,
+            &queue,
+            &mut encoder,
+            &gfx.egui_renderer,
+            &target,
+            wgpu::LoadOp::Load,
             &jobs,
             size_px,
             ppp,
-            state.view.texture,
+            picture,
         );
         queue.submit([encoder.finish()]);
         // Waited for, so that painting and presenting are timed apart (present waits anyway).
@@ -510,6 +539,9 @@ impl App {
         if st.adapter.is_empty() {
             st.adapter = gfx.gpu.adapter_name();
             st.antialiasing = gfx.host.antialiasing().name().to_owned();
+            if gfx.host.interactive_unfiltered() {
+                st.antialiasing.push_str(", none while dragging");
+            }
             st.drag_scale = gfx.host.interactive_scale();
         }
 

@@ -13,6 +13,13 @@
 //! Paint callbacks are not drawn (the viewer has none). The offscreen snapshots keep egui-wgpu's
 //! own painting ([`super::overlay::paint_egui`]), so their references do not move.
 //!
+//! The 3D view's picture is one opaque textured mesh ([`ViewPicture`]). Painted, it replaces what
+//! is under it instead of blending. Or the window has already copied it into the target
+//! ([`ViewPicture::InTarget`]): then its mesh is skipped, and the meshes egui painted before it
+//! (under it) are kept out of its pixels by drawing them with the parts of their scissor
+//! rectangle outside the picture, so the target shows what painting it would have shown while no
+//! pixel of the view is shaded by egui.
+//!
 //! Vertex and index data go into two buffers that grow by doubling and are otherwise reused: a
 //! frame allocates no GPU buffer.
 
@@ -22,6 +29,45 @@ use egui::epaint::{ClippedPrimitive, Primitive, Vertex};
 
 /// Size of one egui vertex: position, uv (2 × f32 each), colour (u32).
 const VERTEX_SIZE: u64 = std::mem::size_of::<Vertex>() as u64;
+
+/// The 3D view's picture among the meshes to paint: its texture (every texel opaque, painted in
+/// white).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ViewPicture {
+    /// Painted like any mesh, without blending.
+    Painted(egui::TextureId),
+    /// Already in the target at these pixels (x, y, width, height): not painted again.
+    InTarget(egui::TextureId, [u32; 4]),
+}
+
+impl ViewPicture {
+    fn texture(self) -> egui::TextureId {
+        match self {
+            ViewPicture::Painted(id) | ViewPicture::InTarget(id, _) => id,
+        }
+    }
+}
+
+/// The parts of the rectangle `r` outside `hole` (x, y, width, height each): at most four
+/// rectangles, none overlapping `hole` or another, together covering all of `r` that `hole`
+/// does not (`r` itself when they do not meet).
+fn outside(r: [u32; 4], hole: [u32; 4]) -> impl Iterator<Item = [u32; 4]> {
+    let (x0, y0, x1, y1) = (r[0], r[1], r[0] + r[2], r[1] + r[3]);
+    // The hole cut to `r` (empty when they do not meet: then `r` is the top part, whole).
+    let hx0 = hole[0].clamp(x0, x1);
+    let hx1 = (hole[0] + hole[2]).clamp(hx0, x1);
+    let hy0 = hole[1].clamp(y0, y1);
+    let hy1 = (hole[1] + hole[3]).clamp(hy0, y1);
+    let (hy0, hy1) = if hx0 == hx1 { (y1, y1) } else { (hy0, hy1) };
+    [
+        [x0, y0, x1 - x0, hy0 - y0],
+        [x0, hy1, x1 - x0, y1 - hy1],
+        [x0, hy0, hx0 - x0, hy1 - hy0],
+        [hx1, hy0, x1 - hx1, hy1 - hy0],
+    ]
+    .into_iter()
+    .filter(|p| p[2] > 0 && p[3] > 0)
+}
 
 /// egui's meshes drawn into a target of one format.
 pub struct EguiPainter {
@@ -190,9 +236,9 @@ impl EguiPainter {
     /// Draws `jobs` into `view` (`size` pixels at `pixels_per_point`) in one render pass that
     /// starts with `load`, recorded into `encoder`. The textures are `textures`' (egui-wgpu's
     /// renderer, with this frame's texture deltas applied); a mesh whose texture it does not know
-    /// is skipped. Meshes of the `opaque` texture (every texel opaque, painted in white: the 3D
-    /// view) replace what is under them instead of blending over it, which gives the same pixels
-    /// without reading the target.
+    /// is skipped. The `picture` (the 3D view) is painted without blending, which gives the same
+    /// pixels without reading the target, or, when it is already in the target, not at all (see
+    /// the module's notes).
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
@@ -205,7 +251,7 @@ impl EguiPainter {
         jobs: &[ClippedPrimitive],
         size: [u32; 2],
         pixels_per_point: f32,
-        opaque: Option<egui::TextureId>,
+        picture: Option<ViewPicture>,
     ) {
         let points = [
             size[0] as f32 / pixels_per_point,
@@ -259,12 +305,22 @@ impl EguiPainter {
             Primitive::Mesh(m) => Some((j.clip_rect, m)),
             Primitive::Callback(_) => None,
         });
+        let opaque = picture.map(ViewPicture::texture);
+        // Until the picture's mesh, what is painted lies under it: kept out of its pixels when
+        // the picture is already there.
+        let mut hole = match picture {
+            Some(ViewPicture::InTarget(_, rect)) => Some(rect),
+            _ => None,
+        };
         for ((clip, mesh), &(v0, i0)) in meshes.zip(&self.ranges) {
-            let [x, y, w, h] = scissor(clip, pixels_per_point, size);
+            if Some(mesh.texture_id) == opaque && hole.take().is_some() {
+                continue;
+            }
+            let rect = scissor(clip, pixels_per_point, size);
             let Some(texture) = textures.texture(&mesh.texture_id) else {
                 continue;
             };
-            if w == 0 || h == 0 || mesh.indices.is_empty() {
+            if rect[2] == 0 || rect[3] == 0 || mesh.indices.is_empty() {
                 continue;
             }
             let blend = Some(mesh.texture_id) != opaque
@@ -280,13 +336,16 @@ impl EguiPainter {
                 });
                 blending = Some(blend);
             }
-            pass.set_scissor_rect(x, y, w, h);
             pass.set_bind_group(1, &texture.bind_group, &[]);
             let v1 = v0 + VERTEX_SIZE * mesh.vertices.len() as u64;
             let i1 = i0 + 4 * mesh.indices.len() as u64;
             pass.set_vertex_buffer(0, self.vertices.slice(v0..v1));
             pass.set_index_buffer(self.indices.slice(i0..i1), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.indices.len() as u32, 0, 0..1);
+            // No hole: the whole rectangle.
+            for [x, y, w, h] in outside(rect, hole.unwrap_or_default()) {
+                pass.set_scissor_rect(x, y, w, h);
+                pass.draw_indexed(0..mesh.indices.len() as u32, 0, 0..1);
+            }
         }
     }
 }
@@ -294,6 +353,37 @@ impl EguiPainter {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn outside_a_hole_covers_the_rest_of_the_rectangle_once() {
+        // Every pixel of a 12 x 10 area: in `r` and not in the hole exactly once among the parts,
+        // else in none; for holes inside, across, beside, around and away from `r`.
+        let r = [2, 1, 7, 6];
+        let inside = |p: [u32; 4], x: u32, y: u32| {
+            x >= p[0] && x < p[0] + p[2] && y >= p[1] && y < p[1] + p[3]
+        };
+        for hole in [
+            [4, 3, 2, 2],
+            [0, 2, 20, 2],
+            [5, 0, 1, 20],
+            [0, 0, 20, 20],
+            [9, 1, 3, 3],
+            [10, 8, 1, 1],
+            [0, 0, 0, 0],
+            [3, 2, 6, 5],
+        ] {
+            let parts: Vec<_> = outside(r, hole).collect();
+            assert!(parts.len() <= 4, "{parts:?}");
+            for x in 0..12 {
+                for y in 0..10 {
+                    let n = parts.iter().filter(|p| inside(**p, x, y)).count();
+                    let want = usize::from(inside(r, x, y) && !inside(hole, x, y));
+                    assert_eq!(n, want, "pixel ({x}, {y}), hole {hole:?}: {parts:?}");
+                }
+            }
+        }
+        assert_eq!(outside(r, [0, 0, 0, 0]).collect::<Vec<_>>(), vec![r]);
+    }
 
     #[test]
     fn scissor_rounds_to_pixels_and_stays_in_the_target() {

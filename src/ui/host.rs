@@ -31,8 +31,9 @@ use crate::render::{Camera, Renderer};
 
 use super::state::ViewerState;
 
-/// What the texture shows: the scene generation, the camera and the size it was drawn at.
-type Drawn = (u64, Camera, [u32; 2]);
+/// What the texture shows: the scene generation, the camera, the size it was drawn at and
+/// whether the edge filter ran.
+type Drawn = (u64, Camera, [u32; 2], bool);
 
 struct ViewTexture {
     texture: wgpu::Texture,
@@ -42,11 +43,12 @@ struct ViewTexture {
     id: egui::TextureId,
 }
 
-/// The picture's format: sRGB with MSAA, its plain twin with FXAA (see the module's notes).
-fn texture_format(antialiasing: Antialiasing) -> wgpu::TextureFormat {
+/// The picture's format in the family of `format`: sRGB with MSAA, its plain twin with FXAA (see
+/// the module's notes).
+fn texture_format(antialiasing: Antialiasing, format: wgpu::TextureFormat) -> wgpu::TextureFormat {
     match antialiasing {
-        Antialiasing::Msaa4 => FORMAT,
-        Antialiasing::Fxaa => FORMAT.remove_srgb_suffix(),
+        Antialiasing::Msaa4 => format.add_srgb_suffix(),
+        Antialiasing::Fxaa => format.remove_srgb_suffix(),
     }
 }
 
@@ -57,17 +59,45 @@ pub struct ViewHost {
     drawn: Option<Drawn>,
     /// Fraction of the view's pixels (per side) drawn during a drag in the view.
     interactive_scale: f32,
+    /// During a drag in the view the one-sample path's edge filter is skipped.
+    interactive_unfiltered: bool,
 }
 
 impl ViewHost {
-    /// A host drawing with `antialiasing` on `device`.
+    /// A host drawing with `antialiasing` on `device`, into RGBA textures (what egui-wgpu and
+    /// the snapshots use).
     pub fn new(device: &wgpu::Device, antialiasing: Antialiasing) -> Self {
+        Self::for_target(device, antialiasing, FORMAT)
+    }
+
+    /// A host whose picture is in the family of `format` (its sRGB or plain twin), so that it can
+    /// be copied into a target of that format ([`ViewHost::copy_into`]): the window passes its
+    /// surface's format.
+    pub fn for_target(
+        device: &wgpu::Device,
+        antialiasing: Antialiasing,
+        format: wgpu::TextureFormat,
+    ) -> Self {
         Self {
-            renderer: Renderer::new(device, texture_format(antialiasing), antialiasing),
+            renderer: Renderer::new(device, texture_format(antialiasing, format), antialiasing),
             texture: None,
             drawn: None,
             interactive_scale: 1.0,
+            interactive_unfiltered: false,
         }
+    }
+
+    /// Skips the one-sample path's edge filter (FXAA) while a pointer drag in the view is in
+    /// progress: the scene pass writes the picture directly, with hard edges, in well under half
+    /// the time at full size on a CPU rasteriser. The frame the drag ends draws it filtered again.
+    /// No effect with MSAA.
+    pub fn set_interactive_unfiltered(&mut self, unfiltered: bool) {
+        self.interactive_unfiltered = unfiltered;
+    }
+
+    /// Whether drags are drawn without the edge filter.
+    pub fn interactive_unfiltered(&self) -> bool {
+        self.interactive_unfiltered && self.renderer.antialiasing() == Antialiasing::Fxaa
     }
 
     /// Draws the picture at `scale` (clamped to 0.25 … 1) of the view's pixels along each side
@@ -127,7 +157,8 @@ impl ViewHost {
         } else {
             wgpu::FilterMode::Nearest
         };
-        let key = (state.scene_generation, state.camera, px);
+        let smooth = !(state.view.interacting && self.interactive_unfiltered());
+        let key = (state.scene_generation, state.camera, px, smooth);
         let id = self.ensure_texture(device, egui_renderer, px, filter);
         state.view.texture = Some(id);
         if self.drawn == Some(key) {
@@ -137,10 +168,64 @@ impl ViewHost {
             return false;
         };
         // The camera's aspect comes from the size, the same as the UI's picking.
-        self.renderer
-            .draw(device, queue, encoder, &t.view, px, scene, &state.camera);
+        self.renderer.draw_filtered(
+            device,
+            queue,
+            encoder,
+            &t.view,
+            px,
+            scene,
+            &state.camera,
+            smooth,
+        );
         self.drawn = Some(key);
         true
+    }
+
+    /// Records a copy of the picture into `target` with its top-left corner at pixel `origin`,
+    /// when the picture has the view's full size (one texel per pixel; a picture drawn at a
+    /// reduced drag scale must be stretched by egui instead) and `target` is of this host's
+    /// format family (see [`ViewHost::for_target`]) and was made with `COPY_DST`. Returns the
+    /// pixels covered (x, y, width, height: the picture cut at the target's edges), or `None`
+    /// when nothing was copied. The window copies the picture into its surface this way instead
+    /// of painting it as an egui image, which a CPU rasteriser would shade pixel by pixel.
+    pub fn copy_into(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::Texture,
+        origin: [u32; 2],
+    ) -> Option<[u32; 4]> {
+        let t = self.texture.as_ref()?;
+        let compatible = target.format().remove_srgb_suffix()
+            == t.texture.format().remove_srgb_suffix()
+            && target.usage().contains(wgpu::TextureUsages::COPY_DST);
+        if !compatible || t.filter != wgpu::FilterMode::Nearest {
+            return None;
+        }
+        let w = t.size[0].min(target.width().saturating_sub(origin[0]));
+        let h = t.size[1].min(target.height().saturating_sub(origin[1]));
+        if w == 0 || h == 0 {
+            return None;
+        }
+        encoder.copy_texture_to_texture(
+            t.texture.as_image_copy(),
+            wgpu::TexelCopyTextureInfo {
+                texture: target,
+                mip_level: 0,
+                origin: wgpu::Origin3d {
+                    x: origin[0],
+                    y: origin[1],
+                    z: 0,
+                },
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+        );
+        Some([origin[0], origin[1], w, h])
     }
 
     /// The texture for a picture of `size` pixels shown through `filter`, made or remade as
@@ -157,6 +242,7 @@ impl ViewHost {
                 return t.id;
             }
         }
+        let plain = self.renderer.format().remove_srgb_suffix();
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("cdpr 3D view"),
             size: wgpu::Extent3d {
@@ -171,11 +257,11 @@ impl ViewHost {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[FORMAT.remove_srgb_suffix()],
+            view_formats: &[plain],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let egui_view = texture.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(FORMAT.remove_srgb_suffix()),
+            format: Some(plain),
             ..wgpu::TextureViewDescriptor::default()
         });
         let id = match self.texture.take() {
