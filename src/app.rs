@@ -34,6 +34,7 @@ use winit::window::{Window, WindowId};
 use crate::render::egui_paint::{EguiPainter, ViewPicture};
 use crate::render::renderer::Antialiasing;
 use crate::render::Gpu;
+use crate::ui::compose::{Compositor, BACKGROUND};
 use crate::ui::session::Action;
 use crate::ui::stats::FrameSample;
 use crate::ui::{viewer_ui, ViewHost, ViewerState};
@@ -175,6 +176,9 @@ struct Gfx {
     egui_renderer: egui_wgpu::Renderer,
     /// Paints egui's meshes with those textures.
     painter: EguiPainter,
+    /// On a CPU rasteriser (the surface takes copies): egui and the 3D picture composed in a
+    /// canvas, painted where they changed.
+    compositor: Option<Compositor>,
     egui_state: egui_winit::State,
 }
 
@@ -306,6 +310,7 @@ impl Gfx {
         let egui_renderer =
             egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
         let painter = EguiPainter::new(&gpu.device, format);
+        let compositor = copy_picture.then(|| Compositor::new(&gpu.device, format));
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::dark());
         let egui_state = egui_winit::State::new(
@@ -324,6 +329,7 @@ impl Gfx {
             host,
             egui_renderer,
             painter,
+            compositor,
             egui_state,
         })
     }
@@ -436,13 +442,27 @@ impl App {
             label: Some("cdpr egui"),
         });
         let mut delta = output.textures_delta;
+        let new_texels = crate::ui::compose::changes_texels(&delta);
         for (id, d) in delta.set.drain() {
             for img in &d {
                 gfx.egui_renderer.update_texture(&device, &queue, id, img);
             }
         }
-        let jobs = ctx.tessellate(output.shapes, ppp);
         let size_px = [gfx.config.width, gfx.config.height];
+        if let Some(c) = &mut gfx.compositor {
+            let picture_changed = drew || state.view.texture != previous_texture;
+            c.prepare(
+                &device,
+                &gfx.host,
+                &output.shapes,
+                ppp,
+                size_px,
+                new_texels,
+                state.view.viewport,
+                picture_changed,
+            );
+        }
+        let jobs = ctx.tessellate(output.shapes, ppp);
         let t_tess = Instant::now();
         let frame = match gfx.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f)
@@ -450,6 +470,7 @@ impl App {
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 gfx.surface.configure(&device, &gfx.config);
                 gfx.window.request_redraw();
+                gfx.compositor.as_mut().map(Compositor::forget);
                 for id in delta.free.drain() {
                     gfx.egui_renderer.free_texture(&id);
                 }
@@ -458,6 +479,7 @@ impl App {
             _ => {
                 // Timeout or occluded: try again shortly, or the frame (a finished job's
                 // result, say) would wait for the next input.
+                gfx.compositor.as_mut().map(Compositor::forget);
                 for id in delta.free.drain() {
                     gfx.egui_renderer.free_texture(&id);
                 }
@@ -468,46 +490,38 @@ impl App {
             }
         };
         let t_acquire = Instant::now();
-        let target = frame
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        // The surface cleared, then the 3D picture copied into it where egui would paint it (its
-        // first pixel: the first whose centre is inside the view), else painted by egui as an
-        // image; egui painted over that.
-        drop(crate::render::gpu::color_pass(
-            &mut encoder,
-            "cdpr clear",
-            &target,
-            wgpu::LoadOp::Clear(wgpu::Color {
-                r: 0.1,
-                g: 0.1,
-                b: 0.12,
-                a: 1.0,
-            }),
-        ));
-        let picture = state.view.texture.map(|id| {
-            let corner = |v: f32| (v * ppp - 0.5).ceil().max(0.0) as u32;
-            state
-                .view
-                .viewport
-                .and_then(|r| {
-                    let origin = [corner(r.min.x), corner(r.min.y)];
-                    gfx.host.copy_into(&mut encoder, &frame.texture, origin)
-                })
-                .map_or(ViewPicture::Painted(id), |px| ViewPicture::InTarget(id, px))
-        });
-        gfx.painter.paint(
-            &device,
-            &queue,
-            &mut encoder,
-            &gfx.egui_renderer,
-            &target,
-            wgpu::LoadOp::Load,
-            &jobs,
-            size_px,
-            ppp,
-            picture,
-        );
+        match &mut gfx.compositor {
+            Some(c) => c.paint(
+                &device,
+                &queue,
+                &mut encoder,
+                &gfx.egui_renderer,
+                &gfx.host,
+                state.view.texture,
+                &jobs,
+                ppp,
+                &frame.texture,
+            ),
+            None => {
+                let target = frame
+                    .texture
+                    .create_view(&wgpu::TextureViewDescriptor::default());
+                let [r, g, b, _] = BACKGROUND.to_array().map(|c| f64::from(c) / 255.0);
+                gfx.painter.paint(
+                    &device,
+                    &queue,
+                    &mut encoder,
+                    &gfx.egui_renderer,
+                    &target,
+                    wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 1.0 }),
+                    &jobs,
+                    size_px,
+                    ppp,
+                    state.view.texture.map(ViewPicture::Painted),
+                    None,
+                );
+            }
+        }
         queue.submit([encoder.finish()]);
         // Waited for, so that painting and presenting are timed apart (present waits anyway).
         let _ = device.poll(wgpu::PollType::wait_indefinitely());

@@ -19,6 +19,8 @@ use egui_kittest::{Harness, SnapshotOptions};
 
 #[path = "ui/cad.rs"]
 mod cad;
+#[path = "ui/compose.rs"]
+mod compose;
 #[path = "ui/daily.rs"]
 mod daily;
 #[path = "ui/edit.rs"]

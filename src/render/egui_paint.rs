@@ -80,8 +80,8 @@ pub struct EguiPainter {
     locals_size: [f32; 2],
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
-    /// Byte offsets of each mesh's vertices and indices in this frame's buffers.
-    ranges: Vec<(u64, u64)>,
+    /// This frame's draw calls (reused).
+    draws: Vec<Draw>,
     /// This frame's vertex and index bytes (reused).
     vertex_bytes: Vec<u8>,
     index_bytes: Vec<u8>,
@@ -227,7 +227,7 @@ impl EguiPainter {
             locals_size: [0.0; 2],
             vertices: buffer(device, wgpu::BufferUsages::VERTEX, 1 << 16),
             indices: buffer(device, wgpu::BufferUsages::INDEX, 1 << 16),
-            ranges: Vec::new(),
+            draws: Vec::new(),
             vertex_bytes: Vec::new(),
             index_bytes: Vec::new(),
         }
@@ -238,7 +238,9 @@ impl EguiPainter {
     /// renderer, with this frame's texture deltas applied); a mesh whose texture it does not know
     /// is skipped. The `picture` (the 3D view) is painted without blending, which gives the same
     /// pixels without reading the target, or, when it is already in the target, not at all (see
-    /// the module's notes).
+    /// the module's notes). With `repaint` only those pixel rectangles are painted, each first
+    /// reset to the given colour where the picture is not (the target holds the last frame: see
+    /// [`super::egui_damage`]); triangles that meet none of them are not drawn at all.
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
@@ -252,6 +254,7 @@ impl EguiPainter {
         size: [u32; 2],
         pixels_per_point: f32,
         picture: Option<ViewPicture>,
+        repaint: Option<(&[[u32; 4]], egui::Color32)>,
     ) {
         let points = [
             size[0] as f32 / pixels_per_point,
@@ -264,17 +267,115 @@ impl EguiPainter {
         }
         self.vertex_bytes.clear();
         self.index_bytes.clear();
-        self.ranges.clear();
+        self.draws.clear();
+        let whole = [[0, 0, size[0], size[1]]];
+        let (regions, reset) = match repaint {
+            Some((rects, color)) => (rects, Some(color)),
+            None => (&whole[..], None),
+        };
+        let opaque = picture.map(ViewPicture::texture);
+        // Until the picture's mesh, what is painted lies under it: kept out of its pixels when
+        // the picture is already there.
+        let mut hole = match picture {
+            Some(ViewPicture::InTarget(_, rect)) => Some(rect),
+            _ => None,
+        };
+        // The repainted rectangles reset first: the background colour where the picture is not.
+        if let Some(color) = reset {
+            let v0 = self.vertex_bytes.len() as u64;
+            let i0 = self.index_bytes.len() as u64;
+            let mut quads = 0u32;
+            for &r in regions {
+                for [x, y, w, h] in outside(r, hole.unwrap_or_default()) {
+                    let (x0, y0) = (x as f32 / pixels_per_point, y as f32 / pixels_per_point);
+                    let (x1, y1) = (
+                        (x + w) as f32 / pixels_per_point,
+                        (y + h) as f32 / pixels_per_point,
+                    );
+                    for (px, py) in [(x0, y0), (x1, y0), (x1, y1), (x0, y1)] {
+                        let v = Vertex {
+                            pos: egui::pos2(px, py),
+                            uv: egui::epaint::WHITE_UV,
+                            color,
+                        };
+                        self.vertex_bytes.extend_from_slice(bytemuck::bytes_of(&v));
+                    }
+                    let k = 4 * quads;
+                    self.index_bytes.extend_from_slice(bytemuck::cast_slice(&[
+                        k,
+                        k + 1,
+                        k + 2,
+                        k,
+                        k + 2,
+                        k + 3,
+                    ]));
+                    quads += 1;
+                }
+            }
+            if quads > 0 {
+                self.draws.push(Draw {
+                    texture: egui::TextureId::default(),
+                    blend: false,
+                    vertices: v0,
+                    indices: i0,
+                    count: 6 * quads,
+                    scissor: [0, 0, size[0], size[1]],
+                });
+            }
+        }
         for job in jobs {
-            if let Primitive::Mesh(mesh) = &job.primitive {
-                self.ranges.push((
-                    self.vertex_bytes.len() as u64,
-                    self.index_bytes.len() as u64,
-                ));
-                self.vertex_bytes
-                    .extend_from_slice(bytemuck::cast_slice(&mesh.vertices));
-                self.index_bytes
-                    .extend_from_slice(bytemuck::cast_slice(&mesh.indices));
+            let Primitive::Mesh(mesh) = &job.primitive else {
+                continue;
+            };
+            let is_picture = Some(mesh.texture_id) == opaque;
+            if is_picture && hole.take().is_some() {
+                continue;
+            }
+            let clip = scissor(job.clip_rect, pixels_per_point, size);
+            if clip[2] == 0 || clip[3] == 0 || mesh.indices.is_empty() {
+                continue;
+            }
+            if textures.texture(&mesh.texture_id).is_none() {
+                continue;
+            }
+            let blend = !is_picture
+                || mesh
+                    .vertices
+                    .iter()
+                    .any(|v| v.color != egui::Color32::WHITE);
+            let vertices = self.vertex_bytes.len() as u64;
+            let mut uploaded = false;
+            for &region in regions {
+                let Some(area) = intersect(clip, region) else {
+                    continue;
+                };
+                let indices = self.index_bytes.len() as u64;
+                if reset.is_some() {
+                    push_meeting(&mut self.index_bytes, mesh, area, pixels_per_point);
+                } else {
+                    self.index_bytes
+                        .extend_from_slice(bytemuck::cast_slice(&mesh.indices));
+                }
+                let count = ((self.index_bytes.len() as u64 - indices) / 4) as u32;
+                if count == 0 {
+                    continue;
+                }
+                if !uploaded {
+                    self.vertex_bytes
+                        .extend_from_slice(bytemuck::cast_slice(&mesh.vertices));
+                    uploaded = true;
+                }
+                // No hole: the whole area.
+                for part in outside(area, hole.unwrap_or_default()) {
+                    self.draws.push(Draw {
+                        texture: mesh.texture_id,
+                        blend,
+                        vertices,
+                        indices,
+                        count,
+                        scissor: part,
+                    });
+                }
             }
         }
         let grow = |buf: &mut wgpu::Buffer, need: usize, usage| {
@@ -301,51 +402,69 @@ impl EguiPainter {
         let mut pass = super::gpu::color_pass(encoder, "cdpr egui", view, load);
         pass.set_bind_group(0, &self.locals_bind_group, &[]);
         let mut blending = None;
-        let meshes = jobs.iter().filter_map(|j| match &j.primitive {
-            Primitive::Mesh(m) => Some((j.clip_rect, m)),
-            Primitive::Callback(_) => None,
-        });
-        let opaque = picture.map(ViewPicture::texture);
-        // Until the picture's mesh, what is painted lies under it: kept out of its pixels when
-        // the picture is already there.
-        let mut hole = match picture {
-            Some(ViewPicture::InTarget(_, rect)) => Some(rect),
-            _ => None,
-        };
-        for ((clip, mesh), &(v0, i0)) in meshes.zip(&self.ranges) {
-            if Some(mesh.texture_id) == opaque && hole.take().is_some() {
-                continue;
-            }
-            let rect = scissor(clip, pixels_per_point, size);
-            let Some(texture) = textures.texture(&mesh.texture_id) else {
+        for d in &self.draws {
+            let Some(texture) = textures.texture(&d.texture) else {
                 continue;
             };
-            if rect[2] == 0 || rect[3] == 0 || mesh.indices.is_empty() {
-                continue;
-            }
-            let blend = Some(mesh.texture_id) != opaque
-                || mesh
-                    .vertices
-                    .iter()
-                    .any(|v| v.color != egui::Color32::WHITE);
-            if blending != Some(blend) {
-                pass.set_pipeline(if blend {
+            if blending != Some(d.blend) {
+                pass.set_pipeline(if d.blend {
                     &self.pipeline
                 } else {
                     &self.opaque_pipeline
                 });
-                blending = Some(blend);
+                blending = Some(d.blend);
             }
+            let [x, y, w, h] = d.scissor;
+            pass.set_scissor_rect(x, y, w, h);
             pass.set_bind_group(1, &texture.bind_group, &[]);
-            let v1 = v0 + VERTEX_SIZE * mesh.vertices.len() as u64;
-            let i1 = i0 + 4 * mesh.indices.len() as u64;
-            pass.set_vertex_buffer(0, self.vertices.slice(v0..v1));
-            pass.set_index_buffer(self.indices.slice(i0..i1), wgpu::IndexFormat::Uint32);
-            // No hole: the whole rectangle.
-            for [x, y, w, h] in outside(rect, hole.unwrap_or_default()) {
-                pass.set_scissor_rect(x, y, w, h);
-                pass.draw_indexed(0..mesh.indices.len() as u32, 0, 0..1);
-            }
+            pass.set_vertex_buffer(0, self.vertices.slice(d.vertices..));
+            let i1 = d.indices + 4 * u64::from(d.count);
+            pass.set_index_buffer(self.indices.slice(d.indices..i1), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..d.count, 0, 0..1);
+        }
+    }
+}
+
+/// One draw call: a mesh's vertices (byte offset), some of its indices, a scissor rectangle.
+struct Draw {
+    texture: egui::TextureId,
+    blend: bool,
+    vertices: u64,
+    indices: u64,
+    count: u32,
+    scissor: [u32; 4],
+}
+
+/// The common part of two pixel rectangles, if any.
+fn intersect(a: [u32; 4], b: [u32; 4]) -> Option<[u32; 4]> {
+    let x0 = a[0].max(b[0]);
+    let y0 = a[1].max(b[1]);
+    let x1 = (a[0] + a[2]).min(b[0] + b[2]);
+    let y1 = (a[1] + a[3]).min(b[1] + b[3]);
+    (x1 > x0 && y1 > y0).then(|| [x0, y0, x1 - x0, y1 - y0])
+}
+
+/// Appends the indices of the triangles of `mesh` whose bounding box (points) comes within a
+/// pixel of the pixel rectangle `area`.
+fn push_meeting(out: &mut Vec<u8>, mesh: &egui::Mesh, area: [u32; 4], pixels_per_point: f32) {
+    let to_points = |v: u32| v as f32 / pixels_per_point;
+    let margin = 1.0 / pixels_per_point;
+    let (x0, y0) = (to_points(area[0]) - margin, to_points(area[1]) - margin);
+    let (x1, y1) = (
+        to_points(area[0] + area[2]) + margin,
+        to_points(area[1] + area[3]) + margin,
+    );
+    for t in mesh.indices.chunks_exact(3) {
+        let p = |k: usize| mesh.vertices.get(t[k] as usize).map(|v| v.pos);
+        let (Some(a), Some(b), Some(c)) = (p(0), p(1), p(2)) else {
+            continue;
+        };
+        let meets = a.x.min(b.x).min(c.x) <= x1
+            && a.x.max(b.x).max(c.x) >= x0
+            && a.y.min(b.y).min(c.y) <= y1
+            && a.y.max(b.y).max(c.y) >= y0;
+        if meets {
+            out.extend_from_slice(bytemuck::cast_slice(t));
         }
     }
 }

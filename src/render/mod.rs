@@ -7,12 +7,15 @@
 //! any texture view with wgpu; [`overlay::overlay_ui`] draws the legend (colour bar, cable numbers,
 //! status line) with egui on top, in a second pass. [`Offscreen`] puts the two together on a
 //! headless device and reads the pixels back as an image, for PNG snapshots. [`egui_paint`] paints
-//! the window's egui output with a shader that is cheap on a CPU rasteriser. The renderer itself
-//! has no egui import; only `overlay`, `offscreen` and `egui_paint` use egui.
+//! the window's egui output with a shader that is cheap on a CPU rasteriser, and
+//! [`egui_damage`] says which of its pixels a frame must paint again. The renderer itself
+//! has no egui import; only `overlay`, `offscreen`, `egui_paint` and `egui_damage`
+//! use egui.
 
 pub mod cables;
 pub mod camera;
 pub mod colormap;
+pub mod egui_damage;
 pub mod egui_paint;
 pub mod gpu;
 pub mod layout;

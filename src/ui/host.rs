@@ -182,19 +182,14 @@ impl ViewHost {
         true
     }
 
-    /// Records a copy of the picture into `target` with its top-left corner at pixel `origin`,
-    /// when the picture has the view's full size (one texel per pixel; a picture drawn at a
-    /// reduced drag scale must be stretched by egui instead) and `target` is of this host's
-    /// format family (see [`ViewHost::for_target`]) and was made with `COPY_DST`. Returns the
-    /// pixels covered (x, y, width, height: the picture cut at the target's edges), or `None`
-    /// when nothing was copied. The window copies the picture into its surface this way instead
-    /// of painting it as an egui image, which a CPU rasteriser would shade pixel by pixel.
-    pub fn copy_into(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        target: &wgpu::Texture,
-        origin: [u32; 2],
-    ) -> Option<[u32; 4]> {
+    /// Where the picture goes in `target` with its top-left corner at pixel `origin` (x, y,
+    /// width, height: cut at the target's edges), when it can be copied there: it has the view's
+    /// full size (one texel per pixel; a picture drawn at a reduced drag scale must be stretched
+    /// by egui instead), and `target` is of this host's format family (see
+    /// [`ViewHost::for_target`]) and was made with `COPY_DST`. `None` otherwise. The window copies
+    /// the picture into its canvas this way ([`ViewHost::copy_into`]) instead of painting it as an
+    /// egui image, which a CPU rasteriser would shade pixel by pixel.
+    pub fn placement(&self, target: &wgpu::Texture, origin: [u32; 2]) -> Option<[u32; 4]> {
         let t = self.texture.as_ref()?;
         let compatible = target.format().remove_srgb_suffix()
             == t.texture.format().remove_srgb_suffix()
@@ -204,28 +199,50 @@ impl ViewHost {
         }
         let w = t.size[0].min(target.width().saturating_sub(origin[0]));
         let h = t.size[1].min(target.height().saturating_sub(origin[1]));
-        if w == 0 || h == 0 {
-            return None;
+        (w > 0 && h > 0).then_some([origin[0], origin[1], w, h])
+    }
+
+    /// Records a copy of the part of the picture that falls in `region` (target pixels: x, y,
+    /// width, height) into `target`, placed as [`ViewHost::placement`] says. Returns whether it
+    /// recorded one (not when the picture cannot be copied there or misses `region`).
+    pub fn copy_into(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::Texture,
+        origin: [u32; 2],
+        region: [u32; 4],
+    ) -> bool {
+        let (Some(t), Some(at)) = (&self.texture, self.placement(target, origin)) else {
+            return false;
+        };
+        let x0 = at[0].max(region[0]);
+        let y0 = at[1].max(region[1]);
+        let x1 = (at[0] + at[2]).min(region[0] + region[2]);
+        let y1 = (at[1] + at[3]).min(region[1] + region[3]);
+        if x1 <= x0 || y1 <= y0 {
+            return false;
         }
+        let corner = |x: u32, y: u32| wgpu::Origin3d { x, y, z: 0 };
         encoder.copy_texture_to_texture(
-            t.texture.as_image_copy(),
+            wgpu::TexelCopyTextureInfo {
+                texture: &t.texture,
+                mip_level: 0,
+                origin: corner(x0 - at[0], y0 - at[1]),
+                aspect: wgpu::TextureAspect::All,
+            },
             wgpu::TexelCopyTextureInfo {
                 texture: target,
                 mip_level: 0,
-                origin: wgpu::Origin3d {
-                    x: origin[0],
-                    y: origin[1],
-                    z: 0,
-                },
+                origin: corner(x0, y0),
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::Extent3d {
-                width: w,
-                height: h,
+                width: x1 - x0,
+                height: y1 - y0,
                 depth_or_array_layers: 1,
             },
         );
-        Some([origin[0], origin[1], w, h])
+        true
     }
 
     /// The texture for a picture of `size` pixels shown through `filter`, made or remade as

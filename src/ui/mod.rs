@@ -17,6 +17,7 @@
 pub mod autosave;
 pub mod cable_editor;
 pub mod cable_hover;
+pub mod compose;
 pub mod fields;
 pub mod file_dialog;
 pub mod gizmo;

@@ -1,0 +1,253 @@
+//! Which pixels of the window a frame must paint again: egui's shapes compared with the last
+//! frame's.
+//!
+//! The window on a CPU rasteriser paints egui into a canvas kept between frames and copies that
+//! into the surface, so a frame need only paint where something changed. [`Damage::update`] walks
+//! this frame's shapes beside the last frame's, index by index: a shape that differs (or its
+//! clip rectangle, or its transform) damages the pixels of both its old and its new bounding
+//! rectangle, cut to their clip rectangles and widened by [`MARGIN_PX`] for egui's feathering.
+//! Everything is damaged when the shapes cannot be matched that way (another number of shapes),
+//! on the first frame, when the size or scale changed, and when the caller says so (new texture
+//! data: a glyph added to the font atlas changes pixels no shape comparison sees). The caller
+//! adds what changed outside egui (the 3D picture's rectangle when it was drawn again). The
+//! rectangles are merged where they overlap or nearly touch, and beyond [`MAX_RECTS`] into their
+//! bounding rectangle, so the painter issues few draws.
+//!
+//! A pixel outside the damage is covered by the same shapes, in the same order, as in the last
+//! frame, so painting it again would give the same value: keeping it is exact.
+
+use egui::epaint::ClippedShape;
+use egui::Rect;
+
+/// Pixels added round each damaged rectangle (feathering, rounding to pixels).
+pub const MARGIN_PX: f32 = 2.0;
+
+/// At most this many separate rectangles; beyond, the two whose bounding rectangle adds the least
+/// area are merged.
+pub const MAX_RECTS: usize = 16;
+
+/// The last frame's shapes and what they were painted at.
+#[derive(Default)]
+pub struct Damage {
+    last: Vec<ClippedShape>,
+    size: [u32; 2],
+    pixels_per_point: f32,
+}
+
+/// The pixel rectangle (x, y, width, height) round `r` (points), widened by the margin and cut to
+/// a `size` target; `None` when empty.
+fn to_pixels(r: Rect, pixels_per_point: f32, size: [u32; 2]) -> Option<[u32; 4]> {
+    if !r.is_positive() || !r.is_finite() {
+        return None;
+    }
+    let lo =
+        |v: f32, max: u32| ((v * pixels_per_point - MARGIN_PX).floor().max(0.0) as u32).min(max);
+    let hi =
+        |v: f32, max: u32| ((v * pixels_per_point + MARGIN_PX).ceil().max(0.0) as u32).min(max);
+    let (x0, y0) = (lo(r.min.x, size[0]), lo(r.min.y, size[1]));
+    let (x1, y1) = (hi(r.max.x, size[0]), hi(r.max.y, size[1]));
+    (x1 > x0 && y1 > y0).then(|| [x0, y0, x1 - x0, y1 - y0])
+}
+
+/// The pixels `shape` can touch.
+fn footprint(shape: &ClippedShape, pixels_per_point: f32, size: [u32; 2]) -> Option<[u32; 4]> {
+    let bounds = shape.transform_after_tessellation * shape.shape.visual_bounding_rect();
+    to_pixels(bounds.intersect(shape.clip_rect), pixels_per_point, size)
+}
+
+/// Whether two pixel rectangles overlap or lie within `gap` pixels of each other.
+fn near(a: [u32; 4], b: [u32; 4], gap: u32) -> bool {
+    a[0] <= b[0] + b[2] + gap
+        && b[0] <= a[0] + a[2] + gap
+        && a[1] <= b[1] + b[3] + gap
+        && b[1] <= a[1] + a[3] + gap
+}
+
+/// The bounding rectangle of two pixel rectangles.
+fn union(a: [u32; 4], b: [u32; 4]) -> [u32; 4] {
+    let x0 = a[0].min(b[0]);
+    let y0 = a[1].min(b[1]);
+    let x1 = (a[0] + a[2]).max(b[0] + b[2]);
+    let y1 = (a[1] + a[3]).max(b[1] + b[3]);
+    [x0, y0, x1 - x0, y1 - y0]
+}
+
+fn area(r: [u32; 4]) -> u64 {
+    u64::from(r[2]) * u64::from(r[3])
+}
+
+/// Adds `r` to `rects`, merging it with every rectangle it overlaps or nearly touches (so the
+/// list never holds two rectangles that overlap); beyond [`MAX_RECTS`], the two rectangles whose
+/// bounding rectangle covers the least area besides their own are merged (and that with any it
+/// then meets).
+pub fn add(rects: &mut Vec<[u32; 4]>, r: [u32; 4]) {
+    let mut r = r;
+    while let Some(k) = rects.iter().position(|&q| near(q, r, 4)) {
+        r = union(r, rects.swap_remove(k));
+    }
+    rects.push(r);
+    if rects.len() > MAX_RECTS {
+        let mut best = (u64::MAX, 0, 1);
+        for i in 0..rects.len() {
+            for j in i + 1..rects.len() {
+                let waste =
+                    area(union(rects[i], rects[j])).saturating_sub(area(rects[i]) + area(rects[j]));
+                if waste < best.0 {
+                    best = (waste, i, j);
+                }
+            }
+        }
+        let (_, i, j) = best;
+        let b = rects.swap_remove(j);
+        let a = rects.swap_remove(i);
+        add(rects, union(a, b));
+    }
+}
+
+impl Damage {
+    /// The pixel rectangles of a `size` target at `pixels_per_point` that `shapes` paint
+    /// differently from the last frame's shapes (the whole target when `everything`, or when
+    /// the two cannot be compared); remembers `shapes` for the next frame. The rectangles do not
+    /// overlap.
+    pub fn update(
+        &mut self,
+        shapes: &[ClippedShape],
+        pixels_per_point: f32,
+        size: [u32; 2],
+        everything: bool,
+    ) -> Vec<[u32; 4]> {
+        let whole = vec![[0, 0, size[0], size[1]]];
+        let comparable = !everything
+            && size == self.size
+            && pixels_per_point == self.pixels_per_point
+            && shapes.len() == self.last.len();
+        let mut rects = Vec::new();
+        if comparable {
+            for (new, old) in shapes.iter().zip(&self.last) {
+                if new != old {
+                    for s in [new, old] {
+                        if let Some(r) = footprint(s, pixels_per_point, size) {
+                            add(&mut rects, r);
+                        }
+                    }
+                }
+            }
+        }
+        self.last.clear();
+        self.last.extend_from_slice(shapes);
+        self.size = size;
+        self.pixels_per_point = pixels_per_point;
+        if comparable {
+            rects
+        } else {
+            whole
+        }
+    }
+
+    /// Forgets the last frame: the next [`Damage::update`] damages everything.
+    pub fn reset(&mut self) {
+        self.last.clear();
+        self.size = [0, 0];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use egui::{pos2, Color32, Shape};
+
+    fn rect_shape(x: f32, color: Color32) -> ClippedShape {
+        ClippedShape {
+            clip_rect: Rect::from_min_max(pos2(0.0, 0.0), pos2(100.0, 100.0)),
+            shape: Shape::rect_filled(
+                Rect::from_min_max(pos2(x, 10.0), pos2(x + 10.0, 20.0)),
+                0.0,
+                color,
+            ),
+            transform_after_tessellation: egui::emath::TSTransform::IDENTITY,
+        }
+    }
+
+    #[test]
+    fn only_what_changed_is_damaged() {
+        let mut d = Damage::default();
+        let a = vec![
+            rect_shape(10.0, Color32::RED),
+            rect_shape(50.0, Color32::RED),
+        ];
+        // First frame: everything.
+        assert_eq!(d.update(&a, 1.0, [100, 100], false), vec![[0, 0, 100, 100]]);
+        // The same shapes: nothing.
+        assert!(d.update(&a, 1.0, [100, 100], false).is_empty());
+        // The second recoloured: its rectangle, widened by the margin.
+        let b = vec![
+            rect_shape(10.0, Color32::RED),
+            rect_shape(50.0, Color32::BLUE),
+        ];
+        assert_eq!(d.update(&b, 1.0, [100, 100], false), vec![[48, 8, 14, 14]]);
+        // The second moved: where it was and where it is now, merged as they overlap.
+        let c = vec![
+            rect_shape(10.0, Color32::RED),
+            rect_shape(55.0, Color32::BLUE),
+        ];
+        assert_eq!(d.update(&c, 1.0, [100, 100], false), vec![[48, 8, 19, 14]]);
+        // Twice the scale, another size, a shape more, or new texture data: everything.
+        assert_eq!(d.update(&c, 2.0, [100, 100], false), vec![[0, 0, 100, 100]]);
+        assert_eq!(d.update(&c, 2.0, [90, 100], false), vec![[0, 0, 90, 100]]);
+        let mut e = c.clone();
+        e.push(rect_shape(80.0, Color32::RED));
+        assert_eq!(d.update(&e, 2.0, [90, 100], false), vec![[0, 0, 90, 100]]);
+        assert_eq!(d.update(&e, 2.0, [90, 100], true), vec![[0, 0, 90, 100]]);
+        assert!(d.update(&e, 2.0, [90, 100], false).is_empty());
+        d.reset();
+        assert_eq!(d.update(&e, 2.0, [90, 100], false), vec![[0, 0, 90, 100]]);
+    }
+
+    #[test]
+    fn a_shape_is_cut_to_its_clip_rectangle() {
+        let mut d = Damage::default();
+        let mut s = rect_shape(10.0, Color32::RED);
+        d.update(std::slice::from_ref(&s), 1.0, [200, 200], false);
+        s.clip_rect = Rect::from_min_max(pos2(0.0, 0.0), pos2(15.0, 15.0));
+        // Old: the whole rectangle (8..22); new: cut at 15 (+ margin).
+        assert_eq!(
+            d.update(std::slice::from_ref(&s), 1.0, [200, 200], false),
+            vec![[8, 8, 14, 14]]
+        );
+        s.shape = Shape::rect_filled(
+            Rect::from_min_max(pos2(30.0, 30.0), pos2(40.0, 40.0)),
+            0.0,
+            Color32::RED,
+        );
+        // Outside its clip rectangle: it paints nothing, and what it was is damaged.
+        assert_eq!(
+            d.update(std::slice::from_ref(&s), 1.0, [200, 200], false),
+            vec![[8, 8, 9, 9]]
+        );
+    }
+
+    #[test]
+    fn added_rectangles_never_overlap_and_stay_few() {
+        let mut rects = Vec::new();
+        for k in 0..40u32 {
+            add(
+                &mut rects,
+                [(k * 37) % 300, (k * 53) % 200, 5 + k % 7, 6 + k % 5],
+            );
+            assert!(rects.len() <= MAX_RECTS);
+            for (i, a) in rects.iter().enumerate() {
+                for b in &rects[i + 1..] {
+                    assert!(!near(*a, *b, 0), "{a:?} and {b:?} overlap");
+                }
+            }
+        }
+        // Every added rectangle stays covered.
+        for k in 0..40u32 {
+            let r = [(k * 37) % 300, (k * 53) % 200, 5 + k % 7, 6 + k % 5];
+            assert!(
+                rects.iter().any(|q| union(*q, r) == *q),
+                "{r:?} not covered by {rects:?}"
+            );
+        }
+    }
+}

@@ -1,0 +1,177 @@
+//! The window's compositor on a CPU rasteriser (`cdpr::ui::compose`): painting only what changed
+//! gives, pixel for pixel, what painting everything gives.
+
+use cdpr::render::renderer::Antialiasing;
+use cdpr::render::Gpu;
+use cdpr::ui::compose::Compositor;
+use cdpr::ui::{viewer_ui, ViewHost, ViewerState};
+
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Bgra8Unorm;
+const W: u32 = 1280;
+const H: u32 = 720;
+
+fn target(gpu: &Gpu) -> wgpu::Texture {
+    gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("test target"),
+        size: wgpu::Extent3d {
+            width: W,
+            height: H,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: FORMAT,
+        usage: wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+fn read(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<u8> {
+    let padded =
+        (W * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("test readback"),
+        size: u64::from(padded * H),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(H),
+            },
+        },
+        wgpu::Extent3d {
+            width: W,
+            height: H,
+            depth_or_array_layers: 1,
+        },
+    );
+    gpu.queue.submit([encoder.finish()]);
+    let slice = buffer.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |r| r.expect("mapped"));
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("poll");
+    let data = slice.get_mapped_range().expect("mapped range");
+    data.chunks(padded as usize)
+        .flat_map(|row| row[..(W * 4) as usize].to_vec())
+        .collect()
+}
+
+/// Frames of a scripted drag (the platform moved, the 3D view drawn unfiltered as the window does
+/// during a drag, then a frame after it ends and one where nothing changes), each painted by a
+/// compositor that keeps its canvas and by one that paints everything: the same pixels.
+#[test]
+fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
+    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let mut host = ViewHost::for_target(device, Antialiasing::Fxaa, FORMAT);
+    host.set_interactive_unfiltered(true);
+    let mut textures =
+        egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
+    let mut kept = Compositor::new(device, FORMAT);
+    let mut whole = Compositor::new(device, FORMAT);
+    let (a, b) = (target(&gpu), target(&gpu));
+    let ctx = egui::Context::default();
+    ctx.set_visuals(egui::Visuals::dark());
+    let mut s = ViewerState::seed();
+    let frames = 9;
+    let mut damaged = Vec::new();
+    for k in 0..frames {
+        // Moved in frames 2..6 (the drag), then released, then a frame with no change.
+        if (2..7).contains(&k) {
+            s.inputs.pose.position[2] = 1.0 + 0.05 * f64::from(k);
+            s.inputs.pose.rpy_deg[2] = 3.0 * f64::from(k);
+        }
+        let raw = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(W as f32, H as f32),
+            )),
+            time: Some(f64::from(k) / 60.0),
+            ..Default::default()
+        };
+        let output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
+        s.view.interacting = (2..7).contains(&k);
+        let ppp = output.pixels_per_point;
+        let before = s.view.texture;
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let drew = host.draw(device, queue, &mut encoder, &mut textures, &mut s, ppp);
+        queue.submit([encoder.finish()]);
+        let mut delta = output.textures_delta;
+        let new_texels = cdpr::ui::compose::changes_texels(&delta);
+        for (id, d) in delta.set.drain() {
+            for img in &d {
+                textures.update_texture(device, queue, id, img);
+            }
+        }
+        let changed = drew || s.view.texture != before;
+        whole.forget();
+        for c in [&mut kept, &mut whole] {
+            c.prepare(
+                device,
+                &host,
+                &output.shapes,
+                ppp,
+                [W, H],
+                new_texels,
+                s.view.viewport,
+                changed,
+            );
+        }
+        let area: u32 = kept.damage().iter().map(|r| r[2] * r[3]).sum();
+        damaged.push(area);
+        assert_eq!(whole.damage(), &[[0, 0, W, H]]);
+        let jobs = ctx.tessellate(output.shapes, ppp);
+        let mut encoder = device.create_command_encoder(&Default::default());
+        for (c, t) in [(&mut kept, &a), (&mut whole, &b)] {
+            c.paint(
+                device,
+                queue,
+                &mut encoder,
+                &textures,
+                &host,
+                s.view.texture,
+                &jobs,
+                ppp,
+                t,
+            );
+        }
+        queue.submit([encoder.finish()]);
+        for id in delta.free.drain() {
+            textures.free_texture(&id);
+        }
+        let (pa, pb) = (read(&gpu, &a), read(&gpu, &b));
+        let differ = pa
+            .chunks(4)
+            .zip(pb.chunks(4))
+            .filter(|(p, q)| p != q)
+            .count();
+        assert_eq!(
+            differ, 0,
+            "frame {k}: {differ} pixels differ (damage {area} pixels)"
+        );
+    }
+    // The drag's frames repaint the 3D view and a few rows of the panel, not the whole window;
+    // the frame with no change repaints nothing.
+    let window = W * H;
+    for k in 3..7 {
+        assert!(
+            damaged[k] < window * 9 / 10 && damaged[k] > window / 3,
+            "frame {k} damaged {} of {window} pixels",
+            damaged[k]
+        );
+    }
+    assert_eq!(
+        damaged[frames as usize - 1],
+        0,
+        "nothing changed in the last frame"
+    );
+}
