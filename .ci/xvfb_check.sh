@@ -128,7 +128,7 @@ drag() {
 
 # Prints the frame statistics of a run.
 report() {
-  json "$1" "'%s: %d frames (%d drew the 3D view), p50 %.1f ms, p95 %.1f ms, max %.1f ms; 3D pass %.1f ms, ui %.1f ms, egui %.1f ms, present %.1f ms, solve %.2f ms; %s, %s, 3D at %g scale while dragging' % ('$2', s['frames'], s['frames_3d'], s['p50_ms'], s['p95_ms'], s['max_ms'], s['render_ms'], s['ui_ms'], s['egui_ms'], s['present_ms'], s['solve_ms'], s['adapter'], s['antialiasing'], s['drag_scale'])"
+  json "$1" "'%s: %d frames (%d drew the 3D view), p50 %.1f ms, p95 %.1f ms, max %.1f ms (the frames that drew the 3D view: p50 %.1f ms, p95 %.1f ms); 3D pass %.1f ms, ui %.1f ms, egui %.1f ms, present %.1f ms, solve %.2f ms; %s, %s, 3D at %g scale while dragging' % ('$2', s['frames'], s['frames_3d'], s['p50_ms'], s['p95_ms'], s['max_ms'], s['p50_3d_ms'], s['p95_3d_ms'], s['render_ms'], s['ui_ms'], s['egui_ms'], s['present_ms'], s['solve_ms'], s['adapter'], s['antialiasing'], s['drag_scale'])"
 }
 
 # --- Run 1: picture, idle, gizmo drag -------------------------------------------------------
@@ -185,6 +185,11 @@ if [ -n "${CDPR_XVFB_MAX_P50_MS:-}" ]; then
   p50=$(json "$stats1" "s['p50_ms']")
   python3 -c "import sys; sys.exit(0 if float('$p50') <= float('$CDPR_XVFB_MAX_P50_MS') else 1)" ||
     fail "dragging ran at p50 $p50 ms per frame, above CDPR_XVFB_MAX_P50_MS=$CDPR_XVFB_MAX_P50_MS"
+fi
+if [ -n "${CDPR_XVFB_MAX_P95_MS:-}" ]; then
+  p95=$(json "$stats1" "s['p95_ms']")
+  python3 -c "import sys; sys.exit(0 if float('$p95') <= float('$CDPR_XVFB_MAX_P95_MS') else 1)" ||
+    fail "dragging ran at p95 $p95 ms per frame, above CDPR_XVFB_MAX_P95_MS=$CDPR_XVFB_MAX_P95_MS"
 fi
 
 # --- Run 2: an orbit ---------------------------------------------------------------------------

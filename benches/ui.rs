@@ -4,15 +4,19 @@
 //! - `solve_only`: a pose change → `ViewerState::update` (IK, exact-qp tensions, conditioning,
 //!   speeds, grasp SOCP, scene build).
 //! - `solve_no_grasp`: the same with the grasp off.
-//! - `drag_frame/{fxaa_half,fxaa,msaa}`: one frame of a drag along a path of 240 poses (a loop
-//!   through the frame, moving and turning): the pose set as the gizmo would set it, the egui pass
-//!   of the whole viewer (panel, plot, table, 3D view overlay and gizmo; it assesses), the 3D view
-//!   drawn by the host (FXAA at half the view's pixels per side, what the window does during a
-//!   drag on a CPU adapter; FXAA at full size; or 4× MSAA at full size), egui tessellated and
-//!   painted over a 1280×720 target by the window's painter ([`EguiPainter`]), submitted, and
-//!   waited for (`device.poll`), so the GPU (here: the CPU rasteriser) time is included. Present
-//!   is not (no window).
-//! - `idle_frame`: a frame where nothing changed: the 3D pass is skipped.
+//! - `drag_frame/{cpu_window,fxaa_half,fxaa,msaa}`: one frame of a drag along a path of 240
+//!   poses (a loop through the frame, moving and turning): the pose set as the gizmo would set it,
+//!   the egui pass of the whole viewer (panel, plot, table, 3D view overlay and gizmo; it
+//!   assesses), the 3D view drawn by the host, egui tessellated and painted into a 1280×720
+//!   target, submitted, and waited for (`device.poll`), so the GPU (here: the CPU rasteriser) time
+//!   is included. Present is not (no window). `cpu_window` is what the window does on a CPU
+//!   adapter: the drag drawn at full size without the edge filter, copied into a canvas where
+//!   egui is painted only where it changed ([`Compositor`]), the canvas copied into the target;
+//!   the others paint all of egui with the window's lean painter ([`EguiPainter`]) over the
+//!   picture painted as an image: FXAA at half the view's pixels per side (the window's drag on a
+//!   CPU adapter before), FXAA at full size, 4× MSAA at full size (a GPU's).
+//! - `idle_frame/{cpu_window,fxaa}`: a frame where nothing changed: the 3D pass is skipped (and
+//!   with the compositor nothing is painted but the canvas copied).
 //!
 //! Before criterion's runs it drags the path once per anti-aliasing mode and prints the same
 //! figures as `cdpr view --frame-stats`: frames, p50, p95, max frame time, and the medians of the
@@ -24,6 +28,7 @@ use std::time::Instant;
 use cdpr::render::egui_paint::{EguiPainter, ViewPicture};
 use cdpr::render::renderer::Antialiasing;
 use cdpr::render::Gpu;
+use cdpr::ui::compose::{changes_texels, Compositor};
 use cdpr::ui::stats::{FrameSample, FrameStats};
 use cdpr::ui::{viewer_ui, ViewHost, ViewerState};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -53,6 +58,9 @@ struct Frame {
     /// egui's textures.
     egui: egui_wgpu::Renderer,
     painter: EguiPainter,
+    /// The window's path on a CPU rasteriser: the picture copied, egui painted where it changed.
+    compositor: Option<Compositor>,
+    target_texture: wgpu::Texture,
     /// The frames are drag frames (the host may draw at its interactive scale).
     dragging: bool,
     ctx: egui::Context,
@@ -61,33 +69,37 @@ struct Frame {
 }
 
 impl Frame {
-    fn new(antialiasing: Antialiasing, drag_scale: f32) -> Self {
+    fn new(antialiasing: Antialiasing, drag_scale: f32, window: bool) -> Self {
         let gpu = match Gpu::headless() {
             Ok(g) => g,
             Err(e) => panic!("the ui bench needs a graphics adapter: {e}"),
         };
-        let mut host = ViewHost::new(&gpu.device, antialiasing);
+        let mut host = if window {
+            ViewHost::for_target(&gpu.device, antialiasing, FORMAT)
+        } else {
+            ViewHost::new(&gpu.device, antialiasing)
+        };
         host.set_interactive_scale(drag_scale);
+        host.set_interactive_unfiltered(window);
+        let compositor = window.then(|| Compositor::new(&gpu.device, FORMAT));
         let egui =
             egui_wgpu::Renderer::new(&gpu.device, FORMAT, egui_wgpu::RendererOptions::default());
         let painter = EguiPainter::new(&gpu.device, FORMAT);
-        let target = gpu
-            .device
-            .create_texture(&wgpu::TextureDescriptor {
-                label: Some("bench target"),
-                size: wgpu::Extent3d {
-                    width: W,
-                    height: H,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                view_formats: &[],
-            })
-            .create_view(&wgpu::TextureViewDescriptor::default());
+        let target_texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("bench target"),
+            size: wgpu::Extent3d {
+                width: W,
+                height: H,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        let target = target_texture.create_view(&wgpu::TextureViewDescriptor::default());
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::dark());
         Self {
@@ -95,6 +107,8 @@ impl Frame {
             host,
             egui,
             painter,
+            compositor,
+            target_texture,
             dragging: true,
             ctx,
             target,
@@ -138,27 +152,56 @@ impl Frame {
         }
         let t_3d = Instant::now();
         let mut delta = output.textures_delta;
+        let new_texels = changes_texels(&delta);
         for (id, d) in delta.set.drain() {
             for img in &d {
                 self.egui.update_texture(device, queue, id, img);
             }
         }
-        let jobs = self.ctx.tessellate(output.shapes, output.pixels_per_point);
+        let ppp = output.pixels_per_point;
+        if let Some(c) = &mut self.compositor {
+            let viewport = s.view.viewport;
+            c.prepare(
+                device,
+                &self.host,
+                &output.shapes,
+                ppp,
+                [W, H],
+                new_texels,
+                viewport,
+                drew,
+            );
+        }
+        let jobs = self.ctx.tessellate(output.shapes, ppp);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("bench egui"),
         });
-        self.painter.paint(
-            device,
-            queue,
-            &mut encoder,
-            &self.egui,
-            &self.target,
-            wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-            &jobs,
-            [W, H],
-            output.pixels_per_point,
-            s.view.texture.map(ViewPicture::Painted),
-        );
+        match &mut self.compositor {
+            Some(c) => c.paint(
+                device,
+                queue,
+                &mut encoder,
+                &self.egui,
+                &self.host,
+                s.view.texture,
+                &jobs,
+                ppp,
+                &self.target_texture,
+            ),
+            None => self.painter.paint(
+                device,
+                queue,
+                &mut encoder,
+                &self.egui,
+                &self.target,
+                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                &jobs,
+                [W, H],
+                ppp,
+                s.view.texture.map(ViewPicture::Painted),
+                None,
+            ),
+        }
         queue.submit([encoder.finish()]);
         for id in delta.free.drain() {
             self.egui.free_texture(&id);
@@ -222,12 +265,13 @@ fn bench_ui(c: &mut Criterion) {
     });
     s.inputs.grasp.enabled = true;
 
-    for (name, aa, scale) in [
-        ("fxaa_half", Antialiasing::Fxaa, 0.5),
-        ("fxaa", Antialiasing::Fxaa, 1.0),
-        ("msaa", Antialiasing::Msaa4, 1.0),
+    for (name, aa, scale, window) in [
+        ("cpu_window", Antialiasing::Fxaa, 1.0, true),
+        ("fxaa_half", Antialiasing::Fxaa, 0.5, false),
+        ("fxaa", Antialiasing::Fxaa, 1.0, false),
+        ("msaa", Antialiasing::Msaa4, 1.0, false),
     ] {
-        let mut frame = Frame::new(aa, scale);
+        let mut frame = Frame::new(aa, scale, window);
         println!("adapter: {}", frame.gpu.adapter_name());
         report(name, &mut frame);
         group.bench_function(format!("drag_frame/{name}"), |b| {
@@ -237,9 +281,11 @@ fn bench_ui(c: &mut Criterion) {
                 frame.run(&mut s)
             });
         });
-        if name == "fxaa" {
+        if name == "cpu_window" || name == "fxaa" {
             frame.dragging = false;
-            group.bench_function("idle_frame", |b| b.iter(|| frame.run(&mut s)));
+            group.bench_function(format!("idle_frame/{name}"), |b| {
+                b.iter(|| frame.run(&mut s));
+            });
         }
     }
     group.finish();

@@ -64,6 +64,11 @@ pub struct FrameSummary {
     pub p95_ms: f64,
     /// Longest frame, ms.
     pub max_ms: f64,
+    /// Median frame time over the frames that drew the 3D picture, ms (the others, where the
+    /// picture was shown again, cost less).
+    pub p50_3d_ms: f64,
+    /// 95th percentile of the frame time over the frames that drew the 3D picture, ms.
+    pub p95_3d_ms: f64,
     /// Median 3D pass over the frames that drew it, ms.
     pub render_ms: f64,
     /// Median egui pass, ms.
@@ -124,12 +129,15 @@ impl FrameStats {
         };
         let mut frame = pick(&|s| Some(s.frame_ms));
         let max_ms = frame.iter().copied().fold(0.0, f64::max);
+        let mut frame_3d = pick(&|s| (s.render_ms > 0.0).then_some(s.frame_ms));
         FrameSummary {
             frames: self.samples.len() as u64,
             frames_3d: self.samples.iter().filter(|s| s.render_ms > 0.0).count() as u64,
             p50_ms: quantile(&mut frame, 0.5),
             p95_ms: quantile(&mut frame, 0.95),
             max_ms,
+            p50_3d_ms: quantile(&mut frame_3d, 0.5),
+            p95_3d_ms: quantile(&mut frame_3d, 0.95),
             render_ms: quantile(
                 &mut pick(&|s| (s.render_ms > 0.0).then_some(s.render_ms)),
                 0.5,
@@ -178,6 +186,8 @@ mod tests {
         let s = st.summary();
         assert_eq!((s.frames, s.frames_3d), (10, 5));
         assert_eq!((s.p50_ms, s.p95_ms, s.max_ms), (4.0, 9.0, 9.0));
+        // Frames 0, 2, 4, 6, 8 drew the 3D view.
+        assert_eq!((s.p50_3d_ms, s.p95_3d_ms), (4.0, 8.0));
         assert_eq!((s.render_ms, s.ui_ms, s.solve_ms), (4.0, 1.0, 0.25));
         st.clear_samples();
         assert_eq!(st.summary().frames, 0);
