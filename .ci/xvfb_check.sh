@@ -181,15 +181,17 @@ python3 -c "import sys; sys.exit(0 if float('$z1') > float('$z0') + 0.05 else 1)
 [ "$az0" = "$az1" ] || fail "dragging the z arrow turned the camera ($az0 -> $az1): that was an orbit"
 frames1=$(json "$stats1" "s['frames']")
 [ "$frames1" -gt "$frames0" ] || fail "no frames were drawn during the drag"
+# Judged on the frames that drew the 3D view (the pose moved): the others, where only egui ran
+# (a repaint egui asked for), cost a few ms and would pull the median down.
 if [ -n "${CDPR_XVFB_MAX_P50_MS:-}" ]; then
-  p50=$(json "$stats1" "s['p50_ms']")
+  p50=$(json "$stats1" "s['p50_3d_ms']")
   python3 -c "import sys; sys.exit(0 if float('$p50') <= float('$CDPR_XVFB_MAX_P50_MS') else 1)" ||
-    fail "dragging ran at p50 $p50 ms per frame, above CDPR_XVFB_MAX_P50_MS=$CDPR_XVFB_MAX_P50_MS"
+    fail "dragging ran at p50 $p50 ms per frame that drew the 3D view, above CDPR_XVFB_MAX_P50_MS=$CDPR_XVFB_MAX_P50_MS"
 fi
 if [ -n "${CDPR_XVFB_MAX_P95_MS:-}" ]; then
-  p95=$(json "$stats1" "s['p95_ms']")
+  p95=$(json "$stats1" "s['p95_3d_ms']")
   python3 -c "import sys; sys.exit(0 if float('$p95') <= float('$CDPR_XVFB_MAX_P95_MS') else 1)" ||
-    fail "dragging ran at p95 $p95 ms per frame, above CDPR_XVFB_MAX_P95_MS=$CDPR_XVFB_MAX_P95_MS"
+    fail "dragging ran at p95 $p95 ms per frame that drew the 3D view, above CDPR_XVFB_MAX_P95_MS=$CDPR_XVFB_MAX_P95_MS"
 fi
 
 # --- Run 2: an orbit ---------------------------------------------------------------------------
