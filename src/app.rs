@@ -470,7 +470,9 @@ impl App {
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 gfx.surface.configure(&device, &gfx.config);
                 gfx.window.request_redraw();
-                gfx.compositor.as_mut().map(Compositor::forget);
+                if let Some(c) = &mut gfx.compositor {
+                    c.forget();
+                }
                 for id in delta.free.drain() {
                     gfx.egui_renderer.free_texture(&id);
                 }
@@ -479,7 +481,9 @@ impl App {
             _ => {
                 // Timeout or occluded: try again shortly, or the frame (a finished job's
                 // result, say) would wait for the next input.
-                gfx.compositor.as_mut().map(Compositor::forget);
+                if let Some(c) = &mut gfx.compositor {
+                    c.forget();
+                }
                 for id in delta.free.drain() {
                     gfx.egui_renderer.free_texture(&id);
                 }

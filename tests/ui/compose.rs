@@ -162,11 +162,10 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
     // The drag's frames repaint the 3D view and a few rows of the panel, not the whole window;
     // the frame with no change repaints nothing.
     let window = W * H;
-    for k in 3..7 {
+    for (k, &area) in damaged.iter().enumerate().take(7).skip(3) {
         assert!(
-            damaged[k] < window * 9 / 10 && damaged[k] > window / 3,
-            "frame {k} damaged {} of {window} pixels",
-            damaged[k]
+            area < window * 9 / 10 && area > window / 3,
+            "frame {k} damaged {area} of {window} pixels"
         );
     }
     assert_eq!(
