@@ -28,11 +28,12 @@ fn target(gpu: &Gpu) -> wgpu::Texture {
 }
 
 fn read(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<u8> {
+    let (w, h) = (texture.width(), texture.height());
     let padded =
-        (W * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("test readback"),
-        size: u64::from(padded * H),
+        size: u64::from(padded * h),
         usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
         mapped_at_creation: false,
     });
@@ -44,12 +45,12 @@ fn read(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<u8> {
             layout: wgpu::TexelCopyBufferLayout {
                 offset: 0,
                 bytes_per_row: Some(padded),
-                rows_per_image: Some(H),
+                rows_per_image: Some(h),
             },
         },
         wgpu::Extent3d {
-            width: W,
-            height: H,
+            width: w,
+            height: h,
             depth_or_array_layers: 1,
         },
     );
@@ -61,8 +62,69 @@ fn read(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<u8> {
         .expect("poll");
     let data = slice.get_mapped_range().expect("mapped range");
     data.chunks(padded as usize)
-        .flat_map(|row| row[..(W * 4) as usize].to_vec())
+        .flat_map(|row| row[..(w * 4) as usize].to_vec())
         .collect()
+}
+
+/// The host with unfiltered drags: a drag frame draws the picture again without the edge
+/// filter (hard edges: close to the filtered picture, not the same), a drag frame with nothing
+/// new draws nothing, and the frame the drag ends draws the filtered picture again, byte for
+/// byte the one before the drag.
+#[test]
+fn a_drag_skips_the_edge_filter_and_its_end_restores_it() {
+    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let mut host = ViewHost::for_target(device, Antialiasing::Fxaa, FORMAT);
+    host.set_interactive_unfiltered(true);
+    assert!(host.interactive_unfiltered());
+    let mut textures =
+        egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
+    let ctx = egui::Context::default();
+    let mut s = ViewerState::seed();
+    let raw = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(W as f32, H as f32),
+        )),
+        ..Default::default()
+    };
+    let mut output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
+    // Only the layout is wanted here: egui's textures are not painted.
+    output.textures_delta.clear();
+    let mut draw = |s: &mut ViewerState, interacting: bool| {
+        s.view.interacting = interacting;
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let drew = host.draw(device, queue, &mut encoder, &mut textures, s, 1.0);
+        queue.submit([encoder.finish()]);
+        let texture = host.texture().expect("drawn");
+        (drew, read(&gpu, texture))
+    };
+    let (drew, filtered) = draw(&mut s, false);
+    assert!(drew);
+    let (drew, dragged) = draw(&mut s, true);
+    assert!(drew, "the drag's first frame draws the unfiltered picture");
+    assert_eq!(
+        filtered.len(),
+        dragged.len(),
+        "the same size: full resolution"
+    );
+    let mean = filtered
+        .iter()
+        .zip(&dragged)
+        .map(|(a, b)| f64::from(a.abs_diff(*b)))
+        .sum::<f64>()
+        / filtered.len() as f64;
+    assert!(
+        filtered != dragged && mean < 1.5,
+        "unfiltered: other edges, the same picture (mean difference {mean:.2} per channel)"
+    );
+    assert!(
+        !draw(&mut s, true).0,
+        "nothing new in the drag: nothing drawn"
+    );
+    let (drew, after) = draw(&mut s, false);
+    assert!(drew, "the frame the drag ends draws the filtered picture");
+    assert!(after == filtered, "the filtered picture again");
 }
 
 /// Frames of a scripted drag (the platform moved, the 3D view drawn unfiltered as the window does
