@@ -305,8 +305,11 @@ impl Gfx {
         } else {
             ViewHost::new(&gpu.device, antialiasing)
         };
-        host.set_interactive_scale(drag_scale());
-        host.set_interactive_unfiltered(true);
+        // A reduced drag picture keeps the edge filter (stretched, its steps would show); at full
+        // size the drag skips it.
+        let scale = drag_scale();
+        host.set_interactive_scale(scale);
+        host.set_interactive_unfiltered(scale >= 1.0);
         let egui_renderer =
             egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
         let painter = EguiPainter::new(&gpu.device, format);
