@@ -163,7 +163,6 @@ impl Frame {
             let viewport = s.view.viewport;
             c.prepare(
                 device,
-                &self.host,
                 &output.shapes,
                 ppp,
                 [W, H],

@@ -456,7 +456,6 @@ impl App {
             let picture_changed = drew || state.view.texture != previous_texture;
             c.prepare(
                 &device,
-                &gfx.host,
                 &output.shapes,
                 ppp,
                 size_px,

@@ -435,8 +435,8 @@ struct Draw {
     scissor: [u32; 4],
 }
 
-/// The common part of two pixel rectangles, if any.
-fn intersect(a: [u32; 4], b: [u32; 4]) -> Option<[u32; 4]> {
+/// The common part of two pixel rectangles (x, y, width, height), if any.
+pub fn intersect(a: [u32; 4], b: [u32; 4]) -> Option<[u32; 4]> {
     let x0 = a[0].max(b[0]);
     let y0 = a[1].max(b[1]);
     let x1 = (a[0] + a[2]).min(b[0] + b[2]);

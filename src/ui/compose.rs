@@ -16,7 +16,7 @@
 use egui::epaint::{ClippedPrimitive, ClippedShape};
 
 use crate::render::egui_damage::{self, Damage};
-use crate::render::egui_paint::{EguiPainter, ViewPicture};
+use crate::render::egui_paint::{intersect, EguiPainter, ViewPicture};
 
 use super::host::ViewHost;
 
@@ -33,6 +33,8 @@ pub struct Compositor {
     rects: Vec<[u32; 4]>,
     /// The 3D view's first pixel this frame.
     view_origin: Option<[u32; 2]>,
+    /// The pixels egui's image of the view covers this frame (x, y, width, height).
+    view_rect: Option<[u32; 4]>,
 }
 
 /// Whether `delta` changes texels that shapes already painted may show: a whole texture set or
@@ -62,6 +64,7 @@ impl Compositor {
             damage: Damage::default(),
             rects: Vec::new(),
             view_origin: None,
+            view_rect: None,
         }
     }
 
@@ -74,7 +77,6 @@ impl Compositor {
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
-        host: &ViewHost,
         shapes: &[ClippedShape],
         pixels_per_point: f32,
         size: [u32; 2],
@@ -111,19 +113,13 @@ impl Compositor {
             .update(shapes, pixels_per_point, size, new_texels);
         let px = |v| first_pixel(v, pixels_per_point);
         self.view_origin = viewport.map(|r| [px(r.min.x), px(r.min.y)]);
-        if picture_changed {
-            let picture = match (&self.canvas, self.view_origin) {
-                (Some((canvas, _)), Some(o)) => host.placement(canvas, o),
-                _ => None,
-            };
-            let view = viewport.and_then(|r| {
-                let (x0, y0) = (px(r.min.x), px(r.min.y));
-                let (x1, y1) = (px(r.max.x).min(size[0]), px(r.max.y).min(size[1]));
-                (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
-            });
-            for r in [picture, view].into_iter().flatten() {
-                egui_damage::add(&mut self.rects, r);
-            }
+        self.view_rect = viewport.and_then(|r| {
+            let (x0, y0) = (px(r.min.x), px(r.min.y));
+            let (x1, y1) = (px(r.max.x).min(size[0]), px(r.max.y).min(size[1]));
+            (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
+        });
+        if let (true, Some(view)) = (picture_changed, self.view_rect) {
+            egui_damage::add(&mut self.rects, view);
         }
     }
 
@@ -160,12 +156,17 @@ impl Compositor {
         let Some((canvas, view)) = &self.canvas else {
             return;
         };
-        let placed = self.view_origin.and_then(|o| {
-            for &r in &self.rects {
-                host.copy_into(encoder, canvas, o, r);
-            }
-            host.placement(canvas, o)
-        });
+        // The picture where egui's image of it would be (a picture a pixel larger than that,
+        // from rounding, is cut to it).
+        let placed = match (self.view_origin, self.view_rect) {
+            (Some(o), Some(view)) => host.placement(canvas, o).and_then(|p| {
+                for r in self.rects.iter().filter_map(|&r| intersect(r, view)) {
+                    host.copy_into(encoder, canvas, o, r);
+                }
+                intersect(p, view)
+            }),
+            _ => None,
+        };
         let picture = picture
             .map(|id| placed.map_or(ViewPicture::Painted(id), |px| ViewPicture::InTarget(id, px)));
         let size = [canvas.width(), canvas.height()];

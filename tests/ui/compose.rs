@@ -179,7 +179,6 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
         for c in [&mut kept, &mut whole] {
             c.prepare(
                 device,
-                &host,
                 &output.shapes,
                 ppp,
                 [W, H],
