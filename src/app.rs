@@ -31,9 +31,10 @@ use winit::event::{StartCause, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
-use crate::render::egui_paint::EguiPainter;
+use crate::render::egui_paint::{EguiPainter, ViewPicture};
 use crate::render::renderer::Antialiasing;
 use crate::render::Gpu;
+use crate::ui::compose::{Compositor, BACKGROUND};
 use crate::ui::session::Action;
 use crate::ui::stats::FrameSample;
 use crate::ui::{viewer_ui, ViewHost, ViewerState};
@@ -108,15 +109,11 @@ fn forward_signals(proxy: EventLoopProxy<UserEvent>) -> Result<(), ViewerError> 
     Ok(())
 }
 
-/// The 3D view's scale during a drag in it: half the pixels along each side on a CPU rasteriser
-/// (a quarter of the 3D pass's pixel work), full resolution on a GPU; `CDPR_VIEW_DRAG_SCALE`
-/// (0.25 … 1) overrides it.
-fn drag_scale(info: &wgpu::AdapterInfo) -> f32 {
-    let default = if info.device_type == wgpu::DeviceType::Cpu {
-        0.5
-    } else {
-        1.0
-    };
+/// The 3D view's scale during a drag in it: full resolution (on a CPU rasteriser the drag skips
+/// the edge filter instead, [`ViewHost::set_interactive_unfiltered`], which costs less than a
+/// reduced picture filtered and stretched); `CDPR_VIEW_DRAG_SCALE` (0.25 … 1) sets a reduced one.
+fn drag_scale() -> f32 {
+    let default = 1.0;
     let Ok(text) = std::env::var("CDPR_VIEW_DRAG_SCALE") else {
         return default;
     };
@@ -179,6 +176,9 @@ struct Gfx {
     egui_renderer: egui_wgpu::Renderer,
     /// Paints egui's meshes with those textures.
     painter: EguiPainter,
+    /// On a CPU rasteriser (the surface takes copies): egui and the 3D picture composed in a
+    /// canvas, painted where they changed.
+    compositor: Option<Compositor>,
     egui_state: egui_winit::State,
 }
 
@@ -271,8 +271,21 @@ impl Gfx {
             .find(|f| !f.is_srgb())
             .or_else(|| caps.formats.first().copied())
             .ok_or_else(|| ViewerError::Graphics("the surface offers no format".into()))?;
+        let antialiasing = match std::env::var("CDPR_VIEW_AA").as_deref() {
+            Ok("msaa") => Antialiasing::Msaa4,
+            Ok("fxaa") => Antialiasing::Fxaa,
+            _ => Antialiasing::for_adapter(&gpu.adapter.get_info()),
+        };
+        // The one-sample path (CPU rasterisers) copies the 3D picture into the surface rather than
+        // have egui paint it: the surface must take copies.
+        let copy_picture = antialiasing == Antialiasing::Fxaa
+            && caps.usages.contains(wgpu::TextureUsages::COPY_DST);
         let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage: if copy_picture {
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
+            } else {
+                wgpu::TextureUsages::RENDER_ATTACHMENT
+            },
             format,
             width: size.width.max(1),
             height: size.height.max(1),
@@ -287,16 +300,20 @@ impl Gfx {
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(&gpu.device, &config);
-        let antialiasing = match std::env::var("CDPR_VIEW_AA").as_deref() {
-            Ok("msaa") => Antialiasing::Msaa4,
-            Ok("fxaa") => Antialiasing::Fxaa,
-            _ => Antialiasing::for_adapter(&gpu.adapter.get_info()),
+        let mut host = if copy_picture {
+            ViewHost::for_target(&gpu.device, antialiasing, format)
+        } else {
+            ViewHost::new(&gpu.device, antialiasing)
         };
-        let mut host = ViewHost::new(&gpu.device, antialiasing);
-        host.set_interactive_scale(drag_scale(&gpu.adapter.get_info()));
+        // A reduced drag picture keeps the edge filter (stretched, its steps would show); at full
+        // size the drag skips it.
+        let scale = drag_scale();
+        host.set_interactive_scale(scale);
+        host.set_interactive_unfiltered(scale >= 1.0);
         let egui_renderer =
             egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
         let painter = EguiPainter::new(&gpu.device, format);
+        let compositor = copy_picture.then(|| Compositor::new(&gpu.device, format));
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::dark());
         let egui_state = egui_winit::State::new(
@@ -315,6 +332,7 @@ impl Gfx {
             host,
             egui_renderer,
             painter,
+            compositor,
             egui_state,
         })
     }
@@ -427,13 +445,26 @@ impl App {
             label: Some("cdpr egui"),
         });
         let mut delta = output.textures_delta;
+        let new_texels = crate::ui::compose::changes_texels(&delta);
         for (id, d) in delta.set.drain() {
             for img in &d {
                 gfx.egui_renderer.update_texture(&device, &queue, id, img);
             }
         }
-        let jobs = ctx.tessellate(output.shapes, ppp);
         let size_px = [gfx.config.width, gfx.config.height];
+        if let Some(c) = &mut gfx.compositor {
+            let picture_changed = drew || state.view.texture != previous_texture;
+            c.prepare(
+                &device,
+                &output.shapes,
+                ppp,
+                size_px,
+                new_texels,
+                state.view.viewport,
+                picture_changed,
+            );
+        }
+        let jobs = ctx.tessellate(output.shapes, ppp);
         let t_tess = Instant::now();
         let frame = match gfx.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f)
@@ -441,6 +472,9 @@ impl App {
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 gfx.surface.configure(&device, &gfx.config);
                 gfx.window.request_redraw();
+                if let Some(c) = &mut gfx.compositor {
+                    c.forget();
+                }
                 for id in delta.free.drain() {
                     gfx.egui_renderer.free_texture(&id);
                 }
@@ -449,6 +483,9 @@ impl App {
             _ => {
                 // Timeout or occluded: try again shortly, or the frame (a finished job's
                 // result, say) would wait for the next input.
+                if let Some(c) = &mut gfx.compositor {
+                    c.forget();
+                }
                 for id in delta.free.drain() {
                     gfx.egui_renderer.free_texture(&id);
                 }
@@ -459,26 +496,38 @@ impl App {
             }
         };
         let t_acquire = Instant::now();
-        let target = frame
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        gfx.painter.paint(
-            &device,
-            &queue,
-            &mut encoder,
-            &gfx.egui_renderer,
-            &target,
-            wgpu::LoadOp::Clear(wgpu::Color {
-                r: 0.1,
-                g: 0.1,
-                b: 0.12,
-                a: 1.0,
-            }),
-            &jobs,
-            size_px,
-            ppp,
-            state.view.texture,
-        );
+        match &mut gfx.compositor {
+            Some(c) => c.paint(
+                &device,
+                &queue,
+                &mut encoder,
+                &gfx.egui_renderer,
+                &gfx.host,
+                state.view.texture,
+                &jobs,
+                ppp,
+                &frame.texture,
+            ),
+            None => {
+                let target = frame
+                    .texture
+                    .create_view(&wgpu::TextureViewDescriptor::default());
+                let [r, g, b, _] = BACKGROUND.to_array().map(|c| f64::from(c) / 255.0);
+                gfx.painter.paint(
+                    &device,
+                    &queue,
+                    &mut encoder,
+                    &gfx.egui_renderer,
+                    &target,
+                    wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 1.0 }),
+                    &jobs,
+                    size_px,
+                    ppp,
+                    state.view.texture.map(ViewPicture::Painted),
+                    None,
+                );
+            }
+        }
         queue.submit([encoder.finish()]);
         // Waited for, so that painting and presenting are timed apart (present waits anyway).
         let _ = device.poll(wgpu::PollType::wait_indefinitely());
@@ -510,6 +559,9 @@ impl App {
         if st.adapter.is_empty() {
             st.adapter = gfx.gpu.adapter_name();
             st.antialiasing = gfx.host.antialiasing().name().to_owned();
+            if gfx.host.interactive_unfiltered() {
+                st.antialiasing.push_str(", none while dragging");
+            }
             st.drag_scale = gfx.host.interactive_scale();
         }
 

@@ -31,8 +31,9 @@ use crate::render::{Camera, Renderer};
 
 use super::state::ViewerState;
 
-/// What the texture shows: the scene generation, the camera and the size it was drawn at.
-type Drawn = (u64, Camera, [u32; 2]);
+/// What the texture shows: the scene generation, the camera, the size it was drawn at and
+/// whether the edge filter ran.
+type Drawn = (u64, Camera, [u32; 2], bool);
 
 struct ViewTexture {
     texture: wgpu::Texture,
@@ -42,11 +43,12 @@ struct ViewTexture {
     id: egui::TextureId,
 }
 
-/// The picture's format: sRGB with MSAA, its plain twin with FXAA (see the module's notes).
-fn texture_format(antialiasing: Antialiasing) -> wgpu::TextureFormat {
+/// The picture's format in the family of `format`: sRGB with MSAA, its plain twin with FXAA (see
+/// the module's notes).
+fn texture_format(antialiasing: Antialiasing, format: wgpu::TextureFormat) -> wgpu::TextureFormat {
     match antialiasing {
-        Antialiasing::Msaa4 => FORMAT,
-        Antialiasing::Fxaa => FORMAT.remove_srgb_suffix(),
+        Antialiasing::Msaa4 => format.add_srgb_suffix(),
+        Antialiasing::Fxaa => format.remove_srgb_suffix(),
     }
 }
 
@@ -57,17 +59,45 @@ pub struct ViewHost {
     drawn: Option<Drawn>,
     /// Fraction of the view's pixels (per side) drawn during a drag in the view.
     interactive_scale: f32,
+    /// During a drag in the view the one-sample path's edge filter is skipped.
+    interactive_unfiltered: bool,
 }
 
 impl ViewHost {
-    /// A host drawing with `antialiasing` on `device`.
+    /// A host drawing with `antialiasing` on `device`, into RGBA textures (what egui-wgpu and
+    /// the snapshots use).
     pub fn new(device: &wgpu::Device, antialiasing: Antialiasing) -> Self {
+        Self::for_target(device, antialiasing, FORMAT)
+    }
+
+    /// A host whose picture is in the family of `format` (its sRGB or plain twin), so that it can
+    /// be copied into a target of that format ([`ViewHost::copy_into`]): the window passes its
+    /// surface's format.
+    pub fn for_target(
+        device: &wgpu::Device,
+        antialiasing: Antialiasing,
+        format: wgpu::TextureFormat,
+    ) -> Self {
         Self {
-            renderer: Renderer::new(device, texture_format(antialiasing), antialiasing),
+            renderer: Renderer::new(device, texture_format(antialiasing, format), antialiasing),
             texture: None,
             drawn: None,
             interactive_scale: 1.0,
+            interactive_unfiltered: false,
         }
+    }
+
+    /// Skips the one-sample path's edge filter (FXAA) while a pointer drag in the view is in
+    /// progress: the scene pass writes the picture directly, with hard edges, in well under half
+    /// the time at full size on a CPU rasteriser. The frame the drag ends draws it filtered again.
+    /// No effect with MSAA.
+    pub fn set_interactive_unfiltered(&mut self, unfiltered: bool) {
+        self.interactive_unfiltered = unfiltered;
+    }
+
+    /// Whether drags are drawn without the edge filter.
+    pub fn interactive_unfiltered(&self) -> bool {
+        self.interactive_unfiltered && self.renderer.antialiasing() == Antialiasing::Fxaa
     }
 
     /// Draws the picture at `scale` (clamped to 0.25 … 1) of the view's pixels along each side
@@ -127,7 +157,8 @@ impl ViewHost {
         } else {
             wgpu::FilterMode::Nearest
         };
-        let key = (state.scene_generation, state.camera, px);
+        let smooth = !(state.view.interacting && self.interactive_unfiltered());
+        let key = (state.scene_generation, state.camera, px, smooth);
         let id = self.ensure_texture(device, egui_renderer, px, filter);
         state.view.texture = Some(id);
         if self.drawn == Some(key) {
@@ -137,9 +168,80 @@ impl ViewHost {
             return false;
         };
         // The camera's aspect comes from the size, the same as the UI's picking.
-        self.renderer
-            .draw(device, queue, encoder, &t.view, px, scene, &state.camera);
+        self.renderer.draw_filtered(
+            device,
+            queue,
+            encoder,
+            &t.view,
+            px,
+            scene,
+            &state.camera,
+            smooth,
+        );
         self.drawn = Some(key);
+        true
+    }
+
+    /// Where the picture goes in `target` with its top-left corner at pixel `origin` (x, y,
+    /// width, height: cut at the target's edges), when it can be copied there: it has the view's
+    /// full size (one texel per pixel; a picture drawn at a reduced drag scale must be stretched
+    /// by egui instead), and `target` is of this host's format family (see
+    /// [`ViewHost::for_target`]) and was made with `COPY_DST`. `None` otherwise. The window copies
+    /// the picture into its canvas this way ([`ViewHost::copy_into`]) instead of painting it as an
+    /// egui image, which a CPU rasteriser would shade pixel by pixel.
+    pub fn placement(&self, target: &wgpu::Texture, origin: [u32; 2]) -> Option<[u32; 4]> {
+        let t = self.texture.as_ref()?;
+        let compatible = target.format().remove_srgb_suffix()
+            == t.texture.format().remove_srgb_suffix()
+            && target.usage().contains(wgpu::TextureUsages::COPY_DST);
+        if !compatible || t.filter != wgpu::FilterMode::Nearest {
+            return None;
+        }
+        let w = t.size[0].min(target.width().saturating_sub(origin[0]));
+        let h = t.size[1].min(target.height().saturating_sub(origin[1]));
+        (w > 0 && h > 0).then_some([origin[0], origin[1], w, h])
+    }
+
+    /// Records a copy of the part of the picture that falls in `region` (target pixels: x, y,
+    /// width, height) into `target`, placed as [`ViewHost::placement`] says. Returns whether it
+    /// recorded one (not when the picture cannot be copied there or misses `region`).
+    pub fn copy_into(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::Texture,
+        origin: [u32; 2],
+        region: [u32; 4],
+    ) -> bool {
+        let (Some(t), Some(at)) = (&self.texture, self.placement(target, origin)) else {
+            return false;
+        };
+        let x0 = at[0].max(region[0]);
+        let y0 = at[1].max(region[1]);
+        let x1 = (at[0] + at[2]).min(region[0] + region[2]);
+        let y1 = (at[1] + at[3]).min(region[1] + region[3]);
+        if x1 <= x0 || y1 <= y0 {
+            return false;
+        }
+        let corner = |x: u32, y: u32| wgpu::Origin3d { x, y, z: 0 };
+        encoder.copy_texture_to_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &t.texture,
+                mip_level: 0,
+                origin: corner(x0 - at[0], y0 - at[1]),
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyTextureInfo {
+                texture: target,
+                mip_level: 0,
+                origin: corner(x0, y0),
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::Extent3d {
+                width: x1 - x0,
+                height: y1 - y0,
+                depth_or_array_layers: 1,
+            },
+        );
         true
     }
 
@@ -157,6 +259,7 @@ impl ViewHost {
                 return t.id;
             }
         }
+        let plain = self.renderer.format().remove_srgb_suffix();
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("cdpr 3D view"),
             size: wgpu::Extent3d {
@@ -171,11 +274,11 @@ impl ViewHost {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[FORMAT.remove_srgb_suffix()],
+            view_formats: &[plain],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let egui_view = texture.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(FORMAT.remove_srgb_suffix()),
+            format: Some(plain),
             ..wgpu::TextureViewDescriptor::default()
         });
         let id = match self.texture.take() {
