@@ -26,6 +26,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use cdpr::render::egui_paint::{EguiPainter, ViewPicture};
+use cdpr::render::gpu::texture_2d;
 use cdpr::render::renderer::Antialiasing;
 use cdpr::render::Gpu;
 use cdpr::ui::compose::{changes_texels, Compositor};
@@ -85,20 +86,13 @@ impl Frame {
         let egui =
             egui_wgpu::Renderer::new(&gpu.device, FORMAT, egui_wgpu::RendererOptions::default());
         let painter = EguiPainter::new(&gpu.device, FORMAT);
-        let target_texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("bench target"),
-            size: wgpu::Extent3d {
-                width: W,
-                height: H,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
+        let target_texture = texture_2d(
+            &gpu.device,
+            "bench target",
+            [W, H],
+            FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST,
+        );
         let target = target_texture.create_view(&wgpu::TextureViewDescriptor::default());
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::dark());

@@ -5,7 +5,8 @@
 //! Vulkan or llvmpipe on OpenGL/EGL). When none is found the error says which Debian packages
 //! provide one. The device gets the adapter's own limits, so large offscreen pictures work where
 //! the adapter allows them. [`color_pass`] begins the passes that draw into one colour target
-//! without depth (egui's, the post pass).
+//! without depth (egui's, the post pass); [`texture_2d`] makes the plain 2D targets and
+//! [`Readback`] brings a texture's pixels back (the snapshots, the compositor's tests).
 
 use super::RenderError;
 
@@ -106,4 +107,106 @@ pub fn color_pass<'e>(
         occlusion_query_set: None,
         multiview_mask: None,
     })
+}
+
+/// A 2D texture of `size` pixels, one mip level, one sample, no other view formats.
+pub fn texture_2d(
+    device: &wgpu::Device,
+    label: &str,
+    size: [u32; 2],
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    })
+}
+
+/// A texture's pixels on their way back: [`Readback::record`] records the copy (rows padded to
+/// wgpu's 256-byte alignment) into an encoder; after that encoder is submitted,
+/// [`Readback::read`] waits for it and returns the rows without their padding.
+pub struct Readback {
+    buffer: wgpu::Buffer,
+    padded_row: u32,
+    size: [u32; 2],
+}
+
+impl Readback {
+    /// Records the copy of all of `texture` (4 bytes a pixel, `COPY_SRC`) into `encoder`.
+    pub fn record(
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+    ) -> Self {
+        let (w, h) = (texture.width(), texture.height());
+        let padded_row = (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("cdpr readback"),
+            size: u64::from(padded_row) * u64::from(h),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(h),
+                },
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+        );
+        Self {
+            buffer,
+            padded_row,
+            size: [w, h],
+        }
+    }
+
+    /// The pixels, `4 w h` bytes, row after row, once the recorded copy has run (the encoder
+    /// must be submitted first).
+    pub fn read(self, device: &wgpu::Device) -> Result<Vec<u8>, RenderError> {
+        let [w, h] = self.size;
+        let failed = |e: String| RenderError::Readback(e);
+        let slice = self.buffer.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| failed(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| failed(e.to_string()))?
+            .map_err(|e| failed(e.to_string()))?;
+        let mut pixels = Vec::with_capacity((w * h * 4) as usize);
+        {
+            let data = slice
+                .get_mapped_range()
+                .map_err(|e| failed(e.to_string()))?;
+            for row in data.chunks(self.padded_row as usize).take(h as usize) {
+                pixels.extend_from_slice(&row[..(w * 4) as usize]);
+            }
+        }
+        self.buffer.unmap();
+        Ok(pixels)
+    }
 }

@@ -14,7 +14,7 @@ use std::path::Path;
 use image::RgbaImage;
 
 use super::camera::{Camera, ViewPreset};
-use super::gpu::Gpu;
+use super::gpu::{texture_2d, Gpu, Readback};
 use super::layout::OverlayLayout;
 use super::overlay::{overlay_ui, paint_egui};
 use super::renderer::Antialiasing;
@@ -175,20 +175,13 @@ impl Offscreen {
         let out_of_memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("cdpr offscreen"),
-            size: wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let texture = texture_2d(
+            device,
+            "cdpr offscreen",
+            [w, h],
+            FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("cdpr offscreen"),
@@ -232,35 +225,7 @@ impl Offscreen {
                 self.egui.free_texture(&id);
             }
         }
-        let padded = (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("cdpr readback"),
-            size: u64::from(padded) * u64::from(h),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &buffer,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(padded),
-                    rows_per_image: Some(h),
-                },
-            },
-            wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-        );
+        let readback = Readback::record(device, &mut encoder, &texture);
         extra.push(encoder.finish());
         queue.submit(extra);
         let errors = [
@@ -275,27 +240,7 @@ impl Offscreen {
                 "rendering {w}x{h} failed: {first}"
             )));
         }
-        let slice = buffer.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        rx.recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let mut pixels = Vec::with_capacity((w * h * 4) as usize);
-        {
-            let data = slice
-                .get_mapped_range()
-                .map_err(|e| RenderError::Readback(e.to_string()))?;
-            for row in data.chunks(padded as usize).take(h as usize) {
-                pixels.extend_from_slice(&row[..(w * 4) as usize]);
-            }
-        }
-        buffer.unmap();
+        let pixels = readback.read(device)?;
         RgbaImage::from_raw(w, h, pixels)
             .ok_or_else(|| RenderError::Readback("wrong pixel count".into()))
     }

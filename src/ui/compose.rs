@@ -88,22 +88,15 @@ impl Compositor {
             t.width() == size[0] && t.height() == size[1]
         };
         if !self.canvas.as_ref().is_some_and(fits) {
-            let texture = device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("cdpr window canvas"),
-                size: wgpu::Extent3d {
-                    width: size[0].max(1),
-                    height: size[1].max(1),
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: self.format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            let texture = crate::render::gpu::texture_2d(
+                device,
+                "cdpr window canvas",
+                [size[0].max(1), size[1].max(1)],
+                self.format,
+                wgpu::TextureUsages::RENDER_ATTACHMENT
                     | wgpu::TextureUsages::COPY_SRC
                     | wgpu::TextureUsages::COPY_DST,
-                view_formats: &[],
-            });
+            );
             let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
             self.canvas = Some((texture, view));
             self.damage.reset();
