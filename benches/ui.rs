@@ -92,6 +92,7 @@ impl Frame {
             [W, H],
             FORMAT,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST,
+            &[],
         );
         let target = target_texture.create_view(&wgpu::TextureViewDescriptor::default());
         let ctx = egui::Context::default();

@@ -109,13 +109,15 @@ pub fn color_pass<'e>(
     })
 }
 
-/// A 2D texture of `size` pixels, one mip level, one sample, no other view formats.
+/// A 2D texture of `size` pixels, one mip level, one sample; `view_formats` are the other
+/// formats its views may have (empty for most).
 pub fn texture_2d(
     device: &wgpu::Device,
     label: &str,
     size: [u32; 2],
     format: wgpu::TextureFormat,
     usage: wgpu::TextureUsages,
+    view_formats: &[wgpu::TextureFormat],
 ) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some(label),
@@ -129,7 +131,7 @@ pub fn texture_2d(
         dimension: wgpu::TextureDimension::D2,
         format,
         usage,
-        view_formats: &[],
+        view_formats,
     })
 }
 

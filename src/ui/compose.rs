@@ -96,6 +96,7 @@ impl Compositor {
                 wgpu::TextureUsages::RENDER_ATTACHMENT
                     | wgpu::TextureUsages::COPY_SRC
                     | wgpu::TextureUsages::COPY_DST,
+                &[],
             );
             let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
             self.canvas = Some((texture, view));

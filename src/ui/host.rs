@@ -260,22 +260,16 @@ impl ViewHost {
             }
         }
         let plain = self.renderer.format().remove_srgb_suffix();
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("cdpr 3D view"),
-            size: wgpu::Extent3d {
-                width: size[0],
-                height: size[1],
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: self.renderer.format(),
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+        let texture = crate::render::gpu::texture_2d(
+            device,
+            "cdpr 3D view",
+            size,
+            self.renderer.format(),
+            wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[plain],
-        });
+            &[plain],
+        );
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let egui_view = texture.create_view(&wgpu::TextureViewDescriptor {
             format: Some(plain),

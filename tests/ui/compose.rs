@@ -18,6 +18,7 @@ fn target(gpu: &Gpu) -> wgpu::Texture {
         [W, H],
         FORMAT,
         wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
+        &[],
     )
 }
 
