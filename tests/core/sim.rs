@@ -101,6 +101,88 @@ fn forward_stage_solves_the_mass_matrix_equation() {
     }
 }
 
+/// Under winch drive the force evaluation runs the inverse kinematics, the cable speeds and the
+/// tensions as one pass over groups of four cables; each cable's tension must still be the
+/// scalar law `core::sim::cable::tension` of its own stretch and stretch rate, slack cables
+/// included, and the cable wrench `−J_invᵀ T`. Seed8 (two full groups) and seed6 (a full group
+/// and one of two), random poses, twists and winch lengths around the taut ones.
+#[test]
+fn winch_pass_is_the_scalar_cable_law() {
+    use cdpr::core::builtin_robot;
+    use cdpr::core::sim::cable::tension;
+    let c = 350.0;
+    let mut rng = common::Rng(21);
+    for name in ["seed8", "seed6"] {
+        let mut robot = builtin_robot(name).unwrap();
+        // seed6's file gives the platform no inertia: one of a 10 kg, 0.5 m cube.
+        if robot.platform.inertia == nalgebra::Matrix3::zeros() {
+            robot.platform.inertia = nalgebra::Matrix3::identity() * (10.0 * 0.25 / 6.0);
+        }
+        let options = SimOptions {
+            damping: Damping::Coefficient(c),
+            ..SimOptions::default()
+        };
+        let model = SimModel::new(&robot, options).unwrap();
+        let n = robot.n_cables();
+        let ea: Vec<f64> = robot
+            .cables
+            .iter()
+            .map(|c| c.properties.axial_stiffness)
+            .collect();
+        let mut slack = 0;
+        for _ in 0..40 {
+            let (o, r) = common::random_pose(&mut rng);
+            let pose = Pose {
+                position: o,
+                rotation: UnitQuaternion::from_matrix(&r),
+            };
+            let cables = ik(&robot, &pose).unwrap();
+            let v = Vector3::from_fn(|_, _| rng.range(-0.5, 0.5));
+            let w = Vector3::from_fn(|_, _| rng.range(-0.5, 0.5));
+            // Winch lengths from 1 % short (taut) to 0.5 % long (slack) of each cable.
+            let values: Vec<f64> = cables
+                .lengths
+                .iter()
+                .map(|l| l * (1.0 - rng.range(-0.005, 0.01)))
+                .collect();
+            let rates: Vec<f64> = (0..n).map(|_| rng.range(-0.2, 0.2)).collect();
+            let (t0, t) = (0.25, 0.25 + rng.range(0.0, 5e-4));
+            let drive = Drive {
+                mode: DriveMode::Winches,
+                t0,
+                values: values.clone(),
+                rates: rates.clone(),
+                curvatures: vec![0.0; n],
+            };
+            let mut data = SimData::new(&model, drive);
+            data.rate(t, &BodyState::moving(&pose, &v, &w)).unwrap();
+            let twist = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+            let speeds = &cables.jacobian * twist;
+            for i in 0..n {
+                let l0 = values[i] + rates[i] * (t - t0);
+                let expected = tension(cables.lengths[i] - l0, speeds[i] - rates[i], ea[i] / l0, c);
+                assert_relative_eq!(data.speeds[i], speeds[i], epsilon = 1e-12);
+                assert_relative_eq!(data.unstretched[i], l0, epsilon = 1e-15);
+                assert_relative_eq!(
+                    data.tensions[i],
+                    expected,
+                    epsilon = 1e-9,
+                    max_relative = 1e-12
+                );
+                slack += usize::from(expected == 0.0);
+            }
+            let t = nalgebra::DVector::from_column_slice(&data.tensions);
+            let w_cables = -(cables.jacobian.transpose() * t);
+            let weight = RigidBody::of_robot(&robot)
+                .weight(&pose, &robot.gravity)
+                .to_vector();
+            let expected = Vector6::from_fn(|k, _| w_cables[k]) + weight;
+            assert_relative_eq!(data.wrench, expected, epsilon = 1e-8, max_relative = 1e-12);
+        }
+        assert!(slack > 0, "{name}: no slack cable among the cases");
+    }
+}
+
 /// K = −∂w_c/∂x of elastic cables with fixed unstretched lengths, against central differences of
 /// the cable wrench −J_invᵀ T(x), T_i = EA/L0_i (q_i − L0_i), along the six directions of J_inv.
 #[test]
