@@ -6,8 +6,10 @@
 //! `ξ = [v; ω]` in the world frame. Its transpose is the structure matrix of statics.
 //!
 //! Inverse kinematics runs on [`PackedCables`], the cable points regrouped four cables to a SIMD
-//! vector, and stores `J_inv` N×6 column-major, so that each group's results leave as four-wide
-//! stores; [`ik`] and [`ik_into`] pack the robot on the way, a hot loop packs it once.
+//! vector (at the best instruction set of the processor, chosen at run time: AVX2, SSE4.2 or
+//! scalar, all giving the same bits; [`crate::core::lanes`]), and stores `J_inv` N×6
+//! column-major, so that each group's results leave as four-wide stores; [`ik`] and [`ik_into`]
+//! pack the robot on the way, a hot loop packs it once.
 //!
 //! A robot whose cables leave over swivelling pulleys (`CableProperties::pulley`) takes the
 //! pulley path of [`crate::core::cable::pulley`] instead: the lengths are wrapped arc plus free
@@ -21,10 +23,10 @@
 //! lengths for exactly that step is `J_inv`, so no finite differences are needed.
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
-use wide::{f64x4, CmpLt};
 
 use super::cable::pulley::PackedPulleyCables;
 use super::error::{Error, Result};
+use super::lanes::{self, dispatch, f64x4, Level, Simd, SimdBase, SimdFloat, SimdMask};
 use super::pose::Pose;
 use super::robot::Robot;
 
@@ -182,57 +184,82 @@ const LANES: usize = 4;
 
 /// A robot's cable points packed for fast inverse kinematics: groups of 4 cables, each
 /// coordinate of each point in its own 4-lane vector (structure of arrays), so that every step
-/// of `ik_into` is one SIMD operation over the group instead of a scalar one per cable. Build
-/// it once per robot and reuse it; it holds copies, so rebuild it after editing the robot.
-#[derive(Debug, Clone, PartialEq)]
+/// of `ik_into` is one SIMD operation over the group instead of a scalar one per cable, at the
+/// best instruction set of the processor ([`crate::core::lanes`]). Build it once per robot and
+/// reuse it; it holds copies, so rebuild it after editing the robot.
+#[derive(Debug, Clone)]
 pub struct PackedCables {
     n: usize,
     groups: Vec<CableGroup>,
     /// The pulley path (module [`crate::core::cable::pulley`]) for a robot with pulleys.
     pulleys: Option<Box<PackedPulleyCables>>,
+    /// The SIMD level the kernels run at.
+    level: Level,
 }
 
-/// Up to 4 cables' points, `[axis]` of lanes. Unused lanes repeat the group's first cable, so
+/// Up to 4 cables' points, `[axis][lane]`. Unused lanes repeat the group's first cable, so
 /// that they compute finite numbers (which are not stored).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct CableGroup {
     len: usize,
-    platform_points: [f64x4; 3],
-    frame_points: [f64x4; 3],
+    platform_points: [[f64; LANES]; 3],
+    frame_points: [[f64; LANES]; 3],
+}
+
+/// Coordinates `[axis][lane]` of up to four points, unused lanes repeating lane 0.
+pub(crate) fn pack_points(points: &[Vector3<f64>]) -> [[f64; LANES]; 3] {
+    let mut out = [[0.0; LANES]; 3];
+    for j in 0..LANES {
+        let p = &points[if j < points.len() { j } else { 0 }];
+        for a in 0..3 {
+            out[a][j] = p[a];
+        }
+    }
+    out
 }
 
 impl PackedCables {
     /// Packs the cable points of `robot`.
     pub fn new(robot: &Robot) -> Self {
-        let mut groups = Vec::with_capacity(robot.n_cables().div_ceil(LANES));
-        for chunk in robot.cables.chunks(LANES) {
-            let mut s = [[0.0; LANES]; 3];
-            let mut f = [[0.0; LANES]; 3];
-            for j in 0..LANES {
-                let cable = &chunk[if j < chunk.len() { j } else { 0 }];
-                for a in 0..3 {
-                    s[a][j] = cable.platform_point[a];
-                    f[a][j] = cable.frame_point[a];
+        let groups = robot
+            .cables
+            .chunks(LANES)
+            .map(|chunk| {
+                let s: Vec<_> = chunk.iter().map(|c| c.platform_point).collect();
+                let f: Vec<_> = chunk.iter().map(|c| c.frame_point).collect();
+                CableGroup {
+                    len: chunk.len(),
+                    platform_points: pack_points(&s),
+                    frame_points: pack_points(&f),
                 }
-            }
-            groups.push(CableGroup {
-                len: chunk.len(),
-                platform_points: s.map(f64x4::new),
-                frame_points: f.map(f64x4::new),
-            });
-        }
+            })
+            .collect();
         Self {
             n: robot.n_cables(),
             groups,
             pulleys: robot
                 .has_pulleys()
                 .then(|| Box::new(PackedPulleyCables::new(robot))),
+            level: lanes::level(),
         }
+    }
+
+    /// The same cables at another SIMD level (tests compare the levels).
+    #[cfg(test)]
+    pub(crate) fn at_level(mut self, level: Level) -> Self {
+        self.level = level;
+        self
     }
 
     /// Number of cables.
     pub fn n_cables(&self) -> usize {
         self.n
+    }
+
+    /// The SIMD level the kernels run at (a caller that runs its own kernel around
+    /// [`PackedCables::ik_simd`] dispatches on it).
+    pub(crate) fn level(&self) -> Level {
+        self.level
     }
 
     /// Inverse kinematics at `pose` into `state` (no allocation when its size matches).
@@ -241,20 +268,23 @@ impl PackedCables {
     /// undefined).
     pub fn ik_into(&self, pose: &Pose, state: &mut CableState) -> Result<()> {
         let r = pose.rotation.to_rotation_matrix().into_inner();
-        self.ik_into_visiting(pose, &r, state, &mut ())
+        let level = self.level;
+        dispatch!(level, simd => self.ik_simd(simd, pose, &r, state, &mut ()))
     }
 
-    /// [`PackedCables::ik_into`] given the pose's rotation matrix `r` (a caller that needs it
-    /// too computes it once), handing each group's results as lanes to `visit` right after
-    /// they are stored: a hot loop that goes on with them (the simulation's cable speeds and
-    /// tensions) reads them from registers instead of reloading them from `state`.
+    /// [`PackedCables::ik_into`] at the SIMD level `simd`, given the pose's rotation matrix `r`
+    /// (a caller that needs it too computes it once), handing each group's results as lanes to
+    /// `visit` right after they are stored: a hot loop that goes on with them (the simulation's
+    /// cable speeds and tensions) reads them from registers instead of reloading them from
+    /// `state`. Called inside `dispatch!` on [`PackedCables::level`].
     #[inline(always)]
-    pub(crate) fn ik_into_visiting(
+    pub(crate) fn ik_simd<S: Simd>(
         &self,
+        simd: S,
         pose: &Pose,
         r: &nalgebra::Matrix3<f64>,
         state: &mut CableState,
-        visit: &mut impl VisitGroup,
+        visit: &mut impl VisitGroup<S>,
     ) -> Result<()> {
         if !pose.is_finite() {
             return Err(Error::Pose(
@@ -265,21 +295,34 @@ impl PackedCables {
             *state = CableState::with_capacity(self.n);
         }
         if let Some(pulleys) = &self.pulleys {
-            return pulleys.ik_into(r, &pose.position, state, visit);
+            return pulleys.ik_simd(simd, r, &pose.position, state, visit);
         }
         if !state.exit_points.is_empty() {
             state.exit_points.clear();
         }
-        let rr = |a: usize, b: usize| f64x4::splat(r[(a, b)]);
+        let rr = |a: usize, b: usize| f64x4::splat(simd, r[(a, b)]);
         let (r00, r01, r02) = (rr(0, 0), rr(0, 1), rr(0, 2));
         let (r10, r11, r12) = (rr(1, 0), rr(1, 1), rr(1, 2));
         let (r20, r21, r22) = (rr(2, 0), rr(2, 1), rr(2, 2));
         let o = pose.position;
-        let (ox, oy, oz) = (f64x4::splat(o.x), f64x4::splat(o.y), f64x4::splat(o.z));
+        let (ox, oy, oz) = (
+            f64x4::splat(simd, o.x),
+            f64x4::splat(simd, o.y),
+            f64x4::splat(simd, o.z),
+        );
+        let load = |v: &[f64; LANES]| f64x4::from_slice(simd, v);
         let mut first = 0;
         for g in &self.groups {
-            let [sx, sy, sz] = g.platform_points;
-            let [fx, fy, fz] = g.frame_points;
+            let [sx, sy, sz] = [
+                load(&g.platform_points[0]),
+                load(&g.platform_points[1]),
+                load(&g.platform_points[2]),
+            ];
+            let [fx, fy, fz] = [
+                load(&g.frame_points[0]),
+                load(&g.frame_points[1]),
+                load(&g.frame_points[2]),
+            ];
             // R s_i, l_i = R s_i + o − u_i, q_i and 1/q_i: four cables per operation.
             let rsx = r00 * sx + r01 * sy + r02 * sz;
             let rsy = r10 * sx + r11 * sy + r12 * sz;
@@ -290,21 +333,25 @@ impl PackedCables {
             // rather than one after the other: 1/q_i = q_i / q_i².
             let q2 = lx * lx + ly * ly + lz * lz;
             let q = q2.sqrt();
-            let inv = q * (f64x4::ONE / q2);
+            let inv = q * (f64x4::splat(simd, 1.0) / q2);
             // l̂_i = l_i / q_i and R s_i × l̂_i.
             let (ux, uy, uz) = (lx * inv, ly * inv, lz * inv);
             let mx = rsy * uz - rsz * uy;
             let my = rsz * ux - rsx * uz;
             let mz = rsx * uy - rsy * ux;
             let k = g.len;
-            // One vector test for the whole group (unused lanes repeat lane 0), the search
-            // for the culprit only when it fails.
-            if (q.cmp_lt(f64x4::splat(MIN_CABLE_LENGTH)) | q.is_nan()).any() {
-                let q = q.to_array();
+            // One vector test for the whole group (unused lanes repeat lane 0; `!(q ≥ min)`
+            // also catches NaN), the search for the culprit only when it fails.
+            if !q.simd_ge(MIN_CABLE_LENGTH).all_true() {
+                let q = lanes::to_array(q);
                 let j = (0..k)
                     .find(|&j| q[j] < MIN_CABLE_LENGTH || q[j].is_nan())
                     .unwrap_or(0);
-                let fj = [fx.to_array()[j], fy.to_array()[j], fz.to_array()[j]];
+                let fj = [
+                    g.frame_points[0][j],
+                    g.frame_points[1][j],
+                    g.frame_points[2][j],
+                ];
                 return Err(zero_length(first + j, fj));
             }
             let columns = [ux, uy, uz, mx, my, mz];
@@ -321,31 +368,31 @@ impl PackedCables {
     }
 }
 
-/// What goes on with each group's lanes in [`PackedCables::ik_into_visiting`]; an
-/// implementation marks `visit` `#[inline(always)]`, so that the lanes stay in registers.
-pub(crate) trait VisitGroup {
+/// What goes on with each group's lanes in [`PackedCables::ik_simd`]; an implementation marks
+/// `visit` `#[inline(always)]`, so that the lanes stay in registers.
+pub(crate) trait VisitGroup<S: Simd> {
     /// Called once per group, right after its results are stored.
-    fn visit(&mut self, group: &GroupLanes);
+    fn visit(&mut self, group: &GroupLanes<S>);
 }
 
 /// Nothing goes on.
-impl VisitGroup for () {
+impl<S: Simd> VisitGroup<S> for () {
     #[inline(always)]
-    fn visit(&mut self, _: &GroupLanes) {}
+    fn visit(&mut self, _: &GroupLanes<S>) {}
 }
 
-/// One group's inverse kinematics as lanes (see [`PackedCables::ik_into_visiting`]): cables
+/// One group's inverse kinematics as lanes (see [`PackedCables::ik_simd`]): cables
 /// `first..first + len`, lane `j` cable `first + j`; lanes from `len` on repeat lane 0.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct GroupLanes {
+pub(crate) struct GroupLanes<S: Simd> {
     /// The group's first cable (0-based).
     pub first: usize,
     /// Cables in the group, 1 ..= 4.
     pub len: usize,
     /// Lengths (the wound lengths with pulleys), m.
-    pub lengths: f64x4,
+    pub lengths: f64x4<S>,
     /// The group's rows of `J_inv`, column by column: `l̂` x, y, z, then `R s × l̂` x, y, z.
-    pub columns: [f64x4; 6],
+    pub columns: [f64x4<S>; 6],
 }
 
 /// Writes one group's results for cables `first..first + k` into `state`: the lengths, the six
@@ -353,27 +400,20 @@ pub(crate) struct GroupLanes {
 /// store) and the platform points. A full group leaves as constant-length copies (plain vector
 /// stores): a copy of run-time length `k` calls `memcpy`, which costs more than the arithmetic.
 #[inline(always)]
-pub(crate) fn store_group(
+pub(crate) fn store_group<S: Simd>(
     state: &mut CableState,
     first: usize,
     k: usize,
-    lengths: f64x4,
-    columns: [f64x4; 6],
-    platform_points: [f64x4; 3],
+    lengths: f64x4<S>,
+    columns: [f64x4<S>; 6],
+    platform_points: [f64x4<S>; 3],
 ) {
     let n = state.lengths.len();
     let jac = state.jacobian.as_mut_slice();
-    if k == LANES {
-        for (c, v) in columns.iter().enumerate() {
-            jac[c * n + first..c * n + first + LANES].copy_from_slice(&v.to_array());
-        }
-        state.lengths[first..first + LANES].copy_from_slice(&lengths.to_array());
-    } else {
-        for (c, v) in columns.iter().enumerate() {
-            jac[c * n + first..c * n + first + k].copy_from_slice(&v.to_array()[..k]);
-        }
-        state.lengths[first..first + k].copy_from_slice(&lengths.to_array()[..k]);
+    for (c, v) in columns.iter().enumerate() {
+        lanes::store_lanes(&mut jac[c * n + first..c * n + first + k], *v);
     }
+    lanes::store_lanes(&mut state.lengths[first..first + k], lengths);
     store_points(
         &mut state.platform_points_world[first..first + k],
         platform_points,
@@ -382,8 +422,9 @@ pub(crate) fn store_group(
 
 /// Writes lanes `0..points.len()` (at most 4) of the coordinates `xyz` into `points`.
 #[inline(always)]
-pub(crate) fn store_points(points: &mut [Vector3<f64>], xyz: [f64x4; 3]) {
-    let [x, y, z] = xyz.map(|v| v.to_array());
+pub(crate) fn store_points<S: Simd>(points: &mut [Vector3<f64>], xyz: [f64x4<S>; 3]) {
+    let [x, y, z] = xyz;
+    let (x, y, z) = (lanes::to_array(x), lanes::to_array(y), lanes::to_array(z));
     for (j, point) in points.iter_mut().enumerate() {
         *point = Vector3::new(x[j], y[j], z[j]);
     }
@@ -614,4 +655,79 @@ fn levenberg_marquardt(
         iterations,
         converged: residual <= options.tolerance.max(1e-9),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::cable::{Pulley, PulleySide};
+    use crate::core::lanes::levels;
+    use crate::core::model_file::builtin_robot;
+
+    fn bits(state: &CableState) -> Vec<u64> {
+        let points = state
+            .platform_points_world
+            .iter()
+            .chain(&state.exit_points)
+            .flat_map(|p| p.iter().copied());
+        state
+            .lengths
+            .iter()
+            .copied()
+            .chain(state.jacobian.iter().copied())
+            .chain(points)
+            .map(f64::to_bits)
+            .collect()
+    }
+
+    /// The packed inverse kinematics gives the same bits at every SIMD level (AVX2, SSE4.2 and
+    /// the scalar fallback where this processor has them): point model and pulleys, eight cables
+    /// (two full groups) and six (a short group).
+    #[test]
+    fn every_simd_level_gives_the_same_inverse_kinematics() {
+        assert!(
+            levels().len() >= 2,
+            "at least the best level and the fallback"
+        );
+        for name in ["seed8", "seed6"] {
+            for pulleys in [false, true] {
+                let mut robot = builtin_robot(name).expect("built-in robot");
+                if pulleys {
+                    for c in &mut robot.cables {
+                        let pulley = Pulley::new(0.05, Vector3::z(), PulleySide::Over);
+                        c.properties.pulley = Some(pulley.expect("pulley"));
+                    }
+                }
+                let packed = PackedCables::new(&robot);
+                for k in 0..20 {
+                    let f = k as f64;
+                    let pose = Pose::from_rpy_deg(
+                        [
+                            (0.7 * f).sin(),
+                            (1.3 * f).cos(),
+                            1.2 + 0.4 * (0.5 * f).sin(),
+                        ],
+                        [
+                            9.0 * (0.9 * f).sin(),
+                            -7.0 * (0.4 * f).cos(),
+                            25.0 * (0.3 * f).sin(),
+                        ],
+                    )
+                    .expect("finite pose");
+                    let all: Vec<Vec<u64>> = levels()
+                        .into_iter()
+                        .map(|level| {
+                            let mut state = CableState::with_capacity(robot.n_cables());
+                            let packed = packed.clone().at_level(level);
+                            packed.ik_into(&pose, &mut state).expect("ik");
+                            bits(&state)
+                        })
+                        .collect();
+                    for other in &all[1..] {
+                        assert!(other == &all[0], "{name}, pulleys {pulleys}, pose {k}");
+                    }
+                }
+            }
+        }
+    }
 }

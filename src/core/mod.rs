@@ -12,6 +12,7 @@ pub mod dynamics;
 pub mod error;
 pub mod grasp;
 pub mod kinematics;
+pub(crate) mod lanes;
 pub mod limits;
 pub mod lp;
 pub mod model_file;

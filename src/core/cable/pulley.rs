@@ -19,7 +19,7 @@
 //!   straight down after wrapping over its top); the length the winch winds is `L = r β + l_f`.
 //!   The packed path (`PackedPulleyCables`) evaluates this `atan2` with one division
 //!   (`wrap_angle`: Cephes' rational `atan` over a common denominator) and takes `1/ρ` and `1/D²`
-//!   from one more: divisions, not multiplications, are what IK costs on SSE2.
+//!   from one more: divisions, not multiplications, are the slow part of IK.
 //! - The free segment's unit vector is `t = n_ζ e − n_ρ a` (from `C` towards `B`). `∂L/∂B = t`
 //!   (the wrap and the swivel are stationary), so `J_inv`'s rows are `[tᵀ, (R s × t)ᵀ]`, the same
 //!   formula as the point model with `l̂` replaced by `t`, and `C` is the exit point for statics.
@@ -31,12 +31,12 @@
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-use wide::{f64x4, CmpGe, CmpGt, CmpLt};
 
 use crate::core::error::{Error, Result};
 use crate::core::kinematics::{
-    store_group, store_points, GroupLanes, VisitGroup, MIN_CABLE_LENGTH,
+    pack_points, store_group, store_points, GroupLanes, VisitGroup, MIN_CABLE_LENGTH,
 };
+use crate::core::lanes::{self, f64x4, Select, Simd, SimdBase, SimdFloat, SimdMask};
 
 /// Which way the cable reaches the wheel along the swivel axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -219,15 +219,15 @@ pub fn pulley_path(
 /// Cables per SIMD group.
 const LANES: usize = 4;
 
-/// Up to four cables with pulleys, one coordinate per 4-lane vector. Unused lanes repeat lane 0.
+/// Up to four cables with pulleys, `[axis][lane]` per coordinate. Unused lanes repeat lane 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct PulleyGroup {
     len: usize,
-    platform_points: [f64x4; 3],
-    frame_points: [f64x4; 3],
-    axes: [f64x4; 3],
-    references: [f64x4; 3],
-    radii: f64x4,
+    platform_points: [[f64; LANES]; 3],
+    frame_points: [[f64; LANES]; 3],
+    axes: [[f64; LANES]; 3],
+    references: [[f64; LANES]; 3],
+    radii: [f64; LANES],
 }
 
 /// A robot's cables and pulleys packed for fast inverse kinematics (four cables per SIMD
@@ -251,34 +251,31 @@ impl PackedPulleyCables {
             axis: Vector3::z(),
             side: PulleySide::Over,
         };
-        let mut groups = Vec::with_capacity(robot.n_cables().div_ceil(LANES));
-        for chunk in robot.cables.chunks(LANES) {
-            let mut s = [[0.0; LANES]; 3];
-            let mut f = [[0.0; LANES]; 3];
-            let mut ax = [[0.0; LANES]; 3];
-            let mut rf = [[0.0; LANES]; 3];
-            let mut r = [0.0; LANES];
-            for j in 0..LANES {
-                let cable = &chunk[if j < chunk.len() { j } else { 0 }];
-                let pulley = cable.properties.pulley.unwrap_or(default);
-                let (a, e0) = (pulley.entry_axis(), pulley.reference_direction());
-                for k in 0..3 {
-                    s[k][j] = cable.platform_point[k];
-                    f[k][j] = cable.frame_point[k];
-                    ax[k][j] = a[k];
-                    rf[k][j] = e0[k];
+        let groups = robot
+            .cables
+            .chunks(LANES)
+            .map(|chunk| {
+                let pulleys: Vec<Pulley> = chunk
+                    .iter()
+                    .map(|c| c.properties.pulley.unwrap_or(default))
+                    .collect();
+                let points = |f: &dyn Fn(usize) -> Vector3<f64>| {
+                    pack_points(&(0..chunk.len()).map(f).collect::<Vec<_>>())
+                };
+                let mut radii = [pulleys[0].radius; LANES];
+                for (r, p) in radii.iter_mut().zip(&pulleys) {
+                    *r = p.radius;
                 }
-                r[j] = pulley.radius;
-            }
-            groups.push(PulleyGroup {
-                len: chunk.len(),
-                platform_points: s.map(f64x4::new),
-                frame_points: f.map(f64x4::new),
-                axes: ax.map(f64x4::new),
-                references: rf.map(f64x4::new),
-                radii: f64x4::new(r),
-            });
-        }
+                PulleyGroup {
+                    len: chunk.len(),
+                    platform_points: points(&|j| chunk[j].platform_point),
+                    frame_points: points(&|j| chunk[j].frame_point),
+                    axes: points(&|j| pulleys[j].entry_axis()),
+                    references: points(&|j| pulleys[j].reference_direction()),
+                    radii,
+                }
+            })
+            .collect();
         Self {
             n: robot.n_cables(),
             groups,
@@ -290,39 +287,38 @@ impl PackedPulleyCables {
         self.n
     }
 
-    /// Inverse kinematics with pulleys into `state` (lengths `r β + l_f`, `J_inv` with the free
-    /// segments' directions, the tangent points in `state.exit_points`). The pose must be finite
-    /// and `state` sized for this robot (the caller, `PackedCables::ik_into`, sees to both).
-    /// Errors when a platform point touches a wheel.
+    /// Inverse kinematics with pulleys into `state` at the SIMD level `simd` (lengths `r β + l_f`,
+    /// `J_inv` with the free segments' directions, the tangent points in `state.exit_points`).
+    /// The pose must be finite and `state` sized for this robot (the caller,
+    /// `PackedCables::ik_simd`, sees to both). Errors when a platform point touches a wheel.
     #[inline(always)]
-    pub(crate) fn ik_into(
+    pub(crate) fn ik_simd<S: Simd>(
         &self,
+        simd: S,
         rotation: &nalgebra::Matrix3<f64>,
         origin: &Vector3<f64>,
         state: &mut crate::core::CableState,
-        visit: &mut impl VisitGroup,
+        visit: &mut impl VisitGroup<S>,
     ) -> Result<()> {
-        let rr = |a: usize, b: usize| f64x4::splat(rotation[(a, b)]);
+        let splat = |x: f64| f64x4::splat(simd, x);
+        let rr = |a: usize, b: usize| splat(rotation[(a, b)]);
         let (r00, r01, r02) = (rr(0, 0), rr(0, 1), rr(0, 2));
         let (r10, r11, r12) = (rr(1, 0), rr(1, 1), rr(1, 2));
         let (r20, r21, r22) = (rr(2, 0), rr(2, 1), rr(2, 2));
-        let (ox, oy, oz) = (
-            f64x4::splat(origin.x),
-            f64x4::splat(origin.y),
-            f64x4::splat(origin.z),
-        );
+        let (ox, oy, oz) = (splat(origin.x), splat(origin.y), splat(origin.z));
         if state.exit_points.len() != self.n {
             state.exit_points = vec![Vector3::zeros(); self.n];
         }
-        let tiny = f64x4::splat(1e-12);
-        let min_lf2_scalar = MIN_CABLE_LENGTH * MIN_CABLE_LENGTH;
-        let min_lf2 = f64x4::splat(min_lf2_scalar);
+        let tiny = splat(1e-12);
+        let min_lf2 = MIN_CABLE_LENGTH * MIN_CABLE_LENGTH;
+        let load = |v: &[f64; LANES]| f64x4::from_slice(simd, v);
+        let load3 = |v: &[[f64; LANES]; 3]| [load(&v[0]), load(&v[1]), load(&v[2])];
         let mut first = 0;
         for g in &self.groups {
-            let [sx, sy, sz] = g.platform_points;
-            let [fx, fy, fz] = g.frame_points;
-            let [ax, ay, az] = g.axes;
-            let r = g.radii;
+            let [sx, sy, sz] = load3(&g.platform_points);
+            let [fx, fy, fz] = load3(&g.frame_points);
+            let [ax, ay, az] = load3(&g.axes);
+            let r = load(&g.radii);
             let rsx = r00 * sx + r01 * sy + r02 * sz;
             let rsy = r10 * sx + r11 * sy + r12 * sz;
             let rsz = r20 * sx + r21 * sy + r22 * sz;
@@ -332,17 +328,17 @@ impl PackedPulleyCables {
             let zeta = bx * ax + by * ay + bz * az;
             let (qx, qy, qz) = (bx - zeta * ax, by - zeta * ay, bz - zeta * az);
             let rho = (qx * qx + qy * qy + qz * qz).sqrt();
-            let on_axis = rho.cmp_lt(tiny);
+            let on_axis = rho.simd_lt(tiny);
             // Tangent point in the wheel plane (module docs).
             let dr = rho - r;
             let d2 = dr * dr + zeta * zeta;
             let lf2 = d2 - r * r;
             let k = g.len;
             // `!(lf2 ≥ min)` also catches NaN.
-            if !lf2.cmp_ge(min_lf2).all() {
-                let l = lf2.to_array();
+            if !lf2.simd_ge(min_lf2).all_true() {
+                let l = lanes::to_array(lf2);
                 let j = (0..k)
-                    .find(|&j| l[j] < min_lf2_scalar || l[j].is_nan())
+                    .find(|&j| l[j] < min_lf2 || l[j].is_nan())
                     .unwrap_or(0);
                 return Err(inside_wheel(first + j));
             }
@@ -350,12 +346,12 @@ impl PackedPulleyCables {
             // 1/ρ and 1/D² from one division: 1/(ρ D²). On the axis (ρ < 1e-12, e = e0) ρ is
             // replaced by 1e-12 so that 1/D² stays finite.
             let rho_safe = rho.max(tiny);
-            let inv = f64x4::ONE / (rho_safe * d2);
+            let inv = splat(1.0) / (rho_safe * d2);
             let (inv_rho, inv_d2) = (d2 * inv, rho_safe * inv);
-            let [e0x, e0y, e0z] = g.references;
-            let ex = on_axis.blend(e0x, qx * inv_rho);
-            let ey = on_axis.blend(e0y, qy * inv_rho);
-            let ez = on_axis.blend(e0z, qz * inv_rho);
+            let [e0x, e0y, e0z] = load3(&g.references);
+            let ex = on_axis.select(e0x, qx * inv_rho);
+            let ey = on_axis.select(e0y, qy * inv_rho);
+            let ez = on_axis.select(e0z, qz * inv_rho);
             let n_rho = (r * dr - lf * zeta) * inv_d2;
             let n_zeta = (r * zeta + lf * dr) * inv_d2;
             let beta = wrap_angle(n_rho, n_zeta);
@@ -365,7 +361,7 @@ impl PackedPulleyCables {
                 n_zeta * ey - n_rho * ay,
                 n_zeta * ez - n_rho * az,
             );
-            let one_n = f64x4::ONE + n_rho;
+            let one_n = splat(1.0) + n_rho;
             let (cx, cy, cz) = (
                 fx + r * (one_n * ex + n_zeta * ax),
                 fy + r * (one_n * ey + n_zeta * ay),
@@ -390,7 +386,7 @@ impl PackedPulleyCables {
 }
 
 /// The wrap angle `β = atan2(n_ζ, −n_ρ)` in `[0, 2π)` of four unit vectors `n` (module docs),
-/// with one division where `wide`'s `atan2` takes three.
+/// with one division where a vector `atan2` (as `wide`'s) takes three.
 ///
 /// The same reduction as Cephes' `atan` (S. L. Moshier; the rational approximation and its
 /// constants as in `wide` and Agner Fog's vector class library): with `x = −n_ρ`, `y = n_ζ`, the
@@ -406,16 +402,16 @@ impl PackedPulleyCables {
 // Cephes' coefficients as published (more digits than an f64 holds).
 #[allow(clippy::excessive_precision)]
 #[inline(always)]
-fn wrap_angle(n_rho: f64x4, n_zeta: f64x4) -> f64x4 {
+fn wrap_angle<S: Simd>(n_rho: f64x4<S>, n_zeta: f64x4<S>) -> f64x4<S> {
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
-    let c = f64x4::splat;
+    let c = |x: f64| f64x4::splat(n_rho.simd, x);
     let (x, y) = (-n_rho, n_zeta);
     let (xa, ya) = (x.abs(), y.abs());
     let (big, small) = (xa.max(ya), xa.min(ya));
     // t ≥ 0.66 without forming t.
-    let medium = small.cmp_ge(c(0.66) * big);
-    let num = medium.blend(small - big, small);
-    let den = medium.blend(small + big, big);
+    let medium = small.simd_ge(c(0.66) * big);
+    let num = medium.select(small - big, small);
+    let den = medium.select(small + big, big);
     let (a, b) = (num * num, den * den);
     let b2 = b * b;
     let (b3, b4) = (b2 * b, b2 * b2);
@@ -435,12 +431,12 @@ fn wrap_angle(n_rho: f64x4, n_zeta: f64x4) -> f64x4 {
         + c(1.945506571482613964425e2) * (b4 * b);
     let atan = num * (q + a * p) / (den * q);
     // π/4 in two parts (the second, 6.12e-17 / 2, is what f64 π/4 lacks).
-    let octant = medium & (c(FRAC_PI_4) + c(3.061616997868383e-17));
+    let octant = medium.select(c(FRAC_PI_4 + 3.061616997868383e-17), c(0.0));
     let folded = atan + octant;
-    let folded = (ya.cmp_gt(xa)).blend(c(FRAC_PI_2) - folded, folded);
+    let folded = ya.simd_gt(xa).select(c(FRAC_PI_2) - folded, folded);
     // Back to the half plane y ≥ 0 (β ∈ [0, π]), then y < 0 is the other half turn.
-    let half = x.cmp_lt(f64x4::ZERO).blend(c(PI) - folded, folded);
-    y.cmp_lt(f64x4::ZERO).blend(c(TAU) - half, half)
+    let half = x.simd_lt(0.0).select(c(PI) - folded, folded);
+    y.simd_lt(0.0).select(c(TAU) - half, half)
 }
 
 #[cold]
@@ -454,6 +450,25 @@ fn inside_wheel(i: usize) -> Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::lanes::{dispatch, levels};
+
+    /// `wrap_angle` of four lanes at every SIMD level this processor runs (and the scalar
+    /// fallback), checked to agree bit for bit.
+    fn wrap_at_every_level(n_rho: [f64; 4], n_zeta: [f64; 4]) -> [f64; 4] {
+        #[inline(always)]
+        fn run<S: Simd>(simd: S, n_rho: [f64; 4], n_zeta: [f64; 4]) -> [f64; 4] {
+            let v = |x: [f64; 4]| f64x4::from_slice(simd, &x);
+            lanes::to_array(wrap_angle(v(n_rho), v(n_zeta)))
+        }
+        let all: Vec<[f64; 4]> = levels()
+            .into_iter()
+            .map(|level| dispatch!(level, simd => run(simd, n_rho, n_zeta)))
+            .collect();
+        for other in &all[1..] {
+            assert_eq!(other.map(f64::to_bits), all[0].map(f64::to_bits));
+        }
+        all[0]
+    }
 
     /// `wrap_angle` against `f64::atan2` mapped to `[0, 2π)`, all round the circle: a dense sweep,
     /// the axes and diagonals exactly, and both sides of the reduction's switch at t = 0.66 in
@@ -485,7 +500,7 @@ mod tests {
                 n_rho[j] = -phi.cos();
                 n_zeta[j] = phi.sin();
             }
-            let beta = wrap_angle(f64x4::new(n_rho), f64x4::new(n_zeta)).to_array();
+            let beta = wrap_at_every_level(n_rho, n_zeta);
             for j in 0..chunk.len() {
                 let want = reference(n_rho[j], n_zeta[j]);
                 let err = (beta[j] - want).abs();
@@ -507,11 +522,7 @@ mod tests {
     /// 3π/2 under.
     #[test]
     fn wrap_angle_on_the_axes() {
-        let beta = wrap_angle(
-            f64x4::new([-1.0, 0.0, 1.0, 0.0]),
-            f64x4::new([0.0, 1.0, 0.0, -1.0]),
-        )
-        .to_array();
+        let beta = wrap_at_every_level([-1.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, -1.0]);
         let pi = std::f64::consts::PI;
         assert_eq!(beta, [0.0, pi / 2.0, pi, 1.5 * pi]);
     }

@@ -23,12 +23,14 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use nalgebra::{Matrix6, Vector3, Vector6};
-use wide::{f64x4, CmpGt, CmpLe};
 
 use super::integrator::{Dynamics, Linearisation};
 use super::model::SimModel;
 use super::state::{quaternion_rate, BodyRate, BodyState};
 use crate::core::kinematics::{CableState, GroupLanes, VisitGroup};
+use crate::core::lanes::{
+    self, dispatch, f64x4, mask64x4, Select, Simd, SimdBase, SimdFloat, SimdMask,
+};
 use crate::core::pose::Pose;
 use crate::core::stiffness::{cable_stiffness, load_stiffness};
 
@@ -126,10 +128,15 @@ impl<'m> SimData<'m> {
     }
 
     /// Stage 1: inverse kinematics at `self.pose` (its rotation matrix `rot`).
-    fn position_stage(&mut self, rot: &nalgebra::Matrix3<f64>) -> Result<(), String> {
+    #[inline(always)]
+    fn position_stage<S: Simd>(
+        &mut self,
+        simd: S,
+        rot: &nalgebra::Matrix3<f64>,
+    ) -> Result<(), String> {
         self.model
             .packed
-            .ik_into_visiting(&self.pose, rot, &mut self.cables, &mut ())
+            .ik_simd(simd, &self.pose, rot, &mut self.cables, &mut ())
             .map_err(|e| e.to_string())
     }
 
@@ -139,24 +146,27 @@ impl<'m> SimData<'m> {
     /// tensions and its share of `J_invᵀ T` (the arithmetic of the stages one after the other,
     /// lane by lane; lanes past a short group's cables carry no tension). A winch that reached
     /// a non-positive length is reported after the pass.
-    fn winch_stages(
+    #[inline(always)]
+    fn winch_stages<S: Simd>(
         &mut self,
+        simd: S,
         t: f64,
         x: &BodyState,
         rot: &nalgebra::Matrix3<f64>,
     ) -> Result<Vector6<f64>, String> {
         let m = self.model;
         let xi = x.twist();
+        let splat = |v: f64| f64x4::splat(simd, v);
         let mut pass = WinchPass {
             xi: [
-                f64x4::splat(xi[0]),
-                f64x4::splat(xi[1]),
-                f64x4::splat(xi[2]),
-                f64x4::splat(xi[3]),
-                f64x4::splat(xi[4]),
-                f64x4::splat(xi[5]),
+                splat(xi[0]),
+                splat(xi[1]),
+                splat(xi[2]),
+                splat(xi[3]),
+                splat(xi[4]),
+                splat(xi[5]),
             ],
-            dt: f64x4::splat(t - self.drive.t0),
+            dt: splat(t - self.drive.t0),
             values: &self.drive.values,
             rates: &self.drive.rates,
             ea: &m.axial_stiffness,
@@ -166,14 +176,14 @@ impl<'m> SimData<'m> {
             unstretched: &mut self.unstretched,
             spring_rates: &mut self.spring_rates,
             damping: &mut self.damping,
-            bad: f64x4::ZERO,
-            wrench: [f64x4::ZERO; 6],
+            bad: mask64x4::splat(simd, 0),
+            wrench: [splat(0.0); 6],
         };
         m.packed
-            .ik_into_visiting(&self.pose, rot, &mut self.cables, &mut pass)
+            .ik_simd(simd, &self.pose, rot, &mut self.cables, &mut pass)
             .map_err(|e| e.to_string())?;
         let (bad, w) = (pass.bad, pass.wrench);
-        if bad.any() {
+        if bad.any_true() {
             let i = self
                 .unstretched
                 .iter()
@@ -185,13 +195,22 @@ impl<'m> SimData<'m> {
                 self.unstretched[i]
             ));
         }
-        Ok(Vector6::from(w.map(|v| v.reduce_add())))
+        let sum = |v: f64x4<S>| lanes::sum_lanes(lanes::to_array(v));
+        Ok(Vector6::new(
+            sum(w[0]),
+            sum(w[1]),
+            sum(w[2]),
+            sum(w[3]),
+            sum(w[4]),
+            sum(w[5]),
+        ))
     }
 
     /// Stage 2: cable speeds `J_inv ξ` (J_inv is column-major: four cables per SIMD operation).
-    fn velocity_stage(&mut self, x: &BodyState) {
+    #[inline(always)]
+    fn velocity_stage<S: Simd>(&mut self, simd: S, x: &BodyState) {
         let xi = x.twist();
-        jinv_times(self.cables.jacobian.as_slice(), &xi, &mut self.speeds);
+        jinv_times(simd, self.cables.jacobian.as_slice(), &xi, &mut self.speeds);
     }
 
     /// Stage 3 under force control: the commanded tensions (never negative), and the lengths
@@ -256,9 +275,9 @@ pub(crate) fn body_acceleration(
 }
 
 /// The per-group work of [`SimData::winch_stages`]: what it reads and writes.
-struct WinchPass<'a> {
-    xi: [f64x4; 6],
-    dt: f64x4,
+struct WinchPass<'a, S: Simd> {
+    xi: [f64x4<S>; 6],
+    dt: f64x4<S>,
     values: &'a [f64],
     rates: &'a [f64],
     ea: &'a [f64],
@@ -268,17 +287,19 @@ struct WinchPass<'a> {
     unstretched: &'a mut [f64],
     spring_rates: &'a mut [f64],
     damping: &'a mut [f64],
-    /// Lanes whose unstretched length is not positive (all bits set), so far.
-    bad: f64x4,
+    /// Lanes whose unstretched length is not positive, so far.
+    bad: mask64x4<S>,
     /// `J_invᵀ T` so far, lane by lane.
-    wrench: [f64x4; 6],
+    wrench: [f64x4<S>; 6],
 }
 
-impl VisitGroup for WinchPass<'_> {
+impl<S: Simd> VisitGroup<S> for WinchPass<'_, S> {
     #[inline(always)]
-    fn visit(&mut self, g: &GroupLanes) {
+    fn visit(&mut self, g: &GroupLanes<S>) {
         let (i, k) = (g.first, g.len);
-        let load = |v: &[f64], pad: f64| padded_lanes(&v[i..i + k], pad);
+        let simd = g.lengths.simd;
+        let load = |v: &[f64], pad: f64| padded_lanes(simd, &v[i..i + k], pad);
+        let zero = f64x4::splat(simd, 0.0);
         // `J_inv ξ` summed as a tree (three short chains, not one of six).
         let [c0, c1, c2, c3, c4, c5] = g.columns;
         let [x0, x1, x2, x3, x4, x5] = self.xi;
@@ -286,24 +307,22 @@ impl VisitGroup for WinchPass<'_> {
         let rate_l0 = load(self.rates, 0.0);
         // Padding lanes: a unit length, no stiffness, no damping: no tension.
         let l0 = load(self.values, 1.0) + rate_l0 * self.dt;
-        self.bad |= l0.cmp_le(f64x4::ZERO) | l0.is_nan();
+        // `!(L0 > 0)` also catches NaN.
+        self.bad |= !l0.simd_gt(0.0);
         let kk = load(self.ea, 0.0) / l0;
         let c = load(self.coefficients, 0.0);
         let stretch = g.lengths - l0;
-        let force = (kk * stretch + c * (speed - rate_l0)).max(f64x4::ZERO);
-        let tau = stretch.cmp_gt(f64x4::ZERO).blend(force, f64x4::ZERO);
-        let taut = tau.cmp_gt(f64x4::ZERO);
+        let force = (kk * stretch + c * (speed - rate_l0)).max(zero);
+        let tau = stretch.simd_gt(0.0).select(force, zero);
+        let taut = tau.simd_gt(0.0);
         for (wc, col) in self.wrench.iter_mut().zip(&g.columns) {
             *wc += *col * tau;
         }
-        store_lanes(&mut self.speeds[i..i + k], speed);
-        store_lanes(&mut self.tensions[i..i + k], tau);
-        store_lanes(&mut self.unstretched[i..i + k], l0);
-        store_lanes(
-            &mut self.spring_rates[i..i + k],
-            taut.blend(kk, f64x4::ZERO),
-        );
-        store_lanes(&mut self.damping[i..i + k], taut.blend(c, f64x4::ZERO));
+        lanes::store_lanes(&mut self.speeds[i..i + k], speed);
+        lanes::store_lanes(&mut self.tensions[i..i + k], tau);
+        lanes::store_lanes(&mut self.unstretched[i..i + k], l0);
+        lanes::store_lanes(&mut self.spring_rates[i..i + k], taut.select(kk, zero));
+        lanes::store_lanes(&mut self.damping[i..i + k], taut.select(c, zero));
     }
 }
 
@@ -330,47 +349,31 @@ fn rotation_matrix(q: &nalgebra::Quaternion<f64>) -> nalgebra::Matrix3<f64> {
     )
 }
 
-/// Four lanes of a slice of exactly 4 (what `chunks_exact(4)` yields).
-#[inline(always)]
-fn lanes(x: &[f64]) -> f64x4 {
-    f64x4::new([x[0], x[1], x[2], x[3]])
-}
-
 /// Lanes from a slice of 1 to 4 values, the lanes past its end set to `pad`.
 #[inline(always)]
-fn padded_lanes(x: &[f64], pad: f64) -> f64x4 {
-    if let [a, b, c, d] = *x {
-        return f64x4::new([a, b, c, d]);
+fn padded_lanes<S: Simd>(simd: S, x: &[f64], pad: f64) -> f64x4<S> {
+    if let Ok(x) = <&[f64; 4]>::try_from(x) {
+        return f64x4::from_slice(simd, x);
     }
     let mut v = [pad; 4];
     v[..x.len()].copy_from_slice(x);
-    f64x4::new(v)
-}
-
-/// Lanes `0..out.len()` (1 to 4) of `v` into `out`.
-#[inline(always)]
-fn store_lanes(out: &mut [f64], v: f64x4) {
-    let v = v.to_array();
-    if let Ok(out) = <&mut [f64; 4]>::try_from(&mut *out) {
-        *out = v;
-    } else {
-        out.copy_from_slice(&v[..out.len()]);
-    }
+    f64x4::from_slice(simd, &v)
 }
 
 /// `J_inv ξ` into `out` (length N) for the column-major N×6 `jac`: per column one multiply-add
-/// over four cables at a time (`wide::f64x4`), the last N mod 4 cables scalar.
-fn jinv_times(jac: &[f64], xi: &Vector6<f64>, out: &mut [f64]) {
+/// over four cables at a time, the last N mod 4 cables scalar.
+#[inline(always)]
+fn jinv_times<S: Simd>(simd: S, jac: &[f64], xi: &Vector6<f64>, out: &mut [f64]) {
     let n = out.len();
     let full = n - n % 4;
     let cols: [&[f64]; 6] = std::array::from_fn(|c| &jac[c * n..(c + 1) * n]);
     for (g, o) in out[..full].chunks_exact_mut(4).enumerate() {
         let i = 4 * g;
-        let mut acc = f64x4::ZERO;
+        let mut acc = f64x4::splat(simd, 0.0);
         for (col, &x) in cols.iter().zip(xi.as_slice()) {
-            acc += lanes(&col[i..i + 4]) * f64x4::splat(x);
+            acc += f64x4::from_slice(simd, &col[i..i + 4]) * x;
         }
-        o.copy_from_slice(&acc.to_array());
+        acc.store_slice(o);
     }
     for (i, o) in out.iter_mut().enumerate().skip(full) {
         *o = cols
@@ -383,12 +386,13 @@ fn jinv_times(jac: &[f64], xi: &Vector6<f64>, out: &mut [f64]) {
 
 /// `J_invᵀ t` (6) for the column-major N×6 `jac` and `t` (length N): each column's dot product
 /// with four lanes of partial sums.
-fn jinv_transpose_times(jac: &[f64], t: &[f64]) -> Vector6<f64> {
+#[inline(always)]
+fn jinv_transpose_times<S: Simd>(simd: S, jac: &[f64], t: &[f64]) -> Vector6<f64> {
     let n = t.len();
     let mut w = [0.0; 6];
     for (c, wc) in w.iter_mut().enumerate() {
         let col = &jac[c * n..(c + 1) * n];
-        let mut acc = f64x4::ZERO;
+        let mut acc = f64x4::splat(simd, 0.0);
         let (cols, ts) = (col.chunks_exact(4), t.chunks_exact(4));
         let rest: f64 = cols
             .remainder()
@@ -397,30 +401,39 @@ fn jinv_transpose_times(jac: &[f64], t: &[f64]) -> Vector6<f64> {
             .map(|(j, x)| j * x)
             .sum();
         for (cj, tj) in cols.zip(ts) {
-            acc += lanes(cj) * lanes(tj);
+            acc += f64x4::from_slice(simd, cj) * f64x4::from_slice(simd, tj);
         }
-        *wc = acc.reduce_add() + rest;
+        *wc = lanes::sum_lanes(lanes::to_array(acc)) + rest;
     }
     Vector6::from(w)
 }
 
-impl Dynamics for SimData<'_> {
-    fn rate(&mut self, t: f64, x: &BodyState) -> Result<BodyRate, String> {
+impl SimData<'_> {
+    /// [`Dynamics::rate`] at the SIMD level `simd`.
+    #[inline(always)]
+    fn rate_simd<S: Simd>(&mut self, simd: S, t: f64, x: &BodyState) -> Result<BodyRate, String> {
         // The rotation from the four numbers as they are, `R(q) = R(q/|q|)` with one division
         // by `|q|²`: the stages do not wait for the square root that normalises the pose
         // (RK4's intermediate states are not unit quaternions).
         let rot = rotation_matrix(&x.orientation);
         self.pose = x.pose();
         let cable_wrench = match self.drive.mode {
-            DriveMode::Winches => self.winch_stages(t, x, &rot)?,
+            DriveMode::Winches => self.winch_stages(simd, t, x, &rot)?,
             DriveMode::Tensions => {
-                self.position_stage(&rot)?;
-                self.velocity_stage(x);
+                self.position_stage(simd, &rot)?;
+                self.velocity_stage(simd, x);
                 self.tension_stage(t);
-                jinv_transpose_times(self.cables.jacobian.as_slice(), &self.tensions)
+                jinv_transpose_times(simd, self.cables.jacobian.as_slice(), &self.tensions)
             }
         };
         Ok(self.acceleration_stage(x, &rot, &cable_wrench))
+    }
+}
+
+impl Dynamics for SimData<'_> {
+    fn rate(&mut self, t: f64, x: &BodyState) -> Result<BodyRate, String> {
+        let level = self.model.packed.level();
+        dispatch!(level, simd => self.rate_simd(simd, t, x))
     }
 
     fn linearisation(&self, x: &BodyState) -> Linearisation {
@@ -445,6 +458,88 @@ impl Dynamics for SimData<'_> {
             mass: m.body.mass_matrix(&pose),
             stiffness,
             damping,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector3;
+
+    use crate::core::cable::{Pulley, PulleySide};
+    use crate::core::lanes::levels;
+    use crate::core::model_file::builtin_robot;
+    use crate::core::sim::{
+        simulate, BodyState, Controller, Hold, Plan, RunOptions, SimModel, SimOptions,
+    };
+    use crate::core::tension::TensionMethod;
+    use crate::core::{Pose, Wrench};
+
+    /// A simulation runs to the same bits at every SIMD level: winch drive (the fused cable
+    /// pass) and force control (the separate stages), with and without pulleys, on seed8 (two
+    /// full groups) and seed6 (a short group).
+    #[test]
+    fn every_simd_level_simulates_the_same_bits() {
+        assert!(levels().len() >= 2);
+        for name in ["seed8", "seed6"] {
+            for pulleys in [false, true] {
+                let mut robot = builtin_robot(name).expect("built-in robot");
+                // seed6's file gives the platform no inertia: one of a 10 kg, 0.5 m cube.
+                if robot.platform.inertia == nalgebra::Matrix3::zeros() {
+                    robot.platform.inertia = nalgebra::Matrix3::identity() * (10.0 * 0.25 / 6.0);
+                }
+                if pulleys {
+                    for c in &mut robot.cables {
+                        let pulley = Pulley::new(0.05, Vector3::z(), PulleySide::Over);
+                        c.properties.pulley = Some(pulley.expect("pulley"));
+                    }
+                }
+                let pose = Pose::from_rpy_deg([0.5, -0.3, 1.4], [5.0, -3.0, 10.0]).expect("pose");
+                let start = BodyState::at_rest(
+                    &pose.perturbed(&Vector3::new(0.002, 0.0, 0.0), &Vector3::zeros()),
+                );
+                for controller in [Controller::Lengths, Controller::Tensions] {
+                    let runs: Vec<Vec<u64>> = levels()
+                        .into_iter()
+                        .map(|level| {
+                            let mut model =
+                                SimModel::new(&robot, SimOptions::default()).expect("model");
+                            model.packed = model.packed.clone().at_level(level);
+                            let hold = Hold {
+                                pose,
+                                duration: 0.2,
+                            };
+                            let mut plan =
+                                Plan::new(&hold, &robot, Wrench::zero(), TensionMethod::ExactQp);
+                            let options = RunOptions {
+                                duration: 0.2,
+                                sample_dt: 0.05,
+                                control_dt: 0.001,
+                                initial: Some(start),
+                            };
+                            let r = simulate(&model, &mut plan, &controller, &options)
+                                .expect("simulate");
+                            let x = r.final_state;
+                            let tensions = r.samples.iter().flat_map(|s| s.tensions.clone());
+                            x.position
+                                .iter()
+                                .chain(x.orientation.coords.iter())
+                                .chain(x.velocity.iter())
+                                .chain(x.angular_velocity.iter())
+                                .copied()
+                                .chain(tensions)
+                                .map(f64::to_bits)
+                                .collect()
+                        })
+                        .collect();
+                    for other in &runs[1..] {
+                        assert!(
+                            other == &runs[0],
+                            "{name}, pulleys {pulleys}, {controller:?}"
+                        );
+                    }
+                }
+            }
         }
     }
 }
