@@ -325,25 +325,19 @@ impl<'a> Planner<'a> {
         }
     }
 
-    /// Null-space coefficients at the current point.
+    /// Null-space coefficients at the current point: one factorisation of `J_inv` for the
+    /// three wrenches (gravity and applied, inertia, bias).
     fn factor(&mut self) -> std::result::Result<(), PointError> {
         let n = self.n();
         let jac = self.cables.jacobian.as_slice();
-        for (w, out) in [(self.wm, 0), (self.wb, 1)] {
-            let arr = [w[0], w[1], w[2], w[3], w[4], w[5]];
-            if !(self.ns.min_norm(jac, &arr) || self.ns.factor_jacobian(jac, &arr)) {
-                return Err(PointError::Singular);
-            }
-            let dst = if out == 0 { &mut self.tm } else { &mut self.tb };
-            dst.copy_from_slice(&self.ns.tp[..n]);
-        }
-        let w0 = [
-            self.w0[0], self.w0[1], self.w0[2], self.w0[3], self.w0[4], self.w0[5],
-        ];
-        if !self.ns.factor_jacobian(jac, &w0) {
+        let arr = |w: &Vector6<f64>| [w[0], w[1], w[2], w[3], w[4], w[5]];
+        let ws = [arr(&self.w0), arr(&self.wm), arr(&self.wb)];
+        if !self.ns.factor_jacobian_each(jac, &ws) {
             return Err(PointError::Singular);
         }
         self.tg.copy_from_slice(&self.ns.tp[..n]);
+        self.tm.copy_from_slice(&self.ns.more[..n]);
+        self.tb.copy_from_slice(&self.ns.more[n..2 * n]);
         let r = n - 6;
         for j in 0..r {
             for i in 0..n {

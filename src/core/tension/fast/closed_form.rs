@@ -120,7 +120,7 @@ impl ImprovedWs {
                 }
             }
             let idx = &self.idx;
-            if !self.sub.factor(nfree, |ii, j| jac[(idx[ii], j)], &wr) {
+            if !self.sub.factor(nfree, |ii, j| jac[(idx[ii], j)], &[wr]) {
                 return false;
             }
             for (ii, &k) in idx.iter().enumerate() {

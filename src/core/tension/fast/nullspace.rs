@@ -4,7 +4,8 @@
 //! upper triangular). Back substitution gives a particular solution x₀ = Q [U⁻¹ L⁻¹ P w; 0] and one
 //! null vector Q [−U⁻¹C e_f; e_f] per free column; the r = N − 6 null vectors are orthonormalised
 //! by modified Gram–Schmidt (two passes) into N, and the minimum-norm solution is τ_p = x₀ − N Nᵀ
-//! x₀ (two passes), so τ_p ⟂ ker A. The rank is declared deficient when a pivot falls below
+//! x₀ (two passes), so τ_p ⟂ ker A. Several right-hand sides share one factorisation
+//! ([`NullSpace::factor_jacobian_each`]: the row operations and the substitutions applied to each). The rank is declared deficient when a pivot falls below
 //! `RANK_TOL` times the first (largest) one. About 5× fewer flops than a Householder QR of Aᵀ with
 //! an explicit Q. N = 8 runs a fixed-size copy on stack arrays (no bounds checks, branch-free pivot
 //! maximum, reciprocal pivots); other N the general loop. The same routine factors any subset of
@@ -30,6 +31,9 @@ pub(crate) struct NullSpace {
     cperm: Vec<usize>,
     /// Minimum-norm particular solution τ_p (length n).
     pub tp: Vec<f64>,
+    /// The minimum-norm solutions of the further right-hand sides of the last factorisation
+    /// ([`NullSpace::factor_jacobian_each`]), n each, in order.
+    pub more: Vec<f64>,
     /// Orthonormal null-space basis, n×r column-major; valid only when `full`.
     pub basis: Vec<f64>,
     /// Whether the last call was a full factorisation (basis valid) rather than
@@ -45,6 +49,7 @@ impl NullSpace {
             m: Vec::new(),
             cperm: Vec::new(),
             tp: Vec::new(),
+            more: Vec::new(),
             basis: Vec::new(),
             full: false,
         };
@@ -68,15 +73,23 @@ impl NullSpace {
         }
     }
 
+    fn reserve_more(&mut self, n: usize, k: usize) {
+        if self.more.len() < n * k.saturating_sub(1) {
+            self.more.resize(n * (k - 1), 0.0);
+        }
+    }
+
     /// Factors the 6×n matrix whose entry (row j, column i) is `at(i, j)`, with right-hand
-    /// side `w`. Returns `false` when the rank is below 6 (or n < 6, or non-finite data).
-    pub(crate) fn factor<F: Fn(usize, usize) -> f64>(
+    /// sides `ws` (`tp` the solution of the first, `more` those of the others). Returns `false`
+    /// when the rank is below 6 (or n < 6, or non-finite data).
+    pub(crate) fn factor<F: Fn(usize, usize) -> f64, const K: usize>(
         &mut self,
         n: usize,
         at: F,
-        w: &[f64; 6],
+        ws: &[[f64; 6]; K],
     ) -> bool {
         self.reserve(n);
+        self.reserve_more(n, K);
         self.n = n;
         self.r = n.saturating_sub(6);
         self.full = true;
@@ -98,7 +111,7 @@ impl NullSpace {
         for (i, c) in cperm.iter_mut().enumerate() {
             *c = i;
         }
-        let mut rhs = *w;
+        let mut rhs = *ws;
         let mut rmax = 0.0;
         for k in 0..6 {
             let (mut pr, mut pc, mut best) = (k, k, -1.0);
@@ -122,7 +135,9 @@ impl NullSpace {
                 for c in 0..n {
                     m.swap(k * n + c, pr * n + c);
                 }
-                rhs.swap(k, pr);
+                for b in rhs.iter_mut() {
+                    b.swap(k, pr);
+                }
             }
             if pc != k {
                 for row in 0..6 {
@@ -140,18 +155,26 @@ impl NullSpace {
                     for (x, p) in row.iter_mut().zip(prow) {
                         *x -= f * p;
                     }
-                    rhs[k + 1 + i] -= f * rhs[k];
+                    for b in rhs.iter_mut() {
+                        b[k + 1 + i] -= f * b[k];
+                    }
                 }
             }
         }
-        // Back substitution: particular solution and one null vector per free column, in
+        // Back substitution: particular solutions and one null vector per free column, in
         // permuted order, written straight to their cable positions.
-        let tp = &mut self.tp[..n];
-        tp.fill(0.0);
         let mut y = [0.0; 6];
-        back_sub(m, n, &rhs, &mut y);
-        for k in 0..6 {
-            tp[cperm[k]] = y[k];
+        for (q, b) in rhs.iter().enumerate() {
+            let tp = if q == 0 {
+                &mut self.tp[..n]
+            } else {
+                &mut self.more[(q - 1) * n..q * n]
+            };
+            tp.fill(0.0);
+            back_sub(m, n, b, &mut y);
+            for k in 0..6 {
+                tp[cperm[k]] = y[k];
+            }
         }
         let basis = &mut self.basis[..n * r];
         for f in 0..r {
@@ -184,11 +207,15 @@ impl NullSpace {
                 *x /= nrm;
             }
         }
-        for _ in 0..2 {
-            for q in basis.chunks_exact(n) {
-                let d: f64 = q.iter().zip(tp.iter()).map(|(x, y)| x * y).sum();
-                for (x, qq) in tp.iter_mut().zip(q) {
-                    *x -= d * qq;
+        let tps =
+            std::iter::once(&mut self.tp[..n]).chain(self.more[..(K - 1) * n].chunks_exact_mut(n));
+        for tp in tps {
+            for _ in 0..2 {
+                for q in basis.chunks_exact(n) {
+                    let d: f64 = q.iter().zip(tp.iter()).map(|(x, y)| x * y).sum();
+                    for (x, qq) in tp.iter_mut().zip(q) {
+                        *x -= d * qq;
+                    }
                 }
             }
         }
@@ -268,22 +295,37 @@ impl NullSpace {
     /// A, cable i) at `jac[j n + i]`: row j of A is contiguous). Same result as
     /// [`NullSpace::factor`], and `false` for non-finite entries; n = 8 takes a fixed-size path.
     pub(crate) fn factor_jacobian(&mut self, jac: &[f64], w: &[f64; 6]) -> bool {
+        self.factor_jacobian_each(jac, &[*w])
+    }
+
+    /// [`NullSpace::factor_jacobian`] for several right-hand sides at once, one factorisation:
+    /// the minimum-norm solution of `ws[0]` in `tp`, those of the others in `more` (n each).
+    pub(crate) fn factor_jacobian_each<const K: usize>(
+        &mut self,
+        jac: &[f64],
+        ws: &[[f64; 6]; K],
+    ) -> bool {
         let n = jac.len() / 6;
         if n == 8 && jac.len() == 48 {
-            return self.factor_fixed::<8, 2>(jac, w);
+            return self.factor_fixed::<8, 2, K>(jac, ws);
         }
         if !jac.iter().fold(true, |acc, x| acc & x.is_finite()) {
             return false;
         }
-        self.factor(n, |i, j| jac[j * n + i], w)
+        self.factor(n, |i, j| jac[j * n + i], ws)
     }
 
     /// [`NullSpace::factor`] for a compile-time cable count `N` (redundancy `R = N − 6`) on
     /// stack arrays: fully unrolled, no bounds checks in the inner loops, branch-free pivot
     /// search, reciprocal pivots. The pivots are those of the general path.
-    fn factor_fixed<const N: usize, const R: usize>(&mut self, jac: &[f64], w: &[f64; 6]) -> bool {
+    fn factor_fixed<const N: usize, const R: usize, const K: usize>(
+        &mut self,
+        jac: &[f64],
+        ws: &[[f64; 6]; K],
+    ) -> bool {
         debug_assert!(N == R + 6);
         self.reserve(N);
+        self.reserve_more(N, K);
         self.n = N;
         self.r = R;
         self.full = true;
@@ -296,7 +338,7 @@ impl NullSpace {
         for (i, c) in cperm.iter_mut().enumerate() {
             *c = i;
         }
-        let mut rhs = *w;
+        let mut rhs = *ws;
         let mut rmax = 0.0;
         // Reciprocal pivots: one division per step, multiplications elsewhere.
         let mut inv = [0.0f64; 6];
@@ -329,7 +371,9 @@ impl NullSpace {
                 return false;
             }
             m.swap(k, pr);
-            rhs.swap(k, pr);
+            for b in rhs.iter_mut() {
+                b.swap(k, pr);
+            }
             for row in m.iter_mut() {
                 row.swap(k, pc);
             }
@@ -342,21 +386,24 @@ impl NullSpace {
                 for (x, p) in row[k..].iter_mut().zip(&prow[k..]) {
                     *x -= f * p;
                 }
-                rhs[k + 1 + i] -= f * rhs[k];
+                for b in rhs.iter_mut() {
+                    b[k + 1 + i] -= f * b[k];
+                }
             }
         }
-        // Back substitution for the particular solution and the R null vectors at once.
+        // Back substitution for the K particular solutions and the R null vectors at once:
+        // y[q] = U⁻¹ rhs[q] (q < K); y[K + f] = U⁻¹ (−C e_f). N columns hold them (K ≤ 6).
+        assert!(K + R <= N, "at most {} right-hand sides", N - R);
         let mut y = [[0.0f64; 6]; N];
-        // y[0] = U⁻¹ rhs; y[1 + f] = U⁻¹ (−C e_f).
         let mut b = [[0.0f64; 6]; N];
-        b[0] = rhs;
+        b[..K].copy_from_slice(&rhs);
         for f in 0..R {
             for k in 0..6 {
-                b[1 + f][k] = -m[k][6 + f];
+                b[K + f][k] = -m[k][6 + f];
             }
         }
         for k in (0..6).rev() {
-            for (yy, bb) in y.iter_mut().zip(&b).take(R + 1) {
+            for (yy, bb) in y.iter_mut().zip(&b).take(K + R) {
                 let mut s = bb[k];
                 for c in k + 1..6 {
                     s -= m[k][c] * yy[c];
@@ -364,14 +411,16 @@ impl NullSpace {
                 yy[k] = s * inv[k];
             }
         }
-        let mut tp = [0.0f64; N];
-        for k in 0..6 {
-            tp[cperm[k]] = y[0][k];
+        let mut tps = [[0.0f64; N]; K];
+        for (tp, yq) in tps.iter_mut().zip(&y) {
+            for k in 0..6 {
+                tp[cperm[k]] = yq[k];
+            }
         }
         let mut basis = [[0.0f64; N]; R];
         for (f, bf) in basis.iter_mut().enumerate() {
             for k in 0..6 {
-                bf[cperm[k]] = y[1 + f][k];
+                bf[cperm[k]] = y[K + f][k];
             }
             bf[cperm[6 + f]] = 1.0;
         }
@@ -392,15 +441,20 @@ impl NullSpace {
                 *x *= rn;
             }
         }
-        for _ in 0..2 {
-            for q in basis.iter() {
-                let d: f64 = q.iter().zip(tp.iter()).map(|(x, y)| x * y).sum();
-                for (x, qq) in tp.iter_mut().zip(q) {
-                    *x -= d * qq;
+        for tp in tps.iter_mut() {
+            for _ in 0..2 {
+                for q in basis.iter() {
+                    let d: f64 = q.iter().zip(tp.iter()).map(|(x, y)| x * y).sum();
+                    for (x, qq) in tp.iter_mut().zip(q) {
+                        *x -= d * qq;
+                    }
                 }
             }
         }
-        self.tp[..N].copy_from_slice(&tp);
+        self.tp[..N].copy_from_slice(&tps[0]);
+        for (dst, src) in self.more[..(K - 1) * N].chunks_exact_mut(N).zip(&tps[1..]) {
+            dst.copy_from_slice(src);
+        }
         for (dst, src) in self.basis[..N * R].chunks_exact_mut(N).zip(&basis) {
             dst.copy_from_slice(src);
         }
@@ -455,5 +509,55 @@ fn back_sub(m: &[f64], n: usize, b: &[f64; 6], y: &mut [f64; 6]) {
             s -= m[k * n + c] * y[c];
         }
         y[k] = s / m[k * n + k];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One factorisation for three right-hand sides gives, for each, the bits of its own
+    /// factorisation (the same operations in the same order), and those solve `A τ = w` with
+    /// `τ ⟂ ker A`: 8 cables (the fixed-size path) and 6, 7, 9, 12 (the general one).
+    #[test]
+    fn several_right_hand_sides_share_one_factorisation() {
+        let mut seed = 0x5EED_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for n in [6, 7, 8, 9, 12] {
+            for _ in 0..50 {
+                let jac: Vec<f64> = (0..6 * n).map(|_| next()).collect();
+                let ws: [[f64; 6]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| next()));
+                let mut each = NullSpace::new(n);
+                assert!(each.factor_jacobian_each(&jac, &ws));
+                for (q, w) in ws.iter().enumerate() {
+                    let mut one = NullSpace::new(n);
+                    assert!(one.factor_jacobian(&jac, w));
+                    let got = if q == 0 {
+                        &each.tp[..n]
+                    } else {
+                        &each.more[(q - 1) * n..q * n]
+                    };
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(got), bits(&one.tp[..n]), "n = {n}, rhs {q}");
+                    assert_eq!(
+                        bits(&each.basis[..n * (n - 6)]),
+                        bits(&one.basis[..n * (n - 6)])
+                    );
+                    for (j, wj) in w.iter().enumerate() {
+                        let row: f64 = (0..n).map(|i| jac[j * n + i] * got[i]).sum();
+                        assert!((row - wj).abs() < 1e-9, "n = {n}: A τ − w = {}", row - wj);
+                    }
+                    for f in 0..n - 6 {
+                        let d: f64 = (0..n).map(|i| each.nb(i, f) * got[i]).sum();
+                        assert!(d.abs() < 1e-9, "τ not ⟂ ker A: {d}");
+                    }
+                }
+            }
+        }
     }
 }

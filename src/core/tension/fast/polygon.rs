@@ -152,8 +152,10 @@ impl Polygon {
         let (g1, b1) = self.line(cons, l1);
         let (g2, b2) = self.line(cons, l2);
         let det = g1[0] * g2[1] - g1[1] * g2[0];
-        let scale = (g1[0].hypot(g1[1])) * (g2[0].hypot(g2[1]));
-        if !(det.abs() > 1e-12 * scale) {
+        // |det| > 1e-12 |g1| |g2|, squared (no square roots; the rows are at most unit length,
+        // far from overflow). `!(a > b)` also rejects NaN.
+        let scale2 = (g1[0] * g1[0] + g1[1] * g1[1]) * (g2[0] * g2[0] + g2[1] * g2[1]);
+        if !(det * det > 1e-24 * scale2) {
             return None;
         }
         Some([
