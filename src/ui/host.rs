@@ -20,7 +20,8 @@
 //!
 //! With an interactive scale below 1 ([`ViewHost::set_interactive_scale`]; the window sets one on
 //! a CPU rasteriser) the picture is drawn at that fraction of the view's pixels along each side
-//! while a pointer drag in the view is in progress ([`super::state::ViewState::interacting`]), and
+//! while a pointer drag in the view is in progress or the timeline plays
+//! ([`super::state::ViewState::interacting`]), and
 //! egui stretches it over the view with linear filtering: a softer picture during the drag at a
 //! quarter of the 3D pass's pixel work, and the full-resolution picture again in the frame the
 //! drag ends (the size is part of what the texture shows, so it is drawn again then).

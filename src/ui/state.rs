@@ -82,8 +82,9 @@ pub struct ViewState {
     pub fit_pending: bool,
     /// The 3D view's rectangle, points (set by the UI each frame; the host renders at its size).
     pub viewport: Option<egui::Rect>,
-    /// A pointer drag in the 3D view is in progress this frame (gizmo, orbit or pan; set by the
-    /// UI): the host may draw the picture at a reduced scale until it ends.
+    /// A pointer drag in the 3D view is in progress this frame (gizmo, orbit or pan), or the
+    /// motion timeline plays (set by the UI): the picture changes every frame, and the host may
+    /// draw it the cheap way (a reduced scale, no edge filter) until that stops.
     pub interacting: bool,
     /// The texture holding the rendered 3D view (set by the host).
     pub texture: Option<egui::TextureId>,

@@ -57,7 +57,9 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
     }
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     handle_input(ui, s, &response, rect, size);
-    s.view.interacting = response.dragged() && !response.drag_stopped();
+    // A drag in the view, or the motion timeline playing: the picture changes every frame, and
+    // the host may draw it the cheap way until that stops (`ViewHost`).
+    s.view.interacting = (response.dragged() && !response.drag_stopped()) || s.motion.playing;
     if s.update() {
         ui.ctx().request_repaint();
     }

@@ -178,6 +178,23 @@ fn a_simulation_finishes_in_the_background_and_plays_the_simulated_pose() {
         samples.states[samples.index_at(0.8)].pose
     );
     assert!(s.scene.as_ref().expect("scene").ghosts.is_empty());
+    // Playing counts as interacting (the host may draw the moving picture the cheap way, as
+    // during a drag); paused, the view is still again. (A harness frame advances the timeline by
+    // its longest step, 0.25 s: play from the start of the 1.5 s move.)
+    assert!(!h.state().view.interacting);
+    h.get_by_label("Start").click();
+    h.run();
+    h.get_by_label("Play").click();
+    h.step();
+    h.step();
+    assert!(h.state().motion.playing);
+    assert!(h.state().motion.time < 1.0, "{}", h.state().motion.time);
+    assert!(h.state().view.interacting, "the timeline plays");
+    h.get_by_label("Pause").click();
+    h.step();
+    h.step();
+    assert!(!h.state().motion.playing);
+    assert!(!h.state().view.interacting, "paused");
 }
 
 #[test]
