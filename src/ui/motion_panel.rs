@@ -896,7 +896,11 @@ fn timeline_controls_ui(ui: &mut Ui, s: &mut ViewerState) {
         let slider = ui.add(
             egui::Slider::new(&mut m.time, 0.0..=duration.max(1e-9))
                 .text("time (s)")
-                .max_decimals(3),
+                .max_decimals(3)
+                // Only the user's edits are clamped and rounded to the shown decimals: with the
+                // default (`Always`) the slider rounds the playing time every frame and reports
+                // that as a change, which paused playback a frame after it started.
+                .clamping(egui::SliderClamping::Edits),
         );
         if slider.changed() {
             m.playing = false;

@@ -184,11 +184,20 @@ fn a_simulation_finishes_in_the_background_and_plays_the_simulated_pose() {
     assert!(!h.state().view.interacting);
     h.get_by_label("Start").click();
     h.run();
+    // A time the slider's three decimals do not show exactly (the slider once rounded it and
+    // reported that as the user's scrub, which paused playback a frame after it started).
+    h.state_mut().motion.time = 0.123_456_7;
     h.get_by_label("Play").click();
     h.step();
     h.step();
-    assert!(h.state().motion.playing);
-    assert!(h.state().motion.time < 1.0, "{}", h.state().motion.time);
+    h.step();
+    assert!(h.state().motion.playing, "still playing");
+    let t = h.state().motion.time;
+    assert!(t > 0.5 && t < 1.0, "{t}");
+    assert!(
+        (t * 1e3 - (t * 1e3).round()).abs() > 1e-6,
+        "not rounded: {t}"
+    );
     assert!(h.state().view.interacting, "the timeline plays");
     h.get_by_label("Pause").click();
     h.step();
