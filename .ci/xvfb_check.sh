@@ -15,7 +15,10 @@
 #     restored from the autosave and the title says "modified"; closing the window the way a window
 #     manager does (WM_DELETE_WINDOW, .ci/wm_delete.py) opens the unsaved-changes prompt (the
 #     viewer's log line, a window still there, a screenshot); D discards, and the viewer exits 0
-#     with an autosave that no longer holds the discarded pose.
+#     with an autosave that no longer holds the discarded pose;
+#  6. in a fourth run with the pick-and-place task (--task): Space plays the motion timeline; the
+#     statistics show it still playing seconds later, advanced by more than a second, the 3D view
+#     drawn frame after frame, and the picture moved; print the playback's frame times.
 # Each run has its own configuration folder (CDPR_CONFIG_DIR), so nothing touches the user's.
 # Kills everything it started; exits non-zero with a message on failure. Screenshots and the
 # statistics stay in $CDPR_XVFB_OUT (default: a temporary directory, printed).
@@ -74,12 +77,14 @@ echo "Xvfb on $DISPLAY (pid $xvfb_pid)"
 # A value from the statistics file: json FILE 'expression on s'.
 json() { python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print($2)" "$1"; }
 
-# Starts the viewer writing statistics to $1 and waits until it has drawn its first frames.
+# Starts the viewer writing statistics to $1, its configuration in $2 (further arguments go to
+# `cdpr view`), and waits until it has drawn its first frames.
 start_view() {
-  local stats="$1"
+  local stats="$1" config="$2"
+  shift 2
   rm -f "$stats"
-  CDPR_CONFIG_DIR="$2" CDPR_FILE_DIALOG=egui \
-    "$CDPR_BIN" view --size "${W}x${H}" --frame-stats "$stats" >"$out/view.log" 2>&1 &
+  CDPR_CONFIG_DIR="$config" CDPR_FILE_DIALOG=egui \
+    "$CDPR_BIN" view --size "${W}x${H}" --frame-stats "$stats" "$@" >"$out/view.log" 2>&1 &
   view_pid=$!
   local win=""
   for _ in $(seq 300); do
@@ -253,4 +258,29 @@ if [ -e "$config1/autosave.toml" ] && grep -q "modified = true" "$config1/autosa
   fail "after discarding, the autosave still holds the unsaved pose"
 fi
 echo "closing with unsaved work: prompt shown, discarded, clean exit (0)"
-echo "xvfb check passed: 3D view drawn, idle without frames, gizmo drag moved the pose, orbit turned the camera, the last session restored, the unsaved-changes prompt on closing; screenshots and statistics in $out"
+
+# --- Run 4: the motion timeline plays -------------------------------------------------------
+stats4="$out/play.json"
+start_view "$stats4" "$out/config4" --task assets/tasks/pick_place.toml
+t0=$(json "$stats4" "s['motion_time']")
+import -window root "$out/before_play.png" || fail "screenshot failed"
+win=$(xdotool search --name "cdpr viewer" | head -1)
+xdotool windowfocus "$win"
+sleep 0.3
+xdotool key space
+sleep 2.5
+import -window root "$out/playing.png" || fail "screenshot failed"
+# The statistics are written about once a second while frames are drawn.
+sleep 1.2
+read -r playing t1 < <(json "$stats4" "'%s %s' % (s['playing'], s['motion_time'])")
+stop_view
+report "$stats4" "playback"
+echo "playback: timeline $t0 -> $t1 s, playing $playing"
+[ "$playing" = "True" ] || fail "the timeline stopped playing within 3 s of Space (t = $t1 s) — see $out/playing.png"
+python3 -c "import sys; sys.exit(0 if float('$t1') - float('$t0') > 1.0 else 1)" ||
+  fail "the timeline did not advance while playing ($t0 -> $t1 s)"
+frames3d=$(json "$stats4" "s['frames_3d']")
+[ "$frames3d" -gt 30 ] || fail "playback drew the 3D view only $frames3d times"
+moved=$(compare -metric AE "$out/before_play.png" "$out/playing.png" null: 2>&1 | awk '{print int($1)}' || true)
+[ "${moved:-0}" -gt 2000 ] || fail "the picture did not move while playing ($moved pixels)"
+echo "xvfb check passed: 3D view drawn, idle without frames, gizmo drag moved the pose, orbit turned the camera, the last session restored, the unsaved-changes prompt on closing, the motion timeline plays; screenshots and statistics in $out"

@@ -371,6 +371,8 @@ impl App {
                 }),
             );
             obj.insert("verdict".into(), s.assessment.verdict.kind().into());
+            obj.insert("motion_time".into(), s.motion.time.into());
+            obj.insert("playing".into(), s.motion.playing.into());
             if let Some(g) = gizmo_on_screen(s) {
                 obj.insert("gizmo".into(), g);
             }

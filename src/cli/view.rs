@@ -37,7 +37,8 @@ pub struct ViewArgs {
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,
     /// On exit (window closed, Ctrl+Q, SIGINT, SIGTERM) write frame statistics to this JSON file:
-    /// frames, p50_ms, p95_ms, max_ms, render_ms, ui_ms, solve_ms, adapter, the pose and camera.
+    /// frames, p50_ms, p95_ms, max_ms, render_ms, ui_ms, solve_ms, adapter, the pose and camera,
+    /// the motion timeline's time and whether it plays.
     #[arg(long, value_name = "FILE.json")]
     pub frame_stats: Option<PathBuf>,
 }
