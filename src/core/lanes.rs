@@ -39,7 +39,9 @@ pub(crate) fn levels() -> Vec<Level> {
     all
 }
 
-/// The four lanes as an array.
+/// The four lanes as an array, by a store. (An `f64x4<S>` also reads as its `[f64; 4]` through
+/// `Deref`, but taking that reference keeps the vector in memory: in the pulley IK it cost 35
+/// instructions a call and 126 → 141 ns.)
 #[inline(always)]
 pub(crate) fn to_array<S: Simd>(v: f64x4<S>) -> [f64; 4] {
     let mut out = [0.0; 4];
@@ -47,7 +49,7 @@ pub(crate) fn to_array<S: Simd>(v: f64x4<S>) -> [f64; 4] {
     out
 }
 
-/// Lanes `0..points.len()` (1 to 4) of `v` into `out`.
+/// Lanes `0..out.len()` (1 to 4) of `v` into `out`.
 #[inline(always)]
 pub(crate) fn store_lanes<S: Simd>(out: &mut [f64], v: f64x4<S>) {
     if let Ok(out) = <&mut [f64; 4]>::try_from(&mut *out) {
