@@ -62,7 +62,9 @@ trap cleanup EXIT
 
 # Xvfb picks a free display itself (-displayfd): it binds the socket, so it cannot collide with
 # another X server. It writes the number to fd 3 once it accepts clients.
-Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3>"$out/display" >"$out/xvfb.log" 2>&1 &
+# -noreset: by default Xvfb resets itself when its last client leaves, and a viewer that connects
+# during that reset (the next run starting right after the last one's exit) is refused.
+Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp -noreset 3>"$out/display" >"$out/xvfb.log" 2>&1 &
 xvfb_pid=$!
 for _ in $(seq 100); do
   [ -s "$out/display" ] && break
