@@ -8,7 +8,7 @@ use cdpr::core::dynamics::RigidBody;
 use cdpr::core::kinematics::ik;
 use cdpr::core::sim::forward::{Drive, DriveMode, SimData};
 use cdpr::core::sim::integrator::Dynamics;
-use cdpr::core::sim::winch::winch_speed;
+use cdpr::core::sim::winch::Winches;
 use cdpr::core::sim::{
     energy, simulate, stable_step, BodyState, Controller, Damping, Hold, IntegratorKind, Plan,
     RunOptions, SimModel, SimOptions, SimResult, SimStatus, WinchLimits, DEFAULT_DAMPING_RATIO,
@@ -591,32 +591,131 @@ fn a_diverging_run_stops_keeps_its_samples_and_says_why() {
     assert!(r.samples.last().unwrap().t <= r.end_time + 1e-12);
 }
 
-#[test]
-fn winch_limits_clip_speed_and_acceleration() {
-    let limits = WinchLimits {
-        max_speed: 0.5,
-        max_accel: 2.0,
-    };
-    let dt = 1e-3;
-    let (mut l0, mut v, target) = (5.0, 0.0, 4.0);
-    let mut peak_v: f64 = 0.0;
-    for _ in 0..5000 {
-        let nv = winch_speed(l0, v, target, dt, dt, &limits);
-        assert!((nv - v).abs() <= 2.0 * dt + 1e-15);
-        assert!(nv.abs() <= 0.5 + 1e-15);
-        peak_v = peak_v.max(nv.abs());
-        v = nv;
-        l0 += v * dt;
+/// Steps a winch along the reference `r(t)` commanded every `every` steps of `dt` for `steps`
+/// steps; returns `(t, L0, speed)` after every step. `moving`: the winch starts at the
+/// reference's speed (else at rest).
+fn follow(
+    r: &dyn Fn(f64) -> f64,
+    limits: &WinchLimits,
+    dt: f64,
+    every: usize,
+    steps: usize,
+    moving: bool,
+) -> Vec<(f64, f64, f64)> {
+    let mut winches = Winches::new(&[r(0.0)]);
+    let mut l0 = [r(0.0)];
+    let mut out = Vec::with_capacity(steps);
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        if k % every == 0 {
+            let t_end = (k + every) as f64 * dt;
+            winches.command(t, t_end, vec![r(t_end)]);
+            if k == 0 && moving {
+                winches.start_on_reference(t, dt, limits);
+            }
+        }
+        let v = winches.step_speeds(&l0, t, dt, limits)[0];
+        l0[0] += v * dt;
+        out.push((t + dt, l0[0], v));
     }
-    assert_relative_eq!(peak_v, 0.5, epsilon = 1e-12);
-    assert!((l0 - target).abs() < 1e-3, "{l0}");
-    // No limits: exactly the command at its time.
-    let free = WinchLimits::default();
-    assert_relative_eq!(
-        winch_speed(5.0, 0.0, 4.9, 0.01, 1e-3, &free),
-        -10.0,
-        max_relative = 1e-12
+    out
+}
+
+/// A reference within the limits is followed exactly: a constant-speed ramp (commanded every
+/// step and every fourth step) and a constant-acceleration ramp (every step) stay on the
+/// reference to 1e-9 m, with no speed or acceleration above the limits. (The law the winches had
+/// before held a moving command to `√(2 a_max v dt)` ≈ 0.1 m/s and fell 0.4 m behind.)
+#[test]
+fn winches_follow_a_reference_within_their_limits_exactly() {
+    let limits = WinchLimits {
+        max_speed: 2.0,
+        max_accel: 5.0,
+    };
+    let dt = 5e-4;
+    let ramp = |t: f64| 4.0 + 1.8 * t;
+    let accel = |t: f64| 4.0 - 0.3 * t - 0.5 * 4.8 * t * t;
+    for (r, every, name) in [
+        (&ramp as &dyn Fn(f64) -> f64, 1, "speed ramp"),
+        (&ramp, 4, "speed ramp, control every 4 steps"),
+        (&accel, 1, "acceleration ramp"),
+    ] {
+        let path = follow(r, &limits, dt, every, 700, true);
+        let mut worst: f64 = 0.0;
+        let mut previous = (r(dt) - r(0.0)) / dt;
+        for &(t, l0, v) in &path {
+            worst = worst.max((l0 - r(t)).abs());
+            assert!(v.abs() <= 2.0 + 1e-12, "{name}: speed {v} at {t}");
+            assert!(
+                (v - previous).abs() <= 5.0 * dt * (1.0 + 1e-9),
+                "{name} at {t}"
+            );
+            previous = v;
+        }
+        assert!(worst < 1e-9, "{name}: {worst:e} m off the reference");
+    }
+}
+
+/// A command beyond the limits (a 0.9 m and a 0.1 m step; a reference that runs away at 3 m/s) is
+/// reached as fast as the limits allow, with no overshoot: within two steps of the closed-form
+/// bang-bang time (`d / v + v / a` when the top speed is reached, `2 √(d / a)` otherwise), and the
+/// winch never passes the command.
+#[test]
+fn winches_reach_a_command_beyond_their_limits_bang_bang_without_overshoot() {
+    let (v_max, a_max, dt) = (0.5, 2.0, 1e-3);
+    let limits = WinchLimits {
+        max_speed: v_max,
+        max_accel: a_max,
+    };
+    for d in [0.9_f64, 0.1, -0.9] {
+        let target = 5.0 + d;
+        let command = |t: f64| if t > 0.0 { target } else { 5.0 };
+        let path = follow(&command, &limits, dt, 1, 5000, false);
+        let reached = path
+            .iter()
+            .find(|(_, l0, _)| (l0 - target).abs() < 1e-12)
+            .map(|p| p.0)
+            .unwrap_or_else(|| {
+                panic!(
+                    "the winch reaches its command: {:?}",
+                    &path[path.len() - 3..]
+                )
+            });
+        let d = d.abs();
+        let bang_bang = if d >= v_max * v_max / a_max {
+            d / v_max + v_max / a_max
+        } else {
+            2.0 * (d / a_max).sqrt()
+        };
+        assert!(
+            (reached - bang_bang).abs() <= 2.0 * dt,
+            "{d} m: reached at {reached} s, bang-bang {bang_bang} s"
+        );
+        for &(t, l0, v) in &path {
+            assert!(
+                (l0 - 5.0) * (target - l0) >= -1e-12,
+                "overshoot at {t}: {l0}"
+            );
+            assert!(v.abs() <= v_max + 1e-15);
+        }
+        let settled = path.last().unwrap();
+        assert!((settled.1 - target).abs() < 1e-12 && settled.2 == 0.0);
+    }
+    // A reference faster than the winch: it runs at its top speed, never beyond.
+    let path = follow(&|t| 5.0 + 3.0 * t, &limits, dt, 1, 2000, false);
+    let v_end = path.last().unwrap().2;
+    assert_relative_eq!(v_end, v_max, max_relative = 1e-12);
+    // No limits: the reference is met at every step.
+    let free = follow(
+        &|t| 5.0 + 30.0 * t * t,
+        &WinchLimits::default(),
+        dt,
+        1,
+        100,
+        false,
     );
+    for (t, l0, _) in free {
+        assert_relative_eq!(l0, 5.0 + 30.0 * t * t, max_relative = 1e-13);
+    }
 }
 
 /// The body really carries the payload it is given: with the planned 150 kg and the actual 150 kg,
@@ -754,6 +853,88 @@ fn pick_place(profile: &str) -> (Robot, cdpr::core::trajectory::Trajectory) {
         Timing::Timed(t, _) => (robot, t),
         Timing::Infeasible(i) => panic!("the pick-and-place has no timing: {}", i.reason),
     }
+}
+
+/// The pick-and-place timed by an s-curve (1.8 m/s, 3 m/s², 20 m/s³; 60 °/s, 120 °/s²,
+/// 1000 °/s³), whose winch commands `L0` stay within 2.5 m/s and 8 m/s² (the task file's robot,
+/// EA 1e6 N).
+fn pick_place_s_curve() -> (Robot, cdpr::core::trajectory::Trajectory) {
+    use cdpr::core::trajectory::{plan, Path, Plan as Timing, Task};
+    let mut task = Task::from_toml(
+        include_str!("../../assets/tasks/pick_place.toml"),
+        "pick_place.toml",
+    )
+    .unwrap();
+    task.profile = Some("s-curve".into());
+    task.max_speed = Some(1.8);
+    task.max_accel = Some(3.0);
+    task.max_jerk = Some(20.0);
+    task.max_angular_speed = Some(60.0);
+    task.max_angular_accel = Some(120.0);
+    task.max_angular_jerk = Some(1000.0);
+    let mut robot = seed8().with_payload_mass(task.payload.unwrap()).unwrap();
+    robot
+        .set_all_limits(task.tension_min, task.tension_max)
+        .unwrap();
+    let path = Path::new(task.poses().unwrap()).unwrap();
+    match plan(&robot, &path, &task.to_profile().unwrap()).unwrap() {
+        Timing::Timed(t, _) => (robot, t),
+        Timing::Infeasible(i) => panic!("the s-curve has no timing: {}", i.reason),
+    }
+}
+
+/// Issue #26's reproducer: the s-curve pick-and-place under length control with winches limited
+/// to 2.5 m/s and 8 m/s² tracks within 1 mm and without a slack cable, as it does without limits
+/// (it lost 183 mm and had 47 slack events with the winch law that aimed at each command as a
+/// point to stop at). Measured: the same error with and without the limits to a few µm.
+#[test]
+fn length_control_with_winch_limits_tracks_the_s_curve_pick_and_place() {
+    let (robot, traj) = pick_place_s_curve();
+    let mut errors = Vec::new();
+    for winch in [
+        WinchLimits::default(),
+        WinchLimits {
+            max_speed: 2.5,
+            max_accel: 8.0,
+        },
+    ] {
+        let model = SimModel::new(
+            &robot,
+            SimOptions {
+                winch,
+                ..SimOptions::default()
+            },
+        )
+        .unwrap();
+        let mut plan = Plan::new(&traj, &robot, Wrench::zero(), TensionMethod::ExactQp);
+        let r = simulate(
+            &model,
+            &mut plan,
+            &Controller::Lengths,
+            &RunOptions {
+                duration: cdpr::core::PlannedMotion::duration(&traj),
+                sample_dt: 0.01,
+                control_dt: model.options.dt,
+                initial: None,
+            },
+        )
+        .unwrap();
+        assert_eq!(r.status, SimStatus::Completed);
+        eprintln!(
+            "s-curve, winches {winch:?}: {:.4e} m, {} slack events, peak {:.1} N",
+            r.max_position_error,
+            r.slack_events.len(),
+            r.peak_tensions.iter().fold(0.0_f64, |a, b| a.max(*b))
+        );
+        assert!(r.slack_events.is_empty(), "{winch:?}: {:?}", r.slack_events);
+        assert!(
+            r.max_position_error < 1e-3,
+            "{winch:?}: {:e}",
+            r.max_position_error
+        );
+        errors.push(r.max_position_error);
+    }
+    assert!((errors[1] - errors[0]).abs() < 1e-4, "{errors:?}");
 }
 
 /// Replays `traj` (planned for `robot`) with `controller` on cables of axial stiffness `ea`, from

@@ -4,7 +4,9 @@
 //! Per step `k` (time `t_k = k dt`): at a control instant the controller commands the period
 //! ahead (force control at every step instead replays the plan's tensions exactly: the parabola
 //! through them at the step's three RK4 times, the step split at the plan's breakpoints, where
-//! its acceleration jumps, so that no integration step straddles a jump); the winches pick their speed for the step; the stages are evaluated at `(t_k, x_k)` (the
+//! its acceleration jumps, so that no integration step straddles a jump); the winches pick their
+//! speed for the step, following a reference that runs linearly over each control period from the
+//! last command to the new one (`winch.rs`); the stages are evaluated at `(t_k, x_k)` (the
 //! forces reported for `t_k`, and RK4's first stage); the integrator advances the body. A state
 //! that is not finite, a platform origin outside the frame's box or a stage that cannot be
 //! evaluated (a cable of zero length) ends the run: what was computed up to there is kept, with
@@ -18,7 +20,7 @@ use super::integrator::{step, Dynamics};
 use super::model::SimModel;
 use super::plan::Plan;
 use super::state::BodyState;
-use super::winch::winch_speed;
+use super::winch::Winches;
 use crate::core::error::{Error, Result};
 
 /// How long to run and how often to control and sample.
@@ -182,10 +184,7 @@ pub fn simulate(
         Vec::new()
     };
     let mut next_break = 0;
-    let mut winch_speeds = vec![0.0; n];
-    let mut targets = data.drive.values.clone();
-    let mut t_command = 0.0;
-
+    let mut winches = Winches::new(&data.drive.values);
     let mut result = SimResult {
         status: SimStatus::Completed,
         end_time: 0.0,
@@ -231,7 +230,13 @@ pub fn simulate(
             };
             match cmd {
                 None => {}
-                Some(Command::Lengths(l0)) => targets = l0,
+                Some(Command::Lengths(l0)) => {
+                    winches.command(t, t_end, l0);
+                    if k == 0 {
+                        // The body starts in the plan's state, the winches on their reference.
+                        winches.start_on_reference(t, dt, &model.options.winch);
+                    }
+                }
                 Some(Command::Tensions(from, to)) => {
                     let h = t_end - t;
                     data.drive.t0 = t;
@@ -239,22 +244,11 @@ pub fn simulate(
                     data.drive.values = from;
                 }
             }
-            t_command = t_end;
         }
         if mode == DriveMode::Winches {
             data.drive.t0 = t;
-            for i in 0..n {
-                let v = winch_speed(
-                    data.drive.values[i],
-                    winch_speeds[i],
-                    targets[i],
-                    t_command - t,
-                    dt,
-                    &model.options.winch,
-                );
-                winch_speeds[i] = v;
-            }
-            data.drive.rates.copy_from_slice(&winch_speeds);
+            let speeds = winches.step_speeds(&data.drive.values, t, dt, &model.options.winch);
+            data.drive.rates.copy_from_slice(speeds);
             data.start_step();
         }
         let k1 = match data.rate(t, &x) {
@@ -311,7 +305,7 @@ pub fn simulate(
             break;
         }
         if mode == DriveMode::Winches {
-            for (l0, v) in data.drive.values.iter_mut().zip(&winch_speeds) {
+            for (l0, v) in data.drive.values.iter_mut().zip(winches.speeds()) {
                 *l0 += v * dt;
             }
         }
