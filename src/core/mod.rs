@@ -10,6 +10,7 @@ pub mod cable;
 pub mod conic;
 pub mod dynamics;
 pub mod error;
+pub mod executable;
 pub mod grasp;
 pub mod kinematics;
 pub(crate) mod lanes;

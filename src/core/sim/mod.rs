@@ -32,7 +32,7 @@ pub use model::{SimModel, SimOptions, DEFAULT_DAMPING_RATIO, DEFAULT_DT};
 pub use plan::{Hold, Plan, PlanPoint};
 pub use run::{simulate, RunOptions, SimResult, SimSample, SimStatus, SlackEvent};
 pub use state::BodyState;
-pub use winch::WinchLimits;
+pub use winch::{CommandStats, WinchLimits};
 
 use crate::core::error::Result;
 use crate::core::kinematics::CableState;

@@ -20,6 +20,7 @@ use super::integrator::{step, Dynamics};
 use super::model::SimModel;
 use super::plan::Plan;
 use super::state::BodyState;
+use super::winch::CommandStats;
 use super::winch::Winches;
 use crate::core::error::{Error, Result};
 
@@ -105,6 +106,11 @@ pub struct SimResult {
     pub slack_events: Vec<SlackEvent>,
     /// Greatest tension of each cable over the run, N.
     pub peak_tensions: Vec<f64>,
+    /// Least tension of each cable over the run, N (0 once it went slack).
+    pub least_tensions: Vec<f64>,
+    /// What the winches were told (winch drive): their references' greatest speed, acceleration
+    /// and jerk (the references' own, not what the limits let the winches do).
+    pub commands: CommandStats,
     /// Greatest distance of the platform origin from the planned one, m.
     pub max_position_error: f64,
     /// Greatest angle between the simulated and the planned orientation, rad.
@@ -185,6 +191,8 @@ pub fn simulate(
     };
     let mut next_break = 0;
     let mut winches = Winches::new(&data.drive.values);
+    let mut planned_tensions = start.tensions.clone();
+    let mut max_tension_rate: f64 = 0.0;
     let mut result = SimResult {
         status: SimStatus::Completed,
         end_time: 0.0,
@@ -192,6 +200,8 @@ pub fn simulate(
         samples: Vec::with_capacity(n_steps / sample_every + 2),
         slack_events: Vec::new(),
         peak_tensions: vec![0.0; n],
+        least_tensions: vec![f64::INFINITY; n],
+        commands: CommandStats::default(),
         max_position_error: 0.0,
         max_orientation_error: 0.0,
         final_position_error: 0.0,
@@ -232,6 +242,13 @@ pub fn simulate(
                 None => {}
                 Some(Command::Lengths(l0)) => {
                     winches.command(t, t_end, l0);
+                    if *controller == Controller::Lengths {
+                        let next = &plan.at(t_end)?.tensions;
+                        for (a, b) in planned_tensions.iter_mut().zip(next) {
+                            max_tension_rate = max_tension_rate.max((b - *a).abs() / (t_end - t));
+                            *a = *b;
+                        }
+                    }
                     if k == 0 {
                         // The body starts in the plan's state, the winches on their reference.
                         winches.start_on_reference(t, dt, &model.options.winch);
@@ -266,6 +283,7 @@ pub fn simulate(
             .enumerate()
         {
             *peak = peak.max(tension);
+            result.least_tensions[i] = result.least_tensions[i].min(tension);
             let now_taut = tension > 0.0;
             if *was_taut && !now_taut {
                 result.slack_events.push(SlackEvent { t, cable: i + 1 });
@@ -312,6 +330,10 @@ pub fn simulate(
         x = next;
         result.steps = k + 1;
     }
+    result.commands = CommandStats {
+        max_tension_rate,
+        ..winches.command_stats()
+    };
     if let SimStatus::Diverged { t, .. } = result.status {
         // The last good state is the one the failing step started from: sample it (its forces
         // evaluated again, the failed stages overwrote them) unless it is sampled already or its

@@ -142,6 +142,21 @@ pub fn winch_speed(
     v.clamp(-limits.max_speed, limits.max_speed)
 }
 
+/// The winch references of a run, per step: the speed `Δr / dt`, its change (acceleration) and the
+/// change of that (jerk); all zero under force control.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CommandStats {
+    /// Greatest `|ṙ|`, m/s.
+    pub max_speed: f64,
+    /// Greatest `|r̈|`, m/s².
+    pub max_accel: f64,
+    /// Greatest `|r⃛|`, m/s³.
+    pub max_jerk: f64,
+    /// Greatest rate of change of a planned tension between control instants (length control),
+    /// N/s.
+    pub max_tension_rate: f64,
+}
+
 /// The winches of a run and their reference: linear over each control period, from where the
 /// last period's reference ended (`from`, at `t_from`) to the new command (`target`, at
 /// `t_command`); past the last command (the plan has ended) it holds the last target.
@@ -153,6 +168,10 @@ pub struct Winches {
     t_command: f64,
     speeds: Vec<f64>,
     feedforward: Vec<f64>,
+    /// Each reference's acceleration over the last step, m/s².
+    accels: Vec<f64>,
+    steps: usize,
+    stats: CommandStats,
 }
 
 impl Winches {
@@ -165,6 +184,9 @@ impl Winches {
             t_command: 0.0,
             speeds: vec![0.0; l0.len()],
             feedforward: vec![0.0; l0.len()],
+            accels: vec![0.0; l0.len()],
+            steps: 0,
+            stats: CommandStats::default(),
         }
     }
 
@@ -202,10 +224,24 @@ impl Winches {
             let ff = (end - start) / dt;
             let accel = (ff - self.feedforward[i]) / dt;
             self.feedforward[i] = ff;
+            let st = &mut self.stats;
+            st.max_speed = st.max_speed.max(ff.abs());
+            st.max_accel = st.max_accel.max(accel.abs());
+            if self.steps > 0 {
+                st.max_jerk = st.max_jerk.max(((accel - self.accels[i]) / dt).abs());
+            }
+            self.accels[i] = accel;
             let reference = Reference { start, end, accel };
             self.speeds[i] = winch_speed(l0, self.speeds[i], &reference, dt, limits);
         }
+        self.steps += 1;
         &self.speeds
+    }
+
+    /// The references' greatest speed, acceleration and jerk so far (the jerk from the second
+    /// step on: the first step's acceleration is measured from the speed the winches started at).
+    pub fn command_stats(&self) -> CommandStats {
+        self.stats
     }
 
     /// The speeds of the last step, m/s.

@@ -245,6 +245,14 @@ impl Trajectory {
         (k, t - self.starts[k])
     }
 
+    /// Every segment's scaling filtered by moving averages of `widths` (s, each > 0: see
+    /// `scaling.rs`); `None` when a segment is quintic (already smooth) or smoothed already.
+    pub fn smoothed(&self, widths: [f64; 2]) -> Option<Result<Self>> {
+        let scalings: Option<Vec<TimeScaling>> =
+            self.scalings.iter().map(|s| s.smoothed(widths)).collect();
+        scalings.map(|sc| Self::new(self.path.clone(), sc))
+    }
+
     /// The state at `t` with the segment index.
     pub fn state_and_segment(&self, t: f64) -> (MotionState, usize) {
         let t = t.clamp(0.0, self.duration);
