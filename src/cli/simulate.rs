@@ -178,6 +178,10 @@ struct Setup {
     method: TensionMethod,
     profile: &'static str,
     plan_duration: f64,
+    /// The task's winch limits (of the unstretched lengths): the default of the simulation's.
+    winch: WinchLimits,
+    /// What simulating the plan showed while planning it (`--verify-simulation`).
+    check: Option<crate::core::executable::SimulationCheck>,
 }
 
 /// Every cable's axial stiffness set to `--stiffness` (when given).
@@ -233,6 +237,8 @@ fn setup(a: &SimulateArgs, given: Option<Robot>) -> Result<Setup, CliError> {
         .as_deref()
         .map(|t| number("--payload", Some(t), 0.0, 0.0, 1e6))
         .transpose()?;
+    let winch;
+    let mut check = None;
     let (mut base, mut planned, method, motion, profile): (_, _, _, Box<dyn PlannedMotion>, _) =
         if a.hold {
             let (mut task, _) = settings(
@@ -252,6 +258,7 @@ fn setup(a: &SimulateArgs, given: Option<Robot>) -> Result<Setup, CliError> {
                 a.tension_max.as_deref(),
             )?;
             let planned = planned_robot(&base, &task)?;
+            winch = sim_winch(&task.winch_limits());
             let method: TensionMethod = task.method.as_deref().unwrap_or("exact-qp").parse()?;
             let pose = a.pose.pose(&planned)?;
             check_inside_frame(&planned, &pose)?;
@@ -269,9 +276,28 @@ fn setup(a: &SimulateArgs, given: Option<Robot>) -> Result<Setup, CliError> {
                 method: a.method.clone(),
                 tension_min: a.tension_min.clone(),
                 tension_max: a.tension_max.clone(),
+                stiffness: a
+                    .plan
+                    .verify_simulation
+                    .then(|| a.stiffness.clone())
+                    .flatten(),
+                damping_ratio: a
+                    .plan
+                    .verify_simulation
+                    .then(|| a.damping_ratio.clone())
+                    .flatten(),
                 ..TrajectoryArgs::default()
             };
             let run = compute_named(&plan_args, given, "--segment-duration")?;
+            winch = sim_winch(&run.opts.winch);
+            check = run.check.clone();
+            if let Some(c) = check.as_ref().filter(|c| !c.passed) {
+                return Err(CliError::input(format!(
+                    "the plan did not pass its simulation check after {} rounds, so it was not simulated: {} (`cdpr trajectory` with the same flags shows it)",
+                    c.rounds,
+                    c.failure.as_deref().unwrap_or("")
+                )));
+            }
             if let Some(why) = run.infeasible() {
                 return Err(CliError::input(format!(
                     "the plan cannot be followed, so it was not simulated: {why} (`cdpr trajectory` with the same flags shows the plan)"
@@ -305,7 +331,17 @@ fn setup(a: &SimulateArgs, given: Option<Robot>) -> Result<Setup, CliError> {
         motion,
         profile,
         plan_duration,
+        winch,
+        check,
     })
+}
+
+/// A task's winch limits as the simulation's (none: infinite).
+fn sim_winch(w: &crate::core::trajectory::WinchLimits) -> WinchLimits {
+    WinchLimits {
+        max_speed: w.cable_speed_max.unwrap_or(f64::INFINITY),
+        max_accel: w.cable_accel_max.unwrap_or(f64::INFINITY),
+    }
 }
 
 /// A finished simulation: what `cdpr simulate` prints and writes.
@@ -335,12 +371,26 @@ pub fn compute(a: &SimulateArgs, robot: Option<Robot>) -> Result<SimRun, CliErro
         0.0,
         10.0,
     )?;
-    let limit = |what, text: Option<&str>| number(what, text, f64::INFINITY, 1e-9, 1e9);
-    let winch = WinchLimits {
-        max_speed: limit("--winch-speed-max", a.winch_speed_max.as_deref())?,
-        max_accel: limit("--winch-accel-max", a.winch_accel_max.as_deref())?,
-    };
+    if a.plan.verify_simulation && controller == Controller::Tensions {
+        return Err(CliError::input(
+            "--verify-simulation checks a plan on length-controlled winches; with --controller tensions it would verify nothing (use lengths or computed-torque)",
+        ));
+    }
     let setup = setup(a, robot)?;
+    // The task's winch limits unless a flag says otherwise.
+    let limit = |what, text: Option<&str>, default| number(what, text, default, 1e-9, 1e9);
+    let winch = WinchLimits {
+        max_speed: limit(
+            "--winch-speed-max",
+            a.winch_speed_max.as_deref(),
+            setup.winch.max_speed,
+        )?,
+        max_accel: limit(
+            "--winch-accel-max",
+            a.winch_accel_max.as_deref(),
+            setup.winch.max_accel,
+        )?,
+    };
     let duration = number(
         "--duration",
         a.duration.as_deref(),
@@ -420,6 +470,8 @@ pub fn compute(a: &SimulateArgs, robot: Option<Robot>) -> Result<SimRun, CliErro
             omega_max: stable.omega_max,
             planned_payload: setup.planned.payload_mass,
             actual_payload: setup.actual.payload_mass,
+            winch,
+            check: setup.check.clone(),
         },
         result,
     })
@@ -462,6 +514,8 @@ struct ReportData {
     omega_max: f64,
     planned_payload: f64,
     actual_payload: f64,
+    winch: WinchLimits,
+    check: Option<crate::core::executable::SimulationCheck>,
 }
 
 /// The `simulate --json` document (keys in README); the Python package's `Robot.simulate` returns
@@ -537,6 +591,28 @@ pub fn simulate_json(run: &SimRun) -> Value {
             ),
         ),
         ("peak_tensions", nums(&r.peak_tensions)),
+        ("least_tensions", nums(&r.least_tensions)),
+        (
+            "winch_limits",
+            object([
+                ("max_speed", num(d.winch.max_speed)),
+                ("max_accel", num(d.winch.max_accel)),
+            ]),
+        ),
+        (
+            "winch_commands",
+            object([
+                ("max_speed", num(r.commands.max_speed)),
+                ("max_accel", num(r.commands.max_accel)),
+                ("max_jerk", num(r.commands.max_jerk)),
+            ]),
+        ),
+        (
+            "simulation_check",
+            d.check
+                .as_ref()
+                .map_or(Value::Null, super::trajectory::check_json),
+        ),
         ("samples", Value::Array(samples)),
     ])
 }
@@ -566,6 +642,23 @@ impl SimRun {
                 d.plan_duration
             );
         }
+        if let Some(c) = &d.check {
+            crate::outln!("{}", super::trajectory::check_line(c));
+        }
+        let limit = |v: f64, unit: &str| {
+            if v.is_finite() {
+                format!("{v} {unit}")
+            } else {
+                "none".into()
+            }
+        };
+        crate::outln!(
+            "winches: limits {} and {}; commands up to {:.3} m/s, {:.3} m/s²",
+            limit(d.winch.max_speed, "m/s"),
+            limit(d.winch.max_accel, "m/s²"),
+            r.commands.max_speed,
+            r.commands.max_accel
+        );
         crate::outln!(
             "payload {} kg planned, {} kg carried; {} steps, {:.4} of {:.4} s simulated",
             d.planned_payload,

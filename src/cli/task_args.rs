@@ -66,6 +66,20 @@ pub struct PlanArgs {
     /// Time-optimal: grid intervals per segment (default 1000).
     #[arg(long, value_name = "N")]
     pub grid: Option<usize>,
+    /// Simulate the plan on the robot's elastic cables with the lengths controller and the winch
+    /// limits; accept it only without slack, within the tension limits, the winch limits and
+    /// --max-tracking-error, else re-plan tighter (time-optimal: smoothed; README).
+    #[arg(long)]
+    pub verify_simulation: bool,
+    /// --verify-simulation: greatest distance of the platform from the plan, m (default 0.001).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub max_tracking_error: Option<String>,
+    /// --verify-simulation: winch jerk limit |d³L0/dt³|, m/s³ (default: none).
+    #[arg(long, value_name = "M/S3", allow_hyphen_values = true)]
+    pub cable_jerk_max: Option<String>,
+    /// --verify-simulation: limit on the planned tensions' rate of change, N/s (default: none).
+    #[arg(long, value_name = "N/S", allow_hyphen_values = true)]
+    pub tension_rate_max: Option<String>,
 }
 
 impl PlanArgs {
@@ -89,6 +103,10 @@ impl PlanArgs {
             ("--cable-speed-max", self.cable_speed_max.is_some()),
             ("--cable-accel-max", self.cable_accel_max.is_some()),
             ("--grid", self.grid.is_some()),
+            ("--verify-simulation", self.verify_simulation),
+            ("--max-tracking-error", self.max_tracking_error.is_some()),
+            ("--cable-jerk-max", self.cable_jerk_max.is_some()),
+            ("--tension-rate-max", self.tension_rate_max.is_some()),
         ]
         .into_iter()
         .find_map(|(flag, given)| given.then_some(flag))
@@ -246,6 +264,44 @@ pub fn settings(a: &PlanArgs, o: &Overrides) -> Result<(Task, Option<PathBuf>), 
             return Err(not_for("--grid", &[TimeOptimal], kind));
         }
         task.grid = Some(g);
+    }
+    if a.verify_simulation {
+        task.verify_simulation = Some(true);
+    }
+    for (flag, text, field) in [
+        (
+            "--max-tracking-error",
+            a.max_tracking_error.as_deref(),
+            &mut task.max_tracking_error,
+        ),
+        (
+            "--cable-jerk-max",
+            a.cable_jerk_max.as_deref(),
+            &mut task.cable_jerk_max,
+        ),
+        (
+            "--tension-rate-max",
+            a.tension_rate_max.as_deref(),
+            &mut task.tension_rate_max,
+        ),
+    ] {
+        if let Some(text) = text {
+            *field = Some(positive(flag, text)?);
+        }
+    }
+    let verifies = task.verify_simulation == Some(true);
+    if !verifies {
+        for (flag, given) in [
+            ("--max-tracking-error", task.max_tracking_error.is_some()),
+            ("--cable-jerk-max", task.cable_jerk_max.is_some()),
+            ("--tension-rate-max", task.tension_rate_max.is_some()),
+        ] {
+            if given {
+                return Err(CliError::input(format!(
+                    "{flag} is a criterion of --verify-simulation; add --verify-simulation (or verify_simulation = true in the task)"
+                )));
+            }
+        }
     }
     if let Some(t) = o.dt {
         task.dt = Some(positive("--dt", t)?);

@@ -23,12 +23,17 @@ use serde_json::{json, Value};
 
 use crate::core::cable::elastic::unstretched_lengths;
 use crate::core::cable::CableModel;
+use crate::core::executable::{
+    plan_verified, SimulationCheck, Verified, VerifyOptions, DEFAULT_MAX_TRACKING_ERROR,
+};
+use crate::core::sim::{WinchLimits as SimWinchLimits, DEFAULT_DAMPING_RATIO};
 use crate::core::trajectory::{
     plan, sample, Path, Plan, ProfileKind, SampleOptions, Samples, Summary, Task,
     TimeOptimalReport, Trajectory,
 };
 use crate::core::{PlannedMotion, Robot};
 
+use super::args::parse_list;
 use super::output::{fixed, num, nums, object, print_json, print_table};
 use super::task_args::{planned_path, planned_robot, settings, task_robot, Overrides, PlanArgs};
 use super::{CliError, CliResult};
@@ -71,6 +76,12 @@ pub struct TrajectoryArgs {
     /// catenary is refused (a static sag model does not hold along a motion: README).
     #[arg(long = "cable-model", value_name = "ideal|elastic|catenary")]
     pub cable_model: Option<String>,
+    /// --verify-simulation: axial stiffness EA of every cable, N (default: the robot file's).
+    #[arg(long, value_name = "EA_N", allow_hyphen_values = true)]
+    pub stiffness: Option<String>,
+    /// --verify-simulation: cable damping ratio ζ (default 0.1).
+    #[arg(long, value_name = "Z", allow_hyphen_values = true)]
+    pub damping_ratio: Option<String>,
 }
 
 /// The cable model of `a` (default ideal); `catenary` is refused with the reason.
@@ -113,6 +124,8 @@ pub struct TrajectoryRun {
     pub opts: SampleOptions,
     /// The cable model (ideal or elastic).
     pub cable_model: CableModel,
+    /// What simulating the plan showed (`--verify-simulation`).
+    pub check: Option<SimulationCheck>,
     outcome: Outcome,
 }
 
@@ -169,10 +182,70 @@ pub(super) fn compute_named(
         a.tension_min.as_deref(),
         a.tension_max.as_deref(),
     )?;
+    let mut base = base;
+    let stiffness = a
+        .stiffness
+        .as_deref()
+        .map(|t| bounded("--stiffness", t, 1.0, 1e12))
+        .transpose()?;
+    if let Some(ea) = stiffness {
+        for c in &mut base.cables {
+            c.properties.axial_stiffness = ea;
+        }
+    }
+    let verify = task.verify_simulation == Some(true);
+    if !verify {
+        for (flag, given) in [
+            ("--stiffness", a.stiffness.is_some()),
+            ("--damping-ratio", a.damping_ratio.is_some()),
+        ] {
+            if given {
+                return Err(CliError::input(format!(
+                    "{flag} sets the cables of --verify-simulation; add --verify-simulation"
+                )));
+            }
+        }
+    }
     let robot = planned_robot(&base, &task)?;
     let (path, profile) = planned_path(&task, &robot)?;
     let opts = sample_options(&task)?;
-    let outcome = match plan(&robot, &path, &profile)? {
+    let mut check = None;
+    let planned = if verify {
+        let vopts = VerifyOptions {
+            damping_ratio: a
+                .damping_ratio
+                .as_deref()
+                .map(|t| bounded("--damping-ratio", t, 0.0, 10.0))
+                .transpose()?
+                .unwrap_or(DEFAULT_DAMPING_RATIO),
+            max_tracking_error: task
+                .max_tracking_error
+                .unwrap_or(DEFAULT_MAX_TRACKING_ERROR),
+            cable_jerk_max: task.cable_jerk_max,
+            tension_rate_max: task.tension_rate_max,
+            method: opts.method,
+            ..VerifyOptions::default()
+        };
+        let winch = SimWinchLimits {
+            max_speed: task.cable_speed_max.unwrap_or(f64::INFINITY),
+            max_accel: task.cable_accel_max.unwrap_or(f64::INFINITY),
+        };
+        match plan_verified(&robot, &path, &profile, winch, &vopts)? {
+            Verified::Timed {
+                trajectory,
+                report,
+                check: c,
+                ..
+            } => {
+                check = Some(c);
+                Plan::Timed(trajectory, report)
+            }
+            Verified::Infeasible(i) => Plan::Infeasible(i),
+        }
+    } else {
+        plan(&robot, &path, &profile)?
+    };
+    let outcome = match planned {
         Plan::Timed(traj, report) => {
             let samples = sample(&robot, &traj, &opts)?;
             let summary = samples.summary(&robot, &opts.winch);
@@ -195,8 +268,76 @@ pub(super) fn compute_named(
         kind: profile.kind(),
         opts,
         cable_model,
+        check,
         outcome,
     })
+}
+
+/// A number within `[lo, hi]` from a flag's text.
+fn bounded(what: &str, text: &str, lo: f64, hi: f64) -> Result<f64, CliError> {
+    let v = parse_list(what, text, Some(1))?[0];
+    if !(lo..=hi).contains(&v) {
+        return Err(CliError::input(format!(
+            "{what}: {v} is outside {lo:e}..{hi:e}"
+        )));
+    }
+    Ok(v)
+}
+
+/// The `simulation_check` object of the JSON documents (`--verify-simulation`).
+pub fn check_json(c: &SimulationCheck) -> Value {
+    json!({
+        "passed": c.passed,
+        "rounds": c.rounds,
+        "slack_events": c.slack_events,
+        "min_tension": num(c.min_tension),
+        "max_tension": num(c.max_tension),
+        "max_position_error": num(c.max_position_error),
+        "max_winch_speed": num(c.max_winch_speed),
+        "max_winch_accel": num(c.max_winch_accel),
+        "max_winch_jerk": num(c.max_winch_jerk),
+        "max_tension_rate": num(c.max_tension_rate),
+        "stiffness": num(c.stiffness),
+        "damping_ratio": num(c.damping_ratio),
+        "smoothing": num(c.smoothing),
+        "rigid_duration": num(c.rigid_duration),
+        "duration": num(c.duration),
+        "failure": c.failure.as_deref().map_or(Value::Null, Value::from),
+    })
+}
+
+/// The simulation check in words (one line).
+pub fn check_line(c: &SimulationCheck) -> String {
+    let verdict = if c.passed {
+        format!(
+            "passed in {} round{}",
+            c.rounds,
+            if c.rounds == 1 { "" } else { "s" }
+        )
+    } else {
+        format!(
+            "NOT passed after {} rounds: {}",
+            c.rounds,
+            c.failure.as_deref().unwrap_or("")
+        )
+    };
+    format!(
+        "simulation check (EA {:.3e} N, damping ratio {}, lengths control): {verdict}; {:.4} s ({:.3}x the rigid {:.4} s, smoothing {:.1} ms); tracking {:.3} mm, tensions {:.1} … {:.1} N, {} slack events; winch commands {:.3} m/s, {:.3} m/s², {:.0} m/s³; tension rate {:.0} N/s",
+        c.stiffness,
+        c.damping_ratio,
+        c.duration,
+        c.duration / c.rigid_duration,
+        c.rigid_duration,
+        c.smoothing * 1e3,
+        c.max_position_error * 1e3,
+        c.min_tension,
+        c.max_tension,
+        c.slack_events,
+        c.max_winch_speed,
+        c.max_winch_accel,
+        c.max_winch_jerk,
+        c.max_tension_rate
+    )
 }
 
 /// Runs `cdpr trajectory`.
@@ -228,7 +369,14 @@ pub fn run(a: &TrajectoryArgs) -> CliResult {
     } else {
         print_text(&r, a.out.as_deref());
     }
-    Ok(())
+    match &r.check {
+        Some(c) if !c.passed => Err(CliError::input(format!(
+            "the plan did not pass its simulation check after {} rounds: {} (the output shows the last round's plan)",
+            c.rounds,
+            c.failure.as_deref().unwrap_or("")
+        ))),
+        _ => Ok(()),
+    }
 }
 
 // One value per run: the size of the timed variant does not matter.
@@ -295,6 +443,7 @@ pub fn trajectory_json(r: &TrajectoryRun) -> Value {
                 "peak_tensions": nums(&summary.peak_tensions),
                 "min_margin": num(summary.min_margin),
                 "max_cable_speeds": nums(&summary.max_cable_speeds),
+                "simulation_check": r.check.as_ref().map_or(Value::Null, check_json),
                 "time_optimal": report.map_or(Value::Null, |r| json!({
                     "grid": r.grid, "margin": num(r.margin), "rounds": r.rounds,
                     "verified": r.verified, "capped": r.capped,
@@ -318,6 +467,7 @@ pub fn trajectory_json(r: &TrajectoryRun) -> Value {
             "min_margin": Value::Null,
             "max_cable_speeds": [],
             "time_optimal": Value::Null,
+            "simulation_check": Value::Null,
             "samples": [],
         }),
     };
@@ -506,6 +656,9 @@ fn print_text(r: &TrajectoryRun, out: Option<&FsPath>) {
             match &summary.first_infeasible {
                 None => crate::outln!("feasible at every sample"),
                 Some((_, why)) => crate::outln!("NOT feasible: first {why}"),
+            }
+            if let Some(c) = &r.check {
+                crate::outln!("{}", check_line(c));
             }
         }
     }

@@ -699,6 +699,7 @@ proptest! {
 mod cable;
 mod common;
 mod dynamics;
+mod executable;
 mod fast;
 mod import;
 mod margin;

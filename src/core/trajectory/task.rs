@@ -99,6 +99,18 @@ pub struct Task {
     pub cable_accel_max: Option<f64>,
     /// Time-optimal grid intervals per segment.
     pub grid: Option<usize>,
+    /// Verify the plan by simulating it on the robot's elastic cables (`core::executable`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verify_simulation: Option<bool>,
+    /// The verification's tracking tolerance, m (default 1 mm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_tracking_error: Option<f64>,
+    /// The verification's winch jerk limit, m/s³ (default: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cable_jerk_max: Option<f64>,
+    /// The verification's limit on the planned tensions' rate of change, N/s (default: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tension_rate_max: Option<f64>,
     /// The poses, in order.
     #[serde(default, rename = "via")]
     pub vias: Vec<Via>,
