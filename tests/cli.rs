@@ -2107,3 +2107,193 @@ fn trajectory_refuses_the_catenary_model_with_the_reason() {
         );
     }
 }
+
+/// `cdpr trajectory --verify-simulation`: the plan simulated on the robot's elastic cables with
+/// its winch limits; `simulation_check` with the documented keys, passed within 1.15× the rigid
+/// optimum; the text names it; softer cables (`--stiffness`) take longer; an unreachable tolerance
+/// is a failed check (exit 2, the output still written).
+#[test]
+fn trajectory_verify_simulation_reports_the_check() {
+    let v = json(&[
+        "trajectory",
+        "--task",
+        PICK_PLACE,
+        "--verify-simulation",
+        "--json",
+    ]);
+    let c = &v["simulation_check"];
+    for key in [
+        "passed",
+        "rounds",
+        "slack_events",
+        "min_tension",
+        "max_tension",
+        "max_position_error",
+        "max_winch_speed",
+        "max_winch_accel",
+        "stiffness",
+        "damping_ratio",
+    ] {
+        assert!(c.get(key).is_some(), "simulation_check lacks {key}: {c}");
+    }
+    assert_eq!(c["passed"], true);
+    assert_eq!(c["slack_events"], 0);
+    assert_eq!(c["stiffness"].as_f64(), Some(1.0e6));
+    assert_eq!(c["damping_ratio"].as_f64(), Some(0.1));
+    let rigid = c["rigid_duration"].as_f64().unwrap();
+    let duration = v["duration"].as_f64().unwrap();
+    assert!((rigid - 3.5255).abs() < 1e-3, "{rigid}");
+    assert!(duration > rigid && duration <= 1.15 * rigid, "{duration}");
+    assert!(c["max_position_error"].as_f64().unwrap() <= 1e-3);
+    assert!(c["min_tension"].as_f64().unwrap() >= 10.0);
+    assert!(c["max_winch_accel"].as_f64().unwrap() <= 5.0);
+    assert_eq!(v["feasible"], true);
+    // Without the flag there is no check.
+    let plain = json(&["trajectory", "--task", PICK_PLACE, "--dt", "0.01", "--json"]);
+    assert!(plain["simulation_check"].is_null());
+    let soft = json(&[
+        "trajectory",
+        "--task",
+        PICK_PLACE,
+        "--verify-simulation",
+        "--stiffness",
+        "3e5",
+        "--dt",
+        "0.01",
+        "--json",
+    ]);
+    assert_eq!(soft["simulation_check"]["passed"], true);
+    assert_eq!(soft["simulation_check"]["stiffness"].as_f64(), Some(3.0e5));
+    assert!(soft["duration"].as_f64().unwrap() > duration);
+    let out = cdpr(&[
+        "trajectory",
+        "--task",
+        PICK_PLACE,
+        "--verify-simulation",
+        "--dt",
+        "0.01",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    assert!(
+        text.contains("simulation check (EA 1.000e6 N, damping ratio 0.1, lengths control): passed in 1 round"),
+        "{text}"
+    );
+    let out = cdpr(&[
+        "trajectory",
+        "--task",
+        PICK_PLACE,
+        "--verify-simulation",
+        "--max-tracking-error",
+        "1e-7",
+        "--dt",
+        "0.01",
+    ]);
+    let (text, err) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(text.contains("NOT passed after 6 rounds"), "{text}");
+    assert!(err.contains("did not pass its simulation check"), "{err}");
+}
+
+/// `cdpr simulate --task` applies the task's winch limits by default (flags override them), and
+/// with `--verify-simulation` simulates the accepted plan: no slack and within 1 mm, where the
+/// rigid optimum on the same winches loses the path.
+#[test]
+fn simulate_applies_the_task_winch_limits_and_verifies_the_plan() {
+    let rigid = json(&[
+        "simulate",
+        "--task",
+        PICK_PLACE,
+        "--sample-dt",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(rigid["winch_limits"]["max_speed"].as_f64(), Some(2.0));
+    assert_eq!(rigid["winch_limits"]["max_accel"].as_f64(), Some(5.0));
+    assert!(rigid["simulation_check"].is_null());
+    assert!(rigid["max_position_error"].as_f64().unwrap() > 0.1);
+    assert!(!rigid["slack_events"].as_array().unwrap().is_empty());
+    assert!(rigid["winch_commands"]["max_accel"].as_f64().unwrap() > 100.0);
+    let wide = json(&[
+        "simulate",
+        "--task",
+        PICK_PLACE,
+        "--winch-speed-max",
+        "50",
+        "--winch-accel-max",
+        "1e6",
+        "--sample-dt",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(wide["winch_limits"]["max_speed"].as_f64(), Some(50.0));
+    assert!(wide["max_position_error"].as_f64().unwrap() < 1e-3);
+    let ok = json(&[
+        "simulate",
+        "--task",
+        PICK_PLACE,
+        "--verify-simulation",
+        "--sample-dt",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(ok["simulation_check"]["passed"], true);
+    assert!(ok["slack_events"].as_array().unwrap().is_empty());
+    let err = ok["max_position_error"].as_f64().unwrap();
+    assert!(err < 1e-3, "{err}");
+    assert!(
+        (err - ok["simulation_check"]["max_position_error"]
+            .as_f64()
+            .unwrap())
+        .abs()
+            < 1e-9,
+        "the simulation is the check's"
+    );
+    let least = floats(&ok["least_tensions"]);
+    assert!(least.iter().all(|t| *t >= 10.0), "{least:?}");
+}
+
+#[test]
+fn verify_simulation_bad_input_is_one_line_and_exit_2() {
+    let t = ["trajectory", "--task", PICK_PLACE, "--verify-simulation"];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        t.iter().copied().chain(extra.iter().copied()).collect()
+    };
+    bad_input(&with(&["--cable-jerk-max", "nan"]), "--cable-jerk-max");
+    bad_input(&with(&["--tension-rate-max", "0"]), "--tension-rate-max");
+    bad_input(
+        &with(&["--max-tracking-error", "-1"]),
+        "--max-tracking-error",
+    );
+    bad_input(&with(&["--cable-jerk-max", "inf"]), "only finite numbers");
+    bad_input(&with(&["--stiffness", "0"]), "--stiffness");
+    bad_input(&with(&["--damping-ratio", "nan"]), "--damping-ratio");
+    bad_input(
+        &[
+            "trajectory",
+            "--task",
+            PICK_PLACE,
+            "--max-tracking-error",
+            "0.001",
+        ],
+        "criterion of --verify-simulation",
+    );
+    bad_input(
+        &["trajectory", "--task", PICK_PLACE, "--stiffness", "3e5"],
+        "add --verify-simulation",
+    );
+    bad_input(
+        &[
+            "simulate",
+            "--task",
+            PICK_PLACE,
+            "--verify-simulation",
+            "--controller",
+            "tensions",
+        ],
+        "would verify nothing",
+    );
+}
