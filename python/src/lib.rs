@@ -331,6 +331,16 @@ impl<'py> Options<'py> {
         )))
     }
 
+    fn flag(&mut self, key: &'static str) -> PyResult<bool> {
+        self.used.push(key);
+        match self.dict.get_item(key)? {
+            Some(v) if !v.is_none() => v
+                .extract::<bool>()
+                .map_err(|_| value_error(format!("{key} must be True or False"))),
+            _ => Ok(false),
+        }
+    }
+
     fn count(&mut self, key: &'static str) -> PyResult<Option<usize>> {
         self.used.push(key);
         match self.dict.get_item(key)? {
@@ -380,6 +390,10 @@ impl<'py> Options<'py> {
             cable_speed_max: self.text("cable_speed_max")?,
             cable_accel_max: self.text("cable_accel_max")?,
             grid: self.count("grid")?,
+            verify_simulation: self.flag("verify_simulation")?,
+            max_tracking_error: self.text("max_tracking_error")?,
+            cable_jerk_max: self.text("cable_jerk_max")?,
+            tension_rate_max: self.text("tension_rate_max")?,
         })
     }
 
@@ -834,7 +848,9 @@ impl PyRobot {
 
     /// Plans and samples a trajectory as `cdpr trajectory --json` does, for this robot; the same
     /// document (see `document_to_py`). `options` are the flags by name (`vias`, `task`,
-    /// `profile`, `duration`, the limits, `payload`, `method`, `tension_min`, `tension_max`, `dt`).
+    /// `profile`, `duration`, the limits, `payload`, `method`, `tension_min`, `tension_max`, `dt`,
+    /// and `verify_simulation=True` with `stiffness`, `damping_ratio`, `max_tracking_error`,
+    /// `cable_jerk_max`, `tension_rate_max`).
     fn trajectory(&self, py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<Py<PyAny>> {
         let mut o = Options {
             dict: options,
@@ -848,6 +864,8 @@ impl PyRobot {
             tension_min: o.text("tension_min")?,
             tension_max: o.text("tension_max")?,
             dt: o.text("dt")?,
+            stiffness: o.text("stiffness")?,
+            damping_ratio: o.text("damping_ratio")?,
             ..TrajectoryArgs::default()
         };
         o.finish()?;

@@ -69,6 +69,19 @@ def test_trajectory_of_the_task_file_is_the_command_lines(seed8):
     assert py["profile"] == "time-optimal" and py["feasible"]
 
 
+def test_trajectory_verified_by_simulation_is_the_command_lines(seed8):
+    rc, doc, _ = cli("trajectory", "--task", PICK_PLACE, "--verify-simulation", "--dt", "0.01", "--json")
+    assert rc == 0
+    py = seed8.trajectory(task=PICK_PLACE, verify_simulation=True, dt=0.01)
+    assert_same_document(py, doc)
+    check = py["simulation_check"]
+    assert check["passed"] and check["slack_events"] == 0
+    assert check["max_position_error"] <= 1e-3
+    assert py["duration"] <= 1.15 * check["rigid_duration"]
+    with pytest.raises(ValueError, match="criterion of --verify-simulation"):
+        seed8.trajectory(task=PICK_PLACE, max_tracking_error=0.001)
+
+
 def test_trajectory_through_vias_is_the_command_lines(seed8):
     rc, doc, _ = cli("trajectory", "--via", "0,0,1", "--via", "0.5,0,1.2,0,0,10", "--profile",
                      "quintic", "--duration", "1.5", "--payload", "100", "--dt", "0.01", "--json")
