@@ -1,7 +1,8 @@
 //! Motion benchmarks on the pick-and-place of assets/tasks/pick_place.toml (seed8, 150 kg,
 //! 10 … 3000 N, winch limits 2 m/s and 5 m/s²): one sample (trajectory state, IK, cable rates,
 //! inverse dynamics and `exact-qp`), the whole 3-segment task sampled at 1 kHz, and the
-//! time-optimal planner with 1000 grid intervals per segment (with and without the winch limits).
+//! time-optimal planner with 1000 grid intervals per segment (with and without the winch limits,
+//! and verified by simulation on the elastic cables).
 
 use std::hint::black_box;
 
@@ -94,6 +95,22 @@ fn motion(c: &mut Criterion) {
     group.bench_function("3 segments x 1000 intervals, winch limits", |b| {
         b.iter(|| black_box(plan(&robot, &path, &profile).expect("plan")))
     });
+    // The same, verified by simulation on the robot's elastic cables (core::executable): the
+    // plan, the smoothing and one simulation of 3.86 s (one round for this task), beside the
+    // rigid plan above in the same run.
+    let winch = cdpr::core::executable::winch_limits_of(&profile);
+    let verify = cdpr::core::executable::VerifyOptions::default();
+    group.bench_function(
+        "3 segments x 1000 intervals, winch limits, verified by simulation",
+        |b| {
+            b.iter(|| {
+                black_box(
+                    cdpr::core::executable::plan_verified(&robot, &path, &profile, winch, &verify)
+                        .expect("plan"),
+                )
+            })
+        },
+    );
     let mut free = task.clone();
     free.cable_speed_max = None;
     free.cable_accel_max = None;
