@@ -294,6 +294,12 @@ class Robot:
         tension_min: Optional[float] = None,
         tension_max: Optional[float] = None,
         dt: Optional[float] = None,
+        verify_simulation: bool = False,
+        stiffness: Optional[float] = None,
+        damping_ratio: Optional[float] = None,
+        max_tracking_error: Optional[float] = None,
+        cable_jerk_max: Optional[float] = None,
+        tension_rate_max: Optional[float] = None,
     ) -> Dict[str, Any]:
         """Times a path of via poses and samples it: the ``cdpr trajectory --json`` document.
 
@@ -305,7 +311,13 @@ class Robot:
         line (m/s, m/s², m/s³, deg/s, deg/s², deg/s³; winch ``cable_speed_max``,
         ``cable_accel_max``); ``grid`` is the time-optimal intervals per segment; ``payload``
         (kg), ``method`` and the tension limits (N) override the robot's; ``dt`` is the sampling
-        step (s, default 1 ms).
+        step (s, default 1 ms). ``verify_simulation=True`` simulates the plan on the robot's
+        elastic cables (``stiffness`` EA in N, ``damping_ratio``) with the lengths controller and
+        the winch limits and re-plans tighter until no cable goes slack and the platform stays
+        within ``max_tracking_error`` (m, default 1 mm), the winch commands within the limits
+        (and ``cable_jerk_max`` m/s³, ``tension_rate_max`` N/s when given): the result is the
+        document's ``simulation_check`` (a plan that did not pass is returned with
+        ``passed`` False, not raised).
 
         Returns a dict with the document's keys. ``samples`` is a dict of arrays, one row per
         sample: ``t`` (n,), ``position`` (n, 3), ``quaternion`` (n, 4), ``velocity``,
@@ -323,7 +335,9 @@ class Robot:
             max_angular_accel=max_angular_accel, max_angular_jerk=max_angular_jerk,
             cable_speed_max=cable_speed_max, cable_accel_max=cable_accel_max, grid=grid,
             payload=payload, method=method, tension_min=tension_min, tension_max=tension_max,
-            dt=dt,
+            dt=dt, verify_simulation=verify_simulation, stiffness=stiffness,
+            damping_ratio=damping_ratio, max_tracking_error=max_tracking_error,
+            cable_jerk_max=cable_jerk_max, tension_rate_max=tension_rate_max,
         )
 
     def simulate(
@@ -361,6 +375,10 @@ class Robot:
         cable_speed_max: Optional[float] = None,
         cable_accel_max: Optional[float] = None,
         grid: Optional[int] = None,
+        verify_simulation: bool = False,
+        max_tracking_error: Optional[float] = None,
+        cable_jerk_max: Optional[float] = None,
+        tension_rate_max: Optional[float] = None,
     ) -> Dict[str, Any]:
         """Forward dynamics on elastic cables: the ``cdpr simulate --json`` document.
 
@@ -374,7 +392,11 @@ class Robot:
         refused above the stable step), ``integrator`` ``rk4`` or ``semi-implicit``,
         ``duration`` the simulated time (default: the plan's; 2 s for ``hold``), ``payload`` the
         load the plan assumes and ``actual_payload`` the one carried (kg), ``sample_dt`` the
-        time between samples (default 10 ms).
+        time between samples (default 10 ms). The task's winch limits apply to the winches
+        unless ``winch_speed_max`` / ``winch_accel_max`` are given; ``verify_simulation=True``
+        (with ``max_tracking_error``, ``cable_jerk_max``, ``tension_rate_max``) plans as
+        :meth:`trajectory` does with it and simulates the accepted plan (one that did not pass
+        raises ``ValueError``).
 
         Returns a dict with the document's keys: ``status`` (``completed`` or ``diverged``: a
         run that diverges is returned, not raised), the tracking errors (m, deg),
@@ -399,6 +421,8 @@ class Robot:
             max_jerk=max_jerk, max_angular_speed=max_angular_speed,
             max_angular_accel=max_angular_accel, max_angular_jerk=max_angular_jerk,
             cable_speed_max=cable_speed_max, cable_accel_max=cable_accel_max, grid=grid,
+            verify_simulation=verify_simulation, max_tracking_error=max_tracking_error,
+            cable_jerk_max=cable_jerk_max, tension_rate_max=tension_rate_max,
         )
 
     def _motion(self, call, vias=None, profile=None, task=None, **options) -> Dict[str, Any]:

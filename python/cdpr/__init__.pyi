@@ -80,6 +80,12 @@ class Robot:
         tension_min: Optional[float] = None,
         tension_max: Optional[float] = None,
         dt: Optional[float] = None,
+        verify_simulation: bool = False,
+        stiffness: Optional[float] = None,
+        damping_ratio: Optional[float] = None,
+        max_tracking_error: Optional[float] = None,
+        cable_jerk_max: Optional[float] = None,
+        tension_rate_max: Optional[float] = None,
     ) -> Dict[str, Any]: ...
     def simulate(
         self,
@@ -116,6 +122,10 @@ class Robot:
         cable_speed_max: Optional[float] = None,
         cable_accel_max: Optional[float] = None,
         grid: Optional[int] = None,
+        verify_simulation: bool = False,
+        max_tracking_error: Optional[float] = None,
+        cable_jerk_max: Optional[float] = None,
+        tension_rate_max: Optional[float] = None,
     ) -> Dict[str, Any]: ...
     def workspace(
         self,
