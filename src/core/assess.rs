@@ -161,6 +161,12 @@ pub enum Verdict {
         /// The cables.
         cables: Vec<usize>,
     },
+    /// A planned motion (the viewer showing a plan verified by simulation) whose simulation check
+    /// failed: the robot's elastic cables and winches cannot follow it.
+    PlanNotExecutable {
+        /// Why, in words (the check's failure).
+        why: String,
+    },
     /// The cables hold the load, but the grasp asked for slips: the fingers' friction does not
     /// hold the object at the squeeze given.
     GraspSlips {
@@ -192,13 +198,14 @@ impl Verdict {
         matches!(self, Verdict::Feasible)
     }
 
-    /// A short word: feasible, grasp-slips, outside-limits, simulated-outside-limits, infeasible,
-    /// singular, outside-frame, failed.
+    /// A short word: feasible, grasp-slips, outside-limits, simulated-outside-limits,
+    /// plan-not-executable, infeasible, singular, outside-frame, failed.
     pub fn kind(&self) -> &'static str {
         match self {
             Verdict::Feasible => "feasible",
             Verdict::OutsideLimits { .. } => "outside-limits",
             Verdict::SimulatedOutsideLimits { .. } => "simulated-outside-limits",
+            Verdict::PlanNotExecutable { .. } => "plan-not-executable",
             Verdict::GraspSlips { .. } => "grasp-slips",
             Verdict::SaggingInfeasible { .. } => "sagging-infeasible",
             Verdict::Infeasible { .. } => "infeasible",
@@ -219,6 +226,9 @@ impl Verdict {
                 "simulated: cables {} outside their limits (a slack cable is below its minimum)",
                 list(cables)
             ),
+            Verdict::PlanNotExecutable { why } => {
+                format!("the plan failed its simulation check: {why}")
+            }
             Verdict::GraspSlips {
                 squeeze,
                 min_squeeze,
@@ -258,6 +268,9 @@ impl Verdict {
             }
             Verdict::SimulatedOutsideLimits { .. } => {
                 "stiffer cables (EA), less cable damping, or a smoother profile than time-optimal"
+            }
+            Verdict::PlanNotExecutable { .. } => {
+                "stiffer cables (EA), a larger tracking tolerance, or lower winch limits to plan with"
             }
             Verdict::GraspSlips {
                 min_squeeze: Some(_),

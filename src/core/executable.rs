@@ -49,8 +49,8 @@ use crate::core::sim::{
 };
 use crate::core::tension::TensionMethod;
 use crate::core::trajectory::{
-    plan, Infeasibility, MotionLimits, Path, Plan, Profile, TimeOptimalReport, TimeScaling,
-    Trajectory,
+    plan, sample, Infeasibility, MotionLimits, Path, Plan, Profile, Task, TaskRun,
+    TimeOptimalReport, TimeScaling, Trajectory,
 };
 use crate::core::wrench::Wrench;
 
@@ -563,5 +563,65 @@ fn simulate_check(
         duration,
         failure: (!failures.is_empty()).then(|| failures.join("; ")),
         violated: v,
+    })
+}
+
+/// The verification options a task asks for (`max_tracking_error`, `cable_jerk_max`,
+/// `tension_rate_max`, its tension method), the rest the defaults.
+pub fn task_verify_options(task: &Task) -> Result<VerifyOptions> {
+    Ok(VerifyOptions {
+        max_tracking_error: task
+            .max_tracking_error
+            .unwrap_or(DEFAULT_MAX_TRACKING_ERROR),
+        cable_jerk_max: task.cable_jerk_max,
+        tension_rate_max: task.tension_rate_max,
+        method: task
+            .method
+            .as_deref()
+            .unwrap_or(TensionMethod::DEFAULT.name())
+            .parse()?,
+        ..VerifyOptions::default()
+    })
+}
+
+/// [`Task::run`], verified by simulation when the task says `verify_simulation = true` (the
+/// task's winch limits bound the unstretched lengths; `opts` as [`plan_verified`] takes them):
+/// the samples are the accepted plan's, with its check.
+pub fn run_task(
+    task: &Task,
+    robot: &Robot,
+    opts: &VerifyOptions,
+) -> Result<(TaskRun, Option<SimulationCheck>)> {
+    if task.verify_simulation != Some(true) {
+        return Ok((task.run(robot)?, None));
+    }
+    let path = task.path_for(robot)?;
+    let profile = task.to_profile()?;
+    let sample_opts = task.sample_options()?;
+    let w = task.winch_limits();
+    let winch = SimWinchLimits {
+        max_speed: w.cable_speed_max.unwrap_or(f64::INFINITY),
+        max_accel: w.cable_accel_max.unwrap_or(f64::INFINITY),
+    };
+    Ok(match plan_verified(robot, &path, &profile, winch, opts)? {
+        Verified::Timed {
+            trajectory,
+            report,
+            check,
+            ..
+        } => {
+            let samples = sample(robot, &trajectory, &sample_opts)?;
+            let summary = samples.summary(robot, &sample_opts.winch);
+            (
+                TaskRun::Timed {
+                    trajectory,
+                    report,
+                    samples,
+                    summary,
+                },
+                Some(check),
+            )
+        }
+        Verified::Infeasible(i) => (TaskRun::Untimed(i), None),
     })
 }

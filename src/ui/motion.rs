@@ -26,6 +26,7 @@ use std::sync::mpsc::{self, Receiver, TryRecvError};
 
 use nalgebra::UnitQuaternion;
 
+use crate::core::executable::{run_task, task_verify_options, SimulationCheck};
 use crate::core::sim::{
     simulate, stable_step, Controller, Damping, Gains, IntegratorKind, Plan as SimPlan, RunOptions,
     SimModel, SimOptions, SimResult, WinchLimits as SimWinchLimits, DEFAULT_DAMPING_RATIO,
@@ -133,6 +134,9 @@ pub enum PlanOutcome {
         vias: Vec<[f64; 3]>,
         /// The path's colour scale, N.
         margin_scale: f64,
+        /// What simulating it showed (the task's `verify_simulation`), with the rigid optimum's
+        /// duration.
+        check: Option<SimulationCheck>,
     },
     /// No timing (time-optimal only): why.
     Untimed(String),
@@ -428,12 +432,18 @@ impl MotionView {
             return;
         };
         let (robot, method, trajectory) = (key.robot.clone(), *method, trajectory.clone());
+        // The task's winch limits bound the winches (as `cdpr simulate` applies them).
+        let w = key.task.winch_limits();
+        let winch = SimWinchLimits {
+            max_speed: w.cable_speed_max.unwrap_or(f64::INFINITY),
+            max_accel: w.cable_accel_max.unwrap_or(f64::INFINITY),
+        };
         let settings = self.sim;
         let (tx, rx) = mpsc::channel();
         let spawned = std::thread::Builder::new()
             .name("cdpr-simulation".into())
             .spawn(move || {
-                let _ = tx.send(sim_job(&robot, &trajectory, method, &settings));
+                let _ = tx.send(sim_job(&robot, &trajectory, method, &settings, winch));
             });
         match spawned {
             Ok(_) => {
@@ -692,7 +702,24 @@ impl MotionView {
     /// the stretched cables carry), and judges those: cables outside their limits (a slack cable
     /// below its minimum) make the status "outside limits" and the verdict
     /// [`Verdict::SimulatedOutsideLimits`], whose advice is about the cables and the plan.
+    ///
+    /// Showing a plan whose simulation check failed: the verdict is
+    /// [`Verdict::PlanNotExecutable`], never feasible.
     pub fn adjust(&self, assessment: &mut Assessment) {
+        if let Some((_, Source::Plan, _)) = self.display_key() {
+            if let Some(PlanResult {
+                outcome: PlanOutcome::Timed { check: Some(c), .. },
+                ..
+            }) = &self.plan
+            {
+                if !c.passed && matches!(assessment.verdict, Verdict::Feasible) {
+                    assessment.verdict = Verdict::PlanNotExecutable {
+                        why: c.failure.clone().unwrap_or_default(),
+                    };
+                }
+            }
+            return;
+        }
         let Some((_, Source::Simulation, k)) = self.display_key() else {
             return;
         };
@@ -780,7 +807,9 @@ impl MotionView {
 }
 
 fn plan_job(task: &Task, robot: &Robot) -> PlanMessage {
-    match task.run(robot).map_err(|e| e.to_string())? {
+    let opts = task_verify_options(task).map_err(|e| e.to_string())?;
+    let (run, check) = run_task(task, robot, &opts).map_err(|e| e.to_string())?;
+    match run {
         TaskRun::Timed {
             trajectory,
             report,
@@ -797,6 +826,7 @@ fn plan_job(task: &Task, robot: &Robot) -> PlanMessage {
                 summary,
                 path,
                 margin_scale,
+                check,
             })
         }
         TaskRun::Untimed(inf) => Ok(PlanOutcome::Untimed(inf.reason)),
@@ -825,13 +855,14 @@ fn sim_robots(planned: &Robot, s: &SimSettings) -> Result<(Robot, Robot), String
 }
 
 /// Runs the simulation of `trajectory` (planned for `robot` with `method`) as `cdpr simulate`
-/// would: RK4 at 0.5 ms, or at a smaller step where the stiffest cable needs one; returns the
+/// would, with the task's `winch` limits: RK4 at 0.5 ms, or at a smaller step where the stiffest cable needs one; returns the
 /// result and the step used.
 fn sim_job(
     robot: &Robot,
     trajectory: &Trajectory,
     method: TensionMethod,
     settings: &SimSettings,
+    winch: SimWinchLimits,
 ) -> SimMessage {
     let (planned, actual) = sim_robots(robot, settings)?;
     let controller = settings.controller.controller();
@@ -839,7 +870,7 @@ fn sim_job(
         dt,
         integrator: IntegratorKind::Rk4,
         damping: Damping::Ratio(settings.damping_ratio),
-        winch: SimWinchLimits::default(),
+        winch,
         applied: Wrench::zero(),
     };
     let model = SimModel::new(&actual, options(DEFAULT_DT)).map_err(|e| e.to_string())?;

@@ -443,6 +443,23 @@ fn settings_ui(ui: &mut Ui, s: &mut ViewerState) {
     let mut dt = t.dt.unwrap_or(1e-3);
     number(ui, "sample step (s)", &mut dt, 1e-4..=1.0, 1e-4);
     t.dt = Some(dt);
+    let mut verify = t.verify_simulation == Some(true);
+    ui.checkbox(&mut verify, "verify by simulation")
+        .on_hover_text(
+            "simulate the plan on the robot's elastic cables (lengths control, the winch limits) \
+             and re-plan tighter until no cable goes slack and it tracks within the tolerance \
+             (`cdpr trajectory --verify-simulation`)",
+        );
+    t.verify_simulation = verify.then_some(true);
+    if verify {
+        let mut mm = t.max_tracking_error.unwrap_or(1e-3) * 1e3;
+        number(ui, "max tracking error (mm)", &mut mm, 1e-3..=1e3, 0.01);
+        t.max_tracking_error = Some(mm * 1e-3);
+    } else {
+        t.max_tracking_error = None;
+        t.cable_jerk_max = None;
+        t.tension_rate_max = None;
+    }
 }
 
 fn status_line(ui: &mut Ui, what: &str, status: &JobStatus) {
@@ -502,6 +519,7 @@ fn compute_ui(ui: &mut Ui, s: &mut ViewerState) {
             summary,
             samples,
             margin_scale,
+            check,
             ..
         } => {
             use crate::core::PlannedMotion;
@@ -511,10 +529,19 @@ fn compute_ui(ui: &mut Ui, s: &mut ViewerState) {
                 trajectory.segment_durations().len(),
                 samples.len()
             ));
-            match &summary.first_infeasible {
-                None => ui.label(RichText::new("feasible at every sample").color(OK)),
-                Some((_, why)) => ui.label(RichText::new(format!("NOT feasible {why}")).color(BAD)),
+            match (&summary.first_infeasible, check) {
+                (Some((_, why)), _) => {
+                    ui.label(RichText::new(format!("NOT feasible {why}")).color(BAD))
+                }
+                (None, Some(c)) if !c.passed => ui.label(
+                    RichText::new("feasible at every sample, but NOT executable (below)")
+                        .color(BAD),
+                ),
+                (None, _) => ui.label(RichText::new("feasible at every sample").color(OK)),
             };
+            if let Some(c) = check {
+                check_ui(ui, c);
+            }
             let peak = summary
                 .peak_tensions
                 .iter()
@@ -560,6 +587,47 @@ fn compute_ui(ui: &mut Ui, s: &mut ViewerState) {
                 .color(WARN),
         );
     }
+}
+
+/// The simulation check of a verified plan: the rigid optimum and the executable plan side by
+/// side, and the verdict with its figures.
+fn check_ui(ui: &mut Ui, c: &crate::core::executable::SimulationCheck) {
+    ui.label(format!(
+        "rigid optimum {:.3} s · executable {:.3} s ({:.3}×, smoothing {:.0} ms)",
+        c.rigid_duration,
+        c.duration,
+        c.duration / c.rigid_duration,
+        c.smoothing * 1e3
+    ));
+    if c.passed {
+        ui.label(
+            RichText::new(format!(
+                "simulation check passed in {} round{}: tracking {:.3} mm, tensions {:.0} … {:.0} N, no slack",
+                c.rounds,
+                if c.rounds == 1 { "" } else { "s" },
+                c.max_position_error * 1e3,
+                c.min_tension,
+                c.max_tension
+            ))
+            .color(OK),
+        );
+    } else {
+        ui.label(
+            RichText::new(format!(
+                "simulation check NOT passed after {} rounds: {}",
+                c.rounds,
+                c.failure.as_deref().unwrap_or("")
+            ))
+            .color(BAD),
+        );
+    }
+    ui.label(
+        RichText::new(format!(
+            "EA {:.2e} N, damping {}, winch commands ≤ {:.2} m/s, {:.2} m/s²",
+            c.stiffness, c.damping_ratio, c.max_winch_speed, c.max_winch_accel
+        ))
+        .weak(),
+    );
 }
 
 fn simulate_ui(ui: &mut Ui, s: &mut ViewerState) {

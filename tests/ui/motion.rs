@@ -258,6 +258,8 @@ fn snapshot_of_a_simulated_pick_and_place_with_a_slack_cable() {
         "/assets/tasks/pick_place.toml"
     ));
     cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    // The plan the robot can execute on its cables and winches (verified by simulation).
+    state.motion.task.verify_simulation = Some(true);
     cdpr::ui::motion_panel::compute_action(&mut state);
     wait_for_jobs(&mut state);
     // The winches pay out cable for the planned 150 kg, the platform carries 100 kg: lighter, it
@@ -275,6 +277,11 @@ fn snapshot_of_a_simulated_pick_and_place_with_a_slack_cable() {
     let t = sim.times[j];
     let slack_now: Vec<usize> = (0..8)
         .filter(|i| sim.result.samples[j].tensions[*i] <= 0.0)
+        .map(|i| i + 1)
+        .collect();
+    // Slack cables, and taut ones below the task's 10 N, are outside their limits.
+    let below: Vec<usize> = (0..8)
+        .filter(|i| sim.result.samples[j].tensions[*i] < 10.0 - 1e-6)
         .map(|i| i + 1)
         .collect();
     assert!(!slack_now.is_empty(), "at {t} s");
@@ -297,12 +304,11 @@ fn snapshot_of_a_simulated_pick_and_place_with_a_slack_cable() {
         .collect();
     assert_eq!(drawn, slack_now, "the slack cables hang");
     assert_eq!(scene.ghosts.len(), 3);
-    // Slack cables are below t_min: the verdict and the status line say so.
+    // The verdict and the status line say so.
+    assert!(slack_now.iter().all(|c| below.contains(c)));
     assert_eq!(
         s.assessment.verdict,
-        cdpr::ui::Verdict::SimulatedOutsideLimits {
-            cables: slack_now.clone()
-        }
+        cdpr::ui::Verdict::SimulatedOutsideLimits { cables: below }
     );
     assert!(scene.status.is_warning());
     h.snapshot_options(
@@ -311,4 +317,48 @@ fn snapshot_of_a_simulated_pick_and_place_with_a_slack_cable() {
             .threshold(2.0)
             .max_failed_pixels(200),
     );
+}
+
+/// "verify by simulation" in the Motion section plans what the robot can execute: the panel
+/// shows the rigid optimum and the executable plan side by side and the check's verdict; a plan
+/// that fails its check is marked so, and the header never calls it feasible.
+#[test]
+fn a_plan_verified_by_simulation_shows_the_rigid_and_the_executable_durations_and_its_verdict() {
+    let mut state = ViewerState::seed();
+    let task = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/tasks/pick_place.toml"
+    ));
+    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    let mut h = tall_harness(state);
+    open_motion(&mut h);
+    h.get_by_label("verify by simulation").click();
+    h.run();
+    assert_eq!(h.state().motion.task.verify_simulation, Some(true));
+    h.get_by_label("Compute").click();
+    h.step();
+    run_until(&mut h, 120.0, plan_done);
+    h.run();
+    h.get_by_label_contains("rigid optimum 3.525 s · executable 3.856 s (1.094×");
+    h.get_by_label_contains("simulation check passed in 1 round");
+    assert_eq!(
+        h.state().assessment.verdict.kind(),
+        "feasible",
+        "{}",
+        h.state().assessment.verdict.text()
+    );
+    // A tolerance no plan meets: NOT passed, and the plan shown is not feasible.
+    h.state_mut().motion.task.max_tracking_error = Some(1e-8);
+    h.get_by_label("Recompute").click();
+    h.step();
+    run_until(&mut h, 120.0, plan_done);
+    h.run();
+    h.get_by_label_contains("simulation check NOT passed after 6 rounds");
+    h.get_by_label_contains("NOT executable");
+    let pose = h.state().inputs.pose;
+    h.state_mut().motion.engage(&pose);
+    h.run();
+    let v = &h.state().assessment.verdict;
+    assert_eq!(v.kind(), "plan-not-executable", "{}", v.text());
+    assert!(v.text().contains("leaves the plan by"), "{}", v.text());
 }
