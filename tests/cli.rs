@@ -2140,13 +2140,13 @@ fn trajectory_verify_simulation_reports_the_check() {
     assert_eq!(c["slack_events"], 0);
     assert_eq!(c["stiffness"].as_f64(), Some(1.0e6));
     assert_eq!(c["damping_ratio"].as_f64(), Some(0.1));
-    let rigid = c["rigid_duration"].as_f64().unwrap();
-    let duration = v["duration"].as_f64().unwrap();
+    let rigid = c["rigid_duration"].as_f64().expect("a value");
+    let duration = v["duration"].as_f64().expect("a value");
     assert!((rigid - 3.5255).abs() < 1e-3, "{rigid}");
     assert!(duration > rigid && duration <= 1.15 * rigid, "{duration}");
-    assert!(c["max_position_error"].as_f64().unwrap() <= 1e-3);
-    assert!(c["min_tension"].as_f64().unwrap() >= 10.0);
-    assert!(c["max_winch_accel"].as_f64().unwrap() <= 5.0);
+    assert!(c["max_position_error"].as_f64().expect("a value") <= 1e-3);
+    assert!(c["min_tension"].as_f64().expect("a value") >= 10.0);
+    assert!(c["max_winch_accel"].as_f64().expect("a value") <= 5.0);
     assert_eq!(v["feasible"], true);
     // Without the flag there is no check.
     let plain = json(&["trajectory", "--task", PICK_PLACE, "--dt", "0.01", "--json"]);
@@ -2164,7 +2164,7 @@ fn trajectory_verify_simulation_reports_the_check() {
     ]);
     assert_eq!(soft["simulation_check"]["passed"], true);
     assert_eq!(soft["simulation_check"]["stiffness"].as_f64(), Some(3.0e5));
-    assert!(soft["duration"].as_f64().unwrap() > duration);
+    assert!(soft["duration"].as_f64().expect("a value") > duration);
     let out = cdpr(&[
         "trajectory",
         "--task",
@@ -2214,9 +2214,17 @@ fn simulate_applies_the_task_winch_limits_and_verifies_the_plan() {
     assert_eq!(rigid["winch_limits"]["max_speed"].as_f64(), Some(2.0));
     assert_eq!(rigid["winch_limits"]["max_accel"].as_f64(), Some(5.0));
     assert!(rigid["simulation_check"].is_null());
-    assert!(rigid["max_position_error"].as_f64().unwrap() > 0.1);
-    assert!(!rigid["slack_events"].as_array().unwrap().is_empty());
-    assert!(rigid["winch_commands"]["max_accel"].as_f64().unwrap() > 100.0);
+    assert!(rigid["max_position_error"].as_f64().expect("a value") > 0.1);
+    assert!(!rigid["slack_events"]
+        .as_array()
+        .expect("a value")
+        .is_empty());
+    assert!(
+        rigid["winch_commands"]["max_accel"]
+            .as_f64()
+            .expect("a value")
+            > 100.0
+    );
     let wide = json(&[
         "simulate",
         "--task",
@@ -2230,7 +2238,7 @@ fn simulate_applies_the_task_winch_limits_and_verifies_the_plan() {
         "--json",
     ]);
     assert_eq!(wide["winch_limits"]["max_speed"].as_f64(), Some(50.0));
-    assert!(wide["max_position_error"].as_f64().unwrap() < 1e-3);
+    assert!(wide["max_position_error"].as_f64().expect("a value") < 1e-3);
     let ok = json(&[
         "simulate",
         "--task",
@@ -2241,13 +2249,13 @@ fn simulate_applies_the_task_winch_limits_and_verifies_the_plan() {
         "--json",
     ]);
     assert_eq!(ok["simulation_check"]["passed"], true);
-    assert!(ok["slack_events"].as_array().unwrap().is_empty());
-    let err = ok["max_position_error"].as_f64().unwrap();
+    assert!(ok["slack_events"].as_array().expect("a value").is_empty());
+    let err = ok["max_position_error"].as_f64().expect("a value");
     assert!(err < 1e-3, "{err}");
     assert!(
         (err - ok["simulation_check"]["max_position_error"]
             .as_f64()
-            .unwrap())
+            .expect("a value"))
         .abs()
             < 1e-9,
         "the simulation is the check's"
