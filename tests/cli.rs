@@ -1686,7 +1686,11 @@ fn simulate_task_follows_the_trajectory_of_cdpr_trajectory() {
     assert_eq!(sim["payload"].as_f64(), Some(150.0));
     assert_eq!(sim["status"], "completed");
     let err = sim["max_position_error"].as_f64().expect("error");
-    assert!(err < 1e-3, "tensions track to within 1 mm, got {err:.3e} m");
+    // Measured 2.5e-12 m: the plan's tensions replayed exactly (within 100× of that).
+    assert!(
+        err < 2.5e-10,
+        "tensions track the plan exactly, got {err:.3e} m"
+    );
     let planned = traj["samples"].as_array().expect("samples");
     let samples = sim["samples"].as_array().expect("samples");
     assert!(samples.len() > 30);

@@ -10,8 +10,9 @@ use cdpr::core::sim::forward::{Drive, DriveMode, SimData};
 use cdpr::core::sim::integrator::Dynamics;
 use cdpr::core::sim::winch::Winches;
 use cdpr::core::sim::{
-    energy, simulate, stable_step, BodyState, Controller, Damping, Hold, IntegratorKind, Plan,
-    RunOptions, SimModel, SimOptions, SimResult, SimStatus, WinchLimits, DEFAULT_DAMPING_RATIO,
+    energy, simulate, stable_step, BodyState, Controller, Damping, Gains, Hold, IntegratorKind,
+    Plan, RunOptions, SimModel, SimOptions, SimResult, SimStatus, WinchLimits,
+    DEFAULT_DAMPING_RATIO,
 };
 use cdpr::core::stiffness::{cable_stiffness, elastic_spring_rates, load_stiffness, stiffness_at};
 use cdpr::core::tension::{solve_tensions, TensionMethod};
@@ -991,7 +992,7 @@ fn replay(
 /// it excites leave them slack for moments: reported as slack events, which the bound survives.)
 /// Force control replays the plan's tensions exactly (at every RK4 time, the steps split where the
 /// time-optimal acceleration jumps), so it tracks to the integrator's accuracy: measured 2.6e-12 m
-/// (time-optimal) and ~1e-9 m (quintic), although the platform is open-loop unstable in yaw under
+/// (time-optimal) and 1.6e-10 m (quintic), although the platform is open-loop unstable in yaw under
 /// fixed tensions (the geometric stiffness has negative eigenvalues, about −113 N·m/rad at the
 /// traverse): any error there grows e-fold in about 0.2 s.
 #[test]
@@ -1025,8 +1026,14 @@ fn the_planned_pick_and_place_is_tracked_with_tensions_and_with_lengths_as_ea_gr
             errors[2].0,
             errors[2].1
         );
+        // Measured 2.5e-12 m (time-optimal) and 1.6e-10 m (quintic): within 100× of that.
+        let replayed = if profile == "quintic" {
+            1.6e-8
+        } else {
+            2.5e-10
+        };
         assert!(
-            r.max_position_error < 1e-3,
+            r.max_position_error < replayed,
             "{profile}, tensions: {:.3e} m",
             r.max_position_error
         );
@@ -1041,4 +1048,105 @@ fn the_planned_pick_and_place_is_tracked_with_tensions_and_with_lengths_as_ea_gr
             errors[2].0
         );
     }
+}
+
+/// Computed torque against a payload it does not know: 160 kg carried on a plan for 150 kg,
+/// held at a tilted pose. Open-loop length control sags by the static compliance `K⁻¹ Δw`;
+/// computed torque's task-space PD leaves the steady error `Δw / (m K_p)` (m the planned mass),
+/// smaller by far; without its derivative gain (`kd = 0`) the same loop rings and its largest
+/// error grows. Each part fails when that gain is not applied.
+#[test]
+fn computed_torque_rejects_an_unknown_payload_by_its_gains() {
+    let planned = seed8();
+    let actual = planned.with_payload_mass(160.0).unwrap();
+    let model = SimModel::new(&actual, SimOptions::default()).unwrap();
+    let pose = tilted();
+    let hold = |controller: Controller, duration: f64| {
+        let h = Hold { pose, duration };
+        let mut plan = Plan::new(&h, &planned, Wrench::zero(), TensionMethod::ExactQp);
+        simulate(
+            &model,
+            &mut plan,
+            &controller,
+            &RunOptions {
+                duration,
+                sample_dt: 0.01,
+                control_dt: 1e-3,
+                initial: None,
+            },
+        )
+        .unwrap()
+    };
+    let lengths = hold(Controller::Lengths, 3.0);
+    let gains = Gains::default();
+    let ct = hold(Controller::ComputedTorque(gains), 3.0);
+    let m = RigidBody::of_robot(&planned).mass;
+    let expected = 10.0 * 9.8 / (m * gains.kp[2]);
+    eprintln!(
+        "160 kg on a 150 kg plan: lengths {:.4e} m, computed torque {:.4e} m (Δw/(m K_p) = {expected:.4e} m)",
+        lengths.final_position_error, ct.final_position_error
+    );
+    assert!(ct.final_position_error < 0.5 * lengths.final_position_error);
+    assert!(
+        (ct.final_position_error - expected).abs() < 0.01 * expected,
+        "{} vs {expected}",
+        ct.final_position_error
+    );
+    // Stiffer gains: less error, in proportion.
+    let stiff = Gains {
+        kp: gains.kp * 4.0,
+        kd: gains.kd * 2.0,
+    };
+    let ct4 = hold(Controller::ComputedTorque(stiff), 3.0);
+    let ratio = ct.final_position_error / ct4.final_position_error;
+    eprintln!("K_p x4: error ratio {ratio:.5}");
+    assert!((ratio - 4.0).abs() < 0.04, "{ratio}");
+    // No derivative gain: the loop rings; its largest error is larger than the damped loop's.
+    let undamped = hold(
+        Controller::ComputedTorque(Gains {
+            kp: gains.kp,
+            kd: Vector6::zeros(),
+        }),
+        1.0,
+    );
+    eprintln!(
+        "kd = 0: max {:.4e} m against {:.4e} m",
+        undamped.max_position_error, ct.max_position_error
+    );
+    assert!(
+        undamped.max_position_error > 1.3 * ct.max_position_error,
+        "{} vs {}",
+        undamped.max_position_error,
+        ct.max_position_error
+    );
+}
+
+/// The control period: force control replays the plan exactly when it is the step, and ramps
+/// linearly between control instants when it is longer, which lets the open-loop unstable yaw
+/// drift (README, *Controllers*): the pick-and-place's error grows by orders of magnitude. Fails
+/// when `control_dt` is ignored.
+#[test]
+fn a_longer_control_period_ramps_force_control_between_instants() {
+    let (robot, traj) = pick_place("time-optimal");
+    let model = SimModel::new(&robot, SimOptions::default()).unwrap();
+    let run = |control_dt: f64| {
+        let mut plan = Plan::new(&traj, &robot, Wrench::zero(), TensionMethod::ExactQp);
+        simulate(
+            &model,
+            &mut plan,
+            &Controller::Tensions,
+            &RunOptions {
+                duration: cdpr::core::PlannedMotion::duration(&traj),
+                sample_dt: 0.01,
+                control_dt,
+                initial: None,
+            },
+        )
+        .unwrap()
+        .max_position_error
+    };
+    let (exact, ramped) = (run(model.options.dt), run(5e-3));
+    eprintln!("force control: every step {exact:.3e} m, every 5 ms {ramped:.3e} m");
+    assert!(exact < 1e-9, "{exact}");
+    assert!(ramped > 1e-5, "{ramped}");
 }
