@@ -525,3 +525,88 @@ fn a_quintic_too_fast_for_the_cables_reports_where_it_fails() {
     assert!(!s.status[k].is_feasible() && s.status[k - 1].is_feasible());
     let _: &MotionState = &s.states[k];
 }
+
+/// Platform limits bound the time-optimal motion: with 0.5 m/s and 1 m/s² on the pick-and-place
+/// (its tension-bound optimum is faster) every sample keeps to them, both are reached, and the
+/// plan takes longer. Fails when the planner ignores `platform`.
+#[test]
+fn time_optimal_keeps_to_platform_limits() {
+    let robot = robot();
+    let path = pick_place();
+    let free = timed(&robot, &path, &time_optimal(1000, WinchLimits::default()));
+    let limited = Profile::TimeOptimal(TimeOptimalOptions {
+        platform: MotionLimits {
+            speed: Some(0.5),
+            accel: Some(1.0),
+            ..MotionLimits::default()
+        },
+        ..TimeOptimalOptions::default()
+    });
+    let traj = timed(&robot, &path, &limited);
+    assert!(
+        traj.duration() > free.duration() + 1.0,
+        "{}",
+        traj.duration()
+    );
+    let s = sampled(&robot, &traj, 1e-3);
+    let (mut v, mut a) = (0.0f64, 0.0f64);
+    for k in 0..s.len() {
+        assert!(s.status[k].is_feasible(), "t {}", s.times[k]);
+        v = v.max(s.states[k].velocity.norm());
+        a = a.max(s.states[k].acceleration.norm());
+    }
+    eprintln!(
+        "platform-limited: {:.4} s (free {:.4} s), peak speed {v:.5} m/s, accel {a:.5} m/s²",
+        traj.duration(),
+        free.duration()
+    );
+    // Collocation holds the limits at the grid points; between them the samples keep to them
+    // within 1e-5 (measured 1.8e-6 for the acceleration).
+    assert!(v <= 0.5 * (1.0 + 1e-5) && v > 0.49, "{v}");
+    assert!(a <= 1.0 * (1.0 + 1e-5) && a > 0.98, "{a}");
+}
+
+/// An applied wrench is part of the time-optimal problem: 800 N pressing down on the platform
+/// (a tool pushing on it) changes the lift's timing (measured 0.401 s against 0.474 s: the lift is
+/// bound by how fast it may decelerate with cables near 10 N, and the push helps), and the plan
+/// sampled with that wrench is feasible at every sample, while the plan made without it is not.
+/// Fails when the planner drops `applied`.
+#[test]
+fn time_optimal_plans_for_the_applied_wrench() {
+    use cdpr::core::Wrench;
+    let robot = robot();
+    let path = Path::new(vec![
+        pose([-1.5, -1.0, 0.7], [0.0; 3]),
+        pose([-1.5, -1.0, 1.6], [0.0; 3]),
+    ])
+    .unwrap();
+    let push = Wrench::from_array([0.0, 0.0, -800.0, 0.0, 0.0, 0.0]).unwrap();
+    let with = |applied: Wrench| {
+        Profile::TimeOptimal(TimeOptimalOptions {
+            applied,
+            ..TimeOptimalOptions::default()
+        })
+    };
+    let free = timed(&robot, &path, &with(Wrench::zero()));
+    let pushed = timed(&robot, &path, &with(push));
+    assert!(
+        (pushed.duration() - free.duration()).abs() > 0.05 * free.duration(),
+        "{} vs {}",
+        pushed.duration(),
+        free.duration()
+    );
+    let check = |traj: &Trajectory| {
+        let s = sample(
+            &robot,
+            traj,
+            &SampleOptions {
+                applied: push,
+                ..SampleOptions::default()
+            },
+        )
+        .unwrap();
+        (0..s.len()).all(|k| s.status[k].is_feasible())
+    };
+    assert!(check(&pushed), "the plan for the push holds it");
+    assert!(!check(&free), "the plan without the push does not");
+}
