@@ -1,5 +1,6 @@
-"""Optional anchor for benches/motion.rs: the same time-optimal problem solved by the `toppra`
-Python package (Pham & Pham's own implementation). Not a test or CI dependency:
+"""Anchor for benches/motion.rs: the same time-optimal problem solved by the `toppra` Python
+package (Pham & Pham's own implementation). python/tests/test_anchors.py imports this file and
+asserts our duration against its `segment` (CI installs toppra with the test extras); to time it:
 
     python3 -m venv /tmp/venv && /tmp/venv/bin/pip install toppra
     /tmp/venv/bin/python benches/anchors/toppra_seed6.py

@@ -3,6 +3,7 @@ environment (`pip install ./python[test]`): toppra (Pham & Pham's own TOPP-RA) f
 planner, and MuJoCo for the simulation (one free body on spatial tendons: a hold, and the winch
 commands of a verified plan replayed)."""
 
+import importlib.util
 import json
 import os
 import pathlib
@@ -11,9 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
-import mujoco  # noqa: E402
-import toppra as ta  # noqa: E402
-import toppra.constraint as constraint  # noqa: E402
+import mujoco
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 PICK_PLACE = str(REPO / "assets" / "tasks" / "pick_place.toml")
@@ -28,55 +27,32 @@ def cdpr_json(*args):
     return json.loads(out.stdout)
 
 
-# --- toppra: seed6 (6 cables: tensions unique, tau = A^-1 w, which toppra's second-order
-# constraint can state), 150 kg 0.4 m below the platform origin, 10 ... 3000 N, three translations.
-U6 = np.array([[-3.5, -3.5, 3.5], [-3.5, -3.5, 3.5], [3.5, -3.5, 3.5],
-               [3.5, -3.5, 3.5], [0.0, 3.5, 3.5], [0.0, 3.5, 3.5]])
-S6 = np.array([[-0.3, -0.3, -0.3], [0.3, 0.3, -0.3], [0.3, -0.3, -0.3],
-               [-0.3, 0.3, -0.3], [0.3, -0.3, -0.3], [-0.3, 0.3, -0.3]])
-VIAS6 = [[-0.6, -0.8, 0.7], [-0.6, -0.8, 1.6], [0.6, 0.4, 1.6], [0.6, 0.4, 0.7]]
-
-
-def toppra_duration(robot, grid=1000):
-    mass = robot["payload_mass"] + robot["platform"]["mass"]
-    gravity = np.array(robot["gravity"])
-    com = np.array([0.0, 0.0, -0.4])
-
-    def structure(o):
-        l = S6 + o - U6
-        u = l / np.linalg.norm(l, axis=1)[:, None]
-        return np.vstack([u.T, np.cross(S6, u).T])
-
-    def inv_dyn(q, qd, qdd):
-        f = mass * (gravity - qdd)
-        return np.linalg.solve(structure(q), np.concatenate([f, np.cross(com, f)]))
-
-    F = np.vstack([np.eye(6), -np.eye(6)])
-    g = np.concatenate([np.full(6, 3000.0), np.full(6, -10.0)])
-    total = 0.0
-    for a, b in zip(VIAS6, VIAS6[1:]):
-        path = ta.SplineInterpolator([0.0, 1.0], np.array([a, b]))
-        pc = constraint.SecondOrderConstraint(
-            inv_dyn, lambda q: F, lambda q: g, dof=3,
-            discretization_scheme=constraint.DiscretizationType.Collocation)
-        gridpoints = np.linspace(0.0, 1.0, grid + 1)
-        algo = ta.algorithm.TOPPRA([pc], path, gridpoints=gridpoints, solver_wrapper="seidel")
-        _, sd, _ = algo.compute_parameterization(0, 0)
-        total += float(np.sum(2.0 * np.diff(gridpoints) / (sd[:-1] + sd[1:])))
-    return total
+# --- toppra: the problem of benches/anchors/toppra_seed6.py (seed6: 6 cables, so the tensions are
+# unique, tau = A^-1 w, which toppra's second-order constraint can state; 150 kg 0.4 m below the
+# platform origin, 10 ... 3000 N, three translations), solved by that script's own code.
+def toppra_anchor():
+    spec = importlib.util.spec_from_file_location(
+        "toppra_seed6", REPO / "benches" / "anchors" / "toppra_seed6.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def test_time_optimal_agrees_with_toppra_on_seed6():
+    anchor = toppra_anchor()
     robot = cdpr_json("robot", "show", "seed6", "--json")
-    # The problem toppra states: every cable U6/S6, the body 0.4 m below the origin.
-    assert np.allclose([c["frame_point"] for c in robot["cables"]], U6)
-    assert np.allclose([c["platform_point"] for c in robot["cables"]], S6)
-    args = ["trajectory", "--robot", "seed6", "--profile", "time-optimal", "--tension-min", "10",
-            "--tension-max", "3000", "--dt", "0.01", "--json"]
-    for v in VIAS6:
+    # The problem the script states: every cable U/S, the body's mass and gravity.
+    assert np.allclose([c["frame_point"] for c in robot["cables"]], anchor.U)
+    assert np.allclose([c["platform_point"] for c in robot["cables"]], anchor.S)
+    assert robot["payload_mass"] + robot["platform"]["mass"] == anchor.M
+    assert np.allclose(robot["gravity"], anchor.G)
+    args = ["trajectory", "--robot", "seed6", "--profile", "time-optimal", "--tension-min",
+            str(anchor.T_MIN), "--tension-max", str(anchor.T_MAX), "--grid", str(anchor.GRID),
+            "--dt", "0.01", "--json"]
+    for v in anchor.VIAS:
         args += ["--via", ",".join(map(str, v))]
     ours = cdpr_json(*args)["duration"]
-    theirs = toppra_duration(robot)
+    theirs = sum(anchor.segment(a, b) for a, b in zip(anchor.VIAS, anchor.VIAS[1:]))
     print(f"toppra {theirs:.5f} s, cdpr {ours:.5f} s")
     assert abs(ours - theirs) <= 0.005 * theirs, (ours, theirs)
 

@@ -833,10 +833,10 @@ fn a_planned_move_is_tracked_with_tensions_and_better_with_stiffer_cables_with_l
     assert!(errors[1] < 5e-3, "{errors:?}");
 }
 
-/// The pick-and-place of `assets/tasks/pick_place.toml` (150 kg, 10 … 3000 N, winches at 2 m/s and
-/// 5 m/s²) timed by `profile`, as `cdpr trajectory --task` plans it; quintic takes the task's own
-/// segment durations (1.5, 3, 1.5 s).
-fn pick_place(profile: &str) -> (Robot, cdpr::core::trajectory::Trajectory) {
+/// The task file of the pick-and-place, `edit`ed, planned as `cdpr trajectory --task` plans it.
+fn plan_pick_place(
+    edit: impl FnOnce(&mut cdpr::core::trajectory::Task),
+) -> (Robot, cdpr::core::trajectory::Trajectory) {
     use cdpr::core::trajectory::{plan, Path, Plan as Timing, Task};
 
     let mut task = Task::from_toml(
@@ -844,7 +844,7 @@ fn pick_place(profile: &str) -> (Robot, cdpr::core::trajectory::Trajectory) {
         "pick_place.toml",
     )
     .unwrap();
-    task.profile = Some(profile.into());
+    edit(&mut task);
     let mut robot = seed8().with_payload_mass(task.payload.unwrap()).unwrap();
     robot
         .set_all_limits(task.tension_min, task.tension_max)
@@ -856,32 +856,25 @@ fn pick_place(profile: &str) -> (Robot, cdpr::core::trajectory::Trajectory) {
     }
 }
 
+/// The pick-and-place of `assets/tasks/pick_place.toml` (150 kg, 10 … 3000 N, winches at 2 m/s and
+/// 5 m/s²) timed by `profile`; quintic takes the task's own segment durations (1.5, 3, 1.5 s).
+fn pick_place(profile: &str) -> (Robot, cdpr::core::trajectory::Trajectory) {
+    plan_pick_place(|task| task.profile = Some(profile.into()))
+}
+
 /// The pick-and-place timed by an s-curve (1.8 m/s, 3 m/s², 20 m/s³; 60 °/s, 120 °/s²,
 /// 1000 °/s³), whose winch commands `L0` stay within 2.5 m/s and 8 m/s² (the task file's robot,
 /// EA 1e6 N).
 fn pick_place_s_curve() -> (Robot, cdpr::core::trajectory::Trajectory) {
-    use cdpr::core::trajectory::{plan, Path, Plan as Timing, Task};
-    let mut task = Task::from_toml(
-        include_str!("../../assets/tasks/pick_place.toml"),
-        "pick_place.toml",
-    )
-    .unwrap();
-    task.profile = Some("s-curve".into());
-    task.max_speed = Some(1.8);
-    task.max_accel = Some(3.0);
-    task.max_jerk = Some(20.0);
-    task.max_angular_speed = Some(60.0);
-    task.max_angular_accel = Some(120.0);
-    task.max_angular_jerk = Some(1000.0);
-    let mut robot = seed8().with_payload_mass(task.payload.unwrap()).unwrap();
-    robot
-        .set_all_limits(task.tension_min, task.tension_max)
-        .unwrap();
-    let path = Path::new(task.poses().unwrap()).unwrap();
-    match plan(&robot, &path, &task.to_profile().unwrap()).unwrap() {
-        Timing::Timed(t, _) => (robot, t),
-        Timing::Infeasible(i) => panic!("the s-curve has no timing: {}", i.reason),
-    }
+    plan_pick_place(|task| {
+        task.profile = Some("s-curve".into());
+        task.max_speed = Some(1.8);
+        task.max_accel = Some(3.0);
+        task.max_jerk = Some(20.0);
+        task.max_angular_speed = Some(60.0);
+        task.max_angular_accel = Some(120.0);
+        task.max_angular_jerk = Some(1000.0);
+    })
 }
 
 /// Issue #26's reproducer: the s-curve pick-and-place under length control with winches limited
