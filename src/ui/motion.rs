@@ -43,8 +43,9 @@ use crate::render::path::{path_margin_scale, path_points, via_points, PathLayer,
 
 use super::inputs::PoseInput;
 
-/// Time between recorded simulation samples, s.
-pub const SIM_SAMPLE_DT: f64 = 0.005;
+/// Time between recorded simulation samples, s: 0 records every integration step (the full-rate
+/// series: a one-step spike is in the plots and on the timeline).
+pub const SIM_SAMPLE_DT: f64 = 0.0;
 /// Speed factors the timeline offers.
 pub const SPEEDS: [f64; 6] = [0.1, 0.25, 0.5, 1.0, 2.0, 4.0];
 

@@ -641,6 +641,11 @@ fn simulate_ui(ui: &mut Ui, s: &mut ViewerState) {
         .plan
         .as_ref()
         .map_or(s.inputs.wrench.payload_mass, |p| p.key.robot.payload_mass);
+    // The limits the plan was made for (the task's), per cable.
+    let s_limits: Vec<f64> = s.motion.plan.as_ref().map_or_else(Vec::new, |p| {
+        p.key.robot.cables.iter().map(|c| c.limits.max).collect()
+    });
+    let s_limits = s_limits.as_slice();
     let m = &mut s.motion;
     ui.label(RichText::new("Simulate (elastic cables, winches)").strong());
     ui.horizontal(|ui| {
@@ -724,25 +729,85 @@ fn simulate_ui(ui: &mut Ui, s: &mut ViewerState) {
             )
         };
         ui.label(RichText::new(slack).color(if r.slack_events.is_empty() { OK } else { WARN }));
+        // The true peak over every step, and where (the plots draw each column's extremes).
+        if let Some((i, peak)) = r
+            .peak_tensions
+            .iter()
+            .copied()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+        {
+            let limit = sim_limit(s_limits, i);
+            let over = peak > limit;
+            ui.label(
+                RichText::new(format!(
+                    "peak tension {peak:.1} N: cable {} at t = {:.4} s{}",
+                    i + 1,
+                    r.peak_times.get(i).copied().unwrap_or(0.0),
+                    if over {
+                        format!(", above its {limit:.0} N limit")
+                    } else {
+                        String::new()
+                    }
+                ))
+                .color(if over { BAD } else { OK }),
+            );
+        }
         if stale {
             ui.label(RichText::new("stale: the settings changed since; Simulate").color(WARN));
         }
     }
 }
 
-/// Thins `n` points `(x(k), y(k))` evenly to at most [`PLOT_POINTS`], keeping the last; leaves
-/// out non-finite values.
-fn thinned(n: usize, xy: impl Fn(usize) -> (f64, f64)) -> PlotPoints<'static> {
+/// Cable `i`'s greatest tension in `limits`, N (unbounded when unknown).
+fn sim_limit(limits: &[f64], i: usize) -> f64 {
+    limits.get(i).copied().unwrap_or(f64::INFINITY)
+}
+
+/// Thins `n` points `(x(k), y(k))` to at most 2 × [`PLOT_POINTS`]: the series cut into
+/// [`PLOT_POINTS`] runs, each drawn by its least and its greatest point in time order (so a
+/// one-sample spike is drawn at its height, whatever the zoom), the first and the last point
+/// kept; leaves out non-finite values.
+pub fn thinned(n: usize, xy: impl Fn(usize) -> (f64, f64)) -> PlotPoints<'static> {
+    PlotPoints::from(min_max_thinned(n, xy))
+}
+
+/// The points of [`thinned`].
+pub fn min_max_thinned(n: usize, xy: impl Fn(usize) -> (f64, f64)) -> Vec<[f64; 2]> {
     let stride = n.div_ceil(PLOT_POINTS).max(1);
-    let mut pts: Vec<[f64; 2]> = (0..n)
-        .step_by(stride)
-        .chain((n > 0 && !(n - 1).is_multiple_of(stride)).then_some(n - 1))
-        .map(&xy)
-        .filter(|(x, y)| x.is_finite() && y.is_finite())
-        .map(|(x, y)| [x, y])
-        .collect();
+    let finite = |k: usize| {
+        let (x, y) = xy(k);
+        (x.is_finite() && y.is_finite()).then_some((k, [x, y]))
+    };
+    let mut pts: Vec<[f64; 2]> = Vec::with_capacity(2 * PLOT_POINTS + 2);
+    if let Some((_, p)) = (0..n).find_map(finite) {
+        pts.push(p);
+    }
+    for start in (0..n).step_by(stride) {
+        let run = (start..(start + stride).min(n)).filter_map(finite);
+        // The run's least and greatest points, each with its index.
+        type Point = Option<(usize, [f64; 2])>;
+        let (mut lo, mut hi): (Point, Point) = (None, None);
+        for (k, p) in run {
+            if lo.is_none_or(|(_, q)| p[1] < q[1]) {
+                lo = Some((k, p));
+            }
+            if hi.is_none_or(|(_, q)| p[1] > q[1]) {
+                hi = Some((k, p));
+            }
+        }
+        let (Some(lo), Some(hi)) = (lo, hi) else {
+            continue;
+        };
+        let (a, b) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
+        pts.push(a.1);
+        pts.push(b.1);
+    }
+    if let Some((_, p)) = (0..n).rev().find_map(finite) {
+        pts.push(p);
+    }
     pts.dedup();
-    PlotPoints::from(pts)
+    pts
 }
 
 fn plot(id: &str, y_label: &str, width: f32) -> Plot<'static> {
@@ -971,6 +1036,11 @@ fn timeline_controls_ui(ui: &mut Ui, s: &mut ViewerState) {
                 .clamping(egui::SliderClamping::Edits),
         );
         if slider.changed() {
+            // The slider shows three decimals: an edit within half of its last step of the end is
+            // the end (the last sample, which the rounded value would miss).
+            if duration - m.time < 0.5e-3 {
+                m.time = duration;
+            }
             m.playing = false;
             m.engage(&pose);
         }
@@ -1004,17 +1074,26 @@ fn timeline_controls_ui(ui: &mut Ui, s: &mut ViewerState) {
         }
     });
     let m = &s.motion;
-    let what = match (m.showing(), m.played_simulation().is_some()) {
-        (false, _) => "the 3D view shows the panel's pose".to_owned(),
-        (true, false) => format!(
-            "planned: t = {:.3} s of {duration:.3} s (sample {})",
-            m.time,
-            m.plan_index().map_or(0, |k| k + 1)
+    // The instant shown is the sample's, not the slider's (the last sample at or before it).
+    let what = match (m.showing(), m.played_simulation(), m.display_key()) {
+        (true, Some(sim), Some((_, Source::Simulation, j))) => format!(
+            "simulated (solid) and planned (ghost): sample {} of {} at t = {:.4} s of {:.4} s",
+            j + 1,
+            sim.times.len(),
+            sim.times.get(j).copied().unwrap_or(0.0),
+            sim.result.end_time
         ),
-        (true, true) => format!(
-            "simulated (solid) and planned (ghost): t = {:.3} s of {duration:.3} s",
-            m.time
-        ),
+        (true, _, _) => {
+            let k = m.plan_index().unwrap_or(0);
+            let times = m.samples().map_or(&[][..], |s| &s.times[..]);
+            format!(
+                "planned: sample {} of {} at t = {:.4} s of {duration:.4} s",
+                k + 1,
+                times.len(),
+                times.get(k).copied().unwrap_or(0.0)
+            )
+        }
+        (false, _, _) => "the 3D view shows the panel's pose".to_owned(),
     };
     ui.horizontal(|ui| {
         ui.label(RichText::new(what).weak());
@@ -1030,4 +1109,34 @@ fn timeline_controls_ui(ui: &mut Ui, s: &mut ViewerState) {
             }
         }
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A one-sample spike in a long series is drawn at its height (each run of the series by its
+    /// least and greatest points), the first and last points are kept, and the points stay few.
+    #[test]
+    fn thinning_keeps_every_runs_extremes() {
+        let n = 7051;
+        let y = |k: usize| match k {
+            4321 => 3964.0,
+            4322 => -50.0,
+            _ => 500.0 + (k as f64 * 0.01).sin(),
+        };
+        let pts = min_max_thinned(n, |k| (k as f64 * 5e-4, y(k)));
+        assert!(pts.len() <= 2 * PLOT_POINTS + 2, "{}", pts.len());
+        assert!(pts.contains(&[4321.0 * 5e-4, 3964.0]));
+        assert!(pts.contains(&[4322.0 * 5e-4, -50.0]));
+        assert_eq!(pts[0], [0.0, y(0)]);
+        assert_eq!(
+            *pts.last().expect("points"),
+            [(n - 1) as f64 * 5e-4, y(n - 1)]
+        );
+        assert!(pts.windows(2).all(|w| w[0][0] <= w[1][0]), "in time order");
+        // Short series are drawn whole; non-finite points are left out.
+        let short = min_max_thinned(5, |k| (k as f64, if k == 2 { f64::NAN } else { 1.0 }));
+        assert_eq!(short.len(), 4);
+    }
 }

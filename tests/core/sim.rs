@@ -1143,3 +1143,50 @@ fn a_longer_control_period_ramps_force_control_between_instants() {
     assert!(exact < 1e-9, "{exact}");
     assert!(ramped > 1e-5, "{ramped}");
 }
+
+/// The peaks of a run are over every step and say when: with a sample at every step, the sample at
+/// each cable's peak time carries exactly its peak (the rigid time-optimal pick-and-place on length
+/// control, whose one-step spikes a 5 ms sampling missed).
+#[test]
+fn peak_tensions_are_over_every_step_and_say_when() {
+    let (robot, traj) = pick_place("time-optimal");
+    let model = SimModel::new(&robot, SimOptions::default()).unwrap();
+    let mut plan = Plan::new(&traj, &robot, Wrench::zero(), TensionMethod::ExactQp);
+    let run = |sample_dt: f64, plan: &mut Plan| {
+        simulate(
+            &model,
+            plan,
+            &Controller::Lengths,
+            &RunOptions {
+                duration: cdpr::core::PlannedMotion::duration(&traj),
+                sample_dt,
+                control_dt: model.options.dt,
+                initial: None,
+            },
+        )
+        .unwrap()
+    };
+    let full = run(model.options.dt, &mut plan);
+    let coarse = run(5e-3, &mut plan);
+    assert_eq!(full.peak_tensions, coarse.peak_tensions);
+    assert_eq!(full.peak_times, coarse.peak_times);
+    for i in 0..robot.n_cables() {
+        let s = full
+            .samples
+            .iter()
+            .find(|s| (s.t - full.peak_times[i]).abs() < 1e-12)
+            .expect("a sample at the peak");
+        assert_eq!(s.tensions[i], full.peak_tensions[i], "cable {}", i + 1);
+        assert!(full
+            .samples
+            .iter()
+            .all(|q| q.tensions[i] <= full.peak_tensions[i]));
+    }
+    // The 5 ms samples miss the spike the peak records.
+    let sampled_max = coarse
+        .samples
+        .iter()
+        .map(|s| s.tensions[7])
+        .fold(0.0_f64, f64::max);
+    assert!(sampled_max < 0.9 * coarse.peak_tensions[7], "{sampled_max}");
+}

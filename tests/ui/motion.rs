@@ -362,3 +362,37 @@ fn a_plan_verified_by_simulation_shows_the_rigid_and_the_executable_durations_an
     assert_eq!(v.kind(), "plan-not-executable", "{}", v.text());
     assert!(v.text().contains("leaves the plan by"), "{}", v.text());
 }
+
+/// The end of the timeline is reachable by scrubbing: the slider shows three decimals, so the
+/// time-optimal plan's 3.525469 s end reads 3.525, which once showed the sample before the last
+/// (t = 3.525 s); an edit within half a step of the end is the end, and the line under the
+/// timeline names the sample shown and its own time.
+#[test]
+fn scrubbing_to_the_end_shows_the_last_sample_and_says_which() {
+    let mut state = ViewerState::seed();
+    let task = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/tasks/pick_place.toml"
+    ));
+    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    cdpr::ui::motion_panel::compute_action(&mut state);
+    wait_for_jobs(&mut state);
+    let mut h = tall_harness(state);
+    open_motion(&mut h);
+    slider(&h, "time (s)").set_value_accesskit(3.5254);
+    h.run();
+    let s = h.state();
+    let samples = s.motion.samples().expect("samples");
+    let last = samples.len() - 1;
+    assert_eq!(s.motion.plan_index(), Some(last));
+    assert_eq!(s.assessment.pose, samples.states[last].pose);
+    h.get_by_label_contains(&format!(
+        "planned: sample {} of {} at t = 3.5255 s of 3.5255 s",
+        last + 1,
+        last + 1
+    ));
+    // A time inside the plan shows the sample at or before it, by its own time.
+    slider(&h, "time (s)").set_value_accesskit(1.2345);
+    h.run();
+    h.get_by_label_contains("planned: sample 1235 of 3527 at t = 1.2340 s of 3.5255 s");
+}

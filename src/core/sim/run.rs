@@ -106,6 +106,8 @@ pub struct SimResult {
     pub slack_events: Vec<SlackEvent>,
     /// Greatest tension of each cable over the run, N.
     pub peak_tensions: Vec<f64>,
+    /// When each cable's greatest tension was reached, s (every step counts, not only samples).
+    pub peak_times: Vec<f64>,
     /// Least tension of each cable over the run, N (0 once it went slack).
     pub least_tensions: Vec<f64>,
     /// What the winches were told (winch drive): their references' greatest speed, acceleration
@@ -200,6 +202,7 @@ pub fn simulate(
         samples: Vec::with_capacity(n_steps / sample_every + 2),
         slack_events: Vec::new(),
         peak_tensions: vec![0.0; n],
+        peak_times: vec![0.0; n],
         least_tensions: vec![f64::INFINITY; n],
         commands: CommandStats::default(),
         max_position_error: 0.0,
@@ -282,7 +285,10 @@ pub fn simulate(
             .zip(result.peak_tensions.iter_mut().zip(taut.iter_mut()))
             .enumerate()
         {
-            *peak = peak.max(tension);
+            if tension > *peak {
+                *peak = tension;
+                result.peak_times[i] = t;
+            }
             result.least_tensions[i] = result.least_tensions[i].min(tension);
             let now_taut = tension > 0.0;
             if *was_taut && !now_taut {
