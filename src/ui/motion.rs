@@ -654,19 +654,21 @@ impl MotionView {
     }
 
     /// What the assessment shown now depends on, beyond the inputs: `None` when the pose is
-    /// shown, else the result generation, the source and the sample index.
+    /// shown, else the results' generation, the source and the sample index.
     pub fn display_key(&self) -> DisplayKey {
         if !self.showing() {
             return None;
         }
+        // The results' generation (a new plan or a new simulation of the same plan), not only
+        // the plan's: a simulation run again at the same instant is another assessment.
         Some(match self.played_simulation() {
             Some(sim) => (
-                self.plan_generation,
+                self.generation,
                 Source::Simulation,
                 sample_index(&sim.times, self.time),
             ),
             None => (
-                self.plan_generation,
+                self.generation,
                 Source::Plan,
                 sample_index(&self.samples()?.times, self.time),
             ),

@@ -396,3 +396,57 @@ fn scrubbing_to_the_end_shows_the_last_sample_and_says_which() {
     h.run();
     h.get_by_label_contains("planned: sample 1235 of 3527 at t = 1.2340 s of 3.5255 s");
 }
+
+/// A simulation run again with the timeline at the same instant is assessed again: the verdict,
+/// the table's tensions and the 3D view are the new run's at once (they once stayed the old
+/// run's, or the plan's, until the slider moved).
+#[test]
+fn a_simulation_run_again_at_the_same_instant_is_shown_at_once() {
+    let mut state = ViewerState::seed();
+    state.motion.task.vias = vec![via([0.0, 0.0, 1.0], 0.0), via([0.6, 0.4, 1.4], 15.0)];
+    state.motion.task.duration = Some(1.5);
+    cdpr::ui::motion_panel::compute_action(&mut state);
+    wait_for_jobs(&mut state);
+    state.motion.start_simulation();
+    wait_for_jobs(&mut state);
+    let end = state.motion.duration();
+    state.motion.time = end;
+    let pose = state.inputs.pose;
+    state.motion.engage(&pose);
+    state.update();
+    let first = state
+        .assessment
+        .solution
+        .clone()
+        .expect("solution")
+        .tensions;
+    // Again, carrying 100 kg instead of the planned 150 kg: other tensions at the same instant.
+    state.motion.sim.actual_payload = Some(100.0);
+    state.motion.start_simulation();
+    wait_for_jobs(&mut state);
+    assert_eq!(state.motion.time, end);
+    let sim = state
+        .motion
+        .simulation
+        .as_ref()
+        .expect("the new simulation");
+    let last = sim
+        .result
+        .samples
+        .last()
+        .expect("a sample")
+        .tensions
+        .clone();
+    let shown = state
+        .assessment
+        .solution
+        .clone()
+        .expect("solution")
+        .tensions;
+    assert_eq!(shown, last, "the new run's tensions");
+    assert_ne!(shown, first);
+    let scene = state.scene.as_ref().expect("scene");
+    for (c, t) in scene.cables.iter().zip(&last) {
+        assert!((f64::from(c.tension) - t).abs() < 1e-3 * t.max(1.0));
+    }
+}
