@@ -2309,3 +2309,48 @@ fn verify_simulation_bad_input_is_one_line_and_exit_2() {
         "would verify nothing",
     );
 }
+
+/// `--cable-model elastic`: the task's winch limits bound what the winches drive, the unstretched
+/// lengths `L0 = l / (1 + τ/EA)`. The rigid time-optimal plan fails that check (its tensions jump,
+/// so `L0` does: status `winch-speed` / `winch-accel`), the plan verified by simulation passes it,
+/// and with the ideal model the limits bound `l` as before (the rigid plan feasible).
+#[test]
+fn elastic_cables_bound_the_winch_on_the_unstretched_length() {
+    let ideal = json(&["trajectory", "--task", PICK_PLACE, "--dt", "0.01", "--json"]);
+    assert_eq!(ideal["feasible"], true);
+    let rigid = json(&[
+        "trajectory",
+        "--task",
+        PICK_PLACE,
+        "--cable-model",
+        "elastic",
+        "--json",
+    ]);
+    assert_eq!(rigid["feasible"], false);
+    let reason = rigid["infeasible_reason"].as_str().expect("a reason");
+    assert!(reason.contains("unstretched length"), "{reason}");
+    let statuses: Vec<&str> = rigid["samples"]
+        .as_array()
+        .expect("samples")
+        .iter()
+        .map(|s| s["status"].as_str().expect("status"))
+        .collect();
+    assert!(statuses.iter().any(|s| *s == "winch-accel"), "{statuses:?}");
+    assert!(statuses
+        .iter()
+        .all(|s| s.starts_with("winch") || *s == "feasible"));
+    let verified = json(&[
+        "trajectory",
+        "--task",
+        PICK_PLACE,
+        "--cable-model",
+        "elastic",
+        "--verify-simulation",
+        "--json",
+    ]);
+    assert_eq!(
+        verified["feasible"], true,
+        "{}",
+        verified["infeasible_reason"]
+    );
+}

@@ -28,8 +28,8 @@ use crate::core::executable::{
 };
 use crate::core::sim::{WinchLimits as SimWinchLimits, DEFAULT_DAMPING_RATIO};
 use crate::core::trajectory::{
-    plan, sample, Path, Plan, ProfileKind, SampleOptions, Samples, Summary, Task,
-    TimeOptimalReport, Trajectory,
+    check_unstretched, plan, sample, Path, Plan, ProfileKind, SampleOptions, Samples, Summary,
+    Task, TimeOptimalReport, Trajectory,
 };
 use crate::core::{PlannedMotion, Robot};
 
@@ -247,7 +247,11 @@ pub(super) fn compute_named(
     };
     let outcome = match planned {
         Plan::Timed(traj, report) => {
-            let samples = sample(&robot, &traj, &opts)?;
+            let mut samples = sample(&robot, &traj, &opts)?;
+            if cable_model == CableModel::Elastic {
+                // Elastic cables: the winch limits bound what the winch drives, L0.
+                check_unstretched(&mut samples, &robot, &opts.winch);
+            }
             let summary = samples.summary(&robot, &opts.winch);
             Outcome::Timed {
                 traj,

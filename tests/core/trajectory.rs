@@ -610,3 +610,53 @@ fn time_optimal_plans_for_the_applied_wrench() {
     assert!(check(&pushed), "the plan for the push holds it");
     assert!(!check(&free), "the plan without the push does not");
 }
+
+/// `check_unstretched` judges the winch limits on `L0 = l / (1 + τ/EA)`: on the s-curve
+/// pick-and-place (continuous tensions) its speed and acceleration are those of an independent
+/// estimate (central differences of `L0` every 1 ms, at the largest), so limits just above them
+/// pass every sample and limits just below fail the first sample beyond them.
+#[test]
+fn unstretched_winch_limits_are_judged_on_l0() {
+    use cdpr::core::trajectory::check_unstretched;
+    let robot = robot();
+    let path = pick_place();
+    let profile = Profile::SCurve(MotionLimits {
+        speed: Some(1.8),
+        accel: Some(3.0),
+        jerk: Some(20.0),
+        angular_speed: Some(60f64.to_radians()),
+        angular_accel: Some(120f64.to_radians()),
+        angular_jerk: Some(1000f64.to_radians()),
+    });
+    let traj = timed(&robot, &path, &profile);
+    let s = sampled(&robot, &traj, 1e-3);
+    let ea = robot.cables[0].properties.axial_stiffness;
+    let n = robot.n_cables();
+    let l0 = |k: usize, i: usize| s.lengths_at(k)[i] / (1.0 + s.tensions_at(k)[i] / ea);
+    let (mut v, mut a) = (0.0f64, 0.0f64);
+    for k in 1..s.len() - 2 {
+        let h = s.times[k + 1] - s.times[k];
+        for i in 0..n {
+            v = v.max(((l0(k + 1, i) - l0(k - 1, i)) / (2.0 * h)).abs());
+            a = a.max(((l0(k + 1, i) - 2.0 * l0(k, i) + l0(k - 1, i)) / (h * h)).abs());
+        }
+    }
+    eprintln!("s-curve: |L̇0| ≤ {v:.4} m/s, |L̈0| ≤ {a:.4} m/s²");
+    let judged = |speed: f64, accel: f64| {
+        let mut t = s.clone();
+        check_unstretched(
+            &mut t,
+            &robot,
+            &WinchLimits {
+                cable_speed_max: Some(speed),
+                cable_accel_max: Some(accel),
+            },
+        );
+        t.status
+    };
+    assert!(judged(1.01 * v, 1.01 * a).iter().all(|st| st.is_feasible()));
+    let slow = judged(0.99 * v, 1e3);
+    assert!(slow.iter().any(|st| st.kind() == "winch-speed"));
+    let stiff = judged(1e3, 0.99 * a);
+    assert!(stiff.iter().any(|st| st.kind() == "winch-accel"));
+}

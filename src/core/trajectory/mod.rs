@@ -29,7 +29,9 @@ use crate::core::pose::Pose;
 use crate::core::robot::Robot;
 
 pub use path::{Path, Segment};
-pub use sample::{index_at, sample, SampleOptions, SampleStatus, Sampler, Samples, Summary};
+pub use sample::{
+    check_unstretched, index_at, sample, SampleOptions, SampleStatus, Sampler, Samples, Summary,
+};
 pub use scaling::{Phase, ScalingState, TimeScaling};
 pub use task::{Task, TaskRun, Via};
 pub use time_optimal::{TimeOptimalOptions, TimeOptimalReport};

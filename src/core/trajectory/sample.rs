@@ -73,6 +73,21 @@ pub enum SampleStatus {
         /// Its acceleration, m/s².
         value: f64,
     },
+    /// Elastic cables: the winch of cable `cable` (0-based), which drives the unstretched length
+    /// `L0 = l / (1 + τ/EA)`, turns faster than its limit: `value` m/s ([`check_unstretched`]).
+    WinchSpeed {
+        /// Cable, 0-based.
+        cable: usize,
+        /// `L̇0`, m/s.
+        value: f64,
+    },
+    /// Elastic cables: the winch of cable `cable` accelerates beyond its limit: `value` m/s².
+    WinchAccel {
+        /// Cable, 0-based.
+        cable: usize,
+        /// `L̈0`, m/s².
+        value: f64,
+    },
 }
 
 impl SampleStatus {
@@ -89,6 +104,8 @@ impl SampleStatus {
             SampleStatus::OutsideFrame => "outside-frame",
             SampleStatus::CableSpeed { .. } => "cable-speed",
             SampleStatus::CableAccel { .. } => "cable-accel",
+            SampleStatus::WinchSpeed { .. } => "winch-speed",
+            SampleStatus::WinchAccel { .. } => "winch-accel",
         }
     }
 
@@ -116,6 +133,18 @@ impl SampleStatus {
             ),
             SampleStatus::CableAccel { cable, value } => format!(
                 "cable {} accelerates at {:.4} m/s², beyond the winch limit {} m/s²",
+                cable + 1,
+                value.abs(),
+                winch.cable_accel_max.unwrap_or(f64::INFINITY)
+            ),
+            SampleStatus::WinchSpeed { cable, value } => format!(
+                "the winch of cable {} (its unstretched length l / (1 + τ/EA)) runs at {:.4} m/s, beyond the winch limit {} m/s",
+                cable + 1,
+                value.abs(),
+                winch.cable_speed_max.unwrap_or(f64::INFINITY)
+            ),
+            SampleStatus::WinchAccel { cable, value } => format!(
+                "the winch of cable {} (its unstretched length l / (1 + τ/EA)) accelerates at {:.4} m/s², beyond the winch limit {} m/s² (the tensions jump: --verify-simulation plans what the winches can follow)",
                 cable + 1,
                 value.abs(),
                 winch.cable_accel_max.unwrap_or(f64::INFINITY)
@@ -271,6 +300,73 @@ pub fn index_at(times: &[f64], t: f64) -> usize {
         return 0;
     }
     times.partition_point(|&x| x <= t).saturating_sub(1)
+}
+
+/// The winch limits on elastic cables: each winch drives the unstretched length
+/// `L0 = l / (1 + τ/EA)`, so `winch`'s speed and acceleration limits bound `L̇0` and `L̈0`, taken
+/// from the samples' own `L0` by three-point differences (one-sided at the ends), instead of the
+/// cable's `l̇`, `l̈`. Every sample whose tensions are feasible is judged again on `L0` (its
+/// `cable-speed` / `cable-accel` verdict on `l` replaced); the others keep their status.
+pub fn check_unstretched(samples: &mut Samples, robot: &Robot, winch: &WinchLimits) {
+    let n = samples.n_cables;
+    let m = samples.len();
+    if m < 3 || (winch.cable_speed_max.is_none() && winch.cable_accel_max.is_none()) {
+        return;
+    }
+    let ea: Vec<f64> = robot
+        .cables
+        .iter()
+        .map(|c| c.properties.axial_stiffness)
+        .collect();
+    let l0 = |k: usize, i: usize| {
+        let (l, t) = (samples.lengths[k * n + i], samples.tensions[k * n + i]);
+        l / (1.0 + t.max(0.0) / ea[i])
+    };
+    let mut status = samples.status.clone();
+    for (k, st) in status.iter_mut().enumerate() {
+        let judged = matches!(
+            st,
+            SampleStatus::Feasible
+                | SampleStatus::CableSpeed { .. }
+                | SampleStatus::CableAccel { .. }
+        );
+        if !judged {
+            continue;
+        }
+        // Three points around k (the first and last use their neighbours), unevenly spaced.
+        let c = k.clamp(1, m - 2);
+        let (t0, t1, t2) = (samples.times[c - 1], samples.times[c], samples.times[c + 1]);
+        let (h0, h1) = (t1 - t0, t2 - t1);
+        let mut verdict = SampleStatus::Feasible;
+        for i in 0..n {
+            let (a, b, d) = (l0(c - 1, i), l0(c, i), l0(c + 1, i));
+            let accel = 2.0 * (h0 * d - (h0 + h1) * b + h1 * a) / (h0 * h1 * (h0 + h1));
+            let speed_mid = (d - a) / (h0 + h1);
+            let speed = speed_mid + accel * (samples.times[k] - t1);
+            if winch
+                .cable_speed_max
+                .is_some_and(|v| speed.abs() > v * (1.0 + 1e-9))
+            {
+                verdict = SampleStatus::WinchSpeed {
+                    cable: i,
+                    value: speed,
+                };
+                break;
+            }
+            if winch
+                .cable_accel_max
+                .is_some_and(|a| accel.abs() > a * (1.0 + 1e-9))
+            {
+                verdict = SampleStatus::WinchAccel {
+                    cable: i,
+                    value: accel,
+                };
+                break;
+            }
+        }
+        *st = verdict;
+    }
+    samples.status = status;
 }
 
 /// Samples `trajectory` every `opts.dt` (and at its end) for `robot`.
