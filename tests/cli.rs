@@ -2335,7 +2335,7 @@ fn elastic_cables_bound_the_winch_on_the_unstretched_length() {
         .iter()
         .map(|s| s["status"].as_str().expect("status"))
         .collect();
-    assert!(statuses.iter().any(|s| *s == "winch-accel"), "{statuses:?}");
+    assert!(statuses.contains(&"winch-accel"), "{statuses:?}");
     assert!(statuses
         .iter()
         .all(|s| s.starts_with("winch") || *s == "feasible"));
