@@ -2354,3 +2354,26 @@ fn elastic_cables_bound_the_winch_on_the_unstretched_length() {
         verified["infeasible_reason"]
     );
 }
+
+/// The time-optimal report's failed check between grid points is said in the text.
+#[test]
+fn a_plan_not_verified_between_grid_points_says_so() {
+    let out = cdpr(&[
+        "trajectory",
+        "--task",
+        PICK_PLACE,
+        "--tension-max",
+        "680",
+        "--grid",
+        "6",
+        "--dt",
+        "0.01",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    assert!(
+        text.contains("6 rounds") || text.contains("NOT verified between grid points"),
+        "{text}"
+    );
+    assert!(text.contains("NOT verified between grid points"), "{text}");
+}

@@ -660,3 +660,27 @@ fn unstretched_winch_limits_are_judged_on_l0() {
     let stiff = judged(1e3, 0.99 * a);
     assert!(stiff.iter().any(|st| st.kind() == "winch-accel"));
 }
+
+/// A grid too coarse for the problem: the pick-and-place with 10 … 680 N (near what the traverse
+/// needs) on 6 intervals a segment fails the check between grid points in every one of the
+/// planner's 6 rounds, and the report says so (`verified: false`; the command line prints "NOT
+/// verified between grid points"); on 1000 intervals the same problem is verified. Fails when the
+/// check is skipped or always passes.
+#[test]
+fn a_coarse_time_optimal_grid_is_reported_not_verified() {
+    let mut robot = seed8();
+    robot.set_all_limits(Some(10.0), Some(680.0)).unwrap();
+    let winch = WinchLimits {
+        cable_speed_max: Some(2.0),
+        cable_accel_max: Some(5.0),
+    };
+    let report =
+        |grid: usize| match plan(&robot, &pick_place(), &time_optimal(grid, winch)).unwrap() {
+            Plan::Timed(_, r) => r.unwrap(),
+            Plan::Infeasible(i) => panic!("{grid}: {}", i.reason),
+        };
+    let coarse = report(6);
+    assert!(!coarse.verified && coarse.rounds == 6, "{coarse:?}");
+    let fine = report(1000);
+    assert!(fine.verified, "{fine:?}");
+}
