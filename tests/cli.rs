@@ -2377,3 +2377,67 @@ fn a_plan_not_verified_between_grid_points_says_so() {
     );
     assert!(text.contains("NOT verified between grid points"), "{text}");
 }
+
+/// The trapezoid and s-curve profiles simulated (their success paths) on the robot's cables with
+/// the task's winch limits: the s-curve (continuous acceleration) tracks within 1 mm with no
+/// slack cable as planned; the trapezoid's acceleration jumps, so the winches cannot follow its
+/// length commands (slack, 0.17 m off), until `--verify-simulation` smooths it (within 1 mm, its
+/// duration a few per cent over the closed form's `L/V + V/A`).
+#[test]
+fn simulate_trapezoid_and_s_curve_plans() {
+    let run = |profile: &str, extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "--via",
+            "0,0,1",
+            "--via",
+            "0.9,0,1",
+            "--profile",
+            profile,
+            "--max-speed",
+            "0.6",
+            "--max-accel",
+            "1.5",
+            "--tension-min",
+            "10",
+            "--cable-speed-max",
+            "2",
+            "--cable-accel-max",
+            "5",
+            "--sample-dt",
+            "0.5",
+            "--json",
+        ];
+        args.extend(extra);
+        let v = json(&args);
+        assert_eq!(v["profile"], profile);
+        assert_eq!(v["status"], "completed");
+        assert_eq!(v["winch_limits"]["max_accel"].as_f64(), Some(5.0));
+        v
+    };
+    let closed_form = 0.9 / 0.6 + 0.6 / 1.5;
+    let s_curve = run("s-curve", &["--max-jerk", "10"]);
+    assert!(s_curve["plan_duration"].as_f64().expect("duration") > closed_form);
+    assert!(s_curve["slack_events"]
+        .as_array()
+        .expect("events")
+        .is_empty());
+    assert!(s_curve["max_position_error"].as_f64().expect("error") < 1e-3);
+    let trapezoid = run("trapezoid", &[]);
+    let d = trapezoid["plan_duration"].as_f64().expect("duration");
+    assert!((d - closed_form).abs() < 1e-9, "{d}");
+    assert!(!trapezoid["slack_events"]
+        .as_array()
+        .expect("events")
+        .is_empty());
+    assert!(trapezoid["max_position_error"].as_f64().expect("error") > 0.05);
+    let verified = run("trapezoid", &["--verify-simulation"]);
+    assert_eq!(verified["simulation_check"]["passed"], true);
+    let d = verified["plan_duration"].as_f64().expect("duration");
+    assert!(d > closed_form && d < 1.1 * closed_form, "{d}");
+    assert!(verified["slack_events"]
+        .as_array()
+        .expect("events")
+        .is_empty());
+    assert!(verified["max_position_error"].as_f64().expect("error") < 1e-3);
+}

@@ -34,8 +34,9 @@
 //! acceleration fits in the share of `a_max` the tightened `l̈` leaves.
 //!
 //! Other profiles are checked the same way; trapezoid and s-curve re-plan with their limits scaled
-//! down, the quintic with longer segments. Their accelerations are continuous (s-curve, quintic)
-//! or not (trapezoid), and are not smoothed.
+//! down, the quintic with longer segments. The trapezoid's acceleration jumps as the optimum's
+//! does, so it is smoothed the same way; the s-curve's and the quintic's are continuous and are
+//! not.
 
 // `!(x > 0.0)` on purpose: unlike `x <= 0.0` it is also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -329,8 +330,11 @@ pub fn plan_round(
         Plan::Timed(t, r) => (t, r),
         Plan::Infeasible(_) => return Ok(None),
     };
+    // The profiles whose acceleration jumps are smoothed (the s-curve's and the quintic's is
+    // continuous already).
+    let jumps = matches!(profile, Profile::TimeOptimal(_) | Profile::Trapezoid(_));
     let traj = match traj.smoothed([tight.width, tight.width]) {
-        Some(t) if matches!(profile, Profile::TimeOptimal(_)) => t?,
+        Some(t) if jumps => t?,
         _ => traj,
     };
     let mut check = simulate_check(robot, &planned, &traj, winch, opts)?;
