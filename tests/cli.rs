@@ -2441,3 +2441,63 @@ fn simulate_trapezoid_and_s_curve_plans() {
         .is_empty());
     assert!(verified["max_position_error"].as_f64().expect("error") < 1e-3);
 }
+
+/// `cdpr cable` checks its ranges like every other command (a room-sized cable, real loads) and
+/// never prints a result the solver did not reach: each of these was once a NaN, a curve ending
+/// at the wrong point, or "did not converge" for an input out of range, with exit 0.
+#[test]
+fn cable_ranges_are_checked_and_a_result_ends_where_asked() {
+    let base = [
+        "cable",
+        "--from",
+        "0,0,3",
+        "--to",
+        "2,0,0",
+        "--linear-density",
+        "0.1",
+        "--axial-stiffness",
+        "1e6",
+    ];
+    let with = |extra: &[&'static str]| {
+        let mut v: Vec<&str> = base.to_vec();
+        v.extend_from_slice(extra);
+        v
+    };
+    bad_input(
+        &with(&["--tension-at-end", "1e300"]),
+        "--tension-at-end: 1e300 is above 1e9",
+    );
+    bad_input(
+        &with(&["--unstretched-length", "1e12"]),
+        "--unstretched-length: 1e12 is above 1e5",
+    );
+    bad_input(
+        &with(&["--tension-at-end", "100", "--gravity", "1e4"]),
+        "--gravity: 1e4 is above 1e3",
+    );
+    bad_input(
+        &[
+            "cable",
+            "--from",
+            "1.5e4,0,0",
+            "--to",
+            "0,0,0",
+            "--linear-density",
+            "0.1",
+            "--axial-stiffness",
+            "1e6",
+            "--tension-at-end",
+            "100",
+        ],
+        "--from: (1.5e4,0,0) m is outside ±1e4 m",
+    );
+    // The longest cable accepted converges to a curve that ends at --to.
+    let v = json(&with(&["--unstretched-length", "1e5", "--json"]));
+    let profile = v["profile"].as_array().expect("profile");
+    let last = floats(profile.last().expect("a point"));
+    assert!(
+        (last[0] - 2.0).abs() < 1e-6 && last[2].abs() < 1e-6,
+        "{last:?}"
+    );
+    assert!(v["horizontal_force"].as_f64().expect("H").is_finite());
+}

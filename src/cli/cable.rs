@@ -53,7 +53,16 @@ pub struct CableArgs {
     json: bool,
 }
 
-fn number(what: &str, text: &str, allow_inf: bool) -> Result<f64, CliError> {
+/// The ranges `cdpr cable` accepts (README): a room-sized cable, real materials and loads.
+const MAX_COORDINATE: f64 = 1e4; // m
+const MAX_LENGTH: f64 = 1e5; // m
+const MAX_TENSION: f64 = 1e9; // N
+const MAX_DENSITY: f64 = 1e3; // kg/m
+const MAX_STIFFNESS: f64 = 1e12; // N
+const MAX_GRAVITY: f64 = 1e3; // m/s²
+
+/// A number from `text` within `[lo, hi]` (`inf` allowed where `allow_inf`).
+fn number(what: &str, text: &str, allow_inf: bool, lo: f64, hi: f64) -> Result<f64, CliError> {
     let v: f64 = text
         .trim()
         .parse()
@@ -63,16 +72,60 @@ fn number(what: &str, text: &str, allow_inf: bool) -> Result<f64, CliError> {
             "{what}: '{text}' is not allowed here"
         )));
     }
+    if v.is_finite() && !(lo..=hi).contains(&v) {
+        let short = |x: f64| {
+            if x == 0.0 {
+                "0".to_owned()
+            } else {
+                format!("{x:e}")
+            }
+        };
+        return Err(CliError::input(format!(
+            "{what}: {} is {}{}",
+            text.trim(),
+            if lo.is_finite() {
+                format!("outside {} … {}", short(lo), short(hi))
+            } else {
+                format!("above {}", short(hi))
+            },
+            if allow_inf { " (or inf)" } else { "" }
+        )));
+    }
     Ok(v)
+}
+
+/// An end point within ±[`MAX_COORDINATE`] m on every axis.
+fn end(what: &str, text: &str) -> Result<Vector3<f64>, CliError> {
+    let p = Vector3::from(parse_array::<3>(what, text)?);
+    if p.iter().any(|x| x.abs() > MAX_COORDINATE) {
+        return Err(CliError::input(format!(
+            "{what}: ({text}) m is outside ±{MAX_COORDINATE:e} m"
+        )));
+    }
+    Ok(p)
 }
 
 /// Runs `cdpr cable`.
 pub fn run(a: &CableArgs) -> CliResult {
-    let from = Vector3::from(parse_array::<3>("--from", &a.from)?);
-    let to = Vector3::from(parse_array::<3>("--to", &a.to)?);
-    let rho = number("--linear-density", &a.linear_density, false)?;
-    let ea = number("--axial-stiffness", &a.axial_stiffness, true)?;
-    let g = number("--gravity", &a.gravity, false)?;
+    let from = end("--from", &a.from)?;
+    let to = end("--to", &a.to)?;
+    // Upper bounds here; the material and the solvers say what must be positive.
+    let any = f64::NEG_INFINITY;
+    let rho = number(
+        "--linear-density",
+        &a.linear_density,
+        false,
+        any,
+        MAX_DENSITY,
+    )?;
+    let ea = number(
+        "--axial-stiffness",
+        &a.axial_stiffness,
+        true,
+        any,
+        MAX_STIFFNESS,
+    )?;
+    let g = number("--gravity", &a.gravity, false, any, MAX_GRAVITY)?;
     if !(2..=100_000).contains(&a.points) {
         return Err(CliError::input(format!(
             "--points must be between 2 and 100000, got {}",
@@ -85,12 +138,12 @@ pub fn run(a: &CableArgs) -> CliResult {
         (Some(l), _) => material.solve_length(
             plane.span,
             plane.rise,
-            number("--unstretched-length", l, false)?,
+            number("--unstretched-length", l, false, any, MAX_LENGTH)?,
         )?,
         (None, Some(t)) => material.solve_end_tension(
             plane.span,
             plane.rise,
-            number("--tension-at-end", t, false)?,
+            number("--tension-at-end", t, false, any, MAX_TENSION)?,
             None,
         )?,
         (None, None) => {
@@ -100,6 +153,24 @@ pub fn run(a: &CableArgs) -> CliResult {
         }
     };
     let cable = SaggingCable { plane, catenary };
+    // A result is a curve that ends where it was asked to, with finite forces; anything else is
+    // a solver that did not converge, never a result.
+    let c = &cable.catenary;
+    let (x, z) = c.end_point();
+    let miss = (x - c.span).hypot(z - c.rise);
+    let finite = [
+        c.horizontal_force,
+        c.vertical_force_at_to,
+        c.unstretched_length,
+        miss,
+    ]
+    .iter()
+    .all(|v| v.is_finite());
+    if !finite || miss > 1e-6 * (1.0 + c.span.hypot(c.rise)) {
+        return Err(CliError::input(format!(
+            "the catenary did not converge: its end misses the --to point by {miss:.3e} m; the input is extreme for this cable (shorten it, or lower the tension)"
+        )));
+    }
     let profile = cable.curve(a.points);
     let c = &cable.catenary;
     if a.json {

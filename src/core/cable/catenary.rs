@@ -293,10 +293,13 @@ impl CableMaterial {
                 break;
             }
         }
-        if norm <= 1e-9 * scale {
+        // Accept what rounding allows (sums of the size of L0), never a miss of the chord's size.
+        if norm <= 1e-9 * chord + 1e-13 * scale {
             return Ok(done(hf, v, MAX_ITERATIONS));
         }
-        Err(not_converged("given the unstretched length"))
+        Err(not_converged(&format!(
+            "given the unstretched length; the end misses by {norm:.3e} m"
+        )))
     }
 
     /// The catenary from `A` to `B` whose tension at `B` is `tension` (N): the direction of the
@@ -418,6 +421,23 @@ impl CableMaterial {
 }
 
 impl Catenary {
+    /// Where the curve of these forces ends, `(x, z)` from `A`, m: `(span, rise)` for a solved
+    /// catenary (the closed forms, weightless or vertical, end there by construction). What a
+    /// caller checks a result against.
+    pub fn end_point(&self) -> (f64, f64) {
+        if self.w == 0.0 || self.horizontal_force == 0.0 {
+            return (self.span, self.rise);
+        }
+        let e = eval(
+            self.w,
+            self.k,
+            self.horizontal_force,
+            self.vertical_force_at_to,
+            self.unstretched_length,
+        );
+        (e.x, e.z)
+    }
+
     /// Upward vertical force the frame applies to the cable at `A`, N: `w L0 − V`.
     pub fn vertical_force_at_from(&self) -> f64 {
         self.w * self.unstretched_length - self.vertical_force_at_to
