@@ -38,6 +38,17 @@ pub fn parse_list(what: &str, text: &str, expected: Option<usize>) -> Result<Vec
     Ok(values)
 }
 
+/// One number from a flag's text within `[lo, hi]`.
+pub fn parse_in(what: &str, text: &str, lo: f64, hi: f64) -> Result<f64, CliError> {
+    let v = parse_list(what, text, Some(1))?[0];
+    if !(lo..=hi).contains(&v) {
+        return Err(CliError::input(format!(
+            "{what}: {v} is outside {lo:e}..{hi:e}"
+        )));
+    }
+    Ok(v)
+}
+
 /// A fixed-size list.
 pub fn parse_array<const N: usize>(what: &str, text: &str) -> Result<[f64; N], CliError> {
     let v = parse_list(what, text, Some(N))?;

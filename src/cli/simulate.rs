@@ -16,6 +16,7 @@ use serde_json::{json, Value};
 
 use crate::atomic_file::{check_output, AtomicFile};
 use crate::core::dynamics::PlannedMotion;
+use crate::core::executable::sim_winch_limits;
 use crate::core::kinematics::check_inside_frame;
 use crate::core::sim::{
     simulate, stable_step, Controller, Damping, Gains, Hold, IntegratorKind, Plan, RunOptions,
@@ -23,7 +24,7 @@ use crate::core::sim::{
 };
 use crate::core::{Robot, TensionMethod, Wrench};
 
-use super::args::{parse_list, PoseArg};
+use super::args::{parse_in, parse_list, PoseArg};
 use super::output::{fixed_list, num, nums, object, print_json, print_table};
 use super::task_args::{planned_robot, settings, task_robot, Overrides, PlanArgs};
 use super::trajectory::{compute_named, TrajectoryArgs};
@@ -108,16 +109,7 @@ pub struct SimulateArgs {
 
 /// A number within `[lo, hi]` from a flag, or `default` when the flag is absent.
 fn number(what: &str, text: Option<&str>, default: f64, lo: f64, hi: f64) -> Result<f64, CliError> {
-    let Some(text) = text else {
-        return Ok(default);
-    };
-    let v = parse_list(what, text, Some(1))?[0];
-    if !(lo..=hi).contains(&v) {
-        return Err(CliError::input(format!(
-            "{what}: {v} is outside {lo:e}..{hi:e}"
-        )));
-    }
-    Ok(v)
+    text.map_or(Ok(default), |t| parse_in(what, t, lo, hi))
 }
 
 /// One gain for every axis or six.
@@ -258,7 +250,7 @@ fn setup(a: &SimulateArgs, given: Option<Robot>) -> Result<Setup, CliError> {
                 a.tension_max.as_deref(),
             )?;
             let planned = planned_robot(&base, &task)?;
-            winch = sim_winch(&task.winch_limits());
+            winch = sim_winch_limits(&task.winch_limits());
             let method: TensionMethod = task.method.as_deref().unwrap_or("exact-qp").parse()?;
             let pose = a.pose.pose(&planned)?;
             check_inside_frame(&planned, &pose)?;
@@ -289,7 +281,7 @@ fn setup(a: &SimulateArgs, given: Option<Robot>) -> Result<Setup, CliError> {
                 ..TrajectoryArgs::default()
             };
             let run = compute_named(&plan_args, given, "--segment-duration")?;
-            winch = sim_winch(&run.opts.winch);
+            winch = sim_winch_limits(&run.opts.winch);
             check = run.check.clone();
             if let Some(c) = check.as_ref().filter(|c| !c.passed) {
                 return Err(CliError::input(format!(
@@ -334,14 +326,6 @@ fn setup(a: &SimulateArgs, given: Option<Robot>) -> Result<Setup, CliError> {
         winch,
         check,
     })
-}
-
-/// A task's winch limits as the simulation's (none: infinite).
-fn sim_winch(w: &crate::core::trajectory::WinchLimits) -> WinchLimits {
-    WinchLimits {
-        max_speed: w.cable_speed_max.unwrap_or(f64::INFINITY),
-        max_accel: w.cable_accel_max.unwrap_or(f64::INFINITY),
-    }
 }
 
 /// A finished simulation: what `cdpr simulate` prints and writes.

@@ -24,16 +24,16 @@ use serde_json::{json, Value};
 use crate::core::cable::elastic::unstretched_lengths;
 use crate::core::cable::CableModel;
 use crate::core::executable::{
-    plan_verified, SimulationCheck, Verified, VerifyOptions, DEFAULT_MAX_TRACKING_ERROR,
+    plan_verified, sim_winch_limits, task_verify_options, SimulationCheck, Verified, VerifyOptions,
 };
-use crate::core::sim::{WinchLimits as SimWinchLimits, DEFAULT_DAMPING_RATIO};
+use crate::core::sim::DEFAULT_DAMPING_RATIO;
 use crate::core::trajectory::{
     check_unstretched, plan, sample, Path, Plan, ProfileKind, SampleOptions, Samples, Summary,
     Task, TimeOptimalReport, Trajectory,
 };
 use crate::core::{PlannedMotion, Robot};
 
-use super::args::parse_list;
+use super::args::parse_in;
 use super::output::{fixed, num, nums, object, print_json, print_table};
 use super::task_args::{planned_path, planned_robot, settings, task_robot, Overrides, PlanArgs};
 use super::{CliError, CliResult};
@@ -186,7 +186,7 @@ pub(super) fn compute_named(
     let stiffness = a
         .stiffness
         .as_deref()
-        .map(|t| bounded("--stiffness", t, 1.0, 1e12))
+        .map(|t| parse_in("--stiffness", t, 1.0, 1e12))
         .transpose()?;
     if let Some(ea) = stiffness {
         for c in &mut base.cables {
@@ -215,21 +215,12 @@ pub(super) fn compute_named(
             damping_ratio: a
                 .damping_ratio
                 .as_deref()
-                .map(|t| bounded("--damping-ratio", t, 0.0, 10.0))
+                .map(|t| parse_in("--damping-ratio", t, 0.0, 10.0))
                 .transpose()?
                 .unwrap_or(DEFAULT_DAMPING_RATIO),
-            max_tracking_error: task
-                .max_tracking_error
-                .unwrap_or(DEFAULT_MAX_TRACKING_ERROR),
-            cable_jerk_max: task.cable_jerk_max,
-            tension_rate_max: task.tension_rate_max,
-            method: opts.method,
-            ..VerifyOptions::default()
+            ..task_verify_options(&task)?
         };
-        let winch = SimWinchLimits {
-            max_speed: task.cable_speed_max.unwrap_or(f64::INFINITY),
-            max_accel: task.cable_accel_max.unwrap_or(f64::INFINITY),
-        };
+        let winch = sim_winch_limits(&task.winch_limits());
         match plan_verified(&robot, &path, &profile, winch, &vopts)? {
             Verified::Timed {
                 trajectory,
@@ -275,17 +266,6 @@ pub(super) fn compute_named(
         check,
         outcome,
     })
-}
-
-/// A number within `[lo, hi]` from a flag's text.
-fn bounded(what: &str, text: &str, lo: f64, hi: f64) -> Result<f64, CliError> {
-    let v = parse_list(what, text, Some(1))?[0];
-    if !(lo..=hi).contains(&v) {
-        return Err(CliError::input(format!(
-            "{what}: {v} is outside {lo:e}..{hi:e}"
-        )));
-    }
-    Ok(v)
 }
 
 /// The `simulation_check` object of the JSON documents (`--verify-simulation`).

@@ -51,7 +51,7 @@ use crate::core::sim::{
 use crate::core::tension::TensionMethod;
 use crate::core::trajectory::{
     plan, sample, Infeasibility, MotionLimits, Path, Plan, Profile, Task, TaskRun,
-    TimeOptimalReport, TimeScaling, Trajectory,
+    TimeOptimalReport, TimeScaling, Trajectory, WinchLimits,
 };
 use crate::core::wrench::Wrench;
 
@@ -213,11 +213,16 @@ pub enum Verified {
 /// simulation's limits of the unstretched lengths; none for the other profiles.
 pub fn winch_limits_of(profile: &Profile) -> SimWinchLimits {
     match profile {
-        Profile::TimeOptimal(o) => SimWinchLimits {
-            max_speed: o.winch.cable_speed_max.unwrap_or(f64::INFINITY),
-            max_accel: o.winch.cable_accel_max.unwrap_or(f64::INFINITY),
-        },
+        Profile::TimeOptimal(o) => sim_winch_limits(&o.winch),
         _ => SimWinchLimits::default(),
+    }
+}
+
+/// A task's winch limits as the simulation's limits of the unstretched lengths (none: infinite).
+pub fn sim_winch_limits(w: &WinchLimits) -> SimWinchLimits {
+    SimWinchLimits {
+        max_speed: w.cable_speed_max.unwrap_or(f64::INFINITY),
+        max_accel: w.cable_accel_max.unwrap_or(f64::INFINITY),
     }
 }
 
@@ -602,11 +607,7 @@ pub fn run_task(
     let path = task.path_for(robot)?;
     let profile = task.to_profile()?;
     let sample_opts = task.sample_options()?;
-    let w = task.winch_limits();
-    let winch = SimWinchLimits {
-        max_speed: w.cable_speed_max.unwrap_or(f64::INFINITY),
-        max_accel: w.cable_accel_max.unwrap_or(f64::INFINITY),
-    };
+    let winch = sim_winch_limits(&task.winch_limits());
     Ok(match plan_verified(robot, &path, &profile, winch, opts)? {
         Verified::Timed {
             trajectory,

@@ -26,7 +26,7 @@ use std::sync::mpsc::{self, Receiver, TryRecvError};
 
 use nalgebra::UnitQuaternion;
 
-use crate::core::executable::{run_task, task_verify_options, SimulationCheck};
+use crate::core::executable::{run_task, sim_winch_limits, task_verify_options, SimulationCheck};
 use crate::core::sim::{
     simulate, stable_step, Controller, Damping, Gains, IntegratorKind, Plan as SimPlan, RunOptions,
     SimModel, SimOptions, SimResult, WinchLimits as SimWinchLimits, DEFAULT_DAMPING_RATIO,
@@ -434,11 +434,7 @@ impl MotionView {
         };
         let (robot, method, trajectory) = (key.robot.clone(), *method, trajectory.clone());
         // The task's winch limits bound the winches (as `cdpr simulate` applies them).
-        let w = key.task.winch_limits();
-        let winch = SimWinchLimits {
-            max_speed: w.cable_speed_max.unwrap_or(f64::INFINITY),
-            max_accel: w.cable_accel_max.unwrap_or(f64::INFINITY),
-        };
+        let winch = sim_winch_limits(&key.task.winch_limits());
         let settings = self.sim;
         let (tx, rx) = mpsc::channel();
         let spawned = std::thread::Builder::new()
