@@ -241,7 +241,11 @@ fn bench(c: &mut Criterion) {
                 solution,
                 cdpr::core::cable::CableModel::Ideal,
             );
-            black_box(cdpr::cli::solve::solve_json(&a, &statics))
+            black_box(
+                cdpr::core::report::SolveReport::new(&a, &statics)
+                    .and_then(|r| serde_json::to_value(r).ok())
+                    .unwrap_or(serde_json::Value::Null),
+            )
         })
     });
     g.sample_size(20);

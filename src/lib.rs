@@ -3,7 +3,8 @@
 //! Kinematics, tension distribution, grasping and workspace analysis for platforms held by six or
 //! more cables, with a 3D viewer, offscreen PNG snapshots and a command line.
 //!
-//! - [`core`]: the solver core (pure Rust + nalgebra + clarabel; no GPU or UI).
+//! - [`core`]: the solver core, the `cdpr-core` crate (pure Rust + nalgebra + clarabel; no GPU, UI
+//!   or CLI crate).
 //! - [`cli`]: the `cdpr` command line, a thin layer over the core.
 //! - [`ui`] and [`app`] (feature `gui`): the interactive viewer — egui panels, gizmo, undo, scene
 //!   files, and the winit window that hosts them.
@@ -17,7 +18,6 @@
 pub mod app;
 pub mod atomic_file;
 pub mod cli;
-pub mod core;
 pub mod fixed_text;
 pub mod numbers;
 pub mod palette;
@@ -26,3 +26,7 @@ pub mod render;
 #[cfg(feature = "gui")]
 pub mod ui;
 pub mod workspace_export;
+
+/// The solver core, the `cdpr-core` crate (`crates/core/`): re-exported so that `cdpr::core::...`
+/// names it as before.
+pub use cdpr_core as core;

@@ -11,8 +11,10 @@ cable ``i`` goes from the frame exit point ``u_i`` to the platform point ``s_i``
 ``l_i = R s_i + o - u_i``; rows of ``J_inv`` are ``[l̂_iᵀ, (R s_i × l̂_i)ᵀ]``; statics
 ``J_invᵀ τ = w`` with ``w`` the external wrench on the platform.
 
-The load: ``gravity=True`` (default) adds the weight of platform and payload; ``wrench`` adds a
-fixed external wrench ``[fx, fy, fz, mx, my, mz]``. ``wrench=W, gravity=False`` is exactly ``W``.
+The load, one rule with the command line and the viewer: no load given is the weight of platform
+and payload; a ``wrench`` ``[fx, fy, fz, mx, my, mz]`` alone is exactly that wrench;
+``gravity=True`` adds the weight to it, ``gravity=False`` removes the weight (no wrench: no load).
+(Before 0.2, ``gravity`` defaulted to True and a wrench had the weight added.)
 
 Example::
 
@@ -187,7 +189,7 @@ class Robot:
         rpy_deg: Optional[Sequence[float]] = None,
         quaternion: Optional[Sequence[float]] = None,
         wrench: Optional[Sequence[float]] = None,
-        gravity: bool = True,
+        gravity: Optional[bool] = None,
         method: str = "exact-qp",
         tension_min: Optional[float] = None,
         tension_max: Optional[float] = None,
@@ -223,7 +225,7 @@ class Robot:
             _vector(rpy_deg, 3, "rpy_deg"),
             _vector(quaternion, 4, "quaternion"),
             _vector(wrench, 6, "wrench"),
-            bool(gravity),
+            None if gravity is None else bool(gravity),
             str(method),
             _limit(tension_min, "tension_min"),
             _limit(tension_max, "tension_max"),
@@ -246,7 +248,7 @@ class Robot:
         rpy_deg: Any = None,
         quaternions: Any = None,
         wrenches: Any = None,
-        gravity: bool = True,
+        gravity: Optional[bool] = None,
         method: str = "exact-qp",
         tension_min: Optional[float] = None,
         tension_max: Optional[float] = None,
@@ -254,7 +256,8 @@ class Robot:
         """Tensions (n, N) in N and a status per pose (n,) of str (see ``STATUS_NAMES``).
 
         ``wrenches`` (n, 6) or (6,) is the external wrench on the platform (world frame, about
-        the platform origin); ``gravity`` adds the weight. Where a pose cannot be served at all
+        the platform origin); the load rule applies (wrenches alone are the whole load; ``gravity=True``
+        adds the weight, the default without wrenches). Where a pose cannot be served at all
         (``outside-frame``, ``invalid-pose``) its tensions are NaN; otherwise they are the
         method's answer even when the status is not ``feasible``.
         """
@@ -265,7 +268,7 @@ class Robot:
             r,
             q,
             w,
-            bool(gravity),
+            None if gravity is None else bool(gravity),
             str(method),
             _limit(tension_min, "tension_min"),
             _limit(tension_max, "tension_max"),
@@ -459,7 +462,7 @@ class Robot:
         tilt_deg: Optional[float] = None,
         tilt_samples: int = 3,
         wrench: Optional[Sequence[float]] = None,
-        gravity: bool = True,
+        gravity: Optional[bool] = None,
         feasibility_only: bool = False,
         cable_diameter: float = 0.01,
     ) -> Dict[str, Any]:
@@ -492,7 +495,7 @@ class Robot:
             0.0 if tilt_deg is None else float(tilt_deg),
             int(tilt_samples),
             _vector(wrench, 6, "wrench"),
-            bool(gravity),
+            None if gravity is None else bool(gravity),
             bool(feasibility_only),
             float(cable_diameter),
         )

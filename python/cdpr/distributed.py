@@ -45,7 +45,7 @@ def workspace(
     tilt_deg: Optional[float] = None,
     tilt_samples: int = 3,
     wrench: Optional[Sequence[float]] = None,
-    gravity: bool = True,
+    gravity: Optional[bool] = None,
     feasibility_only: bool = False,
     cable_diameter: float = 0.01,
     chunks: Optional[int] = None,

@@ -11,24 +11,24 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use cdpr::cli::simulate::{self as cli_simulate, simulate_json, SimulateArgs};
-use cdpr::cli::solve::solve_json;
-use cdpr::cli::task_args::PlanArgs;
-use cdpr::cli::trajectory::{self as cli_trajectory, trajectory_json, TrajectoryArgs};
-use cdpr::core::cable::{model_statics, CableModel};
-use cdpr::core::kinematics::{
+use cdpr_core::cable::{model_statics, CableModel};
+use cdpr_core::kinematics::{
     check_inside_frame, outside_box, points_outside_frame, CableState, PackedCables,
 };
-use cdpr::core::model_file::{
+use cdpr_core::model_file::{
     builtin_robot, load_robot, robot_from_toml, robot_to_toml, BUILTIN_ROBOTS,
 };
-use cdpr::core::model_json::{robot_from_json, robot_to_json};
-use cdpr::core::pose::checked_vector;
-use cdpr::core::tension::{TensionMethod, TensionSolver, TensionStatus};
-use cdpr::core::workspace::{
+use cdpr_core::model_json::{robot_from_json, robot_to_json};
+use cdpr_core::pose::checked_vector;
+use cdpr_core::report::{SimulateReport, SolveReport, TrajectoryReport};
+use cdpr_core::request::plan::{via_from, PlanSettings};
+use cdpr_core::request::simulate::{self as core_simulate, SimulateRequest};
+use cdpr_core::request::trajectory::{self as core_trajectory, TrajectoryRequest};
+use cdpr_core::tension::{TensionMethod, TensionSolver, TensionStatus};
+use cdpr_core::workspace::{
     tilt_orientations, PointEvaluator, WorkspaceGrid, WorkspaceOptions, WorkspaceWrench,
 };
-use cdpr::core::{assess, gravity_wrench, Pose, Robot, Scenario, Wrench};
+use cdpr_core::{assess, gravity_wrench, weight_included, Pose, Robot, Scenario, Wrench};
 use nalgebra::{Vector3, Vector6};
 use numpy::{
     PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
@@ -67,6 +67,11 @@ fn status_code(status: &TensionStatus) -> u8 {
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
+}
+
+/// A typed report as a JSON value (what `to_py` and `document_to_py` convert).
+fn json_of(report: &impl serde::Serialize) -> PyResult<Value> {
+    serde_json::to_value(report).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
 /// A JSON value as the equivalent Python object (dicts, lists, floats, ints, str, None).
@@ -295,105 +300,159 @@ fn float_text(x: f64) -> String {
 }
 
 /// Keyword options of `trajectory` and `simulate`, named as the command line's flags (`max_speed`
-/// for `--max-speed`). Each value becomes the text of its flag (a number as its shortest exact
-/// decimal, a sequence as comma-separated numbers), so that it is parsed and checked by the command
-/// line's own code and its errors carry the command line's messages.
+/// for `--max-speed`), read into the core's requests: numbers as numbers, names as text. A number
+/// that is not finite gets the command line's message for the same flag, so that both interfaces
+/// say the same; every other check is the core's, shared by both.
 struct Options<'py> {
     dict: Bound<'py, PyDict>,
     used: Vec<&'static str>,
 }
 
+/// The command line's flag of a keyword: `--max-speed` for `max_speed`.
+fn flag_of(key: &str) -> String {
+    format!("--{}", key.replace('_', "-"))
+}
+
 impl<'py> Options<'py> {
-    fn text(&mut self, key: &'static str) -> PyResult<Option<String>> {
+    /// The value of `key` unless absent or None.
+    fn get(&mut self, key: &'static str) -> PyResult<Option<Bound<'py, PyAny>>> {
         self.used.push(key);
-        let Some(v) = self.dict.get_item(key)? else {
+        Ok(self.dict.get_item(key)?.filter(|v| !v.is_none()))
+    }
+
+    /// Numbers (one or a sequence), each finite.
+    fn numbers(&mut self, key: &'static str) -> PyResult<Option<Vec<f64>>> {
+        let Some(v) = self.get(key)? else {
             return Ok(None);
         };
-        if v.is_none() {
+        let xs = if let Ok(x) = v.extract::<f64>() {
+            vec![x]
+        } else if let Ok(xs) = v.extract::<Vec<f64>>() {
+            xs
+        } else {
+            return Err(value_error(format!(
+                "{key} must be a number (or a sequence of numbers), got {}",
+                v.get_type().name()?
+            )));
+        };
+        if let Some((i, x)) = xs.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(value_error(format!(
+                "{}: entry {} is {}; only finite numbers are allowed",
+                flag_of(key),
+                i + 1,
+                float_text(*x)
+            )));
+        }
+        Ok(Some(xs))
+    }
+
+    /// One finite number.
+    fn number(&mut self, key: &'static str) -> PyResult<Option<f64>> {
+        match self.numbers(key)? {
+            None => Ok(None),
+            Some(xs) if xs.len() == 1 => Ok(Some(xs[0])),
+            Some(xs) => Err(value_error(format!(
+                "{} needs 1 comma-separated numbers, got {}",
+                flag_of(key),
+                xs.len()
+            ))),
+        }
+    }
+
+    /// `N` finite numbers.
+    fn array<const N: usize>(&mut self, key: &'static str) -> PyResult<Option<[f64; N]>> {
+        match self.numbers(key)? {
+            None => Ok(None),
+            Some(xs) => <[f64; N]>::try_from(xs.as_slice()).map(Some).map_err(|_| {
+                value_error(format!(
+                    "{} needs {N} comma-separated numbers, got {}",
+                    flag_of(key),
+                    xs.len()
+                ))
+            }),
+        }
+    }
+
+    /// A tension limit: a number, `inf` allowed for the greatest.
+    fn limit(&mut self, key: &'static str, allow_inf: bool) -> PyResult<Option<f64>> {
+        let Some(v) = self.get(key)? else {
             return Ok(None);
+        };
+        let x: f64 = v
+            .extract()
+            .map_err(|_| value_error(format!("{key} must be a number of N")))?;
+        if x.is_nan() || (!allow_inf && x.is_infinite()) || x == f64::NEG_INFINITY {
+            return Err(value_error(format!(
+                "{}: '{}' is not allowed here",
+                flag_of(key),
+                float_text(x)
+            )));
         }
-        if let Ok(s) = v.cast::<PyString>() {
-            return Ok(Some(s.to_string()));
+        Ok(Some(x))
+    }
+
+    /// A name (a profile, a method, a file).
+    fn text(&mut self, key: &'static str) -> PyResult<Option<String>> {
+        match self.get(key)? {
+            None => Ok(None),
+            Some(v) => v
+                .extract::<String>()
+                .map(Some)
+                .map_err(|_| value_error(format!("{key} must be a str"))),
         }
-        if let Ok(i) = v.extract::<i64>() {
-            return Ok(Some(i.to_string()));
-        }
-        if let Ok(x) = v.extract::<f64>() {
-            return Ok(Some(float_text(x)));
-        }
-        if let Ok(xs) = v.extract::<Vec<f64>>() {
-            let parts: Vec<String> = xs.iter().copied().map(float_text).collect();
-            return Ok(Some(parts.join(",")));
-        }
-        Err(value_error(format!(
-            "{key} must be a number (or a sequence of numbers), got {}",
-            v.get_type().name()?
-        )))
     }
 
     fn flag(&mut self, key: &'static str) -> PyResult<bool> {
-        self.used.push(key);
-        match self.dict.get_item(key)? {
-            Some(v) if !v.is_none() => v
+        match self.get(key)? {
+            Some(v) => v
                 .extract::<bool>()
                 .map_err(|_| value_error(format!("{key} must be True or False"))),
-            _ => Ok(false),
+            None => Ok(false),
         }
     }
 
     fn count(&mut self, key: &'static str) -> PyResult<Option<usize>> {
-        self.used.push(key);
-        match self.dict.get_item(key)? {
-            Some(v) if !v.is_none() => v
+        match self.get(key)? {
+            Some(v) => v
                 .extract::<usize>()
                 .map(Some)
                 .map_err(|_| value_error(format!("{key} must be a positive whole number"))),
-            _ => Ok(None),
+            None => Ok(None),
         }
     }
 
-    fn vias(&mut self) -> PyResult<Vec<String>> {
-        self.used.push("vias");
-        let Some(v) = self.dict.get_item("vias")? else {
+    fn vias(&mut self) -> PyResult<Vec<cdpr_core::trajectory::Via>> {
+        let Some(v) = self.get("vias")? else {
             return Ok(Vec::new());
         };
-        if v.is_none() {
-            return Ok(Vec::new());
-        }
         let rows: Vec<Vec<f64>> = v.extract().map_err(|_| {
             value_error("vias must be a sequence of rows x, y, z[, roll, pitch, yaw]")
         })?;
-        Ok(rows
-            .iter()
-            .map(|r| {
-                r.iter()
-                    .copied()
-                    .map(float_text)
-                    .collect::<Vec<_>>()
-                    .join(",")
-            })
-            .collect())
+        rows.iter()
+            .enumerate()
+            .map(|(k, r)| via_from(&format!("--via {}", k + 1), r).map_err(value_error))
+            .collect()
     }
 
-    /// The path flags (`PlanArgs`).
-    fn plan(&mut self) -> PyResult<PlanArgs> {
-        Ok(PlanArgs {
+    /// The path settings.
+    fn plan(&mut self) -> PyResult<PlanSettings> {
+        Ok(PlanSettings {
             vias: self.vias()?,
             task: self.text("task")?.map(Into::into),
             profile: self.text("profile")?,
-            max_speed: self.text("max_speed")?,
-            max_accel: self.text("max_accel")?,
-            max_jerk: self.text("max_jerk")?,
-            max_angular_speed: self.text("max_angular_speed")?,
-            max_angular_accel: self.text("max_angular_accel")?,
-            max_angular_jerk: self.text("max_angular_jerk")?,
-            cable_speed_max: self.text("cable_speed_max")?,
-            cable_accel_max: self.text("cable_accel_max")?,
+            max_speed: self.number("max_speed")?,
+            max_accel: self.number("max_accel")?,
+            max_jerk: self.number("max_jerk")?,
+            max_angular_speed: self.number("max_angular_speed")?,
+            max_angular_accel: self.number("max_angular_accel")?,
+            max_angular_jerk: self.number("max_angular_jerk")?,
+            cable_speed_max: self.number("cable_speed_max")?,
+            cable_accel_max: self.number("cable_accel_max")?,
             grid: self.count("grid")?,
             verify_simulation: self.flag("verify_simulation")?,
-            max_tracking_error: self.text("max_tracking_error")?,
-            cable_jerk_max: self.text("cable_jerk_max")?,
-            tension_rate_max: self.text("tension_rate_max")?,
+            max_tracking_error: self.number("max_tracking_error")?,
+            cable_jerk_max: self.number("cable_jerk_max")?,
+            tension_rate_max: self.number("tension_rate_max")?,
         })
     }
 
@@ -474,14 +533,6 @@ fn document_to_py(py: Python<'_>, doc: &Value) -> PyResult<Py<PyAny>> {
         }
     }
     Ok(d.into_any().unbind())
-}
-
-fn cli_error(e: cdpr::cli::CliError) -> PyErr {
-    if e.code == 2 {
-        PyValueError::new_err(e.message)
-    } else {
-        PyRuntimeError::new_err(e.message)
-    }
 }
 
 /// A robot model: cables, platform, payload, gripper. Build one with `Robot.builtin(name)`,
@@ -613,7 +664,7 @@ impl PyRobot {
         rpy_deg: Option<[f64; 3]>,
         quaternion: Option<[f64; 4]>,
         wrench: Option<[f64; 6]>,
-        gravity: bool,
+        gravity: Option<bool>,
         method: &str,
         tension_min: Option<f64>,
         tension_max: Option<f64>,
@@ -629,6 +680,7 @@ impl PyRobot {
         }
         .map_err(value_error)?;
         check_inside_frame(&robot, &pose).map_err(value_error)?;
+        let gravity = weight_included(wrench.is_some(), gravity);
         let wrench = match wrench {
             Some(w) => Wrench::from_array(w).map_err(value_error)?,
             None => Wrench::zero(),
@@ -662,7 +714,9 @@ impl PyRobot {
             solution,
             CableModel::Ideal,
         );
-        to_py(py, &solve_json(&a, &statics))
+        let report = SolveReport::new(&a, &statics)
+            .ok_or_else(|| PyRuntimeError::new_err("a solved pose without a report"))?;
+        to_py(py, &json_of(&report)?)
     }
 
     /// Cable lengths `(n, N)`, m, for poses `(n, 3)` with optional orientations.
@@ -746,7 +800,7 @@ impl PyRobot {
         rpy_deg: Option<PyReadonlyArray2<'py, f64>>,
         quaternions: Option<PyReadonlyArray2<'py, f64>>,
         wrenches: Option<PyReadonlyArray2<'py, f64>>,
-        gravity: bool,
+        gravity: Option<bool>,
         method: &str,
         tension_min: Option<f64>,
         tension_max: Option<f64>,
@@ -764,6 +818,8 @@ impl PyRobot {
                 "wrenches must have one row per pose (shape (n, 6))",
             ));
         }
+        // The load rule: the weight unless wrenches alone are given.
+        let gravity = weight_included(wrenches.is_some(), gravity);
         if let Some(i) = wrenches.and_then(|w| w.iter().position(|x| !x.is_finite())) {
             return Err(value_error(format!(
                 "wrench {}: every component must be a finite number",
@@ -856,24 +912,24 @@ impl PyRobot {
             dict: options,
             used: Vec::new(),
         };
-        let args = TrajectoryArgs {
+        let request = TrajectoryRequest {
             plan: o.plan()?,
-            duration: o.text("duration")?,
-            payload: o.text("payload")?,
+            duration: o.number("duration")?,
+            payload: o.number("payload")?,
             method: o.text("method")?,
-            tension_min: o.text("tension_min")?,
-            tension_max: o.text("tension_max")?,
-            dt: o.text("dt")?,
-            stiffness: o.text("stiffness")?,
-            damping_ratio: o.text("damping_ratio")?,
-            ..TrajectoryArgs::default()
+            tension_min: o.limit("tension_min", false)?,
+            tension_max: o.limit("tension_max", true)?,
+            dt: o.number("dt")?,
+            stiffness: o.number("stiffness")?,
+            damping_ratio: o.number("damping_ratio")?,
+            ..TrajectoryRequest::default()
         };
         o.finish()?;
         let robot = (*self.robot).clone();
         let run = py
-            .detach(|| cli_trajectory::compute(&args, Some(robot)))
-            .map_err(cli_error)?;
-        document_to_py(py, &trajectory_json(&run))
+            .detach(|| core_trajectory::compute(&request, Some(robot)))
+            .map_err(value_error)?;
+        document_to_py(py, &json_of(&TrajectoryReport::new(&run))?)
     }
 
     /// Simulates as `cdpr simulate --json` does, for this robot; the same document. `options` are
@@ -887,41 +943,38 @@ impl PyRobot {
             dict: options,
             used: Vec::new(),
         };
-        let hold = o.text("hold")?;
-        let args = SimulateArgs {
+        let hold = o.array::<3>("hold")?;
+        let request = SimulateRequest {
             hold: hold.is_some(),
-            pose: cdpr::cli::args::PoseArg {
-                position: hold,
-                rpy: o.text("rpy_deg")?,
-                quat: None,
-            },
+            position: hold,
+            rpy_deg: o.array::<3>("rpy_deg")?,
             plan: o.plan()?,
-            segment_duration: o.text("segment_duration")?,
+            segment_duration: o.number("segment_duration")?,
             controller: o.text("controller")?,
-            kp: o.text("kp")?,
-            kd: o.text("kd")?,
-            stiffness: o.text("stiffness")?,
-            damping_ratio: o.text("damping_ratio")?,
-            dt: o.text("dt")?,
+            kp: o.numbers("kp")?,
+            kd: o.numbers("kd")?,
+            stiffness: o.number("stiffness")?,
+            damping_ratio: o.number("damping_ratio")?,
+            dt: o.number("dt")?,
             integrator: o.text("integrator")?,
-            control_dt: o.text("control_dt")?,
-            duration: o.text("duration")?,
-            payload: o.text("payload")?,
-            actual_payload: o.text("actual_payload")?,
-            winch_speed_max: o.text("winch_speed_max")?,
-            winch_accel_max: o.text("winch_accel_max")?,
+            control_dt: o.number("control_dt")?,
+            duration: o.number("duration")?,
+            payload: o.number("payload")?,
+            actual_payload: o.number("actual_payload")?,
+            winch_speed_max: o.number("winch_speed_max")?,
+            winch_accel_max: o.number("winch_accel_max")?,
             method: o.text("method")?,
-            tension_min: o.text("tension_min")?,
-            tension_max: o.text("tension_max")?,
-            sample_dt: o.text("sample_dt")?,
-            ..SimulateArgs::default()
+            tension_min: o.limit("tension_min", false)?,
+            tension_max: o.limit("tension_max", true)?,
+            sample_dt: o.number("sample_dt")?,
+            ..SimulateRequest::default()
         };
         o.finish()?;
         let robot = (*self.robot).clone();
         let run = py
-            .detach(|| cli_simulate::compute(&args, Some(robot)))
-            .map_err(cli_error)?;
-        document_to_py(py, &simulate_json(&run))
+            .detach(|| core_simulate::compute(&request, Some(robot)))
+            .map_err(value_error)?;
+        document_to_py(py, &json_of(&SimulateReport::new(&run))?)
     }
 
     /// The grid a workspace study evaluates: `(lo, hi, counts)` of the frame's box at `resolution`
@@ -946,7 +999,7 @@ impl PyRobot {
         tilt_deg: f64,
         tilt_samples: usize,
         wrench: Option<[f64; 6]>,
-        gravity: bool,
+        gravity: Option<bool>,
         feasibility_only: bool,
         cable_diameter: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
@@ -976,18 +1029,10 @@ impl PyRobot {
                 "cable_diameter must be a non-negative number of m",
             ));
         }
-        let load = match (wrench, gravity) {
-            (None, true) => WorkspaceWrench::Weight,
-            (None, false) => WorkspaceWrench::Fixed(Wrench::zero()),
-            (Some(w), g) => {
-                let w = Wrench::from_array(w).map_err(value_error)?;
-                if g {
-                    WorkspaceWrench::FixedPlusWeight(w)
-                } else {
-                    WorkspaceWrench::Fixed(w)
-                }
-            }
-        };
+        let wrench = wrench
+            .map(|w| Wrench::from_array(w).map_err(value_error))
+            .transpose()?;
+        let load = WorkspaceWrench::from_rule(wrench, gravity);
         let options = WorkspaceOptions {
             orientations: tilt_orientations(
                 rpy_deg.map(f64::to_radians),
@@ -1063,7 +1108,7 @@ fn grid(robot: &Robot, resolution: usize) -> PyResult<WorkspaceGrid> {
 /// ranges of `cdpr workspace --shard K/N` (`core::workspace::shard_range`).
 #[pyfunction]
 fn shard_range(total: usize, k: usize, n: usize) -> PyResult<(usize, usize)> {
-    cdpr::core::workspace::shard_range(total, k, n)
+    cdpr_core::workspace::shard_range(total, k, n)
         .map(|r| (r.start, r.end))
         .map_err(value_error)
 }

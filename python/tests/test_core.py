@@ -49,7 +49,7 @@ def test_solve_matches_the_command_line_document(seed8):
     )
     cli = json.loads(out.stdout)
     py = seed8.solve([0.5, -0.3, 1.4], rpy_deg=[5, -3, 10], wrench=[10, 0, 0, 0, 0, 2],
-                     twist=[0.1, 0, 0, 0, 0, 0.2])
+                     gravity=True, twist=[0.1, 0, 0, 0, 0, 0.2])
     assert set(py) == set(cli)
     for key in ("tensions", "lengths", "jacobian", "cable_speeds", "wrench", "quaternion"):
         np.testing.assert_allclose(py[key], cli[key], rtol=1e-12, atol=1e-12)
@@ -81,7 +81,8 @@ def test_solve_is_the_whole_command_line_document(seed8):
     for flags, kwargs in [
         (["--position=0.5,-0.3,1.4", "--rpy=5,-3,10", "--gravity", "--wrench=10,0,0,0,0,2",
           "--twist=0.1,0,0,0,0,0.2"],
-         dict(rpy_deg=[5, -3, 10], wrench=[10, 0, 0, 0, 0, 2], twist=[0.1, 0, 0, 0, 0, 0.2])),
+         dict(rpy_deg=[5, -3, 10], wrench=[10, 0, 0, 0, 0, 2], gravity=True,
+              twist=[0.1, 0, 0, 0, 0, 0.2])),
         (["--position=0.5,-0.3,1.4", "--tension-min=500", "--tension-max=600"],
          dict(tension_min=500, tension_max=600)),
     ]:
@@ -94,7 +95,7 @@ def test_solve_is_the_whole_command_line_document(seed8):
 def test_solve_reads_lists_tuples_and_arrays_alike(seed8):
     """The direct path (lists, tuples) and the checked one (numpy arrays, ints) give one document,
     and input Rust cannot read still gets the checked path's messages."""
-    a = seed8.solve([0.5, -0.3, 1.4], rpy_deg=(5, -3, 10), wrench=[10, 0, 0, 0, 0, 2])
+    a = seed8.solve([0.5, -0.3, 1.4], rpy_deg=(5, -3, 10), wrench=[10, 0, 0, 0, 0, 2], gravity=True)
     b = seed8.solve(np.array([0.5, -0.3, 1.4]), rpy_deg=np.array([5.0, -3.0, 10.0]),
                     wrench=np.array([10, 0, 0, 0, 0, 2]), gravity=1, method="exact-qp")
     _same_document(a, b)
@@ -133,12 +134,43 @@ def test_batched_tensions_equal_single_solves(seed8):
         one = seed8.solve(p[i], wrench=w[i])
         assert status[i] == one["status"]
         np.testing.assert_allclose(tau[i], one["tensions"], rtol=1e-12, atol=1e-9)
-    # The tensions balance the wrench where feasible: J_invᵀ τ = w (+ weight).
-    ok = status == "feasible"
+    # Wrenches alone are the whole load (no weight: these small ones cannot keep every cable at
+    # its least tension, so none is feasible); with gravity=True the weight is added and the
+    # tensions balance both where feasible: J_invᵀ τ = w + weight.
+    assert not (status == "feasible").any()
+    tau_g, status_g = seed8.tensions(p, wrenches=w, gravity=True, method="exact-qp")
+    ok = status_g == "feasible"
     assert ok.sum() > 20
-    j = seed8.jacobians(p[ok])
     weight = np.array([0, 0, -1470.0, 0, 0, 0])
-    np.testing.assert_allclose(np.einsum("nij,ni->nj", j, tau[ok]), w[ok] + weight, atol=1e-6)
+    j = seed8.jacobians(p[ok])
+    np.testing.assert_allclose(np.einsum("nij,ni->nj", j, tau_g[ok]), w[ok] + weight, atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    "flags, kwargs",
+    [
+        ([], {}),
+        (["--wrench=40,-20,-300,5,0,1"], dict(wrench=[40, -20, -300, 5, 0, 1])),
+        (["--wrench=40,-20,-300,5,0,1", "--gravity"],
+         dict(wrench=[40, -20, -300, 5, 0, 1], gravity=True)),
+        (["--no-gravity"], dict(gravity=False)),
+    ],
+)
+def test_the_load_rule_is_the_command_lines(seed8, flags, kwargs):
+    """No load = the weight; a wrench alone = exactly that wrench; --gravity adds the weight: the
+    same load in `cdpr solve`, `robot.solve` and the batched `robot.tensions`."""
+    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
+    out = subprocess.run([binary, "solve", "--position=0.3,0.2,1.2", *flags, "--json"],
+                         capture_output=True, text=True)
+    cli = json.loads(out.stdout)
+    one = seed8.solve([0.3, 0.2, 1.2], **kwargs)
+    np.testing.assert_allclose(one["wrench"], cli["wrench"], atol=1e-12)
+    np.testing.assert_allclose(one["tensions"], cli["tensions"], rtol=1e-12, atol=1e-9)
+    batch = dict(kwargs)
+    if "wrench" in batch:
+        batch["wrenches"] = batch.pop("wrench")
+    tau, _ = seed8.tensions([[0.3, 0.2, 1.2]], method="exact-qp", **batch)
+    np.testing.assert_allclose(tau[0], cli["tensions"], rtol=1e-12, atol=1e-9)
 
 
 def test_any_float_array_numpy_can_view(seed8):

@@ -182,26 +182,33 @@ impl LoadArg {
         })
     }
 
-    /// Whether the weight of platform and payload is part of the load (see the type's doc).
+    /// `--gravity` / `--no-gravity` as the load rule takes them (`None`: neither).
+    fn gravity_flag(&self) -> Option<bool> {
+        match (self.gravity, self.no_gravity) {
+            (true, _) => Some(true),
+            (false, true) => Some(false),
+            (false, false) => None,
+        }
+    }
+
+    /// Whether the weight of platform and payload is part of the load: the core's load rule
+    /// ([`crate::core::weight_included`]).
     pub fn with_weight(&self) -> bool {
-        self.gravity || (self.wrench.is_none() && !self.no_gravity)
+        crate::core::weight_included(self.wrench.is_some(), self.gravity_flag())
     }
 
     /// The load as the workspace module takes it.
     pub fn load(&self) -> Result<crate::core::workspace::WorkspaceWrench, CliError> {
-        use crate::core::workspace::WorkspaceWrench;
-        Ok(match &self.wrench {
-            Some(t) => {
-                let w = crate::core::Wrench::from_array(parse_array::<6>("--wrench", t)?)?;
-                if self.gravity {
-                    WorkspaceWrench::FixedPlusWeight(w)
-                } else {
-                    WorkspaceWrench::Fixed(w)
-                }
-            }
-            None if self.no_gravity => WorkspaceWrench::Fixed(crate::core::Wrench::zero()),
-            None => WorkspaceWrench::Weight,
-        })
+        let wrench = match &self.wrench {
+            Some(t) => Some(crate::core::Wrench::from_array(parse_array::<6>(
+                "--wrench", t,
+            )?)?),
+            None => None,
+        };
+        Ok(crate::core::workspace::WorkspaceWrench::from_rule(
+            wrench,
+            self.gravity_flag(),
+        ))
     }
 }
 

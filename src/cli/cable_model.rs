@@ -3,66 +3,11 @@
 //! tensions, the sag, the iterations and the residual. The numbers come from
 //! [`crate::core::cable::model_statics`]; this file only prints them.
 
-use serde_json::{json, Value};
-
 use crate::core::cable::{CableModel, ModelStatics};
-use crate::core::{CableState, Robot};
+use crate::core::Robot;
 
-use super::output::{fixed, nums, print_table};
+use super::output::{fixed, print_table};
 use super::{CliError, CliResult};
-
-/// Adds `cable_model` (always) and the model's keys to the JSON of `solve`.
-pub fn extend_json(v: &mut Value, cables: &CableState, statics: &ModelStatics) {
-    let Some(obj) = v.as_object_mut() else {
-        return;
-    };
-    obj.insert("cable_model".into(), json!(statics.model.name()));
-    if !cables.exit_points.is_empty() {
-        obj.insert(
-            "exit_points".into(),
-            cables
-                .exit_points
-                .iter()
-                .map(|p| nums(p.as_slice()))
-                .collect::<Vec<_>>()
-                .into(),
-        );
-    }
-    if statics.model == CableModel::Ideal {
-        return;
-    }
-    obj.insert(
-        "unstretched_lengths".into(),
-        nums(&statics.unstretched_lengths),
-    );
-    let Some(sag) = &statics.sagging else {
-        return;
-    };
-    obj.insert("ideal_tensions".into(), nums(&sag.ideal_tensions));
-    obj.insert("tensions".into(), nums(&sag.tensions));
-    obj.insert("tensions_at_exit".into(), nums(&sag.tensions_at_exit));
-    obj.insert(
-        "tensions_at_platform".into(),
-        nums(&sag.tensions_at_platform),
-    );
-    obj.insert("tension_change".into(), nums(&sag.change_from_ideal()));
-    obj.insert("stretched_lengths".into(), nums(&sag.stretched_lengths));
-    obj.insert("max_sag".into(), nums(&sag.max_sag));
-    obj.insert("status".into(), json!(sag.tension_status.kind()));
-    obj.insert(
-        "status_detail".into(),
-        json!(sag.tension_status.to_string()),
-    );
-    obj.insert(
-        "sagging".into(),
-        json!({
-            "status": sag.status.kind(),
-            "status_detail": sag.status.to_string(),
-            "iterations": sag.iterations,
-            "residual": super::output::num(sag.residual),
-        }),
-    );
-}
 
 /// Prints the model's table and summary line under `solve`'s table (nothing for `ideal`).
 pub fn print_text(robot: &Robot, statics: &ModelStatics) {

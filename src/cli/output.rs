@@ -51,16 +51,10 @@ pub fn nums_of(xs: impl IntoIterator<Item = f64>) -> Value {
     Value::Array(xs.into_iter().map(num).collect())
 }
 
-/// A JSON object from its entries, which move in as they are: `json!` would copy each value
-/// that is a `Value` already (it serialises every entry again), the deep copy of a whole
-/// document for the large ones (`solve --json`).
-pub fn object<const N: usize>(entries: [(&str, Value); N]) -> Value {
-    Value::Object(
-        entries
-            .into_iter()
-            .map(|(k, v)| (k.to_string(), v))
-            .collect(),
-    )
+/// A typed report as a JSON value: its keys in sorted order (`serde_json`'s map), every number
+/// that is not finite as `null`.
+pub fn to_json(report: &impl serde::Serialize) -> Value {
+    serde_json::to_value(report).unwrap_or_else(|e| serde_json::json!({ "error": e.to_string() }))
 }
 
 /// Prints a JSON value, pretty.

@@ -4,30 +4,23 @@
 //! and the samples as CSV or JSON.
 //!
 //! A plan that cannot be followed (no timing, or a sample outside the tension or winch limits) is
-//! reported and not simulated. [`compute`] runs everything from the flags; [`simulate_json`] is
-//! the `--json` document, also what the Python package's `Robot.simulate` returns.
+//! reported and not simulated. [`SimulateArgs::request`] reads the flags into the core's request;
+//! the run is the core's ([`crate::core::request::simulate::compute`]) and the `--json` document
+//! its [`SimulateReport`], what the Python package's `Robot.simulate` returns too.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use nalgebra::Vector6;
-use serde_json::{json, Value};
 
 use crate::atomic_file::{check_output, AtomicFile};
-use crate::core::dynamics::PlannedMotion;
-use crate::core::executable::sim_winch_limits;
-use crate::core::kinematics::check_inside_frame;
-use crate::core::sim::{
-    simulate, stable_step, Controller, Damping, Gains, Hold, IntegratorKind, Plan, RunOptions,
-    SimModel, SimOptions, SimResult, SimStatus, WinchLimits, DEFAULT_DAMPING_RATIO, DEFAULT_DT,
-};
-use crate::core::{Robot, TensionMethod, Wrench};
+use crate::core::report::{CheckReport, SimulateReport};
+use crate::core::request::simulate::{compute, SimRun, SimulateRequest};
+use crate::core::sim::{SimResult, SimStatus};
 
-use super::args::{parse_in, parse_list, PoseArg};
-use super::output::{fixed_list, num, nums, object, print_json, print_table};
-use super::task_args::{planned_robot, settings, task_robot, Overrides, PlanArgs};
-use super::trajectory::{compute_named, TrajectoryArgs};
+use super::args::{parse_array, parse_list, PoseArg};
+use super::output::{print_json, print_table, to_json};
+use super::task_args::{limit, one, PlanArgs};
 use super::{CliError, CliResult};
 
 /// Arguments of `cdpr simulate`.
@@ -107,358 +100,54 @@ pub struct SimulateArgs {
     pub json: bool,
 }
 
-/// A number within `[lo, hi]` from a flag, or `default` when the flag is absent.
-fn number(what: &str, text: Option<&str>, default: f64, lo: f64, hi: f64) -> Result<f64, CliError> {
-    text.map_or(Ok(default), |t| parse_in(what, t, lo, hi))
-}
-
-/// One gain for every axis or six.
-fn gains(what: &str, text: Option<&str>, default: Vector6<f64>) -> Result<Vector6<f64>, CliError> {
-    let Some(text) = text else {
-        return Ok(default);
-    };
-    let v = parse_list(what, text, None)?;
-    let g = match v.len() {
-        1 => Vector6::repeat(v[0]),
-        6 => Vector6::from_column_slice(&v),
-        n => {
-            return Err(CliError::input(format!(
-                "{what} needs 1 or 6 comma-separated gains, got {n}"
-            )))
-        }
-    };
-    if g.iter().any(|&x| !(0.0..=1e6).contains(&x)) {
-        return Err(CliError::input(format!(
-            "{what}: gains must lie in 0..1e6, got {text}"
-        )));
-    }
-    Ok(g)
-}
-
-fn controller(a: &SimulateArgs) -> Result<Controller, CliError> {
-    let ct = a.kp.is_some() || a.kd.is_some();
-    let c = match a.controller.as_deref().unwrap_or("lengths") {
-        "lengths" => Controller::Lengths,
-        "tensions" => Controller::Tensions,
-        "computed-torque" => {
-            let d = Gains::default();
-            Controller::ComputedTorque(Gains {
-                kp: gains("--kp", a.kp.as_deref(), d.kp)?,
-                kd: gains("--kd", a.kd.as_deref(), d.kd)?,
-            })
-        }
-        other => {
-            return Err(CliError::input(format!(
-            "--controller: unknown controller '{other}'; use lengths, tensions or computed-torque"
-        )))
-        }
-    };
-    if ct && !matches!(c, Controller::ComputedTorque(_)) {
-        return Err(CliError::input(
-            "--kp and --kd are gains of --controller computed-torque",
-        ));
-    }
-    Ok(c)
-}
-
-/// What the simulation follows: the motion, the robots of the plan and of the body, the tension
-/// method, and how long the plan lasts.
-struct Setup {
-    motion: Box<dyn PlannedMotion>,
-    planned: Robot,
-    actual: Robot,
-    method: TensionMethod,
-    profile: &'static str,
-    plan_duration: f64,
-    /// The task's winch limits (of the unstretched lengths): the default of the simulation's.
-    winch: WinchLimits,
-    /// What simulating the plan showed while planning it (`--verify-simulation`).
-    check: Option<crate::core::executable::SimulationCheck>,
-}
-
-/// Every cable's axial stiffness set to `--stiffness` (when given).
-fn set_stiffness(robot: &mut Robot, ea: Option<f64>) {
-    if let Some(ea) = ea {
-        for c in &mut robot.cables {
-            c.properties.axial_stiffness = ea;
-        }
-    }
-}
-
-/// The plan (a trajectory planned as `cdpr trajectory` plans it, or a held pose) and the robots.
-fn setup(a: &SimulateArgs, given: Option<Robot>) -> Result<Setup, CliError> {
-    let pose_flag = [
-        ("--position", a.pose.position.is_some()),
-        ("--rpy", a.pose.rpy.is_some()),
-        ("--quat", a.pose.quat.is_some()),
-    ]
-    .into_iter()
-    .find_map(|(f, given)| given.then_some(f));
-    match (a.hold, a.plan.has_path()) {
-        (false, false) => {
-            return Err(CliError::input(
-                "say what to follow: --task FILE.toml, --via X,Y,Z[,R,P,Y] (two or more), or --hold (hold --position/--rpy)",
-            ))
-        }
-        (true, _) => {
-            if let Some(flag) = a
-                .plan
-                .first_path_flag()
-                .or(a.segment_duration.as_ref().map(|_| "--segment-duration"))
-            {
-                return Err(CliError::input(format!(
-                    "--hold holds one pose: {flag} is for a trajectory (--task or --via)"
-                )));
-            }
-        }
-        (false, true) => {
-            if let Some(flag) = pose_flag {
-                return Err(CliError::input(format!(
-                    "{flag} is the pose of --hold; a trajectory starts at its first via"
-                )));
-            }
-        }
-    }
-    let ea = a
-        .stiffness
-        .as_deref()
-        .map(|t| number("--stiffness", Some(t), 0.0, 1.0, 1e12))
-        .transpose()?;
-    let payload = a
-        .payload
-        .as_deref()
-        .map(|t| number("--payload", Some(t), 0.0, 0.0, 1e6))
-        .transpose()?;
-    let winch;
-    let mut check = None;
-    let (mut base, mut planned, method, motion, profile): (_, _, _, Box<dyn PlannedMotion>, _) =
-        if a.hold {
-            let (mut task, _) = settings(
-                &PlanArgs::default(),
-                &Overrides {
-                    robot: a.robot.as_deref(),
-                    method: a.method.as_deref(),
-                    ..Overrides::default()
-                },
-            )?;
-            task.payload = payload;
-            let base = task_robot(
-                &task,
-                None,
-                given,
-                a.tension_min.as_deref(),
-                a.tension_max.as_deref(),
-            )?;
-            let planned = planned_robot(&base, &task)?;
-            winch = sim_winch_limits(&task.winch_limits());
-            let method: TensionMethod = task.method.as_deref().unwrap_or("exact-qp").parse()?;
-            let pose = a.pose.pose(&planned)?;
-            check_inside_frame(&planned, &pose)?;
-            let hold = Hold {
-                pose,
-                duration: number("--duration", a.duration.as_deref(), 2.0, 1e-6, 3600.0)?,
-            };
-            (base, planned, method, Box::new(hold), "hold")
-        } else {
-            let plan_args = TrajectoryArgs {
-                robot: a.robot.clone(),
-                plan: a.plan.clone(),
-                duration: a.segment_duration.clone(),
-                payload: payload.map(|p| p.to_string()),
-                method: a.method.clone(),
-                tension_min: a.tension_min.clone(),
-                tension_max: a.tension_max.clone(),
-                stiffness: a
-                    .plan
-                    .verify_simulation
-                    .then(|| a.stiffness.clone())
-                    .flatten(),
-                damping_ratio: a
-                    .plan
-                    .verify_simulation
-                    .then(|| a.damping_ratio.clone())
-                    .flatten(),
-                ..TrajectoryArgs::default()
-            };
-            let run = compute_named(&plan_args, given, "--segment-duration")?;
-            winch = sim_winch_limits(&run.opts.winch);
-            check = run.check.clone();
-            if let Some(c) = check.as_ref().filter(|c| !c.passed) {
-                return Err(CliError::input(format!(
-                    "the plan did not pass its simulation check after {} rounds, so it was not simulated: {} (`cdpr trajectory` with the same flags shows it)",
-                    c.rounds,
-                    c.failure.as_deref().unwrap_or("")
-                )));
-            }
-            if let Some(why) = run.infeasible() {
-                return Err(CliError::input(format!(
-                    "the plan cannot be followed, so it was not simulated: {why} (`cdpr trajectory` with the same flags shows the plan)"
-                )));
-            }
-            let Some(traj) = run.trajectory() else {
-                return Err(CliError::internal("a feasible plan without a trajectory"));
-            };
-            (
-                run.base.clone(),
-                run.robot.clone(),
-                run.opts.method,
-                Box::new(traj.clone()),
-                run.kind.name(),
-            )
+impl SimulateArgs {
+    /// The flags as the core's request (numbers parsed; ranges checked by the core).
+    pub fn request(&self) -> Result<SimulateRequest, CliError> {
+        let gains = |what: &str, t: &Option<String>| {
+            t.as_deref().map(|t| parse_list(what, t, None)).transpose()
         };
-    set_stiffness(&mut base, ea);
-    set_stiffness(&mut planned, ea);
-    let actual = number(
-        "--actual-payload",
-        a.actual_payload.as_deref(),
-        planned.payload_mass,
-        0.0,
-        1e6,
-    )?;
-    let plan_duration = motion.duration();
-    Ok(Setup {
-        actual: base.with_payload_mass(actual)?,
-        planned,
-        method,
-        motion,
-        profile,
-        plan_duration,
-        winch,
-        check,
-    })
-}
-
-/// A finished simulation: what `cdpr simulate` prints and writes.
-pub struct SimRun {
-    report: ReportData,
-    result: SimResult,
-}
-
-impl SimRun {
-    /// The run's result (status, samples, errors).
-    pub fn result(&self) -> &SimResult {
-        &self.result
+        Ok(SimulateRequest {
+            robot: self.robot.clone(),
+            hold: self.hold,
+            position: self
+                .pose
+                .position
+                .as_deref()
+                .map(|t| parse_array::<3>("--position", t))
+                .transpose()?,
+            rpy_deg: self
+                .pose
+                .rpy
+                .as_deref()
+                .map(|t| parse_array::<3>("--rpy", t))
+                .transpose()?,
+            quaternion: self
+                .pose
+                .quat
+                .as_deref()
+                .map(|t| parse_array::<4>("--quat", t))
+                .transpose()?,
+            plan: self.plan.settings()?,
+            segment_duration: one("--segment-duration", &self.segment_duration)?,
+            controller: self.controller.clone(),
+            kp: gains("--kp", &self.kp)?,
+            kd: gains("--kd", &self.kd)?,
+            stiffness: one("--stiffness", &self.stiffness)?,
+            damping_ratio: one("--damping-ratio", &self.damping_ratio)?,
+            dt: one("--dt", &self.dt)?,
+            integrator: self.integrator.clone(),
+            control_dt: one("--control-dt", &self.control_dt)?,
+            duration: one("--duration", &self.duration)?,
+            payload: one("--payload", &self.payload)?,
+            actual_payload: one("--actual-payload", &self.actual_payload)?,
+            winch_speed_max: one("--winch-speed-max", &self.winch_speed_max)?,
+            winch_accel_max: one("--winch-accel-max", &self.winch_accel_max)?,
+            method: self.method.clone(),
+            tension_min: limit("--tension-min", &self.tension_min, false)?,
+            tension_max: limit("--tension-max", &self.tension_max, true)?,
+            sample_dt: one("--sample-dt", &self.sample_dt)?,
+        })
     }
-}
-
-/// Runs the simulation the flags describe (for `robot` when given, else the robot the flags or
-/// the task name). Bad input, and a plan that cannot be followed, are errors; a run that diverges
-/// is not (see [`SimRun::result`]).
-pub fn compute(a: &SimulateArgs, robot: Option<Robot>) -> Result<SimRun, CliError> {
-    let controller = controller(a)?;
-    let integrator: IntegratorKind = a.integrator.as_deref().unwrap_or("rk4").parse()?;
-    let dt = number("--dt", a.dt.as_deref(), DEFAULT_DT, 1e-6, 0.01)?;
-    let zeta = number(
-        "--damping-ratio",
-        a.damping_ratio.as_deref(),
-        DEFAULT_DAMPING_RATIO,
-        0.0,
-        10.0,
-    )?;
-    if a.plan.verify_simulation && controller == Controller::Tensions {
-        return Err(CliError::input(
-            "--verify-simulation checks a plan on length-controlled winches; with --controller tensions it would verify nothing (use lengths or computed-torque)",
-        ));
-    }
-    let setup = setup(a, robot)?;
-    // The task's winch limits unless a flag says otherwise.
-    let limit = |what, text: Option<&str>, default| number(what, text, default, 1e-9, 1e9);
-    let winch = WinchLimits {
-        max_speed: limit(
-            "--winch-speed-max",
-            a.winch_speed_max.as_deref(),
-            setup.winch.max_speed,
-        )?,
-        max_accel: limit(
-            "--winch-accel-max",
-            a.winch_accel_max.as_deref(),
-            setup.winch.max_accel,
-        )?,
-    };
-    let duration = number(
-        "--duration",
-        a.duration.as_deref(),
-        setup.plan_duration,
-        1e-6,
-        3600.0,
-    )?;
-    let sample_dt = number("--sample-dt", a.sample_dt.as_deref(), 0.01, dt, 3600.0)?;
-    let default_control = match controller {
-        Controller::ComputedTorque(_) => 1e-3_f64.max(dt),
-        _ => dt,
-    };
-    let control_dt = number(
-        "--control-dt",
-        a.control_dt.as_deref(),
-        default_control,
-        dt,
-        1.0,
-    )?;
-    if duration / dt > 1e8 {
-        return Err(CliError::input(format!(
-            "--duration {duration} s at --dt {dt} s is more than 1e8 steps"
-        )));
-    }
-    let model = SimModel::new(
-        &setup.actual,
-        SimOptions {
-            dt,
-            integrator,
-            damping: Damping::Ratio(zeta),
-            winch,
-            applied: Wrench::zero(),
-        },
-    )?;
-    let mut plan = Plan::new(
-        setup.motion.as_ref(),
-        &setup.planned,
-        Wrench::zero(),
-        setup.method,
-    );
-    if !plan.at(0.0)?.feasible {
-        let p = plan.at(0.0)?.state.pose.position;
-        return Err(CliError::input(format!(
-            "the pose cannot be held: no tensions within the limits balance the planned {} kg at ({}) m",
-            setup.planned.payload_mass,
-            fixed_list(p.as_slice(), 3)
-        )));
-    }
-    let stable = stable_step(&model, &mut plan, 50)?;
-    if dt > stable.dt_max {
-        return Err(CliError::input(format!(
-            "--dt {dt} s is too large for the stiffest cable (highest natural frequency {:.1} rad/s at t = {:.3} s): rk4 is stable up to dt = {:.3e} s; use a smaller --dt or --integrator semi-implicit",
-            stable.omega_max, stable.at, stable.dt_max
-        )));
-    }
-    let result = simulate(
-        &model,
-        &mut plan,
-        &controller,
-        &RunOptions {
-            duration,
-            sample_dt,
-            control_dt,
-            initial: None,
-        },
-    )?;
-    Ok(SimRun {
-        report: ReportData {
-            robot: setup.actual.name.clone(),
-            controller: controller.name(),
-            integrator,
-            profile: setup.profile,
-            plan_duration: setup.plan_duration,
-            dt,
-            duration,
-            stable_dt: stable.dt_max,
-            omega_max: stable.omega_max,
-            planned_payload: setup.planned.payload_mass,
-            actual_payload: setup.actual.payload_mass,
-            winch,
-            check: setup.check.clone(),
-        },
-        result,
-    })
 }
 
 /// Runs `cdpr simulate`.
@@ -468,14 +157,14 @@ pub fn run(a: &SimulateArgs) -> CliResult {
         .as_deref()
         .map(|p| check_output("--out", p, &["csv", "json"]).map_err(CliError::input))
         .transpose()?;
-    let run = compute(a, None)?;
+    let run = compute(&a.request()?, None)?;
     if let Some(path) = &out {
         write_out(path, &run)?;
     }
     if a.json {
-        print_json(&simulate_json(&run));
+        print_json(&to_json(&SimulateReport::new(&run)));
     } else {
-        run.print(a.out.as_deref());
+        print_text(&run, a.out.as_deref());
     }
     match &run.result.status {
         SimStatus::Completed => Ok(()),
@@ -485,125 +174,10 @@ pub fn run(a: &SimulateArgs) -> CliResult {
     }
 }
 
-/// The settings a run reports besides its result.
-struct ReportData {
-    robot: String,
-    controller: &'static str,
-    integrator: IntegratorKind,
-    profile: &'static str,
-    plan_duration: f64,
-    dt: f64,
-    duration: f64,
-    stable_dt: f64,
-    omega_max: f64,
-    planned_payload: f64,
-    actual_payload: f64,
-    winch: WinchLimits,
-    check: Option<crate::core::executable::SimulationCheck>,
-}
-
-/// The `simulate --json` document (keys in README); the Python package's `Robot.simulate` returns
-/// it with the samples as arrays.
-pub fn simulate_json(run: &SimRun) -> Value {
-    let (d, r) = (&run.report, &run.result);
-    let (status_detail, diverged_at) = match &r.status {
-        SimStatus::Completed => (Value::Null, Value::Null),
-        SimStatus::Diverged { t, reason } => (json!(reason), num(*t)),
-    };
-    let samples: Vec<Value> = r
-        .samples
-        .iter()
-        .map(|s| {
-            let pose = s.state.pose();
-            object([
-                ("t", num(s.t)),
-                ("position", nums(pose.position.as_slice())),
-                ("quaternion", nums(&pose.quaternion_wxyz())),
-                ("velocity", nums(s.state.velocity.as_slice())),
-                (
-                    "angular_velocity",
-                    nums(s.state.angular_velocity.as_slice()),
-                ),
-                ("planned_position", nums(s.planned_position.as_slice())),
-                ("planned_quaternion", nums(&s.planned_quaternion)),
-                ("lengths", nums(&s.lengths)),
-                ("unstretched_lengths", nums(&s.unstretched_lengths)),
-                ("tensions", nums(&s.tensions)),
-                ("planned_tensions", nums(&s.planned_tensions)),
-            ])
-        })
-        .collect();
-    // `object` moves the samples in (`json!` would copy every one of them).
-    object([
-        ("robot", json!(d.robot)),
-        ("controller", json!(d.controller)),
-        ("integrator", json!(d.integrator.name())),
-        ("profile", json!(d.profile)),
-        ("plan_duration", num(d.plan_duration)),
-        ("dt", num(d.dt)),
-        ("stable_dt", num(d.stable_dt)),
-        ("omega_max", num(d.omega_max)),
-        ("duration", num(d.duration)),
-        ("payload", num(d.planned_payload)),
-        ("actual_payload", num(d.actual_payload)),
-        ("status", json!(r.status.kind())),
-        ("status_detail", status_detail),
-        ("diverged_at", diverged_at),
-        ("end_time", num(r.end_time)),
-        ("steps", json!(r.steps)),
-        ("max_position_error", num(r.max_position_error)),
-        (
-            "max_orientation_error",
-            num(r.max_orientation_error.to_degrees()),
-        ),
-        ("final_position_error", num(r.final_position_error)),
-        (
-            "final_orientation_error",
-            num(r.final_orientation_error.to_degrees()),
-        ),
-        (
-            "plan_infeasible_at",
-            r.plan_infeasible_at.map_or(Value::Null, num),
-        ),
-        (
-            "slack_events",
-            Value::Array(
-                r.slack_events
-                    .iter()
-                    .map(|e| object([("t", num(e.t)), ("cable", json!(e.cable))]))
-                    .collect(),
-            ),
-        ),
-        ("peak_tensions", nums(&r.peak_tensions)),
-        ("least_tensions", nums(&r.least_tensions)),
-        (
-            "winch_limits",
-            object([
-                ("max_speed", num(d.winch.max_speed)),
-                ("max_accel", num(d.winch.max_accel)),
-            ]),
-        ),
-        (
-            "winch_commands",
-            object([
-                ("max_speed", num(r.commands.max_speed)),
-                ("max_accel", num(r.commands.max_accel)),
-                ("max_jerk", num(r.commands.max_jerk)),
-            ]),
-        ),
-        (
-            "simulation_check",
-            d.check
-                .as_ref()
-                .map_or(Value::Null, super::trajectory::check_json),
-        ),
-        ("samples", Value::Array(samples)),
-    ])
-}
-
-impl SimRun {
-    fn print(&self, out: Option<&Path>) {
-        let (d, r) = (&self.report, &self.result);
+/// The summary of a run, in words and a table.
+fn print_text(run: &SimRun, out: Option<&Path>) {
+    {
+        let (d, r) = (&run.settings, &run.result);
         let stable = if d.stable_dt.is_finite() {
             format!("stable up to {:.3} ms", d.stable_dt * 1e3)
         } else {
@@ -627,7 +201,7 @@ impl SimRun {
             );
         }
         if let Some(c) = &d.check {
-            crate::outln!("{}", super::trajectory::check_line(c));
+            crate::outln!("{}", CheckReport::from(c).line());
         }
         let limit = |v: f64, unit: &str| {
             if v.is_finite() {
@@ -788,7 +362,8 @@ fn write_out(path: &Path, run: &SimRun) -> CliResult {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("json"))
     {
-        serde_json::to_writer_pretty(&mut w, &simulate_json(run)).map_err(|e| io(e.into()))?;
+        serde_json::to_writer_pretty(&mut w, &to_json(&SimulateReport::new(run)))
+            .map_err(|e| io(e.into()))?;
         writeln!(w).map_err(io)?;
     } else {
         w.write_all(csv(&run.result).as_bytes()).map_err(io)?;

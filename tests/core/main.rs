@@ -704,6 +704,7 @@ mod fast;
 mod import;
 mod margin;
 mod mutation;
+mod report;
 mod sim;
 mod trajectory;
 mod workspace;
