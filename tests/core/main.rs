@@ -705,6 +705,7 @@ mod import;
 mod margin;
 mod mutation;
 mod report;
+mod room;
 mod sim;
 mod trajectory;
 mod workspace;

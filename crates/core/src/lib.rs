@@ -22,6 +22,7 @@ pub mod model_json;
 pub mod pose;
 pub mod report;
 pub mod request;
+pub mod room;
 pub mod robot;
 pub mod sim;
 pub mod stiffness;

@@ -1,0 +1,223 @@
+//! Obstacles and collision checks (`core::room`): the exact distances against analytical values
+//! and dense sampling, the pose check (what collides with what, by name), the fast verdict
+//! against the full report, and the certified sweep of a motion that collides only between its
+//! ends.
+
+use cdpr::core::kinematics::ik;
+use cdpr::core::room::distance::{box_box, point_box, segment_box, Cuboid};
+use cdpr::core::room::sweep::{interpolate, sweep, Sweep};
+use cdpr::core::room::{check, is_free, Obstacle, Room};
+use cdpr::core::Pose;
+use nalgebra::{UnitQuaternion, Vector3};
+use proptest::prelude::*;
+
+use super::seed8;
+
+#[test]
+fn point_and_segment_distances_to_a_box_are_the_analytical_ones() {
+    let h = Vector3::new(1.0, 2.0, 3.0);
+    assert_eq!(point_box(&Vector3::new(4.0, 0.0, 0.0), &h), 3.0);
+    assert!((point_box(&Vector3::new(4.0, 6.0, 0.0), &h) - 5.0).abs() < 1e-15);
+    assert_eq!(point_box(&Vector3::new(0.5, 0.0, 0.0), &h), -0.5);
+    // A segment parallel to a face, 2 m above it.
+    let d = segment_box(&Vector3::new(-5.0, 0.0, 5.0), &Vector3::new(5.0, 0.0, 5.0), &h);
+    assert!((d - 2.0).abs() < 1e-15, "{d}");
+    // A segment passing a corner edge diagonally: closest at the edge x = 1, y = 2.
+    let d = segment_box(&Vector3::new(3.0, 2.0, -9.0), &Vector3::new(1.0, 4.0, 9.0), &h);
+    assert!((d - 2f64.sqrt()).abs() < 1e-12, "{d}");
+    // Through the centre along z: as deep as the smallest half edge.
+    let d = segment_box(&Vector3::new(0.0, 0.0, -9.0), &Vector3::new(0.0, 0.0, 9.0), &h);
+    assert!((d + 1.0).abs() < 1e-15, "{d}");
+    // Two boxes 0.25 m apart along x; and the 45° box whose corner points at a face.
+    let unit = |c: [f64; 3], yaw: f64| Cuboid {
+        center: Vector3::from(c),
+        half: Vector3::repeat(0.5),
+        rotation: UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
+    };
+    assert!((box_box(&unit([0.0; 3], 0.0), &unit([1.25, 0.0, 0.0], 0.0)) - 0.25).abs() < 1e-12);
+    let turned = box_box(&unit([0.0; 3], 0.0), &unit([2.0, 0.0, 0.0], 45f64.to_radians()));
+    assert!((turned - (1.5 - 0.5 * 2f64.sqrt())).abs() < 1e-12, "{turned}");
+    // Overlapping by 0.1 m along x: minus the depth that pulls them apart.
+    let d = box_box(&unit([0.0; 3], 0.0), &unit([0.9, 0.0, 0.0], 0.0));
+    assert!((d + 0.1).abs() < 1e-12, "{d}");
+}
+
+fn vec3() -> impl Strategy<Value = Vector3<f64>> {
+    (-3.0..3.0f64, -3.0..3.0f64, -3.0..3.0f64).prop_map(|(x, y, z)| Vector3::new(x, y, z))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The exact segment distance is the least of the point distances along the segment: no
+    /// sample is closer, and the densest sampling comes within its step (the signed distance is
+    /// 1-Lipschitz).
+    #[test]
+    fn segment_box_is_the_least_point_distance(
+        p0 in vec3(), p1 in vec3(),
+        h in (0.05..2.0f64, 0.05..2.0f64, 0.05..2.0f64)
+    ) {
+        let h = Vector3::new(h.0, h.1, h.2);
+        let exact = segment_box(&p0, &p1, &h);
+        let n = 4000;
+        let sampled = (0..=n)
+            .map(|k| point_box(&(p0 + (p1 - p0) * (k as f64 / n as f64)), &h))
+            .fold(f64::INFINITY, f64::min);
+        let step = (p1 - p0).norm() / n as f64;
+        prop_assert!(exact <= sampled + 1e-12, "exact {exact} > sampled {sampled}");
+        prop_assert!(exact >= sampled - step, "exact {exact} < sampled {sampled} - {step}");
+    }
+
+    /// Box to box: no point of a dense grid on one box is closer to the other than the distance,
+    /// and the closest grid point is within the grid's resolution of it.
+    #[test]
+    fn box_box_is_the_least_distance_between_their_points(
+        c in vec3(), yaw in -3.1..3.1f64, pitch in -1.5..1.5f64,
+        h in (0.1..1.0f64, 0.1..1.0f64, 0.1..1.0f64)
+    ) {
+        let a = Cuboid { center: Vector3::zeros(), half: Vector3::new(0.5, 0.3, 0.2), rotation: UnitQuaternion::identity() };
+        let b = Cuboid {
+            center: c,
+            half: Vector3::new(h.0, h.1, h.2),
+            rotation: UnitQuaternion::from_euler_angles(0.3, pitch, yaw),
+        };
+        let exact = box_box(&a, &b);
+        let n = 24;
+        let mut sampled = f64::INFINITY;
+        for i in 0..=n { for j in 0..=n { for k in 0..=n {
+            let f = |m: usize| 2.0 * m as f64 / n as f64 - 1.0;
+            let p = a.half.component_mul(&Vector3::new(f(i), f(j), f(k)));
+            sampled = sampled.min(point_box(&b.to_local(&p), &b.half));
+        }}}
+        let res = (a.half * 2.0 / n as f64).norm() / 2.0;
+        if exact > 0.0 {
+            prop_assert!(exact <= sampled + 1e-12, "exact {exact} > sampled {sampled}");
+            prop_assert!(exact >= sampled - res, "exact {exact} < sampled {sampled} - {res}");
+        } else {
+            // Overlapping: some point of a is inside b.
+            prop_assert!(sampled <= res, "overlap {exact} but the points are {sampled} away");
+        }
+    }
+
+    /// The fast verdict is the full report's, on random poses among random boxes.
+    #[test]
+    fn is_free_agrees_with_the_report(
+        p in (-2.0..2.0f64, -2.0..2.0f64, 0.8..2.8f64), yaw in -30.0..30.0f64,
+        boxes in proptest::collection::vec((vec3(), 0.1..1.5f64), 1..8)
+    ) {
+        let robot = seed8();
+        let pose = Pose::from_rpy_deg([p.0, p.1, p.2], [0.0, 0.0, yaw]).expect("pose");
+        let state = ik(&robot, &pose).expect("ik");
+        let specs: Vec<Obstacle> = boxes
+            .iter()
+            .enumerate()
+            .map(|(k, (c, s))| Obstacle::new(&format!("b{k}"), [c.x, c.y, c.z + 1.0], [*s; 3], [0.0, 0.0, 10.0 * k as f64]).expect("box"))
+            .collect();
+        let room = Room { obstacles: specs, clearance: 0.05 };
+        let report = check(&robot, &pose, &state, &room);
+        prop_assert_eq!(report.is_free(), is_free(&robot, &pose, &state, &room));
+    }
+}
+
+#[test]
+fn a_box_across_cable_1_is_named_and_the_rest_is_free() {
+    let robot = seed8();
+    let pose = Pose::from_position(Vector3::new(0.0, 0.0, 1.0));
+    let state = ik(&robot, &pose).expect("ik");
+    let mid = (state.exit_point(&robot, 0) + state.platform_points_world[0]) / 2.0;
+    let room = Room {
+        obstacles: vec![
+            Obstacle::new("rack A", [mid.x, mid.y, mid.z], [0.2, 0.2, 0.2], [0.0; 3]).expect("box"),
+            // A pallet on the floor, 0.5 m below the fingers' underside (z = 1 - 0.4 - 0.1).
+            Obstacle::new("pallet", [0.0, 0.0, -0.1], [1.0, 1.0, 0.2], [0.0; 3]).expect("box"),
+        ],
+        clearance: 0.05,
+    };
+    let report = check(&robot, &pose, &state, &room);
+    assert_eq!(report.collisions.len(), 1, "{:?}", report.collisions);
+    let c = &report.collisions[0];
+    assert_eq!((c.cable, c.obstacle.as_str()), (Some(1), "rack A"));
+    // The cable's axis passes through the box's centre: as deep as the half edge, plus its radius.
+    let r = robot.cables[0].properties.diameter / 2.0;
+    assert!((c.distance + 0.1 + r).abs() < 1e-9, "{}", c.distance);
+    assert!(c.describe().starts_with("cable 1 hits 'rack A' (-0.1"), "{}", c.describe());
+    assert!(!is_free(&robot, &pose, &state, &room));
+    // Without the rack: free, and the least clearance is the fingers' height above the pallet.
+    let pallet = Room {
+        obstacles: room.obstacles[1..].to_vec(),
+        clearance: 0.05,
+    };
+    let report = check(&robot, &pose, &state, &pallet);
+    assert!(report.is_free());
+    assert!((report.min_clearance - 0.5).abs() < 1e-9, "{}", report.min_clearance);
+    // Lowered 0.47 m, the fingers come within 3 cm of the pallet: closer than the clearance.
+    let low = Pose::from_position(Vector3::new(0.0, 0.0, 0.53));
+    let report = check(&robot, &low, &ik(&robot, &low).expect("ik"), &pallet);
+    let names: Vec<_> = report.collisions.iter().map(|c| c.body).collect();
+    assert_eq!(names, [Some("finger 1"), Some("finger 2")]);
+}
+
+#[test]
+fn a_wall_the_cables_cross_only_mid_move_is_found_between_the_free_ends() {
+    let robot = seed8();
+    let a = Pose::from_position(Vector3::new(-1.5, 0.0, 1.0));
+    let b = Pose::from_position(Vector3::new(1.5, 0.0, 1.0));
+    // A small box where cable 1's midpoint is half way through the move: free at both ends (the
+    // cable's midpoint is 0.75 m away then), cut in the middle.
+    let m = interpolate(&a, &b, 0.5);
+    let sm = ik(&robot, &m).expect("ik");
+    let c = (sm.exit_point(&robot, 0) + sm.platform_points_world[0]) / 2.0;
+    let wall = Room {
+        obstacles: vec![Obstacle::new("beam", [c.x, c.y, c.z], [0.1, 0.1, 0.1], [0.0; 3]).expect("box")],
+        clearance: 0.0,
+    };
+    for p in [&a, &b] {
+        assert!(check(&robot, p, &ik(&robot, p).expect("ik"), &wall).is_free());
+    }
+    let hit = match sweep(&robot, &wall, &a, &b, 1e-4).expect("sweep") {
+        Sweep::Hits(t) => t,
+        Sweep::Clear => panic!("the beam cuts the cables mid-move"),
+    };
+    let p = interpolate(&a, &b, hit);
+    assert!(!check(&robot, &p, &ik(&robot, &p).expect("ik"), &wall).is_free());
+    // Lower down, out of every cable's way: the whole move is certified clear.
+    let floor = Room {
+        obstacles: vec![Obstacle::new("low", [0.0, 0.0, 0.1], [0.1, 0.4, 0.1], [0.0; 3]).expect("box")],
+        clearance: 0.05,
+    };
+    assert_eq!(sweep(&robot, &floor, &a, &b, 1e-4).expect("sweep"), Sweep::Clear);
+}
+
+#[test]
+fn obstacles_files_read_merge_and_refuse_bad_boxes() {
+    let text = r#"
+clearance = 0.05
+[[obstacle]]
+name = "rack A"
+center = [0.0, -2.4, 0.9]
+size = [4.0, 1.0, 1.8]
+[[obstacle]]
+center = [2.0, 2.0, 0.5]
+size = [0.4, 0.4, 1.0]
+rpy = [0.0, 0.0, 30.0]
+"#;
+    let mut room = Room::from_toml(text, "shelves.toml").expect("valid");
+    assert_eq!(room.obstacles.len(), 2);
+    assert_eq!(room.obstacles[1].name, "obstacle 2");
+    assert_eq!(room.clearance, 0.05);
+    let (lo, hi) = room.obstacles[0].bounds(0.0);
+    assert!((lo - Vector3::new(-2.0, -2.9, 0.0)).norm() < 1e-12 && (hi - Vector3::new(2.0, -1.9, 1.8)).norm() < 1e-12);
+    let other = Room::from_toml("[[obstacle]]\ncenter = [0, 0, 0]\nsize = [1, 1, 1]\n", "b.toml").expect("valid");
+    room.merge(other);
+    assert_eq!(room.obstacles[2].name, "obstacle 3");
+    for (bad, says) in [
+        ("[[obstacle]]\ncenter = [0, 0, 0]\nsize = [0, 1, 1]\n", "size x must be a positive length"),
+        ("[[obstacle]]\ncenter = [0, 0, 1e9]\nsize = [1, 1, 1]\n", "center z"),
+        ("clearance = -1\n", "clearance must lie in 0..10 m"),
+        ("[[obstacle]]\ncentre = [0, 0, 0]\nsize = [1, 1, 1]\n", "unknown field `centre`"),
+        ("[[obstacle]]\ncenter = [0, 0, nan]\nsize = [1, 1, 1]\n", "center z"),
+    ] {
+        let e = Room::from_toml(bad, "bad.toml").expect_err(bad).to_string();
+        assert!(e.contains(says) && e.contains("bad.toml"), "{bad}: {e}");
+    }
+}
