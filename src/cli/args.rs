@@ -265,6 +265,38 @@ pub struct StateArg {
     /// Greatest tension for every cable, N, or inf (overrides the model).
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub tension_max: Option<String>,
+    #[command(flatten)]
+    pub room: RoomArg,
+}
+
+/// `--obstacles FILE.toml` (repeatable; all add up) and `--clearance M`: the room around the robot.
+#[derive(Debug, Clone, Default, Args)]
+pub struct RoomArg {
+    /// An obstacles file (TOML `[[obstacle]]` boxes; README); repeat to add more.
+    #[arg(long = "obstacles", value_name = "FILE.toml")]
+    pub obstacles: Vec<std::path::PathBuf>,
+    /// Least distance kept from every obstacle, m (overrides the files' `clearance`).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub clearance: Option<String>,
+}
+
+impl RoomArg {
+    /// The obstacles of every file together, with the clearance.
+    pub fn room(&self) -> Result<crate::core::room::Room, CliError> {
+        let mut room = crate::core::room::Room::default();
+        for path in &self.obstacles {
+            room.merge(crate::core::room::Room::read(path)?);
+        }
+        if let Some(t) = &self.clearance {
+            if self.obstacles.is_empty() {
+                return Err(CliError::input(
+                    "--clearance is the distance kept from obstacles; give --obstacles FILE.toml",
+                ));
+            }
+            room.clearance = parse_in("--clearance", t, 0.0, 10.0)?;
+        }
+        Ok(room)
+    }
 }
 
 impl StateArg {
@@ -293,6 +325,7 @@ impl StateArg {
             gravity: self.wrench.with_weight(),
             method,
             limits,
+            room: self.room.room()?,
             ..Scenario::new(robot, pose)
         })
     }

@@ -10,6 +10,7 @@ mod cable;
 mod cable_model;
 mod fk;
 mod grasp;
+mod plan;
 pub(crate) mod output;
 mod robot;
 pub mod simulate;
@@ -63,6 +64,8 @@ pub enum Command {
     Simulate(Box<simulate::SimulateArgs>),
     /// One cable on its own: Irvine's elastic catenary between two points.
     Cable(cable::CableArgs),
+    /// A collision-free path among obstacles from a start to a goal, timed time-optimal.
+    Plan(Box<plan::PlanCommandArgs>),
     /// List, show or check robot models.
     #[command(subcommand)]
     Robot(robot::RobotCommand),
@@ -129,6 +132,7 @@ pub fn run(cli: Cli) -> CliResult {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Trajectory(a)) => trajectory::run(&a),
         Some(Command::Cable(a)) => cable::run(&a),
+        Some(Command::Plan(a)) => plan::run(&a),
         #[cfg(feature = "gui")]
         Some(Command::Snapshot(a)) => snapshot::run(&a),
         #[cfg(feature = "gui")]

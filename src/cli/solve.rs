@@ -114,6 +114,17 @@ pub fn run(a: &SolveArgs) -> CliResult {
             fmt_num(cond.condition_number, 3)
         );
         cable_model::print_text(robot, &statics);
+        if let Some(report) = &assessment.collisions {
+            for c in &report.collisions {
+                crate::outln!("collision: {}", c.describe());
+            }
+            if report.is_free() {
+                crate::outln!(
+                    "no collision; least clearance to an obstacle {} m",
+                    fmt_num(report.min_clearance, 3)
+                );
+            }
+        }
     }
     // With sagging cables the catenary statics decide the exit status.
     if let Some(verdict) = cable_model::verdict(&statics) {
@@ -122,6 +133,7 @@ pub fn run(a: &SolveArgs) -> CliResult {
     // The table or JSON above already shows what happened; the exit status tells scripts.
     match (&assessment.verdict, &solution.status) {
         (Verdict::Feasible, _) => Ok(()),
+        (verdict @ Verdict::Collision { .. }, _) => Err(CliError::input(verdict.text())),
         (verdict, TensionStatus::Feasible) => {
             Err(CliError::input(format!("tension distribution: {verdict}")))
         }

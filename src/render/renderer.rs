@@ -831,8 +831,11 @@ impl Renderer {
         let start = out.len();
         for c in scene.cables.iter().filter(|c| c.is_straight()) {
             // Every cable has a dark rim so light colours read on the light background; a cable
-            // outside its limits gets a fat magenta one instead.
-            let (rim, rim_color) = if c.outside_limits {
+            // outside its limits gets a fat magenta one instead, one that hits something a fat
+            // red one.
+            let (rim, rim_color) = if c.colliding {
+                (2.6 * r, palette::COLLISION)
+            } else if c.outside_limits {
                 (2.3 * r, palette::OUTSIDE_LIMITS)
             } else {
                 (1.45 * r, palette::CABLE_RIM)

@@ -53,6 +53,8 @@ pub enum BoxKind {
     Finger,
     /// The object the gripper holds (drawn when the grasp was solved).
     Object,
+    /// An obstacle of the room (drawn translucent, red when something hits it).
+    Obstacle,
 }
 
 /// A box: centre, orientation, edge lengths (world frame, m) and colour.
@@ -105,6 +107,8 @@ pub struct SceneCable {
     /// True when the cable model gave it a curve (catenary): not drawn straight (its curve is
     /// among the arrows, [`super::cables::curve_rods`]).
     pub curved: bool,
+    /// True when the cable hits an obstacle, another cable or the platform: a fat red outline.
+    pub colliding: bool,
 }
 
 impl SceneCable {
@@ -349,6 +353,12 @@ pub mod palette {
     pub const SWEEP_CHANGE: Rgba8 = [240, 180, 60, 255];
     /// The planned platform drawn as a ghost (translucent: alpha).
     pub const GHOST: Rgba8 = [250, 250, 255, 90];
+    /// An obstacle: translucent, so that the cables behind it stay visible.
+    pub const OBSTACLE: Rgba8 = [176, 150, 110, 120];
+    /// An obstacle something hits, and the cable or body part that hits it.
+    pub const COLLISION: Rgba8 = [226, 58, 46, 255];
+    /// An obstacle something hits: translucent red.
+    pub const OBSTACLE_HIT: Rgba8 = [226, 70, 56, 150];
     /// The workspace surface (translucent: alpha).
     pub const SURFACE: Rgba8 = [70, 190, 150, 105];
     /// The cross marking the platform's position on the workspace surface.
@@ -439,6 +449,45 @@ impl Scene {
         if let Some(ghost) = &layers.ghost {
             platform_boxes(robot, ghost, Some(palette::GHOST), None, &mut ghosts);
         }
+        // The room: every obstacle translucent, the ones something hits in red; the body parts
+        // that hit one red too.
+        let collisions = assessment
+            .collisions
+            .as_ref()
+            .map_or(&[][..], |c| c.collisions.as_slice());
+        for o in &assessment.room.obstacles {
+            let hit = collisions.iter().any(|c| c.obstacle == o.name);
+            ghosts.push(SceneBox {
+                kind: BoxKind::Obstacle,
+                center: v3(&o.cuboid.center),
+                rotation: quat(&o.cuboid.rotation),
+                size: v3(&(2.0 * o.cuboid.half)),
+                color: if hit {
+                    palette::OBSTACLE_HIT
+                } else {
+                    palette::OBSTACLE
+                },
+            });
+        }
+        let body_hit = |kind: BoxKind, k: usize| {
+            collisions.iter().any(|c| match (c.body, kind) {
+                (Some("platform"), BoxKind::Platform) => true,
+                (Some(f), BoxKind::Finger) => f == ["finger 1", "finger 2"][k.min(1)],
+                _ => false,
+            })
+        };
+        let mut fingers = 0;
+        for b in boxes.iter_mut() {
+            let k = if b.kind == BoxKind::Finger {
+                fingers += 1;
+                fingers - 1
+            } else {
+                0
+            };
+            if body_hit(b.kind, k) {
+                b.color = palette::COLLISION;
+            }
+        }
 
         let mut spheres: Vec<SceneSphere> = Vec::new();
         // A cable with a pulley gets a wheel instead ([`super::cables::pulley_wheels`]).
@@ -502,6 +551,7 @@ impl Scene {
                     outside_limits: outside.contains(&(i + 1)),
                     slack: excess(i).is_some() || (t.is_finite() && t.abs() <= SLACK_TENSION),
                     curved: curve(i).is_some(),
+                    colliding: collisions.iter().any(|c| c.cable == Some(i + 1)),
                 }
             })
             .collect();

@@ -89,6 +89,7 @@ fn the_solve_report_holds_the_seed_numbers_under_the_documented_keys() {
         [
             "cable_model",
             "cables_outside_limits",
+            "collisions",
             "condition_number",
             "jacobian",
             "lengths",

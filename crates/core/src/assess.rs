@@ -25,6 +25,7 @@ use super::grasp::{solve_grasp, GraspRequest, GraspSolution};
 use super::kinematics::{ik, outside_frame_text, points_outside_frame, CableState, Conditioning};
 use super::pose::Pose;
 use super::robot::{Robot, TensionLimits};
+use super::room::{check, CollisionReport, Room};
 use super::tension::{
     TensionMethod, TensionSolution, TensionSolver, TensionStatus, LIMIT_TOLERANCE,
 };
@@ -66,6 +67,8 @@ pub struct Scenario {
     /// The cable model (`ideal`: the straight-cable statics alone). `elastic` adds the
     /// unstretched lengths; `catenary` the sagging statics, whose outcome decides the verdict.
     pub cable_model: CableModel,
+    /// The obstacles around the robot and the clearance kept from them (empty: an empty room).
+    pub room: Room,
 }
 
 impl Scenario {
@@ -83,6 +86,7 @@ impl Scenario {
             twist: None,
             grasp: None,
             cable_model: CableModel::Ideal,
+            room: Room::default(),
         }
     }
 }
@@ -181,6 +185,14 @@ pub enum Verdict {
         /// What the sagging statics say.
         detail: String,
     },
+    /// A cable or the body hits an obstacle, another cable or the platform (the first one in
+    /// words; all of them in the assessment's `collisions`).
+    Collision {
+        /// The first collision, e.g. "cable 3 hits 'rack A' (-0.012 m)".
+        first: String,
+        /// How many there are.
+        count: usize,
+    },
     /// Tensions within every limit balance the load, the platform inside the frame.
     Feasible,
 }
@@ -199,13 +211,14 @@ impl Verdict {
     }
 
     /// A short word: feasible, grasp-slips, outside-limits, simulated-outside-limits,
-    /// plan-not-executable, infeasible, singular, outside-frame, failed.
+    /// plan-not-executable, collision, infeasible, singular, outside-frame, failed.
     pub fn kind(&self) -> &'static str {
         match self {
             Verdict::Feasible => "feasible",
             Verdict::OutsideLimits { .. } => "outside-limits",
             Verdict::SimulatedOutsideLimits { .. } => "simulated-outside-limits",
             Verdict::PlanNotExecutable { .. } => "plan-not-executable",
+            Verdict::Collision { .. } => "collision",
             Verdict::GraspSlips { .. } => "grasp-slips",
             Verdict::SaggingInfeasible { .. } => "sagging-infeasible",
             Verdict::Infeasible { .. } => "infeasible",
@@ -229,6 +242,10 @@ impl Verdict {
             Verdict::PlanNotExecutable { why } => {
                 format!("the plan failed its simulation check: {why}")
             }
+            Verdict::Collision { first, count } => match count {
+                1 => format!("collision: {first}"),
+                n => format!("collision: {first} (and {} more)", n - 1),
+            },
             Verdict::GraspSlips {
                 squeeze,
                 min_squeeze,
@@ -271,6 +288,9 @@ impl Verdict {
             }
             Verdict::PlanNotExecutable { .. } => {
                 "stiffer cables (EA), a larger tracking tolerance, or lower winch limits to plan with"
+            }
+            Verdict::Collision { .. } => {
+                "move the platform away from the obstacle, or plan around it (cdpr plan)"
             }
             Verdict::GraspSlips {
                 min_squeeze: Some(_),
@@ -332,6 +352,11 @@ pub struct Assessment {
     pub grasp: Option<Result<GraspSolution, Error>>,
     /// What the scenario's cable model adds (`None` for `ideal`).
     pub cable_statics: Option<ModelStatics>,
+    /// The room the pose was checked in (the scenario's).
+    pub room: Room,
+    /// The collision check in the scenario's room (`None` in an empty room or without
+    /// kinematics).
+    pub collisions: Option<CollisionReport>,
     /// The judgement.
     pub verdict: Verdict,
 }
@@ -434,6 +459,8 @@ pub fn assess_with(solver: &mut TensionSolver, scenario: &Scenario) -> Assessmen
         outside_frame: Vec::new(),
         grasp: None,
         cable_statics: None,
+        room: scenario.room.clone(),
+        collisions: None,
         verdict: Verdict::Feasible,
     };
     let robot = match effective_robot(scenario) {
@@ -498,6 +525,22 @@ pub fn assess_with(solver: &mut TensionSolver, scenario: &Scenario) -> Assessmen
             status: status.clone(),
         },
     };
+    if !scenario.room.is_empty() {
+        let report = check(robot, &pose, &cables, &scenario.room);
+        // A collision outranks what the tensions say; a pose the kinematics or the frame refuse
+        // keeps that verdict.
+        let judged = !matches!(
+            out.verdict,
+            Verdict::Singular { .. } | Verdict::OutsideFrame { .. }
+        );
+        if let (true, Some(first)) = (judged, report.collisions.first()) {
+            out.verdict = Verdict::Collision {
+                first: first.describe(),
+                count: report.collisions.len(),
+            };
+        }
+        out.collisions = Some(report);
+    }
     if let (Verdict::Feasible, Some(Ok(g))) = (&out.verdict, &out.grasp) {
         if !g.holds {
             out.verdict = Verdict::GraspSlips {

@@ -8,11 +8,13 @@
 //! omitted.
 
 mod check;
+mod plan;
 mod simulate;
 mod solve;
 mod trajectory;
 
 pub use check::CheckReport;
+pub use plan::{PlanReport, Waypoint};
 pub use simulate::{
     SimulateReport, SimulateSample, SlackReport, WinchCommandsReport, WinchLimitsReport,
 };

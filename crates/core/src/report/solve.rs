@@ -10,6 +10,7 @@
 use serde::Serialize;
 
 use super::vec3;
+use crate::room::Collision;
 use crate::cable::{CableModel, ModelStatics};
 use crate::stiffness::stiffness_at;
 use crate::Assessment;
@@ -73,6 +74,13 @@ pub struct SolveReport {
     /// The catenary statics (catenary only).
     #[serde(flatten)]
     pub sagging: Option<SaggingReport>,
+    /// What collides with the obstacles, another cable or the platform: `cable` (1-based) or
+    /// `body` (`platform`, `finger 1`, `finger 2`), `obstacle` (its name, `cable J`, or
+    /// `platform`), `distance` (m, negative inside); empty when free.
+    pub collisions: Vec<Collision>,
+    /// The least distance from a cable or body part to an obstacle, m (only with obstacles).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_clearance: Option<f64>,
 }
 
 /// The sagging statics' part of a [`SolveReport`] (`--cable-model catenary`).
@@ -153,6 +161,11 @@ impl SolveReport {
             unstretched_lengths: (statics.model != CableModel::Ideal)
                 .then(|| statics.unstretched_lengths.clone()),
             sagging: None,
+            collisions: assessment
+                .collisions
+                .as_ref()
+                .map_or_else(Vec::new, |c| c.collisions.clone()),
+            min_clearance: assessment.collisions.as_ref().map(|c| c.min_clearance),
         };
         if let (CableModel::Catenary, Some(sag)) = (statics.model, &statics.sagging) {
             report.tensions = sag.tensions.clone();

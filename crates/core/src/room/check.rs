@@ -54,7 +54,8 @@ impl Collision {
         }
     }
 
-    /// In words: "cable 3 hits 'rack A' (-0.012 m)".
+    /// In words: "cable 3 hits 'rack A' (-0.012 m)", or, outside the obstacle but within the
+    /// clearance, "finger 1 is 0.032 m from 'machine'".
     pub fn describe(&self) -> String {
         let who = match self.part() {
             Part::Cable(i) => format!("cable {i}"),
@@ -65,7 +66,13 @@ impl Collision {
         } else {
             format!("'{}'", self.obstacle)
         };
-        format!("{who} hits {what} ({:.3} m)", self.distance)
+        // Never "-0.000": a distance that rounds to zero is zero.
+        let d = if self.distance.abs() < 5e-4 { 0.0 } else { self.distance };
+        if d > 0.0 {
+            format!("{who} is {d:.3} m from {what}, closer than the clearance")
+        } else {
+            format!("{who} hits {what} ({d:.3} m)")
+        }
     }
 }
 

@@ -23,6 +23,7 @@
 
 pub mod check;
 pub mod distance;
+pub mod plan;
 pub mod sweep;
 
 use nalgebra::{UnitQuaternion, Vector3};

@@ -17,11 +17,18 @@
 //! cable_accel_max = 5.0    # m/s²
 //! grid = 1000              # time-optimal grid intervals per segment
 //!
+//! clearance = 0.05         # m kept from the obstacles (default 0)
+//!
 //! [[via]]                  # two or more, visited in order, rest to rest
 //! name = "pick"            # optional label
 //! position = [-1.5, -1.0, 0.7]   # m, world
 //! rpy = [0.0, 0.0, 0.0]          # deg, roll, pitch, yaw (fixed-axis XYZ); default 0
 //! duration = 2.5                 # s, optional: quintic time from the previous via to this one
+//!
+//! [[obstacle]]             # optional: boxes of the room (crate::room), as in an obstacles file
+//! name = "machine"
+//! center = [0.0, 0.0, 0.6]
+//! size = [1.0, 1.0, 1.2]
 //! ```
 //!
 //! Every key but `via` is optional. Settings that do not apply to the chosen profile are ignored
@@ -111,9 +118,15 @@ pub struct Task {
     /// The verification's limit on the planned tensions' rate of change, N/s (default: none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tension_rate_max: Option<f64>,
+    /// Least distance kept from the obstacles, m (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clearance: Option<f64>,
     /// The poses, in order.
     #[serde(default, rename = "via")]
     pub vias: Vec<Via>,
+    /// The obstacles of the room (`[[obstacle]]` boxes, as in an obstacles file).
+    #[serde(default, rename = "obstacle", skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<crate::room::ObstacleSpec>,
 }
 
 impl Task {
@@ -131,6 +144,12 @@ impl Task {
             Error::Invalid(format!("task file {name}{location}: {what}"))
         })?;
         Ok(task)
+    }
+
+    /// The task's room: its obstacles and clearance.
+    pub fn room(&self) -> Result<crate::room::Room> {
+        crate::room::Room::from_specs(&self.obstacles, self.clearance, 0)
+            .map_err(|e| Error::Invalid(format!("task file: {e}")))
     }
 
     /// The task as TOML text.

@@ -1,0 +1,267 @@
+//! Plan a motion among obstacles from user settings: what `cdpr plan` and Python's `Robot.plan`
+//! compute.
+//!
+//! [`compute`] loads the robot (its limits and payload), gathers the room (the task's obstacles
+//! and the obstacles files), checks the start and the goal (each must be inside the frame, free
+//! and held within the tension limits: else an error naming what collides with what), plans each
+//! leg between consecutive vias with [`crate::room::plan::plan_path`], joins the legs and times
+//! the whole path with the time-optimal planner ([`super::trajectory::compute`]; its vias are the
+//! waypoints, rest to rest), then measures the least clearance over the timed samples.
+
+use std::path::PathBuf;
+
+use super::plan::{settings, task_robot, Overrides, PlanSettings};
+use super::trajectory::{compute as time_path, TrajectoryRequest, TrajectoryRun};
+use crate::kinematics::{check_inside_frame, ik};
+use crate::room::plan::{plan_path, PathPlan, PlanOptions};
+use crate::room::{check, Room};
+use crate::trajectory::{Task, Via};
+use crate::{assess, Error, Pose, Result, Robot, Scenario, TensionMethod, Verdict};
+
+/// What to plan.
+#[derive(Debug, Clone, Default)]
+pub struct PlanningRequest {
+    /// A built-in robot or a robot file (default: the task's, else seed8).
+    pub robot: Option<String>,
+    /// The start pose (with `to`; or a task's vias).
+    pub from: Option<Via>,
+    /// The goal pose.
+    pub to: Option<Via>,
+    /// The task file (its vias are the legs' ends; its settings and obstacles apply) and the
+    /// time-optimal limits over it.
+    pub plan: PlanSettings,
+    /// Obstacles files, all added to the task's.
+    pub obstacles: Vec<PathBuf>,
+    /// Least distance kept from the obstacles, m (overrides the files').
+    pub clearance: Option<f64>,
+    /// Payload mass, kg.
+    pub payload: Option<f64>,
+    /// Least tension for every cable, N.
+    pub tension_min: Option<f64>,
+    /// Greatest tension for every cable, N.
+    pub tension_max: Option<f64>,
+    /// Seed of the search.
+    pub seed: Option<u64>,
+    /// Search time limit, s (default 10).
+    pub time_limit: Option<f64>,
+    /// Sampling step of the timed trajectory, s.
+    pub dt: Option<f64>,
+}
+
+/// A planned motion: the path (or why there is none) and its timing.
+pub struct PlanningRun {
+    /// The robot planned for (limits, payload).
+    pub robot: Robot,
+    /// The room planned in.
+    pub room: Room,
+    /// The task the timing used: the waypoints as vias, the obstacles, the limits (what
+    /// `--out FILE.toml` writes).
+    pub task: Task,
+    /// The joined path of every leg.
+    pub plan: PathPlan,
+    /// The timed path (when one was found).
+    pub trajectory: Option<TrajectoryRun>,
+    /// The least distance to an obstacle over the timed samples, m.
+    pub min_clearance: Option<f64>,
+}
+
+/// Checks that `pose` can start or end a motion: inside the frame, free, held.
+fn check_end(robot: &Robot, room: &Room, pose: &Pose, what: &str) -> Result<()> {
+    check_inside_frame(robot, pose).map_err(|e| Error::Invalid(format!("{what}: {e}")))?;
+    let a = assess(&Scenario {
+        gravity: true,
+        room: room.clone(),
+        ..Scenario::new(robot.clone(), *pose)
+    });
+    match &a.verdict {
+        Verdict::Feasible => Ok(()),
+        Verdict::Collision { .. } => {
+            let all: Vec<String> = a
+                .collisions
+                .iter()
+                .flat_map(|c| c.collisions.iter().map(|x| x.describe()))
+                .collect();
+            Err(Error::Invalid(format!("{what}: {}", all.join("; "))))
+        }
+        v => Err(Error::Invalid(format!("{what} cannot be held: {v}"))),
+    }
+}
+
+/// Plans the motion of `a` (for `robot` when given).
+pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun> {
+    let ends = match (&a.from, &a.to, a.plan.task.is_some() || !a.plan.vias.is_empty()) {
+        (Some(f), Some(t), false) => vec![f.clone(), t.clone()],
+        (None, None, true) => Vec::new(),
+        (Some(_), None, _) | (None, Some(_), _) => {
+            return Err(Error::Invalid("give both --from and --to, or a --task".into()))
+        }
+        (Some(_), Some(_), true) => {
+            return Err(Error::Invalid(
+                "give --from and --to, or a --task, not both".into(),
+            ))
+        }
+        (None, None, false) => {
+            return Err(Error::Invalid(
+                "say what to plan: --from X,Y,Z[,R,P,Y] --to X,Y,Z[,R,P,Y], or --task FILE.toml"
+                    .into(),
+            ))
+        }
+    };
+    let settings_in = PlanSettings {
+        profile: Some("time-optimal".into()),
+        ..a.plan.clone()
+    };
+    let (mut task, dir) = settings(
+        &settings_in,
+        &Overrides {
+            robot: a.robot.as_deref(),
+            payload: a.payload,
+            dt: a.dt,
+            ..Overrides::default()
+        },
+    )?;
+    if !ends.is_empty() {
+        task.vias = ends;
+    }
+    if task.vias.len() < 2 {
+        return Err(Error::Invalid(format!(
+            "a plan needs a start and a goal (the task has {} vias)",
+            task.vias.len()
+        )));
+    }
+    let base = task_robot(&task, dir.as_deref(), robot, a.tension_min, a.tension_max)?;
+    let robot = super::plan::planned_robot(&base, &task)?;
+    let mut room = task.room()?;
+    for path in &a.obstacles {
+        room.merge(Room::read(path)?);
+    }
+    if let Some(c) = a.clearance {
+        room.clearance = super::plan::in_range("--clearance", c, 0.0, 10.0)?;
+    }
+    let poses = task.poses()?;
+    for (k, p) in poses.iter().enumerate() {
+        let what = match k {
+            0 => "start pose".to_string(),
+            k if k + 1 == poses.len() => "goal pose".to_string(),
+            k => format!("via {}", k + 1),
+        };
+        check_end(&robot, &room, p, &what)?;
+    }
+    let method: TensionMethod = task.method.as_deref().unwrap_or("exact-qp").parse()?;
+    let opts = PlanOptions {
+        seed: a.seed.unwrap_or(1),
+        time_limit: super::plan::number_or("--time-limit", a.time_limit, 10.0, 0.01, 3600.0)?,
+        method,
+        ..PlanOptions::default()
+    };
+    // Each leg in turn; the legs' ends are shared.
+    let mut joined = PathPlan {
+        path: vec![poses[0]],
+        reason: None,
+        length: 0.0,
+        planning_time: 0.0,
+        validity_checks: 0,
+    };
+    for (k, leg) in poses.windows(2).enumerate() {
+        let left = PlanOptions {
+            time_limit: (opts.time_limit - joined.planning_time).max(0.0),
+            seed: opts.seed.wrapping_add(k as u64),
+            ..opts
+        };
+        let p = plan_path(&robot, &room, &leg[0], &leg[1], &left)?;
+        joined.planning_time += p.planning_time;
+        joined.validity_checks += p.validity_checks;
+        if !p.found() {
+            joined.path.clear();
+            joined.length = 0.0;
+            joined.reason = Some(match poses.len() {
+                2 => p.reason.unwrap_or_default(),
+                _ => format!("leg {} (via {} to {}): {}", k + 1, k + 1, k + 2, p.reason.unwrap_or_default()),
+            });
+            break;
+        }
+        joined.length += p.length;
+        joined.path.extend(p.path.into_iter().skip(1));
+    }
+    let names: Vec<Option<String>> = task.vias.iter().map(|v| v.name.clone()).collect();
+    task.profile = Some("time-optimal".into());
+    task.duration = None;
+    task.obstacles = room
+        .obstacles
+        .iter()
+        .map(|o| crate::room::ObstacleSpec {
+            name: Some(o.name.clone()),
+            center: o.cuboid.center.into(),
+            size: (o.cuboid.half * 2.0).into(),
+            rpy: {
+                let (r, p, y) = o.cuboid.rotation.euler_angles();
+                [r.to_degrees(), p.to_degrees(), y.to_degrees()]
+            },
+        })
+        .collect();
+    task.clearance = (room.clearance > 0.0).then_some(room.clearance);
+    if !joined.found() {
+        return Ok(PlanningRun {
+            robot,
+            room,
+            task,
+            plan: joined,
+            trajectory: None,
+            min_clearance: None,
+        });
+    }
+    // The waypoints as the vias of a time-optimal plan; the legs' ends keep their names.
+    task.vias = joined
+        .path
+        .iter()
+        .map(|p| {
+            let name = poses
+                .iter()
+                .position(|e| (e.position - p.position).norm() < 1e-12)
+                .and_then(|k| names[k].clone());
+            Via {
+                name,
+                position: p.position.into(),
+                rpy: p.rpy_deg(),
+                duration: None,
+            }
+        })
+        .collect();
+    let request = TrajectoryRequest {
+        plan: PlanSettings {
+            vias: task.vias.clone(),
+            profile: Some("time-optimal".into()),
+            max_speed: task.max_speed,
+            max_accel: task.max_accel,
+            max_angular_speed: task.max_angular_speed,
+            max_angular_accel: task.max_angular_accel,
+            cable_speed_max: task.cable_speed_max,
+            cable_accel_max: task.cable_accel_max,
+            grid: task.grid,
+            ..PlanSettings::default()
+        },
+        method: task.method.clone(),
+        dt: task.dt,
+        ..TrajectoryRequest::default()
+    };
+    let run = time_path(&request, Some(robot.clone()))?;
+    let min_clearance = run.trajectory().map(|_| {
+        let mut least = f64::INFINITY;
+        if let crate::request::trajectory::Outcome::Timed { samples, .. } = &run.outcome {
+            for st in &samples.states {
+                if let Ok(state) = ik(&robot, &st.pose) {
+                    least = least.min(check(&robot, &st.pose, &state, &room).min_clearance);
+                }
+            }
+        }
+        least
+    });
+    Ok(PlanningRun {
+        robot,
+        room,
+        task,
+        plan: joined,
+        trajectory: Some(run),
+        min_clearance,
+    })
+}
