@@ -2501,3 +2501,167 @@ fn cable_ranges_are_checked_and_a_result_ends_where_asked() {
     );
     assert!(v["horizontal_force"].as_f64().expect("H").is_finite());
 }
+
+/// `solve --obstacles`: the collisions in the JSON and the text, exit status 2, the least
+/// clearance when free; bad obstacles files are one line each.
+#[test]
+fn solve_with_obstacles_names_what_collides() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let rack = dir.path().join("rack.toml");
+    std::fs::write(
+        &rack,
+        "clearance = 0.05\n[[obstacle]]\nname = \"rack A\"\ncenter = [-1.6, -1.9, 2.1]\nsize = [0.3, 0.3, 0.3]\n",
+    )
+    .expect("write");
+    let rack = rack.to_str().expect("utf-8");
+    let out = cdpr(&["solve", "--obstacles", rack, "--json"]);
+    assert_eq!(out.status.code(), Some(2));
+    let v: Value = serde_json::from_slice(&out.stdout).expect("the document is printed");
+    let c = &v["collisions"];
+    assert_eq!(c.as_array().map(Vec::len), Some(1), "{c}");
+    assert_eq!(
+        (c[0]["cable"].as_u64(), c[0]["obstacle"].as_str()),
+        (Some(1), Some("rack A"))
+    );
+    assert!(c[0]["distance"].as_f64().is_some_and(|d| d < -0.1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("collision: cable 1 hits 'rack A'"));
+    // Over the warehouse bay's machine: free, the fingers' underside (2.0 - 0.5 m) 0.3 m above
+    // its top (1.2 m).
+    let over = [
+        "solve",
+        "--position",
+        "0,0,2",
+        "--obstacles",
+        "assets/rooms/warehouse.toml",
+    ];
+    let v = json(&[&over[..], &["--json"]].concat());
+    assert_eq!(v["collisions"].as_array().map(Vec::len), Some(0));
+    let least = v["min_clearance"].as_f64().expect("a number");
+    assert!((least - 0.3).abs() < 1e-9, "{least}");
+    // Without obstacles the key is there, empty, and the clearance is not.
+    let v = json(&["solve", "--json"]);
+    assert_eq!(v["collisions"], Value::Array(Vec::new()));
+    assert!(v.get("min_clearance").is_none());
+    let text = cdpr(&over);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("no collision; least clearance to an obstacle 0.300 m"),
+        "{text}"
+    );
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[[obstacle]]\ncenter = [0, 0, 0]\nsize = [1, -1, 1]\n",
+    )
+    .expect("write");
+    bad_input(
+        &["solve", "--obstacles", bad.to_str().expect("utf-8")],
+        "size y must be a positive length",
+    );
+    bad_input(
+        &["solve", "--obstacles", "no/such.toml"],
+        "cannot read obstacles file",
+    );
+    bad_input(&["solve", "--clearance", "0.1"], "give --obstacles");
+}
+
+/// `cdpr plan`: the warehouse task around its machine (found, every key of the document, the
+/// timed motion clear of the obstacles), the same path for the same seed, the task it writes
+/// replays with `cdpr trajectory`, and the one-line errors.
+#[test]
+fn plan_finds_a_timed_path_around_the_machine() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("planned.toml");
+    let out = out.to_str().expect("utf-8");
+    let args = [
+        "plan",
+        "--task",
+        "assets/tasks/warehouse.toml",
+        "--seed",
+        "3",
+        "--dt",
+        "0.01",
+        "--json",
+    ];
+    let v = json(&[&args[..], &["--out", out]].concat());
+    for key in [
+        "robot",
+        "found",
+        "reason",
+        "path",
+        "path_length",
+        "min_clearance",
+        "clearance",
+        "obstacles",
+        "planning_time_s",
+        "validity_checks",
+        "trajectory",
+    ] {
+        assert!(v.get(key).is_some(), "{key} missing");
+    }
+    assert_eq!(v["found"], Value::Bool(true));
+    assert_eq!(v["obstacles"].as_u64(), Some(3));
+    let path = v["path"].as_array().expect("waypoints");
+    assert!(
+        path.len() >= 3,
+        "the straight move hits the machine: {path:?}"
+    );
+    assert_eq!(floats(&path[0]["position"]), [-1.5, -1.0, 0.7]);
+    assert_eq!(floats(&path[path.len() - 1]["position"]), [1.5, 1.0, 0.7]);
+    let least = v["min_clearance"].as_f64().expect("a number");
+    assert!(
+        least >= 0.05 - 1e-9,
+        "the timed motion keeps the clearance: {least}"
+    );
+    let t = &v["trajectory"];
+    assert_eq!(t["profile"].as_str(), Some("time-optimal"));
+    assert_eq!(t["feasible"], Value::Bool(true));
+    assert!(v["path_length"].as_f64().is_some_and(|l| l > 3.6));
+    let again = json(&args);
+    assert_eq!(again["path"], v["path"]);
+    // The written task replays: the same vias, the same duration.
+    let replay = json(&["trajectory", "--task", out, "--dt", "0.01", "--json"]);
+    let (d0, d1) = (t["duration"].as_f64(), replay["duration"].as_f64());
+    assert!(
+        d0.zip(d1).is_some_and(|(a, b)| (a - b).abs() < 1e-9),
+        "{d0:?} {d1:?}"
+    );
+    let text = std::fs::read_to_string(out).expect("the task");
+    assert!(text.contains("[[obstacle]]") && text.contains("name = \"machine\""));
+    // A start in collision, a missing goal, a profile.
+    bad_input(
+        &[
+            "plan",
+            "--task",
+            "assets/tasks/warehouse.toml",
+            "--from",
+            "0,0,1.4",
+            "--to",
+            "1,1,1",
+        ],
+        "not both",
+    );
+    bad_input(
+        &[
+            "plan",
+            "--from",
+            "0,0,1.5",
+            "--to",
+            "1.5,1,0.7",
+            "--obstacles",
+            "assets/rooms/warehouse.toml",
+        ],
+        "finger 1 hits 'machine' (-0.200 m)",
+    );
+    bad_input(&["plan", "--from", "0,0,1.5"], "--to");
+    bad_input(
+        &[
+            "plan",
+            "--task",
+            "assets/tasks/warehouse.toml",
+            "--profile",
+            "quintic",
+        ],
+        "time-optimal",
+    );
+}

@@ -467,6 +467,50 @@ fn snapshot_command_matches_the_references() {
     assert!(differing > 1000, "--camera changed only {differing} pixels");
 }
 
+/// `cdpr snapshot --obstacles`: the warehouse bay's shelves translucent, the machine the fingers
+/// hit in red with the fingers red, and the collision on the status line and stdout.
+#[test]
+fn snapshot_draws_the_obstacles_and_what_hits_them() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let options = SnapshotOptions::new().threshold(0.6).max_failed_pixels(40);
+    let (with, without) = (dir.path().join("with.png"), dir.path().join("without.png"));
+    let run = |out: &std::path::Path, room: bool| {
+        let mut args = vec![
+            "snapshot",
+            "--size",
+            "640x400",
+            "--method",
+            "qp",
+            "--position",
+            "0,0,1.6",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ];
+        if room {
+            args.extend_from_slice(&["--obstacles", "assets/rooms/warehouse.toml"]);
+        }
+        let o = cdpr(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).to_string()
+    };
+    let said = run(&with, true);
+    assert!(
+        said.contains("status collision: finger 1 hits 'machine' (-0.100 m)"),
+        "{said}"
+    );
+    run(&without, false);
+    let a = image::open(&with).expect("png").to_rgba8();
+    let b = image::open(&without).expect("png").to_rgba8();
+    // Reddish pixels (the machine and the fingers) appear only with the room.
+    let red = |img: &image::RgbaImage| {
+        img.pixels()
+            .filter(|p| p[0] > 150 && u32::from(p[1]) + u32::from(p[2]) < 2 * u32::from(p[0]) - 100)
+            .count()
+    };
+    assert!(red(&a) > red(&b) + 500, "{} vs {}", red(&a), red(&b));
+    egui_kittest::image_snapshot_options(&a, "seed8_warehouse", &options);
+}
+
 /// `cdpr snapshot` draws the load arrows (the references above show the weight, and the applied
 /// force where there is one); `--no-load-arrows` leaves them out and changes nothing else.
 #[test]

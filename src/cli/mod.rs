@@ -10,8 +10,8 @@ mod cable;
 mod cable_model;
 mod fk;
 mod grasp;
-mod plan;
 pub(crate) mod output;
+mod plan;
 mod robot;
 pub mod simulate;
 #[cfg(feature = "gui")]

@@ -26,10 +26,20 @@ pub struct PlanCommandArgs {
     #[arg(long = "obstacles", value_name = "FILE.toml")]
     pub obstacles: Vec<PathBuf>,
     /// Start pose X,Y,Z[,ROLL,PITCH,YAW] (m, degrees).
-    #[arg(long, value_name = "X,Y,Z[,R,P,Y]", allow_hyphen_values = true, requires = "to")]
+    #[arg(
+        long,
+        value_name = "X,Y,Z[,R,P,Y]",
+        allow_hyphen_values = true,
+        requires = "to"
+    )]
     pub from: Option<String>,
     /// Goal pose X,Y,Z[,ROLL,PITCH,YAW].
-    #[arg(long, value_name = "X,Y,Z[,R,P,Y]", allow_hyphen_values = true, requires = "from")]
+    #[arg(
+        long,
+        value_name = "X,Y,Z[,R,P,Y]",
+        allow_hyphen_values = true,
+        requires = "from"
+    )]
     pub to: Option<String>,
     #[command(flatten)]
     pub plan: PlanArgs,

@@ -92,6 +92,12 @@ pub struct SimulateArgs {
     /// Time between samples, s (default 0.01).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub sample_dt: Option<String>,
+    /// An obstacles file the plan must clear (with the task's); repeat to add more.
+    #[arg(long = "obstacles", value_name = "FILE.toml")]
+    pub obstacles: Vec<PathBuf>,
+    /// Least distance kept from every obstacle, m.
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub clearance: Option<String>,
     /// Write the samples to FILE.csv or FILE.json (written atomically).
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -146,6 +152,8 @@ impl SimulateArgs {
             tension_min: limit("--tension-min", &self.tension_min, false)?,
             tension_max: limit("--tension-max", &self.tension_max, true)?,
             sample_dt: one("--sample-dt", &self.sample_dt)?,
+            obstacles: self.obstacles.clone(),
+            clearance: one("--clearance", &self.clearance)?,
         })
     }
 }

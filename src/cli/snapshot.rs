@@ -238,7 +238,8 @@ pub fn run(a: &SnapshotArgs) -> CliResult {
         .map_err(render_error)?;
     write_png_atomic(&out, &image).map_err(render_error)?;
     let status = match &assessment.verdict {
-        v @ crate::core::Verdict::SaggingInfeasible { .. } => v.text(),
+        v @ (crate::core::Verdict::SaggingInfeasible { .. }
+        | crate::core::Verdict::Collision { .. }) => v.text(),
         v => assessment
             .solution
             .as_ref()

@@ -74,6 +74,12 @@ pub struct TrajectoryArgs {
     /// --verify-simulation: cable damping ratio ζ (default 0.1).
     #[arg(long, value_name = "Z", allow_hyphen_values = true)]
     pub damping_ratio: Option<String>,
+    /// An obstacles file the motion must clear (with the task's); repeat to add more.
+    #[arg(long = "obstacles", value_name = "FILE.toml")]
+    pub obstacles: Vec<PathBuf>,
+    /// Least distance kept from every obstacle, m.
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    pub clearance: Option<String>,
 }
 
 impl TrajectoryArgs {
@@ -91,6 +97,8 @@ impl TrajectoryArgs {
             cable_model: self.cable_model.clone(),
             stiffness: one("--stiffness", &self.stiffness)?,
             damping_ratio: one("--damping-ratio", &self.damping_ratio)?,
+            obstacles: self.obstacles.clone(),
+            clearance: one("--clearance", &self.clearance)?,
         })
     }
 }
@@ -276,6 +284,18 @@ fn print_text(r: &TrajectoryRun, out: Option<&FsPath>) {
             match &summary.first_infeasible {
                 None => crate::outln!("feasible at every sample"),
                 Some((_, why)) => crate::outln!("NOT feasible: first {why}"),
+            }
+            if let Some(least) = r.min_clearance {
+                crate::outln!(
+                    "{} obstacles: least clearance over the samples {} m{}",
+                    r.room.obstacles.len(),
+                    fixed(least, 3),
+                    if r.first_collision.is_none() {
+                        ", no collision (every path segment swept)"
+                    } else {
+                        ""
+                    }
+                );
             }
             if let Some(c) = &r.check {
                 crate::outln!("{}", CheckReport::from(c).line());

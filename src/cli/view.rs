@@ -33,6 +33,8 @@ pub struct ViewArgs {
     /// section with it and computes its trajectory.
     #[arg(long, value_name = "FILE.toml")]
     pub task: Option<PathBuf>,
+    #[command(flatten)]
+    pub room: super::args::RoomArg,
     /// Inner size of the window WIDTHxHEIGHT, logical pixels (default 1280x800).
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,
@@ -95,6 +97,11 @@ pub fn run(args: &ViewArgs) -> CliResult {
     if let Some(store) = Store::from_env() {
         let restore = args.robot.is_none() && args.scene.is_none();
         state.use_store(store, restore);
+    }
+    let room = args.room.room()?;
+    if !room.is_empty() {
+        state.inputs.room = room;
+        state.update();
     }
     if let Some(path) = &args.task {
         crate::ui::motion_panel::load_task_into(&mut state, path).map_err(CliError::input)?;

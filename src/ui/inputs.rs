@@ -202,6 +202,9 @@ pub struct Inputs {
     pub grasp: GraspInput,
     /// The cable model of the statics (ideal, elastic, catenary).
     pub cable_model: crate::core::cable::CableModel,
+    /// The room's obstacles and clearance (`--obstacles`, a task's `[[obstacle]]`): every pose is
+    /// checked against them and the scene draws them.
+    pub room: crate::core::room::Room,
 }
 
 impl Inputs {
@@ -264,6 +267,7 @@ impl Inputs {
                 method: GraspMethod::Socp,
             },
             cable_model: crate::core::cable::CableModel::Ideal,
+            room: crate::core::room::Room::default(),
         }
     }
 }
@@ -295,6 +299,8 @@ impl Inputs {
         };
         out.method = self.method;
         out.cable_model = self.cable_model;
+        // The room is the building's, whichever robot stands in it.
+        out.room = self.room.clone();
         if self.limits.override_model {
             out.limits = self.limits;
         }
@@ -405,6 +411,7 @@ impl Inputs {
                 method: g.method,
             }),
             cable_model: self.cable_model,
+            room: self.room.clone(),
             ..Scenario::new(robot.clone(), pose)
         })
     }

@@ -295,6 +295,14 @@ pub fn load_task_into(s: &mut ViewerState, path: &std::path::Path) -> Result<usi
         }
     }
     let n = task.vias.len();
+    // The task's obstacles join the room (an obstacles file given with it stays).
+    let room = task
+        .room()
+        .map_err(|e| format!("task {}: {e}", path.display()))?;
+    if !room.is_empty() {
+        s.inputs.room.merge(room);
+        s.update();
+    }
     s.motion.task = task;
     s.motion.selected = None;
     s.motion.task_path = path.display().to_string();

@@ -275,6 +275,8 @@ pub fn apply_scene(
         twist: file.twist,
         grasp: file.grasp,
         cable_model: file.cable_model,
+        // Scene files hold no obstacles: the room stays.
+        room: state.inputs.room.clone(),
     };
     state.view.sag_exaggeration = file.sag_exaggeration;
     state.camera = file.camera();

@@ -20,13 +20,25 @@ fn point_and_segment_distances_to_a_box_are_the_analytical_ones() {
     assert!((point_box(&Vector3::new(4.0, 6.0, 0.0), &h) - 5.0).abs() < 1e-15);
     assert_eq!(point_box(&Vector3::new(0.5, 0.0, 0.0), &h), -0.5);
     // A segment parallel to a face, 2 m above it.
-    let d = segment_box(&Vector3::new(-5.0, 0.0, 5.0), &Vector3::new(5.0, 0.0, 5.0), &h);
+    let d = segment_box(
+        &Vector3::new(-5.0, 0.0, 5.0),
+        &Vector3::new(5.0, 0.0, 5.0),
+        &h,
+    );
     assert!((d - 2.0).abs() < 1e-15, "{d}");
     // A segment passing a corner edge diagonally: closest at the edge x = 1, y = 2.
-    let d = segment_box(&Vector3::new(3.0, 2.0, -9.0), &Vector3::new(1.0, 4.0, 9.0), &h);
+    let d = segment_box(
+        &Vector3::new(3.0, 2.0, -9.0),
+        &Vector3::new(1.0, 4.0, 9.0),
+        &h,
+    );
     assert!((d - 2f64.sqrt()).abs() < 1e-12, "{d}");
     // Through the centre along z: as deep as the smallest half edge.
-    let d = segment_box(&Vector3::new(0.0, 0.0, -9.0), &Vector3::new(0.0, 0.0, 9.0), &h);
+    let d = segment_box(
+        &Vector3::new(0.0, 0.0, -9.0),
+        &Vector3::new(0.0, 0.0, 9.0),
+        &h,
+    );
     assert!((d + 1.0).abs() < 1e-15, "{d}");
     // Two boxes 0.25 m apart along x; and the 45° box whose corner points at a face.
     let unit = |c: [f64; 3], yaw: f64| Cuboid {
@@ -35,8 +47,14 @@ fn point_and_segment_distances_to_a_box_are_the_analytical_ones() {
         rotation: UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
     };
     assert!((box_box(&unit([0.0; 3], 0.0), &unit([1.25, 0.0, 0.0], 0.0)) - 0.25).abs() < 1e-12);
-    let turned = box_box(&unit([0.0; 3], 0.0), &unit([2.0, 0.0, 0.0], 45f64.to_radians()));
-    assert!((turned - (1.5 - 0.5 * 2f64.sqrt())).abs() < 1e-12, "{turned}");
+    let turned = box_box(
+        &unit([0.0; 3], 0.0),
+        &unit([2.0, 0.0, 0.0], 45f64.to_radians()),
+    );
+    assert!(
+        (turned - (1.5 - 0.5 * 2f64.sqrt())).abs() < 1e-12,
+        "{turned}"
+    );
     // Overlapping by 0.1 m along x: minus the depth that pulls them apart.
     let d = box_box(&unit([0.0; 3], 0.0), &unit([0.9, 0.0, 0.0], 0.0));
     assert!((d + 0.1).abs() < 1e-12, "{d}");
@@ -140,7 +158,11 @@ fn a_box_across_cable_1_is_named_and_the_rest_is_free() {
     // The cable's axis passes through the box's centre: as deep as the half edge, plus its radius.
     let r = robot.cables[0].properties.diameter / 2.0;
     assert!((c.distance + 0.1 + r).abs() < 1e-9, "{}", c.distance);
-    assert!(c.describe().starts_with("cable 1 hits 'rack A' (-0.1"), "{}", c.describe());
+    assert!(
+        c.describe().starts_with("cable 1 hits 'rack A' (-0.1"),
+        "{}",
+        c.describe()
+    );
     assert!(!is_free(&robot, &pose, &state, &room));
     // Without the rack: free, and the least clearance is the fingers' height above the pallet.
     let pallet = Room {
@@ -149,7 +171,11 @@ fn a_box_across_cable_1_is_named_and_the_rest_is_free() {
     };
     let report = check(&robot, &pose, &state, &pallet);
     assert!(report.is_free());
-    assert!((report.min_clearance - 0.5).abs() < 1e-9, "{}", report.min_clearance);
+    assert!(
+        (report.min_clearance - 0.5).abs() < 1e-9,
+        "{}",
+        report.min_clearance
+    );
     // Lowered 0.47 m, the fingers come within 3 cm of the pallet: closer than the clearance.
     let low = Pose::from_position(Vector3::new(0.0, 0.0, 0.53));
     let report = check(&robot, &low, &ik(&robot, &low).expect("ik"), &pallet);
@@ -168,7 +194,9 @@ fn a_wall_the_cables_cross_only_mid_move_is_found_between_the_free_ends() {
     let sm = ik(&robot, &m).expect("ik");
     let c = (sm.exit_point(&robot, 0) + sm.platform_points_world[0]) / 2.0;
     let wall = Room {
-        obstacles: vec![Obstacle::new("beam", [c.x, c.y, c.z], [0.1, 0.1, 0.1], [0.0; 3]).expect("box")],
+        obstacles: vec![
+            Obstacle::new("beam", [c.x, c.y, c.z], [0.1, 0.1, 0.1], [0.0; 3]).expect("box"),
+        ],
         clearance: 0.0,
     };
     for p in [&a, &b] {
@@ -182,10 +210,15 @@ fn a_wall_the_cables_cross_only_mid_move_is_found_between_the_free_ends() {
     assert!(!check(&robot, &p, &ik(&robot, &p).expect("ik"), &wall).is_free());
     // Lower down, out of every cable's way: the whole move is certified clear.
     let floor = Room {
-        obstacles: vec![Obstacle::new("low", [0.0, 0.0, 0.1], [0.1, 0.4, 0.1], [0.0; 3]).expect("box")],
+        obstacles: vec![
+            Obstacle::new("low", [0.0, 0.0, 0.1], [0.1, 0.4, 0.1], [0.0; 3]).expect("box"),
+        ],
         clearance: 0.05,
     };
-    assert_eq!(sweep(&robot, &floor, &a, &b, 1e-4).expect("sweep"), Sweep::Clear);
+    assert_eq!(
+        sweep(&robot, &floor, &a, &b, 1e-4).expect("sweep"),
+        Sweep::Clear
+    );
 }
 
 #[test]
@@ -206,18 +239,107 @@ rpy = [0.0, 0.0, 30.0]
     assert_eq!(room.obstacles[1].name, "obstacle 2");
     assert_eq!(room.clearance, 0.05);
     let (lo, hi) = room.obstacles[0].bounds(0.0);
-    assert!((lo - Vector3::new(-2.0, -2.9, 0.0)).norm() < 1e-12 && (hi - Vector3::new(2.0, -1.9, 1.8)).norm() < 1e-12);
-    let other = Room::from_toml("[[obstacle]]\ncenter = [0, 0, 0]\nsize = [1, 1, 1]\n", "b.toml").expect("valid");
+    assert!(
+        (lo - Vector3::new(-2.0, -2.9, 0.0)).norm() < 1e-12
+            && (hi - Vector3::new(2.0, -1.9, 1.8)).norm() < 1e-12
+    );
+    let other = Room::from_toml(
+        "[[obstacle]]\ncenter = [0, 0, 0]\nsize = [1, 1, 1]\n",
+        "b.toml",
+    )
+    .expect("valid");
     room.merge(other);
     assert_eq!(room.obstacles[2].name, "obstacle 3");
     for (bad, says) in [
-        ("[[obstacle]]\ncenter = [0, 0, 0]\nsize = [0, 1, 1]\n", "size x must be a positive length"),
-        ("[[obstacle]]\ncenter = [0, 0, 1e9]\nsize = [1, 1, 1]\n", "center z"),
+        (
+            "[[obstacle]]\ncenter = [0, 0, 0]\nsize = [0, 1, 1]\n",
+            "size x must be a positive length",
+        ),
+        (
+            "[[obstacle]]\ncenter = [0, 0, 1e9]\nsize = [1, 1, 1]\n",
+            "center z",
+        ),
         ("clearance = -1\n", "clearance must lie in 0..10 m"),
-        ("[[obstacle]]\ncentre = [0, 0, 0]\nsize = [1, 1, 1]\n", "unknown field `centre`"),
-        ("[[obstacle]]\ncenter = [0, 0, nan]\nsize = [1, 1, 1]\n", "center z"),
+        (
+            "[[obstacle]]\ncentre = [0, 0, 0]\nsize = [1, 1, 1]\n",
+            "unknown field `centre`",
+        ),
+        (
+            "[[obstacle]]\ncenter = [0, 0, nan]\nsize = [1, 1, 1]\n",
+            "center z",
+        ),
     ] {
         let e = Room::from_toml(bad, "bad.toml").expect_err(bad).to_string();
         assert!(e.contains(says) && e.contains("bad.toml"), "{bad}: {e}");
+    }
+}
+
+mod planning {
+    use super::*;
+    use cdpr::core::room::plan::{plan_path, PlanOptions, Validity};
+    use cdpr::core::room::sweep::sweep;
+    use cdpr::core::tension::TensionMethod;
+
+    fn machine_room() -> Room {
+        Room {
+            obstacles: vec![
+                Obstacle::new("machine", [0.0, 0.0, 0.6], [0.7, 0.7, 1.2], [0.0; 3]).expect("box"),
+            ],
+            clearance: 0.05,
+        }
+    }
+
+    fn robot() -> cdpr::core::Robot {
+        seed8().with_payload_mass(150.0).expect("payload")
+    }
+
+    #[test]
+    fn a_path_around_the_machine_is_valid_at_every_pose_and_move_and_repeats_with_its_seed() {
+        let (robot, room) = (robot(), machine_room());
+        let start = Pose::from_position(Vector3::new(-1.2, -0.8, 1.5));
+        let goal = Pose::from_position(Vector3::new(1.2, 0.8, 1.5));
+        let opts = PlanOptions {
+            seed: 7,
+            ..PlanOptions::default()
+        };
+        // The straight move hits the machine (its fingers pass 0.1 m below the top).
+        let mid = interpolate(&start, &goal, 0.5);
+        assert!(!check(&robot, &mid, &ik(&robot, &mid).expect("ik"), &room).is_free());
+        let p = plan_path(&robot, &room, &start, &goal, &opts).expect("plans");
+        assert!(p.found(), "{:?}", p.reason);
+        assert_eq!((p.path[0], *p.path.last().expect("goal")), (start, goal));
+        assert!(p.path.len() >= 3 && p.length > (goal.position - start.position).norm());
+        let mut v = Validity::new(&robot, &room, TensionMethod::ExactQp, 0.05);
+        for w in p.path.windows(2) {
+            assert!(v.pose(&w[0]) && v.pose(&w[1]));
+            assert_eq!(
+                sweep(&robot, &room, &w[0], &w[1], 1e-4).expect("sweep"),
+                Sweep::Clear
+            );
+            // Dense poses along each move are free too (an independent look at the certificate).
+            for k in 0..=200 {
+                let q = interpolate(&w[0], &w[1], k as f64 / 200.0);
+                let r = check(&robot, &q, &ik(&robot, &q).expect("ik"), &room);
+                assert!(r.is_free() && r.min_clearance >= room.clearance - 1e-9);
+            }
+        }
+        let again = plan_path(&robot, &room, &start, &goal, &opts).expect("plans");
+        assert_eq!(again.path, p.path);
+    }
+
+    #[test]
+    fn a_search_cut_short_by_its_time_limit_says_so() {
+        let (robot, room) = (robot(), machine_room());
+        let start = Pose::from_position(Vector3::new(-1.2, -0.8, 1.5));
+        let goal = Pose::from_position(Vector3::new(1.2, 0.8, 1.5));
+        let opts = PlanOptions {
+            time_limit: 0.0,
+            ..PlanOptions::default()
+        };
+        let p = plan_path(&robot, &room, &start, &goal, &opts).expect("searches");
+        assert!(!p.found() && p.path.is_empty() && p.length == 0.0);
+        let why = p.reason.expect("a reason");
+        assert!(why.contains("within the time limit of 0 s"), "{why}");
+        assert!(p.validity_checks > 0);
     }
 }

@@ -19,7 +19,9 @@ pub use simulate::{
     SimulateReport, SimulateSample, SlackReport, WinchCommandsReport, WinchLimitsReport,
 };
 pub use solve::{SaggingOutcome, SaggingReport, SolveReport};
-pub use trajectory::{SegmentReport, TimeOptimalSummary, TrajectoryReport, TrajectorySample};
+pub use trajectory::{
+    CollisionAt, SegmentReport, TimeOptimalSummary, TrajectoryReport, TrajectorySample,
+};
 
 /// A vector's three entries.
 pub(crate) fn vec3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {

@@ -10,8 +10,8 @@
 use serde::Serialize;
 
 use super::vec3;
-use crate::room::Collision;
 use crate::cable::{CableModel, ModelStatics};
+use crate::room::Collision;
 use crate::stiffness::stiffness_at;
 use crate::Assessment;
 

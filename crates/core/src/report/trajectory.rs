@@ -9,6 +9,7 @@ use serde::Serialize;
 use super::check::CheckReport;
 use super::vec3;
 use crate::request::trajectory::{Outcome, TrajectoryRun};
+use crate::room::Collision;
 use crate::PlannedMotion;
 
 /// A trajectory (keys of `cdpr trajectory --json`).
@@ -49,8 +50,25 @@ pub struct TrajectoryReport {
     pub simulation_check: Option<CheckReport>,
     /// The time-optimal planner's report (time-optimal only).
     pub time_optimal: Option<TimeOptimalSummary>,
+    /// The first collision with the room's obstacles along the motion (only with obstacles;
+    /// `null` when free): when, and what hits what.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_collision: Option<Option<CollisionAt>>,
+    /// The least distance to an obstacle over the samples, m (only with obstacles).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_clearance: Option<f64>,
     /// Every sample, every `dt`.
     pub samples: Vec<TrajectorySample>,
+}
+
+/// A collision at a time of a motion.
+#[derive(Debug, Clone, Serialize)]
+pub struct CollisionAt {
+    /// When, s.
+    pub t: f64,
+    /// What hits what.
+    #[serde(flatten)]
+    pub collision: Collision,
 }
 
 /// One segment of the path.
@@ -151,6 +169,13 @@ impl TrajectoryReport {
             max_cable_speeds: Vec::new(),
             simulation_check: None,
             time_optimal: None,
+            first_collision: (!r.room.is_empty()).then(|| {
+                r.first_collision.as_ref().map(|(t, c)| CollisionAt {
+                    t: *t,
+                    collision: c.clone(),
+                })
+            }),
+            min_clearance: r.min_clearance,
             samples: Vec::new(),
         };
         match &r.outcome {

@@ -89,24 +89,29 @@ fn check_end(robot: &Robot, room: &Room, pose: &Pose, what: &str) -> Result<()> 
 
 /// Plans the motion of `a` (for `robot` when given).
 pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun> {
-    let ends = match (&a.from, &a.to, a.plan.task.is_some() || !a.plan.vias.is_empty()) {
-        (Some(f), Some(t), false) => vec![f.clone(), t.clone()],
-        (None, None, true) => Vec::new(),
-        (Some(_), None, _) | (None, Some(_), _) => {
-            return Err(Error::Invalid("give both --from and --to, or a --task".into()))
-        }
-        (Some(_), Some(_), true) => {
-            return Err(Error::Invalid(
-                "give --from and --to, or a --task, not both".into(),
-            ))
-        }
-        (None, None, false) => {
-            return Err(Error::Invalid(
+    let ends =
+        match (
+            &a.from,
+            &a.to,
+            a.plan.task.is_some() || !a.plan.vias.is_empty(),
+        ) {
+            (Some(f), Some(t), false) => vec![f.clone(), t.clone()],
+            (None, None, true) => Vec::new(),
+            (Some(_), None, _) | (None, Some(_), _) => {
+                return Err(Error::Invalid(
+                    "give both --from and --to, or a --task".into(),
+                ))
+            }
+            (Some(_), Some(_), true) => {
+                return Err(Error::Invalid(
+                    "give --from and --to, or a --task, not both".into(),
+                ))
+            }
+            (None, None, false) => return Err(Error::Invalid(
                 "say what to plan: --from X,Y,Z[,R,P,Y] --to X,Y,Z[,R,P,Y], or --task FILE.toml"
                     .into(),
-            ))
-        }
-    };
+            )),
+        };
     let settings_in = PlanSettings {
         profile: Some("time-optimal".into()),
         ..a.plan.clone()
@@ -176,7 +181,13 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
             joined.length = 0.0;
             joined.reason = Some(match poses.len() {
                 2 => p.reason.unwrap_or_default(),
-                _ => format!("leg {} (via {} to {}): {}", k + 1, k + 1, k + 2, p.reason.unwrap_or_default()),
+                _ => format!(
+                    "leg {} (via {} to {}): {}",
+                    k + 1,
+                    k + 1,
+                    k + 2,
+                    p.reason.unwrap_or_default()
+                ),
             });
             break;
         }

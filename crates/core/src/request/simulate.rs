@@ -75,6 +75,10 @@ pub struct SimulateRequest {
     pub tension_max: Option<f64>,
     /// Time between samples, s (default 0.01).
     pub sample_dt: Option<f64>,
+    /// Obstacles files the plan must clear (with the task's).
+    pub obstacles: Vec<std::path::PathBuf>,
+    /// Least distance kept from the obstacles, m.
+    pub clearance: Option<f64>,
 }
 
 /// One gain for every axis or six, each in `0..=1e6`.
@@ -239,6 +243,8 @@ fn setup(a: &SimulateRequest, given: Option<Robot>) -> Result<Setup> {
                 tension_max: a.tension_max,
                 stiffness: a.stiffness.filter(|_| verify),
                 damping_ratio: a.damping_ratio.filter(|_| verify),
+                obstacles: a.obstacles.clone(),
+                clearance: a.clearance,
                 ..TrajectoryRequest::default()
             };
             let run = compute_named(&plan_request, given, "--segment-duration")?;

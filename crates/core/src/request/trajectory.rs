@@ -15,12 +15,15 @@ use crate::cable::CableModel;
 use crate::executable::{
     plan_verified, sim_winch_limits, task_verify_options, SimulationCheck, Verified, VerifyOptions,
 };
+use crate::kinematics::{ik_into, CableState};
+use crate::room::sweep::{sweep, Sweep};
+use crate::room::{check, Collision, Room};
 use crate::sim::DEFAULT_DAMPING_RATIO;
 use crate::trajectory::{
     check_unstretched, plan, sample, Path, Plan, ProfileKind, SampleOptions, Samples, Summary,
     Task, TimeOptimalReport, Trajectory,
 };
-use crate::{Error, Result, Robot, TensionMethod};
+use crate::{Error, Pose, Result, Robot, TensionMethod};
 
 use super::plan::{
     in_range, planned_path, planned_robot, settings, task_robot, Overrides, PlanSettings,
@@ -51,6 +54,10 @@ pub struct TrajectoryRequest {
     pub stiffness: Option<f64>,
     /// Verification: cable damping ratio ζ (default 0.1).
     pub damping_ratio: Option<f64>,
+    /// Obstacles files, added to the task's obstacles.
+    pub obstacles: Vec<std::path::PathBuf>,
+    /// Least distance kept from the obstacles, m (overrides the files' and the task's).
+    pub clearance: Option<f64>,
 }
 
 /// The cable model of `a` (default ideal); `catenary` is refused with the reason.
@@ -97,6 +104,12 @@ pub struct TrajectoryRun {
     pub check: Option<SimulationCheck>,
     /// The timing and samples, or why there is no timing.
     pub outcome: Outcome,
+    /// The room the motion was checked in.
+    pub room: Room,
+    /// The first collision along the motion: when (s) and what (`None`: free, or no room).
+    pub first_collision: Option<(f64, Collision)>,
+    /// The least distance to an obstacle over the samples, m (`None` without obstacles).
+    pub min_clearance: Option<f64>,
 }
 
 /// A plan's timing and samples, or why it has none.
@@ -205,8 +218,16 @@ pub fn compute_named(
     }
     let robot = planned_robot(&base, &task)?;
     let (path, profile) = planned_path(&task, &robot)?;
+    let mut room = task.room()?;
+    for file in &a.obstacles {
+        room.merge(Room::read(file)?);
+    }
+    if let Some(c) = a.clearance {
+        room.clearance = in_range("--clearance", c, 0.0, 10.0)?;
+    }
     let opts = sample_options(&task)?;
     let mut check = None;
+    let (mut first_collision, mut min_clearance) = (None, None);
     let planned = if verify {
         let vopts = VerifyOptions {
             damping_ratio: a
@@ -239,7 +260,23 @@ pub fn compute_named(
                 // Elastic cables: the winch limits bound what the winch drives, L0.
                 check_unstretched(&mut samples, &robot, &opts.winch);
             }
-            let summary = samples.summary(&robot, &opts.winch);
+            let mut summary = samples.summary(&robot, &opts.winch);
+            if !room.is_empty() {
+                let (first, least) = collisions_along(&robot, &room, &path, &samples)?;
+                min_clearance = Some(least);
+                if let Some((t, c)) = &first {
+                    let earlier = summary
+                        .first_infeasible
+                        .as_ref()
+                        .is_none_or(|(t0, _)| t < t0);
+                    if earlier {
+                        summary.first_infeasible =
+                            Some((*t, format!("collision at t = {t:.3} s: {}", c.describe())));
+                    }
+                    summary.feasible = false;
+                }
+                first_collision = first;
+            }
             Outcome::Timed {
                 traj,
                 report,
@@ -261,5 +298,55 @@ pub fn compute_named(
         cable_model,
         check,
         outcome,
+        room,
+        first_collision,
+        min_clearance,
     })
+}
+
+/// The first collision along a sampled motion and the least clearance over its samples: every
+/// sample checked, and every straight segment of the path swept whole (certified between the
+/// samples; a hit there is dated at the first sample past it).
+fn collisions_along(
+    robot: &Robot,
+    room: &Room,
+    path: &Path,
+    samples: &Samples,
+) -> Result<(Option<(f64, Collision)>, f64)> {
+    let mut least = f64::INFINITY;
+    let mut first: Option<(f64, Collision)> = None;
+    let mut state = CableState::with_capacity(robot.n_cables());
+    for (k, st) in samples.states.iter().enumerate() {
+        ik_into(robot, &st.pose, &mut state)?;
+        let report = check(robot, &st.pose, &state, room);
+        least = least.min(report.min_clearance);
+        if first.is_none() {
+            if let Some(c) = report.collisions.into_iter().next() {
+                first = Some((samples.times[k], c));
+            }
+        }
+    }
+    if first.is_none() {
+        for (j, seg) in path.segments().iter().enumerate() {
+            if let Sweep::Hits(f) = sweep(robot, room, &seg.from, &seg.to, 1e-4)? {
+                let pose = crate::room::sweep::interpolate(&seg.from, &seg.to, f);
+                ik_into(robot, &pose, &mut state)?;
+                let report = check(robot, &pose, &state, room);
+                // The first sample of the segment at or past the pose that hits.
+                let along = |p: &Pose| (p.position - seg.from.position).dot(&seg.displacement);
+                let t = (0..samples.len())
+                    .find(|&k| {
+                        samples.segments[k] == j && along(&samples.states[k].pose) >= along(&pose)
+                    })
+                    .map_or(samples.times.last().copied().unwrap_or(0.0), |k| {
+                        samples.times[k]
+                    });
+                if let Some(c) = report.collisions.into_iter().next() {
+                    first = Some((t, c));
+                }
+                break;
+            }
+        }
+    }
+    Ok((first, least))
 }

@@ -67,7 +67,11 @@ impl Collision {
             format!("'{}'", self.obstacle)
         };
         // Never "-0.000": a distance that rounds to zero is zero.
-        let d = if self.distance.abs() < 5e-4 { 0.0 } else { self.distance };
+        let d = if self.distance.abs() < 5e-4 {
+            0.0
+        } else {
+            self.distance
+        };
         if d > 0.0 {
             format!("{who} is {d:.3} m from {what}, closer than the clearance")
         } else {
@@ -122,7 +126,13 @@ pub fn body_boxes(robot: &Robot, pose: &Pose) -> Vec<(&'static str, Cuboid)> {
 }
 
 /// Whether the bounds of a segment grown by `margin` meet the bounds `(lo, hi)`.
-fn near(p0: &Vector3<f64>, p1: &Vector3<f64>, margin: f64, lo: &Vector3<f64>, hi: &Vector3<f64>) -> bool {
+fn near(
+    p0: &Vector3<f64>,
+    p1: &Vector3<f64>,
+    margin: f64,
+    lo: &Vector3<f64>,
+    hi: &Vector3<f64>,
+) -> bool {
     (0..3).all(|k| p0[k].min(p1[k]) - margin <= hi[k] && p0[k].max(p1[k]) + margin >= lo[k])
 }
 
@@ -165,8 +175,8 @@ pub fn is_free(robot: &Robot, pose: &Pose, state: &CableState, room: &Room) -> b
     }
     for (_, part) in body_boxes(robot, pose) {
         for o in &room.obstacles {
-            let apart = (part.center - o.cuboid.center).norm()
-                > part.radius() + o.cuboid.radius() + reach;
+            let apart =
+                (part.center - o.cuboid.center).norm() > part.radius() + o.cuboid.radius() + reach;
             if !apart && box_box(&part, &o.cuboid) < reach {
                 return false;
             }

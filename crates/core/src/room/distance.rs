@@ -165,7 +165,10 @@ pub fn box_box(a: &Cuboid, b: &Cuboid) -> f64 {
     if best > 0.0 {
         return best;
     }
-    let (ra, rb) = (a.rotation.to_rotation_matrix(), b.rotation.to_rotation_matrix());
+    let (ra, rb) = (
+        a.rotation.to_rotation_matrix(),
+        b.rotation.to_rotation_matrix(),
+    );
     let axes_a: [Vector3<f64>; 3] = [ra * Vector3::x(), ra * Vector3::y(), ra * Vector3::z()];
     let axes_b: [Vector3<f64>; 3] = [rb * Vector3::x(), rb * Vector3::y(), rb * Vector3::z()];
     let t = b.center - a.center;

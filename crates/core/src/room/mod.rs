@@ -49,7 +49,12 @@ impl Obstacle {
     /// messages.
     pub fn new(name: &str, center: [f64; 3], size: [f64; 3], rpy_deg: [f64; 3]) -> Result<Self> {
         for (axis, c) in ["x", "y", "z"].iter().zip(center) {
-            within(&format!("obstacle '{name}' center {axis}"), c, MAX_LENGTH, "m")?;
+            within(
+                &format!("obstacle '{name}' center {axis}"),
+                c,
+                MAX_LENGTH,
+                "m",
+            )?;
         }
         for (axis, s) in ["x", "y", "z"].iter().zip(size) {
             if !(s.is_finite() && s > 0.0 && s <= MAX_LENGTH) {
@@ -123,7 +128,11 @@ impl Room {
 
     /// A room from `[[obstacle]]` tables and a clearance (m, default 0); `first` numbers the
     /// unnamed ones ("obstacle K", 1-based).
-    pub fn from_specs(specs: &[ObstacleSpec], clearance: Option<f64>, first: usize) -> Result<Self> {
+    pub fn from_specs(
+        specs: &[ObstacleSpec],
+        clearance: Option<f64>,
+        first: usize,
+    ) -> Result<Self> {
         let clearance = clearance.unwrap_or(0.0);
         if !(clearance.is_finite() && (0.0..=10.0).contains(&clearance)) {
             return Err(Error::Invalid(format!(
@@ -149,9 +158,8 @@ impl Room {
 
     /// Reads an obstacles file's text; `source` names it in errors.
     pub fn from_toml(text: &str, source: &str) -> Result<Self> {
-        let file: RoomFile = toml::from_str(text).map_err(|e| {
-            Error::Invalid(format!("obstacles file '{source}': {}", e.message()))
-        })?;
+        let file: RoomFile = toml::from_str(text)
+            .map_err(|e| Error::Invalid(format!("obstacles file '{source}': {}", e.message())))?;
         Self::from_specs(&file.obstacle, file.clearance, 0)
             .map_err(|e| Error::Invalid(format!("obstacles file '{source}': {e}")))
     }

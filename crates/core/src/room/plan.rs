@@ -242,7 +242,11 @@ pub fn plan_path(
         let mut rpy = [0.0; 3];
         for k in 0..3 {
             let (lo, hi) = (r0[k].min(r1[k]), r0[k].max(r1[k]));
-            rpy[k] = if hi > lo { rng.random_range(lo..=hi) } else { lo };
+            rpy[k] = if hi > lo {
+                rng.random_range(lo..=hi)
+            } else {
+                lo
+            };
         }
         Pose {
             position: p,
@@ -281,7 +285,11 @@ pub fn plan_path(
             ));
         }
         rounds += 1;
-        let q = if rounds % 20 == 0 { b.poses[0] } else { sample(&mut rng) };
+        let q = if rounds % 20 == 0 {
+            b.poses[0]
+        } else {
+            sample(&mut rng)
+        };
         let new = match extend(&mut a, &mut v, &q, opts.step) {
             Extend::Trapped => None,
             Extend::Advanced(k) | Extend::Reached(k) => Some(k),
