@@ -32,7 +32,12 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["Robot", "STATUS_NAMES", "__version__"]
+__all__ = ["Robot", "Room", "STATUS_NAMES", "__version__"]
+
+#: The obstacles of a room and the clearance kept from them: ``Room.load(path)`` (an obstacles
+#: file, TOML ``[[obstacle]]`` boxes), ``Room.from_toml(text)``, ``room.with_clearance(m)``,
+#: ``room.obstacles()`` (dicts), ``len(room)``.
+Room = _core.Room
 __version__: str = _core.__version__
 
 #: The statuses ``Robot.tensions`` reports, one per pose.
@@ -454,6 +459,77 @@ class Robot:
             if isinstance(col, list):
                 samples[k] = np.array(col)
         return doc
+
+    # -- obstacles -----------------------------------------------------------------------
+    def collisions(
+        self, positions: Any, rpy_deg: Any = None, quaternions: Any = None, *, room: "Room"
+    ) -> Dict[str, Any]:
+        """The collision check of poses (n, 3) in ``room`` (a :class:`Room`), as ``cdpr solve
+        --obstacles`` does: ``free`` (n,) bool, ``min_clearance`` (n,) m (inf without
+        obstacles), ``collisions`` a list per pose of dicts (``cable`` or ``body``,
+        ``obstacle``, ``distance`` m, negative inside)."""
+        return self._r.collisions(*_poses(positions, rpy_deg, quaternions), room)
+
+    def is_valid(
+        self,
+        position: Sequence[float],
+        rpy_deg: Optional[Sequence[float]] = None,
+        *,
+        room: "Room",
+        method: str = "exact-qp",
+    ) -> bool:
+        """Whether a pose is valid for planning: inside the frame, free in ``room``, and the
+        weight held within the tension limits. An OMPL validity checker in one line:
+        ``lambda s: robot.is_valid([s[0], s[1], s[2]], room=room)``."""
+        return self._r.is_valid(
+            _vector(position, 3, "position"),
+            _vector(rpy_deg, 3, "rpy_deg") or [0.0, 0.0, 0.0],
+            room,
+            str(method),
+        )
+
+    def plan(
+        self,
+        start: Any = None,
+        goal: Any = None,
+        *,
+        task: Optional[str] = None,
+        obstacles: Optional[Sequence[str]] = None,
+        clearance: Optional[float] = None,
+        payload: Optional[float] = None,
+        tension_min: Optional[float] = None,
+        tension_max: Optional[float] = None,
+        seed: Optional[int] = None,
+        time_limit: Optional[float] = None,
+        dt: Optional[float] = None,
+        **limits: Any,
+    ) -> Dict[str, Any]:
+        """A collision-free motion among obstacles: the ``cdpr plan --json`` document.
+
+        ``start`` and ``goal`` are poses x, y, z[, roll, pitch, yaw] (m, degrees), or give
+        ``task`` (a task file: its vias are the legs, its obstacles and limits apply);
+        ``obstacles`` is a list of obstacles files added to the task's; the time-optimal
+        limits of :meth:`trajectory` (``cable_speed_max``, ...) are keywords. The result has
+        ``found``, ``reason``, ``path`` (waypoints), ``path_length``, ``min_clearance``,
+        ``planning_time_s``, ``validity_checks`` and ``trajectory`` (the :meth:`trajectory`
+        document of the timed motion, samples as arrays). No path is ``found`` False, not an
+        exception; a start or goal in collision raises ``ValueError`` naming what hits what.
+        """
+        options: Dict[str, Any] = dict(limits)
+        if start is not None:
+            options["from"] = [float(v) for v in np.asarray(start, dtype=np.float64).reshape(-1)]
+        if goal is not None:
+            options["to"] = [float(v) for v in np.asarray(goal, dtype=np.float64).reshape(-1)]
+        if task is not None:
+            options["task"] = str(task)
+        if obstacles is not None:
+            options["obstacles"] = [str(o) for o in obstacles]
+        for k, v in [("clearance", clearance), ("payload", payload), ("tension_min", tension_min),
+                     ("tension_max", tension_max), ("seed", seed), ("time_limit", time_limit),
+                     ("dt", dt)]:
+            if v is not None:
+                options[k] = v
+        return self._r.plan(options)
 
     def workspace(
         self,

@@ -1,4 +1,4 @@
-from typing import Any, Dict, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -7,6 +7,17 @@ __version__: str
 STATUS_NAMES: Tuple[str, ...]
 
 ArrayLike = npt.ArrayLike
+
+class Room:
+    @staticmethod
+    def load(path: str) -> Room: ...
+    @staticmethod
+    def from_toml(text: str) -> Room: ...
+    def with_clearance(self, clearance: float) -> Room: ...
+    @property
+    def clearance(self) -> float: ...
+    def obstacles(self) -> List[Dict[str, Any]]: ...
+    def __len__(self) -> int: ...
 
 class Robot:
     @staticmethod
@@ -126,6 +137,33 @@ class Robot:
         max_tracking_error: Optional[float] = None,
         cable_jerk_max: Optional[float] = None,
         tension_rate_max: Optional[float] = None,
+    ) -> Dict[str, Any]: ...
+    def collisions(
+        self, positions: Any, rpy_deg: Any = None, quaternions: Any = None, *, room: Room
+    ) -> Dict[str, Any]: ...
+    def is_valid(
+        self,
+        position: Sequence[float],
+        rpy_deg: Optional[Sequence[float]] = None,
+        *,
+        room: Room,
+        method: str = "exact-qp",
+    ) -> bool: ...
+    def plan(
+        self,
+        start: Any = None,
+        goal: Any = None,
+        *,
+        task: Optional[str] = None,
+        obstacles: Optional[Sequence[str]] = None,
+        clearance: Optional[float] = None,
+        payload: Optional[float] = None,
+        tension_min: Optional[float] = None,
+        tension_max: Optional[float] = None,
+        seed: Optional[int] = None,
+        time_limit: Optional[float] = None,
+        dt: Optional[float] = None,
+        **limits: Any,
     ) -> Dict[str, Any]: ...
     def workspace(
         self,

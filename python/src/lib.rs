@@ -535,6 +535,77 @@ fn document_to_py(py: Python<'_>, doc: &Value) -> PyResult<Py<PyAny>> {
     Ok(d.into_any().unbind())
 }
 
+/// The obstacles of a room and the clearance kept from them (`core::room::Room`): read from an
+/// obstacles file (`Room.load`), its text (`Room.from_toml`), or made empty.
+#[pyclass(name = "Room", module = "cdpr._core", frozen)]
+struct PyRoom {
+    room: Arc<cdpr_core::room::Room>,
+}
+
+#[pymethods]
+impl PyRoom {
+    /// Reads an obstacles file (TOML `[[obstacle]]` boxes, `clearance`).
+    #[staticmethod]
+    fn load(path: &str) -> PyResult<Self> {
+        let room = cdpr_core::room::Room::read(std::path::Path::new(path)).map_err(value_error)?;
+        Ok(Self {
+            room: Arc::new(room),
+        })
+    }
+
+    /// Reads the text of an obstacles file.
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        let room = cdpr_core::room::Room::from_toml(text, "text").map_err(value_error)?;
+        Ok(Self {
+            room: Arc::new(room),
+        })
+    }
+
+    /// The same obstacles with another clearance, m.
+    fn with_clearance(&self, clearance: f64) -> PyResult<Self> {
+        if !(clearance.is_finite() && (0.0..=10.0).contains(&clearance)) {
+            return Err(value_error(format!(
+                "clearance must lie in 0..10 m, got {clearance}"
+            )));
+        }
+        let mut room = (*self.room).clone();
+        room.clearance = clearance;
+        Ok(Self {
+            room: Arc::new(room),
+        })
+    }
+
+    /// The clearance, m.
+    #[getter]
+    fn clearance(&self) -> f64 {
+        self.room.clearance
+    }
+
+    /// The obstacles as dicts: `name`, `center` (m), `size` (m, full edges), `quaternion`
+    /// (w, x, y, z).
+    fn obstacles(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let list = PyList::empty(py);
+        for o in &self.room.obstacles {
+            let d = PyDict::new(py);
+            let c = &o.cuboid;
+            d.set_item("name", &o.name)?;
+            d.set_item("center", [c.center.x, c.center.y, c.center.z])?;
+            d.set_item("size", [2.0 * c.half.x, 2.0 * c.half.y, 2.0 * c.half.z])?;
+            d.set_item(
+                "quaternion",
+                [c.rotation.w, c.rotation.i, c.rotation.j, c.rotation.k],
+            )?;
+            list.append(d)?;
+        }
+        Ok(list.into_any().unbind())
+    }
+
+    fn __len__(&self) -> usize {
+        self.room.obstacles.len()
+    }
+}
+
 /// A robot model: cables, platform, payload, gripper. Build one with `Robot.builtin(name)`,
 /// `Robot.load(path)` (TOML, CASPR XML, WireX .wcrfx), `Robot.from_dict(d)` or
 /// `Robot.from_toml(text)`.
@@ -977,6 +1048,116 @@ impl PyRobot {
         document_to_py(py, &json_of(&SimulateReport::new(&run))?)
     }
 
+    /// The collision check of poses `(n, 3)` (with orientations) in `room`: `free` `(n,)` bool,
+    /// `min_clearance` `(n,)` m (the least distance to an obstacle; inf without obstacles), and
+    /// `collisions`, a list per pose of dicts (`cable` or `body`, `obstacle`, `distance`).
+    #[pyo3(signature = (positions, rpy_deg, quaternions, room))]
+    fn collisions<'py>(
+        &self,
+        py: Python<'py>,
+        positions: PyReadonlyArray2<'py, f64>,
+        rpy_deg: Option<PyReadonlyArray2<'py, f64>>,
+        quaternions: Option<PyReadonlyArray2<'py, f64>>,
+        room: &PyRoom,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let poses = poses(&positions, &rpy_deg, &quaternions)?;
+        let n = poses.len();
+        let robot = &*self.robot;
+        let room = &*room.room;
+        let reports: Vec<cdpr_core::room::CollisionReport> = py
+            .detach(|| {
+                (0..n)
+                    .into_par_iter()
+                    .map(|i| {
+                        let pose = poses.pose(i)?;
+                        let state = cdpr_core::kinematics::ik(robot, &pose)
+                            .map_err(|e| format!("pose {i}: {e}"))?;
+                        Ok(cdpr_core::room::check(robot, &pose, &state, room))
+                    })
+                    .collect::<Result<Vec<_>, String>>()
+            })
+            .map_err(value_error)?;
+        let d = PyDict::new(py);
+        let free: Vec<bool> = reports.iter().map(|r| r.is_free()).collect();
+        d.set_item("free", PyArray1::from_vec(py, free))?;
+        let least: Vec<f64> = reports.iter().map(|r| r.min_clearance).collect();
+        d.set_item("min_clearance", PyArray1::from_vec(py, least))?;
+        let lists = PyList::empty(py);
+        for r in &reports {
+            lists.append(to_py(py, &json_of(&r.collisions)?)?)?;
+        }
+        d.set_item("collisions", lists)?;
+        Ok(d)
+    }
+
+    /// Whether one pose is valid for planning: inside the frame, free in `room`, and the weight
+    /// held within the tension limits (what `cdpr plan` checks; an OMPL validity checker).
+    #[pyo3(signature = (position, rpy_deg, room, method))]
+    fn is_valid(
+        &self,
+        position: [f64; 3],
+        rpy_deg: [f64; 3],
+        room: &PyRoom,
+        method: &str,
+    ) -> PyResult<bool> {
+        let pose = Pose::from_rpy_deg(position, rpy_deg).map_err(value_error)?;
+        let method = parse_method(method)?;
+        let mut v = cdpr_core::room::plan::Validity::new(&self.robot, &room.room, method, 0.05);
+        Ok(v.pose(&pose))
+    }
+
+    /// Plans a collision-free motion as `cdpr plan --json` does, for this robot; the same
+    /// document. `options` are the flags by name: `from`, `to` (rows x, y, z[, roll, pitch, yaw])
+    /// or `task`, `obstacles` (a list of files), `clearance`, `payload`, `tension_min`,
+    /// `tension_max`, `seed`, `time_limit`, `dt`, and the time-optimal limits.
+    fn plan(&self, py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<Py<PyAny>> {
+        let mut o = Options {
+            dict: options,
+            used: Vec::new(),
+        };
+        let end =
+            |o: &mut Options, key: &'static str| -> PyResult<Option<cdpr_core::trajectory::Via>> {
+                o.numbers(key)?
+                    .map(|v| via_from(&flag_of(key), &v).map_err(value_error))
+                    .transpose()
+            };
+        let request = cdpr_core::request::planning::PlanningRequest {
+            from: end(&mut o, "from")?,
+            to: end(&mut o, "to")?,
+            plan: o.plan()?,
+            obstacles: match o.get("obstacles")? {
+                None => Vec::new(),
+                Some(v) => v
+                    .extract::<Vec<String>>()
+                    .map_err(|_| value_error("obstacles must be a list of file names"))?
+                    .into_iter()
+                    .map(Into::into)
+                    .collect(),
+            },
+            clearance: o.number("clearance")?,
+            payload: o.number("payload")?,
+            tension_min: o.limit("tension_min", false)?,
+            tension_max: o.limit("tension_max", true)?,
+            seed: o.count("seed")?.map(|s| s as u64),
+            time_limit: o.number("time_limit")?,
+            dt: o.number("dt")?,
+            ..Default::default()
+        };
+        o.finish()?;
+        let robot = (*self.robot).clone();
+        let run = py
+            .detach(|| cdpr_core::request::planning::compute(&request, Some(robot)))
+            .map_err(value_error)?;
+        let mut doc = json_of(&cdpr_core::report::PlanReport::new(&run))?;
+        // The timed motion's samples as arrays, as `trajectory` returns them.
+        let trajectory = doc.get_mut("trajectory").map(Value::take);
+        let d = to_py(py, &doc)?;
+        if let Some(t) = trajectory.filter(|t| !t.is_null()) {
+            d.bind(py).set_item("trajectory", document_to_py(py, &t)?)?;
+        }
+        Ok(d)
+    }
+
     /// The grid a workspace study evaluates: `(lo, hi, counts)` of the frame's box at `resolution`
     /// points per axis.
     fn workspace_grid(&self, resolution: usize) -> PyResult<([f64; 3], [f64; 3], [usize; 3])> {
@@ -1117,6 +1298,7 @@ fn shard_range(total: usize, k: usize, n: usize) -> PyResult<(usize, usize)> {
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyRobot>()?;
+    m.add_class::<PyRoom>()?;
     m.add_function(wrap_pyfunction!(shard_range, m)?)?;
     m.add("STATUS_NAMES", STATUS_NAMES.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -187,8 +187,8 @@ pub fn box_box(a: &Cuboid, b: &Cuboid) -> f64 {
     for k in 0..3 {
         try_axis(axes_a[k]);
         try_axis(axes_b[k]);
-        for j in 0..3 {
-            try_axis(axes_a[k].cross(&axes_b[j]));
+        for b_axis in &axes_b {
+            try_axis(axes_a[k].cross(b_axis));
         }
     }
     -depth.max(0.0)

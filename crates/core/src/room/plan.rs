@@ -285,7 +285,7 @@ pub fn plan_path(
             ));
         }
         rounds += 1;
-        let q = if rounds % 20 == 0 {
+        let q = if rounds.is_multiple_of(20) {
             b.poses[0]
         } else {
             sample(&mut rng)

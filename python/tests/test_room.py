@@ -1,0 +1,147 @@
+"""Obstacles and planning from Python, against the command line and against FCL.
+
+python-fcl (the Flexible Collision Library) is the independent reference for the distances: a
+cable is a capsule of its radius from its exit point to its platform point, a body part and an
+obstacle are boxes, and FCL's distance between them must equal ours where they are apart.
+"""
+
+import json
+import os
+import pathlib
+import subprocess
+
+import fcl
+import numpy as np
+import pytest
+
+import cdpr
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+WAREHOUSE = str(REPO / "assets" / "rooms" / "warehouse.toml")
+TASK = str(REPO / "assets" / "tasks" / "warehouse.toml")
+
+
+@pytest.fixture(scope="module")
+def seed8():
+    return cdpr.Robot.builtin("seed8")
+
+
+@pytest.fixture(scope="module")
+def room():
+    return cdpr.Room.load(WAREHOUSE)
+
+
+def cli(*args):
+    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
+    out = subprocess.run([binary, *args], capture_output=True, text=True)
+    return out.returncode, out.stdout, out.stderr.strip()
+
+
+def test_the_room_reads_and_checks_like_the_command_line(seed8, room):
+    assert len(room) == 3 and room.clearance == 0.05
+    names = [o["name"] for o in room.obstacles()]
+    assert names == ["pick shelf", "place shelf", "machine"]
+    r = seed8.collisions([[0, 0, 2.0], [0, 0, 1.6]], room=room)
+    assert list(r["free"]) == [True, False]
+    np.testing.assert_allclose(r["min_clearance"][0], 0.3, atol=1e-12)
+    hit = r["collisions"][1]
+    assert {"body": "finger 1", "obstacle": "machine"}.items() <= hit[0].items()
+    rc, out, _ = cli("solve", "--position", "0,0,1.6", "--obstacles", WAREHOUSE, "--json")
+    assert rc == 2
+    assert json.loads(out)["collisions"] == hit
+    assert seed8.is_valid([0, 0, 2.0], room=room)
+    assert not seed8.is_valid([0, 0, 1.6], room=room)
+    assert not seed8.is_valid([0, 0, 2.0], room=room.with_clearance(0.5))
+    with pytest.raises(ValueError, match="size x must be a positive length"):
+        cdpr.Room.from_toml("[[obstacle]]\ncenter = [0, 0, 0]\nsize = [0, 1, 1]\n")
+
+
+def test_plan_is_the_command_lines_document(seed8):
+    py = seed8.plan(task=TASK, seed=3, dt=0.01)
+    rc, out, err = cli("plan", "--task", TASK, "--seed", "3", "--dt", "0.01", "--json")
+    assert rc == 0, err
+    doc = json.loads(out)
+    assert py["found"] and doc["found"]
+    assert py["path"] == doc["path"]
+    assert py["min_clearance"] >= 0.05 - 1e-9
+    assert isinstance(py["trajectory"]["samples"]["position"], np.ndarray)
+    np.testing.assert_allclose(py["trajectory"]["duration"], doc["trajectory"]["duration"], rtol=1e-12)
+    with pytest.raises(ValueError, match="start pose: .*'machine'"):
+        seed8.plan([0, 0, 1.5], [1.5, 1, 0.7], obstacles=[WAREHOUSE])
+
+
+def _box(center, size, quat_wxyz):
+    w, x, y, z = quat_wxyz
+    rot = np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+    return fcl.CollisionObject(fcl.Box(*size), fcl.Transform(rot, np.asarray(center, float)))
+
+
+def _capsule(a, b, r):
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    d = b - a
+    length = np.linalg.norm(d)
+    z = d / length
+    # A rotation taking the capsule's z axis to d.
+    x = np.cross(z, [1.0, 0, 0]) if abs(z[0]) < 0.9 else np.cross(z, [0, 1.0, 0])
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    rot = np.column_stack([x, y, z])
+    return fcl.CollisionObject(fcl.Capsule(r, length), fcl.Transform(rot, (a + b) / 2))
+
+
+def test_distances_agree_with_fcl(seed8):
+    """Random boxes round random poses: every cable-obstacle and body-obstacle distance that
+    is positive agrees with FCL's to 1e-6 m."""
+    rng = np.random.default_rng(11)
+    compared = 0
+    for trial in range(30):
+        boxes = []
+        for k in range(4):
+            c = rng.uniform([-2.5, -2.5, 0.2], [2.5, 2.5, 3.0])
+            s = rng.uniform(0.1, 0.8, 3)
+            yaw = rng.uniform(-90, 90)
+            nums = lambda v: "[" + ", ".join(repr(float(x)) for x in v) + "]"
+            boxes.append(f'[[obstacle]]\nname = "b{k}"\ncenter = {nums(c)}\nsize = {nums(s)}\n'
+                         f'rpy = [0.0, 0.0, {float(yaw)!r}]\n')
+        room = cdpr.Room.from_toml("".join(boxes))
+        p = rng.uniform([-1.5, -1.5, 0.8], [1.5, 1.5, 2.5])
+        yaw = rng.uniform(-20, 20)
+        r = seed8.collisions([p], rpy_deg=[0, 0, yaw], room=room)
+        ours = r["min_clearance"][0]
+        if ours <= 1e-3:
+            continue
+        # FCL: every cable as a capsule, the platform and fingers as boxes, against every box.
+        solved = seed8.solve(list(p), rpy_deg=[0, 0, yaw])
+        ends = solved.get("exit_points") or [c["frame_point"] for c in seed8.to_dict()["cables"]]
+        lengths = np.array(solved["lengths"])
+        units = np.array(solved["unit_vectors"])
+        radius = 0.003
+        least = np.inf
+        for o in room.obstacles():
+            ob = _box(o["center"], o["size"], o["quaternion"])
+            for i in range(8):
+                a = np.array(ends[i])
+                b = a + units[i] * lengths[i]
+                res = fcl.DistanceResult()
+                d = fcl.distance(_capsule(a, b, radius), ob, fcl.DistanceRequest(), res)
+                least = min(least, d)
+            q = solved["quaternion"]
+            rot_q = q
+            for center_local, size in [([0, 0, 0], [0.6, 0.6, 0.6]), ([0, 0.1, -0.4], [0.6, 0.1, 0.2]), ([0, -0.1, -0.4], [0.6, 0.1, 0.2])]:
+                w, x, y, z = rot_q
+                rot = np.array([
+                    [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                    [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                    [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+                ])
+                center = p + rot @ np.array(center_local, float)
+                body = fcl.CollisionObject(fcl.Box(*size), fcl.Transform(rot, center))
+                res = fcl.DistanceResult()
+                least = min(least, fcl.distance(body, ob, fcl.DistanceRequest(), res))
+        np.testing.assert_allclose(ours, least, atol=1e-6, err_msg=f"trial {trial}")
+        compared += 1
+    assert compared >= 15
