@@ -25,10 +25,19 @@ pub fn ply_header(robot: &str, vertices: usize) -> String {
     )
 }
 
+/// The colour of a feasible point where something collides with the room's obstacles (red, off
+/// the margin's viridis scale).
+pub const COLLISION_COLOR: [u8; 4] = [226, 58, 46, 255];
+
 /// Appends the vertex line (with its newline) of the point `p` (m) with `margin` (N), coloured on
 /// the scale `margin_scale` (N).
 pub fn push_ply_vertex(line: &mut Vec<u8>, p: [f64; 3], margin: f64, margin_scale: f64) {
-    let [r, g, b, _] = margin_color(margin, margin_scale);
+    push_ply_vertex_colored(line, p, margin, margin_color(margin, margin_scale));
+}
+
+/// [`push_ply_vertex`] in a given colour.
+pub fn push_ply_vertex_colored(line: &mut Vec<u8>, p: [f64; 3], margin: f64, color: [u8; 4]) {
+    let [r, g, b, _] = color;
     for v in p {
         push_fixed(line, v, 6);
         line.push(b' ');

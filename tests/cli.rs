@@ -2665,3 +2665,60 @@ fn plan_finds_a_timed_path_around_the_machine() {
         "time-optimal",
     );
 }
+
+/// `workspace --obstacles`: the colliding points are counted and marked (CSV column, JSON key),
+/// and each marked point is one where `solve --obstacles` reports a collision (and an unmarked
+/// feasible one is free).
+#[test]
+fn workspace_marks_the_points_where_something_collides() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("ws.json");
+    let room = "assets/rooms/warehouse.toml";
+    let v = json(&[
+        "workspace",
+        "--resolution",
+        "8",
+        "--feasibility-only",
+        "--obstacles",
+        room,
+        "--json",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    let colliding = v["colliding"].as_u64().expect("a count");
+    assert!(colliding > 0, "{v}");
+    let doc: Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).expect("written")).expect("json");
+    let points = doc["points"].as_array().expect("points");
+    let marked: Vec<&Value> = points
+        .iter()
+        .filter(|p| p["collision"] == Value::Bool(true))
+        .collect();
+    assert_eq!(marked.len() as u64, colliding);
+    let free: Vec<&Value> = points
+        .iter()
+        .filter(|p| p["feasible"] == Value::Bool(true) && p["collision"] == Value::Bool(false))
+        .collect();
+    let at = |p: &Value| {
+        let x = floats(&p["position"]);
+        format!("{},{},{}", x[0], x[1], x[2])
+    };
+    for p in marked.iter().take(3) {
+        let o = cdpr(&["solve", "--position", &at(p), "--obstacles", room]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("collision") || err.contains("outside"),
+            "{}: {err}",
+            at(p)
+        );
+    }
+    for p in free.iter().take(3) {
+        let o = cdpr(&["solve", "--position", &at(p), "--obstacles", room]);
+        assert!(
+            o.status.success(),
+            "{}: {}",
+            at(p),
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}

@@ -33,7 +33,9 @@ use super::workspace_merge::{parse_shard, robot_fingerprint, shard_line, CSV_HEA
 use super::{CliError, CliResult};
 use crate::core::limits::{MAX_RESOLUTION, MAX_THREADS, MAX_TILT_SAMPLES};
 use crate::fixed_text::push_fixed;
-use crate::workspace_export::{ply_header, push_ply_vertex};
+use crate::workspace_export::{
+    ply_header, push_ply_vertex, push_ply_vertex_colored, COLLISION_COLOR,
+};
 
 /// Arguments of `cdpr workspace`.
 #[derive(Debug, Args)]
@@ -87,6 +89,8 @@ pub struct WorkspaceArgs {
     /// Feasibility only: skip the capacity margin, wrench closure and interference.
     #[arg(long)]
     feasibility_only: bool,
+    #[command(flatten)]
+    room: super::args::RoomArg,
     /// Output file: .csv (every point), .ply (feasible points, coloured by margin) or .json.
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
@@ -147,7 +151,7 @@ fn csv_line(line: &mut Vec<u8>, r: &PointResult) {
     if let Some(d) = r.min_cable_distance {
         push_fixed(line, d, 6);
     }
-    line.extend_from_slice(&[b',', flag(r.interference), b'\n']);
+    line.extend_from_slice(&[b',', flag(r.interference), b',', flag(r.collision), b'\n']);
 }
 
 /// Runs `cdpr workspace`.
@@ -264,6 +268,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         closure: !a.feasibility_only,
         interference: !a.feasibility_only,
         cable_diameter,
+        room: a.room.room()?,
     };
     let range = match shard {
         Some((k, n)) => {
@@ -307,7 +312,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         |e: std::io::Error| CliError::internal(format!("cannot write '{}': {e}", a.out.display()));
     let margin_scale = margin_scale(&robot);
     #[cfg(feature = "gui")]
-    let mut picture: Vec<(Vector3<f64>, f64)> = Vec::new();
+    let mut picture: Vec<(Vector3<f64>, f64, bool)> = Vec::new();
     #[cfg(feature = "gui")]
     let picture_stride = (grid.len() / 40_000).max(1);
     // The feasibility of every grid point, for the picture's surface.
@@ -341,6 +346,12 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
                     "cable_model": model.name(),
                     "feasibility_only": a.feasibility_only,
                     "cable_diameter": cable_diameter,
+                    // Shards of different rooms must not merge.
+                    "obstacles": options.room.obstacles.iter().map(|o| {
+                        let c = &o.cuboid;
+                        json!([o.name, c.center.as_slice(), c.half.as_slice(), [c.rotation.w, c.rotation.i, c.rotation.j, c.rotation.k]])
+                    }).collect::<Vec<_>>(),
+                    "clearance": options.room.clearance,
                 });
                 writeln!(out, "{}", shard_line(k, n, &range, grid.len(), &settings))
                     .map_err(io_err)?;
@@ -375,7 +386,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
                     let v = json!({
                         "position": [p.x, p.y, p.z], "inside_frame": r.inside_frame, "feasible": r.feasible,
                         "margin": r.margin.map(num), "wrench_closure": r.wrench_closure,
-                        "min_cable_distance": r.min_cable_distance.map(num), "interference": r.interference,
+                        "min_cable_distance": r.min_cable_distance.map(num), "interference": r.interference, "collision": r.collision,
                     });
                     write!(out, "{}{}", if first { "" } else { "," }, v).map_err(io_err)?;
                     first = false;
@@ -384,7 +395,11 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
                     if let (true, Some(b)) = (r.feasible, body.as_mut()) {
                         line.clear();
                         let m = r.margin.unwrap_or(0.0);
-                        push_ply_vertex(&mut line, [p.x, p.y, p.z], m, margin_scale);
+                        if r.collision {
+                            push_ply_vertex_colored(&mut line, [p.x, p.y, p.z], m, COLLISION_COLOR);
+                        } else {
+                            push_ply_vertex(&mut line, [p.x, p.y, p.z], m, margin_scale);
+                        }
                         b.write_all(&line).map_err(io_err)?;
                         feasible_written += 1;
                     }
@@ -392,7 +407,7 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
             }
             #[cfg(feature = "gui")]
             if r.feasible && index.is_multiple_of(picture_stride) {
-                picture.push((p, r.margin.unwrap_or(0.0)));
+                picture.push((p, r.margin.unwrap_or(0.0), r.collision));
             }
             #[cfg(feature = "gui")]
             if let Some(m) = mask.get_mut(index) {
@@ -482,6 +497,14 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
         if model != CableModel::Ideal {
             crate::outln!("cable model {model}");
         }
+        if !options.room.is_empty() {
+            crate::outln!(
+                "{} points collide with the room ({} obstacles, clearance {} m): column collision",
+                summary.colliding,
+                options.room.obstacles.len(),
+                options.room.clearance
+            );
+        }
         crate::outln!("wrote {}", a.out.display());
     }
     Ok(())
@@ -512,6 +535,7 @@ fn summary_json(
         "volume_m3": num(s.volume),
         "wrench_closure": s.closure,
         "feasible_without_interference": s.feasible_clear,
+        "colliding": s.colliding,
         "seconds": num(s.seconds),
     })
 }

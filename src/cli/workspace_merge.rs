@@ -33,7 +33,7 @@ use super::{CliError, CliResult};
 
 /// The header of the workspace CSV (sharded or not).
 pub const CSV_HEADER: &str =
-    "x,y,z,inside_frame,feasible,margin_n,wrench_closure,min_cable_distance_m,interference";
+    "x,y,z,inside_frame,feasible,margin_n,wrench_closure,min_cable_distance_m,interference,collision";
 
 const SHARD_PREFIX: &str = "# cdpr workspace shard ";
 
@@ -269,7 +269,7 @@ pub fn run(a: &WorkspaceMergeArgs) -> CliResult {
                 break;
             }
             let fields: Vec<&str> = line.trim_end_matches('\n').split(',').collect();
-            if !line.ends_with('\n') || fields.len() != 9 {
+            if !line.ends_with('\n') || fields.len() != CSV_HEADER.split(',').count() {
                 return Err(CliError::input(format!(
                     "'{shown}', row {}: not a complete workspace CSV row (a truncated or edited file?)",
                     rows + 1

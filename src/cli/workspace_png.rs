@@ -23,11 +23,12 @@ use super::CliError;
 /// Picture size, pixels.
 const SIZE: [u32; 2] = [1280, 720];
 
-/// Renders `points` (feasible positions with their margins, N) and writes the PNG atomically.
+/// Renders `points` (feasible positions with their margins, N, and whether something collides
+/// there: red) and the room's obstacles, and writes the PNG atomically.
 pub fn write(
     robot: &Robot,
     options: &WorkspaceOptions,
-    points: &[(Vector3<f64>, f64)],
+    points: &[(Vector3<f64>, f64, bool)],
     surface: Option<&SurfaceMesh>,
     margin_scale: f64,
     path: &Path,
@@ -39,6 +40,7 @@ pub fn write(
     let assessment = assess(&Scenario {
         gravity: true,
         method: TensionMethod::ExactQp,
+        room: options.room.clone(),
         ..Scenario::new(robot.clone(), pose)
     });
     if let crate::core::Verdict::Failed { stage, error } = &assessment.verdict {
@@ -48,9 +50,13 @@ pub fn write(
     let extent = (hi - lo).max();
     let marked: Vec<LayerPoint> = points
         .iter()
-        .map(|(p, margin)| LayerPoint {
+        .map(|(p, margin, collides)| LayerPoint {
             position: [p.x, p.y, p.z],
-            color: margin_color(*margin, margin_scale),
+            color: if *collides {
+                crate::workspace_export::COLLISION_COLOR
+            } else {
+                margin_color(*margin, margin_scale)
+            },
         })
         .collect();
     let mesh = surface.map(|m| Arc::new(surface_mesh(m)));

@@ -94,6 +94,7 @@ pub fn workspace_request(
         closure: false,
         interference: false,
         cable_diameter: 0.01,
+        room: inputs.room.clone(),
     };
     Ok((grid, options))
 }

@@ -116,6 +116,9 @@ pub struct WorkspaceOptions {
     pub interference: bool,
     /// Cable diameter for the interference test, m.
     pub cable_diameter: f64,
+    /// The room's obstacles: a point where anything collides at any orientation is marked
+    /// (empty: nothing to check).
+    pub room: crate::room::Room,
 }
 
 impl Default for WorkspaceOptions {
@@ -128,6 +131,7 @@ impl Default for WorkspaceOptions {
             closure: true,
             interference: true,
             cable_diameter: 0.01,
+            room: crate::room::Room::default(),
         }
     }
 }
@@ -149,6 +153,10 @@ pub struct PointResult {
     pub min_cable_distance: Option<f64>,
     /// A cable runs through the platform box, or two cables come closer than the diameter.
     pub interference: bool,
+    /// Something collides at some orientation, as `solve --obstacles` judges it: a cable or the
+    /// body with an obstacle, two cables, a cable through the platform (`false` without
+    /// obstacles).
+    pub collision: bool,
 }
 
 /// Totals of a run.
@@ -162,6 +170,8 @@ pub struct WorkspaceSummary {
     pub closure: usize,
     /// Feasible points without interference.
     pub feasible_clear: usize,
+    /// Points where something collides with the room's obstacles.
+    pub colliding: usize,
     /// Feasible volume, m³ (feasible points × cell volume).
     pub volume: f64,
     /// Wall time, s.
@@ -244,6 +254,7 @@ pub fn explore_range<E>(
         feasible: 0,
         closure: 0,
         feasible_clear: 0,
+        colliding: 0,
         volume: 0.0,
         seconds: 0.0,
     };
@@ -265,6 +276,7 @@ pub fn explore_range<E>(
             summary.feasible += usize::from(r.feasible);
             summary.closure += usize::from(r.wrench_closure);
             summary.feasible_clear += usize::from(r.feasible && !r.interference);
+            summary.colliding += usize::from(r.collision);
         }
         sink(&buffer)?;
         begin = end;

@@ -127,6 +127,7 @@ impl PointEvaluator {
             wrench_closure: options.closure,
             min_cable_distance: options.interference.then_some(f64::INFINITY),
             interference: false,
+            collision: false,
         };
         for rotation in &options.orientations {
             let pose = Pose {
@@ -169,6 +170,7 @@ impl PointEvaluator {
                 }
                 result.wrench_closure &= closure;
                 note_interference(&mut result, robot, &pose, &self.state, options);
+                note_collision(&mut result, robot, &pose, &self.state, options);
                 continue;
             }
             let feasible = match options.method {
@@ -218,6 +220,7 @@ impl PointEvaluator {
                 );
             }
             note_interference(&mut result, robot, &pose, &self.state, options);
+            note_collision(&mut result, robot, &pose, &self.state, options);
         }
         if !options.margin || result.margin.is_some_and(|m| !m.is_finite()) {
             result.margin = None;
@@ -227,6 +230,19 @@ impl PointEvaluator {
             result.min_cable_distance = None;
         }
         result
+    }
+}
+
+/// Marks `result` when anything collides with the room's obstacles at this orientation.
+fn note_collision(
+    result: &mut PointResult,
+    robot: &Robot,
+    pose: &Pose,
+    state: &CableState,
+    options: &WorkspaceOptions,
+) {
+    if !options.room.is_empty() && !result.collision {
+        result.collision = !crate::room::is_free(robot, pose, state, &options.room);
     }
 }
 
