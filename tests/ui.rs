@@ -421,6 +421,7 @@ fn the_workspace_job_matches_a_direct_explore() {
         closure: false,
         interference: false,
         cable_diameter: 0.01,
+        room: cdpr::core::room::Room::default(),
     };
     let mut feasible = 0;
     let summary = explore(&s.assessment.robot, &grid, &options, 1000, &|_| {}, |c| {

@@ -257,6 +257,11 @@ pub struct MotionView {
     /// The last simulation.
     pub simulation: Option<SimOutcome>,
     sim_job: Option<(u64, SimSettings, Receiver<SimMessage>)>,
+    /// The *Plan around obstacles* job.
+    pub route_status: JobStatus,
+    route_job: Option<Receiver<Result<Vec<crate::core::trajectory::Via>, String>>>,
+    /// A planned route replaced the waypoints: compute its trajectory at the next frame.
+    pub route_ready: bool,
     /// The timeline's time, s.
     pub time: f64,
     /// Playing.
@@ -299,6 +304,9 @@ impl Default for MotionView {
             plan_generation: 0,
             sim: SimSettings::default(),
             sim_status: JobStatus::Idle,
+            route_status: JobStatus::Idle,
+            route_job: None,
+            route_ready: false,
             simulation: None,
             sim_job: None,
             time: 0.0,
@@ -412,6 +420,76 @@ impl MotionView {
         }
     }
 
+    /// True while a route among the obstacles is being planned.
+    pub fn route_running(&self) -> bool {
+        self.route_job.is_some()
+    }
+
+    /// Starts planning a collision-free route through the waypoints in `room`
+    /// (`core::room::plan`, leg by leg, seed 1, 10 s); the waypoints it finds replace the task's
+    /// (the legs' ends keep their names) when [`MotionView::poll`] takes them, and
+    /// `route_ready` asks for their trajectory.
+    pub fn start_route(&mut self, robot: &Robot, room: &crate::core::room::Room) {
+        use crate::core::room::plan::{plan_path, PlanOptions};
+        self.route_job = None;
+        let robot = match self.planning_robot(robot) {
+            Ok(r) => r,
+            Err(e) => {
+                self.route_status = JobStatus::Failed(e);
+                return;
+            }
+        };
+        let vias = self.task.vias.clone();
+        if vias.len() < 2 {
+            self.route_status = JobStatus::Failed("add two or more waypoints first".into());
+            return;
+        }
+        let room = room.clone();
+        let (tx, rx) = mpsc::channel();
+        let spawned = std::thread::Builder::new()
+            .name("cdpr-route".into())
+            .spawn(move || {
+                let run = || -> Result<Vec<crate::core::trajectory::Via>, String> {
+                    let poses: Vec<Pose> = vias
+                        .iter()
+                        .map(|v| Pose::from_rpy_deg(v.position, v.rpy).map_err(|e| e.to_string()))
+                        .collect::<Result<_, _>>()?;
+                    let mut out = vec![vias[0].clone()];
+                    for (k, leg) in poses.windows(2).enumerate() {
+                        let p = plan_path(&robot, &room, &leg[0], &leg[1], &PlanOptions::default())
+                            .map_err(|e| e.to_string())?;
+                        if !p.found() {
+                            return Err(format!(
+                                "waypoint {} to {}: {}",
+                                k + 1,
+                                k + 2,
+                                p.reason.unwrap_or_default()
+                            ));
+                        }
+                        let inner = p.path.len().saturating_sub(2);
+                        for q in p.path.iter().skip(1).take(inner) {
+                            out.push(crate::core::trajectory::Via {
+                                name: None,
+                                position: q.position.into(),
+                                rpy: q.rpy_deg(),
+                                duration: None,
+                            });
+                        }
+                        out.push(vias[k + 1].clone());
+                    }
+                    Ok(out)
+                };
+                let _ = tx.send(run());
+            });
+        match spawned {
+            Ok(_) => {
+                self.route_job = Some(rx);
+                self.route_status = JobStatus::Running;
+            }
+            Err(e) => self.route_status = JobStatus::Failed(format!("cannot start a thread: {e}")),
+        }
+    }
+
     /// Stops waiting for the trajectory job.
     pub fn cancel_plan(&mut self) {
         if self.plan_job.take().is_some() {
@@ -462,6 +540,30 @@ impl MotionView {
     /// came (the UI should draw again).
     pub fn poll(&mut self) -> bool {
         let mut changed = false;
+        if let Some(rx) = &self.route_job {
+            match rx.try_recv() {
+                Ok(Ok(vias)) => {
+                    self.task.vias = vias;
+                    self.selected = None;
+                    self.route_status = JobStatus::Done;
+                    self.route_job = None;
+                    self.route_ready = true;
+                    changed = true;
+                }
+                Ok(Err(e)) => {
+                    self.route_status = JobStatus::Failed(e);
+                    self.route_job = None;
+                    changed = true;
+                }
+                Err(TryRecvError::Empty) => {}
+                Err(TryRecvError::Disconnected) => {
+                    self.route_status =
+                        JobStatus::Failed("the planning thread stopped unexpectedly".into());
+                    self.route_job = None;
+                    changed = true;
+                }
+            }
+        }
         if let Some((key, method, rx)) = &self.plan_job {
             match rx.try_recv() {
                 Ok(Ok(outcome)) => {

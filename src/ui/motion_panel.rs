@@ -511,6 +511,41 @@ fn compute_ui(ui: &mut Ui, s: &mut ViewerState) {
         }
         ui.checkbox(&mut s.motion.show_path, "show path");
     });
+    let room = !s.inputs.room.is_empty();
+    ui.horizontal(|ui| {
+        let busy = s.motion.route_running();
+        if ui
+            .add_enabled(
+                room && !busy && s.motion.task.vias.len() >= 2,
+                egui::Button::new("Plan around obstacles"),
+            )
+            .on_hover_text(if room {
+                "find a collision-free route through the waypoints (the room's obstacles, the tension limits), then compute its trajectory"
+            } else {
+                "no obstacles: open the viewer with --obstacles FILE.toml or a task with [[obstacle]]"
+            })
+            .clicked()
+        {
+            match panel_robot(s) {
+                Ok(robot) => s.motion.start_route(&robot, &s.inputs.room),
+                Err(e) => s.motion.route_status = JobStatus::Failed(e),
+            }
+        }
+        if room {
+            ui.label(
+                RichText::new(format!(
+                    "{} obstacles, clearance {} m",
+                    s.inputs.room.obstacles.len(),
+                    s.inputs.room.clearance
+                ))
+                .weak(),
+            );
+        }
+    });
+    status_line(ui, "planning around the obstacles", &s.motion.route_status);
+    if std::mem::take(&mut s.motion.route_ready) {
+        compute_action(s);
+    }
     status_line(ui, "computing the trajectory", &s.motion.plan_status);
     let stale = panel_robot(s).map_or(true, |r| s.motion.plan_is_stale(&r));
     let Some(PlanResult { outcome, .. }) = &s.motion.plan else {

@@ -370,7 +370,12 @@ impl ViewerState {
         if self.assessed_for.as_ref() != Some(&key) {
             let t0 = Instant::now();
             let scenario = match self.motion.scenario() {
-                Some(s) => Ok(s),
+                // The timeline's pose in the same room: a planned or simulated motion that
+                // hits an obstacle shows it.
+                Some(s) => Ok(crate::core::Scenario {
+                    room: self.inputs.room.clone(),
+                    ..s
+                }),
                 None => self.inputs.scenario(&self.robot_file),
             };
             match scenario {

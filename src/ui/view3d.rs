@@ -24,7 +24,7 @@ use crate::render::layout::OverlayLayout;
 use crate::render::overlay::overlay_ui;
 use crate::render::Camera;
 
-use super::cable_hover::{cable_text, cable_under};
+use super::cable_hover::{cable_text, cable_under, obstacle_text};
 use super::gizmo::{self, Drag, Gizmo, Handle, Ray, WORLD_AXES};
 use super::inputs::PoseInput;
 use super::panels::verdict_color;
@@ -105,7 +105,11 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
         (Some(d), _, _) => Some(d.handle.describe().to_owned()),
         (None, Some(h), _) => Some(h.describe().to_owned()),
         (None, None, Some(c)) => cable_text(&s.assessment, c),
-        _ => None,
+        // Nothing of the robot under the cursor: an obstacle, by name.
+        (None, None, None) => response
+            .hover_pos()
+            .filter(|_| !s.assessment.room.is_empty())
+            .and_then(|p| obstacle_text(&s.assessment, &s.camera, size, gv(p, rect))),
     };
     if let Some(h) = hint {
         response.on_hover_text_at_pointer(h);

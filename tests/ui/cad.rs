@@ -260,3 +260,40 @@ fn the_gizmo_can_be_resized_and_its_grown_arrow_dragged() {
     h.run();
     assert_eq!(h.state().view.gizmo_scale, 2.0);
 }
+
+/// Hovering an obstacle names it and says what hits it: the platform inside the warehouse bay's
+/// machine (the home pose), the machine's centre on screen, below the platform.
+#[test]
+fn hovering_an_obstacle_names_it_and_what_hits_it() {
+    let mut state = ViewerState::seed();
+    state.inputs.room = cdpr::core::room::Room::read(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/rooms/warehouse.toml"
+    )))
+    .expect("the warehouse room");
+    state.inputs.pose.position = [1.5, 1.0, 1.6];
+    state.update();
+    let mut h = harness(state);
+    h.run();
+    // The pick shelf, on the floor, far from every cable and handle.
+    let at = super::on_screen(h.state(), glam::Vec3::new(-1.5, -1.3, 0.1));
+    h.event(egui::Event::PointerMoved(at));
+    h.run();
+    assert_eq!(h.state().view.hovered_cable, None);
+    assert!(h
+        .query_all_by_label("obstacle 'pick shelf'")
+        .next()
+        .is_some());
+    // Lowered into the machine: hovering it says what hits it.
+    h.state_mut().inputs.pose.position = [0.0, 0.0, 1.6];
+    h.state_mut().update();
+    h.run();
+    let at = super::on_screen(h.state(), glam::Vec3::new(0.3, -0.3, 0.4));
+    h.event(egui::Event::PointerMoved(at));
+    h.run();
+    let label = "obstacle 'machine': finger 1 hits 'machine' (-0.100 m)";
+    assert!(
+        h.query_all_by_label_contains(label).next().is_some(),
+        "{label}"
+    );
+}

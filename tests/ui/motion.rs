@@ -450,3 +450,58 @@ fn a_simulation_run_again_at_the_same_instant_is_shown_at_once() {
         assert!((f64::from(c.tension) - t).abs() < 1e-3 * t.max(1.0));
     }
 }
+
+/// *Plan around obstacles*: the warehouse task's two waypoints go round the machine (the straight
+/// move hits it), the route replaces the waypoints and its trajectory is computed; the room is
+/// drawn and every pose of the timed motion is free of it.
+#[test]
+fn plan_around_obstacles_replaces_the_waypoints_with_a_free_route_and_computes_it() {
+    let mut state = ViewerState::seed();
+    let task = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/tasks/warehouse.toml"
+    ));
+    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the warehouse task");
+    assert_eq!(state.inputs.room.obstacles.len(), 3);
+    assert_eq!(state.motion.task.vias.len(), 2);
+    let mut h = tall_harness(state);
+    open_motion(&mut h);
+    h.get_by_label_contains("3 obstacles, clearance 0.05 m");
+    h.get_by_label("Plan around obstacles").click();
+    h.step();
+    run_until(&mut h, 120.0, |s| !s.motion.route_running());
+    h.run();
+    run_until(&mut h, 120.0, plan_done);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.motion.route_status, JobStatus::Done);
+    let vias = &s.motion.task.vias;
+    assert!(
+        vias.len() >= 3,
+        "the straight move hits the machine: {vias:?}"
+    );
+    assert_eq!(vias[0].name.as_deref(), Some("pick"));
+    assert_eq!(vias[vias.len() - 1].name.as_deref(), Some("place"));
+    assert_eq!(s.motion.plan_status, JobStatus::Done);
+    // The room is in the scene (three translucent obstacles) and the timed motion is free.
+    let scene = s.scene.as_ref().expect("a scene");
+    let obstacles = scene
+        .ghosts
+        .iter()
+        .filter(|b| b.kind == cdpr::render::scene::BoxKind::Obstacle)
+        .count();
+    assert_eq!(obstacles, 3);
+    let Some(cdpr::ui::motion::PlanResult {
+        outcome: cdpr::ui::motion::PlanOutcome::Timed { samples, .. },
+        key,
+        ..
+    }) = &s.motion.plan
+    else {
+        panic!("a timed plan");
+    };
+    for st in samples.states.iter().step_by(20) {
+        let cables = cdpr::core::kinematics::ik(&key.robot, &st.pose).expect("ik");
+        let r = cdpr::core::room::check(&key.robot, &st.pose, &cables, &s.inputs.room);
+        assert!(r.is_free(), "{:?}", r.collisions);
+    }
+}
