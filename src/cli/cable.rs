@@ -53,7 +53,7 @@ pub struct CableArgs {
     json: bool,
 }
 
-/// The ranges `cdpr cable` accepts (README): a room-sized cable, real materials and loads.
+/// The ranges `cdpr cable` accepts (docs/computation.md): a room-sized cable, real materials and loads.
 const MAX_COORDINATE: f64 = 1e4; // m
 const MAX_LENGTH: f64 = 1e5; // m
 const MAX_TENSION: f64 = 1e9; // N

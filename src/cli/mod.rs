@@ -1,7 +1,7 @@
 //! The `cdpr` command line: one file per subcommand, each a thin layer over [`crate::core`].
 //!
 //! Every command parses its flags into core types, calls the core, and prints a table (default) or
-//! JSON (`--json`, keys documented in README). Bad input — a malformed number, a wrong count, NaN,
+//! JSON (`--json`, keys documented in docs/reference.md). Bad input — a malformed number, a wrong count, NaN,
 //! an unknown robot or file, an infeasible problem — ends with one line on stderr and exit status 2;
 //! an internal failure with status 1.
 

@@ -68,7 +68,7 @@ pub struct PlanCommandArgs {
     /// document) or FILE.csv (the waypoints).
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Print JSON (stable keys, README).
+    /// Print JSON (stable keys, docs/reference.md).
     #[arg(long)]
     pub json: bool,
 }

@@ -51,7 +51,7 @@ pub struct SnapshotArgs {
     state: StateArg,
     #[command(flatten)]
     cable_model: CableModelArg,
-    /// Picture a planned motion: the task file's path and the pose at --at (see README, Motion).
+    /// Picture a planned motion: the task file's path and the pose at --at (see docs/computation.md, Motion).
     #[arg(
         long,
         value_name = "FILE.toml",

@@ -23,7 +23,7 @@ pub struct PlanArgs {
         conflicts_with = "task"
     )]
     pub vias: Vec<String>,
-    /// A task file (TOML: vias and settings; see README).
+    /// A task file (TOML: vias and settings; see docs/computation.md).
     #[arg(long, value_name = "FILE.toml")]
     pub task: Option<PathBuf>,
     /// quintic (default), trapezoid, s-curve or time-optimal.
@@ -58,7 +58,7 @@ pub struct PlanArgs {
     pub grid: Option<usize>,
     /// Simulate the plan on the robot's elastic cables with the lengths controller and the winch
     /// limits; accept it only without slack, within the tension limits, the winch limits and
-    /// --max-tracking-error, else re-plan tighter (time-optimal: smoothed; README).
+    /// --max-tracking-error, else re-plan tighter (time-optimal: smoothed; docs/computation.md).
     #[arg(long)]
     pub verify_simulation: bool,
     /// --verify-simulation: greatest distance of the platform from the plan, m (default 0.001).

@@ -65,7 +65,7 @@ pub struct TrajectoryArgs {
     #[arg(long)]
     pub json: bool,
     /// Cable model: ideal (the default) or elastic (also each sample's unstretched lengths);
-    /// catenary is refused (a static sag model does not hold along a motion: README).
+    /// catenary is refused (a static sag model does not hold along a motion: docs/computation.md).
     #[arg(long = "cable-model", value_name = "ideal|elastic|catenary")]
     pub cable_model: Option<String>,
     /// --verify-simulation: axial stiffness EA of every cable, N (default: the robot file's).

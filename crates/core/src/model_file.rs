@@ -3,7 +3,7 @@
 //! The file mirrors [`Robot`] with SI units (m, kg, N, m/s²) and optional keys for everything that
 //! has a sensible default. Unknown keys are errors (a typo must not silently change a robot). Parse
 //! errors carry the file name and the line and column the TOML parser points at; model errors name
-//! the cable. The schema is documented in README ("Robot files").
+//! the cable. The schema is documented in docs/reference.md ("Robot files").
 
 use std::path::Path;
 
