@@ -12,7 +12,7 @@ use glam::Vec3;
 
 use super::colormap::Rgba8;
 use super::path::polyline_rods;
-use super::scene::{palette, SceneArrow};
+use super::primitives::{palette, SceneArrow};
 use crate::core::cable::{pulley_path, CableModel, ModelStatics, SaggingStatus};
 use crate::core::Robot;
 

@@ -19,7 +19,7 @@ use glam::Vec3;
 
 use crate::core::{Assessment, Wrench};
 
-use super::scene::{v3, SceneArrow};
+use super::primitives::{v3, SceneArrow};
 
 /// Length of the longer force arrow, as a share of the frame's diagonal.
 pub const LONGEST: f32 = 0.18;

@@ -24,6 +24,7 @@ pub mod mesh;
 pub mod offscreen;
 pub mod overlay;
 pub mod path;
+pub mod primitives;
 pub mod renderer;
 pub mod scene;
 

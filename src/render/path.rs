@@ -19,7 +19,7 @@ use crate::core::Robot;
 use crate::palette::margin_color;
 
 use super::colormap::Rgba8;
-use super::scene::SceneArrow;
+use super::primitives::{SceneArrow, SceneSphere};
 
 /// Most points of a drawn path (more samples are thinned evenly; the last is always kept).
 pub const MAX_PATH_POINTS: usize = 400;
@@ -149,11 +149,11 @@ pub fn path_rods(layer: &PathLayer<'_>, radius: f32, out: &mut Vec<SceneArrow>) 
 }
 
 /// A white sphere of `radius` at each via of `layer` (those that are finite).
-pub fn via_markers(layer: &PathLayer<'_>, radius: f32, out: &mut Vec<super::scene::SceneSphere>) {
+pub fn via_markers(layer: &PathLayer<'_>, radius: f32, out: &mut Vec<SceneSphere>) {
     for v in layer.vias {
         let center = v3(v);
         if center.is_finite() {
-            out.push(super::scene::SceneSphere {
+            out.push(SceneSphere {
                 center,
                 radius,
                 color: VIA_MARKER,

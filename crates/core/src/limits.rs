@@ -21,6 +21,9 @@
 
 use super::error::{Error, Result};
 
+/// Below this, a cable length counts as zero (m).
+pub const MIN_CABLE_LENGTH: f64 = 1e-9;
+
 /// Largest absolute coordinate or length, m.
 pub const MAX_LENGTH: f64 = 1e4;
 /// Largest mass, kg.

@@ -24,14 +24,17 @@
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
-use super::cable::pulley::PackedPulleyCables;
-use super::error::{Error, Result};
-use super::lanes::{self, dispatch, f64x4, Level, Simd, SimdBase, SimdFloat, SimdMask};
-use super::pose::Pose;
-use super::robot::Robot;
+pub mod pulley;
+pub(crate) mod simd;
 
-/// Below this, a cable length counts as zero (m).
-pub const MIN_CABLE_LENGTH: f64 = 1e-9;
+use crate::error::{Error, Result};
+use crate::lanes::{self, dispatch, f64x4, Level, Simd, SimdBase, SimdFloat, SimdMask};
+use crate::pose::Pose;
+use crate::robot::Robot;
+use pulley::PackedPulleyCables;
+pub(crate) use simd::{pack_points, store_group, GroupLanes, VisitGroup};
+
+pub use crate::limits::MIN_CABLE_LENGTH;
 /// `J_inv` counts as singular (rank < 6) when σ_min < this × σ_max.
 pub const SINGULAR_RATIO: f64 = 1e-10;
 /// A platform point may stick out of the frame's box by this much before it counts as outside (m).
@@ -179,8 +182,7 @@ pub fn ik_into(robot: &Robot, pose: &Pose, state: &mut CableState) -> Result<()>
     PackedCables::new(robot).ik_into(pose, state)
 }
 
-/// Cables per group of [`PackedCables`]: the lanes of one `f64x4`.
-const LANES: usize = 4;
+use simd::LANES;
 
 /// A robot's cable points packed for fast inverse kinematics: groups of 4 cables, each
 /// coordinate of each point in its own 4-lane vector (structure of arrays), so that every step
@@ -204,18 +206,6 @@ struct CableGroup {
     len: usize,
     platform_points: [[f64; LANES]; 3],
     frame_points: [[f64; LANES]; 3],
-}
-
-/// Coordinates `[axis][lane]` of up to four points, unused lanes repeating lane 0.
-pub(crate) fn pack_points(points: &[Vector3<f64>]) -> [[f64; LANES]; 3] {
-    let mut out = [[0.0; LANES]; 3];
-    for j in 0..LANES {
-        let p = &points[if j < points.len() { j } else { 0 }];
-        for a in 0..3 {
-            out[a][j] = p[a];
-        }
-    }
-    out
 }
 
 impl PackedCables {
@@ -365,68 +355,6 @@ impl PackedCables {
             first += k;
         }
         Ok(())
-    }
-}
-
-/// What goes on with each group's lanes in [`PackedCables::ik_simd`]; an implementation marks
-/// `visit` `#[inline(always)]`, so that the lanes stay in registers.
-pub(crate) trait VisitGroup<S: Simd> {
-    /// Called once per group, right after its results are stored.
-    fn visit(&mut self, group: &GroupLanes<S>);
-}
-
-/// Nothing goes on.
-impl<S: Simd> VisitGroup<S> for () {
-    #[inline(always)]
-    fn visit(&mut self, _: &GroupLanes<S>) {}
-}
-
-/// One group's inverse kinematics as lanes (see [`PackedCables::ik_simd`]): cables
-/// `first..first + len`, lane `j` cable `first + j`; lanes from `len` on repeat lane 0.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct GroupLanes<S: Simd> {
-    /// The group's first cable (0-based).
-    pub first: usize,
-    /// Cables in the group, 1 ..= 4.
-    pub len: usize,
-    /// Lengths (the wound lengths with pulleys), m.
-    pub lengths: f64x4<S>,
-    /// The group's rows of `J_inv`, column by column: `l̂` x, y, z, then `R s × l̂` x, y, z.
-    pub columns: [f64x4<S>; 6],
-}
-
-/// Writes one group's results for cables `first..first + k` into `state`: the lengths, the six
-/// columns of `J_inv` (column `c` holds component `c` of every cable, so each is one 4-wide
-/// store) and the platform points. A full group leaves as constant-length copies (plain vector
-/// stores): a copy of run-time length `k` calls `memcpy`, which costs more than the arithmetic.
-#[inline(always)]
-pub(crate) fn store_group<S: Simd>(
-    state: &mut CableState,
-    first: usize,
-    k: usize,
-    lengths: f64x4<S>,
-    columns: [f64x4<S>; 6],
-    platform_points: [f64x4<S>; 3],
-) {
-    let n = state.lengths.len();
-    let jac = state.jacobian.as_mut_slice();
-    for (c, v) in columns.iter().enumerate() {
-        lanes::store_lanes(&mut jac[c * n + first..c * n + first + k], *v);
-    }
-    lanes::store_lanes(&mut state.lengths[first..first + k], lengths);
-    store_points(
-        &mut state.platform_points_world[first..first + k],
-        platform_points,
-    );
-}
-
-/// Writes lanes `0..points.len()` (at most 4) of the coordinates `xyz` into `points`.
-#[inline(always)]
-pub(crate) fn store_points<S: Simd>(points: &mut [Vector3<f64>], xyz: [f64x4<S>; 3]) {
-    let [x, y, z] = xyz;
-    let (x, y, z) = (lanes::to_array(x), lanes::to_array(y), lanes::to_array(z));
-    for (j, point) in points.iter_mut().enumerate() {
-        *point = Vector3::new(x[j], y[j], z[j]);
     }
 }
 
