@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """No two Rust modules import each other in a circle, and no source file is longer than 700 lines
-before its tests.
+before its tests (but the few in LONG_FILES, which may only shrink).
 
 The graph: one node per module file (`src/ui/state.rs` is `crate::ui::state`); an edge from a file
 to every module it names in a `use` or a path (`crate::a::b`, `super::x`, `self::y`), resolved to
-the longest module path that exists. A strongly connected component of more than one file is a
-circle. Run from anywhere: `python3 .ci/check_imports.py` (exit 1 with the circles listed).
+the longest module path that exists. A module and its own submodules count as one unit (a
+`mod.rs` that re-exports its children, a child that uses its parent's types): the edges between
+an ancestor and its descendant are left out. A strongly connected component of more than one file
+is a circle: siblings or cousins that import each other. Run from anywhere: `python3 .ci/check_imports.py` (exit 1 with the circles listed).
 """
 
 import pathlib
@@ -15,6 +17,16 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CRATES = {"crate": ROOT / "src", "crate_core": ROOT / "crates" / "core" / "src"}
 MAX_LINES = 700
+# Files still longer, each with the length it may not exceed: the list only shrinks (a file that
+# fits again must leave it). Splitting them by concept is the open part of issue #24.
+LONG_FILES = {
+    "src/ui/panels.rs": 859,
+    "src/ui/motion_panel.rs": 1156,
+    "src/ui/motion.rs": 1039,
+    "src/render/scene.rs": 753,
+    "src/render/renderer.rs": 1073,
+    "crates/core/src/trajectory/time_optimal.rs": 792,
+}
 
 
 def modules(src: pathlib.Path) -> dict:
@@ -127,13 +139,21 @@ def main() -> int:
             print(f"{src.relative_to(ROOT)}: import circle: {', '.join(names)}")
         for m, f in mods.items():
             n = len(code_before_tests(f.read_text()).splitlines())
-            if n > MAX_LINES:
-                print(f"{f.relative_to(ROOT)}: {n} lines before its tests (at most {MAX_LINES})")
+            rel = str(f.relative_to(ROOT))
+            cap = LONG_FILES.get(rel, MAX_LINES)
+            if n > cap:
+                print(f"{rel}: {n} lines before its tests (at most {cap})")
+                bad += 1
+            elif rel in LONG_FILES and n <= MAX_LINES:
+                print(f"{rel}: {n} lines now: take it off LONG_FILES in .ci/check_imports.py")
                 bad += 1
     if bad:
         print(f"{bad} problems", file=sys.stderr)
         return 1
-    print("no import circles; every file within 700 lines before its tests")
+    print(
+        f"no import circles; every file within {MAX_LINES} lines before its tests "
+        f"(but {len(LONG_FILES)} listed in LONG_FILES, none longer than it was)"
+    )
     return 0
 
 

@@ -12,12 +12,11 @@
 //! aside to `autosave.toml.bad` (so nothing is lost) and ignored.
 
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
-use super::scene_file::{apply_scene, SceneFile};
-use super::state::ViewerState;
+use super::scene_file::SceneFile;
 
 /// The environment variable that names the configuration folder.
 pub const CONFIG_DIR_VAR: &str = "CDPR_CONFIG_DIR";
@@ -53,7 +52,7 @@ fn one() -> f32 {
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RecentFile {
+pub(super) struct RecentFile {
     files: Vec<PathBuf>,
 }
 
@@ -141,143 +140,14 @@ impl Store {
     }
 }
 
-impl ViewerState {
-    /// What the autosave holds now: the current state, or after "discard" on quitting the state
-    /// last saved (with nothing saved, [`ViewerState::autosave`] removes the autosave instead).
-    fn autosave_file(&self) -> AutosaveFile {
-        let (scene, modified) = match (&self.session.saved, self.session.discarded) {
-            (Some(saved), true) => (
-                SceneFile::from_parts(
-                    &saved.source,
-                    &saved.inputs,
-                    self.view.sag_exaggeration,
-                    &self.camera,
-                ),
-                false,
-            ),
-            _ => (SceneFile::from_state(self), self.is_modified()),
-        };
-        AutosaveFile {
-            scene_path: self
-                .session
-                .document
-                .as_ref()
-                .map(|p| p.display().to_string())
-                .unwrap_or_default(),
-            modified,
-            gizmo_scale: self.view.gizmo_scale,
-            scene,
-        }
-    }
-
-    /// Writes the autosave when it would differ from the last one written and, unless `now`, the
-    /// last was written at least [`AUTOSAVE_INTERVAL`] ago. Returns true when it wrote; when it
-    /// did not write only because the last write was too recent, [`Session::autosave_pending`]
-    /// is set (the viewer asks for a frame after the interval). A failure is shown.
-    ///
-    /// [`Session::autosave_pending`]: super::session::Session::autosave_pending
-    pub fn autosave(&mut self, now: bool) -> bool {
-        let Some(store) = self.session.store.clone() else {
-            return false;
-        };
-        if self.session.discarded && self.session.saved.is_none() {
-            // Discarded, and nothing was ever saved: there is no state to come back to.
-            let removed = std::fs::remove_file(store.autosave_path()).is_ok();
-            self.session.autosaved = None;
-            return removed;
-        }
-        let file = self.autosave_file();
-        let Ok(text) = toml::to_string_pretty(&file) else {
-            return false;
-        };
-        let due = match &self.session.autosaved {
-            Some((last, _)) if *last == text => false,
-            Some((_, at)) => now || at.elapsed() >= AUTOSAVE_INTERVAL,
-            None => true,
-        };
-        self.session.autosave_pending = !due
-            && self
-                .session
-                .autosaved
-                .as_ref()
-                .is_some_and(|(last, _)| *last != text);
-        if !due {
-            return false;
-        }
-        let result = store.write_autosave(&file);
-        self.session.autosaved = Some((text, Instant::now()));
-        match result {
-            Ok(()) => true,
-            Err(e) => {
-                self.say(format!("autosave: {e}"), true);
-                false
-            }
-        }
-    }
-
-    /// Uses `store` for the autosave and the recent files, and restores the autosave found there
-    /// (when `restore`). A bad autosave is reported in the status and ignored. Returns true when
-    /// a state was restored.
-    pub fn use_store(&mut self, store: Store, restore: bool) -> bool {
-        self.session.recent = store.read_recent();
-        self.session.store = Some(store.clone());
-        if !restore {
-            return false;
-        }
-        let file = match store.read_autosave() {
-            Ok(Some(f)) => f,
-            Ok(None) => return false,
-            Err(e) => {
-                self.say(e, true);
-                return false;
-            }
-        };
-        let base = Path::new(&file.scene_path).parent().map(Path::to_path_buf);
-        match apply_scene(self, &file.scene, base.as_deref()) {
-            Ok(()) => {
-                self.view.gizmo_scale = super::gizmo::clamp_gizmo_scale(file.gizmo_scale);
-                if !file.scene_path.is_empty() {
-                    self.session.document = Some(PathBuf::from(&file.scene_path));
-                    self.view.scene_path = file.scene_path;
-                }
-                self.history.reset(self.current_edit());
-                if file.modified {
-                    self.session.saved = None;
-                } else {
-                    self.mark_saved();
-                }
-                self.say(
-                    format!(
-                        "restored the last session from {}{}",
-                        store.autosave_path().display(),
-                        if file.modified {
-                            " (with changes not saved yet)"
-                        } else {
-                            ""
-                        }
-                    ),
-                    false,
-                );
-                true
-            }
-            Err(e) => {
-                self.say(
-                    format!(
-                        "the autosave {} could not be restored ({e}); starting fresh",
-                        store.autosave_path().display()
-                    ),
-                    true,
-                );
-                false
-            }
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::core::TensionMethod;
+    #[allow(unused_imports)]
+    use crate::ui::file_actions::*;
+    #[allow(unused_imports)]
+    use crate::ui::state::ViewerState;
 
     #[test]
     fn the_autosave_restores_the_state_and_its_modified_mark() {

@@ -18,8 +18,9 @@ use crate::core::TensionLimits;
 
 use super::fields::fmt_value;
 use super::inputs::CableLimitsInput;
-use super::panels::{limits_fields_ui, BAD};
+use super::panels::limits_fields_ui;
 use super::state::ViewerState;
+use super::style::BAD;
 
 /// The min field's label (also its accessibility name).
 pub const MIN_FIELD: &str = "cable t_min (N)";

@@ -59,6 +59,39 @@ pub fn cable_text(a: &Assessment, number: usize) -> Option<String> {
     ))
 }
 
+/// The obstacle of `a`'s room nearest the camera under `cursor` (a ray through the pixel against
+/// each box), and what to say about it: its name, and what hits it if anything does ("machine:
+/// finger 1 hits it (-0.100 m)"), else its distance to the robot.
+pub fn obstacle_text(a: &Assessment, camera: &Camera, size: Vec2, cursor: Vec2) -> Option<String> {
+    let (origin, dir) = camera.screen_ray(cursor, size);
+    let ray = Ray { origin, dir };
+    let v = |p: &nalgebra::Vector3<f64>| glam::Vec3::new(p.x as f32, p.y as f32, p.z as f32);
+    let o = a
+        .room
+        .obstacles
+        .iter()
+        .filter_map(|o| {
+            let c = &o.cuboid;
+            let q = c.rotation;
+            let rotation = glam::Quat::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32);
+            ray_box(&ray, v(&c.center), rotation, v(&c.half)).map(|t| (o, t))
+        })
+        .min_by(|x, y| x.1.total_cmp(&y.1))?
+        .0;
+    let hits: Vec<String> = a
+        .collisions
+        .iter()
+        .flat_map(|r| r.collisions.iter())
+        .filter(|c| c.obstacle == o.name)
+        .map(|c| c.describe())
+        .collect();
+    Some(if hits.is_empty() {
+        format!("obstacle '{}'", o.name)
+    } else {
+        format!("obstacle '{}': {}", o.name, hits.join("; "))
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,37 +145,4 @@ mod tests {
         );
         assert!(cable_text(&a, 0).is_none() && cable_text(&a, 9).is_none());
     }
-}
-
-/// The obstacle of `a`'s room nearest the camera under `cursor` (a ray through the pixel against
-/// each box), and what to say about it: its name, and what hits it if anything does ("machine:
-/// finger 1 hits it (-0.100 m)"), else its distance to the robot.
-pub fn obstacle_text(a: &Assessment, camera: &Camera, size: Vec2, cursor: Vec2) -> Option<String> {
-    let (origin, dir) = camera.screen_ray(cursor, size);
-    let ray = Ray { origin, dir };
-    let v = |p: &nalgebra::Vector3<f64>| glam::Vec3::new(p.x as f32, p.y as f32, p.z as f32);
-    let o = a
-        .room
-        .obstacles
-        .iter()
-        .filter_map(|o| {
-            let c = &o.cuboid;
-            let q = c.rotation;
-            let rotation = glam::Quat::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32);
-            ray_box(&ray, v(&c.center), rotation, v(&c.half)).map(|t| (o, t))
-        })
-        .min_by(|x, y| x.1.total_cmp(&y.1))?
-        .0;
-    let hits: Vec<String> = a
-        .collisions
-        .iter()
-        .flat_map(|r| r.collisions.iter())
-        .filter(|c| c.obstacle == o.name)
-        .map(|c| c.describe())
-        .collect();
-    Some(if hits.is_empty() {
-        format!("obstacle '{}'", o.name)
-    } else {
-        format!("obstacle '{}': {}", o.name, hits.join("; "))
-    })
 }

@@ -17,7 +17,7 @@ use egui::{Response, RichText, Ui};
 
 use crate::numbers::{fixed, without_negative_zero};
 
-use super::panels::BAD;
+use super::style::BAD;
 
 /// Messages at fields, by field label.
 pub type Notes = BTreeMap<String, String>;

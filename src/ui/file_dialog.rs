@@ -13,14 +13,12 @@
 //! prompt.
 
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{channel, Receiver};
-use std::time::{Duration, Instant};
+use std::sync::mpsc::Receiver;
+use std::time::Duration;
+
+use super::style::BAD;
 
 use egui::{RichText, Ui};
-
-use super::panels::{save_to, BAD};
-use super::session::Action;
-use super::state::ViewerState;
 
 /// A native dialog answering "nothing chosen" faster than this is taken as unavailable.
 pub const NATIVE_FAILED_WITHIN: Duration = Duration::from_millis(400);
@@ -37,7 +35,7 @@ pub enum Purpose {
 }
 
 impl Purpose {
-    fn title(self) -> &'static str {
+    pub(super) fn title(self) -> &'static str {
         match self {
             Purpose::OpenScene => "Open scene",
             Purpose::SaveSceneAs => "Save scene as",
@@ -66,7 +64,7 @@ type NativeAnswer = Receiver<(Option<PathBuf>, Duration)>;
 #[derive(Default)]
 pub struct DialogState {
     /// A native dialog running on its thread: what for, and its answer with how long it took.
-    native: Option<(Purpose, NativeAnswer)>,
+    pub(super) native: Option<(Purpose, NativeAnswer)>,
     /// The egui dialog.
     pub egui: Option<EguiDialog>,
     /// A native dialog failed this session: use the egui one.
@@ -98,7 +96,7 @@ pub fn native_available() -> bool {
 }
 
 /// The folder and file name a dialog starts from: those of `current` (a path typed in the panel).
-fn start_of(current: &str) -> (PathBuf, String) {
+pub(super) fn start_of(current: &str) -> (PathBuf, String) {
     let p = Path::new(current.trim());
     let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."));
     let dir = match p.parent() {
@@ -110,113 +108,6 @@ fn start_of(current: &str) -> (PathBuf, String) {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     (dir, name)
-}
-
-/// Opens a dialog for `purpose`, starting at the path typed in the panel.
-pub fn open_dialog(s: &mut ViewerState, purpose: Purpose) {
-    let current = match purpose {
-        Purpose::OpenRobot => s.view.robot_path.clone(),
-        _ => s.view.scene_path.clone(),
-    };
-    let (dir, name) = start_of(&current);
-    let d = &mut s.session.dialog;
-    if native_available() && !d.native_failed {
-        let (tx, rx) = channel();
-        let (dir2, name2) = (dir.clone(), name.clone());
-        let spawned = std::thread::Builder::new()
-            .name("cdpr-file-dialog".into())
-            .spawn(move || {
-                let started = Instant::now();
-                let dialog = rfd::FileDialog::new()
-                    .set_title(purpose.title())
-                    .set_directory(&dir2)
-                    .add_filter("TOML", &["toml"]);
-                let chosen = match purpose {
-                    Purpose::SaveSceneAs => dialog.set_file_name(&name2).save_file(),
-                    _ => dialog.pick_file(),
-                };
-                // The viewer may be gone already: nothing to do then.
-                let _ = tx.send((chosen, started.elapsed()));
-            });
-        if spawned.is_ok() {
-            d.native = Some((purpose, rx));
-            return;
-        }
-    }
-    d.egui = Some(EguiDialog {
-        purpose,
-        dir,
-        name,
-        error: None,
-    });
-}
-
-/// Acts on a chosen path: load (through the prompt), save, or open the robot (through the prompt).
-pub fn apply_choice(s: &mut ViewerState, purpose: Purpose, path: PathBuf) {
-    match purpose {
-        Purpose::OpenScene => s.request(Action::LoadScene(path)),
-        Purpose::SaveSceneAs => save_to(s, &path),
-        Purpose::OpenRobot => {
-            s.view.robot_path = path.display().to_string();
-            s.request(Action::OpenRobot(path.display().to_string()));
-        }
-    }
-}
-
-/// Polls a native dialog and draws the egui one.
-pub fn dialog_ui(ctx: &egui::Context, s: &mut ViewerState) {
-    if let Some((purpose, rx)) = &s.session.dialog.native {
-        let purpose = *purpose;
-        match rx.try_recv() {
-            Ok((Some(path), _)) => {
-                s.session.dialog.native = None;
-                apply_choice(s, purpose, path);
-            }
-            Ok((None, took)) => {
-                s.session.dialog.native = None;
-                if took < NATIVE_FAILED_WITHIN {
-                    // No portal or zenity answered: the egui dialog, now and from now on.
-                    s.session.dialog.native_failed = true;
-                    open_dialog(s, purpose);
-                }
-            }
-            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                s.session.dialog.native = None;
-                s.session.dialog.native_failed = true;
-                open_dialog(s, purpose);
-            }
-            Err(std::sync::mpsc::TryRecvError::Empty) => {
-                ctx.request_repaint_after(Duration::from_millis(100));
-            }
-        }
-    }
-    let Some(mut d) = s.session.dialog.egui.take() else {
-        return;
-    };
-    let mut open = true;
-    let mut chosen = None;
-    let mut cancel = ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape));
-    egui::Window::new(d.purpose.title())
-        .id(egui::Id::unique("cdpr_file_dialog"))
-        .open(&mut open)
-        .collapsible(false)
-        .resizable(true)
-        .pivot(egui::Align2::CENTER_CENTER)
-        .default_pos(ctx.content_rect().center())
-        .default_size([440.0, 360.0])
-        .show(ctx, |ui| {
-            chosen = egui_dialog_body(ui, &mut d);
-            ui.horizontal(|ui| {
-                if ui.button("Cancel").clicked() {
-                    cancel = true;
-                }
-            });
-        });
-    if let Some(path) = chosen {
-        apply_choice(s, d.purpose, path);
-    } else if open && !cancel {
-        s.session.dialog.egui = Some(d);
-    }
 }
 
 /// Entries of `dir`: folders, then `.toml` files, each sorted by name.
@@ -244,7 +135,7 @@ pub fn list_dir(dir: &Path) -> Result<(Vec<String>, Vec<String>), String> {
 
 /// The egui dialog's folder, list and name field; returns the path chosen with OK (or a double
 /// click on a file).
-fn egui_dialog_body(ui: &mut Ui, d: &mut EguiDialog) -> Option<PathBuf> {
+pub(super) fn egui_dialog_body(ui: &mut Ui, d: &mut EguiDialog) -> Option<PathBuf> {
     let mut chosen = None;
     ui.horizontal(|ui| {
         if ui.button("Up").clicked() {
@@ -312,6 +203,10 @@ fn egui_dialog_body(ui: &mut Ui, d: &mut EguiDialog) -> Option<PathBuf> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use crate::ui::file_actions::*;
+    #[allow(unused_imports)]
+    use crate::ui::state::ViewerState;
 
     #[test]
     fn the_listing_has_folders_then_toml_files_and_hides_the_rest() {

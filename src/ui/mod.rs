@@ -19,6 +19,7 @@ pub mod cable_editor;
 pub mod cable_hover;
 pub mod compose;
 pub mod fields;
+pub mod file_actions;
 pub mod file_dialog;
 pub mod gizmo;
 pub mod history;
@@ -32,6 +33,7 @@ pub mod scene_file;
 pub mod session;
 pub mod state;
 pub mod stats;
+pub mod style;
 pub mod sweep;
 pub mod sweep_panel;
 pub mod view3d;
@@ -40,9 +42,10 @@ pub mod workspace;
 pub mod workspace_panel;
 
 pub use crate::core::Verdict;
+pub use file_actions::{load_scene, save_scene};
 pub use host::ViewHost;
 pub use inputs::{Inputs, PoseInput};
-pub use scene_file::{load_scene, save_scene, SceneFile};
+pub use scene_file::SceneFile;
 pub use state::ViewerState;
 
 use egui::{Key, Modifiers, Ui};
@@ -73,8 +76,8 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
     egui::CentralPanel::no_frame().show(ui, |ui| view3d::view3d_ui(ui, s));
     panels::help_window(ui.ctx(), &mut s.view.show_help, &mut s.view.gizmo_scale);
     cable_editor::cable_editor_ui(ui.ctx(), s);
-    file_dialog::dialog_ui(ui.ctx(), s);
-    session::prompt_ui(ui.ctx(), s);
+    file_actions::dialog_ui(ui.ctx(), s);
+    file_actions::prompt_ui(ui.ctx(), s);
     // The panels' edits of this frame: assessed now, so the host draws this frame's state.
     changed |= s.update();
     if changed {
@@ -129,10 +132,10 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
         s.request(session::Action::Quit);
     }
     if pressed(Modifiers::COMMAND | Modifiers::SHIFT, Key::S) {
-        file_dialog::open_dialog(s, file_dialog::Purpose::SaveSceneAs);
+        file_actions::open_dialog(s, file_dialog::Purpose::SaveSceneAs);
     }
     if pressed(Modifiers::COMMAND, Key::S) {
-        panels::save_action(s);
+        file_actions::save_action(s);
     }
     if ctx.egui_wants_keyboard_input() {
         return;
@@ -145,7 +148,7 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState) {
         s.undo();
     }
     if pressed(Modifiers::COMMAND, Key::O) {
-        panels::load_action(s);
+        file_actions::load_action(s);
     }
     if pressed(Modifiers::NONE, Key::H) {
         s.reset_home();

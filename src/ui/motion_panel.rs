@@ -21,8 +21,8 @@ use super::inputs::PoseInput;
 use super::motion::{
     load_task, ControllerChoice, JobStatus, PlanOutcome, PlanResult, Source, SPEEDS,
 };
-use super::panels::{BAD, OK, WARN};
 use super::state::ViewerState;
+use super::style::{BAD, OK, WARN};
 use super::sweep_panel::{cable_color, limit_lines, limit_range};
 use super::workspace_panel::margin_bar;
 

@@ -25,34 +25,17 @@ use crate::numbers::{fixed, signed};
 use crate::render::ColorMap;
 
 use super::fields::{drag_field, fmt_value, note_ui, slider_field, Field, Notes};
-use super::file_dialog::{open_dialog, Purpose};
+use super::file_actions::open_dialog;
+use super::file_actions::{load_action, save_action};
+use super::file_dialog::Purpose;
 use super::inputs::PoseInput;
 use super::motion_panel::motion_ui;
 use super::plot_axes::readable_y;
-use super::scene_file::save_scene;
 use super::session::Action;
 use super::state::ViewerState;
+pub use super::style::{verdict_color, BAD, OK, WARN};
 use super::sweep_panel::sweep_ui;
 use super::workspace_panel::workspace_ui;
-
-/// Green of a good status.
-pub const OK: Color32 = Color32::from_rgb(96, 200, 120);
-/// Red of a bad status.
-pub const BAD: Color32 = Color32::from_rgb(255, 110, 90);
-/// Amber of a warning.
-pub const WARN: Color32 = Color32::from_rgb(240, 180, 60);
-
-/// The colour of a verdict.
-pub fn verdict_color(v: &Verdict) -> Color32 {
-    match v {
-        Verdict::Feasible => OK,
-        Verdict::OutsideLimits { .. }
-        | Verdict::SimulatedOutsideLimits { .. }
-        | Verdict::OutsideFrame { .. }
-        | Verdict::GraspSlips { .. } => WARN,
-        _ => BAD,
-    }
-}
 
 /// The whole side panel, in a scroll area.
 pub fn side_panel_ui(ui: &mut Ui, s: &mut ViewerState) {
@@ -276,38 +259,6 @@ pub fn scene_file_ui(ui: &mut Ui, s: &mut ViewerState) {
             s.request(Action::LoadScene(p));
         }
     }
-}
-
-/// Saves the scene to the path in the field and says how it went.
-pub fn save_action(s: &mut ViewerState) {
-    let path = std::path::PathBuf::from(s.view.scene_path.trim());
-    save_to(s, &path);
-}
-
-/// Saves the scene to `path`; on success the path becomes the scene file's, the state counts as
-/// saved and the path goes to the recent files.
-pub fn save_to(s: &mut ViewerState, path: &std::path::Path) {
-    if path.as_os_str().is_empty() {
-        s.say("type a scene file name (or use Save as…) to save", true);
-        return;
-    }
-    match save_scene(s, path) {
-        Ok(()) => {
-            s.view.scene_path = path.display().to_string();
-            s.session.document = Some(path.to_path_buf());
-            s.mark_saved();
-            s.remember_recent(path);
-            s.say(format!("saved {}", path.display()), false);
-        }
-        Err(e) => s.say(e, true),
-    }
-}
-
-/// Loads the scene from the path in the field (after the unsaved-changes prompt when there are
-/// unsaved changes); on failure the scene stays and the error shows.
-pub fn load_action(s: &mut ViewerState) {
-    let path = std::path::PathBuf::from(s.view.scene_path.trim());
-    s.request(Action::LoadScene(path));
 }
 
 /// Pose sliders and the home / undo / redo buttons.
@@ -905,24 +856,4 @@ pub fn help_window(ctx: &egui::Context, open: &mut bool, gizmo_scale: &mut f32) 
                     .text("gizmo size ×"),
             );
         });
-}
-
-/// Axis names.
-pub const AXES: [&str; 3] = ["x", "y", "z"];
-
-/// Three selectable axis buttons, named `{label} x` etc. for accessibility.
-pub fn axis_choice(ui: &mut Ui, label: &str, axis: &mut usize) {
-    ui.horizontal(|ui| {
-        ui.label(label);
-        for (k, name) in AXES.iter().enumerate() {
-            ui.selectable_value(axis, k, *name).widget_info(|| {
-                egui::WidgetInfo::selected(
-                    egui::Role::RadioButton,
-                    true,
-                    *axis == k,
-                    format!("{label} {name}"),
-                )
-            });
-        }
-    });
 }

@@ -3,19 +3,16 @@
 //! camera as TOML.
 //!
 //! [`SceneFile`] is the serde form (`version = 1`; unknown keys are errors, so typos do not pass
-//! silently). [`SceneFile::from_state`] captures a [`ViewerState`]; [`save_scene`] writes it to a
+//! silently). `SceneFile::from_state` (in [`super::file_actions`]) captures a viewer state; `save_scene` writes it to a
 //! temporary file beside the destination and renames it over, so a reader never sees half a file.
 //! [`load_scene`] parses, checks every number is finite and in range, and loads the robot (a
 //! built-in name, or a path, tried as written and then relative to the scene file) *before*
 //! touching the state: any error is returned with the file name and the current scene stays.
 
-use std::path::Path;
-
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use crate::core::cable::CableModel;
-use crate::core::model_file::load_robot;
 use crate::core::tension::TensionMethod;
 use crate::render::camera::Projection;
 use crate::render::Camera;
@@ -23,7 +20,6 @@ use crate::render::Camera;
 use super::inputs::{
     CableLimitsInput, GraspInput, Inputs, LimitsInput, PoseInput, TwistInput, WrenchInput,
 };
-use super::state::ViewerState;
 
 /// The sag exaggerations the panel offers and files may hold.
 pub const SAG_EXAGGERATION: std::ops::RangeInclusive<f32> = 1.0..=100.0;
@@ -88,16 +84,6 @@ fn one() -> f32 {
 }
 
 impl SceneFile {
-    /// The scene of `state`.
-    pub fn from_state(state: &ViewerState) -> Self {
-        Self::from_parts(
-            &state.robot_source,
-            &state.inputs,
-            state.view.sag_exaggeration,
-            &state.camera,
-        )
-    }
-
     /// The scene of a robot source, inputs, the sag exaggeration and a camera.
     pub fn from_parts(robot: &str, i: &Inputs, sag_exaggeration: f32, c: &Camera) -> Self {
         Self {
@@ -220,74 +206,13 @@ impl SceneFile {
     }
 }
 
-/// Saves the scene of `state` to `path` (atomically: [`crate::atomic_file::write_atomic`]).
-pub fn save_scene(state: &ViewerState, path: &Path) -> Result<(), String> {
-    let text = SceneFile::from_state(state).to_toml()?;
-    crate::atomic_file::write_atomic(path, text.as_bytes())
-}
-
-/// Loads the scene at `path` into `state`. On any error `state` is unchanged and the error says
-/// which file and what is wrong.
-pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<(), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read scene {}: {e}", path.display()))?;
-    let file = SceneFile::from_toml(&text).map_err(|e| format!("scene {}: {e}", path.display()))?;
-    apply_scene(state, &file, path.parent()).map_err(|e| format!("scene {}: {e}", path.display()))
-}
-
-/// Puts `file` (checked) into `state`: loads its robot (a built-in name, or a path tried as
-/// written and then relative to `dir`) first, so that on an error `state` is unchanged. One undo
-/// step; the camera is the file's.
-pub fn apply_scene(
-    state: &mut ViewerState,
-    file: &SceneFile,
-    dir: Option<&Path>,
-) -> Result<(), String> {
-    let robot = match load_robot(&file.robot) {
-        Ok(r) => r,
-        Err(first) => {
-            let beside = dir.map(|d| d.join(&file.robot));
-            match beside.as_deref().map(|p| load_robot(&p.to_string_lossy())) {
-                Some(Ok(r)) => r,
-                _ => return Err(format!("robot '{}': {first}", file.robot)),
-            }
-        }
-    };
-    if let Some(c) = file
-        .cable_limits
-        .iter()
-        .find(|c| c.cable > robot.n_cables())
-    {
-        return Err(format!(
-            "cable_limits: cable {} does not exist (robot '{}' has {} cables)",
-            c.cable,
-            file.robot,
-            robot.n_cables()
-        ));
-    }
-    state.replace_robot(std::sync::Arc::new(robot), &file.robot);
-    state.inputs = Inputs {
-        pose: file.pose,
-        wrench: file.wrench,
-        method: file.method,
-        limits: file.limits,
-        cable_limits: file.cable_limits.clone(),
-        twist: file.twist,
-        grasp: file.grasp,
-        cable_model: file.cable_model,
-        // Scene files hold no obstacles: the room stays.
-        room: state.inputs.room.clone(),
-    };
-    state.view.sag_exaggeration = file.sag_exaggeration;
-    state.camera = file.camera();
-    state.view.fit_pending = false;
-    state.update();
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use crate::ui::file_actions::*;
+    #[allow(unused_imports)]
+    use crate::ui::state::ViewerState;
 
     #[test]
     fn round_trip_keeps_everything() {

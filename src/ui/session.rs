@@ -16,16 +16,11 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
-use egui::{Key, RichText};
-
 use crate::core::Robot;
 
 use super::autosave::Store;
 use super::file_dialog::DialogState;
 use super::inputs::Inputs;
-use super::panels::{save_to, BAD};
-use super::scene_file::load_scene;
-use super::state::ViewerState;
 
 /// What one undo step restores: the robot, its source and every input.
 #[derive(Debug, Clone)]
@@ -58,7 +53,7 @@ pub enum Action {
 }
 
 impl Action {
-    fn describe(&self) -> String {
+    pub(super) fn describe(&self) -> String {
         match self {
             Action::Quit => "quitting".into(),
             Action::LoadScene(p) => format!("loading {}", p.display()),
@@ -98,195 +93,10 @@ pub struct Session {
     pub dialog: DialogState,
 }
 
-impl ViewerState {
-    /// The current robot and inputs, as an undo step.
-    pub fn current_edit(&self) -> Edit {
-        Edit {
-            robot: self.robot_file.clone(),
-            source: self.robot_source.clone(),
-            inputs: self.inputs.clone(),
-        }
-    }
-
-    /// True when the robot or an input differs from what was last saved or loaded.
-    pub fn is_modified(&self) -> bool {
-        self.session.saved.as_ref() != Some(&self.current_edit())
-    }
-
-    /// Records the current state as saved (after a save or a load).
-    pub fn mark_saved(&mut self) {
-        self.session.saved = Some(self.current_edit());
-    }
-
-    /// Where the prompt's Save writes: the scene file last saved or loaded, else the path typed
-    /// in the panel.
-    pub fn save_target(&self) -> PathBuf {
-        self.session
-            .document
-            .clone()
-            .unwrap_or_else(|| PathBuf::from(self.view.scene_path.trim()))
-    }
-
-    /// The window title: the scene file, the robot, and a mark when modified.
-    pub fn title(&self) -> String {
-        let file = self
-            .session
-            .document
-            .as_ref()
-            .map_or_else(|| "untitled".to_owned(), |p| p.display().to_string());
-        let mark = if self.is_modified() {
-            " — modified"
-        } else {
-            ""
-        };
-        format!("cdpr viewer — {file} [{}]{mark}", self.robot_file.name)
-    }
-
-    /// Asks for `action`: done at once when nothing is unsaved, otherwise the prompt opens.
-    pub fn request(&mut self, action: Action) {
-        if self.is_modified() {
-            self.session.prompt = Some(action);
-            self.session.prompt_error = None;
-        } else {
-            self.perform(action);
-        }
-    }
-
-    /// Does `action` now, whatever is unsaved.
-    pub fn perform(&mut self, action: Action) {
-        self.session.prompt = None;
-        self.session.prompt_error = None;
-        match action {
-            Action::Quit => self.session.quit = true,
-            Action::LoadScene(path) => match load_scene(self, &path) {
-                Ok(()) => {
-                    self.view.scene_path = path.display().to_string();
-                    self.session.document = Some(path.clone());
-                    self.mark_saved();
-                    self.remember_recent(&path);
-                    self.say(format!("loaded {}", path.display()), false);
-                }
-                Err(e) => self.say(e, true),
-            },
-            Action::OpenRobot(source) => {
-                let _ = self.open_robot(&source);
-            }
-        }
-    }
-
-    /// Puts back an undo step: the robot (when it differs) and every input.
-    pub fn restore_edit(&mut self, edit: Edit) {
-        if !Arc::ptr_eq(&edit.robot, &self.robot_file) {
-            self.replace_robot(edit.robot, &edit.source);
-        }
-        self.robot_source = edit.source;
-        self.inputs = edit.inputs;
-        self.view.drag = None;
-    }
-
-    /// Adds `path` to the front of the recent files (at most [`RECENT_MAX`]) and stores the list.
-    pub fn remember_recent(&mut self, path: &std::path::Path) {
-        let path = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
-        let recent = &mut self.session.recent;
-        recent.retain(|p| *p != path);
-        recent.insert(0, path);
-        recent.truncate(RECENT_MAX);
-        if let Some(store) = &self.session.store {
-            if let Err(e) = store.write_recent(recent) {
-                self.say(e, true);
-            }
-        }
-    }
-}
-
 /// Most recent files kept.
 pub const RECENT_MAX: usize = 8;
 
-/// The unsaved-changes prompt, when an action waits for it: save, discard or cancel.
-pub fn prompt_ui(ctx: &egui::Context, s: &mut ViewerState) {
-    let Some(action) = s.session.prompt.clone() else {
-        return;
-    };
-    let mut answer: Option<Answer> = None;
-    let key = |k: Key| ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, k));
-    if key(Key::Escape) {
-        answer = Some(Answer::Cancel);
-    } else if key(Key::S) {
-        answer = Some(Answer::Save);
-    } else if key(Key::D) {
-        answer = Some(Answer::Discard);
-    }
-    egui::Modal::new(egui::Id::unique("cdpr_unsaved_prompt")).show(ctx, |ui| {
-        ui.set_width(360.0);
-        ui.heading("Unsaved changes");
-        ui.label(format!(
-            "The scene has changes that are not saved in '{}'. Save them before {}?",
-            s.save_target().display(),
-            action.describe()
-        ));
-        if let Some(e) = &s.session.prompt_error {
-            ui.label(RichText::new(e).color(BAD));
-        }
-        ui.add_space(6.0);
-        ui.horizontal(|ui| {
-            if ui.button("Save").on_hover_text("S").clicked() {
-                answer = Some(Answer::Save);
-            }
-            // A robot switch carries the changes over (and Ctrl+Z takes it back): nothing is
-            // thrown away then.
-            let go_on = if matches!(action, Action::OpenRobot(_)) {
-                "Don't save"
-            } else {
-                "Discard"
-            };
-            if ui.button(go_on).on_hover_text("D").clicked() {
-                answer = Some(Answer::Discard);
-            }
-            if ui.button("Cancel").on_hover_text("Esc").clicked() {
-                answer = Some(Answer::Cancel);
-            }
-        });
-    });
-    s.session.answer = match answer {
-        None => s.session.answer,
-        Some(Answer::Save) => Some("save"),
-        Some(Answer::Discard) => Some("discard"),
-        Some(Answer::Cancel) => Some("cancel"),
-    };
-    match answer {
-        None => {}
-        Some(Answer::Cancel) => {
-            s.session.prompt = None;
-            s.session.prompt_error = None;
-        }
-        Some(Answer::Discard) => {
-            s.session.discarded = action == Action::Quit;
-            s.perform(action);
-        }
-        Some(Answer::Save) => {
-            let target = s.save_target();
-            let overwrites = matches!(&action, Action::LoadScene(p)
-                if crate::atomic_file::same_file(p, &target) || *p == target);
-            if overwrites {
-                // Saving there would overwrite the very file being loaded.
-                s.session.prompt_error = Some(format!(
-                    "saving to '{}' would overwrite the scene being loaded: use Save as… first, or Discard",
-                    target.display()
-                ));
-                return;
-            }
-            save_to(s, &target);
-            if s.is_modified() {
-                // The save failed: say why in the prompt and keep asking.
-                s.session.prompt_error = s.view.message.as_ref().map(|m| m.text.clone());
-            } else {
-                s.perform(action);
-            }
-        }
-    }
-}
-
-enum Answer {
+pub(super) enum Answer {
     Save,
     Discard,
     Cancel,

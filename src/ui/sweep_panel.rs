@@ -8,9 +8,9 @@
 use egui::{Color32, RichText, Ui};
 use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 
-use super::panels::{axis_choice, AXES, BAD, WARN};
 use super::plot_axes::readable;
 use super::state::ViewerState;
+use super::style::{axis_choice, AXES, BAD, WARN};
 
 /// A distinct colour for cable `i` of `n`.
 pub fn cable_color(i: usize, n: usize) -> Color32 {

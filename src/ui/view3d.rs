@@ -27,8 +27,8 @@ use crate::render::Camera;
 use super::cable_hover::{cable_text, cable_under, obstacle_text};
 use super::gizmo::{self, Drag, Gizmo, Handle, Ray, WORLD_AXES};
 use super::inputs::PoseInput;
-use super::panels::verdict_color;
 use super::state::ViewerState;
+use super::style::verdict_color;
 use super::view_cube::view_cube_ui;
 
 /// Background where there is no picture yet.

@@ -7,8 +7,8 @@
 
 use egui::{RichText, Ui};
 
-use super::panels::{axis_choice, AXES, BAD, WARN};
 use super::state::ViewerState;
+use super::style::{axis_choice, AXES, BAD, WARN};
 use super::workspace::{JobStatus, RESOLUTION_RANGE};
 
 /// The workspace toggle: show, resolution, compute / cancel with progress, slice, legend.
