@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use crate::atomic_file::{check_output, AtomicFile};
-use crate::core::report::{CheckReport, SimulateReport};
+use crate::core::report::SimulateReport;
 use crate::core::request::simulate::{compute, SimRun, SimulateRequest};
 use crate::core::sim::{SimResult, SimStatus};
 
@@ -209,7 +209,7 @@ fn print_text(run: &SimRun, out: Option<&Path>) {
             );
         }
         if let Some(c) = &d.check {
-            crate::outln!("{}", CheckReport::from(c).line());
+            crate::outln!("{}", c.line());
         }
         let limit = |v: f64, unit: &str| {
             if v.is_finite() {

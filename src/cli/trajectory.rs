@@ -22,7 +22,7 @@ use std::path::{Path as FsPath, PathBuf};
 use clap::Args;
 
 use crate::core::cable::CableModel;
-use crate::core::report::{CheckReport, TrajectoryReport};
+use crate::core::report::TrajectoryReport;
 use crate::core::request::trajectory::{compute, Outcome, TrajectoryRequest, TrajectoryRun};
 use crate::core::PlannedMotion;
 
@@ -298,7 +298,7 @@ fn print_text(r: &TrajectoryRun, out: Option<&FsPath>) {
                 );
             }
             if let Some(c) = &r.check {
-                crate::outln!("{}", CheckReport::from(c).line());
+                crate::outln!("{}", c.line());
             }
         }
     }

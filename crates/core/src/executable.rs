@@ -130,8 +130,9 @@ impl VerifyOptions {
     }
 }
 
-/// What the simulation of a plan showed (the last round's).
-#[derive(Debug, Clone, PartialEq)]
+/// What the simulation of a plan showed (the last round's); serialised as the reports'
+/// `simulation_check` object (`crate::report::CheckReport`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SimulationCheck {
     /// Every criterion held.
     pub passed: bool,
@@ -165,7 +166,8 @@ pub struct SimulationCheck {
     pub duration: f64,
     /// Why the last round failed, in words (none when it passed).
     pub failure: Option<String>,
-    /// Which kinds of criteria failed.
+    /// Which kinds of criteria failed (what re-planning tightens; not in the reports).
+    #[serde(skip)]
     pub violated: Violations,
 }
 

@@ -174,7 +174,7 @@ impl SimulateReport {
                 max_accel: r.commands.max_accel,
                 max_jerk: r.commands.max_jerk,
             },
-            simulation_check: d.check.as_ref().map(CheckReport::from),
+            simulation_check: d.check.clone(),
             samples: r
                 .samples
                 .iter()

@@ -197,7 +197,7 @@ impl TrajectoryReport {
                 doc.peak_tensions = summary.peak_tensions.clone();
                 doc.min_margin = Some(summary.min_margin);
                 doc.max_cable_speeds = summary.max_cable_speeds.clone();
-                doc.simulation_check = r.check.as_ref().map(CheckReport::from);
+                doc.simulation_check = r.check.clone();
                 doc.time_optimal = report.map(|t| TimeOptimalSummary {
                     grid: t.grid,
                     margin: t.margin,
