@@ -2722,3 +2722,53 @@ fn workspace_marks_the_points_where_something_collides() {
         );
     }
 }
+
+/// Every input file is read bounded (#23 items 1, 2): a device such as /dev/zero is refused at
+/// once (it was read for ever), as is a folder; XML nested 20,000 levels deep is refused before
+/// parsing (it overflowed the stack); a list flag takes a negative number after a space.
+#[test]
+fn input_files_are_regular_and_bounded_and_xml_nesting_is_limited() {
+    for (args, says) in [
+        (
+            &["trajectory", "--task", "/dev/zero"][..],
+            "task file '/dev/zero' is not a regular file",
+        ),
+        (
+            &["solve", "--robot", "/dev/zero"][..],
+            "robot file '/dev/zero' is not a regular file",
+        ),
+        (
+            &["solve", "--obstacles", "/dev/zero"][..],
+            "obstacles file '/dev/zero' is not a regular file",
+        ),
+        (
+            &["solve", "--obstacles", "/tmp"][..],
+            "is not a regular file",
+        ),
+        (
+            &["workspace-merge", "/dev/zero", "--out", "/tmp/never.csv"][..],
+            "'/dev/zero' is not a regular file",
+        ),
+    ] {
+        bad_input(args, says);
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let deep = dir.path().join("deep.wcrfx");
+    let xml = format!(
+        "<models>{}{}</models>",
+        "<a>".repeat(20_000),
+        "</a>".repeat(20_000)
+    );
+    std::fs::write(&deep, xml).expect("write");
+    bad_input(
+        &["robot", "check", deep.to_str().expect("utf-8")],
+        "elements nest more than 256 levels deep",
+    );
+    // `--lengths -1,...` after a space is the flag's value, not an unknown argument.
+    bad_input(
+        &["fk", "--lengths", "-1,5,5,5,5,5,5,5"],
+        "cable length 1 must be a positive number",
+    );
+    let out = cdpr(&["fk", "--lengths", "-1,5,5,5,5,5,5,5"]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("unexpected argument"));
+}

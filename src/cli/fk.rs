@@ -16,7 +16,12 @@ pub struct FkArgs {
     #[command(flatten)]
     robot: RobotArg,
     /// Cable lengths L1,...,LN in m (one per cable, in order).
-    #[arg(long, value_name = "L1,...,LN", required = true)]
+    #[arg(
+        long,
+        value_name = "L1,...,LN",
+        required = true,
+        allow_hyphen_values = true
+    )]
     lengths: String,
     /// Initial guess X,Y,Z,ROLL,PITCH,YAW (m, degrees); default: the robot's home pose.
     #[arg(long, value_name = "X,Y,Z,R,P,Y", allow_hyphen_values = true)]

@@ -141,6 +141,14 @@ struct Part {
 
 fn open_part(path: &Path) -> Result<Part, CliError> {
     let shown = path.display();
+    // A part may be large (its grid's rows), but it must be a file: a device such as /dev/zero
+    // would be read for ever.
+    let regular = std::fs::metadata(path).map(|m| m.is_file());
+    if matches!(regular, Ok(false)) {
+        return Err(CliError::input(format!(
+            "'{shown}' is not a regular file (a folder, a device or a pipe); give the shard CSV files"
+        )));
+    }
     let file =
         File::open(path).map_err(|e| CliError::input(format!("cannot read '{shown}': {e}")))?;
     let mut reader = BufReader::new(file);

@@ -63,8 +63,7 @@ pub fn save_scene(state: &ViewerState, path: &Path) -> Result<(), String> {
 /// Loads the scene at `path` into `state`. On any error `state` is unchanged and the error says
 /// which file and what is wrong.
 pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<(), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read scene {}: {e}", path.display()))?;
+    let text = crate::core::input_file::read_text(path, "scene file").map_err(|e| e.to_string())?;
     let file = SceneFile::from_toml(&text).map_err(|e| format!("scene {}: {e}", path.display()))?;
     apply_scene(state, &file, path.parent()).map_err(|e| format!("scene {}: {e}", path.display()))
 }

@@ -12,6 +12,7 @@ pub mod dynamics;
 pub mod error;
 pub mod executable;
 pub mod grasp;
+pub mod input_file;
 pub mod kinematics;
 pub(crate) mod lanes;
 pub mod limits;

@@ -519,7 +519,6 @@ pub fn load_robot(name_or_path: &str) -> Result<Robot> {
             names.join(", ")
         )));
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::Invalid(format!("cannot read robot file '{}': {e}", path.display())))?;
+    let text = crate::input_file::read_text(path, "robot file")?;
     robot_from_toml(&text, &path.display().to_string())
 }

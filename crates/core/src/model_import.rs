@@ -34,6 +34,7 @@ fn err(origin: &str, message: impl Into<String>) -> Error {
 }
 
 fn parse_doc<'a>(text: &'a str, origin: &str) -> Result<Document<'a>> {
+    crate::input_file::check_xml_depth(text, origin)?;
     // CASPR's files declare a DTD (`<!DOCTYPE cables SYSTEM ...>`); it is not fetched or used.
     let options = roxmltree::ParsingOptions {
         allow_dtd: true,
@@ -522,10 +523,7 @@ pub fn import_robot(path: &Path) -> Option<Result<Robot>> {
         return None;
     }
     let origin = path.display().to_string();
-    let read = |p: &Path| {
-        std::fs::read_to_string(p)
-            .map_err(|e| Error::Invalid(format!("cannot read '{}': {e}", p.display())))
-    };
+    let read = |p: &Path| crate::input_file::read_text(p, "model file");
     Some((|| {
         let text = read(path)?;
         if ext == "wcrfx" {

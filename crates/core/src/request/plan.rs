@@ -157,9 +157,7 @@ pub fn via_from(what: &str, v: &[f64]) -> Result<Via> {
 pub fn settings(a: &PlanSettings, o: &Overrides) -> Result<(Task, Option<PathBuf>)> {
     let (mut task, dir) = match &a.task {
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| {
-                Error::Invalid(format!("cannot read task file '{}': {e}", path.display()))
-            })?;
+            let text = crate::input_file::read_text(path, "task file")?;
             let task = Task::from_toml(&text, &path.display().to_string())?;
             (task, path.parent().map(FsPath::to_path_buf))
         }

@@ -166,12 +166,7 @@ impl Room {
 
     /// Reads an obstacles file.
     pub fn read(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            Error::Invalid(format!(
-                "cannot read obstacles file '{}': {e}",
-                path.display()
-            ))
-        })?;
+        let text = crate::input_file::read_text(path, "obstacles file")?;
         Self::from_toml(&text, &path.display().to_string())
     }
 

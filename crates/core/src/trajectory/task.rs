@@ -252,9 +252,7 @@ pub enum TaskRun {
 impl Task {
     /// Reads a task file.
     pub fn read(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            Error::Invalid(format!("cannot read task file '{}': {e}", path.display()))
-        })?;
+        let text = crate::input_file::read_text(path, "task file")?;
         Self::from_toml(&text, &path.display().to_string())
     }
 

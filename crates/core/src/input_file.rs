@@ -1,0 +1,82 @@
+//! Reading the files a user names, bounded: only regular files (not a device such as
+//! `/dev/zero`, a pipe or a folder), at most [`MAX_INPUT_BYTES`], read through a limit so that a
+//! file that grows while it is read cannot run memory out; and the nesting of XML bounded before it
+//! is parsed (a parser or a walk over the tree recurses once per level).
+
+use std::io::Read;
+use std::path::Path;
+
+use crate::error::{Error, Result};
+
+/// The largest input file (robot, task, obstacles, scene, CASPR or WireX file), bytes: 64 MiB,
+/// a thousand times the largest published model.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// The deepest nesting of elements an XML model file may have.
+pub const MAX_XML_DEPTH: usize = 256;
+
+/// The text of the file at `path`, named `what` in errors ("robot file", "task file", ...).
+pub fn read_text(path: &Path, what: &str) -> Result<String> {
+    let shown = path.display();
+    let meta = std::fs::metadata(path)
+        .map_err(|e| Error::Invalid(format!("cannot read {what} '{shown}': {e}")))?;
+    if !meta.is_file() {
+        return Err(Error::Invalid(format!(
+            "{what} '{shown}' is not a regular file (a folder, a device or a pipe); give a file"
+        )));
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(Error::Invalid(format!(
+            "{what} '{shown}' has {} bytes, more than the {} MiB an input file may have",
+            meta.len(),
+            MAX_INPUT_BYTES >> 20
+        )));
+    }
+    let file = std::fs::File::open(path)
+        .map_err(|e| Error::Invalid(format!("cannot read {what} '{shown}': {e}")))?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::Invalid(format!("cannot read {what} '{shown}': {e}")))?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(Error::Invalid(format!(
+            "{what} '{shown}' grew past {} MiB while it was read",
+            MAX_INPUT_BYTES >> 20
+        )));
+    }
+    String::from_utf8(bytes)
+        .map_err(|e| Error::Invalid(format!("{what} '{shown}' is not UTF-8 text: {e}")))
+}
+
+/// Errors when the elements of `xml` nest deeper than [`MAX_XML_DEPTH`] (a scan of the tags:
+/// `<a>` opens a level, `</a>` closes one; `<a/>`, `<?...?>`, `<!...>` and comments do neither).
+pub fn check_xml_depth(xml: &str, origin: &str) -> Result<()> {
+    let bytes = xml.as_bytes();
+    let (mut depth, mut i) = (0usize, 0usize);
+    while let Some(k) = bytes[i..].iter().position(|&b| b == b'<') {
+        let start = i + k;
+        let end = match bytes[start..].iter().position(|&b| b == b'>') {
+            Some(e) => start + e,
+            None => break,
+        };
+        let tag = &bytes[start + 1..end];
+        match tag.first() {
+            Some(b'/') => depth = depth.saturating_sub(1),
+            Some(b'?') | Some(b'!') => {}
+            _ if tag.last() == Some(&b'/') => {}
+            _ => {
+                depth += 1;
+                if depth > MAX_XML_DEPTH {
+                    return Err(Error::Model {
+                        location: Some(origin.to_string()),
+                        message: format!(
+                            "elements nest more than {MAX_XML_DEPTH} levels deep; a model file has a few"
+                        ),
+                    });
+                }
+            }
+        }
+        i = end + 1;
+    }
+    Ok(())
+}
