@@ -860,3 +860,31 @@ fn snapshot_of_the_workspace_surface_from_the_command_line() {
         "--png-surface draws grids of up to 256³ points",
     )]);
 }
+
+/// Without `XDG_RUNTIME_DIR` (headless servers, cron) `snapshot` prints only its own line: Mesa's
+/// warning about the variable, twice, is gone (#23 item 9), and no runtime folder is left behind.
+#[test]
+fn snapshot_without_a_runtime_dir_prints_only_its_own_words() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("a.png");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_cdpr"))
+        .args([
+            "snapshot",
+            "--size",
+            "64x48",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ])
+        .env_remove("XDG_RUNTIME_DIR")
+        .env("TMPDIR", dir.path())
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(String::from_utf8_lossy(&o.stderr), "");
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with("cdpr-runtime-"))
+        .collect();
+    assert!(left.is_empty(), "a runtime folder was left: {left:?}");
+}

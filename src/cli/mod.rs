@@ -146,6 +146,28 @@ pub fn run(cli: Cli) -> CliResult {
     }
 }
 
+/// A fresh private (0700) runtime folder set as `XDG_RUNTIME_DIR` when none usable is set;
+/// dropping it removes the folder. Called before any thread starts.
+fn private_runtime_dir() -> Option<tempfile::TempDir> {
+    let usable = std::env::var_os("XDG_RUNTIME_DIR")
+        .map(std::path::PathBuf::from)
+        .is_some_and(|p| p.is_absolute() && p.is_dir());
+    if usable {
+        return None;
+    }
+    let dir = tempfile::Builder::new()
+        .prefix("cdpr-runtime-")
+        .tempdir()
+        .ok()?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        std::fs::set_permissions(dir.path(), std::fs::Permissions::from_mode(0o700)).ok()?;
+    }
+    std::env::set_var("XDG_RUNTIME_DIR", dir.path());
+    Some(dir)
+}
+
 /// Parses `std::env::args`, runs, prints an error line, and returns the exit status.
 pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -163,6 +185,10 @@ pub fn main() -> ExitCode {
     } else {
         crate::atomic_file::remove_on_signal();
     }
+    // Mesa's Vulkan drivers print "XDG_RUNTIME_DIR is invalid or not set" when it is missing
+    // (headless servers, CI, cron): give this process a private one (removed at exit) so that
+    // stderr holds nothing but the command's own words.
+    let _runtime_dir = private_runtime_dir();
     let result = run(cli);
     // Whatever the command printed must have reached stdout: a lost table is a failure.
     let result = match (result, output::stdout_error()) {
