@@ -2772,3 +2772,34 @@ fn input_files_are_regular_and_bounded_and_xml_nesting_is_limited() {
     let out = cdpr(&["fk", "--lengths", "-1,5,5,5,5,5,5,5"]);
     assert!(!String::from_utf8_lossy(&out.stderr).contains("unexpected argument"));
 }
+
+/// Huge numbers in messages are short (#23 item 10): 1e300, not three hundred digits.
+#[test]
+fn huge_numbers_in_errors_are_written_short() {
+    for (args, says) in [
+        (
+            &[
+                "trajectory",
+                "--via",
+                "0,0,1",
+                "--via",
+                "1,0,1",
+                "--duration",
+                "1e300",
+            ][..],
+            "1e300 s at a step of 0.001 s",
+        ),
+        (
+            &["simulate", "--hold", "--stiffness", "1e300"][..],
+            "--stiffness: 1e300 is outside 1e0..1e12",
+        ),
+        (
+            &["simulate", "--hold", "--duration", "1e300"][..],
+            "--duration: 1e300 is outside",
+        ),
+    ] {
+        bad_input(args, says);
+        let err = String::from_utf8_lossy(&cdpr(args).stderr).to_string();
+        assert!(err.len() < 200, "{err}");
+    }
+}

@@ -43,7 +43,8 @@ pub fn parse_in(what: &str, text: &str, lo: f64, hi: f64) -> Result<f64, CliErro
     let v = parse_list(what, text, Some(1))?[0];
     if !(lo..=hi).contains(&v) {
         return Err(CliError::input(format!(
-            "{what}: {v} is outside {lo:e}..{hi:e}"
+            "{what}: {} is outside {lo:e}..{hi:e}",
+            crate::core::error::Short(v)
         )));
     }
     Ok(v)

@@ -19,7 +19,7 @@ pub enum Error {
         message: String,
     },
     /// A number given by the user is NaN or infinite where a finite value is needed.
-    #[error("{what} must be a finite number, got {value}")]
+    #[error("{what} must be a finite number, got {}", Short(*value))]
     NonFinite {
         /// The quantity, e.g. "position x".
         what: String,
@@ -45,6 +45,22 @@ pub enum Error {
     /// Any other invalid argument.
     #[error("{0}")]
     Invalid(String),
+}
+
+/// A number as messages show it: as Rust writes it between 1e-4 and 1e6 (and 0), in short
+/// scientific form beyond (`1e300`, not three hundred digits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Short(pub f64);
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&x.abs()) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
 }
 
 /// Result type of the solver core.

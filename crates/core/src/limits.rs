@@ -92,7 +92,8 @@ pub fn non_negative(what: &str, value: f64, max: f64, unit: &str) -> Result<f64>
         Ok(value)
     } else {
         Err(Error::Invalid(format!(
-            "{what} must be a number of {unit} from 0 to {max:e}, got {value}"
+            "{what} must be a number of {unit} from 0 to {max:e}, got {}",
+            super::error::Short(value)
         )))
     }
 }

@@ -13,6 +13,7 @@
 
 use std::path::{Path as FsPath, PathBuf};
 
+use crate::error::Short;
 use crate::kinematics::check_inside_frame;
 use crate::model_file::{BUILTIN_ROBOTS, DEFAULT_ROBOT};
 use crate::trajectory::{Path, Profile, ProfileKind, Task, Via};
@@ -109,7 +110,8 @@ pub fn in_range(what: &str, value: f64, lo: f64, hi: f64) -> Result<f64> {
         Ok(value)
     } else {
         Err(Error::Invalid(format!(
-            "{what}: {value} is outside {lo:e}..{hi:e}"
+            "{what}: {} is outside {lo:e}..{hi:e}",
+            Short(value)
         )))
     }
 }
@@ -123,7 +125,10 @@ fn positive(what: &str, v: f64) -> Result<f64> {
     if v > 0.0 && v.is_finite() {
         Ok(v)
     } else {
-        Err(Error::Invalid(format!("{what} must be positive, got {v}")))
+        Err(Error::Invalid(format!(
+            "{what} must be positive, got {}",
+            Short(v)
+        )))
     }
 }
 

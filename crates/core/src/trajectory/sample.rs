@@ -381,7 +381,9 @@ pub fn sample(robot: &Robot, trajectory: &Trajectory, opts: &SampleOptions) -> R
     let steps = (duration / dt * (1.0 + 1e-12)).floor();
     if !(steps < MAX_SAMPLES as f64) {
         return Err(Error::Invalid(format!(
-            "{duration:.3} s at a step of {dt} s would be more than {MAX_SAMPLES} samples; use a larger time step"
+            "{} s at a step of {} s would be more than {MAX_SAMPLES} samples; use a larger time step",
+            crate::error::Short(duration),
+            crate::error::Short(dt)
         )));
     }
     let steps = steps as usize;
