@@ -23,7 +23,6 @@ LONG_FILES = {
     "src/ui/panels.rs": 859,
     "src/ui/motion_panel.rs": 1156,
     "src/ui/motion.rs": 1039,
-    "src/render/scene.rs": 753,
     "src/render/renderer.rs": 1073,
     "crates/core/src/trajectory/time_optimal.rs": 792,
 }

@@ -12,6 +12,7 @@
 //! has no egui import; only `overlay`, `offscreen`, `egui_paint` and `egui_damage`
 //! use egui.
 
+pub mod bodies;
 pub mod cables;
 pub mod camera;
 pub mod colormap;
