@@ -470,8 +470,10 @@ fn plan_around_obstacles_replaces_the_waypoints_with_a_free_route_and_computes_i
     h.get_by_label("Plan around obstacles").click();
     h.step();
     run_until(&mut h, 120.0, |s| !s.motion.route_running());
-    h.run();
-    run_until(&mut h, 120.0, plan_done);
+    // The route's arrival starts its trajectory at the next frame: step (the UI repaints while
+    // that job runs) until the trajectory is done, then let the UI settle.
+    h.step();
+    run_until(&mut h, 120.0, |s| s.motion.plan_status == JobStatus::Done);
     h.run();
     let s = h.state();
     assert_eq!(s.motion.route_status, JobStatus::Done);
