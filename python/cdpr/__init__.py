@@ -541,6 +541,7 @@ class Robot:
         gravity: Optional[bool] = None,
         feasibility_only: bool = False,
         cable_diameter: float = 0.01,
+        obstacles: Optional[str] = None,
     ) -> Dict[str, Any]:
         """The wrench-feasible workspace on a ``resolution``³ grid of the frame's box.
 
@@ -549,19 +550,21 @@ class Robot:
         (bool), ``margin`` (N, NaN where infeasible or not computed), ``min_cable_distance`` (m),
         and ``grid`` {``lo``, ``hi``, ``counts``}, ``orientations``, ``volume_m3``.
         ``tilt_deg`` asks for every roll and pitch offset in ±tilt (``tilt_samples`` per axis) to
-        be feasible, as ``cdpr workspace --tilt``.
+        be feasible, as ``cdpr workspace --tilt``. ``obstacles`` (an obstacles file) adds
+        ``collision`` (bool): the points where something collides, as ``cdpr workspace
+        --obstacles`` marks them (always there; all False without obstacles).
         """
         lo, hi, counts = self._r.workspace_grid(int(resolution))
         total = counts[0] * counts[1] * counts[2]
         part = self._workspace_range(
             resolution, 0, total, rpy_deg, tilt_deg, tilt_samples, wrench, gravity,
-            feasibility_only, cable_diameter,
+            feasibility_only, cable_diameter, _read_obstacles(obstacles),
         )
         return _finish_workspace([part], lo, hi, counts)
 
     def _workspace_range(
         self, resolution, start, stop, rpy_deg, tilt_deg, tilt_samples, wrench, gravity,
-        feasibility_only, cable_diameter,
+        feasibility_only, cable_diameter, obstacles_text=None,
     ) -> Dict[str, Any]:
         return self._r.workspace_range(
             int(resolution),
@@ -574,7 +577,19 @@ class Robot:
             None if gravity is None else bool(gravity),
             bool(feasibility_only),
             float(cable_diameter),
+            obstacles_text,
         )
+
+
+def _read_obstacles(path: Optional[str]) -> Optional[str]:
+    """The text of an obstacles file (what a workspace task carries), or None."""
+    if path is None:
+        return None
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read()
+    except OSError as e:
+        raise ValueError(f"cannot read obstacles file '{path}': {e}") from None
 
 
 def _from_json(text: str) -> Robot:
@@ -589,6 +604,7 @@ _POINT_KEYS = (
     "wrench_closure",
     "min_cable_distance",
     "interference",
+    "collision",
 )
 
 

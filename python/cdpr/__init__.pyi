@@ -175,4 +175,5 @@ class Robot:
         gravity: Optional[bool] = None,
         feasibility_only: bool = False,
         cable_diameter: float = 0.01,
+        obstacles: Optional[str] = None,
     ) -> Dict[str, Any]: ...

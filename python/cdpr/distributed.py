@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from typing import Any, Dict, Optional, Sequence
 
-from . import Robot, _core, _finish_workspace
+from . import Robot, _core, _finish_workspace, _read_obstacles
 
 __all__ = ["workspace", "chunk_ranges"]
 
@@ -48,6 +48,7 @@ def workspace(
     gravity: Optional[bool] = None,
     feasibility_only: bool = False,
     cable_diameter: float = 0.01,
+    obstacles: Optional[str] = None,
     chunks: Optional[int] = None,
     retries: int = 3,
     progress: bool = True,
@@ -66,7 +67,7 @@ def workspace(
         chunks = 4 * threads
     args = (
         int(resolution), rpy_deg, tilt_deg, tilt_samples, wrench, gravity, feasibility_only,
-        cable_diameter,
+        cable_diameter, _read_obstacles(obstacles),
     )
     # Check the arguments once here, so that bad input is one ValueError, not a failed task.
     robot._workspace_range(args[0], 0, 0, *args[1:])

@@ -14,6 +14,7 @@ def workspace(
     gravity: Optional[bool] = None,
     feasibility_only: bool = False,
     cable_diameter: float = 0.01,
+    obstacles: Optional[str] = None,
     chunks: Optional[int] = None,
     retries: int = 3,
     progress: bool = True,

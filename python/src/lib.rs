@@ -1168,7 +1168,7 @@ impl PyRobot {
     /// Evaluates the workspace grid points with flat indices `start..stop` (x fastest, then y,
     /// then z): a dict of arrays. The whole grid is `start = 0, stop = resolution³`; a distributed
     /// run evaluates ranges and concatenates them, with the same numbers bit for bit.
-    #[pyo3(signature = (resolution, start, stop, rpy_deg, tilt_deg, tilt_samples, wrench, gravity, feasibility_only, cable_diameter))]
+    #[pyo3(signature = (resolution, start, stop, rpy_deg, tilt_deg, tilt_samples, wrench, gravity, feasibility_only, cable_diameter, obstacles))]
     #[allow(clippy::too_many_arguments)]
     fn workspace_range<'py>(
         &self,
@@ -1183,6 +1183,7 @@ impl PyRobot {
         gravity: Option<bool>,
         feasibility_only: bool,
         cable_diameter: f64,
+        obstacles: Option<&str>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let robot = &*self.robot;
         let g = grid(robot, resolution)?;
@@ -1224,6 +1225,13 @@ impl PyRobot {
             margin: !feasibility_only,
             closure: !feasibility_only,
             interference: !feasibility_only,
+            // The room as an obstacles file's text (text, so that a distributed task carries it).
+            room: match obstacles {
+                Some(text) => {
+                    cdpr_core::room::Room::from_toml(text, "obstacles").map_err(value_error)?
+                }
+                None => cdpr_core::room::Room::default(),
+            },
             cable_diameter,
             ..WorkspaceOptions::default()
         };
@@ -1245,6 +1253,7 @@ impl PyRobot {
         let mut closure = Vec::with_capacity(m);
         let mut distance = Vec::with_capacity(m);
         let mut interference = Vec::with_capacity(m);
+        let mut collision = Vec::with_capacity(m);
         for r in &results {
             positions.extend_from_slice(r.position.as_slice());
             inside.push(r.inside_frame);
@@ -1253,6 +1262,7 @@ impl PyRobot {
             closure.push(r.wrench_closure);
             distance.push(r.min_cable_distance.unwrap_or(f64::NAN));
             interference.push(r.interference);
+            collision.push(r.collision);
         }
         let d = PyDict::new(py);
         d.set_item(
@@ -1265,6 +1275,7 @@ impl PyRobot {
         d.set_item("wrench_closure", PyArray1::from_vec(py, closure))?;
         d.set_item("min_cable_distance", PyArray1::from_vec(py, distance))?;
         d.set_item("interference", PyArray1::from_vec(py, interference))?;
+        d.set_item("collision", PyArray1::from_vec(py, collision))?;
         d.set_item("orientations", options.orientations.len())?;
         d.set_item("cell_volume", g.cell_volume())?;
         Ok(d)

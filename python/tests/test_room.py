@@ -145,3 +145,15 @@ def test_distances_agree_with_fcl(seed8):
         np.testing.assert_allclose(ours, least, atol=1e-6, err_msg=f"trial {trial}")
         compared += 1
     assert compared >= 15
+
+
+def test_the_workspace_marks_the_colliding_points_as_the_command_line(seed8, tmp_path):
+    w = seed8.workspace(resolution=8, feasibility_only=True, obstacles=WAREHOUSE)
+    rc, out, err = cli("workspace", "--resolution", "8", "--feasibility-only", "--obstacles",
+                       WAREHOUSE, "--json", "--out", str(tmp_path / "w.csv"))
+    assert rc == 0, err
+    assert int(w["collision"].sum()) == json.loads(out)["colliding"] > 0
+    csv = np.genfromtxt(tmp_path / "w.csv", delimiter=",", names=True)
+    np.testing.assert_array_equal(w["collision"], csv["collision"] == 1)
+    free = seed8.workspace(resolution=8, feasibility_only=True)
+    assert not free["collision"].any()
