@@ -2803,3 +2803,62 @@ fn huge_numbers_in_errors_are_written_short() {
         assert!(err.len() < 200, "{err}");
     }
 }
+
+/// `workspace-merge` parses every field of every row (#23 item 5): a changed coordinate, swapped
+/// rows, a NaN margin, a 5000-digit number or a flag that is not 0/1 is one line and exit 2, and
+/// nothing is written; the untouched parts still merge into the unsharded CSV.
+#[test]
+fn workspace_merge_refuses_edited_rows() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = |name: &str| dir.path().join(name).display().to_string();
+    for k in 1..=2 {
+        let shard = format!("{k}/2");
+        let out = path(&format!("part-{k}.csv"));
+        let o = cdpr(&[
+            "workspace",
+            "--resolution",
+            "6",
+            "--shard",
+            &shard,
+            "--out",
+            &out,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let original = std::fs::read_to_string(path("part-1.csv")).expect("part 1");
+    let lines: Vec<&str> = original.lines().collect();
+    // Lines 0 and 1 are the shard line and the header; rows from line 2 on.
+    let edit = |f: &dyn Fn(&mut Vec<String>)| {
+        let mut l: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
+        f(&mut l);
+        std::fs::write(path("part-1.csv"), l.join("\n") + "\n").expect("write");
+    };
+    let field = |l: &mut Vec<String>, row: usize, k: usize, v: &str| {
+        let mut f: Vec<String> = l[row + 2].split(',').map(String::from).collect();
+        f[k] = v.to_string();
+        l[row + 2] = f.join(",");
+    };
+    let merged = path("all.csv");
+    let merge = [&path("part-1.csv"), &path("part-2.csv"), "--out", &merged];
+    let run = |says: &str| {
+        let mut args = vec!["workspace-merge"];
+        args.extend_from_slice(&merge);
+        bad_input(&args, says);
+        assert!(!std::path::Path::new(&merged).exists(), "nothing written");
+    };
+    edit(&|l| field(l, 0, 0, "-2.915000"));
+    run("row 1: x = -2.915 is not grid point 0's x");
+    edit(&|l| l.swap(2, 3));
+    run("row 1: x = ");
+    edit(&|l| field(l, 4, 5, "nan"));
+    run("row 5: margin_n 'nan' is not a finite number");
+    edit(&|l| field(l, 4, 7, &"9".repeat(5000)));
+    run("row 5: min_cable_distance_m has 5000 characters");
+    edit(&|l| field(l, 3, 4, "2"));
+    run("row 4: feasible '2' is not 0 or 1");
+    std::fs::write(path("part-1.csv"), &original).expect("restore");
+    let mut args = vec!["workspace-merge"];
+    args.extend_from_slice(&merge);
+    let o = cdpr(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}

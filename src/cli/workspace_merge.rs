@@ -242,6 +242,88 @@ fn check_parts(mut parts: Vec<Part>) -> Result<Vec<Part>, CliError> {
     Ok(parts)
 }
 
+/// The grid of a run, from its settings line: where each flat index's point lies.
+struct RowGrid {
+    lo: [f64; 3],
+    step: [f64; 3],
+    counts: [usize; 3],
+}
+
+impl RowGrid {
+    fn from_settings(settings: &Value) -> Option<Self> {
+        let g = settings.get("grid")?;
+        let three = |key: &str| -> Option<[f64; 3]> {
+            let v = g.get(key)?.as_array()?;
+            Some([
+                v.first()?.as_f64()?,
+                v.get(1)?.as_f64()?,
+                v.get(2)?.as_f64()?,
+            ])
+        };
+        let (lo, hi) = (three("lo")?, three("hi")?);
+        let c = g.get("counts")?.as_array()?;
+        let counts = [
+            c.first()?.as_u64()? as usize,
+            c.get(1)?.as_u64()? as usize,
+            c.get(2)?.as_u64()? as usize,
+        ];
+        if counts.contains(&0) {
+            return None;
+        }
+        let step = [0, 1, 2].map(|k| (hi[k] - lo[k]) / counts[k] as f64);
+        Some(Self { lo, step, counts })
+    }
+
+    /// The point of flat index `i` (x fastest), as `core::workspace::WorkspaceGrid::point`.
+    fn point(&self, i: usize) -> [f64; 3] {
+        let [nx, ny, _] = self.counts;
+        let idx = [i % nx, (i / nx) % ny, i / (nx * ny)];
+        [0, 1, 2].map(|k| self.lo[k] + (idx[k] as f64 + 0.5) * self.step[k])
+    }
+}
+
+/// Checks one row: its position is grid point `index` (to the 6 decimals written), the flags are
+/// 0 or 1, the margin and the cable distance empty or finite numbers of sane length.
+fn check_row(fields: &[&str], grid: &RowGrid, index: usize) -> Result<(), String> {
+    let number = |k: usize, name: &str| -> Result<Option<f64>, String> {
+        let t = fields[k];
+        if t.is_empty() {
+            return Ok(None);
+        }
+        if t.len() > 32 {
+            return Err(format!("{name} has {} characters", t.len()));
+        }
+        match t.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(Some(v)),
+            _ => Err(format!("{name} '{t}' is not a finite number")),
+        }
+    };
+    let want = grid.point(index);
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        let v = number(k, axis)?.ok_or_else(|| format!("{axis} is empty"))?;
+        if (v - want[k]).abs() > 1e-6 * (1.0 + want[k].abs()) {
+            return Err(format!(
+                "{axis} = {v} is not grid point {index}'s {axis} = {:.6} (rows out of order, or edited)",
+                want[k]
+            ));
+        }
+    }
+    for (k, name) in [
+        (3, "inside_frame"),
+        (4, "feasible"),
+        (6, "wrench_closure"),
+        (8, "interference"),
+        (9, "collision"),
+    ] {
+        if fields[k] != "0" && fields[k] != "1" {
+            return Err(format!("{name} '{}' is not 0 or 1", fields[k]));
+        }
+    }
+    number(5, "margin_n")?;
+    number(7, "min_cable_distance_m")?;
+    Ok(())
+}
+
 /// Runs `cdpr workspace-merge`.
 pub fn run(a: &WorkspaceMergeArgs) -> CliResult {
     let out = check_output("--out", &a.out, &["csv"]).map_err(CliError::input)?;
@@ -261,6 +343,12 @@ pub fn run(a: &WorkspaceMergeArgs) -> CliResult {
     let io =
         |e: std::io::Error| CliError::internal(format!("cannot write '{}': {e}", out.display()));
     writeln!(w, "{CSV_HEADER}").map_err(io)?;
+    let grid = RowGrid::from_settings(&parts[0].info.settings).ok_or_else(|| {
+        CliError::input(format!(
+            "'{}': the settings line has no grid (lo, hi, counts); it is not a part `cdpr workspace --shard` wrote",
+            parts[0].path.display()
+        ))
+    })?;
     let (mut rows_total, mut feasible) = (0usize, 0usize);
     let mut line = String::new();
     for mut p in parts {
@@ -283,6 +371,12 @@ pub fn run(a: &WorkspaceMergeArgs) -> CliResult {
                     rows + 1
                 )));
             }
+            check_row(&fields, &grid, p.info.start + rows).map_err(|why| {
+                CliError::input(format!(
+                    "'{shown}', row {}: {why} (an edited file?)",
+                    rows + 1
+                ))
+            })?;
             feasible += usize::from(fields[4] == "1");
             rows += 1;
             w.write_all(line.as_bytes()).map_err(io)?;
