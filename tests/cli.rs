@@ -2862,3 +2862,32 @@ fn workspace_merge_refuses_edited_rows() {
     let o = cdpr(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// Degenerate motions get one answer (#23 item 8): two vias a nanometre apart are the same pose
+/// for every profile, and a simulated duration shorter than one step is refused (it ran a whole
+/// step past what was asked).
+#[test]
+fn degenerate_motions_get_one_answer() {
+    for profile in ["quintic", "trapezoid", "s-curve", "time-optimal"] {
+        let mut args = vec![
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "0,0,1.000000001",
+            "--profile",
+            profile,
+        ];
+        if profile != "quintic" && profile != "time-optimal" {
+            args.extend_from_slice(&["--max-speed", "1", "--max-accel", "2"]);
+        }
+        if profile == "s-curve" {
+            args.extend_from_slice(&["--max-jerk", "10"]);
+        }
+        bad_input(&args, "poses 1 and 2 of the path are the same");
+    }
+    bad_input(
+        &["simulate", "--hold", "--duration", "0.0001"],
+        "--duration 0.0001 s is shorter than one integration step (--dt 0.0005 s)",
+    );
+}

@@ -11,6 +11,7 @@
 use nalgebra::Vector6;
 
 use crate::dynamics::PlannedMotion;
+use crate::error::Short;
 use crate::executable::{sim_winch_limits, SimulationCheck};
 use crate::kinematics::check_inside_frame;
 use crate::sim::{
@@ -376,6 +377,13 @@ pub fn compute(a: &SimulateRequest, robot: Option<Robot>) -> Result<SimRun> {
         _ => dt,
     };
     let control_dt = number_or("--control-dt", a.control_dt, default_control, dt, 1.0)?;
+    if duration < dt {
+        return Err(Error::Invalid(format!(
+            "--duration {} s is shorter than one integration step (--dt {} s): the simulation would run a whole step past it; give a longer --duration or a smaller --dt",
+            Short(duration),
+            Short(dt)
+        )));
+    }
     if duration / dt > 1e8 {
         return Err(Error::Invalid(format!(
             "--duration {duration} s at --dt {dt} s is more than 1e8 steps"

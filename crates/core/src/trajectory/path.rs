@@ -12,8 +12,10 @@ use nalgebra::{UnitQuaternion, Vector3};
 use crate::error::{Error, Result};
 use crate::pose::Pose;
 
-/// Two consecutive poses closer than this (m, and rad of rotation) are the same pose.
-pub const MIN_SEGMENT: f64 = 1e-9;
+/// Two consecutive poses closer than this (m, and rad of rotation) are the same pose: one rule
+/// for every profile (a micrometre is below any winch's resolution; at 1e-9 m the profiles gave
+/// three different answers).
+pub const MIN_SEGMENT: f64 = 1e-6;
 
 /// One straight-line-and-slerp piece between two poses.
 #[derive(Debug, Clone, Copy, PartialEq)]
