@@ -2891,3 +2891,30 @@ fn degenerate_motions_get_one_answer() {
         "--duration 0.0001 s is shorter than one integration step (--dt 0.0005 s)",
     );
 }
+
+/// `cdpr plan`'s own flags are checked at the boundary, one line each.
+#[test]
+fn plan_flags_are_checked() {
+    let task = "assets/tasks/warehouse.toml";
+    bad_input(
+        &["plan", "--task", task, "--time-limit", "nan"],
+        "--time-limit: entry 1 is nan",
+    );
+    bad_input(
+        &["plan", "--task", task, "--time-limit", "0"],
+        "--time-limit: 0 is outside",
+    );
+    bad_input(
+        &["plan", "--task", task, "--clearance", "20"],
+        "--clearance: 20 is outside",
+    );
+    bad_input(
+        &["plan", "--from", "0,0,nan", "--to", "1,1,1"],
+        "--from: entry 3 is nan",
+    );
+    bad_input(
+        &["plan", "--from", "0,0", "--to", "1,1,1"],
+        "--from needs X,Y,Z",
+    );
+    bad_input(&["plan", "--task", task, "--seed", "-1"], "--seed");
+}

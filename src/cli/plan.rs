@@ -56,7 +56,7 @@ pub struct PlanCommandArgs {
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub tension_max: Option<String>,
     /// Seed of the random search (the same seed, the same path).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub seed: Option<u64>,
     /// Give up after this many seconds (default 10).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
