@@ -21,10 +21,9 @@ MAX_LINES = 700
 # fits again must leave it). Splitting them by concept is the open part of issue #24.
 LONG_FILES = {
     "src/ui/panels.rs": 859,
-    "src/ui/motion_panel.rs": 1156,
-    "src/ui/motion.rs": 1039,
+    "src/ui/motion_panel.rs": 837,
+    "src/ui/motion.rs": 1019,
     "src/render/renderer.rs": 1073,
-    "crates/core/src/trajectory/time_optimal.rs": 792,
 }
 
 

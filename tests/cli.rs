@@ -2628,6 +2628,51 @@ fn plan_finds_a_timed_path_around_the_machine() {
     );
     let text = std::fs::read_to_string(out).expect("the task");
     assert!(text.contains("[[obstacle]]") && text.contains("name = \"machine\""));
+    // The motion passes through the planner's waypoints (blended corners) and rests at the
+    // ends: one segment naming them; the written task says so per via, and the same path
+    // resting at every waypoint is slower.
+    let inner = &path[1..path.len() - 1];
+    assert!(
+        inner
+            .iter()
+            .all(|w| w["stop"] == Value::Bool(false)
+                && w["blend"].as_f64().is_some_and(|b| b >= 0.01))
+    );
+    assert_eq!(path[0]["stop"], Value::Bool(true));
+    assert_eq!(path[0]["blend"], Value::Null);
+    let segments = t["segments"].as_array().expect("segments");
+    assert_eq!(segments.len(), 1);
+    let through: Vec<u64> = (2..path.len() as u64).collect();
+    assert_eq!(
+        segments[0]["through_vias"]
+            .as_array()
+            .expect("a list")
+            .iter()
+            .filter_map(Value::as_u64)
+            .collect::<Vec<_>>(),
+        through
+    );
+    assert_eq!(text.matches("stop = false").count(), inner.len());
+    let resting = dir.path().join("resting.toml");
+    let stops: String = text
+        .lines()
+        .filter(|l| !l.starts_with("stop = ") && !l.starts_with("blend = "))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&resting, stops).expect("write");
+    let rest = json(&[
+        "trajectory",
+        "--task",
+        resting.to_str().expect("utf-8"),
+        "--dt",
+        "0.01",
+        "--json",
+    ]);
+    assert_eq!(rest["feasible"], Value::Bool(true));
+    assert_eq!(rest["first_collision"], Value::Null);
+    let (through_s, rest_s) = (d0.unwrap_or(0.0), rest["duration"].as_f64().unwrap_or(0.0));
+    assert!(through_s < 0.9 * rest_s, "{through_s} vs {rest_s}");
+    assert_eq!(replay["first_collision"], Value::Null);
     // A start in collision, a missing goal, a profile.
     bad_input(
         &[
@@ -2917,4 +2962,70 @@ fn plan_flags_are_checked() {
         "--from needs X,Y,Z",
     );
     bad_input(&["plan", "--task", task, "--seed", "-1"], "--seed");
+}
+
+/// `--pass-through`: every interior via is passed through (one segment naming them), faster than
+/// resting at each, feasible at every sample; a trapezoid refuses it, and a task's via flags are
+/// checked (one line, exit 2).
+#[test]
+fn trajectory_pass_through_vias() {
+    let task = [
+        "trajectory",
+        "--task",
+        "assets/tasks/pick_place.toml",
+        "--dt",
+        "0.01",
+    ];
+    let rest = json(&[&task[..], &["--json"]].concat());
+    let through = json(&[&task[..], &["--json", "--pass-through"]].concat());
+    assert_eq!(through["feasible"], Value::Bool(true));
+    let segs = through["segments"].as_array().expect("segments");
+    assert_eq!(segs.len(), 1);
+    assert_eq!(segs[0]["through_vias"], serde_json::json!([2, 3]));
+    assert_eq!(rest["segments"].as_array().map(Vec::len), Some(3));
+    assert_eq!(rest["segments"][1]["through_vias"], serde_json::json!([]));
+    let (a, b) = (
+        through["duration"].as_f64().unwrap_or(f64::NAN),
+        rest["duration"].as_f64().unwrap_or(f64::NAN),
+    );
+    assert!(a < 0.97 * b && a > 0.8 * b, "{a} vs {b}");
+    // Text: the table names the vias passed through.
+    let out = cdpr(&[&task[..], &["--pass-through"]].concat());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("passes through") && text.contains("vias 2, 3"),
+        "{text}"
+    );
+    bad_input(
+        &[
+            "trajectory",
+            "--via",
+            "0,0,1",
+            "--via",
+            "1,0,1",
+            "--via",
+            "1,1,1",
+            "--profile",
+            "trapezoid",
+            "--max-speed",
+            "1",
+            "--max-accel",
+            "1",
+            "--pass-through",
+        ],
+        "segment 1 passes through a via (stop = false)",
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    for (vias, needle) in [
+        ("[[via]]\nposition = [0.0, 0.0, 1.0]\nstop = false\n[[via]]\nposition = [1.0, 0.0, 1.0]\n",
+         "via 1: the first and last via always stop"),
+        ("[[via]]\nposition = [0.0, 0.0, 1.0]\n[[via]]\nposition = [1.0, 0.0, 1.0]\nblend = 0.2\n[[via]]\nposition = [1.0, 1.0, 1.0]\n",
+         "via 2: blend applies to a via passed through"),
+        ("[[via]]\nposition = [0.0, 0.0, 1.0]\n[[via]]\nposition = [1.0, 0.0, 1.0]\nstop = false\nblend = -1.0\n[[via]]\nposition = [1.0, 1.0, 1.0]\n",
+         "via 2: the blend distance must be a positive number of metres"),
+    ] {
+        let f = dir.path().join("t.toml");
+        std::fs::write(&f, format!("profile = \"time-optimal\"\n{vias}")).expect("write");
+        bad_input(&["trajectory", "--task", f.to_str().expect("utf-8")], needle);
+    }
 }

@@ -297,6 +297,7 @@ class Robot:
         cable_speed_max: Optional[float] = None,
         cable_accel_max: Optional[float] = None,
         grid: Optional[int] = None,
+        pass_through: bool = False,
         payload: Optional[float] = None,
         method: Optional[str] = None,
         tension_min: Optional[float] = None,
@@ -312,8 +313,10 @@ class Robot:
         """Times a path of via poses and samples it: the ``cdpr trajectory --json`` document.
 
         ``vias`` is (n, 3) positions in m or (n, 6) positions and roll, pitch, yaw in degrees
-        (rows of both kinds may mix), n ≥ 2, visited in order, rest to rest; or give ``task``, a task file (TOML, as
-        ``cdpr trajectory --task``: its vias and settings; this robot replaces the file's).
+        (rows of both kinds may mix), n ≥ 2, visited in order, rest to rest (``pass_through=True``:
+        through every interior via on a blended corner, as ``--pass-through``); or give ``task``,
+        a task file (TOML, as ``cdpr trajectory --task``: its vias, with their ``stop`` and
+        ``blend``, and settings; this robot replaces the file's).
         ``profile`` is ``quintic`` (``duration`` s per segment), ``trapezoid``, ``s-curve`` or
         ``time-optimal``; ``None`` keeps the task file's. The limits are those of the command
         line (m/s, m/s², m/s³, deg/s, deg/s², deg/s³; winch ``cable_speed_max``,
@@ -341,7 +344,7 @@ class Robot:
             vias=vias, profile=profile, task=task, duration=duration, max_speed=max_speed,
             max_accel=max_accel, max_jerk=max_jerk, max_angular_speed=max_angular_speed,
             max_angular_accel=max_angular_accel, max_angular_jerk=max_angular_jerk,
-            cable_speed_max=cable_speed_max, cable_accel_max=cable_accel_max, grid=grid,
+            cable_speed_max=cable_speed_max, cable_accel_max=cable_accel_max, grid=grid, pass_through=pass_through,
             payload=payload, method=method, tension_min=tension_min, tension_max=tension_max,
             dt=dt, verify_simulation=verify_simulation, stiffness=stiffness,
             damping_ratio=damping_ratio, max_tracking_error=max_tracking_error,
@@ -383,6 +386,7 @@ class Robot:
         cable_speed_max: Optional[float] = None,
         cable_accel_max: Optional[float] = None,
         grid: Optional[int] = None,
+        pass_through: bool = False,
         verify_simulation: bool = False,
         max_tracking_error: Optional[float] = None,
         cable_jerk_max: Optional[float] = None,
@@ -428,7 +432,7 @@ class Robot:
             segment_duration=segment_duration, max_speed=max_speed, max_accel=max_accel,
             max_jerk=max_jerk, max_angular_speed=max_angular_speed,
             max_angular_accel=max_angular_accel, max_angular_jerk=max_angular_jerk,
-            cable_speed_max=cable_speed_max, cable_accel_max=cable_accel_max, grid=grid,
+            cable_speed_max=cable_speed_max, cable_accel_max=cable_accel_max, grid=grid, pass_through=pass_through,
             verify_simulation=verify_simulation, max_tracking_error=max_tracking_error,
             cable_jerk_max=cable_jerk_max, tension_rate_max=tension_rate_max,
         )

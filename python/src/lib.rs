@@ -449,6 +449,7 @@ impl<'py> Options<'py> {
             cable_speed_max: self.number("cable_speed_max")?,
             cable_accel_max: self.number("cable_accel_max")?,
             grid: self.count("grid")?,
+            pass_through: self.flag("pass_through")?,
             verify_simulation: self.flag("verify_simulation")?,
             max_tracking_error: self.number("max_tracking_error")?,
             cable_jerk_max: self.number("cable_jerk_max")?,

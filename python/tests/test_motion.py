@@ -82,6 +82,20 @@ def test_trajectory_verified_by_simulation_is_the_command_lines(seed8):
         seed8.trajectory(task=PICK_PLACE, max_tracking_error=0.001)
 
 
+def test_pass_through_is_the_command_lines(seed8):
+    rc, doc, _ = cli("trajectory", "--task", PICK_PLACE, "--pass-through", "--dt", "0.01", "--json")
+    assert rc == 0
+    py = seed8.trajectory(task=PICK_PLACE, profile=None, pass_through=True, dt=0.01)
+    assert_same_document(py, doc)
+    assert len(py["segments"]) == 1 and py["segments"][0]["through_vias"] == [2, 3]
+    rest = seed8.trajectory(task=PICK_PLACE, profile=None, dt=0.01)
+    assert py["duration"] < 0.97 * rest["duration"] and py["feasible"]
+    # The platform keeps moving through the corners: no sample in the middle is at rest.
+    t, v = py["samples"]["t"], py["samples"]["velocity"]
+    middle = (t > 0.2 * t[-1]) & (t < 0.8 * t[-1])
+    assert np.linalg.norm(v[middle], axis=1).min() > 0.2
+
+
 def test_trajectory_through_vias_is_the_command_lines(seed8):
     rc, doc, _ = cli("trajectory", "--via", "0,0,1", "--via", "0.5,0,1.2,0,0,10", "--profile",
                      "quintic", "--duration", "1.5", "--payload", "100", "--dt", "0.01", "--json")

@@ -159,15 +159,19 @@ fn print_text(run: &PlanningRun, r: &PlanReport, out: Option<&std::path::Path>) 
     for (k, w) in r.path.iter().enumerate() {
         let name = run.task.vias.get(k).and_then(|v| v.name.as_deref());
         crate::outln!(
-            "  {:>2}  ({}) m  rpy ({}) deg{}",
+            "  {:>2}  ({}) m  rpy ({}) deg{}{}",
             k + 1,
             fixed_list(&w.position, 3),
             fixed_list(&w.rpy_deg, 1),
+            w.blend
+                .map(|b| format!("  through, blend {} m", fixed(b, 3)))
+                .unwrap_or_default(),
             name.map(|n| format!("  {n}")).unwrap_or_default()
         );
     }
     if let Some(t) = &r.trajectory {
-        print_timing(t);
+        let through = r.path.iter().filter(|w| !w.stop).count();
+        print_timing(t, through);
     }
     if let Some(c) = r.min_clearance {
         crate::outln!("least clearance over the timed motion {} m", fmt_num(c, 3));
@@ -177,9 +181,14 @@ fn print_text(run: &PlanningRun, r: &PlanReport, out: Option<&std::path::Path>) 
     }
 }
 
-fn print_timing(t: &TrajectoryReport) {
+fn print_timing(t: &TrajectoryReport, through: usize) {
     crate::outln!(
-        "time-optimal through the waypoints (rest at each): {} s, {}",
+        "time-optimal through the waypoints ({}): {} s, {}",
+        match through {
+            0 => "rest at each".to_string(),
+            1 => "rest at the ends, through 1 on a blended corner".to_string(),
+            n => format!("rest at the ends, through {n} on blended corners"),
+        },
         t.duration.map_or("-".into(), |d| fixed(d, 4)),
         if t.feasible {
             "feasible at every sample".to_string()

@@ -56,6 +56,10 @@ pub struct PlanArgs {
     /// Time-optimal: grid intervals per segment (default 1000).
     #[arg(long, value_name = "N")]
     pub grid: Option<usize>,
+    /// Pass through every interior via without stopping, on a blended corner (as `stop = false`
+    /// on each via of a task; time-optimal or quintic).
+    #[arg(long)]
+    pub pass_through: bool,
     /// Simulate the plan on the robot's elastic cables with the lengths controller and the winch
     /// limits; accept it only without slack, within the tension limits, the winch limits and
     /// --max-tracking-error, else re-plan tighter (time-optimal: smoothed; docs/computation.md).
@@ -94,6 +98,7 @@ impl PlanArgs {
             cable_speed_max: one("--cable-speed-max", &self.cable_speed_max)?,
             cable_accel_max: one("--cable-accel-max", &self.cable_accel_max)?,
             grid: self.grid,
+            pass_through: self.pass_through,
             verify_simulation: self.verify_simulation,
             max_tracking_error: one("--max-tracking-error", &self.max_tracking_error)?,
             cable_jerk_max: one("--cable-jerk-max", &self.cable_jerk_max)?,

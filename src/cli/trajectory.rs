@@ -219,21 +219,42 @@ fn print_text(r: &TrajectoryRun, out: Option<&FsPath>) {
         Outcome::Timed { traj, .. } => traj.segment_durations().into_iter().map(Some).collect(),
         Outcome::Untimed { .. } => vec![None; path.segments().len()],
     };
+    // A segment through pass-through vias names them (blended corners, `stop = false`).
+    let curved = path.segments().iter().any(|s| !s.is_straight());
+    let stops = path.stop_indices();
     let rows: Vec<Vec<String>> = path
         .segments()
         .iter()
         .zip(&durations)
         .enumerate()
         .map(|(k, (s, d))| {
-            vec![
+            let mut row = vec![
                 (k + 1).to_string(),
                 p3(&s.from.position),
                 p3(&s.to.position),
                 d.map_or("-".into(), |d| fixed(d, 4)),
-            ]
+            ];
+            if curved {
+                let inner: Vec<String> = (stops[k] + 2..stops[k + 1] + 1)
+                    .map(|v| v.to_string())
+                    .collect();
+                row.push(if inner.is_empty() {
+                    "-".into()
+                } else {
+                    format!("vias {}", inner.join(", "))
+                });
+            }
+            row
         })
         .collect();
-    print_table(&["segment", "from m", "to m", "duration s"], &rows);
+    if curved {
+        print_table(
+            &["segment", "from m", "to m", "duration s", "passes through"],
+            &rows,
+        );
+    } else {
+        print_table(&["segment", "from m", "to m", "duration s"], &rows);
+    }
     match outcome {
         Outcome::Untimed { reason, .. } => {
             crate::outln!("no feasible timing: {reason}");

@@ -72,6 +72,8 @@ pub fn via_at(pose: &PoseInput, name: String) -> Via {
         position: pose.position,
         rpy: pose.rpy_deg,
         duration: None,
+        stop: None,
+        blend: None,
     }
 }
 
@@ -426,11 +428,11 @@ impl MotionView {
     }
 
     /// Starts planning a collision-free route through the waypoints in `room`
-    /// (`core::room::plan`, leg by leg, seed 1, 10 s); the waypoints it finds replace the task's
-    /// (the legs' ends keep their names) when [`MotionView::poll`] takes them, and
-    /// `route_ready` asks for their trajectory.
+    /// (`core::request::planning::route`: leg by leg, seed 1, 10 s, through the planner's
+    /// waypoints on blended corners unless the profile is trapezoid or s-curve); the waypoints it
+    /// finds replace the task's (the legs' ends keep their names) when [`MotionView::poll`] takes
+    /// them, and `route_ready` asks for their trajectory.
     pub fn start_route(&mut self, robot: &Robot, room: &crate::core::room::Room) {
-        use crate::core::room::plan::{plan_path, PlanOptions};
         self.route_job = None;
         let robot = match self.planning_robot(robot) {
             Ok(r) => r,
@@ -445,41 +447,19 @@ impl MotionView {
             return;
         }
         let room = room.clone();
+        // Trapezoid and s-curve limits hold on straight lines only: those stop at every waypoint.
+        let blend = !matches!(
+            self.task.profile_kind(),
+            Ok(crate::core::trajectory::ProfileKind::Trapezoid
+                | crate::core::trajectory::ProfileKind::SCurve)
+        );
         let (tx, rx) = mpsc::channel();
         let spawned = std::thread::Builder::new()
             .name("cdpr-route".into())
             .spawn(move || {
-                let run = || -> Result<Vec<crate::core::trajectory::Via>, String> {
-                    let poses: Vec<Pose> = vias
-                        .iter()
-                        .map(|v| Pose::from_rpy_deg(v.position, v.rpy).map_err(|e| e.to_string()))
-                        .collect::<Result<_, _>>()?;
-                    let mut out = vec![vias[0].clone()];
-                    for (k, leg) in poses.windows(2).enumerate() {
-                        let p = plan_path(&robot, &room, &leg[0], &leg[1], &PlanOptions::default())
-                            .map_err(|e| e.to_string())?;
-                        if !p.found() {
-                            return Err(format!(
-                                "waypoint {} to {}: {}",
-                                k + 1,
-                                k + 2,
-                                p.reason.unwrap_or_default()
-                            ));
-                        }
-                        let inner = p.path.len().saturating_sub(2);
-                        for q in p.path.iter().skip(1).take(inner) {
-                            out.push(crate::core::trajectory::Via {
-                                name: None,
-                                position: q.position.into(),
-                                rpy: q.rpy_deg(),
-                                duration: None,
-                            });
-                        }
-                        out.push(vias[k + 1].clone());
-                    }
-                    Ok(out)
-                };
-                let _ = tx.send(run());
+                let run = crate::core::request::planning::route(&robot, &room, &vias, blend)
+                    .map_err(|e| e.to_string());
+                let _ = tx.send(run);
             });
         match spawned {
             Ok(_) => {
@@ -1047,6 +1027,8 @@ mod tests {
             position: [x, 0.0, 1.0],
             rpy: [0.0; 3],
             duration: None,
+            stop: None,
+            blend: None,
         }
     }
 

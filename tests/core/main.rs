@@ -704,6 +704,7 @@ mod fast;
 mod import;
 mod margin;
 mod mutation;
+mod pass_through;
 mod report;
 mod room;
 mod sim;

@@ -13,6 +13,8 @@ fn via(position: [f64; 3], yaw: f64) -> Via {
         position,
         rpy: [0.0, 0.0, yaw],
         duration: None,
+        stop: None,
+        blend: None,
     }
 }
 
@@ -484,6 +486,14 @@ fn plan_around_obstacles_replaces_the_waypoints_with_a_free_route_and_computes_i
     );
     assert_eq!(vias[0].name.as_deref(), Some("pick"));
     assert_eq!(vias[vias.len() - 1].name.as_deref(), Some("place"));
+    // Time-optimal: the route passes through the planner's waypoints on blended corners.
+    assert!(
+        vias[1..vias.len() - 1]
+            .iter()
+            .all(|v| v.stop == Some(false) && v.blend.is_some_and(|b| b >= 0.01)),
+        "{vias:?}"
+    );
+    assert_eq!(vias[0].stop, None);
     assert_eq!(s.motion.plan_status, JobStatus::Done);
     // The room is in the scene (three translucent obstacles) and the timed motion is free.
     let scene = s.scene.as_ref().expect("a scene");
@@ -506,4 +516,45 @@ fn plan_around_obstacles_replaces_the_waypoints_with_a_free_route_and_computes_i
         let r = cdpr::core::room::check(&key.robot, &st.pose, &cables, &s.inputs.room);
         assert!(r.is_free(), "{:?}", r.collisions);
     }
+}
+
+/// *Pass through without stopping* on a selected interior waypoint: the via is `stop = false`,
+/// the list says "through", and the computed trajectory is one segment through it (quintic: the
+/// two segments' 2 s each, 4 s in all) that does not stop there.
+#[test]
+fn a_waypoint_passed_through_makes_one_segment_that_keeps_moving() {
+    let mut state = ViewerState::seed();
+    state.motion.task.vias = vec![
+        via([0.0, 0.0, 1.0], 0.0),
+        via([1.0, 0.0, 1.5], 0.0),
+        via([1.0, -0.8, 1.5], 10.0),
+    ];
+    state.motion.selected = Some(1);
+    let mut h = tall_harness(state);
+    open_motion(&mut h);
+    h.get_by_label("pass through without stopping").click();
+    h.run();
+    assert_eq!(h.state().motion.task.vias[1].stop, Some(false));
+    h.get_by_label_contains(", through");
+    h.get_by_label("Compute").click();
+    h.step();
+    run_until(&mut h, 60.0, plan_done);
+    h.run();
+    let s = h.state();
+    assert_eq!(s.motion.plan_status, JobStatus::Done);
+    assert!((s.motion.duration() - 4.0).abs() < 1e-12);
+    let samples = s.motion.samples().expect("samples");
+    assert!(samples.segments.iter().all(|&k| k == 0), "one segment");
+    // At the middle of the motion (near the via) the platform is moving.
+    let k = index_at(&samples.times, 2.0);
+    assert!(
+        samples.states[k].velocity.norm() > 0.1,
+        "{}",
+        samples.states[k].velocity
+    );
+    // Unticked again: a stop, two segments.
+    let mut h = h;
+    h.get_by_label("pass through without stopping").click();
+    h.run();
+    assert_eq!(h.state().motion.task.vias[1].stop, None);
 }

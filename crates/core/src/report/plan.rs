@@ -40,6 +40,10 @@ pub struct Waypoint {
     pub position: [f64; 3],
     /// Roll, pitch, yaw, degrees.
     pub rpy_deg: [f64; 3],
+    /// Whether the motion rests here (`false`: it passes through on a blended corner).
+    pub stop: bool,
+    /// The corner's blend distance, m (`null` at a stop).
+    pub blend: Option<f64>,
 }
 
 impl PlanReport {
@@ -53,9 +57,15 @@ impl PlanReport {
                 .plan
                 .path
                 .iter()
-                .map(|p| Waypoint {
-                    position: vec3(&p.position),
-                    rpy_deg: p.rpy_deg(),
+                .enumerate()
+                .map(|(k, p)| {
+                    let via = run.task.vias.get(k);
+                    Waypoint {
+                        position: vec3(&p.position),
+                        rpy_deg: p.rpy_deg(),
+                        stop: via.and_then(|v| v.stop).unwrap_or(true),
+                        blend: via.and_then(|v| v.blend),
+                    }
                 })
                 .collect(),
             path_length: run.plan.length,

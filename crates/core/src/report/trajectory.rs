@@ -86,6 +86,9 @@ pub struct SegmentReport {
     pub start: Option<f64>,
     /// How long it takes, s.
     pub duration: Option<f64>,
+    /// The vias (1-based) it passes through on blended corners without stopping (`stop = false`);
+    /// empty for a straight segment.
+    pub through_vias: Vec<usize>,
 }
 
 /// How the time-optimal planner ended.
@@ -142,7 +145,9 @@ impl TrajectoryReport {
     pub fn new(r: &TrajectoryRun) -> Self {
         let segment = |k: usize, start: Option<f64>, duration: Option<f64>| {
             let s = &r.path.segments()[k];
+            let stops = r.path.stop_indices();
             SegmentReport {
+                through_vias: (stops[k] + 2..stops[k + 1] + 1).collect(),
                 from: vec3(&s.from.position),
                 to: vec3(&s.to.position),
                 from_rpy_deg: s.from.rpy_deg(),

@@ -47,6 +47,9 @@ pub struct PlanSettings {
     pub cable_accel_max: Option<f64>,
     /// Time-optimal: grid intervals per segment.
     pub grid: Option<usize>,
+    /// Pass through every interior via on a blended corner (as `stop = false` on each; a via
+    /// with its own `stop` keeps it).
+    pub pass_through: bool,
     /// Verify the plan by simulating it on the elastic cables (`crate::executable`).
     pub verify_simulation: bool,
     /// Verification: greatest distance of the platform from the plan, m.
@@ -78,6 +81,7 @@ impl PlanSettings {
             ("--cable-speed-max", self.cable_speed_max.is_some()),
             ("--cable-accel-max", self.cable_accel_max.is_some()),
             ("--grid", self.grid.is_some()),
+            ("--pass-through", self.pass_through),
             ("--verify-simulation", self.verify_simulation),
             ("--max-tracking-error", self.max_tracking_error.is_some()),
             ("--cable-jerk-max", self.cable_jerk_max.is_some()),
@@ -150,6 +154,8 @@ pub fn via_from(what: &str, v: &[f64]) -> Result<Via> {
                 [0.0; 3]
             },
             duration: None,
+            stop: None,
+            blend: None,
         }),
         n => Err(Error::Invalid(format!(
             "{what} needs X,Y,Z or X,Y,Z,ROLL,PITCH,YAW (3 or 6 numbers), got {n}"
@@ -170,6 +176,12 @@ pub fn settings(a: &PlanSettings, o: &Overrides) -> Result<(Task, Option<PathBuf
     };
     if !a.vias.is_empty() {
         task.vias = a.vias.clone();
+    }
+    if a.pass_through {
+        let n = task.vias.len();
+        for v in task.vias.iter_mut().take(n.saturating_sub(1)).skip(1) {
+            v.stop = v.stop.or(Some(false));
+        }
     }
     if let Some(p) = &a.profile {
         task.profile = Some(p.clone());
@@ -373,5 +385,8 @@ pub fn planned_path(task: &Task, robot: &Robot) -> Result<(Path, Profile)> {
     for (k, p) in poses.iter().enumerate() {
         check_inside_frame(robot, p).map_err(|e| Error::Invalid(format!("via {}: {e}", k + 1)))?;
     }
-    Ok((Path::new(poses)?, task.to_profile()?))
+    Ok((
+        Path::with_passes(poses, task.passes()?)?,
+        task.to_profile()?,
+    ))
 }

@@ -6,7 +6,10 @@
 //! and held within the tension limits: else an error naming what collides with what), plans each
 //! leg between consecutive vias with [`crate::room::plan::plan_path`], joins the legs and times
 //! the whole path with the time-optimal planner ([`super::trajectory::compute`]; its vias are the
-//! waypoints, rest to rest), then measures the least clearance over the timed samples.
+//! waypoints), then measures the least clearance over the timed samples. The motion stops at
+//! the legs' ends and passes through the planner's interior waypoints on blended corners
+//! ([`pass_through`]: each blend as wide as the room allows, certified by the sweep); where the
+//! blended path cannot be timed within the limits, every waypoint stops instead.
 
 use std::path::PathBuf;
 
@@ -14,9 +17,11 @@ use super::plan::{settings, task_robot, Overrides, PlanSettings};
 use super::trajectory::{compute as time_path, TrajectoryRequest, TrajectoryRun};
 use crate::kinematics::{check_inside_frame, ik};
 use crate::room::plan::{plan_path, PathPlan, PlanOptions};
+use crate::room::sweep::{sweep_segment, Sweep};
 use crate::room::{check, Room};
-use crate::trajectory::{Task, Via};
+use crate::trajectory::{Pass, Path, Task, Via};
 use crate::{assess, Error, Pose, Result, Robot, Scenario, TensionMethod, Verdict};
+use nalgebra::Vector3;
 
 /// What to plan.
 #[derive(Debug, Clone, Default)]
@@ -235,10 +240,23 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
                 position: p.position.into(),
                 rpy: p.rpy_deg(),
                 duration: None,
+                stop: None,
+                blend: None,
             }
         })
         .collect();
-    let request = TrajectoryRequest {
+    let ends: Vec<bool> = task
+        .vias
+        .iter()
+        .map(|v| {
+            poses
+                .iter()
+                .any(|e| (e.position - Vector3::from(v.position)).norm() < 1e-12)
+        })
+        .collect();
+    let stops = task.vias.clone();
+    pass_through(&robot, &room, &mut task.vias, &ends)?;
+    let mut request = TrajectoryRequest {
         plan: PlanSettings {
             vias: task.vias.clone(),
             profile: Some("time-optimal".into()),
@@ -255,7 +273,13 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         dt: task.dt,
         ..TrajectoryRequest::default()
     };
-    let run = time_path(&request, Some(robot.clone()))?;
+    let mut run = time_path(&request, Some(robot.clone()))?;
+    if run.trajectory().is_none() && task.vias != stops {
+        // The blended corners ask more than the limits give somewhere: rest at every waypoint.
+        task.vias = stops;
+        request.plan.vias = task.vias.clone();
+        run = time_path(&request, Some(robot.clone()))?;
+    }
     let min_clearance = run.trajectory().map(|_| {
         let mut least = f64::INFINITY;
         if let crate::request::trajectory::Outcome::Timed { samples, .. } = &run.outcome {
@@ -275,4 +299,105 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         trajectory: Some(run),
         min_clearance,
     })
+}
+
+/// Marks the interior waypoints of a planned path (those not `ends`) as passed through and fits
+/// each corner's blend so that the curved path stays free in `room`: each starts at half of the
+/// shorter adjacent line, and while a segment's certified sweep hits, the blend of the corner
+/// nearest the hit is halved; below 1 cm that waypoint stops. The straight lines between the
+/// waypoints are the planner's (certified free), so only the curves can hit.
+pub fn pass_through(robot: &Robot, room: &Room, vias: &mut [Via], ends: &[bool]) -> Result<()> {
+    let poses: Vec<Pose> = vias
+        .iter()
+        .map(|v| Pose::from_rpy_deg(v.position, v.rpy))
+        .collect::<Result<_>>()?;
+    let n = poses.len();
+    let dist = |a: usize, b: usize| (poses[a].position - poses[b].position).norm();
+    let mut blend: Vec<Option<f64>> = (0..n)
+        .map(|k| {
+            (k > 0 && k + 1 < n && !ends.get(k).copied().unwrap_or(true))
+                .then(|| 0.5 * dist(k - 1, k).min(dist(k, k + 1)))
+                .filter(|d| *d >= 0.01)
+        })
+        .collect();
+    let mut clear = false;
+    for _ in 0..(8 * n).max(16) {
+        let passes: Vec<Pass> = blend
+            .iter()
+            .map(|b| match b {
+                Some(d) => Pass::Through { blend: Some(*d) },
+                None => Pass::Stop,
+            })
+            .collect();
+        let path = Path::with_passes(poses.clone(), passes)?;
+        let mut hit = None;
+        for (j, seg) in path.segments().iter().enumerate() {
+            if seg.is_straight() {
+                continue;
+            }
+            if let Sweep::Hits(f) = sweep_segment(robot, room, seg, 1e-4)? {
+                hit = Some((j, seg.pose_at(f)));
+                break;
+            }
+        }
+        let Some((j, at)) = hit else {
+            clear = true;
+            break;
+        };
+        let (a, b) = (path.stop_indices()[j], path.stop_indices()[j + 1]);
+        let nearest = (a + 1..b).filter(|&k| blend[k].is_some()).min_by(|&x, &y| {
+            let d = |k: usize| (poses[k].position - at.position).norm();
+            d(x).total_cmp(&d(y))
+        });
+        let Some(k) = nearest else { break };
+        blend[k] = blend[k].map(|d| 0.5 * d).filter(|d| *d >= 0.01);
+    }
+    if !clear {
+        blend.fill(None);
+    }
+    for (v, b) in vias.iter_mut().zip(&blend) {
+        (v.stop, v.blend) = match b {
+            Some(d) => (Some(false), Some(*d)),
+            None => (None, None),
+        };
+    }
+    Ok(())
+}
+
+/// A collision-free route through `vias` in `room` (each leg planned with the default
+/// [`PlanOptions`], seed 1, 10 s): the vias with the planner's waypoints between them, passed
+/// through on blended corners when `blend` ([`pass_through`]), else stops. The viewer's *Plan
+/// around obstacles*. Err: a via that cannot be read, or a leg without a path (its reason).
+pub fn route(robot: &Robot, room: &Room, vias: &[Via], blend: bool) -> Result<Vec<Via>> {
+    let poses: Vec<Pose> = vias
+        .iter()
+        .map(|v| Pose::from_rpy_deg(v.position, v.rpy))
+        .collect::<Result<_>>()?;
+    let (Some(first), true) = (vias.first(), vias.len() >= 2) else {
+        return Err(Error::Invalid("add two or more waypoints first".into()));
+    };
+    let mut out = vec![first.clone()];
+    let mut ends = vec![true];
+    for (k, leg) in poses.windows(2).enumerate() {
+        let p = plan_path(robot, room, &leg[0], &leg[1], &PlanOptions::default())?;
+        if !p.found() {
+            return Err(Error::Invalid(format!(
+                "waypoint {} to {}: {}",
+                k + 1,
+                k + 2,
+                p.reason.unwrap_or_default()
+            )));
+        }
+        let inner = p.path.len().saturating_sub(2);
+        for q in p.path.iter().skip(1).take(inner) {
+            out.push(Via::at(q));
+            ends.push(false);
+        }
+        out.push(vias[k + 1].clone());
+        ends.push(true);
+    }
+    if blend {
+        pass_through(robot, room, &mut out, &ends)?;
+    }
+    Ok(out)
 }

@@ -16,14 +16,14 @@ use crate::executable::{
     plan_verified, sim_winch_limits, task_verify_options, SimulationCheck, Verified, VerifyOptions,
 };
 use crate::kinematics::{ik_into, CableState};
-use crate::room::sweep::{sweep, Sweep};
+use crate::room::sweep::{sweep_segment, Sweep};
 use crate::room::{check, Collision, Room};
 use crate::sim::DEFAULT_DAMPING_RATIO;
 use crate::trajectory::{
     check_unstretched, plan, sample, Path, Plan, ProfileKind, SampleOptions, Samples, Summary,
     Task, TimeOptimalReport, Trajectory,
 };
-use crate::{Error, Pose, Result, Robot, TensionMethod};
+use crate::{Error, Result, Robot, TensionMethod};
 
 use super::plan::{
     in_range, planned_path, planned_robot, settings, task_robot, Overrides, PlanSettings,
@@ -262,7 +262,7 @@ pub fn compute_named(
             }
             let mut summary = samples.summary(&robot, &opts.winch);
             if !room.is_empty() {
-                let (first, least) = collisions_along(&robot, &room, &path, &samples)?;
+                let (first, least) = collisions_along(&robot, &room, &traj, &samples)?;
                 min_clearance = Some(least);
                 if let Some((t, c)) = &first {
                     let earlier = summary
@@ -305,12 +305,12 @@ pub fn compute_named(
 }
 
 /// The first collision along a sampled motion and the least clearance over its samples: every
-/// sample checked, and every straight segment of the path swept whole (certified between the
-/// samples; a hit there is dated at the first sample past it).
+/// sample checked, and every segment of the path (straight or curved) swept whole (certified
+/// between the samples; a hit there is dated at the first sample at or past it along the path).
 fn collisions_along(
     robot: &Robot,
     room: &Room,
-    path: &Path,
+    traj: &Trajectory,
     samples: &Samples,
 ) -> Result<(Option<(f64, Collision)>, f64)> {
     let mut least = f64::INFINITY;
@@ -327,17 +327,17 @@ fn collisions_along(
         }
     }
     if first.is_none() {
+        let path = traj.path();
         for (j, seg) in path.segments().iter().enumerate() {
-            if let Sweep::Hits(f) = sweep(robot, room, &seg.from, &seg.to, 1e-4)? {
-                let pose = crate::room::sweep::interpolate(&seg.from, &seg.to, f);
+            if let Sweep::Hits(f) = sweep_segment(robot, room, seg, 1e-4)? {
+                let pose = seg.pose_at(f);
                 ik_into(robot, &pose, &mut state)?;
                 let report = check(robot, &pose, &state, room);
-                // The first sample of the segment at or past the pose that hits.
-                let along = |p: &Pose| (p.position - seg.from.position).dot(&seg.displacement);
+                // The first sample of the segment whose path parameter is at or past the hit.
+                let start = traj.segment_starts()[j];
+                let sc = &traj.scalings()[j];
                 let t = (0..samples.len())
-                    .find(|&k| {
-                        samples.segments[k] == j && along(&samples.states[k].pose) >= along(&pose)
-                    })
+                    .find(|&k| samples.segments[k] == j && sc.at(samples.times[k] - start).s >= f)
                     .map_or(samples.times.last().copied().unwrap_or(0.0), |k| {
                         samples.times[k]
                     });

@@ -9,6 +9,8 @@
 //! between can come closer than the clearance: the interval is clear. Otherwise it is halved,
 //! down to a resolution where a pose that collides is found (or the bound is met). Cable against
 //! cable and a cable through the platform are checked at every pose the subdivision visits.
+//! A curved segment (blended corners, `trajectory::path`) is swept piece by piece the same way,
+//! with the bound `(|p'|max + ρ |ψ'|max) Δs` of each piece ([`sweep_segment`]).
 
 use super::check::body_boxes;
 use super::Room;
@@ -50,27 +52,69 @@ fn reach(robot: &Robot) -> f64 {
 /// the caller's to check): the certified subdivision above, to the resolution `tol` (m of robot
 /// point motion) where a pose is taken as the verdict.
 pub fn sweep(robot: &Robot, room: &Room, a: &Pose, b: &Pose, tol: f64) -> Result<Sweep> {
-    let rho = reach(robot);
     let angle = a.rotation.angle_to(&b.rotation);
-    let motion = (b.position - a.position).norm() + angle * rho;
+    let pose_at = |t: f64| interpolate(a, b, t);
+    sweep_piece(
+        robot,
+        room,
+        &pose_at,
+        (0.0, 1.0),
+        (b.position - a.position).norm(),
+        angle,
+        tol,
+    )
+}
+
+/// Whether a segment of a path (straight, or with blended corners) stays free in `room`: each
+/// piece swept with its own rate bound; `Hits(s)` gives the path parameter of a pose that
+/// collides.
+pub fn sweep_segment(
+    robot: &Robot,
+    room: &Room,
+    seg: &crate::trajectory::Segment,
+    tol: f64,
+) -> Result<Sweep> {
+    let pose_at = |s: f64| seg.pose_at(s);
+    for (s0, s1, lin, ang) in seg.rate_bounds() {
+        let hit = sweep_piece(robot, room, &pose_at, (s0, s1), lin, ang, tol)?;
+        if hit != Sweep::Clear {
+            return Ok(hit);
+        }
+    }
+    Ok(Sweep::Clear)
+}
+
+/// The certified subdivision over `t ∈ [t0, t1]` of `pose_at`, no robot point moving faster
+/// along `t` than `lin + ρ ang`.
+fn sweep_piece(
+    robot: &Robot,
+    room: &Room,
+    pose_at: &dyn Fn(f64) -> Pose,
+    (t0, t1): (f64, f64),
+    lin: f64,
+    ang: f64,
+    tol: f64,
+) -> Result<Sweep> {
+    let rho = reach(robot);
+    let motion = lin + ang * rho;
     let mut state = CableState::with_capacity(robot.n_cables());
     let free_at = |t: f64, state: &mut CableState| -> Result<(bool, f64)> {
-        let p = interpolate(a, b, t);
+        let p = pose_at(t);
         ik_into(robot, &p, state)?;
         let report = super::check::check(robot, &p, state, room);
         Ok((report.is_free(), report.min_clearance - room.clearance))
     };
     // Intervals [t0, t1] still to prove, with the slack of their ends (distance beyond the
     // clearance; every other constraint is checked at the ends, cable–cable included).
-    let (free0, s0) = free_at(0.0, &mut state)?;
+    let (free0, s0) = free_at(t0, &mut state)?;
     if !free0 {
-        return Ok(Sweep::Hits(0.0));
+        return Ok(Sweep::Hits(t0));
     }
-    let (free1, s1) = free_at(1.0, &mut state)?;
+    let (free1, s1) = free_at(t1, &mut state)?;
     if !free1 {
-        return Ok(Sweep::Hits(1.0));
+        return Ok(Sweep::Hits(t1));
     }
-    let mut stack = vec![(0.0, 1.0, s0, s1)];
+    let mut stack = vec![(t0, t1, s0, s1)];
     let mut steps = 0usize;
     while let Some((t0, t1, s0, s1)) = stack.pop() {
         let moved = motion * (t1 - t0);

@@ -28,7 +28,7 @@ use crate::error::{Error, Result};
 use crate::pose::Pose;
 use crate::robot::Robot;
 
-pub use path::{Path, Segment};
+pub use path::{Pass, Path, Segment};
 pub use sample::{
     check_unstretched, index_at, sample, SampleOptions, SampleStatus, Sampler, Samples, Summary,
 };
@@ -261,13 +261,14 @@ impl Trajectory {
         let (k, local) = self.segment_at(t);
         let seg = &self.path.segments()[k];
         let sc = self.scalings[k].at(local);
-        let pose = seg.pose_at(sc.s);
+        let (pose, d1, d2) = seg.derivatives(sc.s);
+        let (v, a) = (d1 * sc.ds, d1 * sc.dds + d2 * (sc.ds * sc.ds));
         let state = MotionState {
             pose,
-            velocity: seg.displacement * sc.ds,
-            angular_velocity: seg.rotation * sc.ds,
-            acceleration: seg.displacement * sc.dds,
-            angular_acceleration: seg.rotation * sc.dds,
+            velocity: v.fixed_rows::<3>(0).into(),
+            angular_velocity: v.fixed_rows::<3>(3).into(),
+            acceleration: a.fixed_rows::<3>(0).into(),
+            angular_acceleration: a.fixed_rows::<3>(3).into(),
         };
         (state, k)
     }
@@ -330,9 +331,16 @@ pub fn plan(robot: &Robot, path: &Path, profile: &Profile) -> Result<Plan> {
     let segs = path.segments();
     let scalings = match profile {
         Profile::Quintic { durations } => {
+            let lines = path.poses().len() - 1;
             let ds: Vec<f64> = match durations.len() {
                 1 => vec![durations[0]; segs.len()],
                 n if n == segs.len() => durations.clone(),
+                // One per via: a segment through pass-through vias takes the sum of its lines'.
+                n if n == lines => path
+                    .stop_indices()
+                    .windows(2)
+                    .map(|w| durations[w[0]..w[1]].iter().sum())
+                    .collect(),
                 n => {
                     return Err(Error::WrongCount {
                         what: "segment durations".into(),
@@ -353,6 +361,13 @@ pub fn plan(robot: &Robot, path: &Path, profile: &Profile) -> Result<Plan> {
             let jerk = matches!(profile, Profile::SCurve(_));
             let mut out = Vec::with_capacity(segs.len());
             for (k, seg) in segs.iter().enumerate() {
+                if !seg.is_straight() {
+                    return Err(Error::Invalid(format!(
+                        "segment {} passes through a via (stop = false): the {} profile's limits hold on straight lines only; use time-optimal or quintic, or stop at every via",
+                        k + 1,
+                        profile.kind()
+                    )));
+                }
                 let v = s_limit(k, seg, limits.speed, limits.angular_speed, "speed")?;
                 let a = s_limit(k, seg, limits.accel, limits.angular_accel, "acceleration")?;
                 out.push(if jerk {

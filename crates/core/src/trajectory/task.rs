@@ -38,8 +38,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::{
-    plan, sample, MotionLimits, Path, Plan, Profile, ProfileKind, SampleOptions, Samples, Summary,
-    TimeOptimalOptions, TimeOptimalReport, Trajectory, WinchLimits,
+    plan, sample, MotionLimits, Pass, Path, Plan, Profile, ProfileKind, SampleOptions, Samples,
+    Summary, TimeOptimalOptions, TimeOptimalReport, Trajectory, WinchLimits,
 };
 use crate::error::{Error, Result};
 use crate::kinematics::check_inside_frame;
@@ -66,6 +66,27 @@ pub struct Via {
     /// Quintic duration of the segment that ends here, s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub duration: Option<f64>,
+    /// `false`: pass through without stopping, the corner blended (default `true`: rest here).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop: Option<bool>,
+    /// With `stop = false`: where the blend leaves the straight lines, m before and after the
+    /// via (default: half of the shorter adjacent line).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blend: Option<f64>,
+}
+
+impl Via {
+    /// A via at `pose` (stops there).
+    pub fn at(pose: &Pose) -> Self {
+        Self {
+            name: None,
+            position: pose.position.into(),
+            rpy: pose.rpy_deg(),
+            duration: None,
+            stop: None,
+            blend: None,
+        }
+    }
 }
 
 /// A task file: the path and the settings of its timing (all optional but the vias).
@@ -165,6 +186,27 @@ impl Task {
             .map(|(k, v)| {
                 Pose::from_rpy_deg(v.position, v.rpy)
                     .map_err(|e| Error::Invalid(format!("via {}: {e}", k + 1)))
+            })
+            .collect()
+    }
+
+    /// What the motion does at each via: [`Pass::Stop`] unless `stop = false`.
+    pub fn passes(&self) -> Result<Vec<Pass>> {
+        let n = self.vias.len();
+        self.vias
+            .iter()
+            .enumerate()
+            .map(|(k, v)| match (v.stop, v.blend) {
+                (Some(false), _) if k == 0 || k + 1 == n => Err(Error::Invalid(format!(
+                    "via {}: the first and last via always stop; remove stop = false there",
+                    k + 1
+                ))),
+                (Some(false), blend) => Ok(Pass::Through { blend }),
+                (_, Some(_)) => Err(Error::Invalid(format!(
+                    "via {}: blend applies to a via passed through; add stop = false or remove blend",
+                    k + 1
+                ))),
+                _ => Ok(Pass::Stop),
             })
             .collect()
     }
@@ -319,7 +361,7 @@ impl Task {
             check_inside_frame(robot, p)
                 .map_err(|e| Error::Invalid(format!("via {}: {e}", k + 1)))?;
         }
-        Path::new(poses)
+        Path::with_passes(poses, self.passes()?)
     }
 
     /// Plans the task on `robot` (its payload and limits already applied, see

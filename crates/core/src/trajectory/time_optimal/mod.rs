@@ -1,23 +1,26 @@
 //! The time-optimal scaling of each segment by reachability analysis (TOPP-RA, Pham & Pham,
 //! IEEE T-RO 2018).
 //!
-//! **Model.** On a segment the platform moves with `[v; ω] = ṡ d`, `[a; α] = s̈ d`, `d = [Δp; φ]`
-//! (see `path.rs`). With `u = s̈` and `x = ṡ²` the wrench the cables must balance is affine in
-//! `(u, x)` at every `s`:
+//! **Model.** On a segment the platform moves with `[v; ω] = ṡ q'(s)` and
+//! `[a; α] = s̈ q'(s) + ṡ² q''(s)` (`path.rs`: on a straight segment `q' = d = [Δp; φ]` and
+//! `q'' = 0`; through pass-through vias the blended corners curve). With `u = s̈` and `x = ṡ²`
+//! the wrench the cables must balance is affine in `(u, x)` at every `s`:
 //!
 //! ```text
-//! w(s) = w_gravity(s) + w_applied − u M(s) d − x b(s, φ)        (b: the bias wrench at ω = φ)
+//! w(s) = w_gravity(s) + w_applied − u M(s) q' − x (M(s) q'' + b(s, ω_s))   (b: the bias wrench at ω = ω_s)
 //! ```
 //!
 //! and the tensions are `τ = A⁺w + N λ` (A = J_invᵀ, N an orthonormal basis of its null space,
 //! `λ ∈ R^{N−6}`): the limits `t_min ≤ τ ≤ t_max` are linear in `z = (u, x, λ)`. The winch limits
 //! are linear too: `l̇_i = ṡ l_i'(s)` gives `x l_i'² ≤ v_max²`, and `l̈_i = u l_i' + x l_i''` gives
 //! `|u l_i' + x l_i''| ≤ a_max` (`l'`, `l''`: derivatives of the cable length along the path, in
-//! closed form). Optional platform limits bound `x` and `|u|`. So the exact set of feasible
-//! `(u, x)` at a grid point is the projection of a polytope in `z`, and every question TOPP-RA
+//! closed form). Optional platform limits bound `x` and `|u|` (where the path curves, the
+//! acceleration's normal part joins its tangential part in the rows of an inscribed 16-gon:
+//! `stages.rs`). So the exact set of feasible `(u, x)` at a grid point is the projection of a polytope in `z`, and every question TOPP-RA
 //! asks is a small LP in `z` (`core::lp`): no sampling of the tension problem.
 //!
-//! **Grid and passes.** `s_i = i/n`, `i = 0..n` (`n` = [`TimeOptimalOptions::grid`] intervals),
+//! **Grid and passes.** `s_i = i/n`, `i = 0..n` (`n` = [`TimeOptimalOptions::grid`] intervals;
+//! through pass-through vias about `n` per line, `Segment::grid`, with `Δ_i` per interval),
 //! `u` constant on each interval, so `x_{i+1} = x_i + 2Δ u_i`. Backward: the controllable sets
 //! `K_n = {0}` (rest at the end), `K_i = {x : ∃u feasible at s_i, x + 2Δu ∈ K_{i+1}}` (two LPs:
 //! min and max x). Forward from `x_0 = 0`: `u_i` = the largest feasible `u` at `(s_i, x_i)` with
@@ -47,16 +50,19 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::path::{Path, Segment, MIN_SEGMENT};
+mod stages;
+
+use super::path::{Path, Segment};
 use super::scaling::{Phase, TimeScaling};
 use super::{Infeasibility, MotionLimits, Plan, Trajectory, WinchLimits};
 use crate::dynamics::RigidBody;
 use crate::error::Result;
 use crate::kinematics::{CableState, PackedCables, FRAME_TOLERANCE};
-use crate::lp::{unit_row, Basis, DenseLp, LpStatus};
+use crate::lp::{Basis, DenseLp, LpStatus};
 use crate::robot::Robot;
 use crate::tension::fast::{FastTensionSolver, NullSpace};
 use crate::wrench::Wrench;
+use stages::Stages;
 
 /// Numerical caps on the platform's motion (see the module docs).
 const CAP_SPEED: f64 = 100.0;
@@ -124,9 +130,11 @@ pub(crate) fn plan_path(robot: &Robot, path: &Path, opts: &TimeOptimalOptions) -
         )));
     }
     let mut planner = Planner::new(robot, opts);
-    // Rest at every pose of the path first: the first pose that cannot be held is named.
-    for (k, pose) in path.poses().iter().enumerate() {
-        let (seg, s) = if k == 0 { (0, 0.0) } else { (k - 1, 1.0) };
+    // Rest at every stop of the path first: the first pose that cannot be held is named.
+    let stops = path.stop_indices();
+    for (j, &k) in stops.iter().enumerate() {
+        let pose = &path.poses()[k];
+        let (seg, s) = if j == 0 { (0, 0.0) } else { (j - 1, 1.0) };
         if let Some(why) = planner.rest_failure(&path.segments()[seg], s) {
             return Ok(Plan::Infeasible(Infeasibility {
                 segment: seg,
@@ -182,25 +190,6 @@ pub(crate) fn plan_path(robot: &Robot, path: &Path, opts: &TimeOptimalOptions) -
     ))
 }
 
-/// The per-grid-point LP data of one segment: rows over `z = (u, x, λ)` and the box.
-#[derive(Default)]
-struct Stages {
-    d: usize,
-    g: Vec<f64>,
-    h: Vec<f64>,
-    start: Vec<usize>,
-    /// Winch acceleration rows of each interval's end point in `(u, x)` of its start.
-    g_end: Vec<f64>,
-    h_end: Vec<f64>,
-    start_end: Vec<usize>,
-    u_max: Vec<f64>,
-    x_max: Vec<f64>,
-    lambda_max: Vec<f64>,
-    /// Per grid point, from [`Planner::factor_points`]: `tg, tm, tb` (n each), the null-space
-    /// basis (n·r) and `dl, el` (n each), so that a new round only re-emits the rows.
-    coef: Vec<f64>,
-}
-
 struct Planner<'a> {
     robot: &'a Robot,
     opts: &'a TimeOptimalOptions,
@@ -220,6 +209,9 @@ struct Planner<'a> {
     basis: Vec<f64>,
     dl: Vec<f64>,
     el: Vec<f64>,
+    /// Path derivatives at the current point: twist `ṡ q1`, acceleration `u q1 + x q2`.
+    q1: Vector6<f64>,
+    q2: Vector6<f64>,
     w0: Vector6<f64>,
     wm: Vector6<f64>,
     wb: Vector6<f64>,
@@ -251,6 +243,8 @@ impl<'a> Planner<'a> {
             basis: vec![0.0; n * r],
             dl: vec![0.0; n],
             el: vec![0.0; n],
+            q1: Vector6::zeros(),
+            q2: Vector6::zeros(),
             w0: Vector6::zeros(),
             wm: Vector6::zeros(),
             wb: Vector6::zeros(),
@@ -266,7 +260,9 @@ impl<'a> Planner<'a> {
 
     /// Kinematics and the wrench coefficients at `s` (no null space yet).
     fn kinematics(&mut self, seg: &Segment, s: f64) -> std::result::Result<(), PointError> {
-        let pose = seg.pose_at(s);
+        let (pose, q1, q2) = seg.derivatives(s);
+        self.q1 = q1;
+        self.q2 = q2;
         self.packed
             .ik_into(&pose, &mut self.cables)
             .map_err(|e| PointError::Kinematics(e.to_string()))?;
@@ -279,26 +275,28 @@ impl<'a> Planner<'a> {
         {
             return Err(PointError::Frame);
         }
-        let dir = Vector6::new(
-            seg.displacement.x,
-            seg.displacement.y,
-            seg.displacement.z,
-            seg.rotation.x,
-            seg.rotation.y,
-            seg.rotation.z,
+        let (dp, w) = (
+            q1.fixed_rows::<3>(0).into_owned(),
+            q1.fixed_rows::<3>(3).into_owned(),
+        );
+        let (ddp, dw) = (
+            q2.fixed_rows::<3>(0).into_owned(),
+            q2.fixed_rows::<3>(3).into_owned(),
         );
         self.w0 = (self.body.weight(&pose, &self.robot.gravity) + self.opts.applied).to_vector();
-        self.wm = self.body.mass_matrix(&pose) * dir;
-        self.wb = self.body.bias_wrench(&pose, &seg.rotation).to_vector();
-        // Cable length derivatives along s: L = R s_i + o − u_i, L' = φ × r_i + Δp,
-        // L'' = φ × (φ × r_i); l' = L̂·L', l'' = (|L'|² − l'²)/l + L̂·L''.
+        let mass = self.body.mass_matrix(&pose);
+        self.wm = mass * q1;
+        self.wb = mass * q2 + self.body.bias_wrench(&pose, &w).to_vector();
+        // Cable length derivatives along s: L = R s_i + o − u_i, L' = ω_s × r_i + p',
+        // L'' = ω_s' × r_i + ω_s × (ω_s × r_i) + p''; l' = L̂·L', l'' = (|L'|² − l'²)/l + L̂·L''
+        // (on a straight segment p' = Δp, ω_s = φ, p'' = ω_s' = 0).
         let n = self.n();
         let jac = self.cables.jacobian.as_slice();
         for i in 0..n {
             let uvec = Vector3::new(jac[i], jac[n + i], jac[2 * n + i]);
             let ri = self.cables.platform_points_world[i] - pose.position;
-            let d1 = seg.rotation.cross(&ri) + seg.displacement;
-            let d2 = seg.rotation.cross(&seg.rotation.cross(&ri));
+            let d1 = w.cross(&ri) + dp;
+            let d2 = dw.cross(&ri) + w.cross(&w.cross(&ri)) + ddp;
             let l1 = uvec.dot(&d1);
             self.dl[i] = l1;
             self.el[i] = (d1.norm_squared() - l1 * l1) / self.cables.lengths[i] + uvec.dot(&d2);
@@ -347,47 +345,13 @@ impl<'a> Planner<'a> {
         Ok(())
     }
 
-    /// Speed and acceleration bounds in s-units for a segment, `(x_max, |u|_max)`: the platform
-    /// limits where given, else the numerical caps; the flags say whether a cap (not a limit)
-    /// is the binding one.
-    fn s_caps(&self, seg: &Segment) -> (f64, f64, bool, bool) {
-        let (len, ang) = (seg.length(), seg.angle());
-        let p = &self.opts.platform;
-        let (mut x_max, mut u_max) = (f64::INFINITY, f64::INFINITY);
-        let (mut x_num, mut u_num) = (f64::INFINITY, f64::INFINITY);
-        let mut bound =
-            |x_lim: Option<f64>, x_cap: f64, u_lim: Option<f64>, u_cap: f64, size: f64| {
-                x_max = x_max.min((x_lim.unwrap_or(x_cap).min(x_cap) / size).powi(2));
-                x_num = x_num.min((x_cap / size).powi(2));
-                u_max = u_max.min(u_lim.unwrap_or(u_cap).min(u_cap) / size);
-                u_num = u_num.min(u_cap / size);
-            };
-        if len > MIN_SEGMENT {
-            bound(p.speed, CAP_SPEED, p.accel, CAP_ACCEL, len);
-        }
-        if ang > MIN_SEGMENT {
-            bound(
-                p.angular_speed,
-                CAP_ANGULAR_SPEED,
-                p.angular_accel,
-                CAP_ANGULAR_ACCEL,
-                ang,
-            );
-        }
-        (x_max, u_max, x_max >= x_num, u_max >= u_num)
-    }
-
     /// Kinematics and null-space coefficients of every grid point of `seg`, kept in
     /// `stages.coef` for the rounds. Err: the first grid point that cannot be used, and why.
-    fn factor_points(
-        &mut self,
-        seg: &Segment,
-        n_grid: usize,
-    ) -> std::result::Result<(), (f64, String)> {
+    fn factor_points(&mut self, seg: &Segment) -> std::result::Result<(), (f64, String)> {
         let mut coef = std::mem::take(&mut self.stages.coef);
         coef.clear();
-        for i in 0..=n_grid {
-            let s = i as f64 / n_grid as f64;
+        for i in 0..self.stages.grid.len() {
+            let s = self.stages.grid[i];
             let res = self.kinematics(seg, s).and_then(|()| self.factor());
             if let Err(e) = res {
                 self.stages.coef = coef;
@@ -410,6 +374,8 @@ impl<'a> Planner<'a> {
             ] {
                 coef.extend_from_slice(v);
             }
+            coef.extend_from_slice(self.q1.as_slice());
+            coef.extend_from_slice(self.q2.as_slice());
         }
         self.stages.coef = coef;
         Ok(())
@@ -418,7 +384,7 @@ impl<'a> Planner<'a> {
     /// Loads grid point `i`'s coefficients from `coef` into the planner's working vectors.
     fn restore_point(&mut self, coef: &[f64], i: usize) {
         let n = self.n();
-        let stride = 5 * n + n * (n - 6);
+        let stride = 5 * n + n * (n - 6) + 12;
         let mut at = i * stride;
         for v in [
             &mut self.tg,
@@ -432,147 +398,10 @@ impl<'a> Planner<'a> {
             v.copy_from_slice(&coef[at..at + len]);
             at += len;
         }
-    }
-
-    /// Builds the LP rows of every grid point of `seg` (factored by
-    /// [`Planner::factor_points`]) with tension margin `margin` (N) and winch limits scaled by
-    /// `shrink`.
-    fn build(&mut self, seg: &Segment, n_grid: usize, margin: f64, shrink: f64) {
-        let n = self.n();
-        let r = n - 6;
-        let d = 2 + r;
-        let (x_cap, u_cap, _, _) = self.s_caps(seg);
-        let mut st = std::mem::take(&mut self.stages);
-        st.d = d;
-        st.g.clear();
-        st.h.clear();
-        st.start.clear();
-        st.g_end.clear();
-        st.h_end.clear();
-        st.start_end.clear();
-        st.u_max.clear();
-        st.x_max.clear();
-        st.lambda_max.clear();
-        let lo: Vec<f64> = self
-            .t_min
-            .iter()
-            .zip(&self.t_max)
-            .map(|(l, h)| {
-                let m = if h.is_finite() {
-                    margin.min(0.25 * (h - l))
-                } else {
-                    margin
-                };
-                l + m
-            })
-            .collect();
-        let hi: Vec<f64> = self
-            .t_min
-            .iter()
-            .zip(&self.t_max)
-            .map(|(l, h)| h - margin.min(0.25 * (h - l)))
-            .collect();
-        let vmax = self.opts.winch.cable_speed_max.map(|v| v * shrink);
-        let amax = self.opts.winch.cable_accel_max.map(|a| a * shrink);
-        for i in 0..=n_grid {
-            self.restore_point(&st.coef, i);
-            if let (Some(a), true) = (amax, i > 0) {
-                // Interval i − 1 ends here: with u constant on it, x = x_{i−1} + 2Δu, so
-                // l̈ = u l' + x l'' is linear in (u, x_{i−1}) and holds exactly at both ends.
-                let two_delta = 2.0 / n_grid as f64;
-                for c in 0..n {
-                    for sign in [1.0, -1.0] {
-                        self.row.fill(0.0);
-                        self.row[0] = sign * (self.dl[c] + two_delta * self.el[c]);
-                        self.row[1] = sign * self.el[c];
-                        let mut b = a;
-                        push_into(&mut st.g_end, &mut st.h_end, &mut self.row, &mut b);
-                    }
-                }
-            }
-            // Interval i's end rows start here (none before the first point).
-            st.start_end.push(st.h_end.len());
-            st.start.push(st.h.len());
-            let mut scale = 1.0f64;
-            let mut x_max = x_cap;
-            for c in 0..n {
-                scale = scale.max(self.tg[c].abs()).max(self.t_min[c].abs());
-                if self.t_max[c].is_finite() {
-                    scale = scale.max(self.t_max[c].abs());
-                }
-                // Lower limit: −τ ≤ −lo.
-                self.row[0] = self.tm[c];
-                self.row[1] = self.tb[c];
-                for j in 0..r {
-                    self.row[2 + j] = -self.basis[j * n + c];
-                }
-                let mut b = self.tg[c] - lo[c];
-                push(&mut st, &mut self.row, &mut b);
-                if hi[c].is_finite() {
-                    self.row[0] = -self.tm[c];
-                    self.row[1] = -self.tb[c];
-                    for j in 0..r {
-                        self.row[2 + j] = self.basis[j * n + c];
-                    }
-                    let mut b = hi[c] - self.tg[c];
-                    push(&mut st, &mut self.row, &mut b);
-                }
-                if let Some(v) = vmax {
-                    let d2 = self.dl[c] * self.dl[c];
-                    if d2 > 0.0 {
-                        x_max = x_max.min(v * v / d2);
-                    }
-                }
-                if let Some(a) = amax {
-                    for sign in [1.0, -1.0] {
-                        self.row.fill(0.0);
-                        self.row[0] = sign * self.dl[c];
-                        self.row[1] = sign * self.el[c];
-                        let mut b = a;
-                        push(&mut st, &mut self.row, &mut b);
-                    }
-                }
-            }
-            st.u_max.push(u_cap);
-            st.x_max.push(x_max);
-            st.lambda_max.push(1e4 * scale);
-        }
-        st.start.push(st.h.len());
-        self.stages = st;
-    }
-
-    /// Loads grid point `i` into the LP with the box `u ∈ ±u_max`, `x ∈ [x_lo, x_hi]`.
-    fn load(&mut self, i: usize, x_lo: f64, x_hi: f64) {
-        let st = &self.stages;
-        let d = st.d;
-        let (a, b) = (st.start[i], st.start[i + 1]);
-        self.lp.clear_rows();
-        self.lp.extend_unit_rows(&st.g[a * d..b * d], &st.h[a..b]);
-        if i + 1 < st.start_end.len() {
-            let (a, b) = (st.start_end[i], st.start_end[i + 1]);
-            self.lp
-                .extend_unit_rows(&st.g_end[a * d..b * d], &st.h_end[a..b]);
-        }
-        self.lp.lo[0] = -st.u_max[i];
-        self.lp.hi[0] = st.u_max[i];
-        self.lp.lo[1] = x_lo;
-        self.lp.hi[1] = x_hi.min(st.x_max[i]);
-        for j in 2..d {
-            self.lp.lo[j] = -st.lambda_max[i];
-            self.lp.hi[j] = st.lambda_max[i];
-        }
-    }
-
-    /// Adds `k_lo ≤ x + 2Δu ≤ k_hi` to the loaded LP.
-    fn push_reach(&mut self, delta: f64, k_lo: f64, k_hi: f64) {
-        let d = self.lp.dim();
-        self.row.fill(0.0);
-        self.row[0] = 2.0 * delta;
-        self.row[1] = 1.0;
-        self.lp.push_row(&self.row[..d], k_hi);
-        self.row[0] = -2.0 * delta;
-        self.row[1] = -1.0;
-        self.lp.push_row(&self.row[..d], -k_lo);
+        self.q1.as_mut_slice().copy_from_slice(&coef[at..at + 6]);
+        self.q2
+            .as_mut_slice()
+            .copy_from_slice(&coef[at + 6..at + 12]);
     }
 
     /// One segment: the scaling, or where and why no timing exists.
@@ -592,17 +421,24 @@ impl<'a> Planner<'a> {
         let mut margin = MARGIN0 * scale;
         let mut shrink_frac = MARGIN0;
         let mut last = None;
-        self.factor_points(seg, n_grid)?;
+        self.stages.grid = seg.grid(n_grid);
+        self.factor_points(seg)?;
         for round in 1..=ROUNDS {
-            self.build(seg, n_grid, margin, 1.0 - shrink_frac);
-            let (xs, us) = self.passes(n_grid)?;
-            let scaling = phases(&xs, &us).ok_or((
+            self.build(margin, 1.0 - shrink_frac);
+            let (xs, us) = self.passes()?;
+            let scaling = phases(&self.stages.grid, &xs, &us).ok_or((
                 0.0,
                 "the limits only allow the platform to stand still".to_string(),
             ))?;
-            let (x_cap, u_cap, x_num, u_num) = self.s_caps(seg);
-            let capped = (x_num && xs.iter().any(|&x| x >= 0.999 * x_cap))
-                || (u_num && us.iter().any(|&u| u.abs() >= 0.999 * u_cap));
+            let st = &self.stages;
+            let capped = xs
+                .iter()
+                .zip(&st.x_num)
+                .any(|(&x, cap)| cap.is_some_and(|c| x >= 0.999 * c))
+                || us
+                    .iter()
+                    .zip(&st.u_num)
+                    .any(|(&u, cap)| cap.is_some_and(|c| u.abs() >= 0.999 * c));
             let check = self.verify(seg, &xs, &us);
             let verified = check == Check::Passed;
             let rep = TimeOptimalReport {
@@ -627,11 +463,19 @@ impl<'a> Planner<'a> {
 
     /// Backward (controllable sets) and forward (greedy) passes over the built stages.
     #[allow(clippy::type_complexity)]
-    fn passes(
+    fn passes(&mut self) -> std::result::Result<(Vec<f64>, Vec<f64>), (f64, String)> {
+        let grid = std::mem::take(&mut self.stages.grid);
+        let res = self.passes_on(&grid);
+        self.stages.grid = grid;
+        res
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn passes_on(
         &mut self,
-        n_grid: usize,
+        grid: &[f64],
     ) -> std::result::Result<(Vec<f64>, Vec<f64>), (f64, String)> {
-        let delta = 1.0 / n_grid as f64;
+        let n_grid = grid.len() - 1;
         let d = self.lp.dim();
         let mut c = vec![0.0; d];
         let mut k_lo = vec![0.0; n_grid + 1];
@@ -641,6 +485,7 @@ impl<'a> Planner<'a> {
         let (mut basis_hi, mut basis_lo, mut basis_fw) =
             (Basis::default(), Basis::default(), Basis::default());
         for i in (0..n_grid).rev() {
+            let delta = grid[i + 1] - grid[i];
             self.load(i, 0.0, f64::INFINITY);
             let tol = 1e-9 * (1.0 + k_hi[i + 1]);
             self.push_reach(delta, k_lo[i + 1] - tol, k_hi[i + 1] + tol);
@@ -648,14 +493,14 @@ impl<'a> Planner<'a> {
             c[1] = 1.0;
             if self.lp.maximize_warm(&c, &mut basis_hi) != LpStatus::Optimal {
                 return Err((
-                    i as f64 * delta,
+                    grid[i],
                     "no motion within the limits can reach the end at rest from here".into(),
                 ));
             }
             k_hi[i] = self.lp.z[1].max(0.0);
             c[1] = -1.0;
             if self.lp.maximize_warm(&c, &mut basis_lo) != LpStatus::Optimal {
-                return Err((i as f64 * delta, "the reachability LP failed".into()));
+                return Err((grid[i], "the reachability LP failed".into()));
             }
             k_lo[i] = self.lp.z[1].max(0.0);
         }
@@ -667,6 +512,7 @@ impl<'a> Planner<'a> {
         c.fill(0.0);
         c[0] = 1.0;
         for i in 0..n_grid {
+            let delta = grid[i + 1] - grid[i];
             let x = xs[i];
             let mut ok = false;
             for relax in [1e-9, 1e-6, 1e-3] {
@@ -681,10 +527,7 @@ impl<'a> Planner<'a> {
                 }
             }
             if !ok {
-                return Err((
-                    i as f64 * delta,
-                    "the forward pass left the controllable set".into(),
-                ));
+                return Err((grid[i], "the forward pass left the controllable set".into()));
             }
             let u = self.lp.z[0];
             xs[i + 1] = if i + 1 == n_grid {
@@ -701,14 +544,28 @@ impl<'a> Planner<'a> {
     /// failed first, if any.
     fn verify(&mut self, seg: &Segment, xs: &[f64], us: &[f64]) -> Check {
         let n_grid = us.len();
-        let delta = 1.0 / n_grid as f64;
+        let grid = std::mem::take(&mut self.stages.grid);
+        let check = self.verify_on(seg, &grid, xs, us, n_grid);
+        self.stages.grid = grid;
+        check
+    }
+
+    fn verify_on(
+        &mut self,
+        seg: &Segment,
+        grid: &[f64],
+        xs: &[f64],
+        us: &[f64],
+        n_grid: usize,
+    ) -> Check {
         let vmax = self.opts.winch.cable_speed_max;
         let amax = self.opts.winch.cable_accel_max;
         let mut result = Check::Passed;
         for i in 0..n_grid {
             let u = us[i];
+            let delta = grid[i + 1] - grid[i];
             for frac in [0.5, 1.0] {
-                let s = (i as f64 + frac) * delta;
+                let s = grid[i] + frac * delta;
                 let x = (xs[i] + 2.0 * u * frac * delta).max(0.0);
                 if self.kinematics(seg, s).is_err() {
                     return Check::Tension;
@@ -745,32 +602,14 @@ enum Check {
     Winch,
 }
 
-/// Scales a row to unit norm and appends it to a stage's rows.
-fn push(st: &mut Stages, row: &mut [f64], b: &mut f64) {
-    push_into(&mut st.g, &mut st.h, row, b);
-}
-
-/// Scales a row to unit norm and appends it to `g`, `h`.
-fn push_into(g: &mut Vec<f64>, h: &mut Vec<f64>, row: &mut [f64], b: &mut f64) {
-    if unit_row(row, b) {
-        g.extend_from_slice(row);
-        h.push(*b);
-    } else if *b < 0.0 {
-        // 0 ≤ b < 0: never satisfiable; a row that no z meets.
-        let d = row.len();
-        g.extend(std::iter::repeat_n(0.0, d));
-        h.push(-1.0);
-    }
-}
-
 /// The phases of constant `s̈` from the grid values `x_i = ṡ²` and `u_i`; None when an interval
 /// would take forever (the platform must stop inside the segment).
-fn phases(xs: &[f64], us: &[f64]) -> Option<TimeScaling> {
+fn phases(grid: &[f64], xs: &[f64], us: &[f64]) -> Option<TimeScaling> {
     let n = us.len();
-    let delta = 1.0 / n as f64;
     let mut phases = Vec::with_capacity(n);
     let mut t = 0.0;
     for i in 0..n {
+        let delta = grid[i + 1] - grid[i];
         let (v0, v1) = (xs[i].max(0.0).sqrt(), xs[i + 1].max(0.0).sqrt());
         let dt = 2.0 * delta / (v0 + v1);
         if !(dt.is_finite() && dt > 0.0) {
@@ -778,7 +617,7 @@ fn phases(xs: &[f64], us: &[f64]) -> Option<TimeScaling> {
         }
         phases.push(Phase {
             t0: t,
-            s0: i as f64 * delta,
+            s0: grid[i],
             v0,
             a0: (v1 - v0) / dt,
             jerk: 0.0,
