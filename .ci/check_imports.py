@@ -23,7 +23,7 @@ LONG_FILES = {
     "src/ui/panels.rs": 859,
     "src/ui/motion_panel.rs": 837,
     "src/ui/motion.rs": 1019,
-    "src/render/renderer.rs": 1073,
+    "src/render/renderer.rs": 930,
 }
 
 

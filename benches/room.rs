@@ -1,6 +1,7 @@
 //! Collision checks and planning among obstacles (`core::room`): seed8 in a scene of 20 boxes
 //! (racks along the walls, pallets, pillars), the fast verdict `is_free` (the planner's validity
-//! check) and the full report `check` (every distance) per pose at random poses; one certified
+//! check) and the full report `check` (every distance) per pose at random poses, also with a
+//! mesh obstacle (assets/rooms/tank.toml: its tree) beside the boxes; one certified
 //! sweep of a 1 m move; and `cdpr plan`'s whole computation on assets/tasks/warehouse.toml.
 
 use std::hint::black_box;
@@ -87,6 +88,33 @@ fn bench(c: &mut Criterion) {
             black_box(check(&robot, &poses[k], &states[k], &room).min_clearance)
         })
     });
+    // The same 20 boxes and the tank of assets/rooms/tank.toml (a 192-triangle mesh) beside
+    // them, next to the platform's path.
+    let mut with_mesh = room.clone();
+    with_mesh.merge(
+        Room::read(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/rooms/tank.toml"),
+        )
+        .expect("the tank"),
+    );
+    g.bench_function(
+        "is_free, seed8 among 20 boxes and a 192-triangle mesh",
+        |b| {
+            b.iter(|| {
+                k = (k + 1) % poses.len();
+                black_box(is_free(&robot, &poses[k], &states[k], &with_mesh))
+            })
+        },
+    );
+    g.bench_function(
+        "check (every distance), 20 boxes and a 192-triangle mesh",
+        |b| {
+            b.iter(|| {
+                k = (k + 1) % poses.len();
+                black_box(check(&robot, &poses[k], &states[k], &with_mesh).min_clearance)
+            })
+        },
+    );
     let (a, bpose) = (
         Pose::from_position(nalgebra::Vector3::new(-0.5, 0.0, 1.5)),
         Pose::from_position(nalgebra::Vector3::new(0.5, 0.0, 1.5)),

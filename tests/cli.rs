@@ -3029,3 +3029,63 @@ fn trajectory_pass_through_vias() {
         bad_input(&["trajectory", "--task", f.to_str().expect("utf-8")], needle);
     }
 }
+
+/// Mesh obstacles from the command line: the tank (an OBJ relative to its obstacles file) is hit
+/// by the platform and fingers below its top and clears them by 0.1 m above it (JSON `min_clearance`); a bad
+/// mesh is one line and exit 2, nothing written.
+#[test]
+fn mesh_obstacles_are_judged_and_bad_meshes_refused() {
+    let tank = "assets/rooms/tank.toml";
+    let free = json(&[
+        "solve",
+        "--position",
+        "1.5,-1.5,1.8",
+        "--obstacles",
+        tank,
+        "--json",
+    ]);
+    let least = free["min_clearance"].as_f64().unwrap_or(f64::NAN);
+    assert!((least - 0.1).abs() < 1e-9, "{least}");
+    assert_eq!(free["collisions"], serde_json::json!([]));
+    let out = cdpr(&[
+        "solve",
+        "--position",
+        "1.5,-1.5,1.0",
+        "--obstacles",
+        tank,
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let hit: Value = serde_json::from_slice(&out.stdout).unwrap_or(Value::Null);
+    let bodies: Vec<&str> = hit["collisions"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|c| c["body"].as_str()).collect())
+        .unwrap_or_default();
+    // The platform (z 0.7 … 1.3 m) and the fingers below it all reach into the 1.2 m tank.
+    assert_eq!(bodies, ["platform", "finger 1", "finger 2"]);
+    let dir = tempfile::tempdir().expect("temp dir");
+    for (spec, needle) in [
+        (
+            "mesh = \"nowhere.stl\"",
+            "obstacle 'm': cannot read mesh file",
+        ),
+        ("mesh = \"m.stl\"", "neither a binary STL"),
+        ("mesh = \"m.stl\"\nsize = [1, 1, 1]", "not both"),
+    ] {
+        std::fs::write(dir.path().join("m.stl"), b"garbage, not a mesh").expect("write");
+        let f = dir.path().join("room.toml");
+        std::fs::write(&f, format!("[[obstacle]]\nname = \"m\"\n{spec}\n")).expect("write");
+        let out = dir.path().join("shot.png");
+        bad_input(
+            &[
+                "snapshot",
+                "--obstacles",
+                f.to_str().expect("utf-8"),
+                "--out",
+                out.to_str().expect("utf-8"),
+            ],
+            needle,
+        );
+        assert!(!out.exists());
+    }
+}

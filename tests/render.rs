@@ -511,6 +511,55 @@ fn snapshot_draws_the_obstacles_and_what_hits_them() {
     egui_kittest::image_snapshot_options(&a, "seed8_warehouse", &options);
 }
 
+/// A mesh obstacle (assets/rooms/tank.toml, a 192-triangle OBJ) is drawn translucent where it
+/// stands, red when something hits it: the tank under the platform's fingers, and the same tank
+/// free (drawn in grey) with the platform high above it. Compared with a reference.
+#[test]
+fn snapshot_draws_a_mesh_obstacle_red_when_hit() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let options = SnapshotOptions::new().threshold(0.6).max_failed_pixels(40);
+    let shot = |name: &str, position: &str| {
+        let out = dir.path().join(name);
+        let o = cdpr(&[
+            "snapshot",
+            "--size",
+            "640x400",
+            "--method",
+            "qp",
+            "--position",
+            position,
+            "--obstacles",
+            "assets/rooms/tank.toml",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (
+            image::open(&out).expect("png").to_rgba8(),
+            String::from_utf8_lossy(&o.stdout).to_string(),
+        )
+    };
+    let (hit, said) = shot("hit.png", "1.5,-1.5,1.0");
+    assert!(
+        said.contains("status collision") && said.contains("'tank'"),
+        "{said}"
+    );
+    let (free, said) = shot("free.png", "1.5,-1.5,2.2");
+    assert!(said.contains("status feasible"), "{said}");
+    let reddish = |img: &image::RgbaImage| {
+        img.pixels()
+            .filter(|p| p[0] > 150 && u32::from(p[1]) + u32::from(p[2]) < 2 * u32::from(p[0]) - 100)
+            .count()
+    };
+    assert!(
+        reddish(&hit) > reddish(&free) + 500,
+        "{} vs {}",
+        reddish(&hit),
+        reddish(&free)
+    );
+    egui_kittest::image_snapshot_options(&hit, "seed8_tank_mesh", &options);
+}
+
 /// `cdpr snapshot` draws the load arrows (the references above show the weight, and the applied
 /// force where there is one); `--no-load-arrows` leaves them out and changes nothing else.
 #[test]

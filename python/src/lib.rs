@@ -584,7 +584,8 @@ impl PyRoom {
     }
 
     /// The obstacles as dicts: `name`, `center` (m), `size` (m, full edges), `quaternion`
-    /// (w, x, y, z).
+    /// (w, x, y, z); a mesh also `mesh` (its file) and `triangles` (for a box both None), its
+    /// center and size those of its bounds.
     fn obstacles(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let list = PyList::empty(py);
         for o in &self.room.obstacles {
@@ -597,6 +598,12 @@ impl PyRoom {
                 "quaternion",
                 [c.rotation.w, c.rotation.i, c.rotation.j, c.rotation.k],
             )?;
+            // A mesh: its file and triangle count (center, size: its bounds).
+            d.set_item(
+                "mesh",
+                o.mesh.as_ref().map(|m| m.source.path.display().to_string()),
+            )?;
+            d.set_item("triangles", o.mesh.as_ref().map(|m| m.triangles().len()))?;
             list.append(d)?;
         }
         Ok(list.into_any().unbind())

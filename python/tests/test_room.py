@@ -18,6 +18,7 @@ import cdpr
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 WAREHOUSE = str(REPO / "assets" / "rooms" / "warehouse.toml")
+TANK = str(REPO / "assets" / "rooms" / "tank.toml")
 TASK = str(REPO / "assets" / "tasks" / "warehouse.toml")
 
 
@@ -145,6 +146,67 @@ def test_distances_agree_with_fcl(seed8):
         np.testing.assert_allclose(ours, least, atol=1e-6, err_msg=f"trial {trial}")
         compared += 1
     assert compared >= 15
+
+
+def _robot_parts(seed8, p, yaw, radius=0.003):
+    """FCL objects of seed8 at position p, yaw (deg): eight cable capsules and three body boxes."""
+    solved = seed8.solve(list(p), rpy_deg=[0, 0, yaw])
+    ends = solved.get("exit_points") or [c["frame_point"] for c in seed8.to_dict()["cables"]]
+    lengths = np.array(solved["lengths"])
+    units = np.array(solved["unit_vectors"])
+    parts = []
+    for i in range(8):
+        a = np.array(ends[i])
+        parts.append(_capsule(a, a + units[i] * lengths[i], radius))
+    w, x, y, z = solved["quaternion"]
+    rot = np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+    for center_local, size in [([0, 0, 0], [0.6, 0.6, 0.6]), ([0, 0.1, -0.4], [0.6, 0.1, 0.2]),
+                               ([0, -0.1, -0.4], [0.6, 0.1, 0.2])]:
+        center = np.asarray(p, float) + rot @ np.array(center_local, float)
+        parts.append(fcl.CollisionObject(fcl.Box(*size), fcl.Transform(rot, center)))
+    return parts
+
+
+def test_mesh_distances_agree_with_fcl(seed8):
+    """The tank (a 192-triangle OBJ) as FCL's BVH mesh model: at random poses round it, the
+    least positive distance of every cable and body part agrees with ours to 5e-6 m (FCL's GJK
+    is the looser of the two) and is never below ours."""
+    room = cdpr.Room.load(TANK)
+    (tank,) = room.obstacles()
+    assert tank["mesh"].endswith("tank.obj") and tank["triangles"] == 192
+    verts, faces = [], []
+    for line in (REPO / "assets" / "rooms" / "tank.obj").read_text().splitlines():
+        if line.startswith("v "):
+            verts.append([float(v) for v in line.split()[1:4]])
+        elif line.startswith("f "):
+            faces.append([int(v) - 1 for v in line.split()[1:4]])
+    verts = np.array(verts) + np.array([1.5, -1.5, 0.0])
+    model = fcl.BVHModel()
+    model.beginModel(len(verts), len(faces))
+    model.addSubModel(verts, np.array(faces))
+    model.endModel()
+    mesh = fcl.CollisionObject(model, fcl.Transform())
+    rng = np.random.default_rng(5)
+    compared = 0
+    for trial in range(40):
+        p = rng.uniform([0.2, -2.6, 0.9], [2.6, -0.4, 2.6])
+        yaw = rng.uniform(-30, 30)
+        ours = seed8.collisions([p], rpy_deg=[0, 0, yaw], room=room)["min_clearance"][0]
+        if ours <= 1e-3:
+            continue
+        least = min(fcl.distance(part, mesh, fcl.DistanceRequest(), fcl.DistanceResult())
+                    for part in _robot_parts(seed8, p, yaw))
+        # FCL's capsule-to-triangle distance is iterative (GJK): here up to 1.4e-6 m long (trial
+        # 17, cable 8: FCL 0.1212729 m; ours 0.12127148263954, which a ternary search of the
+        # convex point-to-triangle distance along the cable reproduces to 1e-16).
+        np.testing.assert_allclose(ours, least, atol=5e-6, err_msg=f"trial {trial} at {p}")
+        assert ours <= least + 1e-9, f"trial {trial}: ours {ours} above FCL's {least}"
+        compared += 1
+    assert compared >= 20
 
 
 def test_the_workspace_marks_the_colliding_points_as_the_command_line(seed8, tmp_path):

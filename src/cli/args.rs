@@ -273,7 +273,7 @@ pub struct StateArg {
 /// `--obstacles FILE.toml` (repeatable; all add up) and `--clearance M`: the room around the robot.
 #[derive(Debug, Clone, Default, Args)]
 pub struct RoomArg {
-    /// An obstacles file (TOML `[[obstacle]]` boxes; docs/reference.md); repeat to add more.
+    /// An obstacles file (TOML `[[obstacle]]` boxes and meshes; docs/reference.md); repeat to add more.
     #[arg(long = "obstacles", value_name = "FILE.toml")]
     pub obstacles: Vec<std::path::PathBuf>,
     /// Least distance kept from every obstacle, m (overrides the files' `clearance`).

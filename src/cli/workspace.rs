@@ -349,7 +349,8 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
                     // Shards of different rooms must not merge.
                     "obstacles": options.room.obstacles.iter().map(|o| {
                         let c = &o.cuboid;
-                        json!([o.name, c.center.as_slice(), c.half.as_slice(), [c.rotation.w, c.rotation.i, c.rotation.j, c.rotation.k]])
+                        let mesh = o.mesh.as_ref().map(|m| json!([m.triangles().len(), m.fingerprint()]));
+                        json!([o.name, c.center.as_slice(), c.half.as_slice(), [c.rotation.w, c.rotation.i, c.rotation.j, c.rotation.k], mesh])
                     }).collect::<Vec<_>>(),
                     "clearance": options.room.clearance,
                 });

@@ -28,6 +28,29 @@ pub struct Mesh {
 }
 
 impl Mesh {
+    /// A flat-shaded mesh of world triangles in f64 (three vertices each, with the face normal);
+    /// degenerate triangles are left out.
+    pub fn from_triangles<'a>(
+        triangles: impl IntoIterator<Item = &'a [nalgebra::Vector3<f64>; 3]>,
+    ) -> Self {
+        let mut m = Self::default();
+        for t in triangles {
+            let n = (t[1] - t[0]).cross(&(t[2] - t[0]));
+            let len = n.norm();
+            if !(len > 0.0 && len.is_finite()) {
+                continue;
+            }
+            let n = n / len;
+            let normal = [n.x as f32, n.y as f32, n.z as f32];
+            for v in t {
+                m.push([v.x as f32, v.y as f32, v.z as f32], normal);
+                let k = m.vertices.len() as u32 - 1;
+                m.indices.push(k);
+            }
+        }
+        m
+    }
+
     fn push(&mut self, position: [f32; 3], normal: [f32; 3]) -> u32 {
         self.vertices.push(Vertex { position, normal });
         (self.vertices.len() - 1) as u32

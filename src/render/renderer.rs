@@ -37,7 +37,9 @@ use wgpu::util::DeviceExt;
 use super::camera::Camera;
 use super::colormap::{linear_rgba, Rgba8};
 use super::mesh::{Mesh, Vertex};
-use super::scene::{palette, Scene, SceneArrow};
+use super::scene::Scene;
+
+mod instances;
 
 /// Bands of the one-sample path's background (`BANDS` in shaders/background.wgsl).
 const BACKGROUND_BANDS: u32 = 32;
@@ -255,6 +257,10 @@ pub struct Renderer {
     meshes: [GpuMesh; 4],
     /// The workspace surface the GPU holds, and the scene mesh it was made from.
     surface: Option<(std::sync::Arc<Mesh>, GpuMesh)>,
+    /// The mesh obstacles the GPU holds, each with the core mesh it was made from, and the first
+    /// of their instances (one each, in the scene's order).
+    room_meshes: Vec<(Arc<crate::core::room::TriMesh>, GpuMesh)>,
+    room_first: u32,
     instances: wgpu::Buffer,
     instance_capacity: usize,
     /// This frame's instances (reused: no allocation per frame).
@@ -583,6 +589,8 @@ impl Renderer {
             uploaded: Vec::with_capacity(instance_capacity),
             uploaded_globals: None,
             surface: None,
+            room_meshes: Vec::new(),
+            room_first: 0,
             draws: [(Pipe::Lit, MeshKind::Cube, 0, 0); MAX_DRAWS],
             n_draws: 0,
             targets: None,
@@ -732,156 +740,6 @@ impl Renderer {
         }
     }
 
-    /// Fills `scratch` with this frame's instances, grouped into `draws`.
-    fn collect(&mut self, scene: &Scene) {
-        let out = &mut self.scratch;
-        out.clear();
-        let mut draws = [(Pipe::Lit, MeshKind::Cube, 0u32, 0u32); MAX_DRAWS];
-        let mut n = 0;
-        let mut group = |out: &Vec<Instance>, start: usize, pipe: Pipe, mesh: MeshKind| {
-            if out.len() > start && n < MAX_DRAWS {
-                draws[n] = (pipe, mesh, start as u32, out.len() as u32);
-                n += 1;
-            }
-        };
-        let start = out.len();
-        for bx in &scene.boxes {
-            out.push(Instance::new(
-                bx.center,
-                bx.rotation,
-                bx.size,
-                bx.color,
-                1.0,
-                0.0,
-            ));
-        }
-        group(out, start, Pipe::Lit, MeshKind::Cube);
-        let r = scene.cable_radius;
-        let start = out.len();
-        for c in scene.cables.iter().filter(|c| c.is_straight()) {
-            let len = c.start.distance(c.end);
-            let dashes = if c.outside_limits {
-                (len / (10.0 * r)).max(1.0).round() + 0.45
-            } else {
-                0.0
-            };
-            out.push(Instance::segment(c.start, c.end, r, c.color, 0.55, dashes));
-        }
-        let axes: [(Vec3, Rgba8); 3] = [
-            (Vec3::X, [220, 50, 47, 255]),
-            (Vec3::Y, [40, 170, 70, 255]),
-            (Vec3::Z, [38, 110, 230, 255]),
-        ];
-        let (l, ra) = (scene.axes_length, 1.5 * r);
-        if l > 0.0 {
-            for (axis, color) in axes {
-                out.push(Instance::segment(
-                    Vec3::ZERO,
-                    0.78 * l * axis,
-                    ra,
-                    color,
-                    0.6,
-                    0.0,
-                ));
-            }
-        }
-        for a in scene.arrows.iter().filter(|a| !a.on_top) {
-            out.push(arrow_shaft(a));
-        }
-        group(out, start, Pipe::Lit, MeshKind::Cylinder);
-        let start = out.len();
-        if l > 0.0 {
-            for (axis, color) in axes {
-                out.push(Instance::segment(
-                    0.76 * l * axis,
-                    l * axis,
-                    2.6 * ra,
-                    color,
-                    0.6,
-                    0.0,
-                ));
-            }
-        }
-        for a in scene.arrows.iter().filter(|a| !a.on_top && a.head) {
-            out.push(arrow_head(a));
-        }
-        group(out, start, Pipe::Lit, MeshKind::Cone);
-        let start = out.len();
-        for s in scene.spheres.iter().chain(&scene.points) {
-            out.push(Instance::new(
-                s.center,
-                Quat::IDENTITY,
-                Vec3::splat(s.radius),
-                s.color,
-                1.0,
-                0.0,
-            ));
-        }
-        if l > 0.0 {
-            out.push(Instance::new(
-                Vec3::ZERO,
-                Quat::IDENTITY,
-                Vec3::splat(1.6 * ra),
-                [235, 235, 235, 255],
-                0.8,
-                0.0,
-            ));
-        }
-        group(out, start, Pipe::Lit, MeshKind::Sphere);
-        let start = out.len();
-        for c in scene.cables.iter().filter(|c| c.is_straight()) {
-            // Every cable has a dark rim so light colours read on the light background; a cable
-            // outside its limits gets a fat magenta one instead, one that hits something a fat
-            // red one.
-            let (rim, rim_color) = if c.colliding {
-                (2.6 * r, palette::COLLISION)
-            } else if c.outside_limits {
-                (2.3 * r, palette::OUTSIDE_LIMITS)
-            } else {
-                (1.45 * r, palette::CABLE_RIM)
-            };
-            out.push(Instance::segment(c.start, c.end, rim, rim_color, 0.0, 0.0));
-        }
-        group(out, start, Pipe::Outline, MeshKind::Cylinder);
-        let start = out.len();
-        for bx in &scene.ghosts {
-            out.push(Instance::new(
-                bx.center,
-                bx.rotation,
-                bx.size,
-                bx.color,
-                1.0,
-                0.0,
-            ));
-        }
-        group(out, start, Pipe::Ghost, MeshKind::Cube);
-        let start = out.len();
-        if let Some(surface) = &scene.surface {
-            let (at, size) = (Vec3::ZERO, Vec3::ONE);
-            out.push(Instance::new(
-                at,
-                Quat::IDENTITY,
-                size,
-                surface.color,
-                1.0,
-                0.0,
-            ));
-        }
-        group(out, start, Pipe::Ghost, MeshKind::Surface);
-        let start = out.len();
-        for a in scene.arrows.iter().filter(|a| a.on_top) {
-            out.push(arrow_shaft(a));
-        }
-        group(out, start, Pipe::OnTop, MeshKind::Cylinder);
-        let start = out.len();
-        for a in scene.arrows.iter().filter(|a| a.on_top && a.head) {
-            out.push(arrow_head(a));
-        }
-        group(out, start, Pipe::OnTop, MeshKind::Cone);
-        self.draws = draws;
-        self.n_draws = n;
-    }
-
     /// Draws `scene` from `camera` into `target` (a view of a `size` texture of this renderer's
     /// format), recording into `encoder`. Clears the target; submit the encoder afterwards.
     #[allow(clippy::too_many_arguments)]
@@ -936,6 +794,18 @@ impl Renderer {
             }
             None => self.surface = None,
             _ => {}
+        }
+        // Mesh obstacles: keep the uploaded ones the scene still has, upload the new ones.
+        let mut held = std::mem::take(&mut self.room_meshes);
+        for m in &scene.meshes {
+            match held.iter().position(|(h, _)| Arc::ptr_eq(h, &m.mesh)) {
+                Some(k) => self.room_meshes.push(held.swap_remove(k)),
+                None => {
+                    let mesh = Mesh::from_triangles(m.mesh.triangles());
+                    let gpu = GpuMesh::new(device, &mesh, "cdpr obstacle mesh");
+                    self.room_meshes.push((m.mesh.clone(), gpu));
+                }
+            }
         }
         if self.scratch.len() > self.instance_capacity {
             self.instance_capacity = self.scratch.len().next_power_of_two();
@@ -1033,6 +903,14 @@ impl Renderer {
                 pass.set_pipeline(&self.grid);
                 pass.draw(0..6, 0..1);
             }
+            // The mesh obstacles, translucent, one instance each.
+            pass.set_pipeline(&self.ghost);
+            for (k, (_, mesh)) in self.room_meshes.iter().enumerate() {
+                let at = self.room_first + k as u32;
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.count, 0, at..at + 1);
+            }
             draw(&mut pass, after_floor);
         }
         if let (Some(post), true) = (&targets.post, filter) {
@@ -1047,27 +925,4 @@ impl Renderer {
             pass.draw(0..3, 0..1);
         }
     }
-}
-
-/// Share of an arrow's length taken by its head.
-const HEAD: f32 = 0.28;
-
-fn arrow_shaft(a: &SceneArrow) -> Instance {
-    let end = if a.head {
-        a.start.lerp(a.end, 1.0 - HEAD * 0.9)
-    } else {
-        a.end
-    };
-    Instance::segment(a.start, end, a.radius, a.color, 0.6, 0.0)
-}
-
-fn arrow_head(a: &SceneArrow) -> Instance {
-    Instance::segment(
-        a.start.lerp(a.end, 1.0 - HEAD),
-        a.end,
-        2.6 * a.radius,
-        a.color,
-        0.6,
-        0.0,
-    )
 }

@@ -147,6 +147,16 @@ pub struct Layers<'a> {
     pub surface: Option<&'a Arc<Mesh>>,
 }
 
+/// A mesh obstacle as drawn: the core's world triangles (shared: the renderer uploads a mesh
+/// only when it is a new one) and its colour, translucent.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneMesh {
+    /// The obstacle's triangles, world.
+    pub mesh: Arc<crate::core::room::TriMesh>,
+    /// sRGB colour, alpha for translucency.
+    pub color: Rgba8,
+}
+
 /// The workspace's feasible region as drawn: a closed mesh, translucent.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneSurface {
@@ -240,6 +250,8 @@ pub struct Scene {
     pub cables: Vec<SceneCable>,
     /// The workspace surface layer, if drawn.
     pub surface: Option<SceneSurface>,
+    /// The mesh obstacles of the room, translucent (the renderer uploads each mesh once).
+    pub meshes: Vec<SceneMesh>,
     /// Cable radius, m.
     pub cable_radius: f32,
     /// Length of each world axis arrow, m (0: no axes).
@@ -304,18 +316,27 @@ impl Scene {
             .collisions
             .as_ref()
             .map_or(&[][..], |c| c.collisions.as_slice());
+        let mut meshes = Vec::new();
         for o in &assessment.room.obstacles {
             let hit = collisions.iter().any(|c| c.obstacle == o.name);
+            let color = if hit {
+                palette::OBSTACLE_HIT
+            } else {
+                palette::OBSTACLE
+            };
+            if let Some(mesh) = &o.mesh {
+                meshes.push(SceneMesh {
+                    mesh: mesh.clone(),
+                    color,
+                });
+                continue;
+            }
             ghosts.push(SceneBox {
                 kind: BoxKind::Obstacle,
                 center: v3(&o.cuboid.center),
                 rotation: quat(&o.cuboid.rotation),
                 size: v3(&(2.0 * o.cuboid.half)),
-                color: if hit {
-                    palette::OBSTACLE_HIT
-                } else {
-                    palette::OBSTACLE
-                },
+                color,
             });
         }
         let body_hit = |kind: BoxKind, k: usize| {
@@ -408,6 +429,11 @@ impl Scene {
         // Bounds of everything drawn.
         let mut blo = lo - Vec3::splat(member);
         let mut bhi = hi + Vec3::splat(member);
+        for m in &meshes {
+            let (lo, hi) = m.mesh.bounds();
+            blo = blo.min(v3(&lo));
+            bhi = bhi.max(v3(&hi));
+        }
         for b in boxes.iter().chain(&ghosts) {
             // Half extents of the rotated box's axis-aligned bounding box: |R| · size / 2.
             let m = glam::Mat3::from_quat(b.rotation);
@@ -504,6 +530,7 @@ impl Scene {
             arrows,
             cables: cables_vis,
             surface,
+            meshes,
             cable_radius,
             axes_length: if style.hide_axes { 0.0 } else { 0.065 * extent },
             floor,

@@ -330,7 +330,7 @@ pub fn load_task_into(s: &mut ViewerState, path: &std::path::Path) -> Result<usi
     let n = task.vias.len();
     // The task's obstacles join the room (an obstacles file given with it stays).
     let room = task
-        .room()
+        .room_in(path.parent())
         .map_err(|e| format!("task {}: {e}", path.display()))?;
     if !room.is_empty() {
         s.inputs.room.merge(room);

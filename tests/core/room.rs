@@ -343,3 +343,116 @@ mod planning {
         assert!(p.validity_checks > 0);
     }
 }
+
+/// A box written as a mesh (an OBJ of its 8 corners and 12 triangles) is judged as the box: the
+/// same least clearance (to 1e-9 m), the same collisions and the same fast verdict, at 60 random
+/// poses among a rotated box; a mesh file's errors name the obstacle.
+#[test]
+fn a_box_as_a_mesh_is_judged_as_the_box() {
+    let robot = seed8();
+    let boxed = Obstacle::new(
+        "crate",
+        [0.4, -0.3, 0.8],
+        [0.9, 0.6, 0.7],
+        [5.0, -10.0, 30.0],
+    )
+    .expect("box");
+    let corners = boxed.cuboid.corners();
+    let mut obj = String::new();
+    for c in &corners {
+        obj.push_str(&format!("v {:.17e} {:.17e} {:.17e}\n", c.x, c.y, c.z));
+    }
+    // Corner k has the signs of bits 0, 1, 2: the six faces as quads (1-based OBJ indices).
+    for f in [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ] {
+        obj.push_str(&format!(
+            "f {} {} {} {}\n",
+            f[0] + 1,
+            f[1] + 1,
+            f[2] + 1,
+            f[3] + 1
+        ));
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("crate.obj"), obj).expect("write");
+    let text = "clearance = 0.05\n[[obstacle]]\nname = \"crate\"\nmesh = \"crate.obj\"\n";
+    std::fs::write(dir.path().join("room.toml"), text).expect("write");
+    let meshed = Room::read(&dir.path().join("room.toml")).expect("a mesh room");
+    let mesh = meshed.obstacles[0].mesh.as_ref().expect("a mesh");
+    assert_eq!(mesh.triangles().len(), 12);
+    assert!(mesh.is_closed());
+    let boxes = Room {
+        obstacles: vec![boxed],
+        clearance: 0.05,
+    };
+    let mut x = 0x2545_f491_4f6c_dd1du64;
+    let mut r = |a: f64, b: f64| {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        a + (b - a) * ((x >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let (mut hit, mut free) = (0, 0);
+    for _ in 0..60 {
+        let pose = Pose::from_rpy_deg(
+            [r(-1.5, 1.5), r(-1.5, 1.5), r(0.9, 2.5)],
+            [0.0, 0.0, r(-40.0, 40.0)],
+        )
+        .expect("pose");
+        let state = ik(&robot, &pose).expect("ik");
+        let (a, b) = (
+            check(&robot, &pose, &state, &boxes),
+            check(&robot, &pose, &state, &meshed),
+        );
+        let d = (a.min_clearance - b.min_clearance).abs();
+        // Inside, the box's depth is exact and the mesh's is its corners' (both negative).
+        if a.min_clearance >= 0.0 {
+            assert!(d < 1e-9, "{} vs {}", a.min_clearance, b.min_clearance);
+        } else {
+            assert!(b.min_clearance < 0.0);
+        }
+        let parts = |r: &cdpr::core::room::CollisionReport| {
+            r.collisions
+                .iter()
+                .map(|c| (c.part(), c.obstacle.clone()))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(parts(&a), parts(&b));
+        assert_eq!(is_free(&robot, &pose, &state, &meshed), b.is_free());
+        if a.is_free() {
+            free += 1;
+        } else {
+            hit += 1;
+        }
+    }
+    assert!(hit > 5 && free > 5, "{hit} hit, {free} free");
+    for (spec, says) in [
+        (
+            "mesh = \"missing.stl\"\n",
+            "obstacle 'm': cannot read mesh file",
+        ),
+        ("mesh = \"crate.obj\"\ncenter = [0, 0, 0]\n", "not both"),
+        (
+            "mesh = \"crate.obj\"\nscale = 0.0\n",
+            "scale must be a positive number",
+        ),
+        (
+            "center = [0, 0, 0]\nsize = [1, 1, 1]\nscale = 2.0\n",
+            "position and scale are for a mesh",
+        ),
+        ("rpy = [0, 0, 0]\n", "give center and size (a box) or mesh"),
+    ] {
+        let text = format!("[[obstacle]]\nname = \"m\"\n{spec}");
+        std::fs::write(dir.path().join("bad.toml"), &text).expect("write");
+        let e = Room::read(&dir.path().join("bad.toml"))
+            .expect_err(spec)
+            .to_string();
+        assert!(e.contains(says), "{spec}: {e}");
+    }
+}

@@ -17,6 +17,17 @@ pub const MAX_XML_DEPTH: usize = 256;
 
 /// The text of the file at `path`, named `what` in errors ("robot file", "task file", ...).
 pub fn read_text(path: &Path, what: &str) -> Result<String> {
+    let bytes = read_bytes(path, what)?;
+    String::from_utf8(bytes).map_err(|e| {
+        Error::Invalid(format!(
+            "{what} '{}' is not UTF-8 text: {e}",
+            path.display()
+        ))
+    })
+}
+
+/// The bytes of the regular file at `path` (at most [`MAX_INPUT_BYTES`]), named `what` in errors.
+pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>> {
     let shown = path.display();
     let meta = std::fs::metadata(path)
         .map_err(|e| Error::Invalid(format!("cannot read {what} '{shown}': {e}")))?;
@@ -44,8 +55,7 @@ pub fn read_text(path: &Path, what: &str) -> Result<String> {
             MAX_INPUT_BYTES >> 20
         )));
     }
-    String::from_utf8(bytes)
-        .map_err(|e| Error::Invalid(format!("{what} '{shown}' is not UTF-8 text: {e}")))
+    Ok(bytes)
 }
 
 /// Errors when the elements of `xml` nest deeper than [`MAX_XML_DEPTH`] (a scan of the tags:

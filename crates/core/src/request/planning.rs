@@ -141,7 +141,8 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
     }
     let base = task_robot(&task, dir.as_deref(), robot, a.tension_min, a.tension_max)?;
     let robot = super::plan::planned_robot(&base, &task)?;
-    let mut room = task.room()?;
+    // Mesh files are relative to the task file's folder.
+    let mut room = task.room_in(a.plan.task.as_deref().and_then(std::path::Path::parent))?;
     for path in &a.obstacles {
         room.merge(Room::read(path)?);
     }
@@ -202,19 +203,7 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
     let names: Vec<Option<String>> = task.vias.iter().map(|v| v.name.clone()).collect();
     task.profile = Some("time-optimal".into());
     task.duration = None;
-    task.obstacles = room
-        .obstacles
-        .iter()
-        .map(|o| crate::room::ObstacleSpec {
-            name: Some(o.name.clone()),
-            center: o.cuboid.center.into(),
-            size: (o.cuboid.half * 2.0).into(),
-            rpy: {
-                let (r, p, y) = o.cuboid.rotation.euler_angles();
-                [r.to_degrees(), p.to_degrees(), y.to_degrees()]
-            },
-        })
-        .collect();
+    task.obstacles = room.obstacles.iter().map(|o| o.spec()).collect();
     task.clearance = (room.clearance > 0.0).then_some(room.clearance);
     if !joined.found() {
         return Ok(PlanningRun {

@@ -218,7 +218,8 @@ pub fn compute_named(
     }
     let robot = planned_robot(&base, &task)?;
     let (path, profile) = planned_path(&task, &robot)?;
-    let mut room = task.room()?;
+    // Mesh files are relative to the task file's folder.
+    let mut room = task.room_in(a.plan.task.as_deref().and_then(std::path::Path::parent))?;
     for file in &a.obstacles {
         room.merge(Room::read(file)?);
     }

@@ -6,12 +6,13 @@
 //! than the room's clearance; two cables collide when their axes come closer than the sum of their
 //! radii (cables leaving one exit point, or meeting at one platform point, may meet there); a cable
 //! collides with the platform when it passes through the platform's box. An axis-aligned bounds
-//! test skips the pairs that are far apart before the exact distance.
+//! test skips the pairs that are far apart before the exact distance (for a mesh, its tree then
+//! looks only as far as the clearance: `mesh.rs`).
 
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::distance::{box_box, segment_segment, Cuboid};
+use super::distance::{segment_segment, Cuboid};
 use super::Room;
 use crate::kinematics::CableState;
 use crate::pose::Pose;
@@ -168,7 +169,9 @@ pub fn is_free(robot: &Robot, pose: &Pose, state: &CableState, room: &Room) -> b
         for i in 0..n {
             let (a, b) = (state.exit_point(robot, i), state.platform_points_world[i]);
             let r = robot.cables[i].properties.diameter / 2.0;
-            if near(&a, &b, r + reach, &lo, &hi) && o.cuboid.segment_distance(&a, &b) - r < reach {
+            if near(&a, &b, r + reach, &lo, &hi)
+                && o.segment_distance(&a, &b, r + reach) - r < reach
+            {
                 return false;
             }
         }
@@ -177,7 +180,7 @@ pub fn is_free(robot: &Robot, pose: &Pose, state: &CableState, room: &Room) -> b
         for o in &room.obstacles {
             let apart =
                 (part.center - o.cuboid.center).norm() > part.radius() + o.cuboid.radius() + reach;
-            if !apart && box_box(&part, &o.cuboid) < reach {
+            if !apart && o.box_distance(&part, reach) < reach {
                 return false;
             }
         }
@@ -211,7 +214,7 @@ pub fn check(robot: &Robot, pose: &Pose, state: &CableState, room: &Room) -> Col
         let (a, b) = (state.exit_point(robot, i), state.platform_points_world[i]);
         let r = robot.cables[i].properties.diameter / 2.0;
         for o in &room.obstacles {
-            let d = o.cuboid.segment_distance(&a, &b) - r;
+            let d = o.segment_distance(&a, &b, f64::INFINITY) - r;
             min_clearance = min_clearance.min(d);
             if d < room.clearance {
                 collisions.push(Collision {
@@ -256,7 +259,7 @@ pub fn check(robot: &Robot, pose: &Pose, state: &CableState, room: &Room) -> Col
     }
     for (name, part) in body_boxes(robot, pose) {
         for o in &room.obstacles {
-            let d = box_box(&part, &o.cuboid);
+            let d = o.box_distance(&part, f64::INFINITY);
             min_clearance = min_clearance.min(d);
             if d < room.clearance {
                 collisions.push(Collision {

@@ -122,16 +122,22 @@ impl Cuboid {
         segment_box(&self.to_local(p0), &self.to_local(p1), &self.half)
     }
 
-    /// The twelve edges, world.
-    pub fn edges(&self) -> [(Vector3<f64>, Vector3<f64>); 12] {
-        let corner = |k: usize| {
+    /// The eight corners, world (corner `k` has the signs of bits 0, 1, 2 of `k`).
+    pub fn corners(&self) -> [Vector3<f64>; 8] {
+        std::array::from_fn(|k| {
             let s = Vector3::new(
                 if k & 1 == 0 { -1.0 } else { 1.0 },
                 if k & 2 == 0 { -1.0 } else { 1.0 },
                 if k & 4 == 0 { -1.0 } else { 1.0 },
             );
             self.center + self.rotation * self.half.component_mul(&s)
-        };
+        })
+    }
+
+    /// The twelve edges, world.
+    pub fn edges(&self) -> [(Vector3<f64>, Vector3<f64>); 12] {
+        let corners = self.corners();
+        let corner = |k: usize| corners[k];
         let mut out = [(Vector3::zeros(), Vector3::zeros()); 12];
         let mut n = 0;
         for k in 0..8 {

@@ -10,6 +10,12 @@
 //! center = [0.0, -2.4, 0.9] # m, world
 //! size = [4.0, 1.0, 1.8]    # m, full edge lengths
 //! rpy = [0.0, 0.0, 0.0]     # deg, optional
+//! [[obstacle]]
+//! name = "press"
+//! mesh = "press.stl"        # binary/ASCII STL or OBJ, relative to the file
+//! position = [2.0, 2.0, 0.0] # m, where the mesh's origin goes (default 0)
+//! rpy = [0.0, 0.0, 90.0]    # deg, optional
+//! scale = 0.001             # optional: a CAD export in mm
 //! ```
 //!
 //! What collides with what ([`check`]): every cable, a cylinder of its diameter from its exit
@@ -18,13 +24,17 @@
 //! two cables closer than the sum of their radii (cables leaving one exit point, or meeting at
 //! one platform point, may meet there); and a cable through the platform's own box. Distances
 //! are exact ([`distance`]: closest points of segments and boxes, the box's signed distance
-//! inside); the motion between two poses is checked with a certified bound on how far any
+//! inside; [`mesh`]: triangles through a bounding-volume tree); the motion between two poses is checked with a certified bound on how far any
 //! cable point can move ([`sweep`]), not only at samples.
 
 pub mod check;
 pub mod distance;
+pub mod mesh;
 pub mod plan;
 pub mod sweep;
+
+use std::path::Path;
+use std::sync::Arc;
 
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
@@ -34,14 +44,17 @@ use crate::limits::{within, MAX_ANGLE_DEG, MAX_LENGTH};
 
 pub use check::{body_boxes, check, is_free, Collision, CollisionReport, Part};
 pub use distance::Cuboid;
+pub use mesh::TriMesh;
 
-/// One box obstacle in the world.
+/// One obstacle in the world: a box, or a triangle mesh.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {
     /// Its name in messages.
     pub name: String,
-    /// Its box.
+    /// Its box (for a mesh: its world axis-aligned bounds as a box).
     pub cuboid: Cuboid,
+    /// The mesh, for a mesh obstacle.
+    pub mesh: Option<Arc<TriMesh>>,
 }
 
 impl Obstacle {
@@ -74,7 +87,97 @@ impl Obstacle {
                 half: Vector3::from(size) / 2.0,
                 rotation: UnitQuaternion::from_euler_angles(r, p, y),
             },
+            mesh: None,
         })
+    }
+
+    /// A mesh obstacle from its file (STL or OBJ), placed by `position`, roll, pitch, yaw
+    /// (degrees) and `scale` (file units to metres).
+    pub fn from_mesh(
+        name: &str,
+        path: &Path,
+        position: [f64; 3],
+        rpy_deg: [f64; 3],
+        scale: f64,
+    ) -> Result<Self> {
+        for (axis, c) in ["x", "y", "z"].iter().zip(position) {
+            within(
+                &format!("obstacle '{name}' position {axis}"),
+                c,
+                MAX_LENGTH,
+                "m",
+            )?;
+        }
+        for r in rpy_deg {
+            within(&format!("obstacle '{name}' rpy"), r, MAX_ANGLE_DEG, "deg")?;
+        }
+        if !(scale.is_finite() && scale > 0.0 && scale <= 1e6) {
+            return Err(Error::Invalid(format!(
+                "obstacle '{name}': scale must be a positive number up to 1e6, got {scale}"
+            )));
+        }
+        let mesh = TriMesh::read(path, position, rpy_deg, scale)
+            .map_err(|e| Error::Invalid(format!("obstacle '{name}': {e}")))?;
+        let (lo, hi) = mesh.bounds();
+        if (0..3).any(|k| !(lo[k].abs() <= MAX_LENGTH && hi[k].abs() <= MAX_LENGTH)) {
+            return Err(Error::Invalid(format!(
+                "obstacle '{name}': the placed mesh reaches beyond {MAX_LENGTH:e} m; check its scale"
+            )));
+        }
+        Ok(Self {
+            name: name.to_string(),
+            cuboid: Cuboid {
+                center: (lo + hi) / 2.0,
+                half: ((hi - lo) / 2.0).map(|h| h.max(1e-9)),
+                rotation: UnitQuaternion::identity(),
+            },
+            mesh: Some(Arc::new(mesh)),
+        })
+    }
+
+    /// Signed distance from the segment `ab` to the obstacle (negative inside), looking no
+    /// farther than `bound` for a mesh (which then answers `bound` when nothing is nearer).
+    pub fn segment_distance(&self, a: &Vector3<f64>, b: &Vector3<f64>, bound: f64) -> f64 {
+        match &self.mesh {
+            Some(m) => m.segment_distance(a, b, bound),
+            None => self.cuboid.segment_distance(a, b),
+        }
+    }
+
+    /// Signed distance from the box `part` to the obstacle (negative when they overlap), looking
+    /// no farther than `bound` for a mesh.
+    pub fn box_distance(&self, part: &Cuboid, bound: f64) -> f64 {
+        match &self.mesh {
+            Some(m) => m.box_distance(part, bound),
+            None => distance::box_box(part, &self.cuboid),
+        }
+    }
+
+    /// The `[[obstacle]]` table that makes this obstacle again (a mesh by its resolved path).
+    pub fn spec(&self) -> ObstacleSpec {
+        match &self.mesh {
+            Some(m) => ObstacleSpec {
+                name: Some(self.name.clone()),
+                center: None,
+                size: None,
+                rpy: m.source.rpy,
+                mesh: Some(m.source.path.display().to_string()),
+                position: Some(m.source.position),
+                scale: (m.source.scale != 1.0).then_some(m.source.scale),
+            },
+            None => {
+                let (r, p, y) = self.cuboid.rotation.euler_angles();
+                ObstacleSpec {
+                    name: Some(self.name.clone()),
+                    center: Some(self.cuboid.center.into()),
+                    size: Some((self.cuboid.half * 2.0).into()),
+                    rpy: [r.to_degrees(), p.to_degrees(), y.to_degrees()],
+                    mesh: None,
+                    position: None,
+                    scale: None,
+                }
+            }
+        }
     }
 
     /// The world axis-aligned bounds of the box, grown by `margin`.
@@ -101,13 +204,58 @@ pub struct ObstacleSpec {
     /// Its name in messages.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
-    /// Centre, m, world.
-    pub center: [f64; 3],
-    /// Full edge lengths, m.
-    pub size: [f64; 3],
+    /// A box's centre, m, world.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<[f64; 3]>,
+    /// A box's full edge lengths, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size: Option<[f64; 3]>,
     /// Roll, pitch, yaw, degrees.
     #[serde(default)]
     pub rpy: [f64; 3],
+    /// A mesh file (STL or OBJ), relative to the file that names it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<String>,
+    /// Where the mesh's origin goes, m, world (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<[f64; 3]>,
+    /// The mesh's scale from file units to metres (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<f64>,
+}
+
+impl ObstacleSpec {
+    /// The obstacle this table describes, named `name`; a mesh path relative to `dir`.
+    pub fn obstacle(&self, name: &str, dir: Option<&Path>) -> Result<Obstacle> {
+        match (&self.mesh, self.center, self.size) {
+            (Some(file), None, None) => {
+                let path = Path::new(file);
+                let path = match dir {
+                    Some(d) if path.is_relative() => d.join(path),
+                    _ => path.to_path_buf(),
+                };
+                Obstacle::from_mesh(
+                    name,
+                    &path,
+                    self.position.unwrap_or([0.0; 3]),
+                    self.rpy,
+                    self.scale.unwrap_or(1.0),
+                )
+            }
+            (None, Some(center), Some(size)) if self.position.is_none() && self.scale.is_none() => {
+                Obstacle::new(name, center, size, self.rpy)
+            }
+            (None, Some(_), Some(_)) => Err(Error::Invalid(format!(
+                "obstacle '{name}': position and scale are for a mesh; a box takes center and size"
+            ))),
+            (Some(_), _, _) => Err(Error::Invalid(format!(
+                "obstacle '{name}': give a box (center and size) or a mesh (mesh, position, scale), not both"
+            ))),
+            (None, _, _) => Err(Error::Invalid(format!(
+                "obstacle '{name}': give center and size (a box) or mesh = \"FILE.stl\" (a mesh)"
+            ))),
+        }
+    }
 }
 
 /// An obstacles file.
@@ -127,11 +275,12 @@ impl Room {
     }
 
     /// A room from `[[obstacle]]` tables and a clearance (m, default 0); `first` numbers the
-    /// unnamed ones ("obstacle K", 1-based).
+    /// unnamed ones ("obstacle K", 1-based); mesh files are relative to `dir`.
     pub fn from_specs(
         specs: &[ObstacleSpec],
         clearance: Option<f64>,
         first: usize,
+        dir: Option<&Path>,
     ) -> Result<Self> {
         let clearance = clearance.unwrap_or(0.0);
         if !(clearance.is_finite() && (0.0..=10.0).contains(&clearance)) {
@@ -147,7 +296,7 @@ impl Room {
                     .name
                     .clone()
                     .unwrap_or_else(|| format!("obstacle {}", first + k + 1));
-                Obstacle::new(&name, s.center, s.size, s.rpy)
+                s.obstacle(&name, dir)
             })
             .collect::<Result<_>>()?;
         Ok(Self {
@@ -156,18 +305,24 @@ impl Room {
         })
     }
 
-    /// Reads an obstacles file's text; `source` names it in errors.
+    /// Reads an obstacles file's text; `source` names it in errors; mesh files are relative
+    /// to the working folder.
     pub fn from_toml(text: &str, source: &str) -> Result<Self> {
+        Self::from_toml_in(text, source, None)
+    }
+
+    /// Reads an obstacles file's text, mesh files relative to `dir`.
+    pub fn from_toml_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Self> {
         let file: RoomFile = toml::from_str(text)
             .map_err(|e| Error::Invalid(format!("obstacles file '{source}': {}", e.message())))?;
-        Self::from_specs(&file.obstacle, file.clearance, 0)
+        Self::from_specs(&file.obstacle, file.clearance, 0, dir)
             .map_err(|e| Error::Invalid(format!("obstacles file '{source}': {e}")))
     }
 
-    /// Reads an obstacles file.
-    pub fn read(path: &std::path::Path) -> Result<Self> {
+    /// Reads an obstacles file (mesh files relative to its folder).
+    pub fn read(path: &Path) -> Result<Self> {
         let text = crate::input_file::read_text(path, "obstacles file")?;
-        Self::from_toml(&text, &path.display().to_string())
+        Self::from_toml_in(&text, &path.display().to_string(), path.parent())
     }
 
     /// This room and `other`'s obstacles together; the larger clearance of the two.

@@ -167,9 +167,14 @@ impl Task {
         Ok(task)
     }
 
-    /// The task's room: its obstacles and clearance.
+    /// The task's room: its obstacles and clearance (mesh files relative to the working folder).
     pub fn room(&self) -> Result<crate::room::Room> {
-        crate::room::Room::from_specs(&self.obstacles, self.clearance, 0)
+        self.room_in(None)
+    }
+
+    /// The task's room, mesh files relative to `dir` (the task file's folder).
+    pub fn room_in(&self, dir: Option<&std::path::Path>) -> Result<crate::room::Room> {
+        crate::room::Room::from_specs(&self.obstacles, self.clearance, 0, dir)
             .map_err(|e| Error::Invalid(format!("task file: {e}")))
     }
 

@@ -1,0 +1,195 @@
+//! The renderer's instances of one frame: every scene element as an [`Instance`] of a unit mesh
+//! (cube, cylinder, cone, sphere, or the workspace surface), grouped by pipeline and mesh into
+//! the draw list, in the order the pass draws them (opaque, outlines, translucent, on top).
+
+use super::{Instance, MeshKind, Pipe, Renderer, MAX_DRAWS};
+use crate::render::colormap::Rgba8;
+use crate::render::scene::{palette, Scene, SceneArrow};
+use glam::{Quat, Vec3};
+
+impl Renderer {
+    /// Fills `scratch` with this frame's instances, grouped into `draws`.
+    pub(super) fn collect(&mut self, scene: &Scene) {
+        let out = &mut self.scratch;
+        out.clear();
+        let mut draws = [(Pipe::Lit, MeshKind::Cube, 0u32, 0u32); MAX_DRAWS];
+        let mut n = 0;
+        let mut group = |out: &Vec<Instance>, start: usize, pipe: Pipe, mesh: MeshKind| {
+            if out.len() > start && n < MAX_DRAWS {
+                draws[n] = (pipe, mesh, start as u32, out.len() as u32);
+                n += 1;
+            }
+        };
+        let start = out.len();
+        for bx in &scene.boxes {
+            out.push(Instance::new(
+                bx.center,
+                bx.rotation,
+                bx.size,
+                bx.color,
+                1.0,
+                0.0,
+            ));
+        }
+        group(out, start, Pipe::Lit, MeshKind::Cube);
+        let r = scene.cable_radius;
+        let start = out.len();
+        for c in scene.cables.iter().filter(|c| c.is_straight()) {
+            let len = c.start.distance(c.end);
+            let dashes = if c.outside_limits {
+                (len / (10.0 * r)).max(1.0).round() + 0.45
+            } else {
+                0.0
+            };
+            out.push(Instance::segment(c.start, c.end, r, c.color, 0.55, dashes));
+        }
+        let axes: [(Vec3, Rgba8); 3] = [
+            (Vec3::X, [220, 50, 47, 255]),
+            (Vec3::Y, [40, 170, 70, 255]),
+            (Vec3::Z, [38, 110, 230, 255]),
+        ];
+        let (l, ra) = (scene.axes_length, 1.5 * r);
+        if l > 0.0 {
+            for (axis, color) in axes {
+                out.push(Instance::segment(
+                    Vec3::ZERO,
+                    0.78 * l * axis,
+                    ra,
+                    color,
+                    0.6,
+                    0.0,
+                ));
+            }
+        }
+        for a in scene.arrows.iter().filter(|a| !a.on_top) {
+            out.push(arrow_shaft(a));
+        }
+        group(out, start, Pipe::Lit, MeshKind::Cylinder);
+        let start = out.len();
+        if l > 0.0 {
+            for (axis, color) in axes {
+                out.push(Instance::segment(
+                    0.76 * l * axis,
+                    l * axis,
+                    2.6 * ra,
+                    color,
+                    0.6,
+                    0.0,
+                ));
+            }
+        }
+        for a in scene.arrows.iter().filter(|a| !a.on_top && a.head) {
+            out.push(arrow_head(a));
+        }
+        group(out, start, Pipe::Lit, MeshKind::Cone);
+        let start = out.len();
+        for s in scene.spheres.iter().chain(&scene.points) {
+            out.push(Instance::new(
+                s.center,
+                Quat::IDENTITY,
+                Vec3::splat(s.radius),
+                s.color,
+                1.0,
+                0.0,
+            ));
+        }
+        if l > 0.0 {
+            out.push(Instance::new(
+                Vec3::ZERO,
+                Quat::IDENTITY,
+                Vec3::splat(1.6 * ra),
+                [235, 235, 235, 255],
+                0.8,
+                0.0,
+            ));
+        }
+        group(out, start, Pipe::Lit, MeshKind::Sphere);
+        let start = out.len();
+        for c in scene.cables.iter().filter(|c| c.is_straight()) {
+            // Every cable has a dark rim so light colours read on the light background; a cable
+            // outside its limits gets a fat magenta one instead, one that hits something a fat
+            // red one.
+            let (rim, rim_color) = if c.colliding {
+                (2.6 * r, palette::COLLISION)
+            } else if c.outside_limits {
+                (2.3 * r, palette::OUTSIDE_LIMITS)
+            } else {
+                (1.45 * r, palette::CABLE_RIM)
+            };
+            out.push(Instance::segment(c.start, c.end, rim, rim_color, 0.0, 0.0));
+        }
+        group(out, start, Pipe::Outline, MeshKind::Cylinder);
+        let start = out.len();
+        for bx in &scene.ghosts {
+            out.push(Instance::new(
+                bx.center,
+                bx.rotation,
+                bx.size,
+                bx.color,
+                1.0,
+                0.0,
+            ));
+        }
+        group(out, start, Pipe::Ghost, MeshKind::Cube);
+        let start = out.len();
+        if let Some(surface) = &scene.surface {
+            let (at, size) = (Vec3::ZERO, Vec3::ONE);
+            out.push(Instance::new(
+                at,
+                Quat::IDENTITY,
+                size,
+                surface.color,
+                1.0,
+                0.0,
+            ));
+        }
+        group(out, start, Pipe::Ghost, MeshKind::Surface);
+        let start = out.len();
+        for a in scene.arrows.iter().filter(|a| a.on_top) {
+            out.push(arrow_shaft(a));
+        }
+        group(out, start, Pipe::OnTop, MeshKind::Cylinder);
+        let start = out.len();
+        for a in scene.arrows.iter().filter(|a| a.on_top && a.head) {
+            out.push(arrow_head(a));
+        }
+        group(out, start, Pipe::OnTop, MeshKind::Cone);
+        // The mesh obstacles' instances last (drawn one by one with their own meshes).
+        self.room_first = out.len() as u32;
+        for m in &scene.meshes {
+            out.push(Instance::new(
+                Vec3::ZERO,
+                Quat::IDENTITY,
+                Vec3::ONE,
+                m.color,
+                1.0,
+                0.0,
+            ));
+        }
+        self.draws = draws;
+        self.n_draws = n;
+    }
+}
+
+/// Share of an arrow's length taken by its head.
+const HEAD: f32 = 0.28;
+
+fn arrow_shaft(a: &SceneArrow) -> Instance {
+    let end = if a.head {
+        a.start.lerp(a.end, 1.0 - HEAD * 0.9)
+    } else {
+        a.end
+    };
+    Instance::segment(a.start, end, a.radius, a.color, 0.6, 0.0)
+}
+
+fn arrow_head(a: &SceneArrow) -> Instance {
+    Instance::segment(
+        a.start.lerp(a.end, 1.0 - HEAD),
+        a.end,
+        2.6 * a.radius,
+        a.color,
+        0.6,
+        0.0,
+    )
+}
