@@ -3089,3 +3089,126 @@ fn mesh_obstacles_are_judged_and_bad_meshes_refused() {
         assert!(!out.exists());
     }
 }
+
+/// The verdict of a timed motion does not depend on `--dt` (#23 item 6): a 3 m quintic in 0.5 s
+/// sampled every 0.5 s (two samples, both at rest) is infeasible at the time the default 1 ms
+/// sampling finds, said to be between the samples; a 1 m move in 0.5 ms is infeasible; a slow
+/// move sampled coarsely is feasible and says it was checked between the samples.
+#[test]
+fn the_trajectory_verdict_does_not_depend_on_the_sampling() {
+    let fast = [
+        "trajectory",
+        "--via",
+        "0,0,1",
+        "--via",
+        "3,0,1",
+        "--duration",
+        "0.5",
+        "--json",
+    ];
+    let fine = json(&fast);
+    let coarse = json(&[&fast[..], &["--dt", "0.5"]].concat());
+    assert_eq!(fine["feasible"], Value::Bool(false));
+    assert_eq!(fine["checked_every"], Value::Null);
+    assert_eq!(coarse["feasible"], Value::Bool(false));
+    assert_eq!(coarse["checked_every"].as_f64(), Some(1e-3));
+    assert_eq!(coarse["samples"].as_array().map(Vec::len), Some(2));
+    let (t_fine, t_coarse) = (
+        fine["first_infeasible_time"].as_f64().unwrap_or(f64::NAN),
+        coarse["first_infeasible_time"].as_f64().unwrap_or(f64::NAN),
+    );
+    assert!((t_fine - t_coarse).abs() < 1e-9, "{t_fine} vs {t_coarse}");
+    assert!(coarse["infeasible_reason"]
+        .as_str()
+        .is_some_and(|r| r.contains("between the samples")));
+    let blink = json(&[
+        "trajectory",
+        "--via",
+        "0,0,1",
+        "--via",
+        "1,0,1",
+        "--duration",
+        "0.0005",
+        "--json",
+    ]);
+    assert_eq!(blink["feasible"], Value::Bool(false));
+    assert_eq!(blink["checked_every"].as_f64(), Some(5e-6));
+    let slow = json(&[
+        "trajectory",
+        "--via",
+        "0,0,1",
+        "--via",
+        "1,0,1",
+        "--duration",
+        "3",
+        "--dt",
+        "0.5",
+        "--json",
+    ]);
+    assert_eq!(slow["feasible"], Value::Bool(true));
+    assert_eq!(slow["checked_every"].as_f64(), Some(1e-3));
+    let out = cdpr(&[
+        "trajectory",
+        "--via",
+        "0,0,1",
+        "--via",
+        "1,0,1",
+        "--duration",
+        "3",
+        "--dt",
+        "0.5",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("feasible at every sample and between them (checked every 1.000e-3 s"),
+        "{text}"
+    );
+}
+
+/// Fixed-length lists are exactly that long in every file (#23 item 7): a task via with four
+/// position entries, a string in one, five rpy entries; an obstacle centre with four; a robot's
+/// pulley axis with four. One line, exit 2.
+#[test]
+fn every_file_refuses_lists_of_the_wrong_length() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let write = |name: &str, text: &str| {
+        let f = dir.path().join(name);
+        std::fs::write(&f, text).expect("write");
+        f.to_str().expect("utf-8").to_string()
+    };
+    let two = "[[via]]\nposition = [1.0, 0.0, 1.0]\n";
+    for (text, needle) in [
+        (
+            "[[via]]\nposition = [0, 0, 1, 99]\n",
+            "needs exactly 3 numbers, got 4",
+        ),
+        (
+            "[[via]]\nposition = [0, 0, \"junk\"]\n",
+            "invalid type: string \"junk\"",
+        ),
+        (
+            "[[via]]\nposition = [0, 0, 1]\nrpy = [0, 0, 0, 5, 6]\n",
+            "needs exactly 3 numbers, got 5",
+        ),
+    ] {
+        let task = write("t.toml", &format!("{text}{two}"));
+        bad_input(&["trajectory", "--task", &task], needle);
+    }
+    let room = write(
+        "o.toml",
+        "[[obstacle]]\ncenter = [0, 0, 1, 5]\nsize = [1, 1, 1]\n",
+    );
+    bad_input(
+        &["solve", "--obstacles", &room],
+        "needs exactly 3 numbers, got 4",
+    );
+    let robot = std::fs::read_to_string("assets/robots/seed8.toml").unwrap_or_default();
+    assert!(robot.contains("[[cable]]"));
+    let edited = robot.replacen(
+        "[[cable]]",
+        "[[cable]]\npulley_radius = 0.05\npulley_axis = [0, 0, 1, 0]",
+        1,
+    );
+    let f = write("r.toml", &edited);
+    bad_input(&["robot", "check", &f], "needs exactly 3 numbers, got 4");
+}

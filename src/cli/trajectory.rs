@@ -302,9 +302,21 @@ fn print_text(r: &TrajectoryRun, out: Option<&FsPath>) {
                 "least margin to a tension limit {} N",
                 fixed(summary.min_margin, 3)
             );
-            match &summary.first_infeasible {
-                None => crate::outln!("feasible at every sample"),
-                Some((_, why)) => crate::outln!("NOT feasible: first {why}"),
+            match (&summary.first_infeasible, r.checked_every) {
+                (None, None) => crate::outln!("feasible at every sample"),
+                (None, Some(step)) => crate::outln!(
+                    "feasible at every sample and between them (checked every {step:.3e} s; the samples are {} s apart)",
+                    r.opts.dt
+                ),
+                (Some((_, why)), checked) => {
+                    crate::outln!("NOT feasible: first {why}");
+                    if let Some(step) = checked {
+                        crate::outln!(
+                            "the samples are {} s apart: the motion was also checked every {step:.3e} s between them",
+                            r.opts.dt
+                        );
+                    }
+                }
             }
             if let Some(least) = r.min_clearance {
                 crate::outln!(

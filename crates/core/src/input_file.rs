@@ -1,10 +1,13 @@
 //! Reading the files a user names, bounded: only regular files (not a device such as
 //! `/dev/zero`, a pipe or a folder), at most [`MAX_INPUT_BYTES`], read through a limit so that a
 //! file that grows while it is read cannot run memory out; and the nesting of XML bounded before it
-//! is parsed (a parser or a walk over the tree recurses once per level).
+//! is parsed (a parser or a walk over the tree recurses once per level). Fixed-length lists of
+//! numbers in every TOML file read through [`exact`]: serde's arrays would drop extra entries.
 
 use std::io::Read;
 use std::path::Path;
+
+use serde::Deserialize;
 
 use crate::error::{Error, Result};
 
@@ -89,4 +92,25 @@ pub fn check_xml_depth(xml: &str, origin: &str) -> Result<()> {
         i = end + 1;
     }
     Ok(())
+}
+
+/// A list of exactly `N` numbers: serde's fixed-size arrays would silently drop extra values
+/// (`frame_point = [x, y, z, 99]`); the error names the count, and the robot loader adds the key
+/// and line. Every fixed-length list of every input file reads through it.
+pub fn exact<'de, D, const N: usize>(d: D) -> std::result::Result<[f64; N], D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    let n = v.len();
+    v.try_into()
+        .map_err(|_| serde::de::Error::custom(format!("needs exactly {N} numbers, got {n}")))
+}
+
+/// [`exact`] for an optional key.
+pub fn exact_opt<'de, D, const N: usize>(d: D) -> std::result::Result<Option<[f64; N]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    exact::<D, N>(d).map(Some)
 }

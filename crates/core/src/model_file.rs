@@ -10,6 +10,8 @@ use std::path::Path;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::input_file::{exact, exact_opt};
+
 use super::cable::pulley::{Pulley, PulleySide};
 use super::error::{Error, Result};
 use super::robot::{Cable, CableProperties, Gripper, Platform, Robot, TensionLimits};
@@ -156,7 +158,11 @@ struct CableFile {
     youngs_modulus: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pulley_radius: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "exact_opt"
+    )]
     pulley_axis: Option<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pulley_side: Option<String>,
@@ -193,7 +199,11 @@ struct CablePropertiesFile {
     youngs_modulus: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pulley_radius: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "exact_opt"
+    )]
     pulley_axis: Option<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pulley_side: Option<String>,
@@ -256,27 +266,6 @@ impl CablePropertiesFile {
         }
         Ok(p)
     }
-}
-
-/// A list of exactly `N` numbers: serde's fixed-size arrays would silently drop extra values
-/// (`frame_point = [x, y, z, 99]`); the error names the count, and [`robot_from_toml`] adds the
-/// key and line.
-fn exact<'de, D, const N: usize>(d: D) -> std::result::Result<[f64; N], D::Error>
-where
-    D: serde::Deserializer<'de>,
-{
-    let v: Vec<f64> = Vec::deserialize(d)?;
-    let n = v.len();
-    v.try_into()
-        .map_err(|_| serde::de::Error::custom(format!("needs exactly {N} numbers, got {n}")))
-}
-
-/// [`exact`] for an optional key.
-fn exact_opt<'de, D, const N: usize>(d: D) -> std::result::Result<Option<[f64; N]>, D::Error>
-where
-    D: serde::Deserializer<'de>,
-{
-    exact::<D, N>(d).map(Some)
 }
 
 /// The key of the `key = value` line that holds byte `offset` of `text`, if there is one.

@@ -31,8 +31,13 @@ pub struct TrajectoryReport {
     pub duration: Option<f64>,
     /// The segments between vias, in order.
     pub segments: Vec<SegmentReport>,
-    /// Whether every sample is within the tension and winch limits.
+    /// Whether every sample is within the tension and winch limits (and the motion between them,
+    /// see `checked_every`).
     pub feasible: bool,
+    /// The step of the check between the samples, s, when they were farther apart than it (1 ms
+    /// or a hundredth of the shortest segment); `null` when the samples themselves were dense
+    /// enough.
+    pub checked_every: Option<f64>,
     /// Time of the first infeasible sample, s.
     pub first_infeasible_time: Option<f64>,
     /// Why it is infeasible, in words.
@@ -166,6 +171,7 @@ impl TrajectoryReport {
             duration: None,
             segments: Vec::new(),
             feasible: false,
+            checked_every: r.checked_every,
             first_infeasible_time: None,
             infeasible_reason: None,
             infeasible_position: None,

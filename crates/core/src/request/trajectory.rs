@@ -110,6 +110,9 @@ pub struct TrajectoryRun {
     pub first_collision: Option<(f64, Collision)>,
     /// The least distance to an obstacle over the samples, m (`None` without obstacles).
     pub min_clearance: Option<f64>,
+    /// The step of the check between the samples, s, when the samples were farther apart
+    /// (`trajectory::sample::check_between`).
+    pub checked_every: Option<f64>,
 }
 
 /// A plan's timing and samples, or why it has none.
@@ -228,7 +231,7 @@ pub fn compute_named(
     }
     let opts = sample_options(&task)?;
     let mut check = None;
-    let (mut first_collision, mut min_clearance) = (None, None);
+    let (mut first_collision, mut min_clearance, mut checked_every) = (None, None, None);
     let planned = if verify {
         let vopts = VerifyOptions {
             damping_ratio: a
@@ -262,6 +265,13 @@ pub fn compute_named(
                 check_unstretched(&mut samples, &robot, &opts.winch);
             }
             let mut summary = samples.summary(&robot, &opts.winch);
+            checked_every = crate::trajectory::sample::check_between(
+                &robot,
+                &traj,
+                &opts,
+                cable_model == CableModel::Elastic,
+                &mut summary,
+            )?;
             if !room.is_empty() {
                 let (first, least) = collisions_along(&robot, &room, &traj, &samples)?;
                 min_clearance = Some(least);
@@ -302,6 +312,7 @@ pub fn compute_named(
         room,
         first_collision,
         min_clearance,
+        checked_every,
     })
 }
 

@@ -205,19 +205,31 @@ pub struct ObstacleSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// A box's centre, m, world.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::input_file::exact_opt"
+    )]
     pub center: Option<[f64; 3]>,
     /// A box's full edge lengths, m.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::input_file::exact_opt"
+    )]
     pub size: Option<[f64; 3]>,
     /// Roll, pitch, yaw, degrees.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::input_file::exact")]
     pub rpy: [f64; 3],
     /// A mesh file (STL or OBJ), relative to the file that names it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh: Option<String>,
     /// Where the mesh's origin goes, m, world (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::input_file::exact_opt"
+    )]
     pub position: Option<[f64; 3]>,
     /// The mesh's scale from file units to metres (default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -563,3 +563,52 @@ impl<'a> Sampler<'a> {
         }
     }
 }
+
+/// The step of the check between samples: 1 ms, or a hundredth of the shortest segment when that
+/// is shorter, at most 200,000 checks over the motion.
+pub fn check_step(traj: &super::Trajectory) -> f64 {
+    use crate::dynamics::PlannedMotion;
+    let shortest = traj
+        .segment_durations()
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    (1e-3f64)
+        .min(shortest / 100.0)
+        .max(traj.duration() / 200_000.0)
+}
+
+/// The verdict of a timed motion must not depend on its sampling: when the samples are farther
+/// apart than [`check_step`], the motion is sampled again on that step (the same tension, winch,
+/// frame and, for `elastic` cables, unstretched-length tests) and a first infeasibility found
+/// between the samples becomes the summary's, said so. Returns the check's step when it ran.
+pub fn check_between(
+    robot: &Robot,
+    traj: &super::Trajectory,
+    opts: &SampleOptions,
+    elastic: bool,
+    summary: &mut Summary,
+) -> crate::error::Result<Option<f64>> {
+    let step = check_step(traj);
+    if opts.dt <= step * (1.0 + 1e-9) {
+        return Ok(None);
+    }
+    let mut fine = sample(robot, traj, &SampleOptions { dt: step, ..*opts })?;
+    if elastic {
+        check_unstretched(&mut fine, robot, &opts.winch);
+    }
+    let check = fine.summary(robot, &opts.winch);
+    if let Some((t, why)) = check.first_infeasible {
+        let earlier = summary
+            .first_infeasible
+            .as_ref()
+            .is_none_or(|(t0, _)| t < *t0);
+        if earlier {
+            summary.first_infeasible = Some((
+                t,
+                format!("{why} (between the samples: the check every {step:.3e} s found it)"),
+            ));
+        }
+        summary.feasible = false;
+    }
+    Ok(Some(step))
+}

@@ -59,9 +59,10 @@ pub struct Via {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// Position, m, world.
+    #[serde(deserialize_with = "crate::input_file::exact")]
     pub position: [f64; 3],
     /// Roll, pitch, yaw, degrees.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::input_file::exact")]
     pub rpy: [f64; 3],
     /// Quintic duration of the segment that ends here, s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -379,7 +380,9 @@ impl Task {
         Ok(match plan(robot, &path, &profile)? {
             Plan::Timed(trajectory, report) => {
                 let samples = sample(robot, &trajectory, &opts)?;
-                let summary = samples.summary(robot, &opts.winch);
+                let mut summary = samples.summary(robot, &opts.winch);
+                // Samples farther apart than the check step: the motion between them too.
+                super::sample::check_between(robot, &trajectory, &opts, false, &mut summary)?;
                 TaskRun::Timed {
                     trajectory,
                     report,
