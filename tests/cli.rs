@@ -3212,3 +3212,71 @@ fn every_file_refuses_lists_of_the_wrong_length() {
     let f = write("r.toml", &edited);
     bad_input(&["robot", "check", &f], "needs exactly 3 numbers, got 4");
 }
+
+/// Bounded memory (#23 item 3): the JSON documents are streamed sample by sample (the text is
+/// the whole document's: stdout and `--out FILE.json` agree), and a run whose samples would not
+/// fit is refused before it starts, under an address-space limit (`ulimit -v`), with one line
+/// saying what it would need; no temporary is left. Before, `--json` took ~6.4 KB a sample as a
+/// JSON tree and aborted under a limit ("memory allocation ... failed", exit 134).
+#[test]
+fn long_motions_stream_their_json_and_refuse_what_would_not_fit() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("t.json");
+    let args = [
+        "trajectory",
+        "--task",
+        "assets/tasks/pick_place.toml",
+        "--dt",
+        "0.01",
+    ];
+    let out = cdpr(&[&args[..], &["--json"]].concat());
+    assert!(out.status.success());
+    let written = cdpr(&[&args[..], &["--out", file.to_str().expect("utf-8")]].concat());
+    assert!(written.status.success());
+    let text = std::fs::read(&file).expect("the file");
+    assert_eq!(
+        out.stdout, text,
+        "stdout and the file are the same document"
+    );
+    let doc: Value = serde_json::from_slice(&text).expect("valid JSON");
+    assert_eq!(doc["samples"].as_array().map(Vec::len), Some(354));
+    let bin = env!("CARGO_BIN_EXE_cdpr");
+    let limited = |cmd: &str| {
+        Command::new("bash")
+            .arg("-c")
+            .arg(format!("ulimit -v 1500000; exec {bin} {cmd}"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("bash runs")
+    };
+    let big = dir.path().join("big.json");
+    for (cmd, needle) in [
+        (
+            format!(
+                "simulate --hold --position 0,0,1 --duration 3600 --sample-dt 5e-4 --out {}",
+                big.display()
+            ),
+            "7200002 simulation samples would need about",
+        ),
+        (
+            "trajectory --via 0,0,1 --via 1,0,1 --duration 4000 --dt 1e-3 --json".to_string(),
+            "4000002 samples would need about",
+        ),
+    ] {
+        let o = limited(&cmd);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {err}");
+        assert!(
+            err.contains(needle) && err.lines().count() == 1,
+            "{cmd}: {err}"
+        );
+        assert!(o.stdout.is_empty());
+    }
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .filter(|n| n.contains("big"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}

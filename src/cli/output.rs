@@ -57,6 +57,47 @@ pub fn to_json(report: &impl serde::Serialize) -> Value {
     serde_json::to_value(report).unwrap_or_else(|e| serde_json::json!({ "error": e.to_string() }))
 }
 
+/// Writes the document `head` (a report whose `samples` array is empty) pretty, with the `n`
+/// values `sample(k)` streamed into its `samples` key one at a time, and a final newline: the same
+/// text as the whole document pretty-printed, without holding it (a long motion's document is
+/// ~6 KB a sample as a JSON tree). Keys stay sorted: `head`'s are, and so are each sample's.
+pub fn write_streamed<W: std::io::Write>(
+    w: &mut W,
+    head: &Value,
+    n: usize,
+    sample: impl Fn(usize) -> Option<Value>,
+) -> std::io::Result<()> {
+    let text = serde_json::to_string_pretty(head).map_err(std::io::Error::other)?;
+    const KEY: &str = "\n  \"samples\": []";
+    let Some(at) = text.find(KEY).filter(|_| n > 0) else {
+        return writeln!(w, "{text}");
+    };
+    w.write_all(&text.as_bytes()[..at])?;
+    w.write_all(b"\n  \"samples\": [")?;
+    for k in 0..n {
+        let Some(v) = sample(k) else { break };
+        let one = serde_json::to_string_pretty(&v).map_err(std::io::Error::other)?;
+        w.write_all(if k == 0 { b"\n" } else { b",\n" })?;
+        for (j, line) in one.lines().enumerate() {
+            if j > 0 {
+                w.write_all(b"\n")?;
+            }
+            w.write_all(b"    ")?;
+            w.write_all(line.as_bytes())?;
+        }
+    }
+    w.write_all(b"\n  ]")?;
+    w.write_all(&text.as_bytes()[at + KEY.len()..])?;
+    writeln!(w)
+}
+
+/// [`write_streamed`] to stdout (a closed pipe ends it quietly, as [`outln!`] does).
+pub fn print_streamed(head: &Value, n: usize, sample: impl Fn(usize) -> Option<Value>) {
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let r = write_streamed(&mut out, head, n, sample);
+    note_write(r.and_then(|()| std::io::Write::flush(&mut out)));
+}
+
 /// Prints a JSON value, pretty.
 pub fn print_json(v: &Value) {
     crate::outln!(
@@ -126,5 +167,32 @@ pub fn print_table_aligned(header: &[&str], rows: &[Vec<String>], left: &[usize]
     crate::outln!("{}", line(header.iter().map(|h| h.to_string()).collect()));
     for row in rows {
         crate::outln!("{}", line(row.clone()));
+    }
+}
+
+#[cfg(test)]
+mod streamed_tests {
+    use super::*;
+
+    /// The streamed document is, byte for byte, the whole one pretty-printed: samples in the
+    /// middle of the keys, nested values, none at all, and one.
+    #[test]
+    fn a_streamed_document_is_the_whole_one() {
+        let sample = |k: usize| {
+            serde_json::json!({ "t": k as f64 * 0.5, "lengths": [1.0, 2.5], "status": "feasible",
+                "nested": { "b": [], "a": null } })
+        };
+        for n in [0usize, 1, 3] {
+            let whole = serde_json::json!({
+                "duration": 1.5, "samples": (0..n).map(sample).collect::<Vec<_>>(),
+                "segments": [{ "from": [0, 0, 1] }], "a_first": true,
+            });
+            let mut head = whole.clone();
+            head["samples"] = serde_json::json!([]);
+            let mut out = Vec::new();
+            write_streamed(&mut out, &head, n, |k| (k < n).then(|| sample(k))).expect("writes");
+            let want = serde_json::to_string_pretty(&whole).expect("json") + "\n";
+            assert_eq!(String::from_utf8(out).expect("utf-8"), want, "n = {n}");
+        }
     }
 }

@@ -19,7 +19,7 @@ use crate::core::request::simulate::{compute, SimRun, SimulateRequest};
 use crate::core::sim::{SimResult, SimStatus};
 
 use super::args::{parse_array, parse_list, PoseArg};
-use super::output::{print_json, print_table, to_json};
+use super::output::{print_streamed, print_table, to_json, write_streamed};
 use super::task_args::{limit, one, PlanArgs};
 use super::{CliError, CliResult};
 
@@ -170,7 +170,11 @@ pub fn run(a: &SimulateArgs) -> CliResult {
         write_out(path, &run)?;
     }
     if a.json {
-        print_json(&to_json(&SimulateReport::new(&run)));
+        print_streamed(
+            &to_json(&SimulateReport::head(&run)),
+            SimulateReport::sample_count(&run),
+            |k| SimulateReport::sample(&run, k).map(|s| to_json(&s)),
+        );
     } else {
         print_text(&run, a.out.as_deref());
     }
@@ -370,9 +374,13 @@ fn write_out(path: &Path, run: &SimRun) -> CliResult {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("json"))
     {
-        serde_json::to_writer_pretty(&mut w, &to_json(&SimulateReport::new(run)))
-            .map_err(|e| io(e.into()))?;
-        writeln!(w).map_err(io)?;
+        write_streamed(
+            &mut w,
+            &to_json(&SimulateReport::head(run)),
+            SimulateReport::sample_count(run),
+            |k| SimulateReport::sample(run, k).map(|s| to_json(&s)),
+        )
+        .map_err(io)?;
     } else {
         w.write_all(csv(&run.result).as_bytes()).map_err(io)?;
     }

@@ -26,7 +26,7 @@ use crate::core::report::TrajectoryReport;
 use crate::core::request::trajectory::{compute, Outcome, TrajectoryRequest, TrajectoryRun};
 use crate::core::PlannedMotion;
 
-use super::output::{fixed, print_json, print_table, to_json};
+use super::output::{fixed, print_streamed, print_table, to_json, write_streamed};
 use super::task_args::{limit, one, PlanArgs};
 use super::{CliError, CliResult};
 use crate::atomic_file::{check_output, AtomicFile};
@@ -120,16 +120,24 @@ pub fn run(a: &TrajectoryArgs) -> CliResult {
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("json"))
         {
-            serde_json::to_writer_pretty(&mut w, &to_json(&TrajectoryReport::new(&r)))
-                .map_err(|e| io(e.into()))?;
-            writeln!(w).map_err(io)?;
+            write_streamed(
+                &mut w,
+                &to_json(&TrajectoryReport::head(&r)),
+                TrajectoryReport::sample_count(&r),
+                |k| TrajectoryReport::sample(&r, k).map(|s| to_json(&s)),
+            )
+            .map_err(io)?;
         } else {
             write_csv(&mut w, &r, &r.outcome).map_err(io)?;
         }
         atomic.commit(w).map_err(CliError::internal)?;
     }
     if a.json {
-        print_json(&to_json(&TrajectoryReport::new(&r)));
+        print_streamed(
+            &to_json(&TrajectoryReport::head(&r)),
+            TrajectoryReport::sample_count(&r),
+            |k| TrajectoryReport::sample(&r, k).map(|s| to_json(&s)),
+        );
     } else {
         print_text(&r, a.out.as_deref());
     }

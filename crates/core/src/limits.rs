@@ -146,6 +146,52 @@ pub fn human_bytes(b: u128) -> String {
     }
 }
 
+/// The memory this process may still take, bytes: the system's available memory
+/// (`MemAvailable`) and, under an address-space limit (`ulimit -v`), what is left of it; `None`
+/// where neither can be read (not Linux).
+pub fn memory_available() -> Option<u64> {
+    let field = |text: &str, key: &str| -> Option<u64> {
+        let line = text.lines().find(|l| l.starts_with(key))?;
+        line[key.len()..].split_whitespace().next()?.parse().ok()
+    };
+    let meminfo = std::fs::read_to_string("/proc/meminfo").ok();
+    let mut best = meminfo
+        .as_deref()
+        .and_then(|m| field(m, "MemAvailable:"))
+        .map(|kb| kb * 1024);
+    let limits = std::fs::read_to_string("/proc/self/limits").ok();
+    let limit = limits.as_deref().and_then(|l| {
+        let line = l.lines().find(|x| x.starts_with("Max address space"))?;
+        line.split_whitespace().nth(3)?.parse::<u64>().ok()
+    });
+    if let Some(limit) = limit {
+        let used = std::fs::read_to_string("/proc/self/status")
+            .ok()
+            .and_then(|s| field(&s, "VmSize:"))
+            .map_or(0, |kb| kb * 1024);
+        let left = limit.saturating_sub(used);
+        best = Some(best.map_or(left, |b| b.min(left)));
+    }
+    best
+}
+
+/// Errors, before any of it is allocated, when `count` items of about `bytes_each` would take
+/// more than 80 % of [`memory_available`]: one line with what it would need and what to change
+/// (`advice`). An allocation that fails aborts the process: this is where it is prevented.
+pub fn fits_in_memory(what: &str, count: usize, bytes_each: u64, advice: &str) -> Result<()> {
+    let need = count as u128 * u128::from(bytes_each);
+    if let Some(free) = memory_available() {
+        if need > u128::from(free) * 4 / 5 {
+            return Err(Error::Invalid(format!(
+                "{count} {what} would need about {} of memory, more than the {} this process can take; {advice}",
+                human_bytes(need),
+                human_bytes(u128::from(free))
+            )));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

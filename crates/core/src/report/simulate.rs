@@ -126,8 +126,41 @@ pub struct SimulateSample {
 }
 
 impl SimulateReport {
-    /// The report of `run`.
+    /// The report of `run`, every sample in it.
     pub fn new(run: &SimRun) -> Self {
+        let mut doc = Self::head(run);
+        doc.samples = (0..run.result.samples.len())
+            .filter_map(|k| Self::sample(run, k))
+            .collect();
+        doc
+    }
+
+    /// How many samples `run` has.
+    pub fn sample_count(run: &SimRun) -> usize {
+        run.result.samples.len()
+    }
+
+    /// Sample `k` of `run` as the document holds it (None past the end).
+    pub fn sample(run: &SimRun, k: usize) -> Option<SimulateSample> {
+        let s = run.result.samples.get(k)?;
+        let pose = s.state.pose();
+        Some(SimulateSample {
+            t: s.t,
+            position: vec3(&pose.position),
+            quaternion: pose.quaternion_wxyz(),
+            velocity: vec3(&s.state.velocity),
+            angular_velocity: vec3(&s.state.angular_velocity),
+            planned_position: vec3(&s.planned_position),
+            planned_quaternion: s.planned_quaternion,
+            lengths: s.lengths.clone(),
+            unstretched_lengths: s.unstretched_lengths.clone(),
+            tensions: s.tensions.clone(),
+            planned_tensions: s.planned_tensions.clone(),
+        })
+    }
+
+    /// The report of `run` without its samples (`samples` empty).
+    pub fn head(run: &SimRun) -> Self {
         let (d, r) = (&run.settings, &run.result);
         let (status_detail, diverged_at) = match &r.status {
             SimStatus::Completed => (None, None),
@@ -175,26 +208,7 @@ impl SimulateReport {
                 max_jerk: r.commands.max_jerk,
             },
             simulation_check: d.check.clone(),
-            samples: r
-                .samples
-                .iter()
-                .map(|s| {
-                    let pose = s.state.pose();
-                    SimulateSample {
-                        t: s.t,
-                        position: vec3(&pose.position),
-                        quaternion: pose.quaternion_wxyz(),
-                        velocity: vec3(&s.state.velocity),
-                        angular_velocity: vec3(&s.state.angular_velocity),
-                        planned_position: vec3(&s.planned_position),
-                        planned_quaternion: s.planned_quaternion,
-                        lengths: s.lengths.clone(),
-                        unstretched_lengths: s.unstretched_lengths.clone(),
-                        tensions: s.tensions.clone(),
-                        planned_tensions: s.planned_tensions.clone(),
-                    }
-                })
-                .collect(),
+            samples: Vec::new(),
         }
     }
 }

@@ -146,8 +146,53 @@ pub struct TrajectorySample {
 }
 
 impl TrajectoryReport {
-    /// The report of `r`.
+    /// The report of `r`, every sample in it.
     pub fn new(r: &TrajectoryRun) -> Self {
+        let mut doc = Self::head(r);
+        doc.samples = (0..Self::sample_count(r))
+            .filter_map(|k| Self::sample(r, k))
+            .collect();
+        doc
+    }
+
+    /// How many samples `r` has.
+    pub fn sample_count(r: &TrajectoryRun) -> usize {
+        match &r.outcome {
+            Outcome::Timed { samples, .. } => samples.len(),
+            Outcome::Untimed { .. } => 0,
+        }
+    }
+
+    /// Sample `k` of `r` as the document holds it (None past the end): what a writer streams
+    /// without holding the whole document.
+    pub fn sample(r: &TrajectoryRun, k: usize) -> Option<TrajectorySample> {
+        let Outcome::Timed { samples, .. } = &r.outcome else {
+            return None;
+        };
+        if k >= samples.len() {
+            return None;
+        }
+        let st = &samples.states[k];
+        Some(TrajectorySample {
+            t: samples.times[k],
+            position: vec3(&st.pose.position),
+            quaternion: st.pose.quaternion_wxyz(),
+            velocity: vec3(&st.velocity),
+            angular_velocity: vec3(&st.angular_velocity),
+            acceleration: vec3(&st.acceleration),
+            angular_acceleration: vec3(&st.angular_acceleration),
+            lengths: samples.lengths_at(k).to_vec(),
+            cable_speeds: samples.cable_speeds_at(k).to_vec(),
+            cable_accelerations: samples.cable_accels_at(k).to_vec(),
+            wrench: samples.wrenches[k].to_array(),
+            tensions: samples.tensions_at(k).to_vec(),
+            status: samples.status[k].kind().to_string(),
+            unstretched_lengths: r.unstretched_at(samples, k),
+        })
+    }
+
+    /// The report of `r` without its samples (`samples` empty).
+    pub fn head(r: &TrajectoryRun) -> Self {
         let segment = |k: usize, start: Option<f64>, duration: Option<f64>| {
             let s = &r.path.segments()[k];
             let stops = r.path.stop_indices();
@@ -193,7 +238,7 @@ impl TrajectoryReport {
             Outcome::Timed {
                 traj,
                 report,
-                samples,
+                samples: _,
                 summary,
             } => {
                 let starts = traj.segment_starts();
@@ -216,27 +261,6 @@ impl TrajectoryReport {
                     verified: t.verified,
                     capped: t.capped,
                 });
-                doc.samples = (0..samples.len())
-                    .map(|k| {
-                        let st = &samples.states[k];
-                        TrajectorySample {
-                            t: samples.times[k],
-                            position: vec3(&st.pose.position),
-                            quaternion: st.pose.quaternion_wxyz(),
-                            velocity: vec3(&st.velocity),
-                            angular_velocity: vec3(&st.angular_velocity),
-                            acceleration: vec3(&st.acceleration),
-                            angular_acceleration: vec3(&st.angular_acceleration),
-                            lengths: samples.lengths_at(k).to_vec(),
-                            cable_speeds: samples.cable_speeds_at(k).to_vec(),
-                            cable_accelerations: samples.cable_accels_at(k).to_vec(),
-                            wrench: samples.wrenches[k].to_array(),
-                            tensions: samples.tensions_at(k).to_vec(),
-                            status: samples.status[k].kind().to_string(),
-                            unstretched_lengths: r.unstretched_at(samples, k),
-                        }
-                    })
-                    .collect();
             }
             Outcome::Untimed { reason, position } => {
                 doc.segments = (0..r.path.segments().len())

@@ -155,6 +155,14 @@ pub fn simulate(
     let sample_every = steps_of("sample interval", options.sample_dt, dt)?;
     let control_every = steps_of("control period", options.control_dt, dt)?;
     let n = model.n_cables();
+    // A sample holds the state and four per-cable lists (lengths, unstretched lengths, tensions,
+    // planned tensions): about 400 bytes and 32 a cable.
+    crate::limits::fits_in_memory(
+        "simulation samples",
+        n_steps / sample_every + 2,
+        400 + 32 * n as u64,
+        "use a larger --sample-dt or a shorter --duration",
+    )?;
     if plan.robot.n_cables() != n {
         return Err(Error::WrongCount {
             what: "cables of the plan".into(),

@@ -387,6 +387,13 @@ pub fn sample(robot: &Robot, trajectory: &Trajectory, opts: &SampleOptions) -> R
         )));
     }
     let steps = steps as usize;
+    // About 300 bytes of pose, twist, wrench and status and 32 a cable per sample.
+    crate::limits::fits_in_memory(
+        "samples",
+        steps + 2,
+        300 + 32 * robot.n_cables() as u64,
+        "use a larger time step or a shorter motion",
+    )?;
     let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
     if duration - times[steps] > 1e-9 * duration.max(1.0) {
         times.push(duration);
