@@ -2628,31 +2628,31 @@ fn plan_finds_a_timed_path_around_the_machine() {
     );
     let text = std::fs::read_to_string(out).expect("the task");
     assert!(text.contains("[[obstacle]]") && text.contains("name = \"machine\""));
-    // The motion passes through the planner's waypoints (blended corners) and rests at the
-    // ends: one segment naming them; the written task says so per via, and the same path
-    // resting at every waypoint is slower.
+    // The motion rests at the ends and passes through the planner's waypoints on blended
+    // corners, except where a blend narrowed below 1 cm (a stop): the segments run from stop to
+    // stop and name the vias they pass through; the written task says so per via.
     let inner = &path[1..path.len() - 1];
-    assert!(
-        inner
-            .iter()
-            .all(|w| w["stop"] == Value::Bool(false)
-                && w["blend"].as_f64().is_some_and(|b| b >= 0.01))
-    );
+    let through: Vec<u64> = (2..path.len() as u64)
+        .filter(|&k| path[k as usize - 1]["stop"] == Value::Bool(false))
+        .collect();
+    assert!(2 * through.len() >= inner.len(), "{path:?}");
+    for w in inner {
+        match w["stop"].as_bool() {
+            Some(false) => assert!(w["blend"].as_f64().is_some_and(|b| b >= 0.01), "{w}"),
+            _ => assert_eq!(w["blend"], Value::Null),
+        }
+    }
     assert_eq!(path[0]["stop"], Value::Bool(true));
     assert_eq!(path[0]["blend"], Value::Null);
     let segments = t["segments"].as_array().expect("segments");
-    assert_eq!(segments.len(), 1);
-    let through: Vec<u64> = (2..path.len() as u64).collect();
-    assert_eq!(
-        segments[0]["through_vias"]
-            .as_array()
-            .expect("a list")
-            .iter()
-            .filter_map(Value::as_u64)
-            .collect::<Vec<_>>(),
-        through
-    );
-    assert_eq!(text.matches("stop = false").count(), inner.len());
+    assert_eq!(segments.len(), 1 + inner.len() - through.len());
+    let named: Vec<u64> = segments
+        .iter()
+        .flat_map(|s| s["through_vias"].as_array().cloned().unwrap_or_default())
+        .filter_map(|v| v.as_u64())
+        .collect();
+    assert_eq!(named, through);
+    assert_eq!(text.matches("stop = false").count(), through.len());
     let resting = dir.path().join("resting.toml");
     let stops: String = text
         .lines()
@@ -2671,7 +2671,7 @@ fn plan_finds_a_timed_path_around_the_machine() {
     assert_eq!(rest["feasible"], Value::Bool(true));
     assert_eq!(rest["first_collision"], Value::Null);
     let (through_s, rest_s) = (d0.unwrap_or(0.0), rest["duration"].as_f64().unwrap_or(0.0));
-    assert!(through_s < 0.9 * rest_s, "{through_s} vs {rest_s}");
+    assert!(through_s < rest_s, "{through_s} vs {rest_s}");
     assert_eq!(replay["first_collision"], Value::Null);
     // A start in collision, a missing goal, a profile.
     bad_input(

@@ -327,6 +327,40 @@ mod planning {
         assert_eq!(again.path, p.path);
     }
 
+    /// A long low block across the room (x in ±0.5 m, 1 m high, 6 m long in y) between two
+    /// poses 1 m up: the platform and its fingers (0.5 m below its centre, ±0.3 m along x) go
+    /// over it, so the platform centre's shortest path is up to (∓0.8, 1.55) (the block grown by
+    /// the body and the 5 cm clearance), across and down: 2 √(1.2² + 0.55²) + 1.6 = 4.2400 m.
+    /// The planned path is never shorter and, for three seeds, within 5 % of it.
+    #[test]
+    fn a_path_over_a_block_is_within_5_percent_of_the_shortest() {
+        let robot = robot();
+        let room = Room {
+            obstacles: vec![
+                Obstacle::new("block", [0.0, 0.0, 0.5], [1.0, 6.0, 1.0], [0.0; 3]).expect("box"),
+            ],
+            clearance: 0.05,
+        };
+        let start = Pose::from_position(Vector3::new(-2.0, 0.0, 1.0));
+        let goal = Pose::from_position(Vector3::new(2.0, 0.0, 1.0));
+        let shortest = 2.0 * (1.2f64.powi(2) + 0.55f64.powi(2)).sqrt() + 1.6;
+        for seed in 1..=3 {
+            let opts = PlanOptions {
+                seed,
+                ..PlanOptions::default()
+            };
+            let p = plan_path(&robot, &room, &start, &goal, &opts).expect("plans");
+            assert!(p.found(), "{:?}", p.reason);
+            eprintln!("seed {seed}: {:.4} m (shortest {shortest:.4} m)", p.length);
+            assert!(
+                p.length >= shortest * (1.0 - 1e-3),
+                "{} < {shortest}",
+                p.length
+            );
+            assert!(p.length <= shortest * 1.05, "{} vs {shortest}", p.length);
+        }
+    }
+
     #[test]
     fn a_search_cut_short_by_its_time_limit_says_so() {
         let (robot, room) = (robot(), machine_room());

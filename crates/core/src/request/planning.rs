@@ -301,6 +301,13 @@ pub fn pass_through(robot: &Robot, room: &Room, vias: &mut [Via], ends: &[bool])
         .map(|v| Pose::from_rpy_deg(v.position, v.rpy))
         .collect::<Result<_>>()?;
     let n = poses.len();
+    // The curves are swept as the planner sweeps its moves: with the clearance grown by the
+    // sweep's resolution, so that no sample of the timed motion comes closer than the clearance.
+    let margin = crate::room::plan::SWEEP_MARGIN;
+    let swept = Room {
+        obstacles: room.obstacles.clone(),
+        clearance: room.clearance + margin,
+    };
     let dist = |a: usize, b: usize| (poses[a].position - poses[b].position).norm();
     let mut blend: Vec<Option<f64>> = (0..n)
         .map(|k| {
@@ -324,7 +331,7 @@ pub fn pass_through(robot: &Robot, room: &Room, vias: &mut [Via], ends: &[bool])
             if seg.is_straight() {
                 continue;
             }
-            if let Sweep::Hits(f) = sweep_segment(robot, room, seg, 1e-4)? {
+            if let Sweep::Hits(f) = sweep_segment(robot, &swept, seg, margin)? {
                 hit = Some((j, seg.pose_at(f)));
                 break;
             }

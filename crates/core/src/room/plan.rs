@@ -10,8 +10,9 @@
 //! the frame's box, each orientation angle uniform between the start's and the goal's), extends
 //! one tree a step towards it and tries to connect the other tree all the way to the new node;
 //! the trees swap roles every round. The path found is then shortened: random pairs of waypoints
-//! are joined directly where that move is valid, and each waypoint is skipped where its
-//! neighbours see each other. The random numbers come from a seeded XorShift generator, so a
+//! are joined directly where that move is valid, then random points on two segments (partial
+//! shortcuts, which pull the path tight), each waypoint is skipped where its neighbours see
+//! each other, and two waypoints within 5 cm become one. The random numbers come from a seeded XorShift generator, so a
 //! given seed gives the same path (unless the time limit cuts the search short).
 
 use std::time::Instant;
@@ -93,7 +94,15 @@ pub struct Validity<'a> {
     /// Poses checked so far.
     pub checks: usize,
     reach: f64,
+    /// The room a move is swept in: the clearance grown by [`SWEEP_MARGIN`].
+    swept: Room,
 }
+
+/// A move is certified in the room with its clearance grown by this much (m), and the sweep's
+/// resolution is the same: where the sweep accepts an interval it cannot prove (its robot points
+/// move less than the resolution), the distance may dip by half of it, so a planned move never
+/// comes closer than the true clearance, whatever samples the timed motion is checked at.
+pub const SWEEP_MARGIN: f64 = 1e-3;
 
 impl<'a> Validity<'a> {
     /// Checks for `robot` in `room`; tensions by `method`, a pose every `resolution` m of a move.
@@ -113,6 +122,10 @@ impl<'a> Validity<'a> {
             state: CableState::with_capacity(robot.n_cables()),
             checks: 0,
             reach,
+            swept: Room {
+                obstacles: room.obstacles.clone(),
+                clearance: room.clearance + SWEEP_MARGIN,
+            },
         }
     }
 
@@ -149,7 +162,7 @@ impl<'a> Validity<'a> {
         }
         self.checks += 1;
         matches!(
-            sweep(self.robot, self.room, a, b, 0.1 * self.resolution),
+            sweep(self.robot, &self.swept, a, b, SWEEP_MARGIN),
             Ok(Sweep::Clear)
         )
     }
@@ -321,7 +334,10 @@ pub fn plan_path(
     Ok(done(path, None, &v))
 }
 
-/// Random shortcuts, then every waypoint whose neighbours see each other dropped.
+/// Random shortcuts between waypoints; then partial shortcuts (Geraerts and Overmars 2007, as
+/// OMPL's `shortcutPath`): two random points on two different segments joined directly where
+/// that move is valid and shorter, which pulls the path tight round the obstacles; then every
+/// waypoint whose neighbours see each other dropped.
 fn shorten(path: &mut Vec<Pose>, v: &mut Validity, rng: &mut XorShiftRng, rounds: usize) {
     for _ in 0..rounds {
         if path.len() < 3 {
@@ -333,6 +349,59 @@ fn shorten(path: &mut Vec<Pose>, v: &mut Validity, rng: &mut XorShiftRng, rounds
             path.drain(i + 1..j);
         }
     }
+    drop_waypoints(path, v);
+    let dist = |a: &Pose, b: &Pose| (a.position - b.position).norm();
+    // Partial shortcuts need more tries than whole ones: most random pairs gain little.
+    for _ in 0..2 * rounds {
+        if path.len() < 3 {
+            break;
+        }
+        // Points on segments i (from waypoint i) and j > i.
+        let i = rng.random_range(0..path.len() - 1);
+        let j = rng.random_range(0..path.len() - 1);
+        let (i, j) = (i.min(j), i.max(j));
+        if i == j {
+            continue;
+        }
+        let (fa, fb): (f64, f64) = (rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+        let a = interpolate(&path[i], &path[i + 1], fa);
+        let b = interpolate(&path[j], &path[j + 1], fb);
+        let along = dist(&a, &path[i + 1])
+            + (i + 1..j)
+                .map(|k| dist(&path[k], &path[k + 1]))
+                .sum::<f64>()
+            + dist(&path[j], &b);
+        // `motion` checks the poses between the ends: the new ends' tensions here.
+        // New waypoints at least 10 cm from their neighbours: room for the blended corners
+        // the timing passes through (a waypoint next to another one becomes a stop).
+        let roomy = dist(&path[i], &a) >= 0.1 && dist(&b, &path[j + 1]) >= 0.1;
+        if roomy && dist(&a, &b) < along - 1e-6 && v.pose(&a) && v.pose(&b) && v.motion(&a, &b) {
+            path.splice(i + 1..=j, [a, b]);
+        }
+    }
+    drop_waypoints(path, v);
+    merge_close_waypoints(path, v);
+}
+
+/// Two consecutive interior waypoints closer than 5 cm (partial shortcuts leave such pairs at a
+/// tight corner) become one, their midpoint, where the moves to it stay valid: a corner the
+/// timing can blend instead of two it must stop at.
+fn merge_close_waypoints(path: &mut Vec<Pose>, v: &mut Validity) {
+    let mut k = 1;
+    while k + 2 < path.len() {
+        if (path[k].position - path[k + 1].position).norm() < 0.05 {
+            let m = interpolate(&path[k], &path[k + 1], 0.5);
+            if v.pose(&m) && v.motion(&path[k - 1], &m) && v.motion(&m, &path[k + 2]) {
+                path.splice(k..=k + 1, [m]);
+                continue;
+            }
+        }
+        k += 1;
+    }
+}
+
+/// Drops every waypoint whose neighbours see each other.
+fn drop_waypoints(path: &mut Vec<Pose>, v: &mut Validity) {
     let mut k = 1;
     while k + 1 < path.len() {
         if v.motion(&path[k - 1], &path[k + 1]) {
