@@ -3280,3 +3280,41 @@ fn long_motions_stream_their_json_and_refuse_what_would_not_fit() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+/// Values the robot file used to accept and then misuse (#23 item 7): a home position outside the
+/// frame and a pulley radius of 1e300 m (which later read "the platform leaves the frame" at a
+/// pose inside it). One line naming the value, exit 2.
+#[test]
+fn robot_files_refuse_a_home_outside_the_frame_and_an_absurd_pulley() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let robot = std::fs::read_to_string("assets/robots/seed8.toml").unwrap_or_default();
+    assert!(robot.contains("home_position = ") && robot.contains("[[cable]]"));
+    let home: String = robot
+        .lines()
+        .map(|l| {
+            if l.starts_with("home_position = ") {
+                "home_position = [0.0, 0.0, 9.0]".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let pulley = robot.replacen("[[cable]]", "[[cable]]\npulley_radius = 1e300", 1);
+    for (name, text, needle) in [
+        (
+            "home.toml",
+            home,
+            "home position (0, 0, 9) m lies outside the frame's box",
+        ),
+        (
+            "pulley.toml",
+            pulley,
+            "pulley_radius must be a positive number of m up to 10, got 1e300",
+        ),
+    ] {
+        let f = dir.path().join(name);
+        std::fs::write(&f, text).expect("write");
+        bad_input(&["robot", "check", f.to_str().expect("utf-8")], needle);
+    }
+}

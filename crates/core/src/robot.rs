@@ -352,6 +352,17 @@ impl Robot {
             )));
         }
         length3("home position", &self.home_position)?;
+        let (lo, hi) = self.frame_bounds();
+        let h = &self.home_position;
+        if (0..3).any(|k| h[k] < lo[k] || h[k] > hi[k]) {
+            return Err(err(format!(
+                "home position ({}, {}, {}) m lies outside the frame's box x {:.3}..{:.3}, y {:.3}..{:.3}, z {:.3}..{:.3} m; give one inside it",
+                super::error::Short(h.x),
+                super::error::Short(h.y),
+                super::error::Short(h.z),
+                lo.x, hi.x, lo.y, hi.y, lo.z, hi.z
+            )));
+        }
         if let Some(g) = &self.gripper {
             if !(g.mu.is_finite()
                 && (0.0..=1e3).contains(&g.mu)

@@ -80,12 +80,17 @@ pub struct Pulley {
     pub side: PulleySide,
 }
 
+/// The largest pulley radius, m (a winch drum or exit pulley is centimetres to decimetres; a
+/// radius as large as the frame makes its tangent geometry meaningless).
+pub const MAX_PULLEY_RADIUS: f64 = 10.0;
+
 impl Pulley {
     /// A pulley, checked: a positive finite radius and a finite axis of non-zero length (normalised).
     pub fn new(radius: f64, axis: Vector3<f64>, side: PulleySide) -> Result<Self> {
-        if !(radius.is_finite() && radius > 0.0) {
+        if !(radius.is_finite() && radius > 0.0 && radius <= MAX_PULLEY_RADIUS) {
             return Err(Error::Invalid(format!(
-                "pulley_radius must be a positive number of m, got {radius}"
+                "pulley_radius must be a positive number of m up to {MAX_PULLEY_RADIUS}, got {}",
+                crate::error::Short(radius)
             )));
         }
         let norm = axis.norm();
