@@ -38,6 +38,9 @@ pub struct FrameStats {
     pub frame_ms_avg: f64,
     /// Time between the last two frames, ms.
     pub interval_ms: f64,
+    /// Smoothed time between frames, ms (the same smoothing as `frame_ms_avg`, so the frames a
+    /// second shown beside it describe the same frames).
+    pub interval_ms_avg: f64,
     /// The adapter in words.
     pub adapter: String,
     /// How the 3D view is anti-aliased (`4x MSAA`, `FXAA`).
@@ -106,6 +109,13 @@ impl FrameStats {
             0.9 * self.frame_ms_avg + 0.1 * sample.frame_ms
         };
         self.interval_ms = interval_ms;
+        if interval_ms > 0.0 {
+            self.interval_ms_avg = if self.interval_ms_avg > 0.0 {
+                0.9 * self.interval_ms_avg + 0.1 * interval_ms
+            } else {
+                interval_ms
+            };
+        }
         self.frames += 1;
         if sample.render_ms > 0.0 {
             self.frames_3d += 1;
@@ -155,6 +165,29 @@ impl FrameStats {
 
 #[cfg(test)]
 mod tests {
+    /// The frames a second are the smoothed interval's, as the frame time is smoothed: a fast
+    /// last frame after slow ones does not read "112 fps" beside "avg 29.8 ms".
+    #[test]
+    fn frames_a_second_are_smoothed_like_the_frame_time() {
+        let mut st = FrameStats::default();
+        let sample = |ms: f64| FrameSample {
+            frame_ms: ms,
+            ..FrameSample::default()
+        };
+        st.record(sample(30.0), 0.0);
+        for _ in 0..50 {
+            st.record(sample(30.0), 30.0);
+        }
+        st.record(sample(8.0), 8.9);
+        assert_eq!(st.interval_ms, 8.9);
+        assert!(
+            (st.interval_ms_avg - 27.89).abs() < 1e-9,
+            "{}",
+            st.interval_ms_avg
+        );
+        assert!((st.frame_ms_avg - 27.8).abs() < 1e-6, "{}", st.frame_ms_avg);
+    }
+
     use super::*;
 
     #[test]

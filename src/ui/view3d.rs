@@ -366,13 +366,14 @@ fn banner(painter: &egui::Painter, s: &ViewerState, layout: &OverlayLayout) -> O
 fn debug_overlay(painter: &egui::Painter, s: &ViewerState, view: Rect, room: Rect) -> Rect {
     let st = &s.view.stats;
     let f = &st.last;
-    let fps = if st.interval_ms > 0.0 {
-        1e3 / st.interval_ms
+    // Frames a second from the smoothed interval, as the frame time beside it is smoothed.
+    let fps = if st.interval_ms_avg > 0.0 {
+        1e3 / st.interval_ms_avg
     } else {
         0.0
     };
     let text = format!(
-        "frame {:.1} ms (avg {:.1})  {:.0} fps\nui {:.1}  3D {}  egui {:.1}\npresent {:.1}  solve {:.2} ms\nframes {} (3D drawn {})  {}x{} pt\n{}  {}{}\nF3 hides",
+        "frame {:.1} ms (avg {:.1})  avg {:.0} fps\nui {:.1}  3D {}  egui {:.1}\npresent {:.1}  solve {:.2} ms\nframes {} (3D drawn {})  {}x{} pt\n{}  {}{}\nF3 hides",
         f.frame_ms,
         st.frame_ms_avg,
         fps,
