@@ -139,14 +139,17 @@ pub fn status_ui(ui: &mut Ui, s: &ViewerState) {
         (
             format!(
                 "the 3D view shows the last pose that could be drawn; {}",
-                v.advice()
+                s.assessment.advice()
             ),
             BAD,
         )
     } else if v.is_ok() {
         (String::new(), ui.visuals().weak_text_color())
     } else {
-        (v.advice().to_owned(), ui.visuals().weak_text_color())
+        (
+            s.assessment.advice().to_owned(),
+            ui.visuals().weak_text_color(),
+        )
     };
     status_line(ui, RichText::new(&advice).color(col), &advice);
     match &s.view.message {

@@ -342,8 +342,11 @@ fn banner(painter: &egui::Painter, s: &ViewerState, layout: &OverlayLayout) -> O
     if s.scene_stale {
         text.push_str("  (showing the last pose that could be drawn)");
     }
-    text.push('\n');
-    text.push_str(v.advice());
+    let advice = s.assessment.advice();
+    if !advice.is_empty() {
+        text.push('\n');
+        text.push_str(advice);
+    }
     let room = layout.banner;
     let painter = painter.with_clip_rect(room);
     let galley = fitted(

@@ -362,6 +362,28 @@ pub struct Assessment {
 }
 
 impl Assessment {
+    /// What to do about the verdict, for this pose: [`Verdict::advice`], except that tensions
+    /// that cannot balance the load get no repeat of the reason's own advice ("lower the load or
+    /// widen the limits") and no "towards the centre" where the platform is at the centre (within
+    /// a tenth of the frame's half-width): there nothing is left to say but the reason.
+    pub fn advice(&self) -> &'static str {
+        if let Verdict::Infeasible {
+            status: TensionStatus::Infeasible { .. },
+        } = &self.verdict
+        {
+            let (lo, hi) = self.robot.frame_bounds();
+            let centre = (lo + hi) / 2.0;
+            let half = ((hi.x - lo.x).min(hi.y - lo.y) / 2.0).max(1e-9);
+            let off = (self.pose.position.x - centre.x).hypot(self.pose.position.y - centre.y);
+            return if off < 0.1 * half {
+                ""
+            } else {
+                "or move the platform towards the centre of the frame, where the cables share the load best"
+            };
+        }
+        self.verdict.advice()
+    }
+
     /// `cond(J_inv)`, ∞ when singular; `None` without kinematics.
     pub fn condition_number(&self) -> Option<f64> {
         self.conditioning.map(|c| c.condition_number)
@@ -617,6 +639,20 @@ mod tests {
         );
         assert!(a.verdict.text().starts_with("infeasible: "));
         assert!(!a.verdict.text().starts_with("infeasible: infeasible"));
+        // At the centre nothing is added to the reason (which already says "lower the load or
+        // widen the limits"); away from it, only the move towards the centre.
+        assert!(a
+            .verdict
+            .text()
+            .contains("lower the load or widen the limits"));
+        assert_eq!(a.advice(), "");
+        s.pose = Pose::from_rpy_deg([1.5, 1.0, 1.0], [0.0; 3]).expect("pose");
+        let off = assess(&s);
+        assert!(matches!(off.verdict, Verdict::Infeasible { .. }));
+        assert!(off
+            .advice()
+            .starts_with("or move the platform towards the centre"));
+        assert!(!off.advice().contains("lower the load"));
         // The pseudo-inverse at a sideways load: cables outside their limits.
         s.wrench = Wrench::from_array([3000.0, 0.0, 0.0, 0.0, 0.0, 0.0]).expect("wrench");
         s.method = TensionMethod::Pinv;
