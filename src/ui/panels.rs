@@ -135,21 +135,18 @@ pub fn status_ui(ui: &mut Ui, s: &ViewerState) {
     });
     let text = v.text();
     status_line(ui, RichText::new(&text).color(verdict_color(v)), &text);
+    let said = s.assessment.advice();
+    let weak = ui.visuals().weak_text_color();
     let (advice, col) = if s.scene_stale {
+        let shown = "the 3D view shows the last pose that could be drawn";
         (
-            format!(
-                "the 3D view shows the last pose that could be drawn; {}",
-                s.assessment.advice()
-            ),
+            format!("{shown}{}{said}", if said.is_empty() { "" } else { "; " }),
             BAD,
         )
     } else if v.is_ok() {
-        (String::new(), ui.visuals().weak_text_color())
+        (String::new(), weak)
     } else {
-        (
-            s.assessment.advice().to_owned(),
-            ui.visuals().weak_text_color(),
-        )
+        (said.to_owned(), weak)
     };
     status_line(ui, RichText::new(&advice).color(col), &advice);
     match &s.view.message {
