@@ -2198,7 +2198,7 @@ fn trajectory_verify_simulation_reports_the_check() {
         String::from_utf8_lossy(&out.stderr),
     );
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(text.contains("NOT passed after 6 rounds"), "{text}");
+    assert!(text.contains("NOT passed after 10 rounds"), "{text}");
     assert!(err.contains("did not pass its simulation check"), "{err}");
 }
 
@@ -2563,6 +2563,67 @@ fn solve_with_obstacles_names_what_collides() {
         "cannot read obstacles file",
     );
     bad_input(&["solve", "--clearance", "0.1"], "give --obstacles");
+}
+
+/// `cdpr plan --verify-simulation` verifies the timed path on the robot's elastic cables with
+/// its winch limits (it used to be accepted and ignored): the document carries the passed
+/// check, the simulated winch commands stay within the task's 2 m/s and 5 m/s², and the task it
+/// writes asks for the same verification when replayed.
+#[test]
+fn plan_verifies_its_motion_by_simulation() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("verified.toml");
+    let out = out.to_str().expect("utf-8");
+    let v = json(&[
+        "plan",
+        "--task",
+        "assets/tasks/warehouse.toml",
+        "--verify-simulation",
+        "--dt",
+        "0.01",
+        "--json",
+        "--out",
+        out,
+    ]);
+    let t = &v["trajectory"];
+    let c = &t["simulation_check"];
+    assert_eq!(c["passed"], Value::Bool(true), "{c}");
+    assert_eq!(c["slack_events"].as_u64(), Some(0));
+    assert!(
+        c["max_winch_speed"].as_f64().is_some_and(|x| x <= 2.0),
+        "{c}"
+    );
+    assert!(
+        c["max_winch_accel"].as_f64().is_some_and(|x| x <= 5.0),
+        "{c}"
+    );
+    assert!(
+        c["max_position_error"].as_f64().is_some_and(|x| x <= 1e-3),
+        "{c}"
+    );
+    let (verified, rigid) = (t["duration"].as_f64(), c["rigid_duration"].as_f64());
+    assert!(
+        verified.zip(rigid).is_some_and(|(a, b)| a > b),
+        "{verified:?} {rigid:?}"
+    );
+    let text = std::fs::read_to_string(out).expect("the task");
+    assert!(text.contains("verify_simulation = true"), "{text}");
+    let out = cdpr(&[
+        "plan",
+        "--task",
+        "assets/tasks/warehouse.toml",
+        "--verify-simulation",
+        "--dt",
+        "0.01",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(
+        text.contains(
+            "simulation check (EA 1.000e6 N, damping ratio 0.1, lengths control): passed"
+        ),
+        "{text}"
+    );
 }
 
 /// `cdpr plan`: the warehouse task around its machine (found, every key of the document, the

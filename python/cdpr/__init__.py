@@ -516,7 +516,10 @@ class Robot:
         limits of :meth:`trajectory` (``cable_speed_max``, ...) are keywords. The result has
         ``found``, ``reason``, ``path`` (waypoints), ``path_length``, ``min_clearance``,
         ``planning_time_s``, ``validity_checks`` and ``trajectory`` (the :meth:`trajectory`
-        document of the timed motion, samples as arrays). No path is ``found`` False, not an
+        document of the timed motion, samples as arrays). ``verify_simulation=True`` (with
+        ``max_tracking_error``, ``cable_jerk_max``, ``tension_rate_max``) verifies the motion by
+        simulation on the elastic cables as :meth:`trajectory` does (its ``simulation_check``).
+        No path is ``found`` False, not an
         exception; a start or goal in collision raises ``ValueError`` naming what hits what.
         """
         options: Dict[str, Any] = dict(limits)

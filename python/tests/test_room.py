@@ -71,6 +71,19 @@ def test_plan_is_the_command_lines_document(seed8):
         seed8.plan([0, 0, 1.5], [1.5, 1, 0.7], obstacles=[WAREHOUSE])
 
 
+def test_plan_verified_by_simulation(seed8):
+    """``verify_simulation=True`` verifies the planned motion on the elastic cables, as
+    ``cdpr plan --verify-simulation`` does: the same passed check, the same duration."""
+    py = seed8.plan(task=TASK, dt=0.01, verify_simulation=True)
+    rc, out, err = cli("plan", "--task", TASK, "--dt", "0.01", "--verify-simulation", "--json")
+    assert rc == 0, err
+    doc = json.loads(out)
+    check = py["trajectory"]["simulation_check"]
+    assert check["passed"] and doc["trajectory"]["simulation_check"]["passed"]
+    assert check["max_winch_accel"] <= 5.0 and check["slack_events"] == 0
+    np.testing.assert_allclose(py["trajectory"]["duration"], doc["trajectory"]["duration"], rtol=1e-12)
+
+
 def _box(center, size, quat_wxyz):
     w, x, y, z = quat_wxyz
     rot = np.array([

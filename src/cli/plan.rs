@@ -130,6 +130,14 @@ pub fn run(a: &PlanCommandArgs) -> CliResult {
             "the path was found but its timing is not feasible: {}",
             t.infeasible_reason.as_deref().unwrap_or("")
         ))),
+        (None, Some(t)) => match &t.simulation_check {
+            Some(c) if !c.passed => Err(CliError::input(format!(
+                "the path was found but its timing did not pass the simulation check after {} rounds: {} (resting at every waypoint did not pass either)",
+                c.rounds,
+                c.failure.as_deref().unwrap_or("")
+            ))),
+            _ => Ok(()),
+        },
         _ => Ok(()),
     }
 }
@@ -199,6 +207,9 @@ fn print_timing(t: &TrajectoryReport, through: usize) {
             )
         }
     );
+    if let Some(c) = &t.simulation_check {
+        crate::outln!("{}", c.line());
+    }
 }
 
 /// Writes the task (TOML), the document (JSON) or the waypoints (CSV), atomically.

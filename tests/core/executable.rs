@@ -76,7 +76,7 @@ fn replay(robot: &Robot, traj: &Trajectory) -> cdpr::core::sim::SimResult {
         },
     )
     .unwrap();
-    let mut plan = SimPlan::new(traj, robot, Wrench::zero(), TensionMethod::ExactQp);
+    let mut plan = SimPlan::new(traj, robot, Wrench::zero(), TensionMethod::SmoothQp);
     simulate(
         &model,
         &mut plan,
@@ -95,7 +95,7 @@ fn replay(robot: &Robot, traj: &Trajectory) -> cdpr::core::sim::SimResult {
 /// limits. The rigid optimum (3.5255 s) loses the load on them (slack cables, over a metre off
 /// the path); the verified plan has no slack, every simulated tension within 10 … 3000 N,
 /// tracking within 1 mm, winch commands within 2 m/s and 5 m/s², and lasts at most 1.15× the
-/// rigid optimum. Measured: one round, 3.8556 s (1.094×), 0.47 mm, commands 1.95 m/s and
+/// rigid optimum. Measured: one round, 3.8555 s (1.094×), 0.47 mm, commands 1.95 m/s and
 /// 4.79 m/s².
 #[test]
 fn the_pick_and_place_is_executable_on_its_elastic_cables_within_115_percent_of_the_rigid_optimum()
@@ -127,7 +127,7 @@ fn the_pick_and_place_is_executable_on_its_elastic_cables_within_115_percent_of_
 }
 
 /// Softer cables (EA 3e5 N) need wider smoothing: the plan is re-planned until it passes.
-/// Measured: three rounds, 4.4717 s (1.268×), 0.90 mm.
+/// Measured: three rounds, 4.4714 s (1.268×), 0.90 mm.
 #[test]
 fn softer_cables_are_re_planned_until_the_plan_holds() {
     let (task, robot) = task_robot(3.0e5, 150.0);

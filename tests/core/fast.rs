@@ -6,3 +6,5 @@ mod cases;
 mod differential;
 #[path = "fast_properties.rs"]
 mod properties;
+#[path = "fast_smooth.rs"]
+mod smooth;

@@ -5,9 +5,10 @@ use crate::common::*;
 use cdpr::core::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
 use nalgebra::{DMatrix, Matrix3, Vector3, Vector6};
 
-const ALL: [FastMethod; 5] = [
+const ALL: [FastMethod; 6] = [
     FastMethod::ExactQp,
     FastMethod::ExactLp,
+    FastMethod::SmoothQp,
     FastMethod::Barycentric,
     FastMethod::ClosedForm,
     FastMethod::ImprovedClosedForm,

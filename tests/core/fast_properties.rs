@@ -40,7 +40,7 @@ proptest! {
         let feasible = sv.is_feasible(&jac, &w, &lo, &hi);
         prop_assert_eq!(qp.status == FastStatus::Feasible, feasible);
         prop_assert_eq!(lp.status == FastStatus::Feasible, feasible);
-        for m in [FastMethod::Barycentric, FastMethod::ClosedForm, FastMethod::ImprovedClosedForm] {
+        for m in [FastMethod::SmoothQp, FastMethod::Barycentric, FastMethod::ClosedForm, FastMethod::ImprovedClosedForm] {
             let out = sv.solve(&jac, &w, &lo, &hi, m);
             prop_assert!(out.tensions.iter().all(|t| t.is_finite()));
             if !feasible {

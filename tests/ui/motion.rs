@@ -341,7 +341,7 @@ fn a_plan_verified_by_simulation_shows_the_rigid_and_the_executable_durations_an
     h.step();
     run_until(&mut h, 120.0, plan_done);
     h.run();
-    h.get_by_label_contains("rigid optimum 3.525 s · executable 3.856 s (1.094×");
+    h.get_by_label_contains("rigid optimum 3.525 s · executable 3.855 s (1.094×");
     h.get_by_label_contains("simulation check passed in 1 round");
     assert_eq!(
         h.state().assessment.verdict.kind(),
@@ -355,7 +355,7 @@ fn a_plan_verified_by_simulation_shows_the_rigid_and_the_executable_durations_an
     h.step();
     run_until(&mut h, 120.0, plan_done);
     h.run();
-    h.get_by_label_contains("simulation check NOT passed after 6 rounds");
+    h.get_by_label_contains("simulation check NOT passed after 10 rounds");
     h.get_by_label_contains("NOT executable");
     let pose = h.state().inputs.pose;
     h.state_mut().motion.engage(&pose);

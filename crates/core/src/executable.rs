@@ -58,7 +58,7 @@ use crate::wrench::Wrench;
 /// The default tracking tolerance, m.
 pub const DEFAULT_MAX_TRACKING_ERROR: f64 = 1e-3;
 /// The default number of planning rounds.
-pub const DEFAULT_ROUNDS: usize = 6;
+pub const DEFAULT_ROUNDS: usize = 10;
 
 /// How a plan is verified by simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,7 +75,9 @@ pub struct VerifyOptions {
     pub rounds: usize,
     /// Integration step of the simulation, s.
     pub dt: f64,
-    /// The tension method of the plan's inverse dynamics.
+    /// The tension method of the winch references (the tensions whose stretch the lengths
+    /// controller adds to the planned lengths): smooth-qp by default, whose tensions have no
+    /// active-set kinks (a kink in `τ(t)` is a step in the winch speed).
     pub method: TensionMethod,
     /// An external wrench besides gravity (world frame, about the platform origin).
     pub applied: Wrench,
@@ -90,7 +92,7 @@ impl Default for VerifyOptions {
             tension_rate_max: None,
             rounds: DEFAULT_ROUNDS,
             dt: DEFAULT_DT,
-            method: TensionMethod::ExactQp,
+            method: TensionMethod::SmoothQp,
             applied: Wrench::zero(),
         }
     }
@@ -344,7 +346,7 @@ pub fn plan_round(
         Some(t) if jumps => t?,
         _ => traj,
     };
-    let mut check = simulate_check(robot, &planned, &traj, winch, opts)?;
+    let mut check = simulate_check(robot, &traj, winch, opts)?;
     check.smoothing = match traj.scalings().first() {
         Some(TimeScaling::Smoothed(s)) => s.widths()[0],
         _ => 0.0,
@@ -443,11 +445,10 @@ fn initial_width(
     Ok((l_max * jump / (ea * winch.max_accel)).sqrt().max(0.02))
 }
 
-/// Simulates `traj` (planned for `planned`, the robot with its narrowed limits) on `robot` with
+/// Simulates `traj` (planned for `robot` with its limits narrowed) on `robot` with
 /// the lengths controller and `winch` limits, and judges it.
 fn simulate_check(
     robot: &Robot,
-    planned: &Robot,
     traj: &Trajectory,
     winch: SimWinchLimits,
     opts: &VerifyOptions,
@@ -462,7 +463,9 @@ fn simulate_check(
             ..SimOptions::default()
         },
     )?;
-    let mut plan = SimPlan::new(traj, planned, opts.applied, opts.method);
+    // The references within the robot's own limits: the plan kept the narrowed ones, so the
+    // smooth tensions have the margin as room to bend in.
+    let mut plan = SimPlan::new(traj, robot, opts.applied, opts.method);
     let duration = traj.duration();
     let r = simulate(
         &model,
@@ -586,11 +589,6 @@ pub fn task_verify_options(task: &Task) -> Result<VerifyOptions> {
             .unwrap_or(DEFAULT_MAX_TRACKING_ERROR),
         cable_jerk_max: task.cable_jerk_max,
         tension_rate_max: task.tension_rate_max,
-        method: task
-            .method
-            .as_deref()
-            .unwrap_or(TensionMethod::DEFAULT.name())
-            .parse()?,
         ..VerifyOptions::default()
     })
 }

@@ -245,6 +245,7 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         .collect();
     let stops = task.vias.clone();
     pass_through(&robot, &room, &mut task.vias, &ends)?;
+    let verify = task.verify_simulation == Some(true);
     let mut request = TrajectoryRequest {
         plan: PlanSettings {
             vias: task.vias.clone(),
@@ -256,6 +257,10 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
             cable_speed_max: task.cable_speed_max,
             cable_accel_max: task.cable_accel_max,
             grid: task.grid,
+            verify_simulation: verify,
+            max_tracking_error: task.max_tracking_error,
+            cable_jerk_max: task.cable_jerk_max,
+            tension_rate_max: task.tension_rate_max,
             ..PlanSettings::default()
         },
         method: task.method.clone(),
@@ -263,11 +268,18 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         ..TrajectoryRequest::default()
     };
     let mut run = time_path(&request, Some(robot.clone()))?;
-    if run.trajectory().is_none() && task.vias != stops {
-        // The blended corners ask more than the limits give somewhere: rest at every waypoint.
-        task.vias = stops;
-        request.plan.vias = task.vias.clone();
-        run = time_path(&request, Some(robot.clone()))?;
+    // A timing that fails: none within the limits, or (verified) none the robot can follow.
+    let fails =
+        |r: &TrajectoryRun| r.trajectory().is_none() || r.check.as_ref().is_some_and(|c| !c.passed);
+    if fails(&run) && task.vias != stops {
+        // The blended corners ask more than the limits (or the elastic cables) give somewhere:
+        // rest at every waypoint, kept where it does better.
+        request.plan.vias = stops.clone();
+        let resting = time_path(&request, Some(robot.clone()))?;
+        if !fails(&resting) || run.trajectory().is_none() {
+            task.vias = stops;
+            run = resting;
+        }
     }
     let min_clearance = run.trajectory().map(|_| {
         let mut least = f64::INFINITY;

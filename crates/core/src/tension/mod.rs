@@ -56,6 +56,9 @@ pub enum TensionMethod {
     ExactQp,
     /// Exact minimum-sum tensions within the limits (fast null-space / simplex solver).
     ExactLp,
+    /// Minimum-norm tensions with a log barrier at the limits: smooth along a motion (no
+    /// active-set kinks), what a winch can follow.
+    SmoothQp,
     /// Centroid of the feasible set in null-space coordinates (farthest from the limits).
     Barycentric,
     /// Pott's closed form around the middle of the limits (conservative).
@@ -69,6 +72,7 @@ impl TensionMethod {
     pub const ALL: &'static [TensionMethod] = &[
         TensionMethod::ExactQp,
         TensionMethod::ExactLp,
+        TensionMethod::SmoothQp,
         TensionMethod::Barycentric,
         TensionMethod::ClosedForm,
         TensionMethod::ImprovedClosedForm,
@@ -88,6 +92,7 @@ impl TensionMethod {
             TensionMethod::Lp => "lp",
             TensionMethod::ExactQp => "exact-qp",
             TensionMethod::ExactLp => "exact-lp",
+            TensionMethod::SmoothQp => "smooth-qp",
             TensionMethod::Barycentric => "barycentric",
             TensionMethod::ClosedForm => "closed-form",
             TensionMethod::ImprovedClosedForm => "improved-closed-form",
@@ -102,6 +107,9 @@ impl TensionMethod {
             TensionMethod::Lp => "min sum(tau) within the limits (clarabel)",
             TensionMethod::ExactQp => "min |tau|^2 within the limits, exact and fast",
             TensionMethod::ExactLp => "min sum(tau) within the limits, exact and fast",
+            TensionMethod::SmoothQp => {
+                "min |tau|^2 with a log barrier at the limits: smooth along a motion"
+            }
             TensionMethod::Barycentric => "centroid of the feasible set, farthest from the limits",
             TensionMethod::ClosedForm => "Pott's closed form (conservative)",
             TensionMethod::ImprovedClosedForm => "Pott's improved closed form (conservative)",
@@ -277,10 +285,11 @@ fn equality_residual_columns(jacobian: &DMatrix<f64>, tensions: &[f64], w: &Vect
 }
 
 /// The fast solver of `method`, if it has one.
-fn fast_method(method: TensionMethod) -> Option<fast::FastMethod> {
+pub(crate) fn fast_method(method: TensionMethod) -> Option<fast::FastMethod> {
     match method {
         TensionMethod::ExactQp => Some(fast::FastMethod::ExactQp),
         TensionMethod::ExactLp => Some(fast::FastMethod::ExactLp),
+        TensionMethod::SmoothQp => Some(fast::FastMethod::SmoothQp),
         TensionMethod::Barycentric => Some(fast::FastMethod::Barycentric),
         TensionMethod::ClosedForm => Some(fast::FastMethod::ClosedForm),
         TensionMethod::ImprovedClosedForm => Some(fast::FastMethod::ImprovedClosedForm),
@@ -358,6 +367,7 @@ impl TensionSolver {
             ),
             TensionMethod::ExactQp
             | TensionMethod::ExactLp
+            | TensionMethod::SmoothQp
             | TensionMethod::Barycentric
             | TensionMethod::ClosedForm
             | TensionMethod::ImprovedClosedForm => {

@@ -18,7 +18,7 @@ use crate::dynamics::{dynamic_wrench, MotionState, PlannedMotion, RigidBody};
 use crate::error::{Error, Result};
 use crate::kinematics::{CableState, PackedCables, FRAME_TOLERANCE};
 use crate::robot::Robot;
-use crate::tension::fast::{FastMethod, FastStatus, FastTensionSolver};
+use crate::tension::fast::{FastStatus, FastTensionSolver};
 use crate::tension::{TensionMethod, TensionSolver};
 use crate::wrench::Wrench;
 
@@ -534,14 +534,7 @@ impl<'a> Sampler<'a> {
     }
 
     fn tensions(&mut self, wv: &Vector6<f64>, wrench: &Wrench, out: &mut [f64]) -> SampleStatus {
-        let fast = match self.opts.method {
-            TensionMethod::ExactQp => Some(FastMethod::ExactQp),
-            TensionMethod::ExactLp => Some(FastMethod::ExactLp),
-            TensionMethod::Barycentric => Some(FastMethod::Barycentric),
-            TensionMethod::ClosedForm => Some(FastMethod::ClosedForm),
-            TensionMethod::ImprovedClosedForm => Some(FastMethod::ImprovedClosedForm),
-            TensionMethod::Pinv | TensionMethod::Qp | TensionMethod::Lp => None,
-        };
+        let fast = crate::tension::fast_method(self.opts.method);
         if let Some(m) = fast {
             let (st, _) =
                 self.fast

@@ -17,7 +17,7 @@
 //! by a bounded-variable simplex in τ (`simplex.rs`), and the barycentric generalisation is the
 //! Chebyshev centre of the feasible polytope in λ (the centre of the largest inscribed ball, one
 //! LP; for r = 1 the midpoint of the segment, for r = 0 the unique solution A⁻¹w). Closed-form
-//! methods are in `closed_form.rs`.
+//! methods are in `closed_form.rs`; the smooth (log-barrier) minimum norm in `smooth.rs`.
 //!
 //! Tolerances: a limit counts as met when violated by at most `FEAS_TOL · S` newtons, with
 //! `S = max(1, ‖τ_p‖∞, max |finite limit|)`; feasible results are then clamped into the limits
@@ -38,6 +38,8 @@ mod margin;
 mod nullspace;
 mod polygon;
 mod simplex;
+mod smooth;
+pub use smooth::SMOOTH_SHARE;
 
 use closed_form::{midpoints, project, ImprovedWs};
 use ldp::{Ldp, LdpStatus};
@@ -70,6 +72,9 @@ pub enum FastMethod {
     ClosedForm,
     /// Pott's improved closed form (fix the worst violator at its limit and repeat).
     ImprovedClosedForm,
+    /// Minimum norm with a logarithmic barrier at the limits (`smooth.rs`): analytic in the
+    /// pose and the wrench, no active-set kinks.
+    SmoothQp,
 }
 
 /// Verdict of a solve.
@@ -246,6 +251,7 @@ impl FastTensionSolver {
             FastMethod::ExactQp => self.exact_qp(lo, hi, out),
             FastMethod::ExactLp => self.exact_lp(jacobian, lo, hi, out),
             FastMethod::Barycentric => self.barycentric(jacobian, lo, hi, out),
+            FastMethod::SmoothQp => self.smooth_qp(jacobian, lo, hi, out),
             FastMethod::ClosedForm | FastMethod::ImprovedClosedForm => {
                 midpoints(lo, hi, &self.ns.tp[..n], &mut self.tau_m[..n]);
                 project(&self.ns, &self.tau_m[..n], out);
