@@ -33,7 +33,8 @@ SEEDS = [1, 2, 3, 4, 5]
 def ours(robot):
     rows = []
     for seed in SEEDS:
-        doc = robot.plan(START, GOAL, obstacles=[ROOM], seed=seed, dt=0.01)
+        # The shortest candidate: the planner's geometry, as OMPL's paths are judged.
+        doc = robot.plan(START, GOAL, obstacles=[ROOM], seed=seed, dt=0.01, prefer="shortest")
         assert doc["found"], doc["reason"]
         rows.append((doc["planning_time_s"], doc["path_length"], doc["validity_checks"]))
     return rows

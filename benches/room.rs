@@ -141,6 +141,25 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    // The same with every candidate's timing verified by simulation on the elastic cables.
+    g.bench_function(
+        "cdpr plan --verify-simulation, assets/tasks/warehouse.toml",
+        |b| {
+            b.iter(|| {
+                let request = PlanningRequest {
+                    plan: PlanSettings {
+                        task: Some(task.clone()),
+                        verify_simulation: true,
+                        ..PlanSettings::default()
+                    },
+                    seed: Some(3),
+                    dt: Some(0.01),
+                    ..PlanningRequest::default()
+                };
+                black_box(compute(&request, None).expect("plans").plan.length)
+            })
+        },
+    );
     g.finish();
 }
 

@@ -2565,6 +2565,52 @@ fn solve_with_obstacles_names_what_collides() {
     bad_input(&["solve", "--clearance", "0.1"], "give --obstacles");
 }
 
+/// `cdpr plan` times two candidate paths in the warehouse bay (the shortest, and the looser one
+/// from before the partial shortcuts); `--prefer fastest` (the default) keeps the one whose
+/// motion is shorter in time, `--prefer shortest` the shortest path; anything else is refused.
+#[test]
+fn plan_keeps_the_preferred_candidate_path() {
+    let args = [
+        "plan",
+        "--task",
+        "assets/tasks/warehouse.toml",
+        "--dt",
+        "0.01",
+        "--json",
+    ];
+    let fastest = json(&args);
+    let shortest = json(&[&args[..], &["--prefer", "shortest"]].concat());
+    let candidates = fastest["candidates"].as_array().expect("candidates");
+    assert_eq!(candidates.len(), 2, "{candidates:?}");
+    assert_eq!(shortest["candidates"], fastest["candidates"]);
+    let length = |k: usize| candidates[k]["path_length"].as_f64().unwrap_or(f64::NAN);
+    let duration = |k: usize| candidates[k]["duration"].as_f64().unwrap_or(f64::NAN);
+    assert!(length(0) < length(1), "{candidates:?}");
+    let chosen = fastest["chosen"].as_u64().expect("chosen") as usize;
+    assert!(duration(chosen) <= duration(1 - chosen), "{candidates:?}");
+    assert_eq!(
+        fastest["trajectory"]["duration"].as_f64(),
+        Some(duration(chosen))
+    );
+    assert_eq!(fastest["path_length"].as_f64(), Some(length(chosen)));
+    assert_eq!(shortest["chosen"].as_u64(), Some(0));
+    assert_eq!(shortest["path_length"].as_f64(), Some(length(0)));
+    assert_eq!(
+        shortest["trajectory"]["duration"].as_f64(),
+        Some(duration(0))
+    );
+    bad_input(
+        &[
+            "plan",
+            "--task",
+            "assets/tasks/warehouse.toml",
+            "--prefer",
+            "cheapest",
+        ],
+        "--prefer: 'cheapest' is neither fastest nor shortest",
+    );
+}
+
 /// `cdpr plan --verify-simulation` verifies the timed path on the robot's elastic cables with
 /// its winch limits (it used to be accepted and ignored): the document carries the passed
 /// check, the simulated winch commands stay within the task's 2 m/s and 5 m/s², and the task it

@@ -506,6 +506,7 @@ class Robot:
         seed: Optional[int] = None,
         time_limit: Optional[float] = None,
         dt: Optional[float] = None,
+        prefer: Optional[str] = None,
         **limits: Any,
     ) -> Dict[str, Any]:
         """A collision-free motion among obstacles: the ``cdpr plan --json`` document.
@@ -519,6 +520,8 @@ class Robot:
         document of the timed motion, samples as arrays). ``verify_simulation=True`` (with
         ``max_tracking_error``, ``cable_jerk_max``, ``tension_rate_max``) verifies the motion by
         simulation on the elastic cables as :meth:`trajectory` does (its ``simulation_check``).
+        ``prefer`` is ``"fastest"`` (default: of the candidate paths, the one whose motion is
+        the shortest, verified when asked) or ``"shortest"`` (the shortest path).
         No path is ``found`` False, not an
         exception; a start or goal in collision raises ``ValueError`` naming what hits what.
         """
@@ -533,7 +536,7 @@ class Robot:
             options["obstacles"] = [str(o) for o in obstacles]
         for k, v in [("clearance", clearance), ("payload", payload), ("tension_min", tension_min),
                      ("tension_max", tension_max), ("seed", seed), ("time_limit", time_limit),
-                     ("dt", dt)]:
+                     ("dt", dt), ("prefer", prefer)]:
             if v is not None:
                 options[k] = v
         return self._r.plan(options)

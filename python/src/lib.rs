@@ -1117,7 +1117,7 @@ impl PyRobot {
     /// Plans a collision-free motion as `cdpr plan --json` does, for this robot; the same
     /// document. `options` are the flags by name: `from`, `to` (rows x, y, z[, roll, pitch, yaw])
     /// or `task`, `obstacles` (a list of files), `clearance`, `payload`, `tension_min`,
-    /// `tension_max`, `seed`, `time_limit`, `dt`, and the time-optimal limits.
+    /// `tension_max`, `seed`, `time_limit`, `dt`, `prefer`, and the time-optimal limits.
     fn plan(&self, py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<Py<PyAny>> {
         let mut o = Options {
             dict: options,
@@ -1149,6 +1149,12 @@ impl PyRobot {
             seed: o.count("seed")?.map(|s| s as u64),
             time_limit: o.number("time_limit")?,
             dt: o.number("dt")?,
+            prefer: o
+                .text("prefer")?
+                .map(|p| p.parse())
+                .transpose()
+                .map_err(value_error)?
+                .unwrap_or_default(),
             ..Default::default()
         };
         o.finish()?;

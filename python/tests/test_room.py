@@ -84,6 +84,17 @@ def test_plan_verified_by_simulation(seed8):
     np.testing.assert_allclose(py["trajectory"]["duration"], doc["trajectory"]["duration"], rtol=1e-12)
 
 
+def test_plan_prefers_the_faster_or_the_shorter_candidate(seed8):
+    fastest = seed8.plan(task=TASK, dt=0.01)
+    shortest = seed8.plan(task=TASK, dt=0.01, prefer="shortest")
+    lengths = [c["path_length"] for c in fastest["candidates"]]
+    durations = [c["duration"] for c in fastest["candidates"]]
+    assert shortest["chosen"] == 0 and shortest["path_length"] == min(lengths)
+    assert fastest["trajectory"]["duration"] == min(durations)
+    with pytest.raises(ValueError, match="neither fastest nor shortest"):
+        seed8.plan(task=TASK, prefer="cheapest")
+
+
 def _box(center, size, quat_wxyz):
     w, x, y, z = quat_wxyz
     rot = np.array([

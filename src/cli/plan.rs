@@ -64,6 +64,10 @@ pub struct PlanCommandArgs {
     /// Sampling step of the timed trajectory, s (default 0.001).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub dt: Option<String>,
+    /// Which candidate path to keep: fastest (default: the shortest timed motion, verified when
+    /// asked) or shortest (the shortest path).
+    #[arg(long, value_name = "fastest|shortest")]
+    pub prefer: Option<String>,
     /// Write FILE.toml (a task: the waypoints, obstacles, limits), FILE.json (the --json
     /// document) or FILE.csv (the waypoints).
     #[arg(long, value_name = "FILE")]
@@ -98,6 +102,12 @@ impl PlanCommandArgs {
             seed: self.seed,
             time_limit: one("--time-limit", &self.time_limit)?,
             dt: one("--dt", &self.dt)?,
+            prefer: self
+                .prefer
+                .as_deref()
+                .map(str::parse)
+                .transpose()?
+                .unwrap_or_default(),
         })
     }
 }
@@ -175,6 +185,38 @@ fn print_text(run: &PlanningRun, r: &PlanReport, out: Option<&std::path::Path>) 
                 .map(|b| format!("  through, blend {} m", fixed(b, 3)))
                 .unwrap_or_default(),
             name.map(|n| format!("  {n}")).unwrap_or_default()
+        );
+    }
+    if r.candidates.len() > 1 {
+        let said: Vec<String> = r
+            .candidates
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                format!(
+                    "{} {} m {}{}",
+                    if k == 0 { "the shortest" } else { "the looser" },
+                    fixed(c.path_length, 3),
+                    c.duration.map_or("cannot be timed".into(), |d| format!(
+                        "takes {} s",
+                        fixed(d, 4)
+                    )),
+                    match c.executable {
+                        Some(false) => " (not executable)",
+                        _ => "",
+                    }
+                )
+            })
+            .collect();
+        crate::outln!(
+            "{} candidate paths: {}; kept {}",
+            r.candidates.len(),
+            said.join(", "),
+            if r.chosen == 0 {
+                "the shortest"
+            } else {
+                "the looser (faster)"
+            }
         );
     }
     if let Some(t) = &r.trajectory {

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::{vec3, TrajectoryReport};
-use crate::request::planning::PlanningRun;
+use crate::request::planning::{Candidate, PlanningRun};
 
 /// A planned motion (keys of `cdpr plan --json`).
 #[derive(Debug, Clone, Serialize)]
@@ -31,6 +31,11 @@ pub struct PlanReport {
     pub validity_checks: usize,
     /// The timed motion: the `cdpr trajectory --json` document (`null` when no path).
     pub trajectory: Option<TrajectoryReport>,
+    /// The candidate paths timed, the shortest first (the path before the partial shortcuts
+    /// is the second, where they changed it): length, waypoints, duration, executable.
+    pub candidates: Vec<Candidate>,
+    /// Which candidate the path is (index into `candidates`).
+    pub chosen: usize,
 }
 
 /// One waypoint of a path.
@@ -75,6 +80,8 @@ impl PlanReport {
             planning_time_s: run.plan.planning_time,
             validity_checks: run.plan.validity_checks,
             trajectory: run.trajectory.as_ref().map(TrajectoryReport::new),
+            candidates: run.candidates.clone(),
+            chosen: run.chosen,
         }
     }
 }

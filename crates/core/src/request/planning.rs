@@ -15,13 +15,13 @@ use std::path::PathBuf;
 
 use super::plan::{settings, task_robot, Overrides, PlanSettings};
 use super::trajectory::{compute as time_path, TrajectoryRequest, TrajectoryRun};
+use crate::dynamics::PlannedMotion;
 use crate::kinematics::{check_inside_frame, ik};
 use crate::room::plan::{plan_path, PathPlan, PlanOptions};
 use crate::room::sweep::{sweep_segment, Sweep};
 use crate::room::{check, Room};
 use crate::trajectory::{Pass, Path, Task, Via};
 use crate::{assess, Error, Pose, Result, Robot, Scenario, TensionMethod, Verdict};
-use nalgebra::Vector3;
 
 /// What to plan.
 #[derive(Debug, Clone, Default)]
@@ -51,6 +51,8 @@ pub struct PlanningRequest {
     pub time_limit: Option<f64>,
     /// Sampling step of the timed trajectory, s.
     pub dt: Option<f64>,
+    /// Which candidate path to keep.
+    pub prefer: Prefer,
 }
 
 /// A planned motion: the path (or why there is none) and its timing.
@@ -68,6 +70,10 @@ pub struct PlanningRun {
     pub trajectory: Option<TrajectoryRun>,
     /// The least distance to an obstacle over the timed samples, m.
     pub min_clearance: Option<f64>,
+    /// The candidate paths timed (the shortest first), and how their timing went.
+    pub candidates: Vec<Candidate>,
+    /// The one kept (`--prefer`).
+    pub chosen: usize,
 }
 
 /// Checks that `pose` can start or end a motion: inside the frame, free, held.
@@ -172,6 +178,7 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         length: 0.0,
         planning_time: 0.0,
         validity_checks: 0,
+        looser: vec![poses[0]],
     };
     for (k, leg) in poses.windows(2).enumerate() {
         let left = PlanOptions {
@@ -184,6 +191,7 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         joined.validity_checks += p.validity_checks;
         if !p.found() {
             joined.path.clear();
+            joined.looser.clear();
             joined.length = 0.0;
             joined.reason = Some(match poses.len() {
                 2 => p.reason.unwrap_or_default(),
@@ -198,6 +206,12 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
             break;
         }
         joined.length += p.length;
+        let looser = if p.looser.is_empty() {
+            &p.path
+        } else {
+            &p.looser
+        };
+        joined.looser.extend(looser.iter().skip(1).copied());
         joined.path.extend(p.path.into_iter().skip(1));
     }
     let names: Vec<Option<String>> = task.vias.iter().map(|v| v.name.clone()).collect();
@@ -213,74 +227,35 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
             plan: joined,
             trajectory: None,
             min_clearance: None,
+            candidates: Vec::new(),
+            chosen: 0,
         });
     }
-    // The waypoints as the vias of a time-optimal plan; the legs' ends keep their names.
-    task.vias = joined
-        .path
-        .iter()
-        .map(|p| {
-            let name = poses
-                .iter()
-                .position(|e| (e.position - p.position).norm() < 1e-12)
-                .and_then(|k| names[k].clone());
-            Via {
-                name,
-                position: p.position.into(),
-                rpy: p.rpy_deg(),
-                duration: None,
-                stop: None,
-                blend: None,
-            }
-        })
-        .collect();
-    let ends: Vec<bool> = task
-        .vias
-        .iter()
-        .map(|v| {
-            poses
-                .iter()
-                .any(|e| (e.position - Vector3::from(v.position)).norm() < 1e-12)
-        })
-        .collect();
-    let stops = task.vias.clone();
-    pass_through(&robot, &room, &mut task.vias, &ends)?;
-    let verify = task.verify_simulation == Some(true);
-    let mut request = TrajectoryRequest {
-        plan: PlanSettings {
-            vias: task.vias.clone(),
-            profile: Some("time-optimal".into()),
-            max_speed: task.max_speed,
-            max_accel: task.max_accel,
-            max_angular_speed: task.max_angular_speed,
-            max_angular_accel: task.max_angular_accel,
-            cable_speed_max: task.cable_speed_max,
-            cable_accel_max: task.cable_accel_max,
-            grid: task.grid,
-            verify_simulation: verify,
-            max_tracking_error: task.max_tracking_error,
-            cable_jerk_max: task.cable_jerk_max,
-            tension_rate_max: task.tension_rate_max,
-            ..PlanSettings::default()
-        },
-        method: task.method.clone(),
-        dt: task.dt,
-        ..TrajectoryRequest::default()
-    };
-    let mut run = time_path(&request, Some(robot.clone()))?;
-    // A timing that fails: none within the limits, or (verified) none the robot can follow.
-    let fails =
-        |r: &TrajectoryRun| r.trajectory().is_none() || r.check.as_ref().is_some_and(|c| !c.passed);
-    if fails(&run) && task.vias != stops {
-        // The blended corners ask more than the limits (or the elastic cables) give somewhere:
-        // rest at every waypoint, kept where it does better.
-        request.plan.vias = stops.clone();
-        let resting = time_path(&request, Some(robot.clone()))?;
-        if !fails(&resting) || run.trajectory().is_none() {
-            task.vias = stops;
-            run = resting;
-        }
+    // Each candidate path timed (the shortest, and the looser one from before the partial
+    // shortcuts where they differ); the preferred one kept.
+    let mut paths = vec![joined.path.clone()];
+    if !joined.looser.is_empty() && joined.looser != joined.path {
+        paths.push(joined.looser.clone());
     }
+    let mut timed = Vec::with_capacity(paths.len());
+    for path in &paths {
+        timed.push(time_waypoints(&robot, &room, &task, path, &poses, &names)?);
+    }
+    let candidates: Vec<Candidate> = paths
+        .iter()
+        .zip(&timed)
+        .map(|(path, (_, run))| Candidate {
+            path_length: path_length(path),
+            waypoints: path.len(),
+            duration: run.trajectory().map(|t| t.duration()),
+            executable: run.check.as_ref().map(|c| c.passed),
+        })
+        .collect();
+    let chosen = a.prefer.choose(&candidates);
+    let (vias, run) = timed.swap_remove(chosen);
+    task.vias = vias;
+    joined.path = paths.swap_remove(chosen);
+    joined.length = path_length(&joined.path);
     let min_clearance = run.trajectory().map(|_| {
         let mut least = f64::INFINITY;
         if let crate::request::trajectory::Outcome::Timed { samples, .. } = &run.outcome {
@@ -299,7 +274,147 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         plan: joined,
         trajectory: Some(run),
         min_clearance,
+        candidates,
+        chosen,
     })
+}
+
+/// The length of a path's positions, m.
+fn path_length(path: &[Pose]) -> f64 {
+    path.windows(2)
+        .map(|w| (w[1].position - w[0].position).norm())
+        .sum()
+}
+
+/// Times `path` (its waypoints as the vias of a time-optimal plan with `task`'s limits; the legs'
+/// `ends` rest and keep their `names`, the planner's waypoints pass through on blended corners):
+/// the vias and the timing. Where the blended path fails (no timing within the limits, or,
+/// verified, none the robot can follow), every waypoint rests instead, kept where it does better.
+fn time_waypoints(
+    robot: &Robot,
+    room: &Room,
+    task: &Task,
+    path: &[Pose],
+    ends: &[Pose],
+    names: &[Option<String>],
+) -> Result<(Vec<Via>, TrajectoryRun)> {
+    let end_of = |p: &Pose| {
+        ends.iter()
+            .position(|e| (e.position - p.position).norm() < 1e-12)
+    };
+    let stops: Vec<Via> = path
+        .iter()
+        .map(|p| Via {
+            name: end_of(p).and_then(|k| names[k].clone()),
+            position: p.position.into(),
+            rpy: p.rpy_deg(),
+            duration: None,
+            stop: None,
+            blend: None,
+        })
+        .collect();
+    let is_end: Vec<bool> = path.iter().map(|p| end_of(p).is_some()).collect();
+    let mut vias = stops.clone();
+    pass_through(robot, room, &mut vias, &is_end)?;
+    let mut request = TrajectoryRequest {
+        plan: PlanSettings {
+            vias: vias.clone(),
+            profile: Some("time-optimal".into()),
+            max_speed: task.max_speed,
+            max_accel: task.max_accel,
+            max_angular_speed: task.max_angular_speed,
+            max_angular_accel: task.max_angular_accel,
+            cable_speed_max: task.cable_speed_max,
+            cable_accel_max: task.cable_accel_max,
+            grid: task.grid,
+            verify_simulation: task.verify_simulation == Some(true),
+            max_tracking_error: task.max_tracking_error,
+            cable_jerk_max: task.cable_jerk_max,
+            tension_rate_max: task.tension_rate_max,
+            ..PlanSettings::default()
+        },
+        method: task.method.clone(),
+        dt: task.dt,
+        ..TrajectoryRequest::default()
+    };
+    let run = time_path(&request, Some(robot.clone()))?;
+    if !fails(&run) || vias == stops {
+        return Ok((vias, run));
+    }
+    // The blended corners ask more than the limits (or the elastic cables) give somewhere.
+    request.plan.vias = stops.clone();
+    let resting = time_path(&request, Some(robot.clone()))?;
+    Ok(if !fails(&resting) || run.trajectory().is_none() {
+        (stops, resting)
+    } else {
+        (vias, run)
+    })
+}
+
+/// Whether a timing fails: none within the limits, or (verified) none the robot can follow.
+fn fails(r: &TrajectoryRun) -> bool {
+    r.trajectory().is_none() || r.check.as_ref().is_some_and(|c| !c.passed)
+}
+
+/// One candidate path and how its timing went.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Candidate {
+    /// Length of its positions, m.
+    pub path_length: f64,
+    /// Its waypoints, the ends included.
+    pub waypoints: usize,
+    /// Its timed duration, s (`None`: no timing within the limits).
+    pub duration: Option<f64>,
+    /// Whether its timing passed the simulation check (`None`: not verified).
+    pub executable: Option<bool>,
+}
+
+/// Which candidate path a plan keeps.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Prefer {
+    /// The one whose timing (verified, when asked) is the shortest (default).
+    #[default]
+    Fastest,
+    /// The shortest path, however long its motion takes.
+    Shortest,
+}
+
+impl std::str::FromStr for Prefer {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "fastest" => Ok(Prefer::Fastest),
+            "shortest" => Ok(Prefer::Shortest),
+            _ => Err(Error::Invalid(format!(
+                "--prefer: '{s}' is neither fastest nor shortest"
+            ))),
+        }
+    }
+}
+
+impl Prefer {
+    /// The index of the candidate kept: the first (shortest) one unless another has a timing
+    /// that succeeds and is faster (fastest), or a timing where the first has none.
+    pub fn choose(self, candidates: &[Candidate]) -> usize {
+        let ok = |c: &Candidate| c.duration.is_some() && c.executable != Some(false);
+        let mut best = 0;
+        for (k, c) in candidates.iter().enumerate().skip(1) {
+            let b = &candidates[best];
+            let better = match self {
+                Prefer::Shortest => !ok(b) && ok(c),
+                Prefer::Fastest => {
+                    ok(c)
+                        && (!ok(b)
+                            || c.duration.unwrap_or(f64::INFINITY)
+                                < b.duration.unwrap_or(f64::INFINITY))
+                }
+            };
+            if better {
+                best = k;
+            }
+        }
+        best
+    }
 }
 
 /// Marks the interior waypoints of a planned path (those not `ends`) as passed through and fits

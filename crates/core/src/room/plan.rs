@@ -74,6 +74,9 @@ pub struct PathPlan {
     pub planning_time: f64,
     /// Poses checked (each collision and tension check counts one).
     pub validity_checks: usize,
+    /// The path before the partial shortcuts pulled it tight (empty when they changed nothing):
+    /// longer, with roomier corners, so its motion may be the faster one.
+    pub looser: Vec<Pose>,
 }
 
 impl PathPlan {
@@ -266,16 +269,18 @@ pub fn plan_path(
             rotation: nalgebra::UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
         }
     };
-    let done = |path: Vec<Pose>, reason: Option<String>, v: &Validity| PathPlan {
-        length: path
-            .windows(2)
-            .map(|w| (w[1].position - w[0].position).norm())
-            .sum(),
-        path,
-        reason,
-        planning_time: clock.elapsed().as_secs_f64(),
-        validity_checks: v.checks,
-    };
+    let done =
+        |path: Vec<Pose>, looser: Vec<Pose>, reason: Option<String>, v: &Validity| PathPlan {
+            length: path
+                .windows(2)
+                .map(|w| (w[1].position - w[0].position).norm())
+                .sum(),
+            path,
+            reason,
+            planning_time: clock.elapsed().as_secs_f64(),
+            validity_checks: v.checks,
+            looser,
+        };
     // The straight move first: often the room leaves it free.
     let mut path = if v.motion(start, goal) {
         Some(vec![*start, *goal])
@@ -288,6 +293,7 @@ pub fn plan_path(
     while path.is_none() {
         if clock.elapsed().as_secs_f64() > opts.time_limit {
             return Ok(done(
+                Vec::new(),
                 Vec::new(),
                 Some(format!(
                     "no path found within the time limit of {} s ({} nodes grown; a longer --time-limit, a smaller --clearance or another --seed may find one)",
@@ -330,15 +336,24 @@ pub fn plan_path(
         a_is_start = !a_is_start;
     }
     let mut path = path.unwrap_or_default();
-    shorten(&mut path, &mut v, &mut rng, opts.shortcuts);
-    Ok(done(path, None, &v))
+    let mut looser = shorten(&mut path, &mut v, &mut rng, opts.shortcuts);
+    if looser == path {
+        looser.clear();
+    }
+    Ok(done(path, looser, None, &v))
 }
 
 /// Random shortcuts between waypoints; then partial shortcuts (Geraerts and Overmars 2007, as
 /// OMPL's `shortcutPath`): two random points on two different segments joined directly where
 /// that move is valid and shorter, which pulls the path tight round the obstacles; then every
-/// waypoint whose neighbours see each other dropped.
-fn shorten(path: &mut Vec<Pose>, v: &mut Validity, rng: &mut XorShiftRng, rounds: usize) {
+/// waypoint whose neighbours see each other dropped. Returns the path as it was before the
+/// partial shortcuts.
+fn shorten(
+    path: &mut Vec<Pose>,
+    v: &mut Validity,
+    rng: &mut XorShiftRng,
+    rounds: usize,
+) -> Vec<Pose> {
     for _ in 0..rounds {
         if path.len() < 3 {
             break;
@@ -350,6 +365,7 @@ fn shorten(path: &mut Vec<Pose>, v: &mut Validity, rng: &mut XorShiftRng, rounds
         }
     }
     drop_waypoints(path, v);
+    let looser = path.clone();
     let dist = |a: &Pose, b: &Pose| (a.position - b.position).norm();
     // Partial shortcuts need more tries than whole ones: most random pairs gain little.
     for _ in 0..2 * rounds {
@@ -381,6 +397,7 @@ fn shorten(path: &mut Vec<Pose>, v: &mut Validity, rng: &mut XorShiftRng, rounds
     }
     drop_waypoints(path, v);
     merge_close_waypoints(path, v);
+    looser
 }
 
 /// Two consecutive interior waypoints closer than 5 cm (partial shortcuts leave such pairs at a
