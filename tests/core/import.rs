@@ -215,3 +215,116 @@ fn import_errors_name_the_problem_and_files_load_by_extension() {
     let r = load_robot(&cables.to_string_lossy()).expect("load by extension");
     assert_eq!((r.name.as_str(), r.platform.mass), ("fix", 12.5));
 }
+
+/// Issue #23 item 7, the class: a value that is there is used or refused, never replaced by a
+/// default. Every numeric attribute of the WireX fixture set to NaN is refused naming it; the
+/// quantities where WireX writes 0 for "not given" (a base's pulley radius, a winch's f_max, the
+/// cable's weight, radius and elasticity) refuse a negative value and treat 0 as unset; a CASPR
+/// `default_cable_set` naming no set and a TOML `[tension_limits]` default that no cable uses
+/// are refused all the same.
+#[test]
+fn no_default_stands_in_for_a_bad_value() {
+    let cable = "<cable name=\"c\" elasticity=\"1e11\" radius=\"0.003\" weight=\"0.02\"/>";
+    let text = wirex_text().replacen("<winch ", &format!("{cable}<winch "), 1);
+    let base = robot_from_wirex("w", &text, "w.wcrfx").expect("the fixture with a cable");
+    let ea = base.cables[0].properties.axial_stiffness;
+    assert!(
+        (ea - 1e11 * std::f64::consts::PI * 0.003f64.powi(2)).abs() < 1e-3,
+        "{ea}"
+    );
+    // Every numeric attribute the importer reads, one at a time, as NaN (the file's version,
+    // the chains' ids and a winch's cable count are not read).
+    let attrs: Vec<(String, String)> = regex_free_attributes(&text)
+        .into_iter()
+        .filter(|(k, _)| !["version", "id", "nr_cables"].contains(&k.as_str()))
+        .collect();
+    assert!(attrs.len() > 20, "{attrs:?}");
+    for (key, value) in &attrs {
+        let bad = text.replacen(&format!("{key}=\"{value}\""), &format!("{key}=\"nan\""), 1);
+        let e = robot_from_wirex("w", &bad, "w.wcrfx")
+            .expect_err(&format!("{key} = nan"))
+            .to_string();
+        assert!(e.contains(key.as_str()), "{key}: {e}");
+    }
+    for key in [
+        "radius=\"0.1\"",
+        "f_max=\"600\"",
+        "weight=\"0.02\"",
+        "radius=\"0.003\"",
+        "elasticity=\"1e11\"",
+    ] {
+        let name = key.split('=').next().unwrap_or_default();
+        let e = robot_from_wirex(
+            "w",
+            &text.replacen(key, &format!("{name}=\"-1\""), 1),
+            "w.wcrfx",
+        )
+        .expect_err(key)
+        .to_string();
+        assert!(e.contains("must be positive (0: not given)"), "{key}: {e}");
+        let unset = robot_from_wirex(
+            "w",
+            &text.replacen(key, &format!("{name}=\"0\""), 1),
+            "w.wcrfx",
+        );
+        assert!(unset.is_ok(), "{key} = 0 is unset: {unset:?}");
+    }
+    // 0 means unset: no pulley at that base, no winch bound, the default material.
+    let r = robot_from_wirex(
+        "w",
+        &text.replacen("radius=\"0.1\"", "radius=\"0\"", 1),
+        "w.wcrfx",
+    )
+    .expect("radius 0");
+    assert!(r.cables[0].properties.pulley.is_none() && r.cables[1].properties.pulley.is_some());
+    let e = robot_from_caspr(
+        "c",
+        &caspr_cables().replace("default_cable_set=\"b\"", "default_cable_set=\"z\""),
+        None,
+        "c_cables.xml",
+    )
+    .expect_err("no set z")
+    .to_string();
+    assert!(
+        e.contains("default_cable_set 'z' names no <cable_set> (the file has: a, b)"),
+        "{e}"
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    let toml = dir.path().join("r.toml");
+    let seed = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/robots/seed8.toml"
+    ))
+    .expect("seed8.toml");
+    // Every cable overrides the minimum: the default is still checked.
+    let edited = seed
+        .replacen("min = 0.0", "min = -10.0", 1)
+        .replace("[[cable]]", "[[cable]]\ntension_min = 5.0");
+    assert!(edited.contains("min = -10.0"));
+    std::fs::write(&toml, edited).expect("write");
+    let e = load_robot(toml.to_str().unwrap_or_default())
+        .expect_err("min -10")
+        .to_string();
+    assert!(
+        e.contains("[tension_limits]") && e.contains("cannot push"),
+        "{e}"
+    );
+}
+
+/// The `key="value"` pairs of `text` whose value is a number.
+fn regex_free_attributes(text: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for part in text.split('"').collect::<Vec<_>>().chunks(2) {
+        if let [before, value] = part {
+            let key = before
+                .trim_end_matches('=')
+                .rsplit([' ', '<'])
+                .next()
+                .unwrap_or("");
+            if before.ends_with('=') && value.parse::<f64>().is_ok() && !key.is_empty() {
+                out.push((key.to_string(), value.to_string()));
+            }
+        }
+    }
+    out
+}

@@ -334,10 +334,9 @@ pub fn robot_from_toml(text: &str, origin: &str) -> Result<Robot> {
 }
 
 fn robot_from_file(f: RobotFile) -> Result<Robot> {
-    let default_limits = TensionLimits {
-        min: f.tension_limits.min,
-        max: f.tension_limits.max,
-    };
+    // The defaults are checked as given, even where every cable overrides them.
+    let default_limits = TensionLimits::new(f.tension_limits.min, f.tension_limits.max)
+        .map_err(|e| Error::Invalid(format!("[tension_limits]: {e}")))?;
     let default_properties = f
         .cable_properties
         .clone()

@@ -44,12 +44,32 @@ fn parse_doc<'a>(text: &'a str, origin: &str) -> Result<Document<'a>> {
         .map_err(|e| err(origin, format!("not valid XML: {e}")))
 }
 
+/// A finite number (NaN and infinities are refused: no published file writes them, and a
+/// default must never stand in for a value that is there).
+fn number(text: &str, origin: &str, what: &str) -> Result<f64> {
+    let t = text.trim();
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(err(origin, format!("{what}: '{t}' is not a finite number"))),
+        Err(_) => Err(err(origin, format!("{what}: '{t}' is not a number"))),
+    }
+}
+
+/// A WireX quantity where 0 means "not given" (the writer puts 0 in every unset field): `None`
+/// for 0, the value when positive, an error when negative.
+fn unset_or_positive(v: f64, origin: &str, what: &str) -> Result<Option<f64>> {
+    if v < 0.0 {
+        return Err(err(
+            origin,
+            format!("{what} must be positive (0: not given), got {v}"),
+        ));
+    }
+    Ok((v > 0.0).then_some(v))
+}
+
 fn numbers(text: &str, origin: &str, what: &str) -> Result<Vec<f64>> {
     text.split_whitespace()
-        .map(|t| {
-            t.parse::<f64>()
-                .map_err(|_| err(origin, format!("{what}: '{t}' is not a number")))
-        })
+        .map(|t| number(t, origin, what))
         .collect()
 }
 
@@ -150,11 +170,28 @@ pub fn robot_from_caspr(
         .children()
         .filter(|c| c.has_tag_name("cable_set"))
         .collect();
-    let set = sets
-        .iter()
-        .find(|s| wanted.is_some() && s.attribute("id") == wanted)
-        .or(sets.first())
-        .ok_or_else(|| err(origin, "no <cable_set> in the file"))?;
+    let set = match wanted {
+        Some(w) => sets
+            .iter()
+            .find(|s| s.attribute("id") == Some(w))
+            .ok_or_else(|| {
+                let ids: Vec<&str> = sets.iter().filter_map(|s| s.attribute("id")).collect();
+                err(
+                    origin,
+                    format!(
+                        "default_cable_set '{w}' names no <cable_set> (the file has: {})",
+                        if ids.is_empty() {
+                            "none".to_string()
+                        } else {
+                            ids.join(", ")
+                        }
+                    ),
+                )
+            })?,
+        None => sets
+            .first()
+            .ok_or_else(|| err(origin, "no <cable_set> in the file"))?,
+    };
     let mut cables = Vec::new();
     for (k, cable) in set
         .children()
@@ -165,10 +202,7 @@ pub fn robot_from_caspr(
         let props = child(cable, "properties");
         let limit = |tag: &str, default: f64| -> Result<f64> {
             match props.and_then(|p| child_text(p, tag)) {
-                Some(t) => t
-                    .trim()
-                    .parse()
-                    .map_err(|_| err(origin, format!("cable {i}: {tag} '{t}' is not a number"))),
+                Some(t) => number(&t, origin, &format!("cable {i}: {tag}")),
                 None => Ok(default),
             }
         };
@@ -232,21 +266,15 @@ pub fn robot_from_caspr(
         if let Some(link) = bdoc.descendants().find(|n| n.has_tag_name("link_rigid")) {
             if let Some(phys) = child(link, "physical") {
                 if let Some(m) = child_text(phys, "mass") {
-                    platform.mass = m
-                        .trim()
-                        .parse()
-                        .map_err(|_| err(origin, format!("bodies: mass '{m}' is not a number")))?;
+                    platform.mass = number(&m, origin, "bodies: mass")?;
                 }
                 if let Some(c) = child_text(phys, "com_location") {
                     platform.center_of_mass = vec3(&c, origin, "bodies: com_location")?;
                 }
                 if let Some(inertia) = child(phys, "inertia") {
                     let get = |tag: &str| -> Result<f64> {
-                        child_text(inertia, tag).map_or(Ok(0.0), |t| {
-                            t.trim().parse().map_err(|_| {
-                                err(origin, format!("bodies: {tag} '{t}' is not a number"))
-                            })
-                        })
+                        child_text(inertia, tag)
+                            .map_or(Ok(0.0), |t| number(&t, origin, &format!("bodies: {tag}")))
                     };
                     let (ixx, iyy, izz) = (get("Ixx")?, get("Iyy")?, get("Izz")?);
                     let (ixy, ixz, iyz) = (get("Ixy")?, get("Ixz")?, get("Iyz")?);
@@ -314,9 +342,7 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
         let t = node
             .attribute(key)
             .ok_or_else(|| err(origin, format!("{what}: no attribute '{key}'")))?;
-        t.trim()
-            .parse()
-            .map_err(|_| err(origin, format!("{what}: {key} = '{t}' is not a number")))
+        number(t, origin, &format!("{what}: {key}"))
     };
     let point = |node: Node, what: &str| -> Result<Vector3<f64>> {
         Ok(Vector3::new(
@@ -345,12 +371,11 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
         else {
             return Ok(None);
         };
-        let f = opt_attr(
-            child(w, "cable"),
-            "f_max",
-            &format!("winch '{winch}' cable"),
-        )?;
-        Ok(f.filter(|&f| f > 0.0))
+        let what = format!("winch '{winch}' cable: f_max");
+        match opt_attr(child(w, "cable"), "f_max", &what)? {
+            Some(f) => unset_or_positive(f, origin, &what),
+            None => Ok(None),
+        }
     };
     // The orientation a11…a33 of a base or platform frame: nine numbers forming a rotation.
     let orientation = |node: Node, what: &str| -> Result<()> {
@@ -387,13 +412,9 @@ pub fn robot_from_wirex(name: &str, text: &str, origin: &str) -> Result<Robot> {
         // The base's `radius` is the exit pulley's; its swivel axis is the base frame's z axis
         // (the third column a13, a23, a33 of its orientation; vertical when absent).
         if let Some(r) = base.attribute("radius") {
-            let radius: f64 = r.trim().parse().map_err(|_| {
-                err(
-                    origin,
-                    format!("chain {i} base: radius = '{r}' is not a number"),
-                )
-            })?;
-            if radius > 0.0 {
+            let what = format!("chain {i} base: radius");
+            let radius = number(r, origin, &what)?;
+            if unset_or_positive(radius, origin, &what)?.is_some() {
                 let column = |key: &str, default: f64| -> Result<f64> {
                     base.attribute(key)
                         .map_or(Ok(default), |_| attr(base, key, &format!("chain {i} base")))
@@ -468,20 +489,20 @@ fn wirex_cable_properties(doc: &Document, origin: &str) -> Result<CablePropertie
     else {
         return Ok(p);
     };
+    // 0 is WireX's "not given"; a negative value or NaN is an error, never the default.
     let get = |key: &str| -> Result<Option<f64>> {
+        let what = format!("cable: {key}");
         cable.attribute(key).map_or(Ok(None), |t| {
-            t.trim()
-                .parse::<f64>()
-                .map(Some)
-                .map_err(|_| err(origin, format!("cable: {key} = '{t}' is not a number")))
+            unset_or_positive(number(t, origin, &what)?, origin, &what)
         })
     };
-    if let Some(w) = get("weight")?.filter(|w| *w > 0.0) {
+    if let Some(w) = get("weight")? {
         p.linear_density = w;
     }
-    if let Some(r) = get("radius")?.filter(|r| *r > 0.0) {
+    let elasticity = get("elasticity")?;
+    if let Some(r) = get("radius")? {
         p.diameter = 2.0 * r;
-        if let Some(e) = get("elasticity")?.filter(|e| *e > 0.0) {
+        if let Some(e) = elasticity {
             p.axial_stiffness = e * std::f64::consts::PI * r * r;
         }
     }
