@@ -82,6 +82,21 @@ pub enum ViewerError {
     Io(String),
 }
 
+/// A winit error as a [`ViewerError::Window`], without the source location of its OS errors.
+fn window_error(e: impl std::fmt::Display) -> ViewerError {
+    ViewerError::Window(without_source_location(&e.to_string()))
+}
+
+/// `text` without a leading `os error at FILE:LINE: `.
+pub fn without_source_location(text: &str) -> String {
+    text.strip_prefix("os error at ")
+        .and_then(|rest| {
+            rest.split_once(": ")
+                .map(|(_, message)| message.to_string())
+        })
+        .unwrap_or_else(|| text.to_string())
+}
+
 /// True when a window can probably be opened (an X11 or Wayland display is named).
 pub fn display_available() -> bool {
     if cfg!(any(target_os = "windows", target_os = "macos")) {
@@ -135,7 +150,7 @@ pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), View
     }
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
-        .map_err(|e| ViewerError::Window(e.to_string()))?;
+        .map_err(window_error)?;
     event_loop.set_control_flow(ControlFlow::Wait);
     forward_signals(event_loop.create_proxy())?;
     let proxy = event_loop.create_proxy();
@@ -157,7 +172,7 @@ pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), View
     }
     app.state.autosave(true);
     let written = app.write_frame_stats();
-    run.map_err(|e| ViewerError::Window(e.to_string()))?;
+    run.map_err(window_error)?;
     written?;
     match app.error {
         Some(e) => Err(e),
@@ -234,11 +249,7 @@ impl Gfx {
                 f64::from(size[1]),
             ))
             .with_min_inner_size(winit::dpi::LogicalSize::new(480.0, 320.0));
-        let window = Arc::new(
-            event_loop
-                .create_window(attrs)
-                .map_err(|e| ViewerError::Window(e.to_string()))?,
-        );
+        let window = Arc::new(event_loop.create_window(attrs).map_err(window_error)?);
         let instance = wgpu::Instance::new(
             wgpu::InstanceDescriptor::new_with_display_handle(Box::new(
                 event_loop.owned_display_handle(),
@@ -684,5 +695,22 @@ impl ApplicationHandler<UserEvent> for App {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::without_source_location;
+
+    /// winit's OS errors name a file of its source; the message a user reads does not.
+    #[test]
+    fn winit_source_locations_are_dropped() {
+        assert_eq!(
+            without_source_location(
+                "os error at /root/.cargo/registry/src/x/winit-0.30.13/src/platform_impl/linux/mod.rs:788: Failed to open connection to X server"
+            ),
+            "Failed to open connection to X server"
+        );
+        assert_eq!(without_source_location("no adapter"), "no adapter");
     }
 }

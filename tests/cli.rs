@@ -2949,10 +2949,60 @@ fn huge_numbers_in_errors_are_written_short() {
             &["simulate", "--hold", "--duration", "1e300"][..],
             "--duration: 1e300 is outside",
         ),
+        (
+            &[
+                "snapshot",
+                "--task",
+                PICK_PLACE,
+                "--at",
+                "1e300",
+                "--out",
+                "never.png",
+            ][..],
+            "--at 1e300: the trajectory runs from 0 to 3.525 s",
+        ),
     ] {
         bad_input(args, says);
         let err = String::from_utf8_lossy(&cdpr(args).stderr).to_string();
         assert!(err.len() < 200, "{err}");
+    }
+}
+
+/// `--at -0` is the start, written as 0 (#23 item 10); `view` checks its files before the
+/// display, so a bad scene or task is the error reported on a machine without one.
+#[test]
+fn minus_zero_and_bad_files_before_the_display() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("start.png");
+    let out = cdpr(&[
+        "snapshot",
+        "--task",
+        PICK_PLACE,
+        "--at",
+        "-0",
+        "--size",
+        "160x100",
+        "--out",
+        png.to_str().expect("utf-8"),
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains("t = 0.000 s of 3.525 s"), "{text}");
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "garbage").expect("write");
+    for flag in ["--scene", "--task"] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_cdpr"))
+            .args(["view", flag, bad.to_str().expect("utf-8")])
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("bad.toml") && !err.contains("no display"),
+            "{flag}: {err}"
+        );
     }
 }
 

@@ -279,7 +279,9 @@ fn task_state(
     let at = at
         .map(|t| super::args::parse_list("--at", t, Some(1)).map(|v| v[0]))
         .transpose()?
-        .unwrap_or(0.0);
+        .unwrap_or(0.0)
+        // -0 is the start.
+        + 0.0;
     let task = Task::read(file)?;
     let robot = task.load_robot(file.parent())?;
     let method = task.sample_options()?.method;
@@ -300,7 +302,8 @@ fn task_state(
     let d = trajectory.duration();
     if !(0.0..=d).contains(&at) {
         return Err(CliError::input(format!(
-            "--at {at}: the trajectory runs from 0 to {d:.3} s; give a time in that range"
+            "--at {}: the trajectory runs from 0 to {d:.3} s; give a time in that range",
+            crate::core::error::Short(at)
         )));
     }
     let k = samples.index_at(at);

@@ -83,9 +83,7 @@ pub fn run(args: &ViewArgs) -> CliResult {
             )));
         }
     }
-    if !crate::app::display_available() {
-        return Err(CliError::input(ViewerError::NoDisplay.to_string()));
-    }
+    // The files first: a bad scene or task is the error to report, display or not.
     let mut state = ViewerState::load(args.robot.as_deref().unwrap_or(DEFAULT_ROBOT))?;
     if let Some(path) = &args.scene {
         load_scene(&mut state, path).map_err(CliError::input)?;
@@ -94,11 +92,17 @@ pub fn run(args: &ViewArgs) -> CliResult {
         state.history.reset(state.current_edit());
         state.mark_saved();
     }
+    let room = args.room.room()?;
+    if let Some(path) = &args.task {
+        crate::core::trajectory::Task::read(path)?;
+    }
+    if !crate::app::display_available() {
+        return Err(CliError::input(ViewerError::NoDisplay.to_string()));
+    }
     if let Some(store) = Store::from_env() {
         let restore = args.robot.is_none() && args.scene.is_none();
         state.use_store(store, restore);
     }
-    let room = args.room.room()?;
     if !room.is_empty() {
         state.inputs.room = room;
         state.update();

@@ -233,7 +233,8 @@ pub fn run(a: &WorkspaceArgs) -> CliResult {
             let widest = (hi - lo).max();
             if step > 0.0 && widest / step > MAX_RESOLUTION as f64 + 0.5 {
                 return Err(CliError::input(format!(
-                    "--step {step} m gives {:.0} points along the widest side ({widest:.3} m); at most {MAX_RESOLUTION} per axis",
+                    "--step {} m gives {:.0} points along the widest side ({widest:.3} m); at most {MAX_RESOLUTION} per axis",
+                    crate::core::error::Short(step),
                     (widest / step).round()
                 )));
             }

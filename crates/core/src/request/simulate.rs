@@ -386,7 +386,9 @@ pub fn compute(a: &SimulateRequest, robot: Option<Robot>) -> Result<SimRun> {
     }
     if duration / dt > 1e8 {
         return Err(Error::Invalid(format!(
-            "--duration {duration} s at --dt {dt} s is more than 1e8 steps"
+            "--duration {} s at --dt {} s is more than 1e8 steps",
+            Short(duration),
+            Short(dt)
         )));
     }
     let model = SimModel::new(
@@ -415,8 +417,8 @@ pub fn compute(a: &SimulateRequest, robot: Option<Robot>) -> Result<SimRun> {
     let stable = stable_step(&model, &mut plan, 50)?;
     if dt > stable.dt_max {
         return Err(Error::Invalid(format!(
-            "--dt {dt} s is too large for the stiffest cable (highest natural frequency {:.1} rad/s at t = {:.3} s): rk4 is stable up to dt = {:.3e} s; use a smaller --dt or --integrator semi-implicit",
-            stable.omega_max, stable.at, stable.dt_max
+            "--dt {} s is too large for the stiffest cable (highest natural frequency {:.1} rad/s at t = {:.3} s): rk4 is stable up to dt = {:.3e} s; use a smaller --dt or --integrator semi-implicit",
+            Short(dt), stable.omega_max, stable.at, stable.dt_max
         )));
     }
     let result = simulate(
