@@ -1932,6 +1932,9 @@ fn workspace_shards_merge_into_the_unsharded_csv() {
         ("4/3", "1 ≤ K ≤ N"),
         ("two", "write K/N"),
         ("1/0", "write K/N"),
+        ("1 /4", "write K/N"),
+        ("+1/4", "write K/N"),
+        ("1/ 4", "write K/N"),
     ] {
         bad_input(
             &[

@@ -44,9 +44,14 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize), CliError> {
             "--shard '{text}': write K/N, shard K of N (1 ≤ K ≤ N), e.g. --shard 2/8"
         ))
     };
+    // Digits only: no sign, no spaces (`usize::from_str` takes a leading '+').
+    let digits = |t: &str| !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit());
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
-    let k: usize = k.trim().parse().map_err(|_| bad())?;
-    let n: usize = n.trim().parse().map_err(|_| bad())?;
+    if !(digits(k) && digits(n)) {
+        return Err(bad());
+    }
+    let k: usize = k.parse().map_err(|_| bad())?;
+    let n: usize = n.parse().map_err(|_| bad())?;
     if k == 0 || n == 0 || k > n {
         return Err(bad());
     }
