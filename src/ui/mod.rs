@@ -31,6 +31,7 @@ pub mod panels;
 pub mod plot_axes;
 pub mod scene_file;
 pub mod session;
+pub mod shown;
 pub mod state;
 pub mod stats;
 pub mod style;

@@ -56,6 +56,9 @@ pub fn side_panel_ui(ui: &mut Ui, s: &mut ViewerState) {
             egui::CollapsingHeader::new("Tensions")
                 .default_open(true)
                 .show(ui, |ui| {
+                    if let Some(series) = super::shown::series_line(s) {
+                        ui.label(RichText::new(format!("showing the {series}")).color(WARN));
+                    }
                     method_ui(ui, s);
                     tension_plot_ui(ui, s);
                     results_ui(ui, s);
@@ -263,6 +266,9 @@ pub fn scene_file_ui(ui: &mut Ui, s: &mut ViewerState) {
 
 /// Pose sliders and the home / undo / redo buttons.
 pub fn pose_ui(ui: &mut Ui, s: &mut ViewerState) {
+    if s.motion.showing() {
+        ui.label(RichText::new("the pose you edit; the view shows the motion").weak());
+    }
     let (lo, hi) = s.robot_file.frame_bounds();
     let (blo, bhi) = s.position_bounds();
     let notes = &mut s.view.notes;
@@ -429,33 +435,9 @@ pub fn method_ui(ui: &mut Ui, s: &mut ViewerState) {
     let notes = &mut s.view.notes;
     let l = &mut s.inputs.limits;
     ui.checkbox(&mut l.override_model, "same limits for every cable");
-    if !l.override_model {
-        // What is in effect: the robot file's limits (no greyed numbers that are not).
-        let cables = &s.robot_file.cables;
-        let span = |f: fn(&crate::core::Cable) -> f64| {
-            let lo = cables.iter().map(f).fold(f64::INFINITY, f64::min);
-            let hi = cables.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
-            let one = |v: f64| {
-                if v.is_finite() {
-                    format!("{} N", fmt_value(v))
-                } else {
-                    "∞".to_owned()
-                }
-            };
-            if lo == hi {
-                one(lo)
-            } else {
-                format!("{} … {}", one(lo), one(hi))
-            }
-        };
-        ui.label(
-            RichText::new(format!(
-                "the robot file's limits: min {}, max {}",
-                span(|c| c.limits.min),
-                span(|c| c.limits.max)
-            ))
-            .weak(),
-        );
+    if !l.override_model || s.motion.showing() {
+        // What is in effect, whose it is (no greyed numbers that are not).
+        ui.label(RichText::new(super::shown::limits_line(s)).weak());
         return;
     }
     let top = s.assessment.solution.as_ref().map_or(0.0, |sol| {

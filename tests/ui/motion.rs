@@ -399,6 +399,42 @@ fn scrubbing_to_the_end_shows_the_last_sample_and_says_which() {
     h.get_by_label_contains("planned: sample 1235 of 3527 at t = 1.2340 s of 3.5255 s");
 }
 
+/// Issue #25 item 5: the panel says which series and instant its numbers are and whose limits
+/// their margins use: the robot file's for the pose being edited, the task's (10 … 3000 N) for a
+/// planned sample, with the sample named; the table's margins are measured from those limits.
+#[test]
+fn the_panel_says_which_sample_and_whose_limits_it_shows() {
+    let mut state = ViewerState::seed();
+    let task = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/tasks/pick_place.toml"
+    ));
+    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    cdpr::ui::motion_panel::compute_action(&mut state);
+    wait_for_jobs(&mut state);
+    let mut h = tall_harness(state);
+    // The pose being edited (a computed plan shows itself first).
+    h.state_mut().motion.disengage();
+    h.state_mut().update();
+    h.run();
+    assert!(!h.state().motion.showing());
+    h.get_by_label_contains("the robot file's limits: min 0 N, max ∞");
+    assert!(h
+        .query_by_label_contains("showing the planned sample")
+        .is_none());
+    open_motion(&mut h);
+    slider(&h, "time (s)").set_value_accesskit(1.2345);
+    h.run();
+    assert!(h.state().motion.showing());
+    h.get_by_label_contains("showing the planned sample 1235 of 3527 at t = 1.2340 s");
+    h.get_by_label_contains("the task's limits (Motion): min 10 N, max 3000 N");
+    h.get_by_label_contains("the pose you edit; the view shows the motion");
+    let a = &h.state().assessment;
+    let t = a.tensions().expect("tensions")[0];
+    assert_eq!(a.robot.cables[0].limits.min, 10.0);
+    assert!((a.robot.cables[0].limits.margin(t) - (t - 10.0).min(3000.0 - t)).abs() < 1e-9);
+}
+
 /// A simulation run again with the timeline at the same instant is assessed again: the verdict,
 /// the table's tensions and the 3D view are the new run's at once (they once stayed the old
 /// run's, or the plan's, until the slider moved).
