@@ -61,8 +61,9 @@ pub fn save_scene(state: &ViewerState, path: &Path) -> Result<(), String> {
 }
 
 /// Loads the scene at `path` into `state`. On any error `state` is unchanged and the error says
-/// which file and what is wrong.
-pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<(), String> {
+/// which file and what is wrong. Returns what was computed for another robot and dropped (see
+/// [`apply_scene`]).
+pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<Vec<&'static str>, String> {
     let text = crate::core::input_file::read_text(path, "scene file").map_err(|e| e.to_string())?;
     let file = SceneFile::from_toml(&text).map_err(|e| format!("scene {}: {e}", path.display()))?;
     apply_scene(state, &file, path.parent()).map_err(|e| format!("scene {}: {e}", path.display()))
@@ -70,12 +71,15 @@ pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<(), String> {
 
 /// Puts `file` (checked) into `state`: loads its robot (a built-in name, or a path tried as
 /// written and then relative to `dir`) first, so that on an error `state` is unchanged. One undo
-/// step; the camera is the file's.
+/// step; the camera is the file's. The computed results (the trajectory, its simulation, the
+/// workspace study) stay when the scene's robot is the one loaded now (they say themselves when
+/// the new inputs make them stale); for another robot they are dropped, and the names of those
+/// that were there are returned for the message.
 pub fn apply_scene(
     state: &mut ViewerState,
     file: &SceneFile,
     dir: Option<&Path>,
-) -> Result<(), String> {
+) -> Result<Vec<&'static str>, String> {
     let robot = match load_robot(&file.robot) {
         Ok(r) => r,
         Err(first) => {
@@ -98,7 +102,24 @@ pub fn apply_scene(
             robot.n_cables()
         ));
     }
-    state.replace_robot(std::sync::Arc::new(robot), &file.robot);
+    let mut dropped = Vec::new();
+    if *state.robot_file == robot {
+        state.robot_source = file.robot.clone();
+        state.view.drag = None;
+        // The scene's pose is what to see.
+        state.motion.disengage();
+    } else {
+        for (held, what) in [
+            (state.motion.plan.is_some(), "the trajectory"),
+            (state.motion.simulation.is_some(), "the simulation"),
+            (state.workspace.result.is_some(), "the workspace study"),
+        ] {
+            if held {
+                dropped.push(what);
+            }
+        }
+        state.replace_robot(std::sync::Arc::new(robot), &file.robot);
+    }
     state.inputs = Inputs {
         pose: file.pose,
         wrench: file.wrench,
@@ -115,7 +136,20 @@ pub fn apply_scene(
     state.camera = file.camera();
     state.view.fit_pending = false;
     state.update();
-    Ok(())
+    Ok(dropped)
+}
+
+/// "; dropped the trajectory and the simulation (computed for another robot)" for a load's
+/// message, or nothing.
+pub fn dropped_note(dropped: &[&str]) -> String {
+    match dropped {
+        [] => String::new(),
+        [one] => format!("; dropped {one} (computed for another robot)"),
+        [rest @ .., last] => format!(
+            "; dropped {} and {last} (computed for another robot)",
+            rest.join(", ")
+        ),
+    }
 }
 
 /// Opens a dialog for `purpose`, starting at the path typed in the panel.
@@ -286,12 +320,13 @@ impl ViewerState {
         match action {
             Action::Quit => self.session.quit = true,
             Action::LoadScene(path) => match load_scene(self, &path) {
-                Ok(()) => {
+                Ok(dropped) => {
                     self.view.scene_path = path.display().to_string();
                     self.session.document = Some(path.clone());
                     self.mark_saved();
                     self.remember_recent(&path);
-                    self.say(format!("loaded {}", path.display()), false);
+                    let note = dropped_note(&dropped);
+                    self.say(format!("loaded {}{note}", path.display()), false);
                 }
                 Err(e) => self.say(e, true),
             },
@@ -503,7 +538,7 @@ impl ViewerState {
         };
         let base = Path::new(&file.scene_path).parent().map(Path::to_path_buf);
         match apply_scene(self, &file.scene, base.as_deref()) {
-            Ok(()) => {
+            Ok(_) => {
                 self.view.gizmo_scale = super::gizmo::clamp_gizmo_scale(file.gizmo_scale);
                 if !file.scene_path.is_empty() {
                     self.session.document = Some(PathBuf::from(&file.scene_path));

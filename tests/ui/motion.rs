@@ -594,3 +594,55 @@ fn a_waypoint_passed_through_makes_one_segment_that_keeps_moving() {
     h.run();
     assert_eq!(h.state().motion.task.vias[1].stop, None);
 }
+
+/// Issue #25 item 7: loading a scene keeps the computed trajectory when the scene's robot is the
+/// one loaded (the scene's pose shown, the plan still there), and for another robot drops it and
+/// says so in the message.
+#[test]
+fn loading_a_scene_keeps_results_for_the_same_robot_and_says_what_it_drops() {
+    use cdpr::ui::file_actions::save_scene;
+    use cdpr::ui::session::Action;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let same = dir.path().join("same.toml");
+    let other = dir.path().join("other.toml");
+    let mut state = ViewerState::seed();
+    state.inputs.pose.position[2] = 1.4;
+    save_scene(&state, &same).expect("save");
+    let mut six = ViewerState::load("seed6").expect("seed6");
+    six.update();
+    save_scene(&six, &other).expect("save");
+    let task = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/tasks/pick_place.toml"
+    ));
+    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    cdpr::ui::motion_panel::compute_action(&mut state);
+    wait_for_jobs(&mut state);
+    assert!(state.motion.samples().is_some());
+    state.perform(Action::LoadScene(same.clone()));
+    assert!(
+        state.motion.samples().is_some(),
+        "the plan stays for the same robot"
+    );
+    assert!(!state.motion.showing(), "the scene's pose is shown");
+    assert_eq!(state.assessment.pose.position.z, 1.4);
+    let said = state
+        .view
+        .message
+        .as_ref()
+        .map(|m| m.text.clone())
+        .unwrap_or_default();
+    assert!(!said.contains("dropped"), "{said}");
+    state.perform(Action::LoadScene(other.clone()));
+    assert!(state.motion.samples().is_none());
+    let said = state
+        .view
+        .message
+        .as_ref()
+        .map(|m| m.text.clone())
+        .unwrap_or_default();
+    assert!(
+        said.contains("dropped the trajectory (computed for another robot)"),
+        "{said}"
+    );
+}
