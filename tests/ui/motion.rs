@@ -646,3 +646,45 @@ fn loading_a_scene_keeps_results_for_the_same_robot_and_says_what_it_drops() {
         "{said}"
     );
 }
+
+/// Issue #25 item 6: in a small window (900×650 points) the timeline's controls, its legend and
+/// every plot (four, with a simulation) stay inside the window: the controls wrap onto a second
+/// row and the plots share the width. Snapshot `ui_timeline_900x650.png`.
+#[test]
+fn the_timeline_fits_a_small_window() {
+    let mut state = ViewerState::seed();
+    let task = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/tasks/pick_place.toml"
+    ));
+    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    state.motion.task.verify_simulation = Some(true);
+    cdpr::ui::motion_panel::compute_action(&mut state);
+    wait_for_jobs(&mut state);
+    state.motion.start_simulation();
+    wait_for_jobs(&mut state);
+    state.motion.source = Source::Simulation;
+    state.motion.time = 1.0;
+    let pose = state.inputs.pose;
+    state.motion.engage(&pose);
+    let size = egui::vec2(900.0, 650.0);
+    let mut h = super::hosted_harness_sized(state, size);
+    h.run_steps(4);
+    h.run();
+    let window = egui::Rect::from_min_size(egui::Pos2::ZERO, size);
+    for label in ["Show the pose", "simulation", "lengths", "speeds"] {
+        let r = h.get_by_label(label).rect();
+        assert!(
+            window.contains_rect(r),
+            "{label} at {r:?} leaves the window"
+        );
+    }
+    let legend = h.get_by_label_contains("dashed: t_min (blue)").rect();
+    assert!(window.contains_rect(legend), "the legend at {legend:?}");
+    h.snapshot_options(
+        "ui_timeline_900x650",
+        &egui_kittest::SnapshotOptions::new()
+            .threshold(2.0)
+            .max_failed_pixels(200),
+    );
+}

@@ -105,13 +105,16 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
     let with_sim = m.simulation.is_some();
     let columns = if with_sim { 4.0 } else { 2.0 };
     let spacing = ui.spacing().item_spacing.x;
-    let width = ((ui.available_width() - (columns - 1.0) * spacing) / columns).max(120.0);
+    // The plots share the panel's width whatever it is (a small window narrows them; they
+    // never run past its edge).
+    let width = ((ui.available_width() - (columns - 1.0) * spacing) / columns).max(60.0);
     let limits = limit_range(robot);
     let mut plot_speeds = m.plot_speeds;
     let mut plot_cable = m.plot_cable.min(n.saturating_sub(1));
     cable_legend(ui, n);
     ui.horizontal_top(|ui| {
         ui.vertical(|ui| {
+            ui.set_max_width(width);
             ui.label(RichText::new("planned tensions").small());
             plot("motion_tensions", "tension (N)", width)
                 .include_y(0.0)
@@ -134,6 +137,7 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
                 });
         });
         ui.vertical(|ui| {
+            ui.set_max_width(width);
             ui.horizontal(|ui| {
                 ui.selectable_value(&mut plot_speeds, false, "lengths");
                 ui.selectable_value(&mut plot_speeds, true, "speeds");
@@ -174,6 +178,7 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
         });
         if let Some(sim) = &m.simulation {
             ui.vertical(|ui| {
+                ui.set_max_width(width);
                 ui.label(RichText::new("tracking error").small());
                 plot("motion_tracking", "position error (mm)", width)
                     .include_y(0.0)
@@ -192,15 +197,26 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
                     });
             });
             ui.vertical(|ui| {
-                ui.horizontal(|ui| {
-                    egui::ComboBox::from_label("sim (solid), plan (dashed)")
+                ui.set_max_width(width);
+                // The header wraps within the column: the cable's menu, then what is drawn.
+                ui.horizontal_wrapped(|ui| {
+                    egui::ComboBox::from_id_salt("motion_sim_cable")
                         .selected_text(format!("cable {}", plot_cable + 1))
-                        .width(70.0)
+                        .width(64.0)
                         .show_ui(ui, |ui| {
                             for i in 0..n {
                                 ui.selectable_value(&mut plot_cable, i, format!("cable {}", i + 1));
                             }
+                        })
+                        .response
+                        .widget_info(|| {
+                            egui::WidgetInfo::labeled(
+                                egui::Role::ComboBox,
+                                true,
+                                "cable plotted, simulated and planned",
+                            )
                         });
+                    ui.label(RichText::new("sim solid, plan dashed").small());
                 });
                 let color = cable_color(plot_cable, n);
                 let r = &sim.result.samples;
@@ -259,67 +275,100 @@ fn cable_legend(ui: &mut Ui, n: usize) {
     });
 }
 
+/// Below this width (points) the timeline's controls take two rows.
+const NARROW: f32 = 820.0;
+
+/// Play, Start and the time slider (as wide as the row leaves).
+fn play_controls_ui(
+    ui: &mut Ui,
+    m: &mut crate::ui::motion::MotionView,
+    pose: &crate::ui::inputs::PoseInput,
+    duration: f64,
+    narrow: bool,
+) {
+    let label = if m.playing { "Pause" } else { "Play" };
+    if ui.button(label).on_hover_text("Space").clicked() {
+        m.toggle_play(pose);
+    }
+    if ui.button("Start").clicked() {
+        m.time = 0.0;
+        m.engage(pose);
+    }
+    // What the rest of the row needs beside the slider: its value box and label, and on one
+    // row the speed, the source and the show button.
+    let rest = if narrow { 150.0 } else { 520.0 };
+    ui.spacing_mut().slider_width = (ui.available_width() - rest).clamp(100.0, 900.0);
+    let slider = ui.add(
+        egui::Slider::new(&mut m.time, 0.0..=duration.max(1e-9))
+            .text("time (s)")
+            .max_decimals(3)
+            // Only the user's edits are clamped and rounded to the shown decimals: with the
+            // default (`Always`) the slider rounds the playing time every frame and reports
+            // that as a change, which paused playback a frame after it started.
+            .clamping(egui::SliderClamping::Edits),
+    );
+    if slider.changed() {
+        // The slider shows three decimals: an edit within half of its last step of the end is
+        // the end (the last sample, which the rounded value would miss).
+        if duration - m.time < 0.5e-3 {
+            m.time = duration;
+        }
+        m.playing = false;
+        m.engage(pose);
+    }
+}
+
+/// The playback speed, what is played (plan or simulation) and the show button.
+fn source_controls_ui(
+    ui: &mut Ui,
+    m: &mut crate::ui::motion::MotionView,
+    pose: &crate::ui::inputs::PoseInput,
+) {
+    egui::ComboBox::from_label("speed")
+        .selected_text(format!("{}×", m.speed))
+        .width(60.0)
+        .show_ui(ui, |ui| {
+            for v in SPEEDS {
+                ui.selectable_value(&mut m.speed, v, format!("{v}×"));
+            }
+        });
+    let has_sim = m.simulation.is_some();
+    ui.add_enabled_ui(has_sim, |ui| {
+        let before = m.source;
+        ui.selectable_value(&mut m.source, Source::Plan, "plan");
+        ui.selectable_value(&mut m.source, Source::Simulation, "simulation");
+        if m.source != before {
+            m.engage(pose);
+        }
+    });
+    if m.showing() {
+        if ui
+            .button("Show the pose")
+            .on_hover_text("the 3D view shows the panel's pose again")
+            .clicked()
+        {
+            m.disengage();
+        }
+    } else if ui.button("Show the motion").clicked() {
+        m.engage(pose);
+    }
+}
+
 fn timeline_controls_ui(ui: &mut Ui, s: &mut ViewerState) {
     let pose = s.inputs.pose;
     let duration = s.motion.duration();
     let m = &mut s.motion;
+    // In a narrow window the controls take two rows rather than running off the edge.
+    let narrow = ui.available_width() < NARROW;
     ui.horizontal(|ui| {
-        let label = if m.playing { "Pause" } else { "Play" };
-        if ui.button(label).on_hover_text("Space").clicked() {
-            m.toggle_play(&pose);
-        }
-        if ui.button("Start").clicked() {
-            m.time = 0.0;
-            m.engage(&pose);
-        }
-        ui.spacing_mut().slider_width = (ui.available_width() - 520.0).max(120.0);
-        let slider = ui.add(
-            egui::Slider::new(&mut m.time, 0.0..=duration.max(1e-9))
-                .text("time (s)")
-                .max_decimals(3)
-                // Only the user's edits are clamped and rounded to the shown decimals: with the
-                // default (`Always`) the slider rounds the playing time every frame and reports
-                // that as a change, which paused playback a frame after it started.
-                .clamping(egui::SliderClamping::Edits),
-        );
-        if slider.changed() {
-            // The slider shows three decimals: an edit within half of its last step of the end is
-            // the end (the last sample, which the rounded value would miss).
-            if duration - m.time < 0.5e-3 {
-                m.time = duration;
-            }
-            m.playing = false;
-            m.engage(&pose);
-        }
-        egui::ComboBox::from_label("speed")
-            .selected_text(format!("{}×", m.speed))
-            .width(60.0)
-            .show_ui(ui, |ui| {
-                for v in SPEEDS {
-                    ui.selectable_value(&mut m.speed, v, format!("{v}×"));
-                }
-            });
-        let has_sim = m.simulation.is_some();
-        ui.add_enabled_ui(has_sim, |ui| {
-            let before = m.source;
-            ui.selectable_value(&mut m.source, Source::Plan, "plan");
-            ui.selectable_value(&mut m.source, Source::Simulation, "simulation");
-            if m.source != before {
-                m.engage(&pose);
-            }
-        });
-        if m.showing() {
-            if ui
-                .button("Show the pose")
-                .on_hover_text("the 3D view shows the panel's pose again")
-                .clicked()
-            {
-                m.disengage();
-            }
-        } else if ui.button("Show the motion").clicked() {
-            m.engage(&pose);
+        play_controls_ui(ui, m, &pose, duration, narrow);
+        if !narrow {
+            source_controls_ui(ui, m, &pose);
         }
     });
+    if narrow {
+        ui.horizontal(|ui| source_controls_ui(ui, m, &pose));
+    }
     let m = &s.motion;
     // The instant shown is the sample's, not the slider's (the last sample at or before it).
     let what = match (m.showing(), m.played_simulation(), m.display_key()) {
@@ -342,7 +391,7 @@ fn timeline_controls_ui(ui: &mut Ui, s: &mut ViewerState) {
         }
         (false, _, _) => "the 3D view shows the panel's pose".to_owned(),
     };
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label(RichText::new(what).weak());
         if let (true, Some(samples), Some(k), Some(plan)) =
             (m.showing(), m.samples(), m.plan_index(), &m.plan)
