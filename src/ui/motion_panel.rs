@@ -287,8 +287,15 @@ fn waypoints_ui(ui: &mut Ui, s: &mut ViewerState) {
 fn task_file_ui(ui: &mut Ui, s: &mut ViewerState) {
     ui.horizontal(|ui| {
         let label = ui.label("task file");
-        ui.add(egui::TextEdit::singleline(&mut s.motion.task_path).desired_width(170.0))
-            .labelled_by(label.id);
+        // Right-aligned: a long path shows its end, the file's name (the whole path on hover).
+        let full = s.motion.task_path.clone();
+        ui.add(
+            egui::TextEdit::singleline(&mut s.motion.task_path)
+                .desired_width(ui.available_width())
+                .align(egui::Align2::RIGHT_CENTER),
+        )
+        .labelled_by(label.id)
+        .on_hover_text(full);
     });
     ui.horizontal(|ui| {
         if ui.button("Load task").clicked() {
