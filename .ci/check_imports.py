@@ -21,7 +21,7 @@ MAX_LINES = 700
 # fits again must leave it). Splitting them by concept is the open part of issue #24.
 LONG_FILES = {
     "src/ui/panels.rs": 841,
-    "src/ui/motion_panel.rs": 837,
+    "src/ui/motion_panel.rs": 780,
     "src/ui/motion.rs": 1019,
     "src/render/renderer.rs": 930,
 }

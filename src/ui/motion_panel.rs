@@ -18,15 +18,16 @@ use crate::core::tension::TensionMethod;
 use crate::core::trajectory::{ProfileKind, Samples, Task};
 
 use super::inputs::PoseInput;
-use super::motion::{
-    load_task, ControllerChoice, JobStatus, PlanOutcome, PlanResult, Source, SPEEDS,
-};
+use super::motion::{ControllerChoice, JobStatus, PlanOutcome, PlanResult, Source, SPEEDS};
 use super::state::ViewerState;
 use super::style::{BAD, OK, WARN};
 use super::sweep_panel::{cable_color, limit_lines, limit_range};
 use super::workspace_panel::margin_bar;
 
+mod task_file;
 mod timeline;
+use task_file::task_file_ui;
+pub use task_file::{load_task_action, load_task_into};
 use timeline::sim_limit;
 pub use timeline::{min_max_thinned, thinned, timeline_ui};
 
@@ -282,71 +283,6 @@ fn waypoints_ui(ui: &mut Ui, s: &mut ViewerState) {
     if let Some(p) = go_to {
         s.inputs.pose = p;
     }
-}
-
-fn task_file_ui(ui: &mut Ui, s: &mut ViewerState) {
-    ui.horizontal(|ui| {
-        let label = ui.label("task file");
-        // Right-aligned: a long path shows its end, the file's name (the whole path on hover).
-        let full = s.motion.task_path.clone();
-        ui.add(
-            egui::TextEdit::singleline(&mut s.motion.task_path)
-                .desired_width(ui.available_width())
-                .align(egui::Align2::RIGHT_CENTER),
-        )
-        .labelled_by(label.id)
-        .on_hover_text(full);
-    });
-    ui.horizontal(|ui| {
-        if ui.button("Load task").clicked() {
-            load_task_action(s);
-        }
-        if ui.button("Save task").clicked() {
-            let path = std::path::PathBuf::from(s.motion.task_path.trim());
-            match s.motion.save_task(&path, &s.robot_source) {
-                Ok(()) => s.say(format!("saved task {}", path.display()), false),
-                Err(e) => s.say(e, true),
-            }
-        }
-    });
-}
-
-/// Loads the task named in the field and says how it went ([`load_task_into`]).
-pub fn load_task_action(s: &mut ViewerState) {
-    let path = std::path::PathBuf::from(s.motion.task_path.trim());
-    match load_task_into(s, &path) {
-        Ok(n) => s.say(
-            format!("loaded task {} ({n} waypoints)", path.display()),
-            false,
-        ),
-        Err(e) => s.say(e, true),
-    }
-}
-
-/// Loads the task at `path`: its robot (when it names another one than the viewer's), its
-/// waypoints and settings; returns the number of waypoints. On failure nothing changes.
-pub fn load_task_into(s: &mut ViewerState, path: &std::path::Path) -> Result<usize, String> {
-    let task = load_task(path)?;
-    if task.robot.is_some() {
-        let source = task.robot_source(path.parent());
-        if source != s.robot_source {
-            s.open_robot(&source)
-                .map_err(|e| format!("task {}: {e}", path.display()))?;
-        }
-    }
-    let n = task.vias.len();
-    // The task's obstacles join the room (an obstacles file given with it stays).
-    let room = task
-        .room_in(path.parent())
-        .map_err(|e| format!("task {}: {e}", path.display()))?;
-    if !room.is_empty() {
-        s.inputs.room.merge(room);
-        s.update();
-    }
-    s.motion.task = task;
-    s.motion.selected = None;
-    s.motion.task_path = path.display().to_string();
-    Ok(n)
 }
 
 /// Starts computing the trajectory for the viewer's robot with the panel's limits and payload.
