@@ -180,8 +180,11 @@ pub fn timeline_ui(ui: &mut Ui, s: &mut ViewerState) {
             ui.vertical(|ui| {
                 ui.set_max_width(width);
                 ui.label(RichText::new("tracking error").small());
+                // At least 0 … 0.01 mm: under force control the error is at rounding level,
+                // and a nano-millimetre axis ("0.000000002") would squeeze the plot.
                 plot("motion_tracking", "position error (mm)", width)
                     .include_y(0.0)
+                    .include_y(0.01)
                     .show(ui, |p| {
                         p.line(
                             Line::new(
