@@ -239,6 +239,17 @@ fn the_pick_and_place_task_loads_and_saves_from_the_panel() {
 }
 
 /// Waits, updating `s` (no UI), until no motion job runs.
+/// The seed robot with the documented pick-and-place task loaded (not yet computed).
+fn pick_place() -> ViewerState {
+    let mut state = ViewerState::seed();
+    let task = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/assets/tasks/pick_place.toml"
+    ));
+    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    state
+}
+
 fn wait_for_jobs(s: &mut ViewerState) {
     let start = std::time::Instant::now();
     while s.motion.plan_running() || s.motion.sim_running() {
@@ -254,12 +265,7 @@ fn wait_for_jobs(s: &mut ViewerState) {
 
 #[test]
 fn snapshot_of_a_simulated_pick_and_place_with_a_slack_cable() {
-    let mut state = ViewerState::seed();
-    let task = std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/tasks/pick_place.toml"
-    ));
-    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    let mut state = pick_place();
     // The plan the robot can execute on its cables and winches (verified by simulation).
     state.motion.task.verify_simulation = Some(true);
     cdpr::ui::motion_panel::compute_action(&mut state);
@@ -326,12 +332,7 @@ fn snapshot_of_a_simulated_pick_and_place_with_a_slack_cable() {
 /// that fails its check is marked so, and the header never calls it feasible.
 #[test]
 fn a_plan_verified_by_simulation_shows_the_rigid_and_the_executable_durations_and_its_verdict() {
-    let mut state = ViewerState::seed();
-    let task = std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/tasks/pick_place.toml"
-    ));
-    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    let state = pick_place();
     let mut h = tall_harness(state);
     open_motion(&mut h);
     h.get_by_label("verify by simulation").click();
@@ -371,12 +372,7 @@ fn a_plan_verified_by_simulation_shows_the_rigid_and_the_executable_durations_an
 /// timeline names the sample shown and its own time.
 #[test]
 fn scrubbing_to_the_end_shows_the_last_sample_and_says_which() {
-    let mut state = ViewerState::seed();
-    let task = std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/tasks/pick_place.toml"
-    ));
-    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    let mut state = pick_place();
     cdpr::ui::motion_panel::compute_action(&mut state);
     wait_for_jobs(&mut state);
     let mut h = tall_harness(state);
@@ -404,12 +400,7 @@ fn scrubbing_to_the_end_shows_the_last_sample_and_says_which() {
 /// planned sample, with the sample named; the table's margins are measured from those limits.
 #[test]
 fn the_panel_says_which_sample_and_whose_limits_it_shows() {
-    let mut state = ViewerState::seed();
-    let task = std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/tasks/pick_place.toml"
-    ));
-    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    let mut state = pick_place();
     cdpr::ui::motion_panel::compute_action(&mut state);
     wait_for_jobs(&mut state);
     let mut h = tall_harness(state);
@@ -652,12 +643,7 @@ fn loading_a_scene_keeps_results_for_the_same_robot_and_says_what_it_drops() {
 /// row and the plots share the width. Snapshot `ui_timeline_900x650.png`.
 #[test]
 fn the_timeline_fits_a_small_window() {
-    let mut state = ViewerState::seed();
-    let task = std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/assets/tasks/pick_place.toml"
-    ));
-    cdpr::ui::motion_panel::load_task_into(&mut state, task).expect("the example task");
+    let mut state = pick_place();
     state.motion.task.verify_simulation = Some(true);
     cdpr::ui::motion_panel::compute_action(&mut state);
     wait_for_jobs(&mut state);
