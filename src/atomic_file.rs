@@ -96,12 +96,51 @@ fn folder_of(path: &Path) -> PathBuf {
     }
 }
 
+/// Why an output file cannot be written; the message is one line, the I/O cause kept as the
+/// source.
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    /// The name cannot take an output file (empty, a folder, a wrong extension, no folder).
+    #[error("{0}")]
+    Name(String),
+    /// The folder does not take a new file (the probe's error).
+    #[error("{what}: cannot write in '{}': {source}", .dir.display())]
+    Probe {
+        /// The flag and the path, as the user wrote them.
+        what: String,
+        /// The folder.
+        dir: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Writing, syncing or renaming failed.
+    #[error("cannot write '{}': {source}", .path.display())]
+    Write {
+        /// The destination.
+        path: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A thread panicked while holding the list of temporaries.
+    #[error("internal error: temporary file list poisoned")]
+    Poisoned,
+}
+
+impl From<FileError> for String {
+    fn from(e: FileError) -> String {
+        e.to_string()
+    }
+}
+
 /// Checks that `path` (named by `flag` in errors) can take an output file with one of
 /// `extensions` (lower case, without the dot), before any work starts. Returns the path to write
 /// (the target of a symbolic link). The error is one line.
-pub fn check_output(flag: &str, path: &Path, extensions: &[&str]) -> Result<PathBuf, String> {
+pub fn check_output(flag: &str, path: &Path, extensions: &[&str]) -> Result<PathBuf, FileError> {
+    let name = |message: String| FileError::Name(message);
     if path.as_os_str().is_empty() {
-        return Err(format!("{flag}: an empty file name"));
+        return Err(name(format!("{flag}: an empty file name")));
     }
     let ext = path
         .extension()
@@ -113,28 +152,31 @@ pub fn check_output(flag: &str, path: &Path, extensions: &[&str]) -> Result<Path
             Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
             _ => names.join(""),
         };
-        return Err(format!(
+        return Err(name(format!(
             "{flag} '{}': the file name must end in {list}",
             path.display()
-        ));
+        )));
     }
     let target = resolve_links(path);
     if target.file_name().is_none() {
-        return Err(format!("{flag} '{}': not a file name", path.display()));
+        return Err(name(format!(
+            "{flag} '{}': not a file name",
+            path.display()
+        )));
     }
     if target.is_dir() {
-        return Err(format!(
+        return Err(name(format!(
             "{flag} '{}' is a folder, not a file",
             path.display()
-        ));
+        )));
     }
     let dir = folder_of(&target);
     if !dir.is_dir() {
-        return Err(format!(
+        return Err(name(format!(
             "{flag} '{}': cannot write there, the folder '{}' does not exist",
             path.display(),
             dir.display()
-        ));
+        )));
     }
     // Can a file be created there? Try, and take it away again.
     let probe = temporary_name(&target, "probe");
@@ -143,12 +185,12 @@ pub fn check_output(flag: &str, path: &Path, extensions: &[&str]) -> Result<Path
             drop(f);
             let _ = std::fs::remove_file(&probe);
         }
-        Err(e) => {
-            return Err(format!(
-                "{flag} '{}': cannot write in '{}': {e}",
-                path.display(),
-                dir.display()
-            ))
+        Err(source) => {
+            return Err(FileError::Probe {
+                what: format!("{flag} '{}'", path.display()),
+                dir,
+                source,
+            })
         }
     }
     Ok(target)
@@ -186,24 +228,28 @@ pub struct AtomicFile {
 
 impl AtomicFile {
     /// Creates the temporary for `path` (after links) and a buffered writer on it.
-    pub fn create(path: &Path) -> Result<(Self, BufWriter<File>), String> {
+    pub fn create(path: &Path) -> Result<(Self, BufWriter<File>), FileError> {
         remove_on_signal();
         let path = resolve_links(path);
         if path.file_name().is_none() {
-            return Err(format!("'{}' is not a file name", path.display()));
+            return Err(FileError::Name(format!(
+                "'{}' is not a file name",
+                path.display()
+            )));
         }
         let tmp = temporary_name(&path, "tmp");
         // Registered before it exists, under the lock, so a signal in between still removes it.
         let file = {
-            let mut list = TEMPORARIES
-                .lock()
-                .map_err(|_| "internal error: temporary file list poisoned".to_string())?;
+            let mut list = TEMPORARIES.lock().map_err(|_| FileError::Poisoned)?;
             list.push(tmp.clone());
             File::create(&tmp)
         };
-        let file = file.map_err(|e| {
+        let file = file.map_err(|source| {
             unregister(&tmp);
-            format!("cannot write '{}': {e}", path.display())
+            FileError::Write {
+                path: path.clone(),
+                source,
+            }
         })?;
         Ok((Self { tmp, path }, BufWriter::with_capacity(1 << 16, file)))
     }
@@ -219,8 +265,11 @@ impl AtomicFile {
     }
 
     /// Flushes, syncs and renames the temporary onto the destination.
-    pub fn commit(self, writer: BufWriter<File>) -> Result<(), String> {
-        let fail = |e: std::io::Error| format!("cannot write '{}': {e}", self.path.display());
+    pub fn commit(self, writer: BufWriter<File>) -> Result<(), FileError> {
+        let fail = |source: std::io::Error| FileError::Write {
+            path: self.path.clone(),
+            source,
+        };
         let file = writer.into_inner().map_err(|e| fail(e.into_error()))?;
         file.sync_all().map_err(fail)?;
         drop(file);
@@ -238,16 +287,32 @@ impl Drop for AtomicFile {
 }
 
 /// Writes `bytes` to `path` atomically (after links); nothing is left behind on failure.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
     let (file, mut w) = AtomicFile::create(path)?;
-    w.write_all(bytes)
-        .map_err(|e| format!("cannot write '{}': {e}", file.path().display()))?;
+    w.write_all(bytes).map_err(|source| FileError::Write {
+        path: file.path().to_path_buf(),
+        source,
+    })?;
     file.commit(w)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A failed write keeps its I/O cause as the error's source (#24 step 4), and says the path.
+    #[test]
+    fn a_failed_write_keeps_its_cause() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("no").join("such").join("out.png");
+        let e = write_atomic(&path, b"x").expect_err("no folder");
+        assert!(matches!(e, FileError::Write { .. }), "{e:?}");
+        let source = std::error::Error::source(&e).expect("the I/O error");
+        assert!(source.downcast_ref::<std::io::Error>().is_some());
+        assert!(e.to_string().contains("out.png"), "{e}");
+        let e = check_output("--out", &path, &["png"]).expect_err("no folder");
+        assert!(e.to_string().contains("does not exist"), "{e}");
+    }
 
     #[test]
     fn outputs_are_checked_and_links_followed() {

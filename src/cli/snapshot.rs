@@ -117,6 +117,7 @@ pub(super) fn render_error(e: RenderError) -> CliError {
         RenderError::NoAdapter(_)
         | RenderError::Device(_)
         | RenderError::Readback(_)
+        | RenderError::Encode(_)
         | RenderError::Io(_) => CliError::internal(e.to_string()),
         _ => CliError::input(e.to_string()),
     }

@@ -112,9 +112,20 @@ impl ViewPreset {
     }
 }
 
+/// A view name that is none of [`ViewPreset::ALL`]'s.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown view '{0}'; choose one of iso, front, top, side (or right), back, left, bottom")]
+pub struct UnknownView(pub String);
+
+impl From<UnknownView> for String {
+    fn from(e: UnknownView) -> String {
+        e.to_string()
+    }
+}
+
 impl std::str::FromStr for ViewPreset {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = UnknownView;
+    fn from_str(s: &str) -> Result<Self, UnknownView> {
         if s == "right" {
             return Ok(Self::Side);
         }
@@ -122,11 +133,7 @@ impl std::str::FromStr for ViewPreset {
             .iter()
             .copied()
             .find(|p| p.name() == s)
-            .ok_or_else(|| {
-                format!(
-                    "unknown view '{s}'; choose one of iso, front, top, side (or right), back, left, bottom"
-                )
-            })
+            .ok_or_else(|| UnknownView(s.to_string()))
     }
 }
 

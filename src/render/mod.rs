@@ -65,7 +65,10 @@ pub enum RenderError {
     /// Reading the picture back from the device failed.
     #[error("reading the picture back failed: {0}")]
     Readback(String),
+    /// Encoding the PNG failed.
+    #[error("PNG encoding failed: {0}")]
+    Encode(#[source] image::ImageError),
     /// Writing the PNG failed.
-    #[error("{0}")]
-    Io(String),
+    #[error(transparent)]
+    Io(#[from] crate::atomic_file::FileError),
 }

@@ -252,7 +252,7 @@ pub fn encode_png(image: &RgbaImage) -> Result<Vec<u8>, RenderError> {
     let mut out = Vec::new();
     image
         .write_to(&mut std::io::Cursor::new(&mut out), image::ImageFormat::Png)
-        .map_err(|e| RenderError::Io(format!("PNG encoding failed: {e}")))?;
+        .map_err(RenderError::Encode)?;
     Ok(out)
 }
 
@@ -261,5 +261,5 @@ pub fn encode_png(image: &RgbaImage) -> Result<Vec<u8>, RenderError> {
 pub fn write_png_atomic(path: &Path, image: &RgbaImage) -> Result<(), RenderError> {
     let bytes = encode_png(image)?;
     // A symbolic link is written through; the temporary is removed on any failure or signal.
-    crate::atomic_file::write_atomic(path, &bytes).map_err(RenderError::Io)
+    Ok(crate::atomic_file::write_atomic(path, &bytes)?)
 }

@@ -83,7 +83,7 @@ impl Store {
     fn write(&self, path: &Path, text: &str) -> Result<(), String> {
         std::fs::create_dir_all(&self.dir)
             .map_err(|e| format!("cannot create {}: {e}", self.dir.display()))?;
-        crate::atomic_file::write_atomic(path, text.as_bytes())
+        Ok(crate::atomic_file::write_atomic(path, text.as_bytes())?)
     }
 
     /// Writes the autosave.

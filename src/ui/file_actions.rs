@@ -57,7 +57,7 @@ pub fn load_action(s: &mut ViewerState) {
 /// Saves the scene of `state` to `path` (atomically: [`crate::atomic_file::write_atomic`]).
 pub fn save_scene(state: &ViewerState, path: &Path) -> Result<(), String> {
     let text = SceneFile::from_state(state).to_toml()?;
-    crate::atomic_file::write_atomic(path, text.as_bytes())
+    Ok(crate::atomic_file::write_atomic(path, text.as_bytes())?)
 }
 
 /// Loads the scene at `path` into `state`. On any error `state` is unchanged and the error says

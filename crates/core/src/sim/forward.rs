@@ -24,7 +24,7 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::integrator::{Dynamics, Linearisation};
+use super::integrator::{Divergence, Dynamics, Linearisation};
 use super::model::SimModel;
 use super::state::{quaternion_rate, BodyRate, BodyState};
 use crate::kinematics::{CableState, GroupLanes, VisitGroup};
@@ -131,11 +131,11 @@ impl<'m> SimData<'m> {
         &mut self,
         simd: S,
         rot: &nalgebra::Matrix3<f64>,
-    ) -> Result<(), String> {
+    ) -> Result<(), Divergence> {
         self.model
             .packed
             .ik_simd(simd, &self.pose, rot, &mut self.cables, &mut ())
-            .map_err(|e| e.to_string())
+            .map_err(Divergence::from)
     }
 
     /// Stages 1 to 3 and the cables' wrench `J_invᵀ T` in one pass over the groups of four
@@ -151,7 +151,7 @@ impl<'m> SimData<'m> {
         t: f64,
         x: &BodyState,
         rot: &nalgebra::Matrix3<f64>,
-    ) -> Result<Vector6<f64>, String> {
+    ) -> Result<Vector6<f64>, Divergence> {
         let m = self.model;
         let xi = x.twist();
         let splat = |v: f64| f64x4::splat(simd, v);
@@ -178,8 +178,7 @@ impl<'m> SimData<'m> {
             wrench: [splat(0.0); 6],
         };
         m.packed
-            .ik_simd(simd, &self.pose, rot, &mut self.cables, &mut pass)
-            .map_err(|e| e.to_string())?;
+            .ik_simd(simd, &self.pose, rot, &mut self.cables, &mut pass)?;
         let (bad, w) = (pass.bad, pass.wrench);
         if bad.any_true() {
             let i = self
@@ -187,11 +186,10 @@ impl<'m> SimData<'m> {
                 .iter()
                 .position(|l0| !(*l0 > 0.0))
                 .unwrap_or(0);
-            return Err(format!(
-                "cable {}: the winch's unstretched length reached {:.3e} m",
-                i + 1,
-                self.unstretched[i]
-            ));
+            return Err(Divergence::WinchLength {
+                cable: i + 1,
+                length: self.unstretched[i],
+            });
         }
         let sum = |v: f64x4<S>| lanes::sum_lanes(lanes::to_array(v));
         Ok(Vector6::new(
@@ -409,7 +407,12 @@ fn jinv_transpose_times<S: Simd>(simd: S, jac: &[f64], t: &[f64]) -> Vector6<f64
 impl SimData<'_> {
     /// [`Dynamics::rate`] at the SIMD level `simd`.
     #[inline(always)]
-    fn rate_simd<S: Simd>(&mut self, simd: S, t: f64, x: &BodyState) -> Result<BodyRate, String> {
+    fn rate_simd<S: Simd>(
+        &mut self,
+        simd: S,
+        t: f64,
+        x: &BodyState,
+    ) -> Result<BodyRate, Divergence> {
         // The rotation from the four numbers as they are, `R(q) = R(q/|q|)` with one division
         // by `|q|²`: the stages do not wait for the square root that normalises the pose
         // (RK4's intermediate states are not unit quaternions).
@@ -429,7 +432,7 @@ impl SimData<'_> {
 }
 
 impl Dynamics for SimData<'_> {
-    fn rate(&mut self, t: f64, x: &BodyState) -> Result<BodyRate, String> {
+    fn rate(&mut self, t: f64, x: &BodyState) -> Result<BodyRate, Divergence> {
         let level = self.model.packed.level();
         dispatch!(level, simd => self.rate_simd(simd, t, x))
     }

@@ -57,10 +57,36 @@ pub struct Linearisation {
     pub damping: Matrix6<f64>,
 }
 
+/// Why a simulation cannot go on (the run ends with [`super::SimStatus::Diverged`] and this,
+/// in words, as its reason).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Divergence {
+    /// The pose has no inverse kinematics (a cable of zero length, ...).
+    #[error(transparent)]
+    Kinematics(#[from] crate::Error),
+    /// A winch paid in its whole cable.
+    #[error("cable {cable}: the winch's unstretched length reached {length:.3e} m")]
+    WinchLength {
+        /// The cable, from 1.
+        cable: usize,
+        /// Its unstretched length, m.
+        length: f64,
+    },
+    /// The semi-implicit step's linear system has no solution.
+    #[error("the semi-implicit step's matrix is singular")]
+    SingularStep,
+    /// The state stopped being finite numbers.
+    #[error("the state became non-finite")]
+    NonFinite,
+    /// The platform's origin left the frame's box.
+    #[error("the platform left the frame at ({:.3}, {:.3}, {:.3}) m", .0[0], .0[1], .0[2])]
+    LeftFrame([f64; 3]),
+}
+
 /// What produces the rates: the simulation's force stages.
 pub trait Dynamics {
     /// `ẋ` at time `t` and state `x`; an error (a cable of zero length, ...) ends the run.
-    fn rate(&mut self, t: f64, x: &BodyState) -> Result<BodyRate, String>;
+    fn rate(&mut self, t: f64, x: &BodyState) -> Result<BodyRate, Divergence>;
     /// `M`, `K`, `D` at the state of the last [`Dynamics::rate`] call.
     fn linearisation(&self, x: &BodyState) -> Linearisation;
 }
@@ -74,7 +100,7 @@ pub fn step<D: Dynamics>(
     h: f64,
     x: &BodyState,
     k1: &BodyRate,
-) -> Result<BodyState, String> {
+) -> Result<BodyState, Divergence> {
     match kind {
         IntegratorKind::Rk4 => {
             let k2 = dynamics.rate(t + 0.5 * h, &x.advanced(k1, 0.5 * h))?;
@@ -98,10 +124,7 @@ pub fn step<D: Dynamics>(
             );
             let a = lin.mass + lin.damping * h + lin.stiffness * (h * h);
             let rhs = (lin.mass * acc - lin.stiffness * xi * h) * h;
-            let dxi = a
-                .lu()
-                .solve(&rhs)
-                .ok_or("the semi-implicit step's matrix is singular")?;
+            let dxi = a.lu().solve(&rhs).ok_or(Divergence::SingularStep)?;
             let xi = xi + dxi;
             let v = xi.fixed_rows::<3>(0).into_owned();
             let w = xi.fixed_rows::<3>(3).into_owned();

@@ -27,7 +27,7 @@ pub mod winch;
 
 pub use cable::Damping;
 pub use control::{Controller, Gains};
-pub use integrator::IntegratorKind;
+pub use integrator::{Divergence, IntegratorKind};
 pub use model::{SimModel, SimOptions, DEFAULT_DAMPING_RATIO, DEFAULT_DT};
 pub use plan::{Hold, Plan, PlanPoint};
 pub use run::{simulate, RunOptions, SimResult, SimSample, SimStatus, SlackEvent};

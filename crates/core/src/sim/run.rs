@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 
 use super::control::{command, Command, Controller};
 use super::forward::{Drive, DriveMode, SimData};
-use super::integrator::{step, Dynamics};
+use super::integrator::{step, Divergence, Dynamics};
 use super::model::SimModel;
 use super::plan::Plan;
 use super::state::BodyState;
@@ -282,7 +282,10 @@ pub fn simulate(
         let k1 = match data.rate(t, &x) {
             Ok(r) => r,
             Err(reason) => {
-                result.status = SimStatus::Diverged { t, reason };
+                result.status = SimStatus::Diverged {
+                    t,
+                    reason: reason.to_string(),
+                };
                 break;
             }
         };
@@ -328,12 +331,18 @@ pub fn simulate(
         let next = match stepped {
             Ok(next) => next,
             Err(reason) => {
-                result.status = SimStatus::Diverged { t, reason };
+                result.status = SimStatus::Diverged {
+                    t,
+                    reason: reason.to_string(),
+                };
                 break;
             }
         };
         if let Some(reason) = leaves(model, &next) {
-            result.status = SimStatus::Diverged { t, reason };
+            result.status = SimStatus::Diverged {
+                t,
+                reason: reason.to_string(),
+            };
             break;
         }
         if mode == DriveMode::Winches {
@@ -392,7 +401,7 @@ fn split_step(
     inner: &[f64],
     x: &BodyState,
     k1: &super::state::BodyRate,
-) -> Result<std::result::Result<BodyState, String>> {
+) -> Result<std::result::Result<BodyState, Divergence>> {
     let kind = model.options.integrator;
     let (mut a, mut x, mut k) = (t, *x, *k1);
     for (j, &b) in inner.iter().chain(std::iter::once(&t1)).enumerate() {
@@ -428,17 +437,14 @@ fn sample(t: f64, x: &BodyState, data: &SimData, plan: &mut Plan) -> Result<SimS
 }
 
 /// Why a state cannot be kept, if it cannot.
-fn leaves(model: &SimModel, x: &BodyState) -> Option<String> {
+fn leaves(model: &SimModel, x: &BodyState) -> Option<Divergence> {
     if !x.is_finite() {
-        return Some("the state became non-finite".into());
+        return Some(Divergence::NonFinite);
     }
     let (lo, hi) = model.bounds;
     let p = x.position;
     if (0..3).any(|k| p[k] < lo[k] || p[k] > hi[k]) {
-        return Some(format!(
-            "the platform left the frame at ({:.3}, {:.3}, {:.3}) m",
-            p.x, p.y, p.z
-        ));
+        return Some(Divergence::LeftFrame([p.x, p.y, p.z]));
     }
     None
 }
