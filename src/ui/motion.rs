@@ -53,17 +53,8 @@ pub const SPEEDS: [f64; 6] = [0.1, 0.25, 0.5, 1.0, 2.0, 4.0];
 /// [`crate::core::trajectory::index_at`]: the last at or before `t`, clamped).
 pub use crate::core::trajectory::index_at as sample_index;
 
-/// Moves the via at `from` to `to` (both clamped to the list); returns where it is now.
-pub fn move_via(vias: &mut Vec<Via>, from: usize, to: usize) -> usize {
-    if vias.is_empty() {
-        return 0;
-    }
-    let from = from.min(vias.len() - 1);
-    let to = to.min(vias.len() - 1);
-    let v = vias.remove(from);
-    vias.insert(to, v);
-    to
-}
+/// Moves a via within the list (the core's).
+pub use crate::core::trajectory::move_via;
 
 /// A via at `pose`, named `name`.
 pub fn via_at(pose: &PoseInput, name: String) -> Via {
@@ -821,7 +812,11 @@ impl MotionView {
                 cables: outside.clone(),
             };
             if matches!(assessment.verdict, Verdict::Feasible) {
-                assessment.verdict = Verdict::SimulatedOutsideLimits { cables: outside };
+                let momentary = sim.result.momentary_slack(k);
+                assessment.verdict = Verdict::SimulatedOutsideLimits {
+                    cables: outside,
+                    momentary,
+                };
             }
         }
     }

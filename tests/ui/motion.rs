@@ -316,7 +316,10 @@ fn snapshot_of_a_simulated_pick_and_place_with_a_slack_cable() {
     assert!(slack_now.iter().all(|c| below.contains(c)));
     assert_eq!(
         s.assessment.verdict,
-        cdpr::ui::Verdict::SimulatedOutsideLimits { cables: below }
+        cdpr::ui::Verdict::SimulatedOutsideLimits {
+            cables: below,
+            momentary: false
+        }
     );
     assert!(scene.status.is_warning());
     h.snapshot_options(

@@ -164,6 +164,9 @@ pub enum Verdict {
     SimulatedOutsideLimits {
         /// The cables.
         cables: Vec<usize>,
+        /// Every cable slack at this sample alone, taut at the samples before and after it: a
+        /// momentary event (a step in the winch references), not the robot's lasting state.
+        momentary: bool,
     },
     /// A planned motion (the viewer showing a plan verified by simulation) whose simulation check
     /// failed: the robot's elastic cables and winches cannot follow it.
@@ -235,7 +238,14 @@ impl Verdict {
             Verdict::OutsideLimits { cables } => {
                 format!("not feasible: cables {} outside their limits", list(cables))
             }
-            Verdict::SimulatedOutsideLimits { cables } => format!(
+            Verdict::SimulatedOutsideLimits {
+                cables,
+                momentary: true,
+            } => format!(
+                "simulated: cables {} slack at this sample only (the samples before and after are taut: a momentary step in the winch references)",
+                list(cables)
+            ),
+            Verdict::SimulatedOutsideLimits { cables, .. } => format!(
                 "simulated: cables {} outside their limits (a slack cable is below its minimum)",
                 list(cables)
             ),
@@ -284,7 +294,7 @@ impl Verdict {
                 "use a method that respects the limits (exact-qp), or reduce the load"
             }
             Verdict::SimulatedOutsideLimits { .. } => {
-                "stiffer cables (EA), less cable damping, or a smoother profile than time-optimal"
+                "verify the plan by simulation, with the payload carried; or stiffer cables (EA)"
             }
             Verdict::PlanNotExecutable { .. } => {
                 "stiffer cables (EA), a larger tracking tolerance, or lower winch limits to plan with"

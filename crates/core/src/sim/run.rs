@@ -448,3 +448,53 @@ fn leaves(model: &SimModel, x: &BodyState) -> Option<Divergence> {
     }
     None
 }
+
+impl SimResult {
+    /// Whether sample `k` has every cable slack while the samples before and after it have
+    /// every cable taut ([`momentary_slack`]).
+    pub fn momentary_slack(&self, k: usize) -> bool {
+        momentary_slack(|j| self.samples.get(j).map(|s| &s.tensions[..]), k)
+    }
+}
+
+/// Whether sample `k` (its tensions from `tensions`) has every cable slack while the samples
+/// before and after it have every cable taut: a momentary event, not a lasting state.
+pub fn momentary_slack<'a>(tensions: impl Fn(usize) -> Option<&'a [f64]>, k: usize) -> bool {
+    let all = |j: usize, f: fn(f64) -> bool| tensions(j).is_some_and(|t| t.iter().all(|x| f(*x)));
+    k > 0 && all(k, |t| t <= 0.0) && all(k - 1, |t| t > 0.0) && all(k + 1, |t| t > 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Verdict;
+
+    /// Issue #25 item 1: every cable slack at one sample between taut ones is a moment, said so;
+    /// a slack run, or a sample with some cable taut, is not.
+    #[test]
+    fn one_slack_sample_between_taut_ones_is_momentary() {
+        let rows: Vec<Vec<f64>> = vec![
+            vec![405.0, 378.0],
+            vec![0.0, 0.0],
+            vec![237.0, 221.0],
+            vec![0.0, 0.0],
+            vec![0.0, 0.0],
+            vec![10.0, 0.0],
+        ];
+        let at = |j: usize| rows.get(j).map(|r| &r[..]);
+        assert!(momentary_slack(at, 1));
+        assert!(!momentary_slack(at, 0));
+        assert!(!momentary_slack(at, 3));
+        assert!(!momentary_slack(at, 4));
+        assert!(!momentary_slack(at, 5));
+        let v = Verdict::SimulatedOutsideLimits {
+            cables: vec![1, 2],
+            momentary: true,
+        };
+        assert!(
+            v.text().contains("slack at this sample only"),
+            "{}",
+            v.text()
+        );
+    }
+}

@@ -33,7 +33,7 @@ pub use sample::{
     check_unstretched, index_at, sample, SampleOptions, SampleStatus, Sampler, Samples, Summary,
 };
 pub use scaling::{Phase, ScalingState, TimeScaling};
-pub use task::{Task, TaskRun, Via};
+pub use task::{move_via, Task, TaskRun, Via};
 pub use time_optimal::{TimeOptimalOptions, TimeOptimalReport};
 
 /// The four ways of timing a segment.

@@ -395,6 +395,18 @@ impl Task {
     }
 }
 
+/// Moves the via at `from` to `to` (both clamped to the list); returns where it is now.
+pub fn move_via(vias: &mut Vec<Via>, from: usize, to: usize) -> usize {
+    if vias.is_empty() {
+        return 0;
+    }
+    let from = from.min(vias.len() - 1);
+    let to = to.min(vias.len() - 1);
+    let v = vias.remove(from);
+    vias.insert(to, v);
+    to
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
