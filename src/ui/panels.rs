@@ -22,7 +22,6 @@ use crate::core::model_file::BUILTIN_ROBOTS;
 use crate::core::tension::TensionMethod;
 use crate::core::{Stage, Verdict};
 use crate::numbers::{fixed, signed};
-use crate::render::ColorMap;
 
 use super::fields::{drag_field, fmt_value, note_ui, slider_field, Field, Notes};
 use super::file_actions::open_dialog;
@@ -531,7 +530,7 @@ pub fn tension_plot_ui(ui: &mut Ui, s: &ViewerState) {
         .iter()
         .map(|c| (c.limits.min, c.limits.max))
         .collect();
-    let map = ColorMap::default_range(&limits, tensions);
+    let map = super::shown::bar_colors(s, &limits, tensions);
     let bars: Vec<Bar> = tensions
         .iter()
         .enumerate()

@@ -8,6 +8,7 @@
 //! edits state.
 
 use crate::core::Robot;
+use crate::render::ColorMap;
 
 use super::motion::Source;
 use super::state::ViewerState;
@@ -73,5 +74,14 @@ pub fn limits_span(robot: &Robot) -> String {
         "min {}, max {}",
         span(|c| c.limits.min),
         span(|c| c.limits.max)
+    )
+}
+
+/// The colour map of the Tensions bar chart: the 3D view's own (held still during a drag), so a
+/// bar and its cable always have one colour; the default range before a scene exists.
+pub fn bar_colors(s: &ViewerState, limits: &[(f64, f64)], tensions: &[f64]) -> ColorMap {
+    s.scene.as_ref().map_or_else(
+        || ColorMap::default_range(limits, tensions),
+        |scene| scene.color_map,
     )
 }

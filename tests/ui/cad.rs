@@ -297,3 +297,50 @@ fn hovering_an_obstacle_names_it_and_what_hits_it() {
         "{label}"
     );
 }
+
+/// Issue #25 item 8: during a gizmo drag the 3D view holds its colour map still; the Tensions
+/// bar chart uses the same map, not one recomputed from the moving tensions (they differed, so a
+/// bar and its cable had two colours).
+#[test]
+fn the_bar_chart_keeps_the_3d_views_colours_during_a_drag() {
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    let s = h.state();
+    let (g, _) = super::gizmo(s);
+    let grab = super::on_screen(s, g.center + 0.75 * g.arrow_length * Vec3::Z);
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.event(egui::Event::PointerMoved(grab));
+    h.step();
+    h.event(button(grab, true));
+    h.step();
+    for k in 1..=12 {
+        h.event(egui::Event::PointerMoved(
+            grab + egui::vec2(0.0, -8.0 * k as f32),
+        ));
+        h.step();
+    }
+    let s = h.state();
+    assert!(s.view.drag.is_some(), "still dragging");
+    let scene = s.scene.as_ref().expect("a scene");
+    let tensions = s.assessment.tensions().expect("tensions");
+    let limits: Vec<(f64, f64)> = s
+        .assessment
+        .robot
+        .cables
+        .iter()
+        .map(|c| (c.limits.min, c.limits.max))
+        .collect();
+    let fresh = cdpr::render::ColorMap::default_range(&limits, tensions);
+    assert_ne!(fresh, scene.color_map, "the drag moved the tensions' range");
+    assert_eq!(
+        cdpr::ui::shown::bar_colors(s, &limits, tensions),
+        scene.color_map
+    );
+    h.event(button(grab + egui::vec2(0.0, -96.0), false));
+    h.run();
+}
