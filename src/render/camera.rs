@@ -275,7 +275,14 @@ impl Camera {
     pub fn fit(&mut self, lo: Vec3, hi: Vec3, aspect: f32) {
         let center = 0.5 * (lo + hi);
         self.target = center;
-        let tan_y = self.tan_half_fov() * 0.86;
+        // A margin round the box: the orthographic views (front, top, side) fill the view edge
+        // to edge, so their corners would sit under the colour bar (top right) and the status
+        // box (bottom left); they keep 68 % of the half-extent, the perspective 86 %.
+        let share = match self.projection {
+            Projection::Perspective => 0.86,
+            Projection::Orthographic => 0.68,
+        };
+        let tan_y = self.tan_half_fov() * share;
         let tan_x = tan_y * aspect.max(1e-6);
         // Camera axes for the current direction.
         let back = self.back();
@@ -357,6 +364,32 @@ mod tests {
                 let (o, d) = cam.screen_ray(s, size);
                 let dist = (p - o).cross(d).length();
                 assert!(dist < 1e-3 * cam.distance, "ray misses {p} by {dist}");
+            }
+        }
+    }
+
+    /// Issue #25 item 8: in the orthographic views every corner of the frame's box keeps clear
+    /// of the view's edges, where the colour bar (top right) and the status box (bottom left)
+    /// sit: within the middle 70 % both ways, at the snapshot's and the window's aspects.
+    #[test]
+    fn orthographic_views_keep_the_corners_off_the_overlays() {
+        let (lo, hi) = (Vec3::new(-3.5, -3.5, 0.0), Vec3::new(3.5, 3.5, 3.5));
+        for size in [Vec2::new(640.0, 400.0), Vec2::new(1280.0, 720.0)] {
+            for preset in [ViewPreset::Front, ViewPreset::Top, ViewPreset::Side] {
+                let cam = Camera::framing(preset, lo, hi, size.x / size.y);
+                for i in 0..8 {
+                    let p = Vec3::new(
+                        if i & 1 == 0 { lo.x } else { hi.x },
+                        if i & 2 == 0 { lo.y } else { hi.y },
+                        if i & 4 == 0 { lo.z } else { hi.z },
+                    );
+                    let (s, _) = cam.world_to_screen(p, size).expect("in front");
+                    let (u, v) = (s.x / size.x, s.y / size.y);
+                    assert!(
+                        (0.15..=0.85).contains(&u) && (0.15..=0.85).contains(&v),
+                        "{preset:?} at {size}: corner {p} at ({u:.3}, {v:.3}) of the view"
+                    );
+                }
             }
         }
     }
