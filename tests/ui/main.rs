@@ -17,19 +17,12 @@ use cdpr::ui::{viewer_ui, Verdict, ViewHost, ViewerState};
 use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 
-#[path = "ui/cad.rs"]
 mod cad;
-#[path = "ui/compose.rs"]
 mod compose;
-#[path = "ui/daily.rs"]
 mod daily;
-#[path = "ui/edit.rs"]
 mod edit;
-#[path = "ui/motion.rs"]
 mod motion;
-#[path = "ui/surface.rs"]
 mod surface;
-#[path = "ui/views.rs"]
 mod views;
 
 fn tensions(s: &ViewerState) -> Vec<f64> {
