@@ -17,7 +17,7 @@ use super::plan::{settings, task_robot, Overrides, PlanSettings};
 use super::trajectory::{compute as time_path, TrajectoryRequest, TrajectoryRun};
 use crate::dynamics::PlannedMotion;
 use crate::kinematics::{check_inside_frame, ik};
-use crate::room::plan::{plan_path, PathPlan, PlanOptions};
+use crate::room::plan::{path_length, plan_path, PathPlan, PlanOptions};
 use crate::room::sweep::{sweep_segment, Sweep};
 use crate::room::{check, Room};
 use crate::trajectory::{Pass, Path, Task, Via};
@@ -277,13 +277,6 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         candidates,
         chosen,
     })
-}
-
-/// The length of a path's positions, m.
-fn path_length(path: &[Pose]) -> f64 {
-    path.windows(2)
-        .map(|w| (w[1].position - w[0].position).norm())
-        .sum()
 }
 
 /// Times `path` (its waypoints as the vias of a time-optimal plan with `task`'s limits; the legs'

@@ -61,6 +61,13 @@ impl Default for PlanOptions {
     }
 }
 
+/// The length of a path's positions, m.
+pub fn path_length(path: &[Pose]) -> f64 {
+    path.windows(2)
+        .map(|w| (w[1].position - w[0].position).norm())
+        .sum()
+}
+
 /// What the search found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PathPlan {
@@ -271,10 +278,7 @@ pub fn plan_path(
     };
     let done =
         |path: Vec<Pose>, looser: Vec<Pose>, reason: Option<String>, v: &Validity| PathPlan {
-            length: path
-                .windows(2)
-                .map(|w| (w[1].position - w[0].position).norm())
-                .sum(),
+            length: path_length(&path),
             path,
             reason,
             planning_time: clock.elapsed().as_secs_f64(),

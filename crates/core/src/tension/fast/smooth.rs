@@ -60,7 +60,6 @@ impl FastTensionSolver {
         let mu = (SMOOTH_SHARE * scale).powi(2);
         if !self.slacks_positive(&lam, scale) || !self.newton(&mut lam, mu, scale) {
             // No interior (or a failed descent): the exact optimum.
-            self.build_cons(lo, hi);
             return self.qp_nonfast_or_fast(lo, hi, out);
         }
         self.lift(&lam, out);
