@@ -25,7 +25,9 @@
 //!    cable goes slack, every simulated tension stays within the true limits, the platform stays
 //!    within the tracking tolerance of the plan, and the winch commands (the references the
 //!    lengths controller sends, every step) stay within the winch limits (and the optional jerk and
-//!    tension-rate limits).
+//!    tension-rate limits). The references carry `smooth-qp` tensions within the robot's own
+//!    limits (`crate::tension::fast` smooth.rs): the exact QP's active-set switches would turn a
+//!    tension's rate in one step, and so the winch's speed.
 //! 4. Otherwise tighten (wider `w`, larger `δ`, smaller `κ`) and re-plan, a bounded number of
 //!    rounds; the [`SimulationCheck`] says how it went, and a plan that never passed says so.
 //!
