@@ -621,10 +621,10 @@ fn check_ui(ui: &mut Ui, c: &crate::core::executable::SimulationCheck) {
     if c.passed {
         ui.label(
             RichText::new(format!(
-                "simulation check passed in {} round{}: tracking {:.3} mm, tensions {:.0} … {:.0} N, no slack",
+                "simulation check passed in {} round{}: tracking {}, tensions {:.0} … {:.0} N, no slack",
                 c.rounds,
                 if c.rounds == 1 { "" } else { "s" },
-                c.max_position_error * 1e3,
+                crate::core::report::small_distance(c.max_position_error),
                 c.min_tension,
                 c.max_tension
             ))

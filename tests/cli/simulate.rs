@@ -493,7 +493,7 @@ fn trajectory_verify_simulation_reports_the_check() {
         PICK_PLACE,
         "--verify-simulation",
         "--max-tracking-error",
-        "1e-7",
+        "1e-9",
         "--dt",
         "0.01",
     ]);
@@ -522,7 +522,7 @@ fn simulate_applies_the_task_winch_limits_and_verifies_the_plan() {
     assert_eq!(rigid["winch_limits"]["max_speed"].as_f64(), Some(2.0));
     assert_eq!(rigid["winch_limits"]["max_accel"].as_f64(), Some(5.0));
     assert!(rigid["simulation_check"].is_null());
-    assert!(rigid["max_position_error"].as_f64().expect("a value") > 0.1);
+    assert!(rigid["max_position_error"].as_f64().expect("a value") > 0.01);
     assert!(!rigid["slack_events"]
         .as_array()
         .expect("a value")
@@ -684,9 +684,10 @@ fn a_plan_not_verified_between_grid_points_says_so() {
 
 /// The trapezoid and s-curve profiles simulated (their success paths) on the robot's cables with
 /// the task's winch limits: the s-curve (continuous acceleration) tracks within 1 mm with no
-/// slack cable as planned; the trapezoid's acceleration jumps, so the winches cannot follow its
-/// length commands (slack, 0.17 m off), until `--verify-simulation` smooths it (within 1 mm, its
-/// duration a few per cent over the closed form's `L/V + V/A`).
+/// slack cable as planned; the trapezoid's acceleration jumps, so its length commands ask the
+/// winches for 314 m/s² (the winches, limited to 5 m/s², lag: 0.85 mm off), until
+/// `--verify-simulation` smooths it (2.2 m/s², 45 nm off, its duration a few per cent over the
+/// closed form's `L/V + V/A`).
 #[test]
 fn simulate_trapezoid_and_s_curve_plans() {
     let run = |profile: &str, extra: &[&str]| {
@@ -730,11 +731,9 @@ fn simulate_trapezoid_and_s_curve_plans() {
     let trapezoid = run("trapezoid", &[]);
     let d = trapezoid["plan_duration"].as_f64().expect("duration");
     assert!((d - closed_form).abs() < 1e-9, "{d}");
-    assert!(!trapezoid["slack_events"]
-        .as_array()
-        .expect("events")
-        .is_empty());
-    assert!(trapezoid["max_position_error"].as_f64().expect("error") > 0.05);
+    let accel = |v: &serde_json::Value| v["winch_commands"]["max_accel"].as_f64().expect("accel");
+    assert!(accel(&trapezoid) > 100.0, "{trapezoid}");
+    assert!(trapezoid["max_position_error"].as_f64().expect("error") > 2e-4);
     let verified = run("trapezoid", &["--verify-simulation"]);
     assert_eq!(verified["simulation_check"]["passed"], true);
     let d = verified["plan_duration"].as_f64().expect("duration");
@@ -743,5 +742,6 @@ fn simulate_trapezoid_and_s_curve_plans() {
         .as_array()
         .expect("events")
         .is_empty());
-    assert!(verified["max_position_error"].as_f64().expect("error") < 1e-3);
+    assert!(verified["max_position_error"].as_f64().expect("error") < 1e-6);
+    assert!(accel(&verified) <= 5.0, "{verified}");
 }

@@ -92,10 +92,10 @@ fn replay(robot: &Robot, traj: &Trajectory) -> cdpr::core::sim::SimResult {
 }
 
 /// Issue #21's target: the documented task on the robot's own cables (EA 1e6 N) with its winch
-/// limits. The rigid optimum (3.5255 s) loses the load on them (slack cables, over a metre off
-/// the path); the verified plan has no slack, every simulated tension within 10 … 3000 N,
+/// limits. The rigid optimum (3.5255 s) loses the load on them (78 slack events, 39 mm off the
+/// path); the verified plan has no slack, every simulated tension within 10 … 3000 N,
 /// tracking within 1 mm, winch commands within 2 m/s and 5 m/s², and lasts at most 1.15× the
-/// rigid optimum. Measured: one round, 3.8555 s (1.094×), 0.47 mm, commands 1.95 m/s and
+/// rigid optimum. Measured: one round, 3.8555 s (1.094×), 0.47 µm, commands 1.95 m/s and
 /// 4.79 m/s².
 #[test]
 fn the_pick_and_place_is_executable_on_its_elastic_cables_within_115_percent_of_the_rigid_optimum()
@@ -111,7 +111,7 @@ fn the_pick_and_place_is_executable_on_its_elastic_cables_within_115_percent_of_
     );
     let lost = replay(&robot, &rigid);
     assert!(
-        !lost.slack_events.is_empty() && lost.max_position_error > 0.1,
+        lost.slack_events.len() > 10 && lost.max_position_error > 0.01,
         "the rigid optimum on elastic cables: {} slack events, {:.3} m",
         lost.slack_events.len(),
         lost.max_position_error
@@ -120,23 +120,27 @@ fn the_pick_and_place_is_executable_on_its_elastic_cables_within_115_percent_of_
     assert!(c.duration <= 1.15 * rigid.duration(), "{c:?}");
     assert!((c.duration - traj.duration()).abs() < 1e-12);
     assert_eq!(c.rounds, 1, "{c:?}");
+    assert!(c.max_position_error < 5e-6, "{c:?}");
     // The check is what an independent replay of the accepted plan gives.
     let again = replay(&robot, &traj);
     assert!(again.slack_events.is_empty());
     assert!((again.max_position_error - c.max_position_error).abs() < 1e-12);
 }
 
-/// Softer cables (EA 3e5 N) need wider smoothing: the plan is re-planned until it passes.
-/// Measured: three rounds, 4.4714 s (1.268×), 0.90 mm.
+/// Softer cables (EA 3e5 N) need wider smoothing (the stretch changes 3.3× as much), and the
+/// target holds for them too: within 1.15× of the rigid optimum. Measured: one round, 4.0527 s
+/// (1.1496×; 4.4714 s, 1.268×, in three rounds before the lengths controller compensated the
+/// damper: the damper's `c ė` left 0.9 mm of tracking error), 2.9 µm, 4.85 m/s².
 #[test]
-fn softer_cables_are_re_planned_until_the_plan_holds() {
+fn softer_cables_are_executable_within_115_percent_too() {
     let (task, robot) = task_robot(3.0e5, 150.0);
     let path = Path::new(task.poses().unwrap()).unwrap();
     let profile = task.to_profile().unwrap();
     let (_, rigid, c) = verified(&robot, &path, &profile, &VerifyOptions::default());
     assert_executable("EA 3e5", &robot, &c);
-    assert!(c.rounds > 1, "{c:?}");
-    assert!(c.duration <= 1.4 * rigid.duration(), "{c:?}");
+    assert!(c.duration <= 1.15 * rigid.duration(), "{c:?}");
+    assert!(c.smoothing > 1.5 * 0.0398, "wider than at EA 1e6: {c:?}");
+    assert!(c.max_position_error < 3e-5, "{c:?}");
 }
 
 /// Another task with rotations about every axis and a lighter payload (80 kg) on the same winches.
@@ -165,7 +169,7 @@ fn a_plan_that_cannot_pass_says_so_and_the_optional_limits_are_kept() {
     let path = Path::new(task.poses().unwrap()).unwrap();
     let profile = task.to_profile().unwrap();
     let strict = VerifyOptions {
-        max_tracking_error: 1e-7,
+        max_tracking_error: 1e-9,
         rounds: 2,
         ..VerifyOptions::default()
     };
@@ -173,9 +177,9 @@ fn a_plan_that_cannot_pass_says_so_and_the_optional_limits_are_kept() {
     assert!(!c.passed && c.rounds == 2, "{c:?}");
     let why = c.failure.clone().unwrap();
     assert!(why.contains("leaves the plan by"), "{why}");
-    // The default plan's tension rate (measured 23,949 N/s) and winch jerk (6,626 m/s³) are above
+    // The default plan's tension rate (measured 23,942 N/s) and winch jerk (1,792 m/s³) are above
     // these limits: the accepted plans keep to them.
-    for (rate, jerk) in [(Some(12_000.0), None), (None, Some(3_000.0))] {
+    for (rate, jerk) in [(Some(12_000.0), None), (None, Some(900.0))] {
         let opts = VerifyOptions {
             tension_rate_max: rate,
             cable_jerk_max: jerk,

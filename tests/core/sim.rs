@@ -615,7 +615,7 @@ fn follow(
                 winches.start_on_reference(t, dt, limits);
             }
         }
-        let v = winches.step_speeds(&l0, t, dt, limits)[0];
+        let v = winches.step_speeds(&l0, t, dt, limits, true)[0];
         l0[0] += v * dt;
         out.push((t + dt, l0[0], v));
     }
@@ -801,12 +801,13 @@ fn track(controller: Controller, ea: f64) -> SimResult {
 }
 
 /// Replayed with force control the planned move is tracked to well within 1 mm; with open-loop
-/// length control the error shrinks as the cables get stiffer, about as EA^(−3/2): it comes from
-/// the cable damping acting on the changing stretch (a force ∝ √EA · 1/EA) against a stiffness
-/// ∝ EA. Measured: tensions 2.5e-13 m (4.9e-6 m before force control replayed the plan exactly);
-/// lengths 1.9e-4, 7.1e-6, 2.4e-7 m at EA = 1e5, 1e6, 1e7 N.
+/// length control too, at every stiffness: the reference compensates the cable damper (a stretch
+/// lagged by `c/k`), which otherwise pulled `c ė` more than planned while the stretch changes
+/// and left an error of about EA^(−3/2) (1.9e-4, 7.1e-6, 2.4e-7 m at EA = 1e5, 1e6, 1e7 N
+/// with the static reference `l / (1 + τ/EA)`). Measured: tensions 2.2e-13 m; lengths 7.9e-7,
+/// 3.6e-8, 3.5e-8 m, the simulated tensions within 0.17 N of the planned (EA 1e6).
 #[test]
-fn a_planned_move_is_tracked_with_tensions_and_better_with_stiffer_cables_with_lengths() {
+fn a_planned_move_is_tracked_with_tensions_and_with_lengths_at_every_stiffness() {
     let r = track(Controller::Tensions, 1.0e6);
     assert_eq!(r.status, SimStatus::Completed);
     assert!(
@@ -814,23 +815,24 @@ fn a_planned_move_is_tracked_with_tensions_and_better_with_stiffer_cables_with_l
         "tensions: {:.3e} m",
         r.max_position_error
     );
-    let errors: Vec<f64> = [1.0e5, 1.0e6, 1.0e7]
+    let runs: Vec<SimResult> = [1.0e5, 1.0e6, 1.0e7]
         .iter()
-        .map(|&ea| {
-            let r = track(Controller::Lengths, ea);
-            assert_eq!(r.status, SimStatus::Completed);
-            r.max_position_error
-        })
+        .map(|&ea| track(Controller::Lengths, ea))
         .collect();
+    let errors: Vec<f64> = runs.iter().map(|r| r.max_position_error).collect();
+    let tension_error = runs[1]
+        .samples
+        .iter()
+        .flat_map(|s| s.tensions.iter().zip(&s.planned_tensions))
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     eprintln!(
-        "max tracking error: tensions {:.3e} m; lengths at EA 1e5, 1e6, 1e7 N: {:.3e}, {:.3e}, {:.3e} m",
+        "max tracking error: tensions {:.3e} m; lengths at EA 1e5, 1e6, 1e7 N: {:.3e}, {:.3e}, {:.3e} m; tensions off by {tension_error:.3e} N at EA 1e6",
         r.max_position_error, errors[0], errors[1], errors[2]
     );
-    assert!(
-        errors[0] > 10.0 * errors[1] && errors[1] > 10.0 * errors[2],
-        "{errors:?}"
-    );
-    assert!(errors[1] < 5e-3, "{errors:?}");
+    assert!(runs.iter().all(|r| r.status == SimStatus::Completed));
+    assert!(errors.iter().all(|e| *e < 2e-6), "{errors:?}");
+    assert!(tension_error < 2.0, "{tension_error}");
 }
 
 /// The task file of the pick-and-place, `edit`ed, planned as `cdpr trajectory --task` plans it.
@@ -973,16 +975,16 @@ fn replay(
 
 /// The pick-and-place of `cdpr trajectory` (time-optimal and quintic), replayed: with force
 /// control (`tensions`) the platform follows the plan to well within 1 mm; with open-loop length
-/// control the error shrinks strictly as EA grows (1e5, 1e6, 1e7 N), and at EA = 1e7 N it stays
-/// below `2 ζ` times the largest cable stretch `l τ / EA` of the plan (ζ = 0.1, the default
-/// damping ratio). Why that bound: the winches pay out the stretch the planned tension causes, so
-/// on the plan the spring force is exactly the planned tension; what is left is the cable damper,
-/// which sees the stretch change `Δe` whenever the planned tension changes. A change of `Δe` faster
-/// than the cable's period is an impulse `c Δe` on a mode of stiffness `k` and mass share `m`,
-/// `c = 2 ζ √(k m)`: it displaces the mode by at most `c Δe / √(k m) = 2 ζ Δe`, and `Δe` is at most
-/// the largest stretch. (Time-optimal tensions do change abruptly: its accelerations are bang-bang,
-/// and where it decelerates a lift some cables drop to the 10 N minimum, so that the cable modes
-/// it excites leave them slack for moments: reported as slack events, which the bound survives.)
+/// control the error shrinks strictly as EA grows (1e5, 1e6, 1e7 N), no cable goes slack, and at
+/// EA = 1e7 N the error stays below `2 ζ` times the largest cable stretch `l τ / EA` of the plan
+/// (ζ = 0.1, the default damping ratio): what an uncompensated damper would leave at most. The
+/// lengths controller compensates the damper (its reference stretch lags by `c/k`), but not a
+/// tension that jumps, as the time-optimal plan's do (bang-bang accelerations); a jump of the
+/// stretch `Δe` faster than the cable's period is an impulse `c Δe` on a mode of stiffness `k`
+/// and mass share `m`, `c = 2 ζ √(k m)`: it displaces the mode by at most
+/// `c Δe / √(k m) = 2 ζ Δe`, and `Δe` is at most the largest stretch. Measured: 151, 36, 11 µm
+/// (time-optimal), 3.4, 0.057, 0.050 µm (quintic); with the static reference 5.5, 0.62,
+/// 0.065 mm and 0.74, 0.032, 0.0011 mm, with slack events.
 /// Force control replays the plan's tensions exactly (at every RK4 time, the steps split where the
 /// time-optimal acceleration jumps), so it tracks to the integrator's accuracy: measured 2.6e-12 m
 /// (time-optimal) and 1.6e-10 m (quintic), although the platform is open-loop unstable in yaw under
@@ -1003,9 +1005,10 @@ fn the_planned_pick_and_place_is_tracked_with_tensions_and_with_lengths_as_ea_gr
             .iter()
             .map(|&ea| {
                 let (r, stretch) = replay(&robot, &traj, Controller::Lengths, ea);
-                eprintln!(
-                    "{profile}, lengths, EA {ea:e} N: {} slack events",
-                    r.slack_events.len()
+                assert!(
+                    r.slack_events.is_empty(),
+                    "{profile}, lengths, EA {ea:e} N: {:?}",
+                    r.slack_events
                 );
                 (r.max_position_error, stretch)
             })
@@ -1034,6 +1037,7 @@ fn the_planned_pick_and_place_is_tracked_with_tensions_and_with_lengths_as_ea_gr
             errors[0].0 > errors[1].0 && errors[1].0 > errors[2].0,
             "{profile}: the error must shrink as EA grows: {errors:?}"
         );
+        assert!(errors[0].0 < 1e-3, "{profile}: {errors:?}");
         let bound = 2.0 * DEFAULT_DAMPING_RATIO * errors[2].1;
         assert!(
             errors[2].0 < bound,
@@ -1182,11 +1186,22 @@ fn peak_tensions_are_over_every_step_and_say_when() {
             .iter()
             .all(|q| q.tensions[i] <= full.peak_tensions[i]));
     }
-    // The 5 ms samples miss the spike the peak records.
-    let sampled_max = coarse
-        .samples
-        .iter()
-        .map(|s| s.tensions[7])
-        .fold(0.0_f64, f64::max);
-    assert!(sampled_max < 0.9 * coarse.peak_tensions[7], "{sampled_max}");
+    // The 5 ms samples miss the spikes the peaks record.
+    let missed: Vec<f64> = (0..robot.n_cables())
+        .map(|i| {
+            let sampled = coarse
+                .samples
+                .iter()
+                .map(|s| s.tensions[i])
+                .fold(0.0_f64, f64::max);
+            coarse.peak_tensions[i] - sampled
+        })
+        .collect();
+    eprintln!("missed by the 5 ms samples: {missed:?} N");
+    // Measured: 5.6, 5.4, 0, 0, 4.2, 3.9, 0, 0 N.
+    assert!(missed.iter().all(|m| *m >= 0.0), "{missed:?}");
+    assert!(
+        missed.iter().fold(0.0_f64, |a, m| a.max(*m)) > 1.0,
+        "{missed:?}"
+    );
 }

@@ -353,8 +353,9 @@ fn a_plan_verified_by_simulation_shows_the_rigid_and_the_executable_durations_an
         "{}",
         h.state().assessment.verdict.text()
     );
-    // A tolerance no plan meets: NOT passed, and the plan shown is not feasible.
-    h.state_mut().motion.task.max_tracking_error = Some(1e-8);
+    // A winch jerk limit no plan meets (the default plan's 1,792 m/s³, 5 m/s³ after ten rounds):
+    // NOT passed, and the plan shown is not feasible.
+    h.state_mut().motion.task.cable_jerk_max = Some(0.01);
     h.get_by_label("Recompute").click();
     h.step();
     run_until(&mut h, 120.0, plan_done);
@@ -366,7 +367,11 @@ fn a_plan_verified_by_simulation_shows_the_rigid_and_the_executable_durations_an
     h.run();
     let v = &h.state().assessment.verdict;
     assert_eq!(v.kind(), "plan-not-executable", "{}", v.text());
-    assert!(v.text().contains("leaves the plan by"), "{}", v.text());
+    assert!(
+        v.text().contains("the winch commands reach"),
+        "{}",
+        v.text()
+    );
 }
 
 /// The end of the timeline is reachable by scrubbing: the slider shows three decimals, so the

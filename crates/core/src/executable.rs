@@ -21,11 +21,12 @@
 //!    (about `l Δτ / (EA w²)` for a tension jump `Δτ`). The path is unchanged; each segment lasts
 //!    `2w` longer.
 //! 3. Simulate the plan with the robot's elastic cables (its `axial_stiffness`), the cable damping,
-//!    the lengths controller and the winch limits ([`crate::sim`]), and accept it only if no
-//!    cable goes slack, every simulated tension stays within the true limits, the platform stays
-//!    within the tracking tolerance of the plan, and the winch commands (the references the
-//!    lengths controller sends, every step) stay within the winch limits (and the optional jerk and
-//!    tension-rate limits). The references carry `smooth-qp` tensions within the robot's own
+//!    the lengths controller (whose reference compensates that damping, `sim::control`) and the
+//!    winch limits ([`crate::sim`]), on for [`SETTLE`] past the plan's end holding its last pose,
+//!    and accept it only if no cable goes slack, every simulated tension stays within the true
+//!    limits, the platform stays within the tracking tolerance of the plan, and the winch commands
+//!    (the references the lengths controller sends, every step) stay within the winch limits (and
+//!    the optional jerk and tension-rate limits). The references carry `smooth-qp` tensions within the robot's own
 //!    limits (`crate::tension::fast` smooth.rs): the exact QP's active-set switches would turn a
 //!    tension's rate in one step, and so the winch's speed.
 //! 4. Otherwise tighten (wider `w`, larger `δ`, smaller `κ`) and re-plan, a bounded number of
@@ -59,6 +60,10 @@ use crate::wrench::Wrench;
 
 /// The default tracking tolerance, m.
 pub const DEFAULT_MAX_TRACKING_ERROR: f64 = 1e-3;
+/// How long the simulation of a plan goes on holding its last pose, s: the winch references
+/// settle (the damper-compensating lag of the lengths controller, a few ms) and the platform must
+/// stay within the tolerance until they have.
+pub const SETTLE: f64 = 0.1;
 /// The default number of planning rounds.
 pub const DEFAULT_ROUNDS: usize = 10;
 
@@ -474,7 +479,7 @@ fn simulate_check(
         &mut plan,
         &Controller::Lengths,
         &RunOptions {
-            duration,
+            duration: duration + SETTLE,
             sample_dt: duration,
             control_dt: opts.dt,
             initial: None,
@@ -518,9 +523,9 @@ fn simulate_check(
     if r.max_position_error > opts.max_tracking_error {
         v.motion = true;
         failures.push(format!(
-            "the platform leaves the plan by {:.3} mm (tolerance {:.3} mm)",
-            r.max_position_error * 1e3,
-            opts.max_tracking_error * 1e3
+            "the platform leaves the plan by {} (tolerance {})",
+            crate::report::small_distance(r.max_position_error),
+            crate::report::small_distance(opts.max_tracking_error)
         ));
     }
     // Rounding of a reference exactly at a limit is not a violation.

@@ -13,7 +13,7 @@ mod simulate;
 mod solve;
 mod trajectory;
 
-pub use check::CheckReport;
+pub use check::{small_distance, CheckReport};
 pub use plan::{PlanReport, Waypoint};
 pub use simulate::{
     SimulateReport, SimulateSample, SlackReport, WinchCommandsReport, WinchLimitsReport,

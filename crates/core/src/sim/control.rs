@@ -4,8 +4,12 @@
 //! what the cables should do until `t_k + Δ` (Δ the control period, a whole number of integration
 //! steps):
 //!
-//! - **lengths** (what real winches do, open loop): the unstretched length that carries the planned
-//!   tension at the planned length, `L0 = l / (1 + τ/EA)` at `t_k + Δ` (pretension compensation).
+//! - **lengths** (what real winches do, open loop): the unstretched length whose spring and damper
+//!   carry the planned tension at the planned length, `k (l − L0) + c (l̇ − L̇0) = τ` at `t_k + Δ`:
+//!   the static `L0 = l / (1 + τ/EA)` (pretension compensation) with its stretch `l − L0` lagged
+//!   by the cable's time constant `c/k` ([`DampedStretch`]), so that the damper's `c ė` does not
+//!   pull more than planned while the tensions change. At rest and without damping the two are
+//!   the same.
 //! - **tensions** (force control, as the seed's Gazebo plugin did): the planned tensions, linearly
 //!   from `τ(t_k)` to `τ(t_k + Δ)`.
 //! - **computed torque**: a task-space PD on the pose error plus the inverse-dynamics feed-forward,
@@ -88,6 +92,7 @@ pub enum Command {
 pub fn command(
     controller: &Controller,
     plan: &mut Plan,
+    reference: &mut DampedStretch,
     axial_stiffness: &[f64],
     t: f64,
     t_end: f64,
@@ -96,10 +101,12 @@ pub fn command(
     match controller {
         Controller::Lengths => {
             let p = plan.at(t_end)?;
-            Ok(Command::Lengths(unstretched(
+            let static_l0 = unstretched(&p.lengths, &p.tensions, axial_stiffness);
+            Ok(Command::Lengths(reference.advance(
                 &p.lengths,
-                &p.tensions,
+                &static_l0,
                 axial_stiffness,
+                t_end - t,
             )))
         }
         Controller::Tensions => {
@@ -145,4 +152,139 @@ pub fn unstretched(lengths: &[f64], tensions: &[f64], axial_stiffness: &[f64]) -
         .zip(axial_stiffness)
         .map(|((l, t), ea)| unstretched_length(*l, t.max(0.0), *ea))
         .collect()
+}
+
+/// The stretch the lengths controller commands, with the cables' damping compensated: the
+/// stretch `e = l − L0` whose spring and damper together carry the planned tension,
+/// `k e + c ė = τ`, a first-order lag of the static stretch `e_s = τ / k` with the time constant
+/// `T = c / k` (a few ms), integrated exactly for `e_s` linear over each control period:
+/// `e₁ = e_s1 − r T + (e₀ − e_s0 + r T) e^{−h/T}`, `r = (e_s1 − e_s0) / h`. Without damping it
+/// is the static stretch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DampedStretch {
+    damping: super::cable::Damping,
+    mass_share: f64,
+    /// The commanded stretch at the last control instant, m.
+    stretch: Vec<f64>,
+    /// The static stretch there, m.
+    static_stretch: Vec<f64>,
+}
+
+impl DampedStretch {
+    /// Starts on the static stretch of `lengths` held by `unstretched` (at rest or in steady
+    /// motion the two agree).
+    pub fn new(
+        damping: super::cable::Damping,
+        mass_share: f64,
+        lengths: &[f64],
+        unstretched: &[f64],
+    ) -> Self {
+        let e: Vec<f64> = lengths
+            .iter()
+            .zip(unstretched)
+            .map(|(l, l0)| l - l0)
+            .collect();
+        Self {
+            damping,
+            mass_share,
+            stretch: e.clone(),
+            static_stretch: e,
+        }
+    }
+
+    /// The unstretched lengths for the end of a period of `h` s, whose lengths are `lengths` and
+    /// static unstretched lengths `static_l0`.
+    pub fn advance(
+        &mut self,
+        lengths: &[f64],
+        static_l0: &[f64],
+        axial_stiffness: &[f64],
+        h: f64,
+    ) -> Vec<f64> {
+        let mut out = Vec::with_capacity(lengths.len());
+        for (i, ((l, l0s), ea)) in lengths
+            .iter()
+            .zip(static_l0)
+            .zip(axial_stiffness)
+            .enumerate()
+        {
+            let es1 = l - l0s;
+            let k = ea / l0s;
+            let tc = self.damping.coefficient(k, self.mass_share) / k;
+            let (e0, es0) = (self.stretch[i], self.static_stretch[i]);
+            let e1 = if tc > 1e-9 * h && h > 0.0 {
+                let r = (es1 - es0) / h;
+                let a = (-h / tc).exp();
+                es1 - r * tc + (e0 - es0 + r * tc) * a
+            } else {
+                es1
+            };
+            self.stretch[i] = e1;
+            self.static_stretch[i] = es1;
+            out.push(l - e1);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::cable::Damping;
+    use super::DampedStretch;
+
+    /// A cable of spring rate `k` held at `L0s = 1` m whose static stretch is `es(t)`: the
+    /// commanded stretch at each step of `h` over `n` steps.
+    fn follow(c: f64, k: f64, h: f64, n: usize, es: impl Fn(f64) -> f64) -> Vec<f64> {
+        let mut d = DampedStretch::new(Damping::Coefficient(c), 1.0, &[1.0 + es(0.0)], &[1.0]);
+        (1..=n)
+            .map(|j| {
+                let l = 1.0 + es(j as f64 * h);
+                l - d.advance(&[l], &[1.0], &[k], h)[0]
+            })
+            .collect()
+    }
+
+    /// On a ramp of the static stretch the commanded stretch is the exact first-order lag,
+    /// `e(t) = e_s(t) − r T (1 − e^{−t/T})`, whatever the step; without damping it is the static
+    /// stretch.
+    #[test]
+    fn a_ramp_is_lagged_exactly_and_no_damping_is_the_static_stretch() {
+        let (k, c, r) = (6.0e4, 240.0, 0.02); // T = 4 ms, 20 mm/s
+        let tc = c / k;
+        for h in [5e-4, 3e-3] {
+            let e = follow(c, k, h, 40, |t| 1e-3 + r * t);
+            for (j, e) in e.iter().enumerate() {
+                let t = (j + 1) as f64 * h;
+                let exact = 1e-3 + r * t - r * tc * (1.0 - (-t / tc).exp());
+                assert!((e - exact).abs() < 1e-15, "h {h}, t {t}: {e} vs {exact}");
+            }
+        }
+        let e = follow(0.0, k, 1e-3, 10, |t| 1e-3 + r * t);
+        for (j, e) in e.iter().enumerate() {
+            assert!((e - (1e-3 + r * (j + 1) as f64 * 1e-3)).abs() < 1e-15);
+        }
+    }
+
+    /// Spring and damper together carry the planned tension: `k e + c ė = k e_s` along a smooth
+    /// static stretch (ė by central differences, O(h²)), where the static stretch alone would be
+    /// off by `c ė_s`.
+    #[test]
+    fn spring_and_damper_carry_the_planned_tension() {
+        let (k, c, h) = (6.0e4, 240.0, 1e-4);
+        let es = |t: f64| 1e-3 + 5e-4 * (8.0 * t).sin();
+        let e = follow(c, k, h, 5000, es);
+        let mut worst: f64 = 0.0;
+        let mut uncompensated: f64 = 0.0;
+        for j in 1000..4998 {
+            let t = (j + 1) as f64 * h;
+            let rate = (e[j + 1] - e[j - 1]) / (2.0 * h);
+            worst = worst.max((k * e[j] + c * rate - k * es(t)).abs());
+            uncompensated = uncompensated.max((c * 5e-4 * 8.0 * (8.0 * t).cos()).abs());
+        }
+        // Measured 1.6e-6 N against 0.96 N.
+        assert!(
+            worst < 1e-4 && uncompensated > 0.9,
+            "{worst} vs {uncompensated}"
+        );
+    }
 }

@@ -181,6 +181,12 @@ pub fn simulate(
         DriveMode::Winches => super::control::unstretched(&start.lengths, &start.tensions, &ea),
         DriveMode::Tensions => start.tensions.clone(),
     };
+    let mut reference = super::control::DampedStretch::new(
+        model.options.damping,
+        model.mass_share,
+        &start.lengths,
+        &initial_values,
+    );
     let mut data = SimData::new(
         model,
         Drive {
@@ -247,7 +253,15 @@ pub fn simulate(
             let cmd = if exact {
                 None
             } else {
-                Some(command(controller, plan, &ea, t, t_end, &x)?)
+                Some(command(
+                    controller,
+                    plan,
+                    &mut reference,
+                    &ea,
+                    t,
+                    t_end,
+                    &x,
+                )?)
             };
             match cmd {
                 None => {}
@@ -275,7 +289,8 @@ pub fn simulate(
         }
         if mode == DriveMode::Winches {
             data.drive.t0 = t;
-            let speeds = winches.step_speeds(&data.drive.values, t, dt, &model.options.winch);
+            let speeds =
+                winches.step_speeds(&data.drive.values, t, dt, &model.options.winch, k < n_steps);
             data.drive.rates.copy_from_slice(speeds);
             data.start_step();
         }

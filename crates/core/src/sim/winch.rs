@@ -217,18 +217,29 @@ impl Winches {
         }
     }
 
-    /// The speeds (m/s) for the step `[t, t + dt]` of winches at `l0` (m) within `limits`.
-    pub fn step_speeds(&mut self, l0: &[f64], t: f64, dt: f64, limits: &WinchLimits) -> &[f64] {
+    /// The speeds (m/s) for the step `[t, t + dt]` of winches at `l0` (m) within `limits`; its
+    /// reference counts in the stats when the step is `taken` (the speeds at a run's last instant
+    /// only rate the damper for the forces reported there).
+    pub fn step_speeds(
+        &mut self,
+        l0: &[f64],
+        t: f64,
+        dt: f64,
+        limits: &WinchLimits,
+        taken: bool,
+    ) -> &[f64] {
         for (i, &l0) in l0.iter().enumerate() {
             let (start, end) = (self.reference(i, t), self.reference(i, t + dt));
             let ff = (end - start) / dt;
             let accel = (ff - self.feedforward[i]) / dt;
             self.feedforward[i] = ff;
             let st = &mut self.stats;
-            st.max_speed = st.max_speed.max(ff.abs());
-            st.max_accel = st.max_accel.max(accel.abs());
-            if self.steps > 0 {
-                st.max_jerk = st.max_jerk.max(((accel - self.accels[i]) / dt).abs());
+            if taken {
+                st.max_speed = st.max_speed.max(ff.abs());
+                st.max_accel = st.max_accel.max(accel.abs());
+                if self.steps > 0 {
+                    st.max_jerk = st.max_jerk.max(((accel - self.accels[i]) / dt).abs());
+                }
             }
             self.accels[i] = accel;
             let reference = Reference { start, end, accel };
