@@ -117,6 +117,19 @@ proptest! {
         }
     }
 
+    /// The slab test's verdict, whether a segment comes within a margin of a rotated box, is the
+    /// exact distance's: a miss of the grown box is never a near segment, and a hit is decided by
+    /// the distance. Many segments pass close (the margin is of the order of the gap).
+    #[test]
+    fn segment_within_is_the_distance_below_the_margin(
+        a in vec3(), b in vec3(), half in (0.05..1.0f64, 0.05..1.0f64, 0.05..1.0f64),
+        yaw in -90.0..90.0f64, pitch in -60.0..60.0f64, margin in 0.0..0.5f64
+    ) {
+        let o = Obstacle::new("b", [0.1, -0.2, 0.3], [2.0 * half.0, 2.0 * half.1, 2.0 * half.2], [15.0, pitch, yaw]).expect("box");
+        let d = o.cuboid.segment_distance(&a, &b);
+        prop_assert_eq!(o.segment_within(&a, &b, margin), d < margin, "distance {}", d);
+    }
+
     /// The fast verdict is the full report's, on random poses among random boxes.
     #[test]
     fn is_free_agrees_with_the_report(

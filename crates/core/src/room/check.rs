@@ -169,9 +169,7 @@ pub fn is_free(robot: &Robot, pose: &Pose, state: &CableState, room: &Room) -> b
         for i in 0..n {
             let (a, b) = (state.exit_point(robot, i), state.platform_points_world[i]);
             let r = robot.cables[i].properties.diameter / 2.0;
-            if near(&a, &b, r + reach, &lo, &hi)
-                && o.segment_distance(&a, &b, r + reach) - r < reach
-            {
+            if near(&a, &b, r + reach, &lo, &hi) && o.segment_within(&a, &b, r + reach) {
                 return false;
             }
         }

@@ -22,6 +22,28 @@ pub fn point_box(p: &Vector3<f64>, h: &Vector3<f64>) -> f64 {
     outside + q.max().min(0.0)
 }
 
+/// Whether the segment `p0p1` meets the box `|x_k| ≤ h_k` (both in the box's frame): the
+/// parameter interval `[0, 1]` clipped by each pair of face planes (Liang–Barsky).
+pub fn slab_hit(p0: &Vector3<f64>, p1: &Vector3<f64>, h: &Vector3<f64>) -> bool {
+    let d = p1 - p0;
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for k in 0..3 {
+        if d[k] == 0.0 {
+            if p0[k].abs() > h[k] {
+                return false;
+            }
+            continue;
+        }
+        let (ta, tb) = ((-h[k] - p0[k]) / d[k], (h[k] - p0[k]) / d[k]);
+        t0 = t0.max(ta.min(tb));
+        t1 = t1.min(ta.max(tb));
+        if t0 > t1 {
+            return false;
+        }
+    }
+    true
+}
+
 /// Signed distance between the segment `p0p1` and the box `|x_k| ≤ h_k`, both in the box's frame:
 /// the least distance when apart, minus the greatest depth of a segment point when it enters.
 pub fn segment_box(p0: &Vector3<f64>, p1: &Vector3<f64>, h: &Vector3<f64>) -> f64 {
@@ -120,6 +142,15 @@ impl Cuboid {
     /// Signed distance from the world segment `p0p1` to this box.
     pub fn segment_distance(&self, p0: &Vector3<f64>, p1: &Vector3<f64>) -> f64 {
         segment_box(&self.to_local(p0), &self.to_local(p1), &self.half)
+    }
+
+    /// Whether the world segment `p0p1` comes within `margin` of this box: a slab test against
+    /// the box grown by `margin` on every side (which holds every point within `margin`, so a
+    /// miss is exact), the exact distance only where it hits.
+    pub fn segment_within(&self, p0: &Vector3<f64>, p1: &Vector3<f64>, margin: f64) -> bool {
+        let (a, b) = (self.to_local(p0), self.to_local(p1));
+        slab_hit(&a, &b, &(self.half + Vector3::repeat(margin)))
+            && segment_box(&a, &b, &self.half) < margin
     }
 
     /// The eight corners, world (corner `k` has the signs of bits 0, 1, 2 of `k`).

@@ -144,6 +144,19 @@ impl Obstacle {
         }
     }
 
+    /// Whether the segment `ab` comes nearer than `margin` to the obstacle (the planner's test:
+    /// a slab test against the grown box, or the mesh's bounds, before any distance).
+    pub fn segment_within(&self, a: &Vector3<f64>, b: &Vector3<f64>, margin: f64) -> bool {
+        match &self.mesh {
+            Some(m) => {
+                let (p, q) = (self.cuboid.to_local(a), self.cuboid.to_local(b));
+                distance::slab_hit(&p, &q, &(self.cuboid.half + Vector3::repeat(margin)))
+                    && m.segment_distance(a, b, margin) < margin
+            }
+            None => self.cuboid.segment_within(a, b, margin),
+        }
+    }
+
     /// Signed distance from the box `part` to the obstacle (negative when they overlap), looking
     /// no farther than `bound` for a mesh.
     pub fn box_distance(&self, part: &Cuboid, bound: f64) -> f64 {
