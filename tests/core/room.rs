@@ -6,7 +6,7 @@
 use cdpr::core::kinematics::ik;
 use cdpr::core::room::distance::{box_box, point_box, segment_box, Cuboid};
 use cdpr::core::room::sweep::{interpolate, sweep, Sweep};
-use cdpr::core::room::{check, is_free, Obstacle, Room};
+use cdpr::core::room::{check, is_free, least_clearance, slack_up_to, Obstacle, Room};
 use cdpr::core::Pose;
 use nalgebra::{UnitQuaternion, Vector3};
 use proptest::prelude::*;
@@ -121,16 +121,17 @@ proptest! {
     /// exact distance's: a miss of the grown box is never a near segment, and a hit is decided by
     /// the distance. Many segments pass close (the margin is of the order of the gap).
     #[test]
-    fn segment_within_is_the_distance_below_the_margin(
+    fn the_distance_below_a_margin_is_the_distance_where_it_is_below(
         a in vec3(), b in vec3(), half in (0.05..1.0f64, 0.05..1.0f64, 0.05..1.0f64),
         yaw in -90.0..90.0f64, pitch in -60.0..60.0f64, margin in 0.0..0.5f64
     ) {
         let o = Obstacle::new("b", [0.1, -0.2, 0.3], [2.0 * half.0, 2.0 * half.1, 2.0 * half.2], [15.0, pitch, yaw]).expect("box");
         let d = o.cuboid.segment_distance(&a, &b);
-        prop_assert_eq!(o.segment_within(&a, &b, margin), d < margin, "distance {}", d);
+        prop_assert_eq!(o.segment_distance_below(&a, &b, margin), (d < margin).then_some(d));
     }
 
-    /// The fast verdict is the full report's, on random poses among random boxes.
+    /// The fast verdict is the full report's, on random poses among random boxes, and so is the
+    /// sweep's capped slack.
     #[test]
     fn is_free_agrees_with_the_report(
         p in (-2.0..2.0f64, -2.0..2.0f64, 0.8..2.8f64), yaw in -30.0..30.0f64,
@@ -147,6 +148,24 @@ proptest! {
         let room = Room { obstacles: specs, clearance: 0.05 };
         let report = check(&robot, &pose, &state, &room);
         prop_assert_eq!(report.is_free(), is_free(&robot, &pose, &state, &room));
+        // The least clearance folded over poses: the report's below what it is given.
+        for below in [f64::INFINITY, 0.3, 0.0, -0.1] {
+            let (least, full) = least_clearance(&robot, &pose, &state, &room, below);
+            let want = below.min(report.min_clearance);
+            prop_assert!((least - want).abs() < 1e-12, "below {}: {} vs {}", below, least, want);
+            prop_assert_eq!(full.is_some(), !report.is_free());
+        }
+        // The sweep's capped slack: the report's where it is below the cap.
+        for cap in [0.0, 0.05, 0.3, 10.0] {
+            let slack = slack_up_to(&robot, &pose, &state, &room, cap);
+            if report.is_free() {
+                let want = (report.min_clearance - room.clearance).min(cap);
+                let got = slack.expect("free");
+                prop_assert!((got - want).abs() < 1e-12, "cap {}: {} vs {}", cap, got, want);
+            } else {
+                prop_assert!(slack.is_none());
+            }
+        }
     }
 }
 
@@ -472,6 +491,12 @@ fn a_box_as_a_mesh_is_judged_as_the_box() {
         };
         assert_eq!(parts(&a), parts(&b));
         assert_eq!(is_free(&robot, &pose, &state, &meshed), b.is_free());
+        // The sweep's capped slack walks the mesh's tree as the box's distance.
+        let capped = |room: &Room| slack_up_to(&robot, &pose, &state, room, 0.3);
+        match (capped(&boxes), capped(&meshed)) {
+            (Some(x), Some(y)) => assert!((x - y).abs() < 1e-9, "{x} vs {y}"),
+            (x, y) => assert_eq!(x.is_none(), y.is_none()),
+        }
         if a.is_free() {
             free += 1;
         } else {

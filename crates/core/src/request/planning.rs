@@ -19,7 +19,7 @@ use crate::dynamics::PlannedMotion;
 use crate::kinematics::{check_inside_frame, ik};
 use crate::room::plan::{path_length, plan_path, PathPlan, PlanOptions};
 use crate::room::sweep::{sweep_segment, Sweep};
-use crate::room::{check, Room};
+use crate::room::{least_clearance, Room};
 use crate::trajectory::{Pass, Path, Task, Via};
 use crate::{assess, Error, Pose, Result, Robot, Scenario, TensionMethod, Verdict};
 
@@ -261,7 +261,7 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         if let crate::request::trajectory::Outcome::Timed { samples, .. } = &run.outcome {
             for st in &samples.states {
                 if let Ok(state) = ik(&robot, &st.pose) {
-                    least = least.min(check(&robot, &st.pose, &state, &room).min_clearance);
+                    least = least_clearance(&robot, &st.pose, &state, &room, least).0;
                 }
             }
         }

@@ -17,7 +17,7 @@ use crate::executable::{
 };
 use crate::kinematics::{ik_into, CableState};
 use crate::room::sweep::{sweep_segment, Sweep};
-use crate::room::{check, Collision, Room};
+use crate::room::{check, least_clearance, Collision, Room};
 use crate::sim::DEFAULT_DAMPING_RATIO;
 use crate::trajectory::{
     check_unstretched, plan, sample, Path, Plan, ProfileKind, SampleOptions, Samples, Summary,
@@ -330,10 +330,10 @@ fn collisions_along(
     let mut state = CableState::with_capacity(robot.n_cables());
     for (k, st) in samples.states.iter().enumerate() {
         ik_into(robot, &st.pose, &mut state)?;
-        let report = check(robot, &st.pose, &state, room);
-        least = least.min(report.min_clearance);
+        let (lower, report) = least_clearance(robot, &st.pose, &state, room, least);
+        least = lower;
         if first.is_none() {
-            if let Some(c) = report.collisions.into_iter().next() {
+            if let Some(c) = report.and_then(|r| r.collisions.into_iter().next()) {
                 first = Some((samples.times[k], c));
             }
         }

@@ -162,30 +162,59 @@ fn through_platform(robot: &Robot, pose: &Pose, state: &CableState, i: usize) ->
 /// Whether nothing collides at `pose`: the same verdict as [`check`], with bounds tests that
 /// skip far pairs and a stop at the first collision (the planner's validity check).
 pub fn is_free(robot: &Robot, pose: &Pose, state: &CableState, room: &Room) -> bool {
+    slack_up_to(robot, pose, state, room, 0.0).is_some()
+}
+
+/// How far beyond the clearance the nearest cable or body part is from an obstacle, up to `cap`
+/// (m): `None` when anything collides ([`check`]'s verdict), else `min(slack, cap)` with `slack`
+/// [`check`]'s `min_clearance − clearance`. Only distances below the clearance plus the slack
+/// found so far are computed (bounds and slab tests skip the rest), and the first collision
+/// stops: the sweep's query, which needs the slack only up to the motion of its piece.
+pub fn slack_up_to(
+    robot: &Robot,
+    pose: &Pose,
+    state: &CableState,
+    room: &Room,
+    cap: f64,
+) -> Option<f64> {
     let n = robot.n_cables();
     let reach = room.clearance;
+    let mut slack = cap.max(0.0);
     for o in &room.obstacles {
         let (lo, hi) = o.bounds(0.0);
         for i in 0..n {
             let (a, b) = (state.exit_point(robot, i), state.platform_points_world[i]);
             let r = robot.cables[i].properties.diameter / 2.0;
-            if near(&a, &b, r + reach, &lo, &hi) && o.segment_within(&a, &b, r + reach) {
-                return false;
+            let margin = r + reach + slack;
+            if !near(&a, &b, margin, &lo, &hi) {
+                continue;
+            }
+            if let Some(d) = o.segment_distance_below(&a, &b, margin) {
+                if d - r < reach {
+                    return None;
+                }
+                slack = slack.min(d - r - reach);
             }
         }
     }
     for (_, part) in body_boxes(robot, pose) {
         for o in &room.obstacles {
+            let margin = reach + slack;
             let apart =
-                (part.center - o.cuboid.center).norm() > part.radius() + o.cuboid.radius() + reach;
-            if !apart && o.box_distance(&part, reach) < reach {
-                return false;
+                (part.center - o.cuboid.center).norm() > part.radius() + o.cuboid.radius() + margin;
+            if apart {
+                continue;
             }
+            let d = o.box_distance(&part, margin);
+            if d < reach {
+                return None;
+            }
+            slack = slack.min(d - reach);
         }
     }
     for i in 0..n {
         if through_platform(robot, pose, state, i) {
-            return false;
+            return None;
         }
         let (a0, a1) = (state.exit_point(robot, i), state.platform_points_world[i]);
         let ri = robot.cables[i].properties.diameter / 2.0;
@@ -196,11 +225,31 @@ pub fn is_free(robot: &Robot, pose: &Pose, state: &CableState, room: &Room) -> b
             let (b0, b1) = (state.exit_point(robot, j), state.platform_points_world[j]);
             let rj = robot.cables[j].properties.diameter / 2.0;
             if segment_segment(&a0, &a1, &b0, &b1) < ri + rj {
-                return false;
+                return None;
             }
         }
     }
-    true
+    Some(slack)
+}
+
+/// The least clearance so far, `below` (m), lowered by `pose`'s: `min(below, check's
+/// min_clearance)`, with the full report where something collides. A pose that is free costs
+/// only the distances below `below` ([`slack_up_to`]), so folding it over the samples of a
+/// motion is exact and cheap.
+pub fn least_clearance(
+    robot: &Robot,
+    pose: &Pose,
+    state: &CableState,
+    room: &Room,
+    below: f64,
+) -> (f64, Option<CollisionReport>) {
+    match slack_up_to(robot, pose, state, room, below - room.clearance) {
+        Some(s) => (below.min(room.clearance + s), None),
+        None => {
+            let report = check(robot, pose, state, room);
+            (below.min(report.min_clearance), Some(report))
+        }
+    }
 }
 
 /// Everything that collides at `pose` (`state` its inverse kinematics) in `room`.

@@ -144,13 +144,21 @@ impl Cuboid {
         segment_box(&self.to_local(p0), &self.to_local(p1), &self.half)
     }
 
-    /// Whether the world segment `p0p1` comes within `margin` of this box: a slab test against
-    /// the box grown by `margin` on every side (which holds every point within `margin`, so a
-    /// miss is exact), the exact distance only where it hits.
-    pub fn segment_within(&self, p0: &Vector3<f64>, p1: &Vector3<f64>, margin: f64) -> bool {
+    /// The distance of the world segment `p0p1` to this box where it is below `margin`: a slab
+    /// test against the box grown by `margin` on every side (which holds every point within
+    /// `margin`, so a miss is exact), the exact distance only where it hits.
+    pub fn segment_distance_below(
+        &self,
+        p0: &Vector3<f64>,
+        p1: &Vector3<f64>,
+        margin: f64,
+    ) -> Option<f64> {
         let (a, b) = (self.to_local(p0), self.to_local(p1));
-        slab_hit(&a, &b, &(self.half + Vector3::repeat(margin)))
-            && segment_box(&a, &b, &self.half) < margin
+        if !slab_hit(&a, &b, &(self.half + Vector3::repeat(margin))) {
+            return None;
+        }
+        let d = segment_box(&a, &b, &self.half);
+        (d < margin).then_some(d)
     }
 
     /// The eight corners, world (corner `k` has the signs of bits 0, 1, 2 of `k`).

@@ -42,7 +42,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::limits::{within, MAX_ANGLE_DEG, MAX_LENGTH};
 
-pub use check::{body_boxes, check, is_free, Collision, CollisionReport, Part};
+pub use check::{
+    body_boxes, check, is_free, least_clearance, slack_up_to, Collision, CollisionReport, Part,
+};
 pub use distance::Cuboid;
 pub use mesh::TriMesh;
 
@@ -144,16 +146,25 @@ impl Obstacle {
         }
     }
 
-    /// Whether the segment `ab` comes nearer than `margin` to the obstacle (the planner's test:
-    /// a slab test against the grown box, or the mesh's bounds, before any distance).
-    pub fn segment_within(&self, a: &Vector3<f64>, b: &Vector3<f64>, margin: f64) -> bool {
+    /// The distance of the segment `ab` to the obstacle where it is below `margin` (the
+    /// planner's test: a slab test against the grown box, or the mesh's bounds, before any
+    /// distance).
+    pub fn segment_distance_below(
+        &self,
+        a: &Vector3<f64>,
+        b: &Vector3<f64>,
+        margin: f64,
+    ) -> Option<f64> {
         match &self.mesh {
             Some(m) => {
                 let (p, q) = (self.cuboid.to_local(a), self.cuboid.to_local(b));
-                distance::slab_hit(&p, &q, &(self.cuboid.half + Vector3::repeat(margin)))
-                    && m.segment_distance(a, b, margin) < margin
+                if !distance::slab_hit(&p, &q, &(self.cuboid.half + Vector3::repeat(margin))) {
+                    return None;
+                }
+                let d = m.segment_distance(a, b, margin);
+                (d < margin).then_some(d)
             }
-            None => self.cuboid.segment_within(a, b, margin),
+            None => self.cuboid.segment_distance_below(a, b, margin),
         }
     }
 

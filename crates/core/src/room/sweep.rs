@@ -12,7 +12,7 @@
 //! A curved segment (blended corners, `trajectory::path`) is swept piece by piece the same way,
 //! with the bound `(|p'|max + ρ |ψ'|max) Δs` of each piece ([`sweep_segment`]).
 
-use super::check::body_boxes;
+use super::check::{body_boxes, slack_up_to};
 use super::Room;
 use crate::kinematics::{ik_into, CableState};
 use crate::pose::Pose;
@@ -98,11 +98,16 @@ fn sweep_piece(
     let rho = reach(robot);
     let motion = lin + ang * rho;
     let mut state = CableState::with_capacity(robot.n_cables());
+    // No interval of the piece needs more slack than half its whole motion: the slack beyond
+    // that is not computed (`slack_up_to`), which leaves every decision below as it would be.
+    let cap = motion * (t1 - t0);
     let free_at = |t: f64, state: &mut CableState| -> Result<(bool, f64)> {
         let p = pose_at(t);
         ik_into(robot, &p, state)?;
-        let report = super::check::check(robot, &p, state, room);
-        Ok((report.is_free(), report.min_clearance - room.clearance))
+        Ok(match slack_up_to(robot, &p, state, room, cap) {
+            Some(s) => (true, s),
+            None => (false, 0.0),
+        })
     };
     // Intervals [t0, t1] still to prove, with the slack of their ends (distance beyond the
     // clearance; every other constraint is checked at the ends, cable–cable included).
