@@ -117,6 +117,22 @@ proptest! {
         }
     }
 
+    /// Boxes that a face axis separates by more than a margin are farther apart than it.
+    #[test]
+    fn boxes_apart_beyond_a_margin_are_farther_than_it(
+        c in vec3(), h in (0.05..1.0f64, 0.05..1.0f64, 0.05..1.0f64),
+        rpy in (-90.0..90.0f64, -60.0..60.0f64, -90.0..90.0f64), margin in 0.0..0.5f64
+    ) {
+        let a = Obstacle::new("a", [0.0; 3], [1.0, 0.6, 0.4], [10.0, -20.0, 30.0]).expect("box").cuboid;
+        let b = Obstacle::new("b", [c.x, c.y, c.z], [2.0 * h.0, 2.0 * h.1, 2.0 * h.2], [rpy.0, rpy.1, rpy.2]).expect("box").cuboid;
+        if a.apart_beyond(&b, margin) {
+            prop_assert!(box_box(&a, &b) > margin, "{} ≤ {}", box_box(&a, &b), margin);
+        }
+        if box_box(&a, &b) <= 0.0 {
+            prop_assert!(!a.apart_beyond(&b, 0.0));
+        }
+    }
+
     /// The slab test's verdict, whether a segment comes within a margin of a rotated box, is the
     /// exact distance's: a miss of the grown box is never a near segment, and a hit is decided by
     /// the distance. Many segments pass close (the margin is of the order of the gap).

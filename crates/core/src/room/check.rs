@@ -200,9 +200,7 @@ pub fn slack_up_to(
     for (_, part) in body_boxes(robot, pose) {
         for o in &room.obstacles {
             let margin = reach + slack;
-            let apart =
-                (part.center - o.cuboid.center).norm() > part.radius() + o.cuboid.radius() + margin;
-            if apart {
+            if part.apart_beyond(&o.cuboid, margin) {
                 continue;
             }
             let d = o.box_distance(&part, margin);

@@ -190,6 +190,32 @@ impl Cuboid {
         out
     }
 
+    /// Whether a face axis of either box separates the two by more than `margin` (then their
+    /// distance is more than `margin`: the gap between the projections on a unit axis bounds
+    /// it); a quick test before [`box_box`], not an exact one (an edge-pair axis may separate
+    /// boxes that no face axis does).
+    pub fn apart_beyond(&self, other: &Cuboid, margin: f64) -> bool {
+        let (ra, rb) = (
+            self.rotation.to_rotation_matrix(),
+            other.rotation.to_rotation_matrix(),
+        );
+        let (ma, mb) = (ra.matrix(), rb.matrix());
+        let c = other.center - self.center;
+        // On an axis n: the half-widths Σ h_k |n · e_k| of each box, and the centres' gap.
+        let radius = |m: &nalgebra::Matrix3<f64>, h: &Vector3<f64>, n: &Vector3<f64>| {
+            (0..3)
+                .map(|k| h[k] * n.dot(&m.column(k)).abs())
+                .sum::<f64>()
+        };
+        (0..3).any(|k| {
+            let n: Vector3<f64> = ma.column(k).into();
+            c.dot(&n).abs() > self.half[k] + radius(mb, &other.half, &n) + margin
+        }) || (0..3).any(|k| {
+            let n: Vector3<f64> = mb.column(k).into();
+            c.dot(&n).abs() > other.half[k] + radius(ma, &self.half, &n) + margin
+        })
+    }
+
     /// Radius of the sphere about the centre that holds the box.
     pub fn radius(&self) -> f64 {
         self.half.norm()

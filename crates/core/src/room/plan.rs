@@ -161,20 +161,19 @@ impl<'a> Validity<'a> {
         )
     }
 
-    /// Whether the move from `a` to `b` is valid (both ends are taken as checked).
+    /// Whether the move from `a` to `b` is valid (both ends are taken as checked): the sweep
+    /// first (a few µs a metre), then the tensions every `resolution`.
     pub fn motion(&mut self, a: &Pose, b: &Pose) -> bool {
-        let d = self.distance(a, b);
-        let n = (d / self.resolution).ceil().max(1.0) as usize;
-        for k in 1..n {
-            if !self.pose(&interpolate(a, b, k as f64 / n as f64)) {
-                return false;
-            }
-        }
         self.checks += 1;
-        matches!(
+        if !matches!(
             sweep(self.robot, &self.swept, a, b, SWEEP_MARGIN),
             Ok(Sweep::Clear)
-        )
+        ) {
+            return false;
+        }
+        let d = self.distance(a, b);
+        let n = (d / self.resolution).ceil().max(1.0) as usize;
+        (1..n).all(|k| self.pose(&interpolate(a, b, k as f64 / n as f64)))
     }
 }
 

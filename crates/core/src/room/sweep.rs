@@ -98,12 +98,14 @@ fn sweep_piece(
     let rho = reach(robot);
     let motion = lin + ang * rho;
     let mut state = CableState::with_capacity(robot.n_cables());
-    // No interval of the piece needs more slack than half its whole motion: the slack beyond
-    // that is not computed (`slack_up_to`), which leaves every decision below as it would be.
-    let cap = motion * (t1 - t0);
-    let free_at = |t: f64, state: &mut CableState| -> Result<(bool, f64)> {
+    // An end's slack decides only the intervals it bounds: no more than half the motion of the
+    // largest of them is ever asked of it (the piece's for its ends; for a midpoint, its
+    // children's, half the parent's), so the slack beyond that is not computed (`slack_up_to`), which leaves every
+    // decision below as it would be.
+    let free_at = |t: f64, needed: f64, state: &mut CableState| -> Result<(bool, f64)> {
         let p = pose_at(t);
         ik_into(robot, &p, state)?;
+        let cap = needed * (1.0 + 1e-9) + 1e-12;
         Ok(match slack_up_to(robot, &p, state, room, cap) {
             Some(s) => (true, s),
             None => (false, 0.0),
@@ -111,11 +113,12 @@ fn sweep_piece(
     };
     // Intervals [t0, t1] still to prove, with the slack of their ends (distance beyond the
     // clearance; every other constraint is checked at the ends, cable–cable included).
-    let (free0, s0) = free_at(t0, &mut state)?;
+    let whole = 0.5 * motion * (t1 - t0);
+    let (free0, s0) = free_at(t0, whole, &mut state)?;
     if !free0 {
         return Ok(Sweep::Hits(t0));
     }
-    let (free1, s1) = free_at(t1, &mut state)?;
+    let (free1, s1) = free_at(t1, whole, &mut state)?;
     if !free1 {
         return Ok(Sweep::Hits(t1));
     }
@@ -133,7 +136,7 @@ fn sweep_piece(
             return Ok(Sweep::Hits(0.5 * (t0 + t1)));
         }
         let tm = 0.5 * (t0 + t1);
-        let (free, sm) = free_at(tm, &mut state)?;
+        let (free, sm) = free_at(tm, 0.25 * moved, &mut state)?;
         if !free {
             return Ok(Sweep::Hits(tm));
         }
