@@ -156,6 +156,23 @@ fn snapshot_seed8_outside_limits() {
     check(&case, "seed8_pinv_outside_limits");
 }
 
+/// An applied moment about z, seen from near: the arc turns counter-clockwise seen from above
+/// and ends in a cone twice as long as it is wide (it read as a round blob when the head took the
+/// renderer's share of that short last piece).
+#[test]
+fn snapshot_seed8_moment_arc() {
+    let case = Case {
+        wrench: [0.0, 0.0, 0.0, 0.0, 0.0, 50.0],
+        camera: Some(SnapshotView::Orbit {
+            azimuth_deg: -60.0,
+            elevation_deg: 35.0,
+            distance: 3.0,
+        }),
+        ..Case::default()
+    };
+    check(&case, "seed8_moment_arc");
+}
+
 #[test]
 fn snapshot_seed8_qp_infeasible() {
     let case = Case {

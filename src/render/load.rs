@@ -27,6 +27,8 @@ pub const LONGEST: f32 = 0.18;
 pub const ARC_RADIUS: f32 = 0.06;
 /// How far the moment's arc sits from the platform origin along the axis, share of the diagonal.
 pub const ARC_LIFT: f32 = 0.08;
+/// Length of the moment arc's head in shaft radii (the renderer draws heads 2.6 radii wide).
+pub const HEAD_LENGTH: f32 = 10.0;
 
 /// Colours of the load arrows, sRGB.
 pub mod palette {
@@ -88,6 +90,7 @@ pub fn load_arrows(a: &Assessment, layer: &LoadLayer, diag: f32, out: &mut Vec<S
             radius,
             color,
             head: true,
+            head_length: None,
             on_top: true,
         });
     };
@@ -99,7 +102,7 @@ pub fn load_arrows(a: &Assessment, layer: &LoadLayer, diag: f32, out: &mut Vec<S
 }
 
 /// A rod from `origin` along `moment`, then three quarters of a turn around that axis at the rod's
-/// end, turning by the right-hand rule: 12 rods and a last stretch with a head.
+/// end, turning by the right-hand rule: 24 rods and a last stretch with a head.
 fn moment_arc(origin: Vec3, moment: Vec3, diag: f32, radius: f32, out: &mut Vec<SceneArrow>) {
     let n = moment.length();
     if !(n.is_finite() && n > 1e-9) {
@@ -116,13 +119,14 @@ fn moment_arc(origin: Vec3, moment: Vec3, diag: f32, radius: f32, out: &mut Vec<
         radius: 0.5 * radius,
         color: palette::MOMENT,
         head: false,
+        head_length: None,
         on_top: true,
     });
     let at = |deg: f32| {
         let t = deg.to_radians();
         center + r * (t.cos() * u + t.sin() * v)
     };
-    const RODS: usize = 12;
+    const RODS: usize = 24;
     const BODY_DEG: f32 = 230.0;
     const END_DEG: f32 = 270.0;
     for k in 0..RODS {
@@ -133,15 +137,19 @@ fn moment_arc(origin: Vec3, moment: Vec3, diag: f32, radius: f32, out: &mut Vec<
             radius,
             color: palette::MOMENT,
             head: false,
+            head_length: None,
             on_top: true,
         });
     }
+    // The last 40° carry the head, twice as long as it is wide (at the renderer's share of
+    // this short piece it was wider than long: a blob).
     out.push(SceneArrow {
         start: at(BODY_DEG),
         end: at(END_DEG),
         radius,
         color: palette::MOMENT,
         head: true,
+        head_length: Some(HEAD_LENGTH * radius),
         on_top: true,
     });
 }
@@ -218,7 +226,7 @@ mod tests {
         load_arrows(&a, &layer([3.0, 0.0, 0.0], [0.0; 3], false), diag, &mut out);
         assert_eq!(out.len(), 1);
         assert!(((out[0].end - out[0].start).length() - LONGEST * diag).abs() < 1e-4);
-        // A moment about +z: a rod up the axis, then an arc of 13 pieces at the arc radius around
+        // A moment about +z: a rod up the axis, then an arc of 25 pieces at the arc radius around
         // its end, turning counter-clockwise seen from +z (each piece's cross product with the
         // radius points along +z).
         out.clear();
@@ -228,7 +236,7 @@ mod tests {
             diag,
             &mut out,
         );
-        assert_eq!(out.len(), 14);
+        assert_eq!(out.len(), 26);
         let o = Vec3::new(0.5, -0.4, 1.2);
         let c = o + ARC_LIFT * diag * Vec3::Z;
         assert_eq!(out[0].start, o);
@@ -240,7 +248,11 @@ mod tests {
             assert!((p.start - c).cross(p.end - c).normalize().dot(Vec3::Z) > 0.999);
             assert_eq!(p.color, palette::MOMENT);
         }
-        assert!(out[12].head && !out[0].head);
+        assert!(out[24].head && !out[0].head);
+        // Its head is longer than wide (the cone is 2 × 2.6 shaft radii across).
+        let head = out[24].head_length.expect("a head length");
+        assert!(head > 2.0 * 2.6 * out[24].radius, "{head}");
+        assert!(head < (out[24].end - out[24].start).length());
         // Nothing applied, no gravity: nothing.
         let mut out = Vec::new();
         load_arrows(&a, &layer([0.0; 3], [0.0; 3], false), diag, &mut out);

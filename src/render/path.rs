@@ -143,6 +143,7 @@ pub fn path_rods(layer: &PathLayer<'_>, radius: f32, out: &mut Vec<SceneArrow>) 
             radius: r,
             color,
             head: false,
+            head_length: None,
             on_top: false,
         });
     }
@@ -206,6 +207,7 @@ pub fn polyline_rods(points: &[Vec3], radius: f32, color: Rgba8, out: &mut Vec<S
                 radius,
                 color,
                 head: false,
+                head_length: None,
                 on_top: false,
             });
         }

@@ -100,6 +100,9 @@ pub struct SceneArrow {
     pub color: Rgba8,
     /// Draw a cone at the tip.
     pub head: bool,
+    /// The cone's length, m (none: the renderer's share of the arrow's length); a short arrow,
+    /// such as the end of the moment's arc, needs a head longer than that share to read as one.
+    pub head_length: Option<f32>,
     /// Drawn over everything (not hidden by the fingers it starts in).
     pub on_top: bool,
 }

@@ -226,6 +226,7 @@ pub fn slack_rods(a: Vec3, b: Vec3, excess: Option<f32>, r: f32, out: &mut Vec<S
                     radius,
                     color: palette::SLACK,
                     head: false,
+                    head_length: None,
                     on_top: false,
                 });
             }
@@ -505,6 +506,7 @@ impl Scene {
                     radius: 0.9 * cable_radius,
                     color: palette::POSE_MARK,
                     head: false,
+                    head_length: None,
                     on_top: true,
                 });
             }
@@ -631,6 +633,7 @@ fn grasp_arrows(a: &Assessment, diag: f32, out: &mut Vec<SceneArrow>) {
             radius: (0.0025 * diag).min(0.06 * longest as f32),
             color,
             head: true,
+            head_length: None,
             on_top: true,
         });
     }
@@ -656,6 +659,7 @@ fn sweep_marks(
         radius: 0.6 * cable_radius,
         color: palette::SWEEP_LINE,
         head: false,
+        head_length: None,
         on_top: false,
     });
     let mut unit = Vec3::ZERO;
@@ -668,6 +672,7 @@ fn sweep_marks(
             radius: 4.0 * cable_radius,
             color: palette::SWEEP_CHANGE,
             head: false,
+            head_length: None,
             on_top: false,
         });
     }

@@ -52,7 +52,7 @@ fn the_load_is_drawn_as_arrows_that_follow_the_panel() {
     // A moment about z: the curved arrow appears.
     h.get_by_label("moment z (N·m)").set_value_accesskit(40.0);
     h.run();
-    assert_eq!(arrows(h.state(), palette::MOMENT).len(), 14);
+    assert_eq!(arrows(h.state(), palette::MOMENT).len(), 26);
     // Gravity off: the weight arrow goes.
     h.get_by_label("gravity").click();
     h.run();

@@ -174,9 +174,18 @@ impl Renderer {
 /// Share of an arrow's length taken by its head.
 const HEAD: f32 = 0.28;
 
+/// The share of `a`'s length its head takes.
+fn head_share(a: &SceneArrow) -> f32 {
+    let len = a.start.distance(a.end);
+    match a.head_length {
+        Some(h) if len > 0.0 => (h / len).clamp(0.0, 1.0),
+        _ => HEAD,
+    }
+}
+
 fn arrow_shaft(a: &SceneArrow) -> Instance {
     let end = if a.head {
-        a.start.lerp(a.end, 1.0 - HEAD * 0.9)
+        a.start.lerp(a.end, 1.0 - head_share(a) * 0.9)
     } else {
         a.end
     };
@@ -185,7 +194,7 @@ fn arrow_shaft(a: &SceneArrow) -> Instance {
 
 fn arrow_head(a: &SceneArrow) -> Instance {
     Instance::segment(
-        a.start.lerp(a.end, 1.0 - HEAD),
+        a.start.lerp(a.end, 1.0 - head_share(a)),
         a.end,
         2.6 * a.radius,
         a.color,
