@@ -5,7 +5,7 @@ among assets/rooms/warehouse.toml with the same validity checker: our Python pac
 `robot.is_valid` (inside the frame, free of the room with its clearance, the weight held within
 the tension limits). OMPL checks each motion at states 5 cm apart (its discrete motion checker);
 ours certifies each move whole (the sweep) and checks tensions every 5 cm. Ours: RRT-Connect +
-shortcuts (`robot.plan`, five seeds). OMPL: RRTConnect + simplifySolution, RRT* and BIT* at 1 s
+shortcuts (`robot.plan`, five seeds; and the shortest of four searches, `restarts=4`). OMPL: RRTConnect + simplifySolution, RRT* and BIT* at 1 s
 and 5 s (five seeds each). Reported: time to the answer, path length (m, positions) and validity
 checks (OMPL: calls of the checker; ours: the planner's count). Run:
 
@@ -30,11 +30,12 @@ START, GOAL = [-1.5, -1.0, 0.7], [1.5, 1.0, 0.7]
 SEEDS = [1, 2, 3, 4, 5]
 
 
-def ours(robot):
+def ours(robot, restarts=1):
     rows = []
     for seed in SEEDS:
         # The shortest candidate: the planner's geometry, as OMPL's paths are judged.
-        doc = robot.plan(START, GOAL, obstacles=[ROOM], seed=seed, dt=0.01, prefer="shortest")
+        doc = robot.plan(START, GOAL, obstacles=[ROOM], seed=seed, dt=0.01, prefer="shortest",
+                         restarts=restarts)
         assert doc["found"], doc["reason"]
         rows.append((doc["planning_time_s"], doc["path_length"], doc["validity_checks"]))
     return rows
@@ -89,6 +90,7 @@ def main():
     print("| planner | time (median of 5 seeds) | path length | validity checks |")
     print("|---|---|---|---|")
     t_ours, l_ours = show("cdpr plan (RRT-Connect + shortcuts)", ours(robot))
+    t_four, l_four = show("cdpr plan --restarts 4 (the shortest of four searches)", ours(robot, 4))
     results = {}
     results["RRTConnect + simplify"] = show(
         "OMPL RRTConnect + simplifySolution", ompl_runs(robot, room, og.RRTConnect, 1.0, True))
@@ -98,7 +100,8 @@ def main():
         results[f"BIT* {limit:g} s"] = show(
             f"OMPL BIT* ({limit:g} s)", ompl_runs(robot, room, og.BITstar, limit, False))
     for name, (t, length) in results.items():
-        print(f"ours / {name}: time {t_ours / t:.3f}x, length {l_ours / length:.3f}x")
+        print(f"ours / {name}: time {t_ours / t:.3f}x, length {l_ours / length:.3f}x; "
+              f"with --restarts 4: time {t_four / t:.3f}x, length {l_four / length:.3f}x")
 
 
 if __name__ == "__main__":

@@ -1117,7 +1117,7 @@ impl PyRobot {
     /// Plans a collision-free motion as `cdpr plan --json` does, for this robot; the same
     /// document. `options` are the flags by name: `from`, `to` (rows x, y, z[, roll, pitch, yaw])
     /// or `task`, `obstacles` (a list of files), `clearance`, `payload`, `tension_min`,
-    /// `tension_max`, `seed`, `time_limit`, `dt`, `prefer`, and the time-optimal limits.
+    /// `tension_max`, `seed`, `time_limit`, `restarts`, `dt`, `prefer`, and the time-optimal limits.
     fn plan(&self, py: Python<'_>, options: Bound<'_, PyDict>) -> PyResult<Py<PyAny>> {
         let mut o = Options {
             dict: options,
@@ -1148,6 +1148,7 @@ impl PyRobot {
             tension_max: o.limit("tension_max", true)?,
             seed: o.count("seed")?.map(|s| s as u64),
             time_limit: o.number("time_limit")?,
+            restarts: o.count("restarts")?,
             dt: o.number("dt")?,
             prefer: o
                 .text("prefer")?

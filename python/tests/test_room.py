@@ -95,6 +95,21 @@ def test_plan_prefers_the_faster_or_the_shorter_candidate(seed8):
         seed8.plan(task=TASK, prefer="cheapest")
 
 
+def test_plan_restarts_are_the_command_lines(seed8):
+    """``restarts=3`` keeps the shortest of three searches, the same path as
+    ``cdpr plan --restarts 3``; a count below one is refused."""
+    args = dict(obstacles=[WAREHOUSE], seed=4, dt=0.01, prefer="shortest")
+    one = seed8.plan([-1.5, -1, 0.7], [1.5, 1, 0.7], restarts=1, **args)
+    three = seed8.plan([-1.5, -1, 0.7], [1.5, 1, 0.7], restarts=3, **args)
+    rc, out, err = cli("plan", "--from", "-1.5,-1,0.7", "--to", "1.5,1,0.7", "--obstacles", WAREHOUSE,
+                       "--seed", "4", "--restarts", "3", "--dt", "0.01", "--prefer", "shortest", "--json")
+    assert rc == 0, err
+    assert three["path"] == json.loads(out)["path"]
+    assert three["path_length"] < 0.97 * one["path_length"]
+    with pytest.raises(ValueError, match="restarts must be 1 to 64"):
+        seed8.plan([-1.5, -1, 0.7], [1.5, 1, 0.7], restarts=0, **args)
+
+
 def _box(center, size, quat_wxyz):
     w, x, y, z = quat_wxyz
     rot = np.array([

@@ -61,6 +61,10 @@ pub struct PlanCommandArgs {
     /// Give up after this many seconds (default 10).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub time_limit: Option<String>,
+    /// Independent searches (1 to 64, default 1), each shortened, the shortest path kept: a
+    /// shorter path for a few times the planning time (the time limit is for all of them).
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub restarts: Option<String>,
     /// Sampling step of the timed trajectory, s (default 0.001).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub dt: Option<String>,
@@ -101,6 +105,17 @@ impl PlanCommandArgs {
             tension_max: limit("--tension-max", &self.tension_max, true)?,
             seed: self.seed,
             time_limit: one("--time-limit", &self.time_limit)?,
+            restarts: self
+                .restarts
+                .as_deref()
+                .map(|t| {
+                    t.trim().parse::<usize>().map_err(|_| {
+                        CliError::input(format!(
+                            "--restarts must be a whole number of searches (1 to 64), got '{t}'"
+                        ))
+                    })
+                })
+                .transpose()?,
             dt: one("--dt", &self.dt)?,
             prefer: self
                 .prefer

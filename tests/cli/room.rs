@@ -400,6 +400,52 @@ fn plan_flags_are_checked() {
         "--from needs X,Y,Z",
     );
     bad_input(&["plan", "--task", task, "--seed", "-1"], "--seed");
+    bad_input(
+        &["plan", "--task", task, "--restarts", "0"],
+        "--restarts must be 1 to 64 searches, got 0",
+    );
+    bad_input(
+        &["plan", "--task", task, "--restarts", "2.5"],
+        "--restarts must be a whole number of searches",
+    );
+}
+
+/// `--restarts N` runs N searches and keeps the shortest path: from pick to place in the bay
+/// with seed 4, the first search goes the long way (5.016 m) and three find 4.642 m; the checks
+/// of all the searches count.
+#[test]
+fn plan_restarts_keep_the_shortest_of_several_searches() {
+    let run = |restarts: &str| {
+        json(&[
+            "plan",
+            "--from",
+            "-1.5,-1,0.7",
+            "--to",
+            "1.5,1,0.7",
+            "--obstacles",
+            "assets/rooms/warehouse.toml",
+            "--seed",
+            "4",
+            "--restarts",
+            restarts,
+            "--dt",
+            "0.01",
+            "--prefer",
+            "shortest",
+            "--json",
+        ])
+    };
+    let (one, three) = (run("1"), run("3"));
+    let length = |v: &serde_json::Value| v["path_length"].as_f64().expect("a length");
+    let checks = |v: &serde_json::Value| v["validity_checks"].as_u64().expect("a count");
+    assert!(one["found"] == true && three["found"] == true);
+    assert!(
+        length(&three) < 0.97 * length(&one),
+        "{} vs {}",
+        length(&three),
+        length(&one)
+    );
+    assert!(checks(&three) > 2 * checks(&one));
 }
 
 /// Mesh obstacles from the command line: the tank (an OBJ relative to its obstacles file) is hit

@@ -409,6 +409,46 @@ mod planning {
         }
     }
 
+    /// Restarts: the first search is the seed's own, the shortest path of all is kept, the
+    /// checks and the time add up, and the same options give the same path. In the warehouse
+    /// bay seed 4's first search goes the long way (measured 5.016 m); three searches find a
+    /// shorter one (4.642 m).
+    #[test]
+    fn restarts_keep_the_shortest_of_independent_searches() {
+        let robot = robot();
+        let room = Room::read(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/rooms/warehouse.toml"),
+        )
+        .expect("the bay");
+        let start = Pose::from_position(Vector3::new(-1.5, -1.0, 0.7));
+        let goal = Pose::from_position(Vector3::new(1.5, 1.0, 0.7));
+        let opts = |restarts| PlanOptions {
+            seed: 4,
+            restarts,
+            ..PlanOptions::default()
+        };
+        let one = plan_path(&robot, &room, &start, &goal, &opts(1)).expect("plans");
+        let three = plan_path(&robot, &room, &start, &goal, &opts(3)).expect("plans");
+        let again = plan_path(&robot, &room, &start, &goal, &opts(3)).expect("plans");
+        assert!(one.found() && three.found());
+        eprintln!(
+            "seed 4: one search {:.4} m, three {:.4} m",
+            one.length, three.length
+        );
+        assert!(
+            three.length < 0.97 * one.length,
+            "{} vs {}",
+            three.length,
+            one.length
+        );
+        assert!(three.validity_checks > 2 * one.validity_checks);
+        assert_eq!(three.path, again.path);
+        let mut v = Validity::new(&robot, &room, TensionMethod::ExactQp, 0.05);
+        for w in three.path.windows(2) {
+            assert!(v.pose(&w[0]) && v.motion(&w[0], &w[1]));
+        }
+    }
+
     #[test]
     fn a_search_cut_short_by_its_time_limit_says_so() {
         let (robot, room) = (robot(), machine_room());

@@ -47,8 +47,10 @@ pub struct PlanningRequest {
     pub tension_max: Option<f64>,
     /// Seed of the search.
     pub seed: Option<u64>,
-    /// Search time limit, s (default 10).
+    /// Search time limit, s (default 10), for all the searches together.
     pub time_limit: Option<f64>,
+    /// Independent searches, the shortest path kept (default 1).
+    pub restarts: Option<usize>,
     /// Sampling step of the timed trajectory, s.
     pub dt: Option<f64>,
     /// Which candidate path to keep.
@@ -169,6 +171,15 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         seed: a.seed.unwrap_or(1),
         time_limit: super::plan::number_or("--time-limit", a.time_limit, 10.0, 0.01, 3600.0)?,
         method,
+        restarts: match a.restarts {
+            None => 1,
+            Some(n) if (1..=64).contains(&n) => n,
+            Some(n) => {
+                return Err(Error::Invalid(format!(
+                    "--restarts must be 1 to 64 searches, got {n}"
+                )))
+            }
+        },
         ..PlanOptions::default()
     };
     // Each leg in turn; the legs' ends are shared.

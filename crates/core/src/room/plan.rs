@@ -46,6 +46,10 @@ pub struct PlanOptions {
     pub method: TensionMethod,
     /// Rounds of random shortcuts after a path is found.
     pub shortcuts: usize,
+    /// Searches from independent random streams (the first with `seed`), each shortened; the
+    /// shortest path is kept. The seeds' paths often lie on different sides of an obstacle, so
+    /// a few searches find a shorter one at a few times the cost (`docs/BENCHMARKS.md`).
+    pub restarts: usize,
 }
 
 impl Default for PlanOptions {
@@ -57,6 +61,7 @@ impl Default for PlanOptions {
             resolution: 0.05,
             method: TensionMethod::ExactQp,
             shortcuts: 200,
+            restarts: 1,
         }
     }
 }
@@ -245,6 +250,47 @@ fn extend(tree: &mut Tree, v: &mut Validity, q: &Pose, step: f64) -> Extend {
 /// [`crate::room`]'s planning entry in `request`). `Ok` with no path when the search ends
 /// without one (the reason says why).
 pub fn plan_path(
+    robot: &Robot,
+    room: &Room,
+    start: &Pose,
+    goal: &Pose,
+    opts: &PlanOptions,
+) -> Result<PathPlan> {
+    let mut best = search(robot, room, start, goal, opts)?;
+    let (mut time, mut checks) = (best.planning_time, best.validity_checks);
+    for r in 1..opts.restarts.max(1) {
+        let left = opts.time_limit - time;
+        if left <= 0.0 {
+            break;
+        }
+        // Streams far apart (the golden-ratio step); the first is the seed's own.
+        let seed = opts
+            .seed
+            .wrapping_add((r as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let p = search(
+            robot,
+            room,
+            start,
+            goal,
+            &PlanOptions {
+                seed,
+                time_limit: left,
+                ..*opts
+            },
+        )?;
+        time += p.planning_time;
+        checks += p.validity_checks;
+        if p.found() && (!best.found() || p.length < best.length) {
+            best = p;
+        }
+    }
+    best.planning_time = time;
+    best.validity_checks = checks;
+    Ok(best)
+}
+
+/// One search (see [`plan_path`]).
+fn search(
     robot: &Robot,
     room: &Room,
     start: &Pose,
