@@ -89,8 +89,8 @@ def main():
     room = cdpr.Room.load(ROOM)
     print("| planner | time (median of 5 seeds) | path length | validity checks |")
     print("|---|---|---|---|")
-    t_ours, l_ours = show("cdpr plan (RRT-Connect + shortcuts)", ours(robot))
-    t_four, l_four = show("cdpr plan --restarts 4 (the shortest of four searches)", ours(robot, 4))
+    t_ours, l_ours = show("cdpr plan --restarts 1 (RRT-Connect + shortcuts)", ours(robot))
+    t_four, l_four = show("cdpr plan (default: the shortest of four searches)", ours(robot, 4))
     results = {}
     results["RRTConnect + simplify"] = show(
         "OMPL RRTConnect + simplifySolution", ompl_runs(robot, room, og.RRTConnect, 1.0, True))

@@ -61,7 +61,7 @@ pub struct PlanCommandArgs {
     /// Give up after this many seconds (default 10).
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     pub time_limit: Option<String>,
-    /// Independent searches (1 to 64, default 1), each shortened, the shortest path kept: a
+    /// Independent searches (1 to 64, default 4), each shortened, the shortest path kept: a
     /// shorter path for a few times the planning time (the time limit is for all of them).
     #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub restarts: Option<String>,

@@ -49,7 +49,7 @@ pub struct PlanningRequest {
     pub seed: Option<u64>,
     /// Search time limit, s (default 10), for all the searches together.
     pub time_limit: Option<f64>,
-    /// Independent searches, the shortest path kept (default 1).
+    /// Independent searches, the shortest path kept (default 4).
     pub restarts: Option<usize>,
     /// Sampling step of the timed trajectory, s.
     pub dt: Option<f64>,
@@ -172,7 +172,7 @@ pub fn compute(a: &PlanningRequest, robot: Option<Robot>) -> Result<PlanningRun>
         time_limit: super::plan::number_or("--time-limit", a.time_limit, 10.0, 0.01, 3600.0)?,
         method,
         restarts: match a.restarts {
-            None => 1,
+            None => PlanOptions::default().restarts,
             Some(n) if (1..=64).contains(&n) => n,
             Some(n) => {
                 return Err(Error::Invalid(format!(

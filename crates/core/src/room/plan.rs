@@ -47,8 +47,9 @@ pub struct PlanOptions {
     /// Rounds of random shortcuts after a path is found.
     pub shortcuts: usize,
     /// Searches from independent random streams (the first with `seed`), each shortened; the
-    /// shortest path is kept. The seeds' paths often lie on different sides of an obstacle, so
-    /// a few searches find a shorter one at a few times the cost (`docs/BENCHMARKS.md`).
+    /// shortest path is kept (default 4). The seeds' paths often lie on different sides of an
+    /// obstacle, so a few searches find a shorter one at a few times the cost
+    /// (`docs/BENCHMARKS.md`).
     pub restarts: usize,
 }
 
@@ -61,7 +62,7 @@ impl Default for PlanOptions {
             resolution: 0.05,
             method: TensionMethod::ExactQp,
             shortcuts: 200,
-            restarts: 1,
+            restarts: 4,
         }
     }
 }
