@@ -144,9 +144,15 @@ impl Cuboid {
         segment_box(&self.to_local(p0), &self.to_local(p1), &self.half)
     }
 
-    /// The distance of the world segment `p0p1` to this box where it is below `margin`: a slab
-    /// test against the box grown by `margin` on every side (which holds every point within
-    /// `margin`, so a miss is exact), the exact distance only where it hits.
+    /// Whether the world segment `p0p1` misses this box grown by `margin` on every side (a slab
+    /// test): the grown box holds every point within `margin`, so a miss is farther than that.
+    pub fn misses_grown(&self, p0: &Vector3<f64>, p1: &Vector3<f64>, margin: f64) -> bool {
+        let h = self.half + Vector3::repeat(margin);
+        !slab_hit(&self.to_local(p0), &self.to_local(p1), &h)
+    }
+
+    /// The distance of the world segment `p0p1` to this box where it is below `margin`: the
+    /// slab test ([`Self::misses_grown`]) first, the exact distance only where it hits.
     pub fn segment_distance_below(
         &self,
         p0: &Vector3<f64>,

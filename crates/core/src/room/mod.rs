@@ -156,14 +156,12 @@ impl Obstacle {
         margin: f64,
     ) -> Option<f64> {
         match &self.mesh {
-            Some(m) => {
-                let (p, q) = (self.cuboid.to_local(a), self.cuboid.to_local(b));
-                if !distance::slab_hit(&p, &q, &(self.cuboid.half + Vector3::repeat(margin))) {
-                    return None;
-                }
+            // The mesh lies in its bounds, the cuboid.
+            Some(m) if !self.cuboid.misses_grown(a, b, margin) => {
                 let d = m.segment_distance(a, b, margin);
                 (d < margin).then_some(d)
             }
+            Some(_) => None,
             None => self.cuboid.segment_distance_below(a, b, margin),
         }
     }
