@@ -2,6 +2,13 @@
 
 use super::*;
 
+/// `cdpr trajectory` over the 1 m move from (0, 0, 1) to (1, 0, 1) m, then `extra`.
+fn one_metre<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec!["trajectory", "--via", "0,0,1", "--via", "1,0,1"];
+    args.extend_from_slice(extra);
+    args
+}
+
 #[test]
 fn trajectory_json_has_the_documented_keys_and_rests_at_the_seed_statics() {
     let v = json(&[
@@ -168,30 +175,8 @@ fn trajectory_bad_input_is_one_line_and_exit_2() {
     bad_input(&["trajectory", "--via", "0,0,1"], "two or more poses");
     bad_input(&["trajectory"], "two or more poses");
     bad_input(&["trajectory", "--via", "0,0,1", "--via", "5,0,1"], "via 2");
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "1,0,1",
-            "--duration",
-            "0",
-        ],
-        "--duration",
-    );
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "1,0,1",
-            "--duration",
-            "-1",
-        ],
-        "--duration",
-    );
+    bad_input(&one_metre(&["--duration", "0"]), "--duration");
+    bad_input(&one_metre(&["--duration", "-1"]), "--duration");
     bad_input(
         &["trajectory", "--via", "0,0,1", "--via", "nan,0,1"],
         "finite",
@@ -204,94 +189,17 @@ fn trajectory_bad_input_is_one_line_and_exit_2() {
         &["trajectory", "--via", "0,0,1", "--via", "0,0,1"],
         "the same",
     );
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "1,0,1",
-            "--profile",
-            "trapezoid",
-        ],
-        "speed limit",
-    );
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "1,0,1",
-            "--profile",
-            "fast",
-        ],
-        "unknown profile",
-    );
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "1,0,1",
-            "--max-jerk",
-            "5",
-        ],
-        "s-curve",
-    );
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "1,0,1",
-            "--cable-speed-max",
-            "0",
-        ],
-        "--cable-speed-max",
-    );
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "1,0,1",
-            "--dt",
-            "nan",
-        ],
-        "--dt",
-    );
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "1,0,1",
-            "--out",
-            "x.txt",
-        ],
-        ".csv or .json",
-    );
+    bad_input(&one_metre(&["--profile", "trapezoid"]), "speed limit");
+    bad_input(&one_metre(&["--profile", "fast"]), "unknown profile");
+    bad_input(&one_metre(&["--max-jerk", "5"]), "s-curve");
+    bad_input(&one_metre(&["--cable-speed-max", "0"]), "--cable-speed-max");
+    bad_input(&one_metre(&["--dt", "nan"]), "--dt");
+    bad_input(&one_metre(&["--out", "x.txt"]), ".csv or .json");
     bad_input(
         &["trajectory", "--task", "/nonexistent/task.toml"],
         "cannot read task file",
     );
-    bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "1,0,1",
-            "--payload",
-            "-5",
-        ],
-        "payload",
-    );
+    bad_input(&one_metre(&["--payload", "-5"]), "payload");
 }
 
 #[test]
@@ -446,12 +354,7 @@ fn trajectory_pass_through_vias() {
         "{text}"
     );
     bad_input(
-        &[
-            "trajectory",
-            "--via",
-            "0,0,1",
-            "--via",
-            "1,0,1",
+        &one_metre(&[
             "--via",
             "1,1,1",
             "--profile",
@@ -461,7 +364,7 @@ fn trajectory_pass_through_vias() {
             "--max-accel",
             "1",
             "--pass-through",
-        ],
+        ]),
         "segment 1 passes through a via (stop = false)",
     );
     let dir = tempfile::tempdir().expect("temp dir");
@@ -510,43 +413,13 @@ fn the_trajectory_verdict_does_not_depend_on_the_sampling() {
     assert!(coarse["infeasible_reason"]
         .as_str()
         .is_some_and(|r| r.contains("between the samples")));
-    let blink = json(&[
-        "trajectory",
-        "--via",
-        "0,0,1",
-        "--via",
-        "1,0,1",
-        "--duration",
-        "0.0005",
-        "--json",
-    ]);
+    let blink = json(&one_metre(&["--duration", "0.0005", "--json"]));
     assert_eq!(blink["feasible"], Value::Bool(false));
     assert_eq!(blink["checked_every"].as_f64(), Some(5e-6));
-    let slow = json(&[
-        "trajectory",
-        "--via",
-        "0,0,1",
-        "--via",
-        "1,0,1",
-        "--duration",
-        "3",
-        "--dt",
-        "0.5",
-        "--json",
-    ]);
+    let slow = json(&one_metre(&["--duration", "3", "--dt", "0.5", "--json"]));
     assert_eq!(slow["feasible"], Value::Bool(true));
     assert_eq!(slow["checked_every"].as_f64(), Some(1e-3));
-    let out = cdpr(&[
-        "trajectory",
-        "--via",
-        "0,0,1",
-        "--via",
-        "1,0,1",
-        "--duration",
-        "3",
-        "--dt",
-        "0.5",
-    ]);
+    let out = cdpr(&one_metre(&["--duration", "3", "--dt", "0.5"]));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains("feasible at every sample and between them (checked every 1.000e-3 s"),
