@@ -86,7 +86,7 @@ pub fn run(args: &ViewArgs) -> CliResult {
     // The files first: a bad scene or task is the error to report, display or not.
     let mut state = ViewerState::load(args.robot.as_deref().unwrap_or(DEFAULT_ROBOT))?;
     if let Some(path) = &args.scene {
-        load_scene(&mut state, path).map_err(CliError::input)?;
+        load_scene(&mut state, path).map_err(|e| CliError::input(e.to_string()))?;
         state.view.scene_path = path.display().to_string();
         state.session.document = Some(path.clone());
         state.history.reset(state.current_edit());

@@ -16,7 +16,8 @@ use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
-use super::scene_file::SceneFile;
+use super::scene_file::{SceneFile, SceneFileError};
+use crate::core::input_file::TomlProblem;
 
 /// The environment variable that names the configuration folder.
 pub const CONFIG_DIR_VAR: &str = "CDPR_CONFIG_DIR";
@@ -29,6 +30,68 @@ pub const AUTOSAVE_INTERVAL: Duration = Duration::from_secs(1);
 pub struct Store {
     /// The folder (created when first written).
     pub dir: PathBuf,
+}
+
+/// Why the store could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    /// The configuration folder could not be created.
+    #[error("cannot create {}: {source}", .dir.display())]
+    Folder {
+        /// The folder.
+        dir: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file could not be written as TOML.
+    #[error("cannot write {what} as TOML: {source}")]
+    Encode {
+        /// "the autosave", "the recent files".
+        what: &'static str,
+        /// toml's error.
+        #[source]
+        source: toml::ser::Error,
+    },
+    /// Writing, syncing or renaming failed (the old file is kept).
+    #[error(transparent)]
+    Write(#[from] crate::atomic_file::FileError),
+}
+
+/// Why an autosave could not be used: what was wrong with it, and where it was moved.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "the autosave {} could not be read ({cause}); starting fresh (it was {moved})",
+    .path.display()
+)]
+pub struct UnreadableAutosave {
+    /// The autosave.
+    pub path: PathBuf,
+    /// What was wrong.
+    #[source]
+    pub cause: AutosaveProblem,
+    /// "moved to PATH", or why it could not be moved aside.
+    pub moved: String,
+}
+
+/// What was wrong with an autosave.
+#[derive(Debug, thiserror::Error)]
+pub enum AutosaveProblem {
+    /// It could not be read.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// It is not an autosave's TOML.
+    #[error("{problem}")]
+    Syntax {
+        /// Where and what, in one line.
+        problem: TomlProblem,
+        /// toml's error.
+        #[source]
+        source: Box<toml::de::Error>,
+    },
+    /// Its scene holds a value a scene may not.
+    #[error("{0}")]
+    Scene(#[from] SceneFileError),
 }
 
 /// `autosave.toml`.
@@ -80,45 +143,53 @@ impl Store {
         self.dir.join("recent.toml")
     }
 
-    fn write(&self, path: &Path, text: &str) -> Result<(), String> {
-        std::fs::create_dir_all(&self.dir)
-            .map_err(|e| format!("cannot create {}: {e}", self.dir.display()))?;
+    fn write(&self, path: &Path, text: &str) -> Result<(), StoreError> {
+        std::fs::create_dir_all(&self.dir).map_err(|source| StoreError::Folder {
+            dir: self.dir.clone(),
+            source,
+        })?;
         Ok(crate::atomic_file::write_atomic(path, text.as_bytes())?)
     }
 
     /// Writes the autosave.
-    pub fn write_autosave(&self, file: &AutosaveFile) -> Result<(), String> {
-        let text = toml::to_string_pretty(file)
-            .map_err(|e| format!("cannot write the autosave as TOML: {e}"))?;
+    pub fn write_autosave(&self, file: &AutosaveFile) -> Result<(), StoreError> {
+        let text = toml::to_string_pretty(file).map_err(|source| StoreError::Encode {
+            what: "the autosave",
+            source,
+        })?;
         self.write(&self.autosave_path(), &text)
     }
 
     /// The autosave: `Ok(None)` when there is none; an error (the file moved aside) when it cannot
     /// be read or checked.
-    pub fn read_autosave(&self) -> Result<Option<AutosaveFile>, String> {
+    pub fn read_autosave(&self) -> Result<Option<AutosaveFile>, UnreadableAutosave> {
         let path = self.autosave_path();
-        let text = match std::fs::read_to_string(&path) {
-            Ok(t) => t,
+        let parsed = match std::fs::read_to_string(&path) {
+            Ok(text) => toml::from_str::<AutosaveFile>(&text)
+                .map_err(|source| AutosaveProblem::Syntax {
+                    problem: TomlProblem::new(&text, &source),
+                    source: Box::new(source),
+                })
+                .and_then(|f| f.scene.check().map(|()| f).map_err(AutosaveProblem::from)),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-            Err(e) => return Err(self.set_aside(&path, &e.to_string())),
+            Err(e) => Err(e.into()),
         };
-        let parsed = toml::from_str::<AutosaveFile>(&text)
-            .map_err(|e| e.to_string())
-            .and_then(|f| f.scene.check().map(|()| f));
-        parsed.map(Some).map_err(|e| self.set_aside(&path, &e))
+        parsed
+            .map(Some)
+            .map_err(|cause| self.set_aside(&path, cause))
     }
 
-    fn set_aside(&self, path: &Path, why: &str) -> String {
+    fn set_aside(&self, path: &Path, cause: AutosaveProblem) -> UnreadableAutosave {
         let bad = path.with_extension("toml.bad");
         let moved = match std::fs::rename(path, &bad) {
             Ok(()) => format!("moved to {}", bad.display()),
             Err(e) => format!("could not be moved aside: {e}"),
         };
-        format!(
-            "the autosave {} could not be read ({}); starting fresh (it was {moved})",
-            path.display(),
-            why.lines().next().unwrap_or(why).trim()
-        )
+        UnreadableAutosave {
+            path: path.to_path_buf(),
+            cause,
+            moved,
+        }
     }
 
     /// The recent files (empty when there are none or the list cannot be read).
@@ -131,11 +202,14 @@ impl Store {
     }
 
     /// Writes the recent files.
-    pub fn write_recent(&self, files: &[PathBuf]) -> Result<(), String> {
+    pub fn write_recent(&self, files: &[PathBuf]) -> Result<(), StoreError> {
         let text = toml::to_string_pretty(&RecentFile {
             files: files.to_vec(),
         })
-        .map_err(|e| format!("cannot write the recent files: {e}"))?;
+        .map_err(|source| StoreError::Encode {
+            what: "the recent files",
+            source,
+        })?;
         self.write(&self.recent_path(), &text)
     }
 }

@@ -16,11 +16,31 @@ use super::file_dialog::{
     egui_dialog_body, native_available, start_of, EguiDialog, Purpose, NATIVE_FAILED_WITHIN,
 };
 use super::inputs::Inputs;
-use super::scene_file::SceneFile;
+use super::scene_file::{SceneFile, SceneFileError};
 use super::session::{Action, Answer, Edit, RECENT_MAX};
 use super::state::ViewerState;
 use super::style::BAD;
 use crate::core::model_file::load_robot;
+
+/// Why a scene file could not be loaded or saved: the file, and its cause.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// The file could not be read (missing, not a regular file, too large, not UTF-8).
+    #[error(transparent)]
+    Read(#[from] crate::core::Error),
+    /// What the file holds (or would hold) is wrong.
+    #[error("scene {}: {source}", .path.display())]
+    Content {
+        /// The scene file.
+        path: PathBuf,
+        /// What is wrong.
+        #[source]
+        source: SceneFileError,
+    },
+    /// Writing the file failed (the old file is kept).
+    #[error(transparent)]
+    Write(#[from] crate::atomic_file::FileError),
+}
 
 /// Saves the scene to the path in the field and says how it went.
 pub fn save_action(s: &mut ViewerState) {
@@ -43,7 +63,7 @@ pub fn save_to(s: &mut ViewerState, path: &std::path::Path) {
             s.remember_recent(path);
             s.say(format!("saved {}", path.display()), false);
         }
-        Err(e) => s.say(e, true),
+        Err(e) => s.say(e.to_string(), true),
     }
 }
 
@@ -55,18 +75,27 @@ pub fn load_action(s: &mut ViewerState) {
 }
 
 /// Saves the scene of `state` to `path` (atomically: [`crate::atomic_file::write_atomic`]).
-pub fn save_scene(state: &ViewerState, path: &Path) -> Result<(), String> {
-    let text = SceneFile::from_state(state).to_toml()?;
+pub fn save_scene(state: &ViewerState, path: &Path) -> Result<(), SceneError> {
+    let text = SceneFile::from_state(state)
+        .to_toml()
+        .map_err(|source| SceneError::Content {
+            path: path.to_path_buf(),
+            source,
+        })?;
     Ok(crate::atomic_file::write_atomic(path, text.as_bytes())?)
 }
 
 /// Loads the scene at `path` into `state`. On any error `state` is unchanged and the error says
 /// which file and what is wrong. Returns what was computed for another robot and dropped (see
 /// [`apply_scene`]).
-pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<Vec<&'static str>, String> {
-    let text = crate::core::input_file::read_text(path, "scene file").map_err(|e| e.to_string())?;
-    let file = SceneFile::from_toml(&text).map_err(|e| format!("scene {}: {e}", path.display()))?;
-    apply_scene(state, &file, path.parent()).map_err(|e| format!("scene {}: {e}", path.display()))
+pub fn load_scene(state: &mut ViewerState, path: &Path) -> Result<Vec<&'static str>, SceneError> {
+    let text = crate::core::input_file::read_text(path, "scene file")?;
+    let in_file = |source| SceneError::Content {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file = SceneFile::from_toml(&text).map_err(in_file)?;
+    apply_scene(state, &file, path.parent()).map_err(in_file)
 }
 
 /// Puts `file` (checked) into `state`: loads its robot (a built-in name, or a path tried as
@@ -79,14 +108,19 @@ pub fn apply_scene(
     state: &mut ViewerState,
     file: &SceneFile,
     dir: Option<&Path>,
-) -> Result<Vec<&'static str>, String> {
+) -> Result<Vec<&'static str>, SceneFileError> {
     let robot = match load_robot(&file.robot) {
         Ok(r) => r,
         Err(first) => {
             let beside = dir.map(|d| d.join(&file.robot));
             match beside.as_deref().map(|p| load_robot(&p.to_string_lossy())) {
                 Some(Ok(r)) => r,
-                _ => return Err(format!("robot '{}': {first}", file.robot)),
+                _ => {
+                    return Err(SceneFileError::Robot {
+                        robot: file.robot.clone(),
+                        source: first,
+                    })
+                }
             }
         }
     };
@@ -95,12 +129,12 @@ pub fn apply_scene(
         .iter()
         .find(|c| c.cable > robot.n_cables())
     {
-        return Err(format!(
+        return Err(SceneFileError::Value(format!(
             "cable_limits: cable {} does not exist (robot '{}' has {} cables)",
             c.cable,
             file.robot,
             robot.n_cables()
-        ));
+        )));
     }
     let mut dropped = Vec::new();
     if *state.robot_file == robot {
@@ -328,7 +362,7 @@ impl ViewerState {
                     let note = dropped_note(&dropped);
                     self.say(format!("loaded {}{note}", path.display()), false);
                 }
-                Err(e) => self.say(e, true),
+                Err(e) => self.say(e.to_string(), true),
             },
             Action::OpenRobot(source) => {
                 let _ = self.open_robot(&source);
@@ -355,7 +389,7 @@ impl ViewerState {
         recent.truncate(RECENT_MAX);
         if let Some(store) = &self.session.store {
             if let Err(e) = store.write_recent(recent) {
-                self.say(e, true);
+                self.say(e.to_string(), true);
             }
         }
     }
@@ -532,7 +566,7 @@ impl ViewerState {
             Ok(Some(f)) => f,
             Ok(None) => return false,
             Err(e) => {
-                self.say(e, true);
+                self.say(e.to_string(), true);
                 return false;
             }
         };

@@ -13,6 +13,7 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use crate::core::cable::CableModel;
+use crate::core::input_file::TomlProblem;
 use crate::core::tension::TensionMethod;
 use crate::render::camera::Projection;
 use crate::render::Camera;
@@ -20,6 +21,35 @@ use crate::render::Camera;
 use super::inputs::{
     CableLimitsInput, GraspInput, Inputs, LimitsInput, PoseInput, TwistInput, WrenchInput,
 };
+
+/// Why a scene could not be read, put into the viewer or written.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneFileError {
+    /// Not TOML, or not a scene's keys and types: where, and what.
+    #[error("{problem}")]
+    Syntax {
+        /// Where and what, in one line.
+        problem: TomlProblem,
+        /// toml's error.
+        #[source]
+        source: Box<toml::de::Error>,
+    },
+    /// A value a scene may not hold (not finite, out of range, a cable the robot lacks).
+    #[error("{0}")]
+    Value(String),
+    /// The scene's robot could not be loaded.
+    #[error("robot '{robot}': {source}")]
+    Robot {
+        /// The robot as the file names it.
+        robot: String,
+        /// Why it could not be loaded.
+        #[source]
+        source: crate::core::Error,
+    },
+    /// The scene could not be written as TOML.
+    #[error("cannot write the scene as TOML: {0}")]
+    Write(#[from] toml::ser::Error),
+}
 
 /// The sag exaggerations the panel offers and files may hold.
 pub const SAG_EXAGGERATION: std::ops::RangeInclusive<f32> = 1.0..=100.0;
@@ -110,19 +140,26 @@ impl SceneFile {
     }
 
     /// The TOML text.
-    pub fn to_toml(&self) -> Result<String, String> {
-        toml::to_string_pretty(self).map_err(|e| format!("cannot write the scene as TOML: {e}"))
+    pub fn to_toml(&self) -> Result<String, SceneFileError> {
+        Ok(toml::to_string_pretty(self)?)
     }
 
     /// Parses TOML text and checks its numbers.
-    pub fn from_toml(text: &str) -> Result<Self, String> {
-        let file: SceneFile = toml::from_str(text).map_err(|e| e.to_string())?;
+    pub fn from_toml(text: &str) -> Result<Self, SceneFileError> {
+        let file: SceneFile = toml::from_str(text).map_err(|source| SceneFileError::Syntax {
+            problem: TomlProblem::new(text, &source),
+            source: Box::new(source),
+        })?;
         file.check()?;
         Ok(file)
     }
 
     /// An error naming the first bad value.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), SceneFileError> {
+        self.check_values().map_err(SceneFileError::Value)
+    }
+
+    fn check_values(&self) -> Result<(), String> {
         if self.version != SCENE_VERSION {
             return Err(format!(
                 "version {} is not supported (this viewer reads version {SCENE_VERSION})",
@@ -320,15 +357,29 @@ mod tests {
         for (name, text) in cases {
             let path = dir.path().join(name);
             std::fs::write(&path, text).expect("write");
-            let err = load_scene(&mut s, &path).expect_err(name);
+            let err = load_scene(&mut s, &path).expect_err(name).to_string();
             assert!(err.contains(name), "{err}");
+            // One line, for the status bar: toml's own message quotes the line with a caret.
+            assert!(!err.contains('\n'), "{err}");
             if name.starts_with("cable") || name.ends_with("minmax.toml") || name == "twice.toml" {
                 assert!(err.contains("cable_limits: cable"), "{err}");
             }
             assert_eq!(s.inputs, before, "{name}");
             assert_eq!(s.robot_file.name, "seed8");
         }
+        let err = load_scene(&mut s, &dir.path().join("garbage.toml")).expect_err("garbage");
+        assert!(
+            matches!(
+                &err,
+                SceneError::Content {
+                    source: SceneFileError::Syntax { problem, .. },
+                    ..
+                } if problem.at == Some((1, 6))
+            ),
+            "{err:?}"
+        );
         let err = load_scene(&mut s, &dir.path().join("missing.toml")).expect_err("missing");
-        assert!(err.contains("cannot read"), "{err}");
+        assert!(matches!(err, SceneError::Read(_)), "{err:?}");
+        assert!(err.to_string().contains("cannot read"), "{err}");
     }
 }

@@ -292,6 +292,39 @@ fn input_files_are_regular_and_bounded_and_xml_nesting_is_limited() {
     assert!(!String::from_utf8_lossy(&out.stderr).contains("unexpected argument"));
 }
 
+/// Huge files of every format are refused before they are read (#23: "CASPR and WireX with
+/// deep nesting and huge files", and every other input): sparse files one byte past 64 MiB.
+#[test]
+fn input_files_past_64_mib_are_refused_in_every_format() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let huge = |name: &str| {
+        let path = dir.path().join(name);
+        let f = std::fs::File::create(&path).expect("create");
+        f.set_len((64 << 20) + 1).expect("a sparse file");
+        path.to_str().expect("utf-8").to_string()
+    };
+    let mesh_room = dir.path().join("room.toml");
+    std::fs::write(&mesh_room, "[[obstacle]]\nmesh = \"huge.stl\"\n").expect("write");
+    let _ = huge("huge.stl");
+    let says = "bytes, more than the 64 MiB an input file may have";
+    for args in [
+        vec!["solve".to_string(), "--robot".into(), huge("r.toml")],
+        vec!["robot".into(), "check".into(), huge("r.wcrfx")],
+        vec!["robot".into(), "check".into(), huge("r_cables.xml")],
+        vec!["trajectory".into(), "--task".into(), huge("t.toml")],
+        vec!["solve".into(), "--obstacles".into(), huge("o.toml")],
+        vec![
+            "solve".into(),
+            "--obstacles".into(),
+            mesh_room.to_str().expect("utf-8").into(),
+        ],
+        vec!["view".into(), "--scene".into(), huge("s.toml")],
+    ] {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        bad_input(&args, says);
+    }
+}
+
 /// Huge numbers in messages are short (#23 item 10): 1e300, not three hundred digits.
 #[test]
 fn huge_numbers_in_errors_are_written_short() {

@@ -4,6 +4,9 @@
 
 mod cable;
 mod input;
+mod mutants;
+#[path = "../common/mutate.rs"]
+mod mutate;
 mod room;
 mod simulate;
 mod solve;

@@ -703,7 +703,10 @@ mod executable;
 mod fast;
 mod import;
 mod margin;
+#[path = "../common/mutate.rs"]
+mod mutate;
 mod mutation;
+mod mutation_inputs;
 mod pass_through;
 mod report;
 mod room;

@@ -22,6 +22,9 @@ mod compose;
 mod daily;
 mod edit;
 mod motion;
+#[path = "../common/mutate.rs"]
+mod mutate;
+mod scene_mutants;
 mod surface;
 mod views;
 

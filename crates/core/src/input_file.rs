@@ -61,6 +61,77 @@ pub fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// A TOML parse error in one line: where (1-based line and column, when toml knows) and what,
+/// the key of that line first where the message does not name it. toml's own `Display` spans
+/// several lines (the line quoted, a caret), which a one-line error or a status bar cannot show.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TomlProblem {
+    /// Line and column of the problem, 1-based.
+    pub at: Option<(usize, usize)>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl TomlProblem {
+    /// The problem `e` found in `text`.
+    pub fn new(text: &str, e: &toml::de::Error) -> Self {
+        let message = e.message().trim().replace('\n', " ");
+        match e.span() {
+            Some(span) => {
+                let message = match key_at(text, span.start) {
+                    Some(k) if !message.contains(&k) => format!("{k}: {message}"),
+                    _ => message,
+                };
+                Self {
+                    at: Some(line_col(text, span.start)),
+                    message,
+                }
+            }
+            None => Self { at: None, message },
+        }
+    }
+}
+
+impl TomlProblem {
+    /// ", line L, column C" to follow a file's name, or nothing.
+    pub fn location(&self) -> String {
+        self.at
+            .map(|(line, col)| format!(", line {line}, column {col}"))
+            .unwrap_or_default()
+    }
+}
+
+impl std::fmt::Display for TomlProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.at {
+            Some((line, col)) => write!(f, "line {line}, column {col}: {}", self.message),
+            None => f.write_str(&self.message),
+        }
+    }
+}
+
+/// The key of the `key = value` line that holds byte `offset` of `text`, if there is one.
+fn key_at(text: &str, offset: usize) -> Option<String> {
+    let before = &text[..offset.min(text.len())];
+    let start = before.rfind('\n').map_or(0, |i| i + 1);
+    let line = &before[start..];
+    let (key, _) = line.split_once('=')?;
+    let key = key.trim();
+    (!key.is_empty()
+        && key
+            .chars()
+            .all(|c| c.is_alphanumeric() || "_-.\"".contains(c)))
+    .then(|| key.to_string())
+}
+
+/// 1-based line and column of a byte offset in `text`.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
 /// Errors when the elements of `xml` nest deeper than [`MAX_XML_DEPTH`] (a scan of the tags:
 /// `<a>` opens a level, `</a>` closes one; `<a/>`, `<?...?>`, `<!...>` and comments do neither).
 pub fn check_xml_depth(xml: &str, origin: &str) -> Result<()> {

@@ -14,6 +14,7 @@ use crate::input_file::{exact, exact_opt};
 
 use super::cable::pulley::{Pulley, PulleySide};
 use super::error::{Error, Result};
+use super::input_file::TomlProblem;
 use super::robot::{Cable, CableProperties, Gripper, Platform, Robot, TensionLimits};
 
 /// The built-in robots: `(name, TOML text)`. The first is the default everywhere.
@@ -268,20 +269,6 @@ impl CablePropertiesFile {
     }
 }
 
-/// The key of the `key = value` line that holds byte `offset` of `text`, if there is one.
-fn key_at(text: &str, offset: usize) -> Option<String> {
-    let before = &text[..offset.min(text.len())];
-    let start = before.rfind('\n').map_or(0, |i| i + 1);
-    let line = &before[start..];
-    let (key, _) = line.split_once('=')?;
-    let key = key.trim();
-    (!key.is_empty()
-        && key
-            .chars()
-            .all(|c| c.is_alphanumeric() || "_-.\"".contains(c)))
-    .then(|| key.to_string())
-}
-
 fn v3(a: [f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
@@ -290,35 +277,16 @@ fn a3(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// 1-based line and column of a byte offset in `text`.
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, col)
-}
-
 /// Parses a robot from TOML text; `origin` names the text in errors (a file name, `builtin:seed8`).
 pub fn robot_from_toml(text: &str, origin: &str) -> Result<Robot> {
     let file: RobotFile = toml::from_str(text).map_err(|e| {
-        let (location, key) = match e.span() {
-            Some(span) => {
-                let (line, col) = line_col(text, span.start);
-                (
-                    format!("{origin}, line {line}, column {col}"),
-                    key_at(text, span.start),
-                )
-            }
-            None => (origin.to_string(), None),
-        };
-        let message = e.message().trim().to_string();
-        let message = match key {
-            Some(k) if !message.contains(&k) => format!("{k}: {message}"),
-            _ => message,
-        };
+        let problem = TomlProblem::new(text, &e);
         Error::Model {
-            location: Some(location),
-            message,
+            location: Some(match problem.at {
+                Some((line, col)) => format!("{origin}, line {line}, column {col}"),
+                None => origin.to_string(),
+            }),
+            message: problem.message,
         }
     })?;
     robot_from_file(file).map_err(|e| match e {

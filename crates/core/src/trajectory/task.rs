@@ -155,15 +155,12 @@ impl Task {
     /// Reads a task from TOML text; `name` (the file) goes into error messages.
     pub fn from_toml(text: &str, name: &str) -> Result<Self> {
         let task: Task = toml::from_str(text).map_err(|e| {
-            let what = e.message().to_string();
-            let location = e
-                .span()
-                .map(|s| {
-                    let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
-                    format!(", line {line}")
-                })
-                .unwrap_or_default();
-            Error::Invalid(format!("task file {name}{location}: {what}"))
+            let problem = crate::input_file::TomlProblem::new(text, &e);
+            Error::Invalid(format!(
+                "task file {name}{}: {}",
+                problem.location(),
+                problem.message
+            ))
         })?;
         Ok(task)
     }
