@@ -7,7 +7,8 @@ to every module it names in a `use` or a path (`crate::a::b`, `super::x`, `self:
 the longest module path that exists. A module and its own submodules count as one unit (a
 `mod.rs` that re-exports its children, a child that uses its parent's types): the edges between
 an ancestor and its descendant are left out. A strongly connected component of more than one file
-is a circle: siblings or cousins that import each other. Run from anywhere: `python3 .ci/check_imports.py` (exit 1 with the circles listed).
+is a circle: siblings or cousins that import each other. Also: no `Result<_, String>` in the Rust
+sources (an error keeps its cause, as a typed error). Run from anywhere: `python3 .ci/check_imports.py` (exit 1 with the circles listed).
 """
 
 import pathlib
@@ -20,11 +21,15 @@ MAX_LINES = 700
 # Files still longer, each with the length it may not exceed: the list only shrinks (a file that
 # fits again must leave it). Splitting them by concept is the open part of issue #24.
 LONG_FILES = {
-    "src/ui/panels.rs": 841,
-    "src/ui/motion_panel.rs": 780,
-    "src/ui/motion.rs": 1019,
-    "src/render/renderer.rs": 930,
+    "src/ui/panels.rs": 840,
+    "src/ui/motion_panel.rs": 779,
+    "src/ui/motion.rs": 957,
+    "src/render/renderer.rs": 928,
 }
+
+
+# `Result<T, String>` (and `Result<(), String>`): an error that is only a message.
+STRING_ERROR = re.compile(r"Result<[^;{]*,\s*String>")
 
 
 def modules(src: pathlib.Path) -> dict:
@@ -145,12 +150,21 @@ def main() -> int:
             elif rel in LONG_FILES and n <= MAX_LINES:
                 print(f"{rel}: {n} lines now: take it off LONG_FILES in .ci/check_imports.py")
                 bad += 1
+    # Errors keep their cause: a typed error (thiserror), never a bare message.
+    for f in sorted(ROOT.glob("src/**/*.rs")) + sorted(ROOT.glob("crates/*/src/**/*.rs")) + sorted(
+        ROOT.glob("python/src/**/*.rs")
+    ):
+        for k, line in enumerate(f.read_text().splitlines(), 1):
+            if STRING_ERROR.search(line) and not line.lstrip().startswith("//"):
+                print(f"{f.relative_to(ROOT)}:{k}: a Result with a String error; use a typed error")
+                bad += 1
     if bad:
         print(f"{bad} problems", file=sys.stderr)
         return 1
     print(
         f"no import circles; every file within {MAX_LINES} lines before its tests "
-        f"(but {len(LONG_FILES)} listed in LONG_FILES, none longer than it was)"
+        f"(but {len(LONG_FILES)} listed in LONG_FILES, none longer than it was); "
+        "no Result with a String error"
     )
     return 0
 

@@ -65,6 +65,24 @@ fn status_code(status: &TensionStatus) -> u8 {
         .unwrap_or(INVALID_POSE)
 }
 
+/// What went wrong with one pose of a batch: its row, and the core's error.
+#[derive(Debug, thiserror::Error)]
+#[error("pose {pose}: {source}")]
+struct PoseError {
+    /// The row, 0-based as in the arrays.
+    pose: usize,
+    /// Why.
+    #[source]
+    source: cdpr_core::Error,
+}
+
+impl PoseError {
+    /// An error of pose `pose`, for `map_err`.
+    fn at(pose: usize) -> impl FnOnce(cdpr_core::Error) -> Self {
+        move |source| Self { pose, source }
+    }
+}
+
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
@@ -193,7 +211,7 @@ impl Poses<'_> {
         Ok(())
     }
 
-    fn pose(&self, i: usize) -> Result<Pose, String> {
+    fn pose(&self, i: usize) -> Result<Pose, PoseError> {
         let p = &self.positions[3 * i..3 * i + 3];
         let position = [p[0], p[1], p[2]];
         let pose = match (self.rpy_deg, self.quaternions) {
@@ -207,7 +225,7 @@ impl Poses<'_> {
             }
             (None, None) => checked_vector("position", position).map(Pose::from_position),
         };
-        pose.map_err(|e| format!("pose {i}: {e}"))
+        pose.map_err(PoseError::at(i))
     }
 }
 
@@ -272,8 +290,8 @@ fn for_each_pose<T: Send, S>(
     out: &mut [T],
     chunk: usize,
     init: impl Fn() -> S + Sync + Send,
-    op: impl Fn(&mut S, usize, &mut [T]) -> Result<(), String> + Sync + Send,
-) -> Result<(), String> {
+    op: impl Fn(&mut S, usize, &mut [T]) -> Result<(), PoseError> + Sync + Send,
+) -> Result<(), PoseError> {
     let chunk = chunk.max(1);
     if out.len() / chunk < PARALLEL_MIN_POSES {
         let mut state = init();
@@ -819,9 +837,7 @@ impl PyRobot {
                 || CableState::with_capacity(nc),
                 |state, i, row| {
                     let pose = poses.pose(i)?;
-                    packed
-                        .ik_into(&pose, state)
-                        .map_err(|e| format!("pose {i}: {e}"))?;
+                    packed.ik_into(&pose, state).map_err(PoseError::at(i))?;
                     row.copy_from_slice(&state.lengths);
                     Ok(())
                 },
@@ -852,9 +868,7 @@ impl PyRobot {
                 || CableState::with_capacity(nc),
                 |state, i, block| {
                     let pose = poses.pose(i)?;
-                    packed
-                        .ik_into(&pose, state)
-                        .map_err(|e| format!("pose {i}: {e}"))?;
+                    packed.ik_into(&pose, state).map_err(PoseError::at(i))?;
                     for c in 0..nc {
                         for k in 0..6 {
                             block[6 * c + k] = state.jacobian[(c, k)];
@@ -951,7 +965,12 @@ impl PyRobot {
                     // robot on every call); the wrenches were checked finite above.
                     let wv = w.to_vector();
                     if !wv.iter().all(|x| x.is_finite()) {
-                        return Err(format!("pose {i}: the wrench has a non-finite component"));
+                        return Err(PoseError {
+                            pose: i,
+                            source: cdpr_core::Error::Invalid(
+                                "the wrench has a non-finite component".into(),
+                            ),
+                        });
                     }
                     let (tensions, code) = row.split_at_mut(nc);
                     let status = solver.solve_with_limits_into(
@@ -1078,11 +1097,11 @@ impl PyRobot {
                     .into_par_iter()
                     .map(|i| {
                         let pose = poses.pose(i)?;
-                        let state = cdpr_core::kinematics::ik(robot, &pose)
-                            .map_err(|e| format!("pose {i}: {e}"))?;
+                        let state =
+                            cdpr_core::kinematics::ik(robot, &pose).map_err(PoseError::at(i))?;
                         Ok(cdpr_core::room::check(robot, &pose, &state, room))
                     })
-                    .collect::<Result<Vec<_>, String>>()
+                    .collect::<Result<Vec<_>, PoseError>>()
             })
             .map_err(value_error)?;
         let d = PyDict::new(py);

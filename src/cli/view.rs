@@ -108,7 +108,8 @@ pub fn run(args: &ViewArgs) -> CliResult {
         state.update();
     }
     if let Some(path) = &args.task {
-        crate::ui::motion_panel::load_task_into(&mut state, path).map_err(CliError::input)?;
+        crate::ui::motion_panel::load_task_into(&mut state, path)
+            .map_err(|e| CliError::input(e.to_string()))?;
         state.motion.open_section = true;
         crate::ui::motion_panel::compute_action(&mut state);
     }

@@ -287,30 +287,55 @@ impl RowGrid {
     }
 }
 
+/// What is wrong with a row of a part.
+#[derive(Debug, thiserror::Error)]
+enum RowProblem {
+    #[error("{name} has {len} characters")]
+    TooLong { name: &'static str, len: usize },
+    #[error("{name} '{text}' is not a finite number")]
+    NotFinite { name: &'static str, text: String },
+    #[error("{0} is empty")]
+    Empty(&'static str),
+    #[error("{axis} = {value} is not grid point {index}'s {axis} = {want:.6} (rows out of order, or edited)")]
+    OffGrid {
+        axis: &'static str,
+        value: f64,
+        index: usize,
+        want: f64,
+    },
+    #[error("{name} '{text}' is not 0 or 1")]
+    NotAFlag { name: &'static str, text: String },
+}
+
 /// Checks one row: its position is grid point `index` (to the 6 decimals written), the flags are
 /// 0 or 1, the margin and the cable distance empty or finite numbers of sane length.
-fn check_row(fields: &[&str], grid: &RowGrid, index: usize) -> Result<(), String> {
-    let number = |k: usize, name: &str| -> Result<Option<f64>, String> {
+fn check_row(fields: &[&str], grid: &RowGrid, index: usize) -> Result<(), RowProblem> {
+    let number = |k: usize, name: &'static str| -> Result<Option<f64>, RowProblem> {
         let t = fields[k];
         if t.is_empty() {
             return Ok(None);
         }
         if t.len() > 32 {
-            return Err(format!("{name} has {} characters", t.len()));
+            return Err(RowProblem::TooLong { name, len: t.len() });
         }
         match t.parse::<f64>() {
             Ok(v) if v.is_finite() => Ok(Some(v)),
-            _ => Err(format!("{name} '{t}' is not a finite number")),
+            _ => Err(RowProblem::NotFinite {
+                name,
+                text: t.to_string(),
+            }),
         }
     };
     let want = grid.point(index);
-    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-        let v = number(k, axis)?.ok_or_else(|| format!("{axis} is empty"))?;
+    for (k, axis) in ["x", "y", "z"].into_iter().enumerate() {
+        let v = number(k, axis)?.ok_or(RowProblem::Empty(axis))?;
         if (v - want[k]).abs() > 1e-6 * (1.0 + want[k].abs()) {
-            return Err(format!(
-                "{axis} = {v} is not grid point {index}'s {axis} = {:.6} (rows out of order, or edited)",
-                want[k]
-            ));
+            return Err(RowProblem::OffGrid {
+                axis,
+                value: v,
+                index,
+                want: want[k],
+            });
         }
     }
     for (k, name) in [
@@ -321,7 +346,10 @@ fn check_row(fields: &[&str], grid: &RowGrid, index: usize) -> Result<(), String
         (9, "collision"),
     ] {
         if fields[k] != "0" && fields[k] != "1" {
-            return Err(format!("{name} '{}' is not 0 or 1", fields[k]));
+            return Err(RowProblem::NotAFlag {
+                name,
+                text: fields[k].to_string(),
+            });
         }
     }
     number(5, "margin_n")?;

@@ -22,8 +22,62 @@ use super::style::BAD;
 /// Messages at fields, by field label.
 pub type Notes = BTreeMap<String, String>;
 
-/// What the parser made of the last typed text: `Ok` taken as it was, `Err` the message.
-pub type Parsed = Cell<Option<Result<(), String>>>;
+/// What the parser made of the last typed text: `Ok` taken as it was, `Err` what was wrong.
+pub type Parsed = Cell<Option<Result<(), FieldNote>>>;
+
+/// What was wrong with a value for a field, and what the field did about it (the message shown
+/// under the field).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FieldNote {
+    /// A number outside the field's range: set to the nearest end.
+    #[error("{name}: {} is outside {}; set to {}", fmt_value(*value), range_text(range, unit), fmt_value(*set_to))]
+    OutOfRange {
+        /// The field.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// The value set.
+        set_to: f64,
+        /// The field's range.
+        range: RangeInclusive<f64>,
+        /// Its unit (may be empty).
+        unit: String,
+    },
+    /// Typed text that reads as an infinite number or NaN: the value was kept.
+    #[error("{name}: '{text}' is not a finite number; the value was kept")]
+    TypedNotFinite {
+        /// The field.
+        name: String,
+        /// What was typed.
+        text: String,
+    },
+    /// Typed text with a decimal comma: the value was kept.
+    #[error("{name}: '{text}' is not a number here: write the decimals after a point ({with_point}); the value was kept")]
+    DecimalComma {
+        /// The field.
+        name: String,
+        /// What was typed.
+        text: String,
+        /// The same with a point.
+        with_point: String,
+    },
+    /// Typed text that is no number: the value was kept.
+    #[error("{name}: '{text}' is not a number; the value was kept")]
+    NotANumber {
+        /// The field.
+        name: String,
+        /// What was typed.
+        text: String,
+    },
+    /// A value that was not finite (set from elsewhere): set to a valid one.
+    #[error("{name}: not a finite number; set to {}", fmt_value(*set_to))]
+    NotFinite {
+        /// The field.
+        name: String,
+        /// The value set.
+        set_to: f64,
+    },
+}
 
 /// A number written for a message: up to 4 decimals, no trailing zeros, never "-0".
 pub fn fmt_value(v: f64) -> String {
@@ -54,20 +108,21 @@ fn range_text(range: &RangeInclusive<f64>, unit: &str) -> String {
     }
 }
 
-/// The message for `value` outside `range`, set to `clamped`.
+/// The note for `value` outside `range`, set to `clamped`.
 pub fn out_of_range(
     name: &str,
     value: f64,
     clamped: f64,
     range: &RangeInclusive<f64>,
     unit: &str,
-) -> String {
-    format!(
-        "{name}: {} is outside {}; set to {}",
-        fmt_value(value),
-        range_text(range, unit),
-        fmt_value(clamped)
-    )
+) -> FieldNote {
+    FieldNote::OutOfRange {
+        name: name.to_owned(),
+        value,
+        set_to: clamped,
+        range: range.clone(),
+        unit: unit.to_owned(),
+    }
 }
 
 /// Parses typed text for the field `name`: whitespace ignored, `−` read as a minus. Writes what
@@ -95,25 +150,25 @@ pub fn checked_parser<'a>(
                 Some(c)
             }
             Ok(_) => {
-                out.set(Some(Err(format!(
-                    "{name}: '{}' is not a finite number; the value was kept",
-                    text.trim()
-                ))));
+                out.set(Some(Err(FieldNote::TypedNotFinite {
+                    name: name.to_owned(),
+                    text: text.trim().to_owned(),
+                })));
                 None
             }
             Err(_) if clean.replace(',', ".").parse::<f64>().is_ok() => {
-                out.set(Some(Err(format!(
-                    "{name}: '{}' is not a number here: write the decimals after a point ({}); the value was kept",
-                    text.trim(),
-                    clean.replace(',', ".")
-                ))));
+                out.set(Some(Err(FieldNote::DecimalComma {
+                    name: name.to_owned(),
+                    text: text.trim().to_owned(),
+                    with_point: clean.replace(',', "."),
+                })));
                 None
             }
             Err(_) => {
-                out.set(Some(Err(format!(
-                    "{name}: '{}' is not a number; the value was kept",
-                    text.trim()
-                ))));
+                out.set(Some(Err(FieldNote::NotANumber {
+                    name: name.to_owned(),
+                    text: text.trim().to_owned(),
+                })));
                 None
             }
         }
@@ -145,14 +200,14 @@ fn settle(
         if !value.is_finite() {
             *value = valid.start().max(0.0).min(*valid.end());
         }
-        result = Some(Err(format!(
-            "{name}: not a finite number; set to {}",
-            fmt_value(*value)
-        )));
+        result = Some(Err(FieldNote::NotFinite {
+            name: name.to_owned(),
+            set_to: *value,
+        }));
     }
     match result {
         Some(Err(e)) => {
-            notes.insert(name.to_owned(), e);
+            notes.insert(name.to_owned(), e.to_string());
         }
         Some(Ok(())) => {
             notes.remove(name);
@@ -253,7 +308,7 @@ pub fn drag_field(
 mod tests {
     use super::*;
 
-    fn parse(text: &str) -> (Option<f64>, Option<Result<(), String>>) {
+    fn parse(text: &str) -> (Option<f64>, Option<Result<(), FieldNote>>) {
         let out = Parsed::new(None);
         let v = checked_parser("x (m)", "m", -8.75..=8.75, &out)(text);
         (v, out.take())
@@ -265,7 +320,7 @@ mod tests {
         assert_eq!(parse("−1"), (Some(-1.0), Some(Ok(()))));
         let (v, note) = parse("10");
         assert_eq!(v, Some(8.75));
-        let note = note.expect("a note").expect_err("out of range");
+        let note = note.expect("a note").expect_err("out of range").to_string();
         assert!(
             note.contains("10 is outside -8.75 … 8.75 m; set to 8.75"),
             "{note}"
@@ -278,7 +333,7 @@ mod tests {
         ] {
             let (v, note) = parse(text);
             assert_eq!(v, None, "{text}");
-            let note = note.expect("a note").expect_err(text);
+            let note = note.expect("a note").expect_err(text).to_string();
             assert!(note.contains(says), "{text}: {note}");
         }
     }

@@ -5,7 +5,6 @@
 //! its own modules, which import no state: the model does not depend on the actions.
 
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::channel;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -16,6 +15,7 @@ use super::file_dialog::{
     egui_dialog_body, native_available, start_of, EguiDialog, Purpose, NATIVE_FAILED_WITHIN,
 };
 use super::inputs::Inputs;
+use super::job::Job;
 use super::scene_file::{SceneFile, SceneFileError};
 use super::session::{Action, Answer, Edit, RECENT_MAX};
 use super::state::ViewerState;
@@ -195,25 +195,21 @@ pub fn open_dialog(s: &mut ViewerState, purpose: Purpose) {
     let (dir, name) = start_of(&current);
     let d = &mut s.session.dialog;
     if native_available() && !d.native_failed {
-        let (tx, rx) = channel();
         let (dir2, name2) = (dir.clone(), name.clone());
-        let spawned = std::thread::Builder::new()
-            .name("cdpr-file-dialog".into())
-            .spawn(move || {
-                let started = Instant::now();
-                let dialog = rfd::FileDialog::new()
-                    .set_title(purpose.title())
-                    .set_directory(&dir2)
-                    .add_filter("TOML", &["toml"]);
-                let chosen = match purpose {
-                    Purpose::SaveSceneAs => dialog.set_file_name(&name2).save_file(),
-                    _ => dialog.pick_file(),
-                };
-                // The viewer may be gone already: nothing to do then.
-                let _ = tx.send((chosen, started.elapsed()));
-            });
-        if spawned.is_ok() {
-            d.native = Some((purpose, rx));
+        let asked = Job::spawn("file-dialog", move |_| {
+            let started = Instant::now();
+            let dialog = rfd::FileDialog::new()
+                .set_title(purpose.title())
+                .set_directory(&dir2)
+                .add_filter("TOML", &["toml"]);
+            let chosen = match purpose {
+                Purpose::SaveSceneAs => dialog.set_file_name(&name2).save_file(),
+                _ => dialog.pick_file(),
+            };
+            (chosen, started.elapsed())
+        });
+        if let Ok(job) = asked {
+            d.native = Some((purpose, job));
             return;
         }
     }
@@ -239,14 +235,14 @@ pub fn apply_choice(s: &mut ViewerState, purpose: Purpose, path: PathBuf) {
 
 /// Polls a native dialog and draws the egui one.
 pub fn dialog_ui(ctx: &egui::Context, s: &mut ViewerState) {
-    if let Some((purpose, rx)) = &s.session.dialog.native {
+    if let Some((purpose, job)) = &s.session.dialog.native {
         let purpose = *purpose;
-        match rx.try_recv() {
-            Ok((Some(path), _)) => {
+        match job.poll() {
+            Some(Ok((Some(path), _))) => {
                 s.session.dialog.native = None;
                 apply_choice(s, purpose, path);
             }
-            Ok((None, took)) => {
+            Some(Ok((None, took))) => {
                 s.session.dialog.native = None;
                 if took < NATIVE_FAILED_WITHIN {
                     // No portal or zenity answered: the egui dialog, now and from now on.
@@ -254,12 +250,12 @@ pub fn dialog_ui(ctx: &egui::Context, s: &mut ViewerState) {
                     open_dialog(s, purpose);
                 }
             }
-            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+            Some(Err(_)) => {
                 s.session.dialog.native = None;
                 s.session.dialog.native_failed = true;
                 open_dialog(s, purpose);
             }
-            Err(std::sync::mpsc::TryRecvError::Empty) => {
+            None => {
                 ctx.request_repaint_after(Duration::from_millis(100));
             }
         }

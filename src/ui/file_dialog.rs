@@ -13,7 +13,6 @@
 //! prompt.
 
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::Receiver;
 use std::time::Duration;
 
 use super::style::BAD;
@@ -58,7 +57,7 @@ pub struct EguiDialog {
 }
 
 /// A native dialog's answer: the path chosen (if any) and how long the dialog took.
-type NativeAnswer = Receiver<(Option<PathBuf>, Duration)>;
+type NativeAnswer = super::job::Job<(Option<PathBuf>, Duration)>;
 
 /// An open dialog, if any.
 #[derive(Default)]
@@ -110,9 +109,23 @@ pub(super) fn start_of(current: &str) -> (PathBuf, String) {
     (dir, name)
 }
 
+/// A folder that could not be listed, and why.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {source}", .dir.display())]
+pub struct ListError {
+    /// The folder.
+    pub dir: PathBuf,
+    /// Why.
+    #[source]
+    pub source: std::io::Error,
+}
+
 /// Entries of `dir`: folders, then `.toml` files, each sorted by name.
-pub fn list_dir(dir: &Path) -> Result<(Vec<String>, Vec<String>), String> {
-    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+pub fn list_dir(dir: &Path) -> Result<(Vec<String>, Vec<String>), ListError> {
+    let entries = std::fs::read_dir(dir).map_err(|source| ListError {
+        dir: dir.to_path_buf(),
+        source,
+    })?;
     let (mut dirs, mut files) = (Vec::new(), Vec::new());
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
@@ -151,7 +164,7 @@ pub(super) fn egui_dialog_body(ui: &mut Ui, d: &mut EguiDialog) -> Option<PathBu
         .auto_shrink([false, true])
         .show(ui, |ui| match &listing {
             Err(e) => {
-                ui.label(RichText::new(e).color(BAD));
+                ui.label(RichText::new(e.to_string()).color(BAD));
             }
             Ok((dirs, files)) => {
                 for name in dirs {

@@ -25,6 +25,7 @@ pub mod gizmo;
 pub mod history;
 pub mod host;
 pub mod inputs;
+pub mod job;
 pub mod motion;
 pub mod motion_panel;
 pub mod panels;

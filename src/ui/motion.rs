@@ -22,7 +22,6 @@
 //! hanging ([`MotionView::layers`]). The path is a scene layer coloured by margin.
 
 use std::path::Path as FsPath;
-use std::sync::mpsc::{self, Receiver, TryRecvError};
 
 use nalgebra::UnitQuaternion;
 
@@ -42,6 +41,8 @@ use crate::core::{
 use crate::render::path::{path_margin_scale, path_points, via_points, PathLayer, PathPoint};
 
 use super::inputs::PoseInput;
+pub use super::job::JobStatus;
+use super::job::{Job, JobError};
 
 /// Time between recorded simulation samples, s: 0 records every integration step (the full-rate
 /// series: a one-step spike is in the plots and on the timeline).
@@ -69,23 +70,8 @@ pub fn via_at(pose: &PoseInput, name: String) -> Via {
 }
 
 /// Reads a task file; the error says which file and what is wrong.
-pub fn load_task(path: &FsPath) -> Result<Task, String> {
-    Task::read(path).map_err(|e| e.to_string())
-}
-
-/// Where a background job stands.
-#[derive(Debug, Clone, PartialEq)]
-pub enum JobStatus {
-    /// Nothing asked yet.
-    Idle,
-    /// Running.
-    Running,
-    /// Cancel was pressed: the job's answer will be dropped.
-    Cancelled,
-    /// The last run finished.
-    Done,
-    /// The last run could not start or failed; why.
-    Failed(String),
+pub fn load_task(path: &FsPath) -> crate::core::Result<Task> {
+    Task::read(path)
 }
 
 /// What a trajectory was computed for: the planning robot and the task.
@@ -225,8 +211,8 @@ pub enum Source {
 /// What the assessment shown depends on beyond the inputs ([`MotionView::display_key`]).
 pub type DisplayKey = Option<(u64, Source, usize)>;
 
-type PlanMessage = Result<PlanOutcome, String>;
-type SimMessage = Result<(SimResult, f64), String>;
+type PlanMessage = crate::core::Result<PlanOutcome>;
+type SimMessage = crate::core::Result<(SimResult, f64)>;
 
 /// The Motion section's state.
 pub struct MotionView {
@@ -240,7 +226,7 @@ pub struct MotionView {
     pub plan_status: JobStatus,
     /// The last computed trajectory.
     pub plan: Option<PlanResult>,
-    plan_job: Option<(PlanKey, TensionMethod, Receiver<PlanMessage>)>,
+    plan_job: Option<(PlanKey, TensionMethod, Job<PlanMessage>)>,
     /// Bumped whenever `plan` changes.
     pub plan_generation: u64,
     /// The simulation's settings.
@@ -249,10 +235,10 @@ pub struct MotionView {
     pub sim_status: JobStatus,
     /// The last simulation.
     pub simulation: Option<SimOutcome>,
-    sim_job: Option<(u64, SimSettings, Receiver<SimMessage>)>,
+    sim_job: Option<(u64, SimSettings, Job<SimMessage>)>,
     /// The *Plan around obstacles* job.
     pub route_status: JobStatus,
-    route_job: Option<Receiver<Result<Vec<crate::core::trajectory::Via>, String>>>,
+    route_job: Option<Job<crate::core::Result<Vec<Via>>>>,
     /// A planned route replaced the waypoints: compute its trajectory at the next frame.
     pub route_ready: bool,
     /// The timeline's time, s.
@@ -350,19 +336,22 @@ impl MotionView {
     }
 
     /// Saves the task, naming `robot_source` as its robot, to `path` atomically.
-    pub fn save_task(&self, path: &FsPath, robot_source: &str) -> Result<(), String> {
+    pub fn save_task(
+        &self,
+        path: &FsPath,
+        robot_source: &str,
+    ) -> Result<(), crate::atomic_file::FileError> {
         let task = Task {
             robot: Some(robot_source.to_owned()),
             ..self.task.clone()
         };
         crate::atomic_file::write_atomic(path, task.to_toml().as_bytes())
-            .map_err(|e| format!("cannot save task {}: {e}", path.display()))
     }
 
     /// The robot a task is planned for: `robot` (the panel's limits and payload applied) with the
     /// task's payload and limits laid over it.
-    pub fn planning_robot(&self, robot: &Robot) -> Result<Robot, String> {
-        self.task.apply_to(robot).map_err(|e| e.to_string())
+    pub fn planning_robot(&self, robot: &Robot) -> crate::core::Result<Robot> {
+        self.task.apply_to(robot)
     }
 
     /// True while the trajectory is being computed.
@@ -379,17 +368,14 @@ impl MotionView {
     /// applied); the answer comes through [`MotionView::poll`].
     pub fn start_plan(&mut self, robot: &Robot) {
         self.plan_job = None;
-        let robot = match self.planning_robot(robot) {
+        let prepared = self.planning_robot(robot).and_then(|robot| {
+            let method = self.task.sample_options()?.method;
+            Ok((robot, method))
+        });
+        let (robot, method) = match prepared {
             Ok(r) => r,
             Err(e) => {
-                self.plan_status = JobStatus::Failed(e);
-                return;
-            }
-        };
-        let method = match self.task.sample_options() {
-            Ok(o) => o.method,
-            Err(e) => {
-                self.plan_status = JobStatus::Failed(e.to_string());
+                self.plan_status = JobStatus::Failed(e.into());
                 return;
             }
         };
@@ -398,18 +384,12 @@ impl MotionView {
             task: self.task.clone(),
         };
         let task = self.task.clone();
-        let (tx, rx) = mpsc::channel();
-        let spawned = std::thread::Builder::new()
-            .name("cdpr-trajectory".into())
-            .spawn(move || {
-                let _ = tx.send(plan_job(&task, &robot));
-            });
-        match spawned {
-            Ok(_) => {
-                self.plan_job = Some((key, method, rx));
-                self.plan_status = JobStatus::Running;
+        match Job::spawn("trajectory", move |_| plan_job(&task, &robot)) {
+            Ok(job) => {
+                self.plan_job = Some((key, method, job));
+                self.plan_status = JobStatus::RUNNING;
             }
-            Err(e) => self.plan_status = JobStatus::Failed(format!("cannot start a thread: {e}")),
+            Err(e) => self.plan_status = JobStatus::Failed(e),
         }
     }
 
@@ -428,13 +408,14 @@ impl MotionView {
         let robot = match self.planning_robot(robot) {
             Ok(r) => r,
             Err(e) => {
-                self.route_status = JobStatus::Failed(e);
+                self.route_status = JobStatus::Failed(e.into());
                 return;
             }
         };
         let vias = self.task.vias.clone();
         if vias.len() < 2 {
-            self.route_status = JobStatus::Failed("add two or more waypoints first".into());
+            self.route_status =
+                JobStatus::Failed(JobError::NotReady("add two or more waypoints first"));
             return;
         }
         let room = room.clone();
@@ -444,20 +425,13 @@ impl MotionView {
             Ok(crate::core::trajectory::ProfileKind::Trapezoid
                 | crate::core::trajectory::ProfileKind::SCurve)
         );
-        let (tx, rx) = mpsc::channel();
-        let spawned = std::thread::Builder::new()
-            .name("cdpr-route".into())
-            .spawn(move || {
-                let run = crate::core::request::planning::route(&robot, &room, &vias, blend)
-                    .map_err(|e| e.to_string());
-                let _ = tx.send(run);
-            });
-        match spawned {
-            Ok(_) => {
-                self.route_job = Some(rx);
-                self.route_status = JobStatus::Running;
+        let work = move |_: &_| crate::core::request::planning::route(&robot, &room, &vias, blend);
+        match Job::spawn("route", work) {
+            Ok(job) => {
+                self.route_job = Some(job);
+                self.route_status = JobStatus::RUNNING;
             }
-            Err(e) => self.route_status = JobStatus::Failed(format!("cannot start a thread: {e}")),
+            Err(e) => self.route_status = JobStatus::Failed(e),
         }
     }
 
@@ -478,25 +452,20 @@ impl MotionView {
             outcome: PlanOutcome::Timed { trajectory, .. },
         }) = &self.plan
         else {
-            self.sim_status = JobStatus::Failed("compute a trajectory first".into());
+            self.sim_status = JobStatus::Failed(JobError::NotReady("compute a trajectory first"));
             return;
         };
         let (robot, method, trajectory) = (key.robot.clone(), *method, trajectory.clone());
         // The task's winch limits bound the winches (as `cdpr simulate` applies them).
         let winch = sim_winch_limits(&key.task.winch_limits());
         let settings = self.sim;
-        let (tx, rx) = mpsc::channel();
-        let spawned = std::thread::Builder::new()
-            .name("cdpr-simulation".into())
-            .spawn(move || {
-                let _ = tx.send(sim_job(&robot, &trajectory, method, &settings, winch));
-            });
-        match spawned {
-            Ok(_) => {
-                self.sim_job = Some((self.plan_generation, settings, rx));
-                self.sim_status = JobStatus::Running;
+        let work = move |_: &_| sim_job(&robot, &trajectory, method, &settings, winch);
+        match Job::spawn("simulation", work) {
+            Ok(job) => {
+                self.sim_job = Some((self.plan_generation, settings, job));
+                self.sim_status = JobStatus::RUNNING;
             }
-            Err(e) => self.sim_status = JobStatus::Failed(format!("cannot start a thread: {e}")),
+            Err(e) => self.sim_status = JobStatus::Failed(e),
         }
     }
 
@@ -511,98 +480,73 @@ impl MotionView {
     /// came (the UI should draw again).
     pub fn poll(&mut self) -> bool {
         let mut changed = false;
-        if let Some(rx) = &self.route_job {
-            match rx.try_recv() {
-                Ok(Ok(vias)) => {
+        if let Some(answer) = self.route_job.as_ref().and_then(Job::poll) {
+            self.route_job = None;
+            changed = true;
+            match answer.and_then(|run| Ok(run?)) {
+                Ok(vias) => {
                     self.task.vias = vias;
                     self.selected = None;
                     self.route_status = JobStatus::Done;
-                    self.route_job = None;
                     self.route_ready = true;
-                    changed = true;
                 }
-                Ok(Err(e)) => {
-                    self.route_status = JobStatus::Failed(e);
-                    self.route_job = None;
-                    changed = true;
-                }
-                Err(TryRecvError::Empty) => {}
-                Err(TryRecvError::Disconnected) => {
-                    self.route_status =
-                        JobStatus::Failed("the planning thread stopped unexpectedly".into());
-                    self.route_job = None;
-                    changed = true;
+                Err(e) => self.route_status = JobStatus::Failed(e),
+            }
+        }
+        if let Some((key, method, job)) = &self.plan_job {
+            if let Some(answer) = job.poll() {
+                let (key, method) = (key.clone(), *method);
+                self.plan_job = None;
+                changed = true;
+                match answer.and_then(|run| Ok(run?)) {
+                    Ok(outcome) => self.take_plan(key, method, outcome),
+                    Err(e) => self.plan_status = JobStatus::Failed(e),
                 }
             }
         }
-        if let Some((key, method, rx)) = &self.plan_job {
-            match rx.try_recv() {
-                Ok(Ok(outcome)) => {
-                    let timed = matches!(outcome, PlanOutcome::Timed { .. });
-                    self.plan = Some(PlanResult {
-                        key: key.clone(),
-                        method: *method,
-                        outcome,
-                    });
-                    self.plan_generation += 1;
-                    self.plan_status = JobStatus::Done;
-                    self.plan_job = None;
-                    self.simulation = None;
-                    self.sim_job = None;
-                    self.sim_status = JobStatus::Idle;
-                    self.source = Source::Plan;
-                    self.time = 0.0;
-                    self.playing = false;
-                    self.showing = None;
-                    if timed {
-                        self.engage_pending = true;
+        if let Some((generation, settings, job)) = &self.sim_job {
+            if let Some(answer) = job.poll() {
+                let (generation, settings) = (*generation, *settings);
+                self.sim_job = None;
+                changed = true;
+                match answer.and_then(|run| Ok(run?)) {
+                    Ok((result, dt)) => {
+                        self.sim_status = JobStatus::Done;
+                        if generation == self.plan_generation {
+                            self.simulation = Some(sim_outcome(result, generation, settings, dt));
+                            self.source = Source::Simulation;
+                            self.engage_pending = true;
+                            self.generation += 1;
+                        }
                     }
-                    self.generation += 1;
-                    changed = true;
-                }
-                Ok(Err(e)) => {
-                    self.plan_status = JobStatus::Failed(e);
-                    self.plan_job = None;
-                    changed = true;
-                }
-                Err(TryRecvError::Empty) => {}
-                Err(TryRecvError::Disconnected) => {
-                    self.plan_status =
-                        JobStatus::Failed("the trajectory thread stopped unexpectedly".into());
-                    self.plan_job = None;
-                    changed = true;
-                }
-            }
-        }
-        if let Some((generation, settings, rx)) = &self.sim_job {
-            match rx.try_recv() {
-                Ok(Ok((result, dt))) => {
-                    let (generation, settings) = (*generation, *settings);
-                    self.sim_job = None;
-                    self.sim_status = JobStatus::Done;
-                    if generation == self.plan_generation {
-                        self.simulation = Some(sim_outcome(result, generation, settings, dt));
-                        self.source = Source::Simulation;
-                        self.engage_pending = true;
-                        self.generation += 1;
-                    }
-                    changed = true;
-                }
-                Ok(Err(e)) => {
-                    self.sim_status = JobStatus::Failed(e);
-                    self.sim_job = None;
-                    changed = true;
-                }
-                Err(TryRecvError::Empty) => {}
-                Err(TryRecvError::Disconnected) => {
-                    self.sim_status =
-                        JobStatus::Failed("the simulation thread stopped unexpectedly".into());
-                    self.sim_job = None;
-                    changed = true;
+                    Err(e) => self.sim_status = JobStatus::Failed(e),
                 }
             }
         }
         changed
+    }
+
+    /// A trajectory has come: it replaces the last one (and its simulation) and plays from 0.
+    fn take_plan(&mut self, key: PlanKey, method: TensionMethod, outcome: PlanOutcome) {
+        let timed = matches!(outcome, PlanOutcome::Timed { .. });
+        self.plan = Some(PlanResult {
+            key,
+            method,
+            outcome,
+        });
+        self.plan_generation += 1;
+        self.plan_status = JobStatus::Done;
+        self.simulation = None;
+        self.sim_job = None;
+        self.sim_status = JobStatus::Idle;
+        self.source = Source::Plan;
+        self.time = 0.0;
+        self.playing = false;
+        self.showing = None;
+        if timed {
+            self.engage_pending = true;
+        }
+        self.generation += 1;
     }
 
     /// Forgets everything computed (a new robot): drops the jobs, the trajectory and the
@@ -883,8 +827,8 @@ impl MotionView {
 }
 
 fn plan_job(task: &Task, robot: &Robot) -> PlanMessage {
-    let opts = task_verify_options(task).map_err(|e| e.to_string())?;
-    let (run, check) = run_task(task, robot, &opts).map_err(|e| e.to_string())?;
+    let opts = task_verify_options(task)?;
+    let (run, check) = run_task(task, robot, &opts)?;
     match run {
         TaskRun::Timed {
             trajectory,
@@ -911,20 +855,20 @@ fn plan_job(task: &Task, robot: &Robot) -> PlanMessage {
 
 /// The robots of a simulation: the planned one, and the one that really moves (EA and payload
 /// of the settings).
-fn sim_robots(planned: &Robot, s: &SimSettings) -> Result<(Robot, Robot), String> {
+fn sim_robots(planned: &Robot, s: &SimSettings) -> crate::core::Result<(Robot, Robot)> {
     let mut planned = planned.clone();
     if let Some(ea) = s.stiffness {
         if !(ea.is_finite() && (1.0..=1e12).contains(&ea)) {
-            return Err(format!(
+            return Err(crate::core::Error::Invalid(format!(
                 "the cable stiffness EA must be within 1 … 1e12 N, got {ea}"
-            ));
+            )));
         }
         for c in &mut planned.cables {
             c.properties.axial_stiffness = ea;
         }
     }
     let actual = match s.actual_payload {
-        Some(m) => planned.with_payload_mass(m).map_err(|e| e.to_string())?,
+        Some(m) => planned.with_payload_mass(m)?,
         None => planned.clone(),
     };
     Ok((planned, actual))
@@ -949,24 +893,24 @@ fn sim_job(
         winch,
         applied: Wrench::zero(),
     };
-    let model = SimModel::new(&actual, options(DEFAULT_DT)).map_err(|e| e.to_string())?;
+    let model = SimModel::new(&actual, options(DEFAULT_DT))?;
     let mut plan = SimPlan::new(trajectory, &planned, Wrench::zero(), method);
-    let stable = stable_step(&model, &mut plan, 50).map_err(|e| e.to_string())?;
+    let stable = stable_step(&model, &mut plan, 50)?;
     let dt = if DEFAULT_DT <= stable.dt_max {
         DEFAULT_DT
     } else {
         0.8 * stable.dt_max
     };
     if dt < 1e-6 {
-        return Err(format!(
+        return Err(crate::core::Error::Invalid(format!(
             "the cables are too stiff to simulate here (highest natural frequency {:.0} rad/s); lower EA",
             stable.omega_max
-        ));
+        )));
     }
     let model = if dt == DEFAULT_DT {
         model
     } else {
-        SimModel::new(&actual, options(dt)).map_err(|e| e.to_string())?
+        SimModel::new(&actual, options(dt))?
     };
     let control_dt = match controller {
         Controller::ComputedTorque(_) => 1e-3_f64.max(dt),
@@ -982,8 +926,7 @@ fn sim_job(
             control_dt,
             initial: None,
         },
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     Ok((result, dt))
 }
 
@@ -1121,7 +1064,7 @@ mod tests {
             .collect();
         assert_eq!(names.len(), 1, "{names:?}");
         std::fs::write(&path, "[[via]]\nposition = [1, 2]\n").expect("write");
-        let e = load_task(&path).expect_err("bad file");
+        let e = load_task(&path).expect_err("bad file").to_string();
         assert!(e.contains("t.toml"), "{e}");
     }
 

@@ -27,17 +27,16 @@ use super::workspace_panel::margin_bar;
 mod task_file;
 mod timeline;
 use task_file::task_file_ui;
-pub use task_file::{load_task_action, load_task_into};
+pub use task_file::{load_task_action, load_task_into, TaskFileError};
 use timeline::sim_limit;
 pub use timeline::{min_max_thinned, thinned, timeline_ui};
 
 /// The viewer's robot with the panel's payload and limits (what a trajectory is planned for,
 /// before the task's own payload and limits).
-fn panel_robot(s: &ViewerState) -> Result<crate::core::Robot, String> {
+fn panel_robot(s: &ViewerState) -> crate::core::Result<crate::core::Robot> {
     s.inputs
         .scenario(&s.robot_file)
         .and_then(|sc| sc.robot_with_overrides())
-        .map_err(|e| e.to_string())
 }
 
 /// Most points per plotted line (samples are thinned evenly).
@@ -289,7 +288,7 @@ fn waypoints_ui(ui: &mut Ui, s: &mut ViewerState) {
 pub fn compute_action(s: &mut ViewerState) {
     match panel_robot(s) {
         Ok(robot) => s.motion.start_plan(&robot),
-        Err(e) => s.motion.plan_status = JobStatus::Failed(e),
+        Err(e) => s.motion.plan_status = JobStatus::Failed(e.into()),
     }
 }
 
@@ -448,7 +447,7 @@ fn settings_ui(ui: &mut Ui, s: &mut ViewerState) {
 
 fn status_line(ui: &mut Ui, what: &str, status: &JobStatus) {
     match status {
-        JobStatus::Running => {
+        JobStatus::Running { .. } => {
             ui.horizontal(|ui| {
                 ui.spinner();
                 ui.label(format!("{what}…"));
@@ -504,7 +503,7 @@ fn compute_ui(ui: &mut Ui, s: &mut ViewerState) {
         {
             match panel_robot(s) {
                 Ok(robot) => s.motion.start_route(&robot, &s.inputs.room),
-                Err(e) => s.motion.route_status = JobStatus::Failed(e),
+                Err(e) => s.motion.route_status = JobStatus::Failed(e.into()),
             }
         }
         if room {

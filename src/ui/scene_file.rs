@@ -156,21 +156,18 @@ impl SceneFile {
 
     /// An error naming the first bad value.
     pub fn check(&self) -> Result<(), SceneFileError> {
-        self.check_values().map_err(SceneFileError::Value)
-    }
-
-    fn check_values(&self) -> Result<(), String> {
+        let bad = SceneFileError::Value;
         if self.version != SCENE_VERSION {
-            return Err(format!(
+            return Err(bad(format!(
                 "version {} is not supported (this viewer reads version {SCENE_VERSION})",
                 self.version
-            ));
+            )));
         }
         let finite = |what: &str, v: &[f64]| {
             if v.iter().all(|x| x.is_finite()) {
                 Ok(())
             } else {
-                Err(format!("{what} must be finite numbers, got {v:?}"))
+                Err(bad(format!("{what} must be finite numbers, got {v:?}")))
             }
         };
         finite("pose.position", &self.pose.position)?;
@@ -182,43 +179,47 @@ impl SceneFile {
         let g = &self.grasp;
         finite("grasp", &[g.object_mass, g.mu, g.gamma, g.squeeze])?;
         if self.wrench.payload_mass.is_nan() || self.wrench.payload_mass < 0.0 {
-            return Err(format!(
+            return Err(bad(format!(
                 "wrench.payload_mass must be >= 0 kg, got {}",
                 self.wrench.payload_mass
-            ));
+            )));
         }
         let l = &self.limits;
         if !(l.min.is_finite() && l.min >= 0.0 && !l.max.is_nan() && l.max > l.min) {
-            return Err(format!(
+            return Err(bad(format!(
                 "limits must satisfy 0 <= min < max, got min {} max {}",
                 l.min, l.max
-            ));
+            )));
         }
         for (k, c) in self.cable_limits.iter().enumerate() {
             if c.cable == 0 {
-                return Err("cable_limits: cables are numbered from 1, got cable 0".into());
-            }
-            if self.cable_limits[..k].iter().any(|d| d.cable == c.cable) {
-                return Err(format!(
-                    "cable_limits: cable {} is listed twice; keep one",
-                    c.cable
+                return Err(bad(
+                    "cable_limits: cables are numbered from 1, got cable 0".into()
                 ));
             }
+            if self.cable_limits[..k].iter().any(|d| d.cable == c.cable) {
+                return Err(bad(format!(
+                    "cable_limits: cable {} is listed twice; keep one",
+                    c.cable
+                )));
+            }
             c.limits()
-                .map_err(|e| format!("cable_limits: cable {}: {e}", c.cable))?;
+                .map_err(|e| bad(format!("cable_limits: cable {}: {e}", c.cable)))?;
         }
         if !SAG_EXAGGERATION.contains(&self.sag_exaggeration) {
-            return Err(format!(
+            return Err(bad(format!(
                 "sag_exaggeration must be a number from {} to {}, got {}",
                 SAG_EXAGGERATION.start(),
                 SAG_EXAGGERATION.end(),
                 self.sag_exaggeration
-            ));
+            )));
         }
         let c = &self.camera;
         let cam = [c.azimuth_deg, c.elevation_deg, c.distance, c.fov_y_deg];
         if !(c.target.iter().chain(&cam).all(|x| x.is_finite()) && c.distance > 0.0) {
-            return Err("camera values must be finite and the distance > 0".into());
+            return Err(bad(
+                "camera values must be finite and the distance > 0".into()
+            ));
         }
         Ok(())
     }

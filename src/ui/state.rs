@@ -236,7 +236,7 @@ impl ViewerState {
 
     /// Switches to the robot `source` (built-in name or path). On failure the current robot stays
     /// and the error is shown and returned.
-    pub fn open_robot(&mut self, source: &str) -> Result<(), String> {
+    pub fn open_robot(&mut self, source: &str) -> crate::core::Result<()> {
         match load_robot(source.trim()) {
             Ok(robot) => {
                 self.set_robot(robot, source.trim());
@@ -250,9 +250,11 @@ impl ViewerState {
                 Ok(())
             }
             Err(e) => {
-                let text = format!("could not open robot '{}': {e}", source.trim());
-                self.say(text.clone(), true);
-                Err(text)
+                self.say(
+                    format!("could not open robot '{}': {e}", source.trim()),
+                    true,
+                );
+                Err(e)
             }
         }
     }

@@ -17,8 +17,6 @@
 //! orientation or load change. The module knows the inputs, not the viewer's state: the state
 //! hands it the robot and inputs it needs.
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc::{self, Receiver, TryRecvError};
 use std::sync::Arc;
 
 use crate::core::workspace::{
@@ -31,6 +29,7 @@ use crate::render::mesh::Mesh;
 use crate::render::scene::{surface_mesh, LayerPoint, PointLayer};
 
 use super::inputs::{CableLimitsInput, Inputs, LimitsInput, WrenchInput};
+use super::job::{Job, Progress};
 
 /// Most workspace points drawn at once (more are subsampled evenly). Each sphere costs about
 /// 60 µs of a lavapipe frame (900×700: 40 ms bare, 260 ms with 4000, 740 ms with 11 700), so the
@@ -83,9 +82,9 @@ pub fn workspace_request(
     robot: &Robot,
     inputs: &Inputs,
     resolution: usize,
-) -> Result<(WorkspaceGrid, WorkspaceOptions), String> {
-    let pose = inputs.pose.to_pose().map_err(|e| e.to_string())?;
-    let grid = WorkspaceGrid::with_resolution(robot, resolution).map_err(|e| e.to_string())?;
+) -> crate::core::Result<(WorkspaceGrid, WorkspaceOptions)> {
+    let pose = inputs.pose.to_pose()?;
+    let grid = WorkspaceGrid::with_resolution(robot, resolution)?;
     let options = WorkspaceOptions {
         orientations: vec![pose.rotation],
         wrench: inputs.workspace_wrench(),
@@ -97,6 +96,17 @@ pub fn workspace_request(
         room: inputs.room.clone(),
     };
     Ok((grid, options))
+}
+
+/// Why the workspace points could not be exported.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    /// There is nothing to export yet.
+    #[error("export: compute the workspace first")]
+    NoResult,
+    /// The file cannot be written (its name, its folder, the disk).
+    #[error("export: {0}")]
+    File(#[from] crate::atomic_file::FileError),
 }
 
 /// One feasible grid point.
@@ -125,39 +135,18 @@ pub struct WorkspaceResult {
     pub margin_scale: f64,
 }
 
-/// Where the workspace computation stands.
-#[derive(Debug, Clone, PartialEq)]
-pub enum JobStatus {
-    /// Nothing asked yet.
-    Idle,
-    /// Running: points done of the total.
-    Running {
-        /// Points done.
-        done: usize,
-        /// Points in the grid.
-        total: usize,
-        /// Cancel was pressed; waiting for the thread to stop.
-        cancelling: bool,
-    },
-    /// The last run was cancelled (no result from it).
-    Cancelled,
-    /// The last run finished.
-    Done,
-    /// The last run could not start or failed; why.
-    Failed(String),
-}
+pub use super::job::JobStatus;
 
 enum JobMessage {
     Done(Box<WorkspaceResult>),
     Cancelled,
 }
 
-struct Job {
+/// A run in progress: what for, how many points, the job.
+struct Run {
     key: WorkspaceKey,
     total: usize,
-    progress: Arc<AtomicUsize>,
-    cancel: Arc<AtomicBool>,
-    rx: Receiver<JobMessage>,
+    job: Job<JobMessage>,
 }
 
 /// Which points to draw: all, or one grid layer across an axis.
@@ -187,7 +176,7 @@ pub struct WorkspaceView {
     pub status: JobStatus,
     /// The last finished result (kept while a new one runs).
     pub result: Option<WorkspaceResult>,
-    job: Option<Job>,
+    job: Option<Run>,
     /// The points to draw (slice and cap applied); rebuilt when `drawn_for` changes.
     drawn: Vec<LayerPoint>,
     /// Their radius, m.
@@ -255,53 +244,38 @@ impl WorkspaceView {
         let (grid, options) = match workspace_request(robot, inputs, resolution) {
             Ok(r) => r,
             Err(e) => {
-                self.status = JobStatus::Failed(e);
+                self.status = JobStatus::Failed(e.into());
                 return;
             }
         };
         let robot = robot.clone();
         let total = grid.len();
-        let progress = Arc::new(AtomicUsize::new(0));
-        let cancel = Arc::new(AtomicBool::new(false));
-        let (tx, rx) = mpsc::channel();
         let job_key = key.clone();
-        let (p, c) = (progress.clone(), cancel.clone());
         let repaint = self.repaint.clone();
-        let spawned = std::thread::Builder::new()
-            .name("cdpr-workspace".into())
-            .spawn(move || {
-                let message = run_job(&robot, &grid, &options, job_key, &p, &c, repaint.as_ref());
-                // The viewer may have gone or started another run: nobody to tell.
-                let _ = tx.send(message);
-                if let Some(ctx) = &repaint {
-                    ctx.request_repaint();
-                }
-            });
-        match spawned {
-            Ok(_) => {
-                self.job = Some(Job {
-                    key,
-                    total,
-                    progress,
-                    cancel,
-                    rx,
-                });
+        let work = move |progress: &Progress| {
+            let message = run_job(&robot, &grid, &options, job_key, progress, repaint.as_ref());
+            if let Some(ctx) = &repaint {
+                ctx.request_repaint();
+            }
+            message
+        };
+        match Job::spawn("workspace", work) {
+            Ok(job) => {
+                self.job = Some(Run { key, total, job });
                 self.status = JobStatus::Running {
                     done: 0,
                     total,
                     cancelling: false,
                 };
             }
-            Err(e) => {
-                self.status = JobStatus::Failed(format!("cannot start a thread: {e}"));
-            }
+            Err(e) => self.status = JobStatus::Failed(e),
         }
     }
 
     /// Asks the run in progress to stop (it reports back through [`WorkspaceView::poll`]).
     pub fn cancel(&mut self) {
-        if let Some(job) = &self.job {
-            job.cancel.store(true, Ordering::Relaxed);
+        if let Some(run) = &self.job {
+            run.job.progress().cancel();
             if let JobStatus::Running { cancelling, .. } = &mut self.status {
                 *cancelling = true;
             }
@@ -310,30 +284,30 @@ impl WorkspaceView {
 
     /// Takes the run's answer if it has come, else updates the progress. Never blocks.
     pub fn poll(&mut self) {
-        let Some(job) = &self.job else {
+        let Some(run) = &self.job else {
             return;
         };
-        match job.rx.try_recv() {
-            Ok(JobMessage::Done(result)) => {
+        match run.job.poll() {
+            Some(Ok(JobMessage::Done(result))) => {
                 self.result = Some(*result);
                 self.result_generation += 1;
                 self.status = JobStatus::Done;
                 self.job = None;
             }
-            Ok(JobMessage::Cancelled) => {
+            Some(Ok(JobMessage::Cancelled)) => {
                 self.status = JobStatus::Cancelled;
                 self.job = None;
             }
-            Err(TryRecvError::Empty) => {
-                let cancelling = job.cancel.load(Ordering::Relaxed);
+            None => {
+                let progress = run.job.progress();
                 self.status = JobStatus::Running {
-                    done: job.progress.load(Ordering::Relaxed).min(job.total),
-                    total: job.total,
-                    cancelling,
+                    done: progress.done().min(run.total),
+                    total: run.total,
+                    cancelling: progress.is_cancelled(),
                 };
             }
-            Err(TryRecvError::Disconnected) => {
-                self.status = JobStatus::Failed("the workspace thread stopped unexpectedly".into());
+            Some(Err(e)) => {
+                self.status = JobStatus::Failed(e);
                 self.job = None;
             }
         }
@@ -341,7 +315,7 @@ impl WorkspaceView {
 
     /// The key of the run in progress, if any.
     pub fn running_key(&self) -> Option<&WorkspaceKey> {
-        self.job.as_ref().map(|j| &j.key)
+        self.job.as_ref().map(|r| &r.key)
     }
 
     /// True when the result was computed for other inputs (or another robot) than these.
@@ -405,12 +379,11 @@ impl WorkspaceView {
     /// Writes the result's feasible points to `path` as PLY or CSV, by its extension (`robot`
     /// names it in the PLY header), atomically; returns how many. An error says why (no result,
     /// not a `.ply` or `.csv` name, the folder cannot be written).
-    pub fn export(&self, robot: &str, path: &std::path::Path) -> Result<usize, String> {
+    pub fn export(&self, robot: &str, path: &std::path::Path) -> Result<usize, ExportError> {
         let Some(r) = &self.result else {
-            return Err("export: compute the workspace first".into());
+            return Err(ExportError::NoResult);
         };
-        crate::atomic_file::check_output("export file", path, &["ply", "csv"])
-            .map_err(|e| format!("export: {e}"))?;
+        crate::atomic_file::check_output("export file", path, &["ply", "csv"])?;
         let points: Vec<([f64; 3], f64)> =
             r.points.iter().map(|p| (p.position, p.margin)).collect();
         let csv = path
@@ -421,7 +394,7 @@ impl WorkspaceView {
         } else {
             crate::workspace_export::ply_bytes(robot, &points, r.margin_scale)
         };
-        crate::atomic_file::write_atomic(path, &bytes).map_err(|e| format!("export: {e}"))?;
+        crate::atomic_file::write_atomic(path, &bytes)?;
         Ok(points.len())
     }
 
@@ -452,21 +425,20 @@ fn run_job(
     grid: &WorkspaceGrid,
     options: &WorkspaceOptions,
     key: WorkspaceKey,
-    progress: &AtomicUsize,
-    cancel: &AtomicBool,
+    progress: &Progress,
     repaint: Option<&egui::Context>,
 ) -> JobMessage {
     struct Stop;
     let mut points = Vec::new();
     let report = |n: usize| {
-        progress.store(n, Ordering::Relaxed);
+        progress.set(n);
         // A frame to show the progress (egui merges requests, so this is cheap).
         if let Some(ctx) = repaint {
             ctx.request_repaint_after(std::time::Duration::from_millis(50));
         }
     };
     let sink = |chunk: &[crate::core::workspace::PointResult]| {
-        if cancel.load(Ordering::Relaxed) {
+        if progress.is_cancelled() {
             return Err(Stop);
         }
         for r in chunk.iter().filter(|r| r.feasible) {

@@ -169,7 +169,7 @@ fn export_ui(ui: &mut Ui, s: &mut ViewerState) {
                 format!("exported {n} feasible points to {}", path.display()),
                 false,
             ),
-            Err(e) => s.say(e, true),
+            Err(e) => s.say(e.to_string(), true),
         }
     }
 }

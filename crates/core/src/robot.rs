@@ -335,8 +335,8 @@ impl Robot {
                 )));
             }
         }
-        check_inertia("platform inertia", &p.inertia).map_err(err)?;
-        check_inertia("payload inertia", &self.payload_inertia).map_err(err)?;
+        check_inertia("platform inertia", &p.inertia).map_err(|e| err(e.to_string()))?;
+        check_inertia("payload inertia", &self.payload_inertia).map_err(|e| err(e.to_string()))?;
         if !finite3(&p.size) || p.size.iter().any(|&x| x <= 0.0) || !finite3(&p.box_center) {
             return Err(err(
                 "platform size must be three positive lengths in m".into()
@@ -468,13 +468,13 @@ impl Robot {
 
 /// An inertia matrix must be symmetric and positive semi-definite, and satisfy the triangle
 /// inequalities of its principal moments (I1 + I2 ≥ I3): any real body's does.
-fn check_inertia(what: &str, inertia: &Matrix3<f64>) -> std::result::Result<(), String> {
+fn check_inertia(what: &str, inertia: &Matrix3<f64>) -> Result<()> {
     if !inertia.iter().all(|x| x.is_finite()) {
-        return Err(format!("{what} must be finite"));
+        return Err(Error::Invalid(format!("{what} must be finite")));
     }
     let scale = inertia.abs().max().max(1e-300);
     if (inertia - inertia.transpose()).abs().max() > 1e-9 * scale {
-        return Err(format!("{what} must be symmetric"));
+        return Err(Error::Invalid(format!("{what} must be symmetric")));
     }
     if inertia.abs().max() == 0.0 {
         return Ok(());
@@ -482,16 +482,16 @@ fn check_inertia(what: &str, inertia: &Matrix3<f64>) -> std::result::Result<(), 
     let eig = inertia.symmetric_eigenvalues();
     let tol = 1e-9 * scale;
     if eig.iter().any(|&e| e < -tol) {
-        return Err(format!(
+        return Err(Error::Invalid(format!(
             "{what} must be positive semi-definite (its principal moments are {:.6}, {:.6}, {:.6} kg·m²)",
             eig[0], eig[1], eig[2]
-        ));
+        )));
     }
     let (a, b, c) = (eig[0], eig[1], eig[2]);
     if a + b < c - tol || a + c < b - tol || b + c < a - tol {
-        return Err(format!(
+        return Err(Error::Invalid(format!(
             "{what}: the principal moments {a:.6}, {b:.6}, {c:.6} kg·m² break the triangle inequality (no real body has them)"
-        ));
+        )));
     }
     Ok(())
 }

@@ -126,7 +126,7 @@ impl ClarabelTensionSolver {
             }
             None => match build(structure, &finite_max, &b, lp) {
                 Ok(solver) => self.solvers.entry(key).or_insert(solver),
-                Err(reason) => return failed(structure, wrench, method, reason),
+                Err(reason) => return failed(structure, wrench, method, reason.to_string()),
             },
         };
         solver.solve();
@@ -210,7 +210,7 @@ fn build(
     finite_max: &[bool],
     b: &[f64],
     lp: bool,
-) -> Result<DefaultSolver<f64>, String> {
+) -> Result<DefaultSolver<f64>, clarabel::solver::SolverError> {
     let n = structure.ncols();
     let n_max = finite_max.iter().filter(|&&f| f).count();
     let p = if lp {
@@ -226,5 +226,5 @@ fn build(
         SupportedConeT::ZeroConeT(6),
         SupportedConeT::NonnegativeConeT(n + n_max),
     ];
-    DefaultSolver::new(&p, &q, &a, b, &cones, settings()).map_err(|e| e.to_string())
+    DefaultSolver::new(&p, &q, &a, b, &cones, settings())
 }
