@@ -23,6 +23,7 @@ use crate::core::tension::TensionMethod;
 use crate::core::{Stage, Verdict};
 use crate::numbers::{fixed, signed};
 
+use super::command::Command;
 use super::fields::{drag_field, fmt_value, note_ui, slider_field, Field, Notes};
 use super::file_actions::open_dialog;
 use super::file_actions::{load_action, save_action};
@@ -220,17 +221,25 @@ pub fn scene_file_ui(ui: &mut Ui, s: &mut ViewerState) {
     let r = ui.add(egui::TextEdit::singleline(&mut s.view.scene_path).desired_width(230.0));
     r.widget_info(|| egui::WidgetInfo::labeled(egui::Role::TextInput, true, "scene file"));
     ui.horizontal(|ui| {
-        if ui.button("Save scene").on_hover_text("Ctrl+S").clicked() {
+        if ui
+            .button("Save scene")
+            .on_hover_text(Command::SaveScene.key_text())
+            .clicked()
+        {
             save_action(s);
         }
         if ui
             .button("Save as…")
-            .on_hover_text("Ctrl+Shift+S")
+            .on_hover_text(Command::SaveSceneAs.key_text())
             .clicked()
         {
             open_dialog(s, Purpose::SaveSceneAs);
         }
-        if ui.button("Load scene").on_hover_text("Ctrl+O").clicked() {
+        if ui
+            .button("Load scene")
+            .on_hover_text(Command::LoadScene.key_text())
+            .clicked()
+        {
             load_action(s);
         }
         if ui
@@ -292,20 +301,24 @@ pub fn pose_ui(ui: &mut Ui, s: &mut ViewerState) {
         s.say("a pose value was not a finite number; it was reset", true);
     }
     ui.horizontal(|ui| {
-        if ui.button("Home").on_hover_text("H").clicked() {
+        if ui
+            .button("Home")
+            .on_hover_text(Command::Home.key_text())
+            .clicked()
+        {
             s.reset_home();
         }
         let undo = s.history.undo_len() > 0;
         if ui
             .add_enabled(undo, egui::Button::new("Undo"))
-            .on_hover_text("Ctrl+Z")
+            .on_hover_text(Command::Undo.key_text())
             .clicked()
         {
             s.undo();
         }
         if ui
             .add_enabled(s.history.redo_len() > 0, egui::Button::new("Redo"))
-            .on_hover_text("Ctrl+Y / Ctrl+Shift+Z")
+            .on_hover_text(Command::Redo.key_text())
             .clicked()
         {
             s.redo();
@@ -772,69 +785,4 @@ pub fn grasp_ui(ui: &mut Ui, s: &mut ViewerState) {
             });
         }
     }
-}
-
-/// The help window's text: shortcuts and mouse.
-pub const HELP: &[(&str, &str)] = &[
-    (
-        "left-drag platform / arrows",
-        "move the platform (view plane / one axis)",
-    ),
-    (
-        "left-drag rings",
-        "rotate about the platform's x, y, z axes",
-    ),
-    ("Ctrl + drag", "snap: 5 cm steps, 5° on a ring"),
-    ("left-drag empty space", "orbit"),
-    ("right- or middle-drag", "pan"),
-    ("wheel", "zoom towards the cursor"),
-    ("F", "fit the robot in view"),
-    (
-        "1 2 3 4",
-        "iso (perspective); front, top, side (orthographic)",
-    ),
-    ("5", "perspective / orthographic"),
-    ("view cube", "click a face: that orthographic view"),
-    ("H", "platform to home"),
-    ("G", "hide / show the pose gizmo"),
-    ("[ / ]", "smaller / larger pose gizmo (or the slider below)"),
-    (
-        "arrows / PgUp PgDn",
-        "nudge the platform 1 cm along x, y / z (Shift: 10 cm)",
-    ),
-    ("hover a cable", "its tension, limits and length"),
-    ("click a cable", "edit its own min / max tension"),
-    ("Ctrl+Z", "undo an edit (pose, load, robot, scene loaded)"),
-    ("Ctrl+Y, Ctrl+Shift+Z", "redo"),
-    ("Ctrl+S / Ctrl+O", "save / load the scene file"),
-    ("Space", "play / pause the motion timeline"),
-    ("Ctrl+Shift+S", "save the scene as…"),
-    ("Ctrl+Q", "quit (asks first when changes are unsaved)"),
-    ("F1 or ?", "this help"),
-    ("F3", "frame-time overlay"),
-];
-
-/// The help window, with the gizmo size setting (`gizmo_scale`, times the default).
-pub fn help_window(ctx: &egui::Context, open: &mut bool, gizmo_scale: &mut f32) {
-    egui::Window::new("Help")
-        .open(open)
-        .order(egui::Order::Tooltip)
-        .resizable(false)
-        .collapsible(false)
-        .default_pos([340.0, 60.0])
-        .show(ctx, |ui| {
-            egui::Grid::new("help").striped(true).show(ui, |ui| {
-                for (k, v) in HELP {
-                    ui.label(RichText::new(*k).monospace().strong());
-                    ui.label(*v);
-                    ui.end_row();
-                }
-            });
-            ui.add(
-                egui::Slider::new(gizmo_scale, super::gizmo::GIZMO_SCALE)
-                    .logarithmic(true)
-                    .max_decimals(2)
-                    .text("gizmo size ×"),
-            );
-        });
 }

@@ -622,3 +622,39 @@ fn save_as_in_the_egui_dialog_writes_the_file_and_names_the_window() {
     h.run();
     assert!(!h.state().session.dialog.is_open());
 }
+
+/// The help window lists every keyboard command from the one table that runs them
+/// (`ui::command`): its keys as the tooltips write them and its line; `?` opens it as F1 does,
+/// Esc closes it. Ctrl+Shift+S is "save as" (a dialog), never "save" as well.
+#[test]
+fn the_help_lists_every_command_and_the_keys_do_what_it_says() {
+    use cdpr::ui::command::Command;
+    let mut state = ViewerState::seed();
+    // The egui dialog (a native one would wait for the desktop).
+    state.session.dialog.native_failed = true;
+    let mut h = tall_harness(state);
+    h.run();
+    h.key_press_modifiers(Modifiers::SHIFT, Key::Questionmark);
+    h.run();
+    assert!(h.state().view.show_help);
+    for c in Command::ALL {
+        let keys = c.key_text();
+        assert!(h.query_all_by_label(&keys).next().is_some(), "{keys}");
+        h.get_by_label(c.help());
+    }
+    h.get_by_label("Ctrl+Shift+S");
+    h.get_by_label("save the scene as…");
+    h.key_press(Key::Escape);
+    h.run();
+    assert!(!h.state().view.show_help);
+    // Save as opens the dialog and saves nothing yet.
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::S);
+    h.run();
+    assert!(h.state().session.dialog.is_open());
+    assert!(h.state().session.document.is_none(), "saved as well");
+    assert!(
+        h.state().view.message.is_none(),
+        "{:?}",
+        h.state().view.message
+    );
+}
