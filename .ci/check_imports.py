@@ -23,7 +23,6 @@ MAX_LINES = 700
 LONG_FILES = {
     "src/ui/panels.rs": 788,
     "src/ui/motion_panel.rs": 779,
-    "src/ui/motion.rs": 957,
     "src/render/renderer.rs": 928,
 }
 
