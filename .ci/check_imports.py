@@ -21,7 +21,6 @@ MAX_LINES = 700
 # Files still longer, each with the length it may not exceed: the list only shrinks (a file that
 # fits again must leave it). Splitting them by concept is the open part of issue #24.
 LONG_FILES = {
-    "src/ui/motion_panel.rs": 779,
     "src/render/renderer.rs": 928,
 }
 
