@@ -18,11 +18,9 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CRATES = {"crate": ROOT / "src", "crate_core": ROOT / "crates" / "core" / "src"}
 MAX_LINES = 700
-# Files still longer, each with the length it may not exceed: the list only shrinks (a file that
-# fits again must leave it). Splitting them by concept is the open part of issue #24.
-LONG_FILES = {
-    "src/render/renderer.rs": 928,
-}
+# Files allowed to be longer, each with the length it may not exceed: none now (issue #24 split
+# the last four by concept). A file that must grow past MAX_LINES is split, not listed.
+LONG_FILES: dict = {}
 
 
 # `Result<T, String>` (and `Result<(), String>`): an error that is only a message.
@@ -159,9 +157,9 @@ def main() -> int:
         print(f"{bad} problems", file=sys.stderr)
         return 1
     print(
-        f"no import circles; every file within {MAX_LINES} lines before its tests "
-        f"(but {len(LONG_FILES)} listed in LONG_FILES, none longer than it was); "
-        "no Result with a String error"
+        f"no import circles; every file within {MAX_LINES} lines before its tests"
+        + (f" (but {len(LONG_FILES)} listed in LONG_FILES)" if LONG_FILES else "")
+        + "; no Result with a String error"
     )
     return 0
 

@@ -26,7 +26,9 @@
 //! GPU already holds: the static frame is uploaded once, a camera move uploads nothing, and a drawn
 //! frame allocates nothing. Targets are made once per size. Shaders compute in linear colour; on a
 //! non-sRGB target they encode sRGB themselves. The renderer knows nothing of egui: an overlay is
-//! drawn afterwards, in a second pass on the same target.
+//! drawn afterwards, in a second pass on the same target. The pipelines are made in
+//! `renderer/pipelines.rs`, the post pass is `renderer/post.rs`, the instances are collected in
+//! `renderer/instances.rs`.
 
 use std::sync::Arc;
 
@@ -36,10 +38,15 @@ use wgpu::util::DeviceExt;
 
 use super::camera::Camera;
 use super::colormap::{linear_rgba, Rgba8};
-use super::mesh::{Mesh, Vertex};
+use super::mesh::Mesh;
 use super::scene::Scene;
 
 mod instances;
+mod pipelines;
+mod post;
+
+use pipelines::ScenePipelines;
+use post::PostPass;
 
 /// Bands of the one-sample path's background (`BANDS` in shaders/background.wgsl).
 const BACKGROUND_BANDS: u32 = 32;
@@ -243,17 +250,8 @@ pub struct Renderer {
     antialiasing: Antialiasing,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    background: wgpu::RenderPipeline,
-    /// Vertices of the background draw (one triangle, or the FXAA path's bands).
-    background_vertices: u32,
-    lit: wgpu::RenderPipeline,
-    outline: wgpu::RenderPipeline,
-    on_top: wgpu::RenderPipeline,
-    ghost: wgpu::RenderPipeline,
-    grid: wgpu::RenderPipeline,
-    post: wgpu::RenderPipeline,
-    post_layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
+    pipelines: ScenePipelines,
+    post: PostPass,
     meshes: [GpuMesh; 4],
     /// The workspace surface the GPU holds, and the scene mesh it was made from.
     surface: Option<(std::sync::Arc<Mesh>, GpuMesh)>,
@@ -283,7 +281,6 @@ impl Renderer {
         format: wgpu::TextureFormat,
         antialiasing: Antialiasing,
     ) -> Self {
-        let sample_count = antialiasing.sample_count();
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("cdpr globals"),
             size: std::mem::size_of::<Globals>() as u64,
@@ -316,249 +313,8 @@ impl Renderer {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let mesh_shader =
-            device.create_shader_module(wgpu::include_wgsl!("../../shaders/mesh.wgsl"));
-        let bg_shader =
-            device.create_shader_module(wgpu::include_wgsl!("../../shaders/background.wgsl"));
-        let grid_shader =
-            device.create_shader_module(wgpu::include_wgsl!("../../shaders/grid.wgsl"));
-        let post_shader =
-            device.create_shader_module(wgpu::include_wgsl!("../../shaders/post.wgsl"));
-
-        let multisample = wgpu::MultisampleState {
-            count: sample_count,
-            ..Default::default()
-        };
-        let depth = |write: bool, compare: wgpu::CompareFunction| {
-            Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(write),
-                depth_compare: Some(compare),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState::default(),
-            })
-        };
-        // FXAA: the scene is drawn into a picture holding sRGB-encoded bytes in a plain (non-sRGB)
-        // format, so that the post pass reads them without decoding each texel.
-        let scene_format = match antialiasing {
-            Antialiasing::Msaa4 => format,
-            Antialiasing::Fxaa => format.remove_srgb_suffix(),
-        };
-        let target = |blend: Option<wgpu::BlendState>| {
-            [Some(wgpu::ColorTargetState {
-                format: scene_format,
-                blend,
-                write_mask: wgpu::ColorWrites::ALL,
-            })]
-        };
-        let opaque_target = target(None);
-        let blend_target = target(Some(wgpu::BlendState::ALPHA_BLENDING));
-        let buffers = [
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<Vertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &VERTEX_ATTRIBUTES,
-            }),
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<Instance>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &INSTANCE_ATTRIBUTES,
-            }),
-        ];
-        // MSAA lights each pixel; the one-sample path lights each vertex (shaders/mesh.wgsl).
-        let gouraud = antialiasing == Antialiasing::Fxaa;
-        let vs = if gouraud { "vs_gouraud" } else { "vs_main" };
-        let (fs_lit, fs_flat, fs_ghost) = if gouraud {
-            ("fs_gouraud", "fs_gouraud", "fs_gouraud_ghost")
-        } else {
-            ("fs_lit", "fs_flat", "fs_ghost")
-        };
-        let mesh_pipeline =
-            |label: &str,
-             fs: &str,
-             cull: wgpu::Face,
-             depth_stencil: Option<wgpu::DepthStencilState>,
-             targets: &[Option<wgpu::ColorTargetState>]| {
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(label),
-                    layout: Some(&pipeline_layout),
-                    vertex: wgpu::VertexState {
-                        module: &mesh_shader,
-                        entry_point: Some(vs),
-                        compilation_options: Default::default(),
-                        buffers: &buffers,
-                    },
-                    primitive: wgpu::PrimitiveState {
-                        cull_mode: Some(cull),
-                        ..Default::default()
-                    },
-                    depth_stencil,
-                    multisample,
-                    fragment: Some(wgpu::FragmentState {
-                        module: &mesh_shader,
-                        entry_point: Some(fs),
-                        compilation_options: Default::default(),
-                        targets,
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
-            };
-        let solid = depth(true, wgpu::CompareFunction::Less);
-        let lit = mesh_pipeline(
-            "cdpr lit meshes",
-            fs_lit,
-            wgpu::Face::Back,
-            solid.clone(),
-            &opaque_target,
-        );
-        let outline = mesh_pipeline(
-            "cdpr outlines",
-            fs_flat,
-            wgpu::Face::Front,
-            solid,
-            &opaque_target,
-        );
-        let on_top = mesh_pipeline(
-            "cdpr arrows on top",
-            fs_lit,
-            wgpu::Face::Back,
-            depth(false, wgpu::CompareFunction::Always),
-            &opaque_target,
-        );
-        let ghost = mesh_pipeline(
-            "cdpr ghosts",
-            fs_ghost,
-            wgpu::Face::Back,
-            depth(false, wgpu::CompareFunction::Less),
-            &blend_target,
-        );
-        let fullscreen = |label: &str,
-                          module: &wgpu::ShaderModule,
-                          (vs, fs): (&str, &str),
-                          targets: &[Option<wgpu::ColorTargetState>],
-                          depth_stencil: Option<wgpu::DepthStencilState>| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some(vs),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil,
-                multisample,
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some(fs),
-                    compilation_options: Default::default(),
-                    targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        // MSAA (the snapshots): the gradient per pixel; FXAA: from bands shaded per vertex.
-        let (background_entries, background_vertices) = match antialiasing {
-            Antialiasing::Msaa4 => (("vs_main", "fs_main"), 3),
-            Antialiasing::Fxaa => (("vs_bands", "fs_bands"), 6 * BACKGROUND_BANDS),
-        };
-        // The one-sample path draws the background in a pass of its own, without the depth
-        // buffer: bound, it costs a CPU rasteriser a depth test on every pixel even when the test
-        // always passes (3 ms of a 0.65 Mpixel view here, against 1 ms without).
-        let background = fullscreen(
-            "cdpr background",
-            &bg_shader,
-            background_entries,
-            &opaque_target,
-            match antialiasing {
-                Antialiasing::Msaa4 => depth(false, wgpu::CompareFunction::Always),
-                Antialiasing::Fxaa => None,
-            },
-        );
-        let grid = fullscreen(
-            "cdpr floor",
-            &grid_shader,
-            match antialiasing {
-                Antialiasing::Msaa4 => ("vs_main", "fs_main"),
-                Antialiasing::Fxaa => ("vs_main", "fs_encoded"),
-            },
-            &blend_target,
-            depth(false, wgpu::CompareFunction::LessEqual),
-        );
-        let post_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("cdpr post"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
-        let post_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("cdpr post"),
-            bind_group_layouts: &[Some(&post_layout)],
-            immediate_size: 0,
-        });
-        let post = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("cdpr post"),
-            layout: Some(&post_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &post_shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &post_shader,
-                entry_point: Some("fs_main"),
-                // Fixed when the pipeline is made, so the shader has no branch on it.
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &[("SRGB_TARGET", if format.is_srgb() { 1.0 } else { 0.0 })],
-                    ..Default::default()
-                },
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("cdpr post"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+        let pipelines = ScenePipelines::new(device, &pipeline_layout, format, antialiasing);
+        let post = PostPass::new(device, format);
         let meshes = [
             GpuMesh::new(device, &Mesh::cube(), "cube"),
             GpuMesh::new(device, &Mesh::cylinder(20), "cylinder"),
@@ -572,16 +328,8 @@ impl Renderer {
             antialiasing,
             globals,
             bind_group,
-            background,
-            background_vertices,
-            lit,
-            outline,
-            on_top,
-            ghost,
-            grid,
+            pipelines,
             post,
-            post_layout,
-            sampler,
             meshes,
             instances,
             instance_capacity,
@@ -676,24 +424,7 @@ impl Renderer {
                     wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
                 )
                 .create_view(&wgpu::TextureViewDescriptor::default());
-                let post = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("cdpr post"),
-                    layout: &self.post_layout,
-                    entries: &[
-                        wgpu::BindGroupEntry {
-                            binding: 0,
-                            resource: self.globals.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: wgpu::BindingResource::TextureView(&color),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 2,
-                            resource: wgpu::BindingResource::Sampler(&self.sampler),
-                        },
-                    ],
-                });
+                let post = self.post.bind(device, &self.globals, &color);
                 (color, Some(post))
             }
         };
@@ -836,8 +567,8 @@ impl Renderer {
                 wgpu::LoadOp::Clear(wgpu::Color::BLACK),
             );
             pass.set_bind_group(0, &self.bind_group, &[]);
-            pass.set_pipeline(&self.background);
-            pass.draw(0..self.background_vertices, 0..1);
+            pass.set_pipeline(&self.pipelines.background);
+            pass.draw(0..self.pipelines.background_vertices, 0..1);
         }
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -869,8 +600,8 @@ impl Renderer {
             });
             pass.set_bind_group(0, &self.bind_group, &[]);
             if !separate_background {
-                pass.set_pipeline(&self.background);
-                pass.draw(0..self.background_vertices, 0..1);
+                pass.set_pipeline(&self.pipelines.background);
+                pass.draw(0..self.pipelines.background_vertices, 0..1);
             }
             pass.set_vertex_buffer(1, self.instances.slice(..));
             // Opaque draws, then (after the floor) the translucent and the on-top ones, in order.
@@ -888,10 +619,10 @@ impl Renderer {
                         _ => &self.meshes[kind as usize],
                     };
                     pass.set_pipeline(match pipe {
-                        Pipe::Lit => &self.lit,
-                        Pipe::Outline => &self.outline,
-                        Pipe::Ghost => &self.ghost,
-                        Pipe::OnTop => &self.on_top,
+                        Pipe::Lit => &self.pipelines.lit,
+                        Pipe::Outline => &self.pipelines.outline,
+                        Pipe::Ghost => &self.pipelines.ghost,
+                        Pipe::OnTop => &self.pipelines.on_top,
                     });
                     pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                     pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -900,11 +631,11 @@ impl Renderer {
             };
             draw(&mut pass, solid);
             if scene.floor.is_some() {
-                pass.set_pipeline(&self.grid);
+                pass.set_pipeline(&self.pipelines.grid);
                 pass.draw(0..6, 0..1);
             }
             // The mesh obstacles, translucent, one instance each.
-            pass.set_pipeline(&self.ghost);
+            pass.set_pipeline(&self.pipelines.ghost);
             for (k, (_, mesh)) in self.room_meshes.iter().enumerate() {
                 let at = self.room_first + k as u32;
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
@@ -914,15 +645,7 @@ impl Renderer {
             draw(&mut pass, after_floor);
         }
         if let (Some(post), true) = (&targets.post, filter) {
-            let mut pass = super::gpu::color_pass(
-                encoder,
-                "cdpr post",
-                target,
-                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-            );
-            pass.set_pipeline(&self.post);
-            pass.set_bind_group(0, post, &[]);
-            pass.draw(0..3, 0..1);
+            self.post.draw(encoder, target, post);
         }
     }
 }
