@@ -176,3 +176,35 @@ fn the_matcher_takes_wildcards_and_refuses_a_difference() {
     assert!(!check(&["a", "b"], &["a", "b", "c"]));
     assert!(!check(&["3.14 (2.1)"], &["3.14 (2x1)"]));
 }
+
+/// The guide's Rust example is the core crate's documented example (which `cargo test` compiles
+/// and runs as a doctest): every statement of the guide's ```rust block is one of the doctest's.
+#[test]
+fn the_guide_rust_example_is_the_tested_doctest() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let guide = std::fs::read_to_string(root.join("docs/guide.md")).expect("guide");
+    let lib = std::fs::read_to_string(root.join("crates/core/src/lib.rs")).expect("lib.rs");
+    let doctest: Vec<String> = lib
+        .lines()
+        .filter_map(|l| l.strip_prefix("//! "))
+        .map(|l| l.split("//").next().unwrap_or("").trim().to_string())
+        .collect();
+    let block = guide
+        .split("```rust\n")
+        .nth(1)
+        .and_then(|b| b.split("```").next())
+        .expect("a ```rust block in the guide");
+    let mut checked = 0;
+    for line in block.lines() {
+        let code = line.split("//").next().unwrap_or("").trim();
+        if code.is_empty() {
+            continue;
+        }
+        assert!(
+            doctest.iter().any(|d| d == code),
+            "the guide's `{code}` is not in the core crate's doctest"
+        );
+        checked += 1;
+    }
+    assert!(checked >= 5, "{checked} statements");
+}

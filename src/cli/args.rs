@@ -331,7 +331,7 @@ impl StateArg {
         })
     }
 
-    /// Reads the flags and assesses them with [`crate::core::assess`]. A stage that could not run
+    /// Reads the flags and assesses them with [`crate::core::assess()`]. A stage that could not run
     /// (bad limits, inverse kinematics) is an error; an infeasible distribution is not (the caller
     /// prints it, then exits with its status).
     pub fn assess(&self, twist: Option<nalgebra::Vector6<f64>>) -> Result<Assessment, CliError> {

@@ -15,7 +15,7 @@ use super::CliError;
 /// The path and its timing: vias or a task file, the profile and its limits.
 #[derive(Debug, Clone, Default, Args)]
 pub struct PlanArgs {
-    /// A pose X,Y,Z[,ROLL,PITCH,YAW] (m, degrees); repeat, in order (two or more).
+    /// A pose X,Y,Z\[,ROLL,PITCH,YAW\] (m, degrees); repeat, in order (two or more).
     #[arg(
         long = "via",
         value_name = "X,Y,Z[,R,P,Y]",

@@ -75,7 +75,7 @@ impl SnapshotView {
 /// Everything one snapshot needs: the core's state and how to picture it.
 #[derive(Debug, Clone, Copy)]
 pub struct SnapshotRequest<'a> {
-    /// What the core made of the state ([`crate::core::assess`]).
+    /// What the core made of the state ([`crate::core::assess()`]).
     pub assessment: &'a Assessment,
     /// The optional layers (workspace points, grasp arrows, sweep marks).
     pub layers: Layers<'a>,

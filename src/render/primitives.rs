@@ -65,7 +65,7 @@ pub struct SceneCable {
     pub outside_limits: bool,
     /// True when the cable is slack: it carries no tension (at most [`super::scene::SLACK_TENSION`]) or the
     /// simulation says it is longer than its chord. Not drawn straight: thin grey rods among the
-    /// arrows, dashed along the chord or, when simulated, hanging ([`slack_rods`]), so a slack
+    /// arrows, dashed along the chord or, when simulated, hanging ([`crate::render::scene::slack_rods`]), so a slack
     /// cable never looks like a taut one at its minimum (drawn in the colour map's first colour).
     pub slack: bool,
     /// True when the cable model gave it a curve (catenary): not drawn straight (its curve is

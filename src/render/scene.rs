@@ -211,7 +211,7 @@ const SLACK_DASHES: usize = 24;
 
 /// The drawing of a slack cable from `a` to `b`: thin grey rods of a third of the cable radius
 /// `r`, hanging by `excess` m of cable beyond the chord when the simulation gives one
-/// ([`slack_curve`]), else [`SLACK_DASHES`] dashes along the chord, each half its period.
+/// ([`slack_curve`]), else 24 dashes along the chord, each half its period.
 pub fn slack_rods(a: Vec3, b: Vec3, excess: Option<f32>, r: f32, out: &mut Vec<SceneArrow>) {
     let radius = r / 3.0;
     match excess {

@@ -7,8 +7,8 @@
 //! file format of [`SceneFile`] under `[scene]`, with the scene path, whether it was saved and
 //! the pose gizmo's size) and `recent.toml` (`files = [...]`, latest first). Both are written atomically
 //! ([`crate::atomic_file::write_atomic`]). The viewer writes the autosave at most once a second
-//! while something changed ([`ViewerState::autosave`]) and when it closes; the next start restores
-//! it ([`ViewerState::restore_autosave`]). A file that cannot be read is reported once, moved
+//! while something changed ([`crate::ui::ViewerState::autosave`]) and when it closes; the next start restores
+//! it ([`crate::ui::ViewerState::use_store`]). A file that cannot be read is reported once, moved
 //! aside to `autosave.toml.bad` (so nothing is lost) and ignored.
 
 use std::path::{Path, PathBuf};

@@ -6,7 +6,7 @@
 //! buttons show the same `key_text` in their tooltips, so a key, its help line and its button
 //! cannot drift apart.
 //! The arrow and Page keys' platform nudges are not commands: each press counts, with the Shift it
-//! came with, so they are read from the frame's events ([`nudges`]).
+//! came with, so they are read from the frame's events (`nudges`).
 
 use egui::{Key, KeyboardShortcut, ModifierNames, Modifiers, RichText, Ui};
 

@@ -1,15 +1,15 @@
 //! Open and Save As dialogs: the desktop's own where there is one, an egui dialog otherwise.
 //!
-//! [`open_dialog`] starts a dialog for a [`Purpose`] (open a scene, save the scene as, open a
+//! [`super::file_actions::open_dialog`] starts a dialog for a [`Purpose`] (open a scene, save the scene as, open a
 //! robot file). With a native dialog available ([`native_available`]) it runs the `rfd` crate's
 //! blocking dialog on a thread (the XDG desktop portal over D-Bus on Linux, or `zenity`; the
-//! system dialog on macOS and Windows) and the UI goes on; [`dialog_ui`] polls it each frame. rfd
+//! system dialog on macOS and Windows) and the UI goes on; [`super::file_actions::dialog_ui`] polls it each frame. rfd
 //! cannot tell "no portal" from "cancelled": a native dialog that comes back empty within
 //! [`NATIVE_FAILED_WITHIN`] is taken as unavailable and the egui dialog opens instead, for the
 //! rest of the session. The egui dialog lists the folder (folders first, then `.toml` files), has
 //! a file name field, Up, and OK / Cancel (Esc); it needs nothing from the desktop, so it works under
 //! Xvfb and in CI. `CDPR_FILE_DIALOG=egui|native` forces one. The chosen path goes back to the
-//! panel's actions ([`apply_choice`]): loading and opening a robot go through the unsaved-changes
+//! panel's actions ([`super::file_actions::apply_choice`]): loading and opening a robot go through the unsaved-changes
 //! prompt.
 
 use std::path::{Path, PathBuf};

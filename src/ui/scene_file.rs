@@ -5,7 +5,7 @@
 //! [`SceneFile`] is the serde form (`version = 1`; unknown keys are errors, so typos do not pass
 //! silently). `SceneFile::from_state` (in [`super::file_actions`]) captures a viewer state; `save_scene` writes it to a
 //! temporary file beside the destination and renames it over, so a reader never sees half a file.
-//! [`load_scene`] parses, checks every number is finite and in range, and loads the robot (a
+//! [`super::file_actions::load_scene`] parses, checks every number is finite and in range, and loads the robot (a
 //! built-in name, or a path, tried as written and then relative to the scene file) *before*
 //! touching the state: any error is returned with the file name and the current scene stays.
 

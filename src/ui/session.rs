@@ -5,10 +5,10 @@
 //! where it came from, and every input. The viewer records the current edit in its
 //! [`super::history::History`] once a frame, so a pose drag, a payload typed in, a robot switch or
 //! a scene loaded are each one step. [`Session::saved`] is the edit last saved or loaded: the
-//! state is modified while the current edit differs from it ([`ViewerState::is_modified`]), which
-//! puts the mark in the window title ([`ViewerState::title`]). Quitting (window close, Ctrl+Q),
-//! loading a scene and switching robot go through [`ViewerState::request`]: with unsaved changes
-//! it opens the prompt ([`prompt_ui`]: save / discard / cancel, also the keys S, D and Esc)
+//! state is modified while the current edit differs from it ([`crate::ui::ViewerState::is_modified`]), which
+//! puts the mark in the window title ([`crate::ui::ViewerState::title`]). Quitting (window close, Ctrl+Q),
+//! loading a scene and switching robot go through [`crate::ui::ViewerState::request`]: with unsaved changes
+//! it opens the prompt ([`super::file_actions::prompt_ui`]: save / discard / cancel, also the keys S, D and Esc)
 //! instead of acting; [`Session::quit`] tells the host to close the window. The autosave
 //! ([`super::autosave`]) and the file dialogs ([`super::file_dialog`]) hang off the same session.
 

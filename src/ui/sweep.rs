@@ -1,7 +1,7 @@
 //! The "tensions along a line" data: every cable's tension as the platform moves along x, y or z
 //! through the current pose.
 //!
-//! [`SweepView::update`] runs the core's [`sweep`] over the frame's extent along the chosen axis
+//! [`SweepView::update`] runs the core's [`sweep()`] over the frame's extent along the chosen axis
 //! ([`SWEEP_SAMPLES`] samples, the load of the inputs) and finds where feasibility changes. The
 //! tensions are those of the method chosen in the panel: for `exact-qp` the core's sweep (the
 //! same numbers as `cdpr sweep`), for any other method one [`assess_with`] per sample with that

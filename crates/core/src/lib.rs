@@ -4,6 +4,24 @@
 //! Plain Rust with nalgebra and clarabel: no GPU, window or UI crate is imported anywhere below
 //! this crate (Cargo enforces it: `cargo tree -p cdpr-core -e normal`). Functions are pure and take
 //! the types of this module; solvers report infeasibility as a status and keep errors for bad input.
+//!
+//! The everyday names are re-exported at the top and gathered in [`prelude`]; the modules hold
+//! the rest. The seed robot at home, holding its 150 kg load:
+//!
+//! ```
+//! use cdpr_core::prelude::*;
+//!
+//! let robot = load_robot("seed8")?; // a built-in name or a robot file
+//! let pose = Pose::from_rpy_deg([0.0, 0.0, 1.0], [0.0, 0.0, 0.0])?;
+//! let cables = ik(&robot, &pose)?;
+//! assert!((cables.lengths[0] - 5.70263).abs() < 1e-5);
+//! // The load rule: no wrench given, the weight of platform and payload.
+//! let weight = gravity_wrench(&robot, &pose);
+//! let solution = TensionSolver::new().solve(&robot, &cables, &weight, TensionMethod::Pinv)?;
+//! assert!(solution.status.is_feasible());
+//! assert!((solution.tensions[0] - 419.143).abs() < 1e-3);
+//! # Ok::<(), cdpr_core::Error>(())
+//! ```
 
 pub mod assess;
 pub mod cable;
@@ -41,3 +59,18 @@ pub use pose::Pose;
 pub use robot::{Cable, CableProperties, Gripper, Platform, Robot, TensionLimits};
 pub use tension::{TensionMethod, TensionSolution, TensionSolver, TensionStatus};
 pub use wrench::{gravity_wrench, weight_included, Wrench};
+
+/// The names most programs use, to import at once (`use cdpr_core::prelude::*;`): robots and
+/// poses, the kinematics, the tension solver, the one assessment step, tasks and the room.
+pub mod prelude {
+    pub use crate::assess::{assess, Assessment, Scenario, Verdict};
+    pub use crate::error::{Error, Result};
+    pub use crate::kinematics::{fk, ik, CableState, FkOptions};
+    pub use crate::model_file::{builtin_robot, load_robot};
+    pub use crate::pose::Pose;
+    pub use crate::robot::Robot;
+    pub use crate::room::Room;
+    pub use crate::tension::{TensionMethod, TensionSolution, TensionSolver, TensionStatus};
+    pub use crate::trajectory::{Task, TaskRun};
+    pub use crate::wrench::{gravity_wrench, Wrench};
+}

@@ -213,7 +213,7 @@ impl MotionView {
         }
     }
 
-    /// The layers' generation: changes whenever what [`MotionView::layers`] gives may change.
+    /// The layers' generation: changes whenever what [`MotionView::simulation_layers`] and [`MotionView::path_layer`] gives may change.
     pub fn layer_generation(&self) -> (u64, u64, bool, DisplayKey) {
         (
             self.generation,

@@ -11,8 +11,8 @@ pub(super) fn sim_limit(limits: &[f64], i: usize) -> f64 {
     limits.get(i).copied().unwrap_or(f64::INFINITY)
 }
 
-/// Thins `n` points `(x(k), y(k))` to at most 2 × [`PLOT_POINTS`]: the series cut into
-/// [`PLOT_POINTS`] runs, each drawn by its least and its greatest point in time order (so a
+/// Thins `n` points `(x(k), y(k))` to at most 2 × `PLOT_POINTS` (600): the series cut into
+/// `PLOT_POINTS` runs, each drawn by its least and its greatest point in time order (so a
 /// one-sample spike is drawn at its height, whatever the zoom), the first and the last point
 /// kept; leaves out non-finite values.
 pub fn thinned(n: usize, xy: impl Fn(usize) -> (f64, f64)) -> PlotPoints<'static> {

@@ -1,12 +1,12 @@
 //! The side panel: one `*_ui` function per section, each editing [`ViewerState::inputs`] (or the
-//! robot and scene files) and showing what [`ViewerState::solved`] holds.
+//! robot and scene files) and showing what [`ViewerState::assessment`] holds.
 //!
 //! Sections: status (the verdict, in green or red), robot (built-ins, a TOML path), scene file
 //! (save / load), pose (sliders for x, y, z, roll, pitch, yaw; home, undo, redo), load (payload,
 //! gravity, force, moment), tensions (method, limits), results (table of length, speed, tension
 //! and margin per cable, condition number, a bar chart against the limits), grasp (mass, μ, γ,
 //! squeeze; contact forces, least squeeze, holds or slips), and the sections in their own
-//! files: tensions ([`tensions`]), workspace ([`super::workspace_panel`]), tensions along a line
+//! files: tensions (`tensions.rs`), workspace ([`super::workspace_panel`]), tensions along a line
 //! ([`super::sweep_panel`]) and motion ([`super::motion_panel`]). Panels read what the state holds (the assessment) and edit only the
 //! inputs; none of them solves or sweeps. Widgets carry their labels as accessibility names, which
 //! is how the kittest tests find them.

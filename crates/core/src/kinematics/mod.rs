@@ -7,7 +7,7 @@
 //!
 //! Inverse kinematics runs on [`PackedCables`], the cable points regrouped four cables to a SIMD
 //! vector (at the best instruction set of the processor, chosen at run time: AVX2, SSE4.2 or
-//! scalar, all giving the same bits; [`crate::lanes`]), and stores `J_inv` N×6
+//! scalar, all giving the same bits; `crate::lanes`), and stores `J_inv` N×6
 //! column-major, so that each group's results leave as four-wide stores; [`ik`] and [`ik_into`]
 //! pack the robot on the way, a hot loop packs it once.
 //!
@@ -187,7 +187,7 @@ use simd::LANES;
 /// A robot's cable points packed for fast inverse kinematics: groups of 4 cables, each
 /// coordinate of each point in its own 4-lane vector (structure of arrays), so that every step
 /// of `ik_into` is one SIMD operation over the group instead of a scalar one per cable, at the
-/// best instruction set of the processor ([`crate::lanes`]). Build it once per robot and
+/// best instruction set of the processor (`crate::lanes`). Build it once per robot and
 /// reuse it; it holds copies, so rebuild it after editing the robot.
 #[derive(Debug, Clone)]
 pub struct PackedCables {

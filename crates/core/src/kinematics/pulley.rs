@@ -1,6 +1,6 @@
 //! The packed inverse kinematics of cables over swivelling pulleys: four cables per SIMD
 //! operation, the geometry of [`crate::cable::pulley`] (its module docs derive it) written without
-//! angles but one `atan2` per cable, which [`wrap_angle`] evaluates with one division.
+//! angles but one `atan2` per cable, which `wrap_angle` evaluates with one division.
 //! [`super::PackedCables`] delegates to [`PackedPulleyCables`] when the robot has pulleys.
 
 use nalgebra::Vector3;

@@ -18,7 +18,7 @@
 //! scale = 0.001             # optional: a CAD export in mm
 //! ```
 //!
-//! What collides with what ([`check`]): every cable, a cylinder of its diameter from its exit
+//! What collides with what ([`check()`]): every cable, a cylinder of its diameter from its exit
 //! point to its platform point, against every obstacle grown by the clearance; the moving body
 //! (the platform box and the gripper's fingers) against every obstacle grown by the clearance;
 //! two cables closer than the sum of their radii (cables leaving one exit point, or meeting at

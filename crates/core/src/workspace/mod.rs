@@ -8,7 +8,7 @@
 //!   `[t_min + s, t_max − s]` still balance the wrench, minimised over the orientations. It is the
 //!   distance to the nearer limit of the tensions that stay farthest from the limits: how far every
 //!   cable can stray from its tension before a limit is hit. One exact LP in the null space
-//!   ([`FastTensionSolver::capacity_margin`]), capped at half the narrowest limit range, or at
+//!   ([`crate::tension::fast::FastTensionSolver::capacity_margin`]), capped at half the narrowest limit range, or at
 //!   `10 ‖w‖ + 1` N where a maximum is infinite; absent where the point is infeasible;
 //! - **wrench closure**: the cables positively span the wrench space, i.e. `J_inv` has rank 6 and
 //!   some strictly positive tensions lie in its null space (tested as: `A τ = 0, τ ≥ 1` is
@@ -28,8 +28,8 @@
 //! kinematics buffers: the exact method allocates nothing per point.
 //!
 //! The parts: [`grid`] (the box of points and the tilted orientations), [`point`] (one point's
-//! verdict, margin and closure: [`PointEvaluator`]), [`interference`] (cable–cable distances and
-//! the platform box), [`sweep`] (tensions along a line); this module holds the options, the results
+//! verdict, margin and closure: [`PointEvaluator`]), [`mod@interference`] (cable–cable distances and
+//! the platform box), [`mod@sweep`] (tensions along a line); this module holds the options, the results
 //! and the parallel, streaming [`explore`] over a grid or a shard of it.
 
 pub mod grid;
