@@ -121,7 +121,9 @@ impl ViewHost {
         self.renderer.antialiasing()
     }
 
-    /// The texture itself (for tests that read it back), once made.
+    /// The texture itself, once made: for tests that read it back (the `testing` feature, which
+    /// `cargo test` turns on).
+    #[cfg(feature = "testing")]
     pub fn texture(&self) -> Option<&wgpu::Texture> {
         self.texture.as_ref().map(|t| &t.texture)
     }

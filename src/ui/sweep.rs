@@ -34,8 +34,8 @@ pub struct SweepView {
     /// The swept range, m.
     pub range: (f64, f64),
     computed_for: Option<(u64, Inputs, usize)>,
-    /// Sweeps done so far (for tests: recomputed only when needed).
-    pub sweeps: u64,
+    /// Sweeps done so far ([`SweepView::generation`]).
+    sweeps: u64,
     /// The tension method of the samples (`None` before the first sweep).
     pub method: Option<TensionMethod>,
 }

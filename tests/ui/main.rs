@@ -529,7 +529,7 @@ fn the_sweep_plot_shows_the_core_sweep_and_only_when_open() {
     state.inputs.wrench.payload_mass = 120.0;
     let mut h = tall_harness(state);
     h.run();
-    assert_eq!(h.state().sweep.sweeps, 0, "closed: no sweep");
+    assert_eq!(h.state().sweep.generation(), 0, "closed: no sweep");
     h.get_by_label("Tensions along a line").click();
     h.run();
     h.get_by_label("sweep axis y").click();
@@ -555,12 +555,12 @@ fn the_sweep_plot_shows_the_core_sweep_and_only_when_open() {
         h.get_by_label(&format!("cable {i}"));
     }
     // Steady inputs: no new sweep; a pose change: one.
-    let n = s.sweep.sweeps;
+    let n = s.sweep.generation();
     h.run();
-    assert_eq!(h.state().sweep.sweeps, n);
+    assert_eq!(h.state().sweep.generation(), n);
     slider(&h, "x (m)").set_value_accesskit(0.1);
     h.run();
-    assert!(h.state().sweep.sweeps > n);
+    assert!(h.state().sweep.generation() > n);
     assert_eq!(h.state().sweep.samples.len(), expected.len());
     // The sweep is a layer of the scene: its line and a mark per feasibility change.
     let s = h.state();
@@ -570,11 +570,11 @@ fn the_sweep_plot_shows_the_core_sweep_and_only_when_open() {
     // Closed again: no more sweeps, and the layer is gone.
     h.get_by_label("Tensions along a line").click();
     h.run();
-    let n = h.state().sweep.sweeps;
+    let n = h.state().sweep.generation();
     slider(&h, "x (m)").set_value_accesskit(0.2);
     h.run();
     let s = h.state();
-    assert_eq!(s.sweep.sweeps, n);
+    assert_eq!(s.sweep.generation(), n);
     let arrows = &s.scene.as_ref().expect("scene").arrows;
     assert_eq!(arrows.iter().filter(|a| !a.on_top).count(), 0);
 }
