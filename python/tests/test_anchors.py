@@ -4,28 +4,16 @@ planner, and MuJoCo for the simulation (one free body on spatial tendons: a hold
 commands of a verified plan replayed)."""
 
 import importlib.util
-import json
-import os
 import pathlib
-import subprocess
 
 import numpy as np
-import pytest
+
+from _cli import cdpr_json
 
 import mujoco
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 PICK_PLACE = str(REPO / "assets" / "tasks" / "pick_place.toml")
-
-
-def cdpr_json(*args):
-    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
-    if not pathlib.Path(binary).exists():
-        pytest.fail(f"build the cdpr binary first (cargo build), or set CDPR_BIN; not found: {binary}")
-    out = subprocess.run([binary, *args], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    return json.loads(out.stdout)
-
 
 # --- toppra: the problem of benches/anchors/toppra_seed6.py (seed6: 6 cables, so the tensions are
 # unique, tau = A^-1 w, which toppra's second-order constraint can state; 150 kg 0.4 m below the

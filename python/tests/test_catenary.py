@@ -10,25 +10,14 @@ n = 50 and 100 ones), so Richardson's (4 f(2n) - f(n)) / 3 of n = 100 and 200 is
 1e-9 relative, far below what we assert.
 """
 
-import json
-import os
 import pathlib
-import subprocess
 
 import numpy as np
 import pytest
 
+from _cli import cdpr_json
+
 REPO = pathlib.Path(__file__).resolve().parents[2]
-
-
-def cdpr_json(*args):
-    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
-    if not pathlib.Path(binary).exists():
-        pytest.fail(f"build the cdpr binary first (cargo build), or set CDPR_BIN; not found: {binary}")
-    out = subprocess.run([binary, *args], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    return json.loads(out.stdout)
-
 
 def chain(a, b, L0, rho, EA, g=9.81, n=100):
     """The cable from a to b (world, m; z up) of unstretched length L0 (m), rho kg/m, axial

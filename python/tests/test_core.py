@@ -1,12 +1,13 @@
 """The Python package against the seed's numbers, finite differences and the command line."""
 
 import json
-import os
 import pathlib
 import subprocess
 
 import numpy as np
 import pytest
+
+import _cli
 
 import cdpr
 
@@ -39,9 +40,7 @@ def test_seed_numbers_at_home(seed8):
 
 
 def test_solve_matches_the_command_line_document(seed8):
-    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
-    if not pathlib.Path(binary).exists():
-        pytest.fail(f"build the cdpr binary first (cargo build), or set CDPR_BIN; not found: {binary}")
+    binary = _cli.binary()
     out = subprocess.run(
         [binary, "solve", "--position=0.5,-0.3,1.4", "--rpy=5,-3,10", "--gravity",
          "--wrench=10,0,0,0,0,2", "--twist=0.1,0,0,0,0,0.2", "--json"],
@@ -75,9 +74,7 @@ def _same_document(a, b, path="document"):
 
 def test_solve_is_the_whole_command_line_document(seed8):
     """Every key, nested list, type (int, float, str, None) and number of ``solve --json``."""
-    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
-    if not pathlib.Path(binary).exists():
-        pytest.fail(f"build the cdpr binary first (cargo build), or set CDPR_BIN; not found: {binary}")
+    binary = _cli.binary()
     for flags, kwargs in [
         (["--position=0.5,-0.3,1.4", "--rpy=5,-3,10", "--gravity", "--wrench=10,0,0,0,0,2",
           "--twist=0.1,0,0,0,0,0.2"],
@@ -159,7 +156,7 @@ def test_batched_tensions_equal_single_solves(seed8):
 def test_the_load_rule_is_the_command_lines(seed8, flags, kwargs):
     """No load = the weight; a wrench alone = exactly that wrench; --gravity adds the weight: the
     same load in `cdpr solve`, `robot.solve` and the batched `robot.tensions`."""
-    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
+    binary = _cli.binary()
     out = subprocess.run([binary, "solve", "--position=0.3,0.2,1.2", *flags, "--json"],
                          capture_output=True, text=True)
     cli = json.loads(out.stdout)
@@ -223,9 +220,7 @@ def test_model_dict_round_trip_and_pickle(seed8, tmp_path):
 
 
 def test_workspace_matches_the_command_line_csv(seed8, tmp_path):
-    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
-    if not pathlib.Path(binary).exists():
-        pytest.fail(f"build the cdpr binary first (cargo build), or set CDPR_BIN; not found: {binary}")
+    binary = _cli.binary()
     out = tmp_path / "w.csv"
     subprocess.run([binary, "workspace", "--resolution", "10", "--out", str(out)],
                    capture_output=True, check=True)

@@ -8,6 +8,8 @@ import time
 import numpy as np
 import pytest
 
+import _cli
+
 import cdpr
 from cdpr.distributed import chunk_ranges, workspace
 
@@ -79,13 +81,9 @@ def test_bad_arguments_fail_once_before_any_task(client):
 
 def test_chunks_are_the_shards_of_the_command_line(tmp_path):
     """Chunk k of N is `cdpr workspace --shard k+1/N`: the same points, in the same order."""
-    import pathlib
     import subprocess
 
-    repo = pathlib.Path(__file__).resolve().parents[2]
-    binary = os.environ.get("CDPR_BIN", str(repo / "target" / "debug" / "cdpr"))
-    if not pathlib.Path(binary).exists():
-        pytest.fail(f"build the cdpr binary first (cargo build), or set CDPR_BIN; not found: {binary}")
+    binary = _cli.binary()
     robot = cdpr.Robot.builtin("seed8")
     ranges = chunk_ranges(7 ** 3, 5)
     whole = robot.workspace(resolution=7)

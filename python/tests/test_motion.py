@@ -1,13 +1,13 @@
 """Robot.trajectory and Robot.simulate against the command line's JSON (CDPR_BIN)."""
 
 import json
-import os
 import pathlib
 import re
-import subprocess
 
 import numpy as np
 import pytest
+
+import _cli
 
 import cdpr
 
@@ -22,10 +22,7 @@ def seed8():
 
 def cli(*args):
     """The command line's run: (exit status, parsed stdout or None, the error line)."""
-    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
-    if not pathlib.Path(binary).exists():
-        pytest.fail(f"build the cdpr binary first (cargo build), or set CDPR_BIN; not found: {binary}")
-    out = subprocess.run([binary, *args], capture_output=True, text=True)
+    out = _cli.run(*args)
     doc = json.loads(out.stdout) if out.returncode == 0 and "--json" in args else None
     err = out.stderr.strip()
     return out.returncode, doc, err[len("error: "):] if err.startswith("error: ") else err

@@ -6,13 +6,13 @@ obstacle are boxes, and FCL's distance between them must equal ours where they a
 """
 
 import json
-import os
 import pathlib
-import subprocess
 
 import fcl
 import numpy as np
 import pytest
+
+import _cli
 
 import cdpr
 
@@ -33,8 +33,7 @@ def room():
 
 
 def cli(*args):
-    binary = os.environ.get("CDPR_BIN", str(REPO / "target" / "debug" / "cdpr"))
-    out = subprocess.run([binary, *args], capture_output=True, text=True)
+    out = _cli.run(*args)
     return out.returncode, out.stdout, out.stderr.strip()
 
 
