@@ -17,7 +17,7 @@ use std::time::Duration;
 use serde::{Deserialize, Serialize};
 
 use super::scene_file::{SceneFile, SceneFileError};
-use crate::core::input_file::TomlProblem;
+use crate::core::input_file::TomlError;
 
 /// The environment variable that names the configuration folder.
 pub const CONFIG_DIR_VAR: &str = "CDPR_CONFIG_DIR";
@@ -81,14 +81,8 @@ pub enum AutosaveProblem {
     #[error("{0}")]
     Io(#[from] std::io::Error),
     /// It is not an autosave's TOML.
-    #[error("{problem}")]
-    Syntax {
-        /// Where and what, in one line.
-        problem: TomlProblem,
-        /// toml's error.
-        #[source]
-        source: Box<toml::de::Error>,
-    },
+    #[error("{0}")]
+    Syntax(#[source] TomlError),
     /// Its scene holds a value a scene may not.
     #[error("{0}")]
     Scene(#[from] SceneFileError),
@@ -166,10 +160,7 @@ impl Store {
         let path = self.autosave_path();
         let parsed = match std::fs::read_to_string(&path) {
             Ok(text) => toml::from_str::<AutosaveFile>(&text)
-                .map_err(|source| AutosaveProblem::Syntax {
-                    problem: TomlProblem::new(&text, &source),
-                    source: Box::new(source),
-                })
+                .map_err(|e| AutosaveProblem::Syntax(TomlError::new(&text, e)))
                 .and_then(|f| f.scene.check().map(|()| f).map_err(AutosaveProblem::from)),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => Err(e.into()),

@@ -13,7 +13,7 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use crate::core::cable::CableModel;
-use crate::core::input_file::TomlProblem;
+use crate::core::input_file::TomlError;
 use crate::core::tension::TensionMethod;
 use crate::render::camera::Projection;
 use crate::render::Camera;
@@ -26,14 +26,8 @@ use super::inputs::{
 #[derive(Debug, thiserror::Error)]
 pub enum SceneFileError {
     /// Not TOML, or not a scene's keys and types: where, and what.
-    #[error("{problem}")]
-    Syntax {
-        /// Where and what, in one line.
-        problem: TomlProblem,
-        /// toml's error.
-        #[source]
-        source: Box<toml::de::Error>,
-    },
+    #[error("{0}")]
+    Syntax(#[source] TomlError),
     /// A value a scene may not hold (not finite, out of range, a cable the robot lacks).
     #[error("{0}")]
     Value(String),
@@ -146,10 +140,8 @@ impl SceneFile {
 
     /// Parses TOML text and checks its numbers.
     pub fn from_toml(text: &str) -> Result<Self, SceneFileError> {
-        let file: SceneFile = toml::from_str(text).map_err(|source| SceneFileError::Syntax {
-            problem: TomlProblem::new(text, &source),
-            source: Box::new(source),
-        })?;
+        let file: SceneFile =
+            toml::from_str(text).map_err(|e| SceneFileError::Syntax(TomlError::new(text, e)))?;
         file.check()?;
         Ok(file)
     }
@@ -373,9 +365,9 @@ mod tests {
             matches!(
                 &err,
                 SceneError::Content {
-                    source: SceneFileError::Syntax { problem, .. },
+                    source: SceneFileError::Syntax(e),
                     ..
-                } if problem.at == Some((1, 6))
+                } if e.problem.at == Some((1, 6))
             ),
             "{err:?}"
         );

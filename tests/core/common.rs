@@ -311,3 +311,14 @@ pub fn check_tau(
 pub fn rel_diff(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1.0)
 }
+
+/// The six faces of a box as quads of its corners, outward: corner k has the signs of bits 0, 1
+/// and 2 of k along x, y and z (as `Cuboid::corners` numbers them).
+pub const BOX_FACES: [[usize; 4]; 6] = [
+    [0, 2, 3, 1],
+    [4, 5, 7, 6],
+    [0, 1, 5, 4],
+    [2, 6, 7, 3],
+    [0, 4, 6, 2],
+    [1, 3, 7, 5],
+];

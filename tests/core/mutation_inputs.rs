@@ -201,15 +201,7 @@ type Tri = ([f64; 3], [f64; 3], [f64; 3]);
 fn cube_triangles() -> Vec<Tri> {
     let v = |i: usize| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64];
     // Two triangles per face, outward.
-    let faces = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    faces
+    super::common::BOX_FACES
         .iter()
         .flat_map(|f| [(v(f[0]), v(f[1]), v(f[2])), (v(f[0]), v(f[2]), v(f[3]))])
         .collect()

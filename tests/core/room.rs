@@ -484,15 +484,8 @@ fn a_box_as_a_mesh_is_judged_as_the_box() {
     for c in &corners {
         obj.push_str(&format!("v {:.17e} {:.17e} {:.17e}\n", c.x, c.y, c.z));
     }
-    // Corner k has the signs of bits 0, 1, 2: the six faces as quads (1-based OBJ indices).
-    for f in [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ] {
+    // The six faces as quads (1-based OBJ indices).
+    for f in super::common::BOX_FACES {
         obj.push_str(&format!(
             "f {} {} {} {}\n",
             f[0] + 1,

@@ -92,6 +92,27 @@ impl TomlProblem {
     }
 }
 
+/// A TOML file that did not parse: the problem in one line, and toml's error as the source.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{problem}")]
+pub struct TomlError {
+    /// Where and what, in one line.
+    pub problem: TomlProblem,
+    /// toml's error (its `Display` quotes the line with a caret).
+    #[source]
+    source: Box<toml::de::Error>,
+}
+
+impl TomlError {
+    /// The error `source` found in `text`.
+    pub fn new(text: &str, source: toml::de::Error) -> Self {
+        Self {
+            problem: TomlProblem::new(text, &source),
+            source: Box::new(source),
+        }
+    }
+}
+
 impl TomlProblem {
     /// ", line L, column C" to follow a file's name, or nothing.
     pub fn location(&self) -> String {
