@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The viewer really opens a window, draws it and answers drags fast enough: start Xvfb, run
-# `cdpr view --size 1280x720 --frame-stats FILE` twice, and with xdotool
+# `cdpr view --size 1280x800 --frame-stats FILE` (the default window size) twice, and with xdotool
 #  1. judge the 3D view's own area of a screenshot (right of the side panel): cable-coloured
 #     (saturated) pixels present and not one flat colour, so a black or blank 3D view fails even
 #     though the panel's text is there;
@@ -40,7 +40,7 @@ export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$out/xdg}"
 mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
 # Window size (logical pixels) and how long each drag lasts (seconds).
 W="${CDPR_XVFB_W:-1280}"
-H="${CDPR_XVFB_H:-720}"
+H="${CDPR_XVFB_H:-800}"
 DRAG_SECONDS="${CDPR_XVFB_DRAG_SECONDS:-4}"
 
 if [ -z "${CDPR_BIN:-}" ]; then
@@ -64,7 +64,7 @@ trap cleanup EXIT
 # another X server. It writes the number to fd 3 once it accepts clients.
 # -noreset: by default Xvfb resets itself when its last client leaves, and a viewer that connects
 # during that reset (the next run starting right after the last one's exit) is refused.
-Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp -noreset 3>"$out/display" >"$out/xvfb.log" 2>&1 &
+Xvfb -displayfd 3 -screen 0 1600x1000x24 -nolisten tcp -noreset 3>"$out/display" >"$out/xvfb.log" 2>&1 &
 xvfb_pid=$!
 for _ in $(seq 100); do
   [ -s "$out/display" ] && break

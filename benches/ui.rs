@@ -7,7 +7,7 @@
 //! - `drag_frame/{cpu_window,fxaa_half,fxaa,msaa}`: one frame of a drag along a path of 240
 //!   poses (a loop through the frame, moving and turning): the pose set as the gizmo would set it,
 //!   the egui pass of the whole viewer (panel, plot, table, 3D view overlay and gizmo; it
-//!   assesses), the 3D view drawn by the host, egui tessellated and painted into a 1280×720
+//!   assesses), the 3D view drawn by the host, egui tessellated and painted into a 1280×800 (the default window)
 //!   target, submitted, and waited for (`device.poll`), so the GPU (here: the CPU rasteriser) time
 //!   is included. Present is not (no window). `cpu_window` is what the window does on a CPU
 //!   adapter: the drag drawn at full size without the edge filter, copied into a canvas where
@@ -37,7 +37,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 /// The target's format: a window surface's usual one (non-sRGB, as the window picks).
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Bgra8Unorm;
 const W: u32 = 1280;
-const H: u32 = 720;
+const H: u32 = 800;
 /// Poses along the drag path.
 const PATH: usize = 240;
 
@@ -237,7 +237,7 @@ fn report(name: &str, frame: &mut Frame) {
 }
 
 fn bench_ui(c: &mut Criterion) {
-    let mut group = c.benchmark_group("viewer_1280x720");
+    let mut group = c.benchmark_group("viewer_1280x800");
     group.sample_size(20);
 
     let mut s = ViewerState::seed();
