@@ -68,6 +68,17 @@ fn assert_executable(what: &str, robot: &Robot, c: &SimulationCheck) {
 
 /// Simulates `traj` on `robot` with the lengths controller and the task's winch limits.
 fn replay(robot: &Robot, traj: &Trajectory) -> cdpr::core::sim::SimResult {
+    replay_with(robot, traj, &Controller::Lengths, None)
+}
+
+/// Simulates `traj` on `robot` with `controller` (every `control_dt`, default every step) and the
+/// task's winch limits.
+fn replay_with(
+    robot: &Robot,
+    traj: &Trajectory,
+    controller: &Controller,
+    control_dt: Option<f64>,
+) -> cdpr::core::sim::SimResult {
     let model = SimModel::new(
         robot,
         SimOptions {
@@ -80,11 +91,11 @@ fn replay(robot: &Robot, traj: &Trajectory) -> cdpr::core::sim::SimResult {
     simulate(
         &model,
         &mut plan,
-        &Controller::Lengths,
+        controller,
         &RunOptions {
             duration: traj.duration(),
             sample_dt: 0.01,
-            control_dt: model.options.dt,
+            control_dt: control_dt.unwrap_or(model.options.dt),
             initial: None,
         },
     )
@@ -141,6 +152,27 @@ fn softer_cables_are_executable_within_115_percent_too() {
     assert!(c.duration <= 1.15 * rigid.duration(), "{c:?}");
     assert!(c.smoothing > 1.5 * 0.0398, "wider than at EA 1e6: {c:?}");
     assert!(c.max_position_error < 3e-5, "{c:?}");
+}
+
+/// Computed torque follows the verified plan on the soft cables too, and compensates the cables'
+/// damper as the lengths controller does (its length commands are made the same way at the
+/// predicted lengths): at its 1 ms control period (as `cdpr simulate` runs it) 39 µm and 7e-4°
+/// at most, where the static reference `l / (1 + τ/EA)` left 121 µm and 7.7e-3°.
+#[test]
+fn computed_torque_follows_the_verified_plan_with_the_damper_compensated() {
+    let (task, robot) = task_robot(3.0e5, 150.0);
+    let path = Path::new(task.poses().unwrap()).unwrap();
+    let profile = task.to_profile().unwrap();
+    let (traj, _, _) = verified(&robot, &path, &profile, &VerifyOptions::default());
+    let ct = Controller::ComputedTorque(Default::default());
+    let r = replay_with(&robot, &traj, &ct, Some(1e-3));
+    assert!(r.slack_events.is_empty());
+    assert!(
+        r.max_position_error < 6e-5 && r.max_orientation_error < 2e-3_f64.to_radians(),
+        "{} m, {} deg",
+        r.max_position_error,
+        r.max_orientation_error.to_degrees()
+    );
 }
 
 /// Another task with rotations about every axis and a lighter payload (80 kg) on the same winches.

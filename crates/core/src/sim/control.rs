@@ -15,7 +15,8 @@
 //! - **computed torque**: a task-space PD on the pose error plus the inverse-dynamics feed-forward,
 //!   `[a; α]_des = [a; α]_plan + K_p e + K_d ė` (`e` the position error and the rotation vector of
 //!   `R_plan Rᵀ`, `ė` the twist error), the tension distribution of the planned body at the measured
-//!   pose and twist, then length commands as for `lengths` at the lengths predicted for `t_k + Δ`.
+//!   pose and twist, then length commands as for `lengths` (the damper compensated the same way) at
+//!   the lengths predicted for `t_k + Δ`.
 
 use nalgebra::{Vector3, Vector6};
 
@@ -135,10 +136,14 @@ pub fn command(
                 .zip(&speeds)
                 .map(|(l, s)| l + s * h)
                 .collect();
-            Ok(Command::Lengths(unstretched(
+            // As for `lengths`: the stretch that carries the tensions with the damper's pull
+            // compensated, at the lengths predicted for the period's end.
+            let static_l0 = unstretched(&predicted, &tensions, axial_stiffness);
+            Ok(Command::Lengths(reference.advance(
                 &predicted,
-                &tensions,
+                &static_l0,
                 axial_stiffness,
+                h,
             )))
         }
     }
