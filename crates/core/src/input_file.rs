@@ -92,6 +92,15 @@ impl TomlProblem {
     }
 }
 
+/// `text` parsed as TOML into a `T`; an error names the file as `what` ("task file pick.toml"),
+/// then the line and column, then the problem, in one line.
+pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, what: &str) -> Result<T> {
+    toml::from_str(text).map_err(|e| {
+        let problem = TomlProblem::new(text, &e);
+        Error::Invalid(format!("{what}{}: {}", problem.location(), problem.message))
+    })
+}
+
 /// A TOML file that did not parse: the problem in one line, and toml's error as the source.
 #[derive(Debug, Clone, thiserror::Error)]
 #[error("{problem}")]

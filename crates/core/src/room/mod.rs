@@ -347,14 +347,8 @@ impl Room {
 
     /// Reads an obstacles file's text, mesh files relative to `dir`.
     pub fn from_toml_in(text: &str, source: &str, dir: Option<&Path>) -> Result<Self> {
-        let file: RoomFile = toml::from_str(text).map_err(|e| {
-            let problem = crate::input_file::TomlProblem::new(text, &e);
-            Error::Invalid(format!(
-                "obstacles file '{source}'{}: {}",
-                problem.location(),
-                problem.message
-            ))
-        })?;
+        let file: RoomFile =
+            crate::input_file::parse_toml(text, &format!("obstacles file '{source}'"))?;
         Self::from_specs(&file.obstacle, file.clearance, 0, dir)
             .map_err(|e| Error::Invalid(format!("obstacles file '{source}': {e}")))
     }

@@ -154,15 +154,7 @@ pub struct Task {
 impl Task {
     /// Reads a task from TOML text; `name` (the file) goes into error messages.
     pub fn from_toml(text: &str, name: &str) -> Result<Self> {
-        let task: Task = toml::from_str(text).map_err(|e| {
-            let problem = crate::input_file::TomlProblem::new(text, &e);
-            Error::Invalid(format!(
-                "task file {name}{}: {}",
-                problem.location(),
-                problem.message
-            ))
-        })?;
-        Ok(task)
+        crate::input_file::parse_toml(text, &format!("task file {name}"))
     }
 
     /// The task's room: its obstacles and clearance (mesh files relative to the working folder).
