@@ -154,6 +154,14 @@ impl Command {
             .join(" or ")
     }
 
+    /// `response` with a tooltip naming the command's keys (made only while it is hovered, not
+    /// every frame).
+    pub fn tooltip(self, response: egui::Response) -> egui::Response {
+        response.on_hover_ui(|ui| {
+            ui.label(self.key_text());
+        })
+    }
+
     /// Its line in the help window.
     pub fn help(self) -> &'static str {
         match self {
@@ -379,11 +387,19 @@ pub fn shortcuts(ctx: &egui::Context, s: &mut ViewerState, aspect: f32) {
         return;
     }
     let typing = ctx.egui_wants_keyboard_input();
-    for command in Command::ALL {
-        if (typing && !command.in_text_fields()) || !command.available(s) {
-            continue;
-        }
-        let pressed = ctx.input_mut(|i| command.keys().iter().any(|k| i.consume_shortcut(k)));
+    let taken = Command::ALL.map(|c| (!typing || c.in_text_fields()) && c.available(s));
+    // The frame's keys taken in one look at the input, in `ALL`'s order (a skipped command's
+    // keys stay for the widgets), then the commands run.
+    let pressed: [bool; Command::ALL.len()] = ctx.input_mut(|i| {
+        std::array::from_fn(|k| {
+            taken[k]
+                && Command::ALL[k]
+                    .keys()
+                    .iter()
+                    .any(|key| i.consume_shortcut(key))
+        })
+    });
+    for (command, pressed) in Command::ALL.into_iter().zip(pressed) {
         if pressed {
             command.run(s, aspect);
         }

@@ -81,11 +81,6 @@ impl JobStatus {
         total: 0,
         cancelling: false,
     };
-
-    /// True while running.
-    pub fn is_running(&self) -> bool {
-        matches!(self, JobStatus::Running { .. })
-    }
 }
 
 /// What the work and the UI share: how much is done, and whether to stop.

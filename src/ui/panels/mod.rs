@@ -219,23 +219,20 @@ pub fn scene_file_ui(ui: &mut Ui, s: &mut ViewerState) {
     let r = ui.add(egui::TextEdit::singleline(&mut s.view.scene_path).desired_width(230.0));
     r.widget_info(|| egui::WidgetInfo::labeled(egui::Role::TextInput, true, "scene file"));
     ui.horizontal(|ui| {
-        if ui
-            .button("Save scene")
-            .on_hover_text(Command::SaveScene.key_text())
+        if Command::SaveScene
+            .tooltip(ui.button("Save scene"))
             .clicked()
         {
             save_action(s);
         }
-        if ui
-            .button("Save as…")
-            .on_hover_text(Command::SaveSceneAs.key_text())
+        if Command::SaveSceneAs
+            .tooltip(ui.button("Save as…"))
             .clicked()
         {
             open_dialog(s, Purpose::SaveSceneAs);
         }
-        if ui
-            .button("Load scene")
-            .on_hover_text(Command::LoadScene.key_text())
+        if Command::LoadScene
+            .tooltip(ui.button("Load scene"))
             .clicked()
         {
             load_action(s);
@@ -299,24 +296,18 @@ pub fn pose_ui(ui: &mut Ui, s: &mut ViewerState) {
         s.say("a pose value was not a finite number; it was reset", true);
     }
     ui.horizontal(|ui| {
-        if ui
-            .button("Home")
-            .on_hover_text(Command::Home.key_text())
-            .clicked()
-        {
+        if Command::Home.tooltip(ui.button("Home")).clicked() {
             s.reset_home();
         }
         let undo = s.history.undo_len() > 0;
-        if ui
-            .add_enabled(undo, egui::Button::new("Undo"))
-            .on_hover_text(Command::Undo.key_text())
+        if Command::Undo
+            .tooltip(ui.add_enabled(undo, egui::Button::new("Undo")))
             .clicked()
         {
             s.undo();
         }
-        if ui
-            .add_enabled(s.history.redo_len() > 0, egui::Button::new("Redo"))
-            .on_hover_text(Command::Redo.key_text())
+        if Command::Redo
+            .tooltip(ui.add_enabled(s.history.redo_len() > 0, egui::Button::new("Redo")))
             .clicked()
         {
             s.redo();
