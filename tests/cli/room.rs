@@ -379,35 +379,36 @@ fn workspace_marks_the_points_where_something_collides() {
 #[test]
 fn plan_flags_are_checked() {
     let task = "assets/tasks/warehouse.toml";
-    bad_input(
-        &["plan", "--task", task, "--time-limit", "nan"],
-        "--time-limit: entry 1 is nan",
-    );
-    bad_input(
-        &["plan", "--task", task, "--time-limit", "0"],
-        "--time-limit: 0 is outside",
-    );
-    bad_input(
-        &["plan", "--task", task, "--clearance", "20"],
-        "--clearance: 20 is outside",
-    );
-    bad_input(
-        &["plan", "--from", "0,0,nan", "--to", "1,1,1"],
-        "--from: entry 3 is nan",
-    );
-    bad_input(
-        &["plan", "--from", "0,0", "--to", "1,1,1"],
-        "--from needs X,Y,Z",
-    );
-    bad_input(&["plan", "--task", task, "--seed", "-1"], "--seed");
-    bad_input(
-        &["plan", "--task", task, "--restarts", "0"],
-        "--restarts must be 1 to 64 searches, got 0",
-    );
-    bad_input(
-        &["plan", "--task", task, "--restarts", "2.5"],
-        "--restarts must be a whole number of searches",
-    );
+    for (args, says) in [
+        (
+            &["--task", task, "--time-limit", "nan"][..],
+            "--time-limit: entry 1 is nan",
+        ),
+        (
+            &["--task", task, "--time-limit", "0"],
+            "--time-limit: 0 is outside",
+        ),
+        (
+            &["--task", task, "--clearance", "20"],
+            "--clearance: 20 is outside",
+        ),
+        (
+            &["--from", "0,0,nan", "--to", "1,1,1"],
+            "--from: entry 3 is nan",
+        ),
+        (&["--from", "0,0", "--to", "1,1,1"], "--from needs X,Y,Z"),
+        (&["--task", task, "--seed", "-1"], "--seed"),
+        (
+            &["--task", task, "--restarts", "0"],
+            "--restarts must be 1 to 64 searches, got 0",
+        ),
+        (
+            &["--task", task, "--restarts", "2.5"],
+            "--restarts must be a whole number of searches",
+        ),
+    ] {
+        bad_input(&[&["plan"][..], args].concat(), says);
+    }
 }
 
 /// `--restarts N` runs N searches and keeps the shortest path: from pick to place in the bay
