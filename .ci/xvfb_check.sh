@@ -135,7 +135,7 @@ drag() {
 
 # Prints the frame statistics of a run.
 report() {
-  json "$1" "'%s: %d frames (%d drew the 3D view), p50 %.1f ms, p95 %.1f ms, max %.1f ms (the frames that drew the 3D view: p50 %.1f ms, p95 %.1f ms); 3D pass %.1f ms, ui %.1f ms, egui %.1f ms, present %.1f ms, solve %.2f ms; %s, %s, 3D at %g scale while dragging' % ('$2', s['frames'], s['frames_3d'], s['p50_ms'], s['p95_ms'], s['max_ms'], s['p50_3d_ms'], s['p95_3d_ms'], s['render_ms'], s['ui_ms'], s['egui_ms'], s['present_ms'], s['solve_ms'], s['adapter'], s['antialiasing'], s['drag_scale'])"
+  json "$1" "'%s: %d frames (%d drew the 3D view), p50 %.1f ms, p95 %.1f ms, max %.1f ms (the frames that drew the 3D view: p50 %.1f ms, p95 %.1f ms); 3D pass %.1f ms, ui %.1f ms, egui %.1f ms, present %.1f ms, solve %.2f ms; the slowest 5%% of the 3D frames (%d) mean %.1f ms: 3D %.1f, ui %.1f, egui %.1f, present %.1f ms; %s, %s, 3D at %g scale while dragging' % ('$2', s['frames'], s['frames_3d'], s['p50_ms'], s['p95_ms'], s['max_ms'], s['p50_3d_ms'], s['p95_3d_ms'], s['render_ms'], s['ui_ms'], s['egui_ms'], s['present_ms'], s['solve_ms'], s['tail_3d']['frames'], s['tail_3d']['frame_ms'], s['tail_3d']['render_ms'], s['tail_3d']['ui_ms'], s['tail_3d']['egui_ms'], s['tail_3d']['present_ms'], s['adapter'], s['antialiasing'], s['drag_scale'])"
 }
 
 # --- Run 1: picture, idle, gizmo drag -------------------------------------------------------

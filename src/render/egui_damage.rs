@@ -2,22 +2,32 @@
 //! frame's.
 //!
 //! The window on a CPU rasteriser paints egui into a canvas kept between frames and copies that
-//! into the surface, so a frame need only paint where something changed. [`Damage::update`] walks
-//! this frame's shapes beside the last frame's, index by index: a shape that differs (or its
-//! clip rectangle, or its transform) damages the pixels of both its old and its new bounding
-//! rectangle, cut to their clip rectangles and widened by [`MARGIN_PX`] for egui's feathering.
-//! Everything is damaged when the shapes cannot be matched that way (another number of shapes),
-//! on the first frame, when the size or scale changed, and when the caller says so (new texture
-//! data: a glyph added to the font atlas changes pixels no shape comparison sees). The caller
-//! adds what changed outside egui (the 3D picture's rectangle when it was drawn again). The
-//! rectangles are merged where they overlap or nearly touch, and beyond [`MAX_RECTS`] into their
-//! bounding rectangle, so the painter issues few draws.
+//! into the surface, so a frame need only paint where something changed. [`Damage::update`]
+//! matches this frame's shapes with the last frame's by the shortest edit script (Myers' diff,
+//! the `similar` crate; two shapes match when shape, clip rectangle and transform are equal): a
+//! shape the script removes or adds damages the pixels of its bounding rectangle, cut to its
+//! clip rectangle and widened by [`MARGIN_PX`] for egui's feathering; a shape that changed is a
+//! removal and an addition, so both its old and its new rectangle are damaged. A row of the
+//! panel that appears, or a bar that gains a marker, so damages only itself and what changed
+//! with it, not every shape after it. Everything is damaged on the first frame, when the size
+//! or scale changed, and when the caller says so (new texture data: a glyph added to the font
+//! atlas changes pixels no shape comparison sees). The caller adds what changed outside egui
+//! (the 3D picture's rectangle when it was drawn again). The rectangles are merged where they
+//! overlap or nearly touch, and beyond [`MAX_RECTS`] into their bounding rectangle, so the
+//! painter issues few draws.
 //!
-//! A pixel outside the damage is covered by the same shapes, in the same order, as in the last
-//! frame, so painting it again would give the same value: keeping it is exact.
+//! The matched shapes keep their order (an edit script never crosses its matches), so a pixel
+//! outside the damage is covered by the same shapes, in the same order, as in the last frame,
+//! and painting it again would give the same value: keeping it is exact. A diff that runs past
+//! [`DIFF_DEADLINE`] (thousands of shapes all changed) reports what it has not matched as
+//! removed and added: more damage, never a wrong pixel.
+
+use std::time::{Duration, Instant};
 
 use egui::epaint::ClippedShape;
 use egui::Rect;
+use similar::algorithms::myers::diff_deadline_raw;
+use similar::algorithms::DiffHook;
 
 /// Pixels added round each damaged rectangle (feathering, rounding to pixels).
 pub const MARGIN_PX: f32 = 2.0;
@@ -25,6 +35,9 @@ pub const MARGIN_PX: f32 = 2.0;
 /// At most this many separate rectangles; beyond, the two whose bounding rectangle adds the least
 /// area are merged.
 pub const MAX_RECTS: usize = 16;
+
+/// The longest the shapes' diff may take; what it has not matched by then is damaged.
+pub const DIFF_DEADLINE: Duration = Duration::from_millis(2);
 
 /// The last frame's shapes and what they were painted at.
 #[derive(Default)]
@@ -104,11 +117,47 @@ pub fn add(rects: &mut Vec<[u32; 4]>, r: [u32; 4]) {
     }
 }
 
+/// Collects the footprints of the shapes an edit script removes (from the last frame's) and adds
+/// (from this frame's).
+struct Footprints<'a> {
+    old: &'a [ClippedShape],
+    new: &'a [ClippedShape],
+    pixels_per_point: f32,
+    size: [u32; 2],
+    rects: Vec<[u32; 4]>,
+}
+
+impl Footprints<'_> {
+    fn add_all(&mut self, shapes: &[ClippedShape]) {
+        for s in shapes {
+            if let Some(r) = footprint(s, self.pixels_per_point, self.size) {
+                add(&mut self.rects, r);
+            }
+        }
+    }
+}
+
+impl DiffHook for Footprints<'_> {
+    type Error = std::convert::Infallible;
+
+    fn delete(&mut self, old_index: usize, old_len: usize, _: usize) -> Result<(), Self::Error> {
+        let old = self.old;
+        self.add_all(&old[old_index..old_index + old_len]);
+        Ok(())
+    }
+
+    fn insert(&mut self, _: usize, new_index: usize, new_len: usize) -> Result<(), Self::Error> {
+        let new = self.new;
+        self.add_all(&new[new_index..new_index + new_len]);
+        Ok(())
+    }
+}
+
 impl Damage {
     /// The pixel rectangles of a `size` target at `pixels_per_point` that `shapes` paint
-    /// differently from the last frame's shapes (the whole target when `everything`, or when
-    /// the two cannot be compared); remembers `shapes` for the next frame. The rectangles do not
-    /// overlap.
+    /// differently from the last frame's shapes (the whole target when `everything`, or on the
+    /// first frame, or at another size or scale); remembers `shapes` for the next frame. The
+    /// rectangles do not overlap.
     pub fn update(
         &mut self,
         shapes: &[ClippedShape],
@@ -116,32 +165,34 @@ impl Damage {
         size: [u32; 2],
         everything: bool,
     ) -> Vec<[u32; 4]> {
-        let whole = vec![[0, 0, size[0], size[1]]];
-        let comparable = !everything
-            && size == self.size
-            && pixels_per_point == self.pixels_per_point
-            && shapes.len() == self.last.len();
-        let mut rects = Vec::new();
-        if comparable {
-            for (new, old) in shapes.iter().zip(&self.last) {
-                if new != old {
-                    for s in [new, old] {
-                        if let Some(r) = footprint(s, pixels_per_point, size) {
-                            add(&mut rects, r);
-                        }
-                    }
-                }
-            }
-        }
+        let comparable =
+            !everything && size == self.size && pixels_per_point == self.pixels_per_point;
+        let rects = if comparable {
+            let mut hook = Footprints {
+                old: &self.last,
+                new: shapes,
+                pixels_per_point,
+                size,
+                rects: Vec::new(),
+            };
+            let deadline = Instant::now().checked_add(DIFF_DEADLINE);
+            let Ok(()) = diff_deadline_raw(
+                &mut hook,
+                self.last.as_slice(),
+                0..self.last.len(),
+                shapes,
+                0..shapes.len(),
+                deadline,
+            );
+            hook.rects
+        } else {
+            vec![[0, 0, size[0], size[1]]]
+        };
         self.last.clear();
         self.last.extend_from_slice(shapes);
         self.size = size;
         self.pixels_per_point = pixels_per_point;
-        if comparable {
-            rects
-        } else {
-            whole
-        }
+        rects
     }
 
     /// Forgets the last frame: the next [`Damage::update`] damages everything.
@@ -191,16 +242,82 @@ mod tests {
             rect_shape(55.0, Color32::BLUE),
         ];
         assert_eq!(d.update(&c, 1.0, [100, 100], false), vec![[48, 8, 19, 14]]);
-        // Twice the scale, another size, a shape more, or new texture data: everything.
+        // Twice the scale, another size, or new texture data: everything.
         assert_eq!(d.update(&c, 2.0, [100, 100], false), vec![[0, 0, 100, 100]]);
         assert_eq!(d.update(&c, 2.0, [90, 100], false), vec![[0, 0, 90, 100]]);
-        let mut e = c.clone();
-        e.push(rect_shape(80.0, Color32::RED));
-        assert_eq!(d.update(&e, 2.0, [90, 100], false), vec![[0, 0, 90, 100]]);
-        assert_eq!(d.update(&e, 2.0, [90, 100], true), vec![[0, 0, 90, 100]]);
-        assert!(d.update(&e, 2.0, [90, 100], false).is_empty());
+        assert_eq!(d.update(&c, 2.0, [90, 100], true), vec![[0, 0, 90, 100]]);
+        assert!(d.update(&c, 2.0, [90, 100], false).is_empty());
         d.reset();
-        assert_eq!(d.update(&e, 2.0, [90, 100], false), vec![[0, 0, 90, 100]]);
+        assert_eq!(d.update(&c, 2.0, [90, 100], false), vec![[0, 0, 90, 100]]);
+    }
+
+    #[test]
+    fn a_shape_added_or_removed_damages_only_itself() {
+        let mut d = Damage::default();
+        let a = vec![
+            rect_shape(10.0, Color32::RED),
+            rect_shape(50.0, Color32::RED),
+        ];
+        d.update(&a, 1.0, [100, 100], false);
+        // One added between the two (every later shape shifted by one index): its rectangle.
+        let b = vec![
+            rect_shape(10.0, Color32::RED),
+            rect_shape(30.0, Color32::GREEN),
+            rect_shape(50.0, Color32::RED),
+        ];
+        assert_eq!(d.update(&b, 1.0, [100, 100], false), vec![[28, 8, 14, 14]]);
+        // The first removed: where it was.
+        assert_eq!(
+            d.update(&b[1..], 1.0, [100, 100], false),
+            vec![[8, 8, 14, 14]]
+        );
+        // Its order swapped with the next: both (the one painted last changed).
+        let c = vec![b[2].clone(), b[1].clone()];
+        assert_eq!(d.update(&c, 1.0, [100, 100], false).len(), 1);
+    }
+
+    /// Rectangles from a small set of places and colours, so that equal shapes recur.
+    fn shapes_of(codes: &[u8]) -> Vec<ClippedShape> {
+        codes
+            .iter()
+            .map(|&c| {
+                let x = f32::from(c % 8) * 11.0;
+                let color = [Color32::RED, Color32::GREEN, Color32::BLUE][usize::from(c / 8) % 3];
+                rect_shape(x, color)
+            })
+            .collect()
+    }
+
+    proptest::proptest! {
+        /// Exactness: every pixel outside the damage is covered by the same shapes, in the same
+        /// order, in both frames, whatever was added, removed, changed or reordered.
+        #[test]
+        fn pixels_outside_the_damage_see_the_same_shapes(
+            old in proptest::collection::vec(0u8..24, 0..30),
+            new in proptest::collection::vec(0u8..24, 0..30),
+        ) {
+            let (old, new) = (shapes_of(&old), shapes_of(&new));
+            let mut d = Damage::default();
+            d.update(&old, 1.0, [100, 30], false);
+            let rects = d.update(&new, 1.0, [100, 30], false);
+            let inside = |r: [u32; 4], x: u32, y: u32| {
+                x >= r[0] && x < r[0] + r[2] && y >= r[1] && y < r[1] + r[3]
+            };
+            let covering = |shapes: &[ClippedShape], x: u32, y: u32| -> Vec<ClippedShape> {
+                shapes
+                    .iter()
+                    .filter(|s| footprint(s, 1.0, [100, 30]).is_some_and(|r| inside(r, x, y)))
+                    .cloned()
+                    .collect()
+            };
+            for y in 0..30 {
+                for x in 0..100 {
+                    if !rects.iter().any(|&r| inside(r, x, y)) {
+                        proptest::prop_assert!(covering(&old, x, y) == covering(&new, x, y));
+                    }
+                }
+            }
+        }
     }
 
     #[test]

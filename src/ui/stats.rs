@@ -88,6 +88,53 @@ pub struct FrameSummary {
     pub antialiasing: String,
     /// Scale of the 3D picture during a drag in the view.
     pub drag_scale: f32,
+    /// Where the slowest twentieth of the frames that drew the 3D picture spent their time.
+    pub tail_3d: TailSummary,
+}
+
+/// The mean parts of the frames at or above a quantile: what a slow frame spends its time on.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct TailSummary {
+    /// Frames at or above the quantile.
+    pub frames: u64,
+    /// Mean frame time, ms.
+    pub frame_ms: f64,
+    /// Mean egui pass, ms.
+    pub ui_ms: f64,
+    /// Mean 3D pass, ms.
+    pub render_ms: f64,
+    /// Mean egui painting, ms.
+    pub egui_ms: f64,
+    /// Mean present, ms.
+    pub present_ms: f64,
+}
+
+impl TailSummary {
+    /// The mean parts of `samples` whose frame time is at or above `threshold_ms`.
+    fn of<'a>(samples: impl Iterator<Item = &'a FrameSample>, threshold_ms: f64) -> Self {
+        let mut t = Self::default();
+        for s in samples.filter(|s| s.frame_ms >= threshold_ms) {
+            t.frames += 1;
+            t.frame_ms += s.frame_ms;
+            t.ui_ms += s.ui_ms;
+            t.render_ms += s.render_ms;
+            t.egui_ms += s.egui_ms;
+            t.present_ms += s.present_ms;
+        }
+        if t.frames > 0 {
+            let n = t.frames as f64;
+            for v in [
+                &mut t.frame_ms,
+                &mut t.ui_ms,
+                &mut t.render_ms,
+                &mut t.egui_ms,
+                &mut t.present_ms,
+            ] {
+                *v /= n;
+            }
+        }
+        t
+    }
 }
 
 /// The `q` quantile (0..1) of `values` by the nearest rank; 0 for none.
@@ -140,6 +187,8 @@ impl FrameStats {
         let mut frame = pick(&|s| Some(s.frame_ms));
         let max_ms = frame.iter().copied().fold(0.0, f64::max);
         let mut frame_3d = pick(&|s| (s.render_ms > 0.0).then_some(s.frame_ms));
+        let p95_3d_ms = quantile(&mut frame_3d, 0.95);
+        let drew_3d = || self.samples.iter().filter(|s| s.render_ms > 0.0);
         FrameSummary {
             frames: self.samples.len() as u64,
             frames_3d: self.samples.iter().filter(|s| s.render_ms > 0.0).count() as u64,
@@ -147,7 +196,7 @@ impl FrameStats {
             p95_ms: quantile(&mut frame, 0.95),
             max_ms,
             p50_3d_ms: quantile(&mut frame_3d, 0.5),
-            p95_3d_ms: quantile(&mut frame_3d, 0.95),
+            p95_3d_ms,
             render_ms: quantile(
                 &mut pick(&|s| (s.render_ms > 0.0).then_some(s.render_ms)),
                 0.5,
@@ -159,6 +208,11 @@ impl FrameStats {
             adapter: self.adapter.clone(),
             antialiasing: self.antialiasing.clone(),
             drag_scale: self.drag_scale,
+            tail_3d: if frame_3d.is_empty() {
+                TailSummary::default()
+            } else {
+                TailSummary::of(drew_3d(), p95_3d_ms)
+            },
         }
     }
 }
@@ -222,6 +276,10 @@ mod tests {
         // Frames 0, 2, 4, 6, 8 drew the 3D view.
         assert_eq!((s.p50_3d_ms, s.p95_3d_ms), (4.0, 8.0));
         assert_eq!((s.render_ms, s.ui_ms, s.solve_ms), (4.0, 1.0, 0.25));
+        // The slowest twentieth of those five: frame 8 alone.
+        let tail = s.tail_3d;
+        assert_eq!((tail.frames, tail.frame_ms, tail.render_ms), (1, 8.0, 4.0));
+        assert_eq!((tail.ui_ms, tail.egui_ms, tail.present_ms), (1.0, 2.0, 0.5));
         st.clear_samples();
         assert_eq!(st.summary().frames, 0);
         assert_eq!(st.frames, 10);

@@ -109,6 +109,7 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
     let mut s = ViewerState::seed();
     let frames = 9;
     let mut damaged = Vec::new();
+    let mut shapes = Vec::new();
     for k in 0..frames {
         // Moved in frames 2..6 (the drag), then released, then a frame with no change.
         if (2..7).contains(&k) {
@@ -124,6 +125,7 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
             ..Default::default()
         };
         let output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
+        shapes.push(output.shapes.len());
         s.view.interacting = (2..7).contains(&k);
         let ppp = output.pixels_per_point;
         let before = s.view.texture;
@@ -183,10 +185,15 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
             "frame {k}: {differ} pixels differ (damage {area} pixels)"
         );
     }
-    // The drag's frames repaint the 3D view and a few rows of the panel, not the whole window;
-    // the frame with no change repaints nothing.
+    // The drag's frames repaint the 3D view and a few rows of the panel, not the whole window,
+    // the first one too, where shapes were added or removed (the drag's first frame shows other
+    // overlays: every later shape at another index); the frame with no change repaints nothing.
+    assert_ne!(
+        shapes[1], shapes[2],
+        "the first drag frame has another number of shapes"
+    );
     let window = W * H;
-    for (k, &area) in damaged.iter().enumerate().take(7).skip(3) {
+    for (k, &area) in damaged.iter().enumerate().take(7).skip(2) {
         assert!(
             area < window * 9 / 10 && area > window / 3,
             "frame {k} damaged {area} of {window} pixels"
