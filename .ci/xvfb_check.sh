@@ -9,6 +9,8 @@
 #     frame-statistics file the viewer writes) and check from the statistics that the pose moved
 #     up and the camera did not; print the frame times (frames, p50, p95, max, 3D pass, UI,
 #     solve, adapter);
+#  3b. in two more runs, the same keys (platform nudges) through shared memory, as the window
+#     shows its frames on a CPU rasteriser, and through wgpu's surface: the same screen;
 #  4. in a second run, drag empty space (an orbit) and check the opposite: the camera turned, the
 #     pose stayed;
 #  5. in a third run on the first run's configuration folder: the first run's unsaved pose is
@@ -200,6 +202,40 @@ if [ -n "${CDPR_XVFB_MAX_P95_MS:-}" ]; then
   python3 -c "import sys; sys.exit(0 if float('$p95') <= float('$CDPR_XVFB_MAX_P95_MS') else 1)" ||
     fail "dragging ran at p95 $p95 ms per frame that drew the 3D view, above CDPR_XVFB_MAX_P95_MS=$CDPR_XVFB_MAX_P95_MS"
 fi
+
+# --- Run 1b: the changed rectangles through shared memory show what wgpu's surface shows ------
+# On lavapipe the window shows only what changed, through the X server's shared memory
+# (src/app/present.rs); CDPR_VIEW_PRESENT=surface presents the whole frame through wgpu's
+# surface. The same keys in both (nudges: frames that repaint part of the window) must leave the
+# same screen, pixel for pixel.
+present=$(json "$stats1" "s['present']")
+echo "present: $present"
+case "$present" in
+  shared*) ;;
+  *) fail "on a CPU rasteriser the window should show its frames through shared memory, not: $present (see $out/view.log)" ;;
+esac
+for mode in shared surface; do
+  export CDPR_VIEW_PRESENT=$mode
+  start_view "$out/present_$mode.json" "$out/config_$mode"
+  win=$(xdotool search --name "cdpr viewer" | head -1)
+  # The keys to the window, the pointer off it (no hover).
+  xdotool windowfocus --sync "$win"
+  xdotool mousemove $((W + 100)) $((H + 100))
+  for key in Page_Up Page_Up Right Right Right Up; do
+    xdotool key "$key"
+    sleep 0.3
+  done
+  sleep 1
+  import -window root "$out/present_$mode.png" || fail "screenshot failed"
+  stop_view
+done
+unset CDPR_VIEW_PRESENT
+differ=$(compare -metric AE "$out/present_shared.png" "$out/present_surface.png" "$out/present_diff.png" 2>&1 || true)
+moved=$(json "$out/present_shared.json" "'%g,%g,%g' % tuple(s['position'])")
+echo "shared memory against the surface after six nudges (pose $moved): $differ pixels differ"
+[ "$moved" = "0.03,0.01,1.02" ] || fail "the nudges did not move the platform as pressed ($moved)"
+[ "$differ" = "0" ] ||
+  fail "the window through shared memory differs from the surface's in $differ pixels — see $out/present_diff.png"
 
 # --- Run 2: an orbit ---------------------------------------------------------------------------
 stats2="$out/orbit.json"

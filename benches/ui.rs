@@ -180,7 +180,7 @@ impl Frame {
                 s.view.texture,
                 &jobs,
                 ppp,
-                &self.target_texture,
+                Some(&self.target_texture),
             ),
             None => self.painter.paint(
                 device,

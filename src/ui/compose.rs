@@ -129,11 +129,12 @@ impl Compositor {
         &self.rects
     }
 
-    /// Records this frame into `target` (a texture of this compositor's format with
-    /// `COPY_DST`, the size given to [`Compositor::prepare`]): the picture of `host` (shown as
-    /// `picture`, egui's id for it) and egui's `jobs`, painted with `textures` (egui-wgpu's
-    /// renderer, this frame's texture deltas applied) where [`Compositor::prepare`] found
-    /// changes, then the whole canvas copied into `target`.
+    /// Records this frame into the canvas: the picture of `host` (shown as `picture`, egui's id
+    /// for it) and egui's `jobs`, painted with `textures` (egui-wgpu's renderer, this frame's
+    /// texture deltas applied) where [`Compositor::prepare`] found changes; then the whole
+    /// canvas copied into `target` when there is one (a texture of this compositor's format with
+    /// `COPY_DST`, the size given to [`Compositor::prepare`]: a window surface's). Without a
+    /// target the caller shows the canvas's damage itself ([`Compositor::canvas`]).
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
@@ -145,7 +146,7 @@ impl Compositor {
         picture: Option<egui::TextureId>,
         jobs: &[ClippedPrimitive],
         pixels_per_point: f32,
-        target: &wgpu::Texture,
+        target: Option<&wgpu::Texture>,
     ) {
         let Some((canvas, view)) = &self.canvas else {
             return;
@@ -177,15 +178,22 @@ impl Compositor {
             picture,
             Some((&self.rects, BACKGROUND)),
         );
-        encoder.copy_texture_to_texture(
-            canvas.as_image_copy(),
-            target.as_image_copy(),
-            wgpu::Extent3d {
-                width: size[0].min(target.width()),
-                height: size[1].min(target.height()),
-                depth_or_array_layers: 1,
-            },
-        );
+        if let Some(target) = target {
+            encoder.copy_texture_to_texture(
+                canvas.as_image_copy(),
+                target.as_image_copy(),
+                wgpu::Extent3d {
+                    width: size[0].min(target.width()),
+                    height: size[1].min(target.height()),
+                    depth_or_array_layers: 1,
+                },
+            );
+        }
+    }
+
+    /// The canvas: the whole window as painted so far (after [`Compositor::prepare`] made it).
+    pub fn canvas(&self) -> Option<&wgpu::Texture> {
+        self.canvas.as_ref().map(|(t, _)| t)
     }
 }
 

@@ -47,6 +47,9 @@ pub struct FrameStats {
     pub antialiasing: String,
     /// Scale of the 3D picture during a drag in the view (1: full resolution).
     pub drag_scale: f32,
+    /// How frames reach the window (`surface`, or on a CPU rasteriser `shared memory, changed
+    /// rectangles only`).
+    pub present: String,
     /// Frames drawn so far.
     pub frames: u64,
     /// Frames whose 3D picture was drawn (the others reused the last one).
@@ -88,6 +91,8 @@ pub struct FrameSummary {
     pub antialiasing: String,
     /// Scale of the 3D picture during a drag in the view.
     pub drag_scale: f32,
+    /// How frames reach the window.
+    pub present: String,
     /// Where the slowest twentieth of the frames that drew the 3D picture spent their time.
     pub tail_3d: TailSummary,
 }
@@ -208,6 +213,7 @@ impl FrameStats {
             adapter: self.adapter.clone(),
             antialiasing: self.antialiasing.clone(),
             drag_scale: self.drag_scale,
+            present: self.present.clone(),
             tail_3d: if frame_3d.is_empty() {
                 TailSummary::default()
             } else {

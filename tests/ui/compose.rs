@@ -167,7 +167,7 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
                 s.view.texture,
                 &jobs,
                 ppp,
-                t,
+                Some(t),
             );
         }
         queue.submit([encoder.finish()]);

@@ -5,14 +5,16 @@
 //! `ControlFlow::Wait`: nothing is drawn until winit delivers input, a resize, or egui asks for a
 //! repaint (after an interaction, or while something animates, via `repaint_delay`), so an idle
 //! viewer draws no frames at all. A frame is: egui input → `viewer_ui` (which edits the state and
-//! updates it) → the 3D view drawn by the one [`ViewHost`] into its texture, only when the scene,
-//! camera or size changed (submitted and waited for, so its time is measured apart) → egui painted
-//! over the cleared surface by [`EguiPainter`] (egui-wgpu keeps the textures; its own shader costs
-//! ten times as much per pixel on a CPU rasteriser) → present. The 3D view is anti-aliased with
-//! 4× MSAA on a GPU and with the renderer's FXAA pass on a CPU rasteriser such as lavapipe (where
-//! 4× MSAA costs ~100 ms a frame); `CDPR_VIEW_AA=msaa|fxaa` overrides the choice. On a CPU
-//! rasteriser the host also draws the 3D view at half its pixels per side while a drag in it is in
-//! progress ([`ViewHost::set_interactive_scale`]; `CDPR_VIEW_DRAG_SCALE` overrides). Frame times go into
+//! updates it) → the 3D view drawn by the one [`crate::ui::ViewHost`] into its texture, only when
+//! the scene, camera or size changed (submitted and waited for, so its time is measured apart) →
+//! egui painted by [`crate::render::egui_paint::EguiPainter`] (egui-wgpu keeps the textures; its
+//! own shader costs ten times as much per pixel on a CPU rasteriser): on a GPU over the cleared
+//! surface, on a CPU rasteriser where it changed in the compositor's canvas → present: the
+//! surface, or on a CPU rasteriser only the canvas's changed rectangles through the display
+//! server's shared memory (`src/app/present.rs`). The window's parts are made in `src/app/gfx.rs`: the 3D view is
+//! anti-aliased with 4× MSAA on a GPU and with the renderer's FXAA pass on a CPU rasteriser such
+//! as lavapipe (where 4× MSAA costs ~100 ms a frame); `CDPR_VIEW_AA=msaa|fxaa` overrides the
+//! choice; `CDPR_VIEW_DRAG_SCALE` draws a drag in the view at a reduced scale. Frame times go into
 //! [`crate::ui::stats::FrameStats`] for the F3 overlay and, with [`ViewerOptions::frame_stats`],
 //! into a JSON file written when the viewer exits: window closed, Ctrl+Q, SIGINT or SIGTERM (a
 //! signal thread wakes the event loop). Closing the window (the window manager's close button,
@@ -23,21 +25,23 @@
 //! leaves (a signal included), besides the viewer's own writes while it runs.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use winit::application::ApplicationHandler;
 use winit::event::{StartCause, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
-use winit::window::{Window, WindowId};
+use winit::window::WindowId;
 
-use crate::render::egui_paint::{EguiPainter, ViewPicture};
-use crate::render::renderer::Antialiasing;
-use crate::render::Gpu;
-use crate::ui::compose::{Compositor, BACKGROUND};
+mod gfx;
+mod present;
+
+use gfx::{Gfx, Present};
+
+use crate::render::egui_paint::ViewPicture;
+use crate::ui::compose::BACKGROUND;
 use crate::ui::session::Action;
 use crate::ui::stats::FrameSample;
-use crate::ui::{viewer_ui, ViewHost, ViewerState};
+use crate::ui::{viewer_ui, ViewerState};
 
 /// Frames at the start not counted in the statistics.
 pub const WARM_UP_FRAMES: u64 = 3;
@@ -124,25 +128,6 @@ fn forward_signals(proxy: EventLoopProxy<UserEvent>) -> Result<(), ViewerError> 
     Ok(())
 }
 
-/// The 3D view's scale during a drag in it: full resolution (on a CPU rasteriser the drag skips
-/// the edge filter instead, [`ViewHost::set_interactive_unfiltered`], which costs less than a
-/// reduced picture filtered and stretched); `CDPR_VIEW_DRAG_SCALE` (0.25 … 1) sets a reduced one.
-fn drag_scale() -> f32 {
-    let default = 1.0;
-    let Ok(text) = std::env::var("CDPR_VIEW_DRAG_SCALE") else {
-        return default;
-    };
-    match text.trim().parse::<f32>() {
-        Ok(v) if (0.25..=1.0).contains(&v) => v,
-        _ => {
-            eprintln!(
-                "warning: CDPR_VIEW_DRAG_SCALE={text:?} is not a number from 0.25 to 1; using {default}"
-            );
-            default
-        }
-    }
-}
-
 /// Opens the viewer window on `state` and runs until it is closed.
 pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError> {
     if !display_available() {
@@ -178,23 +163,6 @@ pub fn run_viewer(state: ViewerState, options: ViewerOptions) -> Result<(), View
         Some(e) => Err(e),
         None => Ok(()),
     }
-}
-
-/// Everything that needs the window.
-struct Gfx {
-    window: Arc<Window>,
-    gpu: Gpu,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
-    host: ViewHost,
-    /// egui's textures (the font atlas, the 3D view's texture).
-    egui_renderer: egui_wgpu::Renderer,
-    /// Paints egui's meshes with those textures.
-    painter: EguiPainter,
-    /// On a CPU rasteriser (the surface takes copies): egui and the 3D picture composed in a
-    /// canvas, painted where they changed.
-    compositor: Option<Compositor>,
-    egui_state: egui_winit::State,
 }
 
 struct App {
@@ -238,124 +206,6 @@ fn gizmo_on_screen(s: &ViewerState) -> Option<serde_json::Value> {
         "z_tip": tip(glam::Vec3::Z)?,
         "view": [rect.min.x, rect.min.y, rect.max.x, rect.max.y],
     }))
-}
-
-impl Gfx {
-    fn new(event_loop: &ActiveEventLoop, size: [u32; 2]) -> Result<Self, ViewerError> {
-        let attrs = Window::default_attributes()
-            .with_title("cdpr viewer")
-            .with_inner_size(winit::dpi::LogicalSize::new(
-                f64::from(size[0]),
-                f64::from(size[1]),
-            ))
-            .with_min_inner_size(winit::dpi::LogicalSize::new(480.0, 320.0));
-        let window = Arc::new(event_loop.create_window(attrs).map_err(window_error)?);
-        let instance = wgpu::Instance::new(
-            wgpu::InstanceDescriptor::new_with_display_handle(Box::new(
-                event_loop.owned_display_handle(),
-            ))
-            .with_env(),
-        );
-        let surface = instance
-            .create_surface(window.clone())
-            .map_err(|e| ViewerError::Graphics(format!("cannot create a surface: {e}")))?;
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            compatible_surface: Some(&surface),
-            ..Default::default()
-        }))
-        .map_err(|e| {
-            ViewerError::Graphics(format!(
-                "no adapter for the window ({e}); {}",
-                crate::render::gpu::INSTALL_HINT
-            ))
-        })?;
-        let gpu = Gpu::from_adapter(instance, adapter)
-            .map_err(|e| ViewerError::Graphics(e.to_string()))?;
-        let size = window.inner_size();
-        let caps = surface.get_capabilities(&gpu.adapter);
-        // egui blends in gamma space and prefers a non-sRGB framebuffer.
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| !f.is_srgb())
-            .or_else(|| caps.formats.first().copied())
-            .ok_or_else(|| ViewerError::Graphics("the surface offers no format".into()))?;
-        let antialiasing = match std::env::var("CDPR_VIEW_AA").as_deref() {
-            Ok("msaa") => Antialiasing::Msaa4,
-            Ok("fxaa") => Antialiasing::Fxaa,
-            _ => Antialiasing::for_adapter(&gpu.adapter.get_info()),
-        };
-        // The one-sample path (CPU rasterisers) copies the 3D picture into the surface rather than
-        // have egui paint it: the surface must take copies.
-        let copy_picture = antialiasing == Antialiasing::Fxaa
-            && caps.usages.contains(wgpu::TextureUsages::COPY_DST);
-        let config = wgpu::SurfaceConfiguration {
-            usage: if copy_picture {
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
-            } else {
-                wgpu::TextureUsages::RENDER_ATTACHMENT
-            },
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: wgpu::PresentMode::AutoVsync,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps
-                .alpha_modes
-                .first()
-                .copied()
-                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
-            view_formats: vec![],
-            color_space: wgpu::SurfaceColorSpace::Auto,
-        };
-        surface.configure(&gpu.device, &config);
-        let mut host = if copy_picture {
-            ViewHost::for_target(&gpu.device, antialiasing, format)
-        } else {
-            ViewHost::new(&gpu.device, antialiasing)
-        };
-        // A reduced drag picture keeps the edge filter (stretched, its steps would show); at full
-        // size the drag skips it.
-        let scale = drag_scale();
-        host.set_interactive_scale(scale);
-        host.set_interactive_unfiltered(scale >= 1.0);
-        let egui_renderer =
-            egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
-        let painter = EguiPainter::new(&gpu.device, format);
-        let compositor = copy_picture.then(|| Compositor::new(&gpu.device, format));
-        let ctx = egui::Context::default();
-        ctx.set_visuals(egui::Visuals::dark());
-        let egui_state = egui_winit::State::new(
-            ctx,
-            egui::ViewportId::ROOT,
-            &window,
-            Some(window.scale_factor() as f32),
-            None,
-            Some(gpu.max_texture_size() as usize),
-        );
-        Ok(Self {
-            window,
-            gpu,
-            surface,
-            config,
-            host,
-            egui_renderer,
-            painter,
-            compositor,
-            egui_state,
-        })
-    }
-
-    fn resize(&mut self, w: u32, h: u32) {
-        if w == 0 || h == 0 {
-            return;
-        }
-        self.config.width = w;
-        self.config.height = h;
-        self.surface.configure(&self.gpu.device, &self.config);
-    }
 }
 
 impl App {
@@ -464,7 +314,7 @@ impl App {
                 gfx.egui_renderer.update_texture(&device, &queue, id, img);
             }
         }
-        let size_px = [gfx.config.width, gfx.config.height];
+        let size_px = gfx.present.size();
         if let Some(c) = &mut gfx.compositor {
             let picture_changed = drew || state.view.texture != previous_texture;
             c.prepare(
@@ -479,49 +329,57 @@ impl App {
         }
         let jobs = ctx.tessellate(output.shapes, ppp);
         let t_tess = Instant::now();
-        let frame = match gfx.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(f)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                gfx.surface.configure(&device, &gfx.config);
-                gfx.window.request_redraw();
-                if let Some(c) = &mut gfx.compositor {
-                    c.forget();
+        let frame = match &gfx.present {
+            Present::Shared(_) => None,
+            Present::Surface { surface, config } => match surface.get_current_texture() {
+                wgpu::CurrentSurfaceTexture::Success(f)
+                | wgpu::CurrentSurfaceTexture::Suboptimal(f) => Some(f),
+                wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                    surface.configure(&device, config);
+                    gfx.window.request_redraw();
+                    if let Some(c) = &mut gfx.compositor {
+                        c.forget();
+                    }
+                    for id in delta.free.drain() {
+                        gfx.egui_renderer.free_texture(&id);
+                    }
+                    return;
                 }
-                for id in delta.free.drain() {
-                    gfx.egui_renderer.free_texture(&id);
+                _ => {
+                    // Timeout or occluded: try again shortly, or the frame (a finished job's
+                    // result, say) would wait for the next input.
+                    if let Some(c) = &mut gfx.compositor {
+                        c.forget();
+                    }
+                    for id in delta.free.drain() {
+                        gfx.egui_renderer.free_texture(&id);
+                    }
+                    if let Some(at) = Instant::now().checked_add(Duration::from_millis(50)) {
+                        event_loop.set_control_flow(ControlFlow::WaitUntil(at));
+                    }
+                    return;
                 }
-                return;
-            }
-            _ => {
-                // Timeout or occluded: try again shortly, or the frame (a finished job's
-                // result, say) would wait for the next input.
-                if let Some(c) = &mut gfx.compositor {
-                    c.forget();
-                }
-                for id in delta.free.drain() {
-                    gfx.egui_renderer.free_texture(&id);
-                }
-                if let Some(at) = Instant::now().checked_add(Duration::from_millis(50)) {
-                    event_loop.set_control_flow(ControlFlow::WaitUntil(at));
-                }
-                return;
-            }
+            },
         };
         let t_acquire = Instant::now();
-        match &mut gfx.compositor {
-            Some(c) => c.paint(
-                &device,
-                &queue,
-                &mut encoder,
-                &gfx.egui_renderer,
-                &gfx.host,
-                state.view.texture,
-                &jobs,
-                ppp,
-                &frame.texture,
-            ),
-            None => {
+        match (&mut gfx.compositor, &frame) {
+            (Some(c), _) => {
+                c.paint(
+                    &device,
+                    &queue,
+                    &mut encoder,
+                    &gfx.egui_renderer,
+                    &gfx.host,
+                    state.view.texture,
+                    &jobs,
+                    ppp,
+                    frame.as_ref().map(|f| &f.texture),
+                );
+                if let (Present::Shared(p), Some(canvas)) = (&mut gfx.present, c.canvas()) {
+                    p.record(&device, &mut encoder, canvas, c.damage());
+                }
+            }
+            (None, Some(frame)) => {
                 let target = frame
                     .texture
                     .create_view(&wgpu::TextureViewDescriptor::default());
@@ -540,13 +398,27 @@ impl App {
                     None,
                 );
             }
+            // The shared image is only used with the compositor.
+            (None, None) => {}
         }
         queue.submit([encoder.finish()]);
         // Waited for, so that painting and presenting are timed apart (present waits anyway).
         let _ = device.poll(wgpu::PollType::wait_indefinitely());
         let t_egui = Instant::now();
         gfx.window.pre_present_notify();
-        queue.present(frame);
+        match (frame, &mut gfx.present) {
+            (Some(frame), _) => queue.present(frame),
+            (None, Present::Shared(p)) => {
+                if let Err(e) = p.present(&device) {
+                    // Shown whole next time.
+                    eprintln!("warning: {e}");
+                    if let Some(c) = &mut gfx.compositor {
+                        c.forget();
+                    }
+                }
+            }
+            (None, Present::Surface { .. }) => {}
+        }
         for id in delta.free.drain() {
             gfx.egui_renderer.free_texture(&id);
         }
@@ -576,6 +448,7 @@ impl App {
                 st.antialiasing.push_str(", none while dragging");
             }
             st.drag_scale = gfx.host.interactive_scale();
+            st.present = gfx.present.name().to_owned();
         }
 
         let delay = output
