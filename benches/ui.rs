@@ -9,24 +9,27 @@
 //!   the egui pass of the whole viewer (panel, plot, table, 3D view overlay and gizmo; it
 //!   assesses), the 3D view drawn by the host, egui tessellated and painted into a 1280×800 (the default window)
 //!   target, submitted, and waited for (`device.poll`), so the GPU (here: the CPU rasteriser) time
-//!   is included. Present is not (no window). `cpu_window` is what the window does on a CPU
-//!   adapter: the drag drawn at full size without the edge filter, copied into a canvas where
-//!   egui is painted only where it changed ([`Compositor`]), the canvas copied into the target;
-//!   the others paint all of egui with the window's lean painter ([`EguiPainter`]) over the
+//!   is included. `cpu_window` is what the window does on a CPU adapter: the drag drawn at full
+//!   size without the edge filter, copied into a canvas where egui is painted only where it
+//!   changed ([`Compositor`]), the canvas's damage read back into an image of the window (what
+//!   the window then hands to the display server, [`DamageReadback`]; the display server's own
+//!   work is not counted: no window); the others paint all of egui with the window's lean painter ([`EguiPainter`]) over the
 //!   picture painted as an image: FXAA at half the view's pixels per side (the window's drag on a
 //!   CPU adapter before), FXAA at full size, 4× MSAA at full size (a GPU's).
 //! - `idle_frame/{cpu_window,fxaa}`: a frame where nothing changed: the 3D pass is skipped (and
-//!   with the compositor nothing is painted but the canvas copied).
+//!   with the compositor nothing is painted or read back).
 //!
 //! Before criterion's runs it drags the path once per anti-aliasing mode and prints the same
 //! figures as `cdpr view --frame-stats`: frames, p50, p95, max frame time, and the medians of the
-//! 3D pass, the egui pass and the assessment. `cargo bench --bench ui`.
+//! 3D pass, the egui pass, egui's painting, the readback and the assessment. `cargo bench --bench
+//! ui`.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use cdpr::render::egui_paint::{EguiPainter, ViewPicture};
 use cdpr::render::gpu::texture_2d;
+use cdpr::render::readback::DamageReadback;
 use cdpr::render::renderer::Antialiasing;
 use cdpr::render::Gpu;
 use cdpr::ui::compose::{changes_texels, Compositor};
@@ -61,7 +64,9 @@ struct Frame {
     painter: EguiPainter,
     /// The window's path on a CPU rasteriser: the picture copied, egui painted where it changed.
     compositor: Option<Compositor>,
-    target_texture: wgpu::Texture,
+    /// With the compositor: its damage read back into the window's image, as the window shows it.
+    readback: DamageReadback,
+    image: Vec<u8>,
     /// The frames are drag frames (the host may draw at its interactive scale).
     dragging: bool,
     ctx: egui::Context,
@@ -103,7 +108,8 @@ impl Frame {
             egui,
             painter,
             compositor,
-            target_texture,
+            readback: DamageReadback::default(),
+            image: vec![0; (4 * W * H) as usize],
             dragging: true,
             ctx,
             target,
@@ -171,17 +177,23 @@ impl Frame {
             label: Some("bench egui"),
         });
         match &mut self.compositor {
-            Some(c) => c.paint(
-                device,
-                queue,
-                &mut encoder,
-                &self.egui,
-                &self.host,
-                s.view.texture,
-                &jobs,
-                ppp,
-                Some(&self.target_texture),
-            ),
+            Some(c) => {
+                c.paint(
+                    device,
+                    queue,
+                    &mut encoder,
+                    &self.egui,
+                    &self.host,
+                    s.view.texture,
+                    &jobs,
+                    ppp,
+                    None,
+                );
+                if let Some(canvas) = c.canvas() {
+                    self.readback
+                        .record(device, &mut encoder, canvas, c.damage());
+                }
+            }
             None => self.painter.paint(
                 device,
                 queue,
@@ -203,14 +215,21 @@ impl Frame {
         device
             .poll(wgpu::PollType::wait_indefinitely())
             .expect("device poll");
+        let t_egui = Instant::now();
+        if self.compositor.is_some() {
+            // The window's image holds the last frame (softbuffer's age 1).
+            self.readback
+                .read(device, 1, &mut self.image, [W, H])
+                .expect("read back");
+        }
         let now = Instant::now();
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
         FrameSample {
             frame_ms: ms(t0, now),
             ui_ms: ms(t0, t_ui),
             render_ms: if drew { ms(t_ui, t_3d) } else { 0.0 },
-            egui_ms: ms(t_3d, now),
-            present_ms: 0.0,
+            egui_ms: ms(t_3d, t_egui),
+            present_ms: ms(t_egui, now),
             solve_ms: (s.assessment_generation != assessed).then_some(s.solve_ms),
         }
     }
@@ -231,8 +250,8 @@ fn report(name: &str, frame: &mut Frame) {
     let x = stats.summary();
     println!(
         "drag {name} at {W}x{H}: {} frames ({} with the 3D pass), p50 {:.1} ms, p95 {:.1} ms, max {:.1} ms; \
-         3D pass {:.1} ms, egui pass {:.1} ms, egui paint {:.1} ms, assessment {:.2} ms (medians)",
-        x.frames, x.frames_3d, x.p50_ms, x.p95_ms, x.max_ms, x.render_ms, x.ui_ms, x.egui_ms, x.solve_ms
+         3D pass {:.1} ms, egui pass {:.1} ms, egui paint {:.1} ms, readback {:.2} ms, assessment {:.2} ms (medians)",
+        x.frames, x.frames_3d, x.p50_ms, x.p95_ms, x.max_ms, x.render_ms, x.ui_ms, x.egui_ms, x.present_ms, x.solve_ms
     );
 }
 

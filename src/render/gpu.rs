@@ -135,6 +135,32 @@ pub fn texture_2d(
     })
 }
 
+/// Bytes of a row of `width` four-byte pixels in a texture-to-buffer copy: padded to wgpu's
+/// alignment (256 bytes).
+pub fn padded_row(width: u32) -> u32 {
+    (4 * width).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+}
+
+/// Maps `slice` for reading and waits until it is (and so until the submitted copies into it
+/// have run).
+pub fn map_for_reading(
+    device: &wgpu::Device,
+    slice: &wgpu::BufferSlice<'_>,
+) -> Result<(), RenderError> {
+    let failed = |e: String| RenderError::Readback(e);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        // The receiver waits below; it cannot be gone.
+        let _ = tx.send(r);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| failed(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| failed(e.to_string()))?
+        .map_err(|e| failed(e.to_string()))
+}
+
 /// A texture's pixels on their way back: [`Readback::record`] records the copy (rows padded to
 /// wgpu's 256-byte alignment) into an encoder; after that encoder is submitted,
 /// [`Readback::read`] waits for it and returns the rows without their padding.
@@ -152,8 +178,7 @@ impl Readback {
         texture: &wgpu::Texture,
     ) -> Self {
         let (w, h) = (texture.width(), texture.height());
-        let padded_row = (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = padded_row(w);
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("cdpr readback"),
             size: u64::from(padded_row) * u64::from(h),
@@ -189,16 +214,7 @@ impl Readback {
         let [w, h] = self.size;
         let failed = |e: String| RenderError::Readback(e);
         let slice = self.buffer.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| failed(e.to_string()))?;
-        rx.recv()
-            .map_err(|e| failed(e.to_string()))?
-            .map_err(|e| failed(e.to_string()))?;
+        map_for_reading(device, &slice)?;
         let mut pixels = Vec::with_capacity((w * h * 4) as usize);
         {
             let data = slice

@@ -26,6 +26,7 @@ pub mod offscreen;
 pub mod overlay;
 pub mod path;
 pub mod primitives;
+pub mod readback;
 pub mod renderer;
 pub mod scene;
 

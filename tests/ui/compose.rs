@@ -205,3 +205,83 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
         "nothing changed in the last frame"
     );
 }
+
+/// The window's path to the screen on a CPU rasteriser (`src/app/present.rs`): a canvas's damage
+/// read back into an image that keeps earlier frames. An image one frame old gets this frame's
+/// rectangles, two frames old the last two frames', of unknown age all of it; each way it ends
+/// equal to the canvas. A width that is not a multiple of 64 pixels pads the staging rows.
+#[test]
+fn the_damage_read_back_brings_an_image_up_to_date() {
+    use cdpr::render::readback::DamageReadback;
+    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let (w, h) = (70u32, 9u32);
+    let canvas = texture_2d(
+        device,
+        "test canvas",
+        [w, h],
+        FORMAT,
+        wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
+        &[],
+    );
+    // Fills `rect` of the canvas with a pattern of `seed`.
+    let fill = |rect: [u32; 4], seed: u8| {
+        let [x, y, rw, rh] = rect;
+        let data: Vec<u8> = (0..4 * rw * rh)
+            .map(|i| (i as u8).wrapping_mul(7).wrapping_add(seed))
+            .collect();
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &canvas,
+                mip_level: 0,
+                origin: wgpu::Origin3d { x, y, z: 0 },
+                aspect: wgpu::TextureAspect::All,
+            },
+            &data,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * rw),
+                rows_per_image: None,
+            },
+            wgpu::Extent3d {
+                width: rw,
+                height: rh,
+                depth_or_array_layers: 1,
+            },
+        );
+    };
+    let mut readback = DamageReadback::default();
+    // One frame: `damage` painted with `seed`, read back into `image` of `age`.
+    let mut frame = |damage: &[[u32; 4]], seed: u8, age: u8, image: &mut Vec<u8>| {
+        for &r in damage {
+            fill(r, seed);
+        }
+        let mut encoder = device.create_command_encoder(&Default::default());
+        readback.record(device, &mut encoder, &canvas, damage);
+        queue.submit([encoder.finish()]);
+        readback
+            .read(device, age, image, [w, h])
+            .expect("read back")
+    };
+    let whole = [0, 0, w, h];
+    let mut first = vec![0u8; (4 * w * h) as usize];
+    // The first frame: all of it, whatever the damage said.
+    assert_eq!(frame(&[whole], 1, 1, &mut first), vec![whole]);
+    assert_eq!(first, read(&gpu, &canvas));
+    // Age 1: this frame's rectangle alone, and the image is the canvas again.
+    let mut second = first.clone();
+    let a = [3, 2, 5, 4];
+    assert_eq!(frame(&[a], 2, 1, &mut second), vec![a]);
+    assert_eq!(second, read(&gpu, &canvas));
+    assert_ne!(second, first);
+    // Age 2 (an image that missed the last frame: `first`): both frames' rectangles.
+    let b = [60, 5, 10, 4];
+    let mut old = first.clone();
+    let written = frame(&[b], 3, 2, &mut old);
+    assert_eq!(written.len(), 2, "{written:?}");
+    assert_eq!(old, read(&gpu, &canvas));
+    // Age 0 (unknown contents): everything.
+    let mut blank = vec![0u8; (4 * w * h) as usize];
+    assert_eq!(frame(&[], 4, 0, &mut blank), vec![whole]);
+    assert_eq!(blank, read(&gpu, &canvas));
+}
