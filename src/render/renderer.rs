@@ -219,12 +219,21 @@ enum MeshKind {
     Cylinder = 1,
     Cone = 2,
     Sphere = 3,
+    /// The sphere with a sixth of the triangles, for spheres a few pixels across
+    /// ([`COARSE_SPHERE_MAX_PX`]).
+    CoarseSphere = 4,
     /// The scene's workspace surface (one mesh of its own, uploaded when it is a new one).
-    Surface = 4,
+    Surface = 5,
 }
 
+/// Spheres whose radius on screen is at most this many pixels are drawn with the coarse sphere
+/// (10 segments round: its outline lies within 5 % of the radius, under half a pixel, of the
+/// fine one's). A CPU rasteriser pays per triangle: the seed's 13 spheres were 5,720 of the
+/// scene's ~8,000 triangles.
+pub const COARSE_SPHERE_MAX_PX: f32 = 8.0;
+
 /// Draw calls of one frame: pipeline, mesh and instance range, in order.
-const MAX_DRAWS: usize = 10;
+const MAX_DRAWS: usize = 12;
 
 /// Lighting and background of the picture.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -252,7 +261,7 @@ pub struct Renderer {
     bind_group: wgpu::BindGroup,
     pipelines: ScenePipelines,
     post: PostPass,
-    meshes: [GpuMesh; 4],
+    meshes: [GpuMesh; 5],
     /// The workspace surface the GPU holds, and the scene mesh it was made from.
     surface: Option<(std::sync::Arc<Mesh>, GpuMesh)>,
     /// The mesh obstacles the GPU holds, each with the core mesh it was made from, and the first
@@ -320,6 +329,7 @@ impl Renderer {
             GpuMesh::new(device, &Mesh::cylinder(20), "cylinder"),
             GpuMesh::new(device, &Mesh::cone(20), "cone"),
             GpuMesh::new(device, &Mesh::sphere(12, 20), "sphere"),
+            GpuMesh::new(device, &Mesh::sphere(6, 10), "coarse sphere"),
         ];
         let instance_capacity = 256;
         let instances = Self::instance_buffer(device, instance_capacity);
@@ -512,7 +522,7 @@ impl Renderer {
             queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
             self.uploaded_globals = Some(globals);
         }
-        self.collect(scene);
+        self.collect(scene, camera, size);
         match &scene.surface {
             Some(sf)
                 if !self

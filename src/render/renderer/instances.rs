@@ -2,14 +2,16 @@
 //! (cube, cylinder, cone, sphere, or the workspace surface), grouped by pipeline and mesh into
 //! the draw list, in the order the pass draws them (opaque, outlines, translucent, on top).
 
-use super::{Instance, MeshKind, Pipe, Renderer, MAX_DRAWS};
+use super::{Instance, MeshKind, Pipe, Renderer, COARSE_SPHERE_MAX_PX, MAX_DRAWS};
 use crate::render::colormap::Rgba8;
 use crate::render::scene::{palette, Scene, SceneArrow};
+use crate::render::Camera;
 use glam::{Quat, Vec3};
 
 impl Renderer {
-    /// Fills `scratch` with this frame's instances, grouped into `draws`.
-    pub(super) fn collect(&mut self, scene: &Scene) {
+    /// Fills `scratch` with this frame's instances, grouped into `draws`, for a picture of
+    /// `size` pixels from `camera` (which sphere mesh a sphere gets depends on its size there).
+    pub(super) fn collect(&mut self, scene: &Scene, camera: &Camera, size: [u32; 2]) {
         let out = &mut self.scratch;
         out.clear();
         let mut draws = [(Pipe::Lit, MeshKind::Cube, 0u32, 0u32); MAX_DRAWS];
@@ -82,28 +84,34 @@ impl Renderer {
             out.push(arrow_head(a));
         }
         group(out, start, Pipe::Lit, MeshKind::Cone);
-        let start = out.len();
-        for s in scene.spheres.iter().chain(&scene.points) {
-            out.push(Instance::new(
-                s.center,
-                Quat::IDENTITY,
-                Vec3::splat(s.radius),
-                s.color,
-                1.0,
-                0.0,
-            ));
+        // Spheres (the origin's among them), the coarse mesh for those a few pixels across.
+        let origin = (l > 0.0).then_some((Vec3::ZERO, 1.6 * ra, [235, 235, 235, 255], 0.8));
+        let spheres = || {
+            scene
+                .spheres
+                .iter()
+                .chain(&scene.points)
+                .map(|s| (s.center, s.radius, s.color, 1.0))
+                .chain(origin)
+        };
+        let height = size[1] as f32;
+        for mesh in [MeshKind::CoarseSphere, MeshKind::Sphere] {
+            let start = out.len();
+            for (c, radius, color, shine) in spheres() {
+                if sphere_mesh(c, radius, camera, height) != mesh {
+                    continue;
+                }
+                out.push(Instance::new(
+                    c,
+                    Quat::IDENTITY,
+                    Vec3::splat(radius),
+                    color,
+                    shine,
+                    0.0,
+                ));
+            }
+            group(out, start, Pipe::Lit, mesh);
         }
-        if l > 0.0 {
-            out.push(Instance::new(
-                Vec3::ZERO,
-                Quat::IDENTITY,
-                Vec3::splat(1.6 * ra),
-                [235, 235, 235, 255],
-                0.8,
-                0.0,
-            ));
-        }
-        group(out, start, Pipe::Lit, MeshKind::Sphere);
         let start = out.len();
         for c in scene.cables.iter().filter(|c| c.is_straight()) {
             // Every cable has a dark rim so light colours read on the light background; a cable
@@ -171,6 +179,16 @@ impl Renderer {
     }
 }
 
+/// The mesh for a sphere at `center` of `radius` in a picture `height` pixels tall from `camera`:
+/// the coarse one when its radius there is at most [`COARSE_SPHERE_MAX_PX`] pixels.
+fn sphere_mesh(center: Vec3, radius: f32, camera: &Camera, height: f32) -> MeshKind {
+    if radius <= COARSE_SPHERE_MAX_PX * camera.metres_per_pixel(center, height) {
+        MeshKind::CoarseSphere
+    } else {
+        MeshKind::Sphere
+    }
+}
+
 /// Share of an arrow's length taken by its head.
 const HEAD: f32 = 0.28;
 
@@ -201,4 +219,27 @@ fn arrow_head(a: &SceneArrow) -> Instance {
         0.6,
         0.0,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sphere a few pixels across gets the coarse mesh, a larger one the fine: at the threshold
+    /// radius on screen, and the same sphere nearer the camera.
+    #[test]
+    fn small_spheres_on_screen_get_the_coarse_mesh() {
+        let camera = Camera::default();
+        let p = camera.target;
+        let px = camera.metres_per_pixel(p, 800.0);
+        let at = |r_px: f32| sphere_mesh(p, r_px * px, &camera, 800.0);
+        assert!(at(COARSE_SPHERE_MAX_PX * 0.999) == MeshKind::CoarseSphere);
+        assert!(at(COARSE_SPHERE_MAX_PX * 1.001) == MeshKind::Sphere);
+        assert!(at(2.0) == MeshKind::CoarseSphere);
+        // The same 6-pixel sphere in a picture four times as tall: 24 pixels, the fine mesh.
+        assert!(sphere_mesh(p, 6.0 * px, &camera, 3200.0) == MeshKind::Sphere);
+        // Half-way to the eye it is twice as large on screen.
+        let near = p.lerp(camera.eye(), 0.5);
+        assert!(sphere_mesh(near, 6.0 * px, &camera, 800.0) == MeshKind::Sphere);
+    }
 }
