@@ -73,6 +73,9 @@ pub fn overlay_ui(
 }
 
 /// Cable numbers; a tag that would fall on a legend panel is left out (the panel wins).
+/// Corner radius of a cable's number tag, points.
+const TAG_RADIUS: f32 = 5.0;
+
 fn cable_labels(
     painter: &egui::Painter,
     scene: &Scene,
@@ -120,10 +123,13 @@ fn cable_labels(
         }
         let Some(rect) = best else { continue };
         placed.push(rect);
-        painter.rect_filled(rect, 6.0, fill);
+        // A corner radius of 5 points, not 6: egui rounds a corner of at most 5 with 5 points
+        // rather than 9, which halves a tag's triangles (the window repaints the eight tags with
+        // the 3D picture every drag frame, and a CPU rasteriser pays per triangle).
+        painter.rect_filled(rect, TAG_RADIUS, fill);
         painter.rect_stroke(
             rect,
-            6.0,
+            TAG_RADIUS,
             Stroke::new(1.0, Color32::from_rgb(40, 44, 52)),
             egui::StrokeKind::Inside,
         );
