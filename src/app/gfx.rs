@@ -25,6 +25,20 @@ use crate::ui::ViewHost;
 /// The 3D view's scale during a drag in it: full resolution (on a CPU rasteriser the drag skips
 /// the edge filter instead, [`ViewHost::set_interactive_unfiltered`], which costs less than a
 /// reduced picture filtered and stretched); `CDPR_VIEW_DRAG_SCALE` (0.25 … 1) sets a reduced one.
+/// Whether `CDPR_VIEW_PRESENT` (its value, when set) asks for wgpu's surface on a CPU rasteriser:
+/// `surface`; `shared` (the default) for the changed rectangles through shared memory. Anything
+/// else is said on stderr and the default kept.
+fn surface_chosen(value: Option<&str>) -> bool {
+    match value.map(str::trim) {
+        None | Some("shared") => false,
+        Some("surface") => true,
+        Some(other) => {
+            eprintln!("warning: CDPR_VIEW_PRESENT={other:?} is neither `shared` nor `surface`; using shared");
+            false
+        }
+    }
+}
+
 fn drag_scale() -> f32 {
     let default = 1.0;
     let Ok(text) = std::env::var("CDPR_VIEW_DRAG_SCALE") else {
@@ -141,16 +155,17 @@ impl Gfx {
         // There, the changed rectangles only, through the display server's shared memory, unless
         // that cannot start or CDPR_VIEW_PRESENT=surface.
         let size_px = [size.width.max(1), size.height.max(1)];
-        let shared =
-            if copy_picture && std::env::var("CDPR_VIEW_PRESENT").as_deref() != Ok("surface") {
-                SharedPresenter::new(&window, size_px)
-                    .inspect_err(|e| {
-                        eprintln!("cdpr view: {e}; frames go through the graphics surface")
-                    })
-                    .ok()
-            } else {
-                None
-            };
+        let shared = if copy_picture
+            && !surface_chosen(std::env::var("CDPR_VIEW_PRESENT").ok().as_deref())
+        {
+            SharedPresenter::new(&window, size_px)
+                .inspect_err(|e| {
+                    eprintln!("cdpr view: {e}; frames go through the graphics surface")
+                })
+                .ok()
+        } else {
+            None
+        };
         // The shared image's pixels are BGRA8 in memory.
         let format = if shared.is_some() {
             wgpu::TextureFormat::Bgra8Unorm
@@ -234,6 +249,22 @@ impl Gfx {
                     eprintln!("warning: {e}");
                 }
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::surface_chosen;
+
+    #[test]
+    fn the_present_variable_takes_two_words_and_keeps_the_default_otherwise() {
+        assert!(!surface_chosen(None));
+        assert!(!surface_chosen(Some("shared")));
+        assert!(surface_chosen(Some("surface")));
+        assert!(surface_chosen(Some(" surface\n")));
+        for bad in ["", "Surface", "gpu", "1", "surface,shared"] {
+            assert!(!surface_chosen(Some(bad)), "{bad:?}");
         }
     }
 }
