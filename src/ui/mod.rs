@@ -4,8 +4,10 @@
 //! ([`panels`], [`workspace_panel`], [`sweep_panel`], [`motion_panel`]), the motion timeline
 //! under the 3D view once a trajectory exists ([`motion_panel::timeline_ui`]), the 3D view
 //! ([`view3d`]), the help window and a clicked cable's limits editor ([`cable_editor`]), then records the pose in the undo [`history`]. Input handlers edit only the
-//! [`Inputs`]; [`ViewerState::update`] runs after them (before the panels read the results, after
-//! the 3D view's drag, and once more at the end) and is the one place that calls the core
+//! [`Inputs`]. The 3D view's pointer input comes first ([`view3d::view_input`]), so that every
+//! panel shows the pose a drag gives in the same frame; [`ViewerState::update`] runs after the
+//! input handlers (before the panels read the results, after the panels' edits, and once more at
+//! the end) and is the one place that calls the core
 //! ([`crate::core::assess_with`]), sweeps, and builds the [`crate::render::Scene`] with its layers.
 //! The window ([`crate::app`]), the kittest tests and the benches host the 3D view the same way,
 //! through [`host::ViewHost`]. The drag math is pure and tested ([`gizmo`]); frame timing is in
@@ -66,7 +68,9 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
     if s.workspace.repaint.is_none() {
         s.workspace.repaint = Some(ui.ctx().clone());
     }
-    let mut changed = s.update();
+    // The 3D view's drag first: everything laid out below shows the pose it gives.
+    view3d::view_input(ui, s);
+    s.update();
     egui::Panel::left("cdpr_panel")
         .resizable(true)
         .default_size(PANEL_WIDTH)
@@ -81,9 +85,9 @@ pub fn viewer_ui(ui: &mut Ui, s: &mut ViewerState) {
     cable_editor::cable_editor_ui(ui.ctx(), s);
     file_actions::dialog_ui(ui.ctx(), s);
     file_actions::prompt_ui(ui.ctx(), s);
-    // The panels' edits of this frame: assessed now, so the host draws this frame's state.
-    changed |= s.update();
-    if changed {
+    // The panels' and windows' edits of this frame: assessed now, so the host draws this
+    // frame's state; what was laid out before them shows it next frame.
+    if s.update() {
         ui.ctx().request_repaint();
     }
     if s.workspace.is_running() || s.motion.plan_running() || s.motion.sim_running() {

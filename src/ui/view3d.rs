@@ -5,8 +5,9 @@
 //! The view does not render 3D itself: it records its rectangle in [`ViewState::viewport`] and
 //! paints [`ViewState::texture`], which the host ([`super::host::ViewHost`], in the window, the
 //! tests and the benches) fills with the scene at that size from the same camera after this pass
-//! and before egui paints. Input is handled first and the state updated right after, so the
-//! legend, the gizmo and the texture all show this frame's pose. Picking uses the core's platform
+//! and before egui paints. Input is handled before anything is laid out ([`view_input`]) and the
+//! state updated right after, so the panels, the legend, the gizmo and the texture all show this
+//! frame's pose. Picking uses the core's platform
 //! geometry at the input pose, never the built scene; a cable under the cursor (no handle being
 //! there) shows its tension, limits and length in a tooltip ([`super::cable_hover`]), and a click
 //! on it opens its limits editor ([`super::cable_editor`]). The view cube in the bottom-right
@@ -46,7 +47,28 @@ fn gv(p: Pos2, rect: Rect) -> Vec2 {
     Vec2::new(p.x - rect.min.x, p.y - rect.min.y)
 }
 
-/// The 3D view filling `ui`.
+/// The 3D view's widget id: its input is read by [`view_input`] before anything is laid out.
+fn view_id() -> egui::Id {
+    egui::Id::unique("cdpr_view3d")
+}
+
+/// The 3D view's pointer input of this pass (camera navigation and the gizmo's drag), handled
+/// before the panels are laid out, so that the panels, the 3D view and the picture all show the
+/// pose this pass's drag gives (and no second frame is needed to bring the panel up to date).
+/// egui decides interaction at the start of a pass from the widgets' rectangles of the last pass
+/// (`Context::read_response`), and the view's rectangle is the one it had then
+/// ([`ViewState::viewport`](super::state::ViewState::viewport)); nothing happens before the
+/// view's first pass.
+pub fn view_input(ui: &Ui, s: &mut ViewerState) {
+    let Some(response) = ui.ctx().read_response(view_id()) else {
+        return;
+    };
+    let rect = response.rect;
+    let size = Vec2::new(rect.width().max(1.0), rect.height().max(1.0));
+    handle_input(ui, s, &response, rect, size);
+}
+
+/// The 3D view filling `ui` (its input already handled by [`view_input`] this pass).
 pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
     let rect = ui.max_rect();
     s.view.viewport = Some(rect);
@@ -55,11 +77,13 @@ pub fn view3d_ui(ui: &mut Ui, s: &mut ViewerState) {
         s.fit_camera(size.x / size.y);
         s.view.fit_pending = false;
     }
-    let response = ui.allocate_rect(rect, Sense::click_and_drag());
-    handle_input(ui, s, &response, rect, size);
+    ui.advance_cursor_after_rect(rect);
+    let response = ui.interact(rect, view_id(), Sense::click_and_drag());
     // A drag in the view, or the motion timeline playing: the picture changes every frame, and
     // the host may draw it the cheap way until that stops (`ViewHost`).
     s.view.interacting = (response.dragged() && !response.drag_stopped()) || s.motion.playing;
+    // The panels' edits of this pass, so that the gizmo and the legend show them; the panels
+    // themselves show them next pass.
     if s.update() {
         ui.ctx().request_repaint();
     }

@@ -14,7 +14,7 @@ use cdpr::render::renderer::Antialiasing;
 use cdpr::render::Gpu;
 use cdpr::ui::gizmo::{Gizmo, Handle};
 use cdpr::ui::{viewer_ui, Verdict, ViewHost, ViewerState};
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use egui_kittest::{Harness, SnapshotOptions};
 
 mod cad;
@@ -760,6 +760,61 @@ fn dragging_the_z_arrow_raises_the_platform_and_leaves_the_camera() {
     let cables = s.assessment.cables.as_ref().expect("ik");
     let expected = cdpr::core::ik(&s.robot_file, &after.to_pose().expect("pose")).expect("ik");
     assert_eq!(cables.lengths, expected.lengths);
+}
+
+/// Issue #25 (one instant on screen): in every frame of a gizmo drag the panel's z slider shows
+/// the pose the 3D view draws, as does the assessment behind the table and the bars. The 3D
+/// view's input is handled before the panels are laid out; handled in the view's own pass, the
+/// panel showed the pose of the frame before, one frame behind for as long as the drag went on.
+#[test]
+fn every_frame_of_a_drag_shows_the_dragged_pose_in_the_panel() {
+    let mut h = harness(ViewerState::seed());
+    h.run();
+    let s = h.state();
+    let (g, _) = gizmo(s);
+    let grab = on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z);
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.event(egui::Event::PointerMoved(grab));
+    h.step();
+    h.event(button(grab, true));
+    h.step();
+    // Past egui's drag threshold: the drag has begun.
+    h.event(egui::Event::PointerMoved(grab + egui::vec2(0.0, -10.0)));
+    h.step();
+    let mut last = h.state().inputs.pose.position[2];
+    for k in 1..=8 {
+        h.event(egui::Event::PointerMoved(
+            grab + egui::vec2(0.0, -10.0 - 6.0 * k as f32),
+        ));
+        h.step();
+        let s = h.state();
+        let z = s.inputs.pose.position[2];
+        assert!(
+            z > last,
+            "frame {k}: the drag moved the platform up ({last} -> {z})"
+        );
+        last = z;
+        let shown = slider(&h, "z (m)")
+            .accesskit_node()
+            .numeric_value()
+            .expect("the slider's value");
+        assert_eq!(
+            shown, z,
+            "frame {k}: the panel shows z = {shown}, the view {z}"
+        );
+        let assessed = s.assessment.pose.position.z;
+        assert!(
+            (assessed - z).abs() < 1e-12,
+            "frame {k}: assessed at z = {assessed}, not {z}"
+        );
+    }
+    h.event(button(grab + egui::vec2(0.0, -58.0), false));
+    h.run();
 }
 
 #[test]
