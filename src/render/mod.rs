@@ -8,9 +8,10 @@
 //! status line) with egui on top, in a second pass. [`Offscreen`] puts the two together on a
 //! headless device and reads the pixels back as an image, for PNG snapshots. [`egui_paint`] paints
 //! the window's egui output with a shader that is cheap on a CPU rasteriser, and
-//! [`egui_damage`] says which of its pixels a frame must paint again. The renderer itself
-//! has no egui import; only `overlay`, `offscreen`, `egui_paint` and `egui_damage`
-//! use egui.
+//! [`egui_damage`] says which of its pixels a frame must paint again; [`lean_shapes`] builds the
+//! small bordered shapes repainted every drag frame (tags, the gizmo's disc) with few triangles.
+//! The renderer itself has no egui import; only `overlay`, `offscreen`, `egui_paint`,
+//! `egui_damage` and `lean_shapes` use egui.
 
 pub mod bodies;
 pub mod cables;
@@ -20,6 +21,7 @@ pub mod egui_damage;
 pub mod egui_paint;
 pub mod gpu;
 pub mod layout;
+pub mod lean_shapes;
 pub mod load;
 pub mod mesh;
 pub mod offscreen;

@@ -17,6 +17,7 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Shape, Stroke, Vec2};
 use super::camera::Camera;
 use super::colormap::{ColorMap, Rgba8};
 use super::layout::{anchored, OverlayLayout};
+use super::lean_shapes::{bordered, rounded_rect};
 use super::scene::{palette, Scene};
 use crate::core::Verdict;
 use crate::numbers::fixed;
@@ -123,16 +124,15 @@ fn cable_labels(
         }
         let Some(rect) = best else { continue };
         placed.push(rect);
-        // A corner radius of 5 points, not 6: egui rounds a corner of at most 5 with 5 points
-        // rather than 9, which halves a tag's triangles (the window repaints the eight tags with
-        // the 3D picture every drag frame, and a CPU rasteriser pays per triangle).
-        painter.rect_filled(rect, TAG_RADIUS, fill);
-        painter.rect_stroke(
-            rect,
-            TAG_RADIUS,
+        // Fill and border in one mesh of 78 triangles (egui's rect_filled and rect_stroke: 320):
+        // the window repaints the tags with the 3D picture every drag frame, and a CPU
+        // rasteriser pays per triangle.
+        painter.add(Shape::mesh(bordered(
+            &rounded_rect(rect, TAG_RADIUS, 4),
+            fill,
             Stroke::new(1.0, Color32::from_rgb(40, 44, 52)),
-            egui::StrokeKind::Inside,
-        );
+            1.0 / painter.pixels_per_point(),
+        )));
         painter.galley(rect.center() - 0.5 * galley.size(), galley, ink);
     }
 }

@@ -215,6 +215,11 @@ impl Gizmo {
         }
     }
 
+    /// The rings' radius on screen, pixels.
+    pub fn ring_px(&self) -> f32 {
+        self.scale * RING_PX
+    }
+
     /// The centre disc's radius on screen, pixels.
     pub fn disc_px(&self) -> f32 {
         self.scale * DISC_PX

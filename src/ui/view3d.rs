@@ -22,6 +22,7 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Ui};
 use glam::{Vec2, Vec3};
 
 use crate::render::layout::OverlayLayout;
+use crate::render::lean_shapes::{bordered, circle, segments_for};
 use crate::render::overlay::overlay_ui;
 use crate::render::Camera;
 
@@ -275,14 +276,18 @@ fn paint_gizmo(painter: &egui::Painter, s: &ViewerState, rect: Rect, size: Vec2)
     let Some(c) = project(cam, g.center, rect, size) else {
         return;
     };
-    // Rings first (behind the arrows).
+    // Rings first (behind the arrows), with as few points as keep each chord within a quarter
+    // of a pixel of the circle (38 at the default size: the window repaints the gizmo every drag
+    // frame, and a CPU rasteriser pays per triangle).
+    let ppp = painter.pixels_per_point();
+    let segments = segments_for(g.ring_px() * ppp, 0.25);
     for (k, axis) in g.platform_axes.iter().enumerate() {
         let col = if active == Some(Handle::Ring(k)) {
             ACTIVE
         } else {
             AXIS_COLORS[k].gamma_multiply(0.85)
         };
-        let pts: Vec<Pos2> = gizmo::ring_points(g.center, *axis, g.ring_radius, 64)
+        let pts: Vec<Pos2> = gizmo::ring_points(g.center, *axis, g.ring_radius, segments)
             .into_iter()
             .filter_map(|p| project(cam, p, rect, size))
             .collect();
@@ -325,12 +330,14 @@ fn paint_gizmo(painter: &egui::Painter, s: &ViewerState, rect: Rect, size: Vec2)
     } else {
         Color32::from_rgb(240, 240, 240)
     };
-    painter.circle(
-        c,
-        g.disc_px(),
+    // Fill and border in one mesh (egui's circle: ~230 triangles).
+    let r = g.disc_px();
+    painter.add(egui::Shape::mesh(bordered(
+        &circle(c, r, segments_for(r * ppp, 0.1)),
         disc.gamma_multiply(0.8),
         Stroke::new(1.5, Color32::from_black_alpha(160)),
-    );
+        1.0 / ppp,
+    )));
 }
 
 /// Text wrapped to `width` and cut (with an ellipsis) to the rows that fit `height`.
