@@ -24,8 +24,10 @@
 
 use std::time::{Duration, Instant};
 
-use egui::epaint::ClippedShape;
-use egui::Rect;
+use std::sync::Arc;
+
+use egui::epaint::{ClippedShape, TextShape};
+use egui::{Rect, Shape};
 use similar::algorithms::myers::diff_deadline_raw;
 use similar::algorithms::DiffHook;
 
@@ -36,8 +38,12 @@ pub const MARGIN_PX: f32 = 2.0;
 /// area are merged.
 pub const MAX_RECTS: usize = 16;
 
-/// The longest the shapes' diff may take; what it has not matched by then is damaged.
-pub const DIFF_DEADLINE: Duration = Duration::from_millis(2);
+/// The longest the shapes' diff may take; what it has not matched by then is damaged. The
+/// viewer's ~220 shapes take 0.2–1 ms on one core of the CI machine, twice that when the tests
+/// share its two cores: 2 ms was too close (the first frame of a drag then damaged the whole
+/// window now and then, which a test saw), and a diff this long still costs less than painting
+/// everything on a CPU rasteriser.
+pub const DIFF_DEADLINE: Duration = Duration::from_millis(10);
 
 /// The last frame's shapes and what they were painted at.
 #[derive(Default)]
@@ -137,6 +143,50 @@ impl Footprints<'_> {
     }
 }
 
+/// A shape compared as `ClippedShape`'s `==` does, but a text's galley or a mesh held in the
+/// same `Arc` as the other's is equal without comparing what it holds (egui keeps the galley of
+/// unchanged text; `Arc`'s own `==` compares a galley glyph by glyph, and the diff compares each
+/// shape with many others).
+struct Same<'a>(&'a ClippedShape);
+
+impl PartialEq for Same<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        let (a, b) = (self.0, other.0);
+        a.clip_rect == b.clip_rect
+            && a.transform_after_tessellation == b.transform_after_tessellation
+            && same_shape(&a.shape, &b.shape)
+    }
+}
+
+fn same_shape(a: &Shape, b: &Shape) -> bool {
+    match (a, b) {
+        (Shape::Text(x), Shape::Text(y)) => {
+            // Every field, so that a field egui adds is a compile error here.
+            let TextShape {
+                pos,
+                galley,
+                underline,
+                fallback_color,
+                override_text_color,
+                opacity_factor,
+                angle,
+            } = x;
+            *pos == y.pos
+                && *underline == y.underline
+                && *fallback_color == y.fallback_color
+                && *override_text_color == y.override_text_color
+                && *opacity_factor == y.opacity_factor
+                && *angle == y.angle
+                && (Arc::ptr_eq(galley, &y.galley) || galley == &y.galley)
+        }
+        (Shape::Mesh(x), Shape::Mesh(y)) => Arc::ptr_eq(x, y) || x == y,
+        (Shape::Vec(x), Shape::Vec(y)) => {
+            x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same_shape(p, q))
+        }
+        _ => a == b,
+    }
+}
+
 impl DiffHook for Footprints<'_> {
     type Error = std::convert::Infallible;
 
@@ -176,12 +226,14 @@ impl Damage {
                 rects: Vec::new(),
             };
             let deadline = Instant::now().checked_add(DIFF_DEADLINE);
+            let old: Vec<Same<'_>> = self.last.iter().map(Same).collect();
+            let new: Vec<Same<'_>> = shapes.iter().map(Same).collect();
             let Ok(()) = diff_deadline_raw(
                 &mut hook,
-                self.last.as_slice(),
-                0..self.last.len(),
-                shapes,
-                0..shapes.len(),
+                old.as_slice(),
+                0..old.len(),
+                new.as_slice(),
+                0..new.len(),
                 deadline,
             );
             hook.rects
@@ -217,6 +269,62 @@ mod tests {
             ),
             transform_after_tessellation: egui::emath::TSTransform::IDENTITY,
         }
+    }
+
+    /// The fast comparison agrees with `ClippedShape`'s `==`: a galley or a mesh in another
+    /// `Arc` with the same contents is equal, other contents are not.
+    #[test]
+    fn shapes_in_other_arcs_compare_by_what_they_hold() {
+        let ctx = egui::Context::default();
+        let mut output = ctx.run_ui(egui::RawInput::default(), |ui| {
+            let font = egui::FontId::proportional(12.0);
+            let text = |t: &str| {
+                let galley =
+                    ui.painter()
+                        .layout_no_wrap(t.to_owned(), font.clone(), Color32::WHITE);
+                // A copy in its own Arc, as a galley laid out again would be.
+                let copy = Arc::new((*galley).clone());
+                (
+                    Shape::galley(pos2(1.0, 2.0), galley, Color32::WHITE),
+                    Shape::galley(pos2(1.0, 2.0), copy, Color32::WHITE),
+                )
+            };
+            let clip = |shape: Shape| ClippedShape {
+                clip_rect: Rect::from_min_max(pos2(0.0, 0.0), pos2(100.0, 100.0)),
+                shape,
+                transform_after_tessellation: egui::emath::TSTransform::IDENTITY,
+            };
+            let (a, a_copy) = text("cable 1");
+            let (b, _) = text("cable 2");
+            let mut mesh = egui::Mesh::default();
+            mesh.colored_vertex(pos2(0.0, 0.0), Color32::RED);
+            let m = Shape::mesh(mesh.clone());
+            let m_copy = Shape::mesh(mesh.clone());
+            mesh.colored_vertex(pos2(1.0, 0.0), Color32::RED);
+            let m_other = Shape::mesh(mesh);
+            let shapes = [a, a_copy, b, m, m_copy, m_other];
+            for p in &shapes {
+                for q in &shapes {
+                    let (p, q) = (clip(p.clone()), clip(q.clone()));
+                    assert_eq!(
+                        Same(&p) == Same(&q),
+                        p == q,
+                        "{:?} / {:?}",
+                        p.shape,
+                        q.shape
+                    );
+                }
+                let v = clip(Shape::Vec(vec![p.clone(), shapes[2].clone()]));
+                let w = clip(Shape::Vec(vec![p.clone(), shapes[2].clone()]));
+                assert!(Same(&v) == Same(&w));
+            }
+            // The copies really are other Arcs that compare equal.
+            assert!(clip(shapes[0].clone()) == clip(shapes[1].clone()));
+            assert!(clip(shapes[3].clone()) == clip(shapes[4].clone()));
+            assert!(clip(shapes[0].clone()) != clip(shapes[2].clone()));
+        });
+        // The font atlas egui made: nothing here uploads it.
+        output.textures_delta.clear();
     }
 
     #[test]
