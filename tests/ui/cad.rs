@@ -308,12 +308,7 @@ fn the_bar_chart_keeps_the_3d_views_colours_during_a_drag() {
     let s = h.state();
     let (g, _) = super::gizmo(s);
     let grab = super::on_screen(s, g.center + 0.75 * g.arrow_length * Vec3::Z);
-    let button = |pos, pressed| egui::Event::PointerButton {
-        pos,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::NONE,
-    };
+    let button = super::primary;
     h.event(egui::Event::PointerMoved(grab));
     h.step();
     h.event(button(grab, true));

@@ -478,12 +478,7 @@ fn the_colour_range_holds_during_a_drag_and_follows_after_it() {
     // Grab the disc and drag the platform far to one side: the largest tension grows past the
     // range's top (0 … 500 N at home).
     let from = super::platform_on_screen(s);
-    let button = |pos, pressed| egui::Event::PointerButton {
-        pos,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: Modifiers::NONE,
-    };
+    let button = super::primary;
     h.event(egui::Event::PointerMoved(from));
     h.step();
     h.event(button(from, true));

@@ -10,12 +10,7 @@ use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 
 fn click(h: &mut Harness<'static, ViewerState>, at: egui::Pos2) {
-    let button = |pressed| egui::Event::PointerButton {
-        pos: at,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::NONE,
-    };
+    let button = |pressed| super::primary(at, pressed);
     h.event(egui::Event::PointerMoved(at));
     h.run();
     h.event(button(true));

@@ -284,12 +284,7 @@ fn a_drag_in_the_view_draws_it_at_the_interactive_scale_and_at_full_size_when_it
     h.state_mut().host.set_interactive_scale(0.5);
     // Orbit from empty space at the top right of the view; look while the button is down.
     let from = egui::pos2(rect.max.x - 200.0, rect.min.y + 60.0);
-    let button = |pressed| egui::Event::PointerButton {
-        pos: from,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::NONE,
-    };
+    let button = |pressed| primary(from, pressed);
     h.event(egui::Event::PointerMoved(from));
     h.step();
     h.event(button(true));
@@ -716,24 +711,28 @@ fn drag_the_z_arrow_up(
     (before, after, platform_on_screen(s) - centre)
 }
 
-/// A left-button drag from `from` by `by` points, in `steps` moves, a frame each.
-fn drag<S>(h: &mut Harness<'static, S>, from: egui::Pos2, by: egui::Vec2, steps: usize) {
-    let button = |pos, pressed| egui::Event::PointerButton {
+/// The left button pressed or released at `pos`.
+fn primary(pos: egui::Pos2, pressed: bool) -> egui::Event {
+    egui::Event::PointerButton {
         pos,
         button: egui::PointerButton::Primary,
         pressed,
         modifiers: egui::Modifiers::NONE,
-    };
+    }
+}
+
+/// A left-button drag from `from` by `by` points, in `steps` moves, a frame each.
+fn drag<S>(h: &mut Harness<'static, S>, from: egui::Pos2, by: egui::Vec2, steps: usize) {
     h.event(egui::Event::PointerMoved(from));
     h.step();
-    h.event(button(from, true));
+    h.event(primary(from, true));
     h.step();
     for k in 1..=steps {
         let p = from + by * (k as f32 / steps as f32);
         h.event(egui::Event::PointerMoved(p));
         h.step();
     }
-    h.event(button(from + by, false));
+    h.event(primary(from + by, false));
     h.step();
     h.run();
 }
@@ -773,15 +772,9 @@ fn every_frame_of_a_drag_shows_the_dragged_pose_in_the_panel() {
     let s = h.state();
     let (g, _) = gizmo(s);
     let grab = on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z);
-    let button = |pos, pressed| egui::Event::PointerButton {
-        pos,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::NONE,
-    };
     h.event(egui::Event::PointerMoved(grab));
     h.step();
-    h.event(button(grab, true));
+    h.event(primary(grab, true));
     h.step();
     // Past egui's drag threshold: the drag has begun.
     h.event(egui::Event::PointerMoved(grab + egui::vec2(0.0, -10.0)));
@@ -813,7 +806,7 @@ fn every_frame_of_a_drag_shows_the_dragged_pose_in_the_panel() {
             "frame {k}: assessed at z = {assessed}, not {z}"
         );
     }
-    h.event(button(grab + egui::vec2(0.0, -58.0), false));
+    h.event(primary(grab + egui::vec2(0.0, -58.0), false));
     h.run();
 }
 

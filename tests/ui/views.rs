@@ -58,18 +58,8 @@ fn keys_and_the_view_cube_switch_to_orthographic_views_and_back() {
     h.get_by_label("view cube");
     h.event(egui::Event::PointerMoved(at));
     h.run();
-    h.event(egui::Event::PointerButton {
-        pos: at,
-        button: egui::PointerButton::Primary,
-        pressed: true,
-        modifiers: egui::Modifiers::NONE,
-    });
-    h.event(egui::Event::PointerButton {
-        pos: at,
-        button: egui::PointerButton::Primary,
-        pressed: false,
-        modifiers: egui::Modifiers::NONE,
-    });
+    h.event(super::primary(at, true));
+    h.event(super::primary(at, false));
     h.run();
     let c = h.state().camera;
     assert_eq!(c.projection, Projection::Orthographic);
