@@ -137,7 +137,7 @@ drag() {
 
 # Prints the frame statistics of a run.
 report() {
-  json "$1" "'%s: %d frames (%d drew the 3D view), p50 %.1f ms, p95 %.1f ms, max %.1f ms (the frames that drew the 3D view: p50 %.1f ms, p95 %.1f ms); 3D pass %.1f ms, ui %.1f ms, egui %.1f ms, present %.1f ms, solve %.2f ms; the slowest 5%% of the 3D frames (%d) mean %.1f ms: 3D %.1f, ui %.1f, egui %.1f, present %.1f ms; %s, %s, 3D at %g scale while dragging' % ('$2', s['frames'], s['frames_3d'], s['p50_ms'], s['p95_ms'], s['max_ms'], s['p50_3d_ms'], s['p95_3d_ms'], s['render_ms'], s['ui_ms'], s['egui_ms'], s['present_ms'], s['solve_ms'], s['tail_3d']['frames'], s['tail_3d']['frame_ms'], s['tail_3d']['render_ms'], s['tail_3d']['ui_ms'], s['tail_3d']['egui_ms'], s['tail_3d']['present_ms'], s['adapter'], s['antialiasing'], s['drag_scale'])"
+  json "$1" "'%s: %d frames (%d drew the 3D view, %d painted anything), p50 %.1f ms, p95 %.1f ms, max %.1f ms (the frames that drew the 3D view: p50 %.1f ms, p95 %.1f ms); 3D pass %.1f ms, ui %.1f ms, egui %.1f ms, present %.1f ms, solve %.2f ms; the slowest 5%% of the 3D frames (%d) mean %.1f ms: 3D %.1f, ui %.1f, egui %.1f, present %.1f ms; %s, %s, 3D at %g scale while dragging' % ('$2', s['frames'], s['frames_3d'], s['frames_painted'], s['p50_ms'], s['p95_ms'], s['max_ms'], s['p50_3d_ms'], s['p95_3d_ms'], s['render_ms'], s['ui_ms'], s['egui_ms'], s['present_ms'], s['solve_ms'], s['tail_3d']['frames'], s['tail_3d']['frame_ms'], s['tail_3d']['render_ms'], s['tail_3d']['ui_ms'], s['tail_3d']['egui_ms'], s['tail_3d']['present_ms'], s['adapter'], s['antialiasing'], s['drag_scale'])"
 }
 
 # --- Run 1: picture, idle, gizmo drag -------------------------------------------------------
@@ -190,6 +190,11 @@ python3 -c "import sys; sys.exit(0 if float('$z1') > float('$z0') + 0.05 else 1)
 [ "$az0" = "$az1" ] || fail "dragging the z arrow turned the camera ($az0 -> $az1): that was an orbit"
 frames1=$(json "$stats1" "s['frames']")
 [ "$frames1" -gt "$frames0" ] || fail "no frames were drawn during the drag"
+# egui runs two more frames after each input event; where they change nothing on screen they
+# paint and show nothing (every frame that drew the 3D view painted).
+read -r n n3d npaint < <(json "$stats1" "'%d %d %d' % (s['frames'], s['frames_3d'], s['frames_painted'])")
+[ "$npaint" -ge "$n3d" ] && [ "$npaint" -lt $((n * 2 / 3)) ] ||
+  fail "of $n frames $npaint painted ($n3d drew the 3D view): frames that change nothing must paint nothing"
 # Judged on the frames that drew the 3D view (the pose moved): the others, where only egui ran
 # (a repaint egui asked for), cost a few ms and would pull the median down.
 if [ -n "${CDPR_XVFB_MAX_P50_MS:-}" ]; then

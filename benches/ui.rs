@@ -17,7 +17,7 @@
 //!   picture painted as an image: FXAA at half the view's pixels per side (the window's drag on a
 //!   CPU adapter before), FXAA at full size, 4× MSAA at full size (a GPU's).
 //! - `idle_frame/{cpu_window,fxaa}`: a frame where nothing changed: the 3D pass is skipped (and
-//!   with the compositor nothing is painted or read back).
+//!   with the compositor nothing is tessellated, painted or read back, as in the window).
 //!
 //! Before criterion's runs it drags the path once per anti-aliasing mode and prints the same
 //! figures as `cdpr view --frame-stats`: frames, p50, p95, max frame time, and the medians of the
@@ -172,11 +172,22 @@ impl Frame {
                 drew,
             );
         }
-        let jobs = self.ctx.tessellate(output.shapes, ppp);
+        // As the window: with the compositor, a frame that changes nothing on screen is not
+        // tessellated, painted or read back.
+        let painted = self
+            .compositor
+            .as_ref()
+            .is_none_or(|c| !c.damage().is_empty());
+        let jobs = if painted {
+            self.ctx.tessellate(output.shapes, ppp)
+        } else {
+            Vec::new()
+        };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("bench egui"),
         });
         match &mut self.compositor {
+            Some(_) if !painted => {}
             Some(c) => {
                 c.paint(
                     device,
@@ -208,15 +219,17 @@ impl Frame {
                 None,
             ),
         }
-        queue.submit([encoder.finish()]);
+        if painted {
+            queue.submit([encoder.finish()]);
+            device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .expect("device poll");
+        }
         for id in delta.free.drain() {
             self.egui.free_texture(&id);
         }
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .expect("device poll");
         let t_egui = Instant::now();
-        if self.compositor.is_some() {
+        if self.compositor.is_some() && painted {
             // The window's image holds the last frame (softbuffer's age 1).
             self.readback
                 .read(device, 1, &mut self.image, [W, H])
@@ -231,6 +244,7 @@ impl Frame {
             egui_ms: ms(t_3d, t_egui),
             present_ms: ms(t_egui, now),
             solve_ms: (s.assessment_generation != assessed).then_some(s.solve_ms),
+            painted,
         }
     }
 }

@@ -327,9 +327,20 @@ impl App {
                 picture_changed,
             );
         }
-        let jobs = ctx.tessellate(output.shapes, ppp);
+        // Nothing on screen changes (egui's two settle frames after each input event, a repaint
+        // that moved nothing): with the compositor, nothing is tessellated, painted or shown.
+        let unchanged = gfx
+            .compositor
+            .as_ref()
+            .is_some_and(|c| c.damage().is_empty());
+        let jobs = if unchanged {
+            Vec::new()
+        } else {
+            ctx.tessellate(output.shapes, ppp)
+        };
         let t_tess = Instant::now();
         let frame = match &gfx.present {
+            _ if unchanged => None,
             Present::Shared(_) => None,
             Present::Surface { surface, config } => match surface.get_current_texture() {
                 wgpu::CurrentSurfaceTexture::Success(f)
@@ -363,6 +374,7 @@ impl App {
         };
         let t_acquire = Instant::now();
         match (&mut gfx.compositor, &frame) {
+            (Some(_), _) if unchanged => {}
             (Some(c), _) => {
                 c.paint(
                     &device,
@@ -401,13 +413,16 @@ impl App {
             // The shared image is only used with the compositor.
             (None, None) => {}
         }
-        queue.submit([encoder.finish()]);
-        // Waited for, so that painting and presenting are timed apart (present waits anyway).
-        let _ = device.poll(wgpu::PollType::wait_indefinitely());
+        if !unchanged {
+            queue.submit([encoder.finish()]);
+            // Waited for, so that painting and presenting are timed apart (present waits anyway).
+            let _ = device.poll(wgpu::PollType::wait_indefinitely());
+            gfx.window.pre_present_notify();
+        }
         let t_egui = Instant::now();
-        gfx.window.pre_present_notify();
         match (frame, &mut gfx.present) {
             (Some(frame), _) => queue.present(frame),
+            (None, Present::Shared(_)) if unchanged => {}
             (None, Present::Shared(p)) => {
                 if let Err(e) = p.present(&device) {
                     // Shown whole next time.
@@ -432,6 +447,7 @@ impl App {
             egui_ms: ms(t_3d, t_tess) + ms(t_acquire, t_egui),
             present_ms: ms(t_tess, t_acquire) + ms(t_egui, now),
             solve_ms: (state.assessment_generation != assessed).then_some(state.solve_ms),
+            painted: !unchanged,
         };
         let interval = self.last_frame.map_or(0.0, |t| ms(t, now));
         let st = &mut state.view.stats;

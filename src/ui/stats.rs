@@ -27,6 +27,9 @@ pub struct FrameSample {
     pub present_ms: f64,
     /// The assessment, when this frame ran one.
     pub solve_ms: Option<f64>,
+    /// Whether the frame painted and showed anything (a frame whose picture did not change,
+    /// such as egui's settle frames after an input event, shows nothing new).
+    pub painted: bool,
 }
 
 /// Frame timing, filled in by the host (the window or a bench).
@@ -64,6 +67,8 @@ pub struct FrameSummary {
     pub frames: u64,
     /// Of them, frames that drew the 3D picture.
     pub frames_3d: u64,
+    /// Of them, frames that painted and showed anything.
+    pub frames_painted: u64,
     /// Median frame time, ms.
     pub p50_ms: f64,
     /// 95th percentile of the frame time, ms.
@@ -197,6 +202,7 @@ impl FrameStats {
         FrameSummary {
             frames: self.samples.len() as u64,
             frames_3d: self.samples.iter().filter(|s| s.render_ms > 0.0).count() as u64,
+            frames_painted: self.samples.iter().filter(|s| s.painted).count() as u64,
             p50_ms: quantile(&mut frame, 0.5),
             p95_ms: quantile(&mut frame, 0.95),
             max_ms,
@@ -272,12 +278,13 @@ mod tests {
                     egui_ms: 2.0,
                     present_ms: 0.5,
                     solve_ms: (k < 3).then_some(0.25),
+                    painted: k % 3 != 1,
                 },
                 16.0,
             );
         }
         let s = st.summary();
-        assert_eq!((s.frames, s.frames_3d), (10, 5));
+        assert_eq!((s.frames, s.frames_3d, s.frames_painted), (10, 5, 7));
         assert_eq!((s.p50_ms, s.p95_ms, s.max_ms), (4.0, 9.0, 9.0));
         // Frames 0, 2, 4, 6, 8 drew the 3D view.
         assert_eq!((s.p50_3d_ms, s.p95_3d_ms), (4.0, 8.0));
