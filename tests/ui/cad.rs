@@ -153,8 +153,7 @@ fn a_ctrl_drag_of_the_z_arrow_moves_in_whole_grid_steps() {
         let mut h = harness(ViewerState::seed());
         h.run();
         let s = h.state();
-        let (g, _) = super::gizmo(s);
-        let grab = super::on_screen(s, g.center + 0.75 * g.arrow_length * Vec3::Z);
+        let grab = super::z_arrow_grip(s);
         let before = s.inputs.pose.position;
         if ctrl {
             h.event(egui::Event::ModifiersChanged(egui::Modifiers::CTRL));
@@ -191,8 +190,7 @@ fn g_hides_the_gizmo_and_a_drag_there_then_orbits() {
     let mut h = harness(ViewerState::seed());
     h.run();
     let s = h.state();
-    let (g, _) = super::gizmo(s);
-    let grab = super::on_screen(s, g.center + 0.75 * g.arrow_length * Vec3::Z);
+    let grab = super::z_arrow_grip(s);
     let (pose, camera) = (s.inputs.pose, s.camera);
     h.key_press(egui::Key::G);
     h.run();
@@ -207,8 +205,7 @@ fn g_hides_the_gizmo_and_a_drag_there_then_orbits() {
     assert!(h.state().view.show_gizmo);
     let camera = h.state().camera;
     let s = h.state();
-    let (g, _) = super::gizmo(s);
-    let grab = super::on_screen(s, g.center + 0.75 * g.arrow_length * Vec3::Z);
+    let grab = super::z_arrow_grip(s);
     super::drag(&mut h, grab, egui::vec2(0.0, -40.0), 8);
     assert_eq!(h.state().camera, camera);
     assert!(h.state().inputs.pose.position[2] > pose.position[2]);
@@ -306,8 +303,7 @@ fn the_bar_chart_keeps_the_3d_views_colours_during_a_drag() {
     let mut h = harness(ViewerState::seed());
     h.run();
     let s = h.state();
-    let (g, _) = super::gizmo(s);
-    let grab = super::on_screen(s, g.center + 0.75 * g.arrow_length * Vec3::Z);
+    let grab = super::z_arrow_grip(s);
     let button = super::primary;
     h.event(egui::Event::PointerMoved(grab));
     h.step();

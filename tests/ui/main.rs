@@ -678,6 +678,12 @@ fn gizmo(s: &ViewerState) -> (Gizmo, glam::Vec2) {
     (Gizmo::new(g.position, g.rotation, &s.camera, size), size)
 }
 
+/// Where the tests grab the gizmo's z arrow: three quarters along it, on screen (points).
+fn z_arrow_grip(s: &ViewerState) -> egui::Pos2 {
+    let (g, _) = gizmo(s);
+    on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z)
+}
+
 fn platform_on_screen(s: &ViewerState) -> egui::Pos2 {
     let p = s.inputs.pose.position;
     on_screen(s, glam::Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32))
@@ -692,7 +698,7 @@ fn drag_the_z_arrow_up(
 ) -> (cdpr::ui::PoseInput, cdpr::ui::PoseInput, egui::Vec2) {
     let s = h.state();
     let (g, size) = gizmo(s);
-    let grab = on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z);
+    let grab = z_arrow_grip(s);
     let rect = s.view.viewport.expect("laid out");
     let cursor = glam::Vec2::new(grab.x - rect.min.x, grab.y - rect.min.y);
     assert_eq!(
@@ -769,9 +775,7 @@ fn dragging_the_z_arrow_raises_the_platform_and_leaves_the_camera() {
 fn every_frame_of_a_drag_shows_the_dragged_pose_in_the_panel() {
     let mut h = harness(ViewerState::seed());
     h.run();
-    let s = h.state();
-    let (g, _) = gizmo(s);
-    let grab = on_screen(s, g.center + 0.75 * g.arrow_length * glam::Vec3::Z);
+    let grab = z_arrow_grip(h.state());
     h.event(egui::Event::PointerMoved(grab));
     h.step();
     h.event(primary(grab, true));
