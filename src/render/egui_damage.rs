@@ -74,6 +74,62 @@ fn footprint(shape: &ClippedShape, pixels_per_point: f32, size: [u32; 2]) -> Opt
     to_pixels(bounds.intersect(shape.clip_rect), pixels_per_point, size)
 }
 
+/// Pixels [`opaque_interiors`] keeps away from an opaque rectangle's edge: egui's feathering
+/// (half a pixel each side of the edge) and rounding the rectangle to pixels.
+const INTERIOR_INSET_PX: f32 = 1.5;
+
+/// The pixel rectangles (x, y, width, height; `size` target at `pixels_per_point`) that the
+/// opaque filled rectangles among `shapes` cover whole, each with the index of its shape, largest
+/// first; rectangles under `min_area` pixels are left out. Painting such a shape gives its pixels
+/// its fill colour (or what is painted over it) whatever was there before, so what lies under
+/// them need not be reset or drawn. A rounded rectangle gives the two rectangles its corners do
+/// not cut (the cross); rotated, blurred, textured or translucent rectangles give none.
+pub fn opaque_interiors(
+    shapes: &[ClippedShape],
+    pixels_per_point: f32,
+    size: [u32; 2],
+    min_area: u64,
+) -> Vec<(usize, [u32; 4])> {
+    let mut out = Vec::new();
+    for (k, s) in shapes.iter().enumerate() {
+        let Shape::Rect(r) = &s.shape else { continue };
+        if r.fill.a() != 255
+            || r.brush.is_some()
+            || r.blur_width != 0.0
+            || r.angle != 0.0
+            || s.transform_after_tessellation != egui::emath::TSTransform::IDENTITY
+        {
+            continue;
+        }
+        let cr = r.corner_radius;
+        let radius = f32::from(cr.nw.max(cr.ne).max(cr.sw).max(cr.se));
+        let inset = INTERIOR_INSET_PX / pixels_per_point;
+        let crosses = [
+            r.rect.shrink2(egui::vec2(inset, radius + inset)),
+            r.rect.shrink2(egui::vec2(radius + inset, inset)),
+        ];
+        for (i, c) in crosses.into_iter().enumerate() {
+            if i == 1 && radius == 0.0 {
+                break;
+            }
+            let c = c.intersect(s.clip_rect);
+            if !c.is_positive() || !c.is_finite() {
+                continue;
+            }
+            // The pixels wholly inside.
+            let lo = |v: f32, max: u32| ((v * pixels_per_point).ceil().max(0.0) as u32).min(max);
+            let hi = |v: f32, max: u32| ((v * pixels_per_point).floor().max(0.0) as u32).min(max);
+            let (x0, y0) = (lo(c.min.x, size[0]), lo(c.min.y, size[1]));
+            let (x1, y1) = (hi(c.max.x, size[0]), hi(c.max.y, size[1]));
+            if x1 > x0 && y1 > y0 && area([x0, y0, x1 - x0, y1 - y0]) >= min_area {
+                out.push((k, [x0, y0, x1 - x0, y1 - y0]));
+            }
+        }
+    }
+    out.sort_by_key(|&(_, r)| std::cmp::Reverse(area(r)));
+    out
+}
+
 /// Whether two pixel rectangles overlap or lie within `gap` pixels of each other.
 fn near(a: [u32; 4], b: [u32; 4], gap: u32) -> bool {
     a[0] <= b[0] + b[2] + gap

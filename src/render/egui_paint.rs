@@ -69,6 +69,30 @@ fn outside(r: [u32; 4], hole: [u32; 4]) -> impl Iterator<Item = [u32; 4]> {
     .filter(|p| p[2] > 0 && p[3] > 0)
 }
 
+/// What a frame repaints when the target holds the last frame ([`EguiPainter::paint`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Repaint<'a> {
+    /// The pixel rectangles to paint (x, y, width, height); nothing outside them is touched.
+    pub rects: &'a [[u32; 4]],
+    /// What each rectangle is reset to before painting (where nothing covers it).
+    pub background: egui::Color32,
+    /// Pixels that opaque shapes among the meshes cover whole
+    /// ([`super::egui_damage::opaque_interiors`]): not reset, since painting covers them anyway.
+    pub covered: &'a [[u32; 4]],
+}
+
+/// The parts of `r` outside every one of `holes` (none overlapping another), appended to `out`.
+fn outside_all(r: [u32; 4], holes: &[[u32; 4]], out: &mut Vec<[u32; 4]>) {
+    let start = out.len();
+    out.push(r);
+    for &h in holes {
+        let pieces: Vec<[u32; 4]> = out.drain(start..).collect();
+        for p in pieces {
+            out.extend(outside(p, h));
+        }
+    }
+}
+
 /// egui's meshes drawn into a target of one format.
 pub struct EguiPainter {
     pipeline: wgpu::RenderPipeline,
@@ -238,9 +262,10 @@ impl EguiPainter {
     /// renderer, with this frame's texture deltas applied); a mesh whose texture it does not know
     /// is skipped. The `picture` (the 3D view) is painted without blending, which gives the same
     /// pixels without reading the target, or, when it is already in the target, not at all (see
-    /// the module's notes). With `repaint` only those pixel rectangles are painted, each first
-    /// reset to the given colour where the picture is not (the target holds the last frame: see
-    /// [`super::egui_damage`]); triangles that meet none of them are not drawn at all.
+    /// the module's notes). With `repaint` only its pixel rectangles are painted, each first
+    /// reset to its background where neither the picture nor an opaque shape covers it (the
+    /// target holds the last frame: see [`super::egui_damage`]); triangles that meet none of them
+    /// are not drawn at all.
     #[allow(clippy::too_many_arguments)]
     pub fn paint(
         &mut self,
@@ -254,7 +279,7 @@ impl EguiPainter {
         size: [u32; 2],
         pixels_per_point: f32,
         picture: Option<ViewPicture>,
-        repaint: Option<(&[[u32; 4]], egui::Color32)>,
+        repaint: Option<Repaint<'_>>,
     ) {
         let points = [
             size[0] as f32 / pixels_per_point,
@@ -270,7 +295,7 @@ impl EguiPainter {
         self.draws.clear();
         let whole = [[0, 0, size[0], size[1]]];
         let (regions, reset) = match repaint {
-            Some((rects, color)) => (rects, Some(color)),
+            Some(r) => (r.rects, Some((r.background, r.covered))),
             None => (&whole[..], None),
         };
         let opaque = picture.map(ViewPicture::texture);
@@ -280,37 +305,42 @@ impl EguiPainter {
             Some(ViewPicture::InTarget(_, rect)) => Some(rect),
             _ => None,
         };
-        // The repainted rectangles reset first: the background colour where the picture is not.
-        if let Some(color) = reset {
+        // The repainted rectangles reset first: the background colour where neither the picture
+        // nor an opaque shape will cover them.
+        if let Some((color, covered)) = reset {
             let v0 = self.vertex_bytes.len() as u64;
             let i0 = self.index_bytes.len() as u64;
             let mut quads = 0u32;
+            let mut holes = covered.to_vec();
+            holes.extend(hole);
+            let mut parts = Vec::new();
             for &r in regions {
-                for [x, y, w, h] in outside(r, hole.unwrap_or_default()) {
-                    let (x0, y0) = (x as f32 / pixels_per_point, y as f32 / pixels_per_point);
-                    let (x1, y1) = (
-                        (x + w) as f32 / pixels_per_point,
-                        (y + h) as f32 / pixels_per_point,
-                    );
-                    for (px, py) in [(x0, y0), (x1, y0), (x1, y1), (x0, y1)] {
-                        let v = Vertex {
-                            pos: egui::pos2(px, py),
-                            uv: egui::epaint::WHITE_UV,
-                            color,
-                        };
-                        self.vertex_bytes.extend_from_slice(bytemuck::bytes_of(&v));
-                    }
-                    let k = 4 * quads;
-                    self.index_bytes.extend_from_slice(bytemuck::cast_slice(&[
-                        k,
-                        k + 1,
-                        k + 2,
-                        k,
-                        k + 2,
-                        k + 3,
-                    ]));
-                    quads += 1;
+                outside_all(r, &holes, &mut parts);
+            }
+            for [x, y, w, h] in parts {
+                let (x0, y0) = (x as f32 / pixels_per_point, y as f32 / pixels_per_point);
+                let (x1, y1) = (
+                    (x + w) as f32 / pixels_per_point,
+                    (y + h) as f32 / pixels_per_point,
+                );
+                for (px, py) in [(x0, y0), (x1, y0), (x1, y1), (x0, y1)] {
+                    let v = Vertex {
+                        pos: egui::pos2(px, py),
+                        uv: egui::epaint::WHITE_UV,
+                        color,
+                    };
+                    self.vertex_bytes.extend_from_slice(bytemuck::bytes_of(&v));
                 }
+                let k = 4 * quads;
+                self.index_bytes.extend_from_slice(bytemuck::cast_slice(&[
+                    k,
+                    k + 1,
+                    k + 2,
+                    k,
+                    k + 2,
+                    k + 3,
+                ]));
+                quads += 1;
             }
             if quads > 0 {
                 self.draws.push(Draw {
@@ -502,6 +532,38 @@ mod tests {
             }
         }
         assert_eq!(outside(r, [0, 0, 0, 0]).collect::<Vec<_>>(), vec![r]);
+    }
+
+    #[test]
+    fn outside_several_holes_covers_the_rest_once() {
+        // Pixels of `r` in no hole: in exactly one part; every other pixel in none. Holes that
+        // overlap each other, nest, cut `r` in two, or miss it.
+        let r = [1, 1, 10, 8];
+        let inside = |p: [u32; 4], x: u32, y: u32| {
+            x >= p[0] && x < p[0] + p[2] && y >= p[1] && y < p[1] + p[3]
+        };
+        let sets: [&[[u32; 4]]; 5] = [
+            &[],
+            &[[2, 2, 3, 3], [4, 4, 3, 3]],
+            &[[0, 4, 20, 1], [5, 0, 1, 20]],
+            &[[3, 3, 5, 4], [4, 4, 1, 1], [30, 30, 2, 2]],
+            &[[0, 0, 6, 20], [6, 0, 20, 20]],
+        ];
+        for holes in sets {
+            let mut parts = vec![[99, 99, 1, 1]];
+            outside_all(r, holes, &mut parts);
+            // What was in `out` before stays.
+            assert_eq!(parts[0], [99, 99, 1, 1]);
+            let parts = &parts[1..];
+            for x in 0..14 {
+                for y in 0..12 {
+                    let n = parts.iter().filter(|p| inside(**p, x, y)).count();
+                    let want =
+                        usize::from(inside(r, x, y) && !holes.iter().any(|h| inside(*h, x, y)));
+                    assert_eq!(n, want, "pixel ({x}, {y}), holes {holes:?}: {parts:?}");
+                }
+            }
+        }
     }
 
     #[test]

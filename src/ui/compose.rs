@@ -6,7 +6,8 @@
 //! ([`Damage`]) and adds the 3D view's rectangle when its picture was drawn again;
 //! [`Compositor::paint`] then copies the host's picture into those rectangles of the canvas (a
 //! copy, not a shaded pixel: [`ViewHost::copy_into`]), paints egui in them with the window's
-//! lean painter (each rectangle reset to the background first; the picture's own mesh skipped,
+//! lean painter (each rectangle reset to the background first, but not where the picture or an
+//! opaque rectangle such as a panel's fill will cover it; the picture's own mesh skipped,
 //! what lies under it kept out of it: [`ViewPicture::InTarget`]), and copies the whole canvas into
 //! the target (a window surface, whose textures come back with older contents). Outside the
 //! damage the canvas already holds what painting would give. When the picture cannot be copied
@@ -16,12 +17,18 @@
 use egui::epaint::{ClippedPrimitive, ClippedShape};
 
 use crate::render::egui_damage::{self, Damage};
-use crate::render::egui_paint::{intersect, EguiPainter, ViewPicture};
+use crate::render::egui_paint::{intersect, EguiPainter, Repaint, ViewPicture};
 
 use super::host::ViewHost;
 
 /// Where nothing is painted (before the first picture, a gap between panels).
 pub const BACKGROUND: egui::Color32 = egui::Color32::from_rgb(26, 26, 31);
+
+/// Opaque rectangles smaller than this (pixels) are not worth cutting out of the damage's reset.
+const COVERED_MIN_PX: u64 = 4096;
+/// At most this many opaque rectangles, the largest, are cut out of the reset (each cut splits
+/// a rectangle in up to four).
+const COVERED_MAX: usize = 6;
 
 /// The canvas, the last frame's shapes and the painter.
 pub struct Compositor {
@@ -35,6 +42,8 @@ pub struct Compositor {
     view_origin: Option<[u32; 2]>,
     /// The pixels egui's image of the view covers this frame (x, y, width, height).
     view_rect: Option<[u32; 4]>,
+    /// Pixels this frame's opaque rectangles cover whole (the panels' fills): not reset.
+    covered: Vec<[u32; 4]>,
 }
 
 /// Whether `delta` changes texels that shapes already painted may show: a whole texture set or
@@ -65,6 +74,7 @@ impl Compositor {
             rects: Vec::new(),
             view_origin: None,
             view_rect: None,
+            covered: Vec::new(),
         }
     }
 
@@ -105,6 +115,13 @@ impl Compositor {
         self.rects = self
             .damage
             .update(shapes, pixels_per_point, size, new_texels);
+        self.covered.clear();
+        self.covered.extend(
+            egui_damage::opaque_interiors(shapes, pixels_per_point, size, COVERED_MIN_PX)
+                .into_iter()
+                .take(COVERED_MAX)
+                .map(|(_, r)| r),
+        );
         let px = |v| first_pixel(v, pixels_per_point);
         self.view_origin = viewport.map(|r| [px(r.min.x), px(r.min.y)]);
         self.view_rect = viewport.and_then(|r| {
@@ -176,7 +193,11 @@ impl Compositor {
             size,
             pixels_per_point,
             picture,
-            Some((&self.rects, BACKGROUND)),
+            Some(Repaint {
+                rects: &self.rects,
+                background: BACKGROUND,
+                covered: &self.covered,
+            }),
         );
         if let Some(target) = target {
             encoder.copy_texture_to_texture(

@@ -92,7 +92,7 @@ fn a_drag_skips_the_edge_filter_and_its_end_restores_it() {
 
 /// Frames of a scripted drag (the platform moved, the 3D view drawn unfiltered as the window does
 /// during a drag, then a frame after it ends and one where nothing changes), each painted by a
-/// compositor that keeps its canvas and by one that paints everything: the same pixels.
+/// compositor that keeps its canvas and by a new one that paints everything: the same pixels.
 #[test]
 fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
     let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
@@ -102,7 +102,7 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
     let mut textures =
         egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
     let mut kept = Compositor::new(device, FORMAT);
-    let mut whole = Compositor::new(device, FORMAT);
+    let mut whole;
     let (a, b) = (target(&gpu), target(&gpu));
     let ctx = egui::Context::default();
     ctx.set_visuals(egui::Visuals::dark());
@@ -140,7 +140,10 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
             }
         }
         let changed = drew || s.view.texture != before;
-        whole.forget();
+        // A new canvas every frame (zeroed): nothing it shows comes from an earlier frame, so a
+        // pixel the kept canvas leaves alone, or one neither resets (under an opaque panel),
+        // must come out the same from painting alone.
+        whole = Compositor::new(device, FORMAT);
         for c in [&mut kept, &mut whole] {
             c.prepare(
                 device,
@@ -284,4 +287,123 @@ fn the_damage_read_back_brings_an_image_up_to_date() {
     let mut blank = vec![0u8; (4 * w * h) as usize];
     assert_eq!(frame(&[], 4, 0, &mut blank), vec![whole]);
     assert_eq!(blank, read(&gpu, &canvas));
+}
+
+/// Opaque rectangles — square and rounded corners, at fractional positions, at 1, 1.5 and 2
+/// pixels a point, under translucent ones and beside a translucent rectangle that must not count
+/// — painted over two different leftovers with the reset skipped under what
+/// `opaque_interiors` finds, and over a reset everywhere: the same pixels, so no pixel it
+/// calls covered shows what was there before.
+#[test]
+fn what_opaque_interiors_cover_needs_no_reset() {
+    use cdpr::render::egui_damage::opaque_interiors;
+    use cdpr::render::egui_paint::{EguiPainter, Repaint};
+    use egui::epaint::ClippedShape;
+    use egui::{pos2, Color32, Rect, Shape};
+    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let (w, h) = (160u32, 120u32);
+    let texture = texture_2d(
+        device,
+        "test target",
+        [w, h],
+        FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        &[],
+    );
+    let view = texture.create_view(&Default::default());
+    let mut textures =
+        egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
+    let mut painter = EguiPainter::new(device, FORMAT);
+    for ppp in [1.0f32, 1.5, 2.0] {
+        let ctx = egui::Context::default();
+        ctx.set_pixels_per_point(ppp);
+        let points = egui::vec2(w as f32 / ppp, h as f32 / ppp);
+        let raw = egui::RawInput {
+            screen_rect: Some(Rect::from_min_size(pos2(0.0, 0.0), points)),
+            ..Default::default()
+        };
+        let mut output = ctx.run_ui(raw, |_| {});
+        for (id, d) in output.textures_delta.set.drain() {
+            for img in &d {
+                textures.update_texture(device, queue, id, img);
+            }
+        }
+        let clip = Rect::from_min_size(pos2(0.0, 0.0), points);
+        let shape = |s: Shape| ClippedShape {
+            clip_rect: clip,
+            shape: s,
+            transform_after_tessellation: egui::emath::TSTransform::IDENTITY,
+        };
+        let rect = |x: f32, y: f32, rw: f32, rh: f32| {
+            Rect::from_min_size(pos2(x / ppp, y / ppp), egui::vec2(rw / ppp, rh / ppp))
+        };
+        let shapes = vec![
+            shape(Shape::rect_filled(
+                rect(3.3, 4.6, 70.2, 50.5),
+                0.0,
+                Color32::from_gray(27),
+            )),
+            shape(Shape::rect_filled(
+                rect(80.5, 6.25, 71.0, 60.0),
+                9.0,
+                Color32::from_rgb(40, 90, 160),
+            )),
+            shape(Shape::rect_filled(
+                rect(20.0, 30.0, 90.0, 20.0),
+                4.0,
+                Color32::from_rgba_premultiplied(60, 0, 0, 120),
+            )),
+            shape(Shape::rect_filled(
+                rect(10.7, 70.1, 120.0, 40.0),
+                3.0,
+                Color32::from_rgba_premultiplied(0, 60, 0, 200),
+            )),
+        ];
+        let covered: Vec<[u32; 4]> = opaque_interiors(&shapes, ppp, [w, h], 0)
+            .into_iter()
+            .map(|(_, r)| r)
+            .collect();
+        let jobs = ctx.tessellate(shapes, ppp);
+        let whole = [[0, 0, w, h]];
+        let mut paint = |leftover: wgpu::Color, covered: &[[u32; 4]]| {
+            let mut encoder = device.create_command_encoder(&Default::default());
+            painter.paint(
+                device,
+                queue,
+                &mut encoder,
+                &textures,
+                &view,
+                wgpu::LoadOp::Clear(leftover),
+                &jobs,
+                [w, h],
+                ppp,
+                None,
+                Some(Repaint {
+                    rects: &whole,
+                    background: Color32::from_rgb(26, 26, 31),
+                    covered,
+                }),
+            );
+            queue.submit([encoder.finish()]);
+            read(&gpu, &texture)
+        };
+        let magenta = wgpu::Color {
+            r: 1.0,
+            g: 0.0,
+            b: 1.0,
+            a: 1.0,
+        };
+        let reset = paint(magenta, &[]);
+        let over_magenta = paint(magenta, &covered);
+        let over_green = paint(wgpu::Color::GREEN, &covered);
+        let differ =
+            |a: &[u8], b: &[u8]| a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p != q).count();
+        assert_eq!(differ(&reset, &over_magenta), 0, "at {ppp}");
+        assert_eq!(differ(&reset, &over_green), 0, "at {ppp}");
+        // And the leftovers do reach what is not covered.
+        assert!(differ(&paint(magenta, &whole), &reset) > 1000, "at {ppp}");
+        // The two opaque rectangles, the rounded one as two.
+        assert_eq!(covered.len(), 3, "at {ppp}: {covered:?}");
+    }
 }
