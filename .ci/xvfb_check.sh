@@ -116,23 +116,24 @@ stop_view() {
   [ "$rc" -eq 0 ] || fail "cdpr view exited with $rc on SIGTERM: $(tail -3 "$out/view.log")"
 }
 
-# A left-button drag from (x0, y0) to (x1, y1) and back, repeated for $DRAG_SECONDS.
+# A left-button drag from (x0, y0) to (x1, y1) and back, for $DRAG_SECONDS: a move every 12 ms
+# (~80 a second, a mouse's pace). One xdotool process plays the whole drag, so the moves come at
+# that pace however fast the machine is: with a process per move they came 50-60 times a second,
+# fewer when the VM was slow, and runs drew 145-241 frames instead of 337.
 drag() {
-  local x0=$1 y0=$2 x1=$3 y1=$4
-  xdotool mousemove "$x0" "$y0" mousedown 1
-  local end=$((SECONDS + DRAG_SECONDS)) n=24
-  while [ "$SECONDS" -lt "$end" ]; do
+  local x0=$1 y0=$2 x1=$3 y1=$4 n=24
+  local moves=(mousemove "$x0" "$y0" mousedown 1)
+  # Each sweep there and back is 2n+2 moves of 12 ms.
+  local sweeps=$(((DRAG_SECONDS * 1000 + 12 * (2 * n + 2) - 1) / (12 * (2 * n + 2))))
+  for _ in $(seq "$sweeps"); do
     for i in $(seq 0 $n) $(seq $n -1 0); do
-      xdotool mousemove $((x0 + (x1 - x0) * i / n)) $((y0 + (y1 - y0) * i / n))
-      sleep 0.012
+      moves+=(mousemove $((x0 + (x1 - x0) * i / n)) $((y0 + (y1 - y0) * i / n)) sleep 0.012)
     done
   done
   # End half-way, so the pose differs from where the drag began; let a frame see it before the
   # button goes up (a slow frame takes its input all at once).
-  xdotool mousemove $((x0 + (x1 - x0) / 2)) $((y0 + (y1 - y0) / 2))
-  sleep 1.5
-  xdotool mouseup 1
-  sleep 0.5
+  moves+=(mousemove $((x0 + (x1 - x0) / 2)) $((y0 + (y1 - y0) / 2)) sleep 1.5 mouseup 1 sleep 0.5)
+  xdotool "${moves[@]}"
 }
 
 # Prints the frame statistics of a run.
