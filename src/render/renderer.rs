@@ -28,7 +28,8 @@
 //! non-sRGB target they encode sRGB themselves. The renderer knows nothing of egui: an overlay is
 //! drawn afterwards, in a second pass on the same target. The pipelines are made in
 //! `renderer/pipelines.rs`, the post pass is `renderer/post.rs`, the instances are collected in
-//! `renderer/instances.rs`.
+//! `renderer/instances.rs`; on the one-sample path, while the camera holds still, the background
+//! and the floor are copied in from a backdrop drawn once (`renderer/backdrop.rs`).
 
 use std::sync::Arc;
 
@@ -41,10 +42,12 @@ use super::colormap::{linear_rgba, Rgba8};
 use super::mesh::Mesh;
 use super::scene::Scene;
 
+mod backdrop;
 mod instances;
 mod pipelines;
 mod post;
 
+use backdrop::{Backdrop, Plan};
 use pipelines::ScenePipelines;
 use post::PostPass;
 
@@ -279,6 +282,8 @@ pub struct Renderer {
     draws: [(Pipe, MeshKind, u32, u32); MAX_DRAWS],
     n_draws: usize,
     targets: Option<Targets>,
+    /// The one-sample path's background and floor, kept while the camera holds still.
+    backdrop: Backdrop,
     /// Background and light.
     pub look: Look,
 }
@@ -352,6 +357,7 @@ impl Renderer {
             draws: [(Pipe::Lit, MeshKind::Cube, 0, 0); MAX_DRAWS],
             n_draws: 0,
             targets: None,
+            backdrop: Backdrop::default(),
             look: Look::default(),
         }
     }
@@ -372,6 +378,12 @@ impl Renderer {
             Antialiasing::Msaa4 => self.format,
             Antialiasing::Fxaa => self.format.remove_srgb_suffix(),
         }
+    }
+
+    /// Whether the last frame drew its background and floor from the backdrop kept while the
+    /// camera holds still (the one-sample path; see `renderer/backdrop.rs`).
+    pub fn used_backdrop(&self) -> bool {
+        self.backdrop.used()
     }
 
     /// The colour format this renderer draws into.
@@ -414,7 +426,7 @@ impl Renderer {
         let depth = texture(
             "cdpr depth",
             DEPTH_FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST,
         )
         .create_view(&wgpu::TextureViewDescriptor::default());
         let (color, post) = match self.antialiasing {
@@ -431,7 +443,9 @@ impl Renderer {
                 let color = texture(
                     "cdpr scene picture",
                     self.scene_format(),
-                    wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::TEXTURE_BINDING
+                        | wgpu::TextureUsages::COPY_DST,
                 )
                 .create_view(&wgpu::TextureViewDescriptor::default());
                 let post = self.post.bind(device, &self.globals, &color);
@@ -567,18 +581,37 @@ impl Renderer {
             (Some(_), false) => target,
             _ => &targets.color,
         };
-        // The background covers every pixel; on the one-sample path it has a pass of its own.
+        // Opaque draws, then (after the floor) the translucent and the on-top ones, in order.
+        let n_solid = self.draws[..self.n_draws]
+            .iter()
+            .position(|d| matches!(d.0, Pipe::Ghost | Pipe::OnTop))
+            .unwrap_or(self.n_draws);
+        // The background covers every pixel; on the one-sample path it has a pass of its own,
+        // or comes with the floor from the backdrop while the camera holds still.
         let separate_background = self.antialiasing == Antialiasing::Fxaa;
+        let scene_format = self.scene_format();
+        let plan = match &scene.floor {
+            Some(floor) if separate_background => self.backdrop.plan(
+                device,
+                queue,
+                globals,
+                scene_format,
+                DEPTH_FORMAT,
+                camera,
+                floor.z,
+                &self.scratch,
+                &self.draws[..n_solid],
+                view.texture(),
+                targets.depth.texture(),
+            ),
+            _ => {
+                self.backdrop.skip();
+                Plan::Without
+            }
+        };
+        let floor_first = plan != Plan::Without && self.backdrop.parts().is_some();
         if separate_background {
-            let mut pass = super::gpu::color_pass(
-                encoder,
-                "cdpr background",
-                view,
-                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-            );
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            pass.set_pipeline(&self.pipelines.background);
-            pass.draw(0..self.pipelines.background_vertices, 0..1);
+            self.start_picture(encoder, plan, view, &targets.depth, size);
         }
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -599,7 +632,11 @@ impl Renderer {
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &targets.depth,
                     depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
+                        load: if floor_first {
+                            wgpu::LoadOp::Load
+                        } else {
+                            wgpu::LoadOp::Clear(1.0)
+                        },
                         store: wgpu::StoreOp::Discard,
                     }),
                     stencil_ops: None,
@@ -614,33 +651,9 @@ impl Renderer {
                 pass.draw(0..self.pipelines.background_vertices, 0..1);
             }
             pass.set_vertex_buffer(1, self.instances.slice(..));
-            // Opaque draws, then (after the floor) the translucent and the on-top ones, in order.
-            let (solid, after_floor) = self.draws[..self.n_draws].split_at(
-                self.draws[..self.n_draws]
-                    .iter()
-                    .position(|d| matches!(d.0, Pipe::Ghost | Pipe::OnTop))
-                    .unwrap_or(self.n_draws),
-            );
-            let draw = |pass: &mut wgpu::RenderPass<'_>, list: &[(Pipe, MeshKind, u32, u32)]| {
-                for &(pipe, kind, start, end) in list {
-                    let mesh = match (kind, &self.surface) {
-                        (MeshKind::Surface, Some((_, m))) => m,
-                        (MeshKind::Surface, None) => continue,
-                        _ => &self.meshes[kind as usize],
-                    };
-                    pass.set_pipeline(match pipe {
-                        Pipe::Lit => &self.pipelines.lit,
-                        Pipe::Outline => &self.pipelines.outline,
-                        Pipe::Ghost => &self.pipelines.ghost,
-                        Pipe::OnTop => &self.pipelines.on_top,
-                    });
-                    pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                    pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed(0..mesh.count, 0, start..end);
-                }
-            };
-            draw(&mut pass, solid);
-            if scene.floor.is_some() {
+            let (solid, after_floor) = self.draws[..self.n_draws].split_at(n_solid);
+            self.draw_meshes(&mut pass, solid);
+            if scene.floor.is_some() && !floor_first {
                 pass.set_pipeline(&self.pipelines.grid);
                 pass.draw(0..6, 0..1);
             }
@@ -652,7 +665,7 @@ impl Renderer {
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.count, 0, at..at + 1);
             }
-            draw(&mut pass, after_floor);
+            self.draw_meshes(&mut pass, after_floor);
         }
         if let (Some(post), true) = (&targets.post, filter) {
             self.post.draw(encoder, target, post);

@@ -121,6 +121,12 @@ impl ViewHost {
         self.renderer.antialiasing()
     }
 
+    /// Whether the last picture drawn took its background and floor from the renderer's backdrop
+    /// (a CPU rasteriser's frames while the camera holds still).
+    pub fn used_backdrop(&self) -> bool {
+        self.renderer.used_backdrop()
+    }
+
     /// The texture itself, once made: for tests that read it back (the `testing` feature, which
     /// `cargo test` turns on).
     #[cfg(feature = "testing")]
@@ -270,7 +276,8 @@ impl ViewHost {
             self.renderer.format(),
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC,
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST,
             &[plain],
         );
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());

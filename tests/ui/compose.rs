@@ -407,3 +407,61 @@ fn what_opaque_interiors_cover_needs_no_reset() {
         assert_eq!(covered.len(), 3, "at {ppp}: {covered:?}");
     }
 }
+
+/// The 3D view drawn frame after frame by one host, as the window does (a drag with the camera
+/// still: the background and the floor come from the backdrop, the floor before the meshes; an
+/// orbit frame; a frame with the edge filter), and each frame by a new host that draws
+/// everything in the usual order: the same pixels, and the backdrop used where it should be.
+#[test]
+fn the_backdrop_gives_the_pixels_drawing_everything_gives() {
+    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let new_host = || {
+        let mut host = ViewHost::for_target(device, Antialiasing::Fxaa, FORMAT);
+        host.set_interactive_unfiltered(true);
+        host
+    };
+    let mut kept = new_host();
+    let mut textures =
+        egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
+    let ctx = egui::Context::default();
+    let mut s = ViewerState::seed();
+    let raw = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(W as f32, H as f32),
+        )),
+        ..Default::default()
+    };
+    let mut output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
+    output.textures_delta.clear();
+    // (pose z, camera azimuth, dragging, the backdrop used by the kept host)
+    let frames = [
+        (1.0, -62.0, true, false),
+        (1.1, -62.0, true, true),
+        (1.2, -62.0, true, true),
+        (1.3, -50.0, true, false),
+        (1.25, -50.0, true, true),
+        (1.25, -50.0, false, true),
+        (0.9, -50.0, false, true),
+    ];
+    for (k, &(z, azimuth, dragging, backdrop)) in frames.iter().enumerate() {
+        s.inputs.pose.position[2] = z;
+        s.camera.azimuth_deg = azimuth;
+        s.update();
+        s.view.interacting = dragging;
+        let mut draw = |host: &mut ViewHost, s: &mut ViewerState| {
+            let mut encoder = device.create_command_encoder(&Default::default());
+            assert!(host.draw(device, queue, &mut encoder, &mut textures, s, 1.0));
+            queue.submit([encoder.finish()]);
+            read(&gpu, host.texture().expect("drawn"))
+        };
+        let a = draw(&mut kept, &mut s);
+        assert_eq!(kept.used_backdrop(), backdrop, "frame {k}");
+        let mut fresh = new_host();
+        let b = draw(&mut fresh, &mut s);
+        assert!(!fresh.used_backdrop());
+        let differ = a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p != q).count();
+        assert_eq!(differ, 0, "frame {k}: {differ} pixels differ");
+    }
+}
