@@ -192,9 +192,11 @@ python3 -c "import sys; sys.exit(0 if float('$z1') > float('$z0') + 0.05 else 1)
 frames1=$(json "$stats1" "s['frames']")
 [ "$frames1" -gt "$frames0" ] || fail "no frames were drawn during the drag"
 # egui runs two more frames after each input event; where they change nothing on screen they
-# paint and show nothing (every frame that drew the 3D view painted).
+# paint and show nothing (every frame that drew the 3D view painted). How many there are depends
+# on the pace: while moves come faster than frames, most frames have new input; the drag's end
+# (the pause before the button goes up, the release) always leaves some.
 read -r n n3d npaint < <(json "$stats1" "'%d %d %d' % (s['frames'], s['frames_3d'], s['frames_painted'])")
-[ "$npaint" -ge "$n3d" ] && [ "$npaint" -lt $((n * 2 / 3)) ] ||
+[ "$npaint" -ge "$n3d" ] && [ "$npaint" -lt "$n" ] ||
   fail "of $n frames $npaint painted ($n3d drew the 3D view): frames that change nothing must paint nothing"
 # Judged on the frames that drew the 3D view (the pose moved): the others, where only egui ran
 # (a repaint egui asked for), cost a few ms and would pull the median down.
