@@ -11,15 +11,37 @@ const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Bgra8Unorm;
 const W: u32 = 1280;
 const H: u32 = 720;
 
-fn target(gpu: &Gpu) -> wgpu::Texture {
+/// A `size` texture of the tests' format that can be read back, with `usage` besides.
+fn texture(gpu: &Gpu, size: [u32; 2], usage: wgpu::TextureUsages) -> wgpu::Texture {
     texture_2d(
         &gpu.device,
-        "test target",
-        [W, H],
+        "test texture",
+        size,
         FORMAT,
-        wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
+        usage | wgpu::TextureUsages::COPY_SRC,
         &[],
     )
+}
+
+/// The seed viewer laid out once in a `W`×`H` window, so that its 3D view has a rectangle (only
+/// the layout is wanted: egui's textures are not painted).
+fn laid_out_seed() -> ViewerState {
+    let ctx = egui::Context::default();
+    let mut s = ViewerState::seed();
+    let raw = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(
+            egui::Pos2::ZERO,
+            egui::vec2(W as f32, H as f32),
+        )),
+        ..Default::default()
+    };
+    let mut output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
+    output.textures_delta.clear();
+    s
+}
+
+fn target(gpu: &Gpu) -> wgpu::Texture {
+    texture(gpu, [W, H], wgpu::TextureUsages::COPY_DST)
 }
 
 fn read(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<u8> {
@@ -42,18 +64,7 @@ fn a_drag_skips_the_edge_filter_and_its_end_restores_it() {
     assert!(host.interactive_unfiltered());
     let mut textures =
         egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
-    let ctx = egui::Context::default();
-    let mut s = ViewerState::seed();
-    let raw = egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(
-            egui::Pos2::ZERO,
-            egui::vec2(W as f32, H as f32),
-        )),
-        ..Default::default()
-    };
-    let mut output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
-    // Only the layout is wanted here: egui's textures are not painted.
-    output.textures_delta.clear();
+    let mut s = laid_out_seed();
     let mut draw = |s: &mut ViewerState, interacting: bool| {
         s.view.interacting = interacting;
         let mut encoder = device.create_command_encoder(&Default::default());
@@ -219,14 +230,7 @@ fn the_damage_read_back_brings_an_image_up_to_date() {
     let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
     let (device, queue) = (&gpu.device, &gpu.queue);
     let (w, h) = (70u32, 9u32);
-    let canvas = texture_2d(
-        device,
-        "test canvas",
-        [w, h],
-        FORMAT,
-        wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
-        &[],
-    );
+    let canvas = texture(&gpu, [w, h], wgpu::TextureUsages::COPY_DST);
     // Fills `rect` of the canvas with a pattern of `seed`.
     let fill = |rect: [u32; 4], seed: u8| {
         let [x, y, rw, rh] = rect;
@@ -303,15 +307,8 @@ fn what_opaque_interiors_cover_needs_no_reset() {
     let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
     let (device, queue) = (&gpu.device, &gpu.queue);
     let (w, h) = (160u32, 120u32);
-    let texture = texture_2d(
-        device,
-        "test target",
-        [w, h],
-        FORMAT,
-        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        &[],
-    );
-    let view = texture.create_view(&Default::default());
+    let target = texture(&gpu, [w, h], wgpu::TextureUsages::RENDER_ATTACHMENT);
+    let view = target.create_view(&Default::default());
     let mut textures =
         egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
     let mut painter = EguiPainter::new(device, FORMAT);
@@ -386,7 +383,7 @@ fn what_opaque_interiors_cover_needs_no_reset() {
                 }),
             );
             queue.submit([encoder.finish()]);
-            read(&gpu, &texture)
+            read(&gpu, &target)
         };
         let magenta = wgpu::Color {
             r: 1.0,
@@ -424,17 +421,7 @@ fn the_backdrop_gives_the_pixels_drawing_everything_gives() {
     let mut kept = new_host();
     let mut textures =
         egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
-    let ctx = egui::Context::default();
-    let mut s = ViewerState::seed();
-    let raw = egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(
-            egui::Pos2::ZERO,
-            egui::vec2(W as f32, H as f32),
-        )),
-        ..Default::default()
-    };
-    let mut output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
-    output.textures_delta.clear();
+    let mut s = laid_out_seed();
     // (pose z, camera azimuth, dragging, the backdrop used by the kept host)
     let frames = [
         (1.0, -62.0, true, false),
