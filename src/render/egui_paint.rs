@@ -81,16 +81,24 @@ pub struct Repaint<'a> {
     pub covered: &'a [[u32; 4]],
 }
 
-/// The parts of `r` outside every one of `holes` (none overlapping another), appended to `out`.
-fn outside_all(r: [u32; 4], holes: &[[u32; 4]], out: &mut Vec<[u32; 4]>) {
-    let start = out.len();
-    out.push(r);
-    for &h in holes {
-        let pieces: Vec<[u32; 4]> = out.drain(start..).collect();
-        for p in pieces {
-            out.extend(outside(p, h));
+/// The parts of `r` outside every one of `holes` (none overlapping another), appended to `out`;
+/// `scratch` is working space (its contents are lost).
+fn outside_all(
+    r: [u32; 4],
+    holes: impl Iterator<Item = [u32; 4]>,
+    out: &mut Vec<[u32; 4]>,
+    scratch: &mut Vec<[u32; 4]>,
+) {
+    scratch.clear();
+    scratch.push(r);
+    for h in holes {
+        let n = scratch.len();
+        for k in 0..n {
+            scratch.extend(outside(scratch[k], h));
         }
+        scratch.drain(..n);
     }
+    out.append(scratch);
 }
 
 /// egui's meshes drawn into a target of one format.
@@ -109,6 +117,9 @@ pub struct EguiPainter {
     /// This frame's vertex and index bytes (reused).
     vertex_bytes: Vec<u8>,
     index_bytes: Vec<u8>,
+    /// The reset's rectangles and working space for cutting them (reused: no allocation a frame).
+    reset_parts: Vec<[u32; 4]>,
+    reset_scratch: Vec<[u32; 4]>,
 }
 
 /// egui-wgpu's texture bind group layout, entry for entry.
@@ -254,6 +265,8 @@ impl EguiPainter {
             draws: Vec::new(),
             vertex_bytes: Vec::new(),
             index_bytes: Vec::new(),
+            reset_parts: Vec::new(),
+            reset_scratch: Vec::new(),
         }
     }
 
@@ -311,13 +324,14 @@ impl EguiPainter {
             let v0 = self.vertex_bytes.len() as u64;
             let i0 = self.index_bytes.len() as u64;
             let mut quads = 0u32;
-            let mut holes = covered.to_vec();
-            holes.extend(hole);
-            let mut parts = Vec::new();
+            let mut parts = std::mem::take(&mut self.reset_parts);
+            parts.clear();
+            let mut scratch = std::mem::take(&mut self.reset_scratch);
             for &r in regions {
-                outside_all(r, &holes, &mut parts);
+                let holes = covered.iter().copied().chain(hole);
+                outside_all(r, holes, &mut parts, &mut scratch);
             }
-            for [x, y, w, h] in parts {
+            for &[x, y, w, h] in &parts {
                 let (x0, y0) = (x as f32 / pixels_per_point, y as f32 / pixels_per_point);
                 let (x1, y1) = (
                     (x + w) as f32 / pixels_per_point,
@@ -342,6 +356,8 @@ impl EguiPainter {
                 ]));
                 quads += 1;
             }
+            self.reset_parts = parts;
+            self.reset_scratch = scratch;
             if quads > 0 {
                 self.draws.push(Draw {
                     texture: egui::TextureId::default(),
@@ -551,7 +567,12 @@ mod tests {
         ];
         for holes in sets {
             let mut parts = vec![[99, 99, 1, 1]];
-            outside_all(r, holes, &mut parts);
+            outside_all(
+                r,
+                holes.iter().copied(),
+                &mut parts,
+                &mut vec![[5, 5, 5, 5]],
+            );
             // What was in `out` before stays.
             assert_eq!(parts[0], [99, 99, 1, 1]);
             let parts = &parts[1..];

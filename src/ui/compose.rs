@@ -116,12 +116,15 @@ impl Compositor {
             .damage
             .update(shapes, pixels_per_point, size, new_texels);
         self.covered.clear();
-        self.covered.extend(
-            egui_damage::opaque_interiors(shapes, pixels_per_point, size, COVERED_MIN_PX)
-                .into_iter()
-                .take(COVERED_MAX)
-                .map(|(_, r)| r),
-        );
+        // Only a frame that paints needs them (most frames during a drag's pauses paint nothing).
+        if !self.rects.is_empty() || picture_changed {
+            self.covered.extend(
+                egui_damage::opaque_interiors(shapes, pixels_per_point, size, COVERED_MIN_PX)
+                    .into_iter()
+                    .take(COVERED_MAX)
+                    .map(|(_, r)| r),
+            );
+        }
         let px = |v| first_pixel(v, pixels_per_point);
         self.view_origin = viewport.map(|r| [px(r.min.x), px(r.min.y)]);
         self.view_rect = viewport.and_then(|r| {
