@@ -32,7 +32,7 @@ use cdpr::render::gpu::texture_2d;
 use cdpr::render::readback::DamageReadback;
 use cdpr::render::renderer::Antialiasing;
 use cdpr::render::Gpu;
-use cdpr::ui::compose::{changes_texels, Compositor};
+use cdpr::ui::compose::{changes_texels, picture_change, Compositor};
 use cdpr::ui::stats::{FrameSample, FrameStats};
 use cdpr::ui::{viewer_ui, ViewHost, ViewerState};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -169,7 +169,7 @@ impl Frame {
                 [W, H],
                 new_texels,
                 viewport,
-                drew,
+                picture_change(&self.host, drew, false),
             );
         }
         // As the window: with the compositor, a frame that changes nothing on screen is not
@@ -179,7 +179,11 @@ impl Frame {
             .as_ref()
             .is_none_or(|c| !c.damage().is_empty());
         let jobs = if painted {
-            self.ctx.tessellate(output.shapes, ppp)
+            let mut shapes = output.shapes;
+            if let Some(c) = &self.compositor {
+                c.retain_painted(&mut shapes, ppp);
+            }
+            self.ctx.tessellate(shapes, ppp)
         } else {
             Vec::new()
         };

@@ -316,7 +316,11 @@ impl App {
         }
         let size_px = gfx.present.size();
         if let Some(c) = &mut gfx.compositor {
-            let picture_changed = drew || state.view.texture != previous_texture;
+            let picture = crate::ui::compose::picture_change(
+                &gfx.host,
+                drew,
+                state.view.texture != previous_texture,
+            );
             c.prepare(
                 &device,
                 &output.shapes,
@@ -324,7 +328,7 @@ impl App {
                 size_px,
                 new_texels,
                 state.view.viewport,
-                picture_changed,
+                picture,
             );
         }
         // Nothing on screen changes (egui's two settle frames after each input event, a repaint
@@ -336,7 +340,11 @@ impl App {
         let jobs = if unchanged {
             Vec::new()
         } else {
-            ctx.tessellate(output.shapes, ppp)
+            let mut shapes = output.shapes;
+            if let Some(c) = &gfx.compositor {
+                c.retain_painted(&mut shapes, ppp);
+            }
+            ctx.tessellate(shapes, ppp)
         };
         let t_tess = Instant::now();
         let frame = match &gfx.present {

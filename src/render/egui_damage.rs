@@ -13,7 +13,7 @@
 //! or scale changed, and when the caller says so (new texture data: a glyph added to the font
 //! atlas changes pixels no shape comparison sees). The caller adds what changed outside egui
 //! (the 3D picture's rectangle when it was drawn again). The rectangles are merged where they
-//! overlap or nearly touch, and beyond [`MAX_RECTS`] into their bounding rectangle, so the
+//! overlap or nearly touch, and beyond [`super::pixel_rects::MAX_RECTS`] into their bounding rectangle, so the
 //! painter issues few draws.
 //!
 //! The matched shapes keep their order (an edit script never crosses its matches), so a pixel
@@ -31,12 +31,10 @@ use egui::{Rect, Shape};
 use similar::algorithms::myers::diff_deadline_raw;
 use similar::algorithms::DiffHook;
 
+use super::pixel_rects::{add, area, near};
+
 /// Pixels added round each damaged rectangle (feathering, rounding to pixels).
 pub const MARGIN_PX: f32 = 2.0;
-
-/// At most this many separate rectangles; beyond, the two whose bounding rectangle adds the least
-/// area are merged.
-pub const MAX_RECTS: usize = 16;
 
 /// The longest the shapes' diff may take; what it has not matched by then is damaged. The
 /// viewer's ~220 shapes take 0.2–1 ms on one core of the CI machine, twice that when the tests
@@ -72,6 +70,22 @@ fn to_pixels(r: Rect, pixels_per_point: f32, size: [u32; 2]) -> Option<[u32; 4]>
 fn footprint(shape: &ClippedShape, pixels_per_point: f32, size: [u32; 2]) -> Option<[u32; 4]> {
     let bounds = shape.transform_after_tessellation * shape.shape.visual_bounding_rect();
     to_pixels(bounds.intersect(shape.clip_rect), pixels_per_point, size)
+}
+
+/// Keeps of `shapes` those that can touch a pixel of `rects` (pixel rectangles of a `size`
+/// target at `pixels_per_point`), in their order. A painter that paints only inside `rects` gives
+/// the same pixels with the shapes kept as with all of them, since a shape's tessellated mesh lies
+/// within its footprint (its bounds cut to its clip rectangle, widened by [`MARGIN_PX`]); egui
+/// then tessellates, and the painter's rasteriser bins, only what the damage shows.
+pub fn retain_touching(
+    shapes: &mut Vec<ClippedShape>,
+    rects: &[[u32; 4]],
+    pixels_per_point: f32,
+    size: [u32; 2],
+) {
+    shapes.retain(|s| {
+        footprint(s, pixels_per_point, size).is_some_and(|f| rects.iter().any(|&r| near(f, r, 0)))
+    });
 }
 
 /// Pixels [`opaque_interiors`] keeps away from an opaque rectangle's edge: egui's feathering
@@ -128,55 +142,6 @@ pub fn opaque_interiors(
     }
     out.sort_by_key(|&(_, r)| std::cmp::Reverse(area(r)));
     out
-}
-
-/// Whether two pixel rectangles overlap or lie within `gap` pixels of each other.
-fn near(a: [u32; 4], b: [u32; 4], gap: u32) -> bool {
-    a[0] <= b[0] + b[2] + gap
-        && b[0] <= a[0] + a[2] + gap
-        && a[1] <= b[1] + b[3] + gap
-        && b[1] <= a[1] + a[3] + gap
-}
-
-/// The bounding rectangle of two pixel rectangles.
-fn union(a: [u32; 4], b: [u32; 4]) -> [u32; 4] {
-    let x0 = a[0].min(b[0]);
-    let y0 = a[1].min(b[1]);
-    let x1 = (a[0] + a[2]).max(b[0] + b[2]);
-    let y1 = (a[1] + a[3]).max(b[1] + b[3]);
-    [x0, y0, x1 - x0, y1 - y0]
-}
-
-fn area(r: [u32; 4]) -> u64 {
-    u64::from(r[2]) * u64::from(r[3])
-}
-
-/// Adds `r` to `rects`, merging it with every rectangle it overlaps or nearly touches (so the
-/// list never holds two rectangles that overlap); beyond [`MAX_RECTS`], the two rectangles whose
-/// bounding rectangle covers the least area besides their own are merged (and that with any it
-/// then meets).
-pub fn add(rects: &mut Vec<[u32; 4]>, r: [u32; 4]) {
-    let mut r = r;
-    while let Some(k) = rects.iter().position(|&q| near(q, r, 4)) {
-        r = union(r, rects.swap_remove(k));
-    }
-    rects.push(r);
-    if rects.len() > MAX_RECTS {
-        let mut best = (u64::MAX, 0, 1);
-        for i in 0..rects.len() {
-            for j in i + 1..rects.len() {
-                let waste =
-                    area(union(rects[i], rects[j])).saturating_sub(area(rects[i]) + area(rects[j]));
-                if waste < best.0 {
-                    best = (waste, i, j);
-                }
-            }
-        }
-        let (_, i, j) = best;
-        let b = rects.swap_remove(j);
-        let a = rects.swap_remove(i);
-        add(rects, union(a, b));
-    }
 }
 
 /// Collects the footprints of the shapes an edit script removes (from the last frame's) and adds
@@ -507,28 +472,26 @@ mod tests {
         );
     }
 
+    /// Only the shapes whose footprint (with the margin) meets a rectangle stay, in their order.
     #[test]
-    fn added_rectangles_never_overlap_and_stay_few() {
-        let mut rects = Vec::new();
-        for k in 0..40u32 {
-            add(
-                &mut rects,
-                [(k * 37) % 300, (k * 53) % 200, 5 + k % 7, 6 + k % 5],
-            );
-            assert!(rects.len() <= MAX_RECTS);
-            for (i, a) in rects.iter().enumerate() {
-                for b in &rects[i + 1..] {
-                    assert!(!near(*a, *b, 0), "{a:?} and {b:?} overlap");
-                }
-            }
-        }
-        // Every added rectangle stays covered.
-        for k in 0..40u32 {
-            let r = [(k * 37) % 300, (k * 53) % 200, 5 + k % 7, 6 + k % 5];
-            assert!(
-                rects.iter().any(|q| union(*q, r) == *q),
-                "{r:?} not covered by {rects:?}"
-            );
-        }
+    fn only_shapes_that_reach_the_damage_are_kept() {
+        let shapes: Vec<ClippedShape> = [10.0, 30.0, 50.0, 70.0]
+            .into_iter()
+            .map(|x| rect_shape(x, Color32::RED))
+            .collect();
+        let mut kept = shapes.clone();
+        // Pixels 41..45 are within the margin of the rectangle at 30..40, not of the one at 50.
+        retain_touching(
+            &mut kept,
+            &[[41, 0, 4, 100], [75, 15, 2, 2]],
+            1.0,
+            [100, 100],
+        );
+        assert_eq!(kept, vec![shapes[1].clone(), shapes[3].clone()]);
+        // Clipped away entirely: dropped wherever the damage is.
+        let mut hidden = vec![rect_shape(10.0, Color32::RED)];
+        hidden[0].clip_rect = Rect::from_min_max(pos2(80.0, 80.0), pos2(90.0, 90.0));
+        retain_touching(&mut hidden, &[[0, 0, 100, 100]], 1.0, [100, 100]);
+        assert!(hidden.is_empty());
     }
 }

@@ -27,6 +27,8 @@ use std::num::NonZeroU64;
 
 use egui::epaint::{ClippedPrimitive, Primitive, Vertex};
 
+use super::pixel_rects::intersect;
+
 /// Size of one egui vertex: position, uv (2 × f32 each), colour (u32).
 const VERTEX_SIZE: u64 = std::mem::size_of::<Vertex>() as u64;
 
@@ -479,15 +481,6 @@ struct Draw {
     indices: u64,
     count: u32,
     scissor: [u32; 4],
-}
-
-/// The common part of two pixel rectangles (x, y, width, height), if any.
-pub fn intersect(a: [u32; 4], b: [u32; 4]) -> Option<[u32; 4]> {
-    let x0 = a[0].max(b[0]);
-    let y0 = a[1].max(b[1]);
-    let x1 = (a[0] + a[2]).min(b[0] + b[2]);
-    let y1 = (a[1] + a[3]).min(b[1] + b[3]);
-    (x1 > x0 && y1 > y0).then(|| [x0, y0, x1 - x0, y1 - y0])
 }
 
 /// Appends the indices of the triangles of `mesh` whose bounding box (points) comes within a

@@ -27,6 +27,7 @@ pub mod mesh;
 pub mod offscreen;
 pub mod overlay;
 pub mod path;
+pub mod pixel_rects;
 pub mod primitives;
 pub mod readback;
 pub mod renderer;

@@ -10,9 +10,8 @@
 //! everything otherwise. It returns the rectangles written, which are what a presenter shows. Four
 //! bytes a pixel, copied as they are (the window's canvas is BGRA8).
 
-use super::egui_damage;
-use super::egui_paint::intersect;
 use super::gpu::{map_for_reading, padded_row};
+use super::pixel_rects::{add, intersect};
 use super::RenderError;
 
 /// The staging buffer and the rectangles of the last two frames.
@@ -36,7 +35,7 @@ fn to_write(age: u8, rects: &[[u32; 4]], last: &[[u32; 4]], whole: [u32; 4]) -> 
             let older = if age == 2 { last } else { &[] };
             for &r in rects.iter().chain(older) {
                 if let Some(r) = intersect(r, whole) {
-                    egui_damage::add(&mut out, r);
+                    add(&mut out, r);
                 }
             }
         }

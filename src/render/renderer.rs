@@ -43,11 +43,14 @@ use super::mesh::Mesh;
 use super::scene::Scene;
 
 mod backdrop;
+mod change;
 mod instances;
 mod pipelines;
 mod post;
 
-use backdrop::{Backdrop, Plan};
+use backdrop::{Backdrop, Draw, Plan};
+pub use change::PictureChange;
+use change::Shown;
 use pipelines::ScenePipelines;
 use post::PostPass;
 
@@ -284,6 +287,11 @@ pub struct Renderer {
     targets: Option<Targets>,
     /// The one-sample path's background and floor, kept while the camera holds still.
     backdrop: Backdrop,
+    /// What the last picture showed, and this frame's (reused).
+    shown: Shown,
+    showing: Shown,
+    /// Where the last picture may differ from the one before it (`None`: anywhere).
+    change: Option<Vec<[u32; 4]>>,
     /// Background and light.
     pub look: Look,
 }
@@ -358,6 +366,9 @@ impl Renderer {
             n_draws: 0,
             targets: None,
             backdrop: Backdrop::default(),
+            shown: Shown::default(),
+            showing: Shown::default(),
+            change: None,
             look: Look::default(),
         }
     }
@@ -384,6 +395,15 @@ impl Renderer {
     /// camera holds still (the one-sample path; see `renderer/backdrop.rs`).
     pub fn used_backdrop(&self) -> bool {
         self.backdrop.used()
+    }
+
+    /// Where the last picture may differ from the one this renderer drew before it (see
+    /// `renderer/change.rs`): what a target that kept the last picture must show again.
+    pub fn change(&self) -> PictureChange<'_> {
+        match &self.change {
+            Some(rects) => PictureChange::Within(rects),
+            None => PictureChange::Everything,
+        }
     }
 
     /// The colour format this renderer draws into.
@@ -572,6 +592,7 @@ impl Renderer {
             self.uploaded.clone_from(&self.scratch);
         }
 
+        self.record_shown(globals, filter, size);
         let Some(targets) = &self.targets else { return };
         let resolve = match self.antialiasing {
             Antialiasing::Msaa4 => Some(target),

@@ -17,7 +17,9 @@
 use egui::epaint::{ClippedPrimitive, ClippedShape};
 
 use crate::render::egui_damage::{self, Damage};
-use crate::render::egui_paint::{intersect, EguiPainter, Repaint, ViewPicture};
+use crate::render::egui_paint::{EguiPainter, Repaint, ViewPicture};
+use crate::render::pixel_rects::{self, intersect};
+use crate::render::renderer::PictureChange;
 
 use super::host::ViewHost;
 
@@ -58,6 +60,17 @@ pub fn changes_texels(delta: &egui::TexturesDelta) -> bool {
             .any(|(id, d)| *id != egui::TextureId::default() || d.iter().any(|u| u.pos.is_none()))
 }
 
+/// What changed in the 3D view's picture this frame, for [`Compositor::prepare`]: everything when
+/// egui shows another texture for it (`new_texture`), nothing when `host` did not draw it again
+/// (`drew`), else where `host`'s new picture differs from its last ([`ViewHost::change`]).
+pub fn picture_change(host: &ViewHost, drew: bool, new_texture: bool) -> PictureChange<'_> {
+    match (new_texture, drew) {
+        (true, _) => PictureChange::Everything,
+        (false, true) => host.change(),
+        (false, false) => PictureChange::NOTHING,
+    }
+}
+
 /// The first pixel whose centre is at or after `v` points: where egui's image of the view starts.
 fn first_pixel(v: f32, pixels_per_point: f32) -> u32 {
     (v * pixels_per_point - 0.5).ceil().max(0.0) as u32
@@ -80,8 +93,9 @@ impl Compositor {
 
     /// Works out what this frame must paint in a `size` target at `pixels_per_point`: where
     /// `shapes` differ from the last frame's (everything when `new_texels`: egui's textures
-    /// changed what painted shapes show, [`changes_texels`]), and the 3D view's rectangle `viewport` (points) when
-    /// `picture_changed` (the host drew it again, or its texture is another). Call before egui
+    /// changed what painted shapes show, [`changes_texels`]), and where the 3D view's `picture`
+    /// changed ([`ViewHost::change`], its pixels placed at the first pixel of the view's
+    /// rectangle `viewport`, points; everything when its texture is another). Call before egui
     /// tessellates the shapes.
     #[allow(clippy::too_many_arguments)]
     pub fn prepare(
@@ -92,7 +106,7 @@ impl Compositor {
         size: [u32; 2],
         new_texels: bool,
         viewport: Option<egui::Rect>,
-        picture_changed: bool,
+        picture: PictureChange<'_>,
     ) {
         let fits = |(t, _): &(wgpu::Texture, wgpu::TextureView)| {
             t.width() == size[0] && t.height() == size[1]
@@ -115,16 +129,6 @@ impl Compositor {
         self.rects = self
             .damage
             .update(shapes, pixels_per_point, size, new_texels);
-        self.covered.clear();
-        // Only a frame that paints needs them (most frames during a drag's pauses paint nothing).
-        if !self.rects.is_empty() || picture_changed {
-            self.covered.extend(
-                egui_damage::opaque_interiors(shapes, pixels_per_point, size, COVERED_MIN_PX)
-                    .into_iter()
-                    .take(COVERED_MAX)
-                    .map(|(_, r)| r),
-            );
-        }
         let px = |v| first_pixel(v, pixels_per_point);
         self.view_origin = viewport.map(|r| [px(r.min.x), px(r.min.y)]);
         self.view_rect = viewport.and_then(|r| {
@@ -132,9 +136,40 @@ impl Compositor {
             let (x1, y1) = (px(r.max.x).min(size[0]), px(r.max.y).min(size[1]));
             (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
         });
-        if let (true, Some(view)) = (picture_changed, self.view_rect) {
-            egui_damage::add(&mut self.rects, view);
+        if let (Some(view), Some(o)) = (self.view_rect, self.view_origin) {
+            match picture {
+                PictureChange::Everything => pixel_rects::add(&mut self.rects, view),
+                // The picture's pixels, placed where its first pixel is.
+                PictureChange::Within(changed) => {
+                    for &[x, y, w, h] in changed {
+                        if let Some(r) = intersect([x + o[0], y + o[1], w, h], view) {
+                            pixel_rects::add_apart(&mut self.rects, r);
+                        }
+                    }
+                }
+            }
         }
+        self.covered.clear();
+        // Only a frame that paints needs them (most frames during a drag's pauses paint nothing).
+        if !self.rects.is_empty() {
+            self.covered.extend(
+                egui_damage::opaque_interiors(shapes, pixels_per_point, size, COVERED_MIN_PX)
+                    .into_iter()
+                    .take(COVERED_MAX)
+                    .map(|(_, r)| r),
+            );
+        }
+    }
+
+    /// Keeps of `shapes` those that can touch a pixel this frame paints
+    /// ([`egui_damage::retain_touching`]), so that egui tessellates only those: call after
+    /// [`Compositor::prepare`].
+    pub fn retain_painted(&self, shapes: &mut Vec<ClippedShape>, pixels_per_point: f32) {
+        let size = self
+            .canvas
+            .as_ref()
+            .map_or([0, 0], |(t, _)| [t.width(), t.height()]);
+        egui_damage::retain_touching(shapes, &self.rects, pixels_per_point, size);
     }
 
     /// Forgets what the canvas holds (the frame prepared was not painted): the next frame paints

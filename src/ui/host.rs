@@ -27,7 +27,7 @@
 //! drag ends (the size is part of what the texture shows, so it is drawn again then).
 
 use crate::render::offscreen::FORMAT;
-use crate::render::renderer::Antialiasing;
+use crate::render::renderer::{Antialiasing, PictureChange};
 use crate::render::{Camera, Renderer};
 
 use super::state::ViewerState;
@@ -62,6 +62,11 @@ pub struct ViewHost {
     interactive_scale: f32,
     /// During a drag in the view the one-sample path's edge filter is skipped.
     interactive_unfiltered: bool,
+    /// The texture was made since the last picture (it holds none).
+    fresh: bool,
+    /// The last picture changed every pixel the window shows of it: drawn into a new texture, or
+    /// at a reduced scale (egui stretches it, so its pixels are not the window's).
+    changed_whole: bool,
 }
 
 impl ViewHost {
@@ -85,6 +90,8 @@ impl ViewHost {
             drawn: None,
             interactive_scale: 1.0,
             interactive_unfiltered: false,
+            fresh: true,
+            changed_whole: true,
         }
     }
 
@@ -188,7 +195,21 @@ impl ViewHost {
             smooth,
         );
         self.drawn = Some(key);
+        self.changed_whole = self.fresh || scale < pixels_per_point;
+        self.fresh = false;
         true
+    }
+
+    /// Where the picture the last [`ViewHost::draw`] drew may differ from the one the texture
+    /// held before (pixels of the picture, which are the window's when the picture is copied into
+    /// it: [`ViewHost::placement`]); everything after a new texture or at a reduced drag scale.
+    /// The window repaints only those pixels of the view ([`super::compose::Compositor::prepare`]).
+    pub fn change(&self) -> PictureChange<'_> {
+        if self.changed_whole {
+            PictureChange::Everything
+        } else {
+            self.renderer.change()
+        }
     }
 
     /// Where the picture goes in `target` with its top-left corner at pixel `origin` (x, y,
@@ -301,6 +322,7 @@ impl ViewHost {
             id,
         });
         self.drawn = None;
+        self.fresh = true;
         id
     }
 }

@@ -2,9 +2,9 @@
 //! gives, pixel for pixel, what painting everything gives.
 
 use cdpr::render::gpu::{texture_2d, Readback};
-use cdpr::render::renderer::Antialiasing;
+use cdpr::render::renderer::{Antialiasing, PictureChange};
 use cdpr::render::Gpu;
-use cdpr::ui::compose::Compositor;
+use cdpr::ui::compose::{picture_change, Compositor};
 use cdpr::ui::{viewer_ui, ViewHost, ViewerState};
 
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Bgra8Unorm;
@@ -101,6 +101,88 @@ fn a_drag_skips_the_edge_filter_and_its_end_restores_it() {
     assert!(after == filtered, "the filtered picture again");
 }
 
+/// The host's picture changes only inside the rectangles its change names: over steps of the
+/// platform (moves and turns, tensions and so colours changing with them), drawn with the edge
+/// filter (as the timeline plays) and without (as during a drag), every pixel that differs from
+/// the picture before lies in one of them; they leave four fifths of the view out, and a new camera or
+/// the filter switched on or off changes everything.
+#[test]
+fn the_picture_changes_only_where_its_change_says() {
+    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let mut host = ViewHost::for_target(device, Antialiasing::Fxaa, FORMAT);
+    host.set_interactive_unfiltered(true);
+    let mut textures =
+        egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
+    let ctx = egui::Context::default();
+    let mut s = ViewerState::seed();
+    let mut last: Option<Vec<u8>> = None;
+    let (mut bounded, mut everything) = (0, 0);
+    for k in 0..14u32 {
+        let t = f64::from(k);
+        // Frames 0..6 filtered, 7..13 a drag (7: the filter switched off); frame 10 orbits.
+        s.inputs.pose.position = [
+            0.3 * (0.7 * t).sin(),
+            0.25 * (1.1 * t).cos(),
+            1.2 + 0.04 * t,
+        ];
+        s.inputs.pose.rpy_deg = [3.0 * (0.9 * t).sin(), 2.0 * (1.3 * t).cos(), 5.0 * t];
+        if k == 10 {
+            s.camera.azimuth_deg += 4.0;
+        }
+        let raw = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(W as f32, H as f32),
+            )),
+            ..Default::default()
+        };
+        let mut output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
+        output.textures_delta.clear();
+        s.view.interacting = k >= 7;
+        let mut encoder = device.create_command_encoder(&Default::default());
+        assert!(host.draw(device, queue, &mut encoder, &mut textures, &mut s, 1.0));
+        queue.submit([encoder.finish()]);
+        let texture = host.texture().expect("drawn");
+        let width = texture.width();
+        let picture = read(&gpu, texture);
+        match (host.change(), &last) {
+            (PictureChange::Within(rects), Some(before)) => {
+                bounded += 1;
+                let inside = |x: u32, y: u32| {
+                    rects
+                        .iter()
+                        .any(|r| x >= r[0] && x < r[0] + r[2] && y >= r[1] && y < r[1] + r[3])
+                };
+                let mut outside = 0;
+                for (i, (p, q)) in picture.chunks(4).zip(before.chunks(4)).enumerate() {
+                    let (x, y) = (i as u32 % width, i as u32 / width);
+                    if p != q && !inside(x, y) {
+                        outside += 1;
+                    }
+                }
+                assert_eq!(outside, 0, "frame {k}: pixels changed outside {rects:?}");
+                let area: u32 = rects.iter().map(|r| r[2] * r[3]).sum();
+                let all = picture.len() as u32 / 4;
+                assert!(
+                    area < all / 5 && !rects.is_empty(),
+                    "frame {k}: {area} of {all} pixels named"
+                );
+            }
+            (PictureChange::Within(_), None) => panic!("the first picture changes everything"),
+            (PictureChange::Everything, _) => {
+                everything += 1;
+                assert!(
+                    [0, 7, 10].contains(&k),
+                    "frame {k}: everything changed (the same camera and filter)"
+                );
+            }
+        }
+        last = Some(picture);
+    }
+    assert_eq!((bounded, everything), (11, 3));
+}
+
 /// Frames of a scripted drag (the platform moved, the 3D view drawn unfiltered as the window does
 /// during a drag, then a frame after it ends and one where nothing changes), each painted by a
 /// compositor that keeps its canvas and by a new one that paints everything: the same pixels.
@@ -120,6 +202,7 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
     let mut s = ViewerState::seed();
     let frames = 9;
     let mut damaged = Vec::new();
+    let mut picture_px = Vec::new();
     let mut shapes = Vec::new();
     for k in 0..frames {
         // Moved in frames 2..6 (the drag), then released, then a frame with no change.
@@ -150,12 +233,17 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
                 textures.update_texture(device, queue, id, img);
             }
         }
-        let changed = drew || s.view.texture != before;
+        let change = picture_change(&host, drew, s.view.texture != before);
+        if let PictureChange::Within(rects) = change {
+            picture_px.push(rects.iter().map(|r| r[2] * r[3]).sum::<u32>());
+        } else {
+            picture_px.push(u32::MAX);
+        }
         // A new canvas every frame (zeroed): nothing it shows comes from an earlier frame, so a
         // pixel the kept canvas leaves alone, or one neither resets (under an opaque panel),
         // must come out the same from painting alone.
         whole = Compositor::new(device, FORMAT);
-        for c in [&mut kept, &mut whole] {
+        for (c, change) in [(&mut kept, change), (&mut whole, PictureChange::Everything)] {
             c.prepare(
                 device,
                 &output.shapes,
@@ -163,15 +251,20 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
                 [W, H],
                 new_texels,
                 s.view.viewport,
-                changed,
+                change,
             );
         }
         let area: u32 = kept.damage().iter().map(|r| r[2] * r[3]).sum();
         damaged.push(area);
         assert_eq!(whole.damage(), &[[0, 0, W, H]]);
+        // The kept canvas tessellates only the shapes its damage shows.
+        let mut painted = output.shapes.clone();
+        kept.retain_painted(&mut painted, ppp);
+        assert!(area == 0 || !painted.is_empty());
+        let jobs_kept = ctx.tessellate(painted, ppp);
         let jobs = ctx.tessellate(output.shapes, ppp);
         let mut encoder = device.create_command_encoder(&Default::default());
-        for (c, t) in [(&mut kept, &a), (&mut whole, &b)] {
+        for (c, t, jobs) in [(&mut kept, &a, &jobs_kept), (&mut whole, &b, &jobs)] {
             c.paint(
                 device,
                 queue,
@@ -179,7 +272,7 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
                 &textures,
                 &host,
                 s.view.texture,
-                &jobs,
+                jobs,
                 ppp,
                 Some(t),
             );
@@ -199,20 +292,48 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
             "frame {k}: {differ} pixels differ (damage {area} pixels)"
         );
     }
-    // The drag's frames repaint the 3D view and a few rows of the panel, not the whole window,
-    // the first one too, where shapes were added or removed (the drag's first frame shows other
-    // overlays: every later shape at another index); the frame with no change repaints nothing.
+    // The drag's first frame repaints the whole 3D view (drawn unfiltered now) and a few rows of
+    // the panel, not the whole window, where shapes were added or removed (it shows other
+    // overlays: every later shape at another index). In the later drag frames the picture changes
+    // only along the platform's cables (a fifth of the view at most: the colour bar, the status
+    // box, the frame's posts and the floor stay); the cable numbers and the panel's rows that
+    // changed with them are repainted too, under half the window in all. The frame with no change
+    // repaints nothing.
     assert_ne!(
         shapes[1], shapes[2],
         "the first drag frame has another number of shapes"
     );
     let window = W * H;
-    for (k, &area) in damaged.iter().enumerate().take(7).skip(2) {
+    let view = s.view.viewport.expect("a 3D view");
+    let view_px = (view.width() * view.height()) as u32;
+    assert!(
+        damaged[2] < window * 9 / 10 && damaged[2] > view_px,
+        "frame 2 damaged {} of {window} pixels",
+        damaged[2]
+    );
+    assert_eq!(
+        picture_px[2],
+        u32::MAX,
+        "the first unfiltered picture changes everywhere"
+    );
+    for k in 3..7 {
         assert!(
-            area < window * 9 / 10 && area > window / 3,
-            "frame {k} damaged {area} of {window} pixels"
+            picture_px[k] < view_px / 5 && picture_px[k] > view_px / 50,
+            "frame {k}: the picture changed in {} of {view_px} pixels",
+            picture_px[k]
+        );
+        assert!(
+            damaged[k] < window / 2,
+            "frame {k} damaged {} of {window} pixels",
+            damaged[k]
         );
     }
+    assert_eq!(
+        picture_px[7],
+        u32::MAX,
+        "the filtered picture after the drag"
+    );
+    assert_eq!(picture_px[8], 0, "the same picture");
     assert_eq!(
         damaged[frames as usize - 1],
         0,
