@@ -34,7 +34,7 @@
 use std::sync::Arc;
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat3, Mat4, Quat, Vec3};
+use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use super::camera::Camera;
@@ -51,6 +51,7 @@ mod post;
 use backdrop::{Backdrop, Draw, Plan};
 pub use change::PictureChange;
 use change::Shown;
+pub use instances::Instance;
 use pipelines::ScenePipelines;
 use post::PostPass;
 
@@ -86,51 +87,6 @@ pub struct Globals {
     pub floor_max: [f32; 4],
     /// x = 1 when the shader must encode sRGB (non-sRGB target).
     pub params: [f32; 4],
-}
-
-/// One mesh instance, matches `InstanceIn` in mesh.wgsl: 13 vec4 = 208 bytes.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct Instance {
-    /// `world_from_model`, column-major.
-    pub model: [[f32; 4]; 4],
-    /// Normal matrix columns (inverse transpose of the model's 3×3), w unused.
-    pub normal: [[f32; 4]; 3],
-    /// Linear rgba.
-    pub color: [f32; 4],
-    /// x: lighting amount 0..1, y: dashes along local z (0 = solid), zw unused.
-    pub params: [f32; 4],
-}
-
-impl Instance {
-    /// An instance `world_from_model = T(translation) R(rotation) S(scale)`.
-    pub fn new(
-        translation: Vec3,
-        rotation: Quat,
-        scale: Vec3,
-        color: Rgba8,
-        lighting: f32,
-        dashes: f32,
-    ) -> Self {
-        let model = Mat4::from_scale_rotation_translation(scale, rotation, translation);
-        let safe = scale.abs().max(Vec3::splat(1e-9));
-        let normal = Mat3::from_quat(rotation) * Mat3::from_diagonal(safe.recip());
-        let col = |v: Vec3| [v.x, v.y, v.z, 0.0];
-        Self {
-            model: model.to_cols_array_2d(),
-            normal: [col(normal.x_axis), col(normal.y_axis), col(normal.z_axis)],
-            color: linear_rgba(color),
-            params: [lighting, dashes, 0.0, 0.0],
-        }
-    }
-
-    /// A unit-cylinder (or cone) instance from `a` to `b` of radius `r`.
-    pub fn segment(a: Vec3, b: Vec3, r: f32, color: Rgba8, lighting: f32, dashes: f32) -> Self {
-        let d = b - a;
-        let len = d.length().max(1e-9);
-        let rot = Quat::from_rotation_arc(Vec3::Z, d / len);
-        Self::new(a, rot, Vec3::new(r, r, len), color, lighting, dashes)
-    }
 }
 
 const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 9] = wgpu::vertex_attr_array![
@@ -228,8 +184,11 @@ enum MeshKind {
     /// The sphere with a sixth of the triangles, for spheres a few pixels across
     /// ([`COARSE_SPHERE_MAX_PX`]).
     CoarseSphere = 4,
+    /// The cylinder with 8 sides instead of 20, for cylinders a few pixels thick
+    /// ([`COARSE_CYLINDER_MAX_PX`]).
+    CoarseCylinder = 5,
     /// The scene's workspace surface (one mesh of its own, uploaded when it is a new one).
-    Surface = 5,
+    Surface = 6,
 }
 
 /// Spheres whose radius on screen is at most this many pixels are drawn with the coarse sphere
@@ -237,6 +196,15 @@ enum MeshKind {
 /// fine one's). A CPU rasteriser pays per triangle: the seed's 13 spheres were 5,720 of the
 /// scene's ~8,000 triangles.
 pub const COARSE_SPHERE_MAX_PX: f32 = 8.0;
+
+/// In the pictures drawn without the edge filter (a drag's or a playback's frames on a CPU
+/// rasteriser, [`Renderer::draw_filtered`]), groups of cylinders (the cables, their rims, the
+/// arrows' shafts) none of which is more than this many pixels in radius on screen are drawn with
+/// the coarse cylinder (8 sides: its outline lies within 1 − cos 22.5° ≈ 7.6 % of the radius,
+/// under half a pixel, of the round one's). A CPU rasteriser pays per triangle, and a cable's long
+/// thin triangles cross many of its tiles: the seed's cables and their rims were a third of a
+/// drag frame's 3D pass. The still, filtered picture keeps the round cylinders.
+pub const COARSE_CYLINDER_MAX_PX: f32 = 6.0;
 
 /// Draw calls of one frame: pipeline, mesh and instance range, in order.
 const MAX_DRAWS: usize = 12;
@@ -267,7 +235,7 @@ pub struct Renderer {
     bind_group: wgpu::BindGroup,
     pipelines: ScenePipelines,
     post: PostPass,
-    meshes: [GpuMesh; 5],
+    meshes: [GpuMesh; 6],
     /// The workspace surface the GPU holds, and the scene mesh it was made from.
     surface: Option<(std::sync::Arc<Mesh>, GpuMesh)>,
     /// The mesh obstacles the GPU holds, each with the core mesh it was made from, and the first
@@ -343,6 +311,7 @@ impl Renderer {
             GpuMesh::new(device, &Mesh::cone(20), "cone"),
             GpuMesh::new(device, &Mesh::sphere(12, 20), "sphere"),
             GpuMesh::new(device, &Mesh::sphere(6, 10), "coarse sphere"),
+            GpuMesh::new(device, &Mesh::cylinder(8), "coarse cylinder"),
         ];
         let instance_capacity = 256;
         let instances = Self::instance_buffer(device, instance_capacity);
@@ -533,7 +502,8 @@ impl Renderer {
 
     /// [`Renderer::draw`] with or without the one-sample path's edge filter: unfiltered, the
     /// scene pass writes the target itself and no post pass runs (hard edges, at less than half
-    /// the cost at full size on a CPU rasteriser: what the window draws during a drag). The
+    /// the cost at full size on a CPU rasteriser: what the window draws during a drag), and thin
+    /// cylinders are drawn with 8 sides ([`COARSE_CYLINDER_MAX_PX`]). The
     /// filter is always applied with MSAA (nothing to skip) and with an sRGB target (the scene
     /// pass writes encoded bytes into a plain format).
     #[allow(clippy::too_many_arguments)]
@@ -556,7 +526,13 @@ impl Renderer {
             queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
             self.uploaded_globals = Some(globals);
         }
-        self.collect(scene, camera, size);
+        // Unfiltered (a drag's frames on a CPU rasteriser), thin cylinders get the coarse mesh.
+        self.collect(
+            scene,
+            camera,
+            size,
+            !filter && self.antialiasing == Antialiasing::Fxaa,
+        );
         match &scene.surface {
             Some(sf)
                 if !self

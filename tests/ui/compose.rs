@@ -550,7 +550,9 @@ fn the_backdrop_gives_the_pixels_drawing_everything_gives() {
         (1.2, -62.0, true, true),
         (1.3, -50.0, true, false),
         (1.25, -50.0, true, true),
-        (1.25, -50.0, false, true),
+        // The drag's end: the filtered picture draws the world axes, which lie on the floor,
+        // round again (the drag drew them with the coarse cylinder), so not from the backdrop.
+        (1.25, -50.0, false, false),
         (0.9, -50.0, false, true),
     ];
     for (k, &(z, azimuth, dragging, backdrop)) in frames.iter().enumerate() {

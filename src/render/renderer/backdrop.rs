@@ -298,7 +298,9 @@ impl Renderer {
 fn lowest_z(kind: MeshKind, model: &[[f32; 4]; 4]) -> f32 {
     let (center, half) = match kind {
         MeshKind::Cube => (Vec3::ZERO, Vec3::splat(0.5)),
-        MeshKind::Cylinder | MeshKind::Cone => (Vec3::new(0.0, 0.0, 0.5), Vec3::new(1.0, 1.0, 0.5)),
+        MeshKind::Cylinder | MeshKind::CoarseCylinder | MeshKind::Cone => {
+            (Vec3::new(0.0, 0.0, 0.5), Vec3::new(1.0, 1.0, 0.5))
+        }
         MeshKind::Sphere | MeshKind::CoarseSphere => (Vec3::ZERO, Vec3::ONE),
         // Not an instanced unit mesh (translucent, drawn after the floor anyway).
         MeshKind::Surface => return f32::INFINITY,

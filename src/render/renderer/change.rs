@@ -191,7 +191,7 @@ fn tiled(pieces: &[[u32; 4]], size: [u32; 2]) -> Vec<[u32; 4]> {
 fn unit_box(kind: MeshKind) -> Option<(Vec3, Vec3)> {
     match kind {
         MeshKind::Cube => Some((Vec3::ZERO, Vec3::splat(0.5))),
-        MeshKind::Cylinder | MeshKind::Cone => {
+        MeshKind::Cylinder | MeshKind::CoarseCylinder | MeshKind::Cone => {
             Some((Vec3::new(0.0, 0.0, 0.5), Vec3::new(1.0, 1.0, 0.5)))
         }
         MeshKind::Sphere | MeshKind::CoarseSphere => Some((Vec3::ZERO, Vec3::ONE)),
@@ -227,7 +227,7 @@ fn footprint(
     let lo = center - half;
     let hi = center + half;
     let pieces = match kind {
-        MeshKind::Cylinder | MeshKind::Cone => {
+        MeshKind::Cylinder | MeshKind::CoarseCylinder | MeshKind::Cone => {
             let [a, b] = [lo.z, hi.z].map(|z| to_pixels(m, Vec3::new(0.0, 0.0, z), size));
             let (a, b) = (a?, b?);
             let len = (a[0] - b[0]).hypot(a[1] - b[1]);
