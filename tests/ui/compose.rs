@@ -23,20 +23,26 @@ fn texture(gpu: &Gpu, size: [u32; 2], usage: wgpu::TextureUsages) -> wgpu::Textu
     )
 }
 
-/// The seed viewer laid out once in a `W`×`H` window, so that its 3D view has a rectangle (only
-/// the layout is wanted: egui's textures are not painted).
-fn laid_out_seed() -> ViewerState {
-    let ctx = egui::Context::default();
-    let mut s = ViewerState::seed();
+/// One egui pass of the viewer `s` in a `W`×`H` window at `time` (seconds).
+fn run_viewer(ctx: &egui::Context, s: &mut ViewerState, time: Option<f64>) -> egui::FullOutput {
     let raw = egui::RawInput {
         screen_rect: Some(egui::Rect::from_min_size(
             egui::Pos2::ZERO,
             egui::vec2(W as f32, H as f32),
         )),
+        time,
         ..Default::default()
     };
-    let mut output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
-    output.textures_delta.clear();
+    ctx.run_ui(raw, |ui| viewer_ui(ui, s))
+}
+
+/// The seed viewer laid out once in a `W`×`H` window, so that its 3D view has a rectangle (only
+/// the layout is wanted: egui's textures are not painted).
+fn laid_out_seed() -> ViewerState {
+    let mut s = ViewerState::seed();
+    run_viewer(&egui::Context::default(), &mut s, None)
+        .textures_delta
+        .clear();
     s
 }
 
@@ -130,15 +136,7 @@ fn the_picture_changes_only_where_its_change_says() {
         if k == 10 {
             s.camera.azimuth_deg += 4.0;
         }
-        let raw = egui::RawInput {
-            screen_rect: Some(egui::Rect::from_min_size(
-                egui::Pos2::ZERO,
-                egui::vec2(W as f32, H as f32),
-            )),
-            ..Default::default()
-        };
-        let mut output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
-        output.textures_delta.clear();
+        run_viewer(&ctx, &mut s, None).textures_delta.clear();
         s.view.interacting = k >= 7;
         let mut encoder = device.create_command_encoder(&Default::default());
         assert!(host.draw(device, queue, &mut encoder, &mut textures, &mut s, 1.0));
@@ -210,15 +208,7 @@ fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
             s.inputs.pose.position[2] = 1.0 + 0.05 * f64::from(k);
             s.inputs.pose.rpy_deg[2] = 3.0 * f64::from(k);
         }
-        let raw = egui::RawInput {
-            screen_rect: Some(egui::Rect::from_min_size(
-                egui::Pos2::ZERO,
-                egui::vec2(W as f32, H as f32),
-            )),
-            time: Some(f64::from(k) / 60.0),
-            ..Default::default()
-        };
-        let output = ctx.run_ui(raw, |ui| viewer_ui(ui, &mut s));
+        let output = run_viewer(&ctx, &mut s, Some(f64::from(k) / 60.0));
         shapes.push(output.shapes.len());
         s.view.interacting = (2..7).contains(&k);
         let ppp = output.pixels_per_point;
