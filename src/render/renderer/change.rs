@@ -16,8 +16,8 @@
 //! [`PIECE_PX`] long on screen. The pieces overlap where they meet, so their rectangles
 //! are rounded out to tiles ([`TILE_PX`]) and the tiles' rows collected into rectangles that do
 //! not overlap (a staircase along a cable), merged only when there are too many
-//! ([`crate::render::pixel_rects::add_apart`]). Anything it cannot bound this way (a corner behind the
-//! eye, a changed surface or obstacle mesh, another draw list) changes everything.
+//! ([`crate::render::pixel_rects::add_apart`]). Anything it cannot bound this way (a corner
+//! behind the eye, a changed surface or obstacle mesh, another draw list) changes everything.
 
 use glam::{Mat4, Vec3, Vec4};
 
@@ -59,9 +59,13 @@ impl PictureChange<'_> {
 /// What a picture showed: everything its pixels depend on.
 #[derive(Clone, Default, PartialEq)]
 pub(super) struct Shown {
+    /// The uniforms every shader read (`None`: nothing drawn yet).
     pub globals: Option<Globals>,
+    /// Whether the edge filter ran.
     pub filter: bool,
+    /// The draw list: pipeline, unit mesh and instance range of each draw.
     pub draws: Vec<Draw>,
+    /// Every instance, the obstacles' last.
     pub instances: Vec<Instance>,
     /// The uploaded meshes drawn (workspace surface, obstacles), by address.
     pub meshes: Vec<usize>,
