@@ -111,7 +111,7 @@ fn a_drag_skips_the_edge_filter_and_its_end_restores_it() {
 /// platform (moves and turns, tensions and so colours changing with them), drawn with the edge
 /// filter (as the timeline plays) and without (as during a drag), every pixel that differs from
 /// the picture before lies in one of them; they leave four fifths of the view out, and a new camera or
-/// the filter switched on or off changes everything.
+/// the filter switched on or off changes everything, as does every frame at a reduced drag scale.
 #[test]
 fn the_picture_changes_only_where_its_change_says() {
     let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
@@ -179,6 +179,19 @@ fn the_picture_changes_only_where_its_change_says() {
         last = Some(picture);
     }
     assert_eq!((bounded, everything), (11, 3));
+    // At a reduced drag scale egui stretches the picture over the view: its pixels are not the
+    // window's, so every drag frame changes everything.
+    let mut scaled = ViewHost::for_target(device, Antialiasing::Fxaa, FORMAT);
+    scaled.set_interactive_scale(0.5);
+    for k in 0..3 {
+        s.inputs.pose.position[2] = 1.0 + 0.05 * f64::from(k);
+        run_viewer(&ctx, &mut s, None).textures_delta.clear();
+        s.view.interacting = true;
+        let mut encoder = device.create_command_encoder(&Default::default());
+        assert!(scaled.draw(device, queue, &mut encoder, &mut textures, &mut s, 1.0));
+        queue.submit([encoder.finish()]);
+        assert_eq!(scaled.change(), PictureChange::Everything, "frame {k}");
+    }
 }
 
 /// Frames of a scripted drag (the platform moved, the 3D view drawn unfiltered as the window does
