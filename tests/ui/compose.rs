@@ -46,6 +46,17 @@ fn laid_out_seed() -> ViewerState {
     s
 }
 
+/// A headless GPU, a host that draws drags without the edge filter (as the window on a CPU
+/// rasteriser) and egui-wgpu's renderer for the textures.
+fn gpu_and_host() -> (Gpu, ViewHost, egui_wgpu::Renderer) {
+    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let mut host = ViewHost::for_target(&gpu.device, Antialiasing::Fxaa, FORMAT);
+    host.set_interactive_unfiltered(true);
+    let textures =
+        egui_wgpu::Renderer::new(&gpu.device, FORMAT, egui_wgpu::RendererOptions::default());
+    (gpu, host, textures)
+}
+
 fn target(gpu: &Gpu) -> wgpu::Texture {
     texture(gpu, [W, H], wgpu::TextureUsages::COPY_DST)
 }
@@ -63,13 +74,9 @@ fn read(gpu: &Gpu, texture: &wgpu::Texture) -> Vec<u8> {
 /// byte the one before the drag.
 #[test]
 fn a_drag_skips_the_edge_filter_and_its_end_restores_it() {
-    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let (gpu, mut host, mut textures) = gpu_and_host();
     let (device, queue) = (&gpu.device, &gpu.queue);
-    let mut host = ViewHost::for_target(device, Antialiasing::Fxaa, FORMAT);
-    host.set_interactive_unfiltered(true);
     assert!(host.interactive_unfiltered());
-    let mut textures =
-        egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
     let mut s = laid_out_seed();
     let mut draw = |s: &mut ViewerState, interacting: bool| {
         s.view.interacting = interacting;
@@ -114,12 +121,8 @@ fn a_drag_skips_the_edge_filter_and_its_end_restores_it() {
 /// the filter switched on or off changes everything, as does every frame at a reduced drag scale.
 #[test]
 fn the_picture_changes_only_where_its_change_says() {
-    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let (gpu, mut host, mut textures) = gpu_and_host();
     let (device, queue) = (&gpu.device, &gpu.queue);
-    let mut host = ViewHost::for_target(device, Antialiasing::Fxaa, FORMAT);
-    host.set_interactive_unfiltered(true);
-    let mut textures =
-        egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
     let ctx = egui::Context::default();
     let mut s = ViewerState::seed();
     let mut last: Option<Vec<u8>> = None;
@@ -199,12 +202,8 @@ fn the_picture_changes_only_where_its_change_says() {
 /// compositor that keeps its canvas and by a new one that paints everything: the same pixels.
 #[test]
 fn painting_only_the_damage_gives_the_picture_painting_everything_gives() {
-    let gpu = Gpu::headless().expect("a graphics adapter (see README: mesa-vulkan-drivers)");
+    let (gpu, mut host, mut textures) = gpu_and_host();
     let (device, queue) = (&gpu.device, &gpu.queue);
-    let mut host = ViewHost::for_target(device, Antialiasing::Fxaa, FORMAT);
-    host.set_interactive_unfiltered(true);
-    let mut textures =
-        egui_wgpu::Renderer::new(device, FORMAT, egui_wgpu::RendererOptions::default());
     let mut kept = Compositor::new(device, FORMAT);
     let mut whole;
     let (a, b) = (target(&gpu), target(&gpu));
