@@ -191,6 +191,22 @@ enum MeshKind {
     Surface = 6,
 }
 
+impl MeshKind {
+    /// The model-space bounding box of the unit mesh: centre and half extents (cube
+    /// `[-0.5, 0.5]³`, cylinder and cone radius 1 over `z ∈ [0, 1]`, sphere radius 1); `None` for
+    /// the workspace surface, a mesh of its own.
+    fn unit_box(self) -> Option<(Vec3, Vec3)> {
+        match self {
+            MeshKind::Cube => Some((Vec3::ZERO, Vec3::splat(0.5))),
+            MeshKind::Cylinder | MeshKind::CoarseCylinder | MeshKind::Cone => {
+                Some((Vec3::new(0.0, 0.0, 0.5), Vec3::new(1.0, 1.0, 0.5)))
+            }
+            MeshKind::Sphere | MeshKind::CoarseSphere => Some((Vec3::ZERO, Vec3::ONE)),
+            MeshKind::Surface => None,
+        }
+    }
+}
+
 /// Spheres whose radius on screen is at most this many pixels are drawn with the coarse sphere
 /// (10 segments round: its outline lies within 5 % of the radius, under half a pixel, of the
 /// fine one's). A CPU rasteriser pays per triangle: the seed's 13 spheres were 5,720 of the
@@ -246,10 +262,6 @@ pub struct Renderer {
     instance_capacity: usize,
     /// This frame's instances (reused: no allocation per frame).
     scratch: Vec<Instance>,
-    /// What the instance buffer holds now.
-    uploaded: Vec<Instance>,
-    /// The globals the uniform buffer holds now.
-    uploaded_globals: Option<Globals>,
     draws: [(Pipe, MeshKind, u32, u32); MAX_DRAWS],
     n_draws: usize,
     targets: Option<Targets>,
@@ -326,8 +338,6 @@ impl Renderer {
             instances,
             instance_capacity,
             scratch: Vec::with_capacity(instance_capacity),
-            uploaded: Vec::with_capacity(instance_capacity),
-            uploaded_globals: None,
             surface: None,
             room_meshes: Vec::new(),
             room_first: 0,
@@ -522,9 +532,9 @@ impl Renderer {
         let size = [size[0].max(1), size[1].max(1)];
         self.ensure_targets(device, size);
         let globals = self.globals(scene, camera, size);
-        if self.uploaded_globals != Some(globals) {
+        // The uniform and instance buffers hold what the last picture showed.
+        if self.shown.globals != Some(globals) {
             queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
-            self.uploaded_globals = Some(globals);
         }
         // Unfiltered (a drag's frames on a CPU rasteriser), thin cylinders get the coarse mesh.
         self.collect(
@@ -561,11 +571,11 @@ impl Renderer {
         if self.scratch.len() > self.instance_capacity {
             self.instance_capacity = self.scratch.len().next_power_of_two();
             self.instances = Self::instance_buffer(device, self.instance_capacity);
-            self.uploaded.clear();
+            // The new buffer holds nothing (and the next picture changes everything anyway).
+            self.shown.instances.clear();
         }
-        if !self.scratch.is_empty() && self.scratch != self.uploaded {
+        if !self.scratch.is_empty() && self.scratch != self.shown.instances {
             queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&self.scratch));
-            self.uploaded.clone_from(&self.scratch);
         }
 
         self.record_shown(globals, filter, size);

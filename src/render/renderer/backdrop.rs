@@ -17,7 +17,7 @@
 //! [`split_at_the_floor`] says when the camera is above the plane (an orthographic one looking
 //! level or down); otherwise, or while the camera moves, the pass draws everything as before.
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec4};
 
 use super::{Globals, Instance, MeshKind, Pipe, Renderer};
 use crate::render::camera::{Camera, Projection};
@@ -294,16 +294,11 @@ impl Renderer {
 }
 
 /// The lowest world z of a unit mesh of `kind` placed by `model`: its model-space bounding box
-/// (cube `[-0.5, 0.5]³`, cylinder and cone radius 1 over `z ∈ [0, 1]`, sphere radius 1) moved.
+/// ([`MeshKind::unit_box`]) moved.
 fn lowest_z(kind: MeshKind, model: &[[f32; 4]; 4]) -> f32 {
-    let (center, half) = match kind {
-        MeshKind::Cube => (Vec3::ZERO, Vec3::splat(0.5)),
-        MeshKind::Cylinder | MeshKind::CoarseCylinder | MeshKind::Cone => {
-            (Vec3::new(0.0, 0.0, 0.5), Vec3::new(1.0, 1.0, 0.5))
-        }
-        MeshKind::Sphere | MeshKind::CoarseSphere => (Vec3::ZERO, Vec3::ONE),
-        // Not an instanced unit mesh (translucent, drawn after the floor anyway).
-        MeshKind::Surface => return f32::INFINITY,
+    // Not an instanced unit mesh: the surface (translucent, drawn after the floor anyway).
+    let Some((center, half)) = kind.unit_box() else {
+        return f32::INFINITY;
     };
     let m = Mat4::from_cols_array_2d(model);
     let c = m * Vec4::new(center.x, center.y, center.z, 1.0);
@@ -354,7 +349,7 @@ pub(super) fn split_at_the_floor(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::Quat;
+    use glam::{Quat, Vec3};
 
     #[test]
     fn the_lowest_point_of_each_unit_mesh_placed() {

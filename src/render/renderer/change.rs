@@ -7,8 +7,8 @@
 //! (workspace surface, obstacles) are those of the last picture, a pixel can only change where an
 //! instance that changed covered it before or covers it now. [`Shown`] keeps what a picture showed;
 //! [`Shown::change`] compares it with this frame's and bounds each changed instance, before and
-//! after, on screen: the eight corners of its unit mesh's bounding box (cube `[-0.5, 0.5]³`,
-//! cylinder and cone radius 1 over `z ∈ [0, 1]`, sphere radius 1) projected, their bounding
+//! after, on screen: the eight corners of its unit mesh's bounding box (`MeshKind::unit_box`)
+//! projected, their bounding
 //! rectangle widened by [`MARGIN_PX`]. A perspective projection maps a box in front of the eye onto
 //! the convex hull of its projected corners, so the rectangle holds every pixel the instance can
 //! cover. A cable is long and thin and runs diagonally across the view; its one rectangle would be
@@ -190,19 +190,6 @@ fn tiled(pieces: &[[u32; 4]], size: [u32; 2]) -> Vec<[u32; 4]> {
     rects
 }
 
-/// The model-space bounding box of a unit mesh: centre and half extents; `None` for a mesh of its
-/// own (the workspace surface).
-fn unit_box(kind: MeshKind) -> Option<(Vec3, Vec3)> {
-    match kind {
-        MeshKind::Cube => Some((Vec3::ZERO, Vec3::splat(0.5))),
-        MeshKind::Cylinder | MeshKind::CoarseCylinder | MeshKind::Cone => {
-            Some((Vec3::new(0.0, 0.0, 0.5), Vec3::new(1.0, 1.0, 0.5)))
-        }
-        MeshKind::Sphere | MeshKind::CoarseSphere => Some((Vec3::ZERO, Vec3::ONE)),
-        MeshKind::Surface => None,
-    }
-}
-
 /// A point of model space in pixels of a `size` picture (x right, y down); `None` behind the
 /// eye.
 fn to_pixels(clip_from_model: Mat4, p: Vec3, size: [u32; 2]) -> Option<[f32; 2]> {
@@ -226,7 +213,7 @@ fn footprint(
     size: [u32; 2],
     rects: &mut Vec<[u32; 4]>,
 ) -> Option<()> {
-    let (center, half) = unit_box(kind)?;
+    let (center, half) = kind.unit_box()?;
     let m = clip_from_world * Mat4::from_cols_array_2d(&inst.model);
     let lo = center - half;
     let hi = center + half;
